@@ -1,0 +1,64 @@
+cmake_minimum_required(VERSION 3.22)
+project(SatStereo VERSION 0.1.0 LANGUAGES CXX)
+
+# Release by default: the kernels are the product, and a Debug build is 10-50x slower.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(SATSTEREO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SATSTEREO_WERROR "Treat compiler warnings as errors" OFF)
+option(SATSTEREO_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(SATSTEREO_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ON)
+
+list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+include(GNUInstallDirs)
+include(SatStereoDependencies)
+include(SatStereoModule)
+
+add_compile_options(-Wall -Wextra)
+if(SATSTEREO_WERROR)
+  add_compile_options(-Werror)
+endif()
+if(SATSTEREO_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+# Modules in dependency order (DESIGN.md): each only uses those before it.
+set(SATSTEREO_MODULES core geo io)
+foreach(module IN LISTS SATSTEREO_MODULES)
+  add_subdirectory(lib/${module})
+endforeach()
+
+add_subdirectory(apps/satstereo)
+
+if(SATSTEREO_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(SATSTEREO_BUILD_BENCHMARKS AND EXISTS "${CMAKE_CURRENT_SOURCE_DIR}/benchmarks/CMakeLists.txt")
+  add_subdirectory(benchmarks)
+endif()
+
+# Installable CMake package: find_package(SatStereo) -> satstereo::core, satstereo::geo, ...
+include(CMakePackageConfigHelpers)
+set(SATSTEREO_CMAKE_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/cmake/SatStereo")
+install(EXPORT SatStereoTargets NAMESPACE satstereo:: DESTINATION "${SATSTEREO_CMAKE_INSTALL_DIR}")
+configure_package_config_file(cmake/SatStereoConfig.cmake.in
+  "${CMAKE_CURRENT_BINARY_DIR}/SatStereoConfig.cmake"
+  INSTALL_DESTINATION "${SATSTEREO_CMAKE_INSTALL_DIR}")
+write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/SatStereoConfigVersion.cmake"
+  COMPATIBILITY SameMinorVersion)
+install(FILES
+  "${CMAKE_CURRENT_BINARY_DIR}/SatStereoConfig.cmake"
+  "${CMAKE_CURRENT_BINARY_DIR}/SatStereoConfigVersion.cmake"
+  cmake/SatStereoGeographicLib.cmake
+  DESTINATION "${SATSTEREO_CMAKE_INSTALL_DIR}")

@@ -1,0 +1,6 @@
+add_executable(satstereo
+  main.cc
+  cli_support.cc
+  info_command.cc)
+target_link_libraries(satstereo PRIVATE satstereo::core satstereo::io CLI11::CLI11 nlohmann_json::nlohmann_json)
+install(TARGETS satstereo EXPORT SatStereoTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -1,0 +1,29 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <string>
+
+namespace satstereo::cli {
+
+// Options every subcommand has (DESIGN.md, "Command line").
+struct CommonOptions {
+  bool quiet = false;  // -q: no progress and no log lines on stderr
+  bool json = false;   // --json: one JSON object on stdout
+};
+
+// Adds -q/--quiet and, when `with_json`, --json to a subcommand.
+void AddCommonOptions(CLI::App* command, CommonOptions* options, bool with_json = true);
+
+// Routes the library's log messages to stderr (warnings and errors even with -q).
+void InstallStderrLog(bool quiet);
+
+// A progress callback drawing "message  42%" on stderr when it is a terminal, and one line per
+// message change otherwise. Pass it with a pointer to a ProgressLine.
+struct ProgressLine {
+  bool quiet = false;
+  std::string last_message;
+  int last_percent = -1;
+};
+int StderrProgress(double fraction, const char* message, void* user);
+
+}  // namespace satstereo::cli

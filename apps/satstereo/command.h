@@ -1,0 +1,20 @@
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <vector>
+
+namespace satstereo::cli {
+
+// A subcommand: registers its options on the parser, then runs when selected. Run() only calls the
+// library and prints; errors propagate as satstereo::Error to main(), which maps them to exit codes.
+class Command {
+ public:
+  virtual ~Command() = default;
+  virtual CLI::App* Register(CLI::App* app) = 0;
+  virtual void Run() = 0;
+};
+
+std::unique_ptr<Command> MakeInfoCommand();
+
+}  // namespace satstereo::cli

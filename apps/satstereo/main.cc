@@ -1,0 +1,55 @@
+// satstereo: the command-line tool. It parses options and calls the library; no algorithm lives here.
+// Exit codes: 0 success, 1 unexpected internal error, 2 usage error, 3..10 one per error category
+// (satstereo::ExitCodeFor; README.md lists them).
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <exception>
+#include <memory>
+#include <new>
+#include <vector>
+
+#include "command.h"
+#include "satstereo/core/error.h"
+
+int main(int argc, char** argv) {
+  using namespace satstereo;
+  CLI::App app{"satstereo: digital surface models and label maps from incidental satellite images with RPCs"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "satstereo 0.1.0");
+
+  std::vector<std::unique_ptr<cli::Command>> commands;
+  commands.push_back(cli::MakeInfoCommand());
+  std::vector<std::pair<CLI::App*, cli::Command*>> registered;
+  for (auto& command : commands) registered.emplace_back(command->Register(&app), command.get());
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);  // prints the reason and a pointer to --help
+    return 2;
+  }
+
+  try {
+    for (auto& [sub, command] : registered) {
+      if (sub->parsed()) command->Run();
+    }
+  } catch (const Error& e) {
+    std::fprintf(stderr, "satstereo: error (%s): %s\n", ErrorCategoryName(e.category()), e.what());
+    return ExitCodeFor(e.category());
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "satstereo: error (%s): out of memory\n",
+                 ErrorCategoryName(ErrorCategory::kOutOfMemoryBudget));
+    return ExitCodeFor(ErrorCategory::kOutOfMemoryBudget);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "satstereo: internal error: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}

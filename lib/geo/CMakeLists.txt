@@ -1,0 +1,9 @@
+satstereo_add_module(geo
+  SOURCES
+    src/crs.cc
+    src/geoid.cc
+    src/local_enu_frame.cc
+    src/proj_context.cc
+    src/utm.cc
+  PUBLIC_DEPS satstereo::core
+  PRIVATE_DEPS GeographicLib::GeographicLib PROJ::proj)

@@ -1,0 +1,33 @@
+#pragma once
+
+#include <memory>
+#include <string>
+
+namespace satstereo {
+
+// The WKT (WKT2:2019) of a CRS given by its EPSG code, from PROJ's database.
+// Throws Error(kInvalidInput) for an unknown code.
+std::string CrsWktFromEpsg(int epsg);
+
+// A coordinate operation between two CRSs (PROJ proj_create_crs_to_crs), with traditional GIS axis
+// order on both sides: (lon, lat) or (easting, northing). Each object owns its PROJ context: use one
+// per thread.
+class CrsTransform {
+ public:
+  // Each CRS is anything PROJ accepts: "EPSG:32631", a WKT, a PROJ string. Throws Error(kInvalidInput)
+  // naming the CRS when PROJ cannot build the operation.
+  CrsTransform(const std::string& source_crs, const std::string& target_crs);
+  ~CrsTransform();
+  CrsTransform(const CrsTransform&) = delete;
+  CrsTransform& operator=(const CrsTransform&) = delete;
+
+  // Transforms (x, y, z) in place. Throws Error(kNumericalFailure) when the point cannot be transformed.
+  void Forward(double* x, double* y, double* z) const;
+  void Inverse(double* x, double* y, double* z) const;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace satstereo

@@ -1,0 +1,12 @@
+satstereo_add_module(io
+  SOURCES
+    src/gdal_session.cc
+    src/geotiff_writer.cc
+    src/image_metadata.cc
+    src/image_metadata_json.cc
+    src/pixel_type.cc
+    src/ply_writer.cc
+    src/png_writer.cc
+    src/raster_dataset.cc
+  PUBLIC_DEPS satstereo::core satstereo::geo nlohmann_json::nlohmann_json
+  PRIVATE_DEPS GDAL::GDAL)

@@ -1,0 +1,70 @@
+#pragma once
+
+#include <array>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "satstereo/core/image.h"
+#include "satstereo/io/pixel_type.h"
+
+namespace satstereo {
+
+// Where a raster sits on the ground: GDAL geotransform (x0, dx/dcol, dx/drow, y0, dy/dcol, dy/drow;
+// (x0, y0) is the outer corner of pixel (0, 0)) and the CRS as WKT (or "EPSG:nnnn").
+struct GeoReference {
+  std::array<double, 6> geotransform{0, 1, 0, 0, 0, 1};
+  std::string crs;  // "" = none
+};
+
+struct GeoTiffOptions {
+  // Cloud-Optimized GeoTIFF (GDAL's COG driver: tiled, overviews, header first). Otherwise a plain
+  // tiled GeoTIFF, for intermediates that are read back whole.
+  bool cloud_optimized = true;
+  std::string compression = "DEFLATE";
+  int block_size = 512;
+  // Overview resampling; "" picks NEAREST for integer types (labels, counts) and AVERAGE for floats.
+  std::string overview_resampling;
+  // NaN for Float32 DSMs; absent = no nodata.
+  std::optional<double> nodata;
+  // Extra KEY=VALUE metadata items for the default domain.
+  std::vector<std::pair<std::string, std::string>> metadata;
+  // A colour table for single-band UInt8 rasters: index -> (r, g, b, a).
+  std::vector<std::pair<int, std::array<unsigned char, 4>>> color_table;
+  // Returns false and says why when the options cannot work.
+  bool Check(std::string* why) const;
+};
+
+namespace internal {
+struct BandBuffer {
+  const void* data;
+  std::ptrdiff_t line_bytes;
+};
+void WriteGeoTiff(const std::string& path, const std::vector<BandBuffer>& bands, int width, int height, PixelType type,
+                  const GeoReference& geo, const GeoTiffOptions& options);
+}  // namespace internal
+
+// Writes bands of equal size and type as a GeoTIFF (COG by default, DEFLATE, floating-point predictor
+// for floats, 512 x 512 tiles). The file appears under `path` only when complete; on failure nothing
+// is left behind and Error(kIo) names the file.
+template <typename T>
+void WriteGeoTiff(const std::string& path, const std::vector<ImageView<const T>>& bands, const GeoReference& geo,
+                  const GeoTiffOptions& options = {}) {
+  std::vector<internal::BandBuffer> buffers;
+  for (const auto& b : bands) {
+    buffers.push_back({b.data, b.stride * static_cast<std::ptrdiff_t>(sizeof(T))});
+    if (b.width != bands.front().width || b.height != bands.front().height) {
+      internal::WriteGeoTiff(path, {}, -1, -1, PixelTypeOf<T>(), geo, options);  // reports the size mismatch
+    }
+  }
+  internal::WriteGeoTiff(path, buffers, bands.empty() ? 0 : bands.front().width,
+                         bands.empty() ? 0 : bands.front().height, PixelTypeOf<T>(), geo, options);
+}
+
+template <typename T>
+void WriteGeoTiff(const std::string& path, ImageView<const T> band, const GeoReference& geo,
+                  const GeoTiffOptions& options = {}) {
+  WriteGeoTiff<T>(path, std::vector<ImageView<const T>>{band}, geo, options);
+}
+
+}  // namespace satstereo

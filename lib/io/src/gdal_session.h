@@ -1,0 +1,60 @@
+#pragma once
+
+#include <gdal.h>
+
+#include <memory>
+#include <string>
+
+#include "satstereo/core/error.h"
+#include "satstereo/io/pixel_type.h"
+
+namespace satstereo::internal {
+
+// Registers GDAL's drivers once per process (thread-safe).
+void EnsureGdalRegistered();
+
+// Collects the GDAL errors raised on this thread while it lives (GDAL error handlers are per
+// thread), so that a failure can name GDAL's own reason; warnings are kept too. It also keeps GDAL
+// from printing to stderr: the library never owns the terminal.
+class GdalErrorCapture {
+ public:
+  GdalErrorCapture();
+  ~GdalErrorCapture();
+  GdalErrorCapture(const GdalErrorCapture&) = delete;
+  GdalErrorCapture& operator=(const GdalErrorCapture&) = delete;
+
+  // The first error message (or "" when none).
+  const std::string& first_error() const { return first_error_; }
+  // "; GDAL: <first error>" or "" — ready to append to a message.
+  std::string Suffix() const;
+
+ private:
+  static void Handler(CPLErr level, CPLErrorNum number, const char* message);
+  std::string first_error_;
+  GdalErrorCapture* previous_;
+};
+
+struct GdalDatasetCloser {
+  void operator()(GDALDatasetH h) const {
+    if (h != nullptr) GDALClose(h);
+  }
+};
+using GdalDatasetPtr = std::unique_ptr<std::remove_pointer_t<GDALDatasetH>, GdalDatasetCloser>;
+
+GDALDataType ToGdalType(PixelType type);
+// Throws Error(kInvalidInput) naming `path` for a GDAL type satstereo does not handle.
+PixelType FromGdalType(GDALDataType type, const std::string& path);
+
+// For the lifetime of the object, this thread does not write .aux.xml side files: an output must be
+// one file that appears complete, never a file plus a stray sidecar.
+class ScopedNoAuxFiles {
+ public:
+  ScopedNoAuxFiles();
+  ~ScopedNoAuxFiles();
+
+ private:
+  std::string previous_;
+  bool had_previous_;
+};
+
+}  // namespace satstereo::internal

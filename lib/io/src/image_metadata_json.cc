@@ -1,0 +1,44 @@
+#include "satstereo/io/image_metadata_json.h"
+
+#include <cmath>
+
+namespace satstereo {
+
+namespace {
+nlohmann::json OptionalNumber(const std::optional<double>& value) {
+  if (!value) return nullptr;
+  return *value;
+}
+}  // namespace
+
+nlohmann::json ToJson(const ImageMetadata& m) {
+  nlohmann::json j;
+  j["path"] = m.path;
+  j["driver"] = m.driver;
+  j["width"] = m.width;
+  j["height"] = m.height;
+  j["bands"] = m.band_count;
+  j["data_type"] = PixelTypeName(m.pixel_type);
+  j["bit_depth"] = m.bit_depth;
+  j["acquisition_time"] = m.acquisition_time ? nlohmann::json(m.acquisition_time->ToIso8601()) : nlohmann::json();
+  j["acquisition_time_source"] = m.acquisition_time ? nlohmann::json(m.acquisition_time_source) : nlohmann::json();
+  j["sun_azimuth_deg"] = OptionalNumber(m.sun_azimuth_deg);
+  j["sun_elevation_deg"] = OptionalNumber(m.sun_elevation_deg);
+  j["satellite_obliquity_deg"] = OptionalNumber(m.satellite_obliquity_deg);
+  j["angle_to_north_deg"] = OptionalNumber(m.angle_to_north_deg);
+  j["has_rpc"] = m.has_rpc;
+  j["rpc"] = m.has_rpc ? nlohmann::json(m.rpc) : nlohmann::json();
+  j["geotransform"] = m.geotransform ? nlohmann::json(*m.geotransform) : nlohmann::json();
+  j["crs_wkt"] = m.crs_wkt;
+  // NaN is not JSON: a NaN nodata is written as the string "nan".
+  if (!m.nodata) {
+    j["nodata"] = nullptr;
+  } else if (std::isnan(*m.nodata)) {
+    j["nodata"] = "nan";
+  } else {
+    j["nodata"] = *m.nodata;
+  }
+  return j;
+}
+
+}  // namespace satstereo

@@ -1,0 +1,41 @@
+#!/usr/bin/env bash
+# Installs the Debian packages satstereo needs (only when one is missing), then configures and builds
+# into build/ (or $SATSTEREO_BUILD_DIR). Extra CMake arguments: $SATSTEREO_CMAKE_ARGS,
+# e.g. SATSTEREO_CMAKE_ARGS="-DSATSTEREO_SANITIZE=ON" SATSTEREO_BUILD_DIR=build-asan scripts/bootstrap.sh
+set -euo pipefail
+
+root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
+build_dir="${SATSTEREO_BUILD_DIR:-$root/build}"
+
+# Exactly what the project uses (DESIGN.md, "Dependencies").
+packages=(
+  cmake g++ make
+  libopencv-dev libopencv-contrib-dev libeigen3-dev libceres-dev
+  libgdal-dev gdal-bin libproj-dev libgeographiclib-dev
+  libhwy-dev libbenchmark-dev libgtest-dev libcli11-dev nlohmann-json3-dev
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$package")
+  fi
+done
+
+if [ "${#missing[@]}" -gt 0 ]; then
+  if [ "$(id -u)" -ne 0 ]; then
+    echo "satstereo needs these Debian packages; install them as root, then run this script again:" >&2
+    echo "  apt-get install -y ${missing[*]}" >&2
+    exit 1
+  fi
+  echo "bootstrap: installing ${missing[*]}" >&2
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq >/dev/null
+  apt-get install -y -qq "${missing[@]}" >/dev/null
+fi
+
+jobs="$(nproc 2>/dev/null || echo 2)"
+# shellcheck disable=SC2086  # SATSTEREO_CMAKE_ARGS is a list of arguments on purpose
+cmake -S "$root" -B "$build_dir" -DCMAKE_BUILD_TYPE=Release --log-level=WARNING ${SATSTEREO_CMAKE_ARGS:-} >/dev/null
+cmake --build "$build_dir" -j "$jobs" -- --no-print-directory -s
+echo "bootstrap: built $build_dir" >&2

@@ -1,0 +1,49 @@
+# One GoogleTest executable per test file, registered with ctest as <module>/<name>
+# (tests/io/cog_test.cc -> "io/cog").
+
+include(GoogleTest)
+
+# Real third-party data (read-only) lives in ../shared/data beside the repository root;
+# SATSTEREO_DATA_DIR in the environment overrides it at run time.
+get_filename_component(SATSTEREO_DEFAULT_DATA_DIR "${PROJECT_SOURCE_DIR}/../shared/data" ABSOLUTE)
+
+add_library(satstereo_test_support STATIC test_support.cc)
+target_include_directories(satstereo_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(satstereo_test_support PUBLIC GTest::gtest satstereo::core)
+target_compile_definitions(satstereo_test_support PRIVATE
+  SATSTEREO_DEFAULT_DATA_DIR="${SATSTEREO_DEFAULT_DATA_DIR}"
+  SATSTEREO_CLI_PATH="$<TARGET_FILE:satstereo>")
+add_dependencies(satstereo_test_support satstereo)
+
+function(satstereo_add_test module name)
+  cmake_parse_arguments(ARG "" "TIMEOUT" "LIBS" ${ARGN})
+  set(target test_${module}_${name})
+  add_executable(${target} ${module}/${name}_test.cc)
+  target_link_libraries(${target} PRIVATE satstereo_test_support GTest::gtest_main ${ARG_LIBS})
+  add_test(NAME ${module}/${name} COMMAND ${target})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
+  set_tests_properties(${module}/${name} PROPERTIES TIMEOUT ${ARG_TIMEOUT} LABELS ${module})
+endfunction()
+
+satstereo_add_test(core error)
+satstereo_add_test(core image)
+satstereo_add_test(core atomic_output)
+satstereo_add_test(core progress)
+satstereo_add_test(core log)
+
+satstereo_add_test(geo local_enu_frame LIBS satstereo::geo)
+satstereo_add_test(geo utm LIBS satstereo::geo)
+satstereo_add_test(geo crs LIBS satstereo::geo)
+satstereo_add_test(geo geoid LIBS satstereo::geo)
+
+satstereo_add_test(io raster_dataset LIBS satstereo::io GDAL::GDAL)
+satstereo_add_test(io image_metadata LIBS satstereo::io GDAL::GDAL)
+satstereo_add_test(io geotiff_writer LIBS satstereo::io GDAL::GDAL)
+satstereo_add_test(io png_writer LIBS satstereo::io)
+satstereo_add_test(io ply_writer LIBS satstereo::io)
+
+satstereo_add_test(apps info LIBS satstereo::io GDAL::GDAL nlohmann_json::nlohmann_json)
+
+add_subdirectory(install)

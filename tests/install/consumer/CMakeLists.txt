@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.22)
+project(SatStereoConsumer LANGUAGES CXX)
+find_package(SatStereo REQUIRED)
+add_executable(consumer main.cc)
+target_link_libraries(consumer PRIVATE satstereo::core)

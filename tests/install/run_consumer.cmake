@@ -1,0 +1,35 @@
+# Script mode (cmake -P): install, configure the consumer against the installed tree, build, run.
+set(prefix "${WORK_DIR}/prefix")
+set(build "${WORK_DIR}/build")
+file(REMOVE_RECURSE "${WORK_DIR}")
+
+function(run)
+  execute_process(COMMAND ${ARGN} RESULT_VARIABLE status OUTPUT_VARIABLE out ERROR_VARIABLE err)
+  if(NOT status EQUAL 0)
+    message(FATAL_ERROR "command failed (${status}): ${ARGN}\n${out}\n${err}")
+  endif()
+  set(last_output "${out}" PARENT_SCOPE)
+endfunction()
+
+run(${CMAKE_COMMAND} --install "${SATSTEREO_BUILD_DIR}" --prefix "${prefix}")
+if(NOT EXISTS "${prefix}/include/satstereo/core/image.h")
+  message(FATAL_ERROR "headers were not installed as satstereo/core/...")
+endif()
+if(NOT EXISTS "${prefix}/bin/satstereo")
+  message(FATAL_ERROR "the satstereo binary was not installed")
+endif()
+
+set(extra)
+if(SANITIZE)
+  list(APPEND extra "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined")
+endif()
+# CMAKE_PREFIX_PATH only: nothing of the build tree is visible to the consumer.
+run(${CMAKE_COMMAND} -S "${CONSUMER_SOURCE_DIR}" -B "${build}" -DCMAKE_PREFIX_PATH=${prefix}
+    -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release ${extra})
+run(${CMAKE_COMMAND} --build "${build}" -j 2)
+run("${build}/consumer")
+if(NOT last_output MATCHES "consumer ok: 33x5 image, I/O exit code 8")
+  message(FATAL_ERROR "unexpected consumer output: ${last_output}")
+endif()
+run("${prefix}/bin/satstereo" --version)
+message(STATUS "installed package works: ${last_output}")

@@ -1,0 +1,171 @@
+#include "satstereo/io/geotiff_writer.h"
+
+#include <gdal.h>
+#include <gtest/gtest.h>
+#include <ogr_srs_api.h>
+
+#include <cmath>
+#include <cstring>
+#include <filesystem>
+#include <limits>
+#include <random>
+
+#include "satstereo/core/error.h"
+#include "satstereo/geo/crs.h"
+#include "satstereo/io/raster_dataset.h"
+#include "test_support.h"
+
+namespace satstereo {
+namespace {
+
+const GeoReference kUtm31{{500000.0, 0.5, 0.0, 4800000.0, 0.0, -0.5}, "EPSG:32631"};
+
+template <typename T>
+Image<T> RandomImage(int width, int height, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<double> u(0.0, 2047.0);
+  Image<T> image(width, height);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) image(x, y) = static_cast<T>(u(rng));
+  return image;
+}
+
+template <typename T>
+bool BitIdentical(const Image<T>& a, const Image<T>& b) {
+  if (a.width() != b.width() || a.height() != b.height()) return false;
+  for (int y = 0; y < a.height(); ++y) {
+    if (std::memcmp(a.row(y), b.row(y), sizeof(T) * a.width()) != 0) return false;
+  }
+  return true;
+}
+
+TEST(GeoTiffWriter, Float32CogRoundTripIsBitIdenticalWithNanNodataAndCrs) {
+  test::TempDir dir;
+  // Odd size, larger than one 512 tile in both directions, with NaN holes.
+  Image<float> dsm = RandomImage<float>(1031, 517, 7);
+  for (int y = 0; y < dsm.height(); ++y) {
+    for (int x = 0; x < dsm.width(); ++x) {
+      dsm(x, y) = dsm(x, y) * 0.123f - 20.0f;
+      if ((x * 7 + y * 13) % 29 == 0) dsm(x, y) = std::numeric_limits<float>::quiet_NaN();
+    }
+  }
+  const std::string path = dir.File("dsm.tif");
+  GeoTiffOptions options;
+  options.nodata = std::numeric_limits<double>::quiet_NaN();
+  WriteGeoTiff<float>(path, dsm.view(), kUtm31, options);
+  EXPECT_EQ(dir.List(), std::vector<std::string>{"dsm.tif"});  // no temporary or sidecar left
+
+  const RasterDataset back(path);
+  EXPECT_TRUE(BitIdentical(back.Read<float>(), dsm));
+  EXPECT_EQ(back.Metadata("IMAGE_STRUCTURE").at("LAYOUT"), "COG");
+  EXPECT_EQ(back.Metadata("IMAGE_STRUCTURE").at("COMPRESSION"), "DEFLATE");
+  EXPECT_EQ(back.Metadata("IMAGE_STRUCTURE").at("PREDICTOR"), "3");  // floating-point predictor
+  ASSERT_TRUE(back.nodata());
+  EXPECT_TRUE(std::isnan(*back.nodata()));
+  ASSERT_TRUE(back.geotransform());
+  EXPECT_EQ(*back.geotransform(), kUtm31.geotransform);
+  OGRSpatialReferenceH srs = OSRNewSpatialReference(back.crs_wkt().c_str());
+  ASSERT_NE(srs, nullptr);
+  EXPECT_STREQ(OSRGetAuthorityCode(srs, nullptr), "32631");
+  OSRDestroySpatialReference(srs);
+  // 512 x 512 tiles and at least one overview level.
+  GDALDatasetH h = GDALOpen(path.c_str(), GA_ReadOnly);
+  int bx = 0, by = 0;
+  GDALGetBlockSize(GDALGetRasterBand(h, 1), &bx, &by);
+  EXPECT_EQ(bx, 512);
+  EXPECT_EQ(by, 512);
+  EXPECT_GE(GDALGetOverviewCount(GDALGetRasterBand(h, 1)), 1);
+  GDALClose(h);
+}
+
+TEST(GeoTiffWriter, IntegerTypesAndMultipleBandsRoundTrip) {
+  test::TempDir dir;
+  const Image<std::uint16_t> a = RandomImage<std::uint16_t>(37, 23, 1);
+  const Image<std::uint16_t> b = RandomImage<std::uint16_t>(37, 23, 2);
+  const std::string path = dir.File("two.tif");
+  WriteGeoTiff<std::uint16_t>(path, {a.view(), b.view()}, kUtm31);
+  const RasterDataset back(path);
+  EXPECT_EQ(back.band_count(), 2);
+  EXPECT_TRUE(BitIdentical(back.Read<std::uint16_t>(1), a));
+  EXPECT_TRUE(BitIdentical(back.Read<std::uint16_t>(2), b));
+
+  Image<std::uint8_t> labels(301, 199);
+  const std::uint8_t codes[] = {2, 5, 6, 9, 17, 65};
+  for (int y = 0; y < labels.height(); ++y)
+    for (int x = 0; x < labels.width(); ++x) labels(x, y) = codes[(x / 10 + y / 7) % 6];
+  GeoTiffOptions options;
+  options.color_table = {{6, {255, 0, 0, 255}}, {9, {0, 0, 255, 255}}};
+  const std::string label_path = dir.File("labels.tif");
+  WriteGeoTiff<std::uint8_t>(label_path, labels.view(), kUtm31, options);
+  const RasterDataset label_back(label_path);
+  EXPECT_TRUE(BitIdentical(label_back.Read<std::uint8_t>(), labels));
+  GDALDatasetH h = GDALOpen(label_path.c_str(), GA_ReadOnly);
+  GDALColorTableH table = GDALGetRasterColorTable(GDALGetRasterBand(h, 1));
+  ASSERT_NE(table, nullptr);
+  EXPECT_EQ(GDALGetColorEntry(table, 9)->c3, 255);
+  GDALClose(h);
+}
+
+TEST(GeoTiffWriter, PlainTiledGeoTiffForIntermediates) {
+  test::TempDir dir;
+  const Image<double> values = RandomImage<double>(129, 65, 3);
+  GeoTiffOptions options;
+  options.cloud_optimized = false;
+  options.block_size = 64;
+  const std::string path = dir.File("plain.tif");
+  WriteGeoTiff<double>(path, values.view(), kUtm31, options);
+  const RasterDataset back(path);
+  EXPECT_TRUE(BitIdentical(back.Read<double>(), values));
+  EXPECT_FALSE(back.Metadata("IMAGE_STRUCTURE").count("LAYOUT"));
+}
+
+TEST(GeoTiffWriter, MissingDirectoryFailsAndLeavesNothing) {
+  test::TempDir dir;
+  const Image<float> image(8, 8, 1.0f);
+  try {
+    WriteGeoTiff<float>(dir.File("missing/dsm.tif"), image.view(), kUtm31);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.category(), ErrorCategory::kIo);
+    EXPECT_NE(std::string(e.what()).find("missing/dsm.tif"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(dir.List().empty());
+}
+
+int WriteIntoReadOnly(const std::string& ro_dir) {
+  const Image<float> image(8, 8, 1.0f);
+  try {
+    WriteGeoTiff<float>(ro_dir + "/dsm.tif", image.view(), kUtm31);
+    return 1;
+  } catch (const Error& e) {
+    return e.category() == ErrorCategory::kIo ? 0 : 2;
+  }
+}
+
+TEST(GeoTiffWriter, ReadOnlyDirectoryFailsAndLeavesNothing) {
+  test::TempDir dir;
+  const std::string ro = dir.File("ro");
+  std::filesystem::create_directory(ro);
+  std::filesystem::permissions(ro, std::filesystem::perms(0555));
+  EXPECT_EQ(test::RunUnprivileged(&WriteIntoReadOnly, ro), 0);
+  EXPECT_TRUE(std::filesystem::is_empty(ro));
+}
+
+TEST(GeoTiffWriter, BadOptionsAndInputsAreNamed) {
+  test::TempDir dir;
+  const Image<float> image(8, 8, 1.0f);
+  GeoTiffOptions options;
+  options.block_size = 100;
+  std::string why;
+  EXPECT_FALSE(options.Check(&why));
+  EXPECT_NE(why.find("block_size 100"), std::string::npos);
+  EXPECT_THROW(WriteGeoTiff<float>(dir.File("a.tif"), image.view(), kUtm31, options), Error);
+  EXPECT_THROW(WriteGeoTiff<float>(dir.File("b.tif"), image.view(), GeoReference{{0, 1, 0, 0, 0, 1}, "nonsense"}),
+               Error);
+  const Image<float> other(9, 8, 1.0f);
+  EXPECT_THROW(WriteGeoTiff<float>(dir.File("c.tif"), {image.view(), other.view()}, kUtm31), Error);
+  EXPECT_TRUE(dir.List().empty());
+}
+
+}  // namespace
+}  // namespace satstereo

@@ -1,0 +1,94 @@
+#include "satstereo/io/ply_writer.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "satstereo/core/error.h"
+#include "test_support.h"
+
+namespace satstereo {
+namespace {
+
+std::string ReadBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+template <typename T>
+T At(const std::string& bytes, std::size_t offset) {
+  T v;
+  std::memcpy(&v, bytes.data() + offset, sizeof(T));
+  return v;
+}
+
+TEST(PlyWriter, BinaryLittleEndianWithExtraFields) {
+  test::TempDir dir;
+  const std::string path = dir.File("cloud.ply");
+  {
+    PlyWriter ply(path, {{"x", PlyType::kFloat64},
+                         {"y", PlyType::kFloat64},
+                         {"z", PlyType::kFloat64},
+                         {"label", PlyType::kUInt8},
+                         {"confidence", PlyType::kFloat32},
+                         {"pair", PlyType::kUInt16}});
+    ply.AddPoint(std::vector<double>{356789.125, 5012345.875, 512.25, 6, 0.75, 3});
+    ply.AddPoint(std::vector<double>{356790.5, 5012346.0, -3.5, 300, 1.0, 70000});  // clamped integers
+    EXPECT_TRUE(dir.List().size() == 1 && dir.List()[0] != "cloud.ply");            // not there yet
+    ply.Commit();
+  }
+  const std::string bytes = ReadBytes(path);
+  const std::string end = "end_header\n";
+  const auto header_end = bytes.find(end);
+  ASSERT_NE(header_end, std::string::npos);
+  const std::string header = bytes.substr(0, header_end + end.size());
+  EXPECT_EQ(header.rfind("ply\nformat binary_little_endian 1.0\n", 0), 0u) << header;
+  std::istringstream lines(header);
+  std::string line;
+  long long count = -1;
+  std::vector<std::string> properties;
+  while (std::getline(lines, line)) {
+    if (line.rfind("element vertex ", 0) == 0) count = std::stoll(line.substr(15));
+    if (line.rfind("property ", 0) == 0) properties.push_back(line.substr(9));
+  }
+  EXPECT_EQ(count, 2);
+  EXPECT_EQ(properties, (std::vector<std::string>{"double x", "double y", "double z", "uchar label", "float confidence",
+                                                  "ushort pair"}));
+  const std::size_t record = 3 * 8 + 1 + 4 + 2;
+  const std::size_t data = header.size();
+  ASSERT_EQ(bytes.size(), data + 2 * record);
+  EXPECT_EQ(At<double>(bytes, data), 356789.125);
+  EXPECT_EQ(At<double>(bytes, data + 8), 5012345.875);
+  EXPECT_EQ(At<double>(bytes, data + 16), 512.25);
+  EXPECT_EQ(At<std::uint8_t>(bytes, data + 24), 6);
+  EXPECT_EQ(At<float>(bytes, data + 25), 0.75f);
+  EXPECT_EQ(At<std::uint16_t>(bytes, data + 29), 3);
+  EXPECT_EQ(At<std::uint8_t>(bytes, data + record + 24), 255);
+  EXPECT_EQ(At<std::uint16_t>(bytes, data + record + 29), 65535);
+}
+
+TEST(PlyWriter, UncommittedCloudLeavesNoFile) {
+  test::TempDir dir;
+  {
+    PlyWriter ply(dir.File("cloud.ply"), {{"x", PlyType::kFloat32}});
+    ply.AddPoint(std::vector<double>{1.0});
+  }
+  EXPECT_TRUE(dir.List().empty());
+}
+
+TEST(PlyWriter, BadPropertiesAndPointsAreRejected) {
+  test::TempDir dir;
+  EXPECT_THROW(PlyWriter(dir.File("a.ply"), {}), Error);
+  EXPECT_THROW(PlyWriter(dir.File("b.ply"), {{"x", PlyType::kFloat32}, {"x", PlyType::kFloat32}}), Error);
+  EXPECT_THROW(PlyWriter(dir.File("c.ply"), {{"has space", PlyType::kFloat32}}), Error);
+  PlyWriter ply(dir.File("d.ply"), {{"x", PlyType::kFloat32}, {"y", PlyType::kFloat32}});
+  EXPECT_THROW(ply.AddPoint(std::vector<double>{1.0}), Error);
+  EXPECT_THROW(PlyWriter(dir.File("missing/e.ply"), {{"x", PlyType::kFloat32}}), Error);
+}
+
+}  // namespace
+}  // namespace satstereo

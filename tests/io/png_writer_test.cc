@@ -1,0 +1,48 @@
+#include "satstereo/io/png_writer.h"
+
+#include <gtest/gtest.h>
+
+#include "satstereo/core/error.h"
+#include "satstereo/io/raster_dataset.h"
+#include "test_support.h"
+
+namespace satstereo {
+namespace {
+
+TEST(PngWriter, GreyAndRgbRoundTrip) {
+  test::TempDir dir;
+  Image<unsigned char> r(33, 17), g(33, 17), b(33, 17);
+  for (int y = 0; y < 17; ++y) {
+    for (int x = 0; x < 33; ++x) {
+      r(x, y) = static_cast<unsigned char>(x * 7);
+      g(x, y) = static_cast<unsigned char>(y * 11);
+      b(x, y) = static_cast<unsigned char>(x ^ y);
+    }
+  }
+  WritePng(dir.File("grey.png"), {r.view()});
+  WritePng(dir.File("rgb.png"), {r.view(), g.view(), b.view()});
+  EXPECT_EQ(dir.List(), (std::vector<std::string>{"grey.png", "rgb.png"}));
+  const RasterDataset grey(dir.File("grey.png"));
+  EXPECT_EQ(grey.band_count(), 1);
+  const RasterDataset rgb(dir.File("rgb.png"));
+  ASSERT_EQ(rgb.band_count(), 3);
+  const Image<unsigned char> back_b = rgb.Read<unsigned char>(3);
+  const Image<unsigned char> back_grey = grey.Read<unsigned char>(1);
+  for (int y = 0; y < 17; ++y) {
+    for (int x = 0; x < 33; ++x) {
+      ASSERT_EQ(back_b(x, y), b(x, y));
+      ASSERT_EQ(back_grey(x, y), r(x, y));
+    }
+  }
+}
+
+TEST(PngWriter, RejectsTwoBandsAndMismatchedSizes) {
+  test::TempDir dir;
+  Image<unsigned char> a(4, 4, 0), b(5, 4, 0);
+  EXPECT_THROW(WritePng(dir.File("x.png"), {a.view(), a.view()}), Error);
+  EXPECT_THROW(WritePng(dir.File("y.png"), {a.view(), a.view(), b.view()}), Error);
+  EXPECT_TRUE(dir.List().empty());
+}
+
+}  // namespace
+}  // namespace satstereo

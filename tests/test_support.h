@@ -1,0 +1,59 @@
+#pragma once
+
+#include <gtest/gtest.h>
+
+#include <string>
+#include <vector>
+
+namespace satstereo::test {
+
+// The folder of real test data (../shared/data, or $SATSTEREO_DATA_DIR).
+std::string DataDir();
+// DataDir()/relative when it exists, else "".
+std::string DataPath(const std::string& relative);
+// True when running in CI ($CI == "true"), where missing data is a failure, not a skip.
+bool InCi();
+
+// A fresh temporary directory, removed with everything in it at the end of the scope.
+class TempDir {
+ public:
+  TempDir();
+  ~TempDir();
+  TempDir(const TempDir&) = delete;
+  TempDir& operator=(const TempDir&) = delete;
+  const std::string& path() const { return path_; }
+  std::string File(const std::string& name) const { return path_ + "/" + name; }
+  // Names of the entries in the directory (sorted).
+  std::vector<std::string> List() const;
+
+ private:
+  std::string path_;
+};
+
+struct CommandResult {
+  int exit_code = -1;
+  std::string out;
+  std::string err;
+};
+// Runs the satstereo binary with the arguments (no shell) and collects its output.
+CommandResult RunCli(const std::vector<std::string>& args);
+
+// Runs `body` in a child process as an unprivileged user (uid/gid 65534) when the test runs as root
+// (permission bits do not stop root), directly otherwise. Returns body's return value, or -1 when
+// the child could not drop privileges.
+int RunUnprivileged(int (*body)(const std::string&), const std::string& argument);
+
+}  // namespace satstereo::test
+
+// Declares `var` = absolute path of `relative` under the data folder. Skips the test with a clear
+// message when the data is absent, and fails instead when CI=true.
+#define SATSTEREO_DATA_OR_SKIP(var, relative)                                                          \
+  const std::string var = ::satstereo::test::DataPath(relative);                                       \
+  if (var.empty()) {                                                                                   \
+    if (::satstereo::test::InCi()) {                                                                   \
+      FAIL() << "test data " << (relative) << " is missing under " << ::satstereo::test::DataDir()     \
+             << " (CI=true: data must be present)";                                                    \
+    }                                                                                                  \
+    GTEST_SKIP() << "test data " << (relative) << " is missing under " << ::satstereo::test::DataDir() \
+                 << "; put ../shared/data beside the repository or set SATSTEREO_DATA_DIR";            \
+  }
