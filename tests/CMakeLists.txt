@@ -47,3 +47,5 @@ satstereo_add_test(io ply_writer LIBS satstereo::io)
 satstereo_add_test(apps info LIBS satstereo::io GDAL::GDAL nlohmann_json::nlohmann_json)
 
 add_subdirectory(install)
+
+satstereo_add_test(rpc rpc_model LIBS satstereo::rpc satstereo::io GDAL::GDAL)

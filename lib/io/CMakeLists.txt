@@ -8,5 +8,6 @@ satstereo_add_module(io
     src/ply_writer.cc
     src/png_writer.cc
     src/raster_dataset.cc
-  PUBLIC_DEPS satstereo::core satstereo::geo nlohmann_json::nlohmann_json
+    src/rpc_io.cc
+  PUBLIC_DEPS satstereo::core satstereo::geo satstereo::rpc nlohmann_json::nlohmann_json
   PRIVATE_DEPS GDAL::GDAL)

@@ -89,6 +89,11 @@ void WriteGeoTiff(const std::string& path, const std::vector<BandBuffer>& bands,
     GDALSetMetadataItem(mem.get(), key.c_str(), value.c_str(), nullptr);
   }
 
+  if (!options.rpc_metadata.empty()) {
+    CPLStringList rpc;
+    for (const auto& [key, value] : options.rpc_metadata) rpc.SetNameValue(key.c_str(), value.c_str());
+    GDALSetMetadata(mem.get(), rpc.List(), "RPC");
+  }
   const bool is_float = IsFloatingPoint(type);
   CPLStringList create;
   create.SetNameValue("COMPRESS", options.compression.c_str());

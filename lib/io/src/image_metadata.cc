@@ -1,10 +1,10 @@
 #include "satstereo/io/image_metadata.h"
 
+#include <cctype>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
-#include <cctype>
 
 #include "satstereo/io/raster_dataset.h"
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +30,8 @@ struct GeoTiffOptions {
   std::optional<double> nodata;
   // Extra KEY=VALUE metadata items for the default domain.
   std::vector<std::pair<std::string, std::string>> metadata;
+  // RPC metadata items (GDAL's RPC domain, see RpcToGdalMetadata) written as the GeoTIFF RPC tag.
+  std::map<std::string, std::string> rpc_metadata;
   // A colour table for single-band UInt8 rasters: index -> (r, g, b, a).
   std::vector<std::pair<int, std::array<unsigned char, 4>>> color_table;
   // Returns false and says why when the options cannot work.

@@ -1,0 +1,445 @@
+#include "satstereo/io/rpc_io.h"
+
+#include <cpl_minixml.h>
+
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <vector>
+
+#include "satstereo/core/atomic_output.h"
+#include "satstereo/core/error.h"
+#include "satstereo/io/raster_dataset.h"
+
+namespace satstereo {
+
+namespace {
+
+const char* const kScalarKeys[] = {"LINE_OFF",   "SAMP_OFF",   "LAT_OFF",   "LONG_OFF",   "HEIGHT_OFF",
+                                   "LINE_SCALE", "SAMP_SCALE", "LAT_SCALE", "LONG_SCALE", "HEIGHT_SCALE"};
+const char* const kCoefficientKeys[] = {"LINE_NUM_COEFF", "LINE_DEN_COEFF", "SAMP_NUM_COEFF", "SAMP_DEN_COEFF"};
+
+std::string Trim(const std::string& s) {
+  std::size_t b = 0, e = s.size();
+  while (b < e && std::isspace(static_cast<unsigned char>(s[b]))) ++b;
+  while (e > b && std::isspace(static_cast<unsigned char>(s[e - 1]))) --e;
+  return s.substr(b, e - b);
+}
+
+std::string Upper(std::string s) {
+  for (char& c : s) c = static_cast<char>(std::toupper(static_cast<unsigned char>(c)));
+  return s;
+}
+
+// A number at the start of `text`; units or a ';' may follow ("+005124.00 pixels").
+double ParseLeadingNumber(const std::string& text, const std::string& key, const std::string& source) {
+  const std::string t = Trim(text);
+  char* end = nullptr;
+  const double value = std::strtod(t.c_str(), &end);
+  if (end == t.c_str() || !std::isfinite(value) ||
+      (*end != '\0' && !std::isspace(static_cast<unsigned char>(*end)) && *end != ';' && *end != ',')) {
+    throw Error(ErrorCategory::kInvalidInput,
+                source + ": RPC " + key + " value '" + t.substr(0, 40) + "' is not a number");
+  }
+  return value;
+}
+
+std::vector<double> ParseNumberList(const std::string& text, const std::string& key, const std::string& source) {
+  std::vector<double> out;
+  std::string token;
+  std::istringstream in(text);
+  while (in >> token) {
+    while (!token.empty() && (token.back() == ',' || token.back() == ';' || token.back() == ')')) token.pop_back();
+    while (!token.empty() && token.front() == '(') token.erase(0, 1);
+    if (token.empty()) continue;
+    out.push_back(ParseLeadingNumber(token, key, source));
+  }
+  return out;
+}
+
+// Canonical items: GDAL's RPC metadata keys, coefficient lists as 20 numbers.
+using Items = std::map<std::string, std::string>;
+
+const std::string& Require(const Items& items, const std::string& key, const std::string& source) {
+  const auto it = items.find(key);
+  if (it == items.end() || Trim(it->second).empty()) {
+    throw Error(ErrorCategory::kMissingRpc, source + ": RPC key " + key + " is missing");
+  }
+  return it->second;
+}
+
+std::array<double, 20> Coefficients(const Items& items, const std::string& key, const std::string& source) {
+  const std::vector<double> values = ParseNumberList(Require(items, key, source), key, source);
+  if (values.size() != 20) {
+    throw Error(ErrorCategory::kInvalidInput,
+                source + ": RPC " + key + " has " + std::to_string(values.size()) + " coefficients (must be 20)");
+  }
+  std::array<double, 20> out{};
+  std::copy(values.begin(), values.end(), out.begin());
+  return out;
+}
+
+std::string JoinNumbers(const std::vector<double>& values) {
+  std::string out;
+  char buffer[40];
+  for (double v : values) {
+    std::snprintf(buffer, sizeof(buffer), "%.17g", v);
+    if (!out.empty()) out += ' ';
+    out += buffer;
+  }
+  return out;
+}
+
+std::string ReadText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error(ErrorCategory::kIo, path + ": cannot read the RPC file (missing or unreadable)");
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// "KEY: value units" lines; LINE_NUM_COEFF_1..20 are gathered into LINE_NUM_COEFF.
+Items ParseKeyValueText(const std::string& text, char separator, bool zero_based_coefficients) {
+  Items items;
+  std::map<std::string, std::array<std::string, 20>> coefficient_parts;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) {
+    const auto sep = line.find(separator);
+    if (sep == std::string::npos) continue;
+    const std::string key = Upper(Trim(line.substr(0, sep)));
+    const std::string value = Trim(line.substr(sep + 1));
+    bool is_coefficient = false;
+    for (const char* base : kCoefficientKeys) {
+      const std::string prefix = std::string(base) + "_";
+      if (key.rfind(prefix, 0) == 0 && key.size() > prefix.size()) {
+        const std::string index_text = key.substr(prefix.size());
+        if (index_text.find_first_not_of("0123456789") != std::string::npos) continue;
+        const int index = std::stoi(index_text) - (zero_based_coefficients ? 0 : 1);
+        if (index >= 0 && index < 20) coefficient_parts[base][index] = value;
+        is_coefficient = true;
+      }
+    }
+    if (!is_coefficient) items[key == "LON_OFF" ? "LONG_OFF" : key == "LON_SCALE" ? "LONG_SCALE" : key] = value;
+  }
+  for (const auto& [base, parts] : coefficient_parts) {
+    std::string joined;
+    bool complete = true;
+    for (const auto& p : parts) {
+      complete = complete && !p.empty();
+      joined += Trim(p.substr(0, p.find_first_of(" \t"))) + " ";
+    }
+    if (complete) items[base] = joined;
+  }
+  return items;
+}
+
+// DigitalGlobe .RPB: `lineOffset = 11984;` and `lineNumCoef = ( a, b, ... );` over several lines.
+Items ParseRpb(const std::string& text) {
+  static const std::pair<const char*, const char*> kNames[] = {
+      {"ERRBIAS", "ERR_BIAS"},           {"ERRRAND", "ERR_RAND"},           {"LINEOFFSET", "LINE_OFF"},
+      {"SAMPOFFSET", "SAMP_OFF"},        {"LATOFFSET", "LAT_OFF"},          {"LONGOFFSET", "LONG_OFF"},
+      {"HEIGHTOFFSET", "HEIGHT_OFF"},    {"LINESCALE", "LINE_SCALE"},       {"SAMPSCALE", "SAMP_SCALE"},
+      {"LATSCALE", "LAT_SCALE"},         {"LONGSCALE", "LONG_SCALE"},       {"HEIGHTSCALE", "HEIGHT_SCALE"},
+      {"LINENUMCOEF", "LINE_NUM_COEFF"}, {"LINEDENCOEF", "LINE_DEN_COEFF"}, {"SAMPNUMCOEF", "SAMP_NUM_COEFF"},
+      {"SAMPDENCOEF", "SAMP_DEN_COEFF"}};
+  Items items;
+  std::size_t pos = 0;
+  while (pos < text.size()) {
+    const auto eq = text.find('=', pos);
+    if (eq == std::string::npos) break;
+    const auto semicolon = text.find(';', eq);
+    const auto line_start = text.rfind('\n', eq);
+    const std::string key = Upper(Trim(text.substr(line_start == std::string::npos ? 0 : line_start + 1,
+                                                   eq - (line_start == std::string::npos ? 0 : line_start + 1))));
+    const std::string value =
+        Trim(text.substr(eq + 1, semicolon == std::string::npos ? std::string::npos : semicolon - eq - 1));
+    for (const auto& [rpb, gdal] : kNames) {
+      if (key == rpb) items[gdal] = value;
+    }
+    if (semicolon == std::string::npos) break;
+    pos = semicolon + 1;
+  }
+  return items;
+}
+
+struct XmlTree {
+  explicit XmlTree(CPLXMLNode* n) : root(n) {}
+  ~XmlTree() {
+    if (root != nullptr) CPLDestroyXMLNode(root);
+  }
+  CPLXMLNode* root;
+};
+
+// Airbus DIMAP v2 RPC (Pléiades, SPOT 6/7): offsets are 1-based (first pixel centre at 1).
+Items ParseDimap(CPLXMLNode* rfm, RationalPolynomial* inverse_lon, RationalPolynomial* inverse_lat, bool* has_inverse,
+                 const std::string& source) {
+  Items items;
+  CPLXMLNode* validity = CPLGetXMLNode(rfm, "RFM_Validity");
+  if (validity == nullptr) throw Error(ErrorCategory::kMissingRpc, source + ": DIMAP RFM_Validity is missing");
+  for (const char* key : kScalarKeys) {
+    const char* value = CPLGetXMLValue(validity, key, nullptr);
+    if (value != nullptr) items[key] = value;
+  }
+  for (const char* key : {"LINE_OFF", "SAMP_OFF"}) {
+    if (items.count(key)) {
+      char buffer[40];
+      std::snprintf(buffer, sizeof(buffer), "%.17g", ParseLeadingNumber(items[key], key, source) - 1.0);
+      items[key] = buffer;
+    }
+  }
+  CPLXMLNode* inverse = CPLGetXMLNode(rfm, "Inverse_Model");  // ground -> image
+  if (inverse == nullptr) throw Error(ErrorCategory::kMissingRpc, source + ": DIMAP Inverse_Model is missing");
+  auto gather = [&](CPLXMLNode* model, const std::string& base) {
+    std::vector<double> values;
+    for (int i = 1; i <= 20; ++i) {
+      const std::string key = base + "_" + std::to_string(i);
+      const char* value = CPLGetXMLValue(model, key.c_str(), nullptr);
+      if (value == nullptr) throw Error(ErrorCategory::kMissingRpc, source + ": DIMAP " + key + " is missing");
+      values.push_back(ParseLeadingNumber(value, key, source));
+    }
+    return values;
+  };
+  for (const char* key : kCoefficientKeys) items[key] = JoinNumbers(gather(inverse, key));
+  // Direct_Model (image -> ground): SAMP_* give the longitude, LINE_* the latitude (rpcm's reading).
+  *has_inverse = false;
+  if (CPLXMLNode* direct = CPLGetXMLNode(rfm, "Direct_Model")) {
+    auto to_array = [](const std::vector<double>& v) {
+      std::array<double, 20> a{};
+      std::copy(v.begin(), v.end(), a.begin());
+      return a;
+    };
+    inverse_lon->num = to_array(gather(direct, "SAMP_NUM_COEFF"));
+    inverse_lon->den = to_array(gather(direct, "SAMP_DEN_COEFF"));
+    inverse_lat->num = to_array(gather(direct, "LINE_NUM_COEFF"));
+    inverse_lat->den = to_array(gather(direct, "LINE_DEN_COEFF"));
+    *has_inverse = true;
+  }
+  return items;
+}
+
+// DigitalGlobe product XML: <isd><RPB><IMAGE><LINEOFFSET>... <LINENUMCOEFList><LINENUMCOEF>20 numbers.
+Items ParseDigitalGlobeXml(CPLXMLNode* image, const std::string& source) {
+  static const std::pair<const char*, const char*> kNames[] = {{"ERRBIAS", "ERR_BIAS"},
+                                                               {"ERRRAND", "ERR_RAND"},
+                                                               {"LINEOFFSET", "LINE_OFF"},
+                                                               {"SAMPOFFSET", "SAMP_OFF"},
+                                                               {"LATOFFSET", "LAT_OFF"},
+                                                               {"LONGOFFSET", "LONG_OFF"},
+                                                               {"HEIGHTOFFSET", "HEIGHT_OFF"},
+                                                               {"LINESCALE", "LINE_SCALE"},
+                                                               {"SAMPSCALE", "SAMP_SCALE"},
+                                                               {"LATSCALE", "LAT_SCALE"},
+                                                               {"LONGSCALE", "LONG_SCALE"},
+                                                               {"HEIGHTSCALE", "HEIGHT_SCALE"},
+                                                               {"LINENUMCOEFList.LINENUMCOEF", "LINE_NUM_COEFF"},
+                                                               {"LINEDENCOEFList.LINEDENCOEF", "LINE_DEN_COEFF"},
+                                                               {"SAMPNUMCOEFList.SAMPNUMCOEF", "SAMP_NUM_COEFF"},
+                                                               {"SAMPDENCOEFList.SAMPDENCOEF", "SAMP_DEN_COEFF"}};
+  Items items;
+  for (const auto& [xml, gdal] : kNames) {
+    const char* value = CPLGetXMLValue(image, xml, nullptr);
+    if (value != nullptr) items[gdal] = value;
+  }
+  (void)source;
+  return items;
+}
+
+Items ParseRpcmJson(const std::string& text, const std::string& source, RpcModel* extra) {
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ErrorCategory::kInvalidInput, source + ": not valid JSON: " + e.what());
+  }
+  const nlohmann::json& rpc = j.contains("rpc") ? j["rpc"] : j;
+  if (!rpc.is_object()) throw Error(ErrorCategory::kMissingRpc, source + ": JSON has no 'rpc' object");
+  static const std::pair<const char*, const char*> kNames[] = {
+      {"row_offset", "LINE_OFF"},    {"col_offset", "SAMP_OFF"},    {"lat_offset", "LAT_OFF"},
+      {"lon_offset", "LONG_OFF"},    {"alt_offset", "HEIGHT_OFF"},  {"row_scale", "LINE_SCALE"},
+      {"col_scale", "SAMP_SCALE"},   {"lat_scale", "LAT_SCALE"},    {"lon_scale", "LONG_SCALE"},
+      {"alt_scale", "HEIGHT_SCALE"}, {"row_num", "LINE_NUM_COEFF"}, {"row_den", "LINE_DEN_COEFF"},
+      {"col_num", "SAMP_NUM_COEFF"}, {"col_den", "SAMP_DEN_COEFF"}};
+  Items items;
+  for (const auto& [name, gdal] : kNames) {
+    if (!rpc.contains(name)) continue;
+    const auto& v = rpc[name];
+    if (v.is_number()) {
+      char buffer[40];
+      std::snprintf(buffer, sizeof(buffer), "%.17g", v.get<double>());
+      items[gdal] = buffer;
+    } else if (v.is_array()) {
+      std::vector<double> values;
+      for (const auto& x : v) {
+        if (!x.is_number()) throw Error(ErrorCategory::kInvalidInput, source + ": '" + name + "' has a non-number");
+        values.push_back(x.get<double>());
+      }
+      items[gdal] = JoinNumbers(values);
+    } else {
+      throw Error(ErrorCategory::kInvalidInput, source + ": '" + std::string(name) + "' is not a number");
+    }
+  }
+  auto array20 = [&](const char* name) {
+    std::array<double, 20> a{};
+    const auto& v = rpc[name];
+    if (!v.is_array() || v.size() != 20) {
+      throw Error(ErrorCategory::kInvalidInput, source + ": '" + std::string(name) + "' must hold 20 numbers");
+    }
+    for (int i = 0; i < 20; ++i) a[i] = v[i].get<double>();
+    return a;
+  };
+  if (rpc.contains("lon_num") && rpc.contains("lon_den") && rpc.contains("lat_num") && rpc.contains("lat_den")) {
+    extra->inverse_lon = RationalPolynomial{array20("lon_num"), array20("lon_den")};
+    extra->inverse_lat = RationalPolynomial{array20("lat_num"), array20("lat_den")};
+  }
+  return items;
+}
+
+}  // namespace
+
+RpcModel RpcFromGdalMetadata(const Items& items, const std::string& source) {
+  RpcModel rpc;
+  rpc.source = source;
+  auto number = [&](const char* key) { return ParseLeadingNumber(Require(items, key, source), key, source); };
+  rpc.line_off = number("LINE_OFF");
+  rpc.samp_off = number("SAMP_OFF");
+  rpc.lat_off = number("LAT_OFF");
+  rpc.lon_off = number("LONG_OFF");
+  rpc.height_off = number("HEIGHT_OFF");
+  rpc.line_scale = number("LINE_SCALE");
+  rpc.samp_scale = number("SAMP_SCALE");
+  rpc.lat_scale = number("LAT_SCALE");
+  rpc.lon_scale = number("LONG_SCALE");
+  rpc.height_scale = number("HEIGHT_SCALE");
+  rpc.line.num = Coefficients(items, "LINE_NUM_COEFF", source);
+  rpc.line.den = Coefficients(items, "LINE_DEN_COEFF", source);
+  rpc.samp.num = Coefficients(items, "SAMP_NUM_COEFF", source);
+  rpc.samp.den = Coefficients(items, "SAMP_DEN_COEFF", source);
+  if (items.count("ERR_BIAS")) rpc.err_bias_m = ParseLeadingNumber(items.at("ERR_BIAS"), "ERR_BIAS", source);
+  if (items.count("ERR_RAND")) rpc.err_rand_m = ParseLeadingNumber(items.at("ERR_RAND"), "ERR_RAND", source);
+  const std::pair<const char*, double> scales[] = {{"LINE_SCALE", rpc.line_scale},
+                                                   {"SAMP_SCALE", rpc.samp_scale},
+                                                   {"LAT_SCALE", rpc.lat_scale},
+                                                   {"LONG_SCALE", rpc.lon_scale},
+                                                   {"HEIGHT_SCALE", rpc.height_scale}};
+  for (const auto& [key, value] : scales) {
+    if (value == 0.0) {
+      throw Error(ErrorCategory::kInvalidInput, source + ": RPC " + key + " is 0 (must be non-zero)");
+    }
+  }
+  return rpc;
+}
+
+std::map<std::string, std::string> RpcToGdalMetadata(const RpcModel& rpc) {
+  std::map<std::string, std::string> items;
+  auto put = [&items](const char* key, double v) { items[key] = JoinNumbers({v}); };
+  put("LINE_OFF", rpc.line_off);
+  put("SAMP_OFF", rpc.samp_off);
+  put("LAT_OFF", rpc.lat_off);
+  put("LONG_OFF", rpc.lon_off);
+  put("HEIGHT_OFF", rpc.height_off);
+  put("LINE_SCALE", rpc.line_scale);
+  put("SAMP_SCALE", rpc.samp_scale);
+  put("LAT_SCALE", rpc.lat_scale);
+  put("LONG_SCALE", rpc.lon_scale);
+  put("HEIGHT_SCALE", rpc.height_scale);
+  put("ERR_BIAS", rpc.err_bias_m);
+  put("ERR_RAND", rpc.err_rand_m);
+  auto list = [](const std::array<double, 20>& a) { return JoinNumbers(std::vector<double>(a.begin(), a.end())); };
+  items["LINE_NUM_COEFF"] = list(rpc.line.num);
+  items["LINE_DEN_COEFF"] = list(rpc.line.den);
+  items["SAMP_NUM_COEFF"] = list(rpc.samp.num);
+  items["SAMP_DEN_COEFF"] = list(rpc.samp.den);
+  return items;
+}
+
+RpcModel ReadImageRpc(const std::string& image_path) {
+  const RasterDataset raster(image_path);
+  const auto items = raster.Metadata("RPC");
+  if (items.empty()) {
+    throw Error(ErrorCategory::kMissingRpc, image_path + ": the image has no RPC (give one with --rpc FILE)");
+  }
+  return RpcFromGdalMetadata(items, image_path);
+}
+
+RpcModel ReadRpcFile(const std::string& path) {
+  const std::string text = ReadText(path);
+  const std::string trimmed = Trim(text.substr(0, 4096));
+  if (trimmed.empty()) throw Error(ErrorCategory::kInvalidInput, path + ": the RPC file is empty");
+
+  if (trimmed[0] == '{') {
+    RpcModel extra;
+    RpcModel rpc = RpcFromGdalMetadata(ParseRpcmJson(text, path, &extra), path);
+    rpc.inverse_lon = extra.inverse_lon;
+    rpc.inverse_lat = extra.inverse_lat;
+    return rpc;
+  }
+  if (trimmed[0] == '<') {
+    XmlTree tree(CPLParseXMLString(text.c_str()));
+    if (tree.root == nullptr) {
+      throw Error(ErrorCategory::kInvalidInput, path + ": malformed XML (truncated?)");
+    }
+    if (CPLXMLNode* rfm = CPLSearchXMLNode(tree.root, "=Global_RFM")) {
+      RationalPolynomial lon, lat;
+      bool has_inverse = false;
+      RpcModel rpc = RpcFromGdalMetadata(ParseDimap(rfm, &lon, &lat, &has_inverse, path), path);
+      if (has_inverse) {
+        rpc.inverse_lon = lon;
+        rpc.inverse_lat = lat;
+      }
+      return rpc;
+    }
+    if (CPLXMLNode* rpb = CPLSearchXMLNode(tree.root, "=RPB")) {
+      CPLXMLNode* image = CPLGetXMLNode(rpb, "IMAGE");
+      if (image == nullptr) throw Error(ErrorCategory::kMissingRpc, path + ": <RPB> has no <IMAGE> block");
+      return RpcFromGdalMetadata(ParseDigitalGlobeXml(image, path), path);
+    }
+    const CPLXMLNode* first = tree.root;
+    while (first != nullptr && first->eType != CXT_Element) first = first->psNext;
+    throw Error(ErrorCategory::kInvalidInput, path + ": unsupported RPC XML (root element <" +
+                                                  std::string(first ? first->pszValue : "?") +
+                                                  ">); expected Airbus DIMAP (Global_RFM) or DigitalGlobe (<RPB>)");
+  }
+  // Text formats.
+  if (text.find("ossimPleiadesModel") != std::string::npos || text.find("polynomial_format:") != std::string::npos) {
+    const Items items = ParseKeyValueText(text, ':', /*zero_based_coefficients=*/true);
+    const auto format = items.find("POLYNOMIAL_FORMAT");
+    if (format != items.end() && Trim(format->second) != "B") {
+      throw Error(ErrorCategory::kInvalidInput,
+                  path + ": OSSIM polynomial_format " + format->second + " is not supported (only B = RPC00B)");
+    }
+    return RpcFromGdalMetadata(items, path);
+  }
+  if (Upper(text).find("LINEOFFSET") != std::string::npos && text.find('=') != std::string::npos) {
+    return RpcFromGdalMetadata(ParseRpb(text), path);
+  }
+  return RpcFromGdalMetadata(ParseKeyValueText(text, ':', /*zero_based_coefficients=*/false), path);
+}
+
+RpcModel ReadRpc(const std::string& image_path, const std::string& rpc_file) {
+  return rpc_file.empty() ? ReadImageRpc(image_path) : ReadRpcFile(rpc_file);
+}
+
+void WriteRpcText(const std::string& path, const RpcModel& rpc) {
+  AtomicOutput output(path);
+  {
+    std::ofstream out(output.temp_path());
+    const auto items = RpcToGdalMetadata(rpc);
+    const char* const order[] = {"ERR_BIAS",   "ERR_RAND",   "LINE_OFF",   "SAMP_OFF",  "LAT_OFF",    "LONG_OFF",
+                                 "HEIGHT_OFF", "LINE_SCALE", "SAMP_SCALE", "LAT_SCALE", "LONG_SCALE", "HEIGHT_SCALE"};
+    for (const char* key : order) out << key << ": " << items.at(key) << "\n";
+    for (const char* key : kCoefficientKeys) {
+      std::istringstream values(items.at(key));
+      std::string v;
+      for (int i = 1; values >> v; ++i) out << key << "_" << i << ": " << v << "\n";
+    }
+    out.flush();
+    if (!out) throw Error(ErrorCategory::kIo, path + ": cannot write the RPC file (disk full?)");
+  }
+  output.Commit();
+}
+
+}  // namespace satstereo

@@ -1,0 +1,169 @@
+#include "satstereo/rpc/rpc_validation.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+
+#include "satstereo/core/error.h"
+
+namespace satstereo {
+
+namespace {
+
+std::string Format(const char* format, double a, double b = 0.0, double c = 0.0) {
+  char buffer[256];
+  std::snprintf(buffer, sizeof(buffer), format, a, b, c);
+  return buffer;
+}
+
+double DenominatorAt(const RationalPolynomial& p, double x, double y, double z) {
+  double m[20];
+  RpcMonomials(x, y, z, m);
+  double d = 0;
+  for (int i = 0; i < 20; ++i) d += p.den[i] * m[i];
+  return d;
+}
+
+}  // namespace
+
+bool RpcValidationReport::ok() const {
+  return std::none_of(issues.begin(), issues.end(),
+                      [](const RpcIssue& i) { return i.severity == RpcIssue::Severity::kError; });
+}
+
+std::string RpcValidationReport::BriefReport() const {
+  std::string out;
+  for (const RpcIssue& issue : issues) {
+    out += std::string(issue.severity == RpcIssue::Severity::kError ? "error" : "warning") + " [" + issue.check +
+           "]: " + issue.message + "\n";
+  }
+  if (ok()) {
+    out += Format("RPC OK: %.0f pixels localized, worst round trip %.2g px, min |denominator| %.3g\n",
+                  localization_points, max_round_trip_px, min_abs_denominator);
+  }
+  return out;
+}
+
+RpcValidationReport ValidateRpc(const RpcModel& rpc) {
+  RpcValidationReport report;
+  auto add = [&report](RpcIssue::Severity severity, const char* check, const std::string& message) {
+    report.issues.push_back(RpcIssue{severity, check, message});
+  };
+  constexpr auto kError = RpcIssue::Severity::kError;
+  constexpr auto kWarning = RpcIssue::Severity::kWarning;
+
+  const std::pair<const char*, double> scales[] = {{"LINE_SCALE", rpc.line_scale},
+                                                   {"SAMP_SCALE", rpc.samp_scale},
+                                                   {"LAT_SCALE", rpc.lat_scale},
+                                                   {"LONG_SCALE", rpc.lon_scale},
+                                                   {"HEIGHT_SCALE", rpc.height_scale}};
+  for (const auto& [name, value] : scales) {
+    if (!std::isfinite(value) || value == 0.0) {
+      add(kError, "scales", std::string(name) + " is " + std::to_string(value) + " (must be finite and non-zero)");
+    } else if (value < 0.0) {
+      add(kWarning, "scales", std::string(name) + " is negative (" + std::to_string(value) + ")");
+    }
+  }
+  const std::pair<const char*, double> offsets[] = {{"LINE_OFF", rpc.line_off},
+                                                    {"SAMP_OFF", rpc.samp_off},
+                                                    {"LAT_OFF", rpc.lat_off},
+                                                    {"LONG_OFF", rpc.lon_off},
+                                                    {"HEIGHT_OFF", rpc.height_off}};
+  for (const auto& [name, value] : offsets) {
+    if (!std::isfinite(value)) add(kError, "scales", std::string(name) + " is not finite");
+  }
+  if (std::abs(rpc.lat_off) > 90.0) add(kError, "scales", "LAT_OFF " + std::to_string(rpc.lat_off) + " is beyond 90");
+  const std::pair<const char*, const std::array<double, 20>*> polys[] = {{"LINE_NUM_COEFF", &rpc.line.num},
+                                                                         {"LINE_DEN_COEFF", &rpc.line.den},
+                                                                         {"SAMP_NUM_COEFF", &rpc.samp.num},
+                                                                         {"SAMP_DEN_COEFF", &rpc.samp.den}};
+  bool coefficients_ok = true;
+  for (const auto& [name, coefficients] : polys) {
+    for (int i = 0; i < 20; ++i) {
+      if (!std::isfinite((*coefficients)[i])) {
+        add(kError, "coefficients", std::string(name) + "_" + std::to_string(i + 1) + " is not finite");
+        coefficients_ok = false;
+      }
+    }
+  }
+  if (!report.ok() || !coefficients_ok) return report;  // the sampled checks need a usable model
+
+  // Denominators over the validity cube [-1, 1]^3 (normalized): no zero, no sign change.
+  constexpr int kGrid = 11;
+  double min_abs = std::numeric_limits<double>::infinity();
+  bool sign_change = false;
+  for (const RationalPolynomial* p : {&rpc.line, &rpc.samp}) {
+    const double reference = DenominatorAt(*p, 0, 0, 0);
+    for (int i = 0; i < kGrid; ++i)
+      for (int j = 0; j < kGrid; ++j)
+        for (int k = 0; k < kGrid; ++k) {
+          const double x = -1.0 + 2.0 * i / (kGrid - 1), y = -1.0 + 2.0 * j / (kGrid - 1),
+                       z = -1.0 + 2.0 * k / (kGrid - 1);
+          const double d = DenominatorAt(*p, x, y, z);
+          min_abs = std::min(min_abs, std::abs(d));
+          if (d * reference <= 0.0) sign_change = true;
+        }
+  }
+  report.min_abs_denominator = min_abs;
+  if (sign_change || min_abs < 1e-6) {
+    add(kError, "denominator", Format("a denominator vanishes inside the validity volume (min |den| %.3g)", min_abs));
+    return report;
+  }
+
+  // Height response: along every vertical line of the ground grid, the image displacement between
+  // successive heights keeps its direction (positive dot product).
+  int non_monotonic = 0;
+  for (int i = 0; i < kGrid; ++i) {
+    for (int j = 0; j < kGrid; ++j) {
+      const double lon = rpc.lon_off + rpc.lon_scale * (-1.0 + 2.0 * i / (kGrid - 1));
+      const double lat = rpc.lat_off + rpc.lat_scale * (-1.0 + 2.0 * j / (kGrid - 1));
+      ImagePoint previous = rpc.Project(lon, lat, rpc.height_off - rpc.height_scale);
+      double dc0 = 0, dr0 = 0;
+      for (int k = 1; k < kGrid; ++k) {
+        const double h = rpc.height_off + rpc.height_scale * (-1.0 + 2.0 * k / (kGrid - 1));
+        const ImagePoint p = rpc.Project(lon, lat, h);
+        const double dc = p.col - previous.col, dr = p.row - previous.row;
+        if (k > 1 && dc * dc0 + dr * dr0 <= 0.0) ++non_monotonic;
+        dc0 = dc;
+        dr0 = dr;
+        previous = p;
+      }
+    }
+  }
+  if (non_monotonic > 0) {
+    add(kError, "height_monotonic",
+        Format("the image position is not monotonic in height at %.0f of %.0f sampled ground positions", non_monotonic,
+               kGrid * kGrid));
+  }
+
+  // Localization over the image (offset +- scale) at the extreme and middle heights.
+  for (int i = 0; i < kGrid; ++i) {
+    for (int j = 0; j < kGrid; ++j) {
+      for (int k = 0; k < 3; ++k) {
+        const double col = rpc.samp_off + rpc.samp_scale * (-1.0 + 2.0 * i / (kGrid - 1));
+        const double row = rpc.line_off + rpc.line_scale * (-1.0 + 2.0 * j / (kGrid - 1));
+        const double h = rpc.height_off + rpc.height_scale * (k - 1.0);
+        ++report.localization_points;
+        try {
+          double lon = 0, lat = 0;
+          rpc.Localize(col, row, h, &lon, &lat);
+          const ImagePoint back = rpc.Project(lon, lat, h);
+          report.max_round_trip_px = std::max(report.max_round_trip_px, std::hypot(back.col - col, back.row - row));
+        } catch (const Error&) {
+          ++report.localization_failures;
+        }
+      }
+    }
+  }
+  if (report.localization_failures > 0) {
+    add(kError, "localization",
+        Format("localization did not converge for %.0f of %.0f pixels over the image and height range",
+               report.localization_failures, report.localization_points));
+  } else if (report.max_round_trip_px > 1e-6) {
+    add(kWarning, "localization", Format("localization round trip up to %.3g px", report.max_round_trip_px));
+  }
+  return report;
+}
+
+}  // namespace satstereo
