@@ -43,9 +43,12 @@ satstereo_add_test(io image_metadata LIBS satstereo::io GDAL::GDAL)
 satstereo_add_test(io geotiff_writer LIBS satstereo::io GDAL::GDAL)
 satstereo_add_test(io png_writer LIBS satstereo::io)
 satstereo_add_test(io ply_writer LIBS satstereo::io)
+satstereo_add_test(io rpc_io LIBS satstereo::io GDAL::GDAL)
 
 satstereo_add_test(apps info LIBS satstereo::io GDAL::GDAL nlohmann_json::nlohmann_json)
 
 add_subdirectory(install)
 
 satstereo_add_test(rpc rpc_model LIBS satstereo::rpc satstereo::io GDAL::GDAL)
+satstereo_add_test(rpc projection_fit LIBS satstereo::rpc satstereo::io)
+satstereo_add_test(rpc rpc_validation LIBS satstereo::rpc satstereo::io)

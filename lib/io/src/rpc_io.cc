@@ -148,20 +148,27 @@ Items ParseRpb(const std::string& text) {
       {"SAMPDENCOEF", "SAMP_DEN_COEFF"}};
   Items items;
   std::size_t pos = 0;
-  while (pos < text.size()) {
+  while (true) {
     const auto eq = text.find('=', pos);
     if (eq == std::string::npos) break;
-    const auto semicolon = text.find(';', eq);
     const auto line_start = text.rfind('\n', eq);
-    const std::string key = Upper(Trim(text.substr(line_start == std::string::npos ? 0 : line_start + 1,
-                                                   eq - (line_start == std::string::npos ? 0 : line_start + 1))));
-    const std::string value =
-        Trim(text.substr(eq + 1, semicolon == std::string::npos ? std::string::npos : semicolon - eq - 1));
+    const std::size_t key_start = line_start == std::string::npos ? 0 : line_start + 1;
+    const std::string key = Upper(Trim(text.substr(key_start, eq - key_start)));
+    // A value ends at ';' (lists in parentheses span lines); "BEGIN_GROUP = IMAGE" lines have no ';'.
+    std::size_t value_start = eq + 1;
+    while (value_start < text.size() && (text[value_start] == ' ' || text[value_start] == '\t')) ++value_start;
+    std::size_t end;
+    if (value_start < text.size() && text[value_start] == '(') {
+      end = text.find(')', value_start);
+    } else {
+      end = std::min(text.find(';', value_start), text.find('\n', value_start));
+    }
+    if (end == std::string::npos) end = text.size();
+    const std::string value = Trim(text.substr(value_start, end - value_start + (text[value_start] == '(' ? 1 : 0)));
     for (const auto& [rpb, gdal] : kNames) {
       if (key == rpb) items[gdal] = value;
     }
-    if (semicolon == std::string::npos) break;
-    pos = semicolon + 1;
+    pos = end;
   }
   return items;
 }
