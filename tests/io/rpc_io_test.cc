@@ -32,23 +32,6 @@ double WorstDifference(const RpcModel& a, const RpcModel& b) {
   return worst;
 }
 
-double WorstDifferenceFromGdal(const RpcModel& rpc, const GdalRpcReference& gdal) {
-  double worst = 0;
-  for (int i = 0; i < 7; ++i)
-    for (int j = 0; j < 7; ++j)
-      for (int k = 0; k < 3; ++k) {
-        const double lon = rpc.lon_off + rpc.lon_scale * (-1 + i / 3.0);
-        const double lat = rpc.lat_off + rpc.lat_scale * (-1 + j / 3.0);
-        const double h = rpc.height_off + rpc.height_scale * (k - 1.0);
-        const ImagePoint p = rpc.Project(lon, lat, h);
-        double gc = 0, gr = 0;
-        gdal.Project(lon, lat, h, &gc, &gr);
-        worst =
-            std::max({worst, std::abs(p.col + kGdalRpcPixelOffset - gc), std::abs(p.row + kGdalRpcPixelOffset - gr)});
-      }
-  return worst;
-}
-
 // Puts `rpc_file` beside a small image as `<name>` so that GDAL's own reader picks it up, and
 // returns GDAL's RPC items for that image.
 std::map<std::string, std::string> GdalReadsBesideAnImage(const test::TempDir& dir, const std::string& rpc_file,

@@ -12,6 +12,11 @@
 
 #include <cpl_string.h>
 
+#include <algorithm>
+#include <cmath>
+
+#include "satstereo/rpc/rpc_model.h"
+
 class GdalRpcReference {
  public:
   explicit GdalRpcReference(const std::map<std::string, std::string>& items) {
@@ -57,3 +62,23 @@ class GdalRpcReference {
  private:
   void* transformer_ = nullptr;
 };
+
+// Worst |ours + 0.5 - GDAL| over an n x n x m grid spanning the RPC's validity volume (offset +- scale
+// on every axis: image corners and height extremes included).
+inline double WorstDifferenceFromGdal(const satstereo::RpcModel& rpc, const GdalRpcReference& gdal, int n = 9,
+                                      int m = 5) {
+  double worst = 0.0;
+  for (int i = 0; i < n; ++i)
+    for (int j = 0; j < n; ++j)
+      for (int k = 0; k < m; ++k) {
+        const double lon = rpc.lon_off + rpc.lon_scale * (-1.0 + 2.0 * i / (n - 1));
+        const double lat = rpc.lat_off + rpc.lat_scale * (-1.0 + 2.0 * j / (n - 1));
+        const double h = rpc.height_off + rpc.height_scale * (-1.0 + 2.0 * k / (m - 1));
+        const satstereo::ImagePoint ours = rpc.Project(lon, lat, h);
+        double gc = 0, gr = 0;
+        if (!gdal.Project(lon, lat, h, &gc, &gr)) return INFINITY;
+        worst = std::max({worst, std::abs(ours.col + satstereo::kGdalRpcPixelOffset - gc),
+                          std::abs(ours.row + satstereo::kGdalRpcPixelOffset - gr)});
+      }
+  return worst;
+}

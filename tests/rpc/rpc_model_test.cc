@@ -32,25 +32,6 @@ const char* const kImagesWithRpc[] = {
     "whu_tlc_dev/image/2/base0126block0067.rpc.vrt",
 };
 
-// Worst |ours + 0.5 - GDAL| over a 9 x 9 x 5 grid spanning the validity volume, corners and height
-// extremes included.
-double WorstDifferenceFromGdal(const RpcModel& rpc, const GdalRpcReference& gdal) {
-  double worst = 0.0;
-  for (int i = 0; i < 9; ++i)
-    for (int j = 0; j < 9; ++j)
-      for (int k = 0; k < 5; ++k) {
-        const double lon = rpc.lon_off + rpc.lon_scale * (-1.0 + i / 4.0);
-        const double lat = rpc.lat_off + rpc.lat_scale * (-1.0 + j / 4.0);
-        const double h = rpc.height_off + rpc.height_scale * (-1.0 + k / 2.0);
-        const ImagePoint ours = rpc.Project(lon, lat, h);
-        double gc = 0, gr = 0;
-        EXPECT_TRUE(gdal.Project(lon, lat, h, &gc, &gr));
-        worst = std::max(
-            {worst, std::abs(ours.col + kGdalRpcPixelOffset - gc), std::abs(ours.row + kGdalRpcPixelOffset - gr)});
-      }
-  return worst;
-}
-
 TEST(RpcModel, ProjectionEqualsGdalOnEveryRealImageRpc) {
   int tested = 0;
   for (const char* relative : kImagesWithRpc) {

@@ -64,6 +64,22 @@ LocalEnuFrame FrameAtWindowCentre(const RpcModel& rpc, const ImageWindow& w, dou
   return LocalEnuFrame({lon, lat, h});
 }
 
+// The frame at the window's ground centre, the fit points and the (denser, offset) check points.
+struct FitProblem {
+  LocalEnuFrame frame;
+  std::vector<Correspondence> fit;
+  std::vector<Correspondence> check;
+};
+
+FitProblem PrepareFit(const RpcModel& rpc, const ImageWindow& window, double hmin, double hmax,
+                      const ProjectionFitOptions& options) {
+  CheckInputs(rpc, window, hmin, hmax, options);
+  FitProblem p{FrameAtWindowCentre(rpc, window, hmin, hmax), {}, {}};
+  p.fit = VirtualPoints(rpc, p.frame, window, hmin, hmax, options.grid_size, options.height_levels, false);
+  p.check = VirtualPoints(rpc, p.frame, window, hmin, hmax, options.check_grid_size, options.check_height_levels, true);
+  return p;
+}
+
 // Isotropic normalization (Hartley): centroid at 0, mean distance sqrt(dim).
 template <int D>
 Eigen::Matrix<double, D + 1, D + 1> Normalizer(const std::vector<Eigen::Matrix<double, D, 1>>& points) {
@@ -149,12 +165,10 @@ ImagePoint AffineCameraFit::Project(const EnuPoint& e) const {
 ProjectionFit FitProjection(const RpcModel& rpc, const ImageWindow& window, double hmin, double hmax,
                             const ProjectionFitOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  CheckInputs(rpc, window, hmin, hmax, options);
-  const LocalEnuFrame frame = FrameAtWindowCentre(rpc, window, hmin, hmax);
-  const auto fit =
-      VirtualPoints(rpc, frame, window, hmin, hmax, options.grid_size, options.height_levels, /*offset=*/false);
-  const auto check = VirtualPoints(rpc, frame, window, hmin, hmax, options.check_grid_size, options.check_height_levels,
-                                   /*offset=*/true);
+  const FitProblem points = PrepareFit(rpc, window, hmin, hmax, options);
+  const LocalEnuFrame& frame = points.frame;
+  const auto& fit = points.fit;
+  const auto& check = points.check;
 
   // Normalized DLT.
   std::vector<Eigen::Vector3d> X;
@@ -214,12 +228,10 @@ ProjectionFit FitProjection(const RpcModel& rpc, const ImageWindow& window, doub
 AffineCameraFit FitAffineCamera(const RpcModel& rpc, const ImageWindow& window, double hmin, double hmax,
                                 const ProjectionFitOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  CheckInputs(rpc, window, hmin, hmax, options);
-  const LocalEnuFrame frame = FrameAtWindowCentre(rpc, window, hmin, hmax);
-  const auto fit =
-      VirtualPoints(rpc, frame, window, hmin, hmax, options.grid_size, options.height_levels, /*offset=*/false);
-  const auto check = VirtualPoints(rpc, frame, window, hmin, hmax, options.check_grid_size, options.check_height_levels,
-                                   /*offset=*/true);
+  const FitProblem points = PrepareFit(rpc, window, hmin, hmax, options);
+  const LocalEnuFrame& frame = points.frame;
+  const auto& fit = points.fit;
+  const auto& check = points.check;
   Eigen::MatrixXd M(fit.size(), 4);
   Eigen::MatrixXd b(fit.size(), 2);
   for (std::size_t i = 0; i < fit.size(); ++i) {
