@@ -27,12 +27,16 @@ bool GeoTiffOptions::Check(std::string* why) const {
 
 namespace internal {
 
-void WriteGeoTiff(const std::string& path, const std::vector<BandBuffer>& bands, int width, int height, PixelType type,
+void WriteGeoTiff(const std::string& path, const std::vector<BandBuffer>& bands, PixelType type,
                   const GeoReference& geo, const GeoTiffOptions& options) {
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, path + ": " + why);
-  if (width < 0 || height < 0) {
-    throw Error(ErrorCategory::kInvalidInput, path + ": bands of different sizes cannot share a GeoTIFF");
+  const int width = bands.empty() ? 0 : bands.front().width;
+  const int height = bands.empty() ? 0 : bands.front().height;
+  for (const BandBuffer& band : bands) {
+    if (band.width != width || band.height != height) {
+      throw Error(ErrorCategory::kInvalidInput, path + ": bands of different sizes cannot share a GeoTIFF");
+    }
   }
   if (bands.empty() || width == 0 || height == 0) {
     throw Error(ErrorCategory::kInvalidInput, path + ": nothing to write (empty raster)");

@@ -229,7 +229,7 @@ Items ParseDimap(CPLXMLNode* rfm, RationalPolynomial* inverse_lon, RationalPolyn
 }
 
 // DigitalGlobe product XML: <isd><RPB><IMAGE><LINEOFFSET>... <LINENUMCOEFList><LINENUMCOEF>20 numbers.
-Items ParseDigitalGlobeXml(CPLXMLNode* image, const std::string& source) {
+Items ParseDigitalGlobeXml(CPLXMLNode* image) {
   static const std::pair<const char*, const char*> kNames[] = {{"ERRBIAS", "ERR_BIAS"},
                                                                {"ERRRAND", "ERR_RAND"},
                                                                {"LINEOFFSET", "LINE_OFF"},
@@ -251,7 +251,6 @@ Items ParseDigitalGlobeXml(CPLXMLNode* image, const std::string& source) {
     const char* value = CPLGetXMLValue(image, xml, nullptr);
     if (value != nullptr) items[gdal] = value;
   }
-  (void)source;
   return items;
 }
 
@@ -402,7 +401,7 @@ RpcModel ReadRpcFile(const std::string& path) {
     if (CPLXMLNode* rpb = CPLSearchXMLNode(tree.root, "=RPB")) {
       CPLXMLNode* image = CPLGetXMLNode(rpb, "IMAGE");
       if (image == nullptr) throw Error(ErrorCategory::kMissingRpc, path + ": <RPB> has no <IMAGE> block");
-      return RpcFromGdalMetadata(ParseDigitalGlobeXml(image, path), path);
+      return RpcFromGdalMetadata(ParseDigitalGlobeXml(image), path);
     }
     const CPLXMLNode* first = tree.root;
     while (first != nullptr && first->eType != CXT_Element) first = first->psNext;

@@ -42,8 +42,10 @@ namespace internal {
 struct BandBuffer {
   const void* data;
   std::ptrdiff_t line_bytes;
+  int width;
+  int height;
 };
-void WriteGeoTiff(const std::string& path, const std::vector<BandBuffer>& bands, int width, int height, PixelType type,
+void WriteGeoTiff(const std::string& path, const std::vector<BandBuffer>& bands, PixelType type,
                   const GeoReference& geo, const GeoTiffOptions& options);
 }  // namespace internal
 
@@ -55,13 +57,9 @@ void WriteGeoTiff(const std::string& path, const std::vector<ImageView<const T>>
                   const GeoTiffOptions& options = {}) {
   std::vector<internal::BandBuffer> buffers;
   for (const auto& b : bands) {
-    buffers.push_back({b.data, b.stride * static_cast<std::ptrdiff_t>(sizeof(T))});
-    if (b.width != bands.front().width || b.height != bands.front().height) {
-      internal::WriteGeoTiff(path, {}, -1, -1, PixelTypeOf<T>(), geo, options);  // reports the size mismatch
-    }
+    buffers.push_back({b.data, b.stride * static_cast<std::ptrdiff_t>(sizeof(T)), b.width, b.height});
   }
-  internal::WriteGeoTiff(path, buffers, bands.empty() ? 0 : bands.front().width,
-                         bands.empty() ? 0 : bands.front().height, PixelTypeOf<T>(), geo, options);
+  internal::WriteGeoTiff(path, buffers, PixelTypeOf<T>(), geo, options);
 }
 
 template <typename T>
