@@ -64,15 +64,22 @@ std::string ReadAll(const std::string& path) {
 }
 }  // namespace
 
-CommandResult RunCli(const std::vector<std::string>& args) {
+CommandResult RunCli(const std::vector<std::string>& args) { return RunCli(args, ""); }
+
+CommandResult RunCli(const std::vector<std::string>& args, const std::string& stdin_text) {
   TempDir dir;
   const std::string out_path = dir.File("stdout");
   const std::string err_path = dir.File("stderr");
+  const std::string in_path = dir.File("stdin");
+  {
+    std::ofstream in(in_path, std::ios::binary);
+    in << stdin_text;
+  }
   const pid_t pid = ::fork();
   if (pid == 0) {
     const int out = ::open(out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
     const int err = ::open(err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-    const int in = ::open("/dev/null", O_RDONLY);
+    const int in = ::open(in_path.c_str(), O_RDONLY);
     ::dup2(out, 1);
     ::dup2(err, 2);
     ::dup2(in, 0);

@@ -37,6 +37,8 @@ struct CommandResult {
 };
 // Runs the satstereo binary with the arguments (no shell) and collects its output.
 CommandResult RunCli(const std::vector<std::string>& args);
+// The same with `stdin_text` as the command's standard input.
+CommandResult RunCli(const std::vector<std::string>& args, const std::string& stdin_text);
 
 // Runs `body` in a child process as an unprivileged user (uid/gid 65534) when the test runs as root
 // (permission bits do not stop root), directly otherwise. Returns body's return value, or -1 when

@@ -13,6 +13,14 @@ void AddCommonOptions(CLI::App* command, CommonOptions* options, bool with_json)
   if (with_json) command->add_flag("--json", options->json, "Print one machine-readable JSON object on stdout");
 }
 
+void AddRpcOption(CLI::App* command, std::string* rpc_file) {
+  command
+      ->add_option("--rpc", *rpc_file,
+                   "External RPC file used instead of the image's own (_RPC.TXT, IKONOS/WHU text, .RPB, OSSIM "
+                   ".geom, DIMAP RPC_*.XML, DigitalGlobe .XML, rpcm JSON)")
+      ->check(CLI::ExistingFile);
+}
+
 namespace {
 void StderrLog(LogLevel level, const char* message, void* /*user*/) {
   std::fprintf(stderr, "satstereo: %s: %s\n", LogLevelName(level), message);

@@ -14,6 +14,9 @@ struct CommonOptions {
 // Adds -q/--quiet and, when `with_json`, --json to a subcommand.
 void AddCommonOptions(CLI::App* command, CommonOptions* options, bool with_json = true);
 
+// Adds --rpc FILE: an external RPC file to use instead of the image's own (every image-taking command).
+void AddRpcOption(CLI::App* command, std::string* rpc_file);
+
 // Routes the library's log messages to stderr (warnings and errors even with -q).
 void InstallStderrLog(bool quiet);
 

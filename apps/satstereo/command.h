@@ -16,5 +16,10 @@ class Command {
 };
 
 std::unique_ptr<Command> MakeInfoCommand();
+std::unique_ptr<Command> MakeRpcCommand();  // with the children below
+std::unique_ptr<Command> MakeRpcProjectCommand();
+std::unique_ptr<Command> MakeRpcLocalizeCommand();
+std::unique_ptr<Command> MakeRpcFitCommand();
+std::unique_ptr<Command> MakeRpcCheckCommand();
 
 }  // namespace satstereo::cli

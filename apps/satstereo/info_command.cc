@@ -9,6 +9,7 @@
 #include "command.h"
 #include "satstereo/io/image_metadata.h"
 #include "satstereo/io/image_metadata_json.h"
+#include "satstereo/io/rpc_io.h"
 
 namespace satstereo::cli {
 
@@ -39,7 +40,8 @@ void PrintText(const ImageMetadata& m) {
       const auto it = m.rpc.find(key);
       return it != m.rpc.end() ? it->second : std::string("?");
     };
-    std::printf("  RPC          yes (lon %s, lat %s, height %s +- %s m)\n", item("LONG_OFF").c_str(),
+    const std::string from = m.rpc_source == "image" ? "yes" : "from " + m.rpc_source;
+    std::printf("  RPC          %s (lon %s, lat %s, height %s +- %s m)\n", from.c_str(), item("LONG_OFF").c_str(),
                 item("LAT_OFF").c_str(), item("HEIGHT_OFF").c_str(), item("HEIGHT_SCALE").c_str());
   } else {
     std::printf("  RPC          no RPC\n");
@@ -57,6 +59,16 @@ class InfoCommand : public Command {
     CLI::App* command = app->add_subcommand(
         "info", "Print size, bands, bit depth, RPC presence, acquisition date and sun/satellite angles of images");
     command->add_option("images", images_, "Images (NITF, GeoTIFF, PNG, any GDAL raster)")->required();
+    command
+        ->add_option("--rpc", rpc_files_,
+                     "External RPC file used instead of an image's own; repeat once per image, in the same order")
+        ->check(CLI::ExistingFile);
+    command->callback([this] {
+      if (!rpc_files_.empty() && rpc_files_.size() != images_.size()) {
+        throw CLI::ValidationError("--rpc", "give one RPC file per image (" + std::to_string(images_.size()) +
+                                                " image(s), " + std::to_string(rpc_files_.size()) + " --rpc)");
+      }
+    });
     AddCommonOptions(command, &common_);
     return command;
   }
@@ -65,7 +77,15 @@ class InfoCommand : public Command {
     InstallStderrLog(common_.quiet);
     // All images are read before anything is printed: a bad one fails the command without half a report.
     std::vector<ImageMetadata> all;
-    for (const std::string& path : images_) all.push_back(ReadImageMetadata(path));
+    for (std::size_t i = 0; i < images_.size(); ++i) {
+      ImageMetadata m = ReadImageMetadata(images_[i]);
+      if (!rpc_files_.empty()) {
+        m.rpc = RpcToGdalMetadata(ReadRpcFile(rpc_files_[i]));
+        m.has_rpc = true;
+        m.rpc_source = rpc_files_[i];
+      }
+      all.push_back(std::move(m));
+    }
     if (common_.json) {
       nlohmann::json images = nlohmann::json::array();
       for (const auto& m : all) images.push_back(ToJson(m));
@@ -77,6 +97,7 @@ class InfoCommand : public Command {
 
  private:
   std::vector<std::string> images_;
+  std::vector<std::string> rpc_files_;
   CommonOptions common_;
 };
 

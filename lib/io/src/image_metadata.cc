@@ -170,6 +170,7 @@ ImageMetadata ReadImageMetadata(const std::string& path) {
 
   out.rpc = raster.Metadata("RPC");
   out.has_rpc = !out.rpc.empty();
+  if (out.has_rpc) out.rpc_source = "image";
   return out;
 }
 

@@ -28,6 +28,7 @@ nlohmann::json ToJson(const ImageMetadata& m) {
   j["angle_to_north_deg"] = OptionalNumber(m.angle_to_north_deg);
   j["has_rpc"] = m.has_rpc;
   j["rpc"] = m.has_rpc ? nlohmann::json(m.rpc) : nlohmann::json();
+  j["rpc_source"] = m.has_rpc ? nlohmann::json(m.rpc_source) : nlohmann::json();
   j["geotransform"] = m.geotransform ? nlohmann::json(*m.geotransform) : nlohmann::json();
   j["crs_wkt"] = m.crs_wkt;
   // NaN is not JSON: a NaN nodata is written as the string "nan".

@@ -3,6 +3,7 @@
 #include <cpl_minixml.h>
 
 #include <cctype>
+#include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <fstream>
@@ -82,13 +83,18 @@ std::array<double, 20> Coefficients(const Items& items, const std::string& key, 
   return out;
 }
 
+// The shortest text that reads back to exactly `v` (794.25, not 794.25000000000011).
+std::string ExactNumber(double v) {
+  char buffer[40];
+  const auto result = std::to_chars(buffer, buffer + sizeof(buffer), v);
+  return std::string(buffer, result.ptr);
+}
+
 std::string JoinNumbers(const std::vector<double>& values) {
   std::string out;
-  char buffer[40];
   for (double v : values) {
-    std::snprintf(buffer, sizeof(buffer), "%.17g", v);
     if (!out.empty()) out += ' ';
-    out += buffer;
+    out += ExactNumber(v);
   }
   return out;
 }
@@ -193,9 +199,7 @@ Items ParseDimap(CPLXMLNode* rfm, RationalPolynomial* inverse_lon, RationalPolyn
   }
   for (const char* key : {"LINE_OFF", "SAMP_OFF"}) {
     if (items.count(key)) {
-      char buffer[40];
-      std::snprintf(buffer, sizeof(buffer), "%.17g", ParseLeadingNumber(items[key], key, source) - 1.0);
-      items[key] = buffer;
+      items[key] = ExactNumber(ParseLeadingNumber(items[key], key, source) - 1.0);
     }
   }
   CPLXMLNode* inverse = CPLGetXMLNode(rfm, "Inverse_Model");  // ground -> image
@@ -274,9 +278,7 @@ Items ParseRpcmJson(const std::string& text, const std::string& source, RpcModel
     if (!rpc.contains(name)) continue;
     const auto& v = rpc[name];
     if (v.is_number()) {
-      char buffer[40];
-      std::snprintf(buffer, sizeof(buffer), "%.17g", v.get<double>());
-      items[gdal] = buffer;
+      items[gdal] = ExactNumber(v.get<double>());
     } else if (v.is_array()) {
       std::vector<double> values;
       for (const auto& x : v) {

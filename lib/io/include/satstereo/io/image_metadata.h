@@ -44,6 +44,7 @@ struct ImageMetadata {
   // The raw items of GDAL's RPC metadata domain (NITF RPC00B, GeoTIFF RPC tag, .RPB, _RPC.TXT).
   bool has_rpc = false;
   std::map<std::string, std::string> rpc;
+  std::string rpc_source;  // "image" for the image's own RPC, or the external RPC file (CLI --rpc)
 
   std::optional<std::array<double, 6>> geotransform;
   std::string crs_wkt;

@@ -1,0 +1,71 @@
+// satstereo rpc check IMAGE: the RPC validation report. Exit code 0 when the RPC is usable, the
+// missing-RPC code (4) when it has an error-severity issue, so scripts can screen images.
+
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_support.h"
+#include "command.h"
+#include "satstereo/core/error.h"
+#include "satstereo/io/rpc_io.h"
+#include "satstereo/rpc/rpc_validation.h"
+
+namespace satstereo::cli {
+
+namespace {
+
+class RpcCheckCommand : public Command {
+ public:
+  CLI::App* Register(CLI::App* app) override {
+    CLI::App* command = app->add_subcommand(
+        "check",
+        "Validate an RPC: scales, coefficients, vanishing denominators, monotonic height response, localization");
+    command->add_option("image", image_, "Image whose RPC is checked")->required();
+    AddRpcOption(command, &rpc_file_);
+    AddCommonOptions(command, &common_);
+    return command;
+  }
+
+  void Run() override {
+    InstallStderrLog(common_.quiet);
+    const RpcModel rpc = ReadRpc(image_, rpc_file_);
+    const RpcValidationReport report = ValidateRpc(rpc);
+    if (common_.json) {
+      nlohmann::json issues = nlohmann::json::array();
+      for (const RpcIssue& issue : report.issues) {
+        issues.push_back({{"severity", issue.severity == RpcIssue::Severity::kError ? "error" : "warning"},
+                          {"check", issue.check},
+                          {"message", issue.message}});
+      }
+      std::cout << nlohmann::json{{"image", image_},
+                                  {"rpc_source", rpc.source},
+                                  {"ok", report.ok()},
+                                  {"issues", issues},
+                                  {"localization_points", report.localization_points},
+                                  {"localization_failures", report.localization_failures},
+                                  {"max_round_trip_px", report.max_round_trip_px},
+                                  {"min_abs_denominator", report.min_abs_denominator}}
+                       .dump(2)
+                << "\n";
+    } else {
+      std::printf("%s (%s)\n%s", image_.c_str(), rpc.source.c_str(), report.BriefReport().c_str());
+    }
+    std::fflush(stdout);
+    if (!report.ok()) {
+      throw Error(ErrorCategory::kMissingRpc, rpc.source + ": the RPC failed validation (see the report above)");
+    }
+  }
+
+ private:
+  std::string image_;
+  std::string rpc_file_;
+  CommonOptions common_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakeRpcCheckCommand() { return std::make_unique<RpcCheckCommand>(); }
+
+}  // namespace satstereo::cli
