@@ -50,6 +50,7 @@ satstereo_add_test(apps rpc_cli LIBS satstereo::rpc satstereo::io GDAL::GDAL nlo
 
 add_subdirectory(install)
 
-satstereo_add_test(rpc rpc_model LIBS satstereo::rpc satstereo::io GDAL::GDAL)
+satstereo_add_test(rpc rpc_model LIBS satstereo::rpc satstereo::io GDAL::GDAL OpenMP::OpenMP_CXX)
+satstereo_add_test(rpc rpc_kernels LIBS satstereo::rpc satstereo::io)
 satstereo_add_test(rpc projection_fit LIBS satstereo::rpc satstereo::io)
 satstereo_add_test(rpc rpc_validation LIBS satstereo::rpc satstereo::io)

@@ -1,7 +1,12 @@
 satstereo_add_module(rpc
   SOURCES
     src/projection_fit.cc
+    src/rpc_kernels.cc
+    src/rpc_kernels_reference.cc
     src/rpc_model.cc
     src/rpc_validation.cc
   PUBLIC_DEPS satstereo::core satstereo::geo Eigen3::Eigen
-  PRIVATE_DEPS Ceres::ceres OpenMP::OpenMP_CXX)
+  PRIVATE_DEPS Ceres::ceres OpenMP::OpenMP_CXX hwy::hwy)
+# The batch kernels and their scalar references must round identically: no contraction of a * b + c
+# into a fused multiply-add anywhere in the module (GCC contracts by default outside ISO C).
+target_compile_options(satstereo_rpc PRIVATE -ffp-contract=off)

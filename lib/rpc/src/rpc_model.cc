@@ -1,10 +1,13 @@
 #include "satstereo/rpc/rpc_model.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <string>
 
 #include "satstereo/core/error.h"
+#include "satstereo/rpc/rpc_kernels.h"
 
 namespace satstereo {
 
@@ -32,6 +35,8 @@ void RpcMonomials(double x, double y, double z, double m[20]) {
 }
 
 namespace {
+
+constexpr long long kBatchBlock = 1024;  // points per OpenMP work item (8 KiB per array: stays in L1)
 
 double Dot20(const std::array<double, 20>& c, const double m[20]) {
   double s = 0.0;
@@ -68,10 +73,11 @@ double RationalPolynomial::Evaluate(double x, double y, double z) const {
   return Dot20(num, m) / Dot20(den, m);
 }
 
+// Normalization multiplies by the reciprocal scale, as the batch kernels do (bit-identical results).
 ImagePoint RpcModel::Project(double lon_deg, double lat_deg, double h_m) const {
-  const double x = (lon_deg - lon_off) / lon_scale;
-  const double y = (lat_deg - lat_off) / lat_scale;
-  const double z = (h_m - height_off) / height_scale;
+  const double x = (lon_deg - lon_off) * (1.0 / lon_scale);
+  const double y = (lat_deg - lat_off) * (1.0 / lat_scale);
+  const double z = (h_m - height_off) * (1.0 / height_scale);
   double m[20];
   RpcMonomials(x, y, z, m);
   return ImagePoint{Dot20(samp.num, m) / Dot20(samp.den, m) * samp_scale + samp_off,
@@ -79,9 +85,9 @@ ImagePoint RpcModel::Project(double lon_deg, double lat_deg, double h_m) const {
 }
 
 ImagePoint RpcModel::Project(double lon_deg, double lat_deg, double h_m, RpcJacobian* jacobian) const {
-  const double x = (lon_deg - lon_off) / lon_scale;
-  const double y = (lat_deg - lat_off) / lat_scale;
-  const double z = (h_m - height_off) / height_scale;
+  const double x = (lon_deg - lon_off) * (1.0 / lon_scale);
+  const double y = (lat_deg - lat_off) * (1.0 / lat_scale);
+  const double z = (h_m - height_off) * (1.0 / height_scale);
   double m[20], dx[20], dy[20], dz[20];
   RpcMonomials(x, y, z, m);
   MonomialGradients(x, y, z, dx, dy, dz);
@@ -109,9 +115,9 @@ void RpcModel::Localize(double col, double row, double h_m, double* lon_deg, dou
   }
   double lon = lon_off, lat = lat_off;
   if (inverse_lon && inverse_lat) {
-    const double x = (col - samp_off) / samp_scale;
-    const double y = (row - line_off) / line_scale;
-    const double z = (h_m - height_off) / height_scale;
+    const double x = (col - samp_off) * (1.0 / samp_scale);
+    const double y = (row - line_off) * (1.0 / line_scale);
+    const double z = (h_m - height_off) * (1.0 / height_scale);
     const double lon0 = inverse_lon->Evaluate(x, y, z) * lon_scale + lon_off;
     const double lat0 = inverse_lat->Evaluate(x, y, z) * lat_scale + lat_off;
     if (std::isfinite(lon0) && std::isfinite(lat0)) {
@@ -165,31 +171,12 @@ void RpcModel::ProjectBatch(std::span<const double> lon_deg, std::span<const dou
   if (lat_deg.size() != n || h_m.size() != n || col.size() != n || row.size() != n) {
     throw Error(ErrorCategory::kInvalidInput, "RpcModel::ProjectBatch: arrays of different sizes");
   }
+  // OpenMP splits blocks across threads; the Highway kernel runs one SIMD lane per point.
   const long long count = static_cast<long long>(n);
-  const double inv_lon = 1.0 / lon_scale, inv_lat = 1.0 / lat_scale, inv_h = 1.0 / height_scale;
-  // Straight-line code over structure-of-arrays: the compiler vectorizes the inner loop across
-  // points (one SIMD lane per point), OpenMP splits the blocks across threads.
-  constexpr long long kBlock = 1024;
 #pragma omp parallel for schedule(static)
-  for (long long begin = 0; begin < count; begin += kBlock) {
-    const long long end = std::min(count, begin + kBlock);
-#pragma omp simd
-    for (long long i = begin; i < end; ++i) {
-      const double x = (lon_deg[i] - lon_off) * inv_lon;
-      const double y = (lat_deg[i] - lat_off) * inv_lat;
-      const double z = (h_m[i] - height_off) * inv_h;
-      double m[20];
-      RpcMonomials(x, y, z, m);
-      double sn = 0, sd = 0, ln = 0, ld = 0;
-      for (int k = 0; k < 20; ++k) {
-        sn += samp.num[k] * m[k];
-        sd += samp.den[k] * m[k];
-        ln += line.num[k] * m[k];
-        ld += line.den[k] * m[k];
-      }
-      col[i] = sn / sd * samp_scale + samp_off;
-      row[i] = ln / ld * line_scale + line_off;
-    }
+  for (long long begin = 0; begin < count; begin += kBatchBlock) {
+    const std::size_t size = static_cast<std::size_t>(std::min(count - begin, kBatchBlock));
+    rpc_kernels::Project(*this, &lon_deg[begin], &lat_deg[begin], &h_m[begin], &col[begin], &row[begin], size);
   }
 }
 
@@ -203,12 +190,22 @@ std::size_t RpcModel::LocalizeBatch(std::span<const double> col, std::span<const
   long long failures = 0;
   const long long count = static_cast<long long>(n);
 #pragma omp parallel for schedule(static) reduction(+ : failures)
-  for (long long i = 0; i < count; ++i) {
-    try {
-      Localize(col[i], row[i], h_m[i], &lon_deg[i], &lat_deg[i], options);
-    } catch (const Error&) {
-      lon_deg[i] = lat_deg[i] = std::nan("");
-      ++failures;
+  for (long long begin = 0; begin < count; begin += kBatchBlock) {
+    const std::size_t size = static_cast<std::size_t>(std::min(count - begin, kBatchBlock));
+    std::uint8_t converged[kBatchBlock];
+    // Plain Newton in SIMD first; the few points it does not settle go through the step-controlled
+    // scalar Localize (and come out NaN if that fails too).
+    rpc_kernels::LocalizeNewton(*this, &col[begin], &row[begin], &h_m[begin], &lon_deg[begin], &lat_deg[begin],
+                                converged, size, options.max_iterations, options.tolerance_px);
+    for (std::size_t k = 0; k < size; ++k) {
+      if (converged[k]) continue;
+      const std::size_t i = static_cast<std::size_t>(begin) + k;
+      try {
+        Localize(col[i], row[i], h_m[i], &lon_deg[i], &lat_deg[i], options);
+      } catch (const Error&) {
+        lon_deg[i] = lat_deg[i] = std::nan("");
+        ++failures;
+      }
     }
   }
   return static_cast<std::size_t>(failures);

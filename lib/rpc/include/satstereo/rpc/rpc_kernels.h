@@ -1,0 +1,42 @@
+#pragma once
+
+// The SIMD kernels behind RpcModel::ProjectBatch and RpcModel::LocalizeBatch (Google Highway, one
+// lane per point, dispatched at run time to the best target of the CPU), with their scalar
+// references. Exposed for the tests and benchmarks; applications call the RpcModel batch methods.
+//
+// The kernels use only IEEE-exact operations (add, subtract, multiply, divide; no fused multiply-add,
+// the module is built with -ffp-contract=off) in the same order as the scalar code, so every target
+// gives the same bits as the scalar references on every point.
+
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "satstereo/rpc/rpc_model.h"
+
+namespace satstereo::rpc_kernels {
+
+// Ground to image, as RpcModel::Project(lon, lat, h) (which is this kernel's scalar reference).
+void Project(const RpcModel& rpc, const double* lon_deg, const double* lat_deg, const double* h_m, double* col,
+             double* row, std::size_t n);
+
+// Newton iterations on (lon, lat) without step control, from the inverse polynomials when the RPC
+// has them (else from the ground offsets). converged[i] is 1 when |Project(lon, lat, h) - (col, row)|
+// <= tolerance_px within max_iterations; 0 otherwise (the caller then uses the step-controlled
+// RpcModel::Localize). lon/lat of unconverged points are unspecified.
+void LocalizeNewton(const RpcModel& rpc, const double* col, const double* row, const double* h_m, double* lon_deg,
+                    double* lat_deg, std::uint8_t* converged, std::size_t n, int max_iterations, double tolerance_px);
+
+// Scalar reference of LocalizeNewton: the same operations in the same order, one point at a time.
+void LocalizeNewtonReference(const RpcModel& rpc, const double* col, const double* row, const double* h_m,
+                             double* lon_deg, double* lat_deg, std::uint8_t* converged, std::size_t n,
+                             int max_iterations, double tolerance_px);
+
+// Test and benchmark support: the Highway targets compiled in and supported by this CPU ("AVX3",
+// "AVX2", "SSE4", "EMU128", ...), and forcing the dispatch to one of them ("" restores the default).
+std::vector<std::string> AvailableTargets();
+void ForceTarget(const std::string& name);
+std::string CurrentTarget();
+
+}  // namespace satstereo::rpc_kernels
