@@ -1,6 +1,7 @@
 satstereo_add_module(rpc
   SOURCES
     src/projection_fit.cc
+    src/rpc_from_camera.cc
     src/rpc_kernels.cc
     src/rpc_kernels_reference.cc
     src/rpc_model.cc
