@@ -28,5 +28,10 @@ wv3="$root/../shared/data/shareloc_pleiades_wv3/wv3_nitf/wv3_20.NTF"
 if [ -f "$wv3" ]; then
   echo "== satstereo info on a real WorldView-3 NITF with RPC00B"
   "$satstereo" info "$wv3"
+  echo "== satstereo rpc check, and a 3x4 fit of a 512 px window over +-100 m"
+  "$satstereo" rpc check "$wv3"
+  "$satstereo" rpc fit "$wv3" --window 0 0 500 500 --height-range -70 130 -q
+  echo "== the pixel of the ground point under pixel (250, 250) at 31 m, back and forth"
+  "$satstereo" rpc localize "$wv3" 250 250 31 | awk '{print $1, $2, 31}' | "$satstereo" rpc project "$wv3" -
 fi
 echo "demo: outputs in $out"

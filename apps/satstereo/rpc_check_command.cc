@@ -50,7 +50,8 @@ class RpcCheckCommand : public Command {
                        .dump(2)
                 << "\n";
     } else {
-      std::printf("%s (%s)\n%s", image_.c_str(), rpc.source.c_str(), report.BriefReport().c_str());
+      const std::string from = rpc.source == image_ ? "" : " (RPC from " + rpc.source + ")";
+      std::printf("%s%s\n%s", image_.c_str(), from.c_str(), report.BriefReport().c_str());
     }
     std::fflush(stdout);
     if (!report.ok()) {
