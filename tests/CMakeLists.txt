@@ -55,3 +55,6 @@ satstereo_add_test(rpc rpc_kernels LIBS satstereo::rpc satstereo::io)
 satstereo_add_test(rpc rpc_from_camera LIBS satstereo::rpc)
 satstereo_add_test(rpc projection_fit LIBS satstereo::rpc satstereo::io)
 satstereo_add_test(rpc rpc_validation LIBS satstereo::rpc satstereo::io)
+
+satstereo_add_test(sgm sgm_kernels LIBS satstereo::sgm hwy::hwy)
+satstereo_add_test(sgm sgm LIBS satstereo::sgm OpenMP::OpenMP_CXX)

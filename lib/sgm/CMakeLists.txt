@@ -1,0 +1,7 @@
+satstereo_add_module(sgm
+  SOURCES
+    src/sgm.cc
+    src/sgm_kernels.cc
+    src/sgm_kernels_reference.cc
+  PUBLIC_DEPS satstereo::core
+  PRIVATE_DEPS hwy::hwy OpenMP::OpenMP_CXX opencv_core opencv_calib3d)

@@ -1,0 +1,88 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "satstereo/core/image.h"
+#include "satstereo/core/progress.h"
+
+namespace satstereo {
+
+enum class MatchingCost {
+  kCensus5x5,  // 24-bit census, Hamming distance
+  kCensus9x7,  // 62-bit census, Hamming distance
+};
+
+enum class SubpixelMethod {
+  kNone,
+  kParabola,     // fit of a parabola through the best cost and its two neighbours
+  kEquiangular,  // symmetric V through the same three costs (better for census-like costs)
+};
+
+// Semi-global matching of a rectified pair: disparity d maps left pixel (x, y) to right pixel
+// (x - d, y). Options are validated by Check(); MatchStereo throws Error(kInvalidInput) naming the
+// first bad one.
+struct SgmOptions {
+  int min_disparity = 0;   // may be negative: satellite pairs are bidirectional
+  int max_disparity = 63;  // inclusive
+  MatchingCost cost = MatchingCost::kCensus9x7;
+  int paths = 8;  // 4 (horizontal and vertical) or 8 (and diagonals)
+  // Smoothness penalties in cost units: P1 for a one-pixel disparity change, P2 for a larger jump.
+  // Path costs are 8-bit and exact while max cost + P2 <= 255 (max cost 62 for 9x7, 24 for 5x5).
+  int p1 = 10;
+  int p2 = 120;
+  SubpixelMethod subpixel = SubpixelMethod::kEquiangular;
+  // Left-right consistency: a left disparity is kept when the right image's winner at x - d agrees
+  // within this many pixels (integer disparities). Negative: no check.
+  double lr_max_difference_px = 1.0;
+  // Uniqueness: the winner must beat every disparity outside its +-1 neighbourhood by this percentage.
+  int uniqueness_percent = 5;
+  // Speckle removal (cv::filterSpeckles): connected regions of at most speckle_max_size pixels whose
+  // disparities differ by at most speckle_max_difference_px from a neighbour are removed. 0: off.
+  int speckle_max_size = 100;
+  double speckle_max_difference_px = 1.0;
+  // Work is split into strips of tile_rows output rows, each computed with tile_overlap_rows extra
+  // rows above and below so that the vertical paths start away from the strip boundary. The strips do
+  // not depend on the number of threads: results are identical for any thread count.
+  int tile_rows = 256;
+  int tile_overlap_rows = 32;
+  // The scalar reference kernels instead of the SIMD ones (tests and benchmarks; same bits).
+  bool use_reference_kernels = false;
+  bool Check(std::string* why) const;
+  int disparities() const { return max_disparity - min_disparity + 1; }
+};
+
+struct MatchSummary {
+  int width = 0, height = 0, disparities = 0;
+  std::int64_t valid_pixels = 0;         // finite left disparities in the output
+  std::int64_t masked_pixels = 0;        // invalid in the left mask
+  std::int64_t lr_rejected = 0;          // failed the left-right check
+  std::int64_t uniqueness_rejected = 0;  // failed the uniqueness test
+  std::int64_t speckle_rejected = 0;     // removed as speckles
+  double seconds = 0.0;                  // wall time of the whole match
+  std::string simd_target;               // Highway target used ("AVX3", ...; "reference")
+  std::string BriefReport() const;
+};
+
+struct DisparityMaps {
+  Image<float> left;        // left disparity, NaN where invalid
+  Image<float> right;       // right disparity (integer), from the same aggregated costs; NaN where none
+  Image<float> confidence;  // (second best - best) / second best of the aggregated costs, 0 where invalid
+  MatchSummary summary;
+};
+
+// Census + SGM + winner-take-all, subpixel, left-right check, uniqueness and speckle removal.
+// `left_valid` / `right_valid` (optional, non-zero = valid) mark pixels without data: masked left
+// pixels get NaN, masked right pixels are never matched. Images of 8 or 16 bits, compared at their
+// native depth. The two images must have the same size.
+DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const std::uint16_t> right,
+                          const SgmOptions& options, ImageView<const std::uint8_t> left_valid = {},
+                          ImageView<const std::uint8_t> right_valid = {}, const Progress& progress = {});
+DisparityMaps MatchStereo(ImageView<const std::uint8_t> left, ImageView<const std::uint8_t> right,
+                          const SgmOptions& options, ImageView<const std::uint8_t> left_valid = {},
+                          ImageView<const std::uint8_t> right_valid = {}, const Progress& progress = {});
+
+// The maximum matching cost of a census window (its number of bits).
+int MaxMatchingCost(MatchingCost cost);
+
+}  // namespace satstereo

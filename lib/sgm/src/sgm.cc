@@ -1,0 +1,429 @@
+#include "satstereo/sgm/sgm.h"
+
+#include <hwy/aligned_allocator.h>
+#include <hwy/targets.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <exception>
+#include <limits>
+#include <opencv2/calib3d.hpp>
+#include <opencv2/core.hpp>
+#include <vector>
+
+#include "satstereo/core/error.h"
+#include "satstereo/sgm/sgm_kernels.h"
+
+namespace satstereo {
+
+namespace k = sgm_kernels;
+
+namespace {
+
+k::CensusShape ShapeOf(MatchingCost cost) {
+  return cost == MatchingCost::kCensus5x5 ? k::CensusShape{5, 5} : k::CensusShape{9, 7};
+}
+
+// An image padded by replication on every side: `rx` columns and `ry` rows, plus slack after each
+// row so that vector loads past the last pixel stay inside the buffer.
+struct PaddedImage {
+  int rx = 0, ry = 0, stride = 0;
+  std::vector<std::uint16_t> pixels;
+  const std::uint16_t* Row(int y) const { return pixels.data() + static_cast<std::size_t>(y + ry) * stride + rx; }
+};
+
+PaddedImage Pad(ImageView<const std::uint16_t> image, int rx, int ry) {
+  PaddedImage p;
+  p.rx = rx;
+  p.ry = ry;
+  p.stride = image.width + 2 * rx + 64;
+  p.pixels.assign(static_cast<std::size_t>(image.height + 2 * ry) * p.stride, 0);
+  for (int y = -ry; y < image.height + ry; ++y) {
+    const std::uint16_t* src = image.row(std::clamp(y, 0, image.height - 1));
+    std::uint16_t* dst = p.pixels.data() + static_cast<std::size_t>(y + ry) * p.stride;
+    for (int x = -rx; x < image.width + rx + 64 - rx; ++x) dst[x + rx] = src[std::clamp(x, 0, image.width - 1)];
+  }
+  return p;
+}
+
+// Path rows with guards: `pixels` entries of PathStride bytes, all 255 until written.
+struct PathRow {
+  hwy::AlignedFreeUniquePtr<std::uint8_t[]> bytes;
+  std::vector<std::uint8_t> minimum;
+  int stride = 0;
+  void Reset(int pixels, int padded_d) {
+    stride = k::PathStride(padded_d);
+    bytes = hwy::AllocateAligned<std::uint8_t>(static_cast<std::size_t>(pixels) * stride);
+    std::memset(bytes.get(), 255, static_cast<std::size_t>(pixels) * stride);
+    minimum.assign(pixels, 0);
+  }
+  std::uint8_t* Lanes(int x) { return bytes.get() + static_cast<std::size_t>(x) * stride + k::kPathGuard; }
+};
+
+struct StripResult {
+  std::int64_t lr_rejected = 0;
+  std::int64_t uniqueness_rejected = 0;
+};
+
+// Subpixel offset in [-0.5, 0.5] from the costs at best - 1, best, best + 1.
+double SubpixelOffset(SubpixelMethod method, double before, double at, double after) {
+  if (method == SubpixelMethod::kParabola) {
+    const double curvature = before - 2.0 * at + after;
+    return curvature > 0.0 ? std::clamp((before - after) / (2.0 * curvature), -0.5, 0.5) : 0.0;
+  }
+  const double slope = std::max(before, after) - at;
+  return slope > 0.0 ? std::clamp((before - after) / (2.0 * slope), -0.5, 0.5) : 0.0;
+}
+
+// Census, costs, the two fused sweeps and winner-take-all for output rows [y0, y1), computed on rows
+// [a, b) (the strip and its overlap). Writes rows [y0, y1) of the outputs.
+StripResult MatchStrip(const PaddedImage& left, const PaddedImage& right, ImageView<const std::uint8_t> left_valid,
+                       ImageView<const std::uint8_t> right_valid, int width, int a, int b, int y0, int y1,
+                       const SgmOptions& o, const k::KernelSet& kernels, DisparityMaps* maps) {
+  const k::CensusShape shape = ShapeOf(o.cost);
+  const int D = o.disparities();
+  const int Dp = k::PaddedDisparities(D);
+  const int rows = b - a;
+  const std::size_t cells = static_cast<std::size_t>(width) * Dp;
+
+  // Census of the strip's rows; the right rows reversed for the cost kernel.
+  std::vector<std::uint64_t> left_census(static_cast<std::size_t>(rows) * width);
+  std::vector<std::uint64_t> right_reversed(static_cast<std::size_t>(rows) * width);
+  std::vector<std::uint64_t> right_row(width);
+  std::vector<const std::uint16_t*> window(shape.height);
+  for (int y = a; y < b; ++y) {
+    for (int r = 0; r < shape.height; ++r) window[r] = left.Row(y - shape.height / 2 + r);
+    kernels.census_row(window.data(), width, shape, left_census.data() + static_cast<std::size_t>(y - a) * width);
+    for (int r = 0; r < shape.height; ++r) window[r] = right.Row(y - shape.height / 2 + r);
+    kernels.census_row(window.data(), width, shape, right_row.data());
+    std::reverse_copy(right_row.begin(), right_row.end(),
+                      right_reversed.begin() + static_cast<std::size_t>(y - a) * width);
+  }
+
+  // Cost volume [y][x][d] of the strip, 8 bits.
+  auto cost = hwy::AllocateAligned<std::uint8_t>(static_cast<std::size_t>(rows) * cells);
+  std::vector<std::uint8_t> valid_reversed(right_valid.empty() ? 0 : width);
+  for (int y = a; y < b; ++y) {
+    k::CostRowArgs args;
+    args.left = left_census.data() + static_cast<std::size_t>(y - a) * width;
+    args.right_reversed = right_reversed.data() + static_cast<std::size_t>(y - a) * width;
+    if (!right_valid.empty()) {
+      const std::uint8_t* v = right_valid.row(y);
+      std::reverse_copy(v, v + width, valid_reversed.begin());
+      args.right_valid_reversed = valid_reversed.data();
+    }
+    args.width = width;
+    args.min_disparity = o.min_disparity;
+    args.disparities = D;
+    args.padded_d = Dp;
+    args.invalid_cost = static_cast<std::uint8_t>(MaxMatchingCost(o.cost));
+    kernels.cost_row(args, cost.get() + static_cast<std::size_t>(y - a) * cells);
+  }
+
+  const bool diagonals = o.paths == 8;
+  const std::uint8_t p1 = static_cast<std::uint8_t>(o.p1);
+  const std::uint8_t p2 = static_cast<std::uint8_t>(o.p2);
+
+  // Forward sweep: paths from the left, top-left, top and top-right; their sum is stored.
+  auto sum = hwy::AllocateAligned<std::uint16_t>(static_cast<std::size_t>(rows) * cells);
+  PathRow horizontal, vertical_previous[3], vertical_current[3];
+  auto reset_paths = [&] {
+    horizontal.Reset(width, Dp);
+    for (int i = 0; i < 3; ++i) {
+      vertical_previous[i].Reset(width, Dp);
+      vertical_current[i].Reset(width, Dp);
+    }
+  };
+  reset_paths();
+  // Offsets of the previous pixel of the vertical paths, forward: top-left, top, top-right.
+  const int forward_dx[3] = {-1, 0, 1};
+  for (int y = a; y < b; ++y) {
+    const bool first_row = y == a;
+    for (int x = 0; x < width; ++x) {
+      k::PixelPaths paths;
+      paths.count = 0;
+      auto add = [&](const std::uint8_t* previous, std::uint8_t previous_min, std::uint8_t* out,
+                     std::uint8_t* out_min) {
+        const int i = paths.count++;
+        paths.previous[i] = previous;
+        paths.previous_min[i] = previous_min;
+        paths.p2[i] = p2;
+        paths.out[i] = out;
+        paths.out_min[i] = out_min;
+      };
+      add(x > 0 ? horizontal.Lanes(x - 1) : nullptr, x > 0 ? horizontal.minimum[x - 1] : 0, horizontal.Lanes(x),
+          &horizontal.minimum[x]);
+      for (int i = 0; i < 3; ++i) {
+        if (!diagonals && i != 1) continue;
+        const int px = x + forward_dx[i];
+        const bool has = !first_row && px >= 0 && px < width;
+        add(has ? vertical_previous[i].Lanes(px) : nullptr, has ? vertical_previous[i].minimum[px] : 0,
+            vertical_current[i].Lanes(x), &vertical_current[i].minimum[x]);
+      }
+      const std::size_t at = static_cast<std::size_t>(y - a) * cells + static_cast<std::size_t>(x) * Dp;
+      kernels.aggregate_pixel(cost.get() + at, paths, p1, Dp, nullptr, sum.get() + at);
+    }
+    for (int i = 0; i < 3; ++i) std::swap(vertical_previous[i], vertical_current[i]);
+  }
+
+  // Backward sweep: paths from the right, bottom-right, bottom and bottom-left, added to the stored
+  // sum into one row of totals, then winner-take-all for that row (the total volume is never stored).
+  reset_paths();
+  const int backward_dx[3] = {1, 0, -1};
+  auto total = hwy::AllocateAligned<std::uint16_t>(cells);
+  std::vector<std::uint16_t> right_cost(width + Dp), right_lane(width + Dp);
+  StripResult result;
+  const int max_cost = MaxMatchingCost(o.cost);
+  (void)max_cost;
+  for (int y = b - 1; y >= a; --y) {
+    const bool first_row = y == b - 1;
+    for (int x = width - 1; x >= 0; --x) {
+      k::PixelPaths paths;
+      paths.count = 0;
+      auto add = [&](const std::uint8_t* previous, std::uint8_t previous_min, std::uint8_t* out,
+                     std::uint8_t* out_min) {
+        const int i = paths.count++;
+        paths.previous[i] = previous;
+        paths.previous_min[i] = previous_min;
+        paths.p2[i] = p2;
+        paths.out[i] = out;
+        paths.out_min[i] = out_min;
+      };
+      add(x < width - 1 ? horizontal.Lanes(x + 1) : nullptr, x < width - 1 ? horizontal.minimum[x + 1] : 0,
+          horizontal.Lanes(x), &horizontal.minimum[x]);
+      for (int i = 0; i < 3; ++i) {
+        if (!diagonals && i != 1) continue;
+        const int px = x + backward_dx[i];
+        const bool has = !first_row && px >= 0 && px < width;
+        add(has ? vertical_previous[i].Lanes(px) : nullptr, has ? vertical_previous[i].minimum[px] : 0,
+            vertical_current[i].Lanes(x), &vertical_current[i].minimum[x]);
+      }
+      const std::size_t at = static_cast<std::size_t>(y - a) * cells + static_cast<std::size_t>(x) * Dp;
+      kernels.aggregate_pixel(cost.get() + at, paths, p1, Dp, sum.get() + at,
+                              total.get() + static_cast<std::size_t>(x) * Dp);
+    }
+    for (int i = 0; i < 3; ++i) std::swap(vertical_previous[i], vertical_current[i]);
+    if (y < y0 || y >= y1) continue;
+
+    // Winner-take-all of this row, left and right.
+    std::fill(right_cost.begin(), right_cost.end(), std::uint16_t{0xFFFF});
+    std::fill(right_lane.begin(), right_lane.end(), std::uint16_t{0xFFFF});
+    std::vector<k::WinnerResult> winners(width);
+    for (int x = 0; x < width; ++x) {
+      const std::uint16_t* t = total.get() + static_cast<std::size_t>(x) * Dp;
+      winners[x] = kernels.winner(t, D, Dp);
+      const int k0 = width - 1 - x;
+      kernels.right_winner(t, D, Dp, right_cost.data() + k0, right_lane.data() + k0);
+    }
+    float* out_left = maps->left.view().row(y);
+    float* out_right = maps->right.view().row(y);
+    float* out_confidence = maps->confidence.view().row(y);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (int xr = 0; xr < width; ++xr) {
+      const int kk = width - 1 - o.min_disparity - xr;
+      const bool has = kk >= 0 && kk < width + Dp && right_lane[kk] != 0xFFFF;
+      out_right[xr] = has ? static_cast<float>(o.min_disparity + right_lane[kk]) : nan;
+    }
+    for (int x = 0; x < width; ++x) {
+      const k::WinnerResult& w = winners[x];
+      out_left[x] = nan;
+      out_confidence[x] = 0.0f;
+      if (!left_valid.empty() && left_valid(x, y) == 0) continue;
+      const int d = o.min_disparity + w.best;
+      // Uniqueness: the second best (outside +-1) must exceed the best by uniqueness_percent.
+      if (o.uniqueness_percent > 0 && w.second_cost != 0xFFFF &&
+          static_cast<std::int64_t>(w.second_cost) * 100 <
+              static_cast<std::int64_t>(w.best_cost) * (100 + o.uniqueness_percent)) {
+        ++result.uniqueness_rejected;
+        continue;
+      }
+      if (o.lr_max_difference_px >= 0.0) {
+        const int xr = x - d;
+        const float dr = xr >= 0 && xr < width ? out_right[xr] : nan;
+        if (!(std::abs(dr - static_cast<float>(d)) <= o.lr_max_difference_px)) {
+          ++result.lr_rejected;
+          continue;
+        }
+      }
+      double value = d;
+      if (o.subpixel != SubpixelMethod::kNone && w.best > 0 && w.best < D - 1) {
+        const std::uint16_t* t = total.get() + static_cast<std::size_t>(x) * Dp;
+        value += SubpixelOffset(o.subpixel, t[w.best - 1], t[w.best], t[w.best + 1]);
+      }
+      out_left[x] = static_cast<float>(value);
+      out_confidence[x] = w.second_cost == 0xFFFF ? 1.0f
+                                                  : static_cast<float>(w.second_cost - w.best_cost) /
+                                                        static_cast<float>(std::max<int>(w.second_cost, 1));
+    }
+  }
+  return result;
+}
+
+// cv::filterSpeckles on the disparity in 1/16 px, then NaN where it removed a region.
+std::int64_t RemoveSpeckles(const SgmOptions& o, Image<float>* disparity, Image<float>* confidence) {
+  const int w = disparity->width(), h = disparity->height();
+  cv::Mat fixed(h, w, CV_16S);
+  const std::int16_t invalid = std::numeric_limits<std::int16_t>::min();
+  for (int y = 0; y < h; ++y) {
+    const float* d = disparity->view().row(y);
+    auto* f = fixed.ptr<std::int16_t>(y);
+    for (int x = 0; x < w; ++x)
+      f[x] = std::isfinite(d[x]) ? static_cast<std::int16_t>(std::lround(d[x] * 16.0f)) : invalid;
+  }
+  cv::filterSpeckles(fixed, invalid, o.speckle_max_size, o.speckle_max_difference_px * 16.0);
+  std::int64_t removed = 0;
+  for (int y = 0; y < h; ++y) {
+    float* d = disparity->view().row(y);
+    float* c = confidence->view().row(y);
+    const auto* f = fixed.ptr<std::int16_t>(y);
+    for (int x = 0; x < w; ++x) {
+      if (f[x] == invalid && std::isfinite(d[x])) {
+        d[x] = std::numeric_limits<float>::quiet_NaN();
+        c[x] = 0.0f;
+        ++removed;
+      }
+    }
+  }
+  return removed;
+}
+
+}  // namespace
+
+int MaxMatchingCost(MatchingCost cost) {
+  const k::CensusShape s = ShapeOf(cost);
+  return s.width * s.height - 1;
+}
+
+bool SgmOptions::Check(std::string* why) const {
+  auto fail = [why](const std::string& message) {
+    *why = message;
+    return false;
+  };
+  if (max_disparity < min_disparity) {
+    return fail("empty disparity range [" + std::to_string(min_disparity) + ", " + std::to_string(max_disparity) + "]");
+  }
+  if (disparities() > 1024) return fail("more than 1024 disparities (" + std::to_string(disparities()) + ")");
+  if (std::abs(min_disparity) > 100000 || std::abs(max_disparity) > 100000) return fail("absurd disparity bound");
+  if (paths != 4 && paths != 8) return fail("paths must be 4 or 8, not " + std::to_string(paths));
+  if (p1 < 0 || p2 < p1) return fail("penalties must satisfy 0 <= P1 <= P2");
+  if (MaxMatchingCost(cost) + p2 > 255) {
+    return fail("P2 = " + std::to_string(p2) + " too large for 8-bit path costs (max cost " +
+                std::to_string(MaxMatchingCost(cost)) + " + P2 must be <= 255)");
+  }
+  if (uniqueness_percent < 0 || uniqueness_percent > 100) return fail("uniqueness_percent must be in [0, 100]");
+  if (speckle_max_size < 0 || !(speckle_max_difference_px >= 0.0)) return fail("speckle parameters must be >= 0");
+  if (tile_rows < 8 || tile_overlap_rows < 0) return fail("tile_rows must be >= 8 and tile_overlap_rows >= 0");
+  return true;
+}
+
+std::string MatchSummary::BriefReport() const {
+  char text[256];
+  const double total = static_cast<double>(width) * height;
+  std::snprintf(text, sizeof(text),
+                "%dx%d, %d disparities: %.1f%% valid (LR rejected %.1f%%, not unique %.1f%%, speckles %.1f%%), "
+                "%.3f s, %s",
+                width, height, disparities, 100.0 * valid_pixels / std::max(total, 1.0),
+                100.0 * lr_rejected / std::max(total, 1.0), 100.0 * uniqueness_rejected / std::max(total, 1.0),
+                100.0 * speckle_rejected / std::max(total, 1.0), seconds, simd_target.c_str());
+  return text;
+}
+
+DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const std::uint16_t> right,
+                          const SgmOptions& options, ImageView<const std::uint8_t> left_valid,
+                          ImageView<const std::uint8_t> right_valid, const Progress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string why;
+  if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "stereo matching: " + why);
+  if (left.empty() || right.empty()) throw Error(ErrorCategory::kInvalidInput, "stereo matching: empty image");
+  if (left.width != right.width || left.height != right.height) {
+    throw Error(ErrorCategory::kInvalidInput, "stereo matching: left " + std::to_string(left.width) + "x" +
+                                                  std::to_string(left.height) + " and right " +
+                                                  std::to_string(right.width) + "x" + std::to_string(right.height) +
+                                                  " differ in size (rectified pairs have one size)");
+  }
+  auto check_mask = [&](ImageView<const std::uint8_t> mask, const char* name) {
+    if (!mask.empty() && (mask.width != left.width || mask.height != left.height)) {
+      throw Error(ErrorCategory::kInvalidInput, std::string("stereo matching: ") + name + " mask size differs");
+    }
+  };
+  check_mask(left_valid, "left");
+  check_mask(right_valid, "right");
+
+  const int width = left.width, height = left.height;
+  const k::CensusShape shape = ShapeOf(options.cost);
+  const PaddedImage left_padded = Pad(left, shape.width / 2 + 1, shape.height / 2);
+  const PaddedImage right_padded = Pad(right, shape.width / 2 + 1, shape.height / 2);
+  const k::KernelSet kernels = options.use_reference_kernels ? k::ReferenceKernels() : k::SimdKernels();
+
+  DisparityMaps maps;
+  maps.left.Reset(width, height);
+  maps.right.Reset(width, height);
+  maps.confidence.Reset(width, height);
+  const int strips = (height + options.tile_rows - 1) / options.tile_rows;
+  std::vector<StripResult> results(strips);
+  std::atomic<bool> stop{false};
+  std::exception_ptr failure;
+  std::atomic<int> done{0};
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int s = 0; s < strips; ++s) {
+    if (stop.load()) continue;
+    try {
+      const int y0 = s * options.tile_rows, y1 = std::min(height, y0 + options.tile_rows);
+      const int a = std::max(0, y0 - options.tile_overlap_rows), b = std::min(height, y1 + options.tile_overlap_rows);
+      results[s] =
+          MatchStrip(left_padded, right_padded, left_valid, right_valid, width, a, b, y0, y1, options, kernels, &maps);
+      const int finished = ++done;
+      if (omp_get_thread_num() == 0) progress.Report(static_cast<double>(finished) / strips, "matching");
+    } catch (...) {
+#pragma omp critical(satstereo_sgm_failure)
+      if (!failure) failure = std::current_exception();
+      stop = true;
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+
+  MatchSummary& summary = maps.summary;
+  summary.width = width;
+  summary.height = height;
+  summary.disparities = options.disparities();
+  for (const StripResult& r : results) {
+    summary.lr_rejected += r.lr_rejected;
+    summary.uniqueness_rejected += r.uniqueness_rejected;
+  }
+  if (options.speckle_max_size > 0) summary.speckle_rejected = RemoveSpeckles(options, &maps.left, &maps.confidence);
+  for (int y = 0; y < height; ++y) {
+    const float* d = maps.left.view().row(y);
+    for (int x = 0; x < width; ++x) {
+      summary.valid_pixels += std::isfinite(d[x]) ? 1 : 0;
+      if (!left_valid.empty() && left_valid(x, y) == 0) ++summary.masked_pixels;
+    }
+  }
+  summary.simd_target =
+      options.use_reference_kernels ? "reference" : hwy::TargetName(hwy::SupportedAndGeneratedTargets().front());
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  progress.Report(1.0, "matching");
+  return maps;
+}
+
+DisparityMaps MatchStereo(ImageView<const std::uint8_t> left, ImageView<const std::uint8_t> right,
+                          const SgmOptions& options, ImageView<const std::uint8_t> left_valid,
+                          ImageView<const std::uint8_t> right_valid, const Progress& progress) {
+  // Widening to 16 bits is exact: the census compares the same values.
+  auto widen = [](ImageView<const std::uint8_t> image) {
+    Image<std::uint16_t> wide(std::max(image.width, 0), std::max(image.height, 0));
+    for (int y = 0; y < image.height; ++y) {
+      for (int x = 0; x < image.width; ++x) wide.view()(x, y) = image(x, y);
+    }
+    return wide;
+  };
+  if (left.empty() || right.empty()) throw Error(ErrorCategory::kInvalidInput, "stereo matching: empty image");
+  const Image<std::uint16_t> l = widen(left), r = widen(right);
+  return MatchStereo(l.view(), r.view(), options, left_valid, right_valid, progress);
+}
+
+}  // namespace satstereo

@@ -1,0 +1,218 @@
+// Highway kernels of the matcher. Compiled once per x86 target (foreach_target.h re-includes this
+// file) and dispatched at run time; sgm_kernels_reference.cc holds the scalar definitions they match
+// bit for bit.
+
+#undef HWY_TARGET_INCLUDE
+#define HWY_TARGET_INCLUDE "sgm_kernels.cc"
+#include <hwy/foreach_target.h>  // IWYU pragma: keep
+#include <hwy/highway.h>
+
+#include <algorithm>
+
+#include "satstereo/sgm/sgm_kernels.h"
+
+HWY_BEFORE_NAMESPACE();
+namespace satstereo::sgm_kernels::HWY_NAMESPACE {
+namespace hn = hwy::HWY_NAMESPACE;
+
+// ---------------------------------------------------------------- census
+void CensusRowKernel(const std::uint16_t* const* rows, int width, CensusShape shape, std::uint64_t* out) {
+  const hn::ScalableTag<std::uint16_t> d16;
+  const int lanes = static_cast<int>(hn::Lanes(d16));
+  const int rx = shape.width / 2, ry = shape.height / 2;
+  HWY_ALIGN std::uint16_t planes[4][HWY_MAX_BYTES / sizeof(std::uint16_t)];
+  int x = 0;
+  for (; x + lanes <= width; x += lanes) {
+    const auto centre = hn::LoadU(d16, rows[ry] + x);
+    hn::Vec<decltype(d16)> acc[4] = {hn::Zero(d16), hn::Zero(d16), hn::Zero(d16), hn::Zero(d16)};
+    int k = 0;
+    for (int dy = -ry; dy <= ry; ++dy) {
+      for (int dx = -rx; dx <= rx; ++dx) {
+        if (dy == 0 && dx == 0) continue;
+        const auto neighbour = hn::LoadU(d16, rows[ry + dy] + x + dx);
+        const auto bit = hn::Set(d16, static_cast<std::uint16_t>(1u << (k & 15)));
+        acc[k >> 4] = hn::Or(acc[k >> 4], hn::IfThenElseZero(hn::Lt(neighbour, centre), bit));
+        ++k;
+      }
+    }
+    for (int p = 0; p < 4; ++p) hn::Store(acc[p], d16, planes[p]);
+    for (int i = 0; i < lanes; ++i) {
+      out[x + i] = std::uint64_t{planes[0][i]} | std::uint64_t{planes[1][i]} << 16 | std::uint64_t{planes[2][i]} << 32 |
+                   std::uint64_t{planes[3][i]} << 48;
+    }
+  }
+  if (x < width) {
+    // The tail: shift the row pointers so that the reference computes pixels x .. width - 1.
+    const std::uint16_t* shifted[16];
+    for (int r = 0; r < shape.height; ++r) shifted[r] = rows[r] + x;
+    CensusRowReference(shifted, width - x, shape, out + x);
+  }
+}
+
+// ---------------------------------------------------------------- costs
+void CostRowKernel(const CostRowArgs& a, std::uint8_t* cost) {
+  const hn::ScalableTag<std::uint64_t> d64;
+  const hn::Rebind<std::uint8_t, decltype(d64)> d8;
+  const int lanes = static_cast<int>(hn::Lanes(d64));
+  for (int x = 0; x < a.width; ++x) {
+    std::uint8_t* c = cost + static_cast<std::ptrdiff_t>(x) * a.padded_d;
+    const auto left = hn::Set(d64, a.left[x]);
+    // Lane j reads right pixel xr = x - dmin - j, stored reversed at k = width - 1 - xr = k0 + j.
+    const int k0 = a.width - 1 - x + a.min_disparity;
+    // Lanes in [j_first, j_end) have their right pixel inside the row.
+    const int j_first = std::max(0, -k0);
+    const int j_end = std::min(a.disparities, a.width - k0);
+    for (int j = 0; j < a.padded_d; j += lanes) {
+      bool whole = j >= j_first && j + lanes <= j_end;
+      if (whole && a.right_valid_reversed != nullptr) {
+        for (int i = 0; i < lanes; ++i) whole = whole && a.right_valid_reversed[k0 + j + i] != 0;
+      }
+      if (whole) {
+        const auto right = hn::LoadU(d64, a.right_reversed + k0 + j);
+        // popcount <= 64 fits a byte: the truncation is exact.
+        hn::StoreU(hn::TruncateTo(d8, hn::PopulationCount(hn::Xor(left, right))), d8, c + j);
+        continue;
+      }
+      for (int i = j; i < j + lanes; ++i) {  // lanes at the row ends, masked or padding: as the reference
+        const int k = k0 + i;
+        if (i >= a.disparities) {
+          c[i] = 255;
+        } else if (k < 0 || k >= a.width || (a.right_valid_reversed != nullptr && a.right_valid_reversed[k] == 0)) {
+          c[i] = a.invalid_cost;
+        } else {
+          c[i] = static_cast<std::uint8_t>(hwy::PopCount(a.left[x] ^ a.right_reversed[k]));
+        }
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------- aggregation
+void AggregatePixelKernel(const std::uint8_t* cost, const PixelPaths& paths, std::uint8_t p1, int padded_d,
+                          const std::uint16_t* sum_in, std::uint16_t* sum_out) {
+  const hn::ScalableTag<std::uint8_t> d8;
+  const hn::ScalableTag<std::uint16_t> d16;
+  const hn::Rebind<std::uint8_t, decltype(d16)> d8_16;  // half-width u8 vectors promoted to u16
+  const int lanes8 = static_cast<int>(hn::Lanes(d8));
+  const int lanes16 = static_cast<int>(hn::Lanes(d16));
+  const auto vp1 = hn::Set(d8, p1);
+  for (int r = 0; r < paths.count; ++r) {
+    const std::uint8_t* lp = paths.previous[r];
+    std::uint8_t* out = paths.out[r];
+    auto minimum = hn::Set(d8, 255);
+    if (lp == nullptr) {
+      for (int j = 0; j < padded_d; j += lanes8) {
+        const auto c = hn::LoadU(d8, cost + j);
+        hn::StoreU(c, d8, out + j);
+        minimum = hn::Min(minimum, c);
+      }
+    } else {
+      const auto m = hn::Set(d8, paths.previous_min[r]);
+      const auto jump = hn::SaturatedAdd(m, hn::Set(d8, paths.p2[r]));
+      for (int j = 0; j < padded_d; j += lanes8) {
+        const auto same = hn::LoadU(d8, lp + j);
+        const auto below = hn::SaturatedAdd(hn::LoadU(d8, lp + j - 1), vp1);
+        const auto above = hn::SaturatedAdd(hn::LoadU(d8, lp + j + 1), vp1);
+        const auto best = hn::Min(hn::Min(same, jump), hn::Min(below, above));
+        const auto value = hn::SaturatedAdd(hn::LoadU(d8, cost + j), hn::Sub(best, m));
+        hn::StoreU(value, d8, out + j);
+        minimum = hn::Min(minimum, value);
+      }
+    }
+    // Horizontal minimum: through u16 lanes (x86 has no 8-bit MinOfLanes).
+    HWY_ALIGN std::uint8_t lanes_min[HWY_MAX_BYTES];
+    hn::Store(minimum, d8, lanes_min);
+    auto min16 = hn::Set(d16, 255);
+    for (int i = 0; i < lanes8; i += lanes16)
+      min16 = hn::Min(min16, hn::PromoteTo(d16, hn::Load(d8_16, lanes_min + i)));
+    *paths.out_min[r] = static_cast<std::uint8_t>(hn::GetLane(hn::MinOfLanes(d16, min16)));
+  }
+  // The 16-bit sum of the paths just written (read back from L1).
+  for (int j = 0; j < padded_d; j += lanes16) {
+    auto sum = sum_in != nullptr ? hn::LoadU(d16, sum_in + j) : hn::Zero(d16);
+    for (int r = 0; r < paths.count; ++r) sum = hn::Add(sum, hn::PromoteTo(d16, hn::LoadU(d8_16, paths.out[r] + j)));
+    hn::StoreU(sum, d16, sum_out + j);
+  }
+}
+
+// ---------------------------------------------------------------- winner-take-all
+WinnerResult WinnerKernel(const std::uint16_t* total, int disparities, int padded_d) {
+  const hn::ScalableTag<std::uint16_t> d16;
+  const hn::RebindToSigned<decltype(d16)> di16;
+  const int lanes = static_cast<int>(hn::Lanes(d16));
+  const auto count = hn::Set(di16, static_cast<std::int16_t>(disparities));
+  auto minimum = hn::Set(d16, 0xFFFF);
+  for (int j = 0; j < padded_d; j += lanes) {
+    const auto in_range = hn::RebindMask(d16, hn::Lt(hn::Iota(di16, j), count));
+    minimum = hn::Min(minimum, hn::IfThenElse(in_range, hn::LoadU(d16, total + j), hn::Set(d16, 0xFFFF)));
+  }
+  WinnerResult w;
+  w.best_cost = hn::GetLane(hn::MinOfLanes(d16, minimum));
+  const auto best_cost = hn::Set(d16, w.best_cost);
+  for (int j = 0; j < padded_d; j += lanes) {
+    const intptr_t first = hn::FindFirstTrue(d16, hn::Eq(hn::LoadU(d16, total + j), best_cost));
+    if (first >= 0 && j + first < disparities) {
+      w.best = j + static_cast<int>(first);
+      break;
+    }
+  }
+  auto second = hn::Set(d16, 0xFFFF);
+  const auto lo = hn::Set(di16, static_cast<std::int16_t>(w.best - 1));
+  const auto hi = hn::Set(di16, static_cast<std::int16_t>(w.best + 1));
+  for (int j = 0; j < padded_d; j += lanes) {
+    const auto jv = hn::Iota(di16, j);
+    const auto outside = hn::RebindMask(d16, hn::And(hn::Lt(jv, count), hn::Or(hn::Lt(jv, lo), hn::Gt(jv, hi))));
+    second = hn::Min(second, hn::IfThenElse(outside, hn::LoadU(d16, total + j), hn::Set(d16, 0xFFFF)));
+  }
+  w.second_cost = hn::GetLane(hn::MinOfLanes(d16, second));
+  return w;
+}
+
+void RightWinnerKernel(const std::uint16_t* total, int disparities, int padded_d, std::uint16_t* right_cost,
+                       std::uint16_t* right_lane) {
+  const hn::ScalableTag<std::uint16_t> d16;
+  const hn::RebindToSigned<decltype(d16)> di16;
+  const int lanes = static_cast<int>(hn::Lanes(d16));
+  const auto count = hn::Set(di16, static_cast<std::int16_t>(disparities));
+  for (int j = 0; j < padded_d; j += lanes) {
+    const auto t = hn::LoadU(d16, total + j);
+    const auto current = hn::LoadU(d16, right_cost + j);
+    const auto jv = hn::Iota(di16, j);
+    const auto better = hn::And(hn::RebindMask(d16, hn::Lt(jv, count)), hn::Lt(t, current));
+    hn::StoreU(hn::IfThenElse(better, t, current), d16, right_cost + j);
+    hn::StoreU(hn::IfThenElse(better, hn::BitCast(d16, jv), hn::LoadU(d16, right_lane + j)), d16, right_lane + j);
+  }
+}
+
+}  // namespace satstereo::sgm_kernels::HWY_NAMESPACE
+HWY_AFTER_NAMESPACE();
+
+#if HWY_ONCE
+namespace satstereo::sgm_kernels {
+
+HWY_EXPORT(CensusRowKernel);
+HWY_EXPORT(CostRowKernel);
+HWY_EXPORT(AggregatePixelKernel);
+HWY_EXPORT(WinnerKernel);
+HWY_EXPORT(RightWinnerKernel);
+
+void CensusRow(const std::uint16_t* const* rows, int width, CensusShape shape, std::uint64_t* out) {
+  HWY_DYNAMIC_DISPATCH(CensusRowKernel)(rows, width, shape, out);
+}
+void CostRow(const CostRowArgs& args, std::uint8_t* cost) { HWY_DYNAMIC_DISPATCH(CostRowKernel)(args, cost); }
+void AggregatePixel(const std::uint8_t* cost, const PixelPaths& paths, std::uint8_t p1, int padded_d,
+                    const std::uint16_t* sum_in, std::uint16_t* sum_out) {
+  HWY_DYNAMIC_DISPATCH(AggregatePixelKernel)(cost, paths, p1, padded_d, sum_in, sum_out);
+}
+WinnerResult Winner(const std::uint16_t* total, int disparities, int padded_d) {
+  return HWY_DYNAMIC_DISPATCH(WinnerKernel)(total, disparities, padded_d);
+}
+void RightWinner(const std::uint16_t* total, int disparities, int padded_d, std::uint16_t* right_cost,
+                 std::uint16_t* right_lane) {
+  HWY_DYNAMIC_DISPATCH(RightWinnerKernel)(total, disparities, padded_d, right_cost, right_lane);
+}
+
+KernelSet SimdKernels() { return KernelSet{&CensusRow, &CostRow, &AggregatePixel, &Winner, &RightWinner}; }
+
+}  // namespace satstereo::sgm_kernels
+#endif  // HWY_ONCE

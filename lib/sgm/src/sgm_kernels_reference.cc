@@ -1,0 +1,99 @@
+// Scalar references of the matcher's SIMD kernels (sgm_kernels.cc): the definitions, written plainly.
+
+#include <algorithm>
+#include <bit>
+
+#include "satstereo/sgm/sgm_kernels.h"
+
+namespace satstereo::sgm_kernels {
+
+void CensusRowReference(const std::uint16_t* const* rows, int width, CensusShape shape, std::uint64_t* out) {
+  const int rx = shape.width / 2, ry = shape.height / 2;
+  for (int x = 0; x < width; ++x) {
+    const std::uint16_t centre = rows[ry][x];
+    std::uint64_t bits = 0;
+    int k = 0;
+    for (int dy = -ry; dy <= ry; ++dy) {
+      for (int dx = -rx; dx <= rx; ++dx) {
+        if (dy == 0 && dx == 0) continue;
+        if (rows[ry + dy][x + dx] < centre) bits |= std::uint64_t{1} << k;
+        ++k;
+      }
+    }
+    out[x] = bits;
+  }
+}
+
+void CostRowReference(const CostRowArgs& a, std::uint8_t* cost) {
+  for (int x = 0; x < a.width; ++x) {
+    std::uint8_t* c = cost + static_cast<std::ptrdiff_t>(x) * a.padded_d;
+    for (int j = 0; j < a.padded_d; ++j) {
+      const int xr = x - a.min_disparity - j;
+      if (j >= a.disparities) {
+        c[j] = 255;
+      } else if (xr < 0 || xr >= a.width ||
+                 (a.right_valid_reversed != nullptr && a.right_valid_reversed[a.width - 1 - xr] == 0)) {
+        c[j] = a.invalid_cost;
+      } else {
+        c[j] = static_cast<std::uint8_t>(std::popcount(a.left[x] ^ a.right_reversed[a.width - 1 - xr]));
+      }
+    }
+  }
+}
+
+void AggregatePixelReference(const std::uint8_t* cost, const PixelPaths& paths, std::uint8_t p1, int padded_d,
+                             const std::uint16_t* sum_in, std::uint16_t* sum_out) {
+  auto sat = [](int v) { return static_cast<std::uint8_t>(std::min(v, 255)); };
+  for (int j = 0; j < padded_d; ++j) sum_out[j] = sum_in != nullptr ? sum_in[j] : 0;
+  for (int r = 0; r < paths.count; ++r) {
+    const std::uint8_t* lp = paths.previous[r];
+    std::uint8_t* out = paths.out[r];
+    int minimum = 255;
+    for (int j = 0; j < padded_d; ++j) {
+      std::uint8_t value = cost[j];
+      if (lp != nullptr) {
+        const int m = paths.previous_min[r];
+        // Guards at lp[-1] and lp[padded_d] are 255: the end lanes have no outer neighbour.
+        const std::uint8_t best = std::min({lp[j], sat(lp[j - 1] + p1), sat(lp[j + 1] + p1), sat(m + paths.p2[r])});
+        value = sat(cost[j] + (best - m));
+      }
+      out[j] = value;
+      minimum = std::min<int>(minimum, value);
+      sum_out[j] = static_cast<std::uint16_t>(sum_out[j] + value);
+    }
+    *paths.out_min[r] = static_cast<std::uint8_t>(minimum);
+  }
+}
+
+WinnerResult WinnerReference(const std::uint16_t* total, int disparities, int /*padded_d*/) {
+  WinnerResult w;
+  w.best_cost = 0xFFFF;
+  for (int j = 0; j < disparities; ++j) {
+    if (total[j] < w.best_cost) {
+      w.best_cost = total[j];
+      w.best = j;
+    }
+  }
+  w.second_cost = 0xFFFF;
+  for (int j = 0; j < disparities; ++j) {
+    if (j < w.best - 1 || j > w.best + 1) w.second_cost = std::min(w.second_cost, total[j]);
+  }
+  return w;
+}
+
+void RightWinnerReference(const std::uint16_t* total, int disparities, int /*padded_d*/, std::uint16_t* right_cost,
+                          std::uint16_t* right_lane) {
+  for (int j = 0; j < disparities; ++j) {
+    if (total[j] < right_cost[j]) {
+      right_cost[j] = total[j];
+      right_lane[j] = static_cast<std::uint16_t>(j);
+    }
+  }
+}
+
+KernelSet ReferenceKernels() {
+  return KernelSet{&CensusRowReference, &CostRowReference, &AggregatePixelReference, &WinnerReference,
+                   &RightWinnerReference};
+}
+
+}  // namespace satstereo::sgm_kernels

@@ -1,0 +1,191 @@
+// MatchStereo on constructed scenes with exact disparities, and its invariants: SIMD equals the
+// reference kernels, any thread count gives the same bits, options are checked.
+
+#include "satstereo/sgm/sgm.h"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <cmath>
+#include <cstring>
+#include <functional>
+#include <random>
+
+#include "satstereo/core/error.h"
+
+namespace satstereo {
+namespace {
+
+// A left image of random texture (smoothed so that census windows see structure) and the right
+// image it maps to under the disparity field: right(x - d(x, y), y) = left(x, y), sampled exactly for
+// integer disparities.
+struct Scene {
+  Image<std::uint16_t> left, right;
+  Image<float> truth;  // left disparity, NaN where occluded
+};
+
+Scene MakeScene(int width, int height, const std::function<int(int, int)>& disparity, unsigned seed,
+                int max_value = 2047) {
+  std::mt19937 rng(seed);
+  std::uniform_int_distribution<int> u(0, max_value);
+  // Texture on a wider canvas: the right image samples it at x - d.
+  const int margin = 300;
+  std::vector<std::vector<int>> texture(height, std::vector<int>(width + 2 * margin));
+  for (auto& row : texture) {
+    for (auto& v : row) v = u(rng);
+  }
+  for (auto& row : texture) {  // horizontal box blur of 3
+    std::vector<int> copy = row;
+    for (std::size_t x = 1; x + 1 < row.size(); ++x) row[x] = (copy[x - 1] + copy[x] + copy[x + 1]) / 3;
+  }
+  Scene s;
+  s.left.Reset(width, height);
+  s.right.Reset(width, height);
+  s.truth.Reset(width, height);
+  // Right image first from the background texture, then each left pixel paints its right position
+  // (front-to-back by disparity is not needed for these monotone scenes).
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) s.left.view()(x, y) = static_cast<std::uint16_t>(texture[y][x + margin]);
+    for (int xr = 0; xr < width; ++xr) s.right.view()(xr, y) = static_cast<std::uint16_t>(u(rng));
+    for (int x = 0; x < width; ++x) {
+      const int d = disparity(x, y);
+      const int xr = x - d;
+      s.truth.view()(x, y) = static_cast<float>(d);
+      if (xr >= 0 && xr < width) s.right.view()(xr, y) = s.left.view()(x, y);
+    }
+  }
+  return s;
+}
+
+// Fraction of the pixels seen by both images (inside `border`) whose disparity is within `tolerance` of the truth.
+double FractionCorrect(const Image<float>& d, const Image<float>& truth, double tolerance, int border) {
+  std::int64_t good = 0, all = 0;
+  for (int y = border; y < d.height() - border; ++y) {
+    for (int x = border; x < d.width() - border; ++x) {
+      const float t = truth.view()(x, y);
+      // Skip pixels whose match is outside the right image or within a census radius of its border.
+      if (x - t < border || x - t > d.width() - 1 - border) continue;
+      ++all;
+      if (std::abs(d.view()(x, y) - t) <= tolerance) ++good;
+    }
+  }
+  return static_cast<double>(good) / static_cast<double>(all);
+}
+
+// Integer-disparity scenes sampled without interpolation: the integer winner must be exact; the
+// subpixel refinement of such costs moves it by less than half a pixel (the neighbouring census costs
+// are not symmetric when the scene has no subpixel structure).
+void ExpectPlaneRecovered(const Scene& s, SgmOptions o) {
+  const DisparityMaps m = MatchStereo(s.left.view(), s.right.view(), o);
+  std::printf("[ figures  ] %s\n", m.summary.BriefReport().c_str());
+  EXPECT_GT(FractionCorrect(m.left, s.truth, 0.5, 10), 0.99);
+  o.subpixel = SubpixelMethod::kNone;
+  const DisparityMaps integer = MatchStereo(s.left.view(), s.right.view(), o);
+  EXPECT_GT(FractionCorrect(integer.left, s.truth, 0.0, 10), 0.99);
+}
+
+TEST(Sgm, ConstantDisparityPlane) {
+  SgmOptions o;
+  o.min_disparity = 0;
+  o.max_disparity = 20;
+  ExpectPlaneRecovered(MakeScene(
+                           97, 61, [](int, int) { return 7; }, 1),
+                       o);
+}
+
+TEST(Sgm, NegativeDisparities) {
+  const Scene s = MakeScene(
+      120, 50, [](int, int) { return -23; }, 2);
+  SgmOptions o;
+  o.min_disparity = -40;
+  o.max_disparity = -5;
+  ExpectPlaneRecovered(s, o);
+  // The right disparity agrees where the right pixel is seen.
+  const DisparityMaps m = MatchStereo(s.left.view(), s.right.view(), o);
+  EXPECT_EQ(m.right.view()(60, 25), -23.0f);
+}
+
+TEST(Sgm, StepBetweenTwoPlanes) {
+  // A raised block (disparity 12) on a ground plane (disparity 4), range across zero.
+  const Scene s = MakeScene(
+      160, 90, [](int x, int y) { return (x > 60 && x < 120 && y > 20 && y < 70) ? 12 : 4; }, 3);
+  SgmOptions o;
+  o.min_disparity = -8;
+  o.max_disparity = 24;
+  const DisparityMaps m = MatchStereo(s.left.view(), s.right.view(), o);
+  std::printf("[ figures  ] step: %s\n", m.summary.BriefReport().c_str());
+  EXPECT_GT(FractionCorrect(m.left, s.truth, 0.5, 10), 0.93);
+}
+
+TEST(Sgm, SlantedPlaneSubpixel) {
+  // d = 3 + x / 16 rounded: integer steps every 16 pixels; the aggregate recovers the slope.
+  const Scene s = MakeScene(
+      200, 40, [](int x, int) { return 3 + x / 16; }, 4);
+  SgmOptions o;
+  o.max_disparity = 31;
+  const DisparityMaps m = MatchStereo(s.left.view(), s.right.view(), o);
+  EXPECT_GT(FractionCorrect(m.left, s.truth, 1.0, 10), 0.95);
+}
+
+TEST(Sgm, SimdEqualsReferenceAndThreadsDoNotChangeBits) {
+  const Scene s = MakeScene(
+      131, 83, [](int x, int y) { return (x + y) % 50 < 25 ? 5 : 9; }, 5);
+  for (int paths : {4, 8}) {
+    for (MatchingCost cost : {MatchingCost::kCensus5x5, MatchingCost::kCensus9x7}) {
+      SgmOptions o;
+      o.min_disparity = -3;
+      o.max_disparity = 66;  // 70 disparities: padded to 128 lanes
+      o.paths = paths;
+      o.cost = cost;
+      o.p2 = cost == MatchingCost::kCensus5x5 ? 60 : 120;
+      o.tile_rows = 32;  // several strips
+      o.tile_overlap_rows = 8;
+      o.use_reference_kernels = true;
+      omp_set_num_threads(1);
+      const DisparityMaps reference = MatchStereo(s.left.view(), s.right.view(), o);
+      o.use_reference_kernels = false;
+      for (int threads : {1, 2}) {
+        omp_set_num_threads(threads);
+        const DisparityMaps simd = MatchStereo(s.left.view(), s.right.view(), o);
+        for (int y = 0; y < s.left.height(); ++y) {
+          ASSERT_EQ(std::memcmp(simd.left.view().row(y), reference.left.view().row(y), 4 * s.left.width()), 0)
+              << "row " << y << " paths " << paths << " threads " << threads;
+          ASSERT_EQ(std::memcmp(simd.right.view().row(y), reference.right.view().row(y), 4 * s.left.width()), 0);
+          ASSERT_EQ(std::memcmp(simd.confidence.view().row(y), reference.confidence.view().row(y), 4 * s.left.width()),
+                    0);
+        }
+      }
+    }
+  }
+  omp_set_num_threads(omp_get_num_procs());
+}
+
+TEST(Sgm, MasksAndBadOptions) {
+  const Scene s = MakeScene(
+      64, 40, [](int, int) { return 6; }, 6);
+  Image<std::uint8_t> mask(64, 40, 1);
+  for (int y = 0; y < 40; ++y) mask.view()(30, y) = 0;
+  SgmOptions o;
+  o.max_disparity = 15;
+  const DisparityMaps m = MatchStereo(s.left.view(), s.right.view(), o, mask.view());
+  EXPECT_TRUE(std::isnan(m.left.view()(30, 20)));
+  EXPECT_EQ(m.summary.masked_pixels, 40);
+
+  SgmOptions bad = o;
+  bad.max_disparity = -1;
+  try {
+    MatchStereo(s.left.view(), s.right.view(), bad);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_EQ(e.category(), ErrorCategory::kInvalidInput);
+    EXPECT_NE(std::string(e.what()).find("empty disparity range"), std::string::npos) << e.what();
+  }
+  bad = o;
+  bad.p2 = 250;
+  EXPECT_THROW(MatchStereo(s.left.view(), s.right.view(), bad), Error);
+  Image<std::uint16_t> other(63, 40, 0);
+  EXPECT_THROW(MatchStereo(s.left.view(), other.view(), o), Error);
+}
+
+}  // namespace
+}  // namespace satstereo
