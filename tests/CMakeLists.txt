@@ -58,3 +58,4 @@ satstereo_add_test(rpc rpc_validation LIBS satstereo::rpc satstereo::io)
 
 satstereo_add_test(sgm sgm_kernels LIBS satstereo::sgm hwy::hwy)
 satstereo_add_test(sgm sgm LIBS satstereo::sgm OpenMP::OpenMP_CXX)
+satstereo_add_test(sgm middlebury LIBS satstereo::sgm satstereo::io)

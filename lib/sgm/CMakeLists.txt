@@ -1,5 +1,6 @@
 satstereo_add_module(sgm
   SOURCES
+    src/opencv_sgbm.cc
     src/sgm.cc
     src/sgm_kernels.cc
     src/sgm_kernels_reference.cc

@@ -80,6 +80,139 @@ double SubpixelOffset(SubpixelMethod method, double before, double at, double af
   return slope > 0.0 ? std::clamp((before - after) / (2.0 * slope), -0.5, 0.5) : 0.0;
 }
 
+// What both sweeps share: the strip, the penalties, the cost volume and the kernels.
+struct SweepContext {
+  int width = 0, a = 0, b = 0, padded_d = 0;
+  bool diagonals = true;
+  std::uint8_t p1 = 0, p2 = 0;
+  const std::uint8_t* adaptive_p2 = nullptr;  // P2 by |intensity step|, or null for a constant P2
+  const PaddedImage* image = nullptr;         // the left image, for the adaptive P2
+  const std::uint8_t* cost = nullptr;         // [y - a][x][padded_d]
+  const k::KernelSet* kernels = nullptr;
+};
+
+// One sweep over the strip, direction +1 (rows down, x increasing: paths from the left, top-left, top
+// and top-right) or -1 (the opposite four). Each pixel's path sum (plus sum_in's cell when given)
+// goes to sum_out(y, x); row_done(y) runs after each row.
+template <class SumOut, class RowDone>
+void Sweep(const SweepContext& c, int direction, const std::uint16_t* sum_in, SumOut sum_out, RowDone row_done) {
+  const int Dp = c.padded_d;
+  const std::size_t cells = static_cast<std::size_t>(c.width) * Dp;
+  PathRow along_row, previous[3], current[3];
+  along_row.Reset(c.width, Dp);
+  for (int i = 0; i < 3; ++i) {
+    previous[i].Reset(c.width, Dp);
+    current[i].Reset(c.width, Dp);
+  }
+  auto penalty = [&](int x, int y, int px, int py) -> std::uint8_t {
+    if (c.adaptive_p2 == nullptr) return c.p2;
+    return c.adaptive_p2[std::abs(static_cast<int>(c.image->Row(y)[x]) - static_cast<int>(c.image->Row(py)[px]))];
+  };
+  // Column offsets of the previous pixel of the three paths that come from the previous row.
+  const int row_path_dx[3] = {-direction, 0, direction};
+  const int y_first = direction > 0 ? c.a : c.b - 1, y_end = direction > 0 ? c.b : c.a - 1;
+  const int x_first = direction > 0 ? 0 : c.width - 1, x_end = direction > 0 ? c.width : -1;
+  for (int y = y_first; y != y_end; y += direction) {
+    const bool first_row = y == y_first;
+    const int py = y - direction;
+    for (int x = x_first; x != x_end; x += direction) {
+      k::PixelPaths paths;
+      auto add = [&](PathRow& from, PathRow& to, int px, bool has, std::uint8_t p2) {
+        const int i = paths.count++;
+        paths.previous[i] = has ? from.Lanes(px) : nullptr;
+        paths.previous_min[i] = has ? from.minimum[px] : 0;
+        paths.p2[i] = has ? p2 : c.p2;
+        paths.out[i] = to.Lanes(x);
+        paths.out_min[i] = &to.minimum[x];
+      };
+      const int hx = x - direction;
+      const bool has_h = hx >= 0 && hx < c.width;
+      add(along_row, along_row, hx, has_h, has_h ? penalty(x, y, hx, y) : c.p2);
+      for (int i = 0; i < 3; ++i) {
+        if (!c.diagonals && i != 1) continue;
+        const int px = x + row_path_dx[i];
+        const bool has = !first_row && px >= 0 && px < c.width;
+        add(previous[i], current[i], px, has, has ? penalty(x, y, px, py) : c.p2);
+      }
+      const std::size_t at = static_cast<std::size_t>(y - c.a) * cells + static_cast<std::size_t>(x) * Dp;
+      c.kernels->aggregate_pixel(c.cost + at, paths, c.p1, Dp, sum_in != nullptr ? sum_in + at : nullptr,
+                                 sum_out(y, x));
+    }
+    for (int i = 0; i < 3; ++i) std::swap(previous[i], current[i]);
+    row_done(y);
+  }
+}
+
+// Winner-take-all of one row of totals: left disparity with uniqueness, left-right check and
+// subpixel refinement, the right disparity, and the confidence.
+class RowWinners {
+ public:
+  RowWinners(int width, int padded_d)
+      : width_(width),
+        padded_d_(padded_d),
+        right_cost_(width + padded_d),
+        right_lane_(width + padded_d),
+        winners_(width) {}
+
+  void Decide(const std::uint16_t* total, int y, const SgmOptions& o, const k::KernelSet& kernels,
+              ImageView<const std::uint8_t> left_valid, DisparityMaps* maps, StripResult* result) {
+    const int D = o.disparities(), Dp = padded_d_, width = width_;
+    std::fill(right_cost_.begin(), right_cost_.end(), std::uint16_t{0xFFFF});
+    std::fill(right_lane_.begin(), right_lane_.end(), std::uint16_t{0xFFFF});
+    for (int x = 0; x < width; ++x) {
+      const std::uint16_t* t = total + static_cast<std::size_t>(x) * Dp;
+      winners_[x] = kernels.winner(t, D, Dp);
+      const int k0 = width - 1 - x;
+      kernels.right_winner(t, D, Dp, right_cost_.data() + k0, right_lane_.data() + k0);
+    }
+    float* out_left = maps->left.view().row(y);
+    float* out_right = maps->right.view().row(y);
+    float* out_confidence = maps->confidence.view().row(y);
+    const float nan = std::numeric_limits<float>::quiet_NaN();
+    for (int xr = 0; xr < width; ++xr) {
+      const int kk = width - 1 - o.min_disparity - xr;
+      const bool has = kk >= 0 && kk < width + Dp && right_lane_[kk] != 0xFFFF;
+      out_right[xr] = has ? static_cast<float>(o.min_disparity + right_lane_[kk]) : nan;
+    }
+    for (int x = 0; x < width; ++x) {
+      const k::WinnerResult& w = winners_[x];
+      out_left[x] = nan;
+      out_confidence[x] = 0.0f;
+      if (!left_valid.empty() && left_valid(x, y) == 0) continue;
+      const int d = o.min_disparity + w.best;
+      // Uniqueness: the second best (outside +-1) must exceed the best by uniqueness_percent.
+      if (o.uniqueness_percent > 0 && w.second_cost != 0xFFFF &&
+          static_cast<std::int64_t>(w.second_cost) * 100 <
+              static_cast<std::int64_t>(w.best_cost) * (100 + o.uniqueness_percent)) {
+        ++result->uniqueness_rejected;
+        continue;
+      }
+      if (o.lr_max_difference_px >= 0.0) {
+        const int xr = x - d;
+        const float dr = xr >= 0 && xr < width ? out_right[xr] : nan;
+        if (!(std::abs(dr - static_cast<float>(d)) <= o.lr_max_difference_px)) {
+          ++result->lr_rejected;
+          continue;
+        }
+      }
+      double value = d;
+      if (o.subpixel != SubpixelMethod::kNone && w.best > 0 && w.best < D - 1) {
+        const std::uint16_t* t = total + static_cast<std::size_t>(x) * Dp;
+        value += SubpixelOffset(o.subpixel, t[w.best - 1], t[w.best], t[w.best + 1]);
+      }
+      out_left[x] = static_cast<float>(value);
+      out_confidence[x] = w.second_cost == 0xFFFF ? 1.0f
+                                                  : static_cast<float>(w.second_cost - w.best_cost) /
+                                                        static_cast<float>(std::max<int>(w.second_cost, 1));
+    }
+  }
+
+ private:
+  int width_, padded_d_;
+  std::vector<std::uint16_t> right_cost_, right_lane_;
+  std::vector<k::WinnerResult> winners_;
+};
+
 // Census, costs, the two fused sweeps and winner-take-all for output rows [y0, y1), computed on rows
 // [a, b) (the strip and its overlap). Writes rows [y0, y1) of the outputs.
 StripResult MatchStrip(const PaddedImage& left, const PaddedImage& right, ImageView<const std::uint8_t> left_valid,
@@ -125,142 +258,41 @@ StripResult MatchStrip(const PaddedImage& left, const PaddedImage& right, ImageV
     kernels.cost_row(args, cost.get() + static_cast<std::size_t>(y - a) * cells);
   }
 
-  const bool diagonals = o.paths == 8;
-  const std::uint8_t p1 = static_cast<std::uint8_t>(o.p1);
-  const std::uint8_t p2 = static_cast<std::uint8_t>(o.p2);
+  // P2 of the step from (px, py) to (x, y): constant, or lowered across intensity edges.
+  std::vector<std::uint8_t> adaptive(o.p2_gamma > 0.0 ? 65536 : 0);
+  for (std::size_t i = 0; i < adaptive.size(); ++i) {
+    const double value = o.p2 / (1.0 + static_cast<double>(i) / o.p2_gamma);
+    adaptive[i] = static_cast<std::uint8_t>(std::clamp<long>(std::lround(value), o.p1, o.p2));
+  }
+  SweepContext sweep;
+  sweep.width = width;
+  sweep.a = a;
+  sweep.b = b;
+  sweep.padded_d = Dp;
+  sweep.diagonals = o.paths == 8;
+  sweep.p1 = static_cast<std::uint8_t>(o.p1);
+  sweep.p2 = static_cast<std::uint8_t>(o.p2);
+  sweep.adaptive_p2 = adaptive.empty() ? nullptr : adaptive.data();
+  sweep.image = &left;
+  sweep.cost = cost.get();
+  sweep.kernels = &kernels;
 
   // Forward sweep: paths from the left, top-left, top and top-right; their sum is stored.
   auto sum = hwy::AllocateAligned<std::uint16_t>(static_cast<std::size_t>(rows) * cells);
-  PathRow horizontal, vertical_previous[3], vertical_current[3];
-  auto reset_paths = [&] {
-    horizontal.Reset(width, Dp);
-    for (int i = 0; i < 3; ++i) {
-      vertical_previous[i].Reset(width, Dp);
-      vertical_current[i].Reset(width, Dp);
-    }
-  };
-  reset_paths();
-  // Offsets of the previous pixel of the vertical paths, forward: top-left, top, top-right.
-  const int forward_dx[3] = {-1, 0, 1};
-  for (int y = a; y < b; ++y) {
-    const bool first_row = y == a;
-    for (int x = 0; x < width; ++x) {
-      k::PixelPaths paths;
-      paths.count = 0;
-      auto add = [&](const std::uint8_t* previous, std::uint8_t previous_min, std::uint8_t* out,
-                     std::uint8_t* out_min) {
-        const int i = paths.count++;
-        paths.previous[i] = previous;
-        paths.previous_min[i] = previous_min;
-        paths.p2[i] = p2;
-        paths.out[i] = out;
-        paths.out_min[i] = out_min;
-      };
-      add(x > 0 ? horizontal.Lanes(x - 1) : nullptr, x > 0 ? horizontal.minimum[x - 1] : 0, horizontal.Lanes(x),
-          &horizontal.minimum[x]);
-      for (int i = 0; i < 3; ++i) {
-        if (!diagonals && i != 1) continue;
-        const int px = x + forward_dx[i];
-        const bool has = !first_row && px >= 0 && px < width;
-        add(has ? vertical_previous[i].Lanes(px) : nullptr, has ? vertical_previous[i].minimum[px] : 0,
-            vertical_current[i].Lanes(x), &vertical_current[i].minimum[x]);
-      }
-      const std::size_t at = static_cast<std::size_t>(y - a) * cells + static_cast<std::size_t>(x) * Dp;
-      kernels.aggregate_pixel(cost.get() + at, paths, p1, Dp, nullptr, sum.get() + at);
-    }
-    for (int i = 0; i < 3; ++i) std::swap(vertical_previous[i], vertical_current[i]);
-  }
+  Sweep(
+      sweep, +1, nullptr, [&](int y, int x) { return sum.get() + static_cast<std::size_t>(y - a) * cells + x * Dp; },
+      [](int) {});
 
   // Backward sweep: paths from the right, bottom-right, bottom and bottom-left, added to the stored
-  // sum into one row of totals, then winner-take-all for that row (the total volume is never stored).
-  reset_paths();
-  const int backward_dx[3] = {1, 0, -1};
+  // sum into one row of totals, then winner-take-all of that row: the total volume is never stored.
   auto total = hwy::AllocateAligned<std::uint16_t>(cells);
-  std::vector<std::uint16_t> right_cost(width + Dp), right_lane(width + Dp);
+  RowWinners winners(width, Dp);
   StripResult result;
-  const int max_cost = MaxMatchingCost(o.cost);
-  (void)max_cost;
-  for (int y = b - 1; y >= a; --y) {
-    const bool first_row = y == b - 1;
-    for (int x = width - 1; x >= 0; --x) {
-      k::PixelPaths paths;
-      paths.count = 0;
-      auto add = [&](const std::uint8_t* previous, std::uint8_t previous_min, std::uint8_t* out,
-                     std::uint8_t* out_min) {
-        const int i = paths.count++;
-        paths.previous[i] = previous;
-        paths.previous_min[i] = previous_min;
-        paths.p2[i] = p2;
-        paths.out[i] = out;
-        paths.out_min[i] = out_min;
-      };
-      add(x < width - 1 ? horizontal.Lanes(x + 1) : nullptr, x < width - 1 ? horizontal.minimum[x + 1] : 0,
-          horizontal.Lanes(x), &horizontal.minimum[x]);
-      for (int i = 0; i < 3; ++i) {
-        if (!diagonals && i != 1) continue;
-        const int px = x + backward_dx[i];
-        const bool has = !first_row && px >= 0 && px < width;
-        add(has ? vertical_previous[i].Lanes(px) : nullptr, has ? vertical_previous[i].minimum[px] : 0,
-            vertical_current[i].Lanes(x), &vertical_current[i].minimum[x]);
-      }
-      const std::size_t at = static_cast<std::size_t>(y - a) * cells + static_cast<std::size_t>(x) * Dp;
-      kernels.aggregate_pixel(cost.get() + at, paths, p1, Dp, sum.get() + at,
-                              total.get() + static_cast<std::size_t>(x) * Dp);
-    }
-    for (int i = 0; i < 3; ++i) std::swap(vertical_previous[i], vertical_current[i]);
-    if (y < y0 || y >= y1) continue;
-
-    // Winner-take-all of this row, left and right.
-    std::fill(right_cost.begin(), right_cost.end(), std::uint16_t{0xFFFF});
-    std::fill(right_lane.begin(), right_lane.end(), std::uint16_t{0xFFFF});
-    std::vector<k::WinnerResult> winners(width);
-    for (int x = 0; x < width; ++x) {
-      const std::uint16_t* t = total.get() + static_cast<std::size_t>(x) * Dp;
-      winners[x] = kernels.winner(t, D, Dp);
-      const int k0 = width - 1 - x;
-      kernels.right_winner(t, D, Dp, right_cost.data() + k0, right_lane.data() + k0);
-    }
-    float* out_left = maps->left.view().row(y);
-    float* out_right = maps->right.view().row(y);
-    float* out_confidence = maps->confidence.view().row(y);
-    const float nan = std::numeric_limits<float>::quiet_NaN();
-    for (int xr = 0; xr < width; ++xr) {
-      const int kk = width - 1 - o.min_disparity - xr;
-      const bool has = kk >= 0 && kk < width + Dp && right_lane[kk] != 0xFFFF;
-      out_right[xr] = has ? static_cast<float>(o.min_disparity + right_lane[kk]) : nan;
-    }
-    for (int x = 0; x < width; ++x) {
-      const k::WinnerResult& w = winners[x];
-      out_left[x] = nan;
-      out_confidence[x] = 0.0f;
-      if (!left_valid.empty() && left_valid(x, y) == 0) continue;
-      const int d = o.min_disparity + w.best;
-      // Uniqueness: the second best (outside +-1) must exceed the best by uniqueness_percent.
-      if (o.uniqueness_percent > 0 && w.second_cost != 0xFFFF &&
-          static_cast<std::int64_t>(w.second_cost) * 100 <
-              static_cast<std::int64_t>(w.best_cost) * (100 + o.uniqueness_percent)) {
-        ++result.uniqueness_rejected;
-        continue;
-      }
-      if (o.lr_max_difference_px >= 0.0) {
-        const int xr = x - d;
-        const float dr = xr >= 0 && xr < width ? out_right[xr] : nan;
-        if (!(std::abs(dr - static_cast<float>(d)) <= o.lr_max_difference_px)) {
-          ++result.lr_rejected;
-          continue;
-        }
-      }
-      double value = d;
-      if (o.subpixel != SubpixelMethod::kNone && w.best > 0 && w.best < D - 1) {
-        const std::uint16_t* t = total.get() + static_cast<std::size_t>(x) * Dp;
-        value += SubpixelOffset(o.subpixel, t[w.best - 1], t[w.best], t[w.best + 1]);
-      }
-      out_left[x] = static_cast<float>(value);
-      out_confidence[x] = w.second_cost == 0xFFFF ? 1.0f
-                                                  : static_cast<float>(w.second_cost - w.best_cost) /
-                                                        static_cast<float>(std::max<int>(w.second_cost, 1));
-    }
-  }
+  Sweep(
+      sweep, -1, sum.get(), [&](int, int x) { return total.get() + static_cast<std::size_t>(x) * Dp; },
+      [&](int y) {
+        if (y >= y0 && y < y1) winners.Decide(total.get(), y, o, kernels, left_valid, maps, &result);
+      });
   return result;
 }
 
@@ -292,6 +324,37 @@ std::int64_t RemoveSpeckles(const SgmOptions& o, Image<float>* disparity, Image<
   return removed;
 }
 
+// Background filling along rows: an invalid run takes the lower disparity of its valid ends.
+std::int64_t FillHoles(ImageView<const std::uint8_t> left_valid, Image<float>* disparity, Image<float>* confidence) {
+  std::int64_t filled = 0;
+  const int w = disparity->width();
+  for (int y = 0; y < disparity->height(); ++y) {
+    float* d = disparity->view().row(y);
+    float* c = confidence->view().row(y);
+    auto fillable = [&](int x) { return !std::isfinite(d[x]) && (left_valid.empty() || left_valid(x, y) != 0); };
+    for (int x = 0; x < w;) {
+      if (!fillable(x)) {
+        ++x;
+        continue;
+      }
+      int end = x;
+      while (end < w && fillable(end)) ++end;
+      const float before = x > 0 ? d[x - 1] : std::numeric_limits<float>::quiet_NaN();
+      const float after = end < w ? d[end] : std::numeric_limits<float>::quiet_NaN();
+      float value = std::fmin(before, after);  // the finite one when only one is
+      if (std::isfinite(value)) {
+        for (int i = x; i < end; ++i) {
+          d[i] = value;
+          c[i] = -1.0f;
+        }
+        filled += end - x;
+      }
+      x = end;
+    }
+  }
+  return filled;
+}
+
 }  // namespace
 
 int MaxMatchingCost(MatchingCost cost) {
@@ -315,6 +378,8 @@ bool SgmOptions::Check(std::string* why) const {
     return fail("P2 = " + std::to_string(p2) + " too large for 8-bit path costs (max cost " +
                 std::to_string(MaxMatchingCost(cost)) + " + P2 must be <= 255)");
   }
+  if (!(p2_gamma >= 0.0) || !std::isfinite(p2_gamma)) return fail("p2_gamma must be finite and >= 0");
+  if (!(p2_gamma >= 0.0) || !std::isfinite(p2_gamma)) return fail("p2_gamma must be finite and >= 0");
   if (uniqueness_percent < 0 || uniqueness_percent > 100) return fail("uniqueness_percent must be in [0, 100]");
   if (speckle_max_size < 0 || !(speckle_max_difference_px >= 0.0)) return fail("speckle parameters must be >= 0");
   if (tile_rows < 8 || tile_overlap_rows < 0) return fail("tile_rows must be >= 8 and tile_overlap_rows >= 0");
@@ -396,6 +461,7 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
     summary.uniqueness_rejected += r.uniqueness_rejected;
   }
   if (options.speckle_max_size > 0) summary.speckle_rejected = RemoveSpeckles(options, &maps.left, &maps.confidence);
+  if (options.fill) summary.filled_pixels = FillHoles(left_valid, &maps.left, &maps.confidence);
   for (int y = 0; y < height; ++y) {
     const float* d = maps.left.view().row(y);
     for (int x = 0; x < width; ++x) {

@@ -29,8 +29,12 @@ struct SgmOptions {
   int paths = 8;  // 4 (horizontal and vertical) or 8 (and diagonals)
   // Smoothness penalties in cost units: P1 for a one-pixel disparity change, P2 for a larger jump.
   // Path costs are 8-bit and exact while max cost + P2 <= 255 (max cost 62 for 9x7, 24 for 5x5).
-  int p1 = 10;
-  int p2 = 120;
+  int p1 = 8;
+  int p2 = 48;
+  // Intensity-adaptive P2 (Hirschmüller 2008): P2 / (1 + |I(p) - I(p - r)| / gamma), at least P1, so
+  // that disparity jumps are cheaper across intensity edges. gamma in grey levels of the image's
+  // native range; 0 keeps P2 constant.
+  double p2_gamma = 0.0;
   SubpixelMethod subpixel = SubpixelMethod::kEquiangular;
   // Left-right consistency: a left disparity is kept when the right image's winner at x - d agrees
   // within this many pixels (integer disparities). Negative: no check.
@@ -41,6 +45,9 @@ struct SgmOptions {
   // disparities differ by at most speckle_max_difference_px from a neighbour are removed. 0: off.
   int speckle_max_size = 100;
   double speckle_max_difference_px = 1.0;
+  // Hole filling (Hirschmüller 2008): each invalid run of a row takes the lower (background) of the
+  // valid disparities at its two ends; filled pixels get confidence -1. Masked pixels stay invalid.
+  bool fill = false;
   // Work is split into strips of tile_rows output rows, each computed with tile_overlap_rows extra
   // rows above and below so that the vertical paths start away from the strip boundary. The strips do
   // not depend on the number of threads: results are identical for any thread count.
@@ -59,15 +66,18 @@ struct MatchSummary {
   std::int64_t lr_rejected = 0;          // failed the left-right check
   std::int64_t uniqueness_rejected = 0;  // failed the uniqueness test
   std::int64_t speckle_rejected = 0;     // removed as speckles
+  std::int64_t filled_pixels = 0;        // given a disparity by hole filling
   double seconds = 0.0;                  // wall time of the whole match
   std::string simd_target;               // Highway target used ("AVX3", ...; "reference")
   std::string BriefReport() const;
 };
 
 struct DisparityMaps {
-  Image<float> left;        // left disparity, NaN where invalid
-  Image<float> right;       // right disparity (integer), from the same aggregated costs; NaN where none
-  Image<float> confidence;  // (second best - best) / second best of the aggregated costs, 0 where invalid
+  Image<float> left;   // left disparity, NaN where invalid
+  Image<float> right;  // right disparity (integer), from the same aggregated costs; NaN where none
+  // (second best - best) / second best of the aggregated costs in [0, 1]; 0 where invalid, -1 where
+  // the disparity was filled.
+  Image<float> confidence;
   MatchSummary summary;
 };
 
