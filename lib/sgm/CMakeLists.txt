@@ -2,6 +2,7 @@ satstereo_add_module(sgm
   SOURCES
     src/opencv_sgbm.cc
     src/sgm.cc
+    src/subpixel_refinement.cc
     src/sgm_kernels.cc
     src/sgm_kernels_reference.cc
   PUBLIC_DEPS satstereo::core

@@ -378,7 +378,9 @@ bool SgmOptions::Check(std::string* why) const {
     return fail("P2 = " + std::to_string(p2) + " too large for 8-bit path costs (max cost " +
                 std::to_string(MaxMatchingCost(cost)) + " + P2 must be <= 255)");
   }
+  if (refine_radius < 0 || refine_radius > 15) return fail("refine_radius must be in [0, 15]");
   if (!(p2_gamma >= 0.0) || !std::isfinite(p2_gamma)) return fail("p2_gamma must be finite and >= 0");
+  if (refine_radius < 0 || refine_radius > 15) return fail("refine_radius must be in [0, 15]");
   if (!(p2_gamma >= 0.0) || !std::isfinite(p2_gamma)) return fail("p2_gamma must be finite and >= 0");
   if (uniqueness_percent < 0 || uniqueness_percent > 100) return fail("uniqueness_percent must be in [0, 100]");
   if (speckle_max_size < 0 || !(speckle_max_difference_px >= 0.0)) return fail("speckle parameters must be >= 0");
@@ -459,6 +461,11 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
   for (const StripResult& r : results) {
     summary.lr_rejected += r.lr_rejected;
     summary.uniqueness_rejected += r.uniqueness_rejected;
+  }
+  if (options.refine_radius > 0) {
+    SubpixelRefinementOptions refine;
+    refine.radius = options.refine_radius;
+    summary.refined_pixels = RefineSubpixel(left, right, refine, maps.left.view());
   }
   if (options.speckle_max_size > 0) summary.speckle_rejected = RemoveSpeckles(options, &maps.left, &maps.confidence);
   if (options.fill) summary.filled_pixels = FillHoles(left_valid, &maps.left, &maps.confidence);

@@ -5,6 +5,7 @@
 
 #include "satstereo/core/image.h"
 #include "satstereo/core/progress.h"
+#include "satstereo/sgm/subpixel_refinement.h"
 
 namespace satstereo {
 
@@ -36,6 +37,9 @@ struct SgmOptions {
   // native range; 0 keeps P2 constant.
   double p2_gamma = 0.0;
   SubpixelMethod subpixel = SubpixelMethod::kEquiangular;
+  // Then refine on the intensities (subpixel_refinement.h) over a (2 r + 1)^2 window; 0: off. Census
+  // costs lock disparities onto integers; this removes most of it (Pandora2D shifts: 0.17 -> 0.03 px).
+  int refine_radius = 0;
   // Left-right consistency: a left disparity is kept when the right image's winner at x - d agrees
   // within this many pixels (integer disparities). Negative: no check.
   double lr_max_difference_px = 1.0;
@@ -67,6 +71,7 @@ struct MatchSummary {
   std::int64_t uniqueness_rejected = 0;  // failed the uniqueness test
   std::int64_t speckle_rejected = 0;     // removed as speckles
   std::int64_t filled_pixels = 0;        // given a disparity by hole filling
+  std::int64_t refined_pixels = 0;       // moved by the intensity refinement
   double seconds = 0.0;                  // wall time of the whole match
   std::string simd_target;               // Highway target used ("AVX3", ...; "reference")
   std::string BriefReport() const;
