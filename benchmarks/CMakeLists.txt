@@ -17,3 +17,4 @@ function(satstereo_add_benchmark name)
 endfunction()
 
 satstereo_add_benchmark(rpc_bench LIBS satstereo::rpc satstereo::io GDAL::GDAL OpenMP::OpenMP_CXX)
+satstereo_add_benchmark(sgm_bench LIBS satstereo::sgm OpenMP::OpenMP_CXX opencv_core)

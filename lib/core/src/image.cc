@@ -1,5 +1,9 @@
 #include "satstereo/core/image.h"
 
+#include <sys/mman.h>
+
+#include <cstdint>
+
 #include <cstdlib>
 #include <limits>
 #include <new>
@@ -38,6 +42,17 @@ void* AllocateImageBuffer(std::size_t bytes) {
     throw Error(ErrorCategory::kOutOfMemoryBudget,
                 "cannot allocate an image buffer of " + std::to_string(bytes >> 20) + " MiB");
   }
+#ifdef MADV_HUGEPAGE
+  // Large rasters: ask for transparent huge pages on the whole pages inside the block (first touch
+  // then faults once per 2 MiB instead of once per 4 KiB; a hint, ignored where THP is off).
+  constexpr std::size_t kHugeThreshold = std::size_t{4} << 20;
+  if (rounded >= kHugeThreshold) {
+    const std::uintptr_t page = 4096;
+    const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(pointer) + page - 1) / page * page;
+    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(pointer) + rounded) / page * page;
+    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
+  }
+#endif
   return pointer;
 }
 

@@ -18,6 +18,7 @@
 
 #include "satstereo/core/error.h"
 #include "satstereo/sgm/sgm_kernels.h"
+#include "large_buffer.h"
 
 namespace satstereo {
 
@@ -52,15 +53,20 @@ PaddedImage Pad(ImageView<const std::uint16_t> image, int rx, int ry) {
 }
 
 // Path rows with guards: `pixels` entries of PathStride bytes, all 255 until written.
+// The kernels write only the lanes, so the guards stay 255 from the first Reset on; a row is reused
+// without clearing (a path's first pixel never reads its previous row).
 struct PathRow {
   hwy::AlignedFreeUniquePtr<std::uint8_t[]> bytes;
   std::vector<std::uint8_t> minimum;
   int stride = 0;
-  void Reset(int pixels, int padded_d) {
+  int pixels = 0;
+  void Reset(int count, int padded_d) {
+    if (count == pixels && stride == k::PathStride(padded_d)) return;
     stride = k::PathStride(padded_d);
-    bytes = hwy::AllocateAligned<std::uint8_t>(static_cast<std::size_t>(pixels) * stride);
-    std::memset(bytes.get(), 255, static_cast<std::size_t>(pixels) * stride);
-    minimum.assign(pixels, 0);
+    pixels = count;
+    bytes = hwy::AllocateAligned<std::uint8_t>(static_cast<std::size_t>(count) * stride);
+    std::memset(bytes.get(), 255, static_cast<std::size_t>(count) * stride);
+    minimum.assign(count, 0);
   }
   std::uint8_t* Lanes(int x) { return bytes.get() + static_cast<std::size_t>(x) * stride + k::kPathGuard; }
 };
@@ -68,7 +74,12 @@ struct PathRow {
 struct StripResult {
   std::int64_t lr_rejected = 0;
   std::int64_t uniqueness_rejected = 0;
+  double seconds_costs = 0, seconds_forward = 0, seconds_backward = 0;  // census + costs, the two sweeps
 };
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
 
 // Subpixel offset in [-0.5, 0.5] from the costs at best - 1, best, best + 1.
 double SubpixelOffset(SubpixelMethod method, double before, double at, double after) {
@@ -94,11 +105,19 @@ struct SweepContext {
 // One sweep over the strip, direction +1 (rows down, x increasing: paths from the left, top-left, top
 // and top-right) or -1 (the opposite four). Each pixel's path sum (plus sum_in's cell when given)
 // goes to sum_out(y, x); row_done(y) runs after each row.
+// The seven path rows of a sweep: along the row, and previous / current of the three others.
+struct SweepRows {
+  PathRow along_row, previous[3], current[3];
+};
+
 template <class SumOut, class RowDone>
-void Sweep(const SweepContext& c, int direction, const std::uint16_t* sum_in, SumOut sum_out, RowDone row_done) {
+void Sweep(const SweepContext& c, SweepRows& rows, int direction, const std::uint16_t* sum_in, SumOut sum_out,
+           RowDone row_done) {
   const int Dp = c.padded_d;
   const std::size_t cells = static_cast<std::size_t>(c.width) * Dp;
-  PathRow along_row, previous[3], current[3];
+  PathRow& along_row = rows.along_row;
+  PathRow* previous = rows.previous;
+  PathRow* current = rows.current;
   along_row.Reset(c.width, Dp);
   for (int i = 0; i < 3; ++i) {
     previous[i].Reset(c.width, Dp);
@@ -215,7 +234,17 @@ class RowWinners {
 
 // Census, costs, the two fused sweeps and winner-take-all for output rows [y0, y1), computed on rows
 // [a, b) (the strip and its overlap). Writes rows [y0, y1) of the outputs.
-StripResult MatchStrip(const PaddedImage& left, const PaddedImage& right, ImageView<const std::uint8_t> left_valid,
+// One thread's volumes, grown as needed and kept.
+struct StripBuffers {
+  internal::LargeBuffer<std::uint8_t> cost;
+  internal::LargeBuffer<std::uint16_t> sum;
+  internal::LargeBuffer<std::uint16_t> total;  // one row of totals
+  internal::LargeBuffer<std::uint64_t> left_census, right_reversed;
+  std::vector<std::uint64_t> right_row;
+  SweepRows rows;
+};
+
+StripResult MatchStrip(StripBuffers& buffers, const PaddedImage& left, const PaddedImage& right, ImageView<const std::uint8_t> left_valid,
                        ImageView<const std::uint8_t> right_valid, int width, int a, int b, int y0, int y1,
                        const SgmOptions& o, const k::KernelSet& kernels, DisparityMaps* maps) {
   const k::CensusShape shape = ShapeOf(o.cost);
@@ -224,27 +253,31 @@ StripResult MatchStrip(const PaddedImage& left, const PaddedImage& right, ImageV
   const int rows = b - a;
   const std::size_t cells = static_cast<std::size_t>(width) * Dp;
 
+  const auto start = std::chrono::steady_clock::now();
   // Census of the strip's rows; the right rows reversed for the cost kernel.
-  std::vector<std::uint64_t> left_census(static_cast<std::size_t>(rows) * width);
-  std::vector<std::uint64_t> right_reversed(static_cast<std::size_t>(rows) * width);
-  std::vector<std::uint64_t> right_row(width);
+  buffers.left_census.Reset(static_cast<std::size_t>(rows) * width);
+  buffers.right_reversed.Reset(static_cast<std::size_t>(rows) * width);
+  buffers.right_row.resize(width);
+  std::uint64_t* left_census = buffers.left_census.get();
+  std::uint64_t* right_reversed = buffers.right_reversed.get();
+  std::vector<std::uint64_t>& right_row = buffers.right_row;
   std::vector<const std::uint16_t*> window(shape.height);
   for (int y = a; y < b; ++y) {
     for (int r = 0; r < shape.height; ++r) window[r] = left.Row(y - shape.height / 2 + r);
-    kernels.census_row(window.data(), width, shape, left_census.data() + static_cast<std::size_t>(y - a) * width);
+    kernels.census_row(window.data(), width, shape, left_census + static_cast<std::size_t>(y - a) * width);
     for (int r = 0; r < shape.height; ++r) window[r] = right.Row(y - shape.height / 2 + r);
     kernels.census_row(window.data(), width, shape, right_row.data());
-    std::reverse_copy(right_row.begin(), right_row.end(),
-                      right_reversed.begin() + static_cast<std::size_t>(y - a) * width);
+    std::reverse_copy(right_row.begin(), right_row.end(), right_reversed + static_cast<std::size_t>(y - a) * width);
   }
 
   // Cost volume [y][x][d] of the strip, 8 bits.
-  auto cost = hwy::AllocateAligned<std::uint8_t>(static_cast<std::size_t>(rows) * cells);
+  internal::LargeBuffer<std::uint8_t>& cost = buffers.cost;
+  cost.Reset(static_cast<std::size_t>(rows) * cells);
   std::vector<std::uint8_t> valid_reversed(right_valid.empty() ? 0 : width);
   for (int y = a; y < b; ++y) {
     k::CostRowArgs args;
-    args.left = left_census.data() + static_cast<std::size_t>(y - a) * width;
-    args.right_reversed = right_reversed.data() + static_cast<std::size_t>(y - a) * width;
+    args.left = left_census + static_cast<std::size_t>(y - a) * width;
+    args.right_reversed = right_reversed + static_cast<std::size_t>(y - a) * width;
     if (!right_valid.empty()) {
       const std::uint8_t* v = right_valid.row(y);
       std::reverse_copy(v, v + width, valid_reversed.begin());
@@ -277,22 +310,31 @@ StripResult MatchStrip(const PaddedImage& left, const PaddedImage& right, ImageV
   sweep.cost = cost.get();
   sweep.kernels = &kernels;
 
+  const double seconds_costs = SecondsSince(start);
+  const auto forward_start = std::chrono::steady_clock::now();
   // Forward sweep: paths from the left, top-left, top and top-right; their sum is stored.
-  auto sum = hwy::AllocateAligned<std::uint16_t>(static_cast<std::size_t>(rows) * cells);
+  internal::LargeBuffer<std::uint16_t>& sum = buffers.sum;
+  sum.Reset(static_cast<std::size_t>(rows) * cells);
   Sweep(
-      sweep, +1, nullptr, [&](int y, int x) { return sum.get() + static_cast<std::size_t>(y - a) * cells + x * Dp; },
+      sweep, buffers.rows, +1, nullptr, [&](int y, int x) { return sum.get() + static_cast<std::size_t>(y - a) * cells + x * Dp; },
       [](int) {});
 
   // Backward sweep: paths from the right, bottom-right, bottom and bottom-left, added to the stored
   // sum into one row of totals, then winner-take-all of that row: the total volume is never stored.
-  auto total = hwy::AllocateAligned<std::uint16_t>(cells);
+  const double seconds_forward = SecondsSince(forward_start);
+  const auto backward_start = std::chrono::steady_clock::now();
+  internal::LargeBuffer<std::uint16_t>& total = buffers.total;
+  total.Reset(cells);
   RowWinners winners(width, Dp);
   StripResult result;
+  result.seconds_costs = seconds_costs;
+  result.seconds_forward = seconds_forward;
   Sweep(
-      sweep, -1, sum.get(), [&](int, int x) { return total.get() + static_cast<std::size_t>(x) * Dp; },
+      sweep, buffers.rows, -1, sum.get(), [&](int, int x) { return total.get() + static_cast<std::size_t>(x) * Dp; },
       [&](int y) {
         if (y >= y0 && y < y1) winners.Decide(total.get(), y, o, kernels, left_valid, maps, &result);
       });
+  result.seconds_backward = SecondsSince(backward_start);
   return result;
 }
 
@@ -357,6 +399,12 @@ std::int64_t FillHoles(ImageView<const std::uint8_t> left_valid, Image<float>* d
 
 }  // namespace
 
+struct MatchWorkspace::Impl {
+  std::vector<std::unique_ptr<StripBuffers>> threads;
+};
+MatchWorkspace::MatchWorkspace() : impl_(std::make_unique<Impl>()) {}
+MatchWorkspace::~MatchWorkspace() = default;
+
 int MaxMatchingCost(MatchingCost cost) {
   const k::CensusShape s = ShapeOf(cost);
   return s.width * s.height - 1;
@@ -402,8 +450,14 @@ std::string MatchSummary::BriefReport() const {
 
 DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const std::uint16_t> right,
                           const SgmOptions& options, ImageView<const std::uint8_t> left_valid,
-                          ImageView<const std::uint8_t> right_valid, const Progress& progress) {
+                          ImageView<const std::uint8_t> right_valid, const Progress& progress,
+                          MatchWorkspace* workspace) {
   const auto start = std::chrono::steady_clock::now();
+  MatchWorkspace local;
+  MatchWorkspace::Impl& ws = (workspace != nullptr ? workspace : &local)->impl();
+  while (static_cast<int>(ws.threads.size()) < omp_get_max_threads()) {
+    ws.threads.push_back(std::make_unique<StripBuffers>());
+  }
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "stereo matching: " + why);
   if (left.empty() || right.empty()) throw Error(ErrorCategory::kInvalidInput, "stereo matching: empty image");
@@ -443,7 +497,7 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
       const int y0 = s * options.tile_rows, y1 = std::min(height, y0 + options.tile_rows);
       const int a = std::max(0, y0 - options.tile_overlap_rows), b = std::min(height, y1 + options.tile_overlap_rows);
       results[s] =
-          MatchStrip(left_padded, right_padded, left_valid, right_valid, width, a, b, y0, y1, options, kernels, &maps);
+          MatchStrip(*ws.threads[omp_get_thread_num()], left_padded, right_padded, left_valid, right_valid, width, a, b, y0, y1, options, kernels, &maps);
       const int finished = ++done;
       if (omp_get_thread_num() == 0) progress.Report(static_cast<double>(finished) / strips, "matching");
     } catch (...) {
@@ -461,7 +515,11 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
   for (const StripResult& r : results) {
     summary.lr_rejected += r.lr_rejected;
     summary.uniqueness_rejected += r.uniqueness_rejected;
+    summary.thread_seconds_costs += r.seconds_costs;
+    summary.thread_seconds_forward += r.seconds_forward;
+    summary.thread_seconds_backward += r.seconds_backward;
   }
+  const auto post_start = std::chrono::steady_clock::now();
   if (options.refine_radius > 0) {
     SubpixelRefinementOptions refine;
     refine.radius = options.refine_radius;
@@ -476,6 +534,7 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
       if (!left_valid.empty() && left_valid(x, y) == 0) ++summary.masked_pixels;
     }
   }
+  summary.seconds_post = SecondsSince(post_start);
   summary.simd_target =
       options.use_reference_kernels ? "reference" : hwy::TargetName(hwy::SupportedAndGeneratedTargets().front());
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -485,7 +544,8 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
 
 DisparityMaps MatchStereo(ImageView<const std::uint8_t> left, ImageView<const std::uint8_t> right,
                           const SgmOptions& options, ImageView<const std::uint8_t> left_valid,
-                          ImageView<const std::uint8_t> right_valid, const Progress& progress) {
+                          ImageView<const std::uint8_t> right_valid, const Progress& progress,
+                          MatchWorkspace* workspace) {
   // Widening to 16 bits is exact: the census compares the same values.
   auto widen = [](ImageView<const std::uint8_t> image) {
     Image<std::uint16_t> wide(std::max(image.width, 0), std::max(image.height, 0));
@@ -496,7 +556,7 @@ DisparityMaps MatchStereo(ImageView<const std::uint8_t> left, ImageView<const st
   };
   if (left.empty() || right.empty()) throw Error(ErrorCategory::kInvalidInput, "stereo matching: empty image");
   const Image<std::uint16_t> l = widen(left), r = widen(right);
-  return MatchStereo(l.view(), r.view(), options, left_valid, right_valid, progress);
+  return MatchStereo(l.view(), r.view(), options, left_valid, right_valid, progress, workspace);
 }
 
 }  // namespace satstereo

@@ -93,45 +93,50 @@ void AggregatePixelKernel(const std::uint8_t* cost, const PixelPaths& paths, std
   const hn::ScalableTag<std::uint8_t> d8;
   const hn::ScalableTag<std::uint16_t> d16;
   const hn::Rebind<std::uint8_t, decltype(d16)> d8_16;  // half-width u8 vectors promoted to u16
+  using V8 = hn::Vec<decltype(d8)>;
   const int lanes8 = static_cast<int>(hn::Lanes(d8));
   const int lanes16 = static_cast<int>(hn::Lanes(d16));
+  const int count = paths.count;
   const auto vp1 = hn::Set(d8, p1);
-  for (int r = 0; r < paths.count; ++r) {
-    const std::uint8_t* lp = paths.previous[r];
-    std::uint8_t* out = paths.out[r];
-    auto minimum = hn::Set(d8, 255);
-    if (lp == nullptr) {
-      for (int j = 0; j < padded_d; j += lanes8) {
-        const auto c = hn::LoadU(d8, cost + j);
-        hn::StoreU(c, d8, out + j);
-        minimum = hn::Min(minimum, c);
-      }
-    } else {
-      const auto m = hn::Set(d8, paths.previous_min[r]);
-      const auto jump = hn::SaturatedAdd(m, hn::Set(d8, paths.p2[r]));
-      for (int j = 0; j < padded_d; j += lanes8) {
-        const auto same = hn::LoadU(d8, lp + j);
-        const auto below = hn::SaturatedAdd(hn::LoadU(d8, lp + j - 1), vp1);
-        const auto above = hn::SaturatedAdd(hn::LoadU(d8, lp + j + 1), vp1);
-        const auto best = hn::Min(hn::Min(same, jump), hn::Min(below, above));
-        const auto value = hn::SaturatedAdd(hn::LoadU(d8, cost + j), hn::Sub(best, m));
-        hn::StoreU(value, d8, out + j);
-        minimum = hn::Min(minimum, value);
-      }
-    }
-    // Horizontal minimum: through u16 lanes (x86 has no 8-bit MinOfLanes).
-    HWY_ALIGN std::uint8_t lanes_min[HWY_MAX_BYTES];
-    hn::Store(minimum, d8, lanes_min);
-    auto min16 = hn::Set(d16, 255);
-    for (int i = 0; i < lanes8; i += lanes16)
-      min16 = hn::Min(min16, hn::PromoteTo(d16, hn::Load(d8_16, lanes_min + i)));
-    *paths.out_min[r] = static_cast<std::uint8_t>(hn::GetLane(hn::MinOfLanes(d16, min16)));
+  V8 m[4], jump[4], minimum[4];
+  for (int r = 0; r < count; ++r) {
+    m[r] = hn::Set(d8, paths.previous_min[r]);
+    jump[r] = hn::SaturatedAdd(m[r], hn::Set(d8, paths.p2[r]));
+    minimum[r] = hn::Set(d8, 255);
   }
-  // The 16-bit sum of the paths just written (read back from L1).
-  for (int j = 0; j < padded_d; j += lanes16) {
-    auto sum = sum_in != nullptr ? hn::LoadU(d16, sum_in + j) : hn::Zero(d16);
-    for (int r = 0; r < paths.count; ++r) sum = hn::Add(sum, hn::PromoteTo(d16, hn::LoadU(d8_16, paths.out[r] + j)));
-    hn::StoreU(sum, d16, sum_out + j);
+  // One pass over the lanes: every path's new costs, their minima, and the 16-bit sum.
+  HWY_ALIGN std::uint8_t values[4][HWY_MAX_BYTES];
+  for (int j = 0; j < padded_d; j += lanes8) {
+    const V8 c = hn::LoadU(d8, cost + j);
+    for (int r = 0; r < count; ++r) {
+      const std::uint8_t* lp = paths.previous[r];
+      V8 value = c;
+      if (lp != nullptr) {
+        const V8 same = hn::LoadU(d8, lp + j);
+        const V8 below = hn::SaturatedAdd(hn::LoadU(d8, lp + j - 1), vp1);
+        const V8 above = hn::SaturatedAdd(hn::LoadU(d8, lp + j + 1), vp1);
+        const V8 best = hn::Min(hn::Min(same, jump[r]), hn::Min(below, above));
+        value = hn::SaturatedAdd(c, hn::Sub(best, m[r]));
+      }
+      hn::StoreU(value, d8, paths.out[r] + j);
+      hn::Store(value, d8, values[r]);
+      minimum[r] = hn::Min(minimum[r], value);
+    }
+    for (int i = 0; i < lanes8; i += lanes16) {
+      auto sum = sum_in != nullptr ? hn::LoadU(d16, sum_in + j + i) : hn::Zero(d16);
+      for (int r = 0; r < count; ++r) sum = hn::Add(sum, hn::PromoteTo(d16, hn::Load(d8_16, values[r] + i)));
+      hn::StoreU(sum, d16, sum_out + j + i);
+    }
+  }
+  // Horizontal minima: through u16 lanes (x86 has no 8-bit MinOfLanes).
+  for (int r = 0; r < count; ++r) {
+    HWY_ALIGN std::uint8_t lanes_min[HWY_MAX_BYTES];
+    hn::Store(minimum[r], d8, lanes_min);
+    auto min16 = hn::Set(d16, 255);
+    for (int i = 0; i < lanes8; i += lanes16) {
+      min16 = hn::Min(min16, hn::PromoteTo(d16, hn::Load(d8_16, lanes_min + i)));
+    }
+    *paths.out_min[r] = static_cast<std::uint8_t>(hn::GetLane(hn::MinOfLanes(d16, min16)));
   }
 }
 

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "satstereo/core/image.h"
@@ -73,6 +74,10 @@ struct MatchSummary {
   std::int64_t filled_pixels = 0;        // given a disparity by hole filling
   std::int64_t refined_pixels = 0;       // moved by the intensity refinement
   double seconds = 0.0;                  // wall time of the whole match
+  // Time per stage summed over the strips (thread-seconds): census and costs, forward sweep, backward
+  // sweep with the winners; then the wall time after the strips (refinement, speckles, filling).
+  double thread_seconds_costs = 0.0, thread_seconds_forward = 0.0, thread_seconds_backward = 0.0;
+  double seconds_post = 0.0;
   std::string simd_target;               // Highway target used ("AVX3", ...; "reference")
   std::string BriefReport() const;
 };
@@ -86,16 +91,35 @@ struct DisparityMaps {
   MatchSummary summary;
 };
 
+// Scratch memory of the matcher (the cost and path-sum volumes of a strip, per thread: about
+// 3 * padded disparities bytes per pixel of a strip with its overlap). Keeping one across calls saves
+// the allocation and the kernel's zeroing of fresh pages, a large share of a match otherwise.
+// Not thread-safe: one workspace per concurrent MatchStereo call.
+class MatchWorkspace {
+ public:
+  MatchWorkspace();
+  ~MatchWorkspace();
+  MatchWorkspace(const MatchWorkspace&) = delete;
+  MatchWorkspace& operator=(const MatchWorkspace&) = delete;
+  struct Impl;
+  Impl& impl() { return *impl_; }
+
+ private:
+  std::unique_ptr<Impl> impl_;
+};
+
 // Census + SGM + winner-take-all, subpixel, left-right check, uniqueness and speckle removal.
 // `left_valid` / `right_valid` (optional, non-zero = valid) mark pixels without data: masked left
 // pixels get NaN, masked right pixels are never matched. Images of 8 or 16 bits, compared at their
 // native depth. The two images must have the same size.
 DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const std::uint16_t> right,
                           const SgmOptions& options, ImageView<const std::uint8_t> left_valid = {},
-                          ImageView<const std::uint8_t> right_valid = {}, const Progress& progress = {});
+                          ImageView<const std::uint8_t> right_valid = {}, const Progress& progress = {},
+                          MatchWorkspace* workspace = nullptr);
 DisparityMaps MatchStereo(ImageView<const std::uint8_t> left, ImageView<const std::uint8_t> right,
                           const SgmOptions& options, ImageView<const std::uint8_t> left_valid = {},
-                          ImageView<const std::uint8_t> right_valid = {}, const Progress& progress = {});
+                          ImageView<const std::uint8_t> right_valid = {}, const Progress& progress = {},
+                          MatchWorkspace* workspace = nullptr);
 
 // The maximum matching cost of a census window (its number of bits).
 int MaxMatchingCost(MatchingCost cost);

@@ -1,0 +1,161 @@
+// Matching speed: census, one SGM sweep's worth of path aggregation, the complete 8-path SGM (census,
+// 8 paths, winner-take-all, subpixel, right disparity, LR check) at 1024 x 1024 with D = 64, 128, 256
+// on 1 and 2 threads, and OpenCV's StereoSGBM (MODE_HH, MODE_SGBM_3WAY) on the same images in the same
+// binary. MDE/s = W * H * D / time (million disparity evaluations per second).
+//
+//   build/benchmarks/sgm_bench --benchmark_filter=Sgm8/128
+
+#include <benchmark/benchmark.h>
+#include <omp.h>
+
+#include <opencv2/core.hpp>
+
+#include <cstdio>
+#include <random>
+#include <vector>
+
+#include "satstereo/sgm/opencv_sgbm.h"
+#include "satstereo/sgm/sgm.h"
+#include "satstereo/sgm/sgm_kernels.h"
+
+namespace satstereo {
+namespace {
+
+constexpr int kSize = 1024;
+
+// A textured pair: smoothed noise on the left, the right shifted by a disparity that varies by
+// region, so the matcher does real work (not a constant field).
+struct Pair {
+  Image<std::uint8_t> left8, right8;
+  Image<std::uint16_t> left, right;
+};
+
+const Pair& GetPair() {
+  static const Pair pair = [] {
+    Pair p;
+    std::mt19937 rng(11);
+    std::uniform_int_distribution<int> u(0, 255);
+    const int margin = 300;
+    std::vector<int> texture(static_cast<std::size_t>(kSize) * (kSize + margin));
+    for (auto& v : texture) v = u(rng);
+    p.left8.Reset(kSize, kSize);
+    p.right8.Reset(kSize, kSize);
+    p.left.Reset(kSize, kSize);
+    p.right.Reset(kSize, kSize);
+    for (int y = 0; y < kSize; ++y) {
+      for (int x = 0; x < kSize; ++x) {
+        auto at = [&](int xx) { return texture[static_cast<std::size_t>(y) * (kSize + margin) + xx]; };
+        const int d = 10 + ((x / 128 + y / 128) % 4) * 12;  // 10 .. 46
+        p.left8.view()(x, y) = static_cast<std::uint8_t>((at(x + margin) + at(x + margin - 1)) / 2);
+        p.right8.view()(x, y) = static_cast<std::uint8_t>((at(x + margin + d) + at(x + margin + d - 1)) / 2);
+        p.left.view()(x, y) = p.left8.view()(x, y);
+        p.right.view()(x, y) = p.right8.view()(x, y);
+      }
+    }
+    return p;
+  }();
+  return pair;
+}
+
+void SetMde(benchmark::State& state, int disparities) {
+  state.counters["MDE/s"] = benchmark::Counter(static_cast<double>(kSize) * kSize * disparities,
+                                               benchmark::Counter::kIsIterationInvariantRate);
+}
+
+void BM_Census9x7(benchmark::State& state) {
+  const Pair& p = GetPair();
+  const sgm_kernels::CensusShape shape{9, 7};
+  std::vector<std::uint16_t> padded(static_cast<std::size_t>(kSize + 8) * (kSize + 80));
+  std::vector<const std::uint16_t*> rows(7);
+  std::vector<std::uint64_t> out(kSize);
+  for (auto _ : state) {
+    for (int y = 3; y < kSize - 3; ++y) {
+      for (int r = 0; r < 7; ++r) rows[r] = p.left.view().row(y - 3 + r) + 4;
+      sgm_kernels::CensusRow(rows.data(), kSize - 80, shape, out.data());
+      benchmark::DoNotOptimize(out.data());
+    }
+  }
+  state.counters["Mpx/s"] = benchmark::Counter(static_cast<double>(kSize) * kSize, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// One pixel-step of four paths over a row of 1024 pixels, D lanes: the aggregation's inner loop.
+void BM_AggregateRow4Paths(benchmark::State& state) {
+  const int D = static_cast<int>(state.range(0));
+  const int Dp = sgm_kernels::PaddedDisparities(D);
+  const int stride = sgm_kernels::PathStride(Dp);
+  std::vector<std::uint8_t> cost(static_cast<std::size_t>(kSize) * Dp, 20);
+  std::vector<std::uint8_t> previous(static_cast<std::size_t>(4) * stride, 30), out(static_cast<std::size_t>(4) * stride, 255);
+  std::vector<std::uint8_t> mins(4);
+  std::vector<std::uint16_t> sum(static_cast<std::size_t>(kSize) * Dp);
+  for (auto _ : state) {
+    for (int x = 0; x < kSize; ++x) {
+      sgm_kernels::PixelPaths paths;
+      paths.count = 4;
+      for (int r = 0; r < 4; ++r) {
+        paths.previous[r] = previous.data() + r * stride + sgm_kernels::kPathGuard;
+        paths.previous_min[r] = 30;
+        paths.p2[r] = 48;
+        paths.out[r] = out.data() + r * stride + sgm_kernels::kPathGuard;
+        paths.out_min[r] = &mins[r];
+      }
+      sgm_kernels::AggregatePixel(cost.data() + static_cast<std::size_t>(x) * Dp, paths, 8, Dp, nullptr,
+                                  sum.data() + static_cast<std::size_t>(x) * Dp);
+    }
+    benchmark::DoNotOptimize(sum.data());
+  }
+  state.counters["MDE/s"] = benchmark::Counter(static_cast<double>(kSize) * D * 4, benchmark::Counter::kIsIterationInvariantRate);
+}
+
+// The complete 8-path SGM as `satstereo match` runs it (no speckle filter, no refinement).
+void BM_Sgm8(benchmark::State& state) {
+  const Pair& p = GetPair();
+  const int D = static_cast<int>(state.range(0));
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  SgmOptions o;
+  o.min_disparity = 0;
+  o.max_disparity = D - 1;
+  o.speckle_max_size = 0;
+  o.tile_rows = 512;
+  for (auto _ : state) {
+    const DisparityMaps m = MatchStereo(p.left.view(), p.right.view(), o);
+    benchmark::DoNotOptimize(m.left.view().data);
+  }
+  SetMde(state, D);
+}
+
+void RunOpenCv(benchmark::State& state, OpenCvSgbmOptions::Mode mode) {
+  const Pair& p = GetPair();
+  const int D = static_cast<int>(state.range(0));
+  cv::setNumThreads(static_cast<int>(state.range(1)));
+  OpenCvSgbmOptions o;
+  o.max_disparity = D - 1;
+  o.block_size = 3;
+  o.p1 = 8 * 9;
+  o.p2 = 32 * 9;
+  o.speckle_window_size = 0;
+  o.mode = mode;
+  for (auto _ : state) {
+    const DisparityMaps m = MatchOpenCvSgbm(p.left8.view(), p.right8.view(), o);
+    benchmark::DoNotOptimize(m.left.view().data);
+  }
+  SetMde(state, D);
+}
+void BM_OpenCvHh(benchmark::State& state) { RunOpenCv(state, OpenCvSgbmOptions::Mode::kHh); }
+void BM_OpenCvSgbm3Way(benchmark::State& state) { RunOpenCv(state, OpenCvSgbmOptions::Mode::kSgbm3Way); }
+
+void DisparityAndThreads(benchmark::internal::Benchmark* b) {
+  for (int d : {64, 128, 256}) {
+    for (int t : {1, 2}) b->Args({d, t});
+  }
+}
+
+BENCHMARK(BM_Census9x7)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_AggregateRow4Paths)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Sgm8)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OpenCvSgbm3Way)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OpenCvHh)->Args({128, 2})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
+
+}  // namespace
+}  // namespace satstereo
+
+BENCHMARK_MAIN();
