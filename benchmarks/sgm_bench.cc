@@ -75,7 +75,8 @@ void BM_Census9x7(benchmark::State& state) {
       benchmark::DoNotOptimize(out.data());
     }
   }
-  state.counters["Mpx/s"] = benchmark::Counter(static_cast<double>(kSize) * kSize, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["Mpx/s"] =
+      benchmark::Counter(static_cast<double>(kSize) * kSize, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 // One pixel-step of four paths over a row of 1024 pixels, D lanes: the aggregation's inner loop.
@@ -84,7 +85,8 @@ void BM_AggregateRow4Paths(benchmark::State& state) {
   const int Dp = sgm_kernels::PaddedDisparities(D);
   const int stride = sgm_kernels::PathStride(Dp);
   std::vector<std::uint8_t> cost(static_cast<std::size_t>(kSize) * Dp, 20);
-  std::vector<std::uint8_t> previous(static_cast<std::size_t>(4) * stride, 30), out(static_cast<std::size_t>(4) * stride, 255);
+  std::vector<std::uint8_t> previous(static_cast<std::size_t>(4) * stride, 30),
+      out(static_cast<std::size_t>(4) * stride, 255);
   std::vector<std::uint8_t> mins(4);
   std::vector<std::uint16_t> sum(static_cast<std::size_t>(kSize) * Dp);
   for (auto _ : state) {
@@ -103,7 +105,8 @@ void BM_AggregateRow4Paths(benchmark::State& state) {
     }
     benchmark::DoNotOptimize(sum.data());
   }
-  state.counters["MDE/s"] = benchmark::Counter(static_cast<double>(kSize) * D * 4, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["MDE/s"] =
+      benchmark::Counter(static_cast<double>(kSize) * D * 4, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 // The complete 8-path SGM as `satstereo match` runs it (no speckle filter, no refinement).
@@ -116,8 +119,9 @@ void BM_Sgm8(benchmark::State& state) {
   o.max_disparity = D - 1;
   o.speckle_max_size = 0;
   o.tile_rows = 512;
+  MatchWorkspace workspace;  // kept across iterations, as a pipeline keeps it across tiles
   for (auto _ : state) {
-    const DisparityMaps m = MatchStereo(p.left.view(), p.right.view(), o);
+    const DisparityMaps m = MatchStereo(p.left.view(), p.right.view(), o, {}, {}, {}, &workspace);
     benchmark::DoNotOptimize(m.left.view().data);
   }
   SetMde(state, D);

@@ -47,6 +47,7 @@ satstereo_add_test(io rpc_io LIBS satstereo::io GDAL::GDAL)
 
 satstereo_add_test(apps info LIBS satstereo::io GDAL::GDAL nlohmann_json::nlohmann_json)
 satstereo_add_test(apps rpc_cli LIBS satstereo::rpc satstereo::io GDAL::GDAL nlohmann_json::nlohmann_json)
+satstereo_add_test(apps match_cli LIBS satstereo::io nlohmann_json::nlohmann_json)
 
 add_subdirectory(install)
 

@@ -2,10 +2,11 @@ add_executable(satstereo
   main.cc
   cli_support.cc
   info_command.cc
+  match_command.cc
   point_input.cc
   rpc_command.cc
   rpc_check_command.cc
   rpc_fit_command.cc
   rpc_points_command.cc)
-target_link_libraries(satstereo PRIVATE satstereo::core satstereo::rpc satstereo::io CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(satstereo PRIVATE satstereo::core satstereo::rpc satstereo::io satstereo::sgm OpenMP::OpenMP_CXX CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS satstereo EXPORT SatStereoTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

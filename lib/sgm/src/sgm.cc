@@ -16,9 +16,9 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "large_buffer.h"
 #include "satstereo/core/error.h"
 #include "satstereo/sgm/sgm_kernels.h"
-#include "large_buffer.h"
 
 namespace satstereo {
 
@@ -244,9 +244,10 @@ struct StripBuffers {
   SweepRows rows;
 };
 
-StripResult MatchStrip(StripBuffers& buffers, const PaddedImage& left, const PaddedImage& right, ImageView<const std::uint8_t> left_valid,
-                       ImageView<const std::uint8_t> right_valid, int width, int a, int b, int y0, int y1,
-                       const SgmOptions& o, const k::KernelSet& kernels, DisparityMaps* maps) {
+StripResult MatchStrip(StripBuffers& buffers, const PaddedImage& left, const PaddedImage& right,
+                       ImageView<const std::uint8_t> left_valid, ImageView<const std::uint8_t> right_valid, int width,
+                       int a, int b, int y0, int y1, const SgmOptions& o, const k::KernelSet& kernels,
+                       DisparityMaps* maps) {
   const k::CensusShape shape = ShapeOf(o.cost);
   const int D = o.disparities();
   const int Dp = k::PaddedDisparities(D);
@@ -316,8 +317,8 @@ StripResult MatchStrip(StripBuffers& buffers, const PaddedImage& left, const Pad
   internal::LargeBuffer<std::uint16_t>& sum = buffers.sum;
   sum.Reset(static_cast<std::size_t>(rows) * cells);
   Sweep(
-      sweep, buffers.rows, +1, nullptr, [&](int y, int x) { return sum.get() + static_cast<std::size_t>(y - a) * cells + x * Dp; },
-      [](int) {});
+      sweep, buffers.rows, +1, nullptr,
+      [&](int y, int x) { return sum.get() + static_cast<std::size_t>(y - a) * cells + x * Dp; }, [](int) {});
 
   // Backward sweep: paths from the right, bottom-right, bottom and bottom-left, added to the stored
   // sum into one row of totals, then winner-take-all of that row: the total volume is never stored.
@@ -496,8 +497,8 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
     try {
       const int y0 = s * options.tile_rows, y1 = std::min(height, y0 + options.tile_rows);
       const int a = std::max(0, y0 - options.tile_overlap_rows), b = std::min(height, y1 + options.tile_overlap_rows);
-      results[s] =
-          MatchStrip(*ws.threads[omp_get_thread_num()], left_padded, right_padded, left_valid, right_valid, width, a, b, y0, y1, options, kernels, &maps);
+      results[s] = MatchStrip(*ws.threads[omp_get_thread_num()], left_padded, right_padded, left_valid, right_valid,
+                              width, a, b, y0, y1, options, kernels, &maps);
       const int finished = ++done;
       if (omp_get_thread_num() == 0) progress.Report(static_cast<double>(finished) / strips, "matching");
     } catch (...) {

@@ -78,7 +78,7 @@ struct MatchSummary {
   // sweep with the winners; then the wall time after the strips (refinement, speckles, filling).
   double thread_seconds_costs = 0.0, thread_seconds_forward = 0.0, thread_seconds_backward = 0.0;
   double seconds_post = 0.0;
-  std::string simd_target;               // Highway target used ("AVX3", ...; "reference")
+  std::string simd_target;  // Highway target used ("AVX3", ...; "reference")
   std::string BriefReport() const;
 };
 

@@ -1,0 +1,192 @@
+// satstereo match LEFT RIGHT --out DISP.tif [--method sgm|opencv-sgbm] [--paths N]
+//                [--disparity-range DMIN DMAX] [--fill] ...
+// Writes the left disparity (Float32 GeoTIFF, NaN = invalid) and its confidence beside it.
+
+#include <omp.h>
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_support.h"
+#include "command.h"
+#include "satstereo/core/error.h"
+#include "satstereo/core/log.h"
+#include "satstereo/io/geotiff_writer.h"
+#include "satstereo/io/raster_dataset.h"
+#include "satstereo/sgm/opencv_sgbm.h"
+#include "satstereo/sgm/sgm.h"
+
+namespace satstereo::cli {
+
+namespace {
+
+// A rectified image at its native depth, widened to 16 bits (exact for 8- and 16-bit data), and the
+// validity mask from its nodata value when it has one.
+struct MatchImage {
+  Image<std::uint16_t> pixels;
+  Image<std::uint8_t> valid;  // empty when the image has no nodata value
+  std::optional<std::array<double, 6>> geotransform;
+  std::string crs;
+};
+
+MatchImage ReadMatchImage(const std::string& path) {
+  const RasterDataset raster(path);
+  MatchImage m;
+  const PixelType type = raster.pixel_type(1);
+  if (type == PixelType::kUInt8) {
+    const Image<std::uint8_t> narrow = raster.Read<std::uint8_t>(1);
+    m.pixels.Reset(narrow.width(), narrow.height());
+    for (int y = 0; y < narrow.height(); ++y) {
+      for (int x = 0; x < narrow.width(); ++x) m.pixels.view()(x, y) = narrow.view()(x, y);
+    }
+  } else if (type == PixelType::kUInt16) {
+    m.pixels = raster.Read<std::uint16_t>(1);
+  } else {
+    throw Error(ErrorCategory::kInvalidInput, path + ": " + PixelTypeName(type) +
+                                                  " pixels; matching takes 8- or 16-bit unsigned images (convert "
+                                                  "with gdal_translate -ot UInt16, choosing the scaling yourself)");
+  }
+  if (const auto nodata = raster.nodata(1)) {
+    m.valid = Image<std::uint8_t>(m.pixels.width(), m.pixels.height(), 1);
+    for (int y = 0; y < m.pixels.height(); ++y) {
+      for (int x = 0; x < m.pixels.width(); ++x) m.valid.view()(x, y) = m.pixels.view()(x, y) != *nodata;
+    }
+  }
+  m.geotransform = raster.geotransform();
+  m.crs = raster.crs_wkt();
+  return m;
+}
+
+std::string DefaultConfidencePath(const std::string& out) {
+  const std::string stem = out.size() > 4 && out.substr(out.size() - 4) == ".tif" ? out.substr(0, out.size() - 4) : out;
+  return stem + "_confidence.tif";
+}
+
+class MatchCommand : public Command {
+ public:
+  CLI::App* Register(CLI::App* app) override {
+    CLI::App* c = app->add_subcommand("match", "Dense disparity of a rectified pair (SGM on census costs)");
+    c->add_option("left", left_, "Rectified left image (8- or 16-bit)")->required()->check(CLI::ExistingFile);
+    c->add_option("right", right_, "Rectified right image, same size")->required()->check(CLI::ExistingFile);
+    c->add_option("--out", out_, "Left disparity, Float32 GeoTIFF (NaN = invalid); x_right = x_left - d")->required();
+    c->add_option("--confidence", confidence_, "Confidence GeoTIFF (default: OUT with _confidence.tif)");
+    c->add_option("--right-out", right_out_, "Also write the right disparity (integer, from the same costs)");
+    c->add_option("--method", method_, "sgm or opencv-sgbm (OpenCV StereoSGBM MODE_HH, the baseline)")
+        ->check(CLI::IsMember({"sgm", "opencv-sgbm"}));
+    c->add_option("--disparity-range", range_, "DMIN DMAX, inclusive, may be negative (default -64 63)")->expected(2);
+    c->add_option("--paths", sgm_.paths, "SGM paths: 4 or 8")->check(CLI::IsMember({4, 8}));
+    c->add_option("--cost", cost_, "census5x5 or census9x7")->check(CLI::IsMember({"census5x5", "census9x7"}));
+    c->add_option("--p1", sgm_.p1, "Penalty of a 1-pixel disparity change (cost units)");
+    c->add_option("--p2", sgm_.p2, "Penalty of a larger jump (max cost + P2 <= 255)");
+    c->add_option("--p2-gamma", sgm_.p2_gamma, "Intensity-adaptive P2: P2 / (1 + |dI| / gamma); 0 = constant");
+    c->add_option("--lr-threshold", sgm_.lr_max_difference_px, "Left-right check threshold in px (< 0: off)");
+    c->add_option("--uniqueness", sgm_.uniqueness_percent, "Uniqueness margin in percent (0: off)");
+    c->add_option("--speckle-size", sgm_.speckle_max_size, "Largest speckle removed, in pixels (0: off)");
+    c->add_option("--speckle-range", sgm_.speckle_max_difference_px, "Disparity step inside a speckle, px");
+    c->add_option("--subpixel", subpixel_, "none, parabola or equiangular")
+        ->check(CLI::IsMember({"none", "parabola", "equiangular"}));
+    c->add_option("--refine", sgm_.refine_radius, "Intensity subpixel refinement window radius (0: off)");
+    c->add_flag("--fill", sgm_.fill, "Fill holes with the background disparity (confidence -1 there)");
+    c->add_option("--threads", threads_, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
+    AddCommonOptions(c, &common_);
+    c->footer(
+        "Images with a nodata value get a validity mask: no-data pixels are never matched and come out NaN.\n"
+        "The output rasters keep the left image's georeferencing, if any.");
+    return c;
+  }
+
+  void Run() override {
+    InstallStderrLog(common_.quiet);
+    if (threads_ > 0) omp_set_num_threads(threads_);
+    if (range_.empty()) {
+      range_ = {-64, 63};
+      LogWarning("no --disparity-range given: searching [-64, 63]");
+    }
+    sgm_.min_disparity = range_[0];
+    sgm_.max_disparity = range_[1];
+    sgm_.cost = cost_ == "census5x5" ? MatchingCost::kCensus5x5 : MatchingCost::kCensus9x7;
+    sgm_.subpixel = subpixel_ == "none"       ? SubpixelMethod::kNone
+                    : subpixel_ == "parabola" ? SubpixelMethod::kParabola
+                                              : SubpixelMethod::kEquiangular;
+    std::string why;
+    if (!sgm_.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "match: " + why);
+    if (confidence_.empty()) confidence_ = DefaultConfidencePath(out_);
+
+    const MatchImage left = ReadMatchImage(left_);
+    const MatchImage right = ReadMatchImage(right_);
+    if (left.pixels.width() != right.pixels.width() || left.pixels.height() != right.pixels.height()) {
+      throw Error(ErrorCategory::kInvalidInput,
+                  left_ + " and " + right_ + " differ in size: match takes a rectified pair");
+    }
+    ProgressLine line;
+    line.quiet = common_.quiet;
+    DisparityMaps maps;
+    if (method_ == "opencv-sgbm") {
+      OpenCvSgbmOptions cv;
+      cv.min_disparity = sgm_.min_disparity;
+      cv.max_disparity = sgm_.max_disparity;
+      maps = MatchOpenCvSgbm(left.pixels.view(), right.pixels.view(), cv);
+    } else {
+      maps = MatchStereo(left.pixels.view(), right.pixels.view(), sgm_, left.valid.view(), right.valid.view(),
+                         Progress(&StderrProgress, &line));
+    }
+
+    GeoReference geo;
+    if (left.geotransform) geo.geotransform = *left.geotransform;
+    geo.crs = left.crs;
+    GeoTiffOptions options;
+    options.nodata = std::nan("");
+    options.metadata = {
+        {"SATSTEREO_DISPARITY_CONVENTION", "x_right = x_left - d"},
+        {"SATSTEREO_DISPARITY_RANGE", std::to_string(sgm_.min_disparity) + " " + std::to_string(sgm_.max_disparity)}};
+    WriteGeoTiff<float>(out_, ImageView<const float>(maps.left.view()), geo, options);
+    GeoTiffOptions confidence_options;
+    confidence_options.metadata = {{"SATSTEREO_CONFIDENCE",
+                                    "(second - best) / second of the aggregated costs; "
+                                    "0 invalid, -1 filled"}};
+    WriteGeoTiff<float>(confidence_, ImageView<const float>(maps.confidence.view()), geo, confidence_options);
+    if (!right_out_.empty()) WriteGeoTiff<float>(right_out_, ImageView<const float>(maps.right.view()), geo, options);
+
+    const MatchSummary& s = maps.summary;
+    if (common_.json) {
+      std::cout << nlohmann::json{{"disparity", out_},
+                                  {"confidence", confidence_},
+                                  {"method", method_},
+                                  {"width", s.width},
+                                  {"height", s.height},
+                                  {"disparity_range", {sgm_.min_disparity, sgm_.max_disparity}},
+                                  {"valid_pixels", s.valid_pixels},
+                                  {"lr_rejected", s.lr_rejected},
+                                  {"uniqueness_rejected", s.uniqueness_rejected},
+                                  {"speckle_rejected", s.speckle_rejected},
+                                  {"filled_pixels", s.filled_pixels},
+                                  {"masked_pixels", s.masked_pixels},
+                                  {"seconds", s.seconds},
+                                  {"simd_target", s.simd_target}}
+                       .dump(2)
+                << "\n";
+    } else if (!common_.quiet) {
+      std::fprintf(stderr, "satstereo: match: %s\n", s.BriefReport().c_str());
+    }
+  }
+
+ private:
+  std::string left_, right_, out_, confidence_, right_out_;
+  std::string method_ = "sgm";
+  std::string cost_ = "census9x7";
+  std::string subpixel_ = "equiangular";
+  std::vector<int> range_;
+  int threads_ = 0;
+  SgmOptions sgm_;
+  CommonOptions common_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakeMatchCommand() { return std::make_unique<MatchCommand>(); }
+
+}  // namespace satstereo::cli

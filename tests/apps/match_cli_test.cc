@@ -1,0 +1,96 @@
+// End-to-end tests of `satstereo match`: the written rasters against Middlebury's ground truth, the
+// JSON summary, and the exit codes of bad input.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <nlohmann/json.hpp>
+
+#include "satstereo/core/error.h"
+#include "satstereo/io/geotiff_writer.h"
+#include "satstereo/io/raster_dataset.h"
+#include "test_support.h"
+
+namespace satstereo {
+namespace {
+
+using test::RunCli;
+
+double BadPixelPercent(const std::string& disparity_path, const std::string& dir) {
+  const Image<float> d = RasterDataset(disparity_path).Read<float>(1);
+  const Image<float> truth = RasterDataset(dir + "/Cones_LEFT_GT.tif").Read<float>(1);
+  const Image<std::uint8_t> mask = RasterDataset(dir + "/Occlusion_LEFT.png").Read<std::uint8_t>(1);
+  std::int64_t n = 0, bad = 0;
+  for (int y = 0; y < d.height(); ++y) {
+    for (int x = 0; x < d.width(); ++x) {
+      if (mask.view()(x, y) != 1) continue;
+      ++n;
+      bad += !(std::abs(d.view()(x, y) - truth.view()(x, y)) <= 1.0f);
+    }
+  }
+  return 100.0 * bad / n;
+}
+
+TEST(MatchCli, ConesDisparityAndConfidence) {
+  SATSTEREO_DATA_OR_SKIP(dir, "middlebury_cones_pandora");
+  test::TempDir tmp;
+  const std::string out = tmp.File("disp.tif");
+  const auto r = RunCli({"match", dir + "/Cones_LEFT.tif", dir + "/Cones_RIGHT.tif", "--out", out, "--disparity-range",
+                         "0", "63", "--cost", "census5x5", "--p2", "32", "--p2-gamma", "16", "--speckle-size", "50",
+                         "--fill", "--json", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["width"], 450);
+  EXPECT_EQ(j["disparity_range"], nlohmann::json({0, 63}));
+  EXPECT_EQ(j["valid_pixels"], 450 * 375);    // --fill leaves no hole in an image without no-data
+  EXPECT_LT(BadPixelPercent(out, dir), 3.6);  // the library test measures 3.36 %
+  const RasterDataset confidence(tmp.File("disp_confidence.tif"));
+  EXPECT_EQ(confidence.width(), 450);
+  EXPECT_EQ(confidence.pixel_type(1), PixelType::kFloat32);
+}
+
+TEST(MatchCli, OpenCvBaselineWritesTheSameConventions) {
+  SATSTEREO_DATA_OR_SKIP(dir, "middlebury_cones_pandora");
+  test::TempDir tmp;
+  const std::string out = tmp.File("cv.tif");
+  const auto r = RunCli({"match", dir + "/Cones_LEFT.tif", dir + "/Cones_RIGHT.tif", "--out", out, "--method",
+                         "opencv-sgbm", "--disparity-range", "0", "63", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const double bad = BadPixelPercent(out, dir);
+  EXPECT_GT(bad, 5.0);  // a real, different matcher: positive disparities in the same convention
+  EXPECT_LT(bad, 30.0);
+}
+
+TEST(MatchCli, BadInputsHaveDistinctExitCodes) {
+  SATSTEREO_DATA_OR_SKIP(dir, "middlebury_cones_pandora");
+  test::TempDir tmp;
+  const std::string left = dir + "/Cones_LEFT.tif";
+  // A right image of another size.
+  Image<std::uint8_t> small(100, 80, 7);
+  const std::string other = tmp.File("small.tif");
+  WriteGeoTiff<std::uint8_t>(other, ImageView<const std::uint8_t>(small.view()), GeoReference{});
+  auto r = RunCli({"match", left, other, "--out", tmp.File("a.tif"), "--disparity-range", "0", "15", "-q"});
+  EXPECT_EQ(r.exit_code, ExitCodeFor(ErrorCategory::kInvalidInput)) << r.err;
+  EXPECT_NE(r.err.find("differ in size"), std::string::npos) << r.err;
+  // Floating-point pixels are refused with a way out.
+  Image<float> real(100, 80, 1.5f);
+  const std::string floats = tmp.File("float.tif");
+  WriteGeoTiff<float>(floats, ImageView<const float>(real.view()), GeoReference{});
+  r = RunCli({"match", floats, floats, "--out", tmp.File("b.tif"), "--disparity-range", "0", "15", "-q"});
+  EXPECT_EQ(r.exit_code, ExitCodeFor(ErrorCategory::kInvalidInput));
+  EXPECT_NE(r.err.find("gdal_translate"), std::string::npos) << r.err;
+  // An empty disparity range.
+  r = RunCli({"match", left, left, "--out", tmp.File("c.tif"), "--disparity-range", "5", "2", "-q"});
+  EXPECT_EQ(r.exit_code, ExitCodeFor(ErrorCategory::kInvalidInput));
+  EXPECT_NE(r.err.find("empty disparity range"), std::string::npos) << r.err;
+  // An unwritable output: nothing is left behind.
+  r = RunCli({"match", left, left, "--out", "/nonexistent/dir/d.tif", "--disparity-range", "0", "15", "-q"});
+  EXPECT_EQ(r.exit_code, ExitCodeFor(ErrorCategory::kIo)) << r.err;
+  // Usage errors.
+  EXPECT_EQ(RunCli({"match", left, left, "--out", tmp.File("e.tif"), "--paths", "5"}).exit_code, 2);
+  EXPECT_EQ(RunCli({"match", left, left}).exit_code, 2);
+  EXPECT_TRUE(tmp.List().size() == 2u) << "only the two inputs written by this test";
+}
+
+}  // namespace
+}  // namespace satstereo
