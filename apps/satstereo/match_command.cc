@@ -75,8 +75,9 @@ class MatchCommand : public Command {
     c->add_option("--out", out_, "Left disparity, Float32 GeoTIFF (NaN = invalid); x_right = x_left - d")->required();
     c->add_option("--confidence", confidence_, "Confidence GeoTIFF (default: OUT with _confidence.tif)");
     c->add_option("--right-out", right_out_, "Also write the right disparity (integer, from the same costs)");
-    c->add_option("--method", method_, "sgm or opencv-sgbm (OpenCV StereoSGBM MODE_HH, the baseline)")
-        ->check(CLI::IsMember({"sgm", "opencv-sgbm"}));
+    c->add_option("--method", method_,
+                  "sgm, mgm (4 directions, Facciolo 2015) or opencv-sgbm (OpenCV StereoSGBM MODE_HH, the baseline)")
+        ->check(CLI::IsMember({"sgm", "mgm", "opencv-sgbm"}));
     c->add_option("--disparity-range", range_, "DMIN DMAX, inclusive, may be negative (default -64 63)")->expected(2);
     c->add_option("--paths", sgm_.paths, "SGM paths: 4 or 8")->check(CLI::IsMember({4, 8}));
     c->add_option("--cost", cost_, "census5x5 or census9x7")->check(CLI::IsMember({"census5x5", "census9x7"}));
@@ -105,6 +106,10 @@ class MatchCommand : public Command {
     if (range_.empty()) {
       range_ = {-64, 63};
       LogWarning("no --disparity-range given: searching [-64, 63]");
+    }
+    if (method_ == "mgm") {
+      sgm_.aggregation = Aggregation::kMgm;
+      sgm_.paths = 4;
     }
     sgm_.min_disparity = range_[0];
     sgm_.max_disparity = range_[1];

@@ -49,8 +49,10 @@ BadPixels Evaluate(const Image<float>& d, const Cones& c) {
 }
 
 // The settings documented in the README for Cones-like close-range images.
-SgmOptions OurSgm(bool fill) {
+SgmOptions OurSgm(bool fill, Aggregation aggregation) {
   SgmOptions o;
+  o.aggregation = aggregation;
+  o.paths = aggregation == Aggregation::kMgm ? 4 : 8;
   o.min_disparity = 0;
   o.max_disparity = 63;
   o.cost = MatchingCost::kCensus5x5;
@@ -101,18 +103,22 @@ TEST(Middlebury, ConesSgmBeatsOpenCvSgbmHh) {
       best_options.block_size, best_options.p1, best_options.p2, best_options.disp12_max_diff,
       best_options.pre_filter_cap, best_cv.bad1, best_cv.bad2, best_cv.valid);
 
-  for (bool fill : {false, true}) {
-    const DisparityMaps m = MatchStereo(c.left.view(), c.right.view(), OurSgm(fill));
-    const BadPixels ours = Evaluate(m.left, c);
-    std::printf("[ figures  ] satstereo SGM 8 paths%s: bad1 %.2f%% bad2 %.2f%% (%.1f%% with an estimate)\n",
-                fill ? " --fill" : "", ours.bad1, ours.bad2, ours.valid);
-    EXPECT_LT(ours.bad1, best_cv.bad1);
-    EXPECT_LT(ours.bad2, best_cv.bad2);
-    if (fill) {
-      EXPECT_LT(ours.bad1, 3.6);  // measured 3.36 %; Middlebury v2 lists dense SGM near 3 % here
-      EXPECT_GT(ours.valid, 99.9);
-    } else {
-      EXPECT_LT(ours.bad1, 6.0);  // measured 5.5 %, of which 3.5 % are pixels left without an estimate
+  for (Aggregation aggregation : {Aggregation::kSgm, Aggregation::kMgm}) {
+    const bool mgm = aggregation == Aggregation::kMgm;
+    for (bool fill : {false, true}) {
+      const DisparityMaps m = MatchStereo(c.left.view(), c.right.view(), OurSgm(fill, aggregation));
+      const BadPixels ours = Evaluate(m.left, c);
+      std::printf("[ figures  ] satstereo %s%s: bad1 %.2f%% bad2 %.2f%% (%.1f%% with an estimate)\n",
+                  mgm ? "MGM 4 directions" : "SGM 8 paths", fill ? " --fill" : "", ours.bad1, ours.bad2, ours.valid);
+      EXPECT_LT(ours.bad1, best_cv.bad1);
+      EXPECT_LT(ours.bad2, best_cv.bad2);
+      if (fill) {
+        // Measured 3.36 % (SGM) and 3.06 % (MGM); Middlebury v2 lists dense SGM near 3 % here.
+        EXPECT_LT(ours.bad1, mgm ? 3.3 : 3.6);
+        EXPECT_GT(ours.valid, 99.9);
+      } else {
+        EXPECT_LT(ours.bad1, 6.0);  // measured 5.86 / 5.75 %, of which ~4 % are pixels without an estimate
+      }
     }
   }
 }

@@ -81,7 +81,7 @@ TEST(SgmKernels, AggregatePixelEqualsReference) {
       std::vector<std::uint8_t> cost(padded, 255);
       for (int j = 0; j < count; ++j) cost[j] = static_cast<std::uint8_t>(rng() % 63);
       // Four previous path rows with guards, one of them absent (a path start) in some trials.
-      std::vector<std::vector<std::uint8_t>> previous(4, std::vector<std::uint8_t>(stride, 255));
+      std::vector<std::vector<std::uint8_t>> previous(4, std::vector<std::uint8_t>(stride, 255)), second(4);
       k::PixelPaths paths;
       paths.count = 1 + trial % 4;
       for (int r = 0; r < paths.count; ++r) {
@@ -92,6 +92,17 @@ TEST(SgmKernels, AggregatePixelEqualsReference) {
         }
         paths.previous[r] = (trial + r) % 5 == 0 ? nullptr : previous[r].data() + k::kPathGuard;
         paths.previous_min[r] = static_cast<std::uint8_t>(minimum);
+        // MGM: a second previous pixel on some paths (the first row, shifted and perturbed).
+        if (paths.previous[r] != nullptr && (trial + r) % 3 == 0) {
+          second[r] = previous[r];
+          int minimum2 = 255;
+          for (int j = 0; j < count; ++j) {
+            second[r][k::kPathGuard + j] = static_cast<std::uint8_t>((second[r][k::kPathGuard + j] + 37 * j) % 180);
+            minimum2 = std::min<int>(minimum2, second[r][k::kPathGuard + j]);
+          }
+          paths.previous2[r] = second[r].data() + k::kPathGuard;
+          paths.previous2_min[r] = static_cast<std::uint8_t>(minimum2);
+        }
         paths.p2[r] = static_cast<std::uint8_t>(20 + rng() % 170);
       }
       std::vector<std::uint16_t> sum_in(padded);

@@ -105,6 +105,24 @@ TEST(Sgm, NegativeDisparities) {
   EXPECT_EQ(m.right.view()(60, 25), -23.0f);
 }
 
+TEST(Sgm, MgmRecoversPlanesAndSteps) {
+  SgmOptions o;
+  o.aggregation = Aggregation::kMgm;
+  o.paths = 4;
+  o.min_disparity = -40;
+  o.max_disparity = -5;
+  ExpectPlaneRecovered(MakeScene(
+                           120, 50, [](int, int) { return -23; }, 12),
+                       o);
+  const Scene s = MakeScene(
+      160, 90, [](int x, int y) { return (x > 60 && x < 120 && y > 20 && y < 70) ? 12 : 4; }, 3);
+  o.min_disparity = -8;
+  o.max_disparity = 24;
+  EXPECT_GT(FractionCorrect(MatchStereo(s.left.view(), s.right.view(), o).left, s.truth, 0.5, 10), 0.93);
+  o.paths = 8;
+  EXPECT_THROW(MatchStereo(s.left.view(), s.right.view(), o), Error);  // not implemented: says so
+}
+
 TEST(Sgm, StepBetweenTwoPlanes) {
   // A raised block (disparity 12) on a ground plane (disparity 4), range across zero.
   const Scene s = MakeScene(
@@ -130,12 +148,14 @@ TEST(Sgm, SlantedPlaneSubpixel) {
 TEST(Sgm, SimdEqualsReferenceAndThreadsDoNotChangeBits) {
   const Scene s = MakeScene(
       131, 83, [](int x, int y) { return (x + y) % 50 < 25 ? 5 : 9; }, 5);
-  for (int paths : {4, 8}) {
+  for (int paths : {4, 8, -4}) {  // -4: MGM, 4 directions
     for (MatchingCost cost : {MatchingCost::kCensus5x5, MatchingCost::kCensus9x7}) {
       SgmOptions o;
+      o.aggregation = paths < 0 ? Aggregation::kMgm : Aggregation::kSgm;
+      o.p2_gamma = cost == MatchingCost::kCensus5x5 ? 10.0 : 0.0;
       o.min_disparity = -3;
       o.max_disparity = 66;  // 70 disparities: padded to 128 lanes
-      o.paths = paths;
+      o.paths = std::abs(paths);
       o.cost = cost;
       o.p2 = cost == MatchingCost::kCensus5x5 ? 60 : 120;
       o.tile_rows = 32;  // several strips

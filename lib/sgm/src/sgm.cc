@@ -94,7 +94,6 @@ double SubpixelOffset(SubpixelMethod method, double before, double at, double af
 // What both sweeps share: the strip, the penalties, the cost volume and the kernels.
 struct SweepContext {
   int width = 0, a = 0, b = 0, padded_d = 0;
-  bool diagonals = true;
   std::uint8_t p1 = 0, p2 = 0;
   const std::uint8_t* adaptive_p2 = nullptr;  // P2 by |intensity step|, or null for a constant P2
   const PaddedImage* image = nullptr;         // the left image, for the adaptive P2
@@ -102,64 +101,121 @@ struct SweepContext {
   const k::KernelSet* kernels = nullptr;
 };
 
-// One sweep over the strip, direction +1 (rows down, x increasing: paths from the left, top-left, top
-// and top-right) or -1 (the opposite four). Each pixel's path sum (plus sum_in's cell when given)
-// goes to sum_out(y, x); row_done(y) runs after each row.
-// The seven path rows of a sweep: along the row, and previous / current of the three others.
-struct SweepRows {
-  PathRow along_row, previous[3], current[3];
+// A path of a sweep and where its previous values come from: kAlong is the pixel before in the
+// current row (x - x_direction), kRow(dx) the previous row at x + dx. An SGM path has one source; an
+// MGM direction (Facciolo et al. 2015) has two and averages their terms.
+struct PathSource {
+  enum Kind { kNone, kAlong, kRow } kind = kNone;
+  int dx = 0;
+};
+struct PathSpec {
+  PathSource first, second;
+};
+struct SweepPlan {
+  int y_direction = 1, x_direction = 1;
+  std::vector<PathSpec> paths;  // at most 4
 };
 
+// Up to four paths' previous and current rows.
+struct SweepRows {
+  PathRow previous[4], current[4];
+};
+
+// One sweep over the strip in the plan's directions. Each pixel's path sum (plus sum_in's cell when
+// given) goes to sum_out(y, x); row_done(y) runs after each row.
 template <class SumOut, class RowDone>
-void Sweep(const SweepContext& c, SweepRows& rows, int direction, const std::uint16_t* sum_in, SumOut sum_out,
+void Sweep(const SweepContext& c, SweepRows& rows, const SweepPlan& plan, const std::uint16_t* sum_in, SumOut sum_out,
            RowDone row_done) {
   const int Dp = c.padded_d;
   const std::size_t cells = static_cast<std::size_t>(c.width) * Dp;
-  PathRow& along_row = rows.along_row;
-  PathRow* previous = rows.previous;
-  PathRow* current = rows.current;
-  along_row.Reset(c.width, Dp);
-  for (int i = 0; i < 3; ++i) {
-    previous[i].Reset(c.width, Dp);
-    current[i].Reset(c.width, Dp);
+  const int count = static_cast<int>(plan.paths.size());
+  for (int i = 0; i < count; ++i) {
+    rows.previous[i].Reset(c.width, Dp);
+    rows.current[i].Reset(c.width, Dp);
   }
   auto penalty = [&](int x, int y, int px, int py) -> std::uint8_t {
     if (c.adaptive_p2 == nullptr) return c.p2;
     return c.adaptive_p2[std::abs(static_cast<int>(c.image->Row(y)[x]) - static_cast<int>(c.image->Row(py)[px]))];
   };
-  // Column offsets of the previous pixel of the three paths that come from the previous row.
-  const int row_path_dx[3] = {-direction, 0, direction};
-  const int y_first = direction > 0 ? c.a : c.b - 1, y_end = direction > 0 ? c.b : c.a - 1;
-  const int x_first = direction > 0 ? 0 : c.width - 1, x_end = direction > 0 ? c.width : -1;
-  for (int y = y_first; y != y_end; y += direction) {
+  const int yd = plan.y_direction, xd = plan.x_direction;
+  const int y_first = yd > 0 ? c.a : c.b - 1, y_end = yd > 0 ? c.b : c.a - 1;
+  const int x_first = xd > 0 ? 0 : c.width - 1, x_end = xd > 0 ? c.width : -1;
+  for (int y = y_first; y != y_end; y += yd) {
     const bool first_row = y == y_first;
-    const int py = y - direction;
-    for (int x = x_first; x != x_end; x += direction) {
+    const int py = y - yd;
+    for (int x = x_first; x != x_end; x += xd) {
       k::PixelPaths paths;
-      auto add = [&](PathRow& from, PathRow& to, int px, bool has, std::uint8_t p2) {
-        const int i = paths.count++;
-        paths.previous[i] = has ? from.Lanes(px) : nullptr;
-        paths.previous_min[i] = has ? from.minimum[px] : 0;
-        paths.p2[i] = has ? p2 : c.p2;
-        paths.out[i] = to.Lanes(x);
-        paths.out_min[i] = &to.minimum[x];
-      };
-      const int hx = x - direction;
-      const bool has_h = hx >= 0 && hx < c.width;
-      add(along_row, along_row, hx, has_h, has_h ? penalty(x, y, hx, y) : c.p2);
-      for (int i = 0; i < 3; ++i) {
-        if (!c.diagonals && i != 1) continue;
-        const int px = x + row_path_dx[i];
-        const bool has = !first_row && px >= 0 && px < c.width;
-        add(previous[i], current[i], px, has, has ? penalty(x, y, px, py) : c.p2);
+      paths.count = count;
+      for (int i = 0; i < count; ++i) {
+        // Resolves a source to (row of path values, column, its y), or nothing at the image border.
+        auto resolve = [&](const PathSource& s, const std::uint8_t** lanes, std::uint8_t* minimum, std::uint8_t* p2) {
+          int sx = x, sy = y;
+          PathRow* row = nullptr;
+          if (s.kind == PathSource::kAlong) {
+            sx = x - xd;
+            row = &rows.current[i];
+          } else if (s.kind == PathSource::kRow && !first_row) {
+            sx = x + s.dx;
+            sy = py;
+            row = &rows.previous[i];
+          }
+          if (row == nullptr || sx < 0 || sx >= c.width) {
+            *lanes = nullptr;
+            *minimum = 0;
+            return;
+          }
+          *lanes = row->Lanes(sx);
+          *minimum = row->minimum[sx];
+          *p2 = std::min(*p2, penalty(x, y, sx, sy));  // MGM: the smaller of its two steps' P2
+        };
+        std::uint8_t p2 = c.p2;
+        resolve(plan.paths[i].first, &paths.previous[i], &paths.previous_min[i], &p2);
+        resolve(plan.paths[i].second, &paths.previous2[i], &paths.previous2_min[i], &p2);
+        if (paths.previous[i] == nullptr && paths.previous2[i] != nullptr) {  // keep the present one first
+          std::swap(paths.previous[i], paths.previous2[i]);
+          std::swap(paths.previous_min[i], paths.previous2_min[i]);
+        }
+        paths.p2[i] = p2;
+        paths.out[i] = rows.current[i].Lanes(x);
+        paths.out_min[i] = &rows.current[i].minimum[x];
       }
       const std::size_t at = static_cast<std::size_t>(y - c.a) * cells + static_cast<std::size_t>(x) * Dp;
       c.kernels->aggregate_pixel(c.cost + at, paths, c.p1, Dp, sum_in != nullptr ? sum_in + at : nullptr,
                                  sum_out(y, x));
     }
-    for (int i = 0; i < 3; ++i) std::swap(previous[i], current[i]);
+    for (int i = 0; i < count; ++i) std::swap(rows.previous[i], rows.current[i]);
     row_done(y);
   }
+}
+
+// The sweeps of an aggregation: SGM's two fused sweeps of 4 (or 2) paths; MGM's four sweeps of one
+// direction each (its two sources must both be computed before the pixel).
+std::vector<SweepPlan> PlanSweeps(const SgmOptions& o) {
+  using S = PathSource;
+  std::vector<SweepPlan> plans;
+  if (o.aggregation == Aggregation::kSgm) {
+    for (int direction : {+1, -1}) {
+      SweepPlan plan{direction, direction, {}};
+      plan.paths.push_back({S{S::kAlong, 0}, S{}});
+      plan.paths.push_back({S{S::kRow, 0}, S{}});
+      if (o.paths == 8) {
+        plan.paths.push_back({S{S::kRow, -1}, S{}});
+        plan.paths.push_back({S{S::kRow, +1}, S{}});
+      }
+      plans.push_back(plan);
+    }
+  } else {
+    // Directions from the left (with the top), top (with the right), right (with the bottom) and
+    // bottom (with the left); with 8, each sweep also carries a diagonal whose two sources are the
+    // previous row's neighbours.
+    const int order[4][2] = {{+1, +1}, {+1, -1}, {-1, -1}, {-1, +1}};
+    for (const auto& [yd, xd] : order) {
+      SweepPlan plan{yd, xd, {}};
+      plan.paths.push_back({S{S::kAlong, 0}, S{S::kRow, 0}});
+      plans.push_back(plan);
+    }
+  }
+  return plans;
 }
 
 // Winner-take-all of one row of totals: left disparity with uniqueness, left-right check and
@@ -303,7 +359,6 @@ StripResult MatchStrip(StripBuffers& buffers, const PaddedImage& left, const Pad
   sweep.a = a;
   sweep.b = b;
   sweep.padded_d = Dp;
-  sweep.diagonals = o.paths == 8;
   sweep.p1 = static_cast<std::uint8_t>(o.p1);
   sweep.p2 = static_cast<std::uint8_t>(o.p2);
   sweep.adaptive_p2 = adaptive.empty() ? nullptr : adaptive.data();
@@ -313,15 +368,15 @@ StripResult MatchStrip(StripBuffers& buffers, const PaddedImage& left, const Pad
 
   const double seconds_costs = SecondsSince(start);
   const auto forward_start = std::chrono::steady_clock::now();
-  // Forward sweep: paths from the left, top-left, top and top-right; their sum is stored.
+  // Every sweep but the last adds its paths into the stored sum; the last adds the stored sum into
+  // one row of totals and decides that row: the total volume is never stored.
+  const std::vector<SweepPlan> plans = PlanSweeps(o);
   internal::LargeBuffer<std::uint16_t>& sum = buffers.sum;
   sum.Reset(static_cast<std::size_t>(rows) * cells);
-  Sweep(
-      sweep, buffers.rows, +1, nullptr,
-      [&](int y, int x) { return sum.get() + static_cast<std::size_t>(y - a) * cells + x * Dp; }, [](int) {});
-
-  // Backward sweep: paths from the right, bottom-right, bottom and bottom-left, added to the stored
-  // sum into one row of totals, then winner-take-all of that row: the total volume is never stored.
+  auto cell = [&](int y, int x) { return sum.get() + static_cast<std::size_t>(y - a) * cells + x * Dp; };
+  for (std::size_t i = 0; i + 1 < plans.size(); ++i) {
+    Sweep(sweep, buffers.rows, plans[i], i == 0 ? nullptr : sum.get(), cell, [](int) {});
+  }
   const double seconds_forward = SecondsSince(forward_start);
   const auto backward_start = std::chrono::steady_clock::now();
   internal::LargeBuffer<std::uint16_t>& total = buffers.total;
@@ -331,7 +386,8 @@ StripResult MatchStrip(StripBuffers& buffers, const PaddedImage& left, const Pad
   result.seconds_costs = seconds_costs;
   result.seconds_forward = seconds_forward;
   Sweep(
-      sweep, buffers.rows, -1, sum.get(), [&](int, int x) { return total.get() + static_cast<std::size_t>(x) * Dp; },
+      sweep, buffers.rows, plans.back(), sum.get(),
+      [&](int, int x) { return total.get() + static_cast<std::size_t>(x) * Dp; },
       [&](int y) {
         if (y >= y0 && y < y1) winners.Decide(total.get(), y, o, kernels, left_valid, maps, &result);
       });
@@ -422,6 +478,9 @@ bool SgmOptions::Check(std::string* why) const {
   if (disparities() > 1024) return fail("more than 1024 disparities (" + std::to_string(disparities()) + ")");
   if (std::abs(min_disparity) > 100000 || std::abs(max_disparity) > 100000) return fail("absurd disparity bound");
   if (paths != 4 && paths != 8) return fail("paths must be 4 or 8, not " + std::to_string(paths));
+  if (aggregation == Aggregation::kMgm && paths != 4) {
+    return fail("MGM runs 4 directions here (8-direction MGM needs column-order sweeps, not implemented)");
+  }
   if (p1 < 0 || p2 < p1) return fail("penalties must satisfy 0 <= P1 <= P2");
   if (MaxMatchingCost(cost) + p2 > 255) {
     return fail("P2 = " + std::to_string(p2) + " too large for 8-bit path costs (max cost " +

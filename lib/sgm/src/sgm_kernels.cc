@@ -98,12 +98,21 @@ void AggregatePixelKernel(const std::uint8_t* cost, const PixelPaths& paths, std
   const int lanes16 = static_cast<int>(hn::Lanes(d16));
   const int count = paths.count;
   const auto vp1 = hn::Set(d8, p1);
-  V8 m[4], jump[4], minimum[4];
+  V8 m[4], jump[4], m2[4], jump2[4], minimum[4];
   for (int r = 0; r < count; ++r) {
     m[r] = hn::Set(d8, paths.previous_min[r]);
     jump[r] = hn::SaturatedAdd(m[r], hn::Set(d8, paths.p2[r]));
+    m2[r] = hn::Set(d8, paths.previous2_min[r]);
+    jump2[r] = hn::SaturatedAdd(m2[r], hn::Set(d8, paths.p2[r]));
     minimum[r] = hn::Set(d8, 255);
   }
+  // min(L(d), L(d-1) + P1, L(d+1) + P1, min L + P2) - min L for one previous pixel.
+  auto term = [&](const std::uint8_t* l, int j, V8 lmin, V8 ljump) {
+    const V8 same = hn::LoadU(d8, l + j);
+    const V8 below = hn::SaturatedAdd(hn::LoadU(d8, l + j - 1), vp1);
+    const V8 above = hn::SaturatedAdd(hn::LoadU(d8, l + j + 1), vp1);
+    return hn::Sub(hn::Min(hn::Min(same, ljump), hn::Min(below, above)), lmin);
+  };
   // One pass over the lanes: every path's new costs, their minima, and the 16-bit sum.
   HWY_ALIGN std::uint8_t values[4][HWY_MAX_BYTES];
   for (int j = 0; j < padded_d; j += lanes8) {
@@ -112,11 +121,9 @@ void AggregatePixelKernel(const std::uint8_t* cost, const PixelPaths& paths, std
       const std::uint8_t* lp = paths.previous[r];
       V8 value = c;
       if (lp != nullptr) {
-        const V8 same = hn::LoadU(d8, lp + j);
-        const V8 below = hn::SaturatedAdd(hn::LoadU(d8, lp + j - 1), vp1);
-        const V8 above = hn::SaturatedAdd(hn::LoadU(d8, lp + j + 1), vp1);
-        const V8 best = hn::Min(hn::Min(same, jump[r]), hn::Min(below, above));
-        value = hn::SaturatedAdd(c, hn::Sub(best, m[r]));
+        V8 t = term(lp, j, m[r], jump[r]);
+        if (paths.previous2[r] != nullptr) t = hn::AverageRound(t, term(paths.previous2[r], j, m2[r], jump2[r]));
+        value = hn::SaturatedAdd(c, t);
       }
       hn::StoreU(value, d8, paths.out[r] + j);
       hn::Store(value, d8, values[r]);

@@ -47,15 +47,20 @@ void AggregatePixelReference(const std::uint8_t* cost, const PixelPaths& paths, 
   for (int j = 0; j < padded_d; ++j) sum_out[j] = sum_in != nullptr ? sum_in[j] : 0;
   for (int r = 0; r < paths.count; ++r) {
     const std::uint8_t* lp = paths.previous[r];
+    const std::uint8_t* lq = paths.previous2[r];
     std::uint8_t* out = paths.out[r];
     int minimum = 255;
+    // Guards at l[-1] and l[padded_d] are 255: the end lanes have no outer neighbour.
+    auto term = [&](const std::uint8_t* l, int m, int j) {
+      const std::uint8_t best = std::min({l[j], sat(l[j - 1] + p1), sat(l[j + 1] + p1), sat(m + paths.p2[r])});
+      return best - m;
+    };
     for (int j = 0; j < padded_d; ++j) {
       std::uint8_t value = cost[j];
       if (lp != nullptr) {
-        const int m = paths.previous_min[r];
-        // Guards at lp[-1] and lp[padded_d] are 255: the end lanes have no outer neighbour.
-        const std::uint8_t best = std::min({lp[j], sat(lp[j - 1] + p1), sat(lp[j + 1] + p1), sat(m + paths.p2[r])});
-        value = sat(cost[j] + (best - m));
+        int t = term(lp, paths.previous_min[r], j);
+        if (lq != nullptr) t = (t + term(lq, paths.previous2_min[r], j) + 1) / 2;
+        value = sat(cost[j] + t);
       }
       out[j] = value;
       minimum = std::min<int>(minimum, value);

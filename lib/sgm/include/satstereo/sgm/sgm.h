@@ -15,6 +15,11 @@ enum class MatchingCost {
   kCensus9x7,  // 62-bit census, Hamming distance
 };
 
+enum class Aggregation {
+  kSgm,  // semi-global matching, Hirschmüller 2008: independent 1-D paths
+  kMgm,  // more global matching, Facciolo et al. 2015: each direction averages two neighbours
+};
+
 enum class SubpixelMethod {
   kNone,
   kParabola,     // fit of a parabola through the best cost and its two neighbours
@@ -28,7 +33,10 @@ struct SgmOptions {
   int min_disparity = 0;   // may be negative: satellite pairs are bidirectional
   int max_disparity = 63;  // inclusive
   MatchingCost cost = MatchingCost::kCensus9x7;
-  int paths = 8;  // 4 (horizontal and vertical) or 8 (and diagonals)
+  Aggregation aggregation = Aggregation::kSgm;
+  // SGM: 4 (horizontal and vertical) or 8 (and diagonals) paths. MGM: 4 directions (each from one
+  // side, averaging the neighbour on that side and the one a quarter-turn from it).
+  int paths = 8;
   // Smoothness penalties in cost units: P1 for a one-pixel disparity change, P2 for a larger jump.
   // Path costs are 8-bit and exact while max cost + P2 <= 255 (max cost 62 for 9x7, 24 for 5x5).
   int p1 = 8;

@@ -56,10 +56,14 @@ void CostRowReference(const CostRowArgs& args, std::uint8_t* cost);
 //   L(d) = C(d) + min(Lp(d), Lp(d-1) + P1, Lp(d+1) + P1, min Lp + P2) - min Lp
 // with Lp the path's previous pixel (a path row with guards, or null at the path's start: L = C).
 // Writes each path's row and its minimum, then the 16-bit sum of the paths, plus `sum_in` when given.
+// MGM (Facciolo et al. 2015): a path with a second previous pixel takes the rounded-up average of
+// the two min(...) - min Lp terms, (t1 + t2 + 1) / 2, which stays <= P2.
 struct PixelPaths {
   int count = 0;
   const std::uint8_t* previous[4] = {};  // padded_d lanes of the previous pixel, or null
   std::uint8_t previous_min[4] = {};
+  const std::uint8_t* previous2[4] = {};  // MGM's second previous pixel, or null (only with previous)
+  std::uint8_t previous2_min[4] = {};
   std::uint8_t p2[4] = {};  // per path (intensity-adaptive P2), >= p1
   std::uint8_t* out[4] = {};
   std::uint8_t* out_min[4] = {};
