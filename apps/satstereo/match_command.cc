@@ -19,6 +19,7 @@
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/sgm/opencv_sgbm.h"
 #include "satstereo/sgm/sgm.h"
+#include "satstereo/sgm/wls_filter.h"
 
 namespace satstereo::cli {
 
@@ -92,6 +93,12 @@ class MatchCommand : public Command {
         ->check(CLI::IsMember({"none", "parabola", "equiangular"}));
     c->add_option("--refine", sgm_.refine_radius, "Intensity subpixel refinement window radius (0: off)");
     c->add_flag("--fill", sgm_.fill, "Fill holes with the background disparity (confidence -1 there)");
+    c->add_flag("--fill-larger", fill_larger_, "For --fill: the background is the larger disparity");
+    c->add_flag("--wls", wls_, "Edge-aware WLS filtering (OpenCV ximgproc) of the disparity");
+    c->add_flag("--wls-fill", wls_options_.fill, "Let WLS fill invalid pixels (never no-data ones)");
+    c->add_flag("--wls-keep", wls_options_.keep_input, "Keep the matched values; WLS only fills (with --wls-fill)");
+    c->add_option("--wls-lambda", wls_options_.lambda, "WLS regularization");
+    c->add_option("--wls-sigma", wls_options_.sigma_color, "WLS edge sensitivity (grey levels of the 8-bit guide)");
     c->add_option("--threads", threads_, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
     AddCommonOptions(c, &common_);
     c->footer(
@@ -117,8 +124,11 @@ class MatchCommand : public Command {
     sgm_.subpixel = subpixel_ == "none"       ? SubpixelMethod::kNone
                     : subpixel_ == "parabola" ? SubpixelMethod::kParabola
                                               : SubpixelMethod::kEquiangular;
+    sgm_.fill_background_is_smaller = !fill_larger_;
+    if (wls_options_.fill || wls_options_.keep_input) wls_ = true;
     std::string why;
     if (!sgm_.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "match: " + why);
+    if (wls_ && !wls_options_.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "match: " + why);
     if (confidence_.empty()) confidence_ = DefaultConfidencePath(out_);
 
     const MatchImage left = ReadMatchImage(left_);
@@ -138,6 +148,11 @@ class MatchCommand : public Command {
     } else {
       maps = MatchStereo(left.pixels.view(), right.pixels.view(), sgm_, left.valid.view(), right.valid.view(),
                          Progress(&StderrProgress, &line));
+    }
+    WlsSummary wls;
+    if (wls_) {
+      wls =
+          ApplyWls(left.pixels.view(), sgm_.min_disparity, sgm_.max_disparity, wls_options_, &maps, left.valid.view());
     }
 
     GeoReference geo;
@@ -169,6 +184,9 @@ class MatchCommand : public Command {
                                   {"uniqueness_rejected", s.uniqueness_rejected},
                                   {"speckle_rejected", s.speckle_rejected},
                                   {"filled_pixels", s.filled_pixels},
+                                  {"wls", wls_},
+                                  {"wls_filtered_pixels", wls.filtered_pixels},
+                                  {"wls_filled_pixels", wls.filled_pixels},
                                   {"masked_pixels", s.masked_pixels},
                                   {"seconds", s.seconds},
                                   {"simd_target", s.simd_target}}
@@ -186,6 +204,9 @@ class MatchCommand : public Command {
   std::string subpixel_ = "equiangular";
   std::vector<int> range_;
   int threads_ = 0;
+  bool fill_larger_ = false;
+  bool wls_ = false;
+  WlsOptions wls_options_;
   SgmOptions sgm_;
   CommonOptions common_;
 };

@@ -61,6 +61,39 @@ TEST(MatchCli, OpenCvBaselineWritesTheSameConventions) {
   EXPECT_LT(bad, 30.0);
 }
 
+TEST(MatchCli, MgmWithWlsFillingTheHoles) {
+  SATSTEREO_DATA_OR_SKIP(dir, "middlebury_cones_pandora");
+  test::TempDir tmp;
+  const std::string out = tmp.File("mgm.tif");
+  const auto r = RunCli({"match",
+                         dir + "/Cones_LEFT.tif",
+                         dir + "/Cones_RIGHT.tif",
+                         "--out",
+                         out,
+                         "--method",
+                         "mgm",
+                         "--disparity-range",
+                         "0",
+                         "63",
+                         "--cost",
+                         "census5x5",
+                         "--p2",
+                         "32",
+                         "--p2-gamma",
+                         "16",
+                         "--speckle-size",
+                         "50",
+                         "--wls-fill",
+                         "--wls-keep",
+                         "--json",
+                         "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["wls"], true);
+  EXPECT_GT(j["wls_filled_pixels"].get<int>(), 5000);
+  EXPECT_LT(BadPixelPercent(out, dir), 3.4);  // the library test measures 3.20 %
+}
+
 TEST(MatchCli, BadInputsHaveDistinctExitCodes) {
   SATSTEREO_DATA_OR_SKIP(dir, "middlebury_cones_pandora");
   test::TempDir tmp;

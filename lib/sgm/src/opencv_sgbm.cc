@@ -7,6 +7,7 @@
 #include <opencv2/calib3d.hpp>
 #include <vector>
 
+#include "eight_bit.h"
 #include "satstereo/core/error.h"
 
 namespace satstereo {
@@ -21,32 +22,6 @@ int CvMode(OpenCvSgbmOptions::Mode mode) {
     case OpenCvSgbmOptions::Mode::kHh4: return cv::StereoSGBM::MODE_HH4;
   }
   return cv::StereoSGBM::MODE_HH;
-}
-
-// Scales 16-bit pixels to 8 bits over the 0.5 % - 99.5 % range of the pair.
-void ScaleTo8Bits(ImageView<const std::uint16_t> a, ImageView<const std::uint16_t> b, Image<std::uint8_t>* a8,
-                  Image<std::uint8_t>* b8) {
-  std::vector<std::int64_t> histogram(65536, 0);
-  for (auto view : {a, b}) {
-    for (int y = 0; y < view.height; ++y) {
-      for (int x = 0; x < view.width; ++x) ++histogram[view(x, y)];
-    }
-  }
-  const std::int64_t count = 2 * static_cast<std::int64_t>(a.width) * a.height;
-  int low = 0, high = 65535;
-  for (std::int64_t seen = 0; low < 65535 && (seen += histogram[low]) < count / 200;) ++low;
-  for (std::int64_t seen = 0; high > 0 && (seen += histogram[high]) < count / 200;) --high;
-  const double scale = 255.0 / std::max(1, high - low);
-  auto convert = [&](ImageView<const std::uint16_t> in, Image<std::uint8_t>* out) {
-    out->Reset(in.width, in.height);
-    for (int y = 0; y < in.height; ++y) {
-      for (int x = 0; x < in.width; ++x) {
-        out->view()(x, y) = static_cast<std::uint8_t>(std::clamp(std::lround((in(x, y) - low) * scale), 0L, 255L));
-      }
-    }
-  };
-  convert(a, a8);
-  convert(b, b8);
 }
 
 }  // namespace
@@ -102,7 +77,7 @@ DisparityMaps MatchOpenCvSgbm(ImageView<const std::uint16_t> left, ImageView<con
     throw Error(ErrorCategory::kInvalidInput, "OpenCV SGBM: the images must be non-empty and of one size");
   }
   Image<std::uint8_t> l8, r8;
-  ScaleTo8Bits(left, right, &l8, &r8);
+  internal::ScaleTo8Bits(left, right, &l8, &r8);
   return MatchOpenCvSgbm(l8.view(), r8.view(), options);
 }
 

@@ -423,8 +423,9 @@ std::int64_t RemoveSpeckles(const SgmOptions& o, Image<float>* disparity, Image<
   return removed;
 }
 
-// Background filling along rows: an invalid run takes the lower disparity of its valid ends.
-std::int64_t FillHoles(ImageView<const std::uint8_t> left_valid, Image<float>* disparity, Image<float>* confidence) {
+// Background filling along rows: an invalid run takes the background disparity of its valid ends.
+std::int64_t FillHoles(ImageView<const std::uint8_t> left_valid, bool background_is_smaller, Image<float>* disparity,
+                       Image<float>* confidence) {
   std::int64_t filled = 0;
   const int w = disparity->width();
   for (int y = 0; y < disparity->height(); ++y) {
@@ -440,7 +441,8 @@ std::int64_t FillHoles(ImageView<const std::uint8_t> left_valid, Image<float>* d
       while (end < w && fillable(end)) ++end;
       const float before = x > 0 ? d[x - 1] : std::numeric_limits<float>::quiet_NaN();
       const float after = end < w ? d[end] : std::numeric_limits<float>::quiet_NaN();
-      float value = std::fmin(before, after);  // the finite one when only one is
+      // fmin / fmax return the finite one when only one is.
+      const float value = background_is_smaller ? std::fmin(before, after) : std::fmax(before, after);
       if (std::isfinite(value)) {
         for (int i = x; i < end; ++i) {
           d[i] = value;
@@ -586,7 +588,8 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
     summary.refined_pixels = RefineSubpixel(left, right, refine, maps.left.view());
   }
   if (options.speckle_max_size > 0) summary.speckle_rejected = RemoveSpeckles(options, &maps.left, &maps.confidence);
-  if (options.fill) summary.filled_pixels = FillHoles(left_valid, &maps.left, &maps.confidence);
+  if (options.fill)
+    summary.filled_pixels = FillHoles(left_valid, options.fill_background_is_smaller, &maps.left, &maps.confidence);
   for (int y = 0; y < height; ++y) {
     const float* d = maps.left.view().row(y);
     for (int x = 0; x < width; ++x) {

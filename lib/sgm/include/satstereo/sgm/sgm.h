@@ -61,6 +61,10 @@ struct SgmOptions {
   // Hole filling (Hirschmüller 2008): each invalid run of a row takes the lower (background) of the
   // valid disparities at its two ends; filled pixels get confidence -1. Masked pixels stay invalid.
   bool fill = false;
+  // Which end of a hole is the background: the smaller disparity (true: x_right = x_left - d with the
+  // right camera to the right, as in Middlebury) or the larger one (mirrored geometry; for satellite
+  // pairs, the sign of the height / disparity relation decides).
+  bool fill_background_is_smaller = true;
   // Work is split into strips of tile_rows output rows, each computed with tile_overlap_rows extra
   // rows above and below so that the vertical paths start away from the strip boundary. The strips do
   // not depend on the number of threads: results are identical for any thread count.

@@ -1,0 +1,45 @@
+#pragma once
+
+#include <cstdint>
+#include <string>
+
+#include "satstereo/core/image.h"
+#include "satstereo/sgm/sgm.h"
+
+namespace satstereo {
+
+// Edge-aware smoothing of a disparity map with OpenCV ximgproc's DisparityWLSFilter (fast global
+// smoother weighted by a left-right confidence), fed with our own left and right disparities.
+// - Negative disparities work: the range is offset internally so that OpenCV sees disparities >= 2
+//   (its confidence code assumes a non-negative range), and the right map is shifted to match.
+// - Pixels invalid on input take no part (their confidence is zero). By default the filtered value is
+//   kept only where the input disparity was valid: the filter never invents disparities over water,
+//   occlusions or no-data. With `fill`, every pixel with data gets the filtered value (confidence -1).
+// - OpenCV works in 1/16 px: the filtered disparity has that resolution.
+struct WlsOptions {
+  // Regularization and edge sensitivity to the guide's grey levels. OpenCV's defaults (8000, 1.5)
+  // smooth more: on Middlebury Cones after MGM, 1-px errors on valid pixels rose from 5.8 % to 8.6 %
+  // with them and to 7.3 % with these.
+  double lambda = 300.0;
+  double sigma_color = 1.5;
+  double lr_threshold_px = 1.5;  // OpenCV's LRC threshold, here in pixels
+  int discontinuity_radius = 3;  // window of OpenCV's depth-discontinuity confidence
+  bool fill = false;
+  // Keep the input disparity where it was valid and use the filter only to fill (with `fill`): the
+  // matcher's values are usually sharper at depth edges than the smoothed ones.
+  bool keep_input = false;
+  bool Check(std::string* why) const;
+};
+
+struct WlsSummary {
+  std::int64_t filtered_pixels = 0;  // valid on input, replaced by their filtered value
+  std::int64_t filled_pixels = 0;    // invalid on input, given a value (fill only)
+  double seconds = 0.0;
+};
+
+// Filters maps->left in place, guided by the left image (8 or 16 bits; 16-bit guides are scaled to
+// 8 bits over their 0.5-99.5 % range). `left_valid` (optional) marks no-data pixels, never filled.
+WlsSummary ApplyWls(ImageView<const std::uint16_t> left_image, int min_disparity, int max_disparity,
+                    const WlsOptions& options, DisparityMaps* maps, ImageView<const std::uint8_t> left_valid = {});
+
+}  // namespace satstereo
