@@ -99,6 +99,9 @@ class MatchCommand : public Command {
     c->add_flag("--wls-keep", wls_options_.keep_input, "Keep the matched values; WLS only fills (with --wls-fill)");
     c->add_option("--wls-lambda", wls_options_.lambda, "WLS regularization");
     c->add_option("--wls-sigma", wls_options_.sigma_color, "WLS edge sensitivity (grey levels of the 8-bit guide)");
+    c->add_option("--labels", labels_, "Left semantic labels (US3D codes, 8-bit): water invalid, label-aware costs")
+        ->check(CLI::ExistingFile);
+    c->add_flag("--match-water", match_water_, "With --labels: match water like any surface");
     c->add_option("--threads", threads_, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
     AddCommonOptions(c, &common_);
     c->footer(
@@ -137,6 +140,20 @@ class MatchCommand : public Command {
       throw Error(ErrorCategory::kInvalidInput,
                   left_ + " and " + right_ + " differ in size: match takes a rectified pair");
     }
+    Image<std::uint8_t> labels;
+    SemanticPrior prior;
+    if (!labels_.empty()) {
+      const RasterDataset raster(labels_);
+      if (raster.pixel_type(1) != PixelType::kUInt8) {
+        throw Error(ErrorCategory::kInvalidInput, labels_ + ": labels must be 8-bit (US3D class codes)");
+      }
+      labels = raster.Read<std::uint8_t>(1);
+      if (labels.width() != left.pixels.width() || labels.height() != left.pixels.height()) {
+        throw Error(ErrorCategory::kInvalidInput, labels_ + ": the label image is not the left image's size");
+      }
+      prior.labels = labels.view();
+      prior.water_invalid = !match_water_;
+    }
     ProgressLine line;
     line.quiet = common_.quiet;
     DisparityMaps maps;
@@ -147,7 +164,7 @@ class MatchCommand : public Command {
       maps = MatchOpenCvSgbm(left.pixels.view(), right.pixels.view(), cv);
     } else {
       maps = MatchStereo(left.pixels.view(), right.pixels.view(), sgm_, left.valid.view(), right.valid.view(),
-                         Progress(&StderrProgress, &line));
+                         Progress(&StderrProgress, &line), nullptr, labels_.empty() ? nullptr : &prior);
     }
     WlsSummary wls;
     if (wls_) {
@@ -188,6 +205,7 @@ class MatchCommand : public Command {
                                   {"wls_filtered_pixels", wls.filtered_pixels},
                                   {"wls_filled_pixels", wls.filled_pixels},
                                   {"masked_pixels", s.masked_pixels},
+                                  {"water_pixels", s.water_pixels},
                                   {"seconds", s.seconds},
                                   {"simd_target", s.simd_target}}
                        .dump(2)
@@ -205,6 +223,8 @@ class MatchCommand : public Command {
   std::vector<int> range_;
   int threads_ = 0;
   bool fill_larger_ = false;
+  std::string labels_;
+  bool match_water_ = false;
   bool wls_ = false;
   WlsOptions wls_options_;
   SgmOptions sgm_;

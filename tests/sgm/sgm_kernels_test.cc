@@ -50,11 +50,14 @@ TEST(SgmKernels, CostRowEqualsReference) {
         right[x] = rng() & 0x3FFFFFFFFFFFFFFFull;
         valid[x] = (rng() % 7) != 0;
       }
-      for (bool masked : {false, true}) {
+      std::vector<std::uint64_t> census_mask(width);
+      for (auto& m : census_mask) m = rng();
+      for (int masked = 0; masked < 3; ++masked) {  // no mask, right validity, plus a census mask
         k::CostRowArgs args;
+        args.left_mask = masked == 2 ? census_mask.data() : nullptr;
         args.left = left.data();
         args.right_reversed = right.data();
-        args.right_valid_reversed = masked ? valid.data() : nullptr;
+        args.right_valid_reversed = masked > 0 ? valid.data() : nullptr;
         args.width = width;
         args.min_disparity = dmin;
         args.disparities = count;

@@ -24,8 +24,10 @@ struct Scene {
   Image<float> truth;  // left disparity, NaN where occluded
 };
 
+// `tone` (optional) maps the texture value of left pixel (x, y) to its grey level, e.g. to make a
+// surface weakly textured.
 Scene MakeScene(int width, int height, const std::function<int(int, int)>& disparity, unsigned seed,
-                int max_value = 2047) {
+                int max_value = 2047, const std::function<int(int, int, int)>& tone = nullptr) {
   std::mt19937 rng(seed);
   std::uniform_int_distribution<int> u(0, max_value);
   // Texture on a wider canvas: the right image samples it at x - d.
@@ -45,7 +47,10 @@ Scene MakeScene(int width, int height, const std::function<int(int, int)>& dispa
   // Right image first from the background texture, then each left pixel paints its right position
   // (front-to-back by disparity is not needed for these monotone scenes).
   for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) s.left.view()(x, y) = static_cast<std::uint16_t>(texture[y][x + margin]);
+    for (int x = 0; x < width; ++x) {
+      const int v = texture[y][x + margin];
+      s.left.view()(x, y) = static_cast<std::uint16_t>(tone ? tone(x, y, v) : v);
+    }
     for (int xr = 0; xr < width; ++xr) s.right.view()(xr, y) = static_cast<std::uint16_t>(u(rng));
     for (int x = 0; x < width; ++x) {
       const int d = disparity(x, y);
@@ -178,6 +183,76 @@ TEST(Sgm, SimdEqualsReferenceAndThreadsDoNotChangeBits) {
     }
   }
   omp_set_num_threads(omp_get_num_procs());
+}
+
+// Edge fattening: near a depth edge the census window straddles both surfaces and SGM's P2 resists
+// the jump, so the foreground disparity spreads onto the background. Labels that follow the edge
+// (building vs ground) let the jump happen there.
+TEST(Sgm, SemanticPriorReducesEdgeFattening) {
+  auto building = [](int x, int y) { return x >= 70 && x < 150 && y >= 30 && y < 110; };
+  // A contrasted roof on weakly textured ground: the roof dominates the census windows at the edge.
+  const Scene s = MakeScene(
+      220, 140, [&](int x, int y) { return building(x, y) ? 16 : 4; }, 21, 2047,
+      [&](int x, int y, int v) { return building(x, y) ? v : 1000 + v / 128; });
+  Image<std::uint8_t> labels(220, 140);
+  for (int y = 0; y < 140; ++y) {
+    for (int x = 0; x < 220; ++x) labels.view()(x, y) = building(x, y) ? 6 : 2;
+  }
+  // Ground pixels within 8 px outside the building that took the building's disparity.
+  auto fattened = [&](const Image<float>& d) {
+    int count = 0;
+    for (int y = 22; y < 118; ++y) {
+      for (int x = 62; x < 158; ++x) {
+        if (building(x, y)) continue;
+        count += std::abs(d.view()(x, y) - 16.0f) <= 2.0f;
+      }
+    }
+    return count;
+  };
+  SgmOptions o;
+  o.max_disparity = 31;
+  o.speckle_max_size = 0;
+  const int without = fattened(MatchStereo(s.left.view(), s.right.view(), o).left);
+  SemanticPrior prior;
+  prior.labels = labels.view();
+  const DisparityMaps with_prior = MatchStereo(s.left.view(), s.right.view(), o, {}, {}, {}, nullptr, &prior);
+  const int with = fattened(with_prior.left);
+  SemanticPrior relax_only = prior;
+  relax_only.mask_census = false;
+  const int relaxed = fattened(MatchStereo(s.left.view(), s.right.view(), o, {}, {}, {}, nullptr, &relax_only).left);
+  std::printf(
+      "[ figures  ] fattened ground pixels next to the building: %d without labels, %d with the prior "
+      "(%d with the boundary P2 alone)\n",
+      without, with, relaxed);
+  EXPECT_GT(without, 50);  // the effect is there to remove
+  EXPECT_LT(with, without / 2);
+  EXPECT_EQ(with_prior.summary.water_pixels, 0);
+}
+
+TEST(Sgm, SemanticPriorMakesWaterInvalid) {
+  const Scene s = MakeScene(
+      100, 60, [](int, int) { return 5; }, 22);
+  Image<std::uint8_t> labels(100, 60, 2);
+  for (int y = 10; y < 30; ++y) {
+    for (int x = 20; x < 50; ++x) labels.view()(x, y) = 9;  // water
+  }
+  SgmOptions o;
+  o.max_disparity = 15;
+  o.fill = true;
+  SemanticPrior prior;
+  prior.labels = labels.view();
+  const DisparityMaps m = MatchStereo(s.left.view(), s.right.view(), o, {}, {}, {}, nullptr, &prior);
+  EXPECT_EQ(m.summary.water_pixels, 30 * 20);
+  for (int y = 10; y < 30; ++y) {
+    for (int x = 20; x < 50; ++x) ASSERT_TRUE(std::isnan(m.left.view()(x, y))) << "water filled at " << x << "," << y;
+  }
+  EXPECT_TRUE(std::isfinite(m.left.view()(70, 45)));
+  prior.water_invalid = false;
+  const DisparityMaps measured = MatchStereo(s.left.view(), s.right.view(), o, {}, {}, {}, nullptr, &prior);
+  EXPECT_TRUE(std::isfinite(measured.left.view()(30, 20)));  // switched off: matched like the rest
+  Image<std::uint8_t> small(10, 10, 2);
+  prior.labels = small.view();
+  EXPECT_THROW(MatchStereo(s.left.view(), s.right.view(), o, {}, {}, {}, nullptr, &prior), Error);
 }
 
 TEST(Sgm, MasksAndBadOptions) {

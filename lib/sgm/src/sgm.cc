@@ -97,6 +97,8 @@ struct SweepContext {
   std::uint8_t p1 = 0, p2 = 0;
   const std::uint8_t* adaptive_p2 = nullptr;  // P2 by |intensity step|, or null for a constant P2
   const PaddedImage* image = nullptr;         // the left image, for the adaptive P2
+  ImageView<const std::uint8_t> labels;       // the semantic prior's labels, or empty
+  std::uint8_t boundary_p2 = 0;               // P2 across a label boundary
   const std::uint8_t* cost = nullptr;         // [y - a][x][padded_d]
   const k::KernelSet* kernels = nullptr;
 };
@@ -134,8 +136,12 @@ void Sweep(const SweepContext& c, SweepRows& rows, const SweepPlan& plan, const 
     rows.current[i].Reset(c.width, Dp);
   }
   auto penalty = [&](int x, int y, int px, int py) -> std::uint8_t {
-    if (c.adaptive_p2 == nullptr) return c.p2;
-    return c.adaptive_p2[std::abs(static_cast<int>(c.image->Row(y)[x]) - static_cast<int>(c.image->Row(py)[px]))];
+    std::uint8_t p2 = c.p2;
+    if (c.adaptive_p2 != nullptr) {
+      p2 = c.adaptive_p2[std::abs(static_cast<int>(c.image->Row(y)[x]) - static_cast<int>(c.image->Row(py)[px]))];
+    }
+    if (!c.labels.empty() && c.labels(x, y) != c.labels(px, py)) p2 = std::min(p2, c.boundary_p2);
+    return p2;
   };
   const int yd = plan.y_direction, xd = plan.x_direction;
   const int y_first = yd > 0 ? c.a : c.b - 1, y_end = yd > 0 ? c.b : c.a - 1;
@@ -300,10 +306,10 @@ struct StripBuffers {
   SweepRows rows;
 };
 
-StripResult MatchStrip(StripBuffers& buffers, const PaddedImage& left, const PaddedImage& right,
-                       ImageView<const std::uint8_t> left_valid, ImageView<const std::uint8_t> right_valid, int width,
-                       int a, int b, int y0, int y1, const SgmOptions& o, const k::KernelSet& kernels,
-                       DisparityMaps* maps) {
+StripResult MatchStrip(StripBuffers& buffers, const SemanticPrior* prior, const PaddedImage& left,
+                       const PaddedImage& right, ImageView<const std::uint8_t> left_valid,
+                       ImageView<const std::uint8_t> right_valid, int width, int a, int b, int y0, int y1,
+                       const SgmOptions& o, const k::KernelSet& kernels, DisparityMaps* maps) {
   const k::CensusShape shape = ShapeOf(o.cost);
   const int D = o.disparities();
   const int Dp = k::PaddedDisparities(D);
@@ -327,6 +333,30 @@ StripResult MatchStrip(StripBuffers& buffers, const PaddedImage& left, const Pad
     std::reverse_copy(right_row.begin(), right_row.end(), right_reversed + static_cast<std::size_t>(y - a) * width);
   }
 
+  // The semantic prior's census masks: bit k where neighbour k has the centre's label.
+  std::vector<std::uint64_t> masks;
+  if (prior != nullptr && prior->mask_census) {
+    masks.resize(static_cast<std::size_t>(rows) * width);
+    const ImageView<const std::uint8_t> labels = prior->labels;
+    const int rx = shape.width / 2, ry = shape.height / 2, h = labels.height;
+    for (int y = a; y < b; ++y) {
+      for (int x = 0; x < width; ++x) {
+        const std::uint8_t centre = labels(x, y);
+        std::uint64_t bits = 0;
+        int bit = 0;
+        for (int dy = -ry; dy <= ry; ++dy) {
+          for (int dx = -rx; dx <= rx; ++dx) {
+            if (dy == 0 && dx == 0) continue;
+            const int nx = std::clamp(x + dx, 0, width - 1), ny = std::clamp(y + dy, 0, h - 1);
+            if (labels(nx, ny) == centre) bits |= std::uint64_t{1} << bit;
+            ++bit;
+          }
+        }
+        masks[static_cast<std::size_t>(y - a) * width + x] = bits;
+      }
+    }
+  }
+
   // Cost volume [y][x][d] of the strip, 8 bits.
   internal::LargeBuffer<std::uint8_t>& cost = buffers.cost;
   cost.Reset(static_cast<std::size_t>(rows) * cells);
@@ -335,6 +365,7 @@ StripResult MatchStrip(StripBuffers& buffers, const PaddedImage& left, const Pad
     k::CostRowArgs args;
     args.left = left_census + static_cast<std::size_t>(y - a) * width;
     args.right_reversed = right_reversed + static_cast<std::size_t>(y - a) * width;
+    if (!masks.empty()) args.left_mask = masks.data() + static_cast<std::size_t>(y - a) * width;
     if (!right_valid.empty()) {
       const std::uint8_t* v = right_valid.row(y);
       std::reverse_copy(v, v + width, valid_reversed.begin());
@@ -362,6 +393,11 @@ StripResult MatchStrip(StripBuffers& buffers, const PaddedImage& left, const Pad
   sweep.p1 = static_cast<std::uint8_t>(o.p1);
   sweep.p2 = static_cast<std::uint8_t>(o.p2);
   sweep.adaptive_p2 = adaptive.empty() ? nullptr : adaptive.data();
+  if (prior != nullptr && prior->relax_across_boundaries) {
+    sweep.labels = prior->labels;
+    sweep.boundary_p2 =
+        static_cast<std::uint8_t>(std::clamp(prior->boundary_p2 < 0 ? o.p1 + 1 : prior->boundary_p2, o.p1, o.p2));
+  }
   sweep.image = &left;
   sweep.cost = cost.get();
   sweep.kernels = &kernels;
@@ -513,7 +549,7 @@ std::string MatchSummary::BriefReport() const {
 DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const std::uint16_t> right,
                           const SgmOptions& options, ImageView<const std::uint8_t> left_valid,
                           ImageView<const std::uint8_t> right_valid, const Progress& progress,
-                          MatchWorkspace* workspace) {
+                          MatchWorkspace* workspace, const SemanticPrior* prior) {
   const auto start = std::chrono::steady_clock::now();
   MatchWorkspace local;
   MatchWorkspace::Impl& ws = (workspace != nullptr ? workspace : &local)->impl();
@@ -536,6 +572,30 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
   };
   check_mask(left_valid, "left");
   check_mask(right_valid, "right");
+  if (prior != nullptr) {
+    if (prior->labels.width != left.width || prior->labels.height != left.height) {
+      throw Error(ErrorCategory::kInvalidInput, "stereo matching: the label image is not the left image's size");
+    }
+    if (prior->boundary_p2 > options.p2) {
+      throw Error(ErrorCategory::kInvalidInput, "stereo matching: boundary_p2 above P2 would stiffen boundaries");
+    }
+  }
+  // Water is unmeasurable: it joins the left mask, so it is neither matched nor filled.
+  Image<std::uint8_t> valid_with_water;
+  std::int64_t water_pixels = 0;
+  if (prior != nullptr && prior->water_invalid && !prior->water_labels.empty()) {
+    valid_with_water = Image<std::uint8_t>(left.width, left.height, 1);
+    for (int y = 0; y < left.height; ++y) {
+      for (int x = 0; x < left.width; ++x) {
+        const std::uint8_t label = prior->labels(x, y);
+        const bool water =
+            std::find(prior->water_labels.begin(), prior->water_labels.end(), label) != prior->water_labels.end();
+        water_pixels += water;
+        valid_with_water.view()(x, y) = (left_valid.empty() || left_valid(x, y) != 0) && !water;
+      }
+    }
+    left_valid = valid_with_water.view();
+  }
 
   const int width = left.width, height = left.height;
   const k::CensusShape shape = ShapeOf(options.cost);
@@ -558,8 +618,8 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
     try {
       const int y0 = s * options.tile_rows, y1 = std::min(height, y0 + options.tile_rows);
       const int a = std::max(0, y0 - options.tile_overlap_rows), b = std::min(height, y1 + options.tile_overlap_rows);
-      results[s] = MatchStrip(*ws.threads[omp_get_thread_num()], left_padded, right_padded, left_valid, right_valid,
-                              width, a, b, y0, y1, options, kernels, &maps);
+      results[s] = MatchStrip(*ws.threads[omp_get_thread_num()], prior, left_padded, right_padded, left_valid,
+                              right_valid, width, a, b, y0, y1, options, kernels, &maps);
       const int finished = ++done;
       if (omp_get_thread_num() == 0) progress.Report(static_cast<double>(finished) / strips, "matching");
     } catch (...) {
@@ -574,6 +634,7 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
   summary.width = width;
   summary.height = height;
   summary.disparities = options.disparities();
+  summary.water_pixels = water_pixels;
   for (const StripResult& r : results) {
     summary.lr_rejected += r.lr_rejected;
     summary.uniqueness_rejected += r.uniqueness_rejected;
@@ -608,7 +669,7 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
 DisparityMaps MatchStereo(ImageView<const std::uint8_t> left, ImageView<const std::uint8_t> right,
                           const SgmOptions& options, ImageView<const std::uint8_t> left_valid,
                           ImageView<const std::uint8_t> right_valid, const Progress& progress,
-                          MatchWorkspace* workspace) {
+                          MatchWorkspace* workspace, const SemanticPrior* prior) {
   // Widening to 16 bits is exact: the census compares the same values.
   auto widen = [](ImageView<const std::uint8_t> image) {
     Image<std::uint16_t> wide(std::max(image.width, 0), std::max(image.height, 0));
@@ -619,7 +680,7 @@ DisparityMaps MatchStereo(ImageView<const std::uint8_t> left, ImageView<const st
   };
   if (left.empty() || right.empty()) throw Error(ErrorCategory::kInvalidInput, "stereo matching: empty image");
   const Image<std::uint16_t> l = widen(left), r = widen(right);
-  return MatchStereo(l.view(), r.view(), options, left_valid, right_valid, progress, workspace);
+  return MatchStereo(l.view(), r.view(), options, left_valid, right_valid, progress, workspace, prior);
 }
 
 }  // namespace satstereo

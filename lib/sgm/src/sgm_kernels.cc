@@ -57,6 +57,8 @@ void CostRowKernel(const CostRowArgs& a, std::uint8_t* cost) {
   for (int x = 0; x < a.width; ++x) {
     std::uint8_t* c = cost + static_cast<std::ptrdiff_t>(x) * a.padded_d;
     const auto left = hn::Set(d64, a.left[x]);
+    const std::uint64_t mask_bits = a.left_mask != nullptr ? a.left_mask[x] : ~std::uint64_t{0};
+    const auto mask = hn::Set(d64, mask_bits);
     // Lane j reads right pixel xr = x - dmin - j, stored reversed at k = width - 1 - xr = k0 + j.
     const int k0 = a.width - 1 - x + a.min_disparity;
     // Lanes in [j_first, j_end) have their right pixel inside the row.
@@ -70,7 +72,7 @@ void CostRowKernel(const CostRowArgs& a, std::uint8_t* cost) {
       if (whole) {
         const auto right = hn::LoadU(d64, a.right_reversed + k0 + j);
         // popcount <= 64 fits a byte: the truncation is exact.
-        hn::StoreU(hn::TruncateTo(d8, hn::PopulationCount(hn::Xor(left, right))), d8, c + j);
+        hn::StoreU(hn::TruncateTo(d8, hn::PopulationCount(hn::And(hn::Xor(left, right), mask))), d8, c + j);
         continue;
       }
       for (int i = j; i < j + lanes; ++i) {  // lanes at the row ends, masked or padding: as the reference
@@ -80,7 +82,7 @@ void CostRowKernel(const CostRowArgs& a, std::uint8_t* cost) {
         } else if (k < 0 || k >= a.width || (a.right_valid_reversed != nullptr && a.right_valid_reversed[k] == 0)) {
           c[i] = a.invalid_cost;
         } else {
-          c[i] = static_cast<std::uint8_t>(hwy::PopCount(a.left[x] ^ a.right_reversed[k]));
+          c[i] = static_cast<std::uint8_t>(hwy::PopCount((a.left[x] ^ a.right_reversed[k]) & mask_bits));
         }
       }
     }

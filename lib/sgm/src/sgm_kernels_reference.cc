@@ -35,7 +35,8 @@ void CostRowReference(const CostRowArgs& a, std::uint8_t* cost) {
                  (a.right_valid_reversed != nullptr && a.right_valid_reversed[a.width - 1 - xr] == 0)) {
         c[j] = a.invalid_cost;
       } else {
-        c[j] = static_cast<std::uint8_t>(std::popcount(a.left[x] ^ a.right_reversed[a.width - 1 - xr]));
+        const std::uint64_t mask = a.left_mask != nullptr ? a.left_mask[x] : ~std::uint64_t{0};
+        c[j] = static_cast<std::uint8_t>(std::popcount((a.left[x] ^ a.right_reversed[a.width - 1 - xr]) & mask));
       }
     }
   }

@@ -3,6 +3,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "satstereo/core/image.h"
 #include "satstereo/core/progress.h"
@@ -84,8 +85,9 @@ struct MatchSummary {
   std::int64_t uniqueness_rejected = 0;  // failed the uniqueness test
   std::int64_t speckle_rejected = 0;     // removed as speckles
   std::int64_t filled_pixels = 0;        // given a disparity by hole filling
-  std::int64_t refined_pixels = 0;       // moved by the intensity refinement
-  double seconds = 0.0;                  // wall time of the whole match
+  std::int64_t refined_pixels = 0;
+  std::int64_t water_pixels = 0;  // made invalid by the semantic prior       // moved by the intensity refinement
+  double seconds = 0.0;           // wall time of the whole match
   // Time per stage summed over the strips (thread-seconds): census and costs, forward sweep, backward
   // sweep with the winners; then the wall time after the strips (refinement, speckles, filling).
   double thread_seconds_costs = 0.0, thread_seconds_forward = 0.0, thread_seconds_backward = 0.0;
@@ -101,6 +103,23 @@ struct DisparityMaps {
   // the disparity was filled.
   Image<float> confidence;
   MatchSummary summary;
+};
+
+// Semantic labels of the left image as a matching prior (US3D / DFC2019 codes: 2 ground, 5 trees,
+// 6 building, 9 water, 17 elevated road or bridge, 65 unlabelled).
+// - Water is unmeasurable (specular, moving, textureless): its pixels come out invalid, are not
+//   filled, and are counted in MatchSummary::water_pixels.
+// - A pixel's census cost counts only the neighbours with its own label (mask_census): near a roof
+//   edge the ground pixels no longer see the roof's texture, the main cause of edge fattening.
+// - Disparity jumps are expected at label boundaries and not inside one object: a path step between
+//   two different labels uses boundary_p2 (default P1 + 1) instead of P2, inside one label P2 stays.
+struct SemanticPrior {
+  ImageView<const std::uint8_t> labels;  // same size as the left image
+  bool water_invalid = true;
+  std::vector<std::uint8_t> water_labels = {9};
+  bool mask_census = true;
+  bool relax_across_boundaries = true;
+  int boundary_p2 = -1;  // < 0: P1 + 1
 };
 
 // Scratch memory of the matcher (the cost and path-sum volumes of a strip, per thread: about
@@ -127,11 +146,11 @@ class MatchWorkspace {
 DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const std::uint16_t> right,
                           const SgmOptions& options, ImageView<const std::uint8_t> left_valid = {},
                           ImageView<const std::uint8_t> right_valid = {}, const Progress& progress = {},
-                          MatchWorkspace* workspace = nullptr);
+                          MatchWorkspace* workspace = nullptr, const SemanticPrior* prior = nullptr);
 DisparityMaps MatchStereo(ImageView<const std::uint8_t> left, ImageView<const std::uint8_t> right,
                           const SgmOptions& options, ImageView<const std::uint8_t> left_valid = {},
                           ImageView<const std::uint8_t> right_valid = {}, const Progress& progress = {},
-                          MatchWorkspace* workspace = nullptr);
+                          MatchWorkspace* workspace = nullptr, const SemanticPrior* prior = nullptr);
 
 // The maximum matching cost of a census window (its number of bits).
 int MaxMatchingCost(MatchingCost cost);

@@ -41,6 +41,9 @@ struct CostRowArgs {
   const std::uint64_t* left = nullptr;
   const std::uint64_t* right_reversed = nullptr;
   const std::uint8_t* right_valid_reversed = nullptr;  // may be null: every right pixel is valid
+  // Per left pixel, the census bits that count (null: all): the semantic prior keeps only the
+  // neighbours with the centre's label, cost = popcount((left ^ right) & mask).
+  const std::uint64_t* left_mask = nullptr;
   int width = 0;
   int min_disparity = 0;
   int disparities = 0;
