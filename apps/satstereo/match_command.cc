@@ -102,6 +102,8 @@ class MatchCommand : public Command {
     c->add_option("--labels", labels_, "Left semantic labels (US3D codes, 8-bit): water invalid, label-aware costs")
         ->check(CLI::ExistingFile);
     c->add_flag("--match-water", match_water_, "With --labels: match water like any surface");
+    c->add_option("--memory-budget", sgm_.memory_budget_mb,
+                  "Scratch memory limit in MiB (about 3 bytes per padded disparity per pixel of a strip)");
     c->add_option("--threads", threads_, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
     AddCommonOptions(c, &common_);
     c->footer(

@@ -94,6 +94,28 @@ TEST(MatchCli, MgmWithWlsFillingTheHoles) {
   EXPECT_LT(BadPixelPercent(out, dir), 3.4);  // the library test measures 3.20 %
 }
 
+TEST(MatchCli, LabelsMakeWaterInvalid) {
+  SATSTEREO_DATA_OR_SKIP(dir, "middlebury_cones_pandora");
+  test::TempDir tmp;
+  Image<std::uint8_t> labels(450, 375, 2);
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < 100; ++x) labels.view()(x, y) = 9;
+  }
+  const std::string label_path = tmp.File("labels.tif");
+  WriteGeoTiff<std::uint8_t>(label_path, ImageView<const std::uint8_t>(labels.view()), GeoReference{});
+  const std::string out = tmp.File("d.tif");
+  const auto r = RunCli({"match", dir + "/Cones_LEFT.tif", dir + "/Cones_RIGHT.tif", "--out", out, "--disparity-range",
+                         "0", "63", "--labels", label_path, "--fill", "--memory-budget", "64", "--json", "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(r.out)["water_pixels"], 4000);
+  const Image<float> d = RasterDataset(out).Read<float>(1);
+  EXPECT_TRUE(std::isnan(d.view()(50, 20)));
+  EXPECT_TRUE(std::isfinite(d.view()(300, 200)));
+  const auto small = RunCli({"match", dir + "/Cones_LEFT.tif", dir + "/Cones_RIGHT.tif", "--out", tmp.File("e.tif"),
+                             "--disparity-range", "0", "63", "--memory-budget", "1", "-q"});
+  EXPECT_EQ(small.exit_code, ExitCodeFor(ErrorCategory::kOutOfMemoryBudget)) << small.err;
+}
+
 TEST(MatchCli, BadInputsHaveDistinctExitCodes) {
   SATSTEREO_DATA_OR_SKIP(dir, "middlebury_cones_pandora");
   test::TempDir tmp;

@@ -255,6 +255,37 @@ TEST(Sgm, SemanticPriorMakesWaterInvalid) {
   EXPECT_THROW(MatchStereo(s.left.view(), s.right.view(), o, {}, {}, {}, nullptr, &prior), Error);
 }
 
+TEST(Sgm, MemoryBudgetShortensStripsAndNeverDependsOnThreads) {
+  const Scene s = MakeScene(
+      150, 120, [](int x, int) { return 3 + x / 40; }, 23);
+  SgmOptions o;
+  o.max_disparity = 63;  // 64 lanes: about 3 * 64 + 24 + 16 = 232 bytes per pixel of a strip
+  o.tile_overlap_rows = 8;
+  // 1 MiB holds 1048576 / (150 * 232) = 30 rows, minus the overlaps: strips of 14 rows.
+  o.memory_budget_mb = 1;
+  omp_set_num_threads(1);
+  const DisparityMaps one = MatchStereo(s.left.view(), s.right.view(), o);
+  omp_set_num_threads(2);
+  const DisparityMaps two = MatchStereo(s.left.view(), s.right.view(), o);
+  SgmOptions explicit_rows = o;
+  explicit_rows.memory_budget_mb = 0;
+  explicit_rows.tile_rows = 14;
+  const DisparityMaps reference = MatchStereo(s.left.view(), s.right.view(), explicit_rows);
+  omp_set_num_threads(omp_get_num_procs());
+  for (int y = 0; y < 120; ++y) {
+    ASSERT_EQ(std::memcmp(one.left.view().row(y), two.left.view().row(y), 4 * 150), 0) << y;
+    ASSERT_EQ(std::memcmp(one.left.view().row(y), reference.left.view().row(y), 4 * 150), 0) << y;
+  }
+  SgmOptions tiny = o;
+  tiny.max_disparity = 1023;
+  try {
+    MatchStereo(s.left.view(), s.right.view(), tiny);
+    FAIL() << "1 MiB cannot hold 8 rows of 1024 disparities";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.category(), ErrorCategory::kOutOfMemoryBudget);
+  }
+}
+
 TEST(Sgm, MasksAndBadOptions) {
   const Scene s = MakeScene(
       64, 40, [](int, int) { return 6; }, 6);

@@ -494,6 +494,16 @@ std::int64_t FillHoles(ImageView<const std::uint8_t> left_valid, bool background
 
 }  // namespace
 
+// Bytes of scratch per row of a strip: cost (1 per disparity lane) and path sum (2) volumes, census
+// rows and masks (24), and the path rows (8 x (lanes + 64) per pixel of a row, amortized over the
+// strip's rows, counted here for a 64-row strip).
+namespace {
+std::int64_t StripBytesPerRow(int width, const SgmOptions& o) {
+  const std::int64_t Dp = k::PaddedDisparities(o.disparities());
+  return static_cast<std::int64_t>(width) * (3 * Dp + 24 + (8 * (Dp + 64)) / 64);
+}
+}  // namespace
+
 struct MatchWorkspace::Impl {
   std::vector<std::unique_ptr<StripBuffers>> threads;
 };
@@ -530,6 +540,7 @@ bool SgmOptions::Check(std::string* why) const {
   if (!(p2_gamma >= 0.0) || !std::isfinite(p2_gamma)) return fail("p2_gamma must be finite and >= 0");
   if (uniqueness_percent < 0 || uniqueness_percent > 100) return fail("uniqueness_percent must be in [0, 100]");
   if (speckle_max_size < 0 || !(speckle_max_difference_px >= 0.0)) return fail("speckle parameters must be >= 0");
+  if (memory_budget_mb < 0) return fail("memory_budget_mb must be >= 0");
   if (tile_rows < 8 || tile_overlap_rows < 0) return fail("tile_rows must be >= 8 and tile_overlap_rows >= 0");
   return true;
 }
@@ -607,16 +618,35 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
   maps.left.Reset(width, height);
   maps.right.Reset(width, height);
   maps.confidence.Reset(width, height);
-  const int strips = (height + options.tile_rows - 1) / options.tile_rows;
+  // The memory budget first shortens the strips (which changes the result, as any tiling does), then
+  // limits how many run at once (which does not): results never depend on the thread count.
+  const std::int64_t row_bytes = StripBytesPerRow(width, options);
+  int tile_rows = options.tile_rows;
+  int concurrent = omp_get_max_threads();
+  if (options.memory_budget_mb > 0) {
+    const std::int64_t budget = static_cast<std::int64_t>(options.memory_budget_mb) << 20;
+    const std::int64_t fitting_rows = budget / row_bytes - 2 * options.tile_overlap_rows;
+    if (fitting_rows < 8) {
+      throw Error(ErrorCategory::kOutOfMemoryBudget,
+                  "stereo matching: " + std::to_string(options.memory_budget_mb) + " MiB cannot hold one strip of " +
+                      std::to_string(width) + " x " + std::to_string(8 + 2 * options.tile_overlap_rows) +
+                      " pixels at " + std::to_string(k::PaddedDisparities(options.disparities())) +
+                      " padded disparities; tile the image or raise the budget");
+    }
+    tile_rows = static_cast<int>(std::min<std::int64_t>(tile_rows, fitting_rows));
+    const std::int64_t strip_bytes = row_bytes * (tile_rows + 2 * options.tile_overlap_rows);
+    concurrent = static_cast<int>(std::clamp<std::int64_t>(budget / strip_bytes, 1, concurrent));
+  }
+  const int strips = (height + tile_rows - 1) / tile_rows;
   std::vector<StripResult> results(strips);
   std::atomic<bool> stop{false};
   std::exception_ptr failure;
   std::atomic<int> done{0};
-#pragma omp parallel for schedule(dynamic, 1)
+#pragma omp parallel for schedule(dynamic, 1) num_threads(concurrent)
   for (int s = 0; s < strips; ++s) {
     if (stop.load()) continue;
     try {
-      const int y0 = s * options.tile_rows, y1 = std::min(height, y0 + options.tile_rows);
+      const int y0 = s * tile_rows, y1 = std::min(height, y0 + tile_rows);
       const int a = std::max(0, y0 - options.tile_overlap_rows), b = std::min(height, y1 + options.tile_overlap_rows);
       results[s] = MatchStrip(*ws.threads[omp_get_thread_num()], prior, left_padded, right_padded, left_valid,
                               right_valid, width, a, b, y0, y1, options, kernels, &maps);

@@ -71,6 +71,11 @@ struct SgmOptions {
   // not depend on the number of threads: results are identical for any thread count.
   int tile_rows = 256;
   int tile_overlap_rows = 32;
+  // Scratch memory limit in MiB (0: none). Memory per pixel of a strip (with its overlap rows):
+  // about 3 bytes per padded disparity (cost 1, path sum 2; disparities padded to a multiple of 64)
+  // plus 24, per strip running at once. The budget shortens the strips if one does not fit, then
+  // runs fewer at once; Error(kOutOfMemoryBudget) when even 8 rows do not fit.
+  int memory_budget_mb = 0;
   // The scalar reference kernels instead of the SIMD ones (tests and benchmarks; same bits).
   bool use_reference_kernels = false;
   bool Check(std::string* why) const;
