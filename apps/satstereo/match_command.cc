@@ -81,7 +81,9 @@ class MatchCommand : public Command {
         ->check(CLI::IsMember({"sgm", "mgm", "opencv-sgbm"}));
     c->add_option("--disparity-range", range_, "DMIN DMAX, inclusive, may be negative (default -64 63)")->expected(2);
     c->add_option("--paths", sgm_.paths, "SGM paths: 4 or 8")->check(CLI::IsMember({4, 8}));
-    c->add_option("--cost", cost_, "census5x5 or census9x7")->check(CLI::IsMember({"census5x5", "census9x7"}));
+    c->add_option("--cost", cost_, "census5x5, census9x7, ad or census9x7+ad")
+        ->check(CLI::IsMember({"census5x5", "census9x7", "ad", "census9x7+ad"}));
+    c->add_option("--bit-depth", sgm_.bit_depth, "Significant bits for the AD scaling (0: from the data)");
     c->add_option("--p1", sgm_.p1, "Penalty of a 1-pixel disparity change (cost units)");
     c->add_option("--p2", sgm_.p2, "Penalty of a larger jump (max cost + P2 <= 255)");
     c->add_option("--p2-gamma", sgm_.p2_gamma, "Intensity-adaptive P2: P2 / (1 + |dI| / gamma); 0 = constant");
@@ -125,7 +127,10 @@ class MatchCommand : public Command {
     }
     sgm_.min_disparity = range_[0];
     sgm_.max_disparity = range_[1];
-    sgm_.cost = cost_ == "census5x5" ? MatchingCost::kCensus5x5 : MatchingCost::kCensus9x7;
+    sgm_.cost = cost_ == "census5x5"      ? MatchingCost::kCensus5x5
+                : cost_ == "ad"           ? MatchingCost::kAbsoluteDifference
+                : cost_ == "census9x7+ad" ? MatchingCost::kCensus9x7PlusAd
+                                          : MatchingCost::kCensus9x7;
     sgm_.subpixel = subpixel_ == "none"       ? SubpixelMethod::kNone
                     : subpixel_ == "parabola" ? SubpixelMethod::kParabola
                                               : SubpixelMethod::kEquiangular;

@@ -121,6 +121,18 @@ TEST(Middlebury, ConesSgmBeatsOpenCvSgbmHh) {
       }
     }
   }
+  // The other costs, MGM: census 9x7 + AD (measured 5.58 %), AD alone (10.54 %, the weakest).
+  for (MatchingCost cost : {MatchingCost::kCensus9x7PlusAd, MatchingCost::kAbsoluteDifference}) {
+    SgmOptions o = OurSgm(false, Aggregation::kMgm);
+    o.cost = cost;
+    o.p1 = 12;
+    o.p2 = 128;
+    const BadPixels b = Evaluate(MatchStereo(c.left.view(), c.right.view(), o).left, c);
+    const bool mix = cost == MatchingCost::kCensus9x7PlusAd;
+    std::printf("[ figures  ] satstereo MGM, %s: bad1 %.2f%% bad2 %.2f%%\n", mix ? "census 9x7 + AD" : "AD", b.bad1,
+                b.bad2);
+    EXPECT_LT(b.bad1, mix ? 6.0 : best_cv.bad1);
+  }
 }
 
 }  // namespace

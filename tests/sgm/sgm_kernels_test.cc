@@ -52,12 +52,25 @@ TEST(SgmKernels, CostRowEqualsReference) {
       }
       std::vector<std::uint64_t> census_mask(width);
       for (auto& m : census_mask) m = rng();
-      for (int masked = 0; masked < 3; ++masked) {  // no mask, right validity, plus a census mask
+      std::vector<std::uint16_t> left_pixels(width), right_pixels(width);
+      for (int x = 0; x < width; ++x) {
+        left_pixels[x] = static_cast<std::uint16_t>(rng() % 2048);
+        right_pixels[x] = static_cast<std::uint16_t>(rng() % 2048);
+      }
+      // 0 plain, 1 right validity, 2 plus a census mask, 3 AD only, 4 census + AD.
+      for (int masked = 0; masked < 5; ++masked) {
         k::CostRowArgs args;
         args.left_mask = masked == 2 ? census_mask.data() : nullptr;
+        args.census = masked != 3;
+        if (masked >= 3) {
+          args.ad_shift = masked == 3 ? 5 : 6;
+          args.ad_cap = masked == 3 ? 63 : 31;
+          args.left_pixels = left_pixels.data();
+          args.right_pixels_reversed = right_pixels.data();
+        }
         args.left = left.data();
         args.right_reversed = right.data();
-        args.right_valid_reversed = masked > 0 ? valid.data() : nullptr;
+        args.right_valid_reversed = masked == 1 || masked == 2 ? valid.data() : nullptr;
         args.width = width;
         args.min_disparity = dmin;
         args.disparities = count;

@@ -140,6 +140,27 @@ TEST(Sgm, StepBetweenTwoPlanes) {
   EXPECT_GT(FractionCorrect(m.left, s.truth, 0.5, 10), 0.93);
 }
 
+TEST(Sgm, AdAndCensusPlusAdCosts) {
+  // 11-bit pixels (bit depth found from the data): both costs recover a step scene.
+  const Scene s = MakeScene(
+      160, 90, [](int x, int y) { return (x > 60 && x < 120 && y > 20 && y < 70) ? 12 : 4; }, 31);
+  for (MatchingCost cost : {MatchingCost::kAbsoluteDifference, MatchingCost::kCensus9x7PlusAd}) {
+    SgmOptions o;
+    o.min_disparity = -8;
+    o.max_disparity = 24;
+    o.cost = cost;
+    o.p1 = 10;
+    o.p2 = 60;
+    const DisparityMaps m = MatchStereo(s.left.view(), s.right.view(), o);
+    EXPECT_GT(FractionCorrect(m.left, s.truth, 0.5, 10), 0.93) << MaxMatchingCost(cost);
+  }
+  SgmOptions o;
+  o.cost = MatchingCost::kCensus9x7PlusAd;
+  o.p2 = 200;  // 93 + 200 > 255
+  std::string why;
+  EXPECT_FALSE(o.Check(&why));
+}
+
 TEST(Sgm, SlantedPlaneSubpixel) {
   // d = 3 + x / 16 rounded: integer steps every 16 pixels; the aggregate recovers the slope.
   const Scene s = MakeScene(
@@ -154,7 +175,8 @@ TEST(Sgm, SimdEqualsReferenceAndThreadsDoNotChangeBits) {
   const Scene s = MakeScene(
       131, 83, [](int x, int y) { return (x + y) % 50 < 25 ? 5 : 9; }, 5);
   for (int paths : {4, 8, -4}) {  // -4: MGM, 4 directions
-    for (MatchingCost cost : {MatchingCost::kCensus5x5, MatchingCost::kCensus9x7}) {
+    for (MatchingCost cost : {MatchingCost::kCensus5x5, MatchingCost::kCensus9x7, MatchingCost::kAbsoluteDifference,
+                              MatchingCost::kCensus9x7PlusAd}) {
       SgmOptions o;
       o.aggregation = paths < 0 ? Aggregation::kMgm : Aggregation::kSgm;
       o.p2_gamma = cost == MatchingCost::kCensus5x5 ? 10.0 : 0.0;
@@ -163,6 +185,7 @@ TEST(Sgm, SimdEqualsReferenceAndThreadsDoNotChangeBits) {
       o.paths = std::abs(paths);
       o.cost = cost;
       o.p2 = cost == MatchingCost::kCensus5x5 ? 60 : 120;
+      o.p2 = std::min(o.p2, 255 - MaxMatchingCost(cost));
       o.tile_rows = 32;  // several strips
       o.tile_overlap_rows = 8;
       o.use_reference_kernels = true;

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <atomic>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -26,9 +27,12 @@ namespace k = sgm_kernels;
 
 namespace {
 
+// The census window (also read, and ignored, by the AD cost).
 k::CensusShape ShapeOf(MatchingCost cost) {
   return cost == MatchingCost::kCensus5x5 ? k::CensusShape{5, 5} : k::CensusShape{9, 7};
 }
+
+bool UsesCensus(MatchingCost cost) { return cost != MatchingCost::kAbsoluteDifference; }
 
 // An image padded by replication on every side: `rx` columns and `ry` rows, plus slack after each
 // row so that vector loads past the last pixel stay inside the buffer.
@@ -306,7 +310,7 @@ struct StripBuffers {
   SweepRows rows;
 };
 
-StripResult MatchStrip(StripBuffers& buffers, const SemanticPrior* prior, const PaddedImage& left,
+StripResult MatchStrip(StripBuffers& buffers, const SemanticPrior* prior, int bit_depth, const PaddedImage& left,
                        const PaddedImage& right, ImageView<const std::uint8_t> left_valid,
                        ImageView<const std::uint8_t> right_valid, int width, int a, int b, int y0, int y1,
                        const SgmOptions& o, const k::KernelSet& kernels, DisparityMaps* maps) {
@@ -357,6 +361,11 @@ StripResult MatchStrip(StripBuffers& buffers, const SemanticPrior* prior, const 
     }
   }
 
+  // AD scaling: (bits - 6) brings the native range to 0 - 63.
+  const bool uses_ad = o.cost == MatchingCost::kAbsoluteDifference || o.cost == MatchingCost::kCensus9x7PlusAd;
+  const int ad_shift = uses_ad ? std::max(0, bit_depth - 6) : -1;
+  std::vector<std::uint16_t> right_pixels_reversed(uses_ad ? width : 0);
+
   // Cost volume [y][x][d] of the strip, 8 bits.
   internal::LargeBuffer<std::uint8_t>& cost = buffers.cost;
   cost.Reset(static_cast<std::size_t>(rows) * cells);
@@ -366,6 +375,15 @@ StripResult MatchStrip(StripBuffers& buffers, const SemanticPrior* prior, const 
     args.left = left_census + static_cast<std::size_t>(y - a) * width;
     args.right_reversed = right_reversed + static_cast<std::size_t>(y - a) * width;
     if (!masks.empty()) args.left_mask = masks.data() + static_cast<std::size_t>(y - a) * width;
+    args.census = UsesCensus(o.cost);
+    if (ad_shift >= 0) {
+      args.ad_shift = o.cost == MatchingCost::kAbsoluteDifference ? ad_shift : ad_shift + 1;
+      args.ad_cap = o.cost == MatchingCost::kAbsoluteDifference ? 63 : 31;
+      args.left_pixels = left.Row(y);
+      const std::uint16_t* r = right.Row(y);
+      std::reverse_copy(r, r + width, right_pixels_reversed.begin());
+      args.right_pixels_reversed = right_pixels_reversed.data();
+    }
     if (!right_valid.empty()) {
       const std::uint8_t* v = right_valid.row(y);
       std::reverse_copy(v, v + width, valid_reversed.begin());
@@ -511,8 +529,13 @@ MatchWorkspace::MatchWorkspace() : impl_(std::make_unique<Impl>()) {}
 MatchWorkspace::~MatchWorkspace() = default;
 
 int MaxMatchingCost(MatchingCost cost) {
-  const k::CensusShape s = ShapeOf(cost);
-  return s.width * s.height - 1;
+  switch (cost) {
+    case MatchingCost::kCensus5x5: return 24;
+    case MatchingCost::kCensus9x7: return 62;
+    case MatchingCost::kAbsoluteDifference: return 63;
+    case MatchingCost::kCensus9x7PlusAd: return 62 + 31;
+  }
+  return 62;
 }
 
 bool SgmOptions::Check(std::string* why) const {
@@ -540,6 +563,7 @@ bool SgmOptions::Check(std::string* why) const {
   if (!(p2_gamma >= 0.0) || !std::isfinite(p2_gamma)) return fail("p2_gamma must be finite and >= 0");
   if (uniqueness_percent < 0 || uniqueness_percent > 100) return fail("uniqueness_percent must be in [0, 100]");
   if (speckle_max_size < 0 || !(speckle_max_difference_px >= 0.0)) return fail("speckle parameters must be >= 0");
+  if (bit_depth < 0 || bit_depth > 16) return fail("bit_depth must be in [0, 16]");
   if (memory_budget_mb < 0) return fail("memory_budget_mb must be >= 0");
   if (tile_rows < 8 || tile_overlap_rows < 0) return fail("tile_rows must be >= 8 and tile_overlap_rows >= 0");
   return true;
@@ -610,6 +634,16 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
 
   const int width = left.width, height = left.height;
   const k::CensusShape shape = ShapeOf(options.cost);
+  int bit_depth = options.bit_depth;
+  if (bit_depth == 0) {  // the highest bit set in either image
+    std::uint16_t all = 0;
+    for (auto view : {left, right}) {
+      for (int y = 0; y < height; ++y) {
+        for (int x = 0; x < width; ++x) all |= view(x, y);
+      }
+    }
+    bit_depth = std::max(1, static_cast<int>(std::bit_width(all)));
+  }
   const PaddedImage left_padded = Pad(left, shape.width / 2 + 1, shape.height / 2);
   const PaddedImage right_padded = Pad(right, shape.width / 2 + 1, shape.height / 2);
   const k::KernelSet kernels = options.use_reference_kernels ? k::ReferenceKernels() : k::SimdKernels();
@@ -648,8 +682,8 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
     try {
       const int y0 = s * tile_rows, y1 = std::min(height, y0 + tile_rows);
       const int a = std::max(0, y0 - options.tile_overlap_rows), b = std::min(height, y1 + options.tile_overlap_rows);
-      results[s] = MatchStrip(*ws.threads[omp_get_thread_num()], prior, left_padded, right_padded, left_valid,
-                              right_valid, width, a, b, y0, y1, options, kernels, &maps);
+      results[s] = MatchStrip(*ws.threads[omp_get_thread_num()], prior, bit_depth, left_padded, right_padded,
+                              left_valid, right_valid, width, a, b, y0, y1, options, kernels, &maps);
       const int finished = ++done;
       if (omp_get_thread_num() == 0) progress.Report(static_cast<double>(finished) / strips, "matching");
     } catch (...) {

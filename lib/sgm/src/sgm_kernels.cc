@@ -8,6 +8,7 @@
 #include <hwy/highway.h>
 
 #include <algorithm>
+#include <cstdlib>
 
 #include "satstereo/sgm/sgm_kernels.h"
 
@@ -53,6 +54,8 @@ void CensusRowKernel(const std::uint16_t* const* rows, int width, CensusShape sh
 void CostRowKernel(const CostRowArgs& a, std::uint8_t* cost) {
   const hn::ScalableTag<std::uint64_t> d64;
   const hn::Rebind<std::uint8_t, decltype(d64)> d8;
+  const hn::Rebind<std::uint32_t, decltype(d64)> d32;
+  const hn::Rebind<std::uint16_t, decltype(d64)> d16;
   const int lanes = static_cast<int>(hn::Lanes(d64));
   for (int x = 0; x < a.width; ++x) {
     std::uint8_t* c = cost + static_cast<std::ptrdiff_t>(x) * a.padded_d;
@@ -70,9 +73,19 @@ void CostRowKernel(const CostRowArgs& a, std::uint8_t* cost) {
         for (int i = 0; i < lanes; ++i) whole = whole && a.right_valid_reversed[k0 + j + i] != 0;
       }
       if (whole) {
-        const auto right = hn::LoadU(d64, a.right_reversed + k0 + j);
-        // popcount <= 64 fits a byte: the truncation is exact.
-        hn::StoreU(hn::TruncateTo(d8, hn::PopulationCount(hn::And(hn::Xor(left, right), mask))), d8, c + j);
+        auto value = hn::Zero(d64);
+        if (a.census) {
+          const auto right = hn::LoadU(d64, a.right_reversed + k0 + j);
+          value = hn::PopulationCount(hn::And(hn::Xor(left, right), mask));
+        }
+        if (a.ad_shift >= 0) {
+          const auto lp = hn::Set(d32, a.left_pixels[x]);
+          const auto rp = hn::PromoteTo(d32, hn::LoadU(d16, a.right_pixels_reversed + k0 + j));
+          const auto ad = hn::ShiftRightSame(hn::Sub(hn::Max(lp, rp), hn::Min(lp, rp)), a.ad_shift);
+          value = hn::Add(value, hn::PromoteTo(d64, hn::Min(ad, hn::Set(d32, static_cast<std::uint32_t>(a.ad_cap)))));
+        }
+        // Costs <= 255 by construction (Check() bounds them): the truncation is exact.
+        hn::StoreU(hn::TruncateTo(d8, value), d8, c + j);
         continue;
       }
       for (int i = j; i < j + lanes; ++i) {  // lanes at the row ends, masked or padding: as the reference
@@ -82,7 +95,12 @@ void CostRowKernel(const CostRowArgs& a, std::uint8_t* cost) {
         } else if (k < 0 || k >= a.width || (a.right_valid_reversed != nullptr && a.right_valid_reversed[k] == 0)) {
           c[i] = a.invalid_cost;
         } else {
-          c[i] = static_cast<std::uint8_t>(hwy::PopCount((a.left[x] ^ a.right_reversed[k]) & mask_bits));
+          int value = a.census ? static_cast<int>(hwy::PopCount((a.left[x] ^ a.right_reversed[k]) & mask_bits)) : 0;
+          if (a.ad_shift >= 0) {
+            const int ad = std::abs(static_cast<int>(a.left_pixels[x]) - static_cast<int>(a.right_pixels_reversed[k]));
+            value += std::min(a.ad_cap, ad >> a.ad_shift);
+          }
+          c[i] = static_cast<std::uint8_t>(value);
         }
       }
     }

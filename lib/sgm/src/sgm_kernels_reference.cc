@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <bit>
+#include <cstdlib>
 
 #include "satstereo/sgm/sgm_kernels.h"
 
@@ -35,8 +36,14 @@ void CostRowReference(const CostRowArgs& a, std::uint8_t* cost) {
                  (a.right_valid_reversed != nullptr && a.right_valid_reversed[a.width - 1 - xr] == 0)) {
         c[j] = a.invalid_cost;
       } else {
+        const int k = a.width - 1 - xr;
         const std::uint64_t mask = a.left_mask != nullptr ? a.left_mask[x] : ~std::uint64_t{0};
-        c[j] = static_cast<std::uint8_t>(std::popcount((a.left[x] ^ a.right_reversed[a.width - 1 - xr]) & mask));
+        int value = a.census ? std::popcount((a.left[x] ^ a.right_reversed[k]) & mask) : 0;
+        if (a.ad_shift >= 0) {
+          const int ad = std::abs(static_cast<int>(a.left_pixels[x]) - static_cast<int>(a.right_pixels_reversed[k]));
+          value += std::min(a.ad_cap, ad >> a.ad_shift);
+        }
+        c[j] = static_cast<std::uint8_t>(value);
       }
     }
   }

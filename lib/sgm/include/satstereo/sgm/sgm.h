@@ -12,8 +12,10 @@
 namespace satstereo {
 
 enum class MatchingCost {
-  kCensus5x5,  // 24-bit census, Hamming distance
-  kCensus9x7,  // 62-bit census, Hamming distance
+  kCensus5x5,           // 24-bit census, Hamming distance (0 - 24)
+  kCensus9x7,           // 62-bit census, Hamming distance (0 - 62)
+  kAbsoluteDifference,  // |left - right| scaled to the bit depth: min(63, AD >> (bits - 6)) (0 - 63)
+  kCensus9x7PlusAd,     // 9x7 census + min(31, AD >> (bits - 5)) (0 - 93): census robustness, AD precision
 };
 
 enum class Aggregation {
@@ -34,6 +36,8 @@ struct SgmOptions {
   int min_disparity = 0;   // may be negative: satellite pairs are bidirectional
   int max_disparity = 63;  // inclusive
   MatchingCost cost = MatchingCost::kCensus9x7;
+  // Significant bits of the pixels, for the AD scaling; 0: the highest bit set in either image.
+  int bit_depth = 0;
   Aggregation aggregation = Aggregation::kSgm;
   // SGM: 4 (horizontal and vertical) or 8 (and diagonals) paths. MGM: 4 directions (each from one
   // side, averaging the neighbour on that side and the one a quarter-turn from it).

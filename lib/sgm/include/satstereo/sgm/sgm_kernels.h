@@ -32,7 +32,8 @@ using CensusRowFn = void (*)(const std::uint16_t* const* rows, int width, Census
 void CensusRow(const std::uint16_t* const* rows, int width, CensusShape shape, std::uint64_t* out);
 void CensusRowReference(const std::uint16_t* const* rows, int width, CensusShape shape, std::uint64_t* out);
 
-// Matching costs of one row: cost[x * padded_d + j] = popcount(left[x] ^ right[x - d]), d = dmin + j,
+// Matching costs of one row: cost[x * padded_d + j] = popcount(left[x] ^ right[x - d]) (and / or the
+// AD term below), d = dmin + j,
 // or `invalid_cost` where x - d falls outside [0, width) or the right pixel is masked
 // (right_valid[x - d] == 0; right_valid may be null). Padding lanes get 255. `right_reversed` is the
 // right census row reversed (right_reversed[k] = right[width - 1 - k]) so that the lanes read memory
@@ -44,6 +45,13 @@ struct CostRowArgs {
   // Per left pixel, the census bits that count (null: all): the semantic prior keeps only the
   // neighbours with the centre's label, cost = popcount((left ^ right) & mask).
   const std::uint64_t* left_mask = nullptr;
+  // Which costs: the census Hamming distance, and/or the absolute intensity difference
+  // min(ad_cap, |left - right| >> ad_shift) added to it (ad_shift < 0: no AD term).
+  bool census = true;
+  int ad_shift = -1;
+  int ad_cap = 0;
+  const std::uint16_t* left_pixels = nullptr;            // the row's intensities (for AD)
+  const std::uint16_t* right_pixels_reversed = nullptr;  // reversed like right_reversed
   int width = 0;
   int min_disparity = 0;
   int disparities = 0;
