@@ -35,8 +35,9 @@ const Pair& GetPair() {
     Pair p;
     std::mt19937 rng(11);
     std::uniform_int_distribution<int> u(0, 255);
-    const int margin = 300;
-    std::vector<int> texture(static_cast<std::size_t>(kSize) * (kSize + margin));
+    const int margin = 300;  // more than the largest disparity below, on both sides
+    const int stride = kSize + 2 * margin;
+    std::vector<int> texture(static_cast<std::size_t>(kSize) * stride);
     for (auto& v : texture) v = u(rng);
     p.left8.Reset(kSize, kSize);
     p.right8.Reset(kSize, kSize);
@@ -44,7 +45,7 @@ const Pair& GetPair() {
     p.right.Reset(kSize, kSize);
     for (int y = 0; y < kSize; ++y) {
       for (int x = 0; x < kSize; ++x) {
-        auto at = [&](int xx) { return texture[static_cast<std::size_t>(y) * (kSize + margin) + xx]; };
+        auto at = [&](int xx) { return texture[static_cast<std::size_t>(y) * stride + xx]; };
         const int d = 10 + ((x / 128 + y / 128) % 4) * 12;  // 10 .. 46
         p.left8.view()(x, y) = static_cast<std::uint8_t>((at(x + margin) + at(x + margin - 1)) / 2);
         p.right8.view()(x, y) = static_cast<std::uint8_t>((at(x + margin + d) + at(x + margin + d - 1)) / 2);

@@ -151,32 +151,34 @@ TEST(SgmKernels, AggregatePixelEqualsReference) {
   }
 }
 
-TEST(SgmKernels, WinnersEqualReference) {
+TEST(SgmKernels, WinnersRowEqualsReference) {
   std::mt19937 rng(4);
   for (int count : {1, 2, 3, 17, 64, 100, 255}) {
     const int padded = k::PaddedDisparities(count);
-    for (int trial = 0; trial < 50; ++trial) {
-      std::vector<std::uint16_t> total(padded, 2040);
-      for (int j = 0; j < count; ++j) total[j] = static_cast<std::uint16_t>(300 + rng() % (trial % 2 ? 5 : 900));
-      const k::WinnerResult expected = k::WinnerReference(total.data(), count, padded);
-      const int width = 40;
-      std::vector<std::uint16_t> cost_ref(width + padded, 0xFFFF), lane_ref(width + padded, 0xFFFF);
-      for (int x = 0; x < width; ++x) {
-        k::RightWinnerReference(total.data(), count, padded, cost_ref.data() + (width - 1 - x),
-                                lane_ref.data() + (width - 1 - x));
-      }
-      test::ForEachSimdTarget([&](const std::string& target) {
-        const k::WinnerResult got = k::Winner(total.data(), count, padded);
-        ASSERT_EQ(got.best, expected.best) << target;
-        ASSERT_EQ(got.best_cost, expected.best_cost) << target;
-        ASSERT_EQ(got.second_cost, expected.second_cost) << target;
-        std::vector<std::uint16_t> cost(width + padded, 0xFFFF), lane(width + padded, 0xFFFF);
+    for (int width : {1, 7, 40}) {
+      for (int trial = 0; trial < 10; ++trial) {
+        std::vector<std::uint16_t> total(static_cast<std::size_t>(width) * padded, 2040);
         for (int x = 0; x < width; ++x) {
-          k::RightWinner(total.data(), count, padded, cost.data() + (width - 1 - x), lane.data() + (width - 1 - x));
+          for (int j = 0; j < count; ++j) {
+            total[static_cast<std::size_t>(x) * padded + j] = static_cast<std::uint16_t>(300 + rng() % (trial % 2 ? 5 : 900));
+          }
         }
-        ASSERT_EQ(cost, cost_ref) << target;
-        ASSERT_EQ(lane, lane_ref) << target;
-      });
+        std::vector<k::WinnerResult> expected(width);
+        std::vector<std::uint16_t> cost_ref(width + padded, 0xFFFF), lane_ref(width + padded, 0xFFFF);
+        k::WinnersRowReference(total.data(), width, count, padded, expected.data(), cost_ref.data(), lane_ref.data());
+        test::ForEachSimdTarget([&](const std::string& target) {
+          std::vector<k::WinnerResult> got(width);
+          std::vector<std::uint16_t> cost(width + padded, 0xFFFF), lane(width + padded, 0xFFFF);
+          k::WinnersRow(total.data(), width, count, padded, got.data(), cost.data(), lane.data());
+          for (int x = 0; x < width; ++x) {
+            ASSERT_EQ(got[x].best, expected[x].best) << target << " x " << x << " D " << count;
+            ASSERT_EQ(got[x].best_cost, expected[x].best_cost) << target;
+            ASSERT_EQ(got[x].second_cost, expected[x].second_cost) << target;
+          }
+          ASSERT_EQ(cost, cost_ref) << target;
+          ASSERT_EQ(lane, lane_ref) << target;
+        });
+      }
     }
   }
 }

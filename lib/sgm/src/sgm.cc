@@ -244,12 +244,7 @@ class RowWinners {
     const int D = o.disparities(), Dp = padded_d_, width = width_;
     std::fill(right_cost_.begin(), right_cost_.end(), std::uint16_t{0xFFFF});
     std::fill(right_lane_.begin(), right_lane_.end(), std::uint16_t{0xFFFF});
-    for (int x = 0; x < width; ++x) {
-      const std::uint16_t* t = total + static_cast<std::size_t>(x) * Dp;
-      winners_[x] = kernels.winner(t, D, Dp);
-      const int k0 = width - 1 - x;
-      kernels.right_winner(t, D, Dp, right_cost_.data() + k0, right_lane_.data() + k0);
-    }
+    kernels.winners_row(total, width, D, Dp, winners_.data(), right_cost_.data(), right_lane_.data());
     float* out_left = maps->left.view().row(y);
     float* out_right = maps->right.view().row(y);
     float* out_confidence = maps->confidence.view().row(y);

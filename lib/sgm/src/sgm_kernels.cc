@@ -168,40 +168,43 @@ void AggregatePixelKernel(const std::uint8_t* cost, const PixelPaths& paths, std
 }
 
 // ---------------------------------------------------------------- winner-take-all
-WinnerResult WinnerKernel(const std::uint16_t* total, int disparities, int padded_d) {
+// One pass for the minimum and its first lane (per-lane running minimum and index), one more for the
+// best cost outside best - 1 .. best + 1.
+HWY_INLINE WinnerResult WinnerOfPixel(const std::uint16_t* total, int disparities, int padded_d) {
   const hn::ScalableTag<std::uint16_t> d16;
   const hn::RebindToSigned<decltype(d16)> di16;
   const int lanes = static_cast<int>(hn::Lanes(d16));
   const auto count = hn::Set(di16, static_cast<std::int16_t>(disparities));
-  auto minimum = hn::Set(d16, 0xFFFF);
+  const auto none = hn::Set(d16, 0xFFFF);
+  auto minimum = none;
+  auto index = none;
   for (int j = 0; j < padded_d; j += lanes) {
-    const auto in_range = hn::RebindMask(d16, hn::Lt(hn::Iota(di16, j), count));
-    minimum = hn::Min(minimum, hn::IfThenElse(in_range, hn::LoadU(d16, total + j), hn::Set(d16, 0xFFFF)));
+    const auto jv = hn::Iota(di16, j);
+    const auto t = hn::IfThenElse(hn::RebindMask(d16, hn::Lt(jv, count)), hn::LoadU(d16, total + j), none);
+    const auto better = hn::Lt(t, minimum);  // strict: each lane keeps its first minimum
+    minimum = hn::IfThenElse(better, t, minimum);
+    index = hn::IfThenElse(better, hn::BitCast(d16, jv), index);
   }
   WinnerResult w;
-  w.best_cost = hn::GetLane(hn::MinOfLanes(d16, minimum));
-  const auto best_cost = hn::Set(d16, w.best_cost);
-  for (int j = 0; j < padded_d; j += lanes) {
-    const intptr_t first = hn::FindFirstTrue(d16, hn::Eq(hn::LoadU(d16, total + j), best_cost));
-    if (first >= 0 && j + first < disparities) {
-      w.best = j + static_cast<int>(first);
-      break;
-    }
-  }
-  auto second = hn::Set(d16, 0xFFFF);
+  const auto best_cost = hn::MinOfLanes(d16, minimum);
+  w.best_cost = hn::GetLane(best_cost);
+  // The smallest index among the lanes holding the minimum: the first minimal lane overall.
+  w.best = hn::GetLane(hn::MinOfLanes(d16, hn::IfThenElse(hn::Eq(minimum, best_cost), index, none)));
+  if (w.best_cost == 0xFFFF) w.best = 0;
+  auto second = none;
   const auto lo = hn::Set(di16, static_cast<std::int16_t>(w.best - 1));
   const auto hi = hn::Set(di16, static_cast<std::int16_t>(w.best + 1));
   for (int j = 0; j < padded_d; j += lanes) {
     const auto jv = hn::Iota(di16, j);
     const auto outside = hn::RebindMask(d16, hn::And(hn::Lt(jv, count), hn::Or(hn::Lt(jv, lo), hn::Gt(jv, hi))));
-    second = hn::Min(second, hn::IfThenElse(outside, hn::LoadU(d16, total + j), hn::Set(d16, 0xFFFF)));
+    second = hn::Min(second, hn::IfThenElse(outside, hn::LoadU(d16, total + j), none));
   }
   w.second_cost = hn::GetLane(hn::MinOfLanes(d16, second));
   return w;
 }
 
-void RightWinnerKernel(const std::uint16_t* total, int disparities, int padded_d, std::uint16_t* right_cost,
-                       std::uint16_t* right_lane) {
+HWY_INLINE void RightWinnerOfPixel(const std::uint16_t* total, int disparities, int padded_d, std::uint16_t* right_cost,
+                                   std::uint16_t* right_lane) {
   const hn::ScalableTag<std::uint16_t> d16;
   const hn::RebindToSigned<decltype(d16)> di16;
   const int lanes = static_cast<int>(hn::Lanes(d16));
@@ -216,6 +219,16 @@ void RightWinnerKernel(const std::uint16_t* total, int disparities, int padded_d
   }
 }
 
+void WinnersRowKernel(const std::uint16_t* total, int width, int disparities, int padded_d, WinnerResult* winners,
+                      std::uint16_t* right_cost, std::uint16_t* right_lane) {
+  for (int x = 0; x < width; ++x) {
+    const std::uint16_t* t = total + static_cast<std::size_t>(x) * padded_d;
+    winners[x] = WinnerOfPixel(t, disparities, padded_d);
+    const int k0 = width - 1 - x;
+    RightWinnerOfPixel(t, disparities, padded_d, right_cost + k0, right_lane + k0);
+  }
+}
+
 }  // namespace satstereo::sgm_kernels::HWY_NAMESPACE
 HWY_AFTER_NAMESPACE();
 
@@ -225,8 +238,7 @@ namespace satstereo::sgm_kernels {
 HWY_EXPORT(CensusRowKernel);
 HWY_EXPORT(CostRowKernel);
 HWY_EXPORT(AggregatePixelKernel);
-HWY_EXPORT(WinnerKernel);
-HWY_EXPORT(RightWinnerKernel);
+HWY_EXPORT(WinnersRowKernel);
 
 void CensusRow(const std::uint16_t* const* rows, int width, CensusShape shape, std::uint64_t* out) {
   HWY_DYNAMIC_DISPATCH(CensusRowKernel)(rows, width, shape, out);
@@ -236,15 +248,12 @@ void AggregatePixel(const std::uint8_t* cost, const PixelPaths& paths, std::uint
                     const std::uint16_t* sum_in, std::uint16_t* sum_out) {
   HWY_DYNAMIC_DISPATCH(AggregatePixelKernel)(cost, paths, p1, padded_d, sum_in, sum_out);
 }
-WinnerResult Winner(const std::uint16_t* total, int disparities, int padded_d) {
-  return HWY_DYNAMIC_DISPATCH(WinnerKernel)(total, disparities, padded_d);
-}
-void RightWinner(const std::uint16_t* total, int disparities, int padded_d, std::uint16_t* right_cost,
-                 std::uint16_t* right_lane) {
-  HWY_DYNAMIC_DISPATCH(RightWinnerKernel)(total, disparities, padded_d, right_cost, right_lane);
+void WinnersRow(const std::uint16_t* total, int width, int disparities, int padded_d, WinnerResult* winners,
+                std::uint16_t* right_cost, std::uint16_t* right_lane) {
+  HWY_DYNAMIC_DISPATCH(WinnersRowKernel)(total, width, disparities, padded_d, winners, right_cost, right_lane);
 }
 
-KernelSet SimdKernels() { return KernelSet{&CensusRow, &CostRow, &AggregatePixel, &Winner, &RightWinner}; }
+KernelSet SimdKernels() { return KernelSet{&CensusRow, &CostRow, &AggregatePixel, &WinnersRow}; }
 
 }  // namespace satstereo::sgm_kernels
 #endif  // HWY_ONCE

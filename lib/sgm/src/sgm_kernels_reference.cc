@@ -104,9 +104,18 @@ void RightWinnerReference(const std::uint16_t* total, int disparities, int /*pad
   }
 }
 
+void WinnersRowReference(const std::uint16_t* total, int width, int disparities, int padded_d, WinnerResult* winners,
+                         std::uint16_t* right_cost, std::uint16_t* right_lane) {
+  for (int x = 0; x < width; ++x) {
+    const std::uint16_t* t = total + static_cast<std::size_t>(x) * padded_d;
+    winners[x] = WinnerReference(t, disparities, padded_d);
+    const int k0 = width - 1 - x;
+    RightWinnerReference(t, disparities, padded_d, right_cost + k0, right_lane + k0);
+  }
+}
+
 KernelSet ReferenceKernels() {
-  return KernelSet{&CensusRowReference, &CostRowReference, &AggregatePixelReference, &WinnerReference,
-                   &RightWinnerReference};
+  return KernelSet{&CensusRowReference, &CostRowReference, &AggregatePixelReference, &WinnersRowReference};
 }
 
 }  // namespace satstereo::sgm_kernels

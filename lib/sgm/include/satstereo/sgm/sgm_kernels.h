@@ -93,30 +93,30 @@ struct WinnerResult {
   std::uint16_t best_cost = 0;
   std::uint16_t second_cost = 0;
 };
-using WinnerFn = WinnerResult (*)(const std::uint16_t* total, int disparities, int padded_d);
-WinnerResult Winner(const std::uint16_t* total, int disparities, int padded_d);
 WinnerResult WinnerReference(const std::uint16_t* total, int disparities, int padded_d);
 
 // Right-image winner-take-all, fed one left pixel x at a time: lane j (j < disparities) offers right
 // pixel xr = x - dmin - j its total; the right pixel keeps the smallest total and its lane (strictly
 // smaller replaces, so the first pixel fed wins ties). The right arrays are indexed
-// k = width - 1 - dmin - xr, so the lanes of pixel x are contiguous from k0 = width - 1 - x: the
-// kernel gets right_cost + k0 and right_lane + k0 and reads and writes padded_d entries there
-// (arrays of width + padded_d entries cover every x).
-using RightWinnerFn = void (*)(const std::uint16_t* total, int disparities, int padded_d, std::uint16_t* right_cost,
-                               std::uint16_t* right_lane);
-void RightWinner(const std::uint16_t* total, int disparities, int padded_d, std::uint16_t* right_cost,
-                 std::uint16_t* right_lane);
+// k = width - 1 - dmin - xr, so the lanes of pixel x are contiguous from k0 = width - 1 - x.
 void RightWinnerReference(const std::uint16_t* total, int disparities, int padded_d, std::uint16_t* right_cost,
                           std::uint16_t* right_lane);
+
+// Both winners for a row of totals ([x][padded_d]), x = 0 .. width - 1 in that order: winners[x], and
+// the right arrays (width + padded_d entries, initialized to 0xFFFF by the caller).
+using WinnersRowFn = void (*)(const std::uint16_t* total, int width, int disparities, int padded_d,
+                              WinnerResult* winners, std::uint16_t* right_cost, std::uint16_t* right_lane);
+void WinnersRow(const std::uint16_t* total, int width, int disparities, int padded_d, WinnerResult* winners,
+                std::uint16_t* right_cost, std::uint16_t* right_lane);
+void WinnersRowReference(const std::uint16_t* total, int width, int disparities, int padded_d, WinnerResult* winners,
+                         std::uint16_t* right_cost, std::uint16_t* right_lane);
 
 // The kernel set MatchStereo uses: the dispatched SIMD kernels, or the scalar references.
 struct KernelSet {
   CensusRowFn census_row;
   CostRowFn cost_row;
   AggregatePixelFn aggregate_pixel;
-  WinnerFn winner;
-  RightWinnerFn right_winner;
+  WinnersRowFn winners_row;
 };
 KernelSet SimdKernels();
 KernelSet ReferenceKernels();
