@@ -120,7 +120,7 @@ void BM_Sgm8(benchmark::State& state) {
   o.max_disparity = D - 1;
   o.speckle_max_size = 0;
   o.tile_rows = 512;
-  MatchWorkspace workspace;  // kept across iterations, as a pipeline keeps it across tiles
+  static MatchWorkspace workspace;  // kept across iterations and runs, as a pipeline keeps it across tiles
   for (auto _ : state) {
     const DisparityMaps m = MatchStereo(p.left.view(), p.right.view(), o, {}, {}, {}, &workspace);
     benchmark::DoNotOptimize(m.left.view().data);

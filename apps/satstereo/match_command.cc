@@ -80,7 +80,7 @@ class MatchCommand : public Command {
                   "sgm, mgm (4 directions, Facciolo 2015) or opencv-sgbm (OpenCV StereoSGBM MODE_HH, the baseline)")
         ->check(CLI::IsMember({"sgm", "mgm", "opencv-sgbm"}));
     c->add_option("--disparity-range", range_, "DMIN DMAX, inclusive, may be negative (default -64 63)")->expected(2);
-    c->add_option("--paths", sgm_.paths, "SGM paths: 4 or 8")->check(CLI::IsMember({4, 8}));
+    c->add_option("--paths", sgm_.paths, "SGM paths: 4, 8 or 16")->check(CLI::IsMember({4, 8, 16}));
     c->add_option("--cost", cost_, "census5x5, census9x7, ad or census9x7+ad")
         ->check(CLI::IsMember({"census5x5", "census9x7", "ad", "census9x7+ad"}));
     c->add_option("--bit-depth", sgm_.bit_depth, "Significant bits for the AD scaling (0: from the data)");

@@ -121,6 +121,13 @@ TEST(Middlebury, ConesSgmBeatsOpenCvSgbmHh) {
       }
     }
   }
+  {
+    SgmOptions o = OurSgm(false, Aggregation::kSgm);
+    o.paths = 16;
+    const BadPixels b = Evaluate(MatchStereo(c.left.view(), c.right.view(), o).left, c);
+    std::printf("[ figures  ] satstereo SGM 16 paths: bad1 %.2f%% bad2 %.2f%%\n", b.bad1, b.bad2);
+    EXPECT_LT(b.bad1, 6.0);
+  }
   // The other costs, MGM: census 9x7 + AD (measured 5.58 %), AD alone (10.54 %, the weakest).
   for (MatchingCost cost : {MatchingCost::kCensus9x7PlusAd, MatchingCost::kAbsoluteDifference}) {
     SgmOptions o = OurSgm(false, Aggregation::kMgm);

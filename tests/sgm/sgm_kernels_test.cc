@@ -160,7 +160,8 @@ TEST(SgmKernels, WinnersRowEqualsReference) {
         std::vector<std::uint16_t> total(static_cast<std::size_t>(width) * padded, 2040);
         for (int x = 0; x < width; ++x) {
           for (int j = 0; j < count; ++j) {
-            total[static_cast<std::size_t>(x) * padded + j] = static_cast<std::uint16_t>(300 + rng() % (trial % 2 ? 5 : 900));
+            total[static_cast<std::size_t>(x) * padded + j] =
+                static_cast<std::uint16_t>(300 + rng() % (trial % 2 ? 5 : 900));
           }
         }
         std::vector<k::WinnerResult> expected(width);

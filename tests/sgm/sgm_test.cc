@@ -174,7 +174,7 @@ TEST(Sgm, SlantedPlaneSubpixel) {
 TEST(Sgm, SimdEqualsReferenceAndThreadsDoNotChangeBits) {
   const Scene s = MakeScene(
       131, 83, [](int x, int y) { return (x + y) % 50 < 25 ? 5 : 9; }, 5);
-  for (int paths : {4, 8, -4}) {  // -4: MGM, 4 directions
+  for (int paths : {4, 8, 16, -4}) {  // -4: MGM, 4 directions
     for (MatchingCost cost : {MatchingCost::kCensus5x5, MatchingCost::kCensus9x7, MatchingCost::kAbsoluteDifference,
                               MatchingCost::kCensus9x7PlusAd}) {
       SgmOptions o;

@@ -108,10 +108,11 @@ struct SweepContext {
 };
 
 // A path of a sweep and where its previous values come from: kAlong is the pixel before in the
-// current row (x - x_direction), kRow(dx) the previous row at x + dx. An SGM path has one source; an
-// MGM direction (Facciolo et al. 2015) has two and averages their terms.
+// current row (x - x_direction), kRow(dx) the previous row at x + dx, kRowBeforeLast(dx) the row
+// before it (16-path SGM's steep directions). An SGM path has one source; an MGM direction (Facciolo
+// et al. 2015) has two and averages their terms.
 struct PathSource {
-  enum Kind { kNone, kAlong, kRow } kind = kNone;
+  enum Kind { kNone, kAlong, kRow, kRowBeforeLast } kind = kNone;
   int dx = 0;
 };
 struct PathSpec {
@@ -119,12 +120,14 @@ struct PathSpec {
 };
 struct SweepPlan {
   int y_direction = 1, x_direction = 1;
-  std::vector<PathSpec> paths;  // at most 4
+  std::vector<PathSpec> paths;  // at most kMaxSweepPaths
 };
 
-// Up to four paths' previous and current rows.
+constexpr int kMaxSweepPaths = 8;
+
+// Each path's rows: the one before last, the previous and the current.
 struct SweepRows {
-  PathRow previous[4], current[4];
+  PathRow before_last[kMaxSweepPaths], previous[kMaxSweepPaths], current[kMaxSweepPaths];
 };
 
 // One sweep over the strip in the plan's directions. Each pixel's path sum (plus sum_in's cell when
@@ -136,6 +139,7 @@ void Sweep(const SweepContext& c, SweepRows& rows, const SweepPlan& plan, const 
   const std::size_t cells = static_cast<std::size_t>(c.width) * Dp;
   const int count = static_cast<int>(plan.paths.size());
   for (int i = 0; i < count; ++i) {
+    rows.before_last[i].Reset(c.width, Dp);
     rows.previous[i].Reset(c.width, Dp);
     rows.current[i].Reset(c.width, Dp);
   }
@@ -151,49 +155,61 @@ void Sweep(const SweepContext& c, SweepRows& rows, const SweepPlan& plan, const 
   const int y_first = yd > 0 ? c.a : c.b - 1, y_end = yd > 0 ? c.b : c.a - 1;
   const int x_first = xd > 0 ? 0 : c.width - 1, x_end = xd > 0 ? c.width : -1;
   for (int y = y_first; y != y_end; y += yd) {
-    const bool first_row = y == y_first;
+    const int rows_done = (y - y_first) * yd;  // rows of this sweep before y
     const int py = y - yd;
     for (int x = x_first; x != x_end; x += xd) {
-      k::PixelPaths paths;
-      paths.count = count;
-      for (int i = 0; i < count; ++i) {
-        // Resolves a source to (row of path values, column, its y), or nothing at the image border.
-        auto resolve = [&](const PathSource& s, const std::uint8_t** lanes, std::uint8_t* minimum, std::uint8_t* p2) {
-          int sx = x, sy = y;
-          PathRow* row = nullptr;
-          if (s.kind == PathSource::kAlong) {
-            sx = x - xd;
-            row = &rows.current[i];
-          } else if (s.kind == PathSource::kRow && !first_row) {
-            sx = x + s.dx;
-            sy = py;
-            row = &rows.previous[i];
-          }
-          if (row == nullptr || sx < 0 || sx >= c.width) {
-            *lanes = nullptr;
-            *minimum = 0;
-            return;
-          }
-          *lanes = row->Lanes(sx);
-          *minimum = row->minimum[sx];
-          *p2 = std::min(*p2, penalty(x, y, sx, sy));  // MGM: the smaller of its two steps' P2
-        };
-        std::uint8_t p2 = c.p2;
-        resolve(plan.paths[i].first, &paths.previous[i], &paths.previous_min[i], &p2);
-        resolve(plan.paths[i].second, &paths.previous2[i], &paths.previous2_min[i], &p2);
-        if (paths.previous[i] == nullptr && paths.previous2[i] != nullptr) {  // keep the present one first
-          std::swap(paths.previous[i], paths.previous2[i]);
-          std::swap(paths.previous_min[i], paths.previous2_min[i]);
-        }
-        paths.p2[i] = p2;
-        paths.out[i] = rows.current[i].Lanes(x);
-        paths.out_min[i] = &rows.current[i].minimum[x];
-      }
       const std::size_t at = static_cast<std::size_t>(y - c.a) * cells + static_cast<std::size_t>(x) * Dp;
-      c.kernels->aggregate_pixel(c.cost + at, paths, c.p1, Dp, sum_in != nullptr ? sum_in + at : nullptr,
-                                 sum_out(y, x));
+      // The kernel takes four paths at a time; a second group adds into the first one's sum.
+      for (int group = 0; group < count; group += 4) {
+        k::PixelPaths paths;
+        paths.count = std::min(4, count - group);
+        for (int g = 0; g < paths.count; ++g) {
+          const int i = group + g;
+          // Resolves a source to its path values, or nothing at the strip or image border.
+          auto resolve = [&](const PathSource& s, const std::uint8_t** lanes, std::uint8_t* minimum, std::uint8_t* p2) {
+            int sx = x, sy = y;
+            PathRow* row = nullptr;
+            if (s.kind == PathSource::kAlong) {
+              sx = x - xd;
+              row = &rows.current[i];
+            } else if (s.kind == PathSource::kRow && rows_done >= 1) {
+              sx = x + s.dx;
+              sy = py;
+              row = &rows.previous[i];
+            } else if (s.kind == PathSource::kRowBeforeLast && rows_done >= 2) {
+              sx = x + s.dx;
+              sy = py - yd;
+              row = &rows.before_last[i];
+            }
+            if (row == nullptr || sx < 0 || sx >= c.width) {
+              *lanes = nullptr;
+              *minimum = 0;
+              return;
+            }
+            *lanes = row->Lanes(sx);
+            *minimum = row->minimum[sx];
+            *p2 = std::min(*p2, penalty(x, y, sx, sy));  // MGM: the smaller of its two steps' P2
+          };
+          std::uint8_t p2 = c.p2;
+          resolve(plan.paths[i].first, &paths.previous[g], &paths.previous_min[g], &p2);
+          resolve(plan.paths[i].second, &paths.previous2[g], &paths.previous2_min[g], &p2);
+          if (paths.previous[g] == nullptr && paths.previous2[g] != nullptr) {  // keep the present one first
+            std::swap(paths.previous[g], paths.previous2[g]);
+            std::swap(paths.previous_min[g], paths.previous2_min[g]);
+          }
+          paths.p2[g] = p2;
+          paths.out[g] = rows.current[i].Lanes(x);
+          paths.out_min[g] = &rows.current[i].minimum[x];
+        }
+        std::uint16_t* out = sum_out(y, x);
+        const std::uint16_t* in = group == 0 ? (sum_in != nullptr ? sum_in + at : nullptr) : out;
+        c.kernels->aggregate_pixel(c.cost + at, paths, c.p1, Dp, in, out);
+      }
     }
-    for (int i = 0; i < count; ++i) std::swap(rows.previous[i], rows.current[i]);
+    for (int i = 0; i < count; ++i) {  // before_last <- previous <- current <- (reused)
+      std::swap(rows.before_last[i], rows.previous[i]);
+      std::swap(rows.previous[i], rows.current[i]);
+    }
     row_done(y);
   }
 }
@@ -208,9 +224,15 @@ std::vector<SweepPlan> PlanSweeps(const SgmOptions& o) {
       SweepPlan plan{direction, direction, {}};
       plan.paths.push_back({S{S::kAlong, 0}, S{}});
       plan.paths.push_back({S{S::kRow, 0}, S{}});
-      if (o.paths == 8) {
+      if (o.paths >= 8) {
         plan.paths.push_back({S{S::kRow, -1}, S{}});
         plan.paths.push_back({S{S::kRow, +1}, S{}});
+      }
+      if (o.paths == 16) {  // the knight-move directions (2, 1) and (1, 2), both signs
+        plan.paths.push_back({S{S::kRow, -2}, S{}});
+        plan.paths.push_back({S{S::kRow, +2}, S{}});
+        plan.paths.push_back({S{S::kRowBeforeLast, -1}, S{}});
+        plan.paths.push_back({S{S::kRowBeforeLast, +1}, S{}});
       }
       plans.push_back(plan);
     }
@@ -543,7 +565,7 @@ bool SgmOptions::Check(std::string* why) const {
   }
   if (disparities() > 1024) return fail("more than 1024 disparities (" + std::to_string(disparities()) + ")");
   if (std::abs(min_disparity) > 100000 || std::abs(max_disparity) > 100000) return fail("absurd disparity bound");
-  if (paths != 4 && paths != 8) return fail("paths must be 4 or 8, not " + std::to_string(paths));
+  if (paths != 4 && paths != 8 && paths != 16) return fail("paths must be 4, 8 or 16, not " + std::to_string(paths));
   if (aggregation == Aggregation::kMgm && paths != 4) {
     return fail("MGM runs 4 directions here (8-direction MGM needs column-order sweeps, not implemented)");
   }

@@ -39,7 +39,8 @@ struct SgmOptions {
   // Significant bits of the pixels, for the AD scaling; 0: the highest bit set in either image.
   int bit_depth = 0;
   Aggregation aggregation = Aggregation::kSgm;
-  // SGM: 4 (horizontal and vertical) or 8 (and diagonals) paths. MGM: 4 directions (each from one
+  // SGM: 4 (horizontal and vertical), 8 (and diagonals) or 16 (and the (2, 1) / (1, 2) directions)
+  // paths. MGM: 4 directions (each from one
   // side, averaging the neighbour on that side and the one a quarter-turn from it).
   int paths = 8;
   // Smoothness penalties in cost units: P1 for a one-pixel disparity change, P2 for a larger jump.
