@@ -52,16 +52,6 @@ HWY_INLINE V Dot(const double* c, const V* m) {
   return s;
 }
 
-// The coefficients of the x and y derivatives of a cubic, in the order of GradientMonomials().
-HWY_INLINE void GradientCoefficients(const std::array<double, 20>& c, double cx[10], double cy[10]) {
-  const int x_terms[10] = {1, 4, 5, 7, 10, 11, 12, 13, 14, 17};
-  const int y_terms[10] = {2, 4, 6, 8, 10, 12, 14, 15, 16, 18};
-  for (int i = 0; i < 10; ++i) {
-    cx[i] = c[x_terms[i]];
-    cy[i] = c[y_terms[i]];
-  }
-}
-
 // d m / dx and d m / dy for the 10 monomials that depend on x (resp. y).
 HWY_INLINE void GradientMonomials(V x, V y, const V m[20], V gx[10], V gy[10]) {
   const D d;
@@ -184,11 +174,9 @@ void LocalizeNewtonKernel(const RpcModel& rpc, const double* col, const double* 
   const V line_scale = hn::Set(d, rpc.line_scale), line_off = hn::Set(d, rpc.line_off);
   const V inv_samp = hn::Set(d, 1.0 / rpc.samp_scale), inv_line = hn::Set(d, 1.0 / rpc.line_scale);
   const V tolerance2 = hn::Set(d, tolerance_px * tolerance_px);
-  double snx[10], sny[10], sdx[10], sdy[10], lnx[10], lny[10], ldx[10], ldy[10];
-  GradientCoefficients(rpc.samp.num, snx, sny);
-  GradientCoefficients(rpc.samp.den, sdx, sdy);
-  GradientCoefficients(rpc.line.num, lnx, lny);
-  GradientCoefficients(rpc.line.den, ldx, ldy);
+  const GradientCoefficients g = GradientCoefficientsOf(rpc);
+  const double *snx = g.samp_num_x, *sny = g.samp_num_y, *sdx = g.samp_den_x, *sdy = g.samp_den_y;
+  const double *lnx = g.line_num_x, *lny = g.line_num_y, *ldx = g.line_den_x, *ldy = g.line_den_y;
   const bool has_inverse = rpc.inverse_lon.has_value() && rpc.inverse_lat.has_value();
 
   HWY_ALIGN double buffer[5][HWY_MAX_BYTES / sizeof(double)];

@@ -15,16 +15,24 @@ double Dot(const double* c, const double* m, int count) {
   return s;
 }
 
-void Gradients(const std::array<double, 20>& c, double cx[10], double cy[10]) {
+}  // namespace
+
+GradientCoefficients GradientCoefficientsOf(const RpcModel& rpc) {
   const int x_terms[10] = {1, 4, 5, 7, 10, 11, 12, 13, 14, 17};
   const int y_terms[10] = {2, 4, 6, 8, 10, 12, 14, 15, 16, 18};
+  GradientCoefficients g;
   for (int i = 0; i < 10; ++i) {
-    cx[i] = c[x_terms[i]];
-    cy[i] = c[y_terms[i]];
+    g.samp_num_x[i] = rpc.samp.num[x_terms[i]];
+    g.samp_num_y[i] = rpc.samp.num[y_terms[i]];
+    g.samp_den_x[i] = rpc.samp.den[x_terms[i]];
+    g.samp_den_y[i] = rpc.samp.den[y_terms[i]];
+    g.line_num_x[i] = rpc.line.num[x_terms[i]];
+    g.line_num_y[i] = rpc.line.num[y_terms[i]];
+    g.line_den_x[i] = rpc.line.den[x_terms[i]];
+    g.line_den_y[i] = rpc.line.den[y_terms[i]];
   }
+  return g;
 }
-
-}  // namespace
 
 void LocalizeNewtonReference(const RpcModel& rpc, const double* col, const double* row, const double* h_m,
                              double* lon_deg, double* lat_deg, std::uint8_t* converged, std::size_t n,
@@ -32,11 +40,9 @@ void LocalizeNewtonReference(const RpcModel& rpc, const double* col, const doubl
   const double inv_lon = 1.0 / rpc.lon_scale, inv_lat = 1.0 / rpc.lat_scale, inv_h = 1.0 / rpc.height_scale;
   const double inv_samp = 1.0 / rpc.samp_scale, inv_line = 1.0 / rpc.line_scale;
   const double tolerance2 = tolerance_px * tolerance_px;
-  double snx[10], sny[10], sdx[10], sdy[10], lnx[10], lny[10], ldx[10], ldy[10];
-  Gradients(rpc.samp.num, snx, sny);
-  Gradients(rpc.samp.den, sdx, sdy);
-  Gradients(rpc.line.num, lnx, lny);
-  Gradients(rpc.line.den, ldx, ldy);
+  const GradientCoefficients g = GradientCoefficientsOf(rpc);
+  const double *snx = g.samp_num_x, *sny = g.samp_num_y, *sdx = g.samp_den_x, *sdy = g.samp_den_y;
+  const double *lnx = g.line_num_x, *lny = g.line_num_y, *ldx = g.line_den_x, *ldy = g.line_den_y;
   const bool has_inverse = rpc.inverse_lon.has_value() && rpc.inverse_lat.has_value();
 
   for (std::size_t i = 0; i < n; ++i) {

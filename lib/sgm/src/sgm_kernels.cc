@@ -88,21 +88,7 @@ void CostRowKernel(const CostRowArgs& a, std::uint8_t* cost) {
         hn::StoreU(hn::TruncateTo(d8, value), d8, c + j);
         continue;
       }
-      for (int i = j; i < j + lanes; ++i) {  // lanes at the row ends, masked or padding: as the reference
-        const int k = k0 + i;
-        if (i >= a.disparities) {
-          c[i] = 255;
-        } else if (k < 0 || k >= a.width || (a.right_valid_reversed != nullptr && a.right_valid_reversed[k] == 0)) {
-          c[i] = a.invalid_cost;
-        } else {
-          int value = a.census ? static_cast<int>(hwy::PopCount((a.left[x] ^ a.right_reversed[k]) & mask_bits)) : 0;
-          if (a.ad_shift >= 0) {
-            const int ad = std::abs(static_cast<int>(a.left_pixels[x]) - static_cast<int>(a.right_pixels_reversed[k]));
-            value += std::min(a.ad_cap, ad >> a.ad_shift);
-          }
-          c[i] = static_cast<std::uint8_t>(value);
-        }
-      }
+      for (int i = j; i < j + lanes; ++i) c[i] = CostOfLane(a, x, i);  // row ends, masks, padding
     }
   }
 }

@@ -25,27 +25,26 @@ void CensusRowReference(const std::uint16_t* const* rows, int width, CensusShape
   }
 }
 
+std::uint8_t CostOfLane(const CostRowArgs& a, int x, int j) {
+  const int xr = x - a.min_disparity - j;  // the right pixel, stored reversed at k
+  const int k = a.width - 1 - xr;
+  if (j >= a.disparities) return 255;
+  if (xr < 0 || xr >= a.width || (a.right_valid_reversed != nullptr && a.right_valid_reversed[k] == 0)) {
+    return a.invalid_cost;
+  }
+  const std::uint64_t mask = a.left_mask != nullptr ? a.left_mask[x] : ~std::uint64_t{0};
+  int value = a.census ? std::popcount((a.left[x] ^ a.right_reversed[k]) & mask) : 0;
+  if (a.ad_shift >= 0) {
+    const int ad = std::abs(static_cast<int>(a.left_pixels[x]) - static_cast<int>(a.right_pixels_reversed[k]));
+    value += std::min(a.ad_cap, ad >> a.ad_shift);
+  }
+  return static_cast<std::uint8_t>(value);
+}
+
 void CostRowReference(const CostRowArgs& a, std::uint8_t* cost) {
   for (int x = 0; x < a.width; ++x) {
     std::uint8_t* c = cost + static_cast<std::ptrdiff_t>(x) * a.padded_d;
-    for (int j = 0; j < a.padded_d; ++j) {
-      const int xr = x - a.min_disparity - j;
-      if (j >= a.disparities) {
-        c[j] = 255;
-      } else if (xr < 0 || xr >= a.width ||
-                 (a.right_valid_reversed != nullptr && a.right_valid_reversed[a.width - 1 - xr] == 0)) {
-        c[j] = a.invalid_cost;
-      } else {
-        const int k = a.width - 1 - xr;
-        const std::uint64_t mask = a.left_mask != nullptr ? a.left_mask[x] : ~std::uint64_t{0};
-        int value = a.census ? std::popcount((a.left[x] ^ a.right_reversed[k]) & mask) : 0;
-        if (a.ad_shift >= 0) {
-          const int ad = std::abs(static_cast<int>(a.left_pixels[x]) - static_cast<int>(a.right_pixels_reversed[k]));
-          value += std::min(a.ad_cap, ad >> a.ad_shift);
-        }
-        c[j] = static_cast<std::uint8_t>(value);
-      }
-    }
+    for (int j = 0; j < a.padded_d; ++j) c[j] = CostOfLane(a, x, j);
   }
 }
 

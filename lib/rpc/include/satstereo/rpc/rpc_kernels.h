@@ -28,6 +28,15 @@ void Project(const RpcModel& rpc, const double* lon_deg, const double* lat_deg, 
 void LocalizeNewton(const RpcModel& rpc, const double* col, const double* row, const double* h_m, double* lon_deg,
                     double* lat_deg, std::uint8_t* converged, std::size_t n, int max_iterations, double tolerance_px);
 
+// The coefficients of d/dx and d/dy of the four RPC cubics (x = normalized longitude, y = latitude),
+// in the order of the ten monomials each derivative has (1, y, z, 2x, yz, 3xx, yy, zz, 2xy, 2xz for
+// d/dx; 1, x, z, 2y, xz, 2xy, xx, 3yy, zz, 2yz for d/dy). Shared by LocalizeNewton and its reference.
+struct GradientCoefficients {
+  double samp_num_x[10], samp_num_y[10], samp_den_x[10], samp_den_y[10];
+  double line_num_x[10], line_num_y[10], line_den_x[10], line_den_y[10];
+};
+GradientCoefficients GradientCoefficientsOf(const RpcModel& rpc);
+
 // Scalar reference of LocalizeNewton: the same operations in the same order, one point at a time.
 void LocalizeNewtonReference(const RpcModel& rpc, const double* col, const double* row, const double* h_m,
                              double* lon_deg, double* lat_deg, std::uint8_t* converged, std::size_t n,

@@ -59,6 +59,9 @@ struct CostRowArgs {
   std::uint8_t invalid_cost = 0;
 };
 using CostRowFn = void (*)(const CostRowArgs& args, std::uint8_t* cost);
+// The cost of lane j of pixel x, the definition both CostRow kernels follow (the SIMD one uses it for
+// the lanes at the row ends).
+std::uint8_t CostOfLane(const CostRowArgs& args, int x, int j);
 void CostRow(const CostRowArgs& args, std::uint8_t* cost);
 void CostRowReference(const CostRowArgs& args, std::uint8_t* cost);
 
