@@ -17,6 +17,7 @@
 #include "satstereo/sgm/opencv_sgbm.h"
 #include "satstereo/sgm/sgm.h"
 #include "satstereo/sgm/sgm_kernels.h"
+#include "satstereo/sgm/wls_filter.h"
 
 namespace satstereo {
 namespace {
@@ -128,6 +129,45 @@ void BM_Sgm8(benchmark::State& state) {
   SetMde(state, D);
 }
 
+// MGM, 4 directions (four sweeps instead of SGM's two).
+void BM_Mgm4(benchmark::State& state) {
+  const Pair& p = GetPair();
+  const int D = static_cast<int>(state.range(0));
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  SgmOptions o;
+  o.max_disparity = D - 1;
+  o.aggregation = Aggregation::kMgm;
+  o.paths = 4;
+  o.speckle_max_size = 0;
+  o.tile_rows = 512;
+  static MatchWorkspace workspace;
+  for (auto _ : state) {
+    const DisparityMaps m = MatchStereo(p.left.view(), p.right.view(), o, {}, {}, {}, &workspace);
+    benchmark::DoNotOptimize(m.left.view().data);
+  }
+  SetMde(state, D);
+}
+
+// WLS filtering of a 1024 x 1024 disparity map (the match itself outside the timing).
+void BM_Wls(benchmark::State& state) {
+  const Pair& p = GetPair();
+  cv::setNumThreads(static_cast<int>(state.range(1)));
+  SgmOptions o;
+  o.max_disparity = static_cast<int>(state.range(0)) - 1;
+  const DisparityMaps matched = MatchStereo(p.left.view(), p.right.view(), o);
+  for (auto _ : state) {
+    state.PauseTiming();
+    DisparityMaps m;
+    m.left = matched.left.Clone();
+    m.right = matched.right.Clone();
+    m.confidence = matched.confidence.Clone();
+    state.ResumeTiming();
+    ApplyWls(p.left.view(), 0, o.max_disparity, WlsOptions{}, &m);
+    benchmark::DoNotOptimize(m.left.view().data);
+  }
+  state.counters["Mpx/s"] = benchmark::Counter(static_cast<double>(kSize) * kSize, benchmark::Counter::kIsIterationInvariantRate);
+}
+
 void RunOpenCv(benchmark::State& state, OpenCvSgbmOptions::Mode mode) {
   const Pair& p = GetPair();
   const int D = static_cast<int>(state.range(0));
@@ -157,6 +197,8 @@ void DisparityAndThreads(benchmark::internal::Benchmark* b) {
 BENCHMARK(BM_Census9x7)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AggregateRow4Paths)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Sgm8)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Mgm4)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Wls)->Args({128, 1})->Args({128, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvSgbm3Way)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvHh)->Args({128, 2})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
 
