@@ -129,15 +129,15 @@ void BM_Sgm8(benchmark::State& state) {
   SetMde(state, D);
 }
 
-// MGM, 4 directions (four sweeps instead of SGM's two).
-void BM_Mgm4(benchmark::State& state) {
+// MGM with 4 directions (four sweeps instead of SGM's two) or 8 (six sweeps, two by columns).
+void RunMgm(benchmark::State& state, int directions) {
   const Pair& p = GetPair();
   const int D = static_cast<int>(state.range(0));
   omp_set_num_threads(static_cast<int>(state.range(1)));
   SgmOptions o;
   o.max_disparity = D - 1;
   o.aggregation = Aggregation::kMgm;
-  o.paths = 4;
+  o.paths = directions;
   o.speckle_max_size = 0;
   o.tile_rows = 512;
   static MatchWorkspace workspace;
@@ -147,6 +147,9 @@ void BM_Mgm4(benchmark::State& state) {
   }
   SetMde(state, D);
 }
+
+void BM_Mgm4(benchmark::State& state) { RunMgm(state, 4); }
+void BM_Mgm8(benchmark::State& state) { RunMgm(state, 8); }
 
 // WLS filtering of a 1024 x 1024 disparity map (the match itself outside the timing).
 void BM_Wls(benchmark::State& state) {
@@ -165,7 +168,8 @@ void BM_Wls(benchmark::State& state) {
     ApplyWls(p.left.view(), 0, o.max_disparity, WlsOptions{}, &m);
     benchmark::DoNotOptimize(m.left.view().data);
   }
-  state.counters["Mpx/s"] = benchmark::Counter(static_cast<double>(kSize) * kSize, benchmark::Counter::kIsIterationInvariantRate);
+  state.counters["Mpx/s"] =
+      benchmark::Counter(static_cast<double>(kSize) * kSize, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 void RunOpenCv(benchmark::State& state, OpenCvSgbmOptions::Mode mode) {
@@ -198,6 +202,7 @@ BENCHMARK(BM_Census9x7)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AggregateRow4Paths)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Sgm8)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Mgm4)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_Mgm8)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Wls)->Args({128, 1})->Args({128, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvSgbm3Way)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvHh)->Args({128, 2})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);

@@ -77,7 +77,8 @@ class MatchCommand : public Command {
     c->add_option("--confidence", confidence_, "Confidence GeoTIFF (default: OUT with _confidence.tif)");
     c->add_option("--right-out", right_out_, "Also write the right disparity (integer, from the same costs)");
     c->add_option("--method", method_,
-                  "sgm, mgm (4 directions, Facciolo 2015) or opencv-sgbm (OpenCV StereoSGBM MODE_HH, the baseline)")
+                  "sgm, mgm (Facciolo 2015; --paths 4 or 8 directions) or opencv-sgbm (OpenCV StereoSGBM "
+                  "MODE_HH, the baseline)")
         ->check(CLI::IsMember({"sgm", "mgm", "opencv-sgbm"}));
     c->add_option("--disparity-range", range_, "DMIN DMAX, inclusive, may be negative (default -64 63)")->expected(2);
     c->add_option("--paths", sgm_.paths, "SGM paths: 4, 8 or 16")->check(CLI::IsMember({4, 8, 16}));
@@ -123,7 +124,7 @@ class MatchCommand : public Command {
     }
     if (method_ == "mgm") {
       sgm_.aggregation = Aggregation::kMgm;
-      sgm_.paths = 4;
+      if (sgm_.paths == 16) throw Error(ErrorCategory::kInvalidInput, "match: MGM runs 4 or 8 directions");
     }
     sgm_.min_disparity = range_[0];
     sgm_.max_disparity = range_[1];

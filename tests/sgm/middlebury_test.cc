@@ -122,6 +122,13 @@ TEST(Middlebury, ConesSgmBeatsOpenCvSgbmHh) {
     }
   }
   {
+    SgmOptions o = OurSgm(true, Aggregation::kMgm);
+    o.paths = 8;
+    const BadPixels b = Evaluate(MatchStereo(c.left.view(), c.right.view(), o).left, c);
+    std::printf("[ figures  ] satstereo MGM 8 directions --fill: bad1 %.2f%% bad2 %.2f%%\n", b.bad1, b.bad2);
+    EXPECT_LT(b.bad1, 3.6);
+  }
+  {
     SgmOptions o = OurSgm(false, Aggregation::kSgm);
     o.paths = 16;
     const BadPixels b = Evaluate(MatchStereo(c.left.view(), c.right.view(), o).left, c);

@@ -124,8 +124,10 @@ TEST(Sgm, MgmRecoversPlanesAndSteps) {
   o.min_disparity = -8;
   o.max_disparity = 24;
   EXPECT_GT(FractionCorrect(MatchStereo(s.left.view(), s.right.view(), o).left, s.truth, 0.5, 10), 0.93);
-  o.paths = 8;
-  EXPECT_THROW(MatchStereo(s.left.view(), s.right.view(), o), Error);  // not implemented: says so
+  o.paths = 8;  // adds the diagonals, two of them in column sweeps
+  EXPECT_GT(FractionCorrect(MatchStereo(s.left.view(), s.right.view(), o).left, s.truth, 0.5, 10), 0.93);
+  o.paths = 16;
+  EXPECT_THROW(MatchStereo(s.left.view(), s.right.view(), o), Error);  // MGM has 4 or 8 directions
 }
 
 TEST(Sgm, StepBetweenTwoPlanes) {
@@ -174,7 +176,7 @@ TEST(Sgm, SlantedPlaneSubpixel) {
 TEST(Sgm, SimdEqualsReferenceAndThreadsDoNotChangeBits) {
   const Scene s = MakeScene(
       131, 83, [](int x, int y) { return (x + y) % 50 < 25 ? 5 : 9; }, 5);
-  for (int paths : {4, 8, 16, -4}) {  // -4: MGM, 4 directions
+  for (int paths : {4, 8, 16, -4, -8}) {  // negative: MGM with that many directions
     for (MatchingCost cost : {MatchingCost::kCensus5x5, MatchingCost::kCensus9x7, MatchingCost::kAbsoluteDifference,
                               MatchingCost::kCensus9x7PlusAd}) {
       SgmOptions o;

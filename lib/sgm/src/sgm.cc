@@ -120,6 +120,9 @@ struct PathSpec {
 };
 struct SweepPlan {
   int y_direction = 1, x_direction = 1;
+  // Lines are columns (x outer, y inner) instead of rows: kAlong is then the previous pixel of the
+  // column and kRow(dx) the previous column at y + dx. MGM's anti-diagonal directions need it.
+  bool column_order = false;
   std::vector<PathSpec> paths;  // at most kMaxSweepPaths
 };
 
@@ -132,16 +135,19 @@ struct SweepRows {
 
 // One sweep over the strip in the plan's directions. Each pixel's path sum (plus sum_in's cell when
 // given) goes to sum_out(y, x); row_done(y) runs after each row.
-template <class SumOut, class RowDone>
+template <class SumOut, class LineDone>
 void Sweep(const SweepContext& c, SweepRows& rows, const SweepPlan& plan, const std::uint16_t* sum_in, SumOut sum_out,
-           RowDone row_done) {
+           LineDone line_done) {
   const int Dp = c.padded_d;
   const std::size_t cells = static_cast<std::size_t>(c.width) * Dp;
   const int count = static_cast<int>(plan.paths.size());
+  // A line is a row (inner index x) or, in column order, a column of the strip (inner index y).
+  const bool columns = plan.column_order;
+  const int line_length = columns ? c.b - c.a : c.width;
   for (int i = 0; i < count; ++i) {
-    rows.before_last[i].Reset(c.width, Dp);
-    rows.previous[i].Reset(c.width, Dp);
-    rows.current[i].Reset(c.width, Dp);
+    rows.before_last[i].Reset(line_length, Dp);
+    rows.previous[i].Reset(line_length, Dp);
+    rows.current[i].Reset(line_length, Dp);
   }
   auto penalty = [&](int x, int y, int px, int py) -> std::uint8_t {
     std::uint8_t p2 = c.p2;
@@ -151,13 +157,17 @@ void Sweep(const SweepContext& c, SweepRows& rows, const SweepPlan& plan, const 
     if (!c.labels.empty() && c.labels(x, y) != c.labels(px, py)) p2 = std::min(p2, c.boundary_p2);
     return p2;
   };
-  const int yd = plan.y_direction, xd = plan.x_direction;
-  const int y_first = yd > 0 ? c.a : c.b - 1, y_end = yd > 0 ? c.b : c.a - 1;
-  const int x_first = xd > 0 ? 0 : c.width - 1, x_end = xd > 0 ? c.width : -1;
-  for (int y = y_first; y != y_end; y += yd) {
-    const int rows_done = (y - y_first) * yd;  // rows of this sweep before y
-    const int py = y - yd;
-    for (int x = x_first; x != x_end; x += xd) {
+  // Outer index u walks the lines, inner index v along a line; (x, y) = rows ? (v, u) : (u, v).
+  const int ud = columns ? plan.x_direction : plan.y_direction;
+  const int vd = columns ? plan.y_direction : plan.x_direction;
+  const int u_lo = columns ? 0 : c.a, u_hi = columns ? c.width : c.b;
+  const int v_lo = columns ? c.a : 0, v_hi = columns ? c.b : c.width;
+  const int u_first = ud > 0 ? u_lo : u_hi - 1, u_end = ud > 0 ? u_hi : u_lo - 1;
+  const int v_first = vd > 0 ? v_lo : v_hi - 1, v_end = vd > 0 ? v_hi : v_lo - 1;
+  for (int u = u_first; u != u_end; u += ud) {
+    const int lines_done = (u - u_first) * ud;  // lines of this sweep before u
+    for (int v = v_first; v != v_end; v += vd) {
+      const int x = columns ? u : v, y = columns ? v : u;
       const std::size_t at = static_cast<std::size_t>(y - c.a) * cells + static_cast<std::size_t>(x) * Dp;
       // The kernel takes four paths at a time; a second group adds into the first one's sum.
       for (int group = 0; group < count; group += 4) {
@@ -167,27 +177,29 @@ void Sweep(const SweepContext& c, SweepRows& rows, const SweepPlan& plan, const 
           const int i = group + g;
           // Resolves a source to its path values, or nothing at the strip or image border.
           auto resolve = [&](const PathSource& s, const std::uint8_t** lanes, std::uint8_t* minimum, std::uint8_t* p2) {
-            int sx = x, sy = y;
+            int sv = v, su = u;
             PathRow* row = nullptr;
             if (s.kind == PathSource::kAlong) {
-              sx = x - xd;
+              sv = v - vd;
               row = &rows.current[i];
-            } else if (s.kind == PathSource::kRow && rows_done >= 1) {
-              sx = x + s.dx;
-              sy = py;
+            } else if (s.kind == PathSource::kRow && lines_done >= 1) {
+              sv = v + s.dx;
+              su = u - ud;
               row = &rows.previous[i];
-            } else if (s.kind == PathSource::kRowBeforeLast && rows_done >= 2) {
-              sx = x + s.dx;
-              sy = py - yd;
+            } else if (s.kind == PathSource::kRowBeforeLast && lines_done >= 2) {
+              sv = v + s.dx;
+              su = u - 2 * ud;
               row = &rows.before_last[i];
             }
-            if (row == nullptr || sx < 0 || sx >= c.width) {
+            if (row == nullptr || sv < v_lo || sv >= v_hi) {
               *lanes = nullptr;
               *minimum = 0;
               return;
             }
-            *lanes = row->Lanes(sx);
-            *minimum = row->minimum[sx];
+            const int index = sv - v_lo;
+            *lanes = row->Lanes(index);
+            *minimum = row->minimum[index];
+            const int sx = columns ? su : sv, sy = columns ? sv : su;
             *p2 = std::min(*p2, penalty(x, y, sx, sy));  // MGM: the smaller of its two steps' P2
           };
           std::uint8_t p2 = c.p2;
@@ -198,8 +210,8 @@ void Sweep(const SweepContext& c, SweepRows& rows, const SweepPlan& plan, const 
             std::swap(paths.previous_min[g], paths.previous2_min[g]);
           }
           paths.p2[g] = p2;
-          paths.out[g] = rows.current[i].Lanes(x);
-          paths.out_min[g] = &rows.current[i].minimum[x];
+          paths.out[g] = rows.current[i].Lanes(v - v_lo);
+          paths.out_min[g] = &rows.current[i].minimum[v - v_lo];
         }
         std::uint16_t* out = sum_out(y, x);
         const std::uint16_t* in = group == 0 ? (sum_in != nullptr ? sum_in + at : nullptr) : out;
@@ -210,18 +222,19 @@ void Sweep(const SweepContext& c, SweepRows& rows, const SweepPlan& plan, const 
       std::swap(rows.before_last[i], rows.previous[i]);
       std::swap(rows.previous[i], rows.current[i]);
     }
-    row_done(y);
+    line_done(u);
   }
 }
 
-// The sweeps of an aggregation: SGM's two fused sweeps of 4 (or 2) paths; MGM's four sweeps of one
-// direction each (its two sources must both be computed before the pixel).
+// The sweeps of an aggregation: SGM's two fused sweeps of 2, 4 or 8 paths; MGM's four row sweeps
+// (plus two column sweeps with 8 directions), as both sources of a direction must be computed before
+// the pixel.
 std::vector<SweepPlan> PlanSweeps(const SgmOptions& o) {
   using S = PathSource;
   std::vector<SweepPlan> plans;
   if (o.aggregation == Aggregation::kSgm) {
     for (int direction : {+1, -1}) {
-      SweepPlan plan{direction, direction, {}};
+      SweepPlan plan{direction, direction, false, {}};
       plan.paths.push_back({S{S::kAlong, 0}, S{}});
       plan.paths.push_back({S{S::kRow, 0}, S{}});
       if (o.paths >= 8) {
@@ -237,15 +250,24 @@ std::vector<SweepPlan> PlanSweeps(const SgmOptions& o) {
       plans.push_back(plan);
     }
   } else {
-    // Directions from the left (with the top), top (with the right), right (with the bottom) and
-    // bottom (with the left); with 8, each sweep also carries a diagonal whose two sources are the
-    // previous row's neighbours.
-    const int order[4][2] = {{+1, +1}, {+1, -1}, {-1, -1}, {-1, +1}};
-    for (const auto& [yd, xd] : order) {
-      SweepPlan plan{yd, xd, {}};
-      plan.paths.push_back({S{S::kAlong, 0}, S{S::kRow, 0}});
-      plans.push_back(plan);
+    // Directions r from the left (with the top), top (with the right), right (with the bottom) and
+    // bottom (with the left): the neighbours p - r and p - r rotated by a quarter turn. With 8, the
+    // diagonals: (1, 1) and (-1, -1) take both neighbours in the previous row, (1, -1) and (-1, 1)
+    // both in the previous column (column sweeps). The last sweep is a row sweep (it decides rows).
+    const bool eight = o.paths == 8;
+    SweepPlan down_right{+1, +1, false, {{S{S::kAlong, 0}, S{S::kRow, 0}}}};
+    if (eight) down_right.paths.push_back({S{S::kRow, -1}, S{S::kRow, +1}});
+    SweepPlan down_left{+1, -1, false, {{S{S::kAlong, 0}, S{S::kRow, 0}}}};
+    SweepPlan up_left{-1, -1, false, {{S{S::kAlong, 0}, S{S::kRow, 0}}}};
+    if (eight) up_left.paths.push_back({S{S::kRow, +1}, S{S::kRow, -1}});
+    SweepPlan up_right{-1, +1, false, {{S{S::kAlong, 0}, S{S::kRow, 0}}}};
+    plans = {down_right, down_left};
+    if (eight) {
+      plans.push_back(SweepPlan{+1, +1, true, {{S{S::kRow, +1}, S{S::kRow, -1}}}});  // from x - 1, y -+ 1
+      plans.push_back(SweepPlan{+1, -1, true, {{S{S::kRow, -1}, S{S::kRow, +1}}}});  // from x + 1, y -+ 1
     }
+    plans.push_back(up_left);
+    plans.push_back(up_right);
   }
   return plans;
 }
@@ -566,9 +588,7 @@ bool SgmOptions::Check(std::string* why) const {
   if (disparities() > 1024) return fail("more than 1024 disparities (" + std::to_string(disparities()) + ")");
   if (std::abs(min_disparity) > 100000 || std::abs(max_disparity) > 100000) return fail("absurd disparity bound");
   if (paths != 4 && paths != 8 && paths != 16) return fail("paths must be 4, 8 or 16, not " + std::to_string(paths));
-  if (aggregation == Aggregation::kMgm && paths != 4) {
-    return fail("MGM runs 4 directions here (8-direction MGM needs column-order sweeps, not implemented)");
-  }
+  if (aggregation == Aggregation::kMgm && paths != 4 && paths != 8) return fail("MGM runs 4 or 8 directions");
   if (p1 < 0 || p2 < p1) return fail("penalties must satisfy 0 <= P1 <= P2");
   if (MaxMatchingCost(cost) + p2 > 255) {
     return fail("P2 = " + std::to_string(p2) + " too large for 8-bit path costs (max cost " +

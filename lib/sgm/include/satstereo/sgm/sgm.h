@@ -40,8 +40,8 @@ struct SgmOptions {
   int bit_depth = 0;
   Aggregation aggregation = Aggregation::kSgm;
   // SGM: 4 (horizontal and vertical), 8 (and diagonals) or 16 (and the (2, 1) / (1, 2) directions)
-  // paths. MGM: 4 directions (each from one
-  // side, averaging the neighbour on that side and the one a quarter-turn from it).
+  // paths. MGM: 4 directions (each from one side, averaging the neighbour on that side and the one a
+  // quarter-turn from it) or 8 (and the diagonals, two of them swept by columns).
   int paths = 8;
   // Smoothness penalties in cost units: P1 for a one-pixel disparity change, P2 for a larger jump.
   // Path costs are 8-bit and exact while max cost + P2 <= 255 (max cost 62 for 9x7, 24 for 5x5).
