@@ -337,8 +337,6 @@ class RowWinners {
   std::vector<k::WinnerResult> winners_;
 };
 
-// Census, costs, the two fused sweeps and winner-take-all for output rows [y0, y1), computed on rows
-// [a, b) (the strip and its overlap). Writes rows [y0, y1) of the outputs.
 // One thread's volumes, grown as needed and kept.
 struct StripBuffers {
   internal::LargeBuffer<std::uint8_t> cost;
@@ -349,6 +347,8 @@ struct StripBuffers {
   SweepRows rows;
 };
 
+// Census, costs, the sweeps and winner-take-all for output rows [y0, y1), computed on rows [a, b)
+// (the strip and its overlap). Writes rows [y0, y1) of the outputs.
 StripResult MatchStrip(StripBuffers& buffers, const SemanticPrior* prior, int bit_depth, const PaddedImage& left,
                        const PaddedImage& right, ImageView<const std::uint8_t> left_valid,
                        ImageView<const std::uint8_t> right_valid, int width, int a, int b, int y0, int y1,
@@ -368,7 +368,7 @@ StripResult MatchStrip(StripBuffers& buffers, const SemanticPrior* prior, int bi
   std::uint64_t* right_reversed = buffers.right_reversed.get();
   std::vector<std::uint64_t>& right_row = buffers.right_row;
   std::vector<const std::uint16_t*> window(shape.height);
-  for (int y = a; y < b; ++y) {
+  for (int y = a; y < b && UsesCensus(o.cost); ++y) {
     for (int r = 0; r < shape.height; ++r) window[r] = left.Row(y - shape.height / 2 + r);
     kernels.census_row(window.data(), width, shape, left_census + static_cast<std::size_t>(y - a) * width);
     for (int r = 0; r < shape.height; ++r) window[r] = right.Row(y - shape.height / 2 + r);
@@ -400,7 +400,7 @@ StripResult MatchStrip(StripBuffers& buffers, const SemanticPrior* prior, int bi
     }
   }
 
-  // AD scaling: (bits - 6) brings the native range to 0 - 63.
+  // AD scaling: (bits - 6) brings the native range to 0 - 63 (AD alone), one more bit to 0 - 31 (mix).
   const bool uses_ad = o.cost == MatchingCost::kAbsoluteDifference || o.cost == MatchingCost::kCensus9x7PlusAd;
   const int ad_shift = uses_ad ? std::max(0, bit_depth - 6) : -1;
   std::vector<std::uint16_t> right_pixels_reversed(uses_ad ? width : 0);
