@@ -34,4 +34,11 @@ if [ -f "$wv3" ]; then
   echo "== the pixel of the ground point under pixel (250, 250) at 31 m, back and forth"
   "$satstereo" rpc localize "$wv3" 250 250 31 | awk '{print $1, $2, 31}' | "$satstereo" rpc project "$wv3" -
 fi
+cones="$root/../shared/data/middlebury_cones_pandora"
+if [ -f "$cones/Cones_LEFT.tif" ]; then
+  echo "== satstereo match: MGM on Middlebury Cones, holes filled by WLS"
+  "$satstereo" match "$cones/Cones_LEFT.tif" "$cones/Cones_RIGHT.tif" --out "$out/cones_disparity.tif" \
+    --method mgm --disparity-range 0 63 --cost census5x5 --p2 32 --p2-gamma 16 --speckle-size 50 \
+    --wls-fill --wls-keep --json -q
+fi
 echo "demo: outputs in $out"

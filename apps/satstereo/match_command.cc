@@ -204,7 +204,8 @@ class MatchCommand : public Command {
                                   {"width", s.width},
                                   {"height", s.height},
                                   {"disparity_range", {sgm_.min_disparity, sgm_.max_disparity}},
-                                  {"valid_pixels", s.valid_pixels},
+                                  {"valid_pixels", s.valid_pixels + wls.filled_pixels},  // in the output
+                                  {"matched_pixels", s.valid_pixels},                    // before WLS filling
                                   {"lr_rejected", s.lr_rejected},
                                   {"uniqueness_rejected", s.uniqueness_rejected},
                                   {"speckle_rejected", s.speckle_rejected},
