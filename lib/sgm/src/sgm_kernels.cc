@@ -120,9 +120,18 @@ void AggregatePixelKernel(const std::uint8_t* cost, const PixelPaths& paths, std
     return hn::Sub(hn::Min(hn::Min(same, ljump), hn::Min(below, above)), lmin);
   };
   // One pass over the lanes: every path's new costs, their minima, and the 16-bit sum.
+#if HWY_TARGET == HWY_SCALAR
   HWY_ALIGN std::uint8_t values[4][HWY_MAX_BYTES];
+#endif
+#if HWY_TARGET != HWY_SCALAR
+  const hn::Half<decltype(d8)> half;
+#endif
   for (int j = 0; j < padded_d; j += lanes8) {
     const V8 c = hn::LoadU(d8, cost + j);
+#if HWY_TARGET != HWY_SCALAR
+    auto sum_low = sum_in != nullptr ? hn::LoadU(d16, sum_in + j) : hn::Zero(d16);
+    auto sum_high = sum_in != nullptr ? hn::LoadU(d16, sum_in + j + lanes16) : hn::Zero(d16);
+#endif
     for (int r = 0; r < count; ++r) {
       const std::uint8_t* lp = paths.previous[r];
       V8 value = c;
@@ -132,23 +141,38 @@ void AggregatePixelKernel(const std::uint8_t* cost, const PixelPaths& paths, std
         value = hn::SaturatedAdd(c, t);
       }
       hn::StoreU(value, d8, paths.out[r] + j);
-      hn::Store(value, d8, values[r]);
       minimum[r] = hn::Min(minimum[r], value);
+#if HWY_TARGET == HWY_SCALAR
+      hn::Store(value, d8, values[r]);
+#else
+      sum_low = hn::Add(sum_low, hn::PromoteTo(d16, hn::LowerHalf(value)));
+      sum_high = hn::Add(sum_high, hn::PromoteTo(d16, hn::UpperHalf(half, value)));
+#endif
     }
+#if HWY_TARGET == HWY_SCALAR
     for (int i = 0; i < lanes8; i += lanes16) {
       auto sum = sum_in != nullptr ? hn::LoadU(d16, sum_in + j + i) : hn::Zero(d16);
       for (int r = 0; r < count; ++r) sum = hn::Add(sum, hn::PromoteTo(d16, hn::Load(d8_16, values[r] + i)));
       hn::StoreU(sum, d16, sum_out + j + i);
     }
+#else
+    hn::StoreU(sum_low, d16, sum_out + j);
+    hn::StoreU(sum_high, d16, sum_out + j + lanes16);
+#endif
   }
-  // Horizontal minima: through u16 lanes (x86 has no 8-bit MinOfLanes).
+  // Horizontal minima. x86 has no 8-bit MinOfLanes: the minimum of each byte pair in 16-bit lanes.
   for (int r = 0; r < count; ++r) {
+#if HWY_TARGET == HWY_SCALAR
     HWY_ALIGN std::uint8_t lanes_min[HWY_MAX_BYTES];
     hn::Store(minimum[r], d8, lanes_min);
     auto min16 = hn::Set(d16, 255);
     for (int i = 0; i < lanes8; i += lanes16) {
       min16 = hn::Min(min16, hn::PromoteTo(d16, hn::Load(d8_16, lanes_min + i)));
     }
+#else
+    const auto pairs = hn::BitCast(d16, minimum[r]);
+    const auto min16 = hn::Min(hn::And(pairs, hn::Set(d16, 0x00FF)), hn::ShiftRight<8>(pairs));
+#endif
     *paths.out_min[r] = static_cast<std::uint8_t>(hn::GetLane(hn::MinOfLanes(d16, min16)));
   }
 }
