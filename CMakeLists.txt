@@ -23,6 +23,10 @@ include(SatStereoDependencies)
 include(SatStereoModule)
 
 add_compile_options(-Wall -Wextra)
+# Highway 1.0 compiles its AVX3_DL target (Ice Lake / Zen 4 and later: VPOPCNTDQ, VBMI2, ...) only on
+# request; the census Hamming distances gain a native 64-bit popcount from it. Every satstereo
+# translation unit sees the same target list, so the tests force and check that target as well.
+add_compile_definitions(HWY_WANT_AVX3_DL)
 if(SATSTEREO_WERROR)
   add_compile_options(-Werror)
 endif()
