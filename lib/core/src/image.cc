@@ -3,7 +3,6 @@
 #include <sys/mman.h>
 
 #include <cstdint>
-
 #include <cstdlib>
 #include <limits>
 #include <new>
