@@ -70,7 +70,8 @@ std::string DefaultConfidencePath(const std::string& out) {
 class MatchCommand : public Command {
  public:
   CLI::App* Register(CLI::App* app) override {
-    CLI::App* c = app->add_subcommand("match", "Dense disparity of a rectified pair (SGM on census costs)");
+    CLI::App* c = app->add_subcommand(
+        "match", "Dense disparity of a rectified pair (SGM or MGM on census and/or AD costs, WLS, semantic prior)");
     c->add_option("left", left_, "Rectified left image (8- or 16-bit)")->required()->check(CLI::ExistingFile);
     c->add_option("right", right_, "Rectified right image, same size")->required()->check(CLI::ExistingFile);
     c->add_option("--out", out_, "Left disparity, Float32 GeoTIFF (NaN = invalid); x_right = x_left - d")->required();
