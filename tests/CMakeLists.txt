@@ -52,7 +52,7 @@ satstereo_add_test(apps match_cli LIBS satstereo::io nlohmann_json::nlohmann_jso
 add_subdirectory(install)
 
 satstereo_add_test(rpc rpc_model LIBS satstereo::rpc satstereo::io GDAL::GDAL OpenMP::OpenMP_CXX)
-satstereo_add_test(rpc rpc_kernels LIBS satstereo::rpc satstereo::io)
+satstereo_add_test(rpc rpc_kernels LIBS satstereo::rpc satstereo::io hwy::hwy)
 satstereo_add_test(rpc rpc_from_camera LIBS satstereo::rpc)
 satstereo_add_test(rpc projection_fit LIBS satstereo::rpc satstereo::io)
 satstereo_add_test(rpc rpc_validation LIBS satstereo::rpc satstereo::io)

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "satstereo/io/rpc_io.h"
+#include "simd_targets.h"
 #include "test_support.h"
 
 namespace satstereo {
@@ -37,26 +38,23 @@ Points Random(const RpcModel& rpc, std::size_t n, bool pixels, unsigned seed) {
 
 bool SameBits(double x, double y) { return std::memcmp(&x, &y, sizeof(double)) == 0; }
 
-class RpcKernels : public ::testing::Test {
- protected:
-  void TearDown() override { rpc_kernels::ForceTarget(""); }
-};
-
-TEST_F(RpcKernels, SeveralTargetsAreTested) {
-  const auto targets = rpc_kernels::AvailableTargets();
+TEST(RpcKernels, SeveralTargetsAreTested) {
+  const std::string best = rpc_kernels::CurrentTarget();
+  std::vector<std::string> targets;
+  test::ForEachSimdTarget([&](const std::string& target) {
+    std::printf("[ target   ] %s\n", target.c_str());
+    EXPECT_EQ(rpc_kernels::CurrentTarget(), target);  // the dispatch follows the forced target
+    targets.push_back(target);
+  });
   ASSERT_FALSE(targets.empty());
-  for (const auto& t : targets) std::printf("[ target   ] %s\n", t.c_str());
-  rpc_kernels::ForceTarget(targets.back());
-  EXPECT_EQ(rpc_kernels::CurrentTarget(), targets.back());
-  rpc_kernels::ForceTarget("");
-  EXPECT_EQ(rpc_kernels::CurrentTarget(), targets.front());
+  EXPECT_EQ(targets.front(), best);
+  EXPECT_EQ(rpc_kernels::CurrentTarget(), best);  // restored
 }
 
-TEST_F(RpcKernels, ProjectEqualsScalarProjectBitForBit) {
+TEST(RpcKernels, ProjectEqualsScalarProjectBitForBit) {
   SATSTEREO_DATA_OR_SKIP(path, "shareloc_pleiades_wv3/wv3_nitf/wv3_20.NTF");
   const RpcModel rpc = ReadImageRpc(path);
-  for (const std::string& target : rpc_kernels::AvailableTargets()) {
-    rpc_kernels::ForceTarget(target);
+  test::ForEachSimdTarget([&](const std::string& target) {
     for (std::size_t n : kSizes) {
       const Points p = Random(rpc, n, false, n);
       std::vector<double> col(n, -1), row(n, -1);
@@ -67,14 +65,13 @@ TEST_F(RpcKernels, ProjectEqualsScalarProjectBitForBit) {
             << target << " n=" << n << " i=" << i << ": " << col[i] << " vs " << expected.col;
       }
     }
-  }
+  });
 }
 
-TEST_F(RpcKernels, ProjectWritesOnlyItsOutputs) {
+TEST(RpcKernels, ProjectWritesOnlyItsOutputs) {
   SATSTEREO_DATA_OR_SKIP(path, "shareloc_pleiades_wv3/wv3_nitf/wv3_20.NTF");
   const RpcModel rpc = ReadImageRpc(path);
-  for (const std::string& target : rpc_kernels::AvailableTargets()) {
-    rpc_kernels::ForceTarget(target);
+  test::ForEachSimdTarget([&](const std::string& target) {
     const std::size_t n = 13;
     const Points p = Random(rpc, n, false, 3);
     std::vector<double> col(n + 8, 12345.0), row(n + 8, 12345.0);
@@ -83,12 +80,11 @@ TEST_F(RpcKernels, ProjectWritesOnlyItsOutputs) {
       ASSERT_EQ(col[i], 12345.0) << target;
       ASSERT_EQ(row[i], 12345.0) << target;
     }
-  }
+  });
 }
 
 void ExpectLocalizeMatchesReference(const RpcModel& rpc, const std::string& label) {
-  for (const std::string& target : rpc_kernels::AvailableTargets()) {
-    rpc_kernels::ForceTarget(target);
+  test::ForEachSimdTarget([&](const std::string& target) {
     for (std::size_t n : kSizes) {
       Points p = Random(rpc, n, true, 100 + n);
       if (n > 4) p.a[3] = std::nan("");  // a lane that never converges
@@ -111,15 +107,15 @@ void ExpectLocalizeMatchesReference(const RpcModel& rpc, const std::string& labe
         EXPECT_EQ(ok[3], 0) << label << " " << target;
       }
     }
-  }
+  });
 }
 
-TEST_F(RpcKernels, LocalizeNewtonEqualsReferenceBitForBit) {
+TEST(RpcKernels, LocalizeNewtonEqualsReferenceBitForBit) {
   SATSTEREO_DATA_OR_SKIP(path, "shareloc_pleiades_wv3/wv3_nitf/wv3_20.NTF");
   ExpectLocalizeMatchesReference(ReadImageRpc(path), "WV3");
 }
 
-TEST_F(RpcKernels, LocalizeNewtonStartsFromInversePolynomials) {
+TEST(RpcKernels, LocalizeNewtonStartsFromInversePolynomials) {
   // DIMAP RPCs carry a Direct_Model, used as the starting point.
   SATSTEREO_DATA_OR_SKIP(path,
                          "shareloc_pleiades_wv3/phr_nice_rpc/RPC_PHR1B_P_201709281038393_SEN_PRG_FC_178609-001.XML");

@@ -280,20 +280,6 @@ void LocalizeNewton(const RpcModel& rpc, const double* col, const double* row, c
   (rpc, col, row, h_m, lon_deg, lat_deg, converged, n, max_iterations, tolerance_px);
 }
 
-std::vector<std::string> AvailableTargets() {
-  std::vector<std::string> names;
-  for (const std::int64_t target : hwy::SupportedAndGeneratedTargets()) names.push_back(hwy::TargetName(target));
-  return names;
-}
-
-void ForceTarget(const std::string& name) {
-  std::int64_t chosen = 0;
-  for (const std::int64_t target : hwy::SupportedAndGeneratedTargets()) {
-    if (name == hwy::TargetName(target)) chosen = target;
-  }
-  hwy::SetSupportedTargetsForTest(chosen);  // 0 restores the CPU's own set
-}
-
 std::string CurrentTarget() {
   const std::vector<std::int64_t> targets = hwy::SupportedAndGeneratedTargets();
   return targets.empty() ? std::string() : hwy::TargetName(targets.front());

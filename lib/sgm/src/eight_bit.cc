@@ -11,6 +11,7 @@ void ScaleTo8Bits(ImageView<const std::uint16_t> a, ImageView<const std::uint16_
   std::vector<std::int64_t> histogram(65536, 0);
   std::int64_t count = 0;
   for (auto view : {a, b}) {
+    if (view.empty()) continue;
     for (int y = 0; y < view.height; ++y) {
       for (int x = 0; x < view.width; ++x) ++histogram[view(x, y)];
     }
@@ -21,7 +22,7 @@ void ScaleTo8Bits(ImageView<const std::uint16_t> a, ImageView<const std::uint16_
   for (std::int64_t seen = 0; high > 0 && (seen += histogram[high]) < count / 200;) --high;
   const double scale = 255.0 / std::max(1, high - low);
   auto convert = [&](ImageView<const std::uint16_t> in, Image<std::uint8_t>* out) {
-    if (out == nullptr) return;
+    if (out == nullptr || in.empty()) return;
     out->Reset(in.width, in.height);
     for (int y = 0; y < in.height; ++y) {
       for (int x = 0; x < in.width; ++x) {

@@ -1,7 +1,7 @@
 #pragma once
 
 // 16-bit to 8-bit scaling for the OpenCV components that take 8-bit images only (StereoSGBM, the WLS
-// guide): linear over the 0.5 % - 99.5 % range of both images together.
+// guide): linear over the 0.5 % - 99.5 % range of both images together. `b` may be empty (one image).
 
 #include <cstdint>
 

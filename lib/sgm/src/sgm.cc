@@ -51,7 +51,7 @@ PaddedImage Pad(ImageView<const std::uint16_t> image, int rx, int ry) {
   for (int y = -ry; y < image.height + ry; ++y) {
     const std::uint16_t* src = image.row(std::clamp(y, 0, image.height - 1));
     std::uint16_t* dst = p.pixels.data() + static_cast<std::size_t>(y + ry) * p.stride;
-    for (int x = -rx; x < image.width + rx + 64 - rx; ++x) dst[x + rx] = src[std::clamp(x, 0, image.width - 1)];
+    for (int x = -rx; x < image.width + 64; ++x) dst[x + rx] = src[std::clamp(x, 0, image.width - 1)];
   }
   return p;
 }

@@ -54,7 +54,7 @@ WlsSummary ApplyWls(ImageView<const std::uint16_t> left_image, int min_disparity
     }
   }
   Image<std::uint8_t> guide8;
-  internal::ScaleTo8Bits(left_image, left_image, &guide8, nullptr);
+  internal::ScaleTo8Bits(left_image, {}, &guide8, nullptr);
   const cv::Mat guide(h, w, CV_8U, guide8.view().data, guide8.view().stride);
 
   auto wls = cv::ximgproc::createDisparityWLSFilterGeneric(true);

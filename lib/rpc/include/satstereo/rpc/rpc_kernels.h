@@ -11,7 +11,6 @@
 #include <cstddef>
 #include <cstdint>
 #include <string>
-#include <vector>
 
 #include "satstereo/rpc/rpc_model.h"
 
@@ -42,10 +41,8 @@ void LocalizeNewtonReference(const RpcModel& rpc, const double* col, const doubl
                              double* lon_deg, double* lat_deg, std::uint8_t* converged, std::size_t n,
                              int max_iterations, double tolerance_px);
 
-// Test and benchmark support: the Highway targets compiled in and supported by this CPU ("AVX3",
-// "AVX2", "SSE4", "EMU128", ...), and forcing the dispatch to one of them ("" restores the default).
-std::vector<std::string> AvailableTargets();
-void ForceTarget(const std::string& name);
+// The Highway target the kernels dispatch to on this CPU ("AVX3_DL", "AVX3", "AVX2", ...), for
+// benchmark reports. (Tests force targets with tests/simd_targets.h.)
 std::string CurrentTarget();
 
 }  // namespace satstereo::rpc_kernels
