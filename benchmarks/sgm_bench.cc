@@ -10,6 +10,7 @@
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
 #include <cstdio>
 #include <random>
 #include <vector>
@@ -198,6 +199,49 @@ void DisparityAndThreads(benchmark::internal::Benchmark* b) {
   }
 }
 
+// This machine's memory bandwidth, the floor the "near 10 ms" estimate rests on: streaming
+// reads (a sum over 512 MB of 64-bit words) and writes (std::fill), split over the threads.
+constexpr std::size_t kBandwidthBytes = std::size_t{512} << 20;
+
+std::vector<std::uint64_t>& BandwidthBuffer() {
+  static std::vector<std::uint64_t> buffer(kBandwidthBytes / sizeof(std::uint64_t), 1);
+  return buffer;
+}
+
+void BM_MemoryRead(benchmark::State& state) {
+  std::vector<std::uint64_t>& buffer = BandwidthBuffer();
+  const auto n = static_cast<std::ptrdiff_t>(buffer.size());
+  std::uint64_t total = 0;
+  for (auto _ : state) {
+    std::uint64_t sum = 0;
+#pragma omp parallel for num_threads(static_cast<int>(state.range(0))) reduction(+ : sum) schedule(static)
+    for (std::ptrdiff_t i = 0; i < n; ++i) sum += buffer[i];
+    total += sum;
+  }
+  if (total == 0) std::printf("unexpected zero sum\n");
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(kBandwidthBytes));
+}
+
+void BM_MemoryWrite(benchmark::State& state) {
+  std::vector<std::uint64_t>& buffer = BandwidthBuffer();
+  const auto n = static_cast<std::ptrdiff_t>(buffer.size());
+  const int threads = static_cast<int>(state.range(0));
+  std::uint64_t value = 0;
+  for (auto _ : state) {
+    ++value;
+#pragma omp parallel num_threads(threads)
+    {
+      const std::ptrdiff_t chunk = (n + omp_get_num_threads() - 1) / omp_get_num_threads();
+      const std::ptrdiff_t begin = std::min(n, chunk * omp_get_thread_num()), end = std::min(n, begin + chunk);
+      std::fill(buffer.begin() + begin, buffer.begin() + end, value);
+    }
+    benchmark::ClobberMemory();
+  }
+  state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(kBandwidthBytes));
+}
+
+BENCHMARK(BM_MemoryRead)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MemoryWrite)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Census9x7)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_AggregateRow4Paths)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Sgm8)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);

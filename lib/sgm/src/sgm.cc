@@ -596,8 +596,6 @@ bool SgmOptions::Check(std::string* why) const {
   }
   if (refine_radius < 0 || refine_radius > 15) return fail("refine_radius must be in [0, 15]");
   if (!(p2_gamma >= 0.0) || !std::isfinite(p2_gamma)) return fail("p2_gamma must be finite and >= 0");
-  if (refine_radius < 0 || refine_radius > 15) return fail("refine_radius must be in [0, 15]");
-  if (!(p2_gamma >= 0.0) || !std::isfinite(p2_gamma)) return fail("p2_gamma must be finite and >= 0");
   if (uniqueness_percent < 0 || uniqueness_percent > 100) return fail("uniqueness_percent must be in [0, 100]");
   if (speckle_max_size < 0 || !(speckle_max_difference_px >= 0.0)) return fail("speckle parameters must be >= 0");
   if (bit_depth < 0 || bit_depth > 16) return fail("bit_depth must be in [0, 16]");
