@@ -214,7 +214,7 @@ void BM_MemoryRead(benchmark::State& state) {
   std::uint64_t total = 0;
   for (auto _ : state) {
     std::uint64_t sum = 0;
-#pragma omp parallel for num_threads(static_cast<int>(state.range(0))) reduction(+ : sum) schedule(static)
+#pragma omp parallel for num_threads(static_cast <int>(state.range(0))) reduction(+ : sum) schedule(static)
     for (std::ptrdiff_t i = 0; i < n; ++i) sum += buffer[i];
     total += sum;
   }

@@ -22,6 +22,7 @@ int main(int argc, char** argv) {
   commands.push_back(cli::MakeInfoCommand());
   commands.push_back(cli::MakeRpcCommand());
   commands.push_back(cli::MakeMatchCommand());
+  commands.push_back(cli::MakeSynthCommand());
   std::vector<std::pair<CLI::App*, cli::Command*>> registered;
   for (auto& command : commands) registered.emplace_back(command->Register(&app), command.get());
 

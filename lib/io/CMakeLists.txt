@@ -2,6 +2,7 @@ satstereo_add_module(io
   SOURCES
     src/gdal_session.cc
     src/geotiff_writer.cc
+    src/nitf_writer.cc
     src/image_metadata.cc
     src/image_metadata_json.cc
     src/pixel_type.cc

@@ -6,6 +6,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -362,6 +363,41 @@ std::map<std::string, std::string> RpcToGdalMetadata(const RpcModel& rpc) {
   items["SAMP_NUM_COEFF"] = list(rpc.samp.num);
   items["SAMP_DEN_COEFF"] = list(rpc.samp.den);
   return items;
+}
+
+RpcModel RoundedForRpc00b(const RpcModel& rpc) {
+  RpcModel out = rpc;
+  // Through the text GDAL writes, so that the doubles equal what it reads back.
+  auto decimals = [](double v, int digits) {
+    char text[48];
+    std::snprintf(text, sizeof(text), "%.*f", digits, v);
+    return std::strtod(text, nullptr);
+  };
+  out.line_off = std::round(rpc.line_off);
+  out.samp_off = std::round(rpc.samp_off);
+  out.height_off = std::round(rpc.height_off);
+  out.line_scale = std::round(rpc.line_scale);
+  out.samp_scale = std::round(rpc.samp_scale);
+  out.height_scale = std::round(rpc.height_scale);
+  out.lat_off = decimals(rpc.lat_off, 4);
+  out.lon_off = decimals(rpc.lon_off, 4);
+  out.lat_scale = decimals(rpc.lat_scale, 4);
+  out.lon_scale = decimals(rpc.lon_scale, 4);
+  out.err_bias_m = rpc.err_bias_m < 0 ? 0.0 : decimals(rpc.err_bias_m, 2);
+  out.err_rand_m = rpc.err_rand_m < 0 ? 0.0 : decimals(rpc.err_rand_m, 2);
+  auto coefficient = [](double v) {
+    char text[32];
+    std::snprintf(text, sizeof(text), "%+.6E", v);
+    const double rounded = std::strtod(text, nullptr);
+    // One exponent digit: GDAL writes anything below 1E-9 as 0.
+    return std::abs(rounded) < 1e-9 ? 0.0 : rounded;
+  };
+  for (RationalPolynomial* p : {&out.line, &out.samp}) {
+    for (double& c : p->num) c = coefficient(c);
+    for (double& c : p->den) c = coefficient(c);
+  }
+  out.source = rpc.source + " (RPC00B precision)";
+  return out;
 }
 
 RpcModel ReadImageRpc(const std::string& image_path) {

@@ -139,6 +139,19 @@ RpcModel FitRpcToCamera(const std::function<ImagePoint(const GeodeticPoint&)>& c
   rpc.line_off = 0.5 * (min_row + max_row);
   rpc.samp_scale = std::max(0.5 * (max_col - min_col), 1.0);
   rpc.line_scale = std::max(0.5 * (max_row - min_row), 1.0);
+  if (options.rpc00b_normalization) {
+    // Rounded offsets, then scales rounded up and widened by the offset's shift.
+    auto normalize = [](double* off, double* scale, double unit) {
+      const double lo = *off - *scale, hi = *off + *scale;
+      *off = std::round(*off / unit) * unit;
+      *scale = std::max(unit, std::ceil(std::max(hi - *off, *off - lo) / unit - 1e-9) * unit);
+    };
+    normalize(&rpc.lon_off, &rpc.lon_scale, 1e-4);
+    normalize(&rpc.lat_off, &rpc.lat_scale, 1e-4);
+    normalize(&rpc.height_off, &rpc.height_scale, 1.0);
+    normalize(&rpc.samp_off, &rpc.samp_scale, 1.0);
+    normalize(&rpc.line_off, &rpc.line_scale, 1.0);
+  }
   rpc.source = "RPC fitted to a camera";
 
   std::vector<std::array<double, 20>> monomials(fit.size());

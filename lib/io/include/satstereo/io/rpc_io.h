@@ -15,6 +15,13 @@ RpcModel RpcFromGdalMetadata(const std::map<std::string, std::string>& items, co
 // The GDAL RPC metadata items of a model (for GeoTIFF RPC tags and GDAL's other writers).
 std::map<std::string, std::string> RpcToGdalMetadata(const RpcModel& rpc);
 
+// The model as the NITF RPC00B TRE stores it (what GDAL's NITF driver writes and reads back): line and
+// sample offsets and scales and the height offset and scale as integers, latitude and longitude
+// offsets and scales to 1e-4 degree, coefficients to 7 significant digits with a one-digit exponent
+// (magnitudes below 1e-9 become 0), error estimates to 0.01 m (unknown, -1, becomes 0). A model fitted
+// with RpcFitOptions::rpc00b_normalization keeps its offsets and scales exactly.
+RpcModel RoundedForRpc00b(const RpcModel& rpc);
+
 // The RPC of an image through GDAL (its RPC metadata domain). Throws Error(kMissingRpc) naming the
 // image when it has none, Error(kIo) when it cannot be opened.
 RpcModel ReadImageRpc(const std::string& image_path);

@@ -23,6 +23,10 @@ struct RpcFitOptions {
   int check_height_levels = 14;
   int reweighting_iterations = 3;  // Tao & Hu: reweight the linear problem by 1 / denominator
   double regularization = 1e-12;   // Tikhonov weight on the non-constant coefficients (normalized units)
+  // Offsets and scales that the NITF RPC00B TRE holds exactly (integer pixels and metres, 1e-4
+  // degree; scales rounded up so that the volume stays within [-1, 1]), so that writing the model
+  // into a NITF changes only the 7th digit of its coefficients.
+  bool rpc00b_normalization = false;
   bool Check(std::string* why) const;
 };
 

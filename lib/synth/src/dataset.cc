@@ -1,0 +1,378 @@
+#include "satstereo/synth/dataset.h"
+
+#include <Eigen/Geometry>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <future>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <random>
+
+#include "satstereo/core/atomic_output.h"
+#include "satstereo/core/error.h"
+#include "satstereo/io/geotiff_writer.h"
+#include "satstereo/io/nitf_writer.h"
+#include "satstereo/io/rpc_io.h"
+#include "satstereo/rpc/rpc_from_camera.h"
+#include "satstereo/synth/ground_map.h"
+#include "satstereo/synth/pushbroom_camera.h"
+
+namespace satstereo {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kOrbitAltitudeM = 617e3;  // WorldView-3
+constexpr double kOrbitSpeedMs = 7500.0;
+constexpr double kMaxIncidenceDeg = 40.0;
+
+// Civil date of a day count from 1970-01-01 (Howard Hinnant's algorithm).
+void CivilFromDays(long z, int* year, int* month, int* day) {
+  z += 719468;
+  const long era = (z >= 0 ? z : z - 146096) / 146097;
+  const long doe = z - era * 146097;
+  const long yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
+  const long doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
+  const long mp = (5 * doy + 2) / 153;
+  *day = static_cast<int>(doy - (153 * mp + 2) / 5 + 1);
+  *month = static_cast<int>(mp < 10 ? mp + 3 : mp - 9);
+  *year = static_cast<int>(yoe + era * 400 + (*month <= 2 ? 1 : 0));
+}
+
+std::string Idatim(const AcquisitionTime& t) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%04d%02d%02d%02d%02d%02d", t.year, t.month, t.day, t.hour, t.minute,
+                static_cast<int>(t.second));
+  return text;
+}
+
+// The camera of a view: the satellite `incidence` off the scene's zenith in direction `azimuth`,
+// flying along `heading`, looking at the scene centre; pixels of `gsd` across and along the track.
+PushbroomCamera MakeCamera(double incidence_deg, double azimuth_deg, double heading_deg, double gsd_m) {
+  const double th = incidence_deg * kDeg, ph = azimuth_deg * kDeg, hd = heading_deg * kDeg;
+  const Eigen::Vector3d towards(std::sin(th) * std::sin(ph), std::sin(th) * std::cos(ph), std::cos(th));
+  const double range = kOrbitAltitudeM / std::cos(th);
+  PushbroomCamera cam;
+  cam.position = range * towards;
+  cam.velocity = kOrbitSpeedMs * Eigen::Vector3d(std::sin(hd), std::cos(hd), 0.0);
+  const Eigen::Vector3d z = -towards;
+  const Eigen::Vector3d y = (cam.velocity - cam.velocity.dot(z) * z).normalized();
+  const Eigen::Vector3d x = y.cross(z);
+  cam.rotation.col(0) = x;
+  cam.rotation.col(1) = y;
+  cam.rotation.col(2) = z;
+  cam.focal_px = range / gsd_m;
+  // Rows per second so that a row is gsd on flat ground along the sweep direction.
+  const Eigen::Vector3d g = Eigen::Vector3d(y.x(), y.y(), 0.0).normalized();
+  cam.line_rate_hz = y.dot(cam.velocity) / (y.dot(g) * gsd_m);
+  return cam;
+}
+
+void WriteManifest(const std::string& path, const nlohmann::json& manifest) {
+  AtomicOutput output(path);
+  {
+    std::ofstream out(output.temp_path());
+    out << manifest.dump(2) << "\n";
+    out.flush();
+    if (!out) throw Error(ErrorCategory::kIo, path + ": cannot write (disk full?)");
+  }
+  output.Commit();
+}
+
+}  // namespace
+
+bool SynthOptions::Check(std::string* why) const {
+  if (preset != "tiny" && preset != "small" && preset != "us3d") {
+    return *why = "unknown preset '" + preset + "' (tiny, small, us3d)", false;
+  }
+  if (views < 0 || views > 64) return *why = "views must be in [2, 64] (0: the preset's)", false;
+  if (views == 1) return *why = "one view makes no stereo: ask for 2 or more", false;
+  if (!(pointing_error_px >= 0 && pointing_error_px <= 50)) return *why = "pointing error must be in [0, 50] px", false;
+  if (aoi_m < 0 || gsd_m < 0 || max_building_m < 0 || years < 0)
+    return *why = "negative size, GSD, height or years", false;
+  if (gsd_m > 0 && aoi_m > 0 && aoi_m / gsd_m > 20000) return *why = "the AOI is more than 20000 px wide", false;
+  return render.Check(why);
+}
+
+SynthOptions SynthOptions::Resolved() const {
+  std::string why;
+  if (!Check(&why)) throw Error(ErrorCategory::kInvalidInput, "synth: " + why);
+  SynthOptions o = *this;
+  struct Preset {
+    double aoi, gsd, height;
+    int views, years;
+  };
+  const Preset p = preset == "tiny"    ? Preset{100, 0.5, 20, 3, 1}
+                   : preset == "small" ? Preset{700, 0.5, 80, 8, 2}
+                                       : Preset{2048 * 0.3, 0.3, 80, 12, 2};
+  if (o.aoi_m == 0) o.aoi_m = p.aoi;
+  if (o.gsd_m == 0) o.gsd_m = p.gsd;
+  if (o.max_building_m == 0) o.max_building_m = p.height;
+  if (o.views == 0) o.views = p.views;
+  if (o.years == 0) o.years = p.years;
+  return o;
+}
+
+Scene GenerateSceneFor(const SynthOptions& options) {
+  const SynthOptions o = options.Resolved();
+  // The AOI plus a margin that every oblique ray of the AOI's pixels lands in.
+  const double margin = o.max_building_m * std::tan(kMaxIncidenceDeg * kDeg) + 25.0;  // + terrain and water
+  CityOptions city;
+  city.size_x_m = city.size_y_m = o.aoi_m + 2 * margin;
+  city.resolution_m = o.gsd_m;
+  city.max_building_m = o.max_building_m;
+  return GenerateCity(city, o.seed * 7919 + 1);
+}
+
+SynthSummary GenerateDataset(const SynthOptions& options, const std::string& out_dir, const Progress& progress) {
+  progress.Report(0.0, "scene");
+  return GenerateDataset(GenerateSceneFor(options), options, out_dir, progress);
+}
+
+SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, const std::string& out_dir,
+                             const Progress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const SynthOptions o = options.Resolved();
+  // Every ray of the AOI's pixels must land in the grid: the AOI plus the parallax of the tallest
+  // point at the largest incidence.
+  {
+    const double relief = scene.max_height_m - scene.min_height_m;
+    const double needed = o.aoi_m + 2 * (relief * std::tan(kMaxIncidenceDeg * kDeg) + 5.0);
+    const double have = std::min(scene.grid.width, scene.grid.height) * scene.grid.resolution_m;
+    if (have < needed) {
+      throw Error(ErrorCategory::kInvalidInput, "synth: the scene (" + std::to_string(have) +
+                                                    " m) is too small for a " + std::to_string(o.aoi_m) +
+                                                    " m AOI with " + std::to_string(relief) + " m of relief (needs " +
+                                                    std::to_string(needed) + " m)");
+    }
+  }
+  std::error_code ec;
+  std::filesystem::create_directories(std::filesystem::path(out_dir) / "gt", ec);
+  if (ec) throw Error(ErrorCategory::kIo, out_dir + ": cannot create the output folder: " + ec.message());
+  std::mt19937_64 rng(o.seed);
+  auto uniform = [&rng](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  // The ENU frame's origin: the scene centre on its ground.
+  const double frame_h = scene.dtm(scene.grid.width / 2, scene.grid.height / 2);
+  SynthSummary summary;
+  summary.grid_width = scene.grid.width;
+  summary.grid_height = scene.grid.height;
+
+  const std::string crs = "EPSG:" + std::to_string(scene.grid.zone.Epsg());
+  GeoReference geo;
+  geo.geotransform = {scene.grid.origin_e,     scene.grid.resolution_m, 0, scene.grid.origin_n, 0,
+                      -scene.grid.resolution_m};
+  geo.crs = crs;
+  {
+    GeoTiffOptions f32;
+    f32.nodata = std::numeric_limits<double>::quiet_NaN();
+    Image<float> ndsm(scene.grid.width, scene.grid.height);
+    for (int j = 0; j < scene.grid.height; ++j) {
+      for (int i = 0; i < scene.grid.width; ++i) ndsm(i, j) = scene.dsm(i, j) - scene.dtm(i, j);
+    }
+    const std::filesystem::path gt = std::filesystem::path(out_dir) / "gt";
+    WriteGeoTiff<float>((gt / "dsm.tif").string(), scene.dsm.view(), geo, f32);
+    WriteGeoTiff<float>((gt / "dtm.tif").string(), scene.dtm.view(), geo, f32);
+    WriteGeoTiff<float>((gt / "ndsm.tif").string(), ndsm.view(), geo, f32);
+    WriteGeoTiff<std::uint8_t>((gt / "labels.tif").string(), scene.labels.view(), geo);
+  }
+
+  const LocalEnuFrame frame({scene.center_lon_deg, scene.center_lat_deg, frame_h});
+  const double half = 0.5 * std::max(scene.grid.width, scene.grid.height) * scene.grid.resolution_m + 30;
+  const EnuToGridMap map(frame, scene.grid.zone, Eigen::Vector3d(-half, -half, scene.min_height_m - 10 - frame_h),
+                         Eigen::Vector3d(half, half, scene.max_height_m + 10 - frame_h));
+  // The AOI's ground volume (lon / lat box of the AOI, heights of the scene) for the RPC fits.
+  GroundVolume volume;
+  {
+    double lon[4], lat[4];
+    const double a = 0.5 * o.aoi_m + 10;
+    const double corners[4][2] = {{-a, -a}, {a, -a}, {a, a}, {-a, a}};
+    for (int k = 0; k < 4; ++k) {
+      UtmToGeodetic({scene.center_e + corners[k][0], scene.center_n + corners[k][1]}, scene.grid.zone, &lon[k],
+                    &lat[k]);
+    }
+    volume.min_lon_deg = *std::min_element(lon, lon + 4);
+    volume.max_lon_deg = *std::max_element(lon, lon + 4);
+    volume.min_lat_deg = *std::min_element(lat, lat + 4);
+    volume.max_lat_deg = *std::max_element(lat, lat + 4);
+    volume.min_h_m = std::floor(scene.min_height_m - 5);
+    volume.max_h_m = std::ceil(scene.max_height_m + 5);
+  }
+
+  nlohmann::json views = nlohmann::json::array();
+  const long first_day = 16436;  // 2015-01-01
+  const double construction_day = first_day + 365.0 * o.years * 0.5;
+  std::future<void> writing;  // the previous view's files
+  for (int v = 0; v < o.views; ++v) {
+    Progress view_progress = progress.Sub(0.05 + 0.95 * v / o.views, 0.05 + 0.95 * (v + 1) / o.views);
+    view_progress.Report(0.0, "view");
+    SynthView sv;
+    char name[32];
+    std::snprintf(name, sizeof(name), "view_%02d", v);
+    sv.name = name;
+    const long day = first_day + static_cast<long>(uniform(0, 365.0 * o.years));
+    CivilFromDays(day, &sv.time.year, &sv.time.month, &sv.time.day);
+    // About 10:30 local solar time, as sun-synchronous imaging satellites pass.
+    const double hours = std::fmod(10.5 + uniform(-0.4, 0.4) - scene.center_lon_deg / 15.0 + 48.0, 24.0);
+    sv.time.hour = static_cast<int>(hours);
+    sv.time.minute = static_cast<int>((hours - sv.time.hour) * 60);
+    sv.time.second = std::floor(((hours - sv.time.hour) * 60 - sv.time.minute) * 60);
+    sv.incidence_deg = uniform(5, kMaxIncidenceDeg);
+    sv.satellite_azimuth_deg = uniform(0, 360);
+    const double heading = 188 + uniform(-6, 6);  // descending, sun-synchronous
+    const double bias_angle = uniform(0, 2 * std::numbers::pi);
+    sv.bias_col_px = o.pointing_error_px * std::cos(bias_angle);
+    sv.bias_row_px = o.pointing_error_px * std::sin(bias_angle);
+    const double utc = sv.time.hour + sv.time.minute / 60.0 + sv.time.second / 3600.0;
+    sv.sun = SunPosition(sv.time.year, sv.time.month, sv.time.day, utc, scene.center_lon_deg, scene.center_lat_deg);
+    sv.construction_done = day >= construction_day;
+
+    PushbroomCamera camera = MakeCamera(sv.incidence_deg, sv.satellite_azimuth_deg, heading, o.gsd_m);
+    // The image window: the AOI's projection at the ground height, starting at pixel (0, 0).
+    double min_c = 1e300, max_c = -1e300, min_r = 1e300, max_r = -1e300;
+    for (double ex : {-0.5, 0.5}) {
+      for (double ny : {-0.5, 0.5}) {
+        const Eigen::Vector3d p(ex * o.aoi_m, ny * o.aoi_m, 0.0);
+        const ImagePoint q = camera.Project(p);
+        min_c = std::min(min_c, q.col);
+        max_c = std::max(max_c, q.col);
+        min_r = std::min(min_r, q.row);
+        max_r = std::max(max_r, q.row);
+      }
+    }
+    camera.col0 = -std::floor(min_c);
+    camera.row0 = -std::floor(min_r);
+    sv.width = static_cast<int>(std::ceil(max_c) - std::floor(min_c)) + 1;
+    sv.height = static_cast<int>(std::ceil(max_r) - std::floor(min_r)) + 1;
+
+    // The RPC of the (biased) camera, as the NITF will store it, and its residual.
+    GeodeticPushbroom geodetic{&camera, &frame, sv.bias_col_px, sv.bias_row_px};
+    RpcFitOptions fit;
+    fit.rpc00b_normalization = true;
+    const RpcModel rpc = RoundedForRpc00b(FitRpcToCamera(geodetic, volume, fit));
+    {
+      double sum2 = 0, worst = 0;
+      int count = 0;
+      for (int a = 0; a < 17; ++a) {
+        for (int b = 0; b < 17; ++b) {
+          for (int c = 0; c < 7; ++c) {
+            const GeodeticPoint g{volume.min_lon_deg + (a + 0.5) / 17 * (volume.max_lon_deg - volume.min_lon_deg),
+                                  volume.min_lat_deg + (b + 0.5) / 17 * (volume.max_lat_deg - volume.min_lat_deg),
+                                  volume.min_h_m + (c + 0.5) / 7 * (volume.max_h_m - volume.min_h_m)};
+            const ImagePoint want = geodetic(g), got = rpc.Project(g.lon_deg, g.lat_deg, g.h_m);
+            const double e = std::hypot(got.col - want.col, got.row - want.row);
+            sum2 += e * e;
+            worst = std::max(worst, e);
+            ++count;
+          }
+        }
+      }
+      sv.rpc_rms_px = std::sqrt(sum2 / count);
+      sv.rpc_max_px = worst;
+      if (!(worst < 0.01)) {
+        throw Error(ErrorCategory::kNumericalFailure,
+                    sv.name + ": the RPC misses the physical camera by " + std::to_string(worst) + " px (>= 0.01)");
+      }
+    }
+    view_progress.Report(0.1, "render");
+
+    ViewConditions conditions;
+    conditions.sun = sv.sun;
+    conditions.month = sv.time.month;
+    conditions.construction_done = sv.construction_done;
+    conditions.seed = o.seed * 1000003 + static_cast<std::uint64_t>(v);
+    conditions.haze = uniform(0.01, 0.04);
+    conditions.water_glint = uniform(0.0, 0.03);
+    auto rendered =
+        std::make_shared<RenderedView>(RenderView(scene, camera, map, sv.width, sv.height, conditions, o.render));
+    sv.missed_pixels = rendered->missed_pixels;
+    view_progress.Report(0.85, "write");
+
+    // Angle to north: from the image's up direction to north, clockwise.
+    const ImagePoint c0 = camera.Project(Eigen::Vector3d::Zero());
+    const ImagePoint c1 = camera.Project(Eigen::Vector3d(0, 10, 0));  // ENU north is true north;
+    const double to_north = std::atan2(c1.col - c0.col, -(c1.row - c0.row)) / kDeg;
+    NitfOptions nitf;
+    nitf.bits_per_pixel = o.render.bits;
+    nitf.idatim = Idatim(sv.time);
+    nitf.file_datetime = nitf.idatim;  // same seed, same bytes
+    nitf.has_rpc = true;
+    nitf.rpc = rpc;
+    nitf.tres.push_back({"USE00A", Use00aTre(to_north, o.gsd_m, sv.incidence_deg, sv.sun.elevation_deg,
+                                             std::fmod(sv.sun.azimuth_deg, 360.0))});
+    const std::filesystem::path dir(out_dir);
+    sv.image = sv.name + ".ntf";
+    sv.labels = sv.name + "_labels.tif";
+    sv.points = sv.name + "_points.tif";
+    // The files are written while the next view renders (the writers compress on one core).
+    if (writing.valid()) writing.get();
+    writing = std::async(std::launch::async, [rendered, nitf, sv, dir, crs] {
+      WriteNitf((dir / sv.image).string(), rendered->image.view(), nitf);
+      GeoReference image_geometry;  // pixel grid of the image, no CRS
+      GeoTiffOptions plain;         // read whole, never streamed: no overviews
+      plain.cloud_optimized = false;
+      WriteGeoTiff<std::uint8_t>((dir / sv.labels).string(), rendered->labels.view(), image_geometry, plain);
+      GeoTiffOptions points = plain;
+      points.nodata = std::numeric_limits<double>::quiet_NaN();
+      points.metadata = {{"POINT_CRS", crs}, {"BANDS", "easting northing ellipsoidal_height"}};
+      WriteGeoTiff<double>((dir / sv.points).string(),
+                           {rendered->east.view(), rendered->north.view(), rendered->height.view()}, image_geometry,
+                           points);
+    });
+
+    views.push_back({{"name", sv.name},
+                     {"image", sv.image},
+                     {"labels", sv.labels},
+                     {"points", sv.points},
+                     {"datetime", sv.time.ToIso8601()},
+                     {"size", {sv.width, sv.height}},
+                     {"incidence_deg", sv.incidence_deg},
+                     {"satellite_azimuth_deg", sv.satellite_azimuth_deg},
+                     {"sun_azimuth_deg", sv.sun.azimuth_deg},
+                     {"sun_elevation_deg", sv.sun.elevation_deg},
+                     {"angle_to_north_deg", to_north},
+                     {"gsd_m", o.gsd_m},
+                     {"rpc_fit_rms_px", sv.rpc_rms_px},
+                     {"rpc_fit_max_px", sv.rpc_max_px},
+                     {"pointing_bias_px", {sv.bias_col_px, sv.bias_row_px}},
+                     {"construction_done", sv.construction_done},
+                     {"pixels_without_ground_truth", sv.missed_pixels}});
+    summary.views.push_back(sv);
+  }
+
+  if (writing.valid()) writing.get();
+  nlohmann::json manifest;
+  manifest["generator"] = "satstereo synth";
+  manifest["preset"] = o.preset;
+  manifest["seed"] = o.seed;
+  manifest["pointing_error_px"] = o.pointing_error_px;
+  manifest["pixel_convention"] = "RPC00B: centre of the first pixel at (0, 0)";
+  manifest["scene"] = {{"crs", crs},
+                       {"utm_zone", scene.grid.zone.Name()},
+                       {"resolution_m", scene.grid.resolution_m},
+                       {"origin", {scene.grid.origin_e, scene.grid.origin_n}},
+                       {"size", {scene.grid.width, scene.grid.height}},
+                       {"center_lon_lat", {scene.center_lon_deg, scene.center_lat_deg}},
+                       {"aoi_utm",
+                        {scene.center_e - 0.5 * o.aoi_m, scene.center_n - 0.5 * o.aoi_m, scene.center_e + 0.5 * o.aoi_m,
+                         scene.center_n + 0.5 * o.aoi_m}},
+                       {"aoi_lonlat", {volume.min_lon_deg, volume.min_lat_deg, volume.max_lon_deg, volume.max_lat_deg}},
+                       {"height_range_m", {scene.min_height_m, scene.max_height_m}},
+                       {"buildings", scene.buildings.size()},
+                       {"trees", scene.trees.size()},
+                       {"enu_to_utm_map_error_m", map.max_error_m()}};
+  manifest["ground_truth"] = {
+      {"dsm", "gt/dsm.tif"}, {"dtm", "gt/dtm.tif"}, {"ndsm", "gt/ndsm.tif"}, {"labels", "gt/labels.tif"}};
+  manifest["labels"] = {{"2", "ground"}, {"5", "high vegetation"}, {"6", "building"},
+                        {"9", "water"},  {"17", "bridge"},         {"65", "unlabeled"}};
+  manifest["views"] = views;
+  summary.manifest = (std::filesystem::path(out_dir) / "manifest.json").string();
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  WriteManifest(summary.manifest, manifest);
+  progress.Report(1.0, "done");
+  return summary;
+}
+
+}  // namespace satstereo
