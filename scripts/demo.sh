@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
-# Installs what is missing, builds, and runs satstereo on data it makes itself: a WorldView-like
-# NITF (UInt16, 11-bit, with acquisition date and sun angles) written with GDAL, then `satstereo info`
-# on it, and on the real WorldView-3 NITF in ../shared/data when that is present.
+# Installs what is missing, builds, and runs satstereo on data it makes itself: the `small` synthetic
+# city with 8 NITF views (UInt16, 11-bit, RPC00B, date and sun angles) and its ground truth, then
+# `satstereo info` on its views; the RPC and matching commands on the real data in ../shared/data
+# when that is present.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -11,18 +12,10 @@ satstereo="$build_dir/apps/satstereo/satstereo"
 out="${SATSTEREO_DEMO_DIR:-$root/out/demo}"
 mkdir -p "$out"
 
-# A 512 x 512 UInt16 image with 11 significant bits, as WorldView-3 panchromatic is stored.
-# USE00A: sun elevation 56.7 deg, azimuth 123.4 deg, obliquity 12.34 deg (STDI-0002 Appendix D layout).
-use00a="$(printf '04500050 02047       12.34+00.00%37s0000000001000000            056.7123.4' '')"
-stdidc="$(printf '%-14sWV03%-71s' 20150317153012 '')"
-tmp="$(mktemp -d)"
-trap 'rm -rf "$tmp"' EXIT
-gdal_create -q -of GTiff -outsize 512 512 -ot Byte -burn 128 "$tmp/flat.tif"
-gdal_translate -q -of NITF -ot UInt16 -scale 0 255 0 2047 -co ABPP=11 \
-  -co "TRE=USE00A=$use00a" -co "FILE_TRE=STDIDC=$stdidc" "$tmp/flat.tif" "$out/synthetic.ntf"
-
-echo "== satstereo info on a generated NITF"
-"$satstereo" info "$out/synthetic.ntf"
+echo "== satstereo synth: a synthetic city (0.49 km2 at 0.5 m, 8 views over 2 years) with exact ground truth"
+"$satstereo" synth --out "$out/synth" --preset small
+echo "== satstereo info on two of its NITF views"
+"$satstereo" info "$out/synth/view_00.ntf" "$out/synth/view_01.ntf"
 
 wv3="$root/../shared/data/shareloc_pleiades_wv3/wv3_nitf/wv3_20.NTF"
 if [ -f "$wv3" ]; then
