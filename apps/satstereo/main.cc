@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
   std::vector<std::unique_ptr<cli::Command>> commands;
   commands.push_back(cli::MakeInfoCommand());
   commands.push_back(cli::MakeRpcCommand());
+  commands.push_back(cli::MakeRectifyCommand());
   commands.push_back(cli::MakeMatchCommand());
   commands.push_back(cli::MakeSynthCommand());
   std::vector<std::pair<CLI::App*, cli::Command*>> registered;

@@ -1,0 +1,120 @@
+#include "satstereo/rectify/rectify_files.h"
+
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+
+#include "satstereo/core/error.h"
+#include "satstereo/io/geotiff_writer.h"
+#include "satstereo/io/image_metadata.h"
+#include "satstereo/io/raster_dataset.h"
+#include "satstereo/io/rpc_io.h"
+#include "satstereo/rectify/ground_truth_disparity.h"
+#include "satstereo/rectify/rectification_json.h"
+#include "satstereo/rectify/resample.h"
+
+namespace satstereo {
+
+namespace {
+
+// The left-image window of a lon/lat box at height h: the bounding box of its projected corners
+// and edge midpoints, clipped to the image.
+TileWindow WindowOfAoi(const RpcModel& rpc, const LonLatBox& box, double h, int width, int height,
+                       const std::string& image) {
+  if (!(box.min_lon < box.max_lon && box.min_lat < box.max_lat)) {
+    throw Error(ErrorCategory::kInvalidInput, "rectify: the AOI is empty or inverted");
+  }
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (double u : {0.0, 0.5, 1.0}) {
+    for (double v : {0.0, 0.5, 1.0}) {
+      const ImagePoint p =
+          rpc.Project(box.min_lon + u * (box.max_lon - box.min_lon), box.min_lat + v * (box.max_lat - box.min_lat), h);
+      x0 = std::min(x0, p.col);
+      x1 = std::max(x1, p.col);
+      y0 = std::min(y0, p.row);
+      y1 = std::max(y1, p.row);
+    }
+  }
+  const int ax = std::max(0, static_cast<int>(std::floor(x0))), ay = std::max(0, static_cast<int>(std::floor(y0)));
+  const int bx = std::min(width, static_cast<int>(std::ceil(x1)) + 1);
+  const int by = std::min(height, static_cast<int>(std::ceil(y1)) + 1);
+  if (bx - ax < 8 || by - ay < 8) throw Error(ErrorCategory::kNoOverlap, image + ": the AOI is not in the image");
+  return TileWindow{ax, ay, bx - ax, by - ay};
+}
+
+std::string DateOf(const std::string& path) {
+  const ImageMetadata m = ReadImageMetadata(path);
+  return m.acquisition_time ? m.acquisition_time->ToIso8601() : "";
+}
+
+}  // namespace
+
+RectifyFilesResult RectifyFiles(const RectifyFilesRequest& q, const std::string& out_dir) {
+  const auto start = std::chrono::steady_clock::now();
+  const RasterDataset left_image(q.left_image), right_image(q.right_image);
+  const RpcModel left = ReadRpc(q.left_image, q.left_rpc), right = ReadRpc(q.right_image, q.right_rpc);
+  TileWindow tile;
+  if (q.window) {
+    tile = *q.window;
+    if (tile.x < 0 || tile.y < 0 || tile.x + tile.width > left_image.width() ||
+        tile.y + tile.height > left_image.height()) {
+      throw Error(ErrorCategory::kInvalidInput, q.left_image + ": the window is not inside the image (" +
+                                                    std::to_string(left_image.width()) + " x " +
+                                                    std::to_string(left_image.height()) + ")");
+    }
+  } else if (q.aoi) {
+    tile = WindowOfAoi(left, *q.aoi, 0.5 * (q.min_h + q.max_h), left_image.width(), left_image.height(), q.left_image);
+  } else {
+    throw Error(ErrorCategory::kInvalidInput, "rectify: give a window or an AOI");
+  }
+  RectifyFilesResult result;
+  result.rect =
+      ComputeRectification(left, right, tile, q.min_h, q.max_h, q.options, right_image.width(), right_image.height());
+  const Rectification& r = result.rect;
+
+  std::error_code ec;
+  std::filesystem::create_directories(out_dir, ec);
+  if (ec) throw Error(ErrorCategory::kIo, out_dir + ": cannot create the output folder: " + ec.message());
+  const std::filesystem::path dir(out_dir);
+  GeoTiffOptions plain;
+  plain.cloud_optimized = false;
+  GeoTiffOptions pixels = plain;
+  pixels.nodata = 0;
+  GeoReference none;
+  Image<std::uint8_t> left_mask, right_mask;
+  const Image<std::uint16_t> l = ResampleBicubic(left_image, r.left_map, r.width, r.height, &left_mask);
+  const Image<std::uint16_t> rr = ResampleBicubic(right_image, r.right_map, r.right_width, r.right_height, &right_mask);
+  WriteGeoTiff<std::uint16_t>((dir / "left.tif").string(), l.view(), none, pixels);
+  WriteGeoTiff<std::uint16_t>((dir / "right.tif").string(), rr.view(), none, pixels);
+  WriteGeoTiff<std::uint8_t>((dir / "left_mask.tif").string(), left_mask.view(), none, plain);
+  WriteGeoTiff<std::uint8_t>((dir / "right_mask.tif").string(), right_mask.view(), none, plain);
+  nlohmann::json files = {
+      {"left", "left.tif"}, {"right", "right.tif"}, {"left_mask", "left_mask.tif"}, {"right_mask", "right_mask.tif"}};
+  if (!q.left_labels.empty()) {
+    const RasterDataset labels(q.left_labels);
+    const Image<std::uint8_t> rl = ResampleNearest(labels, r.left_map, r.width, r.height);
+    WriteGeoTiff<std::uint8_t>((dir / "left_labels.tif").string(), rl.view(), none, plain);
+    files["left_labels"] = "left_labels.tif";
+  }
+  if (!q.ground_truth_dsm.empty()) {
+    const DsmSurface dsm(q.ground_truth_dsm);
+    const GroundTruthDisparity gt = DisparityFromDsm(r, left, right, dsm);
+    GeoTiffOptions f32 = plain;
+    f32.nodata = std::numeric_limits<double>::quiet_NaN();
+    WriteGeoTiff<float>((dir / "gt_disparity.tif").string(), {gt.disparity.view(), gt.vertical.view()}, none, f32);
+    files["gt_disparity"] = "gt_disparity.tif";
+  }
+  nlohmann::json extra = {{"left_image", q.left_image},
+                          {"right_image", q.right_image},
+                          {"left_rpc", left.source},
+                          {"right_rpc", right.source},
+                          {"left_date", DateOf(q.left_image)},
+                          {"right_date", DateOf(q.right_image)},
+                          {"files", files}};
+  result.json = (dir / "rectification.json").string();
+  WriteRectificationJson(result.json, r, extra);
+  result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return result;
+}
+
+}  // namespace satstereo

@@ -1,0 +1,222 @@
+// Rectification of RPC pairs against s2p's reference on the Pléiades pair, against the exact
+// ground truth of a synthetic scene, and on degenerate inputs.
+
+#include "satstereo/rectify/rectification.h"
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Dense>
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "satstereo/core/error.h"
+#include "satstereo/io/geotiff_writer.h"
+#include "satstereo/io/raster_dataset.h"
+#include "satstereo/io/rpc_io.h"
+#include "satstereo/rectify/ground_truth_disparity.h"
+#include "satstereo/rectify/rectification_json.h"
+#include "satstereo/rectify/resample.h"
+#include "satstereo/synth/dataset.h"
+#include "test_support.h"
+
+namespace satstereo {
+namespace {
+
+std::vector<std::array<double, 4>> ReadRows4(const std::string& path) {
+  std::ifstream in(path);
+  std::vector<std::array<double, 4>> rows;
+  std::array<double, 4> r;
+  while (in >> r[0] >> r[1] >> r[2] >> r[3]) rows.push_back(r);
+  return rows;
+}
+
+Eigen::Matrix3d ReadMatrix(const std::string& path) {
+  std::ifstream in(path);
+  Eigen::Matrix3d m;
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 3; ++c) in >> m(r, c);
+  return m;
+}
+
+// The category of the Error `f` throws; the test fails when it throws none.
+ErrorCategory CategoryOf(const std::function<void()>& f) {
+  try {
+    f();
+  } catch (const Error& e) {
+    return e.category();
+  }
+  ADD_FAILURE() << "no error";
+  return ErrorCategory::kCancelled;
+}
+
+TEST(Rectification, PleiadesTilesHaveSubHundredthPixelVerticalParallax) {
+  SATSTEREO_DATA_OR_SKIP(pair, "s2p_pleiades/input_pair");
+  const RpcModel left = ReadImageRpc(pair + "/img_01.tif"), right = ReadImageRpc(pair + "/img_02.tif");
+  // Réunion, terrain 2270 - 2380 m: the range with a margin.
+  for (const TileWindow tile :
+       {TileWindow{100, 100, 800, 800}, TileWindow{0, 0, 512, 512}, TileWindow{400, 300, 600, 700}}) {
+    const Rectification r = ComputeRectification(left, right, tile, 2200, 2450, {}, 1031, 1102);
+    EXPECT_LT(r.residual_max_px, 0.05) << tile.x << "," << tile.y;
+    EXPECT_LT(r.residual_rms_px, 0.02);
+    EXPECT_LE(r.max_disparity, 0);
+    EXPECT_GT(r.max_disparity - r.min_disparity, 8);  // 250 m of heights move the points
+    // The virtual correspondences of a finer grid, inside the range and on one row each.
+    for (const PointMatch& m : VirtualCorrespondences(left, right, tile, 2210, 2440, 7, 4)) {
+      const Eigen::Vector2d p = r.LeftToRectified(m.x1, m.y1), q = r.RightToRectified(m.x2, m.y2);
+      EXPECT_LT(std::abs(p.y() - q.y()), 0.05);
+      EXPECT_GE(p.x() - q.x(), r.min_disparity);
+      EXPECT_LE(p.x() - q.x(), r.max_disparity);
+    }
+    // The left map keeps the ground sampling: a rotation.
+    const Eigen::Matrix2d rotation = r.left_map.topLeftCorner(2, 2);
+    EXPECT_NEAR(rotation.determinant(), 1.0, 1e-12);
+  }
+}
+
+TEST(Rectification, SameEpipolarGeometryAsS2p) {
+  SATSTEREO_DATA_OR_SKIP(pair, "s2p_pleiades/input_pair");
+  SATSTEREO_DATA_OR_SKIP(units, "s2p_pleiades/expected_output/units");
+  const RpcModel left = ReadImageRpc(pair + "/img_01.tif"), right = ReadImageRpc(pair + "/img_02.tif");
+  // s2p's matches from the RPCs over ROI (100, 100, 200, 200), in GDAL's pixel convention (corner
+  // at 0): ours is half a pixel off.
+  std::vector<PointMatch> theirs;
+  for (const auto& m : ReadRows4(units + "/unit_matches_from_rpc.txt")) {
+    theirs.push_back({m[0] - 0.5, m[1] - 0.5, m[2] - 0.5, m[3] - 0.5, 0});
+  }
+  ASSERT_EQ(theirs.size(), 125u);
+  // Our affine fundamental matrix from their matches equals theirs (F.txt, x2^T F x1 = 0) up to
+  // scale, to s2p's own tolerance (rtol 0.01); e moves with the half-pixel convention.
+  const AffineEpipolar f = FitAffineEpipolar(theirs);
+  const Eigen::Matrix3d F = ReadMatrix(units + "/F.txt");
+  Eigen::Matrix<double, 4, 1> ref(F(2, 0), F(2, 1), F(0, 2), F(1, 2));
+  const double scale = ref.norm() * (ref(0) * f.a > 0 ? 1 : -1);
+  const double mine[4] = {f.a, f.b, f.c, f.d};
+  for (int k = 0; k < 4; ++k) EXPECT_NEAR(mine[k], ref(k) / scale, 0.01 * std::abs(ref(k) / scale) + 1e-4) << k;
+  const double e_gdal = f.e - 0.5 * (f.a + f.b + f.c + f.d);
+  EXPECT_NEAR(e_gdal, F(2, 2) / scale, 0.01 * std::abs(F(2, 2) / scale));
+
+  // Our rectification of that ROI, over the heights s2p took (the RPC's whole altitude range,
+  // HEIGHT_OFF -+ HEIGHT_SCALE = -20 .. 2610 m, five levels, found by triangulating their matches),
+  // puts each of their matches on one row, as their homographies do.
+  RectifyOptions wide;
+  wide.max_disparities = 4096;
+  const Rectification r = ComputeRectification(left, right, TileWindow{100, 100, 200, 200}, -20, 2610, wide);
+  const Eigen::Matrix3d h1 = ReadMatrix(units + "/H1.txt"), h2 = ReadMatrix(units + "/H2.txt");
+  double ours = 0, s2p = 0;
+  for (const PointMatch& m : theirs) {
+    ours = std::max(ours, std::abs(r.LeftToRectified(m.x1, m.y1).y() - r.RightToRectified(m.x2, m.y2).y()));
+    const Eigen::Vector3d a = h1 * Eigen::Vector3d(m.x1 + 0.5, m.y1 + 0.5, 1),
+                          b = h2 * Eigen::Vector3d(m.x2 + 0.5, m.y2 + 0.5, 1);
+    s2p = std::max(s2p, std::abs(a.y() / a.z() - b.y() / b.z()));
+  }
+  EXPECT_LT(ours, 0.05);
+  EXPECT_LT(s2p, 0.05);  // the reference itself
+  // Their SIFT matches of the triplet are another pair: not used here.
+}
+
+TEST(Rectification, SyntheticGroundTruthDisparityIsOnTheRows) {
+  test::TempDir dir;
+  SynthOptions o;
+  o.preset = "tiny";
+  o.views = 2;
+  o.seed = 4;
+  const SynthSummary summary = GenerateDataset(o, dir.path());
+  const std::string left_path = dir.File(summary.views[0].image), right_path = dir.File(summary.views[1].image);
+  const RpcModel left = ReadImageRpc(left_path), right = ReadImageRpc(right_path);
+  const DsmSurface dsm(dir.File("gt/dsm.tif"));
+  const RasterDataset right_image(right_path);
+  const TileWindow tile{20, 20, summary.views[0].width - 40, summary.views[0].height - 40};
+  const Rectification r = ComputeRectification(left, right, tile, dsm.min_h() - 2, dsm.max_h() + 2, {},
+                                               right_image.width(), right_image.height());
+  const GroundTruthDisparity gt = DisparityFromDsm(r, left, right, dsm);
+  std::int64_t valid = 0, flat = 0, inside = 0;
+  double worst = 0;
+  for (int v = 0; v < r.height; ++v) {
+    for (int u = 0; u < r.width; ++u) {
+      if (!std::isfinite(gt.disparity(u, v))) continue;
+      ++valid;
+      worst = std::max(worst, static_cast<double>(std::abs(gt.vertical(u, v))));
+      flat += std::abs(gt.vertical(u, v)) < 0.05;
+      inside += gt.disparity(u, v) >= r.min_disparity && gt.disparity(u, v) <= r.max_disparity;
+    }
+  }
+  ASSERT_GT(valid, r.width * r.height / 2);
+  EXPECT_EQ(flat, valid) << "worst vertical parallax " << worst;
+  EXPECT_EQ(inside, valid);
+}
+
+TEST(Rectification, DegenerateInputsAreClearErrors) {
+  SATSTEREO_DATA_OR_SKIP(pair, "s2p_pleiades/input_pair");
+  SATSTEREO_DATA_OR_SKIP(triplet, "s2p_pleiades/input_triplet");
+  const RpcModel left = ReadImageRpc(pair + "/img_01.tif"), right = ReadImageRpc(pair + "/img_02.tif");
+  const TileWindow tile{100, 100, 300, 300};
+  // The same image twice: no parallax between the heights.
+  EXPECT_EQ(CategoryOf([&] { ComputeRectification(left, left, tile, 2200, 2450); }),
+            ErrorCategory::kDegenerateGeometry);
+  // Réunion against Marseille: the tile is nowhere in the right image.
+  const RpcModel marseille = ReadImageRpc(triplet + "/img_02.tif");
+  EXPECT_EQ(CategoryOf([&] { ComputeRectification(left, marseille, tile, 2200, 2450, {}, 1024, 1030); }),
+            ErrorCategory::kNoOverlap);
+  // Empty, inverted, absurd height ranges; a range too wide for the matcher.
+  EXPECT_EQ(CategoryOf([&] { ComputeRectification(left, right, tile, 2300, 2300); }), ErrorCategory::kInvalidInput);
+  EXPECT_EQ(CategoryOf([&] { ComputeRectification(left, right, tile, 2450, 2200); }), ErrorCategory::kInvalidInput);
+  EXPECT_EQ(CategoryOf([&] { ComputeRectification(left, right, tile, 0, std::nan("")); }),
+            ErrorCategory::kInvalidInput);
+  RectifyOptions narrow;
+  narrow.max_disparities = 5;
+  EXPECT_EQ(CategoryOf([&] { ComputeRectification(left, right, tile, 2200, 2450, narrow); }),
+            ErrorCategory::kOutOfMemoryBudget);
+}
+
+TEST(Rectification, JsonRoundTripAndResampling) {
+  Rectification r;
+  r.left_map << 0.2, -0.97, 272.6, 0.97, 0.2, -118.7, 0, 0, 1;
+  r.right_map << 0.21, -0.98, 280.1, 0.98, 0.21, -129.6, 0, 0, 1;
+  r.width = 301;
+  r.height = 299;
+  r.right_width = 340;
+  r.right_height = 299;
+  r.min_disparity = -39;
+  r.max_disparity = 0;
+  r.residual_rms_px = 0.003;
+  r.residual_max_px = 0.011;
+  r.tile = {100, 100, 200, 200};
+  r.min_h_m = 2200;
+  r.max_h_m = 2450;
+  test::TempDir dir;
+  WriteRectificationJson(dir.File("rectification.json"), r, {{"left_image", "img_01.tif"}});
+  const Rectification back = ReadRectificationJson(dir.File("rectification.json"));
+  EXPECT_EQ(back.left_map, r.left_map);
+  EXPECT_EQ(back.right_map, r.right_map);
+  EXPECT_EQ(back.min_disparity, -39);
+  EXPECT_EQ(back.right_width, 340);
+  EXPECT_EQ(back.tile.width, 200);
+
+  // A translation by whole pixels resamples to an exact copy; the border lacks the 4 x 4 support.
+  Image<std::uint16_t> pixels(40, 30);
+  for (int y = 0; y < 30; ++y)
+    for (int x = 0; x < 40; ++x) pixels(x, y) = static_cast<std::uint16_t>(x * 37 + y * 101);
+  WriteGeoTiff<std::uint16_t>(dir.File("image.tif"), pixels.view(), GeoReference{});
+  const RasterDataset image(dir.File("image.tif"));
+  Eigen::Matrix3d shift = Eigen::Matrix3d::Identity();
+  shift(0, 2) = -5;
+  shift(1, 2) = -3;
+  Image<std::uint8_t> mask;
+  const Image<std::uint16_t> crop = ResampleBicubic(image, shift, 20, 20, &mask);
+  for (int v = 0; v < 20; ++v) {
+    for (int u = 0; u < 20; ++u) {
+      ASSERT_EQ(mask(u, v), 255);
+      ASSERT_EQ(crop(u, v), pixels(u + 5, v + 3));
+    }
+  }
+  shift(0, 2) = 0;  // now u = 0 maps to x = 0: no left neighbour
+  const Image<std::uint16_t> edge = ResampleBicubic(image, shift, 20, 20, &mask);
+  EXPECT_EQ(mask(0, 5), 0);
+  EXPECT_EQ(mask(1, 5), 255);
+  EXPECT_EQ(edge(1, 5), pixels(1, 8));
+}
+
+}  // namespace
+}  // namespace satstereo
