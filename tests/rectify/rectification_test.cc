@@ -147,6 +147,52 @@ TEST(Rectification, SyntheticGroundTruthDisparityIsOnTheRows) {
   EXPECT_EQ(inside, valid);
 }
 
+// Real ZY-3 triple views with lidar heights: the true correspondences of view 0's ground-truth
+// pixels, after rectification with view 1 and with view 2, lie on one row and inside the range.
+TEST(Rectification, Zy3TrueCorrespondencesAreOnTheRowsAndInTheRange) {
+  SATSTEREO_DATA_OR_SKIP(root, "whu_tlc_dev");
+  for (const std::string block : {"base0126block0066", "base0126block0067"}) {
+    auto rpc_of = [&](int v) {
+      return ReadRpcFile(root + "/rpc/" + std::to_string(v) + "/" + block + ".rpc");
+    };
+    const RpcModel reference = rpc_of(0);
+    const Image<float> heights = RasterDataset(root + "/height/0/" + block + ".pfm.vrt").Read<float>();
+    float lo = 1e9f, hi = -1e9f;
+    for (int y = 0; y < heights.height(); ++y)
+      for (int x = 0; x < heights.width(); ++x)
+        if (heights(x, y) > -999) lo = std::min(lo, heights(x, y)), hi = std::max(hi, heights(x, y));
+    ASSERT_LT(lo, hi);
+    for (int v : {1, 2}) {
+      const RpcModel other = rpc_of(v);
+      const TileWindow tile{0, 0, heights.width(), heights.height()};
+      // The range the user would give: the block's heights with 10 m on either side.
+      const Rectification r = ComputeRectification(reference, other, tile, lo - 10, hi + 10, {}, 768, 384);
+      std::int64_t count = 0, on_row = 0, in_range = 0;
+      for (int y = 0; y < heights.height(); ++y) {
+        for (int x = 0; x < heights.width(); ++x) {
+          const double h = heights(x, y);
+          if (!(h > -999)) continue;
+          double lon, lat;
+          reference.Localize(x, y, h, &lon, &lat);
+          const ImagePoint q = other.Project(lon, lat, h);
+          const Eigen::Vector2d a = r.LeftToRectified(x, y), b = r.RightToRectified(q.col, q.row);
+          ++count;
+          on_row += std::abs(a.y() - b.y()) < 0.5;
+          const double d = a.x() - b.x();
+          in_range += d >= r.min_disparity && d <= r.max_disparity;
+        }
+      }
+      ASSERT_GT(count, 40000) << block;
+      std::printf("%s view 0-%d: %.2f%% within 0.5 px of their row, %.2f%% inside [%d, %d], residual max %.4f px\n",
+                  block.c_str(), v, 100.0 * on_row / count, 100.0 * in_range / count, r.min_disparity, r.max_disparity,
+                  r.residual_max_px);
+      EXPECT_GE(static_cast<double>(on_row) / count, 0.95) << block << " view " << v;
+      EXPECT_GE(static_cast<double>(in_range) / count, 0.995) << block << " view " << v;
+      EXPECT_LT(r.residual_max_px, 0.05) << block << " view " << v << ": the whole 768 x 384 block is one tile";
+    }
+  }
+}
+
 TEST(Rectification, DegenerateInputsAreClearErrors) {
   SATSTEREO_DATA_OR_SKIP(pair, "s2p_pleiades/input_pair");
   SATSTEREO_DATA_OR_SKIP(triplet, "s2p_pleiades/input_triplet");
