@@ -40,6 +40,8 @@ class RectifyCommand : public Command {
     c->add_option("--gt-dsm", request_.ground_truth_dsm,
                   "Ground-truth DSM (ellipsoidal heights): writes gt_disparity.tif (disparity, vertical parallax)")
         ->check(CLI::ExistingFile);
+    c->add_flag("!--no-pointing-correction", request_.correct_pointing,
+                "Keep the RPCs' relative pointing (default: corrected from SIFT matches)");
     c->add_option("--margin", request_.options.disparity_margin_px, "Disparity margin on both sides, in px");
     c->add_option("--max-disparities", request_.options.max_disparities,
                   "Refuse wider disparity ranges (the matcher's memory)");
@@ -73,6 +75,13 @@ class RectifyCommand : public Command {
     std::printf("  disparities  [%d, %d]\n", r.min_disparity, r.max_disparity);
     std::printf("  residual     RMS %.4f px, max %.4f px (%d virtual correspondences)\n", r.residual_rms_px,
                 r.residual_max_px, r.num_correspondences);
+    const PointingCorrection& p = result.pointing;
+    if (p.applied) {
+      std::printf("  pointing     shift %.3f px from %d SIFT matches (%d inliers): |dv| median %.3f -> %.3f px\n",
+                  p.shift_px, p.matches, p.inliers, p.before_median_abs_px, p.after_median_abs_px);
+    } else {
+      std::printf("  pointing     not corrected: %s\n", p.note.c_str());
+    }
   }
 
  private:

@@ -6,17 +6,20 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
 
 #include "satstereo/core/error.h"
+#include "satstereo/geo/utm.h"
 #include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rectify/ground_truth_disparity.h"
 #include "satstereo/rectify/rectification_json.h"
+#include "satstereo/rectify/rectify_files.h"
 #include "satstereo/rectify/resample.h"
 #include "satstereo/synth/dataset.h"
 #include "test_support.h"
@@ -152,9 +155,7 @@ TEST(Rectification, SyntheticGroundTruthDisparityIsOnTheRows) {
 TEST(Rectification, Zy3TrueCorrespondencesAreOnTheRowsAndInTheRange) {
   SATSTEREO_DATA_OR_SKIP(root, "whu_tlc_dev");
   for (const std::string block : {"base0126block0066", "base0126block0067"}) {
-    auto rpc_of = [&](int v) {
-      return ReadRpcFile(root + "/rpc/" + std::to_string(v) + "/" + block + ".rpc");
-    };
+    auto rpc_of = [&](int v) { return ReadRpcFile(root + "/rpc/" + std::to_string(v) + "/" + block + ".rpc"); };
     const RpcModel reference = rpc_of(0);
     const Image<float> heights = RasterDataset(root + "/height/0/" + block + ".pfm.vrt").Read<float>();
     float lo = 1e9f, hi = -1e9f;
@@ -191,6 +192,68 @@ TEST(Rectification, Zy3TrueCorrespondencesAreOnTheRowsAndInTheRange) {
       EXPECT_LT(r.residual_max_px, 0.05) << block << " view " << v << ": the whole 768 x 384 block is one tile";
     }
   }
+}
+
+// A synthetic pair whose RPCs are each 3 px off their cameras: the true correspondences (from the
+// generator's 3-D points and cameras) have pixels of vertical parallax after rectification from the
+// RPCs, and under 0.3 px once SIFT matches have corrected the relative pointing.
+TEST(Rectification, PointingCorrectionCancelsAThreePixelBias) {
+  test::TempDir dir;
+  SynthOptions o;
+  o.preset = "small";
+  o.aoi_m = 300;  // a 600 px image: enough SIFT matches, and quick
+  o.views = 2;
+  o.pointing_error_px = 3.0;
+  const SynthSummary summary = GenerateDataset(o, dir.path());
+  std::ifstream manifest_file(dir.File("manifest.json"));
+  const nlohmann::json manifest = nlohmann::json::parse(manifest_file);
+  const UtmZone zone = UtmZoneFromEpsg(std::stoi(manifest["scene"]["crs"].get<std::string>().substr(5)));
+  const double bias_col = manifest["views"][1]["pointing_bias_px"][0],
+               bias_row = manifest["views"][1]["pointing_bias_px"][1];
+  const RpcModel right_rpc = ReadImageRpc(dir.File(summary.views[1].image));
+  const RasterDataset points(dir.File(summary.views[0].points));
+  const Image<double> e = points.Read<double>(1), n = points.Read<double>(2), h = points.Read<double>(3);
+
+  RectifyFilesRequest q;
+  q.left_image = dir.File(summary.views[0].image);
+  q.right_image = dir.File(summary.views[1].image);
+  q.window = TileWindow{40, 40, summary.views[0].width - 80, summary.views[0].height - 80};
+  q.min_h = manifest["scene"]["height_range_m"][0].get<double>() - 2;
+  q.max_h = manifest["scene"]["height_range_m"][1].get<double>() + 2;
+  // |v_right - v_left| of the true correspondences over the tile: median and 95th percentile.
+  auto parallax = [&](const Rectification& r) {
+    std::vector<double> dv;
+    for (int y = q.window->y; y < q.window->y + q.window->height; y += 5) {
+      for (int x = q.window->x; x < q.window->x + q.window->width; x += 5) {
+        double lon, lat;
+        UtmToGeodetic({e(x, y), n(x, y)}, zone, &lon, &lat);
+        const ImagePoint p = right_rpc.Project(lon, lat, h(x, y));  // the RPC is the camera plus its bias
+        dv.push_back(
+            std::abs(r.RightToRectified(p.col - bias_col, p.row - bias_row).y() - r.LeftToRectified(x, y).y()));
+      }
+    }
+    std::sort(dv.begin(), dv.end());
+    return std::pair{dv[dv.size() / 2], dv[dv.size() * 95 / 100]};
+  };
+  q.correct_pointing = false;
+  const RectifyFilesResult raw = RectifyFiles(q, dir.File("raw"));
+  const auto [raw_median, raw_p95] = parallax(raw.rect);
+  EXPECT_GT(raw_median, 1.0) << "the injected bias should show before the correction";
+  q.correct_pointing = true;
+  const RectifyFilesResult fixed = RectifyFiles(q, dir.File("fixed"));
+  ASSERT_TRUE(fixed.pointing.applied) << fixed.pointing.note;
+  const auto [median, p95] = parallax(fixed.rect);
+  std::printf(
+      "true vertical parallax: before median %.3f px (95%% %.3f), after median %.3f px (95%% %.3f); %d SIFT "
+      "matches, %d inliers, shift %.3f px\n",
+      raw_median, raw_p95, median, p95, fixed.pointing.matches, fixed.pointing.inliers, fixed.pointing.shift_px);
+  EXPECT_LT(median, 0.3);
+  EXPECT_LT(p95, 0.5);
+  // The JSON says what was done.
+  std::ifstream json_file(dir.File("fixed/rectification.json"));
+  const nlohmann::json j = nlohmann::json::parse(json_file);
+  EXPECT_TRUE(j["pointing_correction"]["applied"].get<bool>());
+  EXPECT_NEAR(j["pointing_correction"]["vertical_shift_px"].get<double>(), fixed.pointing.shift_px, 1e-12);
 }
 
 TEST(Rectification, DegenerateInputsAreClearErrors) {

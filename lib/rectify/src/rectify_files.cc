@@ -70,7 +70,7 @@ RectifyFilesResult RectifyFiles(const RectifyFilesRequest& q, const std::string&
   RectifyFilesResult result;
   result.rect =
       ComputeRectification(left, right, tile, q.min_h, q.max_h, q.options, right_image.width(), right_image.height());
-  const Rectification& r = result.rect;
+  Rectification& r = result.rect;
 
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
@@ -83,7 +83,15 @@ RectifyFilesResult RectifyFiles(const RectifyFilesRequest& q, const std::string&
   GeoReference none;
   Image<std::uint8_t> left_mask, right_mask;
   const Image<std::uint16_t> l = ResampleBicubic(left_image, r.left_map, r.width, r.height, &left_mask);
-  const Image<std::uint16_t> rr = ResampleBicubic(right_image, r.right_map, r.right_width, r.right_height, &right_mask);
+  Image<std::uint16_t> rr = ResampleBicubic(right_image, r.right_map, r.right_width, r.right_height, &right_mask);
+  if (q.correct_pointing) {
+    std::vector<PointMatch> matches = SiftMatches(l.view(), left_mask.view(), rr.view(), right_mask.view(), q.sift);
+    result.pointing = CorrectPointing(&r, &matches, q.sift);
+    if (result.pointing.applied)
+      rr = ResampleBicubic(right_image, r.right_map, r.right_width, r.right_height, &right_mask);
+  } else {
+    result.pointing.note = "not asked for";
+  }
   WriteGeoTiff<std::uint16_t>((dir / "left.tif").string(), l.view(), none, pixels);
   WriteGeoTiff<std::uint16_t>((dir / "right.tif").string(), rr.view(), none, pixels);
   WriteGeoTiff<std::uint8_t>((dir / "left_mask.tif").string(), left_mask.view(), none, plain);
@@ -104,13 +112,22 @@ RectifyFilesResult RectifyFiles(const RectifyFilesRequest& q, const std::string&
     WriteGeoTiff<float>((dir / "gt_disparity.tif").string(), {gt.disparity.view(), gt.vertical.view()}, none, f32);
     files["gt_disparity"] = "gt_disparity.tif";
   }
-  nlohmann::json extra = {{"left_image", q.left_image},
-                          {"right_image", q.right_image},
-                          {"left_rpc", left.source},
-                          {"right_rpc", right.source},
-                          {"left_date", DateOf(q.left_image)},
-                          {"right_date", DateOf(q.right_image)},
-                          {"files", files}};
+  nlohmann::json extra = {
+      {"left_image", q.left_image},
+      {"right_image", q.right_image},
+      {"left_rpc", left.source},
+      {"right_rpc", right.source},
+      {"left_date", DateOf(q.left_image)},
+      {"right_date", DateOf(q.right_image)},
+      {"files", files},
+      {"pointing_correction",
+       {{"applied", result.pointing.applied},
+        {"sift_matches", result.pointing.matches},
+        {"inliers", result.pointing.inliers},
+        {"vertical_shift_px", result.pointing.shift_px},
+        {"before_px", {{"median_abs", result.pointing.before_median_abs_px}, {"rms", result.pointing.before_rms_px}}},
+        {"after_px", {{"median_abs", result.pointing.after_median_abs_px}, {"rms", result.pointing.after_rms_px}}},
+        {"note", result.pointing.note}}}};
   result.json = (dir / "rectification.json").string();
   WriteRectificationJson(result.json, r, extra);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

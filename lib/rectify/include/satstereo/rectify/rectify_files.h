@@ -3,6 +3,7 @@
 #include <optional>
 #include <string>
 
+#include "satstereo/rectify/pointing_correction.h"
 #include "satstereo/rectify/rectification.h"
 
 namespace satstereo {
@@ -21,10 +22,14 @@ struct RectifyFilesRequest {
   std::string left_labels;           // optional, resampled with the nearest pixel
   std::string ground_truth_dsm;      // optional: writes the ground-truth disparity from this DSM
   RectifyOptions options;
+  // Relative pointing correction from SIFT matches of the rectified crops (see pointing_correction.h).
+  bool correct_pointing = true;
+  SiftMatchOptions sift;
 };
 
 struct RectifyFilesResult {
   Rectification rect;
+  PointingCorrection pointing;
   std::string json;  // path of rectification.json
   double seconds = 0;
 };
@@ -33,7 +38,8 @@ struct RectifyFilesResult {
 // depth, UInt16, nodata 0 outside the source image; one size), left_mask.tif, right_mask.tif (255 = valid),
 // left_labels.tif (with labels), gt_disparity.tif (band 1 the disparity, band 2 the vertical
 // parallax; with a DSM), and rectification.json last, with the maps, the range, the residuals, the
-// file names, the acquisition dates and the RPC sources. Error categories as ComputeRectification,
+// pointing correction (before / after figures, or why it was not applied), the file names, the
+// acquisition dates and the RPC sources. Error categories as ComputeRectification,
 // plus kIo for files and kMissingRpc for images without RPC.
 RectifyFilesResult RectifyFiles(const RectifyFilesRequest& request, const std::string& out_dir);
 

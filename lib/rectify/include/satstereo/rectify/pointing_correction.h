@@ -1,0 +1,52 @@
+#pragma once
+
+// Relative pointing correction of a rectified pair (s2p's "pointing error" step, de Franchis et al.
+// 2014): RPCs of two images are each a few pixels off; on a tile the residual is a shift, which shows
+// as vertical parallax of real matches after rectification. SIFT matches (OpenCV) filtered by the
+// epipolar constraint measure it; the right map is shifted vertically to cancel it.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "satstereo/core/image.h"
+#include "satstereo/rectify/rectification.h"
+
+namespace satstereo {
+
+struct SiftMatchOptions {
+  int max_features = 6000;
+  double ratio = 0.8;                 // Lowe's ratio test
+  double epipolar_threshold_px = 10;  // |v_right - v_left| accepted before the correction
+  int min_matches = 12;               // fewer: no correction, and the report says so
+  bool Check(std::string* why) const;
+};
+
+// SIFT matches between two rectified crops (8- or 16-bit samples, stretched to 8 bits for the
+// detector between the 0.5 and 99.5 percentiles of the valid pixels), Lowe's ratio test, then
+// |v_right - v_left| < epipolar_threshold_px. Coordinates: x1, y1 left crop, x2, y2 right crop.
+std::vector<PointMatch> SiftMatches(ImageView<const std::uint16_t> left, ImageView<const std::uint8_t> left_mask,
+                                    ImageView<const std::uint16_t> right, ImageView<const std::uint8_t> right_mask,
+                                    const SiftMatchOptions& options = {});
+
+struct PointingCorrection {
+  bool applied = false;
+  int matches = 0;                                     // SIFT matches after the epipolar filter
+  int inliers = 0;                                     // within 1 px of the shift found
+  double shift_px = 0;                                 // vertical shift subtracted from the right rectified coordinates
+  double before_median_abs_px = 0, before_rms_px = 0;  // |v_right - v_left| of the inliers
+  double after_median_abs_px = 0, after_rms_px = 0;
+  std::string note;  // why it was not applied, when it was not
+};
+
+// Measures the vertical parallax of the matches and, with at least min_matches, shifts `rect`'s
+// right map to cancel its median (refined on the inliers). Matches are updated to the new map.
+PointingCorrection CorrectPointing(Rectification* rect, std::vector<PointMatch>* matches,
+                                   const SiftMatchOptions& options = {});
+
+// The disparity range of matches (x1 - x2): the [lower, upper] percentiles, widened by margin_px.
+// Returns false with fewer than `min_matches`.
+bool DisparityRangeOfMatches(const std::vector<PointMatch>& matches, double lower_percent, double upper_percent,
+                             double margin_px, int min_matches, int* min_disparity, int* max_disparity);
+
+}  // namespace satstereo
