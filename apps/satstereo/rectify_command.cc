@@ -29,9 +29,14 @@ class RectifyCommand : public Command {
     auto* window = c->add_option("--window", window_, "Tile of the left image: X Y W H (pixels)")->expected(4);
     auto* aoi = c->add_option("--aoi", aoi_, "Tile as LON_MIN LAT_MIN LON_MAX LAT_MAX (degrees)")->expected(4);
     window->excludes(aoi);
-    c->add_option("--height-range", heights_, "HMIN HMAX: ellipsoidal heights of the tile (metres)")
-        ->expected(2)
-        ->required();
+    auto* heights =
+        c->add_option("--height-range", heights_, "HMIN HMAX: ellipsoidal heights of the tile (metres)")->expected(2);
+    auto* dem = c->add_option("--dem", request_.dem, "DEM for the height range when none is given (e.g. SRTM)")
+                    ->check(CLI::ExistingFile);
+    heights->excludes(dem);
+    c->add_option("--geoid", request_.geoid, "Geoid grid the DEM's heights are above (e.g. EGM96 .gtx for SRTM)")
+        ->check(CLI::ExistingFile);
+    c->add_option("--dem-margin", request_.dem_margin_m, "Metres added on both sides of the DEM's heights");
     c->add_option("--out", out_, "Output folder (created if missing)")->required();
     c->add_option("--left-rpc", request_.left_rpc, "External RPC file of the left image")->check(CLI::ExistingFile);
     c->add_option("--right-rpc", request_.right_rpc, "External RPC file of the right image")->check(CLI::ExistingFile);
@@ -51,6 +56,9 @@ class RectifyCommand : public Command {
         "and rectification.json (maps full image -> rectified, disparity range, residual parallax).");
     c->callback([this] {
       if (window_.empty() && aoi_.empty()) throw CLI::ValidationError("--window", "give --window or --aoi");
+      if (heights_.empty() && request_.dem.empty()) {
+        throw CLI::ValidationError("--height-range", "give --height-range or --dem");
+      }
     });
     return c;
   }
@@ -59,8 +67,11 @@ class RectifyCommand : public Command {
     InstallStderrLog(common_.quiet);
     if (!window_.empty()) request_.window = TileWindow{window_[0], window_[1], window_[2], window_[3]};
     if (!aoi_.empty()) request_.aoi = LonLatBox{aoi_[0], aoi_[1], aoi_[2], aoi_[3]};
-    request_.min_h = heights_[0];
-    request_.max_h = heights_[1];
+    request_.has_height_range = !heights_.empty();
+    if (request_.has_height_range) {
+      request_.min_h = heights_[0];
+      request_.max_h = heights_[1];
+    }
     const RectifyFilesResult result = RectifyFiles(request_, out_);
     const Rectification& r = result.rect;
     if (common_.json) {
@@ -72,7 +83,8 @@ class RectifyCommand : public Command {
     std::printf("  tile         %d %d %d %d of %s\n", r.tile.x, r.tile.y, r.tile.width, r.tile.height,
                 request_.left_image.c_str());
     std::printf("  crops        left %d x %d, right %d x %d\n", r.width, r.height, r.right_width, r.right_height);
-    std::printf("  disparities  [%d, %d]\n", r.min_disparity, r.max_disparity);
+    std::printf("  disparities  [%d, %d] for heights [%.1f, %.1f] m (%s)\n", r.min_disparity, r.max_disparity,
+                r.min_h_m, r.max_h_m, result.height_range_source.c_str());
     std::printf("  residual     RMS %.4f px, max %.4f px (%d virtual correspondences)\n", r.residual_rms_px,
                 r.residual_max_px, r.num_correspondences);
     const PointingCorrection& p = result.pointing;

@@ -39,6 +39,16 @@ TEST(RectifyCli, SyntheticPairRectifiesAndMatchesTheGroundTruth) {
                         "gt_disparity.tif", "rectification.json"}) {
     EXPECT_TRUE(std::ifstream(dir.File(std::string("rect/") + f)).good()) << f;
   }
+  EXPECT_EQ(j["height_range_source"], "given");
+  // The same tile with the scene's DSM as the DEM (ellipsoidal heights: no geoid) instead of a range.
+  const auto with_dem = test::RunCli({"rectify", dir.File("view_00.ntf"), dir.File("view_01.ntf"), "--window", "10",
+                                      "10", "180", "180", "--dem", dir.File("gt/dsm.tif"), "--dem-margin", "2", "--out",
+                                      dir.File("rect_dem"), "--json", "-q"});
+  ASSERT_EQ(with_dem.exit_code, 0) << with_dem.err;
+  const nlohmann::json jd = nlohmann::json::parse(with_dem.out);
+  EXPECT_EQ(jd["height_range_source"].get<std::string>().rfind("DEM ", 0), 0u);
+  EXPECT_LE(jd["height_range"][0].get<double>(), h0);
+  EXPECT_GE(jd["height_range"][1].get<double>(), h1 - 20);  // the tile's own tallest point may be lower
   const int dmin = j["disparity_range"][0], dmax = j["disparity_range"][1];
   const auto m = test::RunCli({"match", dir.File("rect/left.tif"), dir.File("rect/right.tif"), "--out",
                                dir.File("rect/disparity.tif"), "--disparity-range", std::to_string(dmin),

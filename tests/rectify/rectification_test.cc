@@ -13,6 +13,7 @@
 #include <nlohmann/json.hpp>
 
 #include "satstereo/core/error.h"
+#include "satstereo/geo/geoid.h"
 #include "satstereo/geo/utm.h"
 #include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/raster_dataset.h"
@@ -254,6 +255,41 @@ TEST(Rectification, PointingCorrectionCancelsAThreePixelBias) {
   const nlohmann::json j = nlohmann::json::parse(json_file);
   EXPECT_TRUE(j["pointing_correction"]["applied"].get<bool>());
   EXPECT_NEAR(j["pointing_correction"]["vertical_shift_px"].get<double>(), fixed.pointing.shift_px, 1e-12);
+}
+
+// The Ventoux Pléiades pair with SRTM (heights above EGM96) and the EGM96 grid: the DEM's range
+// holds the heights matching finds there (520 - 565 m ellipsoidal, see the data's README), and the
+// rectification over it is as flat as with a given range.
+TEST(Rectification, HeightRangeFromSrtmAndTheGeoid) {
+  SATSTEREO_DATA_OR_SKIP(root, "shareloc_pleiades_wv3");
+  SATSTEREO_DATA_OR_SKIP(pair, "s2p_pleiades/input_pair");
+  // The .geom RPCs are full-image ones; the crops start at (5000, 5000) and (4915, 5162).
+  const RpcModel left = ReadRpcFile(root + "/phr_ventoux/left_image.geom").Crop(5000, 5000);
+  const RpcModel right = ReadRpcFile(root + "/phr_ventoux/right_image.geom").Crop(4915, 5162);
+  const DsmSurface srtm(root + "/srtm_ventoux/N44E005.hgt");
+  const GeoidGrid egm96(root + "/geoid/egm96_15.gtx");
+  const TileWindow tile{0, 0, 500, 500};
+  const DemHeightRange with_geoid = HeightRangeFromDem(left, tile, srtm, &egm96, 0.0);
+  const DemHeightRange without = HeightRangeFromDem(left, tile, srtm, nullptr, 0.0);
+  EXPECT_EQ(with_geoid.samples, 256);
+  std::printf("Ventoux tile: SRTM + EGM96 %.1f .. %.1f m, SRTM alone %.1f .. %.1f m\n", with_geoid.min_h_m,
+              with_geoid.max_h_m, without.min_h_m, without.max_h_m);
+  // N is about +51 m there: the geoid moves the range by that much.
+  EXPECT_NEAR(with_geoid.min_h_m - without.min_h_m, 51.0, 2.0);
+  const DemHeightRange range = HeightRangeFromDem(left, tile, srtm, &egm96, 30.0);
+  EXPECT_LE(range.min_h_m, 520.0);
+  EXPECT_GE(range.max_h_m, 565.0);
+  EXPECT_LT(range.max_h_m - range.min_h_m, 300.0);
+  const Rectification r = ComputeRectification(left, right, tile, range.min_h_m, range.max_h_m, {}, 498, 495);
+  EXPECT_LT(r.residual_max_px, 0.05);
+  // Outside the DEM: a clear error.
+  const RpcModel far = ReadImageRpc(pair + "/img_01.tif");
+  try {
+    HeightRangeFromDem(far, tile, srtm, &egm96, 30.0);
+    ADD_FAILURE() << "a tile off the DEM gave a range";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.category(), ErrorCategory::kNoOverlap);
+  }
 }
 
 TEST(Rectification, DegenerateInputsAreClearErrors) {

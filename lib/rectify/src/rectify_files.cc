@@ -3,8 +3,10 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <memory>
 
 #include "satstereo/core/error.h"
+#include "satstereo/geo/geoid.h"
 #include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/image_metadata.h"
 #include "satstereo/io/raster_dataset.h"
@@ -53,6 +55,9 @@ RectifyFilesResult RectifyFiles(const RectifyFilesRequest& q, const std::string&
   const auto start = std::chrono::steady_clock::now();
   const RasterDataset left_image(q.left_image), right_image(q.right_image);
   const RpcModel left = ReadRpc(q.left_image, q.left_rpc), right = ReadRpc(q.right_image, q.right_rpc);
+  double min_h = q.min_h, max_h = q.max_h;
+  RectifyFilesResult result;
+  result.height_range_source = "given";
   TileWindow tile;
   if (q.window) {
     tile = *q.window;
@@ -63,13 +68,26 @@ RectifyFilesResult RectifyFiles(const RectifyFilesRequest& q, const std::string&
                                                     std::to_string(left_image.height()) + ")");
     }
   } else if (q.aoi) {
-    tile = WindowOfAoi(left, *q.aoi, 0.5 * (q.min_h + q.max_h), left_image.width(), left_image.height(), q.left_image);
+    // The AOI's window at the DEM's or the given heights' middle (the RPC's own without either).
+    const double h = q.has_height_range ? 0.5 * (q.min_h + q.max_h) : left.height_off;
+    tile = WindowOfAoi(left, *q.aoi, h, left_image.width(), left_image.height(), q.left_image);
   } else {
     throw Error(ErrorCategory::kInvalidInput, "rectify: give a window or an AOI");
   }
-  RectifyFilesResult result;
+  if (!q.has_height_range) {
+    if (q.dem.empty()) throw Error(ErrorCategory::kInvalidInput, "rectify: give a height range or a DEM");
+    const DsmSurface dem(q.dem);
+    std::unique_ptr<GeoidGrid> geoid;
+    if (!q.geoid.empty()) geoid = std::make_unique<GeoidGrid>(q.geoid);
+    const DemHeightRange range = HeightRangeFromDem(left, tile, dem, geoid.get(), q.dem_margin_m);
+    min_h = range.min_h_m;
+    max_h = range.max_h_m;
+    result.height_range_source = "DEM " + q.dem + (q.geoid.empty() ? "" : " + geoid " + q.geoid) + ", " +
+                                 std::to_string(range.samples) + " samples, margin " + std::to_string(q.dem_margin_m) +
+                                 " m";
+  }
   result.rect =
-      ComputeRectification(left, right, tile, q.min_h, q.max_h, q.options, right_image.width(), right_image.height());
+      ComputeRectification(left, right, tile, min_h, max_h, q.options, right_image.width(), right_image.height());
   Rectification& r = result.rect;
 
   std::error_code ec;
@@ -120,6 +138,7 @@ RectifyFilesResult RectifyFiles(const RectifyFilesRequest& q, const std::string&
       {"left_date", DateOf(q.left_image)},
       {"right_date", DateOf(q.right_image)},
       {"files", files},
+      {"height_range_source", result.height_range_source},
       {"pointing_correction",
        {{"applied", result.pointing.applied},
         {"sift_matches", result.pointing.matches},

@@ -18,9 +18,14 @@ struct RectifyFilesRequest {
   std::string left_rpc, right_rpc;   // external RPC files, or "" for the images' own
   std::optional<TileWindow> window;  // of the left image; or
   std::optional<LonLatBox> aoi;      // projected into the left image at the middle height
-  double min_h = 0, max_h = 0;       // ellipsoidal height range of the tile
-  std::string left_labels;           // optional, resampled with the nearest pixel
-  std::string ground_truth_dsm;      // optional: writes the ground-truth disparity from this DSM
+  // Ellipsoidal height range of the tile, given (has_height_range) or from a DEM.
+  bool has_height_range = true;
+  double min_h = 0, max_h = 0;
+  std::string dem;    // used when has_height_range is false
+  std::string geoid;  // the DEM's heights are above this geoid (e.g. EGM96 for SRTM)
+  double dem_margin_m = 30;
+  std::string left_labels;       // optional, resampled with the nearest pixel
+  std::string ground_truth_dsm;  // optional: writes the ground-truth disparity from this DSM
   RectifyOptions options;
   // Relative pointing correction from SIFT matches of the rectified crops (see pointing_correction.h).
   bool correct_pointing = true;
@@ -29,6 +34,7 @@ struct RectifyFilesRequest {
 
 struct RectifyFilesResult {
   Rectification rect;
+  std::string height_range_source;  // "given" or "DEM <file> (+ geoid <file>)"
   PointingCorrection pointing;
   std::string json;  // path of rectification.json
   double seconds = 0;
