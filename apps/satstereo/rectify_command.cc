@@ -31,7 +31,9 @@ class RectifyCommand : public Command {
     window->excludes(aoi);
     auto* heights =
         c->add_option("--height-range", heights_, "HMIN HMAX: ellipsoidal heights of the tile (metres)")->expected(2);
-    auto* dem = c->add_option("--dem", request_.dem, "DEM for the height range when none is given (e.g. SRTM)")
+    auto* dem = c->add_option("--dem", request_.dem,
+                              "DEM for the height range when none is given (e.g. SRTM); without either, the disparity "
+                              "range comes from SIFT matches")
                     ->check(CLI::ExistingFile);
     heights->excludes(dem);
     c->add_option("--geoid", request_.geoid, "Geoid grid the DEM's heights are above (e.g. EGM96 .gtx for SRTM)")
@@ -56,9 +58,6 @@ class RectifyCommand : public Command {
         "and rectification.json (maps full image -> rectified, disparity range, residual parallax).");
     c->callback([this] {
       if (window_.empty() && aoi_.empty()) throw CLI::ValidationError("--window", "give --window or --aoi");
-      if (heights_.empty() && request_.dem.empty()) {
-        throw CLI::ValidationError("--height-range", "give --height-range or --dem");
-      }
     });
     return c;
   }

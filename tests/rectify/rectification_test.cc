@@ -292,6 +292,28 @@ TEST(Rectification, HeightRangeFromSrtmAndTheGeoid) {
   }
 }
 
+// Without heights or a DEM, the range comes from the heights of SIFT matches: on the Pléiades pair
+// it holds the terrain (about 2270 - 2380 m, the data's README) and the maps stay flat.
+TEST(Rectification, HeightRangeFromSiftMatches) {
+  SATSTEREO_DATA_OR_SKIP(pair, "s2p_pleiades/input_pair");
+  test::TempDir dir;
+  RectifyFilesRequest q;
+  q.left_image = pair + "/img_01.tif";
+  q.right_image = pair + "/img_02.tif";
+  q.window = TileWindow{100, 100, 800, 800};
+  q.has_height_range = false;
+  q.dem_margin_m = 10;
+  const RectifyFilesResult result = RectifyFiles(q, dir.path());
+  std::printf("SIFT height range %.1f .. %.1f m (%s)\n", result.rect.min_h_m, result.rect.max_h_m,
+              result.height_range_source.c_str());
+  EXPECT_EQ(result.height_range_source.rfind("SIFT", 0), 0u);
+  EXPECT_LT(result.rect.min_h_m, 2290.0);
+  EXPECT_GT(result.rect.max_h_m, 2360.0);
+  EXPECT_LT(result.rect.max_h_m - result.rect.min_h_m, 250.0);
+  EXPECT_LT(result.rect.residual_max_px, 0.05);
+  EXPECT_TRUE(result.pointing.applied);
+}
+
 TEST(Rectification, DegenerateInputsAreClearErrors) {
   SATSTEREO_DATA_OR_SKIP(pair, "s2p_pleiades/input_pair");
   SATSTEREO_DATA_OR_SKIP(triplet, "s2p_pleiades/input_triplet");

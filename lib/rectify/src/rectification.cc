@@ -75,6 +75,24 @@ Eigen::Vector2d Rectification::RightToRectified(double x, double y) const { retu
 Eigen::Vector2d Rectification::RectifiedToLeft(double u, double v) const { return Apply(left_map.inverse(), u, v); }
 Eigen::Vector2d Rectification::RectifiedToRight(double u, double v) const { return Apply(right_map.inverse(), u, v); }
 
+void SetDisparityRange(Rectification* rect, int min_disparity, int max_disparity, int max_disparities) {
+  if (min_disparity > max_disparity) {
+    throw Error(ErrorCategory::kInvalidInput, "rectification: empty disparity range [" + std::to_string(min_disparity) +
+                                                  ", " + std::to_string(max_disparity) + "]");
+  }
+  if (max_disparity - min_disparity + 1 > max_disparities) {
+    throw Error(ErrorCategory::kOutOfMemoryBudget,
+                "rectification: " + std::to_string(max_disparity - min_disparity + 1) + " disparities, more than " +
+                    std::to_string(max_disparities));
+  }
+  Eigen::Matrix3d shift = Eigen::Matrix3d::Identity();
+  shift(0, 2) = max_disparity;
+  rect->right_map = shift * rect->right_map;
+  rect->min_disparity = min_disparity - max_disparity;
+  rect->max_disparity = 0;
+  rect->width = rect->right_width = rect->tile_box_width + (max_disparity - min_disparity);
+}
+
 Rectification ComputeRectification(const RpcModel& left, const RpcModel& right, const TileWindow& tile, double min_h,
                                    double max_h, const RectifyOptions& options, int right_image_width,
                                    int right_image_height) {
@@ -164,7 +182,8 @@ Rectification ComputeRectification(const RpcModel& left, const RpcModel& right, 
   Eigen::Matrix3d right_shift = Eigen::Matrix3d::Identity();
   right_shift(0, 2) = hi;
   out.right_map = to_crop * right_shift * r;
-  out.width = static_cast<int>(std::ceil(max_u) - std::floor(min_u)) + 1 + (hi - lo);
+  out.tile_box_width = static_cast<int>(std::ceil(max_u) - std::floor(min_u)) + 1;
+  out.width = out.tile_box_width + (hi - lo);
   out.height = static_cast<int>(std::ceil(max_v) - std::floor(min_v)) + 1;
   out.min_disparity = lo - hi;
   out.max_disparity = 0;

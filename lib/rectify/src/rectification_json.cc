@@ -25,6 +25,7 @@ nlohmann::json RectificationToJson(const Rectification& rect) {
           {"left_size", {rect.width, rect.height}},
           {"right_size", {rect.right_width, rect.right_height}},
           {"tile", {rect.tile.x, rect.tile.y, rect.tile.width, rect.tile.height}},
+          {"tile_box_width", rect.tile_box_width},
           {"height_range", {rect.min_h_m, rect.max_h_m}},
           {"virtual_correspondences", rect.num_correspondences}};
 }
@@ -51,6 +52,7 @@ Rectification RectificationFromJson(const nlohmann::json& j, const std::string& 
     r.min_h_m = j.at("height_range").at(0).get<double>();
     r.max_h_m = j.at("height_range").at(1).get<double>();
     r.num_correspondences = j.value("virtual_correspondences", 0);
+    r.tile_box_width = j.value("tile_box_width", r.width - (r.max_disparity - r.min_disparity));
     return r;
   } catch (const nlohmann::json::exception& e) {
     throw Error(ErrorCategory::kInvalidInput, source + ": not a rectification: " + e.what());

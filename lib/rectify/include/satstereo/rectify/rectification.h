@@ -62,6 +62,7 @@ struct Rectification {
   // width, the same size for both (kept apart for crops that differ).
   int width = 0, height = 0;
   int right_width = 0, right_height = 0;
+  int tile_box_width = 0;  // the width before the extension
   // Disparity x_left - x_right of the rectified crops, both ends included; covers the height range
   // with the margin.
   int min_disparity = 0, max_disparity = 0;
@@ -75,6 +76,12 @@ struct Rectification {
   Eigen::Vector2d RectifiedToLeft(double u, double v) const;
   Eigen::Vector2d RectifiedToRight(double u, double v) const;
 };
+
+// Sets the disparity range to [min_disparity, max_disparity] of the current rectified crops (e.g. from
+// matches): the right map is shifted so that the range becomes [min - max, 0] and the crops are
+// resized. Throws Error(kInvalidInput) for an empty range, Error(kOutOfMemoryBudget) above
+// max_disparities.
+void SetDisparityRange(Rectification* rect, int min_disparity, int max_disparity, int max_disparities);
 
 // Throws Error(kInvalidInput) for a bad tile, range or options, Error(kNoOverlap) when the tile's
 // virtual correspondences fall outside the right image (`right_width` x `right_height` when given,

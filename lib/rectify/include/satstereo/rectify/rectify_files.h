@@ -18,7 +18,9 @@ struct RectifyFilesRequest {
   std::string left_rpc, right_rpc;   // external RPC files, or "" for the images' own
   std::optional<TileWindow> window;  // of the left image; or
   std::optional<LonLatBox> aoi;      // projected into the left image at the middle height
-  // Ellipsoidal height range of the tile, given (has_height_range) or from a DEM.
+  // Ellipsoidal height range of the tile: given (has_height_range), else from a DEM, else from the
+  // heights of SIFT matches (the 1st to 99th percentile of those that agree on the vertical
+  // parallax); dem_margin_m widens the last two.
   bool has_height_range = true;
   double min_h = 0, max_h = 0;
   std::string dem;    // used when has_height_range is false
