@@ -19,6 +19,7 @@
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rectify/ground_truth_disparity.h"
+#include "satstereo/rectify/pointing_correction.h"
 #include "satstereo/rectify/rectification_json.h"
 #include "satstereo/rectify/rectify_files.h"
 #include "satstereo/rectify/resample.h"
@@ -312,6 +313,32 @@ TEST(Rectification, HeightRangeFromSiftMatches) {
   EXPECT_LT(result.rect.max_h_m - result.rect.min_h_m, 250.0);
   EXPECT_LT(result.rect.residual_max_px, 0.05);
   EXPECT_TRUE(result.pointing.applied);
+}
+
+TEST(PointingCorrection, TooFewOrDisagreeingMatchesLeaveTheRectificationAsItWas) {
+  Rectification r;
+  const Eigen::Matrix3d before = r.right_map;
+  std::vector<PointMatch> few = {{10, 10, 5, 11.5, 0}, {20, 30, 14, 31.4, 0}, {50, 40, 44, 41.6, 0}};
+  PointingCorrection c = CorrectPointing(&r, &few);
+  EXPECT_FALSE(c.applied);
+  EXPECT_NE(c.note.find("only 3 SIFT matches"), std::string::npos) << c.note;
+  EXPECT_EQ(r.right_map, before);
+  // Twenty matches scattered over +-9 px of vertical parallax: no consistent shift.
+  std::vector<PointMatch> scattered;
+  for (int k = 0; k < 20; ++k)
+    scattered.push_back({10.0 * k, 5.0 * k, 10.0 * k - 3, 5.0 * k + (k % 2 ? 1 : -1) * (k * 0.45), 0});
+  c = CorrectPointing(&r, &scattered);
+  EXPECT_FALSE(c.applied);
+  EXPECT_NE(c.note.find("disagree"), std::string::npos) << c.note;
+  // Twenty consistent ones (+1.3 px): corrected, with the figures.
+  std::vector<PointMatch> shifted;
+  for (int k = 0; k < 20; ++k) shifted.push_back({10.0 * k, 5.0 * k, 10.0 * k - 3, 5.0 * k + 1.3 + 0.01 * (k % 3), 0});
+  c = CorrectPointing(&r, &shifted);
+  ASSERT_TRUE(c.applied);
+  EXPECT_NEAR(c.shift_px, 1.31, 0.01);
+  EXPECT_NEAR(c.before_median_abs_px, 1.31, 0.01);
+  EXPECT_LT(c.after_rms_px, 0.01);
+  EXPECT_NEAR(r.RightToRectified(0, 1.31).y(), 0.0, 0.01);
 }
 
 TEST(Rectification, DegenerateInputsAreClearErrors) {

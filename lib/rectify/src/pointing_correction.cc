@@ -124,6 +124,10 @@ PointingCorrection CorrectPointing(Rectification* rect, std::vector<PointMatch>*
   c.after_rms_px = std::sqrt(a2 / static_cast<double>(inliers.size()));
   c.shift_px = shift;
   c.applied = true;
+  if (c.after_rms_px >= 0.5) {
+    c.note = "the matches' residual parallax stays at " + std::to_string(c.after_rms_px) +
+             " px RMS after the shift (more than a shift: a tile too large for one correction?)";
+  }
   Eigen::Matrix3d t = Eigen::Matrix3d::Identity();
   t(1, 2) = -shift;
   rect->right_map = t * rect->right_map;
