@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   commands.push_back(cli::MakeRpcCommand());
   commands.push_back(cli::MakeRectifyCommand());
   commands.push_back(cli::MakeMatchCommand());
+  commands.push_back(cli::MakeEvalCommand());
   commands.push_back(cli::MakeSynthCommand());
   std::vector<std::pair<CLI::App*, cli::Command*>> registered;
   for (auto& command : commands) registered.emplace_back(command->Register(&app), command.get());

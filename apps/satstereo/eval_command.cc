@@ -1,0 +1,131 @@
+// satstereo eval stereo --disparity D --gt GT [--labels L --gt-labels GL] [--mask M] [--strict] [--json]
+
+#include <cmath>
+#include <cstdio>
+#include <iostream>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_support.h"
+#include "command.h"
+#include "satstereo/core/error.h"
+#include "satstereo/eval/stereo_metrics.h"
+#include "satstereo/io/raster_dataset.h"
+
+namespace satstereo::cli {
+
+namespace {
+
+nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+class EvalStereoCommand : public Command {
+ public:
+  CLI::App* Register(CLI::App* app) override {
+    CLI::App* c = app->add_subcommand(
+        "stereo", "Score a disparity map: EPE, D1, bad-pixel rates, IoU and the combined IoU of DFC2019 Track 2");
+    c->add_option("--disparity", disparity_, "Disparity to score (Float32, NaN = no estimate)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    c->add_option("--gt", gt_, "Ground-truth disparity (NaN, <= -999 or the raster's nodata = none)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    c->add_option("--labels", labels_, "Predicted labels (UInt8, US3D codes)")->check(CLI::ExistingFile);
+    c->add_option("--gt-labels", gt_labels_, "Ground-truth labels")->check(CLI::ExistingFile);
+    c->add_option("--mask", mask_, "Pixels to score: non-zero (e.g. non-occluded)")->check(CLI::ExistingFile);
+    c->add_option("--bad", options_.bad_thresholds_px, "Bad-pixel thresholds in px (default 1 2 3)");
+    c->add_flag("--strict", options_.strict, "Combined IoU: a correct label with a wrong disparity is a miss");
+    AddCommonOptions(c, &common_);
+    c->callback([this] {
+      if (labels_.empty() != gt_labels_.empty()) {
+        throw CLI::ValidationError("--labels", "give --labels and --gt-labels together");
+      }
+    });
+    return c;
+  }
+
+  void Run() override {
+    InstallStderrLog(common_.quiet);
+    const RasterDataset gt_file(gt_);
+    const Image<float> gt = gt_file.ReadAs<float>(1, PixelWindow{0, 0, gt_file.width(), gt_file.height()});
+    if (gt_file.nodata() && std::isfinite(*gt_file.nodata()))
+      options_.ground_truth_nodata = static_cast<float>(*gt_file.nodata());
+    const RasterDataset d_file(disparity_);
+    const Image<float> d = d_file.ReadAs<float>(1, PixelWindow{0, 0, d_file.width(), d_file.height()});
+    Image<std::uint8_t> mask, labels, gt_labels;
+    if (!mask_.empty()) mask = RasterDataset(mask_).Read<std::uint8_t>();
+    if (!labels_.empty()) {
+      labels = RasterDataset(labels_).Read<std::uint8_t>();
+      gt_labels = RasterDataset(gt_labels_).Read<std::uint8_t>();
+    }
+    const StereoMetrics m = EvaluateStereo(d.view(), gt.view(), mask.view(), labels.view(), gt_labels.view(), options_);
+    nlohmann::json bad;
+    for (const auto& [t, rate] : m.bad) {
+      char key[32];
+      std::snprintf(key, sizeof(key), "%g", t);
+      bad[key] = Number(rate);
+    }
+    nlohmann::json j = {{"epe", Number(m.epe_px)},
+                        {"d1", Number(m.d1)},
+                        {"d1_at_least", Number(m.d1_at_least)},
+                        {"coverage", m.coverage},
+                        {"bad_px", bad},
+                        {"evaluated_pixels", m.evaluated_pixels},
+                        {"estimated_pixels", m.estimated_pixels},
+                        {"strict", options_.strict}};
+    if (m.has_labels) {
+      nlohmann::json classes, combined;
+      for (const auto& [c, s] : m.classes) classes[std::to_string(c)] = Number(s.iou);
+      for (const auto& [c, s] : m.combined) combined[std::to_string(c)] = Number(s.iou);
+      j["miou"] = Number(m.miou);
+      j["combined_miou"] = Number(m.combined_miou);
+      j["iou"] = classes;
+      j["combined_iou"] = combined;
+      j["labelled_pixels"] = m.labelled_pixels;
+    } else {
+      j["miou"] = nullptr;
+      j["combined_miou"] = nullptr;
+    }
+    if (common_.json) {
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::printf("%s against %s: %lld pixels with ground truth, %.2f%% estimated\n", disparity_.c_str(), gt_.c_str(),
+                static_cast<long long>(m.evaluated_pixels), 100 * m.coverage);
+    std::printf("  EPE %.3f px, D1 %.2f%% (>= 3 px: %.2f%%)\n", m.epe_px, 100 * m.d1, 100 * m.d1_at_least);
+    for (const auto& [t, rate] : m.bad) std::printf("  bad > %g px: %.2f%%\n", t, 100 * rate);
+    if (m.has_labels)
+      std::printf("  mIoU %.4f, combined mIoU %.4f%s\n", m.miou, m.combined_miou, options_.strict ? " (strict)" : "");
+  }
+
+ private:
+  std::string disparity_, gt_, labels_, gt_labels_, mask_;
+  StereoEvalOptions options_;
+  CommonOptions common_;
+};
+
+class EvalCommand : public Command {
+ public:
+  EvalCommand() { children_.push_back(std::make_unique<EvalStereoCommand>()); }
+  CLI::App* Register(CLI::App* app) override {
+    CLI::App* command = app->add_subcommand("eval", "Evaluation as the benchmarks define it: stereo");
+    command->require_subcommand(1);
+    for (auto& child : children_) registered_.emplace_back(child->Register(command), child.get());
+    return command;
+  }
+  void Run() override {
+    for (auto& [sub, child] : registered_) {
+      if (sub->parsed()) child->Run();
+    }
+  }
+
+ private:
+  std::vector<std::unique_ptr<Command>> children_;
+  std::vector<std::pair<CLI::App*, Command*>> registered_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakeEvalCommand() { return std::make_unique<EvalCommand>(); }
+
+}  // namespace satstereo::cli

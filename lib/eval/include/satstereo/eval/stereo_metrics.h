@@ -1,0 +1,66 @@
+#pragma once
+
+// Pairwise (semantic) stereo metrics as the benchmarks define them: EPE and D1 (KITTI; D1 with
+// "> 3 px", and the ">= 3 px" the US3D baseline's training code uses), Middlebury bad-pixel rates,
+// and the DFC2019 Track 2 semantic scores: per-class IoU, mIoU, and the combined "mIoU-3" where a
+// true positive also needs a disparity error below 3 px.
+//
+// Conventions: a ground-truth disparity is no-data when it is not finite or <= -999 (US3D writes
+// -999); an estimate is missing when it is NaN. Labels are US3D / LAS codes; only ground (2), high
+// vegetation (5), building (6), water (9) and bridge (17) are scored, every other code is
+// "unlabeled" and its ground-truth pixels are left out of the semantic scores, as in DFC2019.
+
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "satstereo/core/image.h"
+
+namespace satstereo {
+
+struct StereoEvalOptions {
+  std::vector<double> bad_thresholds_px = {1, 2, 3};  // Middlebury bad-pixel rates, error > t
+  double d1_threshold_px = 3;                         // D1 and the combined IoU's disparity test
+  std::vector<std::uint8_t> classes = {2, 5, 6, 9, 17};
+  // DFC2019's rules (default): in the combined IoU a correct label whose disparity is wrong is not a
+  // true positive, and it is not counted as a false negative either (it drops out); water pixels and
+  // pixels without ground-truth disparity need the label only. Strict: such a pixel is a miss (a
+  // false negative of its class), and water needs the disparity like any class.
+  bool strict = false;
+  // Another no-data value of the ground truth (e.g. 0 in Middlebury files, or the raster's nodata).
+  std::optional<float> ground_truth_nodata;
+  bool Check(std::string* why) const;
+};
+
+struct ClassScore {
+  std::int64_t true_positives = 0, false_positives = 0, false_negatives = 0;
+  double iou = 0;  // NaN when the class is in neither map
+};
+
+struct StereoMetrics {
+  std::int64_t evaluated_pixels = 0;  // valid ground truth (and inside the mask)
+  std::int64_t estimated_pixels = 0;  // of those, with an estimate
+  double coverage = 0;                // estimated / evaluated
+  double epe_px = 0;                  // mean |error| over the estimated pixels
+  double d1 = 0;                      // share with error > 3 px or no estimate
+  double d1_at_least = 0;             // share with error >= 3 px or no estimate (US3D baseline code)
+  std::map<double, double> bad;       // threshold -> share with error > t or no estimate
+  bool has_labels = false;
+  std::map<std::uint8_t, ClassScore> classes, combined;
+  double miou = 0;                   // mean over the classes present (NaN IoUs skipped)
+  double combined_miou = 0;          // the same for the combined IoU
+  std::int64_t labelled_pixels = 0;  // ground-truth pixels of a scored class
+};
+
+// Scores `disparity` against `ground_truth` (same size) over `mask` (non-zero = scored; empty = all),
+// and, when both label images are given, the semantic and combined scores. Throws
+// Error(kInvalidInput) when the sizes differ or the options are bad. Zero valid pixels give zero
+// coverage and NaN errors, not an exception.
+StereoMetrics EvaluateStereo(ImageView<const float> disparity, ImageView<const float> ground_truth,
+                             ImageView<const std::uint8_t> mask = {}, ImageView<const std::uint8_t> labels = {},
+                             ImageView<const std::uint8_t> ground_truth_labels = {},
+                             const StereoEvalOptions& options = {});
+
+}  // namespace satstereo

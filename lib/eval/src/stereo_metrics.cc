@@ -1,0 +1,139 @@
+#include "satstereo/eval/stereo_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+#include "satstereo/core/error.h"
+
+namespace satstereo {
+
+bool StereoEvalOptions::Check(std::string* why) const {
+  for (double t : bad_thresholds_px) {
+    if (!(t > 0)) return *why = "bad-pixel thresholds must be > 0", false;
+  }
+  if (!(d1_threshold_px > 0)) return *why = "the D1 threshold must be > 0", false;
+  if (classes.empty()) return *why = "no class to score", false;
+  return true;
+}
+
+namespace {
+
+bool GroundTruthValid(float d) { return std::isfinite(d) && d > -999.0f; }
+
+double Iou(const ClassScore& s) {
+  const std::int64_t denominator = s.true_positives + s.false_positives + s.false_negatives;
+  return denominator == 0 ? std::numeric_limits<double>::quiet_NaN()
+                          : static_cast<double>(s.true_positives) / static_cast<double>(denominator);
+}
+
+double MeanOfPresent(const std::map<std::uint8_t, ClassScore>& scores) {
+  double sum = 0;
+  int count = 0;
+  for (const auto& [label, s] : scores) {
+    if (std::isnan(s.iou)) continue;
+    sum += s.iou;
+    ++count;
+  }
+  return count == 0 ? std::numeric_limits<double>::quiet_NaN() : sum / count;
+}
+
+}  // namespace
+
+StereoMetrics EvaluateStereo(ImageView<const float> disparity, ImageView<const float> ground_truth,
+                             ImageView<const std::uint8_t> mask, ImageView<const std::uint8_t> labels,
+                             ImageView<const std::uint8_t> ground_truth_labels, const StereoEvalOptions& options) {
+  std::string why;
+  if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "stereo evaluation: " + why);
+  auto same_size = [&](int w, int h, const char* what) {
+    if (w != ground_truth.width || h != ground_truth.height) {
+      throw Error(ErrorCategory::kInvalidInput, std::string("stereo evaluation: the ") + what + " is " +
+                                                    std::to_string(w) + " x " + std::to_string(h) +
+                                                    ", the ground truth " + std::to_string(ground_truth.width) + " x " +
+                                                    std::to_string(ground_truth.height));
+    }
+  };
+  same_size(disparity.width, disparity.height, "disparity");
+  if (!mask.empty()) same_size(mask.width, mask.height, "mask");
+  if (labels.empty() != ground_truth_labels.empty()) {
+    throw Error(ErrorCategory::kInvalidInput, "stereo evaluation: give both label images or neither");
+  }
+  StereoMetrics m;
+  m.has_labels = !labels.empty();
+  if (m.has_labels) {
+    same_size(labels.width, labels.height, "label image");
+    same_size(ground_truth_labels.width, ground_truth_labels.height, "ground-truth label image");
+  }
+  std::map<double, std::int64_t> bad;
+  std::int64_t d1 = 0, d1_at_least = 0;
+  double error_sum = 0;
+  auto is_scored = [&](std::uint8_t label) {
+    return std::find(options.classes.begin(), options.classes.end(), label) != options.classes.end();
+  };
+  for (std::uint8_t c : options.classes) {
+    m.classes[c] = {};
+    m.combined[c] = {};
+  }
+  const double t = options.d1_threshold_px;
+  for (int y = 0; y < ground_truth.height; ++y) {
+    for (int x = 0; x < ground_truth.width; ++x) {
+      if (!mask.empty() && mask(x, y) == 0) continue;
+      const float g = ground_truth(x, y), d = disparity(x, y);
+      const bool gt_valid = GroundTruthValid(g) && !(options.ground_truth_nodata && g == *options.ground_truth_nodata);
+      const bool estimated = !std::isnan(d);
+      const double error = gt_valid && estimated ? std::abs(static_cast<double>(d) - g) : 0.0;
+      if (gt_valid) {
+        ++m.evaluated_pixels;
+        if (estimated) {
+          ++m.estimated_pixels;
+          error_sum += error;
+        }
+        d1 += !estimated || error > t;
+        d1_at_least += !estimated || error >= t;
+        for (double b : options.bad_thresholds_px) bad[b] += !estimated || error > b;
+      }
+      if (!m.has_labels) continue;
+      const std::uint8_t truth = ground_truth_labels(x, y), predicted = labels(x, y);
+      if (!is_scored(truth)) continue;  // unlabeled ground truth: out of every semantic count
+      ++m.labelled_pixels;
+      const bool water = truth == 9;
+      // DFC2019: no ground-truth disparity or water needs no disparity test; strict: water does.
+      const bool disparity_ok = !gt_valid || (water && !options.strict) || (estimated && error < t);
+      for (std::uint8_t c : options.classes) {
+        ClassScore& s = m.classes[c];
+        ClassScore& k = m.combined[c];
+        const bool p = predicted == c, r = truth == c;
+        if (p && r) {
+          ++s.true_positives;
+          if (disparity_ok) {
+            ++k.true_positives;
+          } else if (options.strict) {
+            ++k.false_negatives;
+          }
+        } else if (p) {
+          ++s.false_positives;
+          ++k.false_positives;
+        } else if (r) {
+          ++s.false_negatives;
+          ++k.false_negatives;
+        }
+      }
+    }
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double n = static_cast<double>(m.evaluated_pixels);
+  m.coverage = m.evaluated_pixels == 0 ? 0.0 : m.estimated_pixels / n;
+  m.epe_px = m.estimated_pixels == 0 ? nan : error_sum / static_cast<double>(m.estimated_pixels);
+  m.d1 = m.evaluated_pixels == 0 ? nan : d1 / n;
+  m.d1_at_least = m.evaluated_pixels == 0 ? nan : d1_at_least / n;
+  for (double b : options.bad_thresholds_px) m.bad[b] = m.evaluated_pixels == 0 ? nan : bad[b] / n;
+  if (m.has_labels) {
+    for (auto& [c, s] : m.classes) s.iou = Iou(s);
+    for (auto& [c, s] : m.combined) s.iou = Iou(s);
+    m.miou = MeanOfPresent(m.classes);
+    m.combined_miou = MeanOfPresent(m.combined);
+  }
+  return m;
+}
+
+}  // namespace satstereo

@@ -1,0 +1,76 @@
+// satstereo eval stereo on files: the JSON keys of DESIGN.md with the values of the hand-computed
+// case of tests/eval/stereo_metrics_test.cc, the strict mode, and the usage and input errors.
+
+#include <gtest/gtest.h>
+
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "satstereo/io/geotiff_writer.h"
+#include "test_support.h"
+
+namespace satstereo {
+namespace {
+
+constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
+
+template <typename T>
+void Write(const std::string& path, int w, int h, std::initializer_list<T> values) {
+  Image<T> image(w, h);
+  auto it = values.begin();
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) image(x, y) = *it++;
+  GeoTiffOptions o;
+  o.cloud_optimized = false;
+  WriteGeoTiff<T>(path, image.view(), GeoReference{}, o);
+}
+
+TEST(EvalCli, StereoJsonHasTheHandComputedFigures) {
+  test::TempDir dir;
+  Write<float>(dir.File("gt.tif"), 4, 3, {10, 10, 10, 10, 20, 20, kNan, -999, 5, 5, 5, 5});
+  Write<float>(dir.File("d.tif"), 4, 3, {10.5f, 13, kNan, 9, 20, 26, 7, 7, 5, 4.5f, 7.5f, kNan});
+  Write<std::uint8_t>(dir.File("gtl.tif"), 4, 3, {2, 2, 6, 6, 6, 6, 9, 65, 5, 5, 9, 2});
+  Write<std::uint8_t>(dir.File("l.tif"), 4, 3, {2, 6, 6, 6, 6, 6, 9, 6, 5, 2, 9, 9});
+  const auto r = test::RunCli({"eval", "stereo", "--disparity", dir.File("d.tif"), "--gt", dir.File("gt.tif"),
+                               "--labels", dir.File("l.tif"), "--gt-labels", dir.File("gtl.tif"), "--json"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_DOUBLE_EQ(j["epe"].get<double>(), 13.5 / 8);
+  EXPECT_DOUBLE_EQ(j["d1"].get<double>(), 0.3);
+  EXPECT_DOUBLE_EQ(j["coverage"].get<double>(), 0.8);
+  EXPECT_DOUBLE_EQ(j["bad_px"]["1"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["bad_px"]["2"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(j["bad_px"]["3"].get<double>(), 0.3);
+  EXPECT_DOUBLE_EQ(j["miou"].get<double>(), (0.25 + 0.5 + 0.8 + 2.0 / 3) / 4);
+  EXPECT_DOUBLE_EQ(j["combined_miou"].get<double>(), (0.25 + 0.5 + 2.0 / 3 + 2.0 / 3) / 4);
+  EXPECT_TRUE(j["iou"]["17"].is_null());  // absent class
+  const auto s =
+      test::RunCli({"eval", "stereo", "--disparity", dir.File("d.tif"), "--gt", dir.File("gt.tif"), "--labels",
+                    dir.File("l.tif"), "--gt-labels", dir.File("gtl.tif"), "--strict", "--json"});
+  ASSERT_EQ(s.exit_code, 0) << s.err;
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(s.out)["combined_miou"].get<double>(), (0.25 + 0.5 + 0.4 + 2.0 / 3) / 4);
+  // Text output for a person.
+  const auto text = test::RunCli({"eval", "stereo", "--disparity", dir.File("d.tif"), "--gt", dir.File("gt.tif")});
+  ASSERT_EQ(text.exit_code, 0);
+  EXPECT_NE(text.out.find("D1 30.00%"), std::string::npos) << text.out;
+}
+
+TEST(EvalCli, StereoErrorsHaveTheirCodes) {
+  test::TempDir dir;
+  Write<float>(dir.File("gt.tif"), 4, 3, {1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1});
+  Write<float>(dir.File("small.tif"), 2, 2, {1, 1, 1, 1});
+  Write<std::uint8_t>(dir.File("l.tif"), 4, 3, {2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2, 2});
+  EXPECT_EQ(
+      test::RunCli({"eval", "stereo", "--disparity", dir.File("small.tif"), "--gt", dir.File("gt.tif")}).exit_code, 3);
+  EXPECT_EQ(test::RunCli({"eval", "stereo", "--disparity", dir.File("gt.tif"), "--gt", dir.File("gt.tif"), "--labels",
+                          dir.File("l.tif")})
+                .exit_code,
+            2);
+  EXPECT_EQ(
+      test::RunCli({"eval", "stereo", "--disparity", dir.File("missing.tif"), "--gt", dir.File("gt.tif")}).exit_code,
+      2);
+  EXPECT_EQ(test::RunCli({"eval"}).exit_code, 2);
+}
+
+}  // namespace
+}  // namespace satstereo
