@@ -70,3 +70,4 @@ satstereo_add_test(rectify rectification LIBS satstereo::rectify satstereo::synt
 satstereo_add_test(apps rectify_cli LIBS satstereo::io nlohmann_json::nlohmann_json)
 satstereo_add_test(eval stereo_metrics LIBS satstereo::eval satstereo::io)
 satstereo_add_test(apps eval_cli LIBS satstereo::io nlohmann_json::nlohmann_json)
+satstereo_add_test(eval dsm_metrics LIBS satstereo::eval)

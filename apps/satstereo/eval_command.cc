@@ -1,4 +1,5 @@
 // satstereo eval stereo --disparity D --gt GT [--labels L --gt-labels GL] [--mask M] [--strict] [--json]
+// satstereo eval dsm --dsm D --gt GT [--labels L --gt-labels GL] [--no-register] [--max-shift M] [--json]
 
 #include <cmath>
 #include <cstdio>
@@ -10,6 +11,7 @@
 #include "cli_support.h"
 #include "command.h"
 #include "satstereo/core/error.h"
+#include "satstereo/eval/dsm_metrics.h"
 #include "satstereo/eval/stereo_metrics.h"
 #include "satstereo/io/raster_dataset.h"
 
@@ -104,11 +106,105 @@ class EvalStereoCommand : public Command {
   CommonOptions common_;
 };
 
+class EvalDsmCommand : public Command {
+ public:
+  CLI::App* Register(CLI::App* app) override {
+    CLI::App* c = app->add_subcommand(
+        "dsm", "Score a DSM against a ground-truth DSM after a 3-D translation registration (IARPA MVS3DM, DFC2019)");
+    c->add_option("--dsm", dsm_, "DSM to score (any CRS and resolution: reprojected onto the ground truth's grid)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    c->add_option("--gt", gt_, "Ground-truth DSM (its grid is the evaluation grid)")
+        ->required()
+        ->check(CLI::ExistingFile);
+    c->add_option("--labels", labels_, "Label map of the DSM (UInt8, US3D codes)")->check(CLI::ExistingFile);
+    c->add_option("--gt-labels", gt_labels_, "Ground-truth label map")->check(CLI::ExistingFile);
+    c->add_flag("!--no-register", options_.register_dsm, "Score as given, without the translation registration");
+    c->add_option("--max-shift", options_.max_shift_m, "Horizontal search radius of the registration, metres")
+        ->capture_default_str();
+    c->add_option("--threshold", options_.threshold_m, "Completeness / correctness / combined IoU threshold, metres")
+        ->capture_default_str();
+    c->add_flag("--strict", options_.strict, "Combined IoU: a correct label with a wrong height is a miss");
+    AddCommonOptions(c, &common_);
+    c->callback([this] {
+      if (labels_.empty() != gt_labels_.empty()) {
+        throw CLI::ValidationError("--labels", "give --labels and --gt-labels together");
+      }
+    });
+    return c;
+  }
+
+  void Run() override {
+    InstallStderrLog(common_.quiet);
+    const DsmMetrics m = EvaluateDsmFiles(dsm_, gt_, options_, labels_, gt_labels_);
+    const DsmRegistration& r = m.registration;
+    nlohmann::json j = {{"registration",
+                         {{"applied", r.applied},
+                          {"dx_m", r.dx_m},
+                          {"dy_m", r.dy_m},
+                          {"dz_m", r.dz_m},
+                          {"dx_px", r.dx_px},
+                          {"dy_px", r.dy_px}}},
+                        {"median_abs_dz_m", Number(m.median_abs_dz_m)},
+                        {"mean_dz_m", Number(m.mean_dz_m)},
+                        {"rmse_m", Number(m.rmse_m)},
+                        {"nmad_m", Number(m.nmad_m)},
+                        {"z68_m", Number(m.z68_m)},
+                        {"z90_m", Number(m.z90_m)},
+                        {"completeness", m.completeness},
+                        {"correctness", m.correctness},
+                        {"truth_cells", m.truth_cells},
+                        {"dsm_cells", m.dsm_cells},
+                        {"both_cells", m.both_cells},
+                        {"miou", m.has_labels ? Number(m.miou) : nlohmann::json()},
+                        {"combined_miou", m.has_labels ? Number(m.combined_miou) : nlohmann::json()}};
+    if (m.has_labels) {
+      nlohmann::json per_class;
+      for (const auto& [c, s] : m.per_class) {
+        per_class[std::to_string(c)] = {{"cells", s.cells},
+                                        {"median_abs_dz_m", Number(s.median_abs_dz_m)},
+                                        {"rmse_m", Number(s.rmse_m)},
+                                        {"completeness", s.completeness}};
+      }
+      j["per_class"] = per_class;
+      nlohmann::json iou, combined;
+      for (const auto& [c, v] : m.iou) iou[std::to_string(c)] = Number(v);
+      for (const auto& [c, v] : m.combined_iou) combined[std::to_string(c)] = Number(v);
+      j["iou"] = iou;
+      j["combined_iou"] = combined;
+    }
+    if (common_.json) {
+      std::cout << j.dump(2) << "\n";
+      return;
+    }
+    std::printf("%s against %s: %lld cells compared\n", dsm_.c_str(), gt_.c_str(),
+                static_cast<long long>(m.both_cells));
+    if (r.applied) {
+      std::printf("  registration  dx %.2f m, dy %.2f m (%.2f, %.2f cells), dz %.3f m\n", r.dx_m, r.dy_m, r.dx_px,
+                  r.dy_px, r.dz_m);
+    }
+    std::printf("  median |dZ| %.3f m, RMSE %.3f m, NMAD %.3f m, Z68 %.3f m, Z90 %.3f m\n", m.median_abs_dz_m, m.rmse_m,
+                m.nmad_m, m.z68_m, m.z90_m);
+    std::printf("  completeness %.2f%%, correctness %.2f%% (< %.2f m)\n", 100 * m.completeness, 100 * m.correctness,
+                options_.threshold_m);
+    if (m.has_labels) std::printf("  mIoU %.4f, combined mIoU %.4f\n", m.miou, m.combined_miou);
+  }
+
+ private:
+  std::string dsm_, gt_, labels_, gt_labels_;
+  DsmEvalOptions options_;
+  CommonOptions common_;
+};
+
 class EvalCommand : public Command {
  public:
-  EvalCommand() { children_.push_back(std::make_unique<EvalStereoCommand>()); }
+  EvalCommand() {
+    children_.push_back(std::make_unique<EvalStereoCommand>());
+    children_.push_back(std::make_unique<EvalDsmCommand>());
+  }
   CLI::App* Register(CLI::App* app) override {
-    CLI::App* command = app->add_subcommand("eval", "Evaluation as the benchmarks define it: stereo");
+    CLI::App* command =
+        app->add_subcommand("eval", "Evaluation as the benchmarks define it: stereo (disparity) and dsm");
     command->require_subcommand(1);
     for (auto& child : children_) registered_.emplace_back(child->Register(command), child.get());
     return command;

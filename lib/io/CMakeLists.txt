@@ -9,6 +9,7 @@ satstereo_add_module(io
     src/ply_writer.cc
     src/png_writer.cc
     src/raster_dataset.cc
+    src/raster_warp.cc
     src/rpc_io.cc
   PUBLIC_DEPS satstereo::core satstereo::geo satstereo::rpc nlohmann_json::nlohmann_json
   PRIVATE_DEPS GDAL::GDAL)

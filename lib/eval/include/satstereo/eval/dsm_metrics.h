@@ -1,0 +1,74 @@
+#pragma once
+
+// DSM evaluation as the IARPA MVS3DM / DFC2019 Track 3 protocols define it: the DSM is reprojected
+// onto the ground truth's grid, registered to it (a horizontal shift searched over +-max_shift_m at
+// the grid's resolution with a quadratic refinement of the best cell, then the vertical offset as
+// the median height difference), and scored: median |dZ|, RMSE, NMAD, Z68 / Z90, completeness (the
+// share of ground-truth cells within 1 m), correctness (the share of DSM cells within 1 m), per
+// class, and the combined mIoU whose true positives also need |dZ| < 1 m.
+
+#include <array>
+#include <cstdint>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "satstereo/core/image.h"
+
+namespace satstereo {
+
+struct DsmEvalOptions {
+  bool register_dsm = true;
+  double max_shift_m = 10.0;
+  double threshold_m = 1.0;  // completeness, correctness and the combined IoU
+  std::vector<std::uint8_t> classes = {2, 5, 6, 9, 17};
+  bool strict = false;  // as StereoEvalOptions::strict, for the combined IoU
+  bool Check(std::string* why) const;
+};
+
+struct DsmRegistration {
+  bool applied = false;
+  double dx_px = 0, dy_px = 0;  // the DSM moved by (+dx, +dy) cells (east, south) matches the truth
+  double dx_m = 0, dy_m = 0;    // the same on the ground (east, north positive)
+  double dz_m = 0;              // the DSM's heights minus this match the truth
+  double score_m = 0;           // mean |dz - median dz| at the shift found
+};
+
+struct DsmClassScore {
+  std::int64_t cells = 0;
+  double median_abs_dz_m = 0, rmse_m = 0, completeness = 0;
+};
+
+struct DsmMetrics {
+  DsmRegistration registration;
+  std::int64_t truth_cells = 0, dsm_cells = 0, both_cells = 0;
+  double mean_dz_m = 0, median_abs_dz_m = 0, rmse_m = 0, nmad_m = 0, z68_m = 0, z90_m = 0;
+  double completeness = 0, correctness = 0;
+  std::map<std::uint8_t, DsmClassScore> per_class;  // by ground-truth label, when labels are given
+  bool has_labels = false;
+  double miou = 0, combined_miou = 0;
+  std::map<std::uint8_t, double> iou, combined_iou;
+};
+
+// Finds the registration of `dsm` to `truth` (the same grid). `cell_m` is the grid's cell size on
+// the ground (x, y), to express the shifts and the search radius in metres.
+DsmRegistration RegisterDsm(ImageView<const float> dsm, ImageView<const float> truth, std::array<double, 2> cell_m,
+                            double max_shift_m);
+
+// `dsm` moved by (dx, dy) cells (bilinear), minus dz.
+Image<float> ApplyRegistration(ImageView<const float> dsm, const DsmRegistration& registration);
+
+// Scores a DSM on the truth's grid (after RegisterDsm when asked). Label images on the same grid are
+// optional (both or neither). Throws Error(kInvalidInput) for size mismatches or bad options; no
+// overlap gives zero counts and NaN figures.
+DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> truth, std::array<double, 2> cell_m,
+                             const DsmEvalOptions& options = {}, ImageView<const std::uint8_t> labels = {},
+                             ImageView<const std::uint8_t> truth_labels = {});
+
+// The same from files in any CRS and resolution: the DSM (and its labels, nearest) reprojected onto
+// the truth's grid with GDAL; a geographic truth grid is handled in metres on the ground.
+DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, const DsmEvalOptions& options = {},
+                            const std::string& labels = "", const std::string& truth_labels = "");
+
+}  // namespace satstereo

@@ -1,0 +1,301 @@
+#include "satstereo/eval/dsm_metrics.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+#include "satstereo/core/error.h"
+#include "satstereo/io/raster_dataset.h"
+#include "satstereo/io/raster_warp.h"
+
+namespace satstereo {
+
+bool DsmEvalOptions::Check(std::string* why) const {
+  if (!(max_shift_m >= 0 && max_shift_m <= 100000)) return *why = "max_shift_m must be in [0, 1e5]", false;
+  if (!(threshold_m > 0)) return *why = "the threshold must be > 0", false;
+  if (classes.empty()) return *why = "no class to score", false;
+  return true;
+}
+
+namespace {
+
+constexpr float kNan = std::numeric_limits<float>::quiet_NaN();
+
+double MedianOf(std::vector<double>* v) {
+  if (v->empty()) return std::numeric_limits<double>::quiet_NaN();
+  const auto mid = v->begin() + static_cast<std::ptrdiff_t>(v->size() / 2);
+  std::nth_element(v->begin(), mid, v->end());
+  return *mid;
+}
+
+double PercentileOf(std::vector<double>* v, double fraction) {
+  if (v->empty()) return std::numeric_limits<double>::quiet_NaN();
+  const auto k = std::min(v->size() - 1, static_cast<std::size_t>(fraction * static_cast<double>(v->size())));
+  std::nth_element(v->begin(), v->begin() + static_cast<std::ptrdiff_t>(k), v->end());
+  return (*v)[k];
+}
+
+// Mean |dz - median dz| for the integer shift (sx, sy), on every `stride`-th cell (robust, for the
+// search); with `squared`, the mean of (dz - mean dz)^2 (smooth near the optimum, for the quadratic
+// refinement).
+double ShiftScore(ImageView<const float> dsm, ImageView<const float> truth, int sx, int sy, int stride,
+                  bool squared = false) {
+  std::vector<double> dz;
+  for (int y = 0; y < truth.height; y += stride) {
+    const int yy = y - sy;
+    if (yy < 0 || yy >= dsm.height) continue;
+    for (int x = 0; x < truth.width; x += stride) {
+      const int xx = x - sx;
+      if (xx < 0 || xx >= dsm.width) continue;
+      const float t = truth(x, y), d = dsm(xx, yy);
+      if (std::isfinite(t) && std::isfinite(d)) dz.push_back(static_cast<double>(d) - t);
+    }
+  }
+  if (dz.size() < 16) return std::numeric_limits<double>::infinity();
+  if (squared) {
+    double mean = 0;
+    for (double v : dz) mean += v;
+    mean /= static_cast<double>(dz.size());
+    double sum = 0;
+    for (double v : dz) sum += (v - mean) * (v - mean);
+    return sum / static_cast<double>(dz.size());
+  }
+  std::vector<double> copy = dz;
+  const double median = MedianOf(&copy);
+  double sum = 0;
+  for (double v : dz) sum += std::abs(v - median);
+  return sum / static_cast<double>(dz.size());
+}
+
+float Bilinear(ImageView<const float> image, double x, double y) {
+  if (!(x >= 0 && y >= 0 && x <= image.width - 1 && y <= image.height - 1)) return kNan;
+  const int i = std::min(static_cast<int>(x), image.width - 2), j = std::min(static_cast<int>(y), image.height - 2);
+  const double fx = x - i, fy = y - j;
+  if (image.width < 2 || image.height < 2) return image(0, 0);
+  const double a = image(i, j), b = image(i + 1, j), c = image(i, j + 1), d = image(i + 1, j + 1);
+  return static_cast<float>((1 - fy) * ((1 - fx) * a + fx * b) + fy * ((1 - fx) * c + fx * d));
+}
+
+}  // namespace
+
+DsmRegistration RegisterDsm(ImageView<const float> dsm, ImageView<const float> truth, std::array<double, 2> cell_m,
+                            double max_shift_m) {
+  DsmRegistration r;
+  const int rx = static_cast<int>(std::ceil(max_shift_m / cell_m[0])),
+            ry = static_cast<int>(std::ceil(max_shift_m / cell_m[1]));
+  // The integer search on a subsample (every 4th cell along each axis), then the neighbourhood of the
+  // best shift on every cell for the quadratic refinement.
+  const int stride = truth.width * static_cast<std::int64_t>(truth.height) > 250000 ? 4 : 1;
+  double best = std::numeric_limits<double>::infinity();
+  int bx = 0, by = 0;
+  for (int sy = -ry; sy <= ry; ++sy) {
+    for (int sx = -rx; sx <= rx; ++sx) {
+      const double s = ShiftScore(dsm, truth, sx, sy, stride);
+      if (s < best) best = s, bx = sx, by = sy;
+    }
+  }
+  if (!std::isfinite(best)) return r;  // no overlap: not registered
+  auto score = [&](int sx, int sy) { return ShiftScore(dsm, truth, sx, sy, 1, /*squared=*/true); };
+  const double s0 = score(bx, by);
+  auto refine = [&](double minus, double plus) {
+    const double curvature = minus - 2 * s0 + plus;
+    return std::isfinite(curvature) && curvature > 0 ? std::clamp(0.5 * (minus - plus) / curvature, -0.5, 0.5) : 0.0;
+  };
+  r.dx_px = bx + refine(score(bx - 1, by), score(bx + 1, by));
+  r.dy_px = by + refine(score(bx, by - 1), score(bx, by + 1));
+  r.dx_m = r.dx_px * cell_m[0];
+  r.dy_m = -r.dy_px * cell_m[1];  // rows run south
+  r.applied = true;
+  // The vertical offset at the sub-cell shift.
+  r.dz_m = 0;
+  const Image<float> moved = ApplyRegistration(dsm, r);
+  std::vector<double> dz;
+  for (int y = 0; y < truth.height; ++y)
+    for (int x = 0; x < truth.width; ++x)
+      if (std::isfinite(truth(x, y)) && std::isfinite(moved(x, y)))
+        dz.push_back(static_cast<double>(moved(x, y)) - truth(x, y));
+  r.dz_m = MedianOf(&dz);
+  r.score_m = ShiftScore(dsm, truth, bx, by, 1);
+  return r;
+}
+
+Image<float> ApplyRegistration(ImageView<const float> dsm, const DsmRegistration& r) {
+  Image<float> out(dsm.width, dsm.height, kNan);
+  for (int y = 0; y < dsm.height; ++y) {
+    for (int x = 0; x < dsm.width; ++x) {
+      const float v = Bilinear(dsm, x - r.dx_px, y - r.dy_px);
+      out(x, y) = std::isfinite(v) ? static_cast<float>(v - r.dz_m) : kNan;
+    }
+  }
+  return out;
+}
+
+DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> truth, std::array<double, 2> cell_m,
+                             const DsmEvalOptions& options, ImageView<const std::uint8_t> labels,
+                             ImageView<const std::uint8_t> truth_labels) {
+  std::string why;
+  if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "DSM evaluation: " + why);
+  if (dsm.width != truth.width || dsm.height != truth.height) {
+    throw Error(ErrorCategory::kInvalidInput, "DSM evaluation: the DSM is not on the truth's grid");
+  }
+  if (labels.empty() != truth_labels.empty()) {
+    throw Error(ErrorCategory::kInvalidInput, "DSM evaluation: give both label maps or neither");
+  }
+  DsmMetrics m;
+  m.has_labels = !labels.empty();
+  Image<float> moved;
+  if (options.register_dsm) {
+    m.registration = RegisterDsm(dsm, truth, cell_m, options.max_shift_m);
+    if (m.registration.applied) moved = ApplyRegistration(dsm, m.registration);
+  }
+  const ImageView<const float> d = moved.empty() ? dsm : moved.view();
+  std::vector<double> dz, abs_dz;
+  double sum = 0, sum2 = 0;
+  std::int64_t complete = 0;
+  std::map<std::uint8_t, std::vector<double>> class_dz;
+  std::map<std::uint8_t, std::int64_t> class_complete;
+  auto scored = [&](std::uint8_t l) {
+    return std::find(options.classes.begin(), options.classes.end(), l) != options.classes.end();
+  };
+  struct Counts {
+    std::int64_t tp = 0, fp = 0, fn = 0, tp1 = 0, fp1 = 0, fn1 = 0;
+  };
+  std::map<std::uint8_t, Counts> counts;
+  for (int y = 0; y < truth.height; ++y) {
+    for (int x = 0; x < truth.width; ++x) {
+      const float t = truth(x, y), v = d(x, y);
+      const bool truth_valid = std::isfinite(t), dsm_valid = std::isfinite(v);
+      m.truth_cells += truth_valid;
+      m.dsm_cells += dsm_valid;
+      const double e = truth_valid && dsm_valid ? static_cast<double>(v) - t : 0.0;
+      const bool close = truth_valid && dsm_valid && std::abs(e) < options.threshold_m;
+      if (truth_valid && dsm_valid) {
+        ++m.both_cells;
+        dz.push_back(e);
+        abs_dz.push_back(std::abs(e));
+        sum += e;
+        sum2 += e * e;
+      }
+      complete += close;
+      if (!m.has_labels) continue;
+      const std::uint8_t truth_label = truth_labels(x, y), label = labels(x, y);
+      if (truth_valid && scored(truth_label)) {
+        if (dsm_valid) class_dz[truth_label].push_back(e);
+        class_complete[truth_label] += close;
+        class_dz[truth_label];  // present even without DSM cells
+      }
+      if (!scored(truth_label)) continue;
+      const bool height_ok = !truth_valid || (truth_label == 9 && !options.strict) || close;
+      for (std::uint8_t c : options.classes) {
+        Counts& k = counts[c];
+        const bool p = label == c, r = truth_label == c;
+        if (p && r) {
+          ++k.tp;
+          if (height_ok)
+            ++k.tp1;
+          else if (options.strict)
+            ++k.fn1;
+        } else if (p) {
+          ++k.fp, ++k.fp1;
+        } else if (r) {
+          ++k.fn, ++k.fn1;
+        }
+      }
+    }
+  }
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double n = static_cast<double>(m.both_cells);
+  m.mean_dz_m = m.both_cells ? sum / n : nan;
+  m.rmse_m = m.both_cells ? std::sqrt(sum2 / n) : nan;
+  {
+    std::vector<double> copy = dz;
+    const double median = MedianOf(&copy);
+    std::vector<double> deviation;
+    for (double e : dz) deviation.push_back(std::abs(e - median));
+    m.nmad_m = 1.4826 * MedianOf(&deviation);
+  }
+  {
+    std::vector<double> a = abs_dz;
+    m.median_abs_dz_m = MedianOf(&a);
+    m.z68_m = PercentileOf(&a, 0.68);
+    m.z90_m = PercentileOf(&a, 0.90);
+  }
+  m.completeness = m.truth_cells ? static_cast<double>(complete) / static_cast<double>(m.truth_cells) : 0.0;
+  m.correctness = m.both_cells ? static_cast<double>(complete) / n : 0.0;
+  for (auto& [label, values] : class_dz) {
+    DsmClassScore s;
+    s.cells = static_cast<std::int64_t>(values.size());
+    double q = 0;
+    for (double e : values) q += e * e;
+    s.rmse_m = values.empty() ? nan : std::sqrt(q / static_cast<double>(values.size()));
+    std::vector<double> a;
+    for (double e : values) a.push_back(std::abs(e));
+    s.median_abs_dz_m = MedianOf(&a);
+    std::int64_t truth_cells = 0;
+    for (int y = 0; y < truth.height; ++y)
+      for (int x = 0; x < truth.width; ++x) truth_cells += std::isfinite(truth(x, y)) && truth_labels(x, y) == label;
+    s.completeness = truth_cells ? static_cast<double>(class_complete[label]) / static_cast<double>(truth_cells) : 0.0;
+    m.per_class[label] = s;
+  }
+  if (m.has_labels) {
+    double a = 0, b = 0;
+    int na = 0, nb = 0;
+    for (const auto& [c, k] : counts) {
+      const std::int64_t d1 = k.tp + k.fp + k.fn, d2 = k.tp1 + k.fp1 + k.fn1;
+      m.iou[c] = d1 ? static_cast<double>(k.tp) / static_cast<double>(d1) : nan;
+      m.combined_iou[c] = d2 ? static_cast<double>(k.tp1) / static_cast<double>(d2) : nan;
+      if (d1) a += m.iou[c], ++na;
+      if (d2) b += m.combined_iou[c], ++nb;
+    }
+    m.miou = na ? a / na : nan;
+    m.combined_miou = nb ? b / nb : nan;
+  }
+  return m;
+}
+
+DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, const DsmEvalOptions& options,
+                            const std::string& labels, const std::string& truth_labels) {
+  const RasterDataset truth_file(truth);
+  const auto gt = truth_file.geotransform();
+  if (!gt || truth_file.crs_wkt().empty()) {
+    throw Error(ErrorCategory::kInvalidInput, truth + ": the ground truth needs a geotransform and a CRS");
+  }
+  Image<float> t = truth_file.ReadAs<float>(1, PixelWindow{0, 0, truth_file.width(), truth_file.height()});
+  if (const auto nodata = truth_file.nodata()) {
+    for (int y = 0; y < t.height(); ++y)
+      for (int x = 0; x < t.width(); ++x)
+        if (t(x, y) == static_cast<float>(*nodata)) t(x, y) = kNan;
+  }
+  TargetGrid grid{truth_file.width(), truth_file.height(), *gt, truth_file.crs_wkt()};
+  const Image<float> d = WarpOntoGrid(dsm, grid);
+  std::array<double, 2> cell{std::hypot((*gt)[1], (*gt)[4]), std::hypot((*gt)[2], (*gt)[5])};
+  if (IsGeographicCrs(grid.crs)) {
+    // Degrees to metres on the ground at the grid's centre latitude (WGS84 radii of curvature).
+    const double lat = ((*gt)[3] + (*gt)[5] * grid.height * 0.5) * std::numbers::pi / 180.0;
+    const double a = 6378137.0, e2 = 0.00669437999014;
+    const double w = std::sqrt(1 - e2 * std::sin(lat) * std::sin(lat));
+    const double per_degree_east = std::numbers::pi / 180.0 * a * std::cos(lat) / w;
+    const double per_degree_north = std::numbers::pi / 180.0 * a * (1 - e2) / (w * w * w);
+    cell = {cell[0] * per_degree_east, cell[1] * per_degree_north};
+  }
+  Image<std::uint8_t> l, tl;
+  if (!labels.empty() || !truth_labels.empty()) {
+    if (labels.empty() || truth_labels.empty()) {
+      throw Error(ErrorCategory::kInvalidInput, "DSM evaluation: give both label maps or neither");
+    }
+    const Image<float> lf = WarpOntoGrid(labels, grid, "near");
+    const Image<float> tf = WarpOntoGrid(truth_labels, grid, "near");
+    l = Image<std::uint8_t>(grid.width, grid.height, 65);
+    tl = Image<std::uint8_t>(grid.width, grid.height, 65);
+    for (int y = 0; y < grid.height; ++y) {
+      for (int x = 0; x < grid.width; ++x) {
+        if (std::isfinite(lf(x, y))) l(x, y) = static_cast<std::uint8_t>(lf(x, y));
+        if (std::isfinite(tf(x, y))) tl(x, y) = static_cast<std::uint8_t>(tf(x, y));
+      }
+    }
+  }
+  return EvaluateDsmOnGrid(d.view(), t.view(), cell, options, l.view(), tl.view());
+}
+
+}  // namespace satstereo
