@@ -1,6 +1,7 @@
 add_executable(satstereo
   main.cc
   cli_support.cc
+  command_group.cc
   info_command.cc
   match_command.cc
   point_input.cc

@@ -10,6 +10,7 @@
 
 #include "cli_support.h"
 #include "command.h"
+#include "command_group.h"
 #include "satstereo/core/error.h"
 #include "satstereo/eval/dsm_metrics.h"
 #include "satstereo/eval/stereo_metrics.h"
@@ -196,32 +197,14 @@ class EvalDsmCommand : public Command {
   CommonOptions common_;
 };
 
-class EvalCommand : public Command {
- public:
-  EvalCommand() {
-    children_.push_back(std::make_unique<EvalStereoCommand>());
-    children_.push_back(std::make_unique<EvalDsmCommand>());
-  }
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* command =
-        app->add_subcommand("eval", "Evaluation as the benchmarks define it: stereo (disparity) and dsm");
-    command->require_subcommand(1);
-    for (auto& child : children_) registered_.emplace_back(child->Register(command), child.get());
-    return command;
-  }
-  void Run() override {
-    for (auto& [sub, child] : registered_) {
-      if (sub->parsed()) child->Run();
-    }
-  }
-
- private:
-  std::vector<std::unique_ptr<Command>> children_;
-  std::vector<std::pair<CLI::App*, Command*>> registered_;
-};
-
 }  // namespace
 
-std::unique_ptr<Command> MakeEvalCommand() { return std::make_unique<EvalCommand>(); }
+std::unique_ptr<Command> MakeEvalCommand() {
+  std::vector<std::unique_ptr<Command>> children;
+  children.push_back(std::make_unique<EvalStereoCommand>());
+  children.push_back(std::make_unique<EvalDsmCommand>());
+  return MakeCommandGroup("eval", "Evaluation as the benchmarks define it: stereo (disparity) and dsm",
+                          std::move(children));
+}
 
 }  // namespace satstereo::cli

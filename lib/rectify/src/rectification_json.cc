@@ -2,8 +2,8 @@
 
 #include <fstream>
 
-#include "satstereo/core/atomic_output.h"
 #include "satstereo/core/error.h"
+#include "satstereo/io/json_file.h"
 
 namespace satstereo {
 
@@ -64,14 +64,7 @@ void WriteRectificationJson(const std::string& path, const Rectification& rect, 
   if (extra.is_object()) {
     for (const auto& [key, value] : extra.items()) j[key] = value;
   }
-  AtomicOutput output(path);
-  {
-    std::ofstream out(output.temp_path());
-    out << j.dump(2) << "\n";
-    out.flush();
-    if (!out) throw Error(ErrorCategory::kIo, path + ": cannot write (disk full?)");
-  }
-  output.Commit();
+  WriteJsonFile(path, j);
 }
 
 Rectification ReadRectificationJson(const std::string& path) {

@@ -11,9 +11,9 @@
 #include <numbers>
 #include <random>
 
-#include "satstereo/core/atomic_output.h"
 #include "satstereo/core/error.h"
 #include "satstereo/io/geotiff_writer.h"
+#include "satstereo/io/json_file.h"
 #include "satstereo/io/nitf_writer.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rpc/rpc_from_camera.h"
@@ -69,17 +69,6 @@ PushbroomCamera MakeCamera(double incidence_deg, double azimuth_deg, double head
   const Eigen::Vector3d g = Eigen::Vector3d(y.x(), y.y(), 0.0).normalized();
   cam.line_rate_hz = y.dot(cam.velocity) / (y.dot(g) * gsd_m);
   return cam;
-}
-
-void WriteManifest(const std::string& path, const nlohmann::json& manifest) {
-  AtomicOutput output(path);
-  {
-    std::ofstream out(output.temp_path());
-    out << manifest.dump(2) << "\n";
-    out.flush();
-    if (!out) throw Error(ErrorCategory::kIo, path + ": cannot write (disk full?)");
-  }
-  output.Commit();
 }
 
 }  // namespace
@@ -370,7 +359,7 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
   manifest["views"] = views;
   summary.manifest = (std::filesystem::path(out_dir) / "manifest.json").string();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  WriteManifest(summary.manifest, manifest);
+  WriteJsonFile(summary.manifest, manifest);
   progress.Report(1.0, "done");
   return summary;
 }
