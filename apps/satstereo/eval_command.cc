@@ -13,14 +13,13 @@
 #include "command_group.h"
 #include "satstereo/core/error.h"
 #include "satstereo/eval/dsm_metrics.h"
+#include "satstereo/eval/report.h"
 #include "satstereo/eval/stereo_metrics.h"
 #include "satstereo/io/raster_dataset.h"
 
 namespace satstereo::cli {
 
 namespace {
-
-nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 class EvalStereoCommand : public Command {
  public:
@@ -38,6 +37,8 @@ class EvalStereoCommand : public Command {
     c->add_option("--mask", mask_, "Pixels to score: non-zero (e.g. non-occluded)")->check(CLI::ExistingFile);
     c->add_option("--bad", options_.bad_thresholds_px, "Bad-pixel thresholds in px (default 1 2 3)");
     c->add_flag("--strict", options_.strict, "Combined IoU: a correct label with a wrong disparity is a miss");
+    c->add_option("--report", report_,
+                  "Also write metrics.json, metrics.csv, error.tif, error.png (0 - 5 px) and confusion.png here");
     AddCommonOptions(c, &common_);
     c->callback([this] {
       if (labels_.empty() != gt_labels_.empty()) {
@@ -61,33 +62,18 @@ class EvalStereoCommand : public Command {
       labels = RasterDataset(labels_).Read<std::uint8_t>();
       gt_labels = RasterDataset(gt_labels_).Read<std::uint8_t>();
     }
-    const StereoMetrics m = EvaluateStereo(d.view(), gt.view(), mask.view(), labels.view(), gt_labels.view(), options_);
-    nlohmann::json bad;
-    for (const auto& [t, rate] : m.bad) {
-      char key[32];
-      std::snprintf(key, sizeof(key), "%g", t);
-      bad[key] = Number(rate);
-    }
-    nlohmann::json j = {{"epe", Number(m.epe_px)},
-                        {"d1", Number(m.d1)},
-                        {"d1_at_least", Number(m.d1_at_least)},
-                        {"coverage", m.coverage},
-                        {"bad_px", bad},
-                        {"evaluated_pixels", m.evaluated_pixels},
-                        {"estimated_pixels", m.estimated_pixels},
-                        {"strict", options_.strict}};
-    if (m.has_labels) {
-      nlohmann::json classes, combined;
-      for (const auto& [c, s] : m.classes) classes[std::to_string(c)] = Number(s.iou);
-      for (const auto& [c, s] : m.combined) combined[std::to_string(c)] = Number(s.iou);
-      j["miou"] = Number(m.miou);
-      j["combined_miou"] = Number(m.combined_miou);
-      j["iou"] = classes;
-      j["combined_iou"] = combined;
-      j["labelled_pixels"] = m.labelled_pixels;
-    } else {
-      j["miou"] = nullptr;
-      j["combined_miou"] = nullptr;
+    Image<float> abs_error;
+    const StereoMetrics m = EvaluateStereo(d.view(), gt.view(), mask.view(), labels.view(), gt_labels.view(), options_,
+                                           report_.empty() ? nullptr : &abs_error);
+    const nlohmann::json j = StereoMetricsToJson(m, options_);
+    if (!report_.empty()) {
+      ReportMaps maps;
+      maps.abs_error = abs_error.view();
+      maps.scale = 5;
+      maps.unit = "px";
+      maps.classes = options_.classes;
+      maps.confusion = m.confusion;
+      WriteEvaluationReport(report_, j, maps);
     }
     if (common_.json) {
       std::cout << j.dump(2) << "\n";
@@ -102,7 +88,7 @@ class EvalStereoCommand : public Command {
   }
 
  private:
-  std::string disparity_, gt_, labels_, gt_labels_, mask_;
+  std::string disparity_, gt_, labels_, gt_labels_, mask_, report_;
   StereoEvalOptions options_;
   CommonOptions common_;
 };
@@ -126,6 +112,8 @@ class EvalDsmCommand : public Command {
     c->add_option("--threshold", options_.threshold_m, "Completeness / correctness / combined IoU threshold, metres")
         ->capture_default_str();
     c->add_flag("--strict", options_.strict, "Combined IoU: a correct label with a wrong height is a miss");
+    c->add_option("--report", report_,
+                  "Also write metrics.json, metrics.csv, error.tif, error.png (0 - 5 m) and confusion.png here");
     AddCommonOptions(c, &common_);
     c->callback([this] {
       if (labels_.empty() != gt_labels_.empty()) {
@@ -137,42 +125,20 @@ class EvalDsmCommand : public Command {
 
   void Run() override {
     InstallStderrLog(common_.quiet);
-    const DsmMetrics m = EvaluateDsmFiles(dsm_, gt_, options_, labels_, gt_labels_);
+    Image<float> abs_error;
+    ReportMaps maps;
+    const DsmMetrics m = EvaluateDsmFiles(dsm_, gt_, options_, labels_, gt_labels_,
+                                          report_.empty() ? nullptr : &abs_error, &maps.geotransform, &maps.crs);
     const DsmRegistration& r = m.registration;
-    nlohmann::json j = {{"registration",
-                         {{"applied", r.applied},
-                          {"dx_m", r.dx_m},
-                          {"dy_m", r.dy_m},
-                          {"dz_m", r.dz_m},
-                          {"dx_px", r.dx_px},
-                          {"dy_px", r.dy_px}}},
-                        {"median_abs_dz_m", Number(m.median_abs_dz_m)},
-                        {"mean_dz_m", Number(m.mean_dz_m)},
-                        {"rmse_m", Number(m.rmse_m)},
-                        {"nmad_m", Number(m.nmad_m)},
-                        {"z68_m", Number(m.z68_m)},
-                        {"z90_m", Number(m.z90_m)},
-                        {"completeness", m.completeness},
-                        {"correctness", m.correctness},
-                        {"truth_cells", m.truth_cells},
-                        {"dsm_cells", m.dsm_cells},
-                        {"both_cells", m.both_cells},
-                        {"miou", m.has_labels ? Number(m.miou) : nlohmann::json()},
-                        {"combined_miou", m.has_labels ? Number(m.combined_miou) : nlohmann::json()}};
-    if (m.has_labels) {
-      nlohmann::json per_class;
-      for (const auto& [c, s] : m.per_class) {
-        per_class[std::to_string(c)] = {{"cells", s.cells},
-                                        {"median_abs_dz_m", Number(s.median_abs_dz_m)},
-                                        {"rmse_m", Number(s.rmse_m)},
-                                        {"completeness", s.completeness}};
-      }
-      j["per_class"] = per_class;
-      nlohmann::json iou, combined;
-      for (const auto& [c, v] : m.iou) iou[std::to_string(c)] = Number(v);
-      for (const auto& [c, v] : m.combined_iou) combined[std::to_string(c)] = Number(v);
-      j["iou"] = iou;
-      j["combined_iou"] = combined;
+    const nlohmann::json j = DsmMetricsToJson(m);
+    if (!report_.empty()) {
+      maps.abs_error = abs_error.view();
+      maps.scale = 5;
+      maps.unit = "m";
+      maps.georeferenced = true;
+      maps.classes = options_.classes;
+      maps.confusion = m.confusion;
+      WriteEvaluationReport(report_, j, maps);
     }
     if (common_.json) {
       std::cout << j.dump(2) << "\n";
@@ -192,7 +158,7 @@ class EvalDsmCommand : public Command {
   }
 
  private:
-  std::string dsm_, gt_, labels_, gt_labels_;
+  std::string dsm_, gt_, labels_, gt_labels_, report_;
   DsmEvalOptions options_;
   CommonOptions common_;
 };

@@ -3,10 +3,14 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <nlohmann/json.hpp>
 
 #include "satstereo/io/geotiff_writer.h"
+#include "satstereo/io/raster_dataset.h"
 #include "test_support.h"
 
 namespace satstereo {
@@ -25,12 +29,17 @@ void Write(const std::string& path, int w, int h, std::initializer_list<T> value
   WriteGeoTiff<T>(path, image.view(), GeoReference{}, o);
 }
 
-TEST(EvalCli, StereoJsonHasTheHandComputedFigures) {
-  test::TempDir dir;
+// The hand-computed case: gt.tif, d.tif, gtl.tif (truth labels), l.tif (predicted labels).
+void WriteHandCase(const test::TempDir& dir) {
   Write<float>(dir.File("gt.tif"), 4, 3, {10, 10, 10, 10, 20, 20, kNan, -999, 5, 5, 5, 5});
   Write<float>(dir.File("d.tif"), 4, 3, {10.5f, 13, kNan, 9, 20, 26, 7, 7, 5, 4.5f, 7.5f, kNan});
   Write<std::uint8_t>(dir.File("gtl.tif"), 4, 3, {2, 2, 6, 6, 6, 6, 9, 65, 5, 5, 9, 2});
   Write<std::uint8_t>(dir.File("l.tif"), 4, 3, {2, 6, 6, 6, 6, 6, 9, 6, 5, 2, 9, 9});
+}
+
+TEST(EvalCli, StereoJsonHasTheHandComputedFigures) {
+  test::TempDir dir;
+  WriteHandCase(dir);
   const auto r = test::RunCli({"eval", "stereo", "--disparity", dir.File("d.tif"), "--gt", dir.File("gt.tif"),
                                "--labels", dir.File("l.tif"), "--gt-labels", dir.File("gtl.tif"), "--json"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
@@ -53,6 +62,31 @@ TEST(EvalCli, StereoJsonHasTheHandComputedFigures) {
   const auto text = test::RunCli({"eval", "stereo", "--disparity", dir.File("d.tif"), "--gt", dir.File("gt.tif")});
   ASSERT_EQ(text.exit_code, 0);
   EXPECT_NE(text.out.find("D1 30.00%"), std::string::npos) << text.out;
+}
+
+TEST(EvalCli, ReportWritesMetricsMapsAndTheConfusionMatrix) {
+  test::TempDir dir;
+  WriteHandCase(dir);
+  const auto r =
+      test::RunCli({"eval", "stereo", "--disparity", dir.File("d.tif"), "--gt", dir.File("gt.tif"), "--labels",
+                    dir.File("l.tif"), "--gt-labels", dir.File("gtl.tif"), "--report", dir.File("report"), "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"metrics.json", "metrics.csv", "error.tif", "error.png", "confusion.png"}) {
+    EXPECT_TRUE(std::ifstream(dir.File(std::string("report/") + f)).good()) << f;
+  }
+  std::ifstream csv(dir.File("report/metrics.csv"));
+  const std::string text((std::istreambuf_iterator<char>(csv)), std::istreambuf_iterator<char>());
+  EXPECT_NE(text.find("d1,0.3\n"), std::string::npos) << text;
+  EXPECT_NE(text.find("bad_px.1,0.5\n"), std::string::npos);
+  // The error map holds |d - gt| where both exist: 0.5 at (0, 0), NaN at (2, 0) (no estimate).
+  const RasterDataset error(dir.File("report/error.tif"));
+  const Image<float> e = error.Read<float>();
+  EXPECT_FLOAT_EQ(e(0, 0), 0.5f);
+  EXPECT_TRUE(std::isnan(e(2, 0)));
+  EXPECT_FLOAT_EQ(e(1, 1), 6.0f);
+  const RasterDataset confusion(dir.File("report/confusion.png"));
+  EXPECT_EQ(confusion.band_count(), 3);
+  EXPECT_EQ(confusion.width(), 40 + 6 * 40);  // 5 classes and "other"
 }
 
 TEST(EvalCli, StereoErrorsHaveTheirCodes) {

@@ -133,7 +133,7 @@ Image<float> ApplyRegistration(ImageView<const float> dsm, const DsmRegistration
 
 DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> truth, std::array<double, 2> cell_m,
                              const DsmEvalOptions& options, ImageView<const std::uint8_t> labels,
-                             ImageView<const std::uint8_t> truth_labels) {
+                             ImageView<const std::uint8_t> truth_labels, Image<float>* abs_error) {
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "DSM evaluation: " + why);
   if (dsm.width != truth.width || dsm.height != truth.height) {
@@ -162,6 +162,13 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
     std::int64_t tp = 0, fp = 0, fn = 0, tp1 = 0, fp1 = 0, fn1 = 0;
   };
   std::map<std::uint8_t, Counts> counts;
+  const std::size_t k_classes = options.classes.size();
+  if (m.has_labels) m.confusion.assign(k_classes, std::vector<std::int64_t>(k_classes + 1, 0));
+  auto index_of = [&](std::uint8_t label) {
+    return static_cast<std::size_t>(std::find(options.classes.begin(), options.classes.end(), label) -
+                                    options.classes.begin());
+  };
+  if (abs_error != nullptr) *abs_error = Image<float>(truth.width, truth.height, kNan);
   for (int y = 0; y < truth.height; ++y) {
     for (int x = 0; x < truth.width; ++x) {
       const float t = truth(x, y), v = d(x, y);
@@ -171,6 +178,7 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
       const double e = truth_valid && dsm_valid ? static_cast<double>(v) - t : 0.0;
       const bool close = truth_valid && dsm_valid && std::abs(e) < options.threshold_m;
       if (truth_valid && dsm_valid) {
+        if (abs_error != nullptr) (*abs_error)(x, y) = static_cast<float>(std::abs(e));
         ++m.both_cells;
         dz.push_back(e);
         abs_dz.push_back(std::abs(e));
@@ -186,6 +194,7 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
         class_dz[truth_label];  // present even without DSM cells
       }
       if (!scored(truth_label)) continue;
+      ++m.confusion[index_of(truth_label)][std::min(index_of(label), k_classes)];
       const bool height_ok = !truth_valid || (truth_label == 9 && !options.strict) || close;
       for (std::uint8_t c : options.classes) {
         Counts& k = counts[c];
@@ -255,7 +264,8 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
 }
 
 DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, const DsmEvalOptions& options,
-                            const std::string& labels, const std::string& truth_labels) {
+                            const std::string& labels, const std::string& truth_labels, Image<float>* abs_error,
+                            std::array<double, 6>* geotransform, std::string* crs) {
   const RasterDataset truth_file(truth);
   const auto gt = truth_file.geotransform();
   if (!gt || truth_file.crs_wkt().empty()) {
@@ -268,6 +278,8 @@ DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, co
         if (t(x, y) == static_cast<float>(*nodata)) t(x, y) = kNan;
   }
   TargetGrid grid{truth_file.width(), truth_file.height(), *gt, truth_file.crs_wkt()};
+  if (geotransform != nullptr) *geotransform = *gt;
+  if (crs != nullptr) *crs = grid.crs;
   const Image<float> d = WarpOntoGrid(dsm, grid);
   std::array<double, 2> cell{std::hypot((*gt)[1], (*gt)[4]), std::hypot((*gt)[2], (*gt)[5])};
   if (IsGeographicCrs(grid.crs)) {
@@ -295,7 +307,7 @@ DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, co
       }
     }
   }
-  return EvaluateDsmOnGrid(d.view(), t.view(), cell, options, l.view(), tl.view());
+  return EvaluateDsmOnGrid(d.view(), t.view(), cell, options, l.view(), tl.view(), abs_error);
 }
 
 }  // namespace satstereo

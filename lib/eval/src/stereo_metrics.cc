@@ -19,6 +19,8 @@ bool StereoEvalOptions::Check(std::string* why) const {
 
 namespace {
 
+constexpr float kNanF = std::numeric_limits<float>::quiet_NaN();
+
 bool GroundTruthValid(float d) { return std::isfinite(d) && d > -999.0f; }
 
 double Iou(const ClassScore& s) {
@@ -42,7 +44,8 @@ double MeanOfPresent(const std::map<std::uint8_t, ClassScore>& scores) {
 
 StereoMetrics EvaluateStereo(ImageView<const float> disparity, ImageView<const float> ground_truth,
                              ImageView<const std::uint8_t> mask, ImageView<const std::uint8_t> labels,
-                             ImageView<const std::uint8_t> ground_truth_labels, const StereoEvalOptions& options) {
+                             ImageView<const std::uint8_t> ground_truth_labels, const StereoEvalOptions& options,
+                             Image<float>* abs_error) {
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "stereo evaluation: " + why);
   auto same_size = [&](int w, int h, const char* what) {
@@ -75,6 +78,13 @@ StereoMetrics EvaluateStereo(ImageView<const float> disparity, ImageView<const f
     m.combined[c] = {};
   }
   const double t = options.d1_threshold_px;
+  const std::size_t k_classes = options.classes.size();
+  if (m.has_labels) m.confusion.assign(k_classes, std::vector<std::int64_t>(k_classes + 1, 0));
+  auto index_of = [&](std::uint8_t label) {
+    return static_cast<std::size_t>(std::find(options.classes.begin(), options.classes.end(), label) -
+                                    options.classes.begin());
+  };
+  if (abs_error != nullptr) *abs_error = Image<float>(ground_truth.width, ground_truth.height, kNanF);
   for (int y = 0; y < ground_truth.height; ++y) {
     for (int x = 0; x < ground_truth.width; ++x) {
       if (!mask.empty() && mask(x, y) == 0) continue;
@@ -82,6 +92,7 @@ StereoMetrics EvaluateStereo(ImageView<const float> disparity, ImageView<const f
       const bool gt_valid = GroundTruthValid(g) && !(options.ground_truth_nodata && g == *options.ground_truth_nodata);
       const bool estimated = !std::isnan(d);
       const double error = gt_valid && estimated ? std::abs(static_cast<double>(d) - g) : 0.0;
+      if (abs_error != nullptr && gt_valid && estimated) (*abs_error)(x, y) = static_cast<float>(error);
       if (gt_valid) {
         ++m.evaluated_pixels;
         if (estimated) {
@@ -96,6 +107,7 @@ StereoMetrics EvaluateStereo(ImageView<const float> disparity, ImageView<const f
       const std::uint8_t truth = ground_truth_labels(x, y), predicted = labels(x, y);
       if (!is_scored(truth)) continue;  // unlabeled ground truth: out of every semantic count
       ++m.labelled_pixels;
+      ++m.confusion[index_of(truth)][std::min(index_of(predicted), k_classes)];
       const bool water = truth == 9;
       // DFC2019: no ground-truth disparity or water needs no disparity test; strict: water does.
       const bool disparity_ok = !gt_valid || (water && !options.strict) || (estimated && error < t);

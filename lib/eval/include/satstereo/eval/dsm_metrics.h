@@ -49,6 +49,7 @@ struct DsmMetrics {
   bool has_labels = false;
   double miou = 0, combined_miou = 0;
   std::map<std::uint8_t, double> iou, combined_iou;
+  std::vector<std::vector<std::int64_t>> confusion;  // as StereoMetrics::confusion
 };
 
 // Finds the registration of `dsm` to `truth` (the same grid). `cell_m` is the grid's cell size on
@@ -64,11 +65,15 @@ Image<float> ApplyRegistration(ImageView<const float> dsm, const DsmRegistration
 // overlap gives zero counts and NaN figures.
 DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> truth, std::array<double, 2> cell_m,
                              const DsmEvalOptions& options = {}, ImageView<const std::uint8_t> labels = {},
-                             ImageView<const std::uint8_t> truth_labels = {});
+                             ImageView<const std::uint8_t> truth_labels = {}, Image<float>* abs_error = nullptr);
 
 // The same from files in any CRS and resolution: the DSM (and its labels, nearest) reprojected onto
 // the truth's grid with GDAL; a geographic truth grid is handled in metres on the ground.
+// `abs_error` (optional): |dZ| after registration on the truth's grid; `geotransform` and `crs`
+// (optional): that grid's, for writing it.
 DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, const DsmEvalOptions& options = {},
-                            const std::string& labels = "", const std::string& truth_labels = "");
+                            const std::string& labels = "", const std::string& truth_labels = "",
+                            Image<float>* abs_error = nullptr, std::array<double, 6>* geotransform = nullptr,
+                            std::string* crs = nullptr);
 
 }  // namespace satstereo

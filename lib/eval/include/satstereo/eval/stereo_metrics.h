@@ -52,15 +52,18 @@ struct StereoMetrics {
   double miou = 0;                   // mean over the classes present (NaN IoUs skipped)
   double combined_miou = 0;          // the same for the combined IoU
   std::int64_t labelled_pixels = 0;  // ground-truth pixels of a scored class
+  // Rows: the ground-truth classes (options.classes order); columns: the same, then "other".
+  std::vector<std::vector<std::int64_t>> confusion;
 };
 
 // Scores `disparity` against `ground_truth` (same size) over `mask` (non-zero = scored; empty = all),
 // and, when both label images are given, the semantic and combined scores. Throws
-// Error(kInvalidInput) when the sizes differ or the options are bad. Zero valid pixels give zero
+// Error(kInvalidInput) when the sizes differ or the options are bad. `abs_error` (optional) gets
+// |disparity - truth| where both exist, NaN elsewhere. Zero valid pixels give zero
 // coverage and NaN errors, not an exception.
 StereoMetrics EvaluateStereo(ImageView<const float> disparity, ImageView<const float> ground_truth,
                              ImageView<const std::uint8_t> mask = {}, ImageView<const std::uint8_t> labels = {},
                              ImageView<const std::uint8_t> ground_truth_labels = {},
-                             const StereoEvalOptions& options = {});
+                             const StereoEvalOptions& options = {}, Image<float>* abs_error = nullptr);
 
 }  // namespace satstereo

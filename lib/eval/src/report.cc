@@ -1,0 +1,230 @@
+#include "satstereo/eval/report.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+
+#include "satstereo/core/atomic_output.h"
+#include "satstereo/core/error.h"
+#include "satstereo/io/geotiff_writer.h"
+#include "satstereo/io/json_file.h"
+#include "satstereo/io/png_writer.h"
+
+namespace satstereo {
+
+namespace {
+
+nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
+
+// A 3 x 5 pixel font for the colour bar and the confusion matrix margins: rows top to bottom, bit 2
+// is the left column.
+const std::uint8_t* Glyph(char c) {
+  static const std::uint8_t digits[10][5] = {{7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7},
+                                             {5, 5, 7, 1, 1}, {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1},
+                                             {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}};
+  static const std::uint8_t dot[5] = {0, 0, 0, 0, 2}, p[5] = {0, 7, 5, 7, 4}, x[5] = {0, 5, 2, 2, 5},
+                            m[5] = {0, 7, 7, 5, 5}, o[5] = {0, 7, 5, 5, 7}, t[5] = {2, 7, 2, 2, 3},
+                            blank[5] = {0, 0, 0, 0, 0};
+  if (c >= '0' && c <= '9') return digits[c - '0'];
+  switch (c) {
+    case '.': return dot;
+    case 'p': return p;
+    case 'x': return x;
+    case 'm': return m;
+    case 'o': return o;
+    case 't': return t;
+    default: return blank;
+  }
+}
+
+struct Rgb {
+  Image<unsigned char> r, g, b;
+  Rgb(int w, int h, unsigned char value) : r(w, h, value), g(w, h, value), b(w, h, value) {}
+  void Set(int x, int y, std::array<unsigned char, 3> c) {
+    if (x < 0 || y < 0 || x >= r.width() || y >= r.height()) return;
+    r(x, y) = c[0];
+    g(x, y) = c[1];
+    b(x, y) = c[2];
+  }
+  // Text at (x, y) (top-left), each font pixel a `scale` x `scale` square.
+  void Text(int x, int y, const std::string& text, int scale, std::array<unsigned char, 3> c) {
+    for (char ch : text) {
+      const std::uint8_t* rows = Glyph(ch);
+      for (int row = 0; row < 5; ++row)
+        for (int col = 0; col < 3; ++col)
+          if (rows[row] & (4 >> col))
+            for (int a = 0; a < scale; ++a)
+              for (int b2 = 0; b2 < scale; ++b2) Set(x + col * scale + b2, y + row * scale + a, c);
+      x += 4 * scale;
+    }
+  }
+  void Write(const std::string& path) const { WritePng(path, {r.view(), g.view(), b.view()}); }
+};
+
+// 0 -> dark blue, then blue, cyan, yellow, red at 1.
+std::array<unsigned char, 3> Ramp(double t) {
+  static const double anchors[5][3] = {{0, 0, 130}, {0, 90, 255}, {0, 220, 220}, {255, 230, 0}, {220, 0, 0}};
+  t = std::clamp(t, 0.0, 1.0) * 4;
+  const int i = std::min(3, static_cast<int>(t));
+  const double f = t - i;
+  std::array<unsigned char, 3> c{};
+  for (int k = 0; k < 3; ++k)
+    c[k] = static_cast<unsigned char>(std::lround(anchors[i][k] + f * (anchors[i + 1][k] - anchors[i][k])));
+  return c;
+}
+
+std::string Compact(double v) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%g", v);
+  return text;
+}
+
+void Flatten(const nlohmann::json& j, const std::string& prefix, std::string* out) {
+  if (j.is_object()) {
+    for (const auto& [key, value] : j.items()) Flatten(value, prefix.empty() ? key : prefix + "." + key, out);
+  } else if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i) Flatten(j[i], prefix + "." + std::to_string(i), out);
+  } else {
+    *out += prefix + "," + (j.is_null() ? std::string() : j.is_string() ? j.get<std::string>() : j.dump()) + "\n";
+  }
+}
+
+}  // namespace
+
+nlohmann::json StereoMetricsToJson(const StereoMetrics& m, const StereoEvalOptions& options) {
+  nlohmann::json bad;
+  for (const auto& [t, rate] : m.bad) bad[Compact(t)] = Number(rate);
+  nlohmann::json j = {{"epe", Number(m.epe_px)},
+                      {"d1", Number(m.d1)},
+                      {"d1_at_least", Number(m.d1_at_least)},
+                      {"coverage", m.coverage},
+                      {"bad_px", bad},
+                      {"evaluated_pixels", m.evaluated_pixels},
+                      {"estimated_pixels", m.estimated_pixels},
+                      {"strict", options.strict},
+                      {"miou", m.has_labels ? Number(m.miou) : nlohmann::json()},
+                      {"combined_miou", m.has_labels ? Number(m.combined_miou) : nlohmann::json()}};
+  if (m.has_labels) {
+    nlohmann::json classes, combined;
+    for (const auto& [c, s] : m.classes) classes[std::to_string(c)] = Number(s.iou);
+    for (const auto& [c, s] : m.combined) combined[std::to_string(c)] = Number(s.iou);
+    j["iou"] = classes;
+    j["combined_iou"] = combined;
+    j["labelled_pixels"] = m.labelled_pixels;
+  }
+  return j;
+}
+
+nlohmann::json DsmMetricsToJson(const DsmMetrics& m) {
+  const DsmRegistration& r = m.registration;
+  nlohmann::json j = {{"registration",
+                       {{"applied", r.applied},
+                        {"dx_m", r.dx_m},
+                        {"dy_m", r.dy_m},
+                        {"dz_m", r.dz_m},
+                        {"dx_px", r.dx_px},
+                        {"dy_px", r.dy_px}}},
+                      {"median_abs_dz_m", Number(m.median_abs_dz_m)},
+                      {"mean_dz_m", Number(m.mean_dz_m)},
+                      {"rmse_m", Number(m.rmse_m)},
+                      {"nmad_m", Number(m.nmad_m)},
+                      {"z68_m", Number(m.z68_m)},
+                      {"z90_m", Number(m.z90_m)},
+                      {"completeness", m.completeness},
+                      {"correctness", m.correctness},
+                      {"truth_cells", m.truth_cells},
+                      {"dsm_cells", m.dsm_cells},
+                      {"both_cells", m.both_cells},
+                      {"miou", m.has_labels ? Number(m.miou) : nlohmann::json()},
+                      {"combined_miou", m.has_labels ? Number(m.combined_miou) : nlohmann::json()}};
+  if (m.has_labels) {
+    nlohmann::json per_class, iou, combined;
+    for (const auto& [c, s] : m.per_class) {
+      per_class[std::to_string(c)] = {{"cells", s.cells},
+                                      {"median_abs_dz_m", Number(s.median_abs_dz_m)},
+                                      {"rmse_m", Number(s.rmse_m)},
+                                      {"completeness", s.completeness}};
+    }
+    for (const auto& [c, v] : m.iou) iou[std::to_string(c)] = Number(v);
+    for (const auto& [c, v] : m.combined_iou) combined[std::to_string(c)] = Number(v);
+    j["per_class"] = per_class;
+    j["iou"] = iou;
+    j["combined_iou"] = combined;
+  }
+  return j;
+}
+
+std::string MetricsCsv(const nlohmann::json& metrics) {
+  std::string out = "metric,value\n";
+  Flatten(metrics, "", &out);
+  return out;
+}
+
+void WriteEvaluationReport(const std::string& dir, const nlohmann::json& metrics, const ReportMaps& maps) {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw Error(ErrorCategory::kIo, dir + ": cannot create the report folder: " + ec.message());
+  const std::filesystem::path d(dir);
+  nlohmann::json with_scale = metrics;
+  with_scale["report"] = {{"error_png_scale", {0, maps.scale}}, {"error_unit", maps.unit}};
+  WriteJsonFile((d / "metrics.json").string(), with_scale);
+  {
+    const std::string path = (d / "metrics.csv").string();
+    AtomicOutput output(path);
+    {
+      std::ofstream out(output.temp_path());
+      out << MetricsCsv(with_scale);
+      out.flush();
+      if (!out) throw Error(ErrorCategory::kIo, path + ": cannot write (disk full?)");
+    }
+    output.Commit();
+  }
+  const int w = maps.abs_error.width, h = maps.abs_error.height;
+  if (w > 0 && h > 0) {
+    GeoTiffOptions cog;
+    cog.nodata = std::numeric_limits<double>::quiet_NaN();
+    GeoReference geo;
+    if (maps.georeferenced) geo = GeoReference{maps.geotransform, maps.crs};
+    WriteGeoTiff<float>((d / "error.tif").string(), maps.abs_error, geo, cog);
+    // The map, then a colour bar 70 px to its right with its two end values.
+    const int bar_h = std::max(h, 140);
+    Rgb png(w + 90, bar_h, 255);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const float e = maps.abs_error(x, y);
+        png.Set(x, y, std::isfinite(e) ? Ramp(e / maps.scale) : std::array<unsigned char, 3>{0, 0, 0});
+      }
+    }
+    const int top = 20, bottom = bar_h - 20;
+    for (int y = top; y <= bottom; ++y)
+      for (int x = w + 10; x < w + 28; ++x) png.Set(x, y, Ramp(static_cast<double>(bottom - y) / (bottom - top)));
+    png.Text(w + 32, top - 4, Compact(maps.scale) + maps.unit, 2, {0, 0, 0});
+    png.Text(w + 32, bottom - 6, "0", 2, {0, 0, 0});
+    png.Write((d / "error.png").string());
+  }
+  if (!maps.confusion.empty()) {
+    const int k = static_cast<int>(maps.classes.size()), cell = 40, margin = 40;
+    Rgb png(margin + (k + 1) * cell, margin + k * cell, 255);
+    for (int row = 0; row < k; ++row) {
+      std::int64_t total = 0;
+      for (std::int64_t v : maps.confusion[row]) total += v;
+      for (int col = 0; col <= k; ++col) {
+        const double f = total ? static_cast<double>(maps.confusion[row][col]) / static_cast<double>(total) : 0.0;
+        const std::array<unsigned char, 3> c{static_cast<unsigned char>(255 - 255 * f),
+                                             static_cast<unsigned char>(255 - 225 * f),
+                                             static_cast<unsigned char>(255 - 125 * f)};
+        for (int y = 1; y < cell; ++y)
+          for (int x = 1; x < cell; ++x) png.Set(margin + col * cell + x, margin + row * cell + y, c);
+      }
+      png.Text(4, margin + row * cell + 14, std::to_string(maps.classes[row]), 2, {0, 0, 0});
+    }
+    for (int col = 0; col <= k; ++col) {
+      png.Text(margin + col * cell + 6, 14, col < k ? std::to_string(maps.classes[col]) : "ot", 2, {0, 0, 0});
+    }
+    png.Write((d / "confusion.png").string());
+  }
+}
+
+}  // namespace satstereo
