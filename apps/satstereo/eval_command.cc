@@ -35,6 +35,8 @@ class EvalStereoCommand : public Command {
     c->add_option("--labels", labels_, "Predicted labels (UInt8, US3D codes)")->check(CLI::ExistingFile);
     c->add_option("--gt-labels", gt_labels_, "Ground-truth labels")->check(CLI::ExistingFile);
     c->add_option("--mask", mask_, "Pixels to score: non-zero (e.g. non-occluded)")->check(CLI::ExistingFile);
+    c->add_option("--class", class_, "Score only the pixels whose ground-truth label is this code (needs --gt-labels)")
+        ->check(CLI::Range(0, 255));
     c->add_option("--bad", options_.bad_thresholds_px, "Bad-pixel thresholds in px (default 1 2 3)");
     c->add_flag("--strict", options_.strict, "Combined IoU: a correct label with a wrong disparity is a miss");
     c->add_option("--report", report_,
@@ -44,6 +46,7 @@ class EvalStereoCommand : public Command {
       if (labels_.empty() != gt_labels_.empty()) {
         throw CLI::ValidationError("--labels", "give --labels and --gt-labels together");
       }
+      if (class_ >= 0 && gt_labels_.empty()) throw CLI::ValidationError("--class", "--class needs --gt-labels");
     });
     return c;
   }
@@ -61,6 +64,14 @@ class EvalStereoCommand : public Command {
     if (!labels_.empty()) {
       labels = RasterDataset(labels_).Read<std::uint8_t>();
       gt_labels = RasterDataset(gt_labels_).Read<std::uint8_t>();
+    }
+    if (class_ >= 0) {  // the class mask, combined with --mask
+      if (mask.empty()) mask = Image<std::uint8_t>(gt_labels.width(), gt_labels.height(), 1);
+      if (mask.width() != gt_labels.width() || mask.height() != gt_labels.height()) {
+        throw Error(ErrorCategory::kInvalidInput, "eval stereo: the mask and the ground-truth labels differ in size");
+      }
+      for (int y = 0; y < mask.height(); ++y)
+        for (int x = 0; x < mask.width(); ++x) mask(x, y) = mask(x, y) != 0 && gt_labels(x, y) == class_;
     }
     Image<float> abs_error;
     const StereoMetrics m = EvaluateStereo(d.view(), gt.view(), mask.view(), labels.view(), gt_labels.view(), options_,
@@ -89,6 +100,7 @@ class EvalStereoCommand : public Command {
 
  private:
   std::string disparity_, gt_, labels_, gt_labels_, mask_, report_;
+  int class_ = -1;
   StereoEvalOptions options_;
   CommonOptions common_;
 };
@@ -112,6 +124,8 @@ class EvalDsmCommand : public Command {
     c->add_option("--threshold", options_.threshold_m, "Completeness / correctness / combined IoU threshold, metres")
         ->capture_default_str();
     c->add_flag("--strict", options_.strict, "Combined IoU: a correct label with a wrong height is a miss");
+    c->add_option("--outlier-sigma", options_.outlier_sigma,
+                  "Leave |dz - mean| > K sigma out of the error statistics, as demcompare does with 3 (0: keep all)");
     c->add_option("--report", report_,
                   "Also write metrics.json, metrics.csv, error.tif, error.png (0 - 5 m) and confusion.png here");
     AddCommonOptions(c, &common_);

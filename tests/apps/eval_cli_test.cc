@@ -58,6 +58,15 @@ TEST(EvalCli, StereoJsonHasTheHandComputedFigures) {
                     dir.File("l.tif"), "--gt-labels", dir.File("gtl.tif"), "--strict", "--json"});
   ASSERT_EQ(s.exit_code, 0) << s.err;
   EXPECT_DOUBLE_EQ(nlohmann::json::parse(s.out)["combined_miou"].get<double>(), (0.25 + 0.5 + 0.4 + 2.0 / 3) / 4);
+  // Only the building pixels (ground-truth label 6): errors (missing), 1, 0, 6 -> D1 2 / 4.
+  const auto b =
+      test::RunCli({"eval", "stereo", "--disparity", dir.File("d.tif"), "--gt", dir.File("gt.tif"), "--labels",
+                    dir.File("l.tif"), "--gt-labels", dir.File("gtl.tif"), "--class", "6", "--json"});
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const nlohmann::json jb = nlohmann::json::parse(b.out);
+  EXPECT_EQ(jb["evaluated_pixels"], 4);
+  EXPECT_DOUBLE_EQ(jb["d1"].get<double>(), 0.5);
+  EXPECT_DOUBLE_EQ(jb["epe"].get<double>(), 7.0 / 3);
   // Text output for a person.
   const auto text = test::RunCli({"eval", "stereo", "--disparity", dir.File("d.tif"), "--gt", dir.File("gt.tif")});
   ASSERT_EQ(text.exit_code, 0);

@@ -15,6 +15,7 @@ bool DsmEvalOptions::Check(std::string* why) const {
   if (!(max_shift_m >= 0 && max_shift_m <= 100000)) return *why = "max_shift_m must be in [0, 1e5]", false;
   if (!(threshold_m > 0)) return *why = "the threshold must be > 0", false;
   if (classes.empty()) return *why = "no class to score", false;
+  if (!(outlier_sigma >= 0)) return *why = "outlier_sigma must be >= 0", false;
   return true;
 }
 
@@ -150,6 +151,25 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
     if (m.registration.applied) moved = ApplyRegistration(dsm, m.registration);
   }
   const ImageView<const float> d = moved.empty() ? dsm : moved.view();
+  // demcompare-style outlier bounds: mean -+ k sigma of dz.
+  double keep_lo = -std::numeric_limits<double>::infinity(), keep_hi = std::numeric_limits<double>::infinity();
+  if (options.outlier_sigma > 0) {
+    double s1 = 0, s2 = 0;
+    std::int64_t count = 0;
+    for (int y = 0; y < truth.height; ++y)
+      for (int x = 0; x < truth.width; ++x)
+        if (std::isfinite(truth(x, y)) && std::isfinite(d(x, y))) {
+          const double e = static_cast<double>(d(x, y)) - truth(x, y);
+          s1 += e;
+          s2 += e * e;
+          ++count;
+        }
+    if (count > 1) {
+      const double mean = s1 / count, sigma = std::sqrt(std::max(0.0, s2 / count - mean * mean));
+      keep_lo = mean - options.outlier_sigma * sigma;
+      keep_hi = mean + options.outlier_sigma * sigma;
+    }
+  }
   std::vector<double> dz, abs_dz;
   double sum = 0, sum2 = 0;
   std::int64_t complete = 0;
@@ -177,7 +197,9 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
       m.dsm_cells += dsm_valid;
       const double e = truth_valid && dsm_valid ? static_cast<double>(v) - t : 0.0;
       const bool close = truth_valid && dsm_valid && std::abs(e) < options.threshold_m;
-      if (truth_valid && dsm_valid) {
+      if (truth_valid && dsm_valid && (e < keep_lo || e > keep_hi)) {
+        ++m.outlier_cells;
+      } else if (truth_valid && dsm_valid) {
         if (abs_error != nullptr) (*abs_error)(x, y) = static_cast<float>(std::abs(e));
         ++m.both_cells;
         dz.push_back(e);

@@ -137,6 +137,7 @@ nlohmann::json DsmMetricsToJson(const DsmMetrics& m) {
                       {"truth_cells", m.truth_cells},
                       {"dsm_cells", m.dsm_cells},
                       {"both_cells", m.both_cells},
+                      {"outlier_cells", m.outlier_cells},
                       {"miou", m.has_labels ? Number(m.miou) : nlohmann::json()},
                       {"combined_miou", m.has_labels ? Number(m.combined_miou) : nlohmann::json()}};
   if (m.has_labels) {

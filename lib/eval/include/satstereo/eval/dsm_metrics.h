@@ -24,6 +24,9 @@ struct DsmEvalOptions {
   double threshold_m = 1.0;  // completeness, correctness and the combined IoU
   std::vector<std::uint8_t> classes = {2, 5, 6, 9, 17};
   bool strict = false;  // as StereoEvalOptions::strict, for the combined IoU
+  // > 0: the error statistics (not completeness) leave out cells with |dz - mean dz| above this many
+  // standard deviations, as demcompare's statistics do (it uses 3).
+  double outlier_sigma = 0;
   bool Check(std::string* why) const;
 };
 
@@ -43,6 +46,7 @@ struct DsmClassScore {
 struct DsmMetrics {
   DsmRegistration registration;
   std::int64_t truth_cells = 0, dsm_cells = 0, both_cells = 0;
+  std::int64_t outlier_cells = 0;  // left out of the error statistics by outlier_sigma
   double mean_dz_m = 0, median_abs_dz_m = 0, rmse_m = 0, nmad_m = 0, z68_m = 0, z90_m = 0;
   double completeness = 0, correctness = 0;
   std::map<std::uint8_t, DsmClassScore> per_class;  // by ground-truth label, when labels are given
