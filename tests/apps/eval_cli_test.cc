@@ -80,7 +80,7 @@ TEST(EvalCli, ReportWritesMetricsMapsAndTheConfusionMatrix) {
       test::RunCli({"eval", "stereo", "--disparity", dir.File("d.tif"), "--gt", dir.File("gt.tif"), "--labels",
                     dir.File("l.tif"), "--gt-labels", dir.File("gtl.tif"), "--report", dir.File("report"), "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"metrics.json", "metrics.csv", "error.tif", "error.png", "confusion.png"}) {
+  for (const char* f : {"metrics.json", "metrics.csv", "error.tif", "error_rgb.tif", "error.png", "confusion.png"}) {
     EXPECT_TRUE(std::ifstream(dir.File(std::string("report/") + f)).good()) << f;
   }
   std::ifstream csv(dir.File("report/metrics.csv"));

@@ -189,6 +189,16 @@ void WriteEvaluationReport(const std::string& dir, const nlohmann::json& metrics
     GeoReference geo;
     if (maps.georeferenced) geo = GeoReference{maps.geotransform, maps.crs};
     WriteGeoTiff<float>((d / "error.tif").string(), maps.abs_error, geo, cog);
+    // The same colour-mapped (black: not scored), as an RGB COG beside the values.
+    Rgb colours(w, h, 0);
+    for (int y = 0; y < h; ++y) {
+      for (int x = 0; x < w; ++x) {
+        const float e = maps.abs_error(x, y);
+        if (std::isfinite(e)) colours.Set(x, y, Ramp(e / maps.scale));
+      }
+    }
+    WriteGeoTiff<unsigned char>((d / "error_rgb.tif").string(), {colours.r.view(), colours.g.view(), colours.b.view()},
+                                geo, GeoTiffOptions{});
     // The map, then a colour bar 70 px to its right with its two end values.
     const int bar_h = std::max(h, 140);
     Rgb png(w + 90, bar_h, 255);

@@ -2,7 +2,8 @@
 
 // What `satstereo eval ... --report DIR` writes, so that a person can look rather than read:
 // metrics.json, metrics.csv (the same, one "key,value" row per number), error.tif (the |error| map
-// as a Float32 COG, NaN where not scored, georeferenced like the ground truth), error.png (the same
+// as a Float32 COG, NaN where not scored, georeferenced like the ground truth), error_rgb.tif (the
+// same colour-mapped, an RGB COG), error.png (the same
 // colour-mapped from 0 to a scale, black where not scored, with a colour bar and its end values) and,
 // with labels, confusion.png (ground-truth classes in rows, predicted in columns plus "other",
 // rows normalized: white 0, dark blue 1, the codes on the margins).
