@@ -21,6 +21,25 @@ namespace satstereo::cli {
 
 namespace {
 
+// What both evaluations take besides their own inputs: the two label maps (both or neither) and
+// the report folder.
+struct LabelsAndReport {
+  std::string labels, truth_labels, report;
+  void Add(CLI::App* c, const std::string& what, const std::string& unit) {
+    c->add_option("--labels", labels, "Predicted labels of the " + what + " (UInt8, US3D codes)")
+        ->check(CLI::ExistingFile);
+    c->add_option("--gt-labels", truth_labels, "Ground-truth labels")->check(CLI::ExistingFile);
+    c->add_option("--report", report,
+                  "Also write metrics.json, metrics.csv, error.tif, error_rgb.tif, error.png (0 - 5 " + unit +
+                      ") and confusion.png here");
+  }
+  void Check() const {
+    if (labels.empty() != truth_labels.empty()) {
+      throw CLI::ValidationError("--labels", "give --labels and --gt-labels together");
+    }
+  }
+};
+
 class EvalStereoCommand : public Command {
  public:
   CLI::App* Register(CLI::App* app) override {
@@ -32,21 +51,18 @@ class EvalStereoCommand : public Command {
     c->add_option("--gt", gt_, "Ground-truth disparity (NaN, <= -999 or the raster's nodata = none)")
         ->required()
         ->check(CLI::ExistingFile);
-    c->add_option("--labels", labels_, "Predicted labels (UInt8, US3D codes)")->check(CLI::ExistingFile);
-    c->add_option("--gt-labels", gt_labels_, "Ground-truth labels")->check(CLI::ExistingFile);
+    extra_.Add(c, "disparity's left image", "px");
     c->add_option("--mask", mask_, "Pixels to score: non-zero (e.g. non-occluded)")->check(CLI::ExistingFile);
     c->add_option("--class", class_, "Score only the pixels whose ground-truth label is this code (needs --gt-labels)")
         ->check(CLI::Range(0, 255));
     c->add_option("--bad", options_.bad_thresholds_px, "Bad-pixel thresholds in px (default 1 2 3)");
     c->add_flag("--strict", options_.strict, "Combined IoU: a correct label with a wrong disparity is a miss");
-    c->add_option("--report", report_,
-                  "Also write metrics.json, metrics.csv, error.tif, error.png (0 - 5 px) and confusion.png here");
     AddCommonOptions(c, &common_);
     c->callback([this] {
-      if (labels_.empty() != gt_labels_.empty()) {
-        throw CLI::ValidationError("--labels", "give --labels and --gt-labels together");
+      extra_.Check();
+      if (class_ >= 0 && extra_.truth_labels.empty()) {
+        throw CLI::ValidationError("--class", "--class needs --gt-labels");
       }
-      if (class_ >= 0 && gt_labels_.empty()) throw CLI::ValidationError("--class", "--class needs --gt-labels");
     });
     return c;
   }
@@ -61,9 +77,9 @@ class EvalStereoCommand : public Command {
     const Image<float> d = d_file.ReadAs<float>(1, PixelWindow{0, 0, d_file.width(), d_file.height()});
     Image<std::uint8_t> mask, labels, gt_labels;
     if (!mask_.empty()) mask = RasterDataset(mask_).Read<std::uint8_t>();
-    if (!labels_.empty()) {
-      labels = RasterDataset(labels_).Read<std::uint8_t>();
-      gt_labels = RasterDataset(gt_labels_).Read<std::uint8_t>();
+    if (!extra_.labels.empty()) {
+      labels = RasterDataset(extra_.labels).Read<std::uint8_t>();
+      gt_labels = RasterDataset(extra_.truth_labels).Read<std::uint8_t>();
     }
     if (class_ >= 0) {  // the class mask, combined with --mask
       if (mask.empty()) mask = Image<std::uint8_t>(gt_labels.width(), gt_labels.height(), 1);
@@ -75,16 +91,16 @@ class EvalStereoCommand : public Command {
     }
     Image<float> abs_error;
     const StereoMetrics m = EvaluateStereo(d.view(), gt.view(), mask.view(), labels.view(), gt_labels.view(), options_,
-                                           report_.empty() ? nullptr : &abs_error);
+                                           extra_.report.empty() ? nullptr : &abs_error);
     const nlohmann::json j = StereoMetricsToJson(m, options_);
-    if (!report_.empty()) {
+    if (!extra_.report.empty()) {
       ReportMaps maps;
       maps.abs_error = abs_error.view();
       maps.scale = 5;
       maps.unit = "px";
       maps.classes = options_.classes;
       maps.confusion = m.confusion;
-      WriteEvaluationReport(report_, j, maps);
+      WriteEvaluationReport(extra_.report, j, maps);
     }
     if (common_.json) {
       std::cout << j.dump(2) << "\n";
@@ -99,7 +115,8 @@ class EvalStereoCommand : public Command {
   }
 
  private:
-  std::string disparity_, gt_, labels_, gt_labels_, mask_, report_;
+  std::string disparity_, gt_, mask_;
+  LabelsAndReport extra_;
   int class_ = -1;
   StereoEvalOptions options_;
   CommonOptions common_;
@@ -116,8 +133,7 @@ class EvalDsmCommand : public Command {
     c->add_option("--gt", gt_, "Ground-truth DSM (its grid is the evaluation grid)")
         ->required()
         ->check(CLI::ExistingFile);
-    c->add_option("--labels", labels_, "Label map of the DSM (UInt8, US3D codes)")->check(CLI::ExistingFile);
-    c->add_option("--gt-labels", gt_labels_, "Ground-truth label map")->check(CLI::ExistingFile);
+    extra_.Add(c, "DSM", "m");
     c->add_flag("!--no-register", options_.register_dsm, "Score as given, without the translation registration");
     c->add_option("--max-shift", options_.max_shift_m, "Horizontal search radius of the registration, metres")
         ->capture_default_str();
@@ -126,14 +142,8 @@ class EvalDsmCommand : public Command {
     c->add_flag("--strict", options_.strict, "Combined IoU: a correct label with a wrong height is a miss");
     c->add_option("--outlier-sigma", options_.outlier_sigma,
                   "Leave |dz - mean| > K sigma out of the error statistics, as demcompare does with 3 (0: keep all)");
-    c->add_option("--report", report_,
-                  "Also write metrics.json, metrics.csv, error.tif, error.png (0 - 5 m) and confusion.png here");
     AddCommonOptions(c, &common_);
-    c->callback([this] {
-      if (labels_.empty() != gt_labels_.empty()) {
-        throw CLI::ValidationError("--labels", "give --labels and --gt-labels together");
-      }
-    });
+    c->callback([this] { extra_.Check(); });
     return c;
   }
 
@@ -141,18 +151,18 @@ class EvalDsmCommand : public Command {
     InstallStderrLog(common_.quiet);
     Image<float> abs_error;
     ReportMaps maps;
-    const DsmMetrics m = EvaluateDsmFiles(dsm_, gt_, options_, labels_, gt_labels_,
-                                          report_.empty() ? nullptr : &abs_error, &maps.geotransform, &maps.crs);
+    const DsmMetrics m = EvaluateDsmFiles(dsm_, gt_, options_, extra_.labels, extra_.truth_labels,
+                                          extra_.report.empty() ? nullptr : &abs_error, &maps.geotransform, &maps.crs);
     const DsmRegistration& r = m.registration;
     const nlohmann::json j = DsmMetricsToJson(m);
-    if (!report_.empty()) {
+    if (!extra_.report.empty()) {
       maps.abs_error = abs_error.view();
       maps.scale = 5;
       maps.unit = "m";
       maps.georeferenced = true;
       maps.classes = options_.classes;
       maps.confusion = m.confusion;
-      WriteEvaluationReport(report_, j, maps);
+      WriteEvaluationReport(extra_.report, j, maps);
     }
     if (common_.json) {
       std::cout << j.dump(2) << "\n";
@@ -172,7 +182,8 @@ class EvalDsmCommand : public Command {
   }
 
  private:
-  std::string dsm_, gt_, labels_, gt_labels_, report_;
+  std::string dsm_, gt_;
+  LabelsAndReport extra_;
   DsmEvalOptions options_;
   CommonOptions common_;
 };
