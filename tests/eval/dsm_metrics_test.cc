@@ -98,6 +98,24 @@ TEST(DsmMetrics, HandComputedScoresAndClasses) {
   EXPECT_DOUBLE_EQ(s.combined_iou.at(2), 270.0 / (270 + 10 + 20));
 }
 
+TEST(DsmMetrics, NmadAndPercentilesOfASmallSet) {
+  // dz = -1, 0, 1, 2, 10: median 1, |dz - 1| = 2, 1, 0, 1, 9 -> median 1 -> NMAD 1.4826;
+  // |dz| = 1, 0, 1, 2, 10: median 1, Z68 (the 4th of 5) 2, Z90 (the 5th) 10; within 1 m: 0 only.
+  Image<float> truth(5, 1, 0.0f), dsm(5, 1);
+  const float values[5] = {-1, 0, 1, 2, 10};
+  for (int x = 0; x < 5; ++x) dsm(x, 0) = values[x];
+  DsmEvalOptions o;
+  o.register_dsm = false;
+  const DsmMetrics m = EvaluateDsmOnGrid(dsm.view(), truth.view(), {1, 1}, o);
+  EXPECT_DOUBLE_EQ(m.nmad_m, 1.4826);
+  EXPECT_DOUBLE_EQ(m.median_abs_dz_m, 1.0);
+  EXPECT_DOUBLE_EQ(m.z68_m, 2.0);
+  EXPECT_DOUBLE_EQ(m.z90_m, 10.0);
+  EXPECT_DOUBLE_EQ(m.mean_dz_m, 12.0 / 5);
+  EXPECT_DOUBLE_EQ(m.rmse_m, std::sqrt(106.0 / 5));
+  EXPECT_DOUBLE_EQ(m.completeness, 0.2);  // only dz = 0 is strictly within 1 m
+}
+
 TEST(DsmMetrics, NoOverlapIsReportedNotThrown) {
   Image<float> truth(10, 10, 5.0f), dsm(10, 10, kNan);
   const DsmMetrics m = EvaluateDsmOnGrid(dsm.view(), truth.view(), {1, 1});
