@@ -8,6 +8,7 @@
 #include "satstereo/core/error.h"
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/io/raster_warp.h"
+#include "semantic_tally.h"
 
 namespace satstereo {
 
@@ -174,20 +175,8 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
   double sum = 0, sum2 = 0;
   std::int64_t complete = 0;
   std::map<std::uint8_t, std::vector<double>> class_dz;
-  std::map<std::uint8_t, std::int64_t> class_complete;
-  auto scored = [&](std::uint8_t l) {
-    return std::find(options.classes.begin(), options.classes.end(), l) != options.classes.end();
-  };
-  struct Counts {
-    std::int64_t tp = 0, fp = 0, fn = 0, tp1 = 0, fp1 = 0, fn1 = 0;
-  };
-  std::map<std::uint8_t, Counts> counts;
-  const std::size_t k_classes = options.classes.size();
-  if (m.has_labels) m.confusion.assign(k_classes, std::vector<std::int64_t>(k_classes + 1, 0));
-  auto index_of = [&](std::uint8_t label) {
-    return static_cast<std::size_t>(std::find(options.classes.begin(), options.classes.end(), label) -
-                                    options.classes.begin());
-  };
+  std::map<std::uint8_t, std::int64_t> class_complete, class_truth_cells;
+  internal::SemanticTally tally(options.classes, options.strict);
   if (abs_error != nullptr) *abs_error = Image<float>(truth.width, truth.height, kNan);
   for (int y = 0; y < truth.height; ++y) {
     for (int x = 0; x < truth.width; ++x) {
@@ -210,29 +199,14 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
       complete += close;
       if (!m.has_labels) continue;
       const std::uint8_t truth_label = truth_labels(x, y), label = labels(x, y);
-      if (truth_valid && scored(truth_label)) {
+      if (!tally.Scored(truth_label)) continue;
+      if (truth_valid) {
         if (dsm_valid) class_dz[truth_label].push_back(e);
         class_complete[truth_label] += close;
+        ++class_truth_cells[truth_label];
         class_dz[truth_label];  // present even without DSM cells
       }
-      if (!scored(truth_label)) continue;
-      ++m.confusion[index_of(truth_label)][std::min(index_of(label), k_classes)];
-      const bool height_ok = !truth_valid || (truth_label == 9 && !options.strict) || close;
-      for (std::uint8_t c : options.classes) {
-        Counts& k = counts[c];
-        const bool p = label == c, r = truth_label == c;
-        if (p && r) {
-          ++k.tp;
-          if (height_ok)
-            ++k.tp1;
-          else if (options.strict)
-            ++k.fn1;
-        } else if (p) {
-          ++k.fp, ++k.fp1;
-        } else if (r) {
-          ++k.fn, ++k.fn1;
-        }
-      }
+      tally.Add(truth_label, label, truth_valid, close);
     }
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -263,24 +237,16 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
     std::vector<double> a;
     for (double e : values) a.push_back(std::abs(e));
     s.median_abs_dz_m = MedianOf(&a);
-    std::int64_t truth_cells = 0;
-    for (int y = 0; y < truth.height; ++y)
-      for (int x = 0; x < truth.width; ++x) truth_cells += std::isfinite(truth(x, y)) && truth_labels(x, y) == label;
+    const std::int64_t truth_cells = class_truth_cells[label];
     s.completeness = truth_cells ? static_cast<double>(class_complete[label]) / static_cast<double>(truth_cells) : 0.0;
     m.per_class[label] = s;
   }
   if (m.has_labels) {
-    double a = 0, b = 0;
-    int na = 0, nb = 0;
-    for (const auto& [c, k] : counts) {
-      const std::int64_t d1 = k.tp + k.fp + k.fn, d2 = k.tp1 + k.fp1 + k.fn1;
-      m.iou[c] = d1 ? static_cast<double>(k.tp) / static_cast<double>(d1) : nan;
-      m.combined_iou[c] = d2 ? static_cast<double>(k.tp1) / static_cast<double>(d2) : nan;
-      if (d1) a += m.iou[c], ++na;
-      if (d2) b += m.combined_iou[c], ++nb;
-    }
-    m.miou = na ? a / na : nan;
-    m.combined_miou = nb ? b / nb : nan;
+    std::map<std::uint8_t, ClassScore> plain, combined;
+    tally.Finish(&plain, &combined, &m.miou, &m.combined_miou);
+    for (const auto& [c, score] : plain) m.iou[c] = score.iou;
+    for (const auto& [c, score] : combined) m.combined_iou[c] = score.iou;
+    m.confusion = tally.confusion();
   }
   return m;
 }

@@ -5,6 +5,7 @@
 #include <limits>
 
 #include "satstereo/core/error.h"
+#include "semantic_tally.h"
 
 namespace satstereo {
 
@@ -22,23 +23,6 @@ namespace {
 constexpr float kNanF = std::numeric_limits<float>::quiet_NaN();
 
 bool GroundTruthValid(float d) { return std::isfinite(d) && d > -999.0f; }
-
-double Iou(const ClassScore& s) {
-  const std::int64_t denominator = s.true_positives + s.false_positives + s.false_negatives;
-  return denominator == 0 ? std::numeric_limits<double>::quiet_NaN()
-                          : static_cast<double>(s.true_positives) / static_cast<double>(denominator);
-}
-
-double MeanOfPresent(const std::map<std::uint8_t, ClassScore>& scores) {
-  double sum = 0;
-  int count = 0;
-  for (const auto& [label, s] : scores) {
-    if (std::isnan(s.iou)) continue;
-    sum += s.iou;
-    ++count;
-  }
-  return count == 0 ? std::numeric_limits<double>::quiet_NaN() : sum / count;
-}
 
 }  // namespace
 
@@ -70,20 +54,8 @@ StereoMetrics EvaluateStereo(ImageView<const float> disparity, ImageView<const f
   std::map<double, std::int64_t> bad;
   std::int64_t d1 = 0, d1_at_least = 0;
   double error_sum = 0;
-  auto is_scored = [&](std::uint8_t label) {
-    return std::find(options.classes.begin(), options.classes.end(), label) != options.classes.end();
-  };
-  for (std::uint8_t c : options.classes) {
-    m.classes[c] = {};
-    m.combined[c] = {};
-  }
+  internal::SemanticTally tally(options.classes, options.strict);
   const double t = options.d1_threshold_px;
-  const std::size_t k_classes = options.classes.size();
-  if (m.has_labels) m.confusion.assign(k_classes, std::vector<std::int64_t>(k_classes + 1, 0));
-  auto index_of = [&](std::uint8_t label) {
-    return static_cast<std::size_t>(std::find(options.classes.begin(), options.classes.end(), label) -
-                                    options.classes.begin());
-  };
   if (abs_error != nullptr) *abs_error = Image<float>(ground_truth.width, ground_truth.height, kNanF);
   for (int y = 0; y < ground_truth.height; ++y) {
     for (int x = 0; x < ground_truth.width; ++x) {
@@ -105,31 +77,9 @@ StereoMetrics EvaluateStereo(ImageView<const float> disparity, ImageView<const f
       }
       if (!m.has_labels) continue;
       const std::uint8_t truth = ground_truth_labels(x, y), predicted = labels(x, y);
-      if (!is_scored(truth)) continue;  // unlabeled ground truth: out of every semantic count
+      if (!tally.Scored(truth)) continue;  // unlabeled ground truth: out of every semantic count
       ++m.labelled_pixels;
-      ++m.confusion[index_of(truth)][std::min(index_of(predicted), k_classes)];
-      const bool water = truth == 9;
-      // DFC2019: no ground-truth disparity or water needs no disparity test; strict: water does.
-      const bool disparity_ok = !gt_valid || (water && !options.strict) || (estimated && error < t);
-      for (std::uint8_t c : options.classes) {
-        ClassScore& s = m.classes[c];
-        ClassScore& k = m.combined[c];
-        const bool p = predicted == c, r = truth == c;
-        if (p && r) {
-          ++s.true_positives;
-          if (disparity_ok) {
-            ++k.true_positives;
-          } else if (options.strict) {
-            ++k.false_negatives;
-          }
-        } else if (p) {
-          ++s.false_positives;
-          ++k.false_positives;
-        } else if (r) {
-          ++s.false_negatives;
-          ++k.false_negatives;
-        }
-      }
+      tally.Add(truth, predicted, gt_valid, estimated && error < t);
     }
   }
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -140,10 +90,8 @@ StereoMetrics EvaluateStereo(ImageView<const float> disparity, ImageView<const f
   m.d1_at_least = m.evaluated_pixels == 0 ? nan : d1_at_least / n;
   for (double b : options.bad_thresholds_px) m.bad[b] = m.evaluated_pixels == 0 ? nan : bad[b] / n;
   if (m.has_labels) {
-    for (auto& [c, s] : m.classes) s.iou = Iou(s);
-    for (auto& [c, s] : m.combined) s.iou = Iou(s);
-    m.miou = MeanOfPresent(m.classes);
-    m.combined_miou = MeanOfPresent(m.combined);
+    tally.Finish(&m.classes, &m.combined, &m.miou, &m.combined_miou);
+    m.confusion = tally.confusion();
   }
   return m;
 }
