@@ -71,3 +71,5 @@ satstereo_add_test(apps rectify_cli LIBS satstereo::io nlohmann_json::nlohmann_j
 satstereo_add_test(eval stereo_metrics LIBS satstereo::eval satstereo::io)
 satstereo_add_test(apps eval_cli LIBS satstereo::io nlohmann_json::nlohmann_json)
 satstereo_add_test(eval dsm_metrics LIBS satstereo::eval)
+
+satstereo_add_test(mvs triangulation LIBS satstereo::mvs satstereo::io)

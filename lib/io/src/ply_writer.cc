@@ -62,7 +62,8 @@ struct PlyWriter::Impl {
   std::vector<unsigned char> buffer;
 };
 
-PlyWriter::PlyWriter(const std::string& path, std::vector<PlyProperty> properties)
+PlyWriter::PlyWriter(const std::string& path, std::vector<PlyProperty> properties,
+                     const std::vector<std::string>& comments)
     : impl_(std::make_unique<Impl>(path)), properties_(std::move(properties)) {
   if (properties_.empty()) throw Error(ErrorCategory::kInvalidInput, path + ": a PLY vertex needs properties");
   std::set<std::string> names;
@@ -77,7 +78,14 @@ PlyWriter::PlyWriter(const std::string& path, std::vector<PlyProperty> propertie
   if (impl_->file == nullptr) {
     throw Error(ErrorCategory::kIo, path + ": cannot create file: " + std::strerror(errno));
   }
-  std::string header = "ply\nformat binary_little_endian 1.0\ncomment written by satstereo\nelement vertex ";
+  std::string header = "ply\nformat binary_little_endian 1.0\ncomment written by satstereo\n";
+  for (const std::string& c : comments) {
+    if (c.find_first_of("\r\n") != std::string::npos) {
+      throw Error(ErrorCategory::kInvalidInput, path + ": a PLY comment cannot span lines");
+    }
+    header += "comment " + c + "\n";
+  }
+  header += "element vertex ";
   impl_->count_offset = static_cast<long>(header.size());
   header += std::string(kCountWidth, '0') + "\n";
   for (const auto& p : properties_) header += std::string("property ") + PlyTypeName(p.type) + " " + p.name + "\n";

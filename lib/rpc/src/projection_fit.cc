@@ -72,9 +72,9 @@ struct FitProblem {
 };
 
 FitProblem PrepareFit(const RpcModel& rpc, const ImageWindow& window, double hmin, double hmax,
-                      const ProjectionFitOptions& options) {
+                      const ProjectionFitOptions& options, const LocalEnuFrame* frame = nullptr) {
   CheckInputs(rpc, window, hmin, hmax, options);
-  FitProblem p{FrameAtWindowCentre(rpc, window, hmin, hmax), {}, {}};
+  FitProblem p{frame ? *frame : FrameAtWindowCentre(rpc, window, hmin, hmax), {}, {}};
   p.fit = VirtualPoints(rpc, p.frame, window, hmin, hmax, options.grid_size, options.height_levels, false);
   p.check = VirtualPoints(rpc, p.frame, window, hmin, hmax, options.check_grid_size, options.check_height_levels, true);
   return p;
@@ -164,8 +164,14 @@ ImagePoint AffineCameraFit::Project(const EnuPoint& e) const {
 
 ProjectionFit FitProjection(const RpcModel& rpc, const ImageWindow& window, double hmin, double hmax,
                             const ProjectionFitOptions& options) {
+  CheckInputs(rpc, window, hmin, hmax, options);  // before the frame's localization needs them
+  return FitProjection(rpc, window, hmin, hmax, FrameAtWindowCentre(rpc, window, hmin, hmax), options);
+}
+
+ProjectionFit FitProjection(const RpcModel& rpc, const ImageWindow& window, double hmin, double hmax,
+                            const LocalEnuFrame& enu_frame, const ProjectionFitOptions& options) {
   const auto start = std::chrono::steady_clock::now();
-  const FitProblem points = PrepareFit(rpc, window, hmin, hmax, options);
+  const FitProblem points = PrepareFit(rpc, window, hmin, hmax, options, &enu_frame);
   const LocalEnuFrame& frame = points.frame;
   const auto& fit = points.fit;
   const auto& check = points.check;

@@ -25,7 +25,9 @@ class PlyWriter {
  public:
   // Throws Error(kIo) when the file cannot be created, Error(kInvalidInput) for no or duplicate
   // property names or names with white space.
-  PlyWriter(const std::string& path, std::vector<PlyProperty> properties);
+  // `comments` become "comment ..." header lines (one line each), e.g. "crs EPSG:32631".
+  PlyWriter(const std::string& path, std::vector<PlyProperty> properties,
+            const std::vector<std::string>& comments = {});
   ~PlyWriter();
   PlyWriter(const PlyWriter&) = delete;
   PlyWriter& operator=(const PlyWriter&) = delete;

@@ -62,6 +62,10 @@ struct AffineCameraFit {
 // when localization or the solve fails.
 ProjectionFit FitProjection(const RpcModel& rpc, const ImageWindow& window, double min_height_m, double max_height_m,
                             const ProjectionFitOptions& options = {});
+// The same in a frame the caller chooses: two cameras fitted in one frame triangulate without a change
+// of frame.
+ProjectionFit FitProjection(const RpcModel& rpc, const ImageWindow& window, double min_height_m, double max_height_m,
+                            const LocalEnuFrame& frame, const ProjectionFitOptions& options = {});
 
 // Linear least squares of the affine camera on the same virtual points, residuals on the check grid.
 AffineCameraFit FitAffineCamera(const RpcModel& rpc, const ImageWindow& window, double min_height_m,

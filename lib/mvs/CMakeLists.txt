@@ -1,0 +1,13 @@
+# Multi-view stereo: pair selection, triangulation of rectified disparities, median fusion of heights
+# and labels onto a UTM grid. The algorithms use rpc, geo and core; the fusion's co-registration
+# reuses eval's DSM registration, and only fusion_files.cc writes files (io).
+satstereo_add_module(mvs
+  SOURCES
+    src/fusion.cc
+    src/fusion_files.cc
+    src/pair_selection.cc
+    src/point_cloud.cc
+    src/triangulation.cc
+    src/view_geometry.cc
+  PUBLIC_DEPS satstereo::core satstereo::geo satstereo::rpc Eigen3::Eigen
+  PRIVATE_DEPS satstereo::eval satstereo::io OpenMP::OpenMP_CXX)

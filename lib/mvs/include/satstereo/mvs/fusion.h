@@ -1,0 +1,121 @@
+#pragma once
+
+// Median fusion of every pair's points onto one UTM grid (Facciolo et al. 2017: the per-cell median of
+// all pairs' heights is what makes multi-date stereo robust to the pairs that failed somewhere), with
+// the labels fused by the same median: each cell's label is the label of its median-height point, or
+// optionally a vote weighted by the matching confidence.
+//
+// Memory is bounded by the output tile, not the AOI: points arrive as chunks (one per pair and
+// processing tile) with their bounds, each loaded only while an output tile it touches is fused, and
+// every finished output tile goes to a sink. The in-memory variant's sink fills whole rasters.
+
+#include <array>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "satstereo/core/image.h"
+#include "satstereo/core/progress.h"
+#include "satstereo/geo/utm.h"
+#include "satstereo/mvs/point_cloud.h"
+
+namespace satstereo {
+
+// A north-up UTM grid: cell (col, row) covers easting [min_e + col r, min_e + (col + 1) r) and
+// northing (max_n - (row + 1) r, max_n - row r].
+struct FusionGrid {
+  UtmZone zone;
+  double resolution_m = 0.5;
+  double min_e = 0, max_n = 0;  // outer corner of cell (0, 0)
+  int width = 0, height = 0;
+  // GDAL geotransform (x0, dx, 0, y0, 0, -dy) and the CRS "EPSG:326zz".
+  std::array<double, 6> Geotransform() const;
+  std::string Crs() const;
+  UtmBounds Bounds() const;
+};
+
+// The grid of resolution r whose corners are multiples of r and which covers `box`. Throws
+// Error(kInvalidInput) for an empty box or a resolution <= 0, Error(kOutOfMemoryBudget) beyond
+// 2^31 cells.
+FusionGrid MakeFusionGrid(const UtmZone& zone, const UtmBounds& box, double resolution_m);
+
+enum class LabelFusion {
+  kMedianSample,  // the label of the median-height point of the cell
+  kWeightedVote,  // the label with the largest sum of confidences (ties: more points, then smaller code)
+};
+
+struct FusionOptions {
+  LabelFusion label_fusion = LabelFusion::kMedianSample;
+  int min_points = 1;  // cells with fewer points stay empty
+  // Per-pair co-registration: each pair's own DSM is registered (eval's RegisterDsm: horizontal search
+  // within max_shift_m, then the median height offset) to the median DSM of all pairs over the central
+  // registration_window_cells x registration_window_cells cells, and its points are moved by the
+  // result before fusion.
+  bool co_register = false;
+  double max_shift_m = 3.0;
+  int registration_window_cells = 1024;
+  // Hole filling: an empty cell with valid cells within max_hole_cells in at least 4 of the 8 grid
+  // directions takes the lowest of the values found (the holes of stereo are mostly occluded ground
+  // beside something taller) and the label of that cell; filled cells are flagged in `filled`.
+  bool fill_holes = false;
+  int max_hole_cells = 10;
+  int tile_cells = 512;  // output tile side
+  bool Check(std::string* why) const;
+};
+
+// A source of points: bounds of the points it holds (after nothing is moved) and how to get them.
+// In memory: `cloud` is set. On disk: `load` reads them (called once per output tile they touch, from
+// any thread).
+struct CloudChunk {
+  UtmBounds bounds;
+  std::shared_ptr<const PointCloud> cloud;
+  std::function<std::shared_ptr<const PointCloud>()> load;
+};
+CloudChunk InMemoryChunk(std::shared_ptr<const PointCloud> cloud);
+
+// One pair's registration to the median DSM.
+struct PairShift {
+  std::uint16_t pair_id = 0;
+  double dx_m = 0, dy_m = 0, dz_m = 0;  // added to easting and northing, subtracted from heights
+  std::int64_t cells = 0;               // cells the estimate used
+  bool applied = false;
+};
+
+// The fused rasters of one window of the grid (the whole grid for FuseInMemory).
+struct FusedRasters {
+  int col0 = 0, row0 = 0;      // the window's first cell in the grid
+  Image<float> dsm;            // median height, NaN where empty
+  Image<std::uint8_t> labels;  // kNoLabel where empty
+  Image<std::uint16_t> count;  // points per cell (saturating)
+  Image<std::uint8_t> pairs;   // distinct pairs per cell
+  Image<float> mad;            // median absolute deviation of the heights, NaN where empty
+  Image<std::uint8_t> filled;  // 1 where hole filling set the cell
+};
+
+struct FusionSummary {
+  std::int64_t points_in = 0;    // points that fell on the grid
+  std::int64_t cells_valid = 0;  // cells with a height (filled ones included)
+  std::int64_t cells_filled = 0;
+  std::int64_t cells_total = 0;
+  int tiles = 0;
+  std::vector<PairShift> shifts;  // with co_register
+  double seconds = 0;
+};
+
+// Called once per finished output tile, one call at a time.
+using FusedTileSink = std::function<void(const FusedRasters& tile)>;
+
+// Fuses the chunks onto the grid, output tile by output tile (OpenMP over tiles). The result does not
+// depend on the order of the chunks nor on the thread count. Throws Error(kInvalidInput) for bad
+// options or a chunk of another UTM zone, Error(kCancelled) when the progress callback asks.
+FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& chunks, const FusionOptions& options,
+                         const FusedTileSink& sink, const Progress& progress = {});
+
+// The same into whole-grid rasters.
+FusedRasters FuseInMemory(const FusionGrid& grid, const std::vector<CloudChunk>& chunks,
+                          const FusionOptions& options = {}, FusionSummary* summary = nullptr,
+                          const Progress& progress = {});
+
+}  // namespace satstereo

@@ -1,0 +1,82 @@
+#pragma once
+
+// Pair selection for multi-date stereo, after Facciolo, de Franchis and Meinhardt-Llopis 2017
+// ("Automatic 3D reconstruction from multi-date satellite images", the winning method of the IARPA
+// MVS3DM challenge): pairs are kept when their intersection angle lies in roughly 5-45 degrees and both
+// views are close to nadir, then ranked so that the shortest date gap and the same season come first,
+// with a penalty for different sun angles (shadows and radiometry that do not match).
+//
+// The ranking is a cost, lower is better, documented term by term in PairSelectionOptions; every
+// figure and every term is reported so that a user can see why a pair came where it did.
+
+#include <string>
+#include <vector>
+
+#include "satstereo/mvs/view_geometry.h"
+#include "satstereo/rpc/rpc_from_camera.h"
+
+namespace satstereo {
+
+struct PairSelectionOptions {
+  // Hard limits: a pair outside them is rejected, with the reason.
+  double min_intersection_deg = 5;
+  double max_intersection_deg = 45;
+  double max_incidence_deg = 40;
+  double min_overlap = 0.5;  // share of the AOI both images see
+  int max_pairs = 0;         // keep the best N accepted pairs (0: all)
+
+  // Cost terms (each weight multiplies a figure in the unit given; a weight of 0 switches it off):
+  // - the intersection angle's distance, in units of 5 degrees, outside [ideal_min, ideal_max]
+  //   (wide enough for height precision, narrow enough for similar-looking images);
+  double ideal_min_intersection_deg = 10;
+  double ideal_max_intersection_deg = 30;
+  double weight_angle = 1;
+  // - the date gap in months of 30 days, capped at `max_gap_days` (beyond it the season decides);
+  double max_gap_days = 180;
+  double weight_gap = 1;
+  // - the cyclic month difference (0..6): vegetation, snow and sun height follow the season;
+  double weight_season = 1;
+  // - the angle between the two sun directions in units of 10 degrees (0 when unknown);
+  double weight_sun = 1;
+  // - the larger incidence of the two views in units of 10 degrees (occlusions, resolution).
+  double weight_incidence = 0.5;
+
+  bool Check(std::string* why) const;
+};
+
+// Every figure of one pair (i < j) at the AOI centre.
+struct PairFigures {
+  int first = 0, second = 0;  // indices into the views
+  double intersection_deg = 0;
+  double incidence_first_deg = 0, incidence_second_deg = 0;
+  // Angle (0..90) between the parallax direction on the ground (how a height difference moves a point
+  // from one view to the other) and the first view's along-track direction. Reported only: the
+  // rectification handles any direction.
+  double baseline_to_along_track_deg = 0;
+  double overlap = 0;         // share of the AOI both images see
+  double gap_days = -1;       // -1 when a date is unknown
+  int month_difference = -1;  // cyclic, 0..6; -1 when unknown
+  double sun_angle_deg = -1;  // between the sun directions; -1 when unknown
+  double sun_azimuth_difference_deg = -1, sun_elevation_difference_deg = -1;
+
+  // The ranking.
+  bool accepted = false;
+  std::string reason;  // why it was rejected, or "kept" / "beyond max_pairs"
+  double cost = 0;     // the sum of the terms below
+  double cost_angle = 0, cost_gap = 0, cost_season = 0, cost_sun = 0, cost_incidence = 0;
+  int rank = 0;  // 1-based among the accepted pairs; 0 when rejected
+  bool selected = false;
+};
+
+struct PairSelection {
+  std::vector<PairFigures> pairs;  // every pair: selected ones first by rank, then the others by cost
+  std::vector<int> selected;       // indices into `pairs` of the selected ones, best first
+  GeodeticPoint centre;            // where the angles were measured
+};
+
+// Measures and ranks every pair of views over the AOI. Deterministic: ties of cost are broken by the
+// view indices. Throws Error(kInvalidInput) for fewer than two views or bad options or AOI.
+PairSelection SelectPairs(const std::vector<ViewInfo>& views, const GroundVolume& aoi,
+                          const PairSelectionOptions& options = {});
+
+}  // namespace satstereo

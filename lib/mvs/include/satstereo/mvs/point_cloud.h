@@ -1,0 +1,45 @@
+#pragma once
+
+// The 3-D points of one pair (or one tile of one pair) in a UTM zone, structure of arrays: what
+// triangulation produces, fusion bins and the PLY writer streams.
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "satstereo/geo/utm.h"
+
+namespace satstereo {
+
+// Label of a point whose pair had no label image.
+inline constexpr std::uint8_t kNoLabel = 0;
+
+struct PointCloud {
+  UtmZone zone;
+  std::vector<double> easting_m, northing_m, height_m;  // UTM and ellipsoidal height
+  std::vector<std::uint8_t> label;                      // US3D / LAS code, kNoLabel when none
+  std::vector<float> intensity;                         // the left image's value at the pixel
+  std::vector<float> confidence;                        // the matcher's, in [0, 1] (1 when none)
+  std::vector<float> residual_m;                        // distance between the two rays
+  std::vector<std::uint16_t> pair_id;
+
+  std::size_t size() const { return height_m.size(); }
+  bool empty() const { return height_m.empty(); }
+  void Reserve(std::size_t n);
+  void Add(double easting, double northing, double height, std::uint8_t point_label, float point_intensity,
+           float point_confidence, float point_residual, std::uint16_t point_pair);
+  // Appends all of another cloud of the same zone.
+  void Append(const PointCloud& other);
+};
+
+// The horizontal bounding box of a cloud (empty clouds give min > max).
+struct UtmBounds {
+  double min_e = 0, min_n = 0, max_e = -1, max_n = -1;
+  bool empty() const { return min_e > max_e; }
+  bool Intersects(const UtmBounds& o) const {
+    return !empty() && !o.empty() && min_e <= o.max_e && o.min_e <= max_e && min_n <= o.max_n && o.min_n <= max_n;
+  }
+};
+UtmBounds BoundsOf(const PointCloud& cloud);
+
+}  // namespace satstereo

@@ -1,0 +1,72 @@
+#pragma once
+
+// Triangulation of a rectified pair's disparity map: every valid rectified pixel (u, v) with disparity
+// d is the correspondence left = L^-1 (u, v), right = R^-1 (u - d, v) in the full images (x_right =
+// x_left - d), whose two viewing rays are intersected in one local ENU frame.
+//
+// The rays come from 3x4 projections fitted to the RPCs over the windows the pixels cover, both in the
+// same frame (FitProjection): a closed-form ray per pixel instead of iterative RPC localizations, with
+// the fit's residual reported. `refine_on_rpc` then moves each point to the least-squares intersection
+// on the RPCs themselves (Gauss-Newton on the four reprojection equations).
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+
+#include "satstereo/core/image.h"
+#include "satstereo/geo/utm.h"
+#include "satstereo/mvs/point_cloud.h"
+#include "satstereo/rpc/rpc_model.h"
+
+namespace satstereo {
+
+// A rectified pair: the cameras, the rectifying maps (full-image pixel -> rectified pixel, 3x3,
+// affine or projective) and the tile's height range (where the projections are fitted).
+struct StereoGeometry {
+  const RpcModel* left = nullptr;
+  const RpcModel* right = nullptr;
+  Eigen::Matrix3d left_map = Eigen::Matrix3d::Identity();
+  Eigen::Matrix3d right_map = Eigen::Matrix3d::Identity();
+  double min_h_m = 0, max_h_m = 0;
+};
+
+// Per-pixel layers on the rectified left grid, each optional (empty = absent).
+struct TriangulationLayers {
+  ImageView<const std::uint8_t> labels;  // rectified left labels (nearest neighbour)
+  ImageView<const float> intensity;      // rectified left image
+  ImageView<const float> confidence;     // matching confidence in [0, 1]
+};
+
+struct TriangulationOptions {
+  // Points whose rays pass farther apart than this are dropped (a vertical parallax the rectification
+  // did not remove, or a wrong match of the left-right check's blind spot).
+  double max_residual_m = 1.0;
+  // Points whose rays meet at a smaller angle are dropped: their height is noise.
+  double min_intersection_deg = 1.0;
+  bool refine_on_rpc = false;
+  int projection_grid = 11;  // virtual points per axis for the projection fits
+  bool Check(std::string* why) const;
+};
+
+struct TriangulationSummary {
+  std::int64_t valid_disparities = 0;  // finite disparities
+  std::int64_t triangulated = 0;       // points kept
+  std::int64_t dropped_residual = 0;
+  std::int64_t dropped_angle = 0;
+  std::int64_t dropped_numerical = 0;                // a ray or a refinement that did not resolve
+  double left_fit_max_px = 0, right_fit_max_px = 0;  // the projections against the RPCs
+  double median_residual_m = 0;                      // over the kept points
+  double median_intersection_deg = 0;
+  double seconds = 0;
+};
+
+// Points in the UTM zone `zone`, in row-major pixel order, tagged with `pair_id`; their label is the
+// label layer's (kNoLabel without one), intensity 0 and confidence 1 without those layers.
+// Deterministic and independent of the thread count. Throws Error(kInvalidInput) for missing cameras,
+// bad options, a height range that is empty or layers of another size than the disparity,
+// Error(kNumericalFailure) when a projection fit fails.
+PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const float> disparity, const UtmZone& zone,
+                                std::uint16_t pair_id, const TriangulationLayers& layers = {},
+                                const TriangulationOptions& options = {}, TriangulationSummary* summary = nullptr);
+
+}  // namespace satstereo

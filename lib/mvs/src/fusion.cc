@@ -1,0 +1,448 @@
+#include "satstereo/mvs/fusion.h"
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <map>
+#include <optional>
+
+#include "satstereo/core/error.h"
+#include "satstereo/eval/dsm_metrics.h"
+
+namespace satstereo {
+
+namespace {
+
+constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
+
+bool Fail(std::string* why, const std::string& message) {
+  if (why) *why = message;
+  return false;
+}
+
+struct Sample {
+  float h;
+  std::uint16_t pair;
+  std::uint8_t label;
+  float confidence;
+};
+
+// A total order on the samples, so that a cell's statistics do not depend on the order its points came in.
+bool SampleLess(const Sample& a, const Sample& b) {
+  if (a.h != b.h) return a.h < b.h;
+  if (a.pair != b.pair) return a.pair < b.pair;
+  if (a.label != b.label) return a.label < b.label;
+  return a.confidence < b.confidence;
+}
+
+// A window of cells of the grid.
+struct CellWindow {
+  int col0 = 0, row0 = 0, width = 0, height = 0;
+};
+
+// Every sample of a window, grouped by cell (compressed rows: cell k's samples are
+// samples[offset[k], offset[k + 1])), each cell's sorted by SampleLess.
+struct BinnedWindow {
+  CellWindow window;
+  std::vector<std::uint32_t> offset;
+  std::vector<Sample> samples;
+};
+
+UtmBounds WindowBounds(const FusionGrid& grid, const CellWindow& w) {
+  const double r = grid.resolution_m;
+  return {grid.min_e + w.col0 * r, grid.max_n - (w.row0 + w.height) * r, grid.min_e + (w.col0 + w.width) * r,
+          grid.max_n - w.row0 * r};
+}
+
+BinnedWindow Bin(const FusionGrid& grid, const CellWindow& window, const std::vector<CloudChunk>& chunks,
+                 const std::map<std::uint16_t, PairShift>& shifts, double shift_margin_m) {
+  UtmBounds reach = WindowBounds(grid, window);
+  reach.min_e -= shift_margin_m;
+  reach.min_n -= shift_margin_m;
+  reach.max_e += shift_margin_m;
+  reach.max_n += shift_margin_m;
+  const double r = grid.resolution_m;
+  std::vector<std::pair<std::uint32_t, Sample>> hits;
+  for (const CloudChunk& chunk : chunks) {
+    if (!chunk.bounds.Intersects(reach)) continue;
+    const std::shared_ptr<const PointCloud> cloud = chunk.cloud ? chunk.cloud : chunk.load();
+    if (!cloud) continue;
+    if (!cloud->empty() && !(cloud->zone == grid.zone)) {
+      throw Error(ErrorCategory::kInvalidInput,
+                  "fusion: a point cloud is in UTM zone " + cloud->zone.Name() + ", the grid in " + grid.zone.Name());
+    }
+    for (std::size_t i = 0; i < cloud->size(); ++i) {
+      double e = cloud->easting_m[i], n = cloud->northing_m[i], h = cloud->height_m[i];
+      const std::uint16_t pair = cloud->pair_id[i];
+      if (!shifts.empty()) {
+        const auto s = shifts.find(pair);
+        if (s != shifts.end() && s->second.applied) {
+          e += s->second.dx_m;
+          n += s->second.dy_m;
+          h -= s->second.dz_m;
+        }
+      }
+      const double fc = std::floor((e - grid.min_e) / r) - window.col0;
+      const double fr = std::floor((grid.max_n - n) / r) - window.row0;
+      if (!(fc >= 0 && fc < window.width && fr >= 0 && fr < window.height) || !std::isfinite(h)) continue;
+      const auto cell = static_cast<std::uint32_t>(fr * window.width + fc);
+      hits.push_back({cell, Sample{static_cast<float>(h), pair, cloud->label[i], cloud->confidence[i]}});
+    }
+  }
+  BinnedWindow binned;
+  binned.window = window;
+  const std::size_t cells = static_cast<std::size_t>(window.width) * static_cast<std::size_t>(window.height);
+  binned.offset.assign(cells + 1, 0);
+  for (const auto& [cell, sample] : hits) ++binned.offset[cell + 1];
+  for (std::size_t k = 0; k < cells; ++k) binned.offset[k + 1] += binned.offset[k];
+  binned.samples.resize(hits.size());
+  std::vector<std::uint32_t> next(binned.offset.begin(), binned.offset.end() - 1);
+  for (const auto& [cell, sample] : hits) binned.samples[next[cell]++] = sample;
+  for (std::size_t k = 0; k < cells; ++k) {
+    std::sort(binned.samples.begin() + binned.offset[k], binned.samples.begin() + binned.offset[k + 1], SampleLess);
+  }
+  return binned;
+}
+
+// The median of sorted values: the middle one, or the mean of the two middle ones.
+template <typename Get>
+double SortedMedian(std::size_t n, const Get& get) {
+  return n % 2 ? get(n / 2) : 0.5 * (static_cast<double>(get(n / 2 - 1)) + get(n / 2));
+}
+
+std::uint8_t VoteLabel(const Sample* s, std::size_t n) {
+  struct Tally {
+    std::uint8_t label;
+    double weight;
+    int count;
+  };
+  std::vector<Tally> tally;
+  for (std::size_t i = 0; i < n; ++i) {
+    auto it = std::find_if(tally.begin(), tally.end(), [&](const Tally& t) { return t.label == s[i].label; });
+    if (it == tally.end()) {
+      tally.push_back({s[i].label, 0.0, 0});
+      it = tally.end() - 1;
+    }
+    it->weight += s[i].confidence;
+    ++it->count;
+  }
+  const auto best = std::min_element(tally.begin(), tally.end(), [](const Tally& a, const Tally& b) {
+    if (a.weight != b.weight) return a.weight > b.weight;
+    if (a.count != b.count) return a.count > b.count;
+    return a.label < b.label;
+  });
+  return best->label;
+}
+
+FusedRasters Allocate(const CellWindow& w) {
+  FusedRasters out;
+  out.col0 = w.col0;
+  out.row0 = w.row0;
+  out.dsm = Image<float>(w.width, w.height, kNaN);
+  out.labels = Image<std::uint8_t>(w.width, w.height, kNoLabel);
+  out.count = Image<std::uint16_t>(w.width, w.height, 0);
+  out.pairs = Image<std::uint8_t>(w.width, w.height, 0);
+  out.mad = Image<float>(w.width, w.height, kNaN);
+  out.filled = Image<std::uint8_t>(w.width, w.height, 0);
+  return out;
+}
+
+// Per-cell statistics of the binned samples; with `only_pair`, of that pair's samples alone (heights only).
+FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
+                    std::optional<std::uint16_t> only_pair = std::nullopt) {
+  const CellWindow& w = binned.window;
+  FusedRasters out = Allocate(w);
+  std::vector<Sample> subset;
+  std::vector<float> deviation;
+  std::vector<std::uint16_t> pair_ids;
+  for (int row = 0; row < w.height; ++row) {
+    for (int col = 0; col < w.width; ++col) {
+      const std::size_t k = static_cast<std::size_t>(row) * w.width + col;
+      const Sample* s = binned.samples.data() + binned.offset[k];
+      std::size_t n = binned.offset[k + 1] - binned.offset[k];
+      if (only_pair) {
+        subset.clear();
+        for (std::size_t i = 0; i < n; ++i) {
+          if (s[i].pair == *only_pair) subset.push_back(s[i]);
+        }
+        s = subset.data();
+        n = subset.size();
+      }
+      if (n == 0 || n < static_cast<std::size_t>(options.min_points)) continue;
+      const double median = SortedMedian(n, [&](std::size_t i) { return s[i].h; });
+      out.dsm(col, row) = static_cast<float>(median);
+      out.count(col, row) = static_cast<std::uint16_t>(std::min<std::size_t>(n, 65535));
+      if (only_pair) continue;
+      out.labels(col, row) =
+          options.label_fusion == LabelFusion::kMedianSample ? s[(n - 1) / 2].label : VoteLabel(s, n);
+      deviation.clear();
+      pair_ids.clear();
+      for (std::size_t i = 0; i < n; ++i) {
+        deviation.push_back(static_cast<float>(std::abs(s[i].h - median)));
+        pair_ids.push_back(s[i].pair);
+      }
+      std::sort(deviation.begin(), deviation.end());
+      out.mad(col, row) = static_cast<float>(SortedMedian(n, [&](std::size_t i) { return deviation[i]; }));
+      std::sort(pair_ids.begin(), pair_ids.end());
+      const auto distinct = std::unique(pair_ids.begin(), pair_ids.end()) - pair_ids.begin();
+      out.pairs(col, row) = static_cast<std::uint8_t>(std::min<std::ptrdiff_t>(distinct, 255));
+    }
+  }
+  return out;
+}
+
+// See FusionOptions::fill_holes.
+void FillHoles(FusedRasters* r, int max_cells) {
+  static constexpr int kDirections[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
+  const int width = r->dsm.width(), height = r->dsm.height();
+  const Image<float> source = r->dsm.Clone();
+  const Image<std::uint8_t> source_labels = r->labels.Clone();
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      if (!std::isnan(source(x, y))) continue;
+      int found = 0;
+      float lowest = std::numeric_limits<float>::infinity();
+      std::uint8_t label = kNoLabel;
+      for (const auto& d : kDirections) {
+        for (int step = 1; step <= max_cells; ++step) {
+          const int xx = x + d[0] * step, yy = y + d[1] * step;
+          if (xx < 0 || yy < 0 || xx >= width || yy >= height) break;
+          const float h = source(xx, yy);
+          if (std::isnan(h)) continue;
+          ++found;
+          if (h < lowest) {
+            lowest = h;
+            label = source_labels(xx, yy);
+          }
+          break;
+        }
+      }
+      if (found >= 4) {
+        r->dsm(x, y) = lowest;
+        r->labels(x, y) = label;
+        r->filled(x, y) = 1;
+      }
+    }
+  }
+}
+
+template <typename T>
+void CopyInto(const Image<T>& from, int x0, int y0, int width, int height, Image<T>* to) {
+  Image<T> out(width, height);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) out(x, y) = from(x0 + x, y0 + y);
+  }
+  *to = std::move(out);
+}
+
+// The fused tile `tile`, computed over `tile` plus a halo for hole filling, then cropped to it.
+FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std::vector<CloudChunk>& chunks,
+                      const std::map<std::uint16_t, PairShift>& shifts, const FusionOptions& options,
+                      std::int64_t* points) {
+  const int halo = options.fill_holes ? options.max_hole_cells : 0;
+  CellWindow wide;
+  wide.col0 = std::max(0, tile.col0 - halo);
+  wide.row0 = std::max(0, tile.row0 - halo);
+  wide.width = std::min(grid.width, tile.col0 + tile.width + halo) - wide.col0;
+  wide.height = std::min(grid.height, tile.row0 + tile.height + halo) - wide.row0;
+  const double margin = options.co_register ? options.max_shift_m + grid.resolution_m : 0.0;
+  const BinnedWindow binned = Bin(grid, wide, chunks, shifts, margin);
+  FusedRasters r = Reduce(binned, options);
+  FusedRasters out;
+  if (halo == 0) {
+    out = std::move(r);
+  } else {
+    FillHoles(&r, options.max_hole_cells);
+    const int dx = tile.col0 - wide.col0, dy = tile.row0 - wide.row0;
+    out.col0 = tile.col0;
+    out.row0 = tile.row0;
+    CopyInto(r.dsm, dx, dy, tile.width, tile.height, &out.dsm);
+    CopyInto(r.labels, dx, dy, tile.width, tile.height, &out.labels);
+    CopyInto(r.count, dx, dy, tile.width, tile.height, &out.count);
+    CopyInto(r.pairs, dx, dy, tile.width, tile.height, &out.pairs);
+    CopyInto(r.mad, dx, dy, tile.width, tile.height, &out.mad);
+    CopyInto(r.filled, dx, dy, tile.width, tile.height, &out.filled);
+  }
+  for (int y = 0; y < tile.height; ++y) {
+    for (int x = 0; x < tile.width; ++x) *points += out.count(x, y);
+  }
+  return out;
+}
+
+// Each pair's shift to the all-pairs median over the central registration window.
+std::vector<PairShift> RegisterPairs(const FusionGrid& grid, const std::vector<CloudChunk>& chunks,
+                                     const FusionOptions& options) {
+  CellWindow w;
+  w.width = std::min(grid.width, options.registration_window_cells);
+  w.height = std::min(grid.height, options.registration_window_cells);
+  w.col0 = (grid.width - w.width) / 2;
+  w.row0 = (grid.height - w.height) / 2;
+  const BinnedWindow binned = Bin(grid, w, chunks, {}, 0.0);
+  FusionOptions all = options;
+  all.min_points = 1;
+  const FusedRasters reference = Reduce(binned, all);
+  std::vector<std::uint16_t> pair_ids;
+  for (const Sample& s : binned.samples) pair_ids.push_back(s.pair);
+  std::sort(pair_ids.begin(), pair_ids.end());
+  pair_ids.erase(std::unique(pair_ids.begin(), pair_ids.end()), pair_ids.end());
+  std::vector<PairShift> shifts;
+  for (const std::uint16_t id : pair_ids) {
+    const FusedRasters own = Reduce(binned, all, id);
+    PairShift s;
+    s.pair_id = id;
+    for (int y = 0; y < w.height; ++y) {
+      for (int x = 0; x < w.width; ++x) s.cells += std::isfinite(own.dsm(x, y)) && std::isfinite(reference.dsm(x, y));
+    }
+    // Fewer cells than a 16 x 16 patch do not determine a shift.
+    if (s.cells >= 256) {
+      const DsmRegistration reg = RegisterDsm(own.dsm.view(), reference.dsm.view(),
+                                              {grid.resolution_m, grid.resolution_m}, options.max_shift_m);
+      s.dx_m = reg.dx_m;
+      s.dy_m = reg.dy_m;
+      s.dz_m = reg.dz_m;
+      s.applied = reg.applied;
+    }
+    shifts.push_back(s);
+  }
+  return shifts;
+}
+
+}  // namespace
+
+std::array<double, 6> FusionGrid::Geotransform() const { return {min_e, resolution_m, 0.0, max_n, 0.0, -resolution_m}; }
+
+std::string FusionGrid::Crs() const { return "EPSG:" + std::to_string(zone.Epsg()); }
+
+UtmBounds FusionGrid::Bounds() const {
+  return {min_e, max_n - height * resolution_m, min_e + width * resolution_m, max_n};
+}
+
+FusionGrid MakeFusionGrid(const UtmZone& zone, const UtmBounds& box, double resolution_m) {
+  if (!(resolution_m > 0) || !std::isfinite(resolution_m)) {
+    throw Error(ErrorCategory::kInvalidInput,
+                "fusion grid: resolution must be > 0, got " + std::to_string(resolution_m));
+  }
+  if (box.empty() || !std::isfinite(box.min_e + box.max_e + box.min_n + box.max_n)) {
+    throw Error(ErrorCategory::kInvalidInput, "fusion grid: the area is empty");
+  }
+  FusionGrid g;
+  g.zone = zone;
+  g.resolution_m = resolution_m;
+  g.min_e = std::floor(box.min_e / resolution_m) * resolution_m;
+  g.max_n = std::ceil(box.max_n / resolution_m) * resolution_m;
+  const double max_e = std::ceil(box.max_e / resolution_m) * resolution_m;
+  const double min_n = std::floor(box.min_n / resolution_m) * resolution_m;
+  const double cols = std::max(1.0, std::round((max_e - g.min_e) / resolution_m));
+  const double rows = std::max(1.0, std::round((g.max_n - min_n) / resolution_m));
+  if (cols * rows > 2147483648.0 || cols > 1e6 || rows > 1e6) {
+    throw Error(ErrorCategory::kOutOfMemoryBudget, "fusion grid: " + std::to_string(cols) + " x " +
+                                                       std::to_string(rows) + " cells at " +
+                                                       std::to_string(resolution_m) + " m is too large");
+  }
+  g.width = static_cast<int>(cols);
+  g.height = static_cast<int>(rows);
+  return g;
+}
+
+bool FusionOptions::Check(std::string* why) const {
+  if (min_points < 1) return Fail(why, "min_points must be >= 1");
+  if (co_register && !(max_shift_m > 0)) return Fail(why, "max_shift_m must be > 0");
+  if (registration_window_cells < 16) return Fail(why, "registration_window_cells must be >= 16");
+  if (fill_holes && max_hole_cells < 1) return Fail(why, "max_hole_cells must be >= 1");
+  if (tile_cells < 16) return Fail(why, "tile_cells must be >= 16");
+  return true;
+}
+
+CloudChunk InMemoryChunk(std::shared_ptr<const PointCloud> cloud) {
+  CloudChunk chunk;
+  chunk.bounds = BoundsOf(*cloud);
+  chunk.cloud = std::move(cloud);
+  return chunk;
+}
+
+FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& chunks, const FusionOptions& options,
+                         const FusedTileSink& sink, const Progress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string why;
+  if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "fusion options: " + why);
+  for (const CloudChunk& c : chunks) {
+    if (!c.cloud && !c.load) throw Error(ErrorCategory::kInvalidInput, "fusion: a chunk has neither points nor loader");
+  }
+  FusionSummary summary;
+  summary.cells_total = static_cast<std::int64_t>(grid.width) * grid.height;
+  std::map<std::uint16_t, PairShift> shifts;
+  if (options.co_register) {
+    summary.shifts = RegisterPairs(grid, chunks, options);
+    for (const PairShift& s : summary.shifts) shifts[s.pair_id] = s;
+  }
+  const int tiles_x = (grid.width + options.tile_cells - 1) / options.tile_cells;
+  const int tiles_y = (grid.height + options.tile_cells - 1) / options.tile_cells;
+  const int tiles = tiles_x * tiles_y;
+  summary.tiles = tiles;
+  std::atomic<bool> stop{false};
+  std::optional<Error> failure;
+  int done = 0;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int t = 0; t < tiles; ++t) {
+    if (stop.load()) continue;
+    try {
+      CellWindow tile;
+      tile.col0 = (t % tiles_x) * options.tile_cells;
+      tile.row0 = (t / tiles_x) * options.tile_cells;
+      tile.width = std::min(options.tile_cells, grid.width - tile.col0);
+      tile.height = std::min(options.tile_cells, grid.height - tile.row0);
+      std::int64_t points = 0;
+      const FusedRasters fused = FuseTile(grid, tile, chunks, shifts, options, &points);
+      std::int64_t valid = 0, filled = 0;
+      for (int y = 0; y < tile.height; ++y) {
+        for (int x = 0; x < tile.width; ++x) {
+          valid += std::isfinite(fused.dsm(x, y));
+          filled += fused.filled(x, y);
+        }
+      }
+#pragma omp critical(satstereo_fusion_sink)
+      {
+        if (!stop.load()) {
+          summary.points_in += points;
+          summary.cells_valid += valid;
+          summary.cells_filled += filled;
+          if (sink) sink(fused);
+          ++done;
+          progress.Report(static_cast<double>(done) / tiles, "fusion");
+        }
+      }
+    } catch (const Error& error) {
+#pragma omp critical(satstereo_fusion_failure)
+      if (!failure) failure = error;
+      stop = true;
+    }
+  }
+  if (failure) throw *failure;
+  summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return summary;
+}
+
+FusedRasters FuseInMemory(const FusionGrid& grid, const std::vector<CloudChunk>& chunks, const FusionOptions& options,
+                          FusionSummary* summary, const Progress& progress) {
+  FusedRasters all = Allocate({0, 0, grid.width, grid.height});
+  const auto paste = [&](const FusedRasters& tile) {
+    const auto copy = [&](const auto& from, auto& to) {
+      for (int y = 0; y < from.height(); ++y) {
+        for (int x = 0; x < from.width(); ++x) to(tile.col0 + x, tile.row0 + y) = from(x, y);
+      }
+    };
+    copy(tile.dsm, all.dsm);
+    copy(tile.labels, all.labels);
+    copy(tile.count, all.count);
+    copy(tile.pairs, all.pairs);
+    copy(tile.mad, all.mad);
+    copy(tile.filled, all.filled);
+  };
+  const FusionSummary s = FuseClouds(grid, chunks, options, paste, progress);
+  if (summary) *summary = s;
+  return all;
+}
+
+}  // namespace satstereo

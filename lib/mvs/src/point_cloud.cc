@@ -1,0 +1,57 @@
+#include "satstereo/mvs/point_cloud.h"
+
+#include <algorithm>
+#include <cassert>
+
+namespace satstereo {
+
+void PointCloud::Reserve(std::size_t n) {
+  easting_m.reserve(n);
+  northing_m.reserve(n);
+  height_m.reserve(n);
+  label.reserve(n);
+  intensity.reserve(n);
+  confidence.reserve(n);
+  residual_m.reserve(n);
+  pair_id.reserve(n);
+}
+
+void PointCloud::Add(double easting, double northing, double height, std::uint8_t point_label, float point_intensity,
+                     float point_confidence, float point_residual, std::uint16_t point_pair) {
+  easting_m.push_back(easting);
+  northing_m.push_back(northing);
+  height_m.push_back(height);
+  label.push_back(point_label);
+  intensity.push_back(point_intensity);
+  confidence.push_back(point_confidence);
+  residual_m.push_back(point_residual);
+  pair_id.push_back(point_pair);
+}
+
+void PointCloud::Append(const PointCloud& other) {
+  assert(other.empty() || empty() || other.zone == zone);
+  if (empty()) zone = other.zone;
+  const auto append = [](auto& to, const auto& from) { to.insert(to.end(), from.begin(), from.end()); };
+  append(easting_m, other.easting_m);
+  append(northing_m, other.northing_m);
+  append(height_m, other.height_m);
+  append(label, other.label);
+  append(intensity, other.intensity);
+  append(confidence, other.confidence);
+  append(residual_m, other.residual_m);
+  append(pair_id, other.pair_id);
+}
+
+UtmBounds BoundsOf(const PointCloud& cloud) {
+  UtmBounds b;
+  if (cloud.empty()) return b;
+  const auto [min_e, max_e] = std::minmax_element(cloud.easting_m.begin(), cloud.easting_m.end());
+  const auto [min_n, max_n] = std::minmax_element(cloud.northing_m.begin(), cloud.northing_m.end());
+  b.min_e = *min_e;
+  b.max_e = *max_e;
+  b.min_n = *min_n;
+  b.max_n = *max_n;
+  return b;
+}
+
+}  // namespace satstereo

@@ -1,0 +1,249 @@
+#include "satstereo/mvs/triangulation.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <limits>
+#include <numbers>
+#include <vector>
+
+#include "satstereo/core/error.h"
+#include "satstereo/geo/local_enu_frame.h"
+#include "satstereo/rpc/projection_fit.h"
+
+namespace satstereo {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+bool Fail(std::string* why, const std::string& message) {
+  if (why) *why = message;
+  return false;
+}
+
+Eigen::Vector2d Apply(const Eigen::Matrix3d& H, double x, double y) {
+  return (H * Eigen::Vector3d(x, y, 1.0)).hnormalized();
+}
+
+// The viewing ray of pixel (x, y) of x ~ P X: the intersection of the planes (p1 - x p3) X = 0 and
+// (p2 - y p3) X = 0, as its point nearest to the frame's origin and its unit direction.
+struct Ray {
+  Eigen::Vector3d point, direction;
+};
+bool RayOf(const Eigen::Matrix<double, 3, 4>& P, const Eigen::Vector2d& pixel, Ray* ray) {
+  Eigen::Matrix<double, 2, 4> A;
+  A.row(0) = P.row(0) - pixel.x() * P.row(2);
+  A.row(1) = P.row(1) - pixel.y() * P.row(2);
+  const Eigen::Matrix<double, 2, 3> N = A.leftCols<3>();
+  const Eigen::Vector3d direction = N.row(0).transpose().cross(N.row(1).transpose());
+  const double norm = direction.norm();
+  if (!(norm > 0) || !std::isfinite(norm)) return false;
+  const Eigen::Matrix2d NNt = N * N.transpose();
+  ray->point = -N.transpose() * NNt.ldlt().solve(A.col(3));
+  ray->direction = direction / norm;
+  return ray->point.allFinite();
+}
+
+// Midpoint of the shortest segment between two rays, its length and the angle between them.
+bool Intersect(const Ray& a, const Ray& b, Eigen::Vector3d* midpoint, double* distance, double* angle_deg) {
+  const Eigen::Vector3d w0 = a.point - b.point;
+  const double uv = a.direction.dot(b.direction);
+  const double denom = 1.0 - uv * uv;  // unit directions
+  if (!(denom > 1e-18)) return false;
+  const double d = a.direction.dot(w0), e = b.direction.dot(w0);
+  const double s = (uv * e - d) / denom;
+  const double t = (e - uv * d) / denom;
+  const Eigen::Vector3d pa = a.point + s * a.direction;
+  const Eigen::Vector3d pb = b.point + t * b.direction;
+  *midpoint = 0.5 * (pa + pb);
+  *distance = (pa - pb).norm();
+  *angle_deg = std::acos(std::min(1.0, std::abs(uv))) / kDeg;
+  return midpoint->allFinite();
+}
+
+// Gauss-Newton on (lon, lat, h): the four reprojection equations of both RPCs.
+bool RefineOnRpcs(const RpcModel& left, const RpcModel& right, const Eigen::Vector2d& p, const Eigen::Vector2d& q,
+                  GeodeticPoint* g) {
+  for (int iteration = 0; iteration < 6; ++iteration) {
+    RpcJacobian jl, jr;
+    const ImagePoint a = left.Project(g->lon_deg, g->lat_deg, g->h_m, &jl);
+    const ImagePoint b = right.Project(g->lon_deg, g->lat_deg, g->h_m, &jr);
+    Eigen::Matrix<double, 4, 3> J;
+    J << jl.dcol_dlon, jl.dcol_dlat, jl.dcol_dh, jl.drow_dlon, jl.drow_dlat, jl.drow_dh, jr.dcol_dlon, jr.dcol_dlat,
+        jr.dcol_dh, jr.drow_dlon, jr.drow_dlat, jr.drow_dh;
+    const Eigen::Vector4d r(a.col - p.x(), a.row - p.y(), b.col - q.x(), b.row - q.y());
+    const Eigen::Vector3d step = (J.transpose() * J).ldlt().solve(-J.transpose() * r);
+    if (!step.allFinite()) return false;
+    g->lon_deg += step(0);
+    g->lat_deg += step(1);
+    g->h_m += step(2);
+    if (std::abs(step(2)) < 1e-6 && std::abs(step(0)) + std::abs(step(1)) < 1e-11) return true;
+  }
+  return std::isfinite(g->h_m);
+}
+
+double Median(std::vector<float> values) {
+  if (values.empty()) return 0;
+  const auto mid = values.begin() + static_cast<std::ptrdiff_t>(values.size() / 2);
+  std::nth_element(values.begin(), mid, values.end());
+  return *mid;
+}
+
+void CheckLayer(int width, int height, int disparity_width, int disparity_height, const char* name) {
+  if (width == 0 && height == 0) return;
+  if (width != disparity_width || height != disparity_height) {
+    throw Error(ErrorCategory::kInvalidInput, std::string("triangulation: the ") + name + " layer is " +
+                                                  std::to_string(width) + " x " + std::to_string(height) +
+                                                  ", the disparity " + std::to_string(disparity_width) + " x " +
+                                                  std::to_string(disparity_height));
+  }
+}
+
+struct RowPoints {
+  PointCloud cloud;
+  std::vector<float> angles;
+  std::int64_t valid = 0, dropped_residual = 0, dropped_angle = 0, dropped_numerical = 0;
+};
+
+}  // namespace
+
+bool TriangulationOptions::Check(std::string* why) const {
+  if (!(max_residual_m > 0)) return Fail(why, "max_residual_m must be > 0");
+  if (!(min_intersection_deg >= 0 && min_intersection_deg < 90)) {
+    return Fail(why, "min_intersection_deg must be in [0, 90)");
+  }
+  if (projection_grid < 3) return Fail(why, "projection_grid must be >= 3");
+  return true;
+}
+
+PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const float> disparity, const UtmZone& zone,
+                                std::uint16_t pair_id, const TriangulationLayers& layers,
+                                const TriangulationOptions& options, TriangulationSummary* summary) {
+  const auto start = std::chrono::steady_clock::now();
+  std::string why;
+  if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "triangulation options: " + why);
+  if (!geometry.left || !geometry.right) throw Error(ErrorCategory::kInvalidInput, "triangulation: no cameras");
+  if (!(geometry.min_h_m <= geometry.max_h_m) || !std::isfinite(geometry.min_h_m) || !std::isfinite(geometry.max_h_m)) {
+    throw Error(ErrorCategory::kInvalidInput, "triangulation: the height range is empty or not finite");
+  }
+  CheckLayer(layers.labels.width, layers.labels.height, disparity.width, disparity.height, "label");
+  CheckLayer(layers.intensity.width, layers.intensity.height, disparity.width, disparity.height, "intensity");
+  CheckLayer(layers.confidence.width, layers.confidence.height, disparity.width, disparity.height, "confidence");
+  const Eigen::Matrix3d left_inverse = geometry.left_map.inverse();
+  const Eigen::Matrix3d right_inverse = geometry.right_map.inverse();
+  if (!left_inverse.allFinite() || !right_inverse.allFinite()) {
+    throw Error(ErrorCategory::kInvalidInput, "triangulation: a rectifying map is singular");
+  }
+
+  // The full-image windows the valid pixels cover, for the projection fits.
+  Eigen::AlignedBox2d left_box, right_box;
+  for (int v = 0; v < disparity.height; ++v) {
+    const float* d = disparity.row(v);
+    for (int u = 0; u < disparity.width; ++u) {
+      if (!std::isfinite(d[u])) continue;
+      left_box.extend(Apply(left_inverse, u, v));
+      right_box.extend(Apply(right_inverse, u - d[u], v));
+    }
+  }
+  TriangulationSummary local;
+  PointCloud cloud;
+  cloud.zone = zone;
+  if (left_box.isEmpty()) {
+    local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    if (summary) *summary = local;
+    return cloud;
+  }
+  const auto window_of = [](const Eigen::AlignedBox2d& box) {
+    const Eigen::Vector2d lo = box.min().array().floor() - 1.0;
+    const Eigen::Vector2d hi = box.max().array().ceil() + 1.0;
+    return ImageWindow{lo.x(), lo.y(), std::max(2.0, hi.x() - lo.x() + 1), std::max(2.0, hi.y() - lo.y() + 1)};
+  };
+  const ImageWindow left_window = window_of(left_box);
+  const ImageWindow right_window = window_of(right_box);
+  // A little beyond the tile's range: the points a wrong match puts outside it stay well modelled.
+  const double margin = 0.1 * (geometry.max_h_m - geometry.min_h_m) + 10.0;
+  const double hmin = geometry.min_h_m - margin, hmax = geometry.max_h_m + margin;
+  const double hmid = 0.5 * (hmin + hmax);
+  double lon0 = 0, lat0 = 0;
+  geometry.left->Localize(left_window.x + 0.5 * left_window.width, left_window.y + 0.5 * left_window.height, hmid,
+                          &lon0, &lat0);
+  const LocalEnuFrame frame({lon0, lat0, hmid});
+  ProjectionFitOptions fit_options;
+  fit_options.grid_size = options.projection_grid;
+  const ProjectionFit left_fit = FitProjection(*geometry.left, left_window, hmin, hmax, frame, fit_options);
+  const ProjectionFit right_fit = FitProjection(*geometry.right, right_window, hmin, hmax, frame, fit_options);
+  local.left_fit_max_px = left_fit.summary.max_px;
+  local.right_fit_max_px = right_fit.summary.max_px;
+
+  std::vector<RowPoints> rows(static_cast<std::size_t>(disparity.height));
+  std::string failure;
+#pragma omp parallel for schedule(dynamic, 8)
+  for (int v = 0; v < disparity.height; ++v) {
+    RowPoints& out = rows[static_cast<std::size_t>(v)];
+    out.cloud.zone = zone;
+    const float* d = disparity.row(v);
+    try {
+      for (int u = 0; u < disparity.width; ++u) {
+        if (!std::isfinite(d[u])) continue;
+        ++out.valid;
+        const Eigen::Vector2d p = Apply(left_inverse, u, v);
+        const Eigen::Vector2d q = Apply(right_inverse, u - d[u], v);
+        Ray a, b;
+        Eigen::Vector3d X;
+        double distance = 0, angle = 0;
+        if (!RayOf(left_fit.P, p, &a) || !RayOf(right_fit.P, q, &b) || !Intersect(a, b, &X, &distance, &angle)) {
+          ++out.dropped_numerical;
+          continue;
+        }
+        if (angle < options.min_intersection_deg) {
+          ++out.dropped_angle;
+          continue;
+        }
+        if (distance > options.max_residual_m) {
+          ++out.dropped_residual;
+          continue;
+        }
+        GeodeticPoint g = frame.ToGeodetic({X.x(), X.y(), X.z()});
+        if (options.refine_on_rpc && !RefineOnRpcs(*geometry.left, *geometry.right, p, q, &g)) {
+          ++out.dropped_numerical;
+          continue;
+        }
+        const UtmPoint e = GeodeticToUtm(g.lon_deg, g.lat_deg, zone);
+        const std::uint8_t label = layers.labels.empty() ? kNoLabel : layers.labels(u, v);
+        const float intensity = layers.intensity.empty() ? 0.0f : layers.intensity(u, v);
+        const float confidence = layers.confidence.empty() ? 1.0f : layers.confidence(u, v);
+        out.cloud.Add(e.easting_m, e.northing_m, g.h_m, label, intensity, confidence, static_cast<float>(distance),
+                      pair_id);
+        out.angles.push_back(static_cast<float>(angle));
+      }
+    } catch (const Error& error) {
+#pragma omp critical(satstereo_triangulation_failure)
+      if (failure.empty()) failure = error.what();
+    }
+  }
+  if (!failure.empty()) throw Error(ErrorCategory::kInvalidInput, "triangulation: " + failure);
+
+  std::size_t total = 0;
+  for (const RowPoints& r : rows) total += r.cloud.size();
+  cloud.Reserve(total);
+  std::vector<float> angles;
+  angles.reserve(total);
+  for (const RowPoints& r : rows) {
+    cloud.Append(r.cloud);
+    angles.insert(angles.end(), r.angles.begin(), r.angles.end());
+    local.valid_disparities += r.valid;
+    local.dropped_residual += r.dropped_residual;
+    local.dropped_angle += r.dropped_angle;
+    local.dropped_numerical += r.dropped_numerical;
+  }
+  local.triangulated = static_cast<std::int64_t>(cloud.size());
+  local.median_residual_m = Median(cloud.residual_m);
+  local.median_intersection_deg = Median(std::move(angles));
+  local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  if (summary) *summary = local;
+  return cloud;
+}
+
+}  // namespace satstereo

@@ -1,0 +1,79 @@
+#include "satstereo/mvs/view_geometry.h"
+
+#include <chrono>
+#include <cmath>
+#include <numbers>
+
+#include "satstereo/core/error.h"
+#include "satstereo/geo/local_enu_frame.h"
+
+namespace satstereo {
+
+namespace {
+constexpr double kDeg = std::numbers::pi / 180.0;
+}  // namespace
+
+double DaysSinceEpoch(int year, int month, int day, int hour, int minute, double second) {
+  using namespace std::chrono;
+  const year_month_day date{std::chrono::year(year), std::chrono::month(static_cast<unsigned>(month)),
+                            std::chrono::day(static_cast<unsigned>(day))};
+  if (!date.ok()) {
+    throw Error(ErrorCategory::kInvalidInput, "not a calendar date: " + std::to_string(year) + "-" +
+                                                  std::to_string(month) + "-" + std::to_string(day));
+  }
+  const double days = static_cast<double>(sys_days(date).time_since_epoch().count());
+  return days + (hour + (minute + second / 60.0) / 60.0) / 24.0;
+}
+
+int MonthOfDays(double days) {
+  using namespace std::chrono;
+  const year_month_day date{sys_days(std::chrono::days(static_cast<int>(std::floor(days))))};
+  return static_cast<int>(static_cast<unsigned>(date.month()));
+}
+
+ViewingGeometry ViewingGeometryAt(const RpcModel& rpc, const GeodeticPoint& ground) {
+  constexpr double kHalfSpan = 50;  // metres along the line of sight: far above the RPC's noise
+  ViewingGeometry g;
+  g.pixel = rpc.Project(ground.lon_deg, ground.lat_deg, ground.h_m);
+  const LocalEnuFrame frame(ground);
+  const auto at = [&](double col, double row, double h) {
+    double lon = 0, lat = 0;
+    rpc.Localize(col, row, h, &lon, &lat);
+    const EnuPoint e = frame.FromGeodetic({lon, lat, h});
+    return Eigen::Vector3d(e.east_m, e.north_m, e.up_m);
+  };
+  const Eigen::Vector3d low = at(g.pixel.col, g.pixel.row, ground.h_m - kHalfSpan);
+  const Eigen::Vector3d high = at(g.pixel.col, g.pixel.row, ground.h_m + kHalfSpan);
+  const Eigen::Vector3d next_row = at(g.pixel.col, g.pixel.row + 1, ground.h_m);
+  const Eigen::Vector3d here = at(g.pixel.col, g.pixel.row, ground.h_m);
+  g.to_satellite = (high - low).normalized();
+  const Eigen::Vector2d track = (next_row - here).head<2>();
+  if (!g.to_satellite.allFinite() || g.to_satellite.z() <= 1e-6 || !(track.norm() > 0)) {
+    throw Error(ErrorCategory::kDegenerateGeometry, rpc.source + ": no usable line of sight at lon " +
+                                                        std::to_string(ground.lon_deg) + ", lat " +
+                                                        std::to_string(ground.lat_deg));
+  }
+  g.along_track = track.normalized();
+  g.incidence_deg = std::acos(std::min(1.0, g.to_satellite.z())) / kDeg;
+  double azimuth = std::atan2(g.to_satellite.x(), g.to_satellite.y()) / kDeg;
+  if (azimuth < 0) azimuth += 360;
+  g.satellite_azimuth_deg = azimuth;
+  return g;
+}
+
+std::vector<bool> FootprintMask(const RpcModel& rpc, int width, int height, const GroundVolume& aoi) {
+  const double h = 0.5 * (aoi.min_h_m + aoi.max_h_m);
+  std::vector<bool> inside;
+  inside.reserve(kFootprintGrid * kFootprintGrid);
+  for (int j = 0; j < kFootprintGrid; ++j) {
+    for (int i = 0; i < kFootprintGrid; ++i) {
+      const double lon = aoi.min_lon_deg + (aoi.max_lon_deg - aoi.min_lon_deg) * i / (kFootprintGrid - 1);
+      const double lat = aoi.min_lat_deg + (aoi.max_lat_deg - aoi.min_lat_deg) * j / (kFootprintGrid - 1);
+      const ImagePoint p = rpc.Project(lon, lat, h);
+      inside.push_back(p.col >= 0 && p.row >= 0 && p.col <= width - 1 && p.row <= height - 1);
+    }
+  }
+  return inside;
+}
+
+}  // namespace satstereo
