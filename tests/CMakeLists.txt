@@ -72,4 +72,6 @@ satstereo_add_test(eval stereo_metrics LIBS satstereo::eval satstereo::io)
 satstereo_add_test(apps eval_cli LIBS satstereo::io nlohmann_json::nlohmann_json)
 satstereo_add_test(eval dsm_metrics LIBS satstereo::eval)
 
+satstereo_add_test(mvs pair_selection LIBS satstereo::mvs)
 satstereo_add_test(mvs triangulation LIBS satstereo::mvs satstereo::io)
+satstereo_add_test(mvs fusion LIBS satstereo::mvs satstereo::eval satstereo::rectify satstereo::sgm satstereo::synth satstereo::io)

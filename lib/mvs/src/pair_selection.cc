@@ -126,14 +126,14 @@ PairSelection SelectPairs(const std::vector<ViewInfo>& views, const GroundVolume
       if (f.overlap < options.min_overlap) {
         f.reason =
             "overlap " + Degrees(100 * f.overlap) + " % of the AOI < " + Degrees(100 * options.min_overlap) + " %";
+      } else if (max_incidence > options.max_incidence_deg) {
+        f.reason = "incidence " + Degrees(max_incidence) + " deg > " + Degrees(options.max_incidence_deg);
       } else if (f.intersection_deg < options.min_intersection_deg) {
         f.reason = "intersection angle " + Degrees(f.intersection_deg) + " deg < " +
                    Degrees(options.min_intersection_deg) + " (too little parallax)";
       } else if (f.intersection_deg > options.max_intersection_deg) {
         f.reason = "intersection angle " + Degrees(f.intersection_deg) + " deg > " +
                    Degrees(options.max_intersection_deg) + " (views too different)";
-      } else if (max_incidence > options.max_incidence_deg) {
-        f.reason = "incidence " + Degrees(max_incidence) + " deg > " + Degrees(options.max_incidence_deg);
       } else {
         f.accepted = true;
       }

@@ -47,7 +47,7 @@ DsmSurface::DsmSurface(const std::string& path) : impl_(std::make_unique<Impl>()
 
 DsmSurface::~DsmSurface() = default;
 
-double DsmSurface::HeightAt(double lon_deg, double lat_deg) const {
+void DsmSurface::ToDsmCrs(double lon_deg, double lat_deg, double* x, double* y) const {
   // One PROJ transform per thread and DSM.
   thread_local std::uint64_t owner = 0;
   thread_local std::unique_ptr<CrsTransform> to_dsm;
@@ -55,8 +55,13 @@ double DsmSurface::HeightAt(double lon_deg, double lat_deg) const {
     to_dsm = std::make_unique<CrsTransform>("EPSG:4326", impl_->crs);
     owner = impl_->id;
   }
-  double x = lon_deg, y = lat_deg, z = 0;
-  to_dsm->Forward(&x, &y, &z);
+  double z = 0;
+  *x = lon_deg;
+  *y = lat_deg;
+  to_dsm->Forward(x, y, &z);
+}
+
+double DsmSurface::HeightAtCrs(double x, double y) const {
   const auto& g = impl_->geo;
   // Inverse of the (north-up or rotated) geotransform, cell centres at integers.
   const double det = g[1] * g[5] - g[2] * g[4];
@@ -69,6 +74,12 @@ double DsmSurface::HeightAt(double lon_deg, double lat_deg) const {
   const double top = h(i, j) + fx * (h(i + 1, j) - h(i, j));
   const double bottom = h(i, j + 1) + fx * (h(i + 1, j + 1) - h(i, j + 1));
   return top + fy * (bottom - top);
+}
+
+double DsmSurface::HeightAt(double lon_deg, double lat_deg) const {
+  double x = 0, y = 0;
+  ToDsmCrs(lon_deg, lat_deg, &x, &y);
+  return HeightAtCrs(x, y);
 }
 
 DemHeightRange HeightRangeFromDem(const RpcModel& left, const TileWindow& tile, const DsmSurface& dem,
@@ -113,27 +124,42 @@ GroundTruthDisparity DisparityFromDsm(const Rectification& rect, const RpcModel&
   const float nan = std::numeric_limits<float>::quiet_NaN();
   out.disparity = Image<float>(rect.width, rect.height, nan);
   out.vertical = Image<float>(rect.width, rect.height, nan);
-  const double top = dsm.max_h() + 1.0, bottom = dsm.min_h() - 1.0;
+  const double top = dsm.max_h() + 1.0, bottom = dsm.min_h() - 1.0, middle = 0.5 * (top + bottom);
 #pragma omp parallel for schedule(dynamic, 4)
   for (int v = 0; v < rect.height; ++v) {
     for (int u = 0; u < rect.width; ++u) {
       const Eigen::Vector2d p = rect.RectifiedToLeft(u, v);
-      // g(h) = DSM under the ray at height h, minus h: negative above the surface.
-      auto g = [&](double h, double* lon, double* lat) {
-        left.Localize(p.x(), p.y(), h, lon, lat);
-        return dsm.HeightAt(*lon, *lat) - h;
+      // The line of sight in the DSM's CRS, exact at the top, the middle and the bottom of the range
+      // and quadratic in h between them (its curvature over a DSM's height range is far below a
+      // millimetre; the final point is localized exactly).
+      Eigen::Vector2d at[3];
+      const double levels[3] = {top, middle, bottom};
+      for (int k = 0; k < 3; ++k) {
+        double lon = 0, lat = 0;
+        left.Localize(p.x(), p.y(), levels[k], &lon, &lat);
+        dsm.ToDsmCrs(lon, lat, &at[k].x(), &at[k].y());
+      }
+      const double span = top - middle;
+      auto ray = [&](double h) {
+        const double t = (h - middle) / span;  // 1 at the top, -1 at the bottom
+        return at[1] + 0.5 * t * (at[0] - at[2]) + 0.5 * t * t * (at[0] + at[2] - 2.0 * at[1]);
       };
-      double lon, lat, h_above = top;
-      double g_above = g(top, &lon, &lat);
+      // g(h) = DSM under the ray at height h, minus h: negative above the surface.
+      auto g = [&](double h) {
+        const Eigen::Vector2d xy = ray(h);
+        return dsm.HeightAtCrs(xy.x(), xy.y()) - h;
+      };
+      double h_above = top;
+      double g_above = g(top);
       bool found = false;
       for (double h = top - step_m; h >= bottom; h -= step_m) {
-        const double value = g(h, &lon, &lat);
+        const double value = g(h);
         if (std::isfinite(value) && value >= 0) {
           if (!(g_above < 0)) break;    // starts under the surface or at the DSM's edge: no answer
           double lo = h, hi = h_above;  // g(lo) >= 0 > g(hi)
           for (int k = 0; k < 40 && hi - lo > 1e-6; ++k) {
             const double mid = 0.5 * (lo + hi);
-            (g(mid, &lon, &lat) >= 0 ? lo : hi) = mid;
+            (g(mid) >= 0 ? lo : hi) = mid;
           }
           h_above = lo;
           found = true;
@@ -143,6 +169,7 @@ GroundTruthDisparity DisparityFromDsm(const Rectification& rect, const RpcModel&
         g_above = value;
       }
       if (!found) continue;
+      double lon = 0, lat = 0;
       left.Localize(p.x(), p.y(), h_above, &lon, &lat);
       const ImagePoint q = right.Project(lon, lat, h_above);
       const Eigen::Vector2d r = rect.RightToRectified(q.col, q.row);

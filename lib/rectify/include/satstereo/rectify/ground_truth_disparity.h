@@ -20,6 +20,10 @@ class DsmSurface {
   DsmSurface& operator=(const DsmSurface&) = delete;
   // NaN outside the raster or in a hole. Thread-safe.
   double HeightAt(double lon_deg, double lat_deg) const;
+  // The same in two steps, for many samples along one line: (lon, lat) to the DSM's CRS, then the
+  // height at a point of that CRS.
+  void ToDsmCrs(double lon_deg, double lat_deg, double* x, double* y) const;
+  double HeightAtCrs(double x, double y) const;
   float min_h() const { return min_h_; }
   float max_h() const { return max_h_; }
 

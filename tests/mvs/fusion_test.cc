@@ -1,0 +1,384 @@
+// Multi-view stereo on a synthetic city with ground truth: triangulation of the true disparity, fusion
+// of several pairs (true disparities, then SGM), labels, co-registration, hole filling, determinism.
+
+#include "satstereo/mvs/fusion.h"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "satstereo/eval/dsm_metrics.h"
+#include "satstereo/io/raster_dataset.h"
+#include "satstereo/io/rpc_io.h"
+#include "satstereo/mvs/fusion_files.h"
+#include "satstereo/mvs/pair_selection.h"
+#include "satstereo/mvs/triangulation.h"
+#include "satstereo/rectify/ground_truth_disparity.h"
+#include "satstereo/rectify/rectification.h"
+#include "satstereo/rectify/resample.h"
+#include "satstereo/sgm/sgm.h"
+#include "satstereo/synth/dataset.h"
+#include "test_support.h"
+
+namespace satstereo {
+namespace {
+
+// One rectified pair of the synthetic set and its clouds.
+struct PairData {
+  int first = 0, second = 0;
+  std::shared_ptr<PointCloud> truth;  // from the true disparity, true labels
+  std::shared_ptr<PointCloud> sgm;    // from SGM, true labels
+};
+
+class SyntheticCity : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    SynthOptions o;
+    o.preset = "tiny";
+    o.aoi_m = 160;
+    o.views = 5;
+    o.seed = 7;
+    const SynthSummary summary = GenerateDataset(o, dir_->path());
+    std::ifstream manifest_file(dir_->File("manifest.json"));
+    const nlohmann::json manifest = nlohmann::json::parse(manifest_file);
+    const UtmZone zone = UtmZoneFromEpsg(std::stoi(manifest["scene"]["crs"].get<std::string>().substr(5)));
+    const double hmin = manifest["scene"]["height_range_m"][0].get<double>() - 2;
+    const double hmax = manifest["scene"]["height_range_m"][1].get<double>() + 2;
+
+    // The fusion grid is the AOI's; the truth (a larger scene) is cropped to it.
+    const auto& aoi = manifest["scene"]["aoi_utm"];
+    grid_ = new FusionGrid(MakeFusionGrid(zone, {aoi[0], aoi[1], aoi[2], aoi[3]}, 0.5));
+    const RasterDataset truth(dir_->File("gt/dsm.tif"));
+    const auto gt = *truth.geotransform();
+    const PixelWindow crop{static_cast<int>(std::lround((grid_->min_e - gt[0]) / gt[1])),
+                           static_cast<int>(std::lround((gt[3] - grid_->max_n) / gt[1])), grid_->width, grid_->height};
+    truth_ = new Image<float>(truth.Read<float>(1, crop));
+    truth_labels_ = new Image<std::uint8_t>(RasterDataset(dir_->File("gt/labels.tif")).Read<std::uint8_t>(1, crop));
+
+    // The pairs pair selection keeps (all of them in range), as the pipeline would.
+    std::vector<ViewInfo> views;
+    for (const SynthView& v : summary.views) {
+      ViewInfo info;
+      info.name = v.name;
+      info.rpc = ReadImageRpc(dir_->File(v.image));
+      info.width = v.width;
+      info.height = v.height;
+      info.time_days = DaysSinceEpoch(v.time.year, v.time.month, v.time.day, v.time.hour, v.time.minute, v.time.second);
+      info.sun_azimuth_deg = v.sun.azimuth_deg;
+      info.sun_elevation_deg = v.sun.elevation_deg;
+      views.push_back(info);
+    }
+    double lon0, lat0, lon1, lat1;
+    UtmToGeodetic({grid_->min_e, grid_->max_n - grid_->height * grid_->resolution_m}, zone, &lon0, &lat0);
+    UtmToGeodetic({grid_->min_e + grid_->width * grid_->resolution_m, grid_->max_n}, zone, &lon1, &lat1);
+    const PairSelection selection = SelectPairs(views, {lon0, lon1, lat0, lat1, hmin, hmax});
+    for (const PairFigures& f : selection.pairs) {
+      std::printf("pair %d-%d: angle %.1f, incidences %.1f %.1f, overlap %.2f, gap %.0f d, cost %.2f: %s\n", f.first,
+                  f.second, f.intersection_deg, f.incidence_first_deg, f.incidence_second_deg, f.overlap, f.gap_days,
+                  f.cost, f.reason.c_str());
+    }
+    const DsmSurface dsm(dir_->File("gt/dsm.tif"));
+    pairs_ = new std::vector<PairData>;
+    for (const int k : selection.selected) {
+      const PairFigures& f = selection.pairs[static_cast<std::size_t>(k)];
+      const SynthView& a = summary.views[static_cast<std::size_t>(f.first)];
+      const SynthView& b = summary.views[static_cast<std::size_t>(f.second)];
+      const RpcModel& left = views[static_cast<std::size_t>(f.first)].rpc;
+      const RpcModel& right = views[static_cast<std::size_t>(f.second)].rpc;
+      const TileWindow tile{8, 8, a.width - 16, a.height - 16};
+      const Rectification r = ComputeRectification(left, right, tile, hmin, hmax, {}, b.width, b.height);
+      const RasterDataset left_image(dir_->File(a.image)), right_image(dir_->File(b.image));
+      Image<std::uint8_t> left_mask, right_mask;
+      const Image<std::uint16_t> l = ResampleBicubic(left_image, r.left_map, r.width, r.height, &left_mask);
+      const Image<std::uint16_t> rr = ResampleBicubic(right_image, r.right_map, r.width, r.height, &right_mask);
+      const Image<std::uint8_t> labels =
+          ResampleNearest(RasterDataset(dir_->File(a.labels)), r.left_map, r.width, r.height);
+      StereoGeometry geometry{&left, &right, r.left_map, r.right_map, r.min_h_m, r.max_h_m};
+      const auto id = static_cast<std::uint16_t>(pairs_->size());
+      TriangulationLayers layers;
+      layers.labels = labels.view();
+
+      PairData p{f.first, f.second, nullptr, nullptr};
+      const GroundTruthDisparity gt_disparity = DisparityFromDsm(r, left, right, dsm);
+      p.truth =
+          std::make_shared<PointCloud>(TriangulateDisparity(geometry, gt_disparity.disparity.view(), zone, id, layers));
+
+      SgmOptions sgm;
+      sgm.min_disparity = r.min_disparity;
+      sgm.max_disparity = r.max_disparity;
+      sgm.refine_radius = 2;
+      const DisparityMaps maps = MatchStereo(l.view(), rr.view(), sgm, left_mask.view(), right_mask.view());
+      layers.confidence = maps.confidence.view();
+      TriangulationSummary ts;
+      p.sgm = std::make_shared<PointCloud>(TriangulateDisparity(geometry, maps.left.view(), zone, id, layers, {}, &ts));
+      std::printf("pair %d-%d: SGM %s; %lld points\n", f.first, f.second, maps.summary.BriefReport().c_str(),
+                  static_cast<long long>(ts.triangulated));
+      pairs_->push_back(p);
+    }
+  }
+  static void TearDownTestSuite() {
+    delete pairs_;
+    delete truth_labels_;
+    delete truth_;
+    delete grid_;
+    delete dir_;
+  }
+
+  static std::vector<CloudChunk> Chunks(bool sgm, const std::vector<int>& which = {}) {
+    std::vector<CloudChunk> chunks;
+    for (std::size_t i = 0; i < pairs_->size(); ++i) {
+      if (!which.empty() && std::find(which.begin(), which.end(), static_cast<int>(i)) == which.end()) continue;
+      chunks.push_back(InMemoryChunk(sgm ? (*pairs_)[i].sgm : (*pairs_)[i].truth));
+    }
+    return chunks;
+  }
+
+  static DsmMetrics Evaluate(const FusedRasters& fused, bool register_dsm) {
+    DsmEvalOptions o;
+    o.register_dsm = register_dsm;
+    o.max_shift_m = 2;
+    return EvaluateDsmOnGrid(fused.dsm.view(), truth_->view(), {grid_->resolution_m, grid_->resolution_m}, o,
+                             fused.labels.view(), truth_labels_->view());
+  }
+
+  static test::TempDir* dir_;
+  static FusionGrid* grid_;
+  static Image<float>* truth_;
+  static Image<std::uint8_t>* truth_labels_;
+  static std::vector<PairData>* pairs_;
+};
+
+test::TempDir* SyntheticCity::dir_ = nullptr;
+FusionGrid* SyntheticCity::grid_ = nullptr;
+Image<float>* SyntheticCity::truth_ = nullptr;
+Image<std::uint8_t>* SyntheticCity::truth_labels_ = nullptr;
+std::vector<PairData>* SyntheticCity::pairs_ = nullptr;
+
+TEST_F(SyntheticCity, TrueDisparityReproducesTheTrueDsm) {
+  ASSERT_GE(pairs_->size(), 3u);
+  for (std::size_t i = 0; i < pairs_->size(); ++i) {
+    const FusedRasters fused = FuseInMemory(*grid_, Chunks(false, {static_cast<int>(i)}));
+    const DsmMetrics m = Evaluate(fused, false);
+    std::printf("pair %d-%d, true disparity: %lld points, median |dZ| %.4f m, completeness %.3f\n", (*pairs_)[i].first,
+                (*pairs_)[i].second, static_cast<long long>((*pairs_)[i].truth->size()), m.median_abs_dz_m,
+                m.completeness);
+    EXPECT_LT(m.median_abs_dz_m, 0.05);
+  }
+}
+
+TEST_F(SyntheticCity, FusedTrueLabelsMatchTheTruth) {
+  const FusedRasters fused = FuseInMemory(*grid_, Chunks(false));
+  const DsmMetrics m = Evaluate(fused, false);
+  FusionOptions vote;
+  vote.label_fusion = LabelFusion::kWeightedVote;
+  const DsmMetrics v = Evaluate(FuseInMemory(*grid_, Chunks(false), vote), false);
+  std::printf(
+      "%zu pairs, true disparities and labels: mIoU %.3f (weighted vote %.3f), combined mIoU %.3f, "
+      "median |dZ| %.4f m, completeness %.3f\n",
+      pairs_->size(), m.miou, v.miou, m.combined_miou, m.median_abs_dz_m, m.completeness);
+  EXPECT_GE(m.miou, 0.9);
+  EXPECT_GE(v.miou, 0.9);
+}
+
+// Each SGM pair alone against all of them fused: completeness rises above the best pair's, and on the
+// cells each pair measured, the fused heights are closer to the truth than that pair's own.
+TEST_F(SyntheticCity, FusingSgmPairsBeatsEverySinglePair) {
+  const FusedRasters all = FuseInMemory(*grid_, Chunks(true));
+  const DsmMetrics fused = Evaluate(all, false);
+  double best_completeness = 0;
+  for (std::size_t i = 0; i < pairs_->size(); ++i) {
+    const FusedRasters one = FuseInMemory(*grid_, Chunks(true, {static_cast<int>(i)}));
+    const DsmMetrics m = Evaluate(one, false);
+    // The fused DSM on this pair's cells only.
+    Image<float> fused_there = all.dsm.Clone();
+    for (int y = 0; y < grid_->height; ++y) {
+      for (int x = 0; x < grid_->width; ++x) {
+        if (std::isnan(one.dsm(x, y))) fused_there(x, y) = NAN;
+      }
+    }
+    DsmEvalOptions o;
+    o.register_dsm = false;
+    const DsmMetrics there =
+        EvaluateDsmOnGrid(fused_there.view(), truth_->view(), {grid_->resolution_m, grid_->resolution_m}, o);
+    std::printf("pair %d-%d, SGM: completeness %.3f, median |dZ| %.3f m; fused on its cells: %.3f m\n",
+                (*pairs_)[i].first, (*pairs_)[i].second, m.completeness, m.median_abs_dz_m, there.median_abs_dz_m);
+    EXPECT_LT(there.median_abs_dz_m, m.median_abs_dz_m);
+    best_completeness = std::max(best_completeness, m.completeness);
+  }
+  std::printf("%zu SGM pairs fused: completeness %.3f (best pair %.3f), median |dZ| %.3f m, RMSE %.3f m\n",
+              pairs_->size(), fused.completeness, best_completeness, fused.median_abs_dz_m, fused.rmse_m);
+  EXPECT_GT(fused.completeness, best_completeness + 0.1);
+}
+
+bool SameRasters(const FusedRasters& a, const FusedRasters& b) {
+  const auto same = [](const auto& x, const auto& y) {
+    if (x.width() != y.width() || x.height() != y.height()) return false;
+    for (int r = 0; r < x.height(); ++r) {
+      if (std::memcmp(x.row(r), y.row(r), sizeof(*x.row(r)) * static_cast<std::size_t>(x.width())) != 0) {
+        return false;
+      }
+    }
+    return true;
+  };
+  return same(a.dsm, b.dsm) && same(a.labels, b.labels) && same(a.count, b.count) && same(a.pairs, b.pairs) &&
+         same(a.mad, b.mad) && same(a.filled, b.filled);
+}
+
+TEST_F(SyntheticCity, FusionIgnoresPairOrderAndThreadCount) {
+  FusionOptions o;
+  o.tile_cells = 64;  // several tiles
+  o.co_register = true;
+  o.fill_holes = true;
+  o.label_fusion = LabelFusion::kWeightedVote;
+  std::vector<CloudChunk> forward = Chunks(true), backward = Chunks(true);
+  std::reverse(backward.begin(), backward.end());
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const FusedRasters a = FuseInMemory(*grid_, forward, o);
+  omp_set_num_threads(std::max(2, threads));
+  const FusedRasters b = FuseInMemory(*grid_, backward, o);
+  o.tile_cells = 512;  // one tile
+  const FusedRasters c = FuseInMemory(*grid_, backward, o);
+  omp_set_num_threads(threads);
+  EXPECT_TRUE(SameRasters(a, b));
+  EXPECT_TRUE(SameRasters(a, c)) << "the output tiling changed the result";
+}
+
+// A pair moved by (+1.5, -1.0, +0.7) m is put back by the co-registration to the median DSM.
+TEST_F(SyntheticCity, CoRegistrationFindsAShiftedPair) {
+  std::vector<CloudChunk> chunks = Chunks(false);
+  auto moved = std::make_shared<PointCloud>(*(*pairs_)[0].truth);
+  for (std::size_t i = 0; i < moved->size(); ++i) {
+    moved->easting_m[i] += 1.5;
+    moved->northing_m[i] -= 1.0;
+    moved->height_m[i] += 0.7;
+  }
+  chunks[0] = InMemoryChunk(moved);
+  FusionOptions o;
+  o.co_register = true;
+  FusionSummary summary;
+  const FusedRasters fused = FuseInMemory(*grid_, chunks, o, &summary);
+  ASSERT_EQ(summary.shifts.size(), pairs_->size());
+  const PairShift& s = summary.shifts[0];
+  std::printf("recovered shift of the moved pair: %+.3f %+.3f %+.3f m (%lld cells)\n", s.dx_m, s.dy_m, s.dz_m,
+              static_cast<long long>(s.cells));
+  EXPECT_TRUE(s.applied);
+  EXPECT_NEAR(s.dx_m, -1.5, 0.15);
+  EXPECT_NEAR(s.dy_m, 1.0, 0.15);
+  EXPECT_NEAR(s.dz_m, 0.7, 0.1);
+  for (std::size_t k = 1; k < summary.shifts.size(); ++k) {
+    EXPECT_LT(std::hypot(summary.shifts[k].dx_m, summary.shifts[k].dy_m), 0.3);
+  }
+  EXPECT_LT(Evaluate(fused, false).median_abs_dz_m, 0.05);
+}
+
+TEST_F(SyntheticCity, FilledHolesAreFlaggedAndOnlyWhereThereWasNothing) {
+  const FusedRasters plain = FuseInMemory(*grid_, Chunks(true, {0}));
+  FusionOptions o;
+  o.fill_holes = true;
+  FusionSummary summary;
+  const FusedRasters filled = FuseInMemory(*grid_, Chunks(true, {0}), o, &summary);
+  std::int64_t flagged = 0, wrong = 0, close = 0;
+  for (int y = 0; y < grid_->height; ++y) {
+    for (int x = 0; x < grid_->width; ++x) {
+      if (!filled.filled(x, y)) {
+        // Untouched cells keep their value (both NaN or equal).
+        const float p = plain.dsm(x, y), f = filled.dsm(x, y);
+        wrong += !(p == f || (std::isnan(p) && std::isnan(f)));
+        continue;
+      }
+      ++flagged;
+      wrong += !std::isnan(plain.dsm(x, y)) || filled.count(x, y) != 0;
+      close += std::abs(filled.dsm(x, y) - (*truth_)(x, y)) < 1.0;
+    }
+  }
+  std::printf("hole filling: %lld cells filled, %.1f %% of them within 1 m of the truth\n",
+              static_cast<long long>(flagged), 100.0 * close / std::max<std::int64_t>(1, flagged));
+  EXPECT_GT(flagged, 0);
+  EXPECT_EQ(flagged, summary.cells_filled);
+  EXPECT_EQ(wrong, 0);
+  for (int y = 0; y < grid_->height; ++y) {
+    for (int x = 0; x < grid_->width; ++x) ASSERT_EQ(plain.filled(x, y), 0);
+  }
+}
+
+// Chunks loaded on demand: each is read only for the output tiles it touches, and the result is the
+// in-memory one.
+TEST_F(SyntheticCity, StreamedChunksLoadOnlyWhereNeeded) {
+  // Split every pair's cloud into quarters by easting / northing, as processing tiles would.
+  std::vector<CloudChunk> chunks;
+  auto loads = std::make_shared<std::atomic<int>>(0);
+  const UtmBounds all = grid_->Bounds();
+  const double mid_e = 0.5 * (all.min_e + all.max_e), mid_n = 0.5 * (all.min_n + all.max_n);
+  for (const PairData& p : *pairs_) {
+    for (int q = 0; q < 4; ++q) {
+      auto part = std::make_shared<PointCloud>();
+      part->zone = p.sgm->zone;
+      for (std::size_t i = 0; i < p.sgm->size(); ++i) {
+        const bool east = p.sgm->easting_m[i] >= mid_e, north = p.sgm->northing_m[i] >= mid_n;
+        if (east + 2 * north != q) continue;
+        part->Add(p.sgm->easting_m[i], p.sgm->northing_m[i], p.sgm->height_m[i], p.sgm->label[i], p.sgm->intensity[i],
+                  p.sgm->confidence[i], p.sgm->residual_m[i], p.sgm->pair_id[i]);
+      }
+      CloudChunk c;
+      c.bounds = BoundsOf(*part);
+      c.load = [part, loads] {
+        ++*loads;
+        return std::shared_ptr<const PointCloud>(part);
+      };
+      chunks.push_back(c);
+    }
+  }
+  FusionOptions o;
+  o.tile_cells = (grid_->width + 1) / 2;  // 2 x 2 output tiles
+  const FusedRasters streamed = FuseInMemory(*grid_, chunks, o);
+  const FusedRasters in_memory = FuseInMemory(*grid_, Chunks(true), o);
+  EXPECT_TRUE(SameRasters(streamed, in_memory));
+  // Each quarter touches its own output tile and, across the seam, at most its neighbours: far fewer
+  // loads than every chunk for every tile.
+  std::printf("streamed fusion: %d loads for %zu chunks and 4 tiles\n", loads->load(), chunks.size());
+  EXPECT_LT(loads->load(), static_cast<int>(chunks.size()) * 4);
+}
+
+TEST_F(SyntheticCity, WritesTheFusionFiles) {
+  FusionSummary summary;
+  const FusedRasters fused = FuseInMemory(*grid_, Chunks(true), {}, &summary);
+  test::TempDir out;
+  WriteFusedRasters(out.path(), *grid_, fused);
+  std::vector<const PointCloud*> clouds;
+  for (const PairData& p : *pairs_) clouds.push_back(p.sgm.get());
+  WriteCloudPly(out.File("cloud.ply"), clouds);
+  EXPECT_EQ(out.List(), (std::vector<std::string>{"cloud.ply", "count.tif", "dsm.tif", "labels.tif", "spread.tif"}));
+  const RasterDataset dsm(out.File("dsm.tif"));
+  EXPECT_NE(dsm.crs_wkt().find(std::to_string(grid_->zone.Epsg())), std::string::npos);
+  EXPECT_TRUE(std::isnan(*dsm.nodata()));
+  EXPECT_EQ(*dsm.geotransform(), grid_->Geotransform());
+  const Image<float> back = dsm.Read<float>();
+  EXPECT_EQ(0, std::memcmp(back.row(grid_->height / 2), fused.dsm.row(grid_->height / 2),
+                           sizeof(float) * static_cast<std::size_t>(grid_->width)));
+  const RasterDataset count(out.File("count.tif"));
+  EXPECT_EQ(count.band_count(), 2);
+  EXPECT_EQ(count.pixel_type(1), PixelType::kUInt16);
+  std::ifstream ply(out.File("cloud.ply"), std::ios::binary);
+  std::string header, line;
+  while (std::getline(ply, line) && line != "end_header") header += line + "\n";
+  std::size_t points = 0;
+  for (const PairData& p : *pairs_) points += p.sgm->size();
+  EXPECT_NE(
+      header.find("element vertex " + std::string(15 - std::to_string(points).size(), '0') + std::to_string(points)),
+      std::string::npos)
+      << header;
+  EXPECT_NE(header.find("property uchar label"), std::string::npos);
+  EXPECT_NE(header.find("property float confidence"), std::string::npos);
+  EXPECT_NE(header.find("comment crs EPSG:" + std::to_string(grid_->zone.Epsg())), std::string::npos);
+}
+
+}  // namespace
+}  // namespace satstereo
