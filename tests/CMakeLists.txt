@@ -68,6 +68,7 @@ satstereo_add_test(synth synth_dataset LIBS satstereo::synth satstereo::io nlohm
 satstereo_add_test(io nitf_writer LIBS satstereo::io satstereo::rpc)
 satstereo_add_test(rectify rectification LIBS satstereo::rectify satstereo::synth satstereo::io)
 satstereo_add_test(apps rectify_cli LIBS satstereo::io nlohmann_json::nlohmann_json)
+satstereo_add_test(apps pairs_cli LIBS satstereo::io nlohmann_json::nlohmann_json)
 satstereo_add_test(eval stereo_metrics LIBS satstereo::eval satstereo::io)
 satstereo_add_test(apps eval_cli LIBS satstereo::io nlohmann_json::nlohmann_json)
 satstereo_add_test(eval dsm_metrics LIBS satstereo::eval)

@@ -1,13 +1,15 @@
 # Multi-view stereo: pair selection, triangulation of rectified disparities, median fusion of heights
 # and labels onto a UTM grid. The algorithms use rpc, geo and core; the fusion's co-registration
-# reuses eval's DSM registration, and only fusion_files.cc writes files (io).
+# reuses eval's DSM registration, and only fusion_files.cc and view_files.cc touch files (io).
 satstereo_add_module(mvs
   SOURCES
     src/fusion.cc
     src/fusion_files.cc
     src/pair_selection.cc
+    src/pair_selection_json.cc
     src/point_cloud.cc
     src/triangulation.cc
+    src/view_files.cc
     src/view_geometry.cc
-  PUBLIC_DEPS satstereo::core satstereo::geo satstereo::rpc Eigen3::Eigen
+  PUBLIC_DEPS satstereo::core satstereo::geo satstereo::rpc Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPS satstereo::eval satstereo::io OpenMP::OpenMP_CXX)

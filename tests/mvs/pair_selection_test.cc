@@ -168,9 +168,15 @@ TEST(PairSelection, RanksGoodPairsFirst) {
   for (std::size_t k = 0; k < s.pairs.size(); ++k) {
     const PairFigures& f = s.pairs[k];
     beyond += f.accepted && !f.selected;
-    if (f.accepted && !f.selected) EXPECT_NE(f.reason.find("beyond max_pairs"), std::string::npos);
-    if (k > 0 && f.accepted) EXPECT_TRUE(s.pairs[k - 1].accepted);
-    if (k > 0 && f.accepted == s.pairs[k - 1].accepted) EXPECT_GE(f.cost, s.pairs[k - 1].cost);
+    if (f.accepted && !f.selected) {
+      EXPECT_NE(f.reason.find("beyond max_pairs"), std::string::npos);
+    }
+    if (k > 0 && f.accepted) {
+      EXPECT_TRUE(s.pairs[k - 1].accepted);
+    }
+    if (k > 0 && f.accepted == s.pairs[k - 1].accepted) {
+      EXPECT_GE(f.cost, s.pairs[k - 1].cost);
+    }
   }
   EXPECT_GT(beyond, 0);
 }

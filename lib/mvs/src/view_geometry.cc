@@ -1,8 +1,10 @@
 #include "satstereo/mvs/view_geometry.h"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <utility>
 
 #include "satstereo/core/error.h"
 #include "satstereo/geo/local_enu_frame.h"
@@ -74,6 +76,33 @@ std::vector<bool> FootprintMask(const RpcModel& rpc, int width, int height, cons
     }
   }
   return inside;
+}
+
+GroundVolume CommonFootprint(const std::vector<ViewInfo>& views, double h, double min_h, double max_h) {
+  if (views.empty()) throw Error(ErrorCategory::kInvalidInput, "common footprint: no images");
+  GroundVolume box{-1e9, 1e9, -1e9, 1e9, min_h, max_h};
+  for (const ViewInfo& v : views) {
+    double min_lon = 1e9, max_lon = -1e9, min_lat = 1e9, max_lat = -1e9;
+    for (const auto& [col, row] :
+         {std::pair{0.0, 0.0}, {v.width - 1.0, 0.0}, {0.0, v.height - 1.0}, {v.width - 1.0, v.height - 1.0}}) {
+      double lon = 0, lat = 0;
+      v.rpc.Localize(col, row, h, &lon, &lat);
+      min_lon = std::min(min_lon, lon);
+      max_lon = std::max(max_lon, lon);
+      min_lat = std::min(min_lat, lat);
+      max_lat = std::max(max_lat, lat);
+    }
+    box.min_lon_deg = std::max(box.min_lon_deg, min_lon);
+    box.max_lon_deg = std::min(box.max_lon_deg, max_lon);
+    box.min_lat_deg = std::max(box.min_lat_deg, min_lat);
+    box.max_lat_deg = std::min(box.max_lat_deg, max_lat);
+  }
+  if (!(box.min_lon_deg < box.max_lon_deg && box.min_lat_deg < box.max_lat_deg)) {
+    std::string names;
+    for (const ViewInfo& v : views) names += (names.empty() ? "" : ", ") + v.name;
+    throw Error(ErrorCategory::kNoOverlap, "the images do not see a common area: " + names);
+  }
+  return box;
 }
 
 }  // namespace satstereo

@@ -51,4 +51,9 @@ ViewingGeometry ViewingGeometryAt(const RpcModel& rpc, const GeodeticPoint& grou
 inline constexpr int kFootprintGrid = 17;
 std::vector<bool> FootprintMask(const RpcModel& rpc, int width, int height, const GroundVolume& aoi);
 
+// The lon/lat box every image sees at height h (the intersection of the boxes of their corners
+// localized at h), with the height range [min_h, max_h]. Throws Error(kNoOverlap) naming the images
+// when the boxes do not intersect, Error(kInvalidInput) without views.
+GroundVolume CommonFootprint(const std::vector<ViewInfo>& views, double h, double min_h, double max_h);
+
 }  // namespace satstereo
