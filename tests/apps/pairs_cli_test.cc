@@ -37,6 +37,7 @@ TEST(PairsCli, RanksTheSyntheticViews) {
   // The dates and sun angles of the NITF metadata reached the figures.
   EXPECT_TRUE(best["gap_days"].is_number());
   EXPECT_TRUE(best["sun_angle_deg"].is_number());
+  EXPECT_EQ(best["dates"][0].get<std::string>().size(), 20u);  // 2015-02-18T15:39:10Z
   // The table names every pair with its status.
   args.pop_back();
   const auto table = test::RunCli(args);

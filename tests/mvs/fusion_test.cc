@@ -102,8 +102,13 @@ class SyntheticCity : public ::testing::Test {
           ResampleNearest(RasterDataset(dir_->File(a.labels)), r.left_map, r.width, r.height);
       StereoGeometry geometry{&left, &right, r.left_map, r.right_map, r.min_h_m, r.max_h_m};
       const auto id = static_cast<std::uint16_t>(pairs_->size());
+      Image<float> intensity(l.width(), l.height());
+      for (int y = 0; y < l.height(); ++y) {
+        for (int x = 0; x < l.width(); ++x) intensity(x, y) = l(x, y);
+      }
       TriangulationLayers layers;
       layers.labels = labels.view();
+      layers.intensity = intensity.view();
 
       PairData p{f.first, f.second, nullptr, nullptr};
       const GroundTruthDisparity gt_disparity = DisparityFromDsm(r, left, right, dsm);
@@ -378,6 +383,16 @@ TEST_F(SyntheticCity, WritesTheFusionFiles) {
   EXPECT_NE(header.find("property uchar label"), std::string::npos);
   EXPECT_NE(header.find("property float confidence"), std::string::npos);
   EXPECT_NE(header.find("comment crs EPSG:" + std::to_string(grid_->zone.Epsg())), std::string::npos);
+  // The points carry the rectified left image's values (11-bit) and the matcher's confidence.
+  const PointCloud& c = *(*pairs_)[0].sgm;
+  const auto [lo, hi] = std::minmax_element(c.intensity.begin(), c.intensity.end());
+  EXPECT_GE(*lo, 0.0f);
+  EXPECT_LE(*hi, 2047.0f);
+  EXPECT_GT(*hi, 100.0f);
+  const auto [clo, chi] = std::minmax_element(c.confidence.begin(), c.confidence.end());
+  EXPECT_GE(*clo, 0.0f);
+  EXPECT_LE(*chi, 1.0f);
+  EXPECT_LT(*clo, *chi);
 }
 
 }  // namespace

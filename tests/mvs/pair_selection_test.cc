@@ -65,6 +65,7 @@ TEST(ViewGeometry, CalendarDays) {
   EXPECT_EQ(MonthOfDays(DaysSinceEpoch(2019, 12, 31, 23, 59)), 12);
   EXPECT_EQ(MonthOfDays(DaysSinceEpoch(2020, 1, 1)), 1);
   EXPECT_THROW(DaysSinceEpoch(2021, 2, 29), Error);
+  EXPECT_EQ(IsoDateTimeOfDays(DaysSinceEpoch(2013, 6, 29, 6, 37, 14.4)), "2013-06-29T06:37:14Z");
 }
 
 TEST(ViewGeometry, RecoversTheAnglesOfAnObliqueView) {

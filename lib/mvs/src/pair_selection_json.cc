@@ -8,8 +8,13 @@ nlohmann::json Known(double value) { return value < 0 ? nlohmann::json(nullptr) 
 }  // namespace
 
 nlohmann::json PairFiguresToJson(const PairFigures& f, const std::vector<ViewInfo>& views) {
+  const auto date = [&](int i) {
+    const auto& t = views[static_cast<std::size_t>(i)].time_days;
+    return t ? nlohmann::json(IsoDateTimeOfDays(*t)) : nlohmann::json(nullptr);
+  };
   return {{"images", {views[static_cast<std::size_t>(f.first)].name, views[static_cast<std::size_t>(f.second)].name}},
           {"indices", {f.first, f.second}},
+          {"dates", {date(f.first), date(f.second)}},
           {"intersection_deg", f.intersection_deg},
           {"incidence_deg", {f.incidence_first_deg, f.incidence_second_deg}},
           {"baseline_to_along_track_deg", f.baseline_to_along_track_deg},

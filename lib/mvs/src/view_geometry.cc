@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <utility>
 
@@ -31,6 +32,18 @@ int MonthOfDays(double days) {
   using namespace std::chrono;
   const year_month_day date{sys_days(std::chrono::days(static_cast<int>(std::floor(days))))};
   return static_cast<int>(static_cast<unsigned>(date.month()));
+}
+
+std::string IsoDateTimeOfDays(double days) {
+  using namespace std::chrono;
+  const double whole = std::floor(days);
+  const year_month_day date{sys_days(std::chrono::days(static_cast<int>(whole)))};
+  const auto seconds = static_cast<long>(std::llround((days - whole) * 86400.0));
+  char text[64];
+  std::snprintf(text, sizeof(text), "%04d-%02u-%02uT%02ld:%02ld:%02ldZ", static_cast<int>(date.year()),
+                static_cast<unsigned>(date.month()), static_cast<unsigned>(date.day()), std::min(23L, seconds / 3600),
+                seconds % 3600 / 60, seconds % 60);
+  return text;
 }
 
 ViewingGeometry ViewingGeometryAt(const RpcModel& rpc, const GeodeticPoint& ground) {

@@ -30,6 +30,8 @@ struct ViewInfo {
 double DaysSinceEpoch(int year, int month, int day, int hour = 0, int minute = 0, double second = 0);
 // The calendar month (1..12) of a DaysSinceEpoch value.
 int MonthOfDays(double days);
+// "YYYY-MM-DDThh:mm:ssZ" of a DaysSinceEpoch value (to the second).
+std::string IsoDateTimeOfDays(double days);
 
 // The viewing geometry of a view at a ground point, from its RPC alone.
 struct ViewingGeometry {
