@@ -5,6 +5,7 @@ satstereo_add_module(rectify
     src/rectification.cc
     src/rectification_json.cc
     src/rectify_files.cc
+    src/rectify_tile.cc
     src/resample.cc
   PUBLIC_DEPS satstereo::core satstereo::rpc satstereo::io satstereo::geo Eigen3::Eigen nlohmann_json::nlohmann_json
   PRIVATE_DEPS OpenMP::OpenMP_CXX opencv_core opencv_features2d)

@@ -1,0 +1,52 @@
+#pragma once
+
+// One tile of a pair rectified in memory, from the images and their RPCs to the crops the matcher
+// takes: the height range (given, from a DEM, or from SIFT matches), the maps, the relative pointing
+// correction, and the resampled crops, masks and labels. RectifyFiles writes the same to files; the
+// pipeline keeps it in memory.
+
+#include <cstdint>
+#include <string>
+
+#include "satstereo/core/image.h"
+#include "satstereo/io/raster_dataset.h"
+#include "satstereo/rectify/pointing_correction.h"
+#include "satstereo/rectify/rectification.h"
+
+namespace satstereo {
+
+class DsmSurface;
+class GeoidGrid;
+
+struct TileRectifyRequest {
+  TileWindow tile;  // of the left image, inside it
+  // Heights: the range given (has_height_range), else from `dem` (+ `geoid`), else from the heights
+  // of SIFT matches (1st to 99th percentile of those that agree on the vertical parallax); the
+  // margin widens the last two.
+  bool has_height_range = true;
+  double min_h = 0, max_h = 0;
+  const DsmSurface* dem = nullptr;
+  const GeoidGrid* geoid = nullptr;
+  std::string dem_name, geoid_name;  // for the height-range source text
+  double dem_margin_m = 30;
+  RectifyOptions options;
+  bool correct_pointing = true;
+  SiftMatchOptions sift;
+  const RasterDataset* left_labels = nullptr;  // optional, resampled with the nearest pixel
+};
+
+struct RectifiedTile {
+  Rectification rect;
+  Image<std::uint16_t> left, right;           // native depth, 0 outside the source images
+  Image<std::uint8_t> left_mask, right_mask;  // 255 = valid
+  Image<std::uint8_t> left_labels;            // with a label image
+  std::string height_range_source;            // "given", "DEM ...", "SIFT: ..."
+  PointingCorrection pointing;
+};
+
+// Error categories as ComputeRectification, kNoOverlap when SIFT finds too few consistent matches to
+// give the heights, kIo for unreadable pixels.
+RectifiedTile RectifyTile(const RasterDataset& left_image, const RasterDataset& right_image, const RpcModel& left,
+                          const RpcModel& right, const TileRectifyRequest& request);
+
+}  // namespace satstereo
