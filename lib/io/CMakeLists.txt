@@ -10,6 +10,7 @@ satstereo_add_module(io
     src/pixel_type.cc
     src/ply_writer.cc
     src/png_writer.cc
+    src/rgb_canvas.cc
     src/raster_dataset.cc
     src/raster_warp.cc
     src/rpc_io.cc

@@ -10,58 +10,13 @@
 #include "satstereo/core/error.h"
 #include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/json_file.h"
-#include "satstereo/io/png_writer.h"
+#include "satstereo/io/rgb_canvas.h"
 
 namespace satstereo {
 
 namespace {
 
 nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
-
-// A 3 x 5 pixel font for the colour bar and the confusion matrix margins: rows top to bottom, bit 2
-// is the left column.
-const std::uint8_t* Glyph(char c) {
-  static const std::uint8_t digits[10][5] = {{7, 5, 5, 5, 7}, {2, 6, 2, 2, 7}, {7, 1, 7, 4, 7}, {7, 1, 7, 1, 7},
-                                             {5, 5, 7, 1, 1}, {7, 4, 7, 1, 7}, {7, 4, 7, 5, 7}, {7, 1, 1, 1, 1},
-                                             {7, 5, 7, 5, 7}, {7, 5, 7, 1, 7}};
-  static const std::uint8_t dot[5] = {0, 0, 0, 0, 2}, p[5] = {0, 7, 5, 7, 4}, x[5] = {0, 5, 2, 2, 5},
-                            m[5] = {0, 7, 7, 5, 5}, o[5] = {0, 7, 5, 5, 7}, t[5] = {2, 7, 2, 2, 3},
-                            blank[5] = {0, 0, 0, 0, 0};
-  if (c >= '0' && c <= '9') return digits[c - '0'];
-  switch (c) {
-    case '.': return dot;
-    case 'p': return p;
-    case 'x': return x;
-    case 'm': return m;
-    case 'o': return o;
-    case 't': return t;
-    default: return blank;
-  }
-}
-
-struct Rgb {
-  Image<unsigned char> r, g, b;
-  Rgb(int w, int h, unsigned char value) : r(w, h, value), g(w, h, value), b(w, h, value) {}
-  void Set(int x, int y, std::array<unsigned char, 3> c) {
-    if (x < 0 || y < 0 || x >= r.width() || y >= r.height()) return;
-    r(x, y) = c[0];
-    g(x, y) = c[1];
-    b(x, y) = c[2];
-  }
-  // Text at (x, y) (top-left), each font pixel a `scale` x `scale` square.
-  void Text(int x, int y, const std::string& text, int scale, std::array<unsigned char, 3> c) {
-    for (char ch : text) {
-      const std::uint8_t* rows = Glyph(ch);
-      for (int row = 0; row < 5; ++row)
-        for (int col = 0; col < 3; ++col)
-          if (rows[row] & (4 >> col))
-            for (int a = 0; a < scale; ++a)
-              for (int b2 = 0; b2 < scale; ++b2) Set(x + col * scale + b2, y + row * scale + a, c);
-      x += 4 * scale;
-    }
-  }
-  void Write(const std::string& path) const { WritePng(path, {r.view(), g.view(), b.view()}); }
-};
 
 // 0 -> dark blue, then blue, cyan, yellow, red at 1.
 std::array<unsigned char, 3> Ramp(double t) {
@@ -190,18 +145,19 @@ void WriteEvaluationReport(const std::string& dir, const nlohmann::json& metrics
     if (maps.georeferenced) geo = GeoReference{maps.geotransform, maps.crs};
     WriteGeoTiff<float>((d / "error.tif").string(), maps.abs_error, geo, cog);
     // The same colour-mapped (black: not scored), as an RGB COG beside the values.
-    Rgb colours(w, h, 0);
+    RgbCanvas colours(w, h, {0, 0, 0});
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         const float e = maps.abs_error(x, y);
         if (std::isfinite(e)) colours.Set(x, y, Ramp(e / maps.scale));
       }
     }
-    WriteGeoTiff<unsigned char>((d / "error_rgb.tif").string(), {colours.r.view(), colours.g.view(), colours.b.view()},
-                                geo, GeoTiffOptions{});
+    WriteGeoTiff<unsigned char>((d / "error_rgb.tif").string(),
+                                {colours.red().view(), colours.green().view(), colours.blue().view()}, geo,
+                                GeoTiffOptions{});
     // The map, then a colour bar 70 px to its right with its two end values.
     const int bar_h = std::max(h, 140);
-    Rgb png(w + 90, bar_h, 255);
+    RgbCanvas png(w + 90, bar_h, {255, 255, 255});
     for (int y = 0; y < h; ++y) {
       for (int x = 0; x < w; ++x) {
         const float e = maps.abs_error(x, y);
@@ -213,11 +169,11 @@ void WriteEvaluationReport(const std::string& dir, const nlohmann::json& metrics
       for (int x = w + 10; x < w + 28; ++x) png.Set(x, y, Ramp(static_cast<double>(bottom - y) / (bottom - top)));
     png.Text(w + 32, top - 4, Compact(maps.scale) + maps.unit, 2, {0, 0, 0});
     png.Text(w + 32, bottom - 6, "0", 2, {0, 0, 0});
-    png.Write((d / "error.png").string());
+    png.WritePng((d / "error.png").string());
   }
   if (!maps.confusion.empty()) {
     const int k = static_cast<int>(maps.classes.size()), cell = 40, margin = 40;
-    Rgb png(margin + (k + 1) * cell, margin + k * cell, 255);
+    RgbCanvas png(margin + (k + 1) * cell, margin + k * cell, {255, 255, 255});
     for (int row = 0; row < k; ++row) {
       std::int64_t total = 0;
       for (std::int64_t v : maps.confusion[row]) total += v;
@@ -234,7 +190,7 @@ void WriteEvaluationReport(const std::string& dir, const nlohmann::json& metrics
     for (int col = 0; col <= k; ++col) {
       png.Text(margin + col * cell + 6, 14, col < k ? std::to_string(maps.classes[col]) : "ot", 2, {0, 0, 0});
     }
-    png.Write((d / "confusion.png").string());
+    png.WritePng((d / "confusion.png").string());
   }
 }
 
