@@ -36,7 +36,7 @@ if(SATSTEREO_SANITIZE)
 endif()
 
 # Modules in dependency order (DESIGN.md): each only uses those before it.
-set(SATSTEREO_MODULES core geo rpc io sgm synth rectify eval mvs)
+set(SATSTEREO_MODULES core geo rpc io sgm synth rectify eval mvs pipeline)
 foreach(module IN LISTS SATSTEREO_MODULES)
   add_subdirectory(lib/${module})
 endforeach()

@@ -10,8 +10,9 @@ add_executable(satstereo
   rpc_fit_command.cc
   rpc_points_command.cc
   eval_command.cc
+  dsm_command.cc
   pairs_command.cc
   rectify_command.cc
   synth_command.cc)
-target_link_libraries(satstereo PRIVATE satstereo::core satstereo::rpc satstereo::io satstereo::sgm satstereo::synth satstereo::rectify satstereo::eval satstereo::mvs OpenMP::OpenMP_CXX CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(satstereo PRIVATE satstereo::core satstereo::rpc satstereo::io satstereo::sgm satstereo::synth satstereo::rectify satstereo::eval satstereo::mvs satstereo::pipeline OpenMP::OpenMP_CXX CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS satstereo EXPORT SatStereoTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -20,6 +20,7 @@ std::unique_ptr<Command> MakeMatchCommand();
 std::unique_ptr<Command> MakeSynthCommand();
 std::unique_ptr<Command> MakeRectifyCommand();
 std::unique_ptr<Command> MakePairsCommand();
+std::unique_ptr<Command> MakeDsmCommand();
 std::unique_ptr<Command> MakeEvalCommand();
 std::unique_ptr<Command> MakeRpcCommand();  // with the children below
 std::unique_ptr<Command> MakeRpcProjectCommand();

@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   commands.push_back(cli::MakeRpcCommand());
   commands.push_back(cli::MakeRectifyCommand());
   commands.push_back(cli::MakePairsCommand());
+  commands.push_back(cli::MakeDsmCommand());
   commands.push_back(cli::MakeMatchCommand());
   commands.push_back(cli::MakeEvalCommand());
   commands.push_back(cli::MakeSynthCommand());

@@ -8,6 +8,7 @@ satstereo_add_module(mvs
     src/pair_selection.cc
     src/pair_selection_json.cc
     src/point_cloud.cc
+    src/point_cloud_file.cc
     src/triangulation.cc
     src/view_files.cc
     src/view_geometry.cc

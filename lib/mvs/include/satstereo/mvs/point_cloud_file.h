@@ -1,0 +1,18 @@
+#pragma once
+
+// A point cloud on disk in its native layout (binary, little-endian structure of arrays), for the
+// pipeline's per-tile results: written once, read back whole by fusion, and never by another program
+// (cloud.ply is the exchange format).
+
+#include <string>
+
+#include "satstereo/mvs/point_cloud.h"
+
+namespace satstereo {
+
+// Atomic: the file appears only when complete. Throws Error(kIo) naming the file.
+void WritePointCloudFile(const std::string& path, const PointCloud& cloud);
+// Throws Error(kIo) for a missing, truncated or foreign file.
+PointCloud ReadPointCloudFile(const std::string& path);
+
+}  // namespace satstereo

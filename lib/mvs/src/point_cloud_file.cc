@@ -1,0 +1,93 @@
+#include "satstereo/mvs/point_cloud_file.h"
+
+#include <bit>
+#include <cerrno>
+#include <cstdint>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+
+#include "satstereo/core/atomic_output.h"
+#include "satstereo/core/error.h"
+
+namespace satstereo {
+
+static_assert(std::endian::native == std::endian::little, "point cloud files are little-endian");
+
+namespace {
+
+constexpr char kMagic[8] = {'S', 'S', 'P', 'C', 'L', 'D', '0', '1'};
+
+struct FileCloser {
+  void operator()(std::FILE* f) const {
+    if (f) std::fclose(f);
+  }
+};
+
+template <typename T>
+void WriteArray(std::FILE* f, const std::vector<T>& v, const std::string& path) {
+  if (!v.empty() && std::fwrite(v.data(), sizeof(T), v.size(), f) != v.size()) {
+    throw Error(ErrorCategory::kIo, path + ": cannot write the point cloud: " + std::strerror(errno));
+  }
+}
+
+template <typename T>
+void ReadArray(std::FILE* f, std::vector<T>* v, std::size_t n, const std::string& path) {
+  v->resize(n);
+  if (n > 0 && std::fread(v->data(), sizeof(T), n, f) != n) {
+    throw Error(ErrorCategory::kIo, path + ": the point cloud file is truncated");
+  }
+}
+
+}  // namespace
+
+void WritePointCloudFile(const std::string& path, const PointCloud& cloud) {
+  AtomicOutput output(path);
+  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(output.temp_path().c_str(), "wb"));
+  if (!f) throw Error(ErrorCategory::kIo, path + ": cannot create the file: " + std::strerror(errno));
+  const std::int32_t zone[2] = {cloud.zone.zone, cloud.zone.north ? 1 : 0};
+  const std::uint64_t count = cloud.size();
+  if (std::fwrite(kMagic, 1, sizeof(kMagic), f.get()) != sizeof(kMagic) ||
+      std::fwrite(zone, sizeof(zone), 1, f.get()) != 1 || std::fwrite(&count, sizeof(count), 1, f.get()) != 1) {
+    throw Error(ErrorCategory::kIo, path + ": cannot write the point cloud: " + std::strerror(errno));
+  }
+  WriteArray(f.get(), cloud.easting_m, path);
+  WriteArray(f.get(), cloud.northing_m, path);
+  WriteArray(f.get(), cloud.height_m, path);
+  WriteArray(f.get(), cloud.label, path);
+  WriteArray(f.get(), cloud.intensity, path);
+  WriteArray(f.get(), cloud.confidence, path);
+  WriteArray(f.get(), cloud.residual_m, path);
+  WriteArray(f.get(), cloud.pair_id, path);
+  if (std::fclose(f.release()) != 0) {
+    throw Error(ErrorCategory::kIo, path + ": cannot write the point cloud: " + std::strerror(errno));
+  }
+  output.Commit();
+}
+
+PointCloud ReadPointCloudFile(const std::string& path) {
+  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
+  if (!f) throw Error(ErrorCategory::kIo, path + ": cannot open the point cloud: " + std::strerror(errno));
+  char magic[8];
+  std::int32_t zone[2];
+  std::uint64_t count = 0;
+  if (std::fread(magic, 1, sizeof(magic), f.get()) != sizeof(magic) || std::memcmp(magic, kMagic, 8) != 0 ||
+      std::fread(zone, sizeof(zone), 1, f.get()) != 1 || std::fread(&count, sizeof(count), 1, f.get()) != 1 ||
+      count > (std::uint64_t{1} << 40)) {
+    throw Error(ErrorCategory::kIo, path + ": not a satstereo point cloud file");
+  }
+  PointCloud cloud;
+  cloud.zone = UtmZone{zone[0], zone[1] != 0};
+  const auto n = static_cast<std::size_t>(count);
+  ReadArray(f.get(), &cloud.easting_m, n, path);
+  ReadArray(f.get(), &cloud.northing_m, n, path);
+  ReadArray(f.get(), &cloud.height_m, n, path);
+  ReadArray(f.get(), &cloud.label, n, path);
+  ReadArray(f.get(), &cloud.intensity, n, path);
+  ReadArray(f.get(), &cloud.confidence, n, path);
+  ReadArray(f.get(), &cloud.residual_m, n, path);
+  ReadArray(f.get(), &cloud.pair_id, n, path);
+  return cloud;
+}
+
+}  // namespace satstereo

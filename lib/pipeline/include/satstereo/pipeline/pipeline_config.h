@@ -1,0 +1,63 @@
+#pragma once
+
+// Everything `satstereo dsm` can be told, as one JSON document (README "Pipeline configuration"
+// documents every key). Unknown keys are errors naming the key; the effective configuration (every
+// key, defaults filled in) is saved next to the outputs.
+
+#include <array>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "satstereo/mvs/fusion.h"
+#include "satstereo/mvs/pair_selection.h"
+#include "satstereo/mvs/triangulation.h"
+
+namespace satstereo {
+
+struct MatchingConfig {
+  std::string method = "mgm";  // "sgm" or "mgm"
+  int paths = 8;
+  int p1 = 8, p2 = 48;
+  int refine_radius = 2;  // intensity subpixel refinement (0: off)
+  double lr_max_difference_px = 1.0;
+  int uniqueness_percent = 5;
+  int speckle_max_size = 100;
+  bool use_labels = true;  // the labels as a matching prior (when label images are given)
+};
+
+struct PipelineConfig {
+  std::vector<std::string> images;  // IMAGE or IMAGE:RPCFILE
+  std::vector<std::string> labels;  // one per image (US3D codes), or none
+  // The AOI: lon/lat box, or UTM box (in `utm_epsg`, else the zone of its centre must be given), or
+  // neither: the images' common footprint.
+  std::optional<std::array<double, 4>> aoi_lonlat;  // lon_min lat_min lon_max lat_max
+  std::optional<std::array<double, 4>> aoi_utm;     // e_min n_min e_max n_max
+  int utm_epsg = 0;                                 // output CRS (326zz / 327zz); 0: the AOI centre's zone
+  double resolution_m = 0.5;
+  // Heights: the range given, else a DEM (+ geoid), else per tile from SIFT matches.
+  std::optional<std::array<double, 2>> height_range;
+  std::string dem, geoid;
+  double height_margin_m = 20;  // added to DEM or SIFT heights
+  // Pairs: the given list of image index pairs, else pair selection with these options.
+  std::vector<std::array<int, 2>> pairs;
+  PairSelectionOptions selection;
+  int tile_size_px = 0;         // tile side in pixels of the images' GSD; 0: from the memory budget, at most 768
+  int tile_overlap_px = 32;     // each tile is matched with this margin; points are kept in its core
+  int memory_budget_mb = 4096;  // for the matcher's volumes of the tiles in flight
+  int threads = 0;              // 0: all
+  bool pointing_correction = true;
+  MatchingConfig matching;
+  TriangulationOptions triangulation;
+  FusionOptions fusion;
+  bool write_cloud = true;  // cloud.ply
+
+  bool Check(std::string* why) const;
+};
+
+// Throws Error(kInvalidInput) naming `source` and the key for unknown keys, wrong types and bad values.
+PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::string& source);
+nlohmann::json PipelineConfigToJson(const PipelineConfig& config);
+
+}  // namespace satstereo

@@ -1,0 +1,244 @@
+#include "satstereo/pipeline/pipeline_config.h"
+
+#include <set>
+
+#include "satstereo/core/error.h"
+
+namespace satstereo {
+
+namespace {
+
+bool Fail(std::string* why, const std::string& message) {
+  if (why) *why = message;
+  return false;
+}
+
+// Reads the keys of one JSON object, each at most once, and refuses the keys nobody asked for.
+class ObjectReader {
+ public:
+  ObjectReader(const nlohmann::json& object, std::string path, std::string source)
+      : object_(object), path_(std::move(path)), source_(std::move(source)) {
+    if (!object_.is_object()) Throw(path_.empty() ? "the configuration must be a JSON object" : "must be an object");
+  }
+
+  template <typename T>
+  void Get(const char* key, T* value) {
+    known_.insert(key);
+    if (!object_.contains(key)) return;
+    try {
+      *value = object_.at(key).get<T>();
+    } catch (const nlohmann::json::exception& e) {
+      Throw(Name(key) + " has the wrong type (" + object_.at(key).type_name() + ")");
+    }
+  }
+  template <typename T>
+  void Get(const char* key, std::optional<T>* value) {
+    known_.insert(key);
+    if (!object_.contains(key) || object_.at(key).is_null()) return;
+    T v{};
+    Get(key, &v);
+    *value = v;
+  }
+  const nlohmann::json* Child(const char* key) {
+    known_.insert(key);
+    return object_.contains(key) ? &object_.at(key) : nullptr;
+  }
+  std::string Name(const char* key) const { return path_.empty() ? key : path_ + "." + key; }
+  void Finish() const {
+    for (const auto& [key, value] : object_.items()) {
+      if (!known_.count(key)) {
+        Throw("unknown key \"" + (path_.empty() ? key : path_ + "." + key) + "\" (see README, Pipeline configuration)");
+      }
+    }
+  }
+  [[noreturn]] void Throw(const std::string& what) const {
+    throw Error(ErrorCategory::kInvalidInput,
+                source_ + ": " + (path_.empty() || what.rfind(path_, 0) == 0 ? "" : path_ + " ") + what);
+  }
+
+ private:
+  const nlohmann::json& object_;
+  std::string path_, source_;
+  std::set<std::string> known_;
+};
+
+}  // namespace
+
+bool PipelineConfig::Check(std::string* why) const {
+  if (images.size() < 2) return Fail(why, "stereo needs at least two images, got " + std::to_string(images.size()));
+  if (!labels.empty() && labels.size() != images.size()) {
+    return Fail(why, "give one label image per image (" + std::to_string(images.size()) + "), got " +
+                         std::to_string(labels.size()));
+  }
+  if (aoi_lonlat && aoi_utm) return Fail(why, "give aoi_lonlat or aoi_utm, not both");
+  if (aoi_lonlat) {
+    const auto& a = *aoi_lonlat;
+    if (!(a[0] < a[2] && a[1] < a[3] && a[0] >= -180 && a[2] <= 180 && a[1] >= -90 && a[3] <= 90)) {
+      return Fail(why, "aoi_lonlat must be LON_MIN LAT_MIN LON_MAX LAT_MAX with min < max");
+    }
+  }
+  if (aoi_utm && !((*aoi_utm)[0] < (*aoi_utm)[2] && (*aoi_utm)[1] < (*aoi_utm)[3])) {
+    return Fail(why, "aoi_utm must be E_MIN N_MIN E_MAX N_MAX with min < max");
+  }
+  if (aoi_utm && utm_epsg == 0) return Fail(why, "aoi_utm needs utm_epsg (the zone of its coordinates)");
+  if (utm_epsg != 0 && !((utm_epsg > 32600 && utm_epsg <= 32660) || (utm_epsg > 32700 && utm_epsg <= 32760))) {
+    return Fail(why, "utm_epsg must be a WGS84 UTM code (326zz or 327zz), got " + std::to_string(utm_epsg));
+  }
+  if (!(resolution_m > 0 && resolution_m <= 1000)) return Fail(why, "resolution_m must be in (0, 1000]");
+  if (height_range && !((*height_range)[0] < (*height_range)[1])) return Fail(why, "height_range must be HMIN < HMAX");
+  if (height_range && !dem.empty()) return Fail(why, "give height_range or dem, not both");
+  if (!geoid.empty() && dem.empty()) return Fail(why, "geoid needs dem");
+  if (!(height_margin_m >= 0)) return Fail(why, "height_margin_m must be >= 0");
+  for (const auto& p : pairs) {
+    const int n = static_cast<int>(images.size());
+    if (p[0] < 0 || p[1] < 0 || p[0] >= n || p[1] >= n || p[0] == p[1]) {
+      return Fail(why, "pairs must name two different images by index 0.." + std::to_string(n - 1));
+    }
+  }
+  if (tile_size_px != 0 && (tile_size_px < 64 || tile_size_px > 8192)) {
+    return Fail(why, "tile_size_px must be 0 (automatic) or in [64, 8192]");
+  }
+  if (tile_overlap_px < 0 || tile_overlap_px > 512) return Fail(why, "tile_overlap_px must be in [0, 512]");
+  if (memory_budget_mb < 64) return Fail(why, "memory_budget_mb must be >= 64");
+  if (threads < 0) return Fail(why, "threads must be >= 0");
+  if (matching.method != "sgm" && matching.method != "mgm") return Fail(why, "matching.method must be sgm or mgm");
+  std::string sub;
+  if (!selection.Check(&sub)) return Fail(why, "selection: " + sub);
+  if (!triangulation.Check(&sub)) return Fail(why, "triangulation: " + sub);
+  if (!fusion.Check(&sub)) return Fail(why, "fusion: " + sub);
+  return true;
+}
+
+PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::string& source) {
+  PipelineConfig c;
+  ObjectReader top(json, "", source);
+  top.Get("images", &c.images);
+  top.Get("labels", &c.labels);
+  top.Get("aoi_lonlat", &c.aoi_lonlat);
+  top.Get("aoi_utm", &c.aoi_utm);
+  top.Get("utm_epsg", &c.utm_epsg);
+  top.Get("resolution_m", &c.resolution_m);
+  top.Get("height_range", &c.height_range);
+  top.Get("dem", &c.dem);
+  top.Get("geoid", &c.geoid);
+  top.Get("height_margin_m", &c.height_margin_m);
+  top.Get("pairs", &c.pairs);
+  top.Get("tile_size_px", &c.tile_size_px);
+  top.Get("tile_overlap_px", &c.tile_overlap_px);
+  top.Get("memory_budget_mb", &c.memory_budget_mb);
+  top.Get("threads", &c.threads);
+  top.Get("pointing_correction", &c.pointing_correction);
+  top.Get("write_cloud", &c.write_cloud);
+  if (const nlohmann::json* s = top.Child("selection")) {
+    ObjectReader r(*s, "selection", source);
+    r.Get("min_intersection_deg", &c.selection.min_intersection_deg);
+    r.Get("max_intersection_deg", &c.selection.max_intersection_deg);
+    r.Get("max_incidence_deg", &c.selection.max_incidence_deg);
+    r.Get("min_overlap", &c.selection.min_overlap);
+    r.Get("max_pairs", &c.selection.max_pairs);
+    r.Get("ideal_min_intersection_deg", &c.selection.ideal_min_intersection_deg);
+    r.Get("ideal_max_intersection_deg", &c.selection.ideal_max_intersection_deg);
+    r.Get("weight_angle", &c.selection.weight_angle);
+    r.Get("max_gap_days", &c.selection.max_gap_days);
+    r.Get("weight_gap", &c.selection.weight_gap);
+    r.Get("weight_season", &c.selection.weight_season);
+    r.Get("weight_sun", &c.selection.weight_sun);
+    r.Get("weight_incidence", &c.selection.weight_incidence);
+    r.Finish();
+  }
+  if (const nlohmann::json* m = top.Child("matching")) {
+    ObjectReader r(*m, "matching", source);
+    r.Get("method", &c.matching.method);
+    r.Get("paths", &c.matching.paths);
+    r.Get("p1", &c.matching.p1);
+    r.Get("p2", &c.matching.p2);
+    r.Get("refine_radius", &c.matching.refine_radius);
+    r.Get("lr_max_difference_px", &c.matching.lr_max_difference_px);
+    r.Get("uniqueness_percent", &c.matching.uniqueness_percent);
+    r.Get("speckle_max_size", &c.matching.speckle_max_size);
+    r.Get("use_labels", &c.matching.use_labels);
+    r.Finish();
+  }
+  if (const nlohmann::json* t = top.Child("triangulation")) {
+    ObjectReader r(*t, "triangulation", source);
+    r.Get("max_residual_m", &c.triangulation.max_residual_m);
+    r.Get("min_intersection_deg", &c.triangulation.min_intersection_deg);
+    r.Get("refine_on_rpc", &c.triangulation.refine_on_rpc);
+    r.Finish();
+  }
+  if (const nlohmann::json* f = top.Child("fusion")) {
+    ObjectReader r(*f, "fusion", source);
+    std::string labels = "median";
+    r.Get("label_fusion", &labels);
+    if (labels != "median" && labels != "vote") r.Throw("fusion.label_fusion must be \"median\" or \"vote\"");
+    c.fusion.label_fusion = labels == "vote" ? LabelFusion::kWeightedVote : LabelFusion::kMedianSample;
+    r.Get("min_points", &c.fusion.min_points);
+    r.Get("co_register", &c.fusion.co_register);
+    r.Get("max_shift_m", &c.fusion.max_shift_m);
+    r.Get("fill_holes", &c.fusion.fill_holes);
+    r.Get("max_hole_cells", &c.fusion.max_hole_cells);
+    r.Get("tile_cells", &c.fusion.tile_cells);
+    r.Finish();
+  }
+  top.Finish();
+  std::string why;
+  if (!c.Check(&why)) throw Error(ErrorCategory::kInvalidInput, source + ": " + why);
+  return c;
+}
+
+nlohmann::json PipelineConfigToJson(const PipelineConfig& c) {
+  nlohmann::json j = {{"images", c.images},
+                      {"labels", c.labels},
+                      {"aoi_lonlat", c.aoi_lonlat ? nlohmann::json(*c.aoi_lonlat) : nlohmann::json(nullptr)},
+                      {"aoi_utm", c.aoi_utm ? nlohmann::json(*c.aoi_utm) : nlohmann::json(nullptr)},
+                      {"utm_epsg", c.utm_epsg},
+                      {"resolution_m", c.resolution_m},
+                      {"height_range", c.height_range ? nlohmann::json(*c.height_range) : nlohmann::json(nullptr)},
+                      {"dem", c.dem},
+                      {"geoid", c.geoid},
+                      {"height_margin_m", c.height_margin_m},
+                      {"pairs", c.pairs},
+                      {"tile_size_px", c.tile_size_px},
+                      {"tile_overlap_px", c.tile_overlap_px},
+                      {"memory_budget_mb", c.memory_budget_mb},
+                      {"threads", c.threads},
+                      {"pointing_correction", c.pointing_correction},
+                      {"write_cloud", c.write_cloud}};
+  const PairSelectionOptions& s = c.selection;
+  j["selection"] = {{"min_intersection_deg", s.min_intersection_deg},
+                    {"max_intersection_deg", s.max_intersection_deg},
+                    {"max_incidence_deg", s.max_incidence_deg},
+                    {"min_overlap", s.min_overlap},
+                    {"max_pairs", s.max_pairs},
+                    {"ideal_min_intersection_deg", s.ideal_min_intersection_deg},
+                    {"ideal_max_intersection_deg", s.ideal_max_intersection_deg},
+                    {"weight_angle", s.weight_angle},
+                    {"max_gap_days", s.max_gap_days},
+                    {"weight_gap", s.weight_gap},
+                    {"weight_season", s.weight_season},
+                    {"weight_sun", s.weight_sun},
+                    {"weight_incidence", s.weight_incidence}};
+  const MatchingConfig& m = c.matching;
+  j["matching"] = {{"method", m.method},
+                   {"paths", m.paths},
+                   {"p1", m.p1},
+                   {"p2", m.p2},
+                   {"refine_radius", m.refine_radius},
+                   {"lr_max_difference_px", m.lr_max_difference_px},
+                   {"uniqueness_percent", m.uniqueness_percent},
+                   {"speckle_max_size", m.speckle_max_size},
+                   {"use_labels", m.use_labels}};
+  j["triangulation"] = {{"max_residual_m", c.triangulation.max_residual_m},
+                        {"min_intersection_deg", c.triangulation.min_intersection_deg},
+                        {"refine_on_rpc", c.triangulation.refine_on_rpc}};
+  j["fusion"] = {{"label_fusion", c.fusion.label_fusion == LabelFusion::kWeightedVote ? "vote" : "median"},
+                 {"min_points", c.fusion.min_points},
+                 {"co_register", c.fusion.co_register},
+                 {"max_shift_m", c.fusion.max_shift_m},
+                 {"fill_holes", c.fusion.fill_holes},
+                 {"max_hole_cells", c.fusion.max_hole_cells},
+                 {"tile_cells", c.fusion.tile_cells}};
+  return j;
+}
+
+}  // namespace satstereo
