@@ -64,6 +64,8 @@ std::string ReadAll(const std::string& path) {
 }
 }  // namespace
 
+std::string CliPath() { return SATSTEREO_CLI_PATH; }
+
 CommandResult RunCli(const std::vector<std::string>& args) { return RunCli(args, ""); }
 
 CommandResult RunCli(const std::vector<std::string>& args, const std::string& stdin_text) {

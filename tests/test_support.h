@@ -35,6 +35,9 @@ struct CommandResult {
   std::string out;
   std::string err;
 };
+// The path of the satstereo binary under test.
+std::string CliPath();
+
 // Runs the satstereo binary with the arguments (no shell) and collects its output.
 CommandResult RunCli(const std::vector<std::string>& args);
 // The same with `stdin_text` as the command's standard input.

@@ -210,6 +210,8 @@ struct Inputs {
   double min_h = 0, max_h = 0;  // for windows (the given range, the DEM's, or the RPCs' guess)
   std::unique_ptr<DsmSurface> dem;
   std::unique_ptr<GeoidGrid> geoid;
+  bool jobs_use_run_heights = false;  // one tile: the run's SIFT heights are the tile's
+  std::string height_source;
 };
 
 SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int budget_mb) {
@@ -247,10 +249,13 @@ JobStatus RunJob(const Inputs& in, const PipelineJob& job, const PipelineHooks& 
   const int x0 = std::max(0, q.tile.x - o), y0 = std::max(0, q.tile.y - o);
   q.tile = TileWindow{x0, y0, std::min(left.width, q.tile.x + q.tile.width + o) - x0,
                       std::min(left.height, q.tile.y + q.tile.height + o) - y0};
-  q.has_height_range = c.height_range.has_value();
+  q.has_height_range = c.height_range.has_value() || in.jobs_use_run_heights;
   if (c.height_range) {
     q.min_h = (*c.height_range)[0];
     q.max_h = (*c.height_range)[1];
+  } else if (in.jobs_use_run_heights) {
+    q.min_h = in.min_h;
+    q.max_h = in.max_h;
   }
   q.dem = in.dem.get();
   q.geoid = in.geoid.get();
@@ -488,6 +493,39 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
   }
   seconds["pairs"] = Since(t);
 
+  // Heights when none are given: SIFT matches of the best pair over the whole AOI (the RPCs' height
+  // offsets can be kilometres off the scene: cropped or refitted RPCs).
+  in.height_source = config.height_range ? "given" : in.dem ? "DEM " + config.dem : "the RPCs' height offsets +- 100 m";
+  if (!config.height_range && !in.dem) {
+    t = Clock::now();
+    const ViewInfo& l = in.views[static_cast<std::size_t>(plan.pairs[0].first)];
+    const ViewInfo& r = in.views[static_cast<std::size_t>(plan.pairs[0].second)];
+    const std::array<double, 4> box{in.aoi.utm.min_e, in.aoi.utm.min_n, in.aoi.utm.max_e, in.aoi.utm.max_n};
+    TileRectifyRequest q;
+    q.tile = WindowOf(l.rpc, l.width, l.height, box, in.aoi.zone, l.rpc.height_off - l.rpc.height_scale,
+                      l.rpc.height_off + l.rpc.height_scale);
+    q.has_height_range = false;
+    q.dem_margin_m = config.height_margin_m;
+    q.correct_pointing = false;
+    q.crops = false;
+    if (q.tile.width > 0) {
+      try {
+        const RasterDataset li(in.specs[static_cast<std::size_t>(plan.pairs[0].first)].image);
+        const RasterDataset ri(in.specs[static_cast<std::size_t>(plan.pairs[0].second)].image);
+        const RectifiedTile estimate = RectifyTile(li, ri, l.rpc, r.rpc, q);
+        in.min_h = estimate.rect.min_h_m;
+        in.max_h = estimate.rect.max_h_m;
+        in.height_source = "run: " + estimate.height_range_source + " (" + l.name + " + " + r.name + ")";
+        in.aoi.lonlat.min_h_m = in.min_h;
+        in.aoi.lonlat.max_h_m = in.max_h;
+        in.jobs_use_run_heights = true;  // refined per tile below when there are several
+      } catch (const Error& e) {
+        LogWarning(std::string("scene heights from SIFT failed, using the RPCs' height offsets: ") + e.what());
+      }
+    }
+    seconds["heights"] = Since(t);
+  }
+
   // Tiles: squares of tile_px pixels of the first image's GSD, aligned to the grid.
   const FusionGrid grid = MakeFusionGrid(in.aoi.zone, in.aoi.utm, config.resolution_m);
   plan.gsd_m = GroundSampleDistance(in.views[0], in.aoi.lonlat);
@@ -510,6 +548,8 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
                             std::min(b.max_e, b.min_e + (i + 1) * plan.tile_m), b.max_n - j * plan.tile_m});
     }
   }
+  // Several tiles: each measures its own heights with SIFT (tighter disparity ranges), within the run's.
+  if (plan.tiles.size() > 1) in.jobs_use_run_heights = false;
   for (std::size_t ti = 0; ti < plan.tiles.size(); ++ti) {
     for (std::size_t pi = 0; pi < plan.pairs.size(); ++pi) {
       PipelineJob job;
@@ -569,6 +609,7 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
       } catch (const Error& e) {
         if (e.category() == ErrorCategory::kCancelled) throw;
         s.status = "failed";
+        s.category = e.category();
         s.reason = std::string(ErrorCategoryName(e.category())) + ": " + e.what();
       } catch (const std::exception& e) {
         s.status = "failed";
@@ -616,6 +657,7 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
   PipelineSummary summary;
   summary.jobs = n;
   std::string first_failure;
+  ErrorCategory first_category = ErrorCategory::kNumericalFailure;
   for (const JobStatus& s : statuses) {
     rectify += s.seconds_rectify;
     match += s.seconds_match;
@@ -624,13 +666,16 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
     summary.reused += s.status == "skipped";
     summary.failed += s.status == "failed";
     summary.outside += s.status == "outside";
-    if (s.status == "failed" && first_failure.empty()) first_failure = s.reason;
+    if (s.status == "failed" && first_failure.empty()) {
+      first_failure = s.reason;
+      first_category = s.category;
+    }
   }
   seconds["rectify_job_seconds"] = rectify;
   seconds["match_job_seconds"] = match;
   seconds["triangulate_job_seconds"] = triangulate;
   if (summary.done == 0) {
-    throw Error(summary.failed ? ErrorCategory::kNumericalFailure : ErrorCategory::kNoOverlap,
+    throw Error(summary.failed ? first_category : ErrorCategory::kNoOverlap,
                 summary.failed ? "every tile failed; the first: " + first_failure : "no pair sees any tile of the AOI");
   }
 
@@ -702,6 +747,8 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
         {"grid", {{"geotransform", grid.Geotransform()}, {"width", grid.width}, {"height", grid.height}}},
         {"aoi_lonlat",
          {in.aoi.lonlat.min_lon_deg, in.aoi.lonlat.min_lat_deg, in.aoi.lonlat.max_lon_deg, in.aoi.lonlat.max_lat_deg}},
+        {"height_range", {in.min_h, in.max_h}},
+        {"height_range_source", in.height_source},
         {"aoi_utm", {in.aoi.utm.min_e, in.aoi.utm.min_n, in.aoi.utm.max_e, in.aoi.utm.max_n}},
         {"images", config.images},
         {"pairs", pairs_json},

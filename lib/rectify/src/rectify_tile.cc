@@ -124,6 +124,7 @@ RectifiedTile RectifyTile(const RasterDataset& left_image, const RasterDataset& 
         ComputeRectification(left, right, tile, min_h, max_h, q.options, right_image.width(), right_image.height());
   }
   Rectification& r = out.rect;
+  if (!q.crops) return out;
   out.left = ResampleBicubic(left_image, r.left_map, r.width, r.height, &out.left_mask);
   out.right = ResampleBicubic(right_image, r.right_map, r.right_width, r.right_height, &out.right_mask);
   if (q.correct_pointing) {

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "satstereo/core/error.h"
 #include "satstereo/core/progress.h"
 #include "satstereo/mvs/view_geometry.h"
 #include "satstereo/pipeline/pipeline_config.h"
@@ -35,6 +36,7 @@ struct PipelineJob {
 struct JobStatus {
   std::string status;  // "done", "failed", "outside" (the pair does not see the tile), "skipped" (resumed)
   std::string reason;  // for failed and outside
+  ErrorCategory category = ErrorCategory::kNumericalFailure;  // of a failure
   std::int64_t points = 0;
   double seconds = 0, seconds_rectify = 0, seconds_match = 0, seconds_triangulate = 0;
   nlohmann::json details;  // rectification, matching and triangulation figures

@@ -33,6 +33,9 @@ struct TileRectifyRequest {
   bool correct_pointing = true;
   SiftMatchOptions sift;
   const RasterDataset* left_labels = nullptr;  // optional, resampled with the nearest pixel
+  // false: only the rectification and its heights (no crops, no pointing correction), e.g. to learn a
+  // scene's height range.
+  bool crops = true;
 };
 
 struct RectifiedTile {

@@ -1,0 +1,151 @@
+// satstereo dsm as an analyst runs it on a synthetic set: the outputs, the report, resume and
+// overwrite, and every bad input of the issue with its exit code and no partial output.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "satstereo/io/raster_dataset.h"
+#include "satstereo/io/rpc_io.h"
+#include "test_support.h"
+
+namespace satstereo {
+namespace {
+
+namespace fs = std::filesystem;
+
+class DsmCli : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    const auto r =
+        test::RunCli({"synth", "--out", dir_->path(), "--preset", "tiny", "--views", "3", "--seed", "7", "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static std::string F(const std::string& name) { return dir_->File(name); }
+  static std::vector<std::string> Images() { return {F("view_00.ntf"), F("view_01.ntf"), F("view_02.ntf")}; }
+  static std::vector<std::string> Args(const std::string& out, std::vector<std::string> extra = {}) {
+    std::vector<std::string> a = {"dsm"};
+    for (const std::string& i : Images()) a.push_back(i);
+    a.insert(a.end(), {"--out", out, "-q"});
+    a.insert(a.end(), extra.begin(), extra.end());
+    return a;
+  }
+  // No final output of a run in `out`.
+  static bool NoOutputs(const std::string& out) {
+    for (const char* f : {"dsm.tif", "labels.tif", "count.tif", "cloud.ply", "preview.png", "report.json"}) {
+      if (fs::exists(fs::path(out) / f)) return false;
+    }
+    return true;
+  }
+  static test::TempDir* dir_;
+};
+
+test::TempDir* DsmCli::dir_ = nullptr;
+
+TEST_F(DsmCli, WritesTheDsmLabelsAndReport) {
+  test::TempDir out;
+  const std::string o = out.File("run");
+  const auto r = test::RunCli(
+      Args(o, {"--labels", F("view_00_labels.tif"), F("view_01_labels.tif"), F("view_02_labels.tif"), "--json"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  for (const char* f : {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "cloud.ply", "preview.png", "report.json",
+                        "config.effective.json", "tiles.json"}) {
+    EXPECT_TRUE(fs::exists(fs::path(o) / f)) << f;
+  }
+  const nlohmann::json report = nlohmann::json::parse(r.out);
+  for (const char* key : {"seconds", "pairs", "tiles", "peak_rss_mb"}) EXPECT_TRUE(report.contains(key)) << key;
+  EXPECT_GT(report["peak_rss_mb"].get<double>(), 10);
+  EXPECT_GE(report["pairs"].size(), 1u);
+  for (const auto& t : report["tiles"]) EXPECT_EQ(t["status"], "done") << t.dump();
+  const RasterDataset dsm(fs::path(o) / "dsm.tif");
+  EXPECT_NE(dsm.crs_wkt().find("UTM"), std::string::npos);
+  // Against the truth: the accuracy a three-view, 100 m scene gives (figures printed).
+  const auto e = test::RunCli({"eval", "dsm", "--dsm", o + "/dsm.tif", "--gt", F("gt/dsm.tif"), "--labels",
+                               o + "/labels.tif", "--gt-labels", F("gt/labels.tif"), "--json", "-q"});
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const nlohmann::json m = nlohmann::json::parse(e.out);
+  std::printf("tiny scene, 3 views: median |dZ| %.3f m, correctness %.3f, mIoU %.3f\n",
+              m["median_abs_dz_m"].get<double>(), m["correctness"].get<double>(), m["miou"].get<double>());
+  EXPECT_LT(m["median_abs_dz_m"].get<double>(), 1.0);
+  EXPECT_GT(m["correctness"].get<double>(), 0.6);
+  const nlohmann::json config = nlohmann::json::parse(std::ifstream(fs::path(o) / "config.effective.json"));
+  for (const char* key : {"images", "labels", "resolution_m", "matching", "fusion", "selection", "triangulation"}) {
+    EXPECT_TRUE(config.contains(key)) << key;
+  }
+}
+
+TEST_F(DsmCli, ResumesOverwritesAndRefusesAnExistingFolder) {
+  test::TempDir out;
+  const std::string o = out.File("run");
+  ASSERT_EQ(test::RunCli(Args(o)).exit_code, 0);
+  std::ifstream first_file(fs::path(o) / "dsm.tif", std::ios::binary);
+  const std::string first((std::istreambuf_iterator<char>(first_file)), std::istreambuf_iterator<char>());
+  const auto again = test::RunCli(Args(o));
+  EXPECT_EQ(again.exit_code, 3);
+  EXPECT_NE(again.err.find("--resume"), std::string::npos) << again.err;
+  const auto resumed = test::RunCli(Args(o, {"--resume", "--json"}));
+  ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
+  const nlohmann::json report = nlohmann::json::parse(resumed.out);
+  for (const auto& t : report["tiles"]) EXPECT_EQ(t["status"], "skipped") << t.dump();
+  std::ifstream second_file(fs::path(o) / "dsm.tif", std::ios::binary);
+  const std::string second((std::istreambuf_iterator<char>(second_file)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(first, second) << "a resumed run fuses the same points";
+  // Another configuration in the same folder: refused on resume, accepted with --overwrite.
+  EXPECT_EQ(test::RunCli(Args(o, {"--resume", "--resolution", "1"})).exit_code, 3);
+  const auto over = test::RunCli(Args(o, {"--overwrite", "--resolution", "1", "--json"}));
+  ASSERT_EQ(over.exit_code, 0) << over.err;
+  for (const auto& t : nlohmann::json::parse(over.out)["tiles"]) EXPECT_EQ(t["status"], "done");
+}
+
+TEST_F(DsmCli, BadInputsGiveTheirExitCodesAndNoOutput) {
+  test::TempDir out;
+  const auto expect = [&](const std::vector<std::string>& args, int code, const std::string& needle) {
+    const std::string o = args[std::find(args.begin(), args.end(), "--out") - args.begin() + 1];
+    const auto r = test::RunCli(args);
+    EXPECT_EQ(r.exit_code, code) << r.err;
+    EXPECT_NE(r.err.find(needle), std::string::npos) << "expected '" << needle << "' in: " << r.err;
+    EXPECT_TRUE(NoOutputs(o)) << o;
+  };
+  const std::string a = F("view_00.ntf"), b = F("view_01.ntf");
+  // A missing file, an image without RPC, a single image, the same image twice.
+  expect({"dsm", a, F("missing.ntf"), "--out", out.File("1"), "-q"}, 8, "missing.ntf");
+  expect({"dsm", a, F("gt/dsm.tif"), "--out", out.File("2"), "-q"}, 4, "dsm.tif");
+  expect({"dsm", a, "--out", out.File("3"), "-q"}, 3, "two images");
+  expect({"dsm", a, a, "--out", out.File("4"), "-q"}, 5, "too little parallax");
+  // An RPC of another place (the Pléiades pair's) and an AOI outside every image.
+  SATSTEREO_DATA_OR_SKIP(pleiades, "s2p_pleiades/input_pair/img_01.tif");
+  WriteRpcText(out.File("elsewhere_rpc.txt"), ReadImageRpc(pleiades));
+  expect({"dsm", a, b + ":" + out.File("elsewhere_rpc.txt"), "--out", out.File("5"), "-q"}, 6, "");
+  expect({"dsm", a, b, "--aoi", "10", "10", "10.01", "10.01", "--out", out.File("6"), "-q"}, 6, "outside every image");
+  // A corrupt (truncated) NITF.
+  {
+    std::ifstream in(b, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(out.File("truncated.ntf"), std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  expect({"dsm", a, out.File("truncated.ntf"), "--out", out.File("7"), "-q"}, 8, "truncated.ntf");
+  // An output folder that cannot be created (under a file).
+  std::ofstream(out.File("file")) << "x";
+  const auto unwritable = test::RunCli({"dsm", a, b, "--out", out.File("file") + "/run", "-q"});
+  EXPECT_EQ(unwritable.exit_code, 8) << unwritable.err;
+  // An unknown configuration key.
+  std::ofstream(out.File("config.json")) << R"({"resolution_m": 0.5, "matchng": {}})";
+  expect({"dsm", a, b, "--config", out.File("config.json"), "--out", out.File("8"), "-q"}, 3, "matchng");
+  // A full disk: a 300 kB file-size limit (SIGXFSZ ignored, so writes fail with EFBIG).
+  const std::string full = out.File("9");
+  const std::string command = "trap '' XFSZ; ulimit -f 300; exec '" + test::CliPath() + "' dsm '" + a + "' '" + b +
+                              "' --out '" + full + "' -q 2>'" + out.File("full.err") + "'";
+  const int status = std::system(("bash -c \"" + command + "\"").c_str());
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 8);
+  EXPECT_TRUE(NoOutputs(full));
+}
+
+}  // namespace
+}  // namespace satstereo
