@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs satstereo on data it makes itself: the `small` synthetic
 # city with 8 NITF views (UInt16, 11-bit, RPC00B, date and sun angles) and its ground truth, then
-# `satstereo info` on its views; the RPC and matching commands on the real data in ../shared/data
+# `satstereo dsm` on its NITF views and labels over its AOI, `satstereo eval dsm` against the ground
+# truth, and where the preview is; the RPC and matching commands on the real data in ../shared/data
 # when that is present.
 set -euo pipefail
 
@@ -16,6 +17,20 @@ echo "== satstereo synth: a synthetic city (0.49 km2 at 0.5 m, 8 views over 2 ye
 "$satstereo" synth --out "$out/synth" --preset small
 echo "== satstereo info on two of its NITF views"
 "$satstereo" info "$out/synth/view_00.ntf" "$out/synth/view_01.ntf"
+
+echo "== satstereo dsm: the 8 NITF views and their label images -> DSM and label map (UTM, 0.5 m)"
+aoi=$(sed -n 's/.*"aoi_lonlat": *\[\([^]]*\)\].*/\1/p' "$out/synth/manifest.json" | tr -d ' \n' | tr ',' ' ')
+if [ -z "$aoi" ]; then  # pretty-printed manifest: the four numbers follow the key on their own lines
+  aoi=$(awk '/"aoi_lonlat"/{f=1;next} f&&/\]/{exit} f{gsub(/[ ,]/,"");printf "%s ",$0}' "$out/synth/manifest.json")
+fi
+images=("$out"/synth/view_??.ntf)
+labels=("$out"/synth/view_??_labels.tif)
+# shellcheck disable=SC2086
+"$satstereo" dsm "${images[@]}" --labels "${labels[@]}" --aoi $aoi --max-pairs 6 --out "$out/dsm" --overwrite
+echo "== satstereo eval dsm against the scene's ground truth (registered, then scored)"
+"$satstereo" eval dsm --dsm "$out/dsm/dsm.tif" --gt "$out/synth/gt/dsm.tif" \
+  --labels "$out/dsm/labels.tif" --gt-labels "$out/synth/gt/labels.tif"
+echo "== preview (hillshade | labels): $out/dsm/preview.png; report: $out/dsm/report.json"
 
 wv3="$root/../shared/data/shareloc_pleiades_wv3/wv3_nitf/wv3_20.NTF"
 if [ -f "$wv3" ]; then
