@@ -28,7 +28,7 @@ labels=("$out"/synth/view_??_labels.tif)
 # shellcheck disable=SC2086
 "$satstereo" dsm "${images[@]}" --labels "${labels[@]}" --aoi $aoi --max-pairs 6 --out "$out/dsm" --overwrite
 echo "== satstereo eval dsm against the scene's ground truth (registered, then scored)"
-"$satstereo" eval dsm --dsm "$out/dsm/dsm.tif" --gt "$out/synth/gt/dsm.tif" \
+"$satstereo" eval dsm --dsm "$out/dsm/dsm.tif" --gt "$out/synth/gt/dsm.tif" --crop-to-dsm \
   --labels "$out/dsm/labels.tif" --gt-labels "$out/synth/gt/labels.tif"
 echo "== preview (hillshade | labels): $out/dsm/preview.png; report: $out/dsm/report.json"
 

@@ -40,11 +40,12 @@ class DsmCommand : public Command {
     c->add_option("images", images_, "Images (NITF, GeoTIFF, any GDAL raster) as IMAGE or IMAGE:RPCFILE");
     c->add_option("--out", out_, "Output folder")->required();
     auto* aoi =
-        c->add_option("--aoi", aoi_, "LON_MIN LAT_MIN LON_MAX LAT_MAX (default: the common footprint)")->expected(4);
+        c->add_option("--aoi", aoi_, "LON_MIN LAT_MIN LON_MAX LAT_MAX (default: the ground two images or more see)")
+            ->expected(4);
     auto* aoi_utm = c->add_option("--aoi-utm", aoi_utm_, "E_MIN N_MIN E_MAX N_MAX in --epsg")->expected(4);
     aoi->excludes(aoi_utm);
     c->add_option("--epsg", epsg_, "Output UTM CRS, 326zz or 327zz (default: the AOI centre's zone)");
-    c->add_option("--resolution", resolution_, "Grid resolution in metres (default 0.5)");
+    c->add_option("--resolution", resolution_, "Grid resolution in metres (default: the first image's GSD, to 0.1 m)");
     c->add_option("--labels", labels_, "One label image per image (UInt8, US3D codes): fused labels, matching prior")
         ->expected(1, -1);
     c->add_option("--max-pairs", max_pairs_, "Keep the best N pairs (default: all accepted)");

@@ -142,6 +142,8 @@ class EvalDsmCommand : public Command {
     c->add_flag("--strict", options_.strict, "Combined IoU: a correct label with a wrong height is a miss");
     c->add_option("--outlier-sigma", options_.outlier_sigma,
                   "Leave |dz - mean| > K sigma out of the error statistics, as demcompare does with 3 (0: keep all)");
+    c->add_flag("--crop-to-dsm", options_.crop_to_dsm,
+                "Score only the truth inside the DSM's extent (a DSM of an AOI smaller than the truth)");
     AddCommonOptions(c, &common_);
     c->callback([this] { extra_.Check(); });
     return c;

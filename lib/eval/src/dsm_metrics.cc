@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "satstereo/core/error.h"
+#include "satstereo/geo/crs.h"
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/io/raster_warp.h"
 #include "semantic_tally.h"
@@ -269,6 +270,32 @@ DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, co
   if (geotransform != nullptr) *geotransform = *gt;
   if (crs != nullptr) *crs = grid.crs;
   const Image<float> d = WarpOntoGrid(dsm, grid);
+  std::vector<bool> outside;
+  if (options.crop_to_dsm) {
+    const RasterDataset dsm_file(dsm);
+    const auto dg = dsm_file.geotransform();
+    if (!dg || dsm_file.crs_wkt().empty()) {
+      throw Error(ErrorCategory::kInvalidInput, dsm + ": cropping to the DSM needs its geotransform and CRS");
+    }
+    const CrsTransform to_dsm(grid.crs, dsm_file.crs_wkt());
+    const auto& g = *dg;
+    const double det = g[1] * g[5] - g[2] * g[4];
+    outside.assign(static_cast<std::size_t>(grid.width) * grid.height, false);
+    for (int y = 0; y < grid.height; ++y) {
+      for (int x = 0; x < grid.width; ++x) {
+        double px = (*gt)[0] + (x + 0.5) * (*gt)[1] + (y + 0.5) * (*gt)[2];
+        double py = (*gt)[3] + (x + 0.5) * (*gt)[4] + (y + 0.5) * (*gt)[5];
+        double pz = 0;
+        to_dsm.Forward(&px, &py, &pz);
+        const double dx = px - g[0], dy = py - g[3];
+        const double c = (g[5] * dx - g[2] * dy) / det, r = (-g[4] * dx + g[1] * dy) / det;
+        if (!(c >= 0 && r >= 0 && c < dsm_file.width() && r < dsm_file.height())) {
+          outside[static_cast<std::size_t>(y) * grid.width + x] = true;
+          t(x, y) = kNan;
+        }
+      }
+    }
+  }
   std::array<double, 2> cell{std::hypot((*gt)[1], (*gt)[4]), std::hypot((*gt)[2], (*gt)[5])};
   if (IsGeographicCrs(grid.crs)) {
     // Degrees to metres on the ground at the grid's centre latitude (WGS84 radii of curvature).
@@ -292,6 +319,7 @@ DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, co
       for (int x = 0; x < grid.width; ++x) {
         if (std::isfinite(lf(x, y))) l(x, y) = static_cast<std::uint8_t>(lf(x, y));
         if (std::isfinite(tf(x, y))) tl(x, y) = static_cast<std::uint8_t>(tf(x, y));
+        if (!outside.empty() && outside[static_cast<std::size_t>(y) * grid.width + x]) tl(x, y) = 65;
       }
     }
   }

@@ -118,4 +118,29 @@ GroundVolume CommonFootprint(const std::vector<ViewInfo>& views, double h, doubl
   return box;
 }
 
+GroundVolume StereoFootprint(const std::vector<ViewInfo>& views, double h, double min_h, double max_h) {
+  GroundVolume box{1e9, -1e9, 1e9, -1e9, min_h, max_h};
+  for (std::size_t i = 0; i < views.size(); ++i) {
+    for (std::size_t j = i + 1; j < views.size(); ++j) {
+      GroundVolume pair;
+      try {
+        pair = CommonFootprint({views[i], views[j]}, h, min_h, max_h);
+      } catch (const Error& e) {
+        if (e.category() != ErrorCategory::kNoOverlap) throw;
+        continue;
+      }
+      box.min_lon_deg = std::min(box.min_lon_deg, pair.min_lon_deg);
+      box.max_lon_deg = std::max(box.max_lon_deg, pair.max_lon_deg);
+      box.min_lat_deg = std::min(box.min_lat_deg, pair.min_lat_deg);
+      box.max_lat_deg = std::max(box.max_lat_deg, pair.max_lat_deg);
+    }
+  }
+  if (!(box.min_lon_deg < box.max_lon_deg)) {
+    std::string names;
+    for (const ViewInfo& v : views) names += (names.empty() ? "" : ", ") + v.name;
+    throw Error(ErrorCategory::kNoOverlap, "no two images see a common area: " + names);
+  }
+  return box;
+}
+
 }  // namespace satstereo

@@ -148,7 +148,7 @@ Aoi ResolveAoi(const PipelineConfig& c, const std::vector<ViewInfo>& views, doub
   aoi.lonlat =
       c.aoi_lonlat
           ? GroundVolume{(*c.aoi_lonlat)[0], (*c.aoi_lonlat)[2], (*c.aoi_lonlat)[1], (*c.aoi_lonlat)[3], min_h, max_h}
-          : CommonFootprint(views, 0.5 * (min_h + max_h), min_h, max_h);
+          : StereoFootprint(views, 0.5 * (min_h + max_h), min_h, max_h);
   const double lon = 0.5 * (aoi.lonlat.min_lon_deg + aoi.lonlat.max_lon_deg);
   const double lat = 0.5 * (aoi.lonlat.min_lat_deg + aoi.lonlat.max_lat_deg);
   aoi.zone = c.utm_epsg ? UtmZoneFromEpsg(c.utm_epsg) : UtmZoneOf(lon, lat);
@@ -280,9 +280,11 @@ JobStatus RunJob(const Inputs& in, const PipelineJob& job, const PipelineHooks& 
   try {
     tile = rectify(q);
   } catch (const Error& e) {
-    // Too few SIFT matches for the heights (little texture, very different views): the run's own
-    // height range instead, a wider disparity range but an answer.
-    if (e.category() != ErrorCategory::kNoOverlap || q.has_height_range || q.dem) throw;
+    // Too few SIFT matches for the heights (little texture, very different views), or outliers that
+    // widen the range past the matcher's limit: the run's own height range instead.
+    const bool sift_failed =
+        e.category() == ErrorCategory::kNoOverlap || e.category() == ErrorCategory::kOutOfMemoryBudget;
+    if (!sift_failed || q.has_height_range || q.dem) throw;
     fallback = e.what();
     q.has_height_range = true;
     q.min_h = in.min_h;
@@ -527,8 +529,10 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
   }
 
   // Tiles: squares of tile_px pixels of the first image's GSD, aligned to the grid.
-  const FusionGrid grid = MakeFusionGrid(in.aoi.zone, in.aoi.utm, config.resolution_m);
   plan.gsd_m = GroundSampleDistance(in.views[0], in.aoi.lonlat);
+  const double resolution =
+      config.resolution_m > 0 ? config.resolution_m : std::max(0.1, std::round(plan.gsd_m * 10) / 10);
+  const FusionGrid grid = MakeFusionGrid(in.aoi.zone, in.aoi.utm, resolution);
   plan.tile_px = config.tile_size_px;
   if (plan.tile_px == 0) {
     // The matcher needs about 3 bytes per padded disparity (128 assumed) per pixel of the crop, per job in
@@ -576,6 +580,7 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
     }
     WriteJsonFile((fs::path(out_dir) / "tiles.json").string(), {{"config", PlanKey(config)},
                                                                 {"crs", grid.Crs()},
+                                                                {"resolution_m", grid.resolution_m},
                                                                 {"tile_m", plan.tile_m},
                                                                 {"tile_px", plan.tile_px},
                                                                 {"gsd_m", plan.gsd_m},
@@ -744,6 +749,7 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
         {"seconds", seconds},
         {"peak_rss_mb", PeakRssMb()},
         {"crs", grid.Crs()},
+        {"resolution_m", grid.resolution_m},
         {"grid", {{"geotransform", grid.Geotransform()}, {"width", grid.width}, {"height", grid.height}}},
         {"aoi_lonlat",
          {in.aoi.lonlat.min_lon_deg, in.aoi.lonlat.min_lat_deg, in.aoi.lonlat.max_lon_deg, in.aoi.lonlat.max_lat_deg}},

@@ -84,7 +84,9 @@ bool PipelineConfig::Check(std::string* why) const {
   if (utm_epsg != 0 && !((utm_epsg > 32600 && utm_epsg <= 32660) || (utm_epsg > 32700 && utm_epsg <= 32760))) {
     return Fail(why, "utm_epsg must be a WGS84 UTM code (326zz or 327zz), got " + std::to_string(utm_epsg));
   }
-  if (!(resolution_m > 0 && resolution_m <= 1000)) return Fail(why, "resolution_m must be in (0, 1000]");
+  if (!(resolution_m >= 0 && resolution_m <= 1000)) {
+    return Fail(why, "resolution_m must be in (0, 1000], or 0 for the images' GSD");
+  }
   if (height_range && !((*height_range)[0] < (*height_range)[1])) return Fail(why, "height_range must be HMIN < HMAX");
   if (height_range && !dem.empty()) return Fail(why, "give height_range or dem, not both");
   if (!geoid.empty() && dem.empty()) return Fail(why, "geoid needs dem");
@@ -181,8 +183,6 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
     r.Finish();
   }
   top.Finish();
-  std::string why;
-  if (!c.Check(&why)) throw Error(ErrorCategory::kInvalidInput, source + ": " + why);
   return c;
 }
 

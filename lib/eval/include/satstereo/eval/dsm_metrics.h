@@ -27,6 +27,9 @@ struct DsmEvalOptions {
   // > 0: the error statistics (not completeness) leave out cells with |dz - mean dz| above this many
   // standard deviations, as demcompare's statistics do (it uses 3).
   double outlier_sigma = 0;
+  // EvaluateDsmFiles: score only the truth cells inside the DSM raster's extent (demcompare's common
+  // extent), for a DSM made over an AOI smaller than the truth.
+  bool crop_to_dsm = false;
   bool Check(std::string* why) const;
 };
 

@@ -22,8 +22,8 @@ struct PairSelectionOptions {
   double min_intersection_deg = 5;
   double max_intersection_deg = 45;
   double max_incidence_deg = 40;
-  double min_overlap = 0.5;  // share of the AOI both images see
-  int max_pairs = 0;         // keep the best N accepted pairs (0: all)
+  double min_overlap = 0.25;  // share of the AOI both images see (a pair is used only on the tiles it sees)
+  int max_pairs = 0;          // keep the best N accepted pairs (0: all)
 
   // Cost terms (each weight multiplies a figure in the unit given; a weight of 0 switches it off):
   // - the intersection angle's distance, in units of 5 degrees, outside [ideal_min, ideal_max]

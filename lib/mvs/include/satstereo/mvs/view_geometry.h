@@ -58,4 +58,9 @@ std::vector<bool> FootprintMask(const RpcModel& rpc, int width, int height, cons
 // when the boxes do not intersect, Error(kInvalidInput) without views.
 GroundVolume CommonFootprint(const std::vector<ViewInfo>& views, double h, double min_h, double max_h);
 
+// The lon/lat box of the ground that at least two images see: the bounding box of the pairwise
+// intersections (for a reference view between two side views, all of the reference). Throws
+// Error(kNoOverlap) when no two images overlap.
+GroundVolume StereoFootprint(const std::vector<ViewInfo>& views, double h, double min_h, double max_h);
+
 }  // namespace satstereo

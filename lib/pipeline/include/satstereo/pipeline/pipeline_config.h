@@ -20,7 +20,9 @@ struct MatchingConfig {
   std::string method = "mgm";  // "sgm" or "mgm"
   int paths = 8;
   int p1 = 8, p2 = 48;
-  int refine_radius = 2;  // intensity subpixel refinement (0: off)
+  // Intensity subpixel refinement (0: off). Off by default: on the ZY-3 triple views it raised the
+  // MAE from 1.32 to 1.77 m (views 20+ degrees apart do not share intensities to a tenth of a pixel).
+  int refine_radius = 0;
   double lr_max_difference_px = 1.0;
   int uniqueness_percent = 5;
   int speckle_max_size = 100;
@@ -35,7 +37,7 @@ struct PipelineConfig {
   std::optional<std::array<double, 4>> aoi_lonlat;  // lon_min lat_min lon_max lat_max
   std::optional<std::array<double, 4>> aoi_utm;     // e_min n_min e_max n_max
   int utm_epsg = 0;                                 // output CRS (326zz / 327zz); 0: the AOI centre's zone
-  double resolution_m = 0.5;
+  double resolution_m = 0;                          // grid cell; 0: the first image's GSD at the AOI centre, to 0.1 m
   // Heights: the range given, else a DEM (+ geoid), else per tile from SIFT matches.
   std::optional<std::array<double, 2>> height_range;
   std::string dem, geoid;
@@ -56,7 +58,8 @@ struct PipelineConfig {
   bool Check(std::string* why) const;
 };
 
-// Throws Error(kInvalidInput) naming `source` and the key for unknown keys, wrong types and bad values.
+// Throws Error(kInvalidInput) naming `source` and the key for unknown keys and wrong types. Values are
+// checked by Check() once the command line has been merged in (RunPipeline checks again).
 PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::string& source);
 nlohmann::json PipelineConfigToJson(const PipelineConfig& config);
 
