@@ -181,25 +181,16 @@ struct Plan {
 // The left-image window of a UTM box at the heights, clipped; empty when the image does not see it.
 TileWindow WindowOf(const RpcModel& rpc, int width, int height, const std::array<double, 4>& box, const UtmZone& zone,
                     double min_h, double max_h) {
-  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  std::vector<GeodeticPoint> points;
   for (int i = 0; i <= 2; ++i) {
     for (int j = 0; j <= 2; ++j) {
       double lon = 0, lat = 0;
       UtmToGeodetic({box[0] + (box[2] - box[0]) * i / 2.0, box[1] + (box[3] - box[1]) * j / 2.0}, zone, &lon, &lat);
-      for (const double h : {min_h, max_h}) {
-        const ImagePoint p = rpc.Project(lon, lat, h);
-        x0 = std::min(x0, p.col);
-        x1 = std::max(x1, p.col);
-        y0 = std::min(y0, p.row);
-        y1 = std::max(y1, p.row);
-      }
+      points.push_back({lon, lat, min_h});
+      points.push_back({lon, lat, max_h});
     }
   }
-  const int ax = std::max(0, static_cast<int>(std::floor(x0))), ay = std::max(0, static_cast<int>(std::floor(y0)));
-  const int bx = std::min(width, static_cast<int>(std::ceil(x1)) + 1);
-  const int by = std::min(height, static_cast<int>(std::ceil(y1)) + 1);
-  if (bx - ax < 32 || by - ay < 32) return {};
-  return TileWindow{ax, ay, bx - ax, by - ay};
+  return WindowOfGroundPoints(rpc, width, height, points, 32);
 }
 
 struct Inputs {

@@ -198,4 +198,23 @@ Rectification ComputeRectification(const RpcModel& left, const RpcModel& right, 
   return out;
 }
 
+TileWindow WindowOfGroundPoints(const RpcModel& rpc, int width, int height, const std::vector<GeodeticPoint>& points,
+                                int min_size) {
+  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  for (const GeodeticPoint& g : points) {
+    const ImagePoint p = rpc.Project(g.lon_deg, g.lat_deg, g.h_m);
+    x0 = std::min(x0, p.col);
+    x1 = std::max(x1, p.col);
+    y0 = std::min(y0, p.row);
+    y1 = std::max(y1, p.row);
+  }
+  if (!(x0 <= x1 && y0 <= y1)) return {};
+  const int ax = std::max(0, static_cast<int>(std::floor(std::max(x0, -1e9))));
+  const int ay = std::max(0, static_cast<int>(std::floor(std::max(y0, -1e9))));
+  const int bx = std::min(width, static_cast<int>(std::ceil(std::min(x1, 1e9))) + 1);
+  const int by = std::min(height, static_cast<int>(std::ceil(std::min(y1, 1e9))) + 1);
+  if (bx - ax < min_size || by - ay < min_size) return {};
+  return TileWindow{ax, ay, bx - ax, by - ay};
+}
+
 }  // namespace satstereo

@@ -29,22 +29,16 @@ TileWindow WindowOfAoi(const RpcModel& rpc, const LonLatBox& box, double h, int 
   if (!(box.min_lon < box.max_lon && box.min_lat < box.max_lat)) {
     throw Error(ErrorCategory::kInvalidInput, "rectify: the AOI is empty or inverted");
   }
-  double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
+  std::vector<GeodeticPoint> points;
   for (double u : {0.0, 0.5, 1.0}) {
     for (double v : {0.0, 0.5, 1.0}) {
-      const ImagePoint p =
-          rpc.Project(box.min_lon + u * (box.max_lon - box.min_lon), box.min_lat + v * (box.max_lat - box.min_lat), h);
-      x0 = std::min(x0, p.col);
-      x1 = std::max(x1, p.col);
-      y0 = std::min(y0, p.row);
-      y1 = std::max(y1, p.row);
+      points.push_back(
+          {box.min_lon + u * (box.max_lon - box.min_lon), box.min_lat + v * (box.max_lat - box.min_lat), h});
     }
   }
-  const int ax = std::max(0, static_cast<int>(std::floor(x0))), ay = std::max(0, static_cast<int>(std::floor(y0)));
-  const int bx = std::min(width, static_cast<int>(std::ceil(x1)) + 1);
-  const int by = std::min(height, static_cast<int>(std::ceil(y1)) + 1);
-  if (bx - ax < 8 || by - ay < 8) throw Error(ErrorCategory::kNoOverlap, image + ": the AOI is not in the image");
-  return TileWindow{ax, ay, bx - ax, by - ay};
+  const TileWindow window = WindowOfGroundPoints(rpc, width, height, points, 8);
+  if (window.width == 0) throw Error(ErrorCategory::kNoOverlap, image + ": the AOI is not in the image");
+  return window;
 }
 
 std::string DateOf(const std::string& path) {

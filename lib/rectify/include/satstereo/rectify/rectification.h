@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "satstereo/geo/geodetic.h"
 #include "satstereo/rpc/rpc_model.h"
 
 namespace satstereo {
@@ -22,6 +23,12 @@ namespace satstereo {
 struct TileWindow {
   int x = 0, y = 0, width = 0, height = 0;
 };
+
+// The window of an image (width x height) holding the projections of ground points: their bounding box
+// widened to whole pixels and clipped to the image; empty (width 0) when less than min_size x min_size
+// of it is inside.
+TileWindow WindowOfGroundPoints(const RpcModel& rpc, int width, int height, const std::vector<GeodeticPoint>& points,
+                                int min_size);
 
 // A correspondence (x1, y1) <-> (x2, y2) in full-image pixels, and the height that made it.
 struct PointMatch {
