@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Measures the synthetic-scene figures of `satstereo dsm` (README, "Pipeline"): a `small` city seen by
 # 12 views over two years. It compares the DSM from the 6 selected pairs, with and without the labels
-# steering matching, against the DSM from 6 random pairs (seeded). Each run is scored with
+# steering matching (--label-prior), against the DSM from 6 random pairs (seeded). Each run is scored with
 # `eval dsm --crop-to-dsm`, registered and not registered. Usage: scripts/measure_pipeline.sh [OUT_DIR]
 # (default out/measure). Needs a build (scripts/test.sh or scripts/demo.sh makes one).
 set -euo pipefail
@@ -37,8 +37,8 @@ run() {  # name extra-args...
   echo "$name: $((SECONDS - start)) s"
 }
 run selected --max-pairs 6
-run selected_no_prior --max-pairs 6 --no-label-prior
+run selected_prior --max-pairs 6 --label-prior
 run random --config "$out/random_pairs.json"
 score "6 selected pairs" "$out/selected"
-score "6 selected, no label prior" "$out/selected_no_prior"
+score "6 selected, label prior" "$out/selected_prior"
 score "6 random pairs" "$out/random"

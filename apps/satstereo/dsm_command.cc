@@ -1,7 +1,7 @@
 // satstereo dsm IMAGE... --out DIR [--aoi LON_MIN LAT_MIN LON_MAX LAT_MAX | --aoi-utm E_MIN N_MIN E_MAX N_MAX --epsg C]
 //               [--resolution M] [--labels LABELS...] [--max-pairs N] [--height-range HMIN HMAX | --dem DEM [--geoid
 //               G]]
-//               [--config FILE.json] [--threads N] [--resume | --overwrite] [--json]
+//               [--config FILE.json] [--threads N] [--label-prior] [--resume | --overwrite] [--json]
 
 #include <atomic>
 #include <csignal>
@@ -57,7 +57,7 @@ class DsmCommand : public Command {
     c->add_option("--config", config_file_, "Configuration JSON (README: every key); options here override it")
         ->check(CLI::ExistingFile);
     c->add_option("--threads", threads_, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
-    c->add_flag("--no-label-prior", no_prior_, "Labels ride along but do not steer matching");
+    c->add_flag("--label-prior", prior_, "Let the labels steer matching too (default: they only ride along)");
     auto* resume = c->add_flag("--resume", resume_, "Reuse the finished tiles of an earlier run in --out");
     auto* overwrite = c->add_flag("--overwrite", overwrite_, "Start over in an existing --out");
     resume->excludes(overwrite);
@@ -94,7 +94,7 @@ class DsmCommand : public Command {
     if (!dem_.empty()) config.dem = dem_;
     if (!geoid_.empty()) config.geoid = geoid_;
     if (threads_ > 0) config.threads = threads_;
-    if (no_prior_) config.matching.use_labels = false;
+    if (prior_) config.matching.use_labels = true;
     std::string why;
     if (!config.Check(&why)) throw Error(ErrorCategory::kInvalidInput, why);
 
@@ -126,7 +126,7 @@ class DsmCommand : public Command {
   std::string out_, dem_, geoid_, config_file_;
   int epsg_ = 0, max_pairs_ = -1, threads_ = 0;
   double resolution_ = 0;
-  bool resume_ = false, overwrite_ = false, no_prior_ = false;
+  bool resume_ = false, overwrite_ = false, prior_ = false;
   CommonOptions common_;
 };
 

@@ -71,13 +71,22 @@ double ShiftScore(ImageView<const float> dsm, ImageView<const float> truth, int 
   return sum / static_cast<double>(dz.size());
 }
 
+// Bilinear over the valid neighbours (weights renormalized), NaN when those hold less than half the
+// weight: a sub-cell shift of a DSM with holes keeps its cells instead of eroding every hole's rim.
 float Bilinear(ImageView<const float> image, double x, double y) {
   if (!(x >= 0 && y >= 0 && x <= image.width - 1 && y <= image.height - 1)) return kNan;
+  if (image.width < 2 || image.height < 2) return image(0, 0);
   const int i = std::min(static_cast<int>(x), image.width - 2), j = std::min(static_cast<int>(y), image.height - 2);
   const double fx = x - i, fy = y - j;
-  if (image.width < 2 || image.height < 2) return image(0, 0);
-  const double a = image(i, j), b = image(i + 1, j), c = image(i, j + 1), d = image(i + 1, j + 1);
-  return static_cast<float>((1 - fy) * ((1 - fx) * a + fx * b) + fy * ((1 - fx) * c + fx * d));
+  const double value[4] = {image(i, j), image(i + 1, j), image(i, j + 1), image(i + 1, j + 1)};
+  const double weight[4] = {(1 - fx) * (1 - fy), fx * (1 - fy), (1 - fx) * fy, fx * fy};
+  double sum = 0, total = 0;
+  for (int k = 0; k < 4; ++k) {
+    if (!std::isfinite(value[k])) continue;
+    sum += weight[k] * value[k];
+    total += weight[k];
+  }
+  return total > 0.5 ? static_cast<float>(sum / total) : kNan;
 }
 
 }  // namespace
@@ -101,9 +110,14 @@ DsmRegistration RegisterDsm(ImageView<const float> dsm, ImageView<const float> t
   if (!std::isfinite(best)) return r;  // no overlap: not registered
   auto score = [&](int sx, int sy) { return ShiftScore(dsm, truth, sx, sy, 1, /*squared=*/true); };
   const double s0 = score(bx, by);
+  // The vertex of the parabola through the three scores; none when it falls outside the neighbours
+  // (the robust search and the squared score then disagree, e.g. on sparse DSMs with outliers, and a
+  // clamped half-cell shift would only blur the DSM).
   auto refine = [&](double minus, double plus) {
     const double curvature = minus - 2 * s0 + plus;
-    return std::isfinite(curvature) && curvature > 0 ? std::clamp(0.5 * (minus - plus) / curvature, -0.5, 0.5) : 0.0;
+    if (!std::isfinite(curvature) || !(curvature > 0)) return 0.0;
+    const double offset = 0.5 * (minus - plus) / curvature;
+    return std::abs(offset) < 0.5 ? offset : 0.0;
   };
   r.dx_px = bx + refine(score(bx - 1, by), score(bx + 1, by));
   r.dy_px = by + refine(score(bx, by - 1), score(bx, by + 1));

@@ -26,7 +26,10 @@ struct MatchingConfig {
   double lr_max_difference_px = 1.0;
   int uniqueness_percent = 5;
   int speckle_max_size = 100;
-  bool use_labels = true;  // the labels as a matching prior (when label images are given)
+  // The labels as a matching prior (when label images are given). Off by default: on the 12-view
+  // synthetic city it lowered completeness from 75.6 to 62.8 % and the combined mIoU from 0.73 to 0.49
+  // (scripts/measure_pipeline.sh); the labels ride along with the points either way.
+  bool use_labels = false;
 };
 
 struct PipelineConfig {
