@@ -100,7 +100,8 @@ TEST_F(DsmCli, ResumesOverwritesAndRefusesAnExistingFolder) {
   EXPECT_EQ(test::RunCli(Args(o, {"--resume", "--resolution", "1"})).exit_code, 3);
   const auto over = test::RunCli(Args(o, {"--overwrite", "--resolution", "1", "--json"}));
   ASSERT_EQ(over.exit_code, 0) << over.err;
-  for (const auto& t : nlohmann::json::parse(over.out)["tiles"]) EXPECT_EQ(t["status"], "done");
+  const nlohmann::json over_report = nlohmann::json::parse(over.out);  // not a temporary: the loop reads into it
+  for (const auto& t : over_report["tiles"]) EXPECT_EQ(t["status"], "done");
 }
 
 TEST_F(DsmCli, BadInputsGiveTheirExitCodesAndNoOutput) {
