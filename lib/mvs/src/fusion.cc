@@ -8,6 +8,7 @@
 #include <map>
 #include <optional>
 
+#include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
 #include "satstereo/eval/dsm_metrics.h"
 
@@ -16,11 +17,6 @@ namespace satstereo {
 namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
-
-bool Fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 struct Sample {
   float h;
@@ -347,11 +343,11 @@ FusionGrid MakeFusionGrid(const UtmZone& zone, const UtmBounds& box, double reso
 }
 
 bool FusionOptions::Check(std::string* why) const {
-  if (min_points < 1) return Fail(why, "min_points must be >= 1");
-  if (co_register && !(max_shift_m > 0)) return Fail(why, "max_shift_m must be > 0");
-  if (registration_window_cells < 16) return Fail(why, "registration_window_cells must be >= 16");
-  if (fill_holes && max_hole_cells < 1) return Fail(why, "max_hole_cells must be >= 1");
-  if (tile_cells < 16) return Fail(why, "tile_cells must be >= 16");
+  if (min_points < 1) return CheckFailed(why, "min_points must be >= 1");
+  if (co_register && !(max_shift_m > 0)) return CheckFailed(why, "max_shift_m must be > 0");
+  if (registration_window_cells < 16) return CheckFailed(why, "registration_window_cells must be >= 16");
+  if (fill_holes && max_hole_cells < 1) return CheckFailed(why, "max_hole_cells must be >= 1");
+  if (tile_cells < 16) return CheckFailed(why, "tile_cells must be >= 16");
   return true;
 }
 

@@ -5,6 +5,7 @@
 #include <numbers>
 #include <numeric>
 
+#include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
 
 namespace satstereo {
@@ -12,11 +13,6 @@ namespace satstereo {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-bool Fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 Eigen::Vector3d SunDirection(double azimuth_deg, double elevation_deg) {
   const double az = azimuth_deg * kDeg, el = elevation_deg * kDeg;
@@ -38,17 +34,18 @@ std::string Degrees(double value) {
 
 bool PairSelectionOptions::Check(std::string* why) const {
   if (!(min_intersection_deg >= 0 && min_intersection_deg < max_intersection_deg && max_intersection_deg <= 180)) {
-    return Fail(why, "intersection angle limits must satisfy 0 <= min < max <= 180");
+    return CheckFailed(why, "intersection angle limits must satisfy 0 <= min < max <= 180");
   }
-  if (!(max_incidence_deg > 0 && max_incidence_deg < 90)) return Fail(why, "max_incidence_deg must be in (0, 90)");
-  if (!(min_overlap >= 0 && min_overlap <= 1)) return Fail(why, "min_overlap must be in [0, 1]");
-  if (max_pairs < 0) return Fail(why, "max_pairs must be >= 0");
+  if (!(max_incidence_deg > 0 && max_incidence_deg < 90))
+    return CheckFailed(why, "max_incidence_deg must be in (0, 90)");
+  if (!(min_overlap >= 0 && min_overlap <= 1)) return CheckFailed(why, "min_overlap must be in [0, 1]");
+  if (max_pairs < 0) return CheckFailed(why, "max_pairs must be >= 0");
   if (!(ideal_min_intersection_deg <= ideal_max_intersection_deg)) {
-    return Fail(why, "ideal intersection range is empty");
+    return CheckFailed(why, "ideal intersection range is empty");
   }
-  if (!(max_gap_days > 0)) return Fail(why, "max_gap_days must be > 0");
+  if (!(max_gap_days > 0)) return CheckFailed(why, "max_gap_days must be > 0");
   for (const double w : {weight_angle, weight_gap, weight_season, weight_sun, weight_incidence}) {
-    if (!(w >= 0 && std::isfinite(w))) return Fail(why, "cost weights must be finite and >= 0");
+    if (!(w >= 0 && std::isfinite(w))) return CheckFailed(why, "cost weights must be finite and >= 0");
   }
   return true;
 }

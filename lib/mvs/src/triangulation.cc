@@ -8,6 +8,7 @@
 #include <numbers>
 #include <vector>
 
+#include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
 #include "satstereo/geo/local_enu_frame.h"
 #include "satstereo/rpc/projection_fit.h"
@@ -17,11 +18,6 @@ namespace satstereo {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-
-bool Fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 Eigen::Vector2d Apply(const Eigen::Matrix3d& H, double x, double y) {
   return (H * Eigen::Vector3d(x, y, 1.0)).hnormalized();
@@ -110,11 +106,11 @@ struct RowPoints {
 }  // namespace
 
 bool TriangulationOptions::Check(std::string* why) const {
-  if (!(max_residual_m > 0)) return Fail(why, "max_residual_m must be > 0");
+  if (!(max_residual_m > 0)) return CheckFailed(why, "max_residual_m must be > 0");
   if (!(min_intersection_deg >= 0 && min_intersection_deg < 90)) {
-    return Fail(why, "min_intersection_deg must be in [0, 90)");
+    return CheckFailed(why, "min_intersection_deg must be in [0, 90)");
   }
-  if (projection_grid < 3) return Fail(why, "projection_grid must be >= 3");
+  if (projection_grid < 3) return CheckFailed(why, "projection_grid must be >= 3");
   return true;
 }
 

@@ -2,16 +2,12 @@
 
 #include <set>
 
+#include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
 
 namespace satstereo {
 
 namespace {
-
-bool Fail(std::string* why, const std::string& message) {
-  if (why) *why = message;
-  return false;
-}
 
 // Reads the keys of one JSON object, each at most once, and refuses the keys nobody asked for.
 class ObjectReader {
@@ -65,49 +61,52 @@ class ObjectReader {
 }  // namespace
 
 bool PipelineConfig::Check(std::string* why) const {
-  if (images.size() < 2) return Fail(why, "stereo needs at least two images, got " + std::to_string(images.size()));
+  if (images.size() < 2)
+    return CheckFailed(why, "stereo needs at least two images, got " + std::to_string(images.size()));
   if (!labels.empty() && labels.size() != images.size()) {
-    return Fail(why, "give one label image per image (" + std::to_string(images.size()) + "), got " +
-                         std::to_string(labels.size()));
+    return CheckFailed(why, "give one label image per image (" + std::to_string(images.size()) + "), got " +
+                                std::to_string(labels.size()));
   }
-  if (aoi_lonlat && aoi_utm) return Fail(why, "give aoi_lonlat or aoi_utm, not both");
+  if (aoi_lonlat && aoi_utm) return CheckFailed(why, "give aoi_lonlat or aoi_utm, not both");
   if (aoi_lonlat) {
     const auto& a = *aoi_lonlat;
     if (!(a[0] < a[2] && a[1] < a[3] && a[0] >= -180 && a[2] <= 180 && a[1] >= -90 && a[3] <= 90)) {
-      return Fail(why, "aoi_lonlat must be LON_MIN LAT_MIN LON_MAX LAT_MAX with min < max");
+      return CheckFailed(why, "aoi_lonlat must be LON_MIN LAT_MIN LON_MAX LAT_MAX with min < max");
     }
   }
   if (aoi_utm && !((*aoi_utm)[0] < (*aoi_utm)[2] && (*aoi_utm)[1] < (*aoi_utm)[3])) {
-    return Fail(why, "aoi_utm must be E_MIN N_MIN E_MAX N_MAX with min < max");
+    return CheckFailed(why, "aoi_utm must be E_MIN N_MIN E_MAX N_MAX with min < max");
   }
-  if (aoi_utm && utm_epsg == 0) return Fail(why, "aoi_utm needs utm_epsg (the zone of its coordinates)");
+  if (aoi_utm && utm_epsg == 0) return CheckFailed(why, "aoi_utm needs utm_epsg (the zone of its coordinates)");
   if (utm_epsg != 0 && !((utm_epsg > 32600 && utm_epsg <= 32660) || (utm_epsg > 32700 && utm_epsg <= 32760))) {
-    return Fail(why, "utm_epsg must be a WGS84 UTM code (326zz or 327zz), got " + std::to_string(utm_epsg));
+    return CheckFailed(why, "utm_epsg must be a WGS84 UTM code (326zz or 327zz), got " + std::to_string(utm_epsg));
   }
   if (!(resolution_m >= 0 && resolution_m <= 1000)) {
-    return Fail(why, "resolution_m must be in (0, 1000], or 0 for the images' GSD");
+    return CheckFailed(why, "resolution_m must be in (0, 1000], or 0 for the images' GSD");
   }
-  if (height_range && !((*height_range)[0] < (*height_range)[1])) return Fail(why, "height_range must be HMIN < HMAX");
-  if (height_range && !dem.empty()) return Fail(why, "give height_range or dem, not both");
-  if (!geoid.empty() && dem.empty()) return Fail(why, "geoid needs dem");
-  if (!(height_margin_m >= 0)) return Fail(why, "height_margin_m must be >= 0");
+  if (height_range && !((*height_range)[0] < (*height_range)[1]))
+    return CheckFailed(why, "height_range must be HMIN < HMAX");
+  if (height_range && !dem.empty()) return CheckFailed(why, "give height_range or dem, not both");
+  if (!geoid.empty() && dem.empty()) return CheckFailed(why, "geoid needs dem");
+  if (!(height_margin_m >= 0)) return CheckFailed(why, "height_margin_m must be >= 0");
   for (const auto& p : pairs) {
     const int n = static_cast<int>(images.size());
     if (p[0] < 0 || p[1] < 0 || p[0] >= n || p[1] >= n || p[0] == p[1]) {
-      return Fail(why, "pairs must name two different images by index 0.." + std::to_string(n - 1));
+      return CheckFailed(why, "pairs must name two different images by index 0.." + std::to_string(n - 1));
     }
   }
   if (tile_size_px != 0 && (tile_size_px < 64 || tile_size_px > 8192)) {
-    return Fail(why, "tile_size_px must be 0 (automatic) or in [64, 8192]");
+    return CheckFailed(why, "tile_size_px must be 0 (automatic) or in [64, 8192]");
   }
-  if (tile_overlap_px < 0 || tile_overlap_px > 512) return Fail(why, "tile_overlap_px must be in [0, 512]");
-  if (memory_budget_mb < 64) return Fail(why, "memory_budget_mb must be >= 64");
-  if (threads < 0) return Fail(why, "threads must be >= 0");
-  if (matching.method != "sgm" && matching.method != "mgm") return Fail(why, "matching.method must be sgm or mgm");
+  if (tile_overlap_px < 0 || tile_overlap_px > 512) return CheckFailed(why, "tile_overlap_px must be in [0, 512]");
+  if (memory_budget_mb < 64) return CheckFailed(why, "memory_budget_mb must be >= 64");
+  if (threads < 0) return CheckFailed(why, "threads must be >= 0");
+  if (matching.method != "sgm" && matching.method != "mgm")
+    return CheckFailed(why, "matching.method must be sgm or mgm");
   std::string sub;
-  if (!selection.Check(&sub)) return Fail(why, "selection: " + sub);
-  if (!triangulation.Check(&sub)) return Fail(why, "triangulation: " + sub);
-  if (!fusion.Check(&sub)) return Fail(why, "fusion: " + sub);
+  if (!selection.Check(&sub)) return CheckFailed(why, "selection: " + sub);
+  if (!triangulation.Check(&sub)) return CheckFailed(why, "triangulation: " + sub);
+  if (!fusion.Check(&sub)) return CheckFailed(why, "fusion: " + sub);
   return true;
 }
 
