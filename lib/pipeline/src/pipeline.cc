@@ -381,6 +381,66 @@ std::optional<JobStatus> FinishedJob(const std::string& folder) {
   }
 }
 
+// The pairs to match: the given list (with their figures), else the selection's; `ranked` gets every
+// pair's figures for the report.
+std::vector<PairFigures> ChoosePairs(const PipelineConfig& config, const Inputs& in, PairSelection* ranked_out) {
+  PairSelectionOptions selection = config.selection;
+  if (!config.pairs.empty()) selection.max_pairs = 0;
+  *ranked_out = SelectPairs(in.views, in.aoi.lonlat, selection);
+  const PairSelection& ranked = *ranked_out;
+  std::vector<PairFigures> pairs;
+  if (!config.pairs.empty()) {
+    for (const auto& p : config.pairs) {
+      for (const PairFigures& f : ranked.pairs) {
+        if ((f.first == p[0] && f.second == p[1]) || (f.first == p[1] && f.second == p[0])) {
+          PairFigures chosen = f;
+          chosen.first = p[0];
+          chosen.second = p[1];
+          chosen.selected = true;
+          chosen.reason = "given";
+          pairs.push_back(chosen);
+        }
+      }
+    }
+  } else {
+    for (const int k : ranked.selected) pairs.push_back(ranked.pairs[static_cast<std::size_t>(k)]);
+  }
+  if (pairs.empty()) {
+    std::string reasons;
+    bool overlap = true, parallax = true;
+    for (const PairFigures& f : ranked.pairs) {
+      reasons +=
+          (reasons.empty() ? "" : "; ") + in.views[f.first].name + " + " + in.views[f.second].name + ": " + f.reason;
+      overlap = overlap && f.reason.rfind("overlap", 0) == 0;
+      parallax = parallax && f.reason.find("too little parallax") != std::string::npos;
+    }
+    throw Error(overlap ? ErrorCategory::kNoOverlap : ErrorCategory::kDegenerateGeometry,
+                "no usable pair of images: " + reasons);
+  }
+  return pairs;
+}
+
+// The pair whose SIFT matches give the scene's heights: the first given pair, else the best selected
+// one, else (the footprints measured at wrong heights can hide every overlap) the pair with the most
+// overlap and enough parallax. None when no two images overlap at all.
+std::optional<std::array<int, 2>> HeightPair(const PipelineConfig& config, const Inputs& in) {
+  if (!config.pairs.empty()) return config.pairs.front();
+  const PairSelection ranked = SelectPairs(in.views, in.aoi.lonlat, config.selection);
+  if (!ranked.selected.empty()) {
+    const PairFigures& f = ranked.pairs[static_cast<std::size_t>(ranked.selected.front())];
+    return std::array<int, 2>{f.first, f.second};
+  }
+  const PairFigures* best = nullptr;
+  for (const PairFigures& f : ranked.pairs) {
+    if (f.overlap > 0 && f.intersection_deg >= config.selection.min_intersection_deg &&
+        (!best || f.overlap > best->overlap)) {
+      best = &f;
+    }
+  }
+  if (!best) return std::nullopt;
+  return std::array<int, 2>{best->first, best->second};
+}
+
 std::string Duration(double seconds) {
   char text[32];
   if (seconds < 90) {
@@ -444,6 +504,42 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
   in.aoi = ResolveAoi(config, in.views, in.min_h, in.max_h);
   seconds["views"] = Since(t);
 
+  // Heights when none are given: SIFT matches of one pair over the whole AOI. The RPCs' height offsets
+  // can be far from the scene (cropped or refitted RPCs: 770 m on the ZY-3 blocks, 1 km on the
+  // Pléiades crops), which moves every footprint: the AOI and the pairs' overlaps are measured again
+  // with the heights found.
+  in.height_source = config.height_range ? "given" : in.dem ? "DEM " + config.dem : "the RPCs' height offsets +- 100 m";
+  if (!config.height_range && !in.dem) {
+    t = Clock::now();
+    if (const std::optional<std::array<int, 2>> pair = HeightPair(config, in)) {
+      const ViewInfo& l = in.views[static_cast<std::size_t>((*pair)[0])];
+      const ViewInfo& r = in.views[static_cast<std::size_t>((*pair)[1])];
+      const std::array<double, 4> box{in.aoi.utm.min_e, in.aoi.utm.min_n, in.aoi.utm.max_e, in.aoi.utm.max_n};
+      TileRectifyRequest q;
+      q.tile = WindowOf(l.rpc, l.width, l.height, box, in.aoi.zone, l.rpc.height_off - l.rpc.height_scale,
+                        l.rpc.height_off + l.rpc.height_scale);
+      q.has_height_range = false;
+      q.dem_margin_m = config.height_margin_m;
+      q.correct_pointing = false;
+      q.crops = false;
+      if (q.tile.width > 0) {
+        try {
+          const RasterDataset li(in.specs[static_cast<std::size_t>((*pair)[0])].image);
+          const RasterDataset ri(in.specs[static_cast<std::size_t>((*pair)[1])].image);
+          const RectifiedTile estimate = RectifyTile(li, ri, l.rpc, r.rpc, q);
+          in.min_h = estimate.rect.min_h_m;
+          in.max_h = estimate.rect.max_h_m;
+          in.height_source = "run: " + estimate.height_range_source + " (" + l.name + " + " + r.name + ")";
+          in.jobs_use_run_heights = true;  // refined per tile below when there are several
+          in.aoi = ResolveAoi(config, in.views, in.min_h, in.max_h);
+        } catch (const Error& e) {
+          LogWarning(std::string("scene heights from SIFT failed, using the RPCs' height offsets: ") + e.what());
+        }
+      }
+    }
+    seconds["heights"] = Since(t);
+  }
+
   // Pairs.
   t = Clock::now();
   bool seen = false;
@@ -452,72 +548,10 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
     seen = seen || std::count(mask.begin(), mask.end(), true) > 0;
   }
   if (!seen) throw Error(ErrorCategory::kNoOverlap, "the AOI is outside every image");
-  PairSelectionOptions selection = config.selection;
-  if (!config.pairs.empty()) selection.max_pairs = 0;
-  const PairSelection ranked = SelectPairs(in.views, in.aoi.lonlat, selection);
   Plan plan;
-  if (!config.pairs.empty()) {
-    for (const auto& p : config.pairs) {
-      for (const PairFigures& f : ranked.pairs) {
-        if ((f.first == p[0] && f.second == p[1]) || (f.first == p[1] && f.second == p[0])) {
-          PairFigures chosen = f;
-          chosen.first = p[0];
-          chosen.second = p[1];
-          chosen.selected = true;
-          chosen.reason = "given";
-          plan.pairs.push_back(chosen);
-        }
-      }
-    }
-  } else {
-    for (const int k : ranked.selected) plan.pairs.push_back(ranked.pairs[static_cast<std::size_t>(k)]);
-  }
-  if (plan.pairs.empty()) {
-    std::string reasons;
-    bool overlap = true, parallax = true;
-    for (const PairFigures& f : ranked.pairs) {
-      reasons +=
-          (reasons.empty() ? "" : "; ") + in.views[f.first].name + " + " + in.views[f.second].name + ": " + f.reason;
-      overlap = overlap && f.reason.rfind("overlap", 0) == 0;
-      parallax = parallax && f.reason.find("too little parallax") != std::string::npos;
-    }
-    throw Error(overlap ? ErrorCategory::kNoOverlap : ErrorCategory::kDegenerateGeometry,
-                "no usable pair of images: " + reasons);
-  }
+  PairSelection ranked;
+  plan.pairs = ChoosePairs(config, in, &ranked);
   seconds["pairs"] = Since(t);
-
-  // Heights when none are given: SIFT matches of the best pair over the whole AOI (the RPCs' height
-  // offsets can be kilometres off the scene: cropped or refitted RPCs).
-  in.height_source = config.height_range ? "given" : in.dem ? "DEM " + config.dem : "the RPCs' height offsets +- 100 m";
-  if (!config.height_range && !in.dem) {
-    t = Clock::now();
-    const ViewInfo& l = in.views[static_cast<std::size_t>(plan.pairs[0].first)];
-    const ViewInfo& r = in.views[static_cast<std::size_t>(plan.pairs[0].second)];
-    const std::array<double, 4> box{in.aoi.utm.min_e, in.aoi.utm.min_n, in.aoi.utm.max_e, in.aoi.utm.max_n};
-    TileRectifyRequest q;
-    q.tile = WindowOf(l.rpc, l.width, l.height, box, in.aoi.zone, l.rpc.height_off - l.rpc.height_scale,
-                      l.rpc.height_off + l.rpc.height_scale);
-    q.has_height_range = false;
-    q.dem_margin_m = config.height_margin_m;
-    q.correct_pointing = false;
-    q.crops = false;
-    if (q.tile.width > 0) {
-      try {
-        const RasterDataset li(in.specs[static_cast<std::size_t>(plan.pairs[0].first)].image);
-        const RasterDataset ri(in.specs[static_cast<std::size_t>(plan.pairs[0].second)].image);
-        const RectifiedTile estimate = RectifyTile(li, ri, l.rpc, r.rpc, q);
-        in.min_h = estimate.rect.min_h_m;
-        in.max_h = estimate.rect.max_h_m;
-        in.height_source = "run: " + estimate.height_range_source + " (" + l.name + " + " + r.name + ")";
-        in.aoi.lonlat.min_h_m = in.min_h;
-        in.aoi.lonlat.max_h_m = in.max_h;
-        in.jobs_use_run_heights = true;  // refined per tile below when there are several
-      } catch (const Error& e) {
-        LogWarning(std::string("scene heights from SIFT failed, using the RPCs' height offsets: ") + e.what());
-      }
-    }
-    seconds["heights"] = Since(t);
-  }
 
   // Tiles: squares of tile_px pixels of the first image's GSD, aligned to the grid.
   plan.gsd_m = GroundSampleDistance(in.views[0], in.aoi.lonlat);
