@@ -29,6 +29,48 @@
 namespace satstereo {
 namespace {
 
+// A plane with one point per cell, a one-cell hole, a 2 x 2 hole and no points in the last column:
+// the holes take the median of their neighbours' points (on a plane, its height at the centre), the
+// column beside the data stays empty (3 neighbours of 8), and min_neighbours = 0 turns it off.
+TEST(NeighbourRasterization, FillsGapsInsideTheDataNotBesideIt) {
+  const UtmZone zone = UtmZoneFromEpsg(32631);
+  const FusionGrid grid = MakeFusionGrid(zone, {500000, 4000000, 500010, 4000010}, 1.0);
+  ASSERT_EQ(grid.width, 10);
+  ASSERT_EQ(grid.height, 10);
+  const auto plane = [&](int col, int row) { return 100.0 + 2.0 * col - 0.5 * row; };
+  auto cloud = std::make_shared<PointCloud>();
+  cloud->zone = zone;
+  for (int row = 0; row < 10; ++row) {
+    for (int col = 0; col < 9; ++col) {
+      if ((col == 4 && row == 4) || (col >= 6 && col <= 7 && row >= 2 && row <= 3)) continue;
+      cloud->Add(grid.min_e + col + 0.5, grid.max_n - row - 0.5, plane(col, row), 6, 100, 1.0f, 0.0f, 0);
+    }
+  }
+  FusionSummary summary;
+  const FusedRasters fused = FuseInMemory(grid, {InMemoryChunk(cloud)}, {}, &summary);
+  EXPECT_NEAR(fused.dsm(4, 4), plane(4, 4), 1e-4);
+  EXPECT_EQ(fused.count(4, 4), 0);
+  EXPECT_EQ(fused.labels(4, 4), 6);
+  for (int row = 2; row <= 3; ++row) {
+    for (int col = 6; col <= 7; ++col) {
+      EXPECT_TRUE(std::isfinite(fused.dsm(col, row))) << col << " " << row;
+      EXPECT_NEAR(fused.dsm(col, row), plane(col, row), 2.1) << col << " " << row;  // one-sided neighbours
+    }
+  }
+  for (int row = 0; row < 10; ++row) EXPECT_TRUE(std::isnan(fused.dsm(9, row))) << row;
+  EXPECT_EQ(summary.cells_from_neighbours, 5);
+  EXPECT_EQ(summary.cells_valid, 90 - 5 + 5);
+  EXPECT_EQ(fused.count(3, 4), 1);  // cells with points keep their own
+
+  FusionOptions off;
+  off.min_neighbours = 0;
+  FusionSummary plain;
+  const FusedRasters unfilled = FuseInMemory(grid, {InMemoryChunk(cloud)}, off, &plain);
+  EXPECT_TRUE(std::isnan(unfilled.dsm(4, 4)));
+  EXPECT_EQ(plain.cells_from_neighbours, 0);
+  EXPECT_EQ(plain.cells_valid, 85);
+}
+
 // One rectified pair of the synthetic set and its clouds.
 struct PairData {
   int first = 0, second = 0;
@@ -342,14 +384,14 @@ TEST_F(SyntheticCity, StreamedChunksLoadOnlyWhereNeeded) {
     }
   }
   FusionOptions o;
-  o.tile_cells = (grid_->width + 1) / 2;  // 2 x 2 output tiles
+  o.tile_cells = (grid_->width + 3) / 4;  // 4 x 4 output tiles
   const FusedRasters streamed = FuseInMemory(*grid_, chunks, o);
   const FusedRasters in_memory = FuseInMemory(*grid_, Chunks(true), o);
   EXPECT_TRUE(SameRasters(streamed, in_memory));
-  // Each quarter touches its own output tile and, across the seam, at most its neighbours: far fewer
-  // loads than every chunk for every tile.
-  std::printf("streamed fusion: %d loads for %zu chunks and 4 tiles\n", loads->load(), chunks.size());
-  EXPECT_LT(loads->load(), static_cast<int>(chunks.size()) * 4);
+  // Each quarter touches its own 2 x 2 output tiles and, through the one-cell halo of the neighbour
+  // rasterization, the 5 tiles along its seams: 9 of the 16.
+  std::printf("streamed fusion: %d loads for %zu chunks and 16 tiles\n", loads->load(), chunks.size());
+  EXPECT_LE(loads->load(), static_cast<int>(chunks.size()) * 9);
 }
 
 TEST_F(SyntheticCity, WritesTheFusionFiles) {

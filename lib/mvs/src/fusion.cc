@@ -150,7 +150,7 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
                     std::optional<std::uint16_t> only_pair = std::nullopt) {
   const CellWindow& w = binned.window;
   FusedRasters out = Allocate(w);
-  std::vector<Sample> subset;
+  std::vector<Sample> subset, gathered;
   std::vector<float> deviation;
   std::vector<std::uint16_t> pair_ids;
   for (int row = 0; row < w.height; ++row) {
@@ -166,10 +166,32 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
         s = subset.data();
         n = subset.size();
       }
+      bool own = true;
+      if (n == 0 && !only_pair && options.min_neighbours >= 1 && options.min_neighbours <= 8) {
+        // No point of its own: the points of its neighbour cells (FusionOptions::min_neighbours).
+        gathered.clear();
+        int neighbours = 0;
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int c = col + dx, r = row + dy;
+            if ((dx == 0 && dy == 0) || c < 0 || r < 0 || c >= w.width || r >= w.height) continue;
+            const std::size_t kk = static_cast<std::size_t>(r) * w.width + c;
+            if (binned.offset[kk + 1] == binned.offset[kk]) continue;
+            ++neighbours;
+            gathered.insert(gathered.end(), binned.samples.begin() + binned.offset[kk],
+                            binned.samples.begin() + binned.offset[kk + 1]);
+          }
+        }
+        if (neighbours < options.min_neighbours) continue;
+        std::sort(gathered.begin(), gathered.end(), SampleLess);
+        s = gathered.data();
+        n = gathered.size();
+        own = false;
+      }
       if (n == 0 || n < static_cast<std::size_t>(options.min_points)) continue;
       const double median = SortedMedian(n, [&](std::size_t i) { return s[i].h; });
       out.dsm(col, row) = static_cast<float>(median);
-      out.count(col, row) = static_cast<std::uint16_t>(std::min<std::size_t>(n, 65535));
+      if (own) out.count(col, row) = static_cast<std::uint16_t>(std::min<std::size_t>(n, 65535));
       if (only_pair) continue;
       out.labels(col, row) =
           options.label_fusion == LabelFusion::kMedianSample ? s[(n - 1) / 2].label : VoteLabel(s, n);
@@ -233,11 +255,13 @@ void CopyInto(const Image<T>& from, int x0, int y0, int width, int height, Image
   *to = std::move(out);
 }
 
-// The fused tile `tile`, computed over `tile` plus a halo for hole filling, then cropped to it.
+// The fused tile `tile`, computed over `tile` plus a halo for the neighbour cells and hole filling,
+// then cropped to it.
 FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std::vector<CloudChunk>& chunks,
                       const std::map<std::uint16_t, PairShift>& shifts, const FusionOptions& options,
                       std::int64_t* points) {
-  const int halo = options.fill_holes ? options.max_hole_cells : 0;
+  const bool neighbours = options.min_neighbours >= 1 && options.min_neighbours <= 8;
+  const int halo = (options.fill_holes ? options.max_hole_cells : 0) + (neighbours ? 1 : 0);
   CellWindow wide;
   wide.col0 = std::max(0, tile.col0 - halo);
   wide.row0 = std::max(0, tile.row0 - halo);
@@ -250,7 +274,7 @@ FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std:
   if (halo == 0) {
     out = std::move(r);
   } else {
-    FillHoles(&r, options.max_hole_cells);
+    if (options.fill_holes) FillHoles(&r, options.max_hole_cells);
     const int dx = tile.col0 - wide.col0, dy = tile.row0 - wide.row0;
     out.col0 = tile.col0;
     out.row0 = tile.row0;
@@ -344,6 +368,7 @@ FusionGrid MakeFusionGrid(const UtmZone& zone, const UtmBounds& box, double reso
 
 bool FusionOptions::Check(std::string* why) const {
   if (min_points < 1) return CheckFailed(why, "min_points must be >= 1");
+  if (min_neighbours < 0 || min_neighbours > 9) return CheckFailed(why, "min_neighbours must be in 0..9");
   if (co_register && !(max_shift_m > 0)) return CheckFailed(why, "max_shift_m must be > 0");
   if (registration_window_cells < 16) return CheckFailed(why, "registration_window_cells must be >= 16");
   if (fill_holes && max_hole_cells < 1) return CheckFailed(why, "max_hole_cells must be >= 1");
@@ -391,11 +416,13 @@ FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& 
       tile.height = std::min(options.tile_cells, grid.height - tile.row0);
       std::int64_t points = 0;
       const FusedRasters fused = FuseTile(grid, tile, chunks, shifts, options, &points);
-      std::int64_t valid = 0, filled = 0;
+      std::int64_t valid = 0, filled = 0, from_neighbours = 0;
       for (int y = 0; y < tile.height; ++y) {
         for (int x = 0; x < tile.width; ++x) {
-          valid += std::isfinite(fused.dsm(x, y));
+          const bool v = std::isfinite(fused.dsm(x, y));
+          valid += v;
           filled += fused.filled(x, y);
+          from_neighbours += v && fused.count(x, y) == 0 && !fused.filled(x, y);
         }
       }
 #pragma omp critical(satstereo_fusion_sink)
@@ -404,6 +431,7 @@ FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& 
           summary.points_in += points;
           summary.cells_valid += valid;
           summary.cells_filled += filled;
+          summary.cells_from_neighbours += from_neighbours;
           if (sink) sink(fused);
           ++done;
           progress.Report(static_cast<double>(done) / tiles, "fusion");

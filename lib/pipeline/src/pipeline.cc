@@ -796,6 +796,7 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
          {{"cells", fusion.cells_total},
           {"cells_valid", fusion.cells_valid},
           {"cells_filled", fusion.cells_filled},
+          {"cells_from_neighbours", fusion.cells_from_neighbours},
           {"completeness", summary.completeness},
           {"points", summary.points},
           {"shifts", shifts}}}};

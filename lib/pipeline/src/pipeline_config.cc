@@ -174,6 +174,7 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
     if (labels != "median" && labels != "vote") r.Throw("fusion.label_fusion must be \"median\" or \"vote\"");
     c.fusion.label_fusion = labels == "vote" ? LabelFusion::kWeightedVote : LabelFusion::kMedianSample;
     r.Get("min_points", &c.fusion.min_points);
+    r.Get("min_neighbours", &c.fusion.min_neighbours);
     r.Get("co_register", &c.fusion.co_register);
     r.Get("max_shift_m", &c.fusion.max_shift_m);
     r.Get("fill_holes", &c.fusion.fill_holes);
@@ -232,6 +233,7 @@ nlohmann::json PipelineConfigToJson(const PipelineConfig& c) {
                         {"refine_on_rpc", c.triangulation.refine_on_rpc}};
   j["fusion"] = {{"label_fusion", c.fusion.label_fusion == LabelFusion::kWeightedVote ? "vote" : "median"},
                  {"min_points", c.fusion.min_points},
+                 {"min_neighbours", c.fusion.min_neighbours},
                  {"co_register", c.fusion.co_register},
                  {"max_shift_m", c.fusion.max_shift_m},
                  {"fill_holes", c.fusion.fill_holes},

@@ -49,6 +49,13 @@ enum class LabelFusion {
 struct FusionOptions {
   LabelFusion label_fusion = LabelFusion::kMedianSample;
   int min_points = 1;  // cells with fewer points stay empty
+  // Rasterization radius for cells without points of their own: such a cell takes the median of the
+  // points of its 8 neighbour cells when at least `min_neighbours` of them have points (CARS
+  // rasterizes every cell from a one-cell radius). At the images' GSD the points of an oblique view
+  // land unevenly and leave single empty cells among full ones; interpolating them costs nothing at
+  // edges, which need 5 of 8 neighbours (a straight edge has 3 or 5 on one side, never across).
+  // Counted in FusionSummary::cells_from_neighbours; their `count` stays 0. 0 (or 9): off.
+  int min_neighbours = 5;
   // Per-pair co-registration: each pair's own DSM is registered (eval's RegisterDsm: horizontal search
   // within max_shift_m, then the median height offset) to the median DSM of all pairs over the central
   // registration_window_cells x registration_window_cells cells, and its points are moved by the
@@ -98,6 +105,7 @@ struct FusionSummary {
   std::int64_t points_in = 0;    // points that fell on the grid
   std::int64_t cells_valid = 0;  // cells with a height (filled ones included)
   std::int64_t cells_filled = 0;
+  std::int64_t cells_from_neighbours = 0;  // see FusionOptions::min_neighbours
   std::int64_t cells_total = 0;
   int tiles = 0;
   std::vector<PairShift> shifts;  // with co_register
