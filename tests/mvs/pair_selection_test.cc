@@ -127,6 +127,7 @@ TEST(PairSelection, RanksGoodPairsFirst) {
   };
   PairSelectionOptions options;
   options.max_pairs = 3;
+  options.max_intersection_deg = 45;  // Facciolo et al.'s limit for multi-date pairs (the default is 60)
   const PairSelection s = SelectPairs(views, Aoi(), options);
   ASSERT_EQ(s.pairs.size(), 21u);
   const auto find = [&](int i, int j) -> const PairFigures& {
@@ -187,7 +188,7 @@ TEST(PairSelection, RejectsBadInput) {
   EXPECT_THROW(SelectPairs(one, Aoi()), Error);
   std::vector<ViewInfo> two = {one[0], View("b", 15, 270, 2020, 6, 9, 128, 63)};
   PairSelectionOptions bad;
-  bad.min_intersection_deg = 50;  // above the maximum
+  bad.min_intersection_deg = 70;  // above the maximum (60)
   EXPECT_THROW(SelectPairs(two, Aoi(), bad), Error);
   GroundVolume empty = Aoi();
   empty.max_lon_deg = empty.min_lon_deg;
