@@ -59,6 +59,7 @@ satstereo_add_test(rpc rpc_validation LIBS satstereo::rpc satstereo::io)
 
 satstereo_add_test(sgm sgm_kernels LIBS satstereo::sgm hwy::hwy)
 satstereo_add_test(sgm sgm LIBS satstereo::sgm OpenMP::OpenMP_CXX)
+satstereo_add_test(sgm disparity_median LIBS satstereo::sgm OpenMP::OpenMP_CXX)
 satstereo_add_test(sgm middlebury LIBS satstereo::sgm satstereo::io)
 satstereo_add_test(sgm subpixel_shift LIBS satstereo::sgm satstereo::io)
 satstereo_add_test(sgm wls LIBS satstereo::sgm satstereo::io)

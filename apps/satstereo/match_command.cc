@@ -96,6 +96,7 @@ class MatchCommand : public Command {
     c->add_option("--subpixel", subpixel_, "none, parabola or equiangular")
         ->check(CLI::IsMember({"none", "parabola", "equiangular"}));
     c->add_option("--refine", sgm_.refine_radius, "Intensity subpixel refinement window radius (0: off)");
+    c->add_option("--median", sgm_.median_radius, "Median filter of the disparities, window radius (0: off)");
     c->add_flag("--fill", sgm_.fill, "Fill holes with the background disparity (confidence -1 there)");
     c->add_flag("--fill-larger", fill_larger_, "For --fill: the background is the larger disparity");
     c->add_flag("--wls", wls_, "Edge-aware WLS filtering (OpenCV ximgproc) of the disparity");

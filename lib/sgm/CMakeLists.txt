@@ -1,5 +1,6 @@
 satstereo_add_module(sgm
   SOURCES
+    src/disparity_median.cc
     src/eight_bit.cc
     src/opencv_sgbm.cc
     src/sgm.cc

@@ -19,6 +19,7 @@
 
 #include "large_buffer.h"
 #include "satstereo/core/error.h"
+#include "satstereo/sgm/disparity_median.h"
 #include "satstereo/sgm/sgm_kernels.h"
 
 namespace satstereo {
@@ -595,6 +596,7 @@ bool SgmOptions::Check(std::string* why) const {
                 std::to_string(MaxMatchingCost(cost)) + " + P2 must be <= 255)");
   }
   if (refine_radius < 0 || refine_radius > 15) return fail("refine_radius must be in [0, 15]");
+  if (median_radius < 0 || median_radius > 15) return fail("median_radius must be in [0, 15]");
   if (!(p2_gamma >= 0.0) || !std::isfinite(p2_gamma)) return fail("p2_gamma must be finite and >= 0");
   if (uniqueness_percent < 0 || uniqueness_percent > 100) return fail("uniqueness_percent must be in [0, 100]");
   if (speckle_max_size < 0 || !(speckle_max_difference_px >= 0.0)) return fail("speckle parameters must be >= 0");
@@ -748,6 +750,8 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
     summary.refined_pixels = RefineSubpixel(left, right, refine, maps.left.view());
   }
   if (options.speckle_max_size > 0) summary.speckle_rejected = RemoveSpeckles(options, &maps.left, &maps.confidence);
+  if (options.median_radius > 0)
+    summary.median_changed = MedianFilterDisparity(maps.left.view(), options.median_radius);
   if (options.fill)
     summary.filled_pixels = FillHoles(left_valid, options.fill_background_is_smaller, &maps.left, &maps.confidence);
   for (int y = 0; y < height; ++y) {

@@ -64,6 +64,8 @@ struct SgmOptions {
   // disparities differ by at most speckle_max_difference_px from a neighbour are removed. 0: off.
   int speckle_max_size = 100;
   double speckle_max_difference_px = 1.0;
+  // Then a median filter of the valid disparities over a (2 r + 1)^2 window (disparity_median.h); 0: off.
+  int median_radius = 0;
   // Hole filling (Hirschmüller 2008): each invalid run of a row takes the lower (background) of the
   // valid disparities at its two ends; filled pixels get confidence -1. Masked pixels stay invalid.
   bool fill = false;
@@ -95,9 +97,10 @@ struct MatchSummary {
   std::int64_t uniqueness_rejected = 0;  // failed the uniqueness test
   std::int64_t speckle_rejected = 0;     // removed as speckles
   std::int64_t filled_pixels = 0;        // given a disparity by hole filling
-  std::int64_t refined_pixels = 0;
-  std::int64_t water_pixels = 0;  // made invalid by the semantic prior       // moved by the intensity refinement
-  double seconds = 0.0;           // wall time of the whole match
+  std::int64_t refined_pixels = 0;       // moved by the intensity refinement
+  std::int64_t median_changed = 0;       // changed by the median filter
+  std::int64_t water_pixels = 0;         // made invalid by the semantic prior
+  double seconds = 0.0;                  // wall time of the whole match
   // Time per stage summed over the strips (thread-seconds): census and costs, forward sweep, backward
   // sweep with the winners; then the wall time after the strips (refinement, speckles, filling).
   double thread_seconds_costs = 0.0, thread_seconds_forward = 0.0, thread_seconds_backward = 0.0;
