@@ -214,6 +214,7 @@ SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int bud
   o.p1 = c.matching.p1;
   o.p2 = c.matching.p2;
   o.refine_radius = c.matching.refine_radius;
+  o.median_radius = c.matching.median_radius;
   o.lr_max_difference_px = c.matching.lr_max_difference_px;
   o.uniqueness_percent = c.matching.uniqueness_percent;
   o.speckle_max_size = c.matching.speckle_max_size;
@@ -420,16 +421,17 @@ std::vector<PairFigures> ChoosePairs(const PipelineConfig& config, const Inputs&
   return pairs;
 }
 
-// The pair whose SIFT matches give the scene's heights: the first given pair, else the best selected
-// one, else (the footprints measured at wrong heights can hide every overlap) the pair with the most
-// overlap and enough parallax. None when no two images overlap at all.
+// The pair whose SIFT matches give the scene's heights: the best one of the selection (the heights
+// are the scene's, whichever pairs are matched: a given pair of 7 degrees gave a range of 2.6 km),
+// else the first given pair, else (the footprints measured at wrong heights can hide every overlap)
+// the pair with the most overlap and enough parallax. None when no two images overlap at all.
 std::optional<std::array<int, 2>> HeightPair(const PipelineConfig& config, const Inputs& in) {
-  if (!config.pairs.empty()) return config.pairs.front();
   const PairSelection ranked = SelectPairs(in.views, in.aoi.lonlat, config.selection);
   if (!ranked.selected.empty()) {
     const PairFigures& f = ranked.pairs[static_cast<std::size_t>(ranked.selected.front())];
     return std::array<int, 2>{f.first, f.second};
   }
+  if (!config.pairs.empty()) return config.pairs.front();
   const PairFigures* best = nullptr;
   for (const PairFigures& f : ranked.pairs) {
     if (f.overlap > 0 && f.intersection_deg >= config.selection.min_intersection_deg &&

@@ -154,6 +154,7 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
     r.Get("p1", &c.matching.p1);
     r.Get("p2", &c.matching.p2);
     r.Get("refine_radius", &c.matching.refine_radius);
+    r.Get("median_radius", &c.matching.median_radius);
     r.Get("lr_max_difference_px", &c.matching.lr_max_difference_px);
     r.Get("uniqueness_percent", &c.matching.uniqueness_percent);
     r.Get("speckle_max_size", &c.matching.speckle_max_size);
@@ -224,6 +225,7 @@ nlohmann::json PipelineConfigToJson(const PipelineConfig& c) {
                    {"p1", m.p1},
                    {"p2", m.p2},
                    {"refine_radius", m.refine_radius},
+                   {"median_radius", m.median_radius},
                    {"lr_max_difference_px", m.lr_max_difference_px},
                    {"uniqueness_percent", m.uniqueness_percent},
                    {"speckle_max_size", m.speckle_max_size},

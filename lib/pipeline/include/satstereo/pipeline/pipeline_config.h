@@ -23,6 +23,11 @@ struct MatchingConfig {
   // Intensity subpixel refinement (0: off). Off by default: on the ZY-3 triple views it raised the
   // MAE from 1.32 to 1.77 m (views 20+ degrees apart do not share intensities to a tenth of a pixel).
   int refine_radius = 0;
+  // Median filter of the disparities over (2 r + 1)^2 pixels (s2p's MGM does 3 x 3). Measured, radius
+  // 0 / 1 / 2: ZY-3 block 0066 MAE 1.27 / 1.09 / 0.96 m; 12-view synthetic city median |dZ| 0.235 /
+  // 0.202 / 0.201 m at the same completeness and combined mIoU; Pléiades ROI against s2p's DSM 0.375 /
+  // 0.268 / 0.230 m.
+  int median_radius = 2;
   double lr_max_difference_px = 1.0;
   int uniqueness_percent = 5;
   int speckle_max_size = 100;
