@@ -256,6 +256,20 @@ TEST(Rectification, PointingCorrectionCancelsAThreePixelBias) {
   const nlohmann::json j = nlohmann::json::parse(json_file);
   EXPECT_TRUE(j["pointing_correction"]["applied"].get<bool>());
   EXPECT_NEAR(j["pointing_correction"]["vertical_shift_px"].get<double>(), fixed.pointing.shift_px, 1e-12);
+  EXPECT_EQ(fixed.pointing_matches, "SIFT on the rectified crops");
+
+  // Without a height range the heights' SIFT matches (2 x 2-averaged unrectified images) would be
+  // reused, but on these views most of them are false: the crops are matched instead, and the same
+  // truth holds.
+  q.has_height_range = false;
+  const RectifyFilesResult reused = RectifyFiles(q, dir.File("reused"));
+  ASSERT_TRUE(reused.pointing.applied) << reused.pointing.note;
+  EXPECT_EQ(reused.pointing_matches, "SIFT on the rectified crops");
+  const auto [reused_median, reused_p95] = parallax(reused.rect);
+  std::printf("without a height range: after median %.3f px (95%% %.3f); %d matches, shift %.3f px\n", reused_median,
+              reused_p95, reused.pointing.matches, reused.pointing.shift_px);
+  EXPECT_LT(reused_median, 0.3);
+  EXPECT_LT(reused_p95, 0.5);
 }
 
 // The Ventoux Pléiades pair with SRTM (heights above EGM96) and the EGM96 grid: the DEM's range
@@ -313,6 +327,17 @@ TEST(Rectification, HeightRangeFromSiftMatches) {
   EXPECT_LT(result.rect.max_h_m - result.rect.min_h_m, 250.0);
   EXPECT_LT(result.rect.residual_max_px, 0.05);
   EXPECT_TRUE(result.pointing.applied);
+  // The pointing correction measured on the heights' own matches (they agree here) gives the shift
+  // that SIFT on the rectified crops gives.
+  EXPECT_EQ(result.pointing_matches, "the heights' SIFT matches");
+  q.has_height_range = true;
+  q.min_h = result.rect.min_h_m;
+  q.max_h = result.rect.max_h_m;
+  const RectifyFilesResult crops = RectifyFiles(q, dir.File("crops"));
+  EXPECT_EQ(crops.pointing_matches, "SIFT on the rectified crops");
+  std::printf("pointing shift from the heights' matches %.3f px (%d), from the crops %.3f px (%d)\n",
+              result.pointing.shift_px, result.pointing.matches, crops.pointing.shift_px, crops.pointing.matches);
+  EXPECT_NEAR(result.pointing.shift_px, crops.pointing.shift_px, 0.05);
 }
 
 TEST(PointingCorrection, TooFewOrDisagreeingMatchesLeaveTheRectificationAsItWas) {

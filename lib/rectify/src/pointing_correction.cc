@@ -14,6 +14,7 @@ bool SiftMatchOptions::Check(std::string* why) const {
   if (!(ratio > 0 && ratio < 1)) return *why = "ratio must be in (0, 1)", false;
   if (!(epipolar_threshold_px > 0)) return *why = "epipolar_threshold_px must be > 0", false;
   if (min_matches < 3) return *why = "min_matches must be >= 3", false;
+  if (heights_downsample < 1 || heights_downsample > 8) return *why = "heights_downsample must be in [1, 8]", false;
   return true;
 }
 
@@ -76,7 +77,11 @@ std::vector<PointMatch> SiftMatches(ImageView<const std::uint16_t> left, ImageVi
     const cv::Point2f& a = kl[pair[0].queryIdx].pt;
     const cv::Point2f& b = kr[pair[0].trainIdx].pt;
     if (std::abs(b.y - a.y) >= options.epipolar_threshold_px) continue;
-    out.push_back({a.x, a.y, b.x, b.y, 0});
+    // OpenCV 4.6's SIFT doubles the image with a centre-aligned resize and halves the keypoints'
+    // coordinates: they come out 0.25 px right of and below the feature (OpenCV issue 23123, fixed by
+    // enable_precise_upscale in 4.8). The same in both images of a rectified pair, but not once the
+    // matches of unrectified images are mapped through two different rotations.
+    out.push_back({a.x - 0.25, a.y - 0.25, b.x - 0.25, b.y - 0.25, 0});
   }
   return out;
 }

@@ -99,6 +99,7 @@ RectifyFilesResult RectifyFiles(const RectifyFilesRequest& q, const std::string&
   result.rect = crops.rect;
   result.height_range_source = crops.height_range_source;
   result.pointing = crops.pointing;
+  result.pointing_matches = crops.pointing_matches;
   const Rectification& r = result.rect;
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
@@ -143,6 +144,7 @@ RectifyFilesResult RectifyFiles(const RectifyFilesRequest& q, const std::string&
       {"pointing_correction",
        {{"applied", result.pointing.applied},
         {"sift_matches", result.pointing.matches},
+        {"matches_from", result.pointing_matches},
         {"inliers", result.pointing.inliers},
         {"vertical_shift_px", result.pointing.shift_px},
         {"before_px", {{"median_abs", result.pointing.before_median_abs_px}, {"rms", result.pointing.before_rms_px}}},

@@ -13,8 +13,25 @@ namespace satstereo {
 
 namespace {
 
+// The mean of each factor x factor block (the last partial blocks dropped).
+Image<std::uint16_t> BoxDownsample(const Image<std::uint16_t>& image, int factor) {
+  if (factor == 1) return image.Clone();
+  Image<std::uint16_t> out(image.width() / factor, image.height() / factor);
+  const int area = factor * factor;
+  for (int y = 0; y < out.height(); ++y) {
+    for (int x = 0; x < out.width(); ++x) {
+      int sum = 0;
+      for (int dy = 0; dy < factor; ++dy) {
+        for (int dx = 0; dx < factor; ++dx) sum += image(factor * x + dx, factor * y + dy);
+      }
+      out(x, y) = static_cast<std::uint16_t>((sum + area / 2) / area);
+    }
+  }
+  return out;
+}
+
 // SIFT matches between the tile of the left image and the part of the right image it can map to,
-// in the rectified coordinates of `rect` (epipolar-filtered there).
+// in full-image pixels.
 std::vector<PointMatch> SiftMatchesOfTile(const RasterDataset& left_image, const RasterDataset& right_image,
                                           const Rectification& rect, const SiftMatchOptions& options) {
   const TileWindow& t = rect.tile;
@@ -34,18 +51,46 @@ std::vector<PointMatch> SiftMatchesOfTile(const RasterDataset& left_image, const
   const int bx = std::clamp(static_cast<int>(std::ceil(x1)) + 16, 0, right_image.width());
   const int by = std::clamp(static_cast<int>(std::ceil(y1)) + 16, 0, right_image.height());
   if (bx - ax < 16 || by - ay < 16) return {};
-  const Image<std::uint16_t> l = left_image.ReadAs<std::uint16_t>(1, PixelWindow{t.x, t.y, t.width, t.height});
-  const Image<std::uint16_t> r = right_image.ReadAs<std::uint16_t>(1, PixelWindow{ax, ay, bx - ax, by - ay});
+  const int f = options.heights_downsample;
+  const Image<std::uint16_t> l =
+      BoxDownsample(left_image.ReadAs<std::uint16_t>(1, PixelWindow{t.x, t.y, t.width, t.height}), f);
+  const Image<std::uint16_t> r =
+      BoxDownsample(right_image.ReadAs<std::uint16_t>(1, PixelWindow{ax, ay, bx - ax, by - ay}), f);
   SiftMatchOptions raw = options;
   raw.epipolar_threshold_px = 1e9;  // unrectified: the filter runs in rectified coordinates below
   std::vector<PointMatch> out;
+  // A block's centre: pixel x of the small image covers pixels f x .. f x + f - 1.
+  const double centre = 0.5 * (f - 1);
   for (PointMatch m : SiftMatches(l.view(), {}, r.view(), {}, raw)) {
-    const Eigen::Vector2d a = rect.LeftToRectified(m.x1 + t.x, m.y1 + t.y);
-    const Eigen::Vector2d b = rect.RightToRectified(m.x2 + ax, m.y2 + ay);
-    if (std::abs(b.y() - a.y()) >= options.epipolar_threshold_px) continue;
+    out.push_back(
+        {f * m.x1 + centre + t.x, f * m.y1 + centre + t.y, f * m.x2 + centre + ax, f * m.y2 + centre + ay, 0});
+  }
+  return out;
+}
+
+// Matches in full-image pixels -> rectified coordinates of `rect`, those within the epipolar band.
+std::vector<PointMatch> RectifiedMatches(const std::vector<PointMatch>& image_matches, const Rectification& rect,
+                                         double epipolar_threshold_px) {
+  std::vector<PointMatch> out;
+  for (const PointMatch& m : image_matches) {
+    const Eigen::Vector2d a = rect.LeftToRectified(m.x1, m.y1);
+    const Eigen::Vector2d b = rect.RightToRectified(m.x2, m.y2);
+    if (std::abs(b.y() - a.y()) >= epipolar_threshold_px) continue;
     out.push_back({a.x(), a.y(), b.x(), b.y(), 0});
   }
   return out;
+}
+
+// At least `min_matches` matches, and at least half of them within 1 px of their median vertical
+// parallax (CorrectPointing's inliers).
+bool MostlyAgree(const std::vector<PointMatch>& matches, int min_matches) {
+  if (static_cast<int>(matches.size()) < min_matches) return false;
+  std::vector<double> dv;
+  for (const PointMatch& m : matches) dv.push_back(m.y2 - m.y1);
+  std::nth_element(dv.begin(), dv.begin() + static_cast<std::ptrdiff_t>(dv.size() / 2), dv.end());
+  const double median = dv[dv.size() / 2];
+  const auto agree = std::count_if(dv.begin(), dv.end(), [&](double v) { return std::abs(v - median) < 1.0; });
+  return agree >= min_matches && 2 * agree >= static_cast<std::ptrdiff_t>(dv.size());
 }
 
 // The heights of the SIFT matches that agree on the vertical parallax (the relative pointing error is
@@ -104,7 +149,8 @@ RectifiedTile RectifyTile(const RasterDataset& left_image, const RasterDataset& 
   if (from_sift) options.max_disparities = 1 << 30;  // the RPC's range only shapes the maps
   out.rect = ComputeRectification(left, right, tile, min_h, max_h, options, right_image.width(), right_image.height());
   if (from_sift) {
-    const std::vector<PointMatch> matches = SiftMatchesOfTile(left_image, right_image, out.rect, q.sift);
+    out.image_matches = SiftMatchesOfTile(left_image, right_image, out.rect, q.sift);
+    const std::vector<PointMatch> matches = RectifiedMatches(out.image_matches, out.rect, q.sift.epipolar_threshold_px);
     const std::vector<double> heights = HeightsOfMatches(matches, out.rect, left, right, min_h, max_h);
     if (static_cast<int>(heights.size()) < q.sift.min_matches) {
       throw Error(ErrorCategory::kNoOverlap, "rectify: only " + std::to_string(heights.size()) +
@@ -128,8 +174,18 @@ RectifiedTile RectifyTile(const RasterDataset& left_image, const RasterDataset& 
   out.left = ResampleBicubic(left_image, r.left_map, r.width, r.height, &out.left_mask);
   out.right = ResampleBicubic(right_image, r.right_map, r.right_width, r.right_height, &out.right_mask);
   if (q.correct_pointing) {
-    std::vector<PointMatch> matches =
-        SiftMatches(out.left.view(), out.left_mask.view(), out.right.view(), out.right_mask.view(), q.sift);
+    // The matches of the heights (this call's or an earlier one's) when most of them agree on the
+    // vertical parallax: the same points, found once. Else (few, or mostly false: the heights' SIFT
+    // runs on downsampled images) SIFT on the rectified crops.
+    const std::vector<PointMatch>* known = from_sift ? &out.image_matches : q.image_matches;
+    std::vector<PointMatch> matches;
+    if (known) matches = RectifiedMatches(*known, r, q.sift.epipolar_threshold_px);
+    if (MostlyAgree(matches, q.sift.min_matches)) {
+      out.pointing_matches = "the heights' SIFT matches";
+    } else {
+      matches = SiftMatches(out.left.view(), out.left_mask.view(), out.right.view(), out.right_mask.view(), q.sift);
+      out.pointing_matches = "SIFT on the rectified crops";
+    }
     out.pointing = CorrectPointing(&r, &matches, q.sift);
     if (out.pointing.applied) {
       out.right = ResampleBicubic(right_image, r.right_map, r.right_width, r.right_height, &out.right_mask);

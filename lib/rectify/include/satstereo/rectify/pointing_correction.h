@@ -19,12 +19,18 @@ struct SiftMatchOptions {
   double ratio = 0.8;                 // Lowe's ratio test
   double epipolar_threshold_px = 10;  // |v_right - v_left| accepted before the correction
   int min_matches = 12;               // fewer: no correction, and the report says so
+  // The heights' SIFT (RectifyTile without a height range, on the unrectified images) runs on images
+  // box-averaged by this factor. OpenCV's SIFT doubles its input first, so at 2 its finest octave is
+  // still the images' own pixels, with a quarter of the memory (whose first touch dominated: 0.9 of
+  // the 1.5 s of the Pléiades ROI's heights) and of the work.
+  int heights_downsample = 2;
   bool Check(std::string* why) const;
 };
 
 // SIFT matches between two rectified crops (8- or 16-bit samples, stretched to 8 bits for the
 // detector between the 0.5 and 99.5 percentiles of the valid pixels), Lowe's ratio test, then
-// |v_right - v_left| < epipolar_threshold_px. Coordinates: x1, y1 left crop, x2, y2 right crop.
+// |v_right - v_left| < epipolar_threshold_px. Coordinates: x1, y1 left crop, x2, y2 right crop, pixel
+// centres at integers (corrected for OpenCV 4.6 SIFT's quarter-pixel bias).
 std::vector<PointMatch> SiftMatches(ImageView<const std::uint16_t> left, ImageView<const std::uint8_t> left_mask,
                                     ImageView<const std::uint16_t> right, ImageView<const std::uint8_t> right_mask,
                                     const SiftMatchOptions& options = {});

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "satstereo/core/image.h"
 #include "satstereo/io/raster_dataset.h"
@@ -36,6 +37,10 @@ struct TileRectifyRequest {
   // false: only the rectification and its heights (no crops, no pointing correction), e.g. to learn a
   // scene's height range.
   bool crops = true;
+  // SIFT matches of this pair already found over the tile (RectifiedTile::image_matches of an earlier
+  // call, full-image pixels): the pointing correction measures on them instead of matching the crops
+  // again. The heights' own SIFT matches are reused the same way.
+  const std::vector<PointMatch>* image_matches = nullptr;
 };
 
 struct RectifiedTile {
@@ -45,6 +50,9 @@ struct RectifiedTile {
   Image<std::uint8_t> left_labels;            // with a label image
   std::string height_range_source;            // "given", "DEM ...", "SIFT: ..."
   PointingCorrection pointing;
+  std::string pointing_matches;  // where the pointing correction's matches came from
+  // The SIFT matches of the heights, in full-image pixels (x1, y1 left image, x2, y2 right image).
+  std::vector<PointMatch> image_matches;
 };
 
 // Error categories as ComputeRectification, kNoOverlap when SIFT finds too few consistent matches to
