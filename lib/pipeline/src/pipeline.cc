@@ -203,6 +203,10 @@ struct Inputs {
   std::unique_ptr<GeoidGrid> geoid;
   bool jobs_use_run_heights = false;  // one tile: the run's SIFT heights are the tile's
   std::string height_source;
+  // The SIFT matches of the run's heights (full-image pixels of height_pair's images): with one tile,
+  // that pair's job measures its pointing correction on them instead of matching again.
+  std::array<int, 2> height_pair{-1, -1};
+  std::vector<PointMatch> height_matches;
 };
 
 SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int budget_mb) {
@@ -255,6 +259,13 @@ JobStatus RunJob(const Inputs& in, const PipelineJob& job, const PipelineHooks& 
   q.geoid_name = c.geoid;
   q.dem_margin_m = c.height_margin_m;
   q.correct_pointing = c.pointing_correction;
+  std::vector<PointMatch> known_matches;
+  if (in.jobs_use_run_heights && in.height_pair[0] == job.first && in.height_pair[1] == job.second) {
+    q.image_matches = &in.height_matches;
+  } else if (in.jobs_use_run_heights && in.height_pair[0] == job.second && in.height_pair[1] == job.first) {
+    for (const PointMatch& m : in.height_matches) known_matches.push_back({m.x2, m.y2, m.x1, m.y1, m.h});
+    q.image_matches = &known_matches;
+  }
   const RasterDataset left_image(in.specs[static_cast<std::size_t>(job.first)].image);
   const RasterDataset right_image(in.specs[static_cast<std::size_t>(job.second)].image);
   std::unique_ptr<RasterDataset> labels;
@@ -339,6 +350,8 @@ JobStatus RunJob(const Inputs& in, const PipelineJob& job, const PipelineHooks& 
                      {{"applied", tile.pointing.applied},
                       {"shift_px", tile.pointing.shift_px},
                       {"after_median_abs_px", tile.pointing.after_median_abs_px},
+                      {"matches", tile.pointing.matches},
+                      {"matches_from", tile.pointing_matches},
                       {"note", tile.pointing.note}}},
                     {"matching", maps.summary.BriefReport()},
                     {"semantic_prior", use_labels},
@@ -533,6 +546,8 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
           in.max_h = estimate.rect.max_h_m;
           in.height_source = "run: " + estimate.height_range_source + " (" + l.name + " + " + r.name + ")";
           in.jobs_use_run_heights = true;  // refined per tile below when there are several
+          in.height_pair = *pair;
+          in.height_matches = estimate.image_matches;
           in.aoi = ResolveAoi(config, in.views, in.min_h, in.max_h);
         } catch (const Error& e) {
           LogWarning(std::string("scene heights from SIFT failed, using the RPCs' height offsets: ") + e.what());
