@@ -130,10 +130,7 @@ class MatchCommand : public Command {
     }
     sgm_.min_disparity = range_[0];
     sgm_.max_disparity = range_[1];
-    sgm_.cost = cost_ == "census5x5"      ? MatchingCost::kCensus5x5
-                : cost_ == "ad"           ? MatchingCost::kAbsoluteDifference
-                : cost_ == "census9x7+ad" ? MatchingCost::kCensus9x7PlusAd
-                                          : MatchingCost::kCensus9x7;
+    MatchingCostFromName(cost_, &sgm_.cost);  // the option's check allows only the four names
     sgm_.subpixel = subpixel_ == "none"       ? SubpixelMethod::kNone
                     : subpixel_ == "parabola" ? SubpixelMethod::kParabola
                                               : SubpixelMethod::kEquiangular;

@@ -340,3 +340,24 @@ TEST(Sgm, MasksAndBadOptions) {
 
 }  // namespace
 }  // namespace satstereo
+
+namespace satstereo {
+namespace {
+
+TEST(MatchingCostNames, EveryNameAndNothingElse) {
+  MatchingCost c = MatchingCost::kAbsoluteDifference;
+  ASSERT_TRUE(MatchingCostFromName("census5x5", &c));
+  EXPECT_EQ(c, MatchingCost::kCensus5x5);
+  ASSERT_TRUE(MatchingCostFromName("census9x7", &c));
+  EXPECT_EQ(c, MatchingCost::kCensus9x7);
+  ASSERT_TRUE(MatchingCostFromName("ad", &c));
+  EXPECT_EQ(c, MatchingCost::kAbsoluteDifference);
+  ASSERT_TRUE(MatchingCostFromName("census9x7+ad", &c));
+  EXPECT_EQ(c, MatchingCost::kCensus9x7PlusAd);
+  EXPECT_FALSE(MatchingCostFromName("census7x7", &c));
+  EXPECT_FALSE(MatchingCostFromName("", &c));
+  EXPECT_EQ(c, MatchingCost::kCensus9x7PlusAd);  // untouched on failure
+}
+
+}  // namespace
+}  // namespace satstereo

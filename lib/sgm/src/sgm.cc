@@ -578,6 +578,21 @@ int MaxMatchingCost(MatchingCost cost) {
   return 62;
 }
 
+bool MatchingCostFromName(const std::string& name, MatchingCost* cost) {
+  if (name == "census5x5") {
+    *cost = MatchingCost::kCensus5x5;
+  } else if (name == "census9x7") {
+    *cost = MatchingCost::kCensus9x7;
+  } else if (name == "ad") {
+    *cost = MatchingCost::kAbsoluteDifference;
+  } else if (name == "census9x7+ad") {
+    *cost = MatchingCost::kCensus9x7PlusAd;
+  } else {
+    return false;
+  }
+  return true;
+}
+
 bool SgmOptions::Check(std::string* why) const {
   auto fail = [why](const std::string& message) {
     *why = message;

@@ -168,4 +168,8 @@ DisparityMaps MatchStereo(ImageView<const std::uint8_t> left, ImageView<const st
 // The maximum matching cost of a census window (its number of bits).
 int MaxMatchingCost(MatchingCost cost);
 
+// The cost's name on the command line and in configurations: "census5x5", "census9x7", "ad",
+// "census9x7+ad". MatchingCostFromName returns false for any other name.
+bool MatchingCostFromName(const std::string& name, MatchingCost* cost);
+
 }  // namespace satstereo
