@@ -138,6 +138,9 @@ TEST_F(DsmCli, BadInputsGiveTheirExitCodesAndNoOutput) {
   // An unknown configuration key.
   std::ofstream(out.File("config.json")) << R"({"resolution_m": 0.5, "matchng": {}})";
   expect({"dsm", a, b, "--config", out.File("config.json"), "--out", out.File("8"), "-q"}, 3, "matchng");
+  // A value out of its set: the key is named.
+  std::ofstream(out.File("cost.json")) << R"({"matching": {"cost": "census7x7"}})";
+  expect({"dsm", a, b, "--config", out.File("cost.json"), "--out", out.File("8b"), "-q"}, 3, "matching.cost");
   // A full disk: a 300 kB file-size limit (SIGXFSZ ignored, so writes fail with EFBIG).
   const std::string full = out.File("9");
   const std::string command = "trap '' XFSZ; ulimit -f 300; exec '" + test::CliPath() + "' dsm '" + a + "' '" + b +

@@ -214,6 +214,7 @@ SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int bud
   o.min_disparity = r.min_disparity;
   o.max_disparity = r.max_disparity;
   o.aggregation = c.matching.method == "mgm" ? Aggregation::kMgm : Aggregation::kSgm;
+  MatchingCostFromName(c.matching.cost, &o.cost);  // checked by PipelineConfig::Check
   o.paths = c.matching.paths;
   o.p1 = c.matching.p1;
   o.p2 = c.matching.p2;

@@ -4,6 +4,7 @@
 
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
+#include "satstereo/sgm/sgm.h"
 
 namespace satstereo {
 
@@ -103,6 +104,9 @@ bool PipelineConfig::Check(std::string* why) const {
   if (threads < 0) return CheckFailed(why, "threads must be >= 0");
   if (matching.method != "sgm" && matching.method != "mgm")
     return CheckFailed(why, "matching.method must be sgm or mgm");
+  MatchingCost cost;
+  if (!MatchingCostFromName(matching.cost, &cost))
+    return CheckFailed(why, "matching.cost must be census5x5, census9x7, ad or census9x7+ad");
   std::string sub;
   if (!selection.Check(&sub)) return CheckFailed(why, "selection: " + sub);
   if (!triangulation.Check(&sub)) return CheckFailed(why, "triangulation: " + sub);
@@ -150,6 +154,7 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
   if (const nlohmann::json* m = top.Child("matching")) {
     ObjectReader r(*m, "matching", source);
     r.Get("method", &c.matching.method);
+    r.Get("cost", &c.matching.cost);
     r.Get("paths", &c.matching.paths);
     r.Get("p1", &c.matching.p1);
     r.Get("p2", &c.matching.p2);
@@ -221,6 +226,7 @@ nlohmann::json PipelineConfigToJson(const PipelineConfig& c) {
                     {"weight_incidence", s.weight_incidence}};
   const MatchingConfig& m = c.matching;
   j["matching"] = {{"method", m.method},
+                   {"cost", m.cost},
                    {"paths", m.paths},
                    {"p1", m.p1},
                    {"p2", m.p2},

@@ -18,18 +18,25 @@ namespace satstereo {
 
 struct MatchingConfig {
   std::string method = "mgm";  // "sgm" or "mgm"
+  // "census5x5", "census9x7", "ad" or "census9x7+ad". 5 x 5 with uniqueness 15 % (9 x 7 with 5 % before),
+  // measured with median_radius 3: ZY-3 MAE 0.94 / 1.03 -> 0.75 / 0.91 m; Pléiades ROI against s2p's
+  // DSM 0.229 -> 0.197 m; synthetic city median |dZ| 0.185 -> 0.175 m, combined mIoU 0.760 either way.
+  // The smaller window blurs less across height edges; the stricter uniqueness drops the ambiguous
+  // matches (water, uniform fields) that the 5 x 5 census alone lets through.
+  std::string cost = "census5x5";
   int paths = 8;
   int p1 = 8, p2 = 48;
   // Intensity subpixel refinement (0: off). Off by default: on the ZY-3 triple views it raised the
   // MAE from 1.32 to 1.77 m (views 20+ degrees apart do not share intensities to a tenth of a pixel).
   int refine_radius = 0;
-  // Median filter of the disparities over (2 r + 1)^2 pixels (s2p's MGM does 3 x 3). Measured, radius
-  // 0 / 1 / 2: ZY-3 block 0066 MAE 1.27 / 1.09 / 0.96 m; 12-view synthetic city median |dZ| 0.235 /
-  // 0.202 / 0.201 m at the same completeness and combined mIoU; Pléiades ROI against s2p's DSM 0.375 /
-  // 0.268 / 0.230 m.
-  int median_radius = 2;
+  // Median filter of the disparities over (2 r + 1)^2 pixels (s2p's MGM does 3 x 3). Measured with
+  // census 9 x 7, radius 0 / 1 / 2: ZY-3 block 0066 MAE 1.27 / 1.09 / 0.96 m; 12-view synthetic city
+  // median |dZ| 0.235 / 0.202 / 0.201 m at the same completeness and combined mIoU; Pléiades ROI
+  // against s2p's DSM 0.375 / 0.268 / 0.230 m. With census 5 x 5, 3 beats 2 on all three (ZY-3 0067
+  // 0.97 -> 0.91 m, synthetic 0.187 -> 0.175 m, Pléiades 0.199 -> 0.197 m).
+  int median_radius = 3;
   double lr_max_difference_px = 1.0;
-  int uniqueness_percent = 5;
+  int uniqueness_percent = 15;
   int speckle_max_size = 100;
   // The labels as a matching prior (when label images are given). Off by default: on the 12-view
   // synthetic city it lowered completeness from 75.6 to 62.8 % and the combined mIoU from 0.73 to 0.49
