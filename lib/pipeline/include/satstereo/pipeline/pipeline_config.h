@@ -39,8 +39,9 @@ struct MatchingConfig {
   int uniqueness_percent = 15;
   int speckle_max_size = 100;
   // The labels as a matching prior (when label images are given). Off by default: on the 12-view
-  // synthetic city it lowered completeness from 75.6 to 62.8 % and the combined mIoU from 0.73 to 0.49
-  // (scripts/measure_pipeline.sh); the labels ride along with the points either way.
+  // synthetic city it lowers completeness from 77.9 to 76.5 % and the combined mIoU from 0.76 to 0.63
+  // (scripts/measure_pipeline.sh; 75.6 -> 62.8 % with the earlier census 9 x 7 defaults); the labels
+  // ride along with the points either way.
   bool use_labels = false;
 };
 
