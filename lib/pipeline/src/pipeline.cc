@@ -422,12 +422,11 @@ std::vector<PairFigures> ChoosePairs(const PipelineConfig& config, const Inputs&
   }
   if (pairs.empty()) {
     std::string reasons;
-    bool overlap = true, parallax = true;
+    bool overlap = true;
     for (const PairFigures& f : ranked.pairs) {
       reasons +=
           (reasons.empty() ? "" : "; ") + in.views[f.first].name + " + " + in.views[f.second].name + ": " + f.reason;
       overlap = overlap && f.reason.rfind("overlap", 0) == 0;
-      parallax = parallax && f.reason.find("too little parallax") != std::string::npos;
     }
     throw Error(overlap ? ErrorCategory::kNoOverlap : ErrorCategory::kDegenerateGeometry,
                 "no usable pair of images: " + reasons);
