@@ -145,6 +145,9 @@ FusedRasters Allocate(const CellWindow& w) {
   return out;
 }
 
+// FusionOptions::min_neighbours: 1..8 turns the neighbour rasterization on.
+bool FromNeighbours(const FusionOptions& options) { return options.min_neighbours >= 1 && options.min_neighbours <= 8; }
+
 // Per-cell statistics of the binned samples; with `only_pair`, of that pair's samples alone (heights only).
 FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
                     std::optional<std::uint16_t> only_pair = std::nullopt) {
@@ -167,7 +170,7 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
         n = subset.size();
       }
       bool own = true;
-      if (n == 0 && !only_pair && options.min_neighbours >= 1 && options.min_neighbours <= 8) {
+      if (n == 0 && !only_pair && FromNeighbours(options)) {
         // No point of its own: the points of its neighbour cells (FusionOptions::min_neighbours).
         gathered.clear();
         int neighbours = 0;
@@ -260,8 +263,7 @@ void CopyInto(const Image<T>& from, int x0, int y0, int width, int height, Image
 FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std::vector<CloudChunk>& chunks,
                       const std::map<std::uint16_t, PairShift>& shifts, const FusionOptions& options,
                       std::int64_t* points) {
-  const bool neighbours = options.min_neighbours >= 1 && options.min_neighbours <= 8;
-  const int halo = (options.fill_holes ? options.max_hole_cells : 0) + (neighbours ? 1 : 0);
+  const int halo = (options.fill_holes ? options.max_hole_cells : 0) + (FromNeighbours(options) ? 1 : 0);
   CellWindow wide;
   wide.col0 = std::max(0, tile.col0 - halo);
   wide.row0 = std::max(0, tile.row0 - halo);

@@ -86,6 +86,15 @@ std::vector<PointMatch> SiftMatches(ImageView<const std::uint16_t> left, ImageVi
   return out;
 }
 
+bool MatchesAgreeOnOneShift(const std::vector<PointMatch>& matches, int min_matches) {
+  if (static_cast<int>(matches.size()) < min_matches) return false;
+  std::vector<double> dv;
+  for (const PointMatch& m : matches) dv.push_back(m.y2 - m.y1);
+  const double median = Median(dv);
+  const auto agree = std::count_if(dv.begin(), dv.end(), [&](double v) { return std::abs(v - median) < 1.0; });
+  return agree >= min_matches && 2 * agree >= static_cast<std::ptrdiff_t>(dv.size());
+}
+
 PointingCorrection CorrectPointing(Rectification* rect, std::vector<PointMatch>* matches,
                                    const SiftMatchOptions& options) {
   PointingCorrection c;

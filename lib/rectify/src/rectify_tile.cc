@@ -81,18 +81,6 @@ std::vector<PointMatch> RectifiedMatches(const std::vector<PointMatch>& image_ma
   return out;
 }
 
-// At least `min_matches` matches, and at least half of them within 1 px of their median vertical
-// parallax (CorrectPointing's inliers).
-bool MostlyAgree(const std::vector<PointMatch>& matches, int min_matches) {
-  if (static_cast<int>(matches.size()) < min_matches) return false;
-  std::vector<double> dv;
-  for (const PointMatch& m : matches) dv.push_back(m.y2 - m.y1);
-  std::nth_element(dv.begin(), dv.begin() + static_cast<std::ptrdiff_t>(dv.size() / 2), dv.end());
-  const double median = dv[dv.size() / 2];
-  const auto agree = std::count_if(dv.begin(), dv.end(), [&](double v) { return std::abs(v - median) < 1.0; });
-  return agree >= min_matches && 2 * agree >= static_cast<std::ptrdiff_t>(dv.size());
-}
-
 // The heights of the SIFT matches that agree on the vertical parallax (the relative pointing error is
 // one shift on a tile; a false match lands anywhere within the epipolar band), from the disparity of
 // each left pixel at the two ends of the maps' height range (heights are linear in it).
@@ -180,7 +168,7 @@ RectifiedTile RectifyTile(const RasterDataset& left_image, const RasterDataset& 
     const std::vector<PointMatch>* known = from_sift ? &out.image_matches : q.image_matches;
     std::vector<PointMatch> matches;
     if (known) matches = RectifiedMatches(*known, r, q.sift.epipolar_threshold_px);
-    if (MostlyAgree(matches, q.sift.min_matches)) {
+    if (MatchesAgreeOnOneShift(matches, q.sift.min_matches)) {
       out.pointing_matches = "the heights' SIFT matches";
     } else {
       matches = SiftMatches(out.left.view(), out.left_mask.view(), out.right.view(), out.right_mask.view(), q.sift);

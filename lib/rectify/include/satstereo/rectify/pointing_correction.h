@@ -45,6 +45,10 @@ struct PointingCorrection {
   std::string note;  // why it was not applied, when it was not
 };
 
+// Whether the matches (rectified coordinates) support one vertical shift: at least `min_matches` of
+// them, and at least half, within 1 px of their median vertical parallax (CorrectPointing's inliers).
+bool MatchesAgreeOnOneShift(const std::vector<PointMatch>& matches, int min_matches);
+
 // Measures the vertical parallax of the matches and, with at least min_matches, shifts `rect`'s
 // right map to cancel its median (refined on the inliers). Matches are updated to the new map.
 PointingCorrection CorrectPointing(Rectification* rect, std::vector<PointMatch>* matches,
