@@ -2,6 +2,7 @@ satstereo_add_module(sgm
   SOURCES
     src/disparity_median.cc
     src/eight_bit.cc
+    src/intensity_step.cc
     src/opencv_sgbm.cc
     src/sgm.cc
     src/subpixel_refinement.cc
