@@ -71,6 +71,63 @@ TEST(NeighbourRasterization, FillsGapsInsideTheDataNotBesideIt) {
   EXPECT_EQ(plain.cells_valid, 85);
 }
 
+// A 12 x 12 block of data in a 20 x 20 grid, heights rising east, with a 4 x 4 hole (a building's
+// occlusion shadow) and the rest empty: the hole takes the lowest cell that encloses it (the one west
+// of its row, or the lowest diagonal end) and that cell's label; nothing beyond the block's edges or
+// corners is filled, however close; a hole wider than max_hole_cells stays.
+TEST(HoleFilling, FillsEnclosedHolesNotBeyondTheEdges) {
+  const UtmZone zone = UtmZoneFromEpsg(32631);
+  const FusionGrid grid = MakeFusionGrid(zone, {500000, 4000000, 500020, 4000020}, 1.0);
+  const auto height = [](int col, int row) { return 50.0 + 1.0 * col + 0.25 * row; };
+  const auto in_hole = [](int col, int row) { return col >= 6 && col <= 9 && row >= 6 && row <= 9; };
+  auto cloud = std::make_shared<PointCloud>();
+  cloud->zone = zone;
+  for (int row = 2; row < 14; ++row) {
+    for (int col = 2; col < 14; ++col) {
+      if (in_hole(col, row)) continue;
+      cloud->Add(grid.min_e + col + 0.5, grid.max_n - row - 0.5, height(col, row), col < 6 ? 2 : 6, 100, 1.0f, 0.0f, 0);
+    }
+  }
+  FusionOptions o;
+  o.min_neighbours = 0;
+  o.fill_holes = true;
+  o.max_hole_cells = 5;
+  FusionSummary summary;
+  const FusedRasters fused = FuseInMemory(grid, {InMemoryChunk(cloud)}, o, &summary);
+  EXPECT_EQ(summary.cells_filled, 16);
+  for (int row = 0; row < 20; ++row) {
+    for (int col = 0; col < 20; ++col) {
+      const bool data = col >= 2 && col < 14 && row >= 2 && row < 14;
+      if (!data) {
+        ASSERT_TRUE(std::isnan(fused.dsm(col, row))) << col << " " << row;
+        continue;
+      }
+      if (!in_hole(col, row)) {
+        ASSERT_EQ(fused.filled(col, row), 0);
+        continue;
+      }
+      ASSERT_EQ(fused.filled(col, row), 1) << col << " " << row;
+      ASSERT_EQ(fused.count(col, row), 0);
+      // Heights rise east and south: the lowest end is the row's west end (column 5) or, nearer the
+      // top, the north-west diagonal's, whichever is lower; both carry label 2.
+      double lowest = height(5, row);
+      for (int step = 1; step <= 5; ++step) {
+        if (!in_hole(col - step, row - step)) {
+          lowest = std::min(lowest, height(col - step, row - step));
+          break;
+        }
+      }
+      ASSERT_NEAR(fused.dsm(col, row), lowest, 1e-4) << col << " " << row;
+      ASSERT_EQ(fused.labels(col, row), 2);
+    }
+  }
+  // Within 1 cell, a cell of the hole sees valid cells on both sides of one line at most (its corner).
+  o.max_hole_cells = 1;
+  const FusedRasters narrow = FuseInMemory(grid, {InMemoryChunk(cloud)}, o, &summary);
+  EXPECT_EQ(summary.cells_filled, 0);
+  EXPECT_TRUE(std::isnan(narrow.dsm(7, 7)));
+}
+
 // One rectified pair of the synthetic set and its clouds.
 struct PairData {
   int first = 0, second = 0;

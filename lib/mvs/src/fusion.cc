@@ -216,31 +216,48 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
 
 // See FusionOptions::fill_holes.
 void FillHoles(FusedRasters* r, int max_cells) {
-  static constexpr int kDirections[8][2] = {{1, 0}, {-1, 0}, {0, 1}, {0, -1}, {1, 1}, {1, -1}, {-1, 1}, {-1, -1}};
+  // The 4 grid lines through a cell, each as its two opposite directions.
+  static constexpr int kLines[4][2][2] = {{{1, 0}, {-1, 0}}, {{0, 1}, {0, -1}}, {{1, 1}, {-1, -1}}, {{1, -1}, {-1, 1}}};
+  // Two lines: a hole, a gap between two buildings or a bay of the data qualifies; a cell beside a
+  // straight edge or outside a corner of the data has valid cells on one side of every line.
+  static constexpr int kMinEnclosingLines = 2;
   const int width = r->dsm.width(), height = r->dsm.height();
   const Image<float> source = r->dsm.Clone();
   const Image<std::uint8_t> source_labels = r->labels.Clone();
+  // The first valid cell from (x, y) in direction d within max_cells, or false.
+  auto first_valid = [&](int x, int y, const int(&d)[2], int* fx, int* fy) {
+    for (int step = 1; step <= max_cells; ++step) {
+      const int xx = x + d[0] * step, yy = y + d[1] * step;
+      if (xx < 0 || yy < 0 || xx >= width || yy >= height) return false;
+      if (!std::isnan(source(xx, yy))) {
+        *fx = xx;
+        *fy = yy;
+        return true;
+      }
+    }
+    return false;
+  };
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       if (!std::isnan(source(x, y))) continue;
-      int found = 0;
+      // The lowest of the valid cells found in the 8 directions, and that cell's label.
+      int enclosed = 0;
       float lowest = std::numeric_limits<float>::infinity();
       std::uint8_t label = kNoLabel;
-      for (const auto& d : kDirections) {
-        for (int step = 1; step <= max_cells; ++step) {
-          const int xx = x + d[0] * step, yy = y + d[1] * step;
-          if (xx < 0 || yy < 0 || xx >= width || yy >= height) break;
-          const float h = source(xx, yy);
-          if (std::isnan(h)) continue;
+      for (const auto& line : kLines) {
+        int found = 0;
+        for (const auto& direction : line) {
+          int fx = 0, fy = 0;
+          if (!first_valid(x, y, direction, &fx, &fy)) continue;
           ++found;
-          if (h < lowest) {
-            lowest = h;
-            label = source_labels(xx, yy);
+          if (source(fx, fy) < lowest) {
+            lowest = source(fx, fy);
+            label = source_labels(fx, fy);
           }
-          break;
         }
+        enclosed += found == 2;
       }
-      if (found >= 4) {
+      if (enclosed >= kMinEnclosingLines) {
         r->dsm(x, y) = lowest;
         r->labels(x, y) = label;
         r->filled(x, y) = 1;

@@ -63,9 +63,12 @@ struct FusionOptions {
   bool co_register = false;
   double max_shift_m = 3.0;
   int registration_window_cells = 1024;
-  // Hole filling: an empty cell with valid cells within max_hole_cells in at least 4 of the 8 grid
-  // directions takes the lowest of the values found (the holes of stereo are mostly occluded ground
-  // beside something taller) and the label of that cell; filled cells are flagged in `filled`.
+  // Hole filling: an empty cell enclosed by valid cells, with one within max_hole_cells on both
+  // sides along at least 2 of the 4 grid lines through it (the row, the column, the diagonals), takes
+  // the lowest of the valid cells found in the 8 directions (the holes of stereo are mostly occluded
+  // ground beside something taller) and that cell's label; filled cells are flagged in `filled`.
+  // Nothing is extrapolated beyond the edge of the data: a cell beside a straight edge or outside a
+  // corner has valid cells on one side of every line.
   bool fill_holes = false;
   int max_hole_cells = 10;
   int tile_cells = 512;  // output tile side
