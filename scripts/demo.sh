@@ -18,7 +18,7 @@ echo "== satstereo synth: a synthetic city (0.49 km2 at 0.5 m, 8 views over 2 ye
 echo "== satstereo info on two of its NITF views"
 "$satstereo" info "$out/synth/view_00.ntf" "$out/synth/view_01.ntf"
 
-echo "== satstereo dsm: the 8 NITF views and their label images -> DSM and label map (UTM, 0.5 m)"
+echo "== satstereo dsm: the 8 NITF views and their label images -> DSM and label map (UTM, 0.5 m), holes filled"
 aoi=$(sed -n 's/.*"aoi_lonlat": *\[\([^]]*\)\].*/\1/p' "$out/synth/manifest.json" | tr -d ' \n' | tr ',' ' ')
 if [ -z "$aoi" ]; then  # pretty-printed manifest: the four numbers follow the key on their own lines
   aoi=$(awk '/"aoi_lonlat"/{f=1;next} f&&/\]/{exit} f{gsub(/[ ,]/,"");printf "%s ",$0}' "$out/synth/manifest.json")
@@ -26,7 +26,7 @@ fi
 images=("$out"/synth/view_??.ntf)
 labels=("$out"/synth/view_??_labels.tif)
 # shellcheck disable=SC2086
-"$satstereo" dsm "${images[@]}" --labels "${labels[@]}" --aoi $aoi --max-pairs 6 --out "$out/dsm" --overwrite
+"$satstereo" dsm "${images[@]}" --labels "${labels[@]}" --aoi $aoi --max-pairs 6 --fill-holes --out "$out/dsm" --overwrite
 echo "== satstereo eval dsm against the scene's ground truth (registered, then scored)"
 "$satstereo" eval dsm --dsm "$out/dsm/dsm.tif" --gt "$out/synth/gt/dsm.tif" --crop-to-dsm \
   --labels "$out/dsm/labels.tif" --gt-labels "$out/synth/gt/labels.tif"

@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Measures the synthetic-scene figures of `satstereo dsm` (README, "Pipeline"): a `small` city seen by
-# 12 views over two years. It compares the DSM from the 6 selected pairs, with and without the labels
-# steering matching (--label-prior), against the DSM from 6 random pairs (seeded). Each run is scored with
-# `eval dsm --crop-to-dsm`, registered and not registered. Usage: scripts/measure_pipeline.sh [OUT_DIR]
-# (default out/measure). Needs a build (scripts/test.sh or scripts/demo.sh makes one).
+# 12 views over two years. The DSM from the 10 selected pairs, with and without the labels steering
+# matching (--label-prior), then the DSM from the 6 selected pairs against the DSM from 6 random pairs
+# (seeded). Each run is scored with `eval dsm --crop-to-dsm`, registered and not registered. Usage:
+# scripts/measure_pipeline.sh [OUT_DIR] (default out/measure). Needs a build (scripts/test.sh or
+# scripts/demo.sh makes one). About 6 minutes on 2 cores.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -36,9 +37,12 @@ run() {  # name extra-args...
   "$satstereo" dsm "${images[@]}" --labels "${labels[@]}" --aoi $aoi --out "$out/$name" --overwrite -q "$@" >/dev/null
   echo "$name: $((SECONDS - start)) s"
 }
-run selected --max-pairs 6
-run selected_prior --max-pairs 6 --label-prior
-run random --config "$out/random_pairs.json"
+# Every run fills the enclosed holes (--fill-holes): on a city they are mostly occluded ground.
+run selected10 --max-pairs 10 --fill-holes
+run selected10_prior --max-pairs 10 --fill-holes --label-prior
+run selected --max-pairs 6 --fill-holes
+run random --config "$out/random_pairs.json" --fill-holes
+score "10 selected pairs" "$out/selected10"
+score "10 selected, label prior" "$out/selected10_prior"
 score "6 selected pairs" "$out/selected"
-score "6 selected, label prior" "$out/selected_prior"
 score "6 random pairs" "$out/random"

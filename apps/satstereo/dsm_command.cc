@@ -58,12 +58,15 @@ class DsmCommand : public Command {
         ->check(CLI::ExistingFile);
     c->add_option("--threads", threads_, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
     c->add_flag("--label-prior", prior_, "Let the labels steer matching too (default: they only ride along)");
+    c->add_flag("--fill-holes", fill_holes_,
+                "Fill enclosed holes with their lowest surroundings (fusion.fill_holes; flagged in filled.tif)");
     auto* resume = c->add_flag("--resume", resume_, "Reuse the finished tiles of an earlier run in --out");
     auto* overwrite = c->add_flag("--overwrite", overwrite_, "Start over in an existing --out");
     resume->excludes(overwrite);
     AddCommonOptions(c, &common_);
     c->footer(
-        "Writes dsm.tif, labels.tif (with --labels), count.tif, spread.tif, cloud.ply, preview.png, report.json\n"
+        "Writes dsm.tif, labels.tif (with --labels), count.tif, spread.tif, filled.tif (with --fill-holes),\n"
+        "cloud.ply, preview.png, report.json\n"
         "(seconds per stage, pairs with their figures, every tile's status, peak memory) and\n"
         "config.effective.json. Ctrl-C stops cleanly; --resume then reuses the finished tiles.");
     return c;
@@ -95,6 +98,7 @@ class DsmCommand : public Command {
     if (!geoid_.empty()) config.geoid = geoid_;
     if (threads_ > 0) config.threads = threads_;
     if (prior_) config.matching.use_labels = true;
+    if (fill_holes_) config.fusion.fill_holes = true;
     std::string why;
     if (!config.Check(&why)) throw Error(ErrorCategory::kInvalidInput, why);
 
@@ -126,7 +130,7 @@ class DsmCommand : public Command {
   std::string out_, dem_, geoid_, config_file_;
   int epsg_ = 0, max_pairs_ = -1, threads_ = 0;
   double resolution_ = 0;
-  bool resume_ = false, overwrite_ = false, prior_ = false;
+  bool resume_ = false, overwrite_ = false, prior_ = false, fill_holes_ = false;
   CommonOptions common_;
 };
 

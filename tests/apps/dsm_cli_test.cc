@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -62,7 +63,11 @@ TEST_F(DsmCli, WritesTheDsmLabelsAndReport) {
   for (const char* key : {"seconds", "pairs", "tiles", "peak_rss_mb"}) EXPECT_TRUE(report.contains(key)) << key;
   EXPECT_GT(report["peak_rss_mb"].get<double>(), 10);
   EXPECT_GE(report["pairs"].size(), 1u);
-  for (const auto& t : report["tiles"]) EXPECT_EQ(t["status"], "done") << t.dump();
+  for (const auto& t : report["tiles"]) {
+    EXPECT_EQ(t["status"], "done") << t.dump();
+    // The adaptive P2's gamma, in grey levels: 6 x the crop's median step, which is at least 1.
+    EXPECT_GE(t["details"]["p2_gamma"].get<double>(), 6.0) << t.dump();
+  }
   const RasterDataset dsm(fs::path(o) / "dsm.tif");
   EXPECT_NE(dsm.crs_wkt().find("UTM"), std::string::npos);
   // Against the truth: the accuracy a three-view, 100 m scene gives (figures printed).
@@ -78,6 +83,41 @@ TEST_F(DsmCli, WritesTheDsmLabelsAndReport) {
   for (const char* key : {"images", "labels", "resolution_m", "matching", "fusion", "selection", "triangulation"}) {
     EXPECT_TRUE(config.contains(key)) << key;
   }
+}
+
+// --fill-holes on a resumed run (fusion always reruns): only empty cells change, each flagged in
+// filled.tif with no points of its own, and the effective configuration says so.
+TEST_F(DsmCli, FillsHolesOnlyWhereTheDsmWasEmpty) {
+  test::TempDir out;
+  const std::string o = out.File("run");
+  ASSERT_EQ(test::RunCli(Args(o)).exit_code, 0);
+  const Image<float> before = RasterDataset(fs::path(o) / "dsm.tif").Read<float>();
+  EXPECT_FALSE(fs::exists(fs::path(o) / "filled.tif"));
+  const auto filled_run = test::RunCli(Args(o, {"--resume", "--fill-holes"}));
+  ASSERT_EQ(filled_run.exit_code, 0) << filled_run.err;
+  const Image<float> after = RasterDataset(fs::path(o) / "dsm.tif").Read<float>();
+  const Image<std::uint8_t> flags = RasterDataset(fs::path(o) / "filled.tif").Read<std::uint8_t>();
+  const Image<std::uint16_t> count = RasterDataset(fs::path(o) / "count.tif").Read<std::uint16_t>();
+  ASSERT_EQ(after.width(), before.width());
+  ASSERT_EQ(after.height(), before.height());
+  std::int64_t filled = 0;
+  for (int y = 0; y < after.height(); ++y) {
+    for (int x = 0; x < after.width(); ++x) {
+      if (flags(x, y) != 0) {
+        ++filled;
+        ASSERT_TRUE(std::isnan(before(x, y))) << x << " " << y;
+        ASSERT_TRUE(std::isfinite(after(x, y))) << x << " " << y;
+        ASSERT_EQ(count(x, y), 0);
+      } else {
+        ASSERT_TRUE(after(x, y) == before(x, y) || (std::isnan(after(x, y)) && std::isnan(before(x, y))))
+            << x << " " << y;
+      }
+    }
+  }
+  std::printf("tiny scene, 3 views: %lld cells filled\n", static_cast<long long>(filled));
+  EXPECT_GT(filled, 0);
+  const nlohmann::json config = nlohmann::json::parse(std::ifstream(fs::path(o) / "config.effective.json"));
+  EXPECT_TRUE(config["fusion"]["fill_holes"].get<bool>());
 }
 
 TEST_F(DsmCli, ResumesOverwritesAndRefusesAnExistingFolder) {
@@ -141,6 +181,8 @@ TEST_F(DsmCli, BadInputsGiveTheirExitCodesAndNoOutput) {
   // A value out of its set: the key is named.
   std::ofstream(out.File("cost.json")) << R"({"matching": {"cost": "census7x7"}})";
   expect({"dsm", a, b, "--config", out.File("cost.json"), "--out", out.File("8b"), "-q"}, 3, "matching.cost");
+  std::ofstream(out.File("gamma.json")) << R"({"matching": {"p2_gamma": -1}})";
+  expect({"dsm", a, b, "--config", out.File("gamma.json"), "--out", out.File("8c"), "-q"}, 3, "matching.p2_gamma");
   // A full disk: a 300 kB file-size limit (SIGXFSZ ignored, so writes fail with EFBIG).
   const std::string full = out.File("9");
   const std::string command = "trap '' XFSZ; ulimit -f 300; exec '" + test::CliPath() + "' dsm '" + a + "' '" + b +

@@ -24,6 +24,7 @@
 #include "satstereo/mvs/view_files.h"
 #include "satstereo/pipeline/preview.h"
 #include "satstereo/rectify/ground_truth_disparity.h"
+#include "satstereo/sgm/intensity_step.h"
 
 namespace satstereo {
 
@@ -209,7 +210,8 @@ struct Inputs {
   std::vector<PointMatch> height_matches;
 };
 
-SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int budget_mb) {
+// `left_step`: the left crop's median horizontal step (MatchingConfig::p2_gamma is in its units).
+SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int budget_mb, double left_step) {
   SgmOptions o;
   o.min_disparity = r.min_disparity;
   o.max_disparity = r.max_disparity;
@@ -218,6 +220,8 @@ SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int bud
   o.paths = c.matching.paths;
   o.p1 = c.matching.p1;
   o.p2 = c.matching.p2;
+  // At least one grey level: a flat crop (step 0) must not make every P2 P1.
+  o.p2_gamma = c.matching.p2_gamma > 0.0 ? c.matching.p2_gamma * std::max(left_step, 1.0) : 0.0;
   o.refine_radius = c.matching.refine_radius;
   o.median_radius = c.matching.median_radius;
   o.lr_max_difference_px = c.matching.lr_max_difference_px;
@@ -301,7 +305,7 @@ JobStatus RunJob(const Inputs& in, const PipelineJob& job, const PipelineHooks& 
   const Rectification& r = tile.rect;
 
   t = Clock::now();
-  const SgmOptions sgm = MatchOptions(c, r, budget_mb);
+  const SgmOptions sgm = MatchOptions(c, r, budget_mb, MedianHorizontalStep(tile.left.view(), tile.left_mask.view()));
   SemanticPrior prior;
   const bool use_labels = c.matching.use_labels && !tile.left_labels.empty();
   if (use_labels) prior.labels = tile.left_labels.view();
@@ -355,6 +359,7 @@ JobStatus RunJob(const Inputs& in, const PipelineJob& job, const PipelineHooks& 
                       {"matches_from", tile.pointing_matches},
                       {"note", tile.pointing.note}}},
                     {"matching", maps.summary.BriefReport()},
+                    {"p2_gamma", sgm.p2_gamma},
                     {"semantic_prior", use_labels},
                     {"triangulation",
                      {{"valid_disparities", ts.valid_disparities},

@@ -107,6 +107,8 @@ bool PipelineConfig::Check(std::string* why) const {
   MatchingCost cost;
   if (!MatchingCostFromName(matching.cost, &cost))
     return CheckFailed(why, "matching.cost must be census5x5, census9x7, ad or census9x7+ad");
+  if (!(matching.p2_gamma >= 0.0 && matching.p2_gamma <= 1000.0))
+    return CheckFailed(why, "matching.p2_gamma must be in [0, 1000] (0: constant P2)");
   std::string sub;
   if (!selection.Check(&sub)) return CheckFailed(why, "selection: " + sub);
   if (!triangulation.Check(&sub)) return CheckFailed(why, "triangulation: " + sub);
@@ -158,6 +160,7 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
     r.Get("paths", &c.matching.paths);
     r.Get("p1", &c.matching.p1);
     r.Get("p2", &c.matching.p2);
+    r.Get("p2_gamma", &c.matching.p2_gamma);
     r.Get("refine_radius", &c.matching.refine_radius);
     r.Get("median_radius", &c.matching.median_radius);
     r.Get("lr_max_difference_px", &c.matching.lr_max_difference_px);
@@ -230,6 +233,7 @@ nlohmann::json PipelineConfigToJson(const PipelineConfig& c) {
                    {"paths", m.paths},
                    {"p1", m.p1},
                    {"p2", m.p2},
+                   {"p2_gamma", m.p2_gamma},
                    {"refine_radius", m.refine_radius},
                    {"median_radius", m.median_radius},
                    {"lr_max_difference_px", m.lr_max_difference_px},

@@ -26,6 +26,14 @@ struct MatchingConfig {
   std::string cost = "census5x5";
   int paths = 8;
   int p1 = 8, p2 = 48;
+  // Intensity-adaptive P2 (Hirschmüller 2008: P2 / (1 + |dI| / gamma), so disparity jumps are cheap
+  // at image edges), gamma in multiples of the left tile's median horizontal step (intensity_step.h),
+  // which makes it independent of bit depth and gain; 0 keeps P2 constant. A roof edge is where the
+  // image changes, so the jump lands there instead of a wall's width beyond. 12-view synthetic city,
+  // 6 pairs, holes filled: completeness 79.9 -> 82.4 %, combined mIoU 0.831 -> 0.847; ZY-3 MAE
+  // 0.752 / 0.910 -> 0.764 / 0.903 m; Pléiades against s2p 0.197 -> 0.196 m. 2 x the step was worse
+  // on the city (gamma 20 native: 81.2 %), 4 - 9 x about the same.
+  double p2_gamma = 6.0;
   // Intensity subpixel refinement (0: off). Off by default: on the ZY-3 triple views it raised the
   // MAE from 1.32 to 1.77 m (views 20+ degrees apart do not share intensities to a tenth of a pixel).
   int refine_radius = 0;
@@ -39,9 +47,9 @@ struct MatchingConfig {
   int uniqueness_percent = 15;
   int speckle_max_size = 100;
   // The labels as a matching prior (when label images are given). Off by default: on the 12-view
-  // synthetic city it lowers completeness from 77.9 to 76.5 % and the combined mIoU from 0.76 to 0.63
-  // (scripts/measure_pipeline.sh; 75.6 -> 62.8 % with the earlier census 9 x 7 defaults); the labels
-  // ride along with the points either way.
+  // synthetic city (10 pairs, holes filled; scripts/measure_pipeline.sh) it lowers completeness from
+  // 80.9 to 79.7 % and the combined mIoU from 0.886 to 0.622 (water comes out unmatched and its cells
+  // lose their label); the labels ride along with the points either way.
   bool use_labels = false;
 };
 
@@ -68,7 +76,16 @@ struct PipelineConfig {
   bool pointing_correction = true;
   MatchingConfig matching;
   TriangulationOptions triangulation;
-  FusionOptions fusion;
+  // Labels by the confidence-weighted vote (12-view synthetic city, holes filled: combined mIoU 0.838 ->
+  // 0.845 with 6 pairs, 0.873 -> 0.886 with 10), and holes up to 40 cells (20 m at 0.5 m) when hole
+  // filling is asked for (fill_holes stays off: on the ZY-3 blocks the filled cells, mostly a lake,
+  // raise the MAE from 0.76 / 0.90 to 0.80 / 1.12 m).
+  FusionOptions fusion = [] {
+    FusionOptions f;
+    f.label_fusion = LabelFusion::kWeightedVote;
+    f.max_hole_cells = 40;
+    return f;
+  }();
   bool write_cloud = true;  // cloud.ply
 
   bool Check(std::string* why) const;
