@@ -74,14 +74,14 @@ TEST(Zy3, TripleViewDsmAgainstLidar) {
         block.c_str(), static_cast<int>(report["pairs"].size()), summary.seconds, report["resolution_m"].get<double>(),
         p.Mae(), p.Rmse(), 100 * p.Within(), 100 * p.Completeness(), static_cast<long long>(p.points));
     std::printf("  mean signed error %+.3f m\n", p.signed_sum / std::max<std::int64_t>(1, p.covered));
-    // What main achieves today: MAE 0.75 / 0.91 m, completeness 94.3 / 93.8 %, 97.1 / 95.4 % within
+    // What main achieves today: MAE 0.725 / 0.870 m, completeness 94.5 / 93.6 %, 97.2 / 95.8 % within
     // 2.5 m, all three pairs. The completeness target (>= 90 %) is met; the MAE target (<= 0.70 m) is
     // not (s2p 0.78 / 0.86 m); see the README.
     EXPECT_GT(p.points, 60000);
     EXPECT_EQ(report["pairs"].size(), 3u);  // the fore-aft pair (52 degrees) too
-    EXPECT_LT(p.Mae(), 1.0);
+    EXPECT_LT(p.Mae(), 0.92);
     EXPECT_GE(p.Completeness(), 0.90);
-    EXPECT_GT(p.Within(), 0.93);
+    EXPECT_GT(p.Within(), 0.95);
   }
 }
 

@@ -71,6 +71,53 @@ TEST(NeighbourRasterization, FillsGapsInsideTheDataNotBesideIt) {
   EXPECT_EQ(plain.cells_valid, 85);
 }
 
+// One point per cell on a plane, with one cell's point 30 m off (a gross error) and one cell holding 6
+// points of another label 2 m higher: with support_below 6, the single-point cells take the median of
+// their 3 x 3 neighbourhood (the outlier is voted down and does not spread), the 6-point cell keeps
+// its own median, and labels and counts stay the cells' own; with 0 every cell keeps its own point.
+TEST(HeightSupport, SparseCellsTakeTheirNeighbourhoodsMedian) {
+  const UtmZone zone = UtmZoneFromEpsg(32631);
+  const FusionGrid grid = MakeFusionGrid(zone, {500000, 4000000, 500009, 4000009}, 1.0);
+  const auto plane = [](int col, int row) { return 20.0 + 0.5 * col + 0.25 * row; };
+  auto cloud = std::make_shared<PointCloud>();
+  cloud->zone = zone;
+  for (int row = 0; row < 9; ++row) {
+    for (int col = 0; col < 9; ++col) {
+      const double e = grid.min_e + col + 0.5, n = grid.max_n - row - 0.5;
+      if (col == 6 && row == 6) {
+        for (int i = 0; i < 6; ++i) cloud->Add(e, n, plane(col, row) + 2.0 + 0.1 * i, 5, 100, 1.0f, 0.0f, 0);
+        continue;
+      }
+      cloud->Add(e, n, plane(col, row) + (col == 3 && row == 3 ? 30.0 : 0.0), 2, 100, 1.0f, 0.0f, 0);
+    }
+  }
+  FusionOptions o;
+  o.support_below = 6;
+  const FusedRasters fused = FuseInMemory(grid, {InMemoryChunk(cloud)}, o);
+  // The outlier is voted down by its 8 neighbours, and does not spread: in its window and its
+  // neighbours' it is the largest value, which moves the median by one step of the plane (0.25 m).
+  EXPECT_NEAR(fused.dsm(3, 3), plane(3, 3) + 0.25, 1e-4);
+  EXPECT_EQ(fused.count(3, 3), 1);
+  for (const auto& [col, row] : {std::pair{2, 2}, std::pair{4, 3}, std::pair{3, 4}, std::pair{4, 4}}) {
+    EXPECT_LE(std::abs(fused.dsm(col, row) - plane(col, row)), 0.25 + 1e-4) << col << " " << row;
+  }
+  // Away from both, a 3 x 3 window of a plane is symmetric: its median is the centre's height.
+  for (const auto& [col, row] : {std::pair{1, 6}, std::pair{7, 1}, std::pair{4, 7}}) {
+    EXPECT_NEAR(fused.dsm(col, row), plane(col, row), 1e-4) << col << " " << row;
+  }
+  EXPECT_NEAR(fused.dsm(6, 6), plane(6, 6) + 2.25, 1e-4);  // its own 6 points: median of +2.0 .. +2.5
+  EXPECT_EQ(fused.labels(6, 6), 5);
+  EXPECT_EQ(fused.count(6, 6), 6);
+  // Beside it a 1-point cell sees 8 plane points and those 6: its median is still on the plane side.
+  EXPECT_EQ(fused.labels(5, 6), 2);
+  EXPECT_LT(std::abs(fused.dsm(5, 6) - plane(5, 6)), 1.0);
+
+  o.support_below = 0;
+  const FusedRasters own = FuseInMemory(grid, {InMemoryChunk(cloud)}, o);
+  EXPECT_NEAR(own.dsm(3, 3), plane(3, 3) + 30.0, 1e-4);
+  EXPECT_NEAR(own.dsm(2, 2), plane(2, 2), 1e-4);
+}
+
 // A 12 x 12 block of data in a 20 x 20 grid, heights rising east, with a 4 x 4 hole (a building's
 // occlusion shadow) and the rest empty: the hole takes the lowest cell that encloses it (the one west
 // of its row, or the lowest diagonal end) and that cell's label; nothing beyond the block's edges or

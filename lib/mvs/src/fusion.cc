@@ -108,6 +108,15 @@ double SortedMedian(std::size_t n, const Get& get) {
   return n % 2 ? get(n / 2) : 0.5 * (static_cast<double>(get(n / 2 - 1)) + get(n / 2));
 }
 
+// The same median of unsorted values, which it reorders (linear time); `values` must not be empty.
+double MedianInPlace(std::vector<float>* values) {
+  std::vector<float>& v = *values;
+  const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
+  std::nth_element(v.begin(), middle, v.end());
+  if (v.size() % 2) return *middle;
+  return 0.5 * (static_cast<double>(*std::max_element(v.begin(), middle)) + *middle);
+}
+
 std::uint8_t VoteLabel(const Sample* s, std::size_t n) {
   struct Tally {
     std::uint8_t label;
@@ -147,6 +156,8 @@ FusedRasters Allocate(const CellWindow& w) {
 
 // FusionOptions::min_neighbours: 1..8 turns the neighbour rasterization on.
 bool FromNeighbours(const FusionOptions& options) { return options.min_neighbours >= 1 && options.min_neighbours <= 8; }
+// Whether a cell's value may depend on its 8 neighbours' points (the tiles then need a 1-cell halo).
+bool UsesNeighbourCells(const FusionOptions& options) { return FromNeighbours(options) || options.support_below > 0; }
 
 // Per-cell statistics of the binned samples; with `only_pair`, of that pair's samples alone (heights only).
 FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
@@ -154,7 +165,7 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
   const CellWindow& w = binned.window;
   FusedRasters out = Allocate(w);
   std::vector<Sample> subset, gathered;
-  std::vector<float> deviation;
+  std::vector<float> heights, deviation;
   std::vector<std::uint16_t> pair_ids;
   for (int row = 0; row < w.height; ++row) {
     for (int col = 0; col < w.width; ++col) {
@@ -192,7 +203,26 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
         own = false;
       }
       if (n == 0 || n < static_cast<std::size_t>(options.min_points)) continue;
-      const double median = SortedMedian(n, [&](std::size_t i) { return s[i].h; });
+      // The height's samples: the cell's own, or with fewer than support_below of them, those of its
+      // 3 x 3 neighbourhood (FusionOptions::support_below). Labels and pairs stay the cell's own.
+      const bool supported = own && !only_pair && n < static_cast<std::size_t>(std::max(options.support_below, 0));
+      double median = 0;
+      if (supported) {
+        heights.clear();
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int c = col + dx, r = row + dy;
+            if (c < 0 || r < 0 || c >= w.width || r >= w.height) continue;
+            const std::size_t kk = static_cast<std::size_t>(r) * w.width + c;
+            for (std::size_t i = binned.offset[kk]; i < binned.offset[kk + 1]; ++i) {
+              heights.push_back(binned.samples[i].h);
+            }
+          }
+        }
+        median = MedianInPlace(&heights);
+      } else {
+        median = SortedMedian(n, [&](std::size_t i) { return s[i].h; });
+      }
       out.dsm(col, row) = static_cast<float>(median);
       if (own) out.count(col, row) = static_cast<std::uint16_t>(std::min<std::size_t>(n, 65535));
       if (only_pair) continue;
@@ -200,12 +230,13 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
           options.label_fusion == LabelFusion::kMedianSample ? s[(n - 1) / 2].label : VoteLabel(s, n);
       deviation.clear();
       pair_ids.clear();
-      for (std::size_t i = 0; i < n; ++i) {
-        deviation.push_back(static_cast<float>(std::abs(s[i].h - median)));
-        pair_ids.push_back(s[i].pair);
+      if (supported) {
+        for (const float h : heights) deviation.push_back(static_cast<float>(std::abs(h - median)));
+      } else {
+        for (std::size_t i = 0; i < n; ++i) deviation.push_back(static_cast<float>(std::abs(s[i].h - median)));
       }
-      std::sort(deviation.begin(), deviation.end());
-      out.mad(col, row) = static_cast<float>(SortedMedian(n, [&](std::size_t i) { return deviation[i]; }));
+      for (std::size_t i = 0; i < n; ++i) pair_ids.push_back(s[i].pair);
+      out.mad(col, row) = static_cast<float>(MedianInPlace(&deviation));
       std::sort(pair_ids.begin(), pair_ids.end());
       const auto distinct = std::unique(pair_ids.begin(), pair_ids.end()) - pair_ids.begin();
       out.pairs(col, row) = static_cast<std::uint8_t>(std::min<std::ptrdiff_t>(distinct, 255));
@@ -280,7 +311,7 @@ void CopyInto(const Image<T>& from, int x0, int y0, int width, int height, Image
 FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std::vector<CloudChunk>& chunks,
                       const std::map<std::uint16_t, PairShift>& shifts, const FusionOptions& options,
                       std::int64_t* points) {
-  const int halo = (options.fill_holes ? options.max_hole_cells : 0) + (FromNeighbours(options) ? 1 : 0);
+  const int halo = (options.fill_holes ? options.max_hole_cells : 0) + (UsesNeighbourCells(options) ? 1 : 0);
   CellWindow wide;
   wide.col0 = std::max(0, tile.col0 - halo);
   wide.row0 = std::max(0, tile.row0 - halo);
@@ -388,6 +419,7 @@ FusionGrid MakeFusionGrid(const UtmZone& zone, const UtmBounds& box, double reso
 bool FusionOptions::Check(std::string* why) const {
   if (min_points < 1) return CheckFailed(why, "min_points must be >= 1");
   if (min_neighbours < 0 || min_neighbours > 9) return CheckFailed(why, "min_neighbours must be in 0..9");
+  if (support_below < 0 || support_below > 65535) return CheckFailed(why, "support_below must be in 0..65535");
   if (co_register && !(max_shift_m > 0)) return CheckFailed(why, "max_shift_m must be > 0");
   if (registration_window_cells < 16) return CheckFailed(why, "registration_window_cells must be >= 16");
   if (fill_holes && max_hole_cells < 1) return CheckFailed(why, "max_hole_cells must be >= 1");

@@ -184,6 +184,7 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
     c.fusion.label_fusion = labels == "vote" ? LabelFusion::kWeightedVote : LabelFusion::kMedianSample;
     r.Get("min_points", &c.fusion.min_points);
     r.Get("min_neighbours", &c.fusion.min_neighbours);
+    r.Get("support_below", &c.fusion.support_below);
     r.Get("co_register", &c.fusion.co_register);
     r.Get("max_shift_m", &c.fusion.max_shift_m);
     r.Get("fill_holes", &c.fusion.fill_holes);
@@ -246,6 +247,7 @@ nlohmann::json PipelineConfigToJson(const PipelineConfig& c) {
   j["fusion"] = {{"label_fusion", c.fusion.label_fusion == LabelFusion::kWeightedVote ? "vote" : "median"},
                  {"min_points", c.fusion.min_points},
                  {"min_neighbours", c.fusion.min_neighbours},
+                 {"support_below", c.fusion.support_below},
                  {"co_register", c.fusion.co_register},
                  {"max_shift_m", c.fusion.max_shift_m},
                  {"fill_holes", c.fusion.fill_holes},

@@ -56,6 +56,12 @@ struct FusionOptions {
   // edges, which need 5 of 8 neighbours (a straight edge has 3 or 5 on one side, never across).
   // Counted in FusionSummary::cells_from_neighbours; their `count` stays 0. 0 (or 9): off.
   int min_neighbours = 5;
+  // Height support: a cell with fewer than `support_below` points of its own takes the median height
+  // of the points of its 3 x 3 neighbourhood (its own included); its label, count and pairs stay its
+  // own, `mad` is that of the support. Where the points are sparse (a few per cell: one pair, or the
+  // ZY-3 views at their GSD) one cell's median is mostly noise, and 9 cells' is a robust estimate at
+  // a cell of resolution. 0: off (each cell its own points).
+  int support_below = 0;
   // Per-pair co-registration: each pair's own DSM is registered (eval's RegisterDsm: horizontal search
   // within max_shift_m, then the median height offset) to the median DSM of all pairs over the central
   // registration_window_cells x registration_window_cells cells, and its points are moved by the

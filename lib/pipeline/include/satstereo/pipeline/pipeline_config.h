@@ -48,7 +48,7 @@ struct MatchingConfig {
   int speckle_max_size = 100;
   // The labels as a matching prior (when label images are given). Off by default: on the 12-view
   // synthetic city (10 pairs, holes filled; scripts/measure_pipeline.sh) it lowers completeness from
-  // 80.9 to 79.7 % and the combined mIoU from 0.886 to 0.622 (water comes out unmatched and its cells
+  // 82.2 to 80.7 % and the combined mIoU from 0.887 to 0.623 (water comes out unmatched and its cells
   // lose their label); the labels ride along with the points either way.
   bool use_labels = false;
 };
@@ -79,10 +79,15 @@ struct PipelineConfig {
   // Labels by the confidence-weighted vote (12-view synthetic city, holes filled: combined mIoU 0.838 ->
   // 0.845 with 6 pairs, 0.873 -> 0.886 with 10), and holes up to 40 cells (20 m at 0.5 m) when hole
   // filling is asked for (fill_holes stays off: on the ZY-3 blocks the filled cells, mostly a lake,
-  // raise the MAE from 0.76 / 0.90 to 0.80 / 1.12 m).
+  // raise the MAE from 0.73 / 0.87 to 0.76 / 1.08 m).
+  // Heights from a 3 x 3 support below 6 points of a cell's own: ZY-3 MAE 0.764 / 0.903 -> 0.725 /
+  // 0.870 m; Pléiades against s2p 0.196 -> 0.192 m; synthetic city (holes filled) 10 pairs: median
+  // |dZ| 0.147 -> 0.135 m, completeness 80.9 -> 82.2 %, combined mIoU 0.886 -> 0.887; 6 pairs: 0.181 ->
+  // 0.155 m, 82.4 -> 83.6 %, combined mIoU 0.847 either way.
   FusionOptions fusion = [] {
     FusionOptions f;
     f.label_fusion = LabelFusion::kWeightedVote;
+    f.support_below = 6;
     f.max_hole_cells = 40;
     return f;
   }();
