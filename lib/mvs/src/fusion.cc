@@ -159,6 +159,19 @@ bool FromNeighbours(const FusionOptions& options) { return options.min_neighbour
 // Whether a cell's value may depend on its 8 neighbours' points (the tiles then need a 1-cell halo).
 bool UsesNeighbourCells(const FusionOptions& options) { return FromNeighbours(options) || options.support_below > 0; }
 
+// Calls visit(k) with the index k of each cell of the 3 x 3 neighbourhood of (col, row) inside the
+// window, the centre itself only `with_centre`.
+template <typename Visit>
+void ForEachNeighbourCell(const CellWindow& w, int col, int row, bool with_centre, const Visit& visit) {
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int c = col + dx, r = row + dy;
+      if ((dx == 0 && dy == 0 && !with_centre) || c < 0 || r < 0 || c >= w.width || r >= w.height) continue;
+      visit(static_cast<std::size_t>(r) * w.width + c);
+    }
+  }
+}
+
 // Per-cell statistics of the binned samples; with `only_pair`, of that pair's samples alone (heights only).
 FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
                     std::optional<std::uint16_t> only_pair = std::nullopt) {
@@ -185,17 +198,12 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
         // No point of its own: the points of its neighbour cells (FusionOptions::min_neighbours).
         gathered.clear();
         int neighbours = 0;
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int c = col + dx, r = row + dy;
-            if ((dx == 0 && dy == 0) || c < 0 || r < 0 || c >= w.width || r >= w.height) continue;
-            const std::size_t kk = static_cast<std::size_t>(r) * w.width + c;
-            if (binned.offset[kk + 1] == binned.offset[kk]) continue;
-            ++neighbours;
-            gathered.insert(gathered.end(), binned.samples.begin() + binned.offset[kk],
-                            binned.samples.begin() + binned.offset[kk + 1]);
-          }
-        }
+        ForEachNeighbourCell(w, col, row, false, [&](std::size_t kk) {
+          if (binned.offset[kk + 1] == binned.offset[kk]) return;
+          ++neighbours;
+          gathered.insert(gathered.end(), binned.samples.begin() + binned.offset[kk],
+                          binned.samples.begin() + binned.offset[kk + 1]);
+        });
         if (neighbours < options.min_neighbours) continue;
         std::sort(gathered.begin(), gathered.end(), SampleLess);
         s = gathered.data();
@@ -205,20 +213,14 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
       if (n == 0 || n < static_cast<std::size_t>(options.min_points)) continue;
       // The height's samples: the cell's own, or with fewer than support_below of them, those of its
       // 3 x 3 neighbourhood (FusionOptions::support_below). Labels and pairs stay the cell's own.
-      const bool supported = own && !only_pair && n < static_cast<std::size_t>(std::max(options.support_below, 0));
+      const bool supported = own && !only_pair && static_cast<std::int64_t>(n) < options.support_below;
       double median = 0;
       if (supported) {
         heights.clear();
-        for (int dy = -1; dy <= 1; ++dy) {
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int c = col + dx, r = row + dy;
-            if (c < 0 || r < 0 || c >= w.width || r >= w.height) continue;
-            const std::size_t kk = static_cast<std::size_t>(r) * w.width + c;
-            for (std::size_t i = binned.offset[kk]; i < binned.offset[kk + 1]; ++i) {
-              heights.push_back(binned.samples[i].h);
-            }
-          }
-        }
+        ForEachNeighbourCell(w, col, row, true, [&](std::size_t kk) {
+          for (std::size_t i = binned.offset[kk]; i < binned.offset[kk + 1]; ++i)
+            heights.push_back(binned.samples[i].h);
+        });
         median = MedianInPlace(&heights);
       } else {
         median = SortedMedian(n, [&](std::size_t i) { return s[i].h; });
