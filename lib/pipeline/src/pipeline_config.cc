@@ -178,7 +178,8 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
   }
   if (const nlohmann::json* f = top.Child("fusion")) {
     ObjectReader r(*f, "fusion", source);
-    std::string labels = "median";
+    // Absent: the default of PipelineConfig (not the library's).
+    std::string labels = c.fusion.label_fusion == LabelFusion::kWeightedVote ? "vote" : "median";
     r.Get("label_fusion", &labels);
     if (labels != "median" && labels != "vote") r.Throw("fusion.label_fusion must be \"median\" or \"vote\"");
     c.fusion.label_fusion = labels == "vote" ? LabelFusion::kWeightedVote : LabelFusion::kMedianSample;
