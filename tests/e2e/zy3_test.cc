@@ -4,6 +4,9 @@
 // cell). MAE, RMSE and the share within 2.5 m over the points the DSM covers; completeness = the
 // share of points it covers. s2p (MGM, its defaults) gets MAE 0.78 / 0.86 m and completeness 82.0 /
 // 79.6 % with the same protocol; the target is MAE <= 0.70 m and completeness >= 90 %.
+// The data's README reports a likely half-cell offset of its 5 m ground truth (the error falls when
+// the truth is moved about +3.0 m east and -2.5 m north) and asks for figures without that
+// correction: the assertions use none; the corrected figures are printed beside them.
 
 #include <gtest/gtest.h>
 
@@ -18,6 +21,9 @@
 
 namespace satstereo {
 namespace {
+
+// The ground-truth shift the data's README reports (east, north; metres).
+constexpr double kTruthShiftE = 3.0, kTruthShiftN = -2.5;
 
 struct Protocol {
   std::int64_t points = 0, covered = 0, within = 0;
@@ -48,24 +54,28 @@ TEST(Zy3, TripleViewDsmAgainstLidar) {
     const UtmZone zone = UtmZoneFromEpsg(std::stoi(report["crs"].get<std::string>().substr(5)));
     const RpcModel rpc0 = ReadRpcFile(root + "/rpc/0/" + block + ".rpc");
     const Image<float> truth = RasterDataset(root + "/height/0/" + block + ".pfm.vrt").Read<float>();
-    Protocol p;
+    Protocol p, shifted;
+    const auto score = [&](const UtmPoint& u, double h, Protocol* q) {
+      ++q->points;
+      const int c = static_cast<int>(std::floor((u.easting_m - g[0]) / g[1]));
+      const int r = static_cast<int>(std::floor((u.northing_m - g[3]) / g[5]));
+      if (c < 0 || r < 0 || c >= dsm.width() || r >= dsm.height() || std::isnan(dsm(c, r))) return;
+      const double e = std::abs(dsm(c, r) - h);
+      ++q->covered;
+      q->sum_abs += e;
+      q->sum_sq += e * e;
+      q->within += e < 2.5;
+      q->signed_sum += dsm(c, r) - h;
+    };
     for (int y = 0; y < truth.height(); ++y) {
       for (int x = 0; x < truth.width(); ++x) {
         const float h = truth(x, y);
         if (!(h > -999) || !std::isfinite(h)) continue;
-        ++p.points;
         double lon = 0, lat = 0;
         rpc0.Localize(x, y, h, &lon, &lat);
         const UtmPoint u = GeodeticToUtm(lon, lat, zone);
-        const int c = static_cast<int>(std::floor((u.easting_m - g[0]) / g[1]));
-        const int r = static_cast<int>(std::floor((u.northing_m - g[3]) / g[5]));
-        if (c < 0 || r < 0 || c >= dsm.width() || r >= dsm.height() || std::isnan(dsm(c, r))) continue;
-        const double e = std::abs(dsm(c, r) - h);
-        ++p.covered;
-        p.sum_abs += e;
-        p.sum_sq += e * e;
-        p.within += e < 2.5;
-        p.signed_sum += dsm(c, r) - h;
+        score(u, h, &p);
+        score({u.easting_m + kTruthShiftE, u.northing_m + kTruthShiftN}, h, &shifted);
       }
     }
     std::printf(
@@ -74,6 +84,11 @@ TEST(Zy3, TripleViewDsmAgainstLidar) {
         block.c_str(), static_cast<int>(report["pairs"].size()), summary.seconds, report["resolution_m"].get<double>(),
         p.Mae(), p.Rmse(), 100 * p.Within(), 100 * p.Completeness(), static_cast<long long>(p.points));
     std::printf("  mean signed error %+.3f m\n", p.signed_sum / std::max<std::int64_t>(1, p.covered));
+    std::printf(
+        "  with the truth moved %+.1f m east, %+.1f m north (the data's README): MAE %.3f m, RMSE %.3f m, "
+        "%.1f %% within 2.5 m, completeness %.1f %%\n",
+        kTruthShiftE, kTruthShiftN, shifted.Mae(), shifted.Rmse(), 100 * shifted.Within(),
+        100 * shifted.Completeness());
     // What main achieves today: MAE 0.725 / 0.870 m, completeness 94.5 / 93.6 %, 97.2 / 95.8 % within
     // 2.5 m, all three pairs. The completeness target (>= 90 %) is met; the MAE target (<= 0.70 m) is
     // not (s2p 0.78 / 0.86 m); see the README.
