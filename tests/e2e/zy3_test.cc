@@ -89,12 +89,12 @@ TEST(Zy3, TripleViewDsmAgainstLidar) {
         "%.1f %% within 2.5 m, completeness %.1f %%\n",
         kTruthShiftE, kTruthShiftN, shifted.Mae(), shifted.Rmse(), 100 * shifted.Within(),
         100 * shifted.Completeness());
-    // What main achieves today: MAE 0.725 / 0.870 m, completeness 94.5 / 93.6 %, 97.2 / 95.8 % within
-    // 2.5 m, all three pairs. The completeness target (>= 90 %) is met; the MAE target (<= 0.70 m) is
-    // not (s2p 0.78 / 0.86 m); see the README.
+    // What main achieves today: MAE 0.701 / 0.832 m, completeness 94.2 / 93.2 %, 97.6 / 96.4 % within
+    // 2.5 m, all three pairs (with the truth's offset corrected: 0.588 / 0.703 m). The completeness
+    // target (>= 90 %) is met; the MAE target (<= 0.70 m) is not (s2p 0.78 / 0.86 m); see the README.
     EXPECT_GT(p.points, 60000);
     EXPECT_EQ(report["pairs"].size(), 3u);  // the fore-aft pair (52 degrees) too
-    EXPECT_LT(p.Mae(), 0.92);
+    EXPECT_LT(p.Mae(), 0.90);
     EXPECT_GE(p.Completeness(), 0.90);
     EXPECT_GT(p.Within(), 0.95);
   }

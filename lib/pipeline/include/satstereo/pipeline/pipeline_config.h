@@ -41,14 +41,20 @@ struct MatchingConfig {
   // census 9 x 7, radius 0 / 1 / 2: ZY-3 block 0066 MAE 1.27 / 1.09 / 0.96 m; 12-view synthetic city
   // median |dZ| 0.235 / 0.202 / 0.201 m at the same completeness and combined mIoU; Pléiades ROI
   // against s2p's DSM 0.375 / 0.268 / 0.230 m. With census 5 x 5, 3 beats 2 on all three (ZY-3 0067
-  // 0.97 -> 0.91 m, synthetic 0.187 -> 0.175 m, Pléiades 0.199 -> 0.197 m).
-  int median_radius = 3;
+  // 0.97 -> 0.91 m, synthetic 0.187 -> 0.175 m, Pléiades 0.199 -> 0.197 m). Radius 4 with uniqueness
+  // 20 % (both below) against 3 with 15 %, measured with the adaptive P2 and the height support: ZY-3
+  // MAE 0.725 / 0.870 -> 0.701 / 0.832 m (radius 4 alone 0.707 / 0.853, 5 alone 0.711 / 0.854);
+  // synthetic city, 6 pairs, holes filled: 0.155 -> 0.148 m, completeness 83.6 -> 84.0 %, combined
+  // mIoU 0.847 -> 0.840; Pléiades against s2p 0.192 -> 0.207 m, coverage 97.1 -> 96.6 %.
+  int median_radius = 4;
   double lr_max_difference_px = 1.0;
-  int uniqueness_percent = 15;
+  // The winner must beat every disparity outside its +-1 neighbourhood by this percentage (see
+  // median_radius for the move from 15 to 20).
+  int uniqueness_percent = 20;
   int speckle_max_size = 100;
   // The labels as a matching prior (when label images are given). Off by default: on the 12-view
   // synthetic city (10 pairs, holes filled; scripts/measure_pipeline.sh) it lowers completeness from
-  // 82.2 to 80.7 % and the combined mIoU from 0.887 to 0.623 (water comes out unmatched and its cells
+  // 82.2 to 80.8 % and the combined mIoU from 0.880 to 0.619 (water comes out unmatched and its cells
   // lose their label); the labels ride along with the points either way.
   bool use_labels = false;
 };
