@@ -1,14 +1,17 @@
 // The disparity median filter against cases with a known answer: planes and steps are kept, a spike
-// goes, invalid pixels neither change nor count, and the result does not depend on the thread count.
+// goes, invalid pixels neither change nor count, the result does not depend on the thread count, and
+// it equals sorting every window (random odd sizes, ties, invalid pixels, windows wider than the image).
 
 #include "satstereo/sgm/disparity_median.h"
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
+#include <vector>
 
 #include "satstereo/sgm/sgm.h"
 
@@ -77,6 +80,63 @@ TEST(DisparityMedian, IndependentOfTheThreadCount) {
         ASSERT_EQ(a(x, y), b(x, y));
       }
     }
+}
+
+// Each valid pixel: the (n / 2)-th of its window's n sorted valid values.
+Image<float> SortedWindowMedian(const Image<float>& in, int radius) {
+  Image<float> out = in.Clone();
+  std::vector<float> window;
+  for (int y = 0; y < in.height(); ++y) {
+    for (int x = 0; x < in.width(); ++x) {
+      if (!std::isfinite(in(x, y))) continue;
+      window.clear();
+      for (int yy = std::max(0, y - radius); yy <= std::min(in.height() - 1, y + radius); ++yy) {
+        for (int xx = std::max(0, x - radius); xx <= std::min(in.width() - 1, x + radius); ++xx) {
+          if (std::isfinite(in(xx, yy))) window.push_back(in(xx, yy));
+        }
+      }
+      std::sort(window.begin(), window.end());
+      out(x, y) = window[window.size() / 2];
+    }
+  }
+  return out;
+}
+
+TEST(DisparityMedian, EqualsSortingEveryWindow) {
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<float> u(-30.0f, 30.0f);
+  std::uniform_int_distribution<int> coin(0, 5);
+  for (const auto& [width, height] : {std::pair{97, 61}, {1, 13}, {13, 1}, {3, 2}, {45, 7}}) {
+    for (int radius = 1; radius <= 5; ++radius) {
+      for (const bool quantized : {false, true}) {
+        Image<float> a(width, height);
+        for (int y = 0; y < height; ++y) {
+          for (int x = 0; x < width; ++x) {
+            // Quarter-pixel values make ties, which must not confuse removing a value from the window.
+            const float v = quantized ? std::round(u(rng) * 4.0f) / 4.0f : u(rng);
+            a(x, y) = coin(rng) == 0 ? kNaN : (coin(rng) == 1 ? std::numeric_limits<float>::infinity() : v);
+          }
+        }
+        const Image<float> expected = SortedWindowMedian(a, radius);
+        Image<float> b = a.Clone();
+        std::int64_t changed = 0;
+        for (int y = 0; y < height; ++y) {
+          for (int x = 0; x < width; ++x) changed += std::isfinite(a(x, y)) && expected(x, y) != a(x, y);
+        }
+        EXPECT_EQ(MedianFilterDisparity(b.view(), radius), changed) << width << " x " << height << " r " << radius;
+        for (int y = 0; y < height; ++y) {
+          for (int x = 0; x < width; ++x) {
+            if (!std::isfinite(a(x, y))) {
+              ASSERT_EQ(std::isnan(a(x, y)), std::isnan(b(x, y)));
+            } else {
+              ASSERT_EQ(b(x, y), expected(x, y))
+                  << x << " " << y << " in " << width << " x " << height << " r " << radius;
+            }
+          }
+        }
+      }
+    }
+  }
 }
 
 TEST(DisparityMedian, OptionIsChecked) {
