@@ -13,7 +13,7 @@ std::int64_t MedianFilterDisparity(ImageView<float> disparity, int radius) {
   for (int y = 0; y < h; ++y) std::copy_n(disparity.row(y), w, source.view().row(y));
   std::int64_t changed = 0;
   // Each row slides a sorted window along x: one column of 2 r + 1 values leaves and one enters per
-  // pixel, instead of gathering and selecting (2 r + 1)^2 values (3 x faster at r = 4). The median is
+  // pixel, instead of gathering and selecting (2 r + 1)^2 values. The median is
   // the same element: the (size / 2)-th of the sorted valid values.
 #pragma omp parallel reduction(+ : changed)
   {
