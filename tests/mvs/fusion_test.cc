@@ -12,6 +12,7 @@
 #include <cstring>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <tuple>
 
 #include "satstereo/eval/dsm_metrics.h"
 #include "satstereo/io/raster_dataset.h"
@@ -116,6 +117,101 @@ TEST(HeightSupport, SparseCellsTakeTheirNeighbourhoodsMedian) {
   const FusedRasters own = FuseInMemory(grid, {InMemoryChunk(cloud)}, o);
   EXPECT_NEAR(own.dsm(3, 3), plane(3, 3) + 30.0, 1e-4);
   EXPECT_NEAR(own.dsm(2, 2), plane(2, 2), 1e-4);
+}
+
+// Ground sloping 5 cm per cell east (3 ground points a cell), a 10 x 10 building at 65 m, and east of it
+// what a census window's fattening leaves: 3 columns of ground-labelled points at roof height (two per
+// cell beside one true ground point), then a column of them alone. The ground filter drops exactly
+// those, so the 3 columns take the ground's height and the last is empty; the roof keeps its height.
+// Off, or where there are too few ground points for a terrain, nothing is dropped.
+TEST(GroundFilter, DropsGroundPointsAtRoofHeightBesideABuilding) {
+  const UtmZone zone = UtmZoneFromEpsg(32631);
+  const FusionGrid grid = MakeFusionGrid(zone, {500000, 4000000, 500030, 4000030}, 0.5);
+  ASSERT_EQ(grid.width, 60);
+  const auto ground = [](int col) { return 50.0 + 0.05 * col; };
+  const auto building = [](int col, int row) { return col >= 20 && col < 30 && row >= 20 && row < 30; };
+  auto cloud = std::make_shared<PointCloud>();
+  cloud->zone = zone;
+  int fattened = 0;
+  for (int row = 0; row < 60; ++row) {
+    for (int col = 0; col < 60; ++col) {
+      const double e = grid.min_e + 0.5 * col + 0.25, n = grid.max_n - 0.5 * row - 0.25;
+      if (building(col, row)) {
+        for (int i = 0; i < 3; ++i) cloud->Add(e, n, 65.0, 6, 100, 1.0f, 0.0f, 0);
+        continue;
+      }
+      const bool beside = row >= 20 && row < 30 && col >= 30 && col <= 33;
+      if (beside) {
+        for (int i = 0; i < 2; ++i, ++fattened) cloud->Add(e, n, 65.0 - 0.1 * i, 2, 100, 1.0f, 0.0f, 1);
+        if (col < 33) cloud->Add(e, n, ground(col), 2, 100, 1.0f, 0.0f, 2);
+        continue;
+      }
+      for (int i = 0; i < 3; ++i) cloud->Add(e, n, ground(col), 2, 100, 1.0f, 0.0f, static_cast<std::uint16_t>(i));
+    }
+  }
+  FusionOptions o;
+  o.min_neighbours = 0;
+  o.ground_labels = {2};
+  o.ground_max_above_m = 1.0;
+  o.tile_cells = 16;  // the terrain crosses tiles
+  FusionSummary summary;
+  const FusedRasters fused = FuseInMemory(grid, {InMemoryChunk(cloud)}, o, &summary);
+  EXPECT_EQ(summary.ground_points_dropped, fattened);
+  for (int row = 20; row < 30; ++row) {
+    for (int col = 20; col < 30; ++col) EXPECT_FLOAT_EQ(fused.dsm(col, row), 65.0f) << col << " " << row;
+    for (int col = 30; col < 33; ++col) EXPECT_NEAR(fused.dsm(col, row), ground(col), 1e-4) << col << " " << row;
+    EXPECT_TRUE(std::isnan(fused.dsm(33, row))) << row;
+  }
+  EXPECT_NEAR(fused.dsm(45, 45), ground(45), 1e-4);
+
+  o.ground_labels.clear();
+  FusionSummary off;
+  const FusedRasters unfiltered = FuseInMemory(grid, {InMemoryChunk(cloud)}, o, &off);
+  EXPECT_EQ(off.ground_points_dropped, 0);
+  EXPECT_NEAR(unfiltered.dsm(31, 25), 65.0 - 0.1, 1e-4);  // 2 of its 3 points at roof height
+
+  // Only the building and its fattened strip: no terrain, nothing dropped.
+  auto sparse = std::make_shared<PointCloud>();
+  sparse->zone = zone;
+  for (std::size_t i = 0; i < cloud->size(); ++i) {
+    if (cloud->height_m[i] > 60) {
+      sparse->Add(cloud->easting_m[i], cloud->northing_m[i], cloud->height_m[i], cloud->label[i], 100, 1.0f, 0.0f, 0);
+    }
+  }
+  o.ground_labels = {2};
+  FusionSummary none;
+  FuseInMemory(grid, {InMemoryChunk(sparse)}, o, &none);
+  EXPECT_EQ(none.ground_points_dropped, 0);
+}
+
+// One cell with 2 confident ground points (50, 51 m) and 3 weak building points at roof height
+// (64 - 66 m, a wall's points thrown beside it): the vote says ground, and height_from_label takes
+// the ground points' median where the median of all five is a roof's. Unlabelled points are unchanged.
+TEST(HeightFromLabel, TakesTheHeightOfTheCellsLabel) {
+  const UtmZone zone = UtmZoneFromEpsg(32631);
+  const FusionGrid grid = MakeFusionGrid(zone, {500000, 4000000, 500001, 4000001}, 1.0);
+  ASSERT_EQ(grid.width, 1);
+  auto cloud = std::make_shared<PointCloud>(), unlabelled = std::make_shared<PointCloud>();
+  cloud->zone = unlabelled->zone = zone;
+  const double e = grid.min_e + 0.5, n = grid.max_n - 0.5;
+  for (const auto& [h, label, confidence] :
+       {std::tuple{50.0, 2, 1.0f}, std::tuple{51.0, 2, 1.0f}, std::tuple{64.0, 6, 0.3f}, std::tuple{65.0, 6, 0.3f},
+        std::tuple{66.0, 6, 0.3f}}) {
+    cloud->Add(e, n, h, static_cast<std::uint8_t>(label), 100, confidence, 0.0f, 0);
+    unlabelled->Add(e, n, h, kNoLabel, 100, confidence, 0.0f, 0);
+  }
+  FusionOptions o;
+  o.label_fusion = LabelFusion::kWeightedVote;
+  const FusedRasters all = FuseInMemory(grid, {InMemoryChunk(cloud)}, o);
+  EXPECT_EQ(all.labels(0, 0), 2);
+  EXPECT_FLOAT_EQ(all.dsm(0, 0), 64.0f);
+  o.height_from_label = true;
+  const FusedRasters by_label = FuseInMemory(grid, {InMemoryChunk(cloud)}, o);
+  EXPECT_EQ(by_label.labels(0, 0), 2);
+  EXPECT_FLOAT_EQ(by_label.dsm(0, 0), 50.5f);
+  EXPECT_FLOAT_EQ(by_label.mad(0, 0), 0.5f);
+  EXPECT_EQ(by_label.count(0, 0), 5);  // the count stays the cell's
+  EXPECT_FLOAT_EQ(FuseInMemory(grid, {InMemoryChunk(unlabelled)}, o).dsm(0, 0), 64.0f);
 }
 
 // A 12 x 12 block of data in a 20 x 20 grid, heights rising east, with a 4 x 4 hole (a building's
@@ -368,6 +464,27 @@ TEST_F(SyntheticCity, FusingSgmPairsBeatsEverySinglePair) {
   EXPECT_GT(fused.completeness, best_completeness + 0.1);
 }
 
+// The SGM pairs' ground cells beside the buildings carry ground-labelled points at roof height; the
+// ground filter drops them, and the ground's completeness rises without costing the buildings.
+TEST_F(SyntheticCity, GroundFilterMendsTheGroundBesideBuildings) {
+  FusionOptions o;
+  o.fill_holes = true;
+  const DsmMetrics plain = Evaluate(FuseInMemory(*grid_, Chunks(true), o), false);
+  o.ground_labels = {2};
+  o.ground_max_above_m = 1.0;
+  FusionSummary summary;
+  const DsmMetrics filtered = Evaluate(FuseInMemory(*grid_, Chunks(true), o, &summary), false);
+  const auto ground = [](const DsmMetrics& m) { return m.per_class.at(2).completeness; };
+  const auto buildings = [](const DsmMetrics& m) { return m.per_class.at(6).completeness; };
+  std::printf("ground filter: %lld points dropped; ground %.3f -> %.3f, buildings %.3f -> %.3f, all %.3f -> %.3f\n",
+              static_cast<long long>(summary.ground_points_dropped), ground(plain), ground(filtered), buildings(plain),
+              buildings(filtered), plain.completeness, filtered.completeness);
+  EXPECT_GT(summary.ground_points_dropped, 0);
+  EXPECT_GT(ground(filtered), ground(plain) + 0.01);
+  EXPECT_GT(buildings(filtered), buildings(plain) - 0.005);
+  EXPECT_GT(filtered.completeness, plain.completeness);
+}
+
 bool SameRasters(const FusedRasters& a, const FusedRasters& b) {
   const auto same = [](const auto& x, const auto& y) {
     if (x.width() != y.width() || x.height() != y.height()) return false;
@@ -388,11 +505,14 @@ TEST_F(SyntheticCity, FusionIgnoresPairOrderAndThreadCount) {
   o.co_register = true;
   o.fill_holes = true;
   o.label_fusion = LabelFusion::kWeightedVote;
+  o.ground_labels = {2};  // its terrain must not depend on the tiling either
   std::vector<CloudChunk> forward = Chunks(true), backward = Chunks(true);
   std::reverse(backward.begin(), backward.end());
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
-  const FusedRasters a = FuseInMemory(*grid_, forward, o);
+  FusionSummary summary;
+  const FusedRasters a = FuseInMemory(*grid_, forward, o, &summary);
+  EXPECT_GT(summary.ground_points_dropped, 0);
   omp_set_num_threads(std::max(2, threads));
   const FusedRasters b = FuseInMemory(*grid_, backward, o);
   o.tile_cells = 512;  // one tile

@@ -5,7 +5,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "satstereo/core/error.h"
 
@@ -37,9 +39,28 @@ TEST(PipelineConfig, UnknownKeysAreNamed) {
   }
 }
 
+// Label lists are numbers 0 - 255: a larger one is named rather than wrapped to another label.
+TEST(PipelineConfig, GroundLabelsAreLabelCodes) {
+  const PipelineConfig c =
+      PipelineConfigFromJson(nlohmann::json::parse(R"({"fusion": {"ground_labels": [2, 17]}})"), "t.json");
+  EXPECT_EQ(c.fusion.ground_labels, (std::vector<std::uint8_t>{2, 17}));
+  EXPECT_TRUE(PipelineConfigFromJson(nlohmann::json::parse(R"({"fusion": {"ground_labels": []}})"), "t.json")
+                  .fusion.ground_labels.empty());
+  try {
+    PipelineConfigFromJson(nlohmann::json::parse(R"({"fusion": {"ground_labels": [2, 258]}})"), "t.json");
+    FAIL() << "accepted label 258";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.category(), ErrorCategory::kInvalidInput);
+    EXPECT_NE(std::string(e.what()).find("fusion.ground_labels"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("258"), std::string::npos) << e.what();
+  }
+}
+
 TEST(PipelineConfig, TheEffectiveConfigurationReadsBackToItself) {
   PipelineConfig c;
   c.fusion.label_fusion = LabelFusion::kMedianSample;
+  c.fusion.ground_labels = {2, 9};
+  c.fusion.height_from_label = false;
   c.matching.p2_gamma = 3;
   const nlohmann::json j = PipelineConfigToJson(c);
   EXPECT_EQ(PipelineConfigToJson(PipelineConfigFromJson(j, "effective")), j);

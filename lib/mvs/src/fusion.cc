@@ -102,13 +102,8 @@ BinnedWindow Bin(const FusionGrid& grid, const CellWindow& window, const std::ve
   return binned;
 }
 
-// The median of sorted values: the middle one, or the mean of the two middle ones.
-template <typename Get>
-double SortedMedian(std::size_t n, const Get& get) {
-  return n % 2 ? get(n / 2) : 0.5 * (static_cast<double>(get(n / 2 - 1)) + get(n / 2));
-}
-
-// The same median of unsorted values, which it reorders (linear time); `values` must not be empty.
+// The median of values (the middle one, or the mean of the two middle ones), which it reorders (linear time); `values`
+// must not be empty.
 double MedianInPlace(std::vector<float>* values) {
   std::vector<float>& v = *values;
   const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
@@ -214,29 +209,32 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
       // The height's samples: the cell's own, or with fewer than support_below of them, those of its
       // 3 x 3 neighbourhood (FusionOptions::support_below). Labels and pairs stay the cell's own.
       const bool supported = own && !only_pair && static_cast<std::int64_t>(n) < options.support_below;
-      double median = 0;
-      if (supported) {
-        heights.clear();
-        ForEachNeighbourCell(w, col, row, true, [&](std::size_t kk) {
-          for (std::size_t i = binned.offset[kk]; i < binned.offset[kk + 1]; ++i)
-            heights.push_back(binned.samples[i].h);
-        });
-        median = MedianInPlace(&heights);
-      } else {
-        median = SortedMedian(n, [&](std::size_t i) { return s[i].h; });
+      std::uint8_t label = kNoLabel;
+      if (!only_pair) {
+        label = options.label_fusion == LabelFusion::kMedianSample ? s[(n - 1) / 2].label : VoteLabel(s, n);
       }
+      // FusionOptions::height_from_label: only the samples of the cell's label (it has at least one).
+      const bool by_label = options.height_from_label && !only_pair && label != kNoLabel;
+      heights.clear();
+      if (supported) {
+        ForEachNeighbourCell(w, col, row, true, [&](std::size_t kk) {
+          for (std::size_t i = binned.offset[kk]; i < binned.offset[kk + 1]; ++i) {
+            if (!by_label || binned.samples[i].label == label) heights.push_back(binned.samples[i].h);
+          }
+        });
+      } else {
+        for (std::size_t i = 0; i < n; ++i) {
+          if (!by_label || s[i].label == label) heights.push_back(s[i].h);
+        }
+      }
+      const double median = MedianInPlace(&heights);
       out.dsm(col, row) = static_cast<float>(median);
       if (own) out.count(col, row) = static_cast<std::uint16_t>(std::min<std::size_t>(n, 65535));
       if (only_pair) continue;
-      out.labels(col, row) =
-          options.label_fusion == LabelFusion::kMedianSample ? s[(n - 1) / 2].label : VoteLabel(s, n);
+      out.labels(col, row) = label;
       deviation.clear();
       pair_ids.clear();
-      if (supported) {
-        for (const float h : heights) deviation.push_back(static_cast<float>(std::abs(h - median)));
-      } else {
-        for (std::size_t i = 0; i < n; ++i) deviation.push_back(static_cast<float>(std::abs(s[i].h - median)));
-      }
+      for (const float h : heights) deviation.push_back(static_cast<float>(std::abs(h - median)));
       for (std::size_t i = 0; i < n; ++i) pair_ids.push_back(s[i].pair);
       out.mad(col, row) = static_cast<float>(MedianInPlace(&deviation));
       std::sort(pair_ids.begin(), pair_ids.end());
@@ -308,19 +306,117 @@ void CopyInto(const Image<T>& from, int x0, int y0, int width, int height, Image
   *to = std::move(out);
 }
 
+// FusionOptions::ground_labels: the terrain is estimated on square blocks of cells aligned on the grid
+// (so that it does not depend on the tiling), each block's value the lower quartile of its cells'
+// ground medians (fattened points are a minority of a block's ground, and all above it), the terrain
+// the median of the block values within kTerrainBlocks blocks (robust to a block under a building).
+constexpr int kTerrainBlocks = 4;
+int TerrainBlockCells(const FusionGrid& grid, const FusionOptions& options) {
+  return std::max(
+      1, static_cast<int>(std::lround(options.ground_window_m / grid.resolution_m / (2 * kTerrainBlocks + 1))));
+}
+// The halo in cells a window needs around the cells whose samples it filters.
+int GroundFilterHalo(const FusionGrid& grid, const FusionOptions& options) {
+  if (options.ground_labels.empty()) return 0;
+  return (kTerrainBlocks + 1) * TerrainBlockCells(grid, options);
+}
+
+// Drops the ground samples above the terrain (FusionOptions::ground_labels) from `binned`; returns
+// how many of them were in `core`.
+std::int64_t FilterGround(const FusionGrid& grid, const FusionOptions& options, const CellWindow& core,
+                          BinnedWindow* binned) {
+  if (options.ground_labels.empty()) return 0;
+  const CellWindow& w = binned->window;
+  auto is_ground = [&](std::uint8_t label) {
+    return std::find(options.ground_labels.begin(), options.ground_labels.end(), label) != options.ground_labels.end();
+  };
+  const int b = TerrainBlockCells(grid, options);
+  // Blocks covering the window, in global block coordinates.
+  const int bc0 = w.col0 / b, br0 = w.row0 / b;
+  const int bc1 = (w.col0 + w.width - 1) / b, br1 = (w.row0 + w.height - 1) / b;
+  const int bw = bc1 - bc0 + 1, bh = br1 - br0 + 1;
+  std::vector<std::vector<float>> cell_medians(static_cast<std::size_t>(bw) * bh);
+  std::vector<float> ground;
+  for (int row = 0; row < w.height; ++row) {
+    for (int col = 0; col < w.width; ++col) {
+      const std::size_t k = static_cast<std::size_t>(row) * w.width + col;
+      ground.clear();
+      for (std::size_t i = binned->offset[k]; i < binned->offset[k + 1]; ++i) {
+        if (is_ground(binned->samples[i].label)) ground.push_back(binned->samples[i].h);
+      }
+      if (ground.empty()) continue;
+      const int bx = (w.col0 + col) / b - bc0, by = (w.row0 + row) / b - br0;
+      cell_medians[static_cast<std::size_t>(by) * bw + bx].push_back(static_cast<float>(MedianInPlace(&ground)));
+    }
+  }
+  // A block's value needs a quarter of its cells with ground points.
+  const std::size_t min_cells = std::max<std::size_t>(1, static_cast<std::size_t>(b) * b / 4);
+  std::vector<float> block_value(cell_medians.size(), kNaN);
+  for (std::size_t i = 0; i < cell_medians.size(); ++i) {
+    std::vector<float>& v = cell_medians[i];
+    if (v.size() < min_cells) continue;
+    const auto q = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 4);
+    std::nth_element(v.begin(), q, v.end());
+    block_value[i] = *q;
+  }
+  std::vector<float> terrain(block_value.size(), kNaN), around;
+  for (int by = 0; by < bh; ++by) {
+    for (int bx = 0; bx < bw; ++bx) {
+      around.clear();
+      for (int y = std::max(0, by - kTerrainBlocks); y <= std::min(bh - 1, by + kTerrainBlocks); ++y) {
+        for (int x = std::max(0, bx - kTerrainBlocks); x <= std::min(bw - 1, bx + kTerrainBlocks); ++x) {
+          const float v = block_value[static_cast<std::size_t>(y) * bw + x];
+          if (std::isfinite(v)) around.push_back(v);
+        }
+      }
+      // At least a fifth of the neighbourhood's blocks.
+      if (around.size() * 5 < static_cast<std::size_t>((2 * kTerrainBlocks + 1) * (2 * kTerrainBlocks + 1))) continue;
+      terrain[static_cast<std::size_t>(by) * bw + bx] = static_cast<float>(MedianInPlace(&around));
+    }
+  }
+  // Compact the samples in place.
+  std::int64_t dropped = 0;
+  std::uint32_t write = 0;
+  for (int row = 0; row < w.height; ++row) {
+    for (int col = 0; col < w.width; ++col) {
+      const std::size_t k = static_cast<std::size_t>(row) * w.width + col;
+      const int bx = (w.col0 + col) / b - bc0, by = (w.row0 + row) / b - br0;
+      const float limit =
+          terrain[static_cast<std::size_t>(by) * bw + bx] + static_cast<float>(options.ground_max_above_m);
+      const bool in_core = w.col0 + col >= core.col0 && w.col0 + col < core.col0 + core.width &&
+                           w.row0 + row >= core.row0 && w.row0 + row < core.row0 + core.height;
+      const std::uint32_t begin = binned->offset[k], end = binned->offset[k + 1];
+      binned->offset[k] = write;
+      for (std::uint32_t i = begin; i < end; ++i) {
+        const Sample& sample = binned->samples[i];
+        if (is_ground(sample.label) && sample.h > limit) {  // false where the terrain is NaN
+          if (in_core) ++dropped;
+          continue;
+        }
+        binned->samples[write++] = sample;
+      }
+    }
+  }
+  binned->offset.back() = write;
+  binned->samples.resize(write);
+  return dropped;
+}
+
 // The fused tile `tile`, computed over `tile` plus a halo for the neighbour cells and hole filling,
 // then cropped to it.
 FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std::vector<CloudChunk>& chunks,
                       const std::map<std::uint16_t, PairShift>& shifts, const FusionOptions& options,
-                      std::int64_t* points) {
-  const int halo = (options.fill_holes ? options.max_hole_cells : 0) + (UsesNeighbourCells(options) ? 1 : 0);
+                      std::int64_t* points, std::int64_t* ground_dropped) {
+  const int used_halo = (options.fill_holes ? options.max_hole_cells : 0) + (UsesNeighbourCells(options) ? 1 : 0);
+  const int halo = used_halo + GroundFilterHalo(grid, options);
   CellWindow wide;
   wide.col0 = std::max(0, tile.col0 - halo);
   wide.row0 = std::max(0, tile.row0 - halo);
   wide.width = std::min(grid.width, tile.col0 + tile.width + halo) - wide.col0;
   wide.height = std::min(grid.height, tile.row0 + tile.height + halo) - wide.row0;
   const double margin = options.co_register ? options.max_shift_m + grid.resolution_m : 0.0;
-  const BinnedWindow binned = Bin(grid, wide, chunks, shifts, margin);
+  BinnedWindow binned = Bin(grid, wide, chunks, shifts, margin);
+  *ground_dropped += FilterGround(grid, options, tile, &binned);
   FusedRasters r = Reduce(binned, options);
   FusedRasters out;
   if (halo == 0) {
@@ -425,6 +521,10 @@ bool FusionOptions::Check(std::string* why) const {
   if (co_register && !(max_shift_m > 0)) return CheckFailed(why, "max_shift_m must be > 0");
   if (registration_window_cells < 16) return CheckFailed(why, "registration_window_cells must be >= 16");
   if (fill_holes && max_hole_cells < 1) return CheckFailed(why, "max_hole_cells must be >= 1");
+  if (!ground_labels.empty() && !(ground_max_above_m >= 0 && ground_max_above_m < 1e4))
+    return CheckFailed(why, "ground_max_above_m must be in [0, 1e4)");
+  if (!ground_labels.empty() && !(ground_window_m > 0 && ground_window_m <= 1e4))
+    return CheckFailed(why, "ground_window_m must be in (0, 1e4]");
   if (tile_cells < 16) return CheckFailed(why, "tile_cells must be >= 16");
   return true;
 }
@@ -467,8 +567,8 @@ FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& 
       tile.row0 = (t / tiles_x) * options.tile_cells;
       tile.width = std::min(options.tile_cells, grid.width - tile.col0);
       tile.height = std::min(options.tile_cells, grid.height - tile.row0);
-      std::int64_t points = 0;
-      const FusedRasters fused = FuseTile(grid, tile, chunks, shifts, options, &points);
+      std::int64_t points = 0, ground_dropped = 0;
+      const FusedRasters fused = FuseTile(grid, tile, chunks, shifts, options, &points, &ground_dropped);
       std::int64_t valid = 0, filled = 0, from_neighbours = 0;
       for (int y = 0; y < tile.height; ++y) {
         for (int x = 0; x < tile.width; ++x) {
@@ -485,6 +585,7 @@ FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& 
           summary.cells_valid += valid;
           summary.cells_filled += filled;
           summary.cells_from_neighbours += from_neighbours;
+          summary.ground_points_dropped += ground_dropped;
           if (sink) sink(fused);
           ++done;
           progress.Report(static_cast<double>(done) / tiles, "fusion");

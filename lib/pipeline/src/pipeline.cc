@@ -819,6 +819,7 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
           {"cells_valid", fusion.cells_valid},
           {"cells_filled", fusion.cells_filled},
           {"cells_from_neighbours", fusion.cells_from_neighbours},
+          {"ground_points_dropped", fusion.ground_points_dropped},
           {"completeness", summary.completeness},
           {"points", summary.points},
           {"shifts", shifts}}}};

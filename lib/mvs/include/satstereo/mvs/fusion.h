@@ -3,7 +3,9 @@
 // Median fusion of every pair's points onto one UTM grid (Facciolo et al. 2017: the per-cell median of
 // all pairs' heights is what makes multi-date stereo robust to the pairs that failed somewhere), with
 // the labels fused by the same median: each cell's label is the label of its median-height point, or
-// optionally a vote weighted by the matching confidence.
+// optionally a vote weighted by the matching confidence. With labels, two semantic rules: ground
+// points far above the local terrain are dropped, and a cell's height can come from the points of
+// its own label.
 //
 // Memory is bounded by the output tile, not the AOI: points arrive as chunks (one per pair and
 // processing tile) with their bounds, each loaded only while an output tile it touches is fused, and
@@ -77,6 +79,20 @@ struct FusionOptions {
   // corner has valid cells on one side of every line.
   bool fill_holes = false;
   int max_hole_cells = 10;
+  // Ground filter: points whose label is in ground_labels (US3D / LAS 2) are dropped when they stand
+  // more than ground_max_above_m above the local terrain: the median, over about ground_window_m,
+  // of the lower quartiles of blocks of cells' ground-point medians. A ground pixel that took a roof's
+  // disparity (census fattening at a wall, or occluded ground matched to the wall) gives a point at
+  // roof height thrown beside the building, where other pairs saw little of the ground; its label
+  // says it belongs on the ground. Where too few cells have ground points the terrain is unknown and
+  // nothing is dropped. Counted in FusionSummary::ground_points_dropped. Empty: off.
+  std::vector<std::uint8_t> ground_labels;
+  double ground_max_above_m = 1.0;
+  double ground_window_m = 20.0;
+  // The height of a cell from the points of its fused label only, when it has labelled points: a
+  // ground cell keeps its ground points' height when a wall's points at roof height land in it too,
+  // a crown keeps its tree points' height over the ground points under its edge.
+  bool height_from_label = false;
   int tile_cells = 512;  // output tile side
   bool Check(std::string* why) const;
 };
@@ -115,6 +131,7 @@ struct FusionSummary {
   std::int64_t cells_valid = 0;  // cells with a height (filled ones included)
   std::int64_t cells_filled = 0;
   std::int64_t cells_from_neighbours = 0;  // see FusionOptions::min_neighbours
+  std::int64_t ground_points_dropped = 0;  // see FusionOptions::ground_labels (in the tiles' cores)
   std::int64_t cells_total = 0;
   int tiles = 0;
   std::vector<PairShift> shifts;  // with co_register

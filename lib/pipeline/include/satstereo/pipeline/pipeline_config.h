@@ -90,11 +90,18 @@ struct PipelineConfig {
   // 0.870 m; Pléiades against s2p 0.196 -> 0.192 m; synthetic city (holes filled) 10 pairs: median
   // |dZ| 0.147 -> 0.135 m, completeness 80.9 -> 82.2 %, combined mIoU 0.886 -> 0.887; 6 pairs: 0.181 ->
   // 0.155 m, 82.4 -> 83.6 %, combined mIoU 0.847 either way.
+  // The ground filter on label 2 (1 m above the terrain) and the height from the cell's label, 12-view
+  // city (scripts/measure_pipeline.sh, registered): 10 pairs median |dZ| 0.131 -> 0.121 m, completeness
+  // 82.2 -> 86.3 % (85.8 % with the filter alone; 2 m: 84.9 %, 3 m: 84.2 %), combined mIoU 0.880 ->
+  // 0.872; 6 pairs 0.148 -> 0.139 m, 84.0 -> 85.7 %, 0.840 -> 0.837. Without label images (ZY-3,
+  // Pléiades) nothing changes.
   FusionOptions fusion = [] {
     FusionOptions f;
     f.label_fusion = LabelFusion::kWeightedVote;
     f.support_below = 6;
     f.max_hole_cells = 40;
+    f.ground_labels = {2};
+    f.height_from_label = true;
     return f;
   }();
   bool write_cloud = true;  // cloud.ply
