@@ -309,6 +309,8 @@ JobStatus RunJob(const Inputs& in, const PipelineJob& job, const PipelineHooks& 
   SemanticPrior prior;
   const bool use_labels = c.matching.use_labels && !tile.left_labels.empty();
   if (use_labels) prior.labels = tile.left_labels.view();
+  prior.water_invalid = c.matching.prior_water_invalid;
+  prior.relax_across_boundaries = c.matching.prior_relax_boundaries;
   DisparityMaps maps = hooks.match ? hooks.match(tile, sgm, use_labels ? &prior : nullptr)
                                    : MatchStereo(tile.left.view(), tile.right.view(), sgm, tile.left_mask.view(),
                                                  tile.right_mask.view(), {}, nullptr, use_labels ? &prior : nullptr);

@@ -167,6 +167,8 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
     r.Get("uniqueness_percent", &c.matching.uniqueness_percent);
     r.Get("speckle_max_size", &c.matching.speckle_max_size);
     r.Get("use_labels", &c.matching.use_labels);
+    r.Get("prior_water_invalid", &c.matching.prior_water_invalid);
+    r.Get("prior_relax_boundaries", &c.matching.prior_relax_boundaries);
     r.Finish();
   }
   if (const nlohmann::json* t = top.Child("triangulation")) {
@@ -256,7 +258,9 @@ nlohmann::json PipelineConfigToJson(const PipelineConfig& c) {
                    {"lr_max_difference_px", m.lr_max_difference_px},
                    {"uniqueness_percent", m.uniqueness_percent},
                    {"speckle_max_size", m.speckle_max_size},
-                   {"use_labels", m.use_labels}};
+                   {"use_labels", m.use_labels},
+                   {"prior_water_invalid", m.prior_water_invalid},
+                   {"prior_relax_boundaries", m.prior_relax_boundaries}};
   j["triangulation"] = {{"max_residual_m", c.triangulation.max_residual_m},
                         {"min_intersection_deg", c.triangulation.min_intersection_deg},
                         {"refine_on_rpc", c.triangulation.refine_on_rpc}};

@@ -52,11 +52,17 @@ struct MatchingConfig {
   // median_radius for the move from 15 to 20).
   int uniqueness_percent = 20;
   int speckle_max_size = 100;
-  // The labels as a matching prior (when label images are given). Off by default: on the 12-view
-  // synthetic city (10 pairs, holes filled; scripts/measure_pipeline.sh) it lowers completeness from
-  // 82.2 to 80.8 % and the combined mIoU from 0.880 to 0.619 (water comes out unmatched and its cells
-  // lose their label); the labels ride along with the points either way.
+  // The labels as a matching prior (when label images are given; sgm.h SemanticPrior: the census of
+  // a pixel counts only neighbours of its own label). Off by default: on the 12-view synthetic city
+  // (10 pairs, holes filled; scripts/measure_pipeline.sh, with the fusion's ground filter) it lowers
+  // completeness from 86.3 to 85.4 % and the combined mIoU from 0.872 to 0.855; buildings within
+  // 1 m 94.5 -> 90.7 %, trees 46.7 -> 48.0 %. The labels ride along with the points either way.
   bool use_labels = false;
+  // Two more parts of the prior, off: water made unmatched (its cells then lose their label:
+  // combined mIoU 0.622, completeness 83.6 %) and P1 + 1 for jumps across label boundaries
+  // (buildings 87.6 %; without it 90.7 %).
+  bool prior_water_invalid = false;
+  bool prior_relax_boundaries = false;
 };
 
 struct PipelineConfig {
