@@ -1,0 +1,147 @@
+// The pipeline's replaceable stages (PipelineHooks) on a synthetic three-view set: another matcher
+// (OpenCV's StereoSGBM) called for every job with the labels' prior, precomputed rectifications that
+// give the same DSM as satstereo's own, and a custom pair list.
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <mutex>
+#include <nlohmann/json.hpp>
+
+#include "satstereo/io/raster_dataset.h"
+#include "satstereo/io/rpc_io.h"
+#include "satstereo/pipeline/pipeline.h"
+#include "satstereo/sgm/opencv_sgbm.h"
+#include "test_support.h"
+
+namespace satstereo {
+namespace {
+
+namespace fs = std::filesystem;
+
+class PipelineHooksTest : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    dir_ = new test::TempDir;
+    const auto r =
+        test::RunCli({"synth", "--out", dir_->path(), "--preset", "tiny", "--views", "3", "--seed", "7", "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  }
+  static void TearDownTestSuite() { delete dir_; }
+  static PipelineConfig Config() {
+    PipelineConfig c;
+    for (int v = 0; v < 3; ++v) {
+      c.images.push_back(dir_->File("view_0" + std::to_string(v) + ".ntf"));
+      c.labels.push_back(dir_->File("view_0" + std::to_string(v) + "_labels.tif"));
+    }
+    c.write_cloud = false;
+    return c;
+  }
+  static nlohmann::json Report(const PipelineSummary& s) { return nlohmann::json::parse(std::ifstream(s.report)); }
+  static test::TempDir* dir_;
+};
+
+test::TempDir* PipelineHooksTest::dir_ = nullptr;
+
+// Images are move-only: a deep copy.
+RectifiedTile CopyOf(const RectifiedTile& t) {
+  RectifiedTile c;
+  c.rect = t.rect;
+  c.left = t.left.Clone();
+  c.right = t.right.Clone();
+  c.left_mask = t.left_mask.Clone();
+  c.right_mask = t.right_mask.Clone();
+  c.left_labels = t.left_labels.Clone();
+  c.height_range_source = t.height_range_source;
+  c.pointing = t.pointing;
+  c.pointing_matches = t.pointing_matches;
+  c.image_matches = t.image_matches;
+  return c;
+}
+
+Image<float> ReadDsm(const std::string& run) {
+  return RasterDataset((fs::path(run) / "dsm.tif").string()).Read<float>(1);
+}
+
+TEST_F(PipelineHooksTest, AnotherMatcherIsCalledForEveryJobWithTheLabelsPrior) {
+  PipelineConfig c = Config();
+  c.matching.use_labels = true;
+  std::mutex mutex;
+  int calls = 0, with_prior = 0;
+  PipelineHooks hooks;
+  hooks.match = [&](const RectifiedTile& tile, const SgmOptions& options, const SemanticPrior* prior) {
+    {
+      const std::lock_guard<std::mutex> lock(mutex);
+      ++calls;
+      if (prior && !prior->labels.empty() && prior->labels.width == tile.left.width() && prior->mask_census &&
+          !prior->water_invalid && !prior->relax_across_boundaries) {
+        ++with_prior;
+      }
+    }
+    OpenCvSgbmOptions o;
+    o.min_disparity = options.min_disparity;
+    o.max_disparity = options.max_disparity;
+    return MatchOpenCvSgbm(tile.left.view(), tile.right.view(), o);
+  };
+  test::TempDir out;
+  const PipelineSummary s = RunPipeline(c, out.File("run"), {}, hooks);
+  EXPECT_GT(s.done, 0);
+  EXPECT_EQ(calls, s.done);
+  EXPECT_EQ(with_prior, s.done);
+  EXPECT_GT(s.points, 10000);
+  EXPECT_GT(s.completeness, 0.5);
+  for (const auto& t : Report(s)["tiles"]) EXPECT_EQ(t["status"], "done") << t.dump();
+}
+
+// The first run records every job's rectification (satstereo's own, called by the hook); the second
+// is given them back and must not rectify, with the same DSM to the bit. Both on one given pair.
+TEST_F(PipelineHooksTest, PrecomputedRectificationsAndAGivenPair) {
+  PipelineConfig c = Config();
+  c.pairs = {{0, 2}};
+  std::mutex mutex;
+  std::map<std::string, RectifiedTile> recorded;
+  PipelineHooks record;
+  record.rectify = [&](const PipelineJob& job, const TileRectifyRequest& request) {
+    const std::string left = c.images[job.first], right = c.images[job.second];
+    RectifiedTile tile =
+        RectifyTile(RasterDataset(left), RasterDataset(right), ReadImageRpc(left), ReadImageRpc(right), request);
+    const std::lock_guard<std::mutex> lock(mutex);
+    // A job may ask twice (the heights, then the crops): keep the crops.
+    if (request.crops) recorded[job.name] = CopyOf(tile);
+    return tile;
+  };
+  test::TempDir out;
+  const PipelineSummary first = RunPipeline(c, out.File("first"), {}, record);
+  ASSERT_GT(first.done, 0);
+  EXPECT_EQ(static_cast<int>(recorded.size()), first.done);
+  const nlohmann::json report = Report(first);
+  ASSERT_EQ(report["pairs"].size(), 1u);
+  EXPECT_EQ(report["pairs"][0]["indices"], nlohmann::json::array({0, 2})) << report["pairs"][0].dump();
+
+  int missing = 0;
+  PipelineHooks replay;
+  replay.rectify = [&](const PipelineJob& job, const TileRectifyRequest&) {
+    const std::lock_guard<std::mutex> lock(mutex);
+    const auto it = recorded.find(job.name);
+    if (it == recorded.end()) {
+      ++missing;
+      throw Error(ErrorCategory::kInvalidInput, "no rectification recorded for " + job.name);
+    }
+    return CopyOf(it->second);
+  };
+  const PipelineSummary second = RunPipeline(c, out.File("second"), {}, replay);
+  EXPECT_EQ(missing, 0);
+  EXPECT_EQ(second.done, first.done);
+  const Image<float> a = ReadDsm(out.File("first")), b = ReadDsm(out.File("second"));
+  ASSERT_EQ(a.width(), b.width());
+  ASSERT_EQ(a.height(), b.height());
+  for (int y = 0; y < a.height(); ++y) {
+    ASSERT_EQ(std::memcmp(a.row(y), b.row(y), sizeof(float) * static_cast<std::size_t>(a.width())), 0) << y;
+  }
+}
+
+}  // namespace
+}  // namespace satstereo
