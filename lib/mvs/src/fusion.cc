@@ -102,8 +102,8 @@ BinnedWindow Bin(const FusionGrid& grid, const CellWindow& window, const std::ve
   return binned;
 }
 
-// The median of values (the middle one, or the mean of the two middle ones), which it reorders (linear time); `values`
-// must not be empty.
+// The median of values (the middle one, or the mean of the two middle ones), which it reorders
+// (linear time); `values` must not be empty.
 double MedianInPlace(std::vector<float>* values) {
   std::vector<float>& v = *values;
   const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);

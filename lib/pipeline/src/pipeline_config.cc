@@ -192,21 +192,17 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
     r.Get("max_shift_m", &c.fusion.max_shift_m);
     r.Get("fill_holes", &c.fusion.fill_holes);
     r.Get("max_hole_cells", &c.fusion.max_hole_cells);
-    const auto get_labels = [&](const char* key, std::vector<std::uint8_t>* labels) {
-      std::vector<int> values(labels->begin(), labels->end());
-      r.Get(key, &values);
-      labels->clear();
-      for (const int label : values) {
-        if (label < 0 || label > 255)
-          r.Throw(r.Name(key) + " holds " + std::to_string(label) + ", not a label code (0 - 255)");
-        labels->push_back(static_cast<std::uint8_t>(label));
-      }
-    };
-    get_labels("ground_labels", &c.fusion.ground_labels);
-
+    std::vector<int> ground(c.fusion.ground_labels.begin(), c.fusion.ground_labels.end());
+    r.Get("ground_labels", &ground);
+    c.fusion.ground_labels.clear();
+    for (const int label : ground) {
+      if (label < 0 || label > 255)
+        r.Throw("fusion.ground_labels holds " + std::to_string(label) + ", not a label code (0 - 255)");
+      c.fusion.ground_labels.push_back(static_cast<std::uint8_t>(label));
+    }
     r.Get("ground_max_above_m", &c.fusion.ground_max_above_m);
-    r.Get("height_from_label", &c.fusion.height_from_label);
     r.Get("ground_window_m", &c.fusion.ground_window_m);
+    r.Get("height_from_label", &c.fusion.height_from_label);
     r.Get("tile_cells", &c.fusion.tile_cells);
     r.Finish();
   }
@@ -274,9 +270,8 @@ nlohmann::json PipelineConfigToJson(const PipelineConfig& c) {
                  {"max_hole_cells", c.fusion.max_hole_cells},
                  {"ground_labels", std::vector<int>(c.fusion.ground_labels.begin(), c.fusion.ground_labels.end())},
                  {"ground_max_above_m", c.fusion.ground_max_above_m},
-                 {"height_from_label", c.fusion.height_from_label},
                  {"ground_window_m", c.fusion.ground_window_m},
-
+                 {"height_from_label", c.fusion.height_from_label},
                  {"tile_cells", c.fusion.tile_cells}};
   return j;
 }
