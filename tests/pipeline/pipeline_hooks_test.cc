@@ -93,7 +93,8 @@ TEST_F(PipelineHooksTest, AnotherMatcherIsCalledForEveryJobWithTheLabelsPrior) {
   EXPECT_EQ(with_prior, s.done);
   EXPECT_GT(s.points, 10000);
   EXPECT_GT(s.completeness, 0.5);
-  for (const auto& t : Report(s)["tiles"]) EXPECT_EQ(t["status"], "done") << t.dump();
+  const nlohmann::json report = Report(s);  // the loop must not run over a temporary's member
+  for (const auto& t : report["tiles"]) EXPECT_EQ(t["status"], "done") << t.dump();
 }
 
 // The first run records every job's rectification (satstereo's own, called by the hook); the second
