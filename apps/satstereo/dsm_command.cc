@@ -46,7 +46,10 @@ class DsmCommand : public Command {
     aoi->excludes(aoi_utm);
     c->add_option("--epsg", epsg_, "Output UTM CRS, 326zz or 327zz (default: the AOI centre's zone)");
     c->add_option("--resolution", resolution_, "Grid resolution in metres (default: the first image's GSD, to 0.1 m)");
-    c->add_option("--labels", labels_, "One label image per image (UInt8, US3D codes): fused labels, matching prior")
+    c->add_option(
+         "--labels", labels_,
+         "One label image per image (UInt8, US3D codes): fused labels; in fusion, ground points above the terrain are "
+         "dropped and each cell's height comes from its label's points")
         ->expected(1, -1);
     c->add_option("--max-pairs", max_pairs_, "Keep the best N pairs (default: all accepted)");
     auto* heights = c->add_option("--height-range", heights_, "HMIN HMAX, ellipsoidal metres")->expected(2);
@@ -57,7 +60,9 @@ class DsmCommand : public Command {
     c->add_option("--config", config_file_, "Configuration JSON (README: every key); options here override it")
         ->check(CLI::ExistingFile);
     c->add_option("--threads", threads_, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
-    c->add_flag("--label-prior", prior_, "Let the labels steer matching too (default: they only ride along)");
+    c->add_flag("--label-prior", prior_,
+                "Let the labels steer matching too (each census counts only neighbours of the same label; "
+                "by default the labels act in fusion only)");
     c->add_flag("--fill-holes", fill_holes_,
                 "Fill enclosed holes with their lowest surroundings (fusion.fill_holes; flagged in filled.tif)");
     auto* resume = c->add_flag("--resume", resume_, "Reuse the finished tiles of an earlier run in --out");
