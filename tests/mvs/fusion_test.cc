@@ -214,6 +214,40 @@ TEST(HeightFromLabel, TakesTheHeightOfTheCellsLabel) {
   EXPECT_FLOAT_EQ(FuseInMemory(grid, {InMemoryChunk(unlabelled)}, o).dsm(0, 0), 64.0f);
 }
 
+// Two cells with the same ten points, 1 - 10 m, labelled tree in one and building in the other: with
+// canopy_labels {5} the crown takes the 0.8 quantile (8.2 m, between the 8th and 9th of ten) and the
+// roof keeps the median (5.5 m); without height_from_label the rule has no labelled heights to use.
+TEST(Canopy, CrownsTakeAnUpperQuantileOfTheirPoints) {
+  const UtmZone zone = UtmZoneFromEpsg(32631);
+  const FusionGrid grid = MakeFusionGrid(zone, {500000, 4000000, 500002, 4000001}, 1.0);
+  ASSERT_EQ(grid.width, 2);
+  auto cloud = std::make_shared<PointCloud>();
+  cloud->zone = zone;
+  for (int k = 10; k >= 1; --k) {
+    cloud->Add(grid.min_e + 0.5, grid.max_n - 0.5, k, 5, 100, 1.0f, 0.0f, 0);
+    cloud->Add(grid.min_e + 1.5, grid.max_n - 0.5, k, 6, 100, 1.0f, 0.0f, 0);
+  }
+  FusionOptions o;
+  o.height_from_label = true;
+  o.canopy_labels = {5};
+  const FusedRasters fused = FuseInMemory(grid, {InMemoryChunk(cloud)}, o);
+  EXPECT_EQ(fused.labels(0, 0), 5);
+  EXPECT_FLOAT_EQ(fused.dsm(0, 0), 8.2f);
+  EXPECT_FLOAT_EQ(fused.mad(0, 0), 2.7f);  // |h - 8.2| over 1..10: (2.2 + 3.2) / 2
+  EXPECT_FLOAT_EQ(fused.dsm(1, 0), 5.5f);
+  o.canopy_quantile = 1.0;
+  EXPECT_FLOAT_EQ(FuseInMemory(grid, {InMemoryChunk(cloud)}, o).dsm(0, 0), 10.0f);
+  o.canopy_quantile = 0.0;
+  EXPECT_FLOAT_EQ(FuseInMemory(grid, {InMemoryChunk(cloud)}, o).dsm(0, 0), 1.0f);
+  o.height_from_label = false;
+  o.canopy_quantile = 0.8;
+  EXPECT_FLOAT_EQ(FuseInMemory(grid, {InMemoryChunk(cloud)}, o).dsm(0, 0), 5.5f);
+  o.canopy_quantile = 1.5;
+  std::string why;
+  EXPECT_FALSE(o.Check(&why));
+  EXPECT_NE(why.find("canopy_quantile"), std::string::npos) << why;
+}
+
 // A 12 x 12 block of data in a 20 x 20 grid, heights rising east, with a 4 x 4 hole (a building's
 // occlusion shadow) and the rest empty: the hole takes the lowest cell that encloses it (the one west
 // of its row, or the lowest diagonal end) and that cell's label; nothing beyond the block's edges or
@@ -394,6 +428,13 @@ class SyntheticCity : public ::testing::Test {
     return EvaluateDsmOnGrid(fused.dsm.view(), truth_->view(), {grid_->resolution_m, grid_->resolution_m}, o,
                              fused.labels.view(), truth_labels_->view());
   }
+  // Heights only, not registered. Not inlined: GCC 12 then sees the default label list of
+  // DsmEvalOptions as maybe uninitialized (a false -Wmaybe-uninitialized).
+  [[gnu::noinline]] static DsmMetrics EvaluateHeights(const Image<float>& dsm) {
+    DsmEvalOptions o;
+    o.register_dsm = false;
+    return EvaluateDsmOnGrid(dsm.view(), truth_->view(), {grid_->resolution_m, grid_->resolution_m}, o);
+  }
 
   static test::TempDir* dir_;
   static FusionGrid* grid_;
@@ -450,10 +491,7 @@ TEST_F(SyntheticCity, FusingSgmPairsBeatsEverySinglePair) {
         if (std::isnan(one.dsm(x, y))) fused_there(x, y) = NAN;
       }
     }
-    DsmEvalOptions o;
-    o.register_dsm = false;
-    const DsmMetrics there =
-        EvaluateDsmOnGrid(fused_there.view(), truth_->view(), {grid_->resolution_m, grid_->resolution_m}, o);
+    const DsmMetrics there = EvaluateHeights(fused_there);
     std::printf("pair %d-%d, SGM: completeness %.3f, median |dZ| %.3f m; fused on its cells: %.3f m\n",
                 (*pairs_)[i].first, (*pairs_)[i].second, m.completeness, m.median_abs_dz_m, there.median_abs_dz_m);
     EXPECT_LT(there.median_abs_dz_m, m.median_abs_dz_m);

@@ -46,6 +46,10 @@ TEST(PipelineConfig, GroundLabelsAreLabelCodes) {
   EXPECT_EQ(c.fusion.ground_labels, (std::vector<std::uint8_t>{2, 17}));
   EXPECT_TRUE(PipelineConfigFromJson(nlohmann::json::parse(R"({"fusion": {"ground_labels": []}})"), "t.json")
                   .fusion.ground_labels.empty());
+  EXPECT_EQ(PipelineConfig{}.fusion.canopy_labels, (std::vector<std::uint8_t>{5}));
+  EXPECT_EQ(PipelineConfigFromJson(nlohmann::json::parse(R"({"fusion": {"canopy_labels": [3, 4, 5]}})"), "t.json")
+                .fusion.canopy_labels,
+            (std::vector<std::uint8_t>{3, 4, 5}));
   try {
     PipelineConfigFromJson(nlohmann::json::parse(R"({"fusion": {"ground_labels": [2, 258]}})"), "t.json");
     FAIL() << "accepted label 258";
@@ -54,6 +58,12 @@ TEST(PipelineConfig, GroundLabelsAreLabelCodes) {
     EXPECT_NE(std::string(e.what()).find("fusion.ground_labels"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("258"), std::string::npos) << e.what();
   }
+  try {
+    PipelineConfigFromJson(nlohmann::json::parse(R"({"fusion": {"canopy_labels": [-1]}})"), "t.json");
+    FAIL() << "accepted label -1";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("fusion.canopy_labels holds -1"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PipelineConfig, TheEffectiveConfigurationReadsBackToItself) {
@@ -61,6 +71,8 @@ TEST(PipelineConfig, TheEffectiveConfigurationReadsBackToItself) {
   c.fusion.label_fusion = LabelFusion::kMedianSample;
   c.fusion.ground_labels = {2, 9};
   c.fusion.height_from_label = false;
+  c.fusion.canopy_labels = {5, 4};
+  c.fusion.canopy_quantile = 0.9;
   c.matching.p2_gamma = 3;
   const nlohmann::json j = PipelineConfigToJson(c);
   EXPECT_EQ(PipelineConfigToJson(PipelineConfigFromJson(j, "effective")), j);

@@ -112,6 +112,19 @@ double MedianInPlace(std::vector<float>* values) {
   return 0.5 * (static_cast<double>(*std::max_element(v.begin(), middle)) + *middle);
 }
 
+// The q-quantile of values (linear between the order statistics around q (n - 1)), which it
+// reorders; `values` must not be empty.
+double QuantileInPlace(std::vector<float>* values, double q) {
+  std::vector<float>& v = *values;
+  const double position = q * static_cast<double>(v.size() - 1);
+  const auto below = static_cast<std::ptrdiff_t>(std::floor(position));
+  std::nth_element(v.begin(), v.begin() + below, v.end());
+  const double low = v[static_cast<std::size_t>(below)], fraction = position - static_cast<double>(below);
+  if (fraction == 0) return low;
+  const double high = *std::min_element(v.begin() + below + 1, v.end());
+  return low + fraction * (high - low);
+}
+
 std::uint8_t VoteLabel(const Sample* s, std::size_t n) {
   struct Tally {
     std::uint8_t label;
@@ -227,14 +240,16 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
           if (!by_label || s[i].label == label) heights.push_back(s[i].h);
         }
       }
-      const double median = MedianInPlace(&heights);
-      out.dsm(col, row) = static_cast<float>(median);
+      const bool canopy = by_label && std::find(options.canopy_labels.begin(), options.canopy_labels.end(), label) !=
+                                          options.canopy_labels.end();
+      const double height = canopy ? QuantileInPlace(&heights, options.canopy_quantile) : MedianInPlace(&heights);
+      out.dsm(col, row) = static_cast<float>(height);
       if (own) out.count(col, row) = static_cast<std::uint16_t>(std::min<std::size_t>(n, 65535));
       if (only_pair) continue;
       out.labels(col, row) = label;
       deviation.clear();
       pair_ids.clear();
-      for (const float h : heights) deviation.push_back(static_cast<float>(std::abs(h - median)));
+      for (const float h : heights) deviation.push_back(static_cast<float>(std::abs(h - height)));
       for (std::size_t i = 0; i < n; ++i) pair_ids.push_back(s[i].pair);
       out.mad(col, row) = static_cast<float>(MedianInPlace(&deviation));
       std::sort(pair_ids.begin(), pair_ids.end());
@@ -525,6 +540,8 @@ bool FusionOptions::Check(std::string* why) const {
     return CheckFailed(why, "ground_max_above_m must be in [0, 1e4)");
   if (!ground_labels.empty() && !(ground_window_m > 0 && ground_window_m <= 1e4))
     return CheckFailed(why, "ground_window_m must be in (0, 1e4]");
+  if (!canopy_labels.empty() && !(canopy_quantile >= 0 && canopy_quantile <= 1))
+    return CheckFailed(why, "canopy_quantile must be in [0, 1]");
   if (tile_cells < 16) return CheckFailed(why, "tile_cells must be >= 16");
   return true;
 }

@@ -59,6 +59,19 @@ class ObjectReader {
   std::set<std::string> known_;
 };
 
+// A list of label codes (0 - 255) under `key`, `current` when absent.
+std::vector<std::uint8_t> LabelCodes(ObjectReader& r, const char* key, const std::vector<std::uint8_t>& current) {
+  std::vector<int> codes(current.begin(), current.end());
+  r.Get(key, &codes);
+  std::vector<std::uint8_t> out;
+  for (const int code : codes) {
+    if (code < 0 || code > 255)
+      r.Throw(r.Name(key) + " holds " + std::to_string(code) + ", not a label code (0 - 255)");
+    out.push_back(static_cast<std::uint8_t>(code));
+  }
+  return out;
+}
+
 }  // namespace
 
 bool PipelineConfig::Check(std::string* why) const {
@@ -192,17 +205,12 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
     r.Get("max_shift_m", &c.fusion.max_shift_m);
     r.Get("fill_holes", &c.fusion.fill_holes);
     r.Get("max_hole_cells", &c.fusion.max_hole_cells);
-    std::vector<int> ground(c.fusion.ground_labels.begin(), c.fusion.ground_labels.end());
-    r.Get("ground_labels", &ground);
-    c.fusion.ground_labels.clear();
-    for (const int label : ground) {
-      if (label < 0 || label > 255)
-        r.Throw("fusion.ground_labels holds " + std::to_string(label) + ", not a label code (0 - 255)");
-      c.fusion.ground_labels.push_back(static_cast<std::uint8_t>(label));
-    }
+    c.fusion.ground_labels = LabelCodes(r, "ground_labels", c.fusion.ground_labels);
     r.Get("ground_max_above_m", &c.fusion.ground_max_above_m);
     r.Get("ground_window_m", &c.fusion.ground_window_m);
     r.Get("height_from_label", &c.fusion.height_from_label);
+    c.fusion.canopy_labels = LabelCodes(r, "canopy_labels", c.fusion.canopy_labels);
+    r.Get("canopy_quantile", &c.fusion.canopy_quantile);
     r.Get("tile_cells", &c.fusion.tile_cells);
     r.Finish();
   }
@@ -272,6 +280,8 @@ nlohmann::json PipelineConfigToJson(const PipelineConfig& c) {
                  {"ground_max_above_m", c.fusion.ground_max_above_m},
                  {"ground_window_m", c.fusion.ground_window_m},
                  {"height_from_label", c.fusion.height_from_label},
+                 {"canopy_labels", std::vector<int>(c.fusion.canopy_labels.begin(), c.fusion.canopy_labels.end())},
+                 {"canopy_quantile", c.fusion.canopy_quantile},
                  {"tile_cells", c.fusion.tile_cells}};
   return j;
 }

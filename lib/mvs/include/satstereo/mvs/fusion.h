@@ -3,9 +3,9 @@
 // Median fusion of every pair's points onto one UTM grid (Facciolo et al. 2017: the per-cell median of
 // all pairs' heights is what makes multi-date stereo robust to the pairs that failed somewhere), with
 // the labels fused by the same median: each cell's label is the label of its median-height point, or
-// optionally a vote weighted by the matching confidence. With labels, two semantic rules: ground
-// points far above the local terrain are dropped, and a cell's height can come from the points of
-// its own label.
+// optionally a vote weighted by the matching confidence. With labels, three semantic rules: ground
+// points far above the local terrain are dropped, a cell's height can come from the points of its
+// own label, and a crown's from an upper quantile of them.
 //
 // Memory is bounded by the output tile, not the AOI: points arrive as chunks (one per pair and
 // processing tile) with their bounds, each loaded only while an output tile it touches is fused, and
@@ -93,6 +93,12 @@ struct FusionOptions {
   // ground cell keeps its ground points' height when a wall's points at roof height land in it too,
   // a crown keeps its tree points' height over the ground points under its edge.
   bool height_from_label = false;
+  // Canopy (with height_from_label): a cell whose fused label is in canopy_labels (US3D / LAS 5, high
+  // vegetation) takes the canopy_quantile of its label's heights instead of their median. A crown is
+  // porous and steep: its points spread through the crown and down its flanks, which the oblique views
+  // see, and the surface model is its top. Empty: off.
+  std::vector<std::uint8_t> canopy_labels;
+  double canopy_quantile = 0.8;
   int tile_cells = 512;  // output tile side
   bool Check(std::string* why) const;
 };
@@ -122,7 +128,7 @@ struct FusedRasters {
   Image<std::uint8_t> labels;  // kNoLabel where empty
   Image<std::uint16_t> count;  // points per cell (saturating)
   Image<std::uint8_t> pairs;   // distinct pairs per cell
-  Image<float> mad;            // median absolute deviation of the heights, NaN where empty
+  Image<float> mad;            // median absolute deviation of the heights from the height, NaN where empty
   Image<std::uint8_t> filled;  // 1 where hole filling set the cell
 };
 

@@ -100,7 +100,9 @@ struct PipelineConfig {
   // city (scripts/measure_pipeline.sh, registered): 10 pairs median |dZ| 0.131 -> 0.121 m, completeness
   // 82.2 -> 86.3 % (85.8 % with the filter alone; 2 m: 84.9 %, 3 m: 84.2 %), combined mIoU 0.880 ->
   // 0.872; 6 pairs 0.148 -> 0.139 m, 84.0 -> 85.7 %, 0.840 -> 0.837. Without label images (ZY-3,
-  // Pléiades) nothing changes.
+  // Pléiades) nothing changes. Crowns from the 0.8 quantile of their tree points (canopy_labels 5),
+  // same city, 10 pairs: trees within 1 m 46.7 -> 58.5 % (0.6: 52.1, 0.7: 56.4, 0.9: 57.7, 1.0: 53.3),
+  // completeness 86.3 -> 87.0 %, combined mIoU 0.872 -> 0.882.
   FusionOptions fusion = [] {
     FusionOptions f;
     f.label_fusion = LabelFusion::kWeightedVote;
@@ -108,6 +110,7 @@ struct PipelineConfig {
     f.max_hole_cells = 40;
     f.ground_labels = {2};
     f.height_from_label = true;
+    f.canopy_labels = {5};
     return f;
   }();
   bool write_cloud = true;  // cloud.ply
