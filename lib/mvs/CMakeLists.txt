@@ -5,6 +5,7 @@ satstereo_add_module(mvs
   SOURCES
     src/fusion.cc
     src/fusion_files.cc
+    src/label_consistency.cc
     src/pair_selection.cc
     src/pair_selection_json.cc
     src/point_cloud.cc

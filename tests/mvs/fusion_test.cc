@@ -18,6 +18,7 @@
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/mvs/fusion_files.h"
+#include "satstereo/mvs/label_consistency.h"
 #include "satstereo/mvs/pair_selection.h"
 #include "satstereo/mvs/triangulation.h"
 #include "satstereo/rectify/ground_truth_disparity.h"
@@ -339,8 +340,11 @@ class SyntheticCity : public ::testing::Test {
     truth_labels_ = new Image<std::uint8_t>(RasterDataset(dir_->File("gt/labels.tif")).Read<std::uint8_t>(1, crop));
 
     // The pairs pair selection keeps (all of them in range), as the pipeline would.
-    std::vector<ViewInfo> views;
+    views_ = new std::vector<ViewInfo>;
+    view_labels_ = new std::vector<Image<std::uint8_t>>;
+    std::vector<ViewInfo>& views = *views_;
     for (const SynthView& v : summary.views) {
+      view_labels_->push_back(RasterDataset(dir_->File(v.labels)).Read<std::uint8_t>(1));
       ViewInfo info;
       info.name = v.name;
       info.rpc = ReadImageRpc(dir_->File(v.image));
@@ -406,6 +410,8 @@ class SyntheticCity : public ::testing::Test {
   }
   static void TearDownTestSuite() {
     delete pairs_;
+    delete view_labels_;
+    delete views_;
     delete truth_labels_;
     delete truth_;
     delete grid_;
@@ -441,6 +447,8 @@ class SyntheticCity : public ::testing::Test {
   static Image<float>* truth_;
   static Image<std::uint8_t>* truth_labels_;
   static std::vector<PairData>* pairs_;
+  static std::vector<ViewInfo>* views_;
+  static std::vector<Image<std::uint8_t>>* view_labels_;  // each view's whole label image
 };
 
 test::TempDir* SyntheticCity::dir_ = nullptr;
@@ -448,6 +456,8 @@ FusionGrid* SyntheticCity::grid_ = nullptr;
 Image<float>* SyntheticCity::truth_ = nullptr;
 Image<std::uint8_t>* SyntheticCity::truth_labels_ = nullptr;
 std::vector<PairData>* SyntheticCity::pairs_ = nullptr;
+std::vector<ViewInfo>* SyntheticCity::views_ = nullptr;
+std::vector<Image<std::uint8_t>>* SyntheticCity::view_labels_ = nullptr;
 
 TEST_F(SyntheticCity, TrueDisparityReproducesTheTrueDsm) {
   ASSERT_GE(pairs_->size(), 3u);
@@ -697,6 +707,80 @@ TEST_F(SyntheticCity, WritesTheFusionFiles) {
   EXPECT_GE(*clo, 0.0f);
   EXPECT_LE(*chi, 1.0f);
   EXPECT_LT(*clo, *chi);
+}
+
+// Label consistency (label_consistency.h) on each SGM pair's building points, against the other views'
+// rendered label images: the points that stand more than 1 m off the ground beside a building are
+// dropped far more often than the roof's good points, the true-disparity points almost never, and the
+// fused DSM (the pipeline's semantic fusion) gains ground near the buildings.
+TEST_F(SyntheticCity, LabelConsistencyDropsBuildingPointsBesideBuildings) {
+  LabelConsistencyOptions check;
+  check.labels = {6};
+  // Building points by where they land: beside the building more than 1 m off the truth, or on a
+  // roof within 1 m of it.
+  struct Tally {
+    std::int64_t beside = 0, roof = 0;
+  };
+  const auto tally = [&](const PointCloud& c) {
+    Tally t;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      if (c.label[i] != 6) continue;
+      const int col = static_cast<int>(std::floor((c.easting_m[i] - grid_->min_e) / grid_->resolution_m));
+      const int row = static_cast<int>(std::floor((grid_->max_n - c.northing_m[i]) / grid_->resolution_m));
+      if (col < 0 || row < 0 || col >= grid_->width || row >= grid_->height) continue;
+      const bool near = std::abs(c.height_m[i] - (*truth_)(col, row)) < 1.0;
+      t.beside += (*truth_labels_)(col, row) == 2 && !near;
+      t.roof += (*truth_labels_)(col, row) == 6 && near;
+    }
+    return t;
+  };
+  Tally before, after;
+  std::int64_t truth_checked = 0, truth_dropped = 0;
+  std::vector<CloudChunk> checked;
+  for (const PairData& p : *pairs_) {
+    std::vector<LabelledView> others;
+    for (std::size_t v = 0; v < views_->size(); ++v) {
+      if (static_cast<int>(v) != p.first) others.push_back({&(*views_)[v].rpc, (*view_labels_)[v].view(), 0, 0});
+    }
+    PointCloud truth = *p.truth, sgm = *p.sgm;
+    const LabelConsistencySummary t = FilterByLabelConsistency(others, check, &truth);
+    truth_checked += t.checked;
+    truth_dropped += t.dropped;
+    const Tally b = tally(sgm);
+    FilterByLabelConsistency(others, check, &sgm);
+    const Tally a = tally(sgm);
+    before.beside += b.beside;
+    before.roof += b.roof;
+    after.beside += a.beside;
+    after.roof += a.roof;
+    checked.push_back(InMemoryChunk(std::make_shared<const PointCloud>(std::move(sgm))));
+  }
+  FusionOptions o;
+  o.label_fusion = LabelFusion::kWeightedVote;
+  o.ground_labels = {2};
+  o.height_from_label = true;
+  const DsmMetrics plain = Evaluate(FuseInMemory(*grid_, Chunks(true), o), false);
+  const DsmMetrics consistent = Evaluate(FuseInMemory(*grid_, checked, o), false);
+  const double beside_kept = static_cast<double>(after.beside) / before.beside;
+  const double roof_kept = static_cast<double>(after.roof) / before.roof;
+  std::printf(
+      "label consistency: building points beside buildings %lld -> %lld (%.3f kept), on roofs within 1 m %lld -> "
+      "%lld (%.4f kept); true-disparity points dropped %lld of %lld; fused completeness %.4f -> %.4f, ground "
+      "%.4f -> %.4f, buildings %.4f -> %.4f\n",
+      static_cast<long long>(before.beside), static_cast<long long>(after.beside), beside_kept,
+      static_cast<long long>(before.roof), static_cast<long long>(after.roof), roof_kept,
+      static_cast<long long>(truth_dropped), static_cast<long long>(truth_checked), plain.completeness,
+      consistent.completeness, plain.per_class.at(2).completeness, consistent.per_class.at(2).completeness,
+      plain.per_class.at(6).completeness, consistent.per_class.at(6).completeness);
+  // Measured: 0.213 of the points beside buildings kept, 0.9911 of the roofs', 1.7 % of the true
+  // points dropped (those of the label images' edges); ground 0.5816 -> 0.5846, buildings 0.9354 ->
+  // 0.9285 (the edge cells that ground points then win), completeness 0.6312 -> 0.6306 on this
+  // 5-view city. The 12-view city of scripts/measure_pipeline.sh gains (README, Pipeline).
+  EXPECT_LT(beside_kept, 0.3);
+  EXPECT_GT(roof_kept, 0.985);
+  EXPECT_LT(static_cast<double>(truth_dropped) / truth_checked, 0.025);
+  EXPECT_GT(consistent.per_class.at(2).completeness, plain.per_class.at(2).completeness + 0.002);
+  EXPECT_GT(consistent.per_class.at(6).completeness, plain.per_class.at(6).completeness - 0.01);
 }
 
 }  // namespace

@@ -42,6 +42,25 @@ void PointCloud::Append(const PointCloud& other) {
   append(pair_id, other.pair_id);
 }
 
+void PointCloud::KeepIf(const std::vector<std::uint8_t>& keep) {
+  assert(keep.size() == size());
+  const auto compact = [&](auto& values) {
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < keep.size(); ++i) {
+      if (keep[i]) values[out++] = values[i];
+    }
+    values.resize(out);
+  };
+  compact(easting_m);
+  compact(northing_m);
+  compact(height_m);
+  compact(label);
+  compact(intensity);
+  compact(confidence);
+  compact(residual_m);
+  compact(pair_id);
+}
+
 UtmBounds BoundsOf(const PointCloud& cloud) {
   UtmBounds b;
   if (cloud.empty()) return b;

@@ -30,6 +30,8 @@ struct PointCloud {
            float point_confidence, float point_residual, std::uint16_t point_pair);
   // Appends all of another cloud of the same zone.
   void Append(const PointCloud& other);
+  // Keeps the points i with keep[i] != 0, in their order; keep has size() entries.
+  void KeepIf(const std::vector<std::uint8_t>& keep);
 };
 
 // The horizontal bounding box of a cloud (empty clouds give min > max).

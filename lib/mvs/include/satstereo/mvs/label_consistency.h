@@ -1,0 +1,56 @@
+#pragma once
+
+// Multi-view label consistency: a labelled point is checked against the label images of the other
+// views. A roof point lies on the roof wherever it is seen from, and a wall's point lies against the
+// wall, which the views from the other side see as the building too. A wall's pixel that took the
+// roof's disparity (census fattening) gives a point at roof height standing in the air beside the
+// building: the views from the other side, and the near-nadir ones, see the ground through it. Its
+// label, taken from the reference view, is a building's, so the ground filter of fusion cannot tell;
+// the other views can. On the 5-view city of the mvs tests, 79 % of the SGM building points that
+// land on the ground more than 1 m off are dropped, 0.9 % of those within 1 m on a roof.
+//
+// A view agrees when one of the four pixels around the point's projection carries its label (the
+// half pixel a label edge is uncertain by), so the views' RPCs must agree to about a pixel: each
+// pair's pointing correction aligns only its own two views.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "satstereo/core/image.h"
+#include "satstereo/mvs/point_cloud.h"
+#include "satstereo/rpc/rpc_model.h"
+
+namespace satstereo {
+
+// A window of one view's label image: pixel (x, y) of `labels` is pixel (x0 + x, y0 + y) of the view,
+// whose centre the RPC puts at (col, row) = (x0 + x, y0 + y).
+struct LabelledView {
+  const RpcModel* rpc = nullptr;
+  ImageView<const std::uint8_t> labels;
+  int x0 = 0, y0 = 0;
+};
+
+struct LabelConsistencyOptions {
+  // The labels whose points are checked (US3D 6, building). Ground points are not: the ground beside
+  // a building is hidden from the views on its other side, and fusion filters ground on its own.
+  std::vector<std::uint8_t> labels;
+  // A point is dropped when fewer than this share of the views that see it agree.
+  double min_agreement = 0.9;
+  // Points inside fewer views' windows than this are kept: too few witnesses to judge.
+  int min_views = 2;
+  bool Check(std::string* why) const;
+};
+
+struct LabelConsistencySummary {
+  std::int64_t checked = 0;  // points with a checked label and enough views
+  std::int64_t dropped = 0;
+};
+
+// Drops the inconsistent points from `cloud` (the others keep their order). The views are the other
+// views (never the one the labels came from). Throws Error(kInvalidInput) for bad options or a view
+// without an RPC.
+LabelConsistencySummary FilterByLabelConsistency(const std::vector<LabelledView>& views,
+                                                 const LabelConsistencyOptions& options, PointCloud* cloud);
+
+}  // namespace satstereo
