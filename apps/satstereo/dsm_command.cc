@@ -48,8 +48,9 @@ class DsmCommand : public Command {
     c->add_option("--resolution", resolution_, "Grid resolution in metres (default: the first image's GSD, to 0.1 m)");
     c->add_option(
          "--labels", labels_,
-         "One label image per image (UInt8, US3D codes): fused labels; in fusion, ground points above the terrain are "
-         "dropped and each cell's height comes from its label's points")
+         "One label image per image (UInt8, US3D codes): fused labels; building points that the other views see as "
+         "something else are dropped, ground points above the terrain too, and each cell's height comes from its "
+         "label's points (a crown's from their 0.8 quantile)")
         ->expected(1, -1);
     c->add_option("--max-pairs", max_pairs_, "Keep the best N pairs (default: all accepted)");
     auto* heights = c->add_option("--height-range", heights_, "HMIN HMAX, ellipsoidal metres")->expected(2);

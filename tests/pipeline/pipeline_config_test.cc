@@ -64,6 +64,13 @@ TEST(PipelineConfig, GroundLabelsAreLabelCodes) {
   } catch (const Error& e) {
     EXPECT_NE(std::string(e.what()).find("fusion.canopy_labels holds -1"), std::string::npos) << e.what();
   }
+  EXPECT_EQ(PipelineConfig{}.label_consistency.labels, (std::vector<std::uint8_t>{6}));
+  try {
+    PipelineConfigFromJson(nlohmann::json::parse(R"({"label_consistency": {"labels": [6, 300]}})"), "t.json");
+    FAIL() << "accepted label 300";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("label_consistency.labels holds 300"), std::string::npos) << e.what();
+  }
 }
 
 TEST(PipelineConfig, TheEffectiveConfigurationReadsBackToItself) {
@@ -73,6 +80,8 @@ TEST(PipelineConfig, TheEffectiveConfigurationReadsBackToItself) {
   c.fusion.height_from_label = false;
   c.fusion.canopy_labels = {5, 4};
   c.fusion.canopy_quantile = 0.9;
+  c.label_consistency.labels = {6, 5};
+  c.label_consistency.min_views = 3;
   c.matching.p2_gamma = 3;
   const nlohmann::json j = PipelineConfigToJson(c);
   EXPECT_EQ(PipelineConfigToJson(PipelineConfigFromJson(j, "effective")), j);

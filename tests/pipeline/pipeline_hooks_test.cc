@@ -95,6 +95,9 @@ TEST_F(PipelineHooksTest, AnotherMatcherIsCalledForEveryJobWithTheLabelsPrior) {
   EXPECT_GT(s.completeness, 0.5);
   const nlohmann::json report = Report(s);  // the loop must not run over a temporary's member
   for (const auto& t : report["tiles"]) EXPECT_EQ(t["status"], "done") << t.dump();
+  // The building points were checked against the other views' labels (label_consistency.h).
+  EXPECT_GT(report["label_consistency"]["checked"].get<std::int64_t>(), 1000) << report["label_consistency"].dump();
+  EXPECT_GE(report["label_consistency"]["checked"], report["label_consistency"]["dropped"]);
 }
 
 // The first run records every job's rectification (satstereo's own, called by the hook); the second
@@ -102,6 +105,7 @@ TEST_F(PipelineHooksTest, AnotherMatcherIsCalledForEveryJobWithTheLabelsPrior) {
 TEST_F(PipelineHooksTest, PrecomputedRectificationsAndAGivenPair) {
   PipelineConfig c = Config();
   c.pairs = {{0, 2}};
+  c.label_consistency.labels = {};  // off: nothing checked
   std::mutex mutex;
   std::map<std::string, RectifiedTile> recorded;
   PipelineHooks record;
@@ -121,6 +125,7 @@ TEST_F(PipelineHooksTest, PrecomputedRectificationsAndAGivenPair) {
   const nlohmann::json report = Report(first);
   ASSERT_EQ(report["pairs"].size(), 1u);
   EXPECT_EQ(report["pairs"][0]["indices"], nlohmann::json::array({0, 2})) << report["pairs"][0].dump();
+  EXPECT_EQ(report["label_consistency"]["checked"], 0);
 
   int missing = 0;
   PipelineHooks replay;

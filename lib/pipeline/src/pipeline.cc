@@ -19,6 +19,7 @@
 #include "satstereo/io/json_file.h"
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/mvs/fusion_files.h"
+#include "satstereo/mvs/label_consistency.h"
 #include "satstereo/mvs/pair_selection_json.h"
 #include "satstereo/mvs/point_cloud_file.h"
 #include "satstereo/mvs/view_files.h"
@@ -231,6 +232,26 @@ SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int bud
   return o;
 }
 
+// PipelineConfig::label_consistency: the job's points against the label windows of the other views
+// around its tile (at its rectification's heights).
+LabelConsistencySummary CheckLabels(const Inputs& in, const PipelineJob& job, const Rectification& r,
+                                    PointCloud* points) {
+  const PipelineConfig& c = *in.config;
+  if (c.labels.empty() || c.label_consistency.labels.empty()) return {};
+  std::vector<Image<std::uint8_t>> windows;
+  windows.reserve(in.views.size());
+  std::vector<LabelledView> views;
+  for (std::size_t v = 0; v < in.views.size(); ++v) {
+    if (static_cast<int>(v) == job.first) continue;  // the labels' own view
+    const ViewInfo& view = in.views[v];
+    const TileWindow w = WindowOf(view.rpc, view.width, view.height, job.core_utm, in.aoi.zone, r.min_h_m, r.max_h_m);
+    if (w.width == 0) continue;
+    windows.push_back(RasterDataset(c.labels[v]).Read<std::uint8_t>(1, PixelWindow{w.x, w.y, w.width, w.height}));
+    views.push_back({&view.rpc, windows.back().view(), w.x, w.y});
+  }
+  return FilterByLabelConsistency(views, c.label_consistency, points);
+}
+
 JobStatus RunJob(const Inputs& in, const PipelineJob& job, const PipelineHooks& hooks, int budget_mb,
                  const std::string& folder) {
   const auto start = Clock::now();
@@ -343,6 +364,9 @@ JobStatus RunJob(const Inputs& in, const PipelineJob& job, const PipelineHooks& 
              all.pair_id[i]);
   }
   status.seconds_triangulate = Since(t);
+  t = Clock::now();
+  const LabelConsistencySummary consistency = CheckLabels(in, job, r, &kept);
+  status.seconds_label_check = Since(t);
   WritePointCloudFile((fs::path(folder) / "points.bin").string(), kept);
   status.status = "done";
   status.points = static_cast<std::int64_t>(kept.size());
@@ -363,6 +387,7 @@ JobStatus RunJob(const Inputs& in, const PipelineJob& job, const PipelineHooks& 
                     {"matching", maps.summary.BriefReport()},
                     {"p2_gamma", sgm.p2_gamma},
                     {"semantic_prior", use_labels},
+                    {"label_consistency", {{"checked", consistency.checked}, {"dropped", consistency.dropped}}},
                     {"triangulation",
                      {{"valid_disparities", ts.valid_disparities},
                       {"triangulated", ts.triangulated},
@@ -381,6 +406,7 @@ nlohmann::json StatusToJson(const JobStatus& s) {
           {"seconds_rectify", s.seconds_rectify},
           {"seconds_match", s.seconds_match},
           {"seconds_triangulate", s.seconds_triangulate},
+          {"seconds_label_check", s.seconds_label_check},
           {"details", s.details}};
 }
 
@@ -707,7 +733,8 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
   }
   if (cancelled) throw *cancelled;
   seconds["tiles"] = Since(t);
-  double rectify = 0, match = 0, triangulate = 0;
+  double rectify = 0, match = 0, triangulate = 0, label_check = 0;
+  std::int64_t labels_checked = 0, labels_dropped = 0;  // PipelineConfig::label_consistency
   PipelineSummary summary;
   summary.jobs = n;
   std::string first_failure;
@@ -716,6 +743,11 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
     rectify += s.seconds_rectify;
     match += s.seconds_match;
     triangulate += s.seconds_triangulate;
+    label_check += s.seconds_label_check;
+    if (s.details.contains("label_consistency")) {
+      labels_checked += s.details["label_consistency"].value("checked", std::int64_t{0});
+      labels_dropped += s.details["label_consistency"].value("dropped", std::int64_t{0});
+    }
     summary.done += s.status == "done" || s.status == "skipped";
     summary.reused += s.status == "skipped";
     summary.failed += s.status == "failed";
@@ -728,6 +760,7 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
   seconds["rectify_job_seconds"] = rectify;
   seconds["match_job_seconds"] = match;
   seconds["triangulate_job_seconds"] = triangulate;
+  seconds["label_check_job_seconds"] = label_check;
   if (summary.done == 0) {
     throw Error(summary.failed ? first_category : ErrorCategory::kNoOverlap,
                 summary.failed ? "every tile failed; the first: " + first_failure : "no pair sees any tile of the AOI");
@@ -816,6 +849,7 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
           {"reused", summary.reused},
           {"failed", summary.failed},
           {"outside", summary.outside}}},
+        {"label_consistency", {{"checked", labels_checked}, {"dropped", labels_dropped}}},
         {"fusion",
          {{"cells", fusion.cells_total},
           {"cells_valid", fusion.cells_valid},

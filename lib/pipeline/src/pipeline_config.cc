@@ -125,6 +125,7 @@ bool PipelineConfig::Check(std::string* why) const {
   std::string sub;
   if (!selection.Check(&sub)) return CheckFailed(why, "selection: " + sub);
   if (!triangulation.Check(&sub)) return CheckFailed(why, "triangulation: " + sub);
+  if (!label_consistency.Check(&sub)) return CheckFailed(why, "label_consistency: " + sub);
   if (!fusion.Check(&sub)) return CheckFailed(why, "fusion: " + sub);
   return true;
 }
@@ -189,6 +190,13 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
     r.Get("max_residual_m", &c.triangulation.max_residual_m);
     r.Get("min_intersection_deg", &c.triangulation.min_intersection_deg);
     r.Get("refine_on_rpc", &c.triangulation.refine_on_rpc);
+    r.Finish();
+  }
+  if (const nlohmann::json* l = top.Child("label_consistency")) {
+    ObjectReader r(*l, "label_consistency", source);
+    c.label_consistency.labels = LabelCodes(r, "labels", c.label_consistency.labels);
+    r.Get("min_agreement", &c.label_consistency.min_agreement);
+    r.Get("min_views", &c.label_consistency.min_views);
     r.Finish();
   }
   if (const nlohmann::json* f = top.Child("fusion")) {
@@ -268,6 +276,10 @@ nlohmann::json PipelineConfigToJson(const PipelineConfig& c) {
   j["triangulation"] = {{"max_residual_m", c.triangulation.max_residual_m},
                         {"min_intersection_deg", c.triangulation.min_intersection_deg},
                         {"refine_on_rpc", c.triangulation.refine_on_rpc}};
+  const LabelConsistencyOptions& l = c.label_consistency;
+  j["label_consistency"] = {{"labels", std::vector<int>(l.labels.begin(), l.labels.end())},
+                            {"min_agreement", l.min_agreement},
+                            {"min_views", l.min_views}};
   j["fusion"] = {{"label_fusion", c.fusion.label_fusion == LabelFusion::kWeightedVote ? "vote" : "median"},
                  {"min_points", c.fusion.min_points},
                  {"min_neighbours", c.fusion.min_neighbours},

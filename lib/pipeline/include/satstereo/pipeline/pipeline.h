@@ -38,7 +38,7 @@ struct JobStatus {
   std::string reason;  // for failed and outside
   ErrorCategory category = ErrorCategory::kNumericalFailure;  // of a failure
   std::int64_t points = 0;
-  double seconds = 0, seconds_rectify = 0, seconds_match = 0, seconds_triangulate = 0;
+  double seconds = 0, seconds_rectify = 0, seconds_match = 0, seconds_triangulate = 0, seconds_label_check = 0;
   nlohmann::json details;  // rectification, matching and triangulation figures
 };
 

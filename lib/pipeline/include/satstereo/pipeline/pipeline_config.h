@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "satstereo/mvs/fusion.h"
+#include "satstereo/mvs/label_consistency.h"
 #include "satstereo/mvs/pair_selection.h"
 #include "satstereo/mvs/triangulation.h"
 
@@ -88,6 +89,18 @@ struct PipelineConfig {
   bool pointing_correction = true;
   MatchingConfig matching;
   TriangulationOptions triangulation;
+  // With label images: each pair's building points (6) checked against the other views' labels
+  // (label_consistency.h), before fusion. 12-view city, 10 pairs (with the canopy quantile): ground
+  // within 1 m 88.9 -> 90.4 %, buildings 94.5 -> 93.8 %, completeness 87.0 -> 87.7 %, combined mIoU
+  // 0.882 -> 0.896; 3 % of the building points dropped, 4 s on 2 cores. min_agreement 0.8: 87.6 %
+  // (buildings 94.2); 1.0: 87.5 % (92.3); the nearest pixel alone instead of the four around the
+  // projection: 87.7 % at 0.8 but buildings 93.4 %, and 6.7 % of the true-disparity points dropped on
+  // the 5-view city of the mvs tests (1.7 % with the four).
+  LabelConsistencyOptions label_consistency = [] {
+    LabelConsistencyOptions o;
+    o.labels = {6};
+    return o;
+  }();
   // Labels by the confidence-weighted vote (12-view synthetic city, holes filled: combined mIoU 0.838 ->
   // 0.845 with 6 pairs, 0.873 -> 0.886 with 10), and holes up to 40 cells (20 m at 0.5 m) when hole
   // filling is asked for (fill_holes stays off: on the ZY-3 blocks the filled cells, mostly a lake,
