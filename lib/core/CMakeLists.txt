@@ -4,4 +4,5 @@ satstereo_add_module(core
     src/error.cc
     src/image.cc
     src/log.cc
+    src/order_statistics.cc
     src/progress.cc)

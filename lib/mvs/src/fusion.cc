@@ -10,6 +10,7 @@
 
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
+#include "satstereo/core/order_statistics.h"
 #include "satstereo/eval/dsm_metrics.h"
 
 namespace satstereo {
@@ -100,29 +101,6 @@ BinnedWindow Bin(const FusionGrid& grid, const CellWindow& window, const std::ve
     std::sort(binned.samples.begin() + binned.offset[k], binned.samples.begin() + binned.offset[k + 1], SampleLess);
   }
   return binned;
-}
-
-// The median of values (the middle one, or the mean of the two middle ones), which it reorders
-// (linear time); `values` must not be empty.
-double MedianInPlace(std::vector<float>* values) {
-  std::vector<float>& v = *values;
-  const auto middle = v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2);
-  std::nth_element(v.begin(), middle, v.end());
-  if (v.size() % 2) return *middle;
-  return 0.5 * (static_cast<double>(*std::max_element(v.begin(), middle)) + *middle);
-}
-
-// The q-quantile of values (linear between the order statistics around q (n - 1)), which it
-// reorders; `values` must not be empty.
-double QuantileInPlace(std::vector<float>* values, double q) {
-  std::vector<float>& v = *values;
-  const double position = q * static_cast<double>(v.size() - 1);
-  const auto below = static_cast<std::ptrdiff_t>(std::floor(position));
-  std::nth_element(v.begin(), v.begin() + below, v.end());
-  const double low = v[static_cast<std::size_t>(below)], fraction = position - static_cast<double>(below);
-  if (fraction == 0) return low;
-  const double high = *std::min_element(v.begin() + below + 1, v.end());
-  return low + fraction * (high - low);
 }
 
 std::uint8_t VoteLabel(const Sample* s, std::size_t n) {
