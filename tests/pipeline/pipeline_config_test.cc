@@ -65,6 +65,11 @@ TEST(PipelineConfig, GroundLabelsAreLabelCodes) {
     EXPECT_NE(std::string(e.what()).find("fusion.canopy_labels holds -1"), std::string::npos) << e.what();
   }
   EXPECT_EQ(PipelineConfig{}.label_consistency.labels, (std::vector<std::uint8_t>{6}));
+  EXPECT_EQ(PipelineConfig{}.flat_regions.labels, (std::vector<std::uint8_t>{9}));
+  const PipelineConfig flat = PipelineConfigFromJson(
+      nlohmann::json::parse(R"({"flat_regions": {"labels": [9, 17], "min_cells": 50}})"), "t.json");
+  EXPECT_EQ(flat.flat_regions.labels, (std::vector<std::uint8_t>{9, 17}));
+  EXPECT_EQ(flat.flat_regions.min_cells, 50);
   try {
     PipelineConfigFromJson(nlohmann::json::parse(R"({"label_consistency": {"labels": [6, 300]}})"), "t.json");
     FAIL() << "accepted label 300";
@@ -82,6 +87,7 @@ TEST(PipelineConfig, TheEffectiveConfigurationReadsBackToItself) {
   c.fusion.canopy_quantile = 0.9;
   c.label_consistency.labels = {6, 5};
   c.label_consistency.min_views = 3;
+  c.flat_regions.min_cells = 99;
   c.matching.p2_gamma = 3;
   const nlohmann::json j = PipelineConfigToJson(c);
   EXPECT_EQ(PipelineConfigToJson(PipelineConfigFromJson(j, "effective")), j);

@@ -51,7 +51,8 @@ nlohmann::json PlanKey(const PipelineConfig& config) {
   nlohmann::json j = PipelineConfigToJson(config);
   j.erase("threads");
   j.erase("write_cloud");
-  j.erase("fusion");  // fusion reruns every time
+  j.erase("fusion");        // fusion reruns every time
+  j.erase("flat_regions");  // and so does what follows it
   return j;
 }
 
@@ -781,7 +782,9 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
     point_files.push_back(file);
   }
   FusionSummary fusion;
-  const FusedRasters fused = FuseInMemory(grid, chunks, config.fusion, &fusion, options.progress.Sub(0.9, 0.97));
+  FusedRasters fused = FuseInMemory(grid, chunks, config.fusion, &fusion, options.progress.Sub(0.9, 0.97));
+  const FlatRegionSummary flat =
+      config.labels.empty() ? FlatRegionSummary{} : FlattenRegions(config.flat_regions, &fused);
   seconds["fusion"] = Since(t);
 
   // Files: staged, then moved into place together.
@@ -858,7 +861,8 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
           {"ground_points_dropped", fusion.ground_points_dropped},
           {"completeness", summary.completeness},
           {"points", summary.points},
-          {"shifts", shifts}}}};
+          {"shifts", shifts},
+          {"flat_regions", {{"regions", flat.regions}, {"cells", flat.cells}, {"heights", flat.heights}}}}}};
     WriteJsonFile((staging / "report.json").string(), report);
     for (const char* name : kOutputs) {
       const fs::path from = staging / name;

@@ -127,6 +127,7 @@ bool PipelineConfig::Check(std::string* why) const {
   if (!triangulation.Check(&sub)) return CheckFailed(why, "triangulation: " + sub);
   if (!label_consistency.Check(&sub)) return CheckFailed(why, "label_consistency: " + sub);
   if (!fusion.Check(&sub)) return CheckFailed(why, "fusion: " + sub);
+  if (!flat_regions.Check(&sub)) return CheckFailed(why, "flat_regions: " + sub);
   return true;
 }
 
@@ -197,6 +198,12 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
     c.label_consistency.labels = LabelCodes(r, "labels", c.label_consistency.labels);
     r.Get("min_agreement", &c.label_consistency.min_agreement);
     r.Get("min_views", &c.label_consistency.min_views);
+    r.Finish();
+  }
+  if (const nlohmann::json* f = top.Child("flat_regions")) {
+    ObjectReader r(*f, "flat_regions", source);
+    c.flat_regions.labels = LabelCodes(r, "labels", c.flat_regions.labels);
+    r.Get("min_cells", &c.flat_regions.min_cells);
     r.Finish();
   }
   if (const nlohmann::json* f = top.Child("fusion")) {
@@ -276,6 +283,8 @@ nlohmann::json PipelineConfigToJson(const PipelineConfig& c) {
   j["triangulation"] = {{"max_residual_m", c.triangulation.max_residual_m},
                         {"min_intersection_deg", c.triangulation.min_intersection_deg},
                         {"refine_on_rpc", c.triangulation.refine_on_rpc}};
+  j["flat_regions"] = {{"labels", std::vector<int>(c.flat_regions.labels.begin(), c.flat_regions.labels.end())},
+                       {"min_cells", c.flat_regions.min_cells}};
   const LabelConsistencyOptions& l = c.label_consistency;
   j["label_consistency"] = {{"labels", std::vector<int>(l.labels.begin(), l.labels.end())},
                             {"min_agreement", l.min_agreement},

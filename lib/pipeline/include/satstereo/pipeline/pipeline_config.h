@@ -10,6 +10,7 @@
 #include <string>
 #include <vector>
 
+#include "satstereo/mvs/flat_regions.h"
 #include "satstereo/mvs/fusion.h"
 #include "satstereo/mvs/label_consistency.h"
 #include "satstereo/mvs/pair_selection.h"
@@ -125,6 +126,15 @@ struct PipelineConfig {
     f.height_from_label = true;
     f.canopy_labels = {5};
     return f;
+  }();
+  // With label images: each water region (9) of the fused grid at its median height
+  // (flat_regions.h). 12-view city, 10 pairs: water within 1 m 18.0 -> 41.4 %, bridges 88.8 ->
+  // 88.2 %, completeness 87.7 -> 88.2 %, combined mIoU 0.896 either way; min_cells 100 / 1000 /
+  // 4000: 88.2 % each.
+  FlatRegionOptions flat_regions = [] {
+    FlatRegionOptions o;
+    o.labels = {9};
+    return o;
   }();
   bool write_cloud = true;  // cloud.ply
 
