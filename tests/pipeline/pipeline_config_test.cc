@@ -78,6 +78,20 @@ TEST(PipelineConfig, GroundLabelsAreLabelCodes) {
   }
 }
 
+TEST(PipelineConfig, ManyPairsMustBePositive) {
+  PipelineConfig c;
+  c.images = {"a.tif", "b.tif"};
+  std::string why;
+  EXPECT_TRUE(c.Check(&why)) << why;
+  c.matching.many_pairs = 0;
+  EXPECT_FALSE(c.Check(&why));
+  EXPECT_NE(why.find("matching.many_pairs"), std::string::npos) << why;
+  c.matching.many_pairs = 6;
+  c.matching.uniqueness_percent_many_pairs = 101;
+  EXPECT_FALSE(c.Check(&why));
+  EXPECT_NE(why.find("uniqueness_percent_many_pairs"), std::string::npos) << why;
+}
+
 TEST(PipelineConfig, TheEffectiveConfigurationReadsBackToItself) {
   PipelineConfig c;
   c.fusion.label_fusion = LabelFusion::kMedianSample;
@@ -88,6 +102,8 @@ TEST(PipelineConfig, TheEffectiveConfigurationReadsBackToItself) {
   c.label_consistency.labels = {6, 5};
   c.label_consistency.min_views = 3;
   c.flat_regions.min_cells = 99;
+  c.matching.uniqueness_percent_many_pairs = 12;
+  c.matching.many_pairs = 4;
   c.matching.p2_gamma = 3;
   const nlohmann::json j = PipelineConfigToJson(c);
   EXPECT_EQ(PipelineConfigToJson(PipelineConfigFromJson(j, "effective")), j);

@@ -94,7 +94,10 @@ TEST_F(PipelineHooksTest, AnotherMatcherIsCalledForEveryJobWithTheLabelsPrior) {
   EXPECT_GT(s.points, 10000);
   EXPECT_GT(s.completeness, 0.5);
   const nlohmann::json report = Report(s);  // the loop must not run over a temporary's member
-  for (const auto& t : report["tiles"]) EXPECT_EQ(t["status"], "done") << t.dump();
+  for (const auto& t : report["tiles"]) {
+    EXPECT_EQ(t["status"], "done") << t.dump();
+    EXPECT_EQ(t["details"]["uniqueness_percent"], 20);  // 3 pairs: fewer than matching.many_pairs
+  }
   // The building points were checked against the other views' labels (label_consistency.h).
   EXPECT_GT(report["label_consistency"]["checked"].get<std::int64_t>(), 1000) << report["label_consistency"].dump();
   EXPECT_GE(report["label_consistency"]["checked"], report["label_consistency"]["dropped"]);

@@ -210,10 +210,11 @@ struct Inputs {
   // that pair's job measures its pointing correction on them instead of matching again.
   std::array<int, 2> height_pair{-1, -1};
   std::vector<PointMatch> height_matches;
+  int pairs = 0;  // the pairs of the run (MatchingConfig::many_pairs)
 };
 
 // `left_step`: the left crop's median horizontal step (MatchingConfig::p2_gamma is in its units).
-SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int budget_mb, double left_step) {
+SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int budget_mb, double left_step, int pairs) {
   SgmOptions o;
   o.min_disparity = r.min_disparity;
   o.max_disparity = r.max_disparity;
@@ -227,7 +228,8 @@ SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int bud
   o.refine_radius = c.matching.refine_radius;
   o.median_radius = c.matching.median_radius;
   o.lr_max_difference_px = c.matching.lr_max_difference_px;
-  o.uniqueness_percent = c.matching.uniqueness_percent;
+  o.uniqueness_percent =
+      pairs >= c.matching.many_pairs ? c.matching.uniqueness_percent_many_pairs : c.matching.uniqueness_percent;
   o.speckle_max_size = c.matching.speckle_max_size;
   o.memory_budget_mb = budget_mb;
   return o;
@@ -327,7 +329,8 @@ JobStatus RunJob(const Inputs& in, const PipelineJob& job, const PipelineHooks& 
   const Rectification& r = tile.rect;
 
   t = Clock::now();
-  const SgmOptions sgm = MatchOptions(c, r, budget_mb, MedianHorizontalStep(tile.left.view(), tile.left_mask.view()));
+  const SgmOptions sgm =
+      MatchOptions(c, r, budget_mb, MedianHorizontalStep(tile.left.view(), tile.left_mask.view()), in.pairs);
   SemanticPrior prior;
   const bool use_labels = c.matching.use_labels && !tile.left_labels.empty();
   if (use_labels) prior.labels = tile.left_labels.view();
@@ -387,6 +390,7 @@ JobStatus RunJob(const Inputs& in, const PipelineJob& job, const PipelineHooks& 
                       {"note", tile.pointing.note}}},
                     {"matching", maps.summary.BriefReport()},
                     {"p2_gamma", sgm.p2_gamma},
+                    {"uniqueness_percent", sgm.uniqueness_percent},
                     {"semantic_prior", use_labels},
                     {"label_consistency", {{"checked", consistency.checked}, {"dropped", consistency.dropped}}},
                     {"triangulation",
@@ -602,6 +606,7 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
   Plan plan;
   PairSelection ranked;
   plan.pairs = ChoosePairs(config, in, &ranked);
+  in.pairs = static_cast<int>(plan.pairs.size());
   seconds["pairs"] = Since(t);
 
   // Tiles: squares of tile_px pixels of the first image's GSD, aligned to the grid.

@@ -120,6 +120,9 @@ bool PipelineConfig::Check(std::string* why) const {
   MatchingCost cost;
   if (!MatchingCostFromName(matching.cost, &cost))
     return CheckFailed(why, "matching.cost must be census5x5, census9x7, ad or census9x7+ad");
+  if (matching.uniqueness_percent_many_pairs < 0 || matching.uniqueness_percent_many_pairs > 100)
+    return CheckFailed(why, "matching.uniqueness_percent_many_pairs must be in [0, 100]");
+  if (matching.many_pairs < 1) return CheckFailed(why, "matching.many_pairs must be >= 1");
   if (!(matching.p2_gamma >= 0.0 && matching.p2_gamma <= 1000.0))
     return CheckFailed(why, "matching.p2_gamma must be in [0, 1000] (0: constant P2)");
   std::string sub;
@@ -180,6 +183,8 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
     r.Get("median_radius", &c.matching.median_radius);
     r.Get("lr_max_difference_px", &c.matching.lr_max_difference_px);
     r.Get("uniqueness_percent", &c.matching.uniqueness_percent);
+    r.Get("uniqueness_percent_many_pairs", &c.matching.uniqueness_percent_many_pairs);
+    r.Get("many_pairs", &c.matching.many_pairs);
     r.Get("speckle_max_size", &c.matching.speckle_max_size);
     r.Get("use_labels", &c.matching.use_labels);
     r.Get("prior_water_invalid", &c.matching.prior_water_invalid);
@@ -276,6 +281,8 @@ nlohmann::json PipelineConfigToJson(const PipelineConfig& c) {
                    {"median_radius", m.median_radius},
                    {"lr_max_difference_px", m.lr_max_difference_px},
                    {"uniqueness_percent", m.uniqueness_percent},
+                   {"uniqueness_percent_many_pairs", m.uniqueness_percent_many_pairs},
+                   {"many_pairs", m.many_pairs},
                    {"speckle_max_size", m.speckle_max_size},
                    {"use_labels", m.use_labels},
                    {"prior_water_invalid", m.prior_water_invalid},

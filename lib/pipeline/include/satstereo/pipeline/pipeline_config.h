@@ -53,6 +53,14 @@ struct MatchingConfig {
   // The winner must beat every disparity outside its +-1 neighbourhood by this percentage (see
   // median_radius for the move from 15 to 20).
   int uniqueness_percent = 20;
+  // The uniqueness of a run of many_pairs pairs or more: the median of many pairs votes out what a
+  // looser uniqueness lets through, and their points fill what it would reject. 12-view city, holes
+  // filled (the semantic fusion on): 10 pairs, 20 / 15 / 10 / 5 %: completeness 88.2 / 88.3 / 88.6
+  // / 87.3 % (5 %: the water's median moves 3 m), combined mIoU 0.896 / 0.900 / 0.904 / 0.904; 6
+  // pairs 87.2 -> 87.6 %, 0.860 -> 0.872; 3 pairs 84.5 % either way, 0.845 -> 0.858. The ZY-3 triple
+  // views (3 pairs) want 20: MAE 0.701 / 0.832 m, with 10 % 0.755 / 0.887 m.
+  int uniqueness_percent_many_pairs = 10;
+  int many_pairs = 6;
   int speckle_max_size = 100;
   // The labels as a matching prior (when label images are given; sgm.h SemanticPrior: the census of
   // a pixel counts only neighbours of its own label). Off by default: on the 12-view synthetic city
