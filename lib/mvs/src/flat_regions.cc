@@ -5,6 +5,7 @@
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/order_statistics.h"
+#include "satstereo/mvs/label_set.h"
 
 namespace satstereo {
 
@@ -21,8 +22,7 @@ FlatRegionSummary FlattenRegions(const FlatRegionOptions& options, FusedRasters*
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "flat regions: " + why);
   FlatRegionSummary summary;
   if (options.labels.empty()) return summary;
-  bool listed[256] = {};
-  for (const std::uint8_t l : options.labels) listed[l] = true;
+  const LabelSet listed(options.labels);
   FusedRasters& r = *rasters;
   const int width = r.labels.width(), height = r.labels.height();
   // Flood fill, row major: each region is found at its first cell.
@@ -32,7 +32,7 @@ FlatRegionSummary FlattenRegions(const FlatRegionOptions& options, FusedRasters*
   for (int y0 = 0; y0 < height; ++y0) {
     for (int x0 = 0; x0 < width; ++x0) {
       const std::size_t k0 = static_cast<std::size_t>(y0) * width + x0;
-      if (visited[k0] || !listed[r.labels(x0, y0)]) continue;
+      if (visited[k0] || !listed.Contains(r.labels(x0, y0))) continue;
       const std::uint8_t label = r.labels(x0, y0);
       region.clear();
       stack.assign(1, k0);

@@ -12,6 +12,7 @@
 #include "satstereo/core/error.h"
 #include "satstereo/core/order_statistics.h"
 #include "satstereo/eval/dsm_metrics.h"
+#include "satstereo/mvs/label_set.h"
 
 namespace satstereo {
 
@@ -163,6 +164,7 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
                     std::optional<std::uint16_t> only_pair = std::nullopt) {
   const CellWindow& w = binned.window;
   FusedRasters out = Allocate(w);
+  const LabelSet canopy_labels(options.canopy_labels);
   std::vector<Sample> subset, gathered;
   std::vector<float> heights, deviation;
   std::vector<std::uint16_t> pair_ids;
@@ -218,8 +220,7 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
           if (!by_label || s[i].label == label) heights.push_back(s[i].h);
         }
       }
-      const bool canopy = by_label && std::find(options.canopy_labels.begin(), options.canopy_labels.end(), label) !=
-                                          options.canopy_labels.end();
+      const bool canopy = by_label && canopy_labels.Contains(label);
       const double height = canopy ? QuantileInPlace(&heights, options.canopy_quantile) : MedianInPlace(&heights);
       out.dsm(col, row) = static_cast<float>(height);
       if (own) out.count(col, row) = static_cast<std::uint16_t>(std::min<std::size_t>(n, 65535));
@@ -320,9 +321,7 @@ std::int64_t FilterGround(const FusionGrid& grid, const FusionOptions& options, 
                           BinnedWindow* binned) {
   if (options.ground_labels.empty()) return 0;
   const CellWindow& w = binned->window;
-  auto is_ground = [&](std::uint8_t label) {
-    return std::find(options.ground_labels.begin(), options.ground_labels.end(), label) != options.ground_labels.end();
-  };
+  const LabelSet ground_labels(options.ground_labels);
   const int b = TerrainBlockCells(grid, options);
   // Blocks covering the window, in global block coordinates.
   const int bc0 = w.col0 / b, br0 = w.row0 / b;
@@ -335,7 +334,7 @@ std::int64_t FilterGround(const FusionGrid& grid, const FusionOptions& options, 
       const std::size_t k = static_cast<std::size_t>(row) * w.width + col;
       ground.clear();
       for (std::size_t i = binned->offset[k]; i < binned->offset[k + 1]; ++i) {
-        if (is_ground(binned->samples[i].label)) ground.push_back(binned->samples[i].h);
+        if (ground_labels.Contains(binned->samples[i].label)) ground.push_back(binned->samples[i].h);
       }
       if (ground.empty()) continue;
       const int bx = (w.col0 + col) / b - bc0, by = (w.row0 + row) / b - br0;
@@ -382,7 +381,7 @@ std::int64_t FilterGround(const FusionGrid& grid, const FusionOptions& options, 
       binned->offset[k] = write;
       for (std::uint32_t i = begin; i < end; ++i) {
         const Sample& sample = binned->samples[i];
-        if (is_ground(sample.label) && sample.h > limit) {  // false where the terrain is NaN
+        if (ground_labels.Contains(sample.label) && sample.h > limit) {  // false where the terrain is NaN
           if (in_core) ++dropped;
           continue;
         }

@@ -6,6 +6,7 @@
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
 #include "satstereo/geo/utm.h"
+#include "satstereo/mvs/label_set.h"
 
 namespace satstereo {
 
@@ -24,14 +25,13 @@ LabelConsistencySummary FilterByLabelConsistency(const std::vector<LabelledView>
   }
   LabelConsistencySummary summary;
   if (options.labels.empty() || views.empty()) return summary;
-  bool checked_label[256] = {};
-  for (const std::uint8_t l : options.labels) checked_label[l] = true;
+  const LabelSet checked_labels(options.labels);
 
   const PointCloud& c = *cloud;
   std::vector<std::uint8_t> keep(c.size(), 1);
   for (std::size_t i = 0; i < c.size(); ++i) {
     const std::uint8_t label = c.label[i];
-    if (!checked_label[label]) continue;
+    if (!checked_labels.Contains(label)) continue;
     double lon = 0, lat = 0;
     UtmToGeodetic({c.easting_m[i], c.northing_m[i]}, c.zone, &lon, &lat);
     int seen = 0, agree = 0;
