@@ -290,12 +290,9 @@ nlohmann::json PipelineConfigToJson(const PipelineConfig& c) {
   j["triangulation"] = {{"max_residual_m", c.triangulation.max_residual_m},
                         {"min_intersection_deg", c.triangulation.min_intersection_deg},
                         {"refine_on_rpc", c.triangulation.refine_on_rpc}};
-  j["flat_regions"] = {{"labels", std::vector<int>(c.flat_regions.labels.begin(), c.flat_regions.labels.end())},
-                       {"min_cells", c.flat_regions.min_cells}};
+  j["flat_regions"] = {{"labels", c.flat_regions.labels}, {"min_cells", c.flat_regions.min_cells}};
   const LabelConsistencyOptions& l = c.label_consistency;
-  j["label_consistency"] = {{"labels", std::vector<int>(l.labels.begin(), l.labels.end())},
-                            {"min_agreement", l.min_agreement},
-                            {"min_views", l.min_views}};
+  j["label_consistency"] = {{"labels", l.labels}, {"min_agreement", l.min_agreement}, {"min_views", l.min_views}};
   j["fusion"] = {{"label_fusion", c.fusion.label_fusion == LabelFusion::kWeightedVote ? "vote" : "median"},
                  {"min_points", c.fusion.min_points},
                  {"min_neighbours", c.fusion.min_neighbours},
@@ -304,11 +301,11 @@ nlohmann::json PipelineConfigToJson(const PipelineConfig& c) {
                  {"max_shift_m", c.fusion.max_shift_m},
                  {"fill_holes", c.fusion.fill_holes},
                  {"max_hole_cells", c.fusion.max_hole_cells},
-                 {"ground_labels", std::vector<int>(c.fusion.ground_labels.begin(), c.fusion.ground_labels.end())},
+                 {"ground_labels", c.fusion.ground_labels},
                  {"ground_max_above_m", c.fusion.ground_max_above_m},
                  {"ground_window_m", c.fusion.ground_window_m},
                  {"height_from_label", c.fusion.height_from_label},
-                 {"canopy_labels", std::vector<int>(c.fusion.canopy_labels.begin(), c.fusion.canopy_labels.end())},
+                 {"canopy_labels", c.fusion.canopy_labels},
                  {"canopy_quantile", c.fusion.canopy_quantile},
                  {"tile_cells", c.fusion.tile_cells}};
   return j;
