@@ -11,8 +11,14 @@ function(satstereo_add_benchmark name)
   if(SATSTEREO_BUILD_TESTS)
     # A smoke run keeps the benchmark working (and its built-in agreement checks honest); no timing
     # is asserted.
+    # Under the sanitizers the sgm smoke run alone takes 220 - 260 s on 2 cores, and past 300 s when
+    # another build shares the machine.
+    set(timeout 300)
+    if(SATSTEREO_SANITIZE)
+      set(timeout 900)
+    endif()
     add_test(NAME bench/${name} COMMAND ${name} --benchmark_min_time=0.01)
-    set_tests_properties(bench/${name} PROPERTIES TIMEOUT 300 LABELS bench)
+    set_tests_properties(bench/${name} PROPERTIES TIMEOUT ${timeout} LABELS bench)
   endif()
 endfunction()
 
