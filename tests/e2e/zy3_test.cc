@@ -31,6 +31,7 @@ namespace {
 // The ground-truth shift the data's README reports (east, north; metres).
 constexpr double kTruthShiftE = 3.0, kTruthShiftN = -2.5;
 constexpr std::array<std::array<int, 2>, 3> kPairs = {{{0, 1}, {0, 2}, {1, 2}}};
+constexpr std::uint8_t kAllPairs = (1u << kPairs.size()) - 1;  // a point every pair covers
 
 struct Protocol {
   std::int64_t points = 0, covered = 0, within = 0;
@@ -126,8 +127,11 @@ TEST(Zy3, TripleViewDsmAgainstLidar) {
     const DsmLookup fused(out.File("run/dsm.tif"));
 
     Protocol p, shifted;
-    for (const TruthPoint& t : truth) {
-      p.Add(fused.At(t.ground.easting_m, t.ground.northing_m), t.height_m);
+    std::vector<float> fused_height(truth.size());
+    for (std::size_t k = 0; k < truth.size(); ++k) {
+      const TruthPoint& t = truth[k];
+      fused_height[k] = fused.At(t.ground.easting_m, t.ground.northing_m);
+      p.Add(fused_height[k], t.height_m);
       shifted.Add(fused.At(t.ground.easting_m + kTruthShiftE, t.ground.northing_m + kTruthShiftN), t.height_m);
     }
     std::printf(
@@ -173,9 +177,8 @@ TEST(Zy3, TripleViewDsmAgainstLidar) {
     std::map<std::uint8_t, Protocol> by_cover;
     std::array<Protocol, 3> pair_on_all;
     for (std::size_t k = 0; k < truth.size(); ++k) {
-      const float h = fused.At(truth[k].ground.easting_m, truth[k].ground.northing_m);
-      by_cover[covered_by[k]].Add(h, truth[k].height_m);
-      if (covered_by[k] != 7 || std::isnan(h)) continue;
+      by_cover[covered_by[k]].Add(fused_height[k], truth[k].height_m);
+      if (covered_by[k] != kAllPairs || std::isnan(fused_height[k])) continue;
       for (std::size_t i = 0; i < kPairs.size(); ++i) pair_on_all[i].Add(pair_height[k][i], truth[k].height_m);
     }
     std::printf("  the fused DSM's points by the pairs that cover them:\n");
@@ -188,7 +191,7 @@ TEST(Zy3, TripleViewDsmAgainstLidar) {
                   name.empty() ? "none" : name.c_str(), 100.0 * q.points / p.points, q.Mae(),
                   q.sum_abs / std::max<std::int64_t>(1, p.covered), 100 * q.Completeness());
     }
-    const Protocol& all = by_cover[7];
+    const Protocol& all = by_cover[kAllPairs];
     std::printf("  where all three cover: fused MAE %.3f m; views 0-1 / 0-2 / 1-2 alone %.3f / %.3f / %.3f m\n",
                 all.Mae(), pair_on_all[0].Mae(), pair_on_all[1].Mae(), pair_on_all[2].Mae());
     // Where every pair sees the ground, the median of three pairs beats the best of them alone (today
