@@ -82,6 +82,7 @@ satstereo_add_test(mvs triangulation LIBS satstereo::mvs satstereo::io)
 satstereo_add_test(mvs fusion LIBS satstereo::mvs satstereo::eval satstereo::rectify satstereo::sgm satstereo::synth satstereo::io)
 satstereo_add_test(mvs label_consistency LIBS satstereo::mvs)
 satstereo_add_test(mvs flat_regions LIBS satstereo::mvs)
+satstereo_add_test(mvs fused_tile_file LIBS satstereo::mvs)
 satstereo_add_test(pipeline pipeline_config LIBS satstereo::pipeline nlohmann_json::nlohmann_json)
 satstereo_add_test(pipeline pipeline_hooks LIBS satstereo::pipeline satstereo::io nlohmann_json::nlohmann_json)
 

@@ -5,6 +5,7 @@ satstereo_add_module(mvs
   SOURCES
     src/fusion.cc
     src/flat_regions.cc
+    src/fused_tile_file.cc
     src/fusion_files.cc
     src/label_consistency.cc
     src/pair_selection.cc

@@ -6,6 +6,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
+#include <random>
 
 #include "satstereo/core/error.h"
 
@@ -78,6 +80,75 @@ TEST(FlatRegions, OffWithoutLabelsAndRefusesBadOptions) {
   EXPECT_FALSE(o.Check(&why));
   EXPECT_NE(why.find("min_cells"), std::string::npos) << why;
   EXPECT_THROW(FlattenRegions(o, &r), Error);
+}
+
+// A random grid with regions of two listed labels that wind across tile edges and corners.
+FusedRasters RandomScene(int width, int height, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::uniform_real_distribution<float> u(0.0f, 1.0f);
+  FusedRasters r;
+  r.dsm = Image<float>(width, height);
+  r.labels = Image<std::uint8_t>(width, height);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      // Blobs from two sines, thin enough that diagonal-only contacts occur.
+      const float a = std::sin(x * 0.21f + seed) + std::cos(y * 0.17f - seed) + 0.3f * u(rng);
+      r.labels(x, y) = a > 0.9f ? 9 : a < -1.2f ? 17 : 2;
+      r.dsm(x, y) = u(rng) < 0.05f ? std::numeric_limits<float>::quiet_NaN() : 50.0f + 20.0f * u(rng);
+    }
+  }
+  return r;
+}
+
+FusedRasters Window(const FusedRasters& r, int col0, int row0, int width, int height) {
+  FusedRasters t;
+  t.col0 = col0;
+  t.row0 = row0;
+  t.dsm = Image<float>(width, height);
+  t.labels = Image<std::uint8_t>(width, height);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      t.dsm(x, y) = r.dsm(col0 + x, row0 + y);
+      t.labels(x, y) = r.labels(col0 + x, row0 + y);
+    }
+  }
+  return t;
+}
+
+TEST(TiledFlatRegions, EqualsTheWholeGridToTheBitOnOddTilings) {
+  FlatRegionOptions o;
+  o.labels = {9, 17};
+  o.min_cells = 30;
+  for (const unsigned seed : {1u, 2u, 3u}) {
+    for (const int tile : {7, 16, 33}) {
+      const int width = 101, height = 77;  // odd: the last row and column of tiles are cut
+      FusedRasters whole = RandomScene(width, height, seed);
+      std::vector<FusedRasters> tiles;
+      for (int row0 = 0; row0 < height; row0 += tile) {
+        for (int col0 = 0; col0 < width; col0 += tile) {
+          tiles.push_back(Window(whole, col0, row0, std::min(tile, width - col0), std::min(tile, height - row0)));
+        }
+      }
+      const FlatRegionSummary expected = FlattenRegions(o, &whole);
+      ASSERT_GT(expected.regions, 2) << "the scene must hold regions to flatten";
+      TiledFlatRegions tiled(o, width, height);
+      for (std::size_t i = tiles.size(); i-- > 0;) tiled.Scan(tiles[i]);  // any order
+      const FlatRegionSummary got = tiled.Resolve();
+      EXPECT_EQ(got.regions, expected.regions);
+      EXPECT_EQ(got.cells, expected.cells);
+      EXPECT_EQ(got.heights, expected.heights);
+      for (FusedRasters& t : tiles) {
+        tiled.Apply(&t);
+        for (int y = 0; y < t.dsm.height(); ++y) {
+          for (int x = 0; x < t.dsm.width(); ++x) {
+            const float a = t.dsm(x, y), b = whole.dsm(t.col0 + x, t.row0 + y);
+            ASSERT_EQ(std::memcmp(&a, &b, sizeof(float)), 0)
+                << "seed " << seed << " tile " << tile << " cell " << t.col0 + x << ", " << t.row0 + y;
+          }
+        }
+      }
+    }
+  }
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 #include "satstereo/mvs/flat_regions.h"
 
+#include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
@@ -71,6 +74,178 @@ FlatRegionSummary FlattenRegions(const FlatRegionOptions& options, FusedRasters*
     }
   }
   return summary;
+}
+
+}  // namespace satstereo
+
+namespace satstereo {
+
+TiledFlatRegions::TiledFlatRegions(const FlatRegionOptions& options, int grid_width, int grid_height)
+    : options_(options), grid_width_(grid_width), grid_height_(grid_height) {
+  std::string why;
+  if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "flat regions: " + why);
+}
+
+std::vector<int> TiledFlatRegions::LabelComponents(const FusedRasters& r, int first,
+                                                   std::vector<Component>* found) const {
+  const LabelSet listed(options_.labels);
+  const int width = r.labels.width(), height = r.labels.height();
+  std::vector<int> id(static_cast<std::size_t>(width) * height, -1);
+  std::vector<std::size_t> stack;
+  int next = first;
+  for (int y0 = 0; y0 < height; ++y0) {
+    for (int x0 = 0; x0 < width; ++x0) {
+      const std::size_t k0 = static_cast<std::size_t>(y0) * width + x0;
+      if (id[k0] >= 0 || !listed.Contains(r.labels(x0, y0))) continue;
+      const std::uint8_t label = r.labels(x0, y0);
+      Component c;
+      c.label = label;
+      c.first_cell = std::int64_t{r.row0 + y0} * grid_width_ + r.col0 + x0;
+      stack.assign(1, k0);
+      id[k0] = next;
+      while (!stack.empty()) {
+        const std::size_t k = stack.back();
+        stack.pop_back();
+        const int x = static_cast<int>(k % width), y = static_cast<int>(k / width);
+        ++c.cells;
+        c.first_cell = std::min(c.first_cell, std::int64_t{r.row0 + y} * grid_width_ + r.col0 + x);
+        if (found && std::isfinite(r.dsm(x, y))) c.heights.push_back(r.dsm(x, y));
+        for (int dy = -1; dy <= 1; ++dy) {
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int xx = x + dx, yy = y + dy;
+            if (xx < 0 || yy < 0 || xx >= width || yy >= height) continue;
+            const std::size_t kk = static_cast<std::size_t>(yy) * width + xx;
+            if (id[kk] >= 0 || r.labels(xx, yy) != label) continue;
+            id[kk] = next;
+            stack.push_back(kk);
+          }
+        }
+      }
+      if (found) found->push_back(std::move(c));
+      ++next;
+    }
+  }
+  return id;
+}
+
+void TiledFlatRegions::Scan(const FusedRasters& tile) {
+  if (options_.labels.empty()) return;
+  TileEdges e;
+  e.col0 = tile.col0;
+  e.row0 = tile.row0;
+  e.width = tile.labels.width();
+  e.height = tile.labels.height();
+  e.first_component = static_cast<int>(components_.size());
+  const std::vector<int> id = LabelComponents(tile, e.first_component, &components_);
+  for (int x = 0; x < e.width; ++x) {
+    e.top.push_back(id[static_cast<std::size_t>(x)]);
+    e.bottom.push_back(id[static_cast<std::size_t>(e.height - 1) * e.width + x]);
+  }
+  for (int y = 0; y < e.height; ++y) {
+    e.left.push_back(id[static_cast<std::size_t>(y) * e.width]);
+    e.right.push_back(id[static_cast<std::size_t>(y) * e.width + e.width - 1]);
+  }
+  tiles_.push_back(std::move(e));
+}
+
+int TiledFlatRegions::Find(int id) const {
+  while (parent_[static_cast<std::size_t>(id)] != id) {
+    parent_[static_cast<std::size_t>(id)] = parent_[static_cast<std::size_t>(parent_[static_cast<std::size_t>(id)])];
+    id = parent_[static_cast<std::size_t>(id)];
+  }
+  return id;
+}
+
+void TiledFlatRegions::Union(int a, int b) {
+  a = Find(a);
+  b = Find(b);
+  if (a != b) parent_[static_cast<std::size_t>(std::max(a, b))] = std::min(a, b);
+}
+
+FlatRegionSummary TiledFlatRegions::Resolve() {
+  FlatRegionSummary summary;
+  if (options_.labels.empty()) return summary;
+  parent_.resize(components_.size());
+  for (std::size_t i = 0; i < parent_.size(); ++i) parent_[i] = static_cast<int>(i);
+  // Two components meet across a tile edge where two 8-neighbour cells of one label carry them.
+  const auto join = [&](const std::vector<int>& a, const std::vector<int>& b) {
+    for (std::size_t i = 0; i < a.size(); ++i) {
+      if (a[i] < 0) continue;
+      for (long j = static_cast<long>(i) - 1; j <= static_cast<long>(i) + 1; ++j) {
+        if (j < 0 || j >= static_cast<long>(b.size())) continue;
+        const int other = b[static_cast<std::size_t>(j)];
+        if (other >= 0 &&
+            components_[static_cast<std::size_t>(a[i])].label == components_[static_cast<std::size_t>(other)].label) {
+          Union(a[i], other);
+        }
+      }
+    }
+  };
+  const auto join_corner = [&](int a, int b) {
+    if (a >= 0 && b >= 0 &&
+        components_[static_cast<std::size_t>(a)].label == components_[static_cast<std::size_t>(b)].label) {
+      Union(a, b);
+    }
+  };
+  std::map<std::pair<int, int>, const TileEdges*> at;
+  for (const TileEdges& t : tiles_) at[{t.col0, t.row0}] = &t;
+  const auto find_tile = [&](int col0, int row0) -> const TileEdges* {
+    const auto it = at.find({col0, row0});
+    return it == at.end() ? nullptr : it->second;
+  };
+  for (const TileEdges& t : tiles_) {
+    if (const TileEdges* r = find_tile(t.col0 + t.width, t.row0)) join(t.right, r->left);
+    if (const TileEdges* b = find_tile(t.col0, t.row0 + t.height)) join(t.bottom, b->top);
+    if (const TileEdges* br = find_tile(t.col0 + t.width, t.row0 + t.height))
+      join_corner(t.bottom.back(), br->top.front());
+    for (const TileEdges& bl : tiles_) {  // the tile below and to the left: its right edge ends at t.col0
+      if (bl.row0 == t.row0 + t.height && bl.col0 + bl.width == t.col0) join_corner(t.bottom.front(), bl.top.back());
+    }
+  }
+  // Each region's cells, first cell and heights, gathered at its root.
+  for (std::size_t i = 0; i < components_.size(); ++i) {
+    const int root = Find(static_cast<int>(i));
+    if (root == static_cast<int>(i)) continue;
+    Component& r = components_[static_cast<std::size_t>(root)];
+    Component& c = components_[i];
+    r.cells += c.cells;
+    r.first_cell = std::min(r.first_cell, c.first_cell);
+    r.heights.insert(r.heights.end(), c.heights.begin(), c.heights.end());
+    std::vector<float>().swap(c.heights);
+  }
+  level_.assign(components_.size(), std::numeric_limits<float>::quiet_NaN());
+  std::vector<std::pair<std::int64_t, float>> regions;  // first cell, level
+  for (std::size_t i = 0; i < components_.size(); ++i) {
+    Component& c = components_[i];
+    if (Find(static_cast<int>(i)) != static_cast<int>(i)) continue;
+    if (c.cells >= options_.min_cells && !c.heights.empty()) {
+      level_[i] = static_cast<float>(MedianInPlace(&c.heights));
+      regions.push_back({c.first_cell, level_[i]});
+      ++summary.regions;
+      summary.cells += c.cells;
+    }
+    std::vector<float>().swap(c.heights);
+  }
+  std::sort(regions.begin(), regions.end());
+  for (const auto& [first, level] : regions) summary.heights.push_back(level);
+  return summary;
+}
+
+void TiledFlatRegions::Apply(FusedRasters* tile) const {
+  if (options_.labels.empty()) return;
+  const TileEdges* edges = nullptr;
+  for (const TileEdges& t : tiles_) {
+    if (t.col0 == tile->col0 && t.row0 == tile->row0) edges = &t;
+  }
+  if (!edges) throw Error(ErrorCategory::kInvalidInput, "flat regions: a tile that was not scanned");
+  const std::vector<int> id = LabelComponents(*tile, edges->first_component, nullptr);
+  const int width = tile->dsm.width();
+  for (std::size_t k = 0; k < id.size(); ++k) {
+    if (id[k] < 0) continue;
+    const float level = level_[static_cast<std::size_t>(Find(id[k]))];
+    float& h = tile->dsm(static_cast<int>(k % width), static_cast<int>(k / width));
+    if (std::isfinite(level) && std::isfinite(h)) h = level;
+  }
 }
 
 }  // namespace satstereo

@@ -35,11 +35,6 @@ bool SampleLess(const Sample& a, const Sample& b) {
   return a.confidence < b.confidence;
 }
 
-// A window of cells of the grid.
-struct CellWindow {
-  int col0 = 0, row0 = 0, width = 0, height = 0;
-};
-
 // Every sample of a window, grouped by cell (compressed rows: cell k's samples are
 // samples[offset[k], offset[k + 1])), each cell's sorted by SampleLess.
 struct BinnedWindow {
@@ -396,18 +391,31 @@ std::int64_t FilterGround(const FusionGrid& grid, const FusionOptions& options, 
 
 // The fused tile `tile`, computed over `tile` plus a halo for the neighbour cells and hole filling,
 // then cropped to it.
-FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std::vector<CloudChunk>& chunks,
-                      const std::map<std::uint16_t, PairShift>& shifts, const FusionOptions& options,
-                      std::int64_t* points, std::int64_t* ground_dropped) {
+// The halo of cells a tile is computed with.
+int TileHalo(const FusionGrid& grid, const FusionOptions& options) {
   const int used_halo = (options.fill_holes ? options.max_hole_cells : 0) + (UsesNeighbourCells(options) ? 1 : 0);
-  const int halo = used_halo + GroundFilterHalo(grid, options);
+  return used_halo + GroundFilterHalo(grid, options);
+}
+
+CellWindow WidenedTile(const FusionGrid& grid, const CellWindow& tile, int halo) {
   CellWindow wide;
   wide.col0 = std::max(0, tile.col0 - halo);
   wide.row0 = std::max(0, tile.row0 - halo);
   wide.width = std::min(grid.width, tile.col0 + tile.width + halo) - wide.col0;
   wide.height = std::min(grid.height, tile.row0 + tile.height + halo) - wide.row0;
-  const double margin = options.co_register ? options.max_shift_m + grid.resolution_m : 0.0;
-  BinnedWindow binned = Bin(grid, wide, chunks, shifts, margin);
+  return wide;
+}
+
+double ShiftMargin(const FusionGrid& grid, const FusionOptions& options) {
+  return options.co_register ? options.max_shift_m + grid.resolution_m : 0.0;
+}
+
+FusedRasters FuseWindow(const FusionGrid& grid, const CellWindow& tile, const std::vector<CloudChunk>& chunks,
+                        const std::map<std::uint16_t, PairShift>& shifts, const FusionOptions& options,
+                        std::int64_t* points, std::int64_t* ground_dropped) {
+  const int halo = TileHalo(grid, options);
+  const CellWindow wide = WidenedTile(grid, tile, halo);
+  BinnedWindow binned = Bin(grid, wide, chunks, shifts, ShiftMargin(grid, options));
   *ground_dropped += FilterGround(grid, options, tile, &binned);
   FusedRasters r = Reduce(binned, options);
   FusedRasters out;
@@ -530,6 +538,64 @@ CloudChunk InMemoryChunk(std::shared_ptr<const PointCloud> cloud) {
   return chunk;
 }
 
+std::vector<CellWindow> FusionTiles(const FusionGrid& grid, const FusionOptions& options) {
+  const int n = std::max(1, options.tile_cells);
+  const int tiles_x = (grid.width + n - 1) / n;
+  const int tiles_y = (grid.height + n - 1) / n;
+  std::vector<CellWindow> tiles;
+  tiles.reserve(static_cast<std::size_t>(tiles_x) * tiles_y);
+  for (int t = 0; t < tiles_x * tiles_y; ++t) {
+    CellWindow tile;
+    tile.col0 = (t % tiles_x) * n;
+    tile.row0 = (t / tiles_x) * n;
+    tile.width = std::min(n, grid.width - tile.col0);
+    tile.height = std::min(n, grid.height - tile.row0);
+    tiles.push_back(tile);
+  }
+  return tiles;
+}
+
+UtmBounds FusionTileReach(const FusionGrid& grid, const CellWindow& tile, const FusionOptions& options) {
+  UtmBounds reach = WindowBounds(grid, WidenedTile(grid, tile, TileHalo(grid, options)));
+  const double margin = ShiftMargin(grid, options);
+  reach.min_e -= margin;
+  reach.min_n -= margin;
+  reach.max_e += margin;
+  reach.max_n += margin;
+  return reach;
+}
+
+std::vector<PairShift> RegisterPairShifts(const FusionGrid& grid, const std::vector<CloudChunk>& chunks,
+                                          const FusionOptions& options) {
+  std::string why;
+  if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "fusion options: " + why);
+  if (!options.co_register) return {};
+  return RegisterPairs(grid, chunks, options);
+}
+
+FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std::vector<CloudChunk>& chunks,
+                      const std::vector<PairShift>& shifts, const FusionOptions& options, FusedTileCounts* counts) {
+  std::string why;
+  if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "fusion options: " + why);
+  for (const CloudChunk& c : chunks) {
+    if (!c.cloud && !c.load) throw Error(ErrorCategory::kInvalidInput, "fusion: a chunk has neither points nor loader");
+  }
+  std::map<std::uint16_t, PairShift> by_pair;
+  for (const PairShift& s : shifts) by_pair[s.pair_id] = s;
+  FusedTileCounts c;
+  FusedRasters fused = FuseWindow(grid, tile, chunks, by_pair, options, &c.points_in, &c.ground_points_dropped);
+  for (int y = 0; y < tile.height; ++y) {
+    for (int x = 0; x < tile.width; ++x) {
+      const bool v = std::isfinite(fused.dsm(x, y));
+      c.cells_valid += v;
+      c.cells_filled += fused.filled(x, y);
+      c.cells_from_neighbours += v && fused.count(x, y) == 0 && !fused.filled(x, y);
+    }
+  }
+  if (counts) *counts = c;
+  return fused;
+}
+
 FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& chunks, const FusionOptions& options,
                          const FusedTileSink& sink, const Progress& progress) {
   const auto start = std::chrono::steady_clock::now();
@@ -540,49 +606,31 @@ FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& 
   }
   FusionSummary summary;
   summary.cells_total = static_cast<std::int64_t>(grid.width) * grid.height;
-  std::map<std::uint16_t, PairShift> shifts;
-  if (options.co_register) {
-    summary.shifts = RegisterPairs(grid, chunks, options);
-    for (const PairShift& s : summary.shifts) shifts[s.pair_id] = s;
-  }
-  const int tiles_x = (grid.width + options.tile_cells - 1) / options.tile_cells;
-  const int tiles_y = (grid.height + options.tile_cells - 1) / options.tile_cells;
-  const int tiles = tiles_x * tiles_y;
-  summary.tiles = tiles;
+  summary.shifts = RegisterPairShifts(grid, chunks, options);
+  const std::vector<CellWindow> tiles = FusionTiles(grid, options);
+  const int n = static_cast<int>(tiles.size());
+  summary.tiles = n;
   std::atomic<bool> stop{false};
   std::optional<Error> failure;
   int done = 0;
 #pragma omp parallel for schedule(dynamic, 1)
-  for (int t = 0; t < tiles; ++t) {
+  for (int t = 0; t < n; ++t) {
     if (stop.load()) continue;
     try {
-      CellWindow tile;
-      tile.col0 = (t % tiles_x) * options.tile_cells;
-      tile.row0 = (t / tiles_x) * options.tile_cells;
-      tile.width = std::min(options.tile_cells, grid.width - tile.col0);
-      tile.height = std::min(options.tile_cells, grid.height - tile.row0);
-      std::int64_t points = 0, ground_dropped = 0;
-      const FusedRasters fused = FuseTile(grid, tile, chunks, shifts, options, &points, &ground_dropped);
-      std::int64_t valid = 0, filled = 0, from_neighbours = 0;
-      for (int y = 0; y < tile.height; ++y) {
-        for (int x = 0; x < tile.width; ++x) {
-          const bool v = std::isfinite(fused.dsm(x, y));
-          valid += v;
-          filled += fused.filled(x, y);
-          from_neighbours += v && fused.count(x, y) == 0 && !fused.filled(x, y);
-        }
-      }
+      FusedTileCounts counts;
+      const FusedRasters fused =
+          FuseTile(grid, tiles[static_cast<std::size_t>(t)], chunks, summary.shifts, options, &counts);
 #pragma omp critical(satstereo_fusion_sink)
       {
         if (!stop.load()) {
-          summary.points_in += points;
-          summary.cells_valid += valid;
-          summary.cells_filled += filled;
-          summary.cells_from_neighbours += from_neighbours;
-          summary.ground_points_dropped += ground_dropped;
+          summary.points_in += counts.points_in;
+          summary.cells_valid += counts.cells_valid;
+          summary.cells_filled += counts.cells_filled;
+          summary.cells_from_neighbours += counts.cells_from_neighbours;
+          summary.ground_points_dropped += counts.ground_points_dropped;
           if (sink) sink(fused);
           ++done;
-          progress.Report(static_cast<double>(done) / tiles, "fusion");
+          progress.Report(static_cast<double>(done) / n, "fusion");
         }
       }
     } catch (const Error& error) {

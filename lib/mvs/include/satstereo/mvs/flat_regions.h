@@ -32,4 +32,42 @@ struct FlatRegionSummary {
 // Error(kInvalidInput) for bad options.
 FlatRegionSummary FlattenRegions(const FlatRegionOptions& options, FusedRasters* rasters);
 
+// The same over a grid held in tiles (FusedRasters with col0 / row0, tiling the grid without gaps or
+// overlaps), for grids that never sit in memory whole: Scan() every tile (any order), Resolve() once,
+// then Apply() to every tile. The result is FlattenRegions' on the mosaic, to the bit; memory is one
+// tile plus the heights of the listed cells.
+class TiledFlatRegions {
+ public:
+  // Throws Error(kInvalidInput) for bad options.
+  TiledFlatRegions(const FlatRegionOptions& options, int grid_width, int grid_height);
+  void Scan(const FusedRasters& tile);
+  FlatRegionSummary Resolve();
+  void Apply(FusedRasters* tile) const;
+
+ private:
+  struct Component {
+    std::int64_t cells = 0;
+    std::int64_t first_cell = 0;  // row-major index in the grid
+    std::uint8_t label = 0;
+    std::vector<float> heights;  // finite heights, until Resolve()
+  };
+  struct TileEdges {
+    int col0 = 0, row0 = 0, width = 0, height = 0;
+    int first_component = 0;
+    // Component ids (-1: none) along the edges: top and bottom rows, left and right columns.
+    std::vector<int> top, bottom, left, right;
+  };
+  // Labels the tile's components (8-neighbours, same listed label), ids from `first`; -1 elsewhere.
+  std::vector<int> LabelComponents(const FusedRasters& tile, int first, std::vector<Component>* found) const;
+  int Find(int id) const;
+  void Union(int a, int b);
+
+  FlatRegionOptions options_;
+  int grid_width_ = 0, grid_height_ = 0;
+  std::vector<Component> components_;
+  mutable std::vector<int> parent_;
+  std::vector<TileEdges> tiles_;
+  std::vector<float> level_;  // per root after Resolve(): NaN when the region keeps its heights
+};
+
 }  // namespace satstereo

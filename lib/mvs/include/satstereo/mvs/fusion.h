@@ -144,6 +144,37 @@ struct FusionSummary {
   double seconds = 0;
 };
 
+// A window of cells of the grid.
+struct CellWindow {
+  int col0 = 0, row0 = 0, width = 0, height = 0;
+};
+
+// The output tiles of fusion (FusionOptions::tile_cells square, the last row and column cut to the
+// grid), row major: tile t is at (t % tiles_x, t / tiles_x).
+std::vector<CellWindow> FusionTiles(const FusionGrid& grid, const FusionOptions& options);
+
+// The ground whose points can change a tile: the tile, the halo its neighbourhood rules read
+// (neighbour cells, hole filling, the ground filter's terrain) and the co-registration margin. A
+// chunk whose bounds miss it is never read for the tile.
+UtmBounds FusionTileReach(const FusionGrid& grid, const CellWindow& tile, const FusionOptions& options);
+
+// Each pair's registration to the all-pairs median over the central registration window
+// (FusionOptions::co_register); empty when co_register is off.
+std::vector<PairShift> RegisterPairShifts(const FusionGrid& grid, const std::vector<CloudChunk>& chunks,
+                                          const FusionOptions& options);
+
+// What one output tile adds to a FusionSummary.
+struct FusedTileCounts {
+  std::int64_t points_in = 0, cells_valid = 0, cells_filled = 0, cells_from_neighbours = 0;
+  std::int64_t ground_points_dropped = 0;
+};
+
+// One output tile of FuseClouds, the same to the bit (the pairs moved by `shifts`, those of
+// RegisterPairShifts). Throws as FuseClouds.
+FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std::vector<CloudChunk>& chunks,
+                      const std::vector<PairShift>& shifts, const FusionOptions& options,
+                      FusedTileCounts* counts = nullptr);
+
 // Called once per finished output tile, one call at a time.
 using FusedTileSink = std::function<void(const FusedRasters& tile)>;
 

@@ -1,0 +1,95 @@
+// The fused tile file: what is written is read back to the bit, and a foreign or truncated file is refused.
+
+#include "satstereo/mvs/fused_tile_file.h"
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "satstereo/core/error.h"
+#include "test_support.h"
+
+namespace satstereo {
+namespace {
+
+template <typename T>
+bool Same(const Image<T>& a, const Image<T>& b) {
+  if (a.width() != b.width() || a.height() != b.height()) return false;
+  for (int y = 0; y < a.height(); ++y) {
+    if (std::memcmp(a.row(y), b.row(y), sizeof(T) * a.width()) != 0) return false;
+  }
+  return true;
+}
+
+FusedTileFile Sample() {
+  FusedTileFile f;
+  const int w = 37, h = 23;  // odd sizes
+  FusedRasters& r = f.rasters;
+  r.col0 = 512;
+  r.row0 = 1024;
+  r.dsm = Image<float>(w, h);
+  r.labels = Image<std::uint8_t>(w, h);
+  r.count = Image<std::uint16_t>(w, h);
+  r.pairs = Image<std::uint8_t>(w, h);
+  r.mad = Image<float>(w, h);
+  r.filled = Image<std::uint8_t>(w, h);
+  for (int y = 0; y < h; ++y) {
+    for (int x = 0; x < w; ++x) {
+      r.dsm(x, y) = (x + y) % 7 == 0 ? std::numeric_limits<float>::quiet_NaN() : 100.0f + 0.37f * x - 0.11f * y;
+      r.labels(x, y) = static_cast<std::uint8_t>((x * y) % 256);
+      r.count(x, y) = static_cast<std::uint16_t>(x * 1000 + y);
+      r.pairs(x, y) = static_cast<std::uint8_t>(y);
+      r.mad(x, y) = 0.01f * x;
+      r.filled(x, y) = (x + y) % 2;
+    }
+  }
+  f.counts = {123456789012LL, 5, 6, 7, 8};
+  f.key = "plan 0123456789abcdef jobs 3:0,4,9";
+  return f;
+}
+
+TEST(FusedTileFile, RoundTripsToTheBit) {
+  test::TempDir dir;
+  const std::string path = dir.File("f0001.tile");
+  const FusedTileFile a = Sample();
+  WriteFusedTileFile(path, a);
+  const FusedTileFile b = ReadFusedTileFile(path);
+  EXPECT_EQ(b.key, a.key);
+  EXPECT_EQ(ReadFusedTileKey(path), a.key);
+  EXPECT_EQ(b.rasters.col0, 512);
+  EXPECT_EQ(b.rasters.row0, 1024);
+  EXPECT_EQ(b.counts.points_in, 123456789012LL);
+  EXPECT_EQ(b.counts.ground_points_dropped, 8);
+  EXPECT_TRUE(Same(a.rasters.dsm, b.rasters.dsm));
+  EXPECT_TRUE(Same(a.rasters.labels, b.rasters.labels));
+  EXPECT_TRUE(Same(a.rasters.count, b.rasters.count));
+  EXPECT_TRUE(Same(a.rasters.pairs, b.rasters.pairs));
+  EXPECT_TRUE(Same(a.rasters.mad, b.rasters.mad));
+  EXPECT_TRUE(Same(a.rasters.filled, b.rasters.filled));
+  // Nothing but the file is left in the folder.
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1);
+}
+
+TEST(FusedTileFile, RefusesTruncatedAndForeignFiles) {
+  test::TempDir dir;
+  const std::string path = dir.File("f.tile");
+  WriteFusedTileFile(path, Sample());
+  std::filesystem::resize_file(path, std::filesystem::file_size(path) - 10);
+  EXPECT_THROW(ReadFusedTileFile(path), Error);
+  EXPECT_EQ(ReadFusedTileKey(path), Sample().key);  // the header alone is intact
+  std::ofstream(dir.File("other.tile")) << "not a tile";
+  EXPECT_THROW(ReadFusedTileFile(dir.File("other.tile")), Error);
+  EXPECT_EQ(ReadFusedTileKey(dir.File("other.tile")), "");
+  EXPECT_EQ(ReadFusedTileKey(dir.File("missing.tile")), "");
+  try {
+    ReadFusedTileFile(path);
+  } catch (const Error& e) {
+    EXPECT_EQ(e.category(), ErrorCategory::kIo);
+    EXPECT_NE(std::string(e.what()).find("f.tile"), std::string::npos) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace satstereo
