@@ -7,6 +7,8 @@
 #include <cmath>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <limits>
 #include <random>
 
@@ -165,6 +167,67 @@ TEST(GeoTiffWriter, BadOptionsAndInputsAreNamed) {
   const Image<float> other(9, 8, 1.0f);
   EXPECT_THROW(WriteGeoTiff<float>(dir.File("c.tif"), {image.view(), other.view()}, kUtm31), Error);
   EXPECT_TRUE(dir.List().empty());
+}
+
+std::string FileBytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+// A window of an image as its own image.
+template <typename T>
+Image<T> Crop(const Image<T>& image, int x0, int y0, int width, int height) {
+  Image<T> out(width, height);
+  for (int y = 0; y < height; ++y)
+    for (int x = 0; x < width; ++x) out(x, y) = image(x0 + x, y0 + y);
+  return out;
+}
+
+TEST(GeoTiffStream, WindowByWindowIsWriteGeoTiffToTheByte) {
+  test::TempDir dir;
+  // Odd sizes, larger than one block and than the overview threshold, windows across block edges.
+  const int width = 1100, height = 700;
+  Image<float> dsm = RandomImage<float>(width, height, 7);
+  for (int x = 0; x < width; x += 3) dsm(x, x % height) = std::numeric_limits<float>::quiet_NaN();
+  const Image<std::uint16_t> a = RandomImage<std::uint16_t>(width, height, 8);
+  const Image<std::uint16_t> b = RandomImage<std::uint16_t>(width, height, 9);
+  GeoTiffOptions heights;
+  heights.nodata = std::numeric_limits<double>::quiet_NaN();
+  WriteGeoTiff<float>(dir.File("whole.tif"), dsm.view(), kUtm31, heights);
+  WriteGeoTiff<std::uint16_t>(dir.File("whole2.tif"), {a.view(), b.view()}, kUtm31);
+  {
+    GeoTiffStream one(dir.File("streamed.tif"), width, height, 1, PixelType::kFloat32, kUtm31, heights);
+    GeoTiffStream two(dir.File("streamed2.tif"), width, height, 2, PixelType::kUInt16, kUtm31);
+    for (int y0 = 0; y0 < height; y0 += 300) {
+      for (int x0 = 0; x0 < width; x0 += 257) {
+        const int w = std::min(257, width - x0), h = std::min(300, height - y0);
+        const Image<float> d = Crop(dsm, x0, y0, w, h);
+        one.Write<float>(1, x0, y0, d.view());
+        const Image<std::uint16_t> ca = Crop(a, x0, y0, w, h), cb = Crop(b, x0, y0, w, h);
+        two.Write<std::uint16_t>(1, x0, y0, ca.view());
+        two.Write<std::uint16_t>(2, x0, y0, cb.view());
+      }
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir.File("streamed.tif")));  // not before Commit
+    one.Commit();
+    two.Commit();
+  }
+  EXPECT_EQ(FileBytes(dir.File("streamed.tif")), FileBytes(dir.File("whole.tif")));
+  EXPECT_EQ(FileBytes(dir.File("streamed2.tif")), FileBytes(dir.File("whole2.tif")));
+  // Only the four outputs are left: no intermediate.
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 4);
+}
+
+TEST(GeoTiffStream, WithoutCommitLeavesNothingAndRefusesWindowsOutside) {
+  test::TempDir dir;
+  {
+    GeoTiffStream s(dir.File("x.tif"), 40, 30, 1, PixelType::kUInt8, kUtm31);
+    const Image<std::uint8_t> w(10, 10, 3);
+    EXPECT_THROW(s.Write<std::uint8_t>(1, 35, 0, w.view()), Error);
+    EXPECT_THROW(s.Write<std::uint8_t>(2, 0, 0, w.view()), Error);
+    s.Write<std::uint8_t>(1, 0, 0, w.view());
+  }
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 0);
 }
 
 }  // namespace

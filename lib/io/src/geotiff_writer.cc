@@ -25,6 +25,91 @@ bool GeoTiffOptions::Check(std::string* why) const {
   return true;
 }
 
+namespace {
+
+using internal::EnsureGdalRegistered;
+using internal::GdalDatasetPtr;
+using internal::GdalErrorCapture;
+using internal::ScopedNoAuxFiles;
+using internal::ToGdalType;
+
+// Georeference, nodata, colour table and metadata of a dataset about to be written as `path`.
+void Describe(GDALDatasetH ds, int band_count, const std::string& path, const GeoReference& geo,
+              const GeoTiffOptions& options) {
+  GDALSetGeoTransform(ds, const_cast<double*>(geo.geotransform.data()));
+  if (!geo.crs.empty()) {
+    OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
+    OSRSetAxisMappingStrategy(srs, OAMS_TRADITIONAL_GIS_ORDER);
+    if (OSRSetFromUserInput(srs, geo.crs.c_str()) != OGRERR_NONE) {
+      OSRDestroySpatialReference(srs);
+      throw Error(ErrorCategory::kInvalidInput, path + ": CRS '" + geo.crs.substr(0, 60) + "' is not valid");
+    }
+    GDALSetSpatialRef(ds, srs);
+    OSRDestroySpatialReference(srs);
+  }
+  for (int b = 1; b <= band_count; ++b) {
+    GDALRasterBandH h = GDALGetRasterBand(ds, b);
+    if (options.nodata) GDALSetRasterNoDataValue(h, *options.nodata);
+  }
+  if (!options.color_table.empty()) {
+    GDALColorTableH table = GDALCreateColorTable(GPI_RGB);
+    for (const auto& [index, rgba] : options.color_table) {
+      const GDALColorEntry entry{rgba[0], rgba[1], rgba[2], rgba[3]};
+      GDALSetColorEntry(table, index, &entry);
+    }
+    GDALSetRasterColorTable(GDALGetRasterBand(ds, 1), table);
+    GDALDestroyColorTable(table);
+  }
+  for (const auto& [key, value] : options.metadata) {
+    GDALSetMetadataItem(ds, key.c_str(), value.c_str(), nullptr);
+  }
+
+  if (!options.rpc_metadata.empty()) {
+    CPLStringList rpc;
+    for (const auto& [key, value] : options.rpc_metadata) rpc.SetNameValue(key.c_str(), value.c_str());
+    GDALSetMetadata(ds, rpc.List(), "RPC");
+  }
+}
+
+CPLStringList CreateOptions(const GeoTiffOptions& options, PixelType type) {
+  const bool is_float = IsFloatingPoint(type);
+  CPLStringList create;
+  create.SetNameValue("COMPRESS", options.compression.c_str());
+  create.SetNameValue("BLOCKSIZE", std::to_string(options.block_size).c_str());
+  create.SetNameValue("BIGTIFF", "IF_SAFER");
+  create.SetNameValue("NUM_THREADS", "1");  // the caller owns the threads
+  if (options.compression != "NONE") create.SetNameValue("PREDICTOR", is_float ? "FLOATING_POINT" : "STANDARD");
+  if (options.cloud_optimized) {
+    const std::string resampling =
+        !options.overview_resampling.empty() ? options.overview_resampling : (is_float ? "AVERAGE" : "NEAREST");
+    create.SetNameValue("RESAMPLING", resampling.c_str());
+    create.SetNameValue("OVERVIEWS", "AUTO");
+  } else {
+    create.SetNameValue("TILED", "YES");
+    create.SetNameValue("BLOCKXSIZE", std::to_string(options.block_size).c_str());
+    create.SetNameValue("BLOCKYSIZE", std::to_string(options.block_size).c_str());
+    create.SetNameValue("BLOCKSIZE", nullptr);
+    if (options.compression != "NONE") create.SetNameValue("PREDICTOR", is_float ? "3" : "2");
+  }
+  return create;
+}
+
+// CreateCopy of `source` to `temp` as a COG or a tiled GeoTIFF; Error(kIo) naming `path`.
+void CopyInto(GDALDatasetH source, const std::string& temp, const std::string& path, const GeoTiffOptions& options,
+              const CPLStringList& create, const GdalErrorCapture& errors) {
+  GDALDriverH driver = GDALGetDriverByName(options.cloud_optimized ? "COG" : "GTiff");
+  if (driver == nullptr) throw Error(ErrorCategory::kIo, path + ": GDAL has no COG/GTiff driver");
+  GdalDatasetPtr written(GDALCreateCopy(driver, temp.c_str(), source, FALSE, create.List(), nullptr, nullptr));
+  if (!written) throw Error(ErrorCategory::kIo, path + ": cannot write GeoTIFF" + errors.Suffix());
+  // Closing flushes the last tiles: a full disk shows up here, not at CreateCopy.
+  GDALClose(written.release());
+  if (!errors.first_error().empty()) {
+    throw Error(ErrorCategory::kIo, path + ": writing failed (disk full?)" + errors.Suffix());
+  }
+}
+
+}  // namespace
+
 namespace internal {
 
 void WriteGeoTiff(const std::string& path, const std::vector<BandBuffer>& bands, PixelType type,
@@ -65,74 +150,94 @@ void WriteGeoTiff(const std::string& path, const std::vector<BandBuffer>& bands,
       throw Error(ErrorCategory::kIo, path + ": cannot wrap a band" + errors.Suffix());
     }
   }
-  GDALSetGeoTransform(mem.get(), const_cast<double*>(geo.geotransform.data()));
-  if (!geo.crs.empty()) {
-    OGRSpatialReferenceH srs = OSRNewSpatialReference(nullptr);
-    OSRSetAxisMappingStrategy(srs, OAMS_TRADITIONAL_GIS_ORDER);
-    if (OSRSetFromUserInput(srs, geo.crs.c_str()) != OGRERR_NONE) {
-      OSRDestroySpatialReference(srs);
-      throw Error(ErrorCategory::kInvalidInput, path + ": CRS '" + geo.crs.substr(0, 60) + "' is not valid");
-    }
-    GDALSetSpatialRef(mem.get(), srs);
-    OSRDestroySpatialReference(srs);
-  }
-  for (int b = 1; b <= static_cast<int>(bands.size()); ++b) {
-    GDALRasterBandH h = GDALGetRasterBand(mem.get(), b);
-    if (options.nodata) GDALSetRasterNoDataValue(h, *options.nodata);
-  }
-  if (!options.color_table.empty()) {
-    GDALColorTableH table = GDALCreateColorTable(GPI_RGB);
-    for (const auto& [index, rgba] : options.color_table) {
-      const GDALColorEntry entry{rgba[0], rgba[1], rgba[2], rgba[3]};
-      GDALSetColorEntry(table, index, &entry);
-    }
-    GDALSetRasterColorTable(GDALGetRasterBand(mem.get(), 1), table);
-    GDALDestroyColorTable(table);
-  }
-  for (const auto& [key, value] : options.metadata) {
-    GDALSetMetadataItem(mem.get(), key.c_str(), value.c_str(), nullptr);
-  }
-
-  if (!options.rpc_metadata.empty()) {
-    CPLStringList rpc;
-    for (const auto& [key, value] : options.rpc_metadata) rpc.SetNameValue(key.c_str(), value.c_str());
-    GDALSetMetadata(mem.get(), rpc.List(), "RPC");
-  }
-  const bool is_float = IsFloatingPoint(type);
-  CPLStringList create;
-  create.SetNameValue("COMPRESS", options.compression.c_str());
-  create.SetNameValue("BLOCKSIZE", std::to_string(options.block_size).c_str());
-  create.SetNameValue("BIGTIFF", "IF_SAFER");
-  create.SetNameValue("NUM_THREADS", "1");  // the caller owns the threads
-  if (options.compression != "NONE") create.SetNameValue("PREDICTOR", is_float ? "FLOATING_POINT" : "STANDARD");
-  GDALDriverH driver;
-  if (options.cloud_optimized) {
-    driver = GDALGetDriverByName("COG");
-    const std::string resampling =
-        !options.overview_resampling.empty() ? options.overview_resampling : (is_float ? "AVERAGE" : "NEAREST");
-    create.SetNameValue("RESAMPLING", resampling.c_str());
-    create.SetNameValue("OVERVIEWS", "AUTO");
-  } else {
-    driver = GDALGetDriverByName("GTiff");
-    create.SetNameValue("TILED", "YES");
-    create.SetNameValue("BLOCKXSIZE", std::to_string(options.block_size).c_str());
-    create.SetNameValue("BLOCKYSIZE", std::to_string(options.block_size).c_str());
-    create.SetNameValue("BLOCKSIZE", nullptr);
-    if (options.compression != "NONE") create.SetNameValue("PREDICTOR", is_float ? "3" : "2");
-  }
-  if (driver == nullptr) throw Error(ErrorCategory::kIo, path + ": GDAL has no COG/GTiff driver");
-  {
-    GdalDatasetPtr written(
-        GDALCreateCopy(driver, output.temp_path().c_str(), mem.get(), FALSE, create.List(), nullptr, nullptr));
-    if (!written) throw Error(ErrorCategory::kIo, path + ": cannot write GeoTIFF" + errors.Suffix());
-    // Closing flushes the last tiles: a full disk shows up here, not at CreateCopy.
-    GDALClose(written.release());
-    if (!errors.first_error().empty()) {
-      throw Error(ErrorCategory::kIo, path + ": writing failed (disk full?)" + errors.Suffix());
-    }
-  }
+  Describe(mem.get(), static_cast<int>(bands.size()), path, geo, options);
+  CPLStringList create = CreateOptions(options, type);
+  CopyInto(mem.get(), output.temp_path(), path, options, create, errors);
   output.Commit();
 }
 
 }  // namespace internal
+using internal::EnsureGdalRegistered;
+using internal::GdalDatasetPtr;
+using internal::GdalErrorCapture;
+using internal::ScopedNoAuxFiles;
+using internal::ToGdalType;
+
+struct GeoTiffStream::Impl {
+  std::string path;
+  int width = 0, height = 0, bands = 0;
+  PixelType type;
+  GeoTiffOptions options;
+  std::unique_ptr<AtomicOutput> output, intermediate;
+  GdalDatasetPtr dataset;
+};
+
+GeoTiffStream::GeoTiffStream(const std::string& path, int width, int height, int bands, PixelType type,
+                             const GeoReference& geo, const GeoTiffOptions& options)
+    : impl_(std::make_unique<Impl>()) {
+  std::string why;
+  if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, path + ": " + why);
+  if (width <= 0 || height <= 0 || bands <= 0) {
+    throw Error(ErrorCategory::kInvalidInput, path + ": nothing to write (empty raster)");
+  }
+  if (!options.color_table.empty() && (bands != 1 || type != PixelType::kUInt8)) {
+    throw Error(ErrorCategory::kInvalidInput, path + ": a colour table needs a single UInt8 band");
+  }
+  EnsureGdalRegistered();
+  ScopedNoAuxFiles no_aux;
+  GdalErrorCapture errors;
+  Impl& m = *impl_;
+  m.path = path;
+  m.width = width;
+  m.height = height;
+  m.bands = bands;
+  m.type = type;
+  m.options = options;
+  m.output = std::make_unique<AtomicOutput>(path);
+  m.intermediate = std::make_unique<AtomicOutput>(path + ".stream.tif");
+  CPLStringList create;
+  create.SetNameValue("TILED", "YES");
+  create.SetNameValue("BLOCKXSIZE", std::to_string(options.block_size).c_str());
+  create.SetNameValue("BLOCKYSIZE", std::to_string(options.block_size).c_str());
+  create.SetNameValue("COMPRESS", "DEFLATE");
+  create.SetNameValue("ZLEVEL", "1");
+  create.SetNameValue("BIGTIFF", "IF_SAFER");
+  create.SetNameValue("SPARSE_OK", "TRUE");
+  m.dataset.reset(GDALCreate(GDALGetDriverByName("GTiff"), m.intermediate->temp_path().c_str(), width, height, bands,
+                             ToGdalType(type), create.List()));
+  if (!m.dataset) throw Error(ErrorCategory::kIo, path + ": cannot create the intermediate GeoTIFF" + errors.Suffix());
+  Describe(m.dataset.get(), bands, path, geo, options);
+}
+
+GeoTiffStream::~GeoTiffStream() = default;
+
+void GeoTiffStream::WriteRaw(int band, int x0, int y0, const internal::BandBuffer& w, PixelType type) {
+  Impl& m = *impl_;
+  if (!m.dataset) throw Error(ErrorCategory::kInvalidInput, m.path + ": written after Commit()");
+  if (type != m.type || band < 1 || band > m.bands || x0 < 0 || y0 < 0 || w.width <= 0 || w.height <= 0 ||
+      x0 + w.width > m.width || y0 + w.height > m.height) {
+    throw Error(ErrorCategory::kInvalidInput, m.path + ": a window outside the raster, or of another type");
+  }
+  GdalErrorCapture errors;
+  const int size = PixelTypeSize(type);
+  if (GDALRasterIO(GDALGetRasterBand(m.dataset.get(), band), GF_Write, x0, y0, w.width, w.height,
+                   const_cast<void*>(w.data), w.width, w.height, ToGdalType(type), size, w.line_bytes) != CE_None) {
+    throw Error(ErrorCategory::kIo, m.path + ": writing a window failed (disk full?)" + errors.Suffix());
+  }
+}
+
+void GeoTiffStream::Commit() {
+  Impl& m = *impl_;
+  ScopedNoAuxFiles no_aux;
+  GdalErrorCapture errors;
+  GDALFlushCache(m.dataset.get());
+  if (!errors.first_error().empty()) {
+    throw Error(ErrorCategory::kIo, m.path + ": writing failed (disk full?)" + errors.Suffix());
+  }
+  CopyInto(m.dataset.get(), m.output->temp_path(), m.path, m.options, CreateOptions(m.options, m.type), errors);
+  GDALClose(m.dataset.release());
+  m.output->Commit();
+  m.intermediate.reset();  // removes the intermediate
+}
+
 }  // namespace satstereo

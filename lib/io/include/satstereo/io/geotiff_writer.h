@@ -2,6 +2,7 @@
 
 #include <array>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
@@ -67,5 +68,32 @@ void WriteGeoTiff(const std::string& path, ImageView<const T> band, const GeoRef
                   const GeoTiffOptions& options = {}) {
   WriteGeoTiff<T>(path, std::vector<ImageView<const T>>{band}, geo, options);
 }
+
+// A GeoTIFF written window by window, for rasters that never sit in memory whole: the windows go into
+// a tiled, lightly compressed GeoTIFF under a temporary name beside `path`, which Commit() copies into
+// the COG (or the plain tiled GeoTIFF) that WriteGeoTiff would write for the same pixels, to the byte.
+// Cells never written read as 0. Without Commit() nothing is left behind. Errors: Error(kIo) naming `path`.
+class GeoTiffStream {
+ public:
+  GeoTiffStream(const std::string& path, int width, int height, int bands, PixelType type, const GeoReference& geo,
+                const GeoTiffOptions& options = {});
+  ~GeoTiffStream();
+  GeoTiffStream(const GeoTiffStream&) = delete;
+  GeoTiffStream& operator=(const GeoTiffStream&) = delete;
+
+  // Band `band` (1-based) of the window at (x0, y0); T must be the stream's pixel type.
+  template <typename T>
+  void Write(int band, int x0, int y0, ImageView<const T> window) {
+    WriteRaw(band, x0, y0,
+             {window.data, window.stride * static_cast<std::ptrdiff_t>(sizeof(T)), window.width, window.height},
+             PixelTypeOf<T>());
+  }
+  void Commit();
+
+ private:
+  void WriteRaw(int band, int x0, int y0, const internal::BandBuffer& window, PixelType type);
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
 
 }  // namespace satstereo
