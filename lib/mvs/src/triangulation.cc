@@ -114,6 +114,22 @@ bool TriangulationOptions::Check(std::string* why) const {
   return true;
 }
 
+PairProjections FitPairProjections(const RpcModel& left, const RpcModel& right, const ImageWindow& left_window,
+                                   const ImageWindow& right_window, double min_h_m, double max_h_m,
+                                   const TriangulationOptions& options) {
+  // A little beyond the tile's range: the points a wrong match puts outside it stay well modelled.
+  const double margin = 0.1 * (max_h_m - min_h_m) + 10.0;
+  const double hmin = min_h_m - margin, hmax = max_h_m + margin;
+  const double hmid = 0.5 * (hmin + hmax);
+  double lon0 = 0, lat0 = 0;
+  left.Localize(left_window.x + 0.5 * left_window.width, left_window.y + 0.5 * left_window.height, hmid, &lon0, &lat0);
+  const LocalEnuFrame frame({lon0, lat0, hmid});
+  ProjectionFitOptions fit_options;
+  fit_options.grid_size = options.projection_grid;
+  return {FitProjection(left, left_window, hmin, hmax, frame, fit_options),
+          FitProjection(right, right_window, hmin, hmax, frame, fit_options)};
+}
+
 PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const float> disparity, const UtmZone& zone,
                                 std::uint16_t pair_id, const TriangulationLayers& layers,
                                 const TriangulationOptions& options, TriangulationSummary* summary) {
@@ -156,22 +172,18 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
     const Eigen::Vector2d hi = box.max().array().ceil() + 1.0;
     return ImageWindow{lo.x(), lo.y(), std::max(2.0, hi.x() - lo.x() + 1), std::max(2.0, hi.y() - lo.y() + 1)};
   };
-  const ImageWindow left_window = window_of(left_box);
-  const ImageWindow right_window = window_of(right_box);
-  // A little beyond the tile's range: the points a wrong match puts outside it stay well modelled.
-  const double margin = 0.1 * (geometry.max_h_m - geometry.min_h_m) + 10.0;
-  const double hmin = geometry.min_h_m - margin, hmax = geometry.max_h_m + margin;
-  const double hmid = 0.5 * (hmin + hmax);
-  double lon0 = 0, lat0 = 0;
-  geometry.left->Localize(left_window.x + 0.5 * left_window.width, left_window.y + 0.5 * left_window.height, hmid,
-                          &lon0, &lat0);
-  const LocalEnuFrame frame({lon0, lat0, hmid});
-  ProjectionFitOptions fit_options;
-  fit_options.grid_size = options.projection_grid;
-  const ProjectionFit left_fit = FitProjection(*geometry.left, left_window, hmin, hmax, frame, fit_options);
-  const ProjectionFit right_fit = FitProjection(*geometry.right, right_window, hmin, hmax, frame, fit_options);
+  const PairProjections fits = FitPairProjections(*geometry.left, *geometry.right, window_of(left_box),
+                                                  window_of(right_box), geometry.min_h_m, geometry.max_h_m, options);
+  const ProjectionFit& left_fit = fits.left;
+  const ProjectionFit& right_fit = fits.right;
+  const LocalEnuFrame& frame = fits.left.frame;
   local.left_fit_max_px = left_fit.summary.max_px;
   local.right_fit_max_px = right_fit.summary.max_px;
+  // TriangulationOptions::rpc_above_fit_px: a camera approximation worse than asked for is not used alone.
+  const bool on_rpc =
+      options.refine_on_rpc || (options.rpc_above_fit_px > 0 &&
+                                std::max(local.left_fit_max_px, local.right_fit_max_px) > options.rpc_above_fit_px);
+  local.refined_on_rpc = on_rpc;
 
   std::vector<RowPoints> rows(static_cast<std::size_t>(disparity.height));
   std::string failure;
@@ -202,7 +214,7 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
           continue;
         }
         GeodeticPoint g = frame.ToGeodetic({X.x(), X.y(), X.z()});
-        if (options.refine_on_rpc && !RefineOnRpcs(*geometry.left, *geometry.right, p, q, &g)) {
+        if (on_rpc && !RefineOnRpcs(*geometry.left, *geometry.right, p, q, &g)) {
           ++out.dropped_numerical;
           continue;
         }

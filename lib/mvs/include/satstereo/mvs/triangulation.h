@@ -16,6 +16,7 @@
 #include "satstereo/core/image.h"
 #include "satstereo/geo/utm.h"
 #include "satstereo/mvs/point_cloud.h"
+#include "satstereo/rpc/projection_fit.h"
 #include "satstereo/rpc/rpc_model.h"
 
 namespace satstereo {
@@ -44,6 +45,9 @@ struct TriangulationOptions {
   // Points whose rays meet at a smaller angle are dropped: their height is noise.
   double min_intersection_deg = 1.0;
   bool refine_on_rpc = false;
+  // Refine on the RPCs when either projection's fit residual exceeds this many pixels (0: never): the
+  // 3x4 approximation then only seeds the intersection.
+  double rpc_above_fit_px = 0;
   int projection_grid = 11;  // virtual points per axis for the projection fits
   bool Check(std::string* why) const;
 };
@@ -55,10 +59,21 @@ struct TriangulationSummary {
   std::int64_t dropped_angle = 0;
   std::int64_t dropped_numerical = 0;                // a ray or a refinement that did not resolve
   double left_fit_max_px = 0, right_fit_max_px = 0;  // the projections against the RPCs
+  bool refined_on_rpc = false;                       // refine_on_rpc, or rpc_above_fit_px exceeded
   double median_residual_m = 0;                      // over the kept points
   double median_intersection_deg = 0;
   double seconds = 0;
 };
+
+// The two 3x4 projections triangulation intersects: fitted over the full-image windows, in one local
+// ENU frame (at the left window's centre), over the heights widened by a tenth of their range plus
+// 10 m. Their residuals (FitSummary::max_px) are what a plan certifies. Throws as FitProjection.
+struct PairProjections {
+  ProjectionFit left, right;
+};
+PairProjections FitPairProjections(const RpcModel& left, const RpcModel& right, const ImageWindow& left_window,
+                                   const ImageWindow& right_window, double min_h_m, double max_h_m,
+                                   const TriangulationOptions& options = {});
 
 // Points in the UTM zone `zone`, in row-major pixel order, tagged with `pair_id`; their label is the
 // label layer's (kNoLabel without one), intensity 0 and confidence 1 without those layers.
