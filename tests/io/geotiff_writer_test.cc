@@ -183,7 +183,13 @@ Image<T> Crop(const Image<T>& image, int x0, int y0, int width, int height) {
   return out;
 }
 
-TEST(GeoTiffStream, WindowByWindowIsWriteGeoTiffToTheByte) {
+class GeoTiffStreamTest : public ::testing::TestWithParam<std::size_t> {};
+
+// In memory (the default limit) and through the GeoTIFF on disk (a limit of 0).
+INSTANTIATE_TEST_SUITE_P(Intermediates, GeoTiffStreamTest,
+                         ::testing::Values(GeoTiffStream::kDefaultMemoryLimitBytes, std::size_t{0}));
+
+TEST_P(GeoTiffStreamTest, WindowByWindowIsWriteGeoTiffToTheByte) {
   test::TempDir dir;
   // Odd sizes, larger than one block and than the overview threshold, windows across block edges.
   const int width = 1100, height = 700;
@@ -196,8 +202,8 @@ TEST(GeoTiffStream, WindowByWindowIsWriteGeoTiffToTheByte) {
   WriteGeoTiff<float>(dir.File("whole.tif"), dsm.view(), kUtm31, heights);
   WriteGeoTiff<std::uint16_t>(dir.File("whole2.tif"), {a.view(), b.view()}, kUtm31);
   {
-    GeoTiffStream one(dir.File("streamed.tif"), width, height, 1, PixelType::kFloat32, kUtm31, heights);
-    GeoTiffStream two(dir.File("streamed2.tif"), width, height, 2, PixelType::kUInt16, kUtm31);
+    GeoTiffStream one(dir.File("streamed.tif"), width, height, 1, PixelType::kFloat32, kUtm31, heights, GetParam());
+    GeoTiffStream two(dir.File("streamed2.tif"), width, height, 2, PixelType::kUInt16, kUtm31, {}, GetParam());
     for (int y0 = 0; y0 < height; y0 += 300) {
       for (int x0 = 0; x0 < width; x0 += 257) {
         const int w = std::min(257, width - x0), h = std::min(300, height - y0);
@@ -218,10 +224,10 @@ TEST(GeoTiffStream, WindowByWindowIsWriteGeoTiffToTheByte) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 4);
 }
 
-TEST(GeoTiffStream, WithoutCommitLeavesNothingAndRefusesWindowsOutside) {
+TEST_P(GeoTiffStreamTest, WithoutCommitLeavesNothingAndRefusesWindowsOutside) {
   test::TempDir dir;
   {
-    GeoTiffStream s(dir.File("x.tif"), 40, 30, 1, PixelType::kUInt8, kUtm31);
+    GeoTiffStream s(dir.File("x.tif"), 40, 30, 1, PixelType::kUInt8, kUtm31, {}, GetParam());
     const Image<std::uint8_t> w(10, 10, 3);
     EXPECT_THROW(s.Write<std::uint8_t>(1, 35, 0, w.view()), Error);
     EXPECT_THROW(s.Write<std::uint8_t>(2, 0, 0, w.view()), Error);

@@ -4,6 +4,8 @@
 #include <gdal.h>
 #include <ogr_srs_api.h>
 
+#include <atomic>
+
 #include "gdal_session.h"
 #include "satstereo/core/atomic_output.h"
 #include "satstereo/core/error.h"
@@ -168,12 +170,12 @@ struct GeoTiffStream::Impl {
   int width = 0, height = 0, bands = 0;
   PixelType type;
   GeoTiffOptions options;
-  std::unique_ptr<AtomicOutput> output, intermediate;
+  std::unique_ptr<AtomicOutput> output, intermediate;  // intermediate: on disk only
   GdalDatasetPtr dataset;
 };
 
 GeoTiffStream::GeoTiffStream(const std::string& path, int width, int height, int bands, PixelType type,
-                             const GeoReference& geo, const GeoTiffOptions& options)
+                             const GeoReference& geo, const GeoTiffOptions& options, std::size_t memory_limit_bytes)
     : impl_(std::make_unique<Impl>()) {
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, path + ": " + why);
@@ -194,17 +196,25 @@ GeoTiffStream::GeoTiffStream(const std::string& path, int width, int height, int
   m.type = type;
   m.options = options;
   m.output = std::make_unique<AtomicOutput>(path);
-  m.intermediate = std::make_unique<AtomicOutput>(path + ".stream.tif");
-  CPLStringList create;
-  create.SetNameValue("TILED", "YES");
-  create.SetNameValue("BLOCKXSIZE", std::to_string(options.block_size).c_str());
-  create.SetNameValue("BLOCKYSIZE", std::to_string(options.block_size).c_str());
-  create.SetNameValue("COMPRESS", "DEFLATE");
-  create.SetNameValue("ZLEVEL", "1");
-  create.SetNameValue("BIGTIFF", "IF_SAFER");
-  create.SetNameValue("SPARSE_OK", "TRUE");
-  m.dataset.reset(GDALCreate(GDALGetDriverByName("GTiff"), m.intermediate->temp_path().c_str(), width, height, bands,
-                             ToGdalType(type), create.List()));
+  // Up to memory_limit_bytes the intermediate is a MEM dataset (what WriteGeoTiff copies from: the
+  // fastest copy, at a bounded cost); beyond, a lightly compressed tiled GeoTIFF on disk beside the output.
+  const bool in_memory = 1.0 * width * height * bands * static_cast<double>(PixelTypeSize(type)) <=
+                         static_cast<double>(memory_limit_bytes);
+  if (in_memory) {
+    m.dataset.reset(GDALCreate(GDALGetDriverByName("MEM"), "", width, height, bands, ToGdalType(type), nullptr));
+  } else {
+    CPLStringList create;
+    create.SetNameValue("TILED", "YES");
+    create.SetNameValue("BLOCKXSIZE", std::to_string(options.block_size).c_str());
+    create.SetNameValue("BLOCKYSIZE", std::to_string(options.block_size).c_str());
+    create.SetNameValue("BIGTIFF", "IF_SAFER");
+    create.SetNameValue("SPARSE_OK", "TRUE");
+    create.SetNameValue("COMPRESS", "DEFLATE");
+    create.SetNameValue("ZLEVEL", "1");
+    m.intermediate = std::make_unique<AtomicOutput>(path + ".stream.tif");
+    m.dataset.reset(GDALCreate(GDALGetDriverByName("GTiff"), m.intermediate->temp_path().c_str(), width, height, bands,
+                               ToGdalType(type), create.List()));
+  }
   if (!m.dataset) throw Error(ErrorCategory::kIo, path + ": cannot create the intermediate GeoTIFF" + errors.Suffix());
   Describe(m.dataset.get(), bands, path, geo, options);
 }

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <array>
+#include <cstddef>
 #include <map>
 #include <memory>
 #include <optional>
@@ -69,14 +70,16 @@ void WriteGeoTiff(const std::string& path, ImageView<const T> band, const GeoRef
   WriteGeoTiff<T>(path, std::vector<ImageView<const T>>{band}, geo, options);
 }
 
-// A GeoTIFF written window by window, for rasters that never sit in memory whole: the windows go into
-// a tiled, lightly compressed GeoTIFF under a temporary name beside `path`, which Commit() copies into
-// the COG (or the plain tiled GeoTIFF) that WriteGeoTiff would write for the same pixels, to the byte.
-// Cells never written read as 0. Without Commit() nothing is left behind. Errors: Error(kIo) naming `path`.
+// A GeoTIFF written window by window, for rasters that need not sit in memory whole: the windows go
+// into an intermediate raster (in memory up to memory_limit_bytes, else a tiled, lightly compressed
+// GeoTIFF under a temporary name beside `path`), which Commit() copies into the COG (or the plain
+// tiled GeoTIFF) that WriteGeoTiff would write for the same pixels, to the byte. Cells never written
+// read as 0. Without Commit() nothing is left behind. Errors: Error(kIo) naming `path`.
 class GeoTiffStream {
  public:
+  static constexpr std::size_t kDefaultMemoryLimitBytes = std::size_t{128} << 20;
   GeoTiffStream(const std::string& path, int width, int height, int bands, PixelType type, const GeoReference& geo,
-                const GeoTiffOptions& options = {});
+                const GeoTiffOptions& options = {}, std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes);
   ~GeoTiffStream();
   GeoTiffStream(const GeoTiffStream&) = delete;
   GeoTiffStream& operator=(const GeoTiffStream&) = delete;
