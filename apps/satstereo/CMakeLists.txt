@@ -11,6 +11,8 @@ add_executable(satstereo
   rpc_points_command.cc
   eval_command.cc
   dsm_command.cc
+  run_options.cc
+  stage_commands.cc
   pairs_command.cc
   rectify_command.cc
   synth_command.cc)

@@ -21,6 +21,10 @@ std::unique_ptr<Command> MakeSynthCommand();
 std::unique_ptr<Command> MakeRectifyCommand();
 std::unique_ptr<Command> MakePairsCommand();
 std::unique_ptr<Command> MakeDsmCommand();
+std::unique_ptr<Command> MakePlanCommand();  // the stages of a run
+std::unique_ptr<Command> MakeRunJobsCommand();
+std::unique_ptr<Command> MakeFuseCommand();
+std::unique_ptr<Command> MakeFinishCommand();
 std::unique_ptr<Command> MakeEvalCommand();
 std::unique_ptr<Command> MakeRpcCommand();  // with the children below
 std::unique_ptr<Command> MakeRpcProjectCommand();

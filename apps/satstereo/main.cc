@@ -24,6 +24,10 @@ int main(int argc, char** argv) {
   commands.push_back(cli::MakeRectifyCommand());
   commands.push_back(cli::MakePairsCommand());
   commands.push_back(cli::MakeDsmCommand());
+  commands.push_back(cli::MakePlanCommand());
+  commands.push_back(cli::MakeRunJobsCommand());
+  commands.push_back(cli::MakeFuseCommand());
+  commands.push_back(cli::MakeFinishCommand());
   commands.push_back(cli::MakeMatchCommand());
   commands.push_back(cli::MakeEvalCommand());
   commands.push_back(cli::MakeSynthCommand());

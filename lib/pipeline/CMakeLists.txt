@@ -1,8 +1,18 @@
-# The stages composed: images -> pairs -> tiles x pairs (rectify, match, triangulate) -> fusion -> files.
+# The stages of a run and their composition: plan -> jobs (rectify, match, triangulate) -> fusion
+# tiles -> finish (mosaics, cloud, preview, report), each with files as its contract.
 satstereo_add_module(pipeline
   SOURCES
+    src/finish.cc
+    src/fusion_run.cc
+    src/ground_windows.cc
+    src/job.cc
     src/pipeline.cc
     src/pipeline_config.cc
+    src/plan.cc
     src/preview.cc
+    src/report.cc
+    src/run_inputs.cc
+    src/schedule.cc
+    src/work_item.cc
   PUBLIC_DEPS satstereo::core satstereo::mvs satstereo::rectify satstereo::sgm nlohmann_json::nlohmann_json
-  PRIVATE_DEPS satstereo::io satstereo::geo OpenMP::OpenMP_CXX)
+  PRIVATE_DEPS satstereo::io satstereo::geo satstereo::rpc OpenMP::OpenMP_CXX)

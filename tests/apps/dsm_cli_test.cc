@@ -56,7 +56,7 @@ TEST_F(DsmCli, WritesTheDsmLabelsAndReport) {
       Args(o, {"--labels", F("view_00_labels.tif"), F("view_01_labels.tif"), F("view_02_labels.tif"), "--json"}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
   for (const char* f : {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "cloud.ply", "preview.png", "report.json",
-                        "config.effective.json", "tiles.json"}) {
+                        "config.effective.json", "plan.json"}) {
     EXPECT_TRUE(fs::exists(fs::path(o) / f)) << f;
   }
   const nlohmann::json report = nlohmann::json::parse(r.out);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <numbers>
 
@@ -33,22 +34,47 @@ double RoundLength(double max_m) {
   return p;
 }
 
+int PreviewStep(int w, int h) { return std::max(1, (std::max(w, h) + 799) / 800); }
+
 }  // namespace
 
+PreviewSamples::PreviewSamples(const FusionGrid& grid)
+    : step(PreviewStep(grid.width, grid.height)), grid_width(grid.width), grid_height(grid.height) {
+  const int pw = (grid_width + step - 1) / step, ph = (grid_height + step - 1) / step;
+  dsm = Image<float>(pw + 1, ph + 1, std::numeric_limits<float>::quiet_NaN());
+  labels = Image<std::uint8_t>(pw + 1, ph + 1, kNoLabel);
+}
+
+void PreviewSamples::Take(const FusedRasters& tile) {
+  const int tw = tile.dsm.width(), th = tile.dsm.height();
+  for (int j = 0; j < dsm.height(); ++j) {
+    const int y = std::min(j * step, grid_height - 1) - tile.row0;
+    if (y < 0 || y >= th) continue;
+    for (int i = 0; i < dsm.width(); ++i) {
+      const int x = std::min(i * step, grid_width - 1) - tile.col0;
+      if (x < 0 || x >= tw) continue;
+      dsm(i, j) = tile.dsm(x, y);
+      labels(i, j) = tile.labels(x, y);
+    }
+  }
+}
+
 void WritePreview(const std::string& path, const FusionGrid& grid, const FusedRasters& r, bool labels) {
-  const int w = r.dsm.width(), h = r.dsm.height();
-  const int step = std::max(1, (std::max(w, h) + 799) / 800);  // grid cells per preview pixel
-  const int pw = (w + step - 1) / step, ph = (h + step - 1) / step;
+  PreviewSamples samples(grid);
+  samples.Take(r);
+  WritePreview(path, grid, samples, labels);
+}
+
+void WritePreview(const std::string& path, const FusionGrid& grid, const PreviewSamples& r, bool labels) {
+  const int step = r.step;  // grid cells per preview pixel
+  const int pw = r.dsm.width() - 1, ph = r.dsm.height() - 1;
   const int gap = 10, legend_h = 60;
   const int panels = labels ? 2 : 1;
   RgbCanvas canvas(panels * pw + (panels + 1) * gap, ph + 2 * gap + legend_h, {255, 255, 255});
   // Hillshade (sun at azimuth 315, elevation 45 degrees), no data in dark red.
   const double cell = grid.resolution_m * step;
   const double az = 315 * std::numbers::pi / 180, el = 45 * std::numbers::pi / 180;
-  const auto at = [&](int px, int py) {
-    const int x = std::clamp(px * step, 0, w - 1), y = std::clamp(py * step, 0, h - 1);
-    return r.dsm(x, y);
-  };
+  const auto at = [&](int px, int py) { return r.dsm(std::clamp(px, 0, pw), std::clamp(py, 0, ph)); };
   for (int y = 0; y < ph; ++y) {
     for (int x = 0; x < pw; ++x) {
       const float z = at(x, y);
@@ -74,7 +100,7 @@ void WritePreview(const std::string& path, const FusionGrid& grid, const FusedRa
   if (labels) {
     for (int y = 0; y < ph; ++y) {
       for (int x = 0; x < pw; ++x) {
-        const std::uint8_t code = r.labels(std::min(x * step, w - 1), std::min(y * step, h - 1));
+        const std::uint8_t code = r.labels(x, y);
         canvas.Set(2 * gap + pw + x, gap + y, LabelColor(code));
         if (code != kNoLabel) ++present[code];
       }

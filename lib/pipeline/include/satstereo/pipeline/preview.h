@@ -9,7 +9,19 @@
 
 namespace satstereo {
 
+// The cells a preview reads, gathered tile by tile: every step-th cell of the grid (step: grid
+// cells per preview pixel) and its last row and column, so the grid never sits in memory whole.
+struct PreviewSamples {
+  explicit PreviewSamples(const FusionGrid& grid);
+  void Take(const FusedRasters& tile);  // copies the tile's sampled cells
+  int step = 1, grid_width = 0, grid_height = 0;
+  // Sample (i, j) is cell (min(i step, width - 1), min(j step, height - 1)).
+  Image<float> dsm;
+  Image<std::uint8_t> labels;
+};
+
 // Throws Error(kIo) naming the file.
+void WritePreview(const std::string& path, const FusionGrid& grid, const PreviewSamples& samples, bool labels);
 void WritePreview(const std::string& path, const FusionGrid& grid, const FusedRasters& rasters, bool labels);
 
 }  // namespace satstereo

@@ -1,0 +1,112 @@
+#include "run_options.h"
+
+#include <omp.h>
+
+#include <atomic>
+#include <csignal>
+#include <fstream>
+#include <nlohmann/json.hpp>
+
+#include "satstereo/core/error.h"
+
+namespace satstereo::cli {
+
+namespace {
+
+std::atomic<bool> interrupted{false};
+
+void OnInterrupt(int) { interrupted = true; }
+
+int ReportUnlessInterrupted(double fraction, const char* message, void* user) {
+  if (interrupted) return 0;
+  return StderrProgress(fraction, message, user);
+}
+
+}  // namespace
+
+void RunConfigOptions::Register(CLI::App* c) {
+  c->add_option("images", images_, "Images (NITF, GeoTIFF, any GDAL raster) as IMAGE or IMAGE:RPCFILE");
+  c->add_option("--out", out_, "Output folder (the run folder)")->required();
+  auto* aoi =
+      c->add_option("--aoi", aoi_, "LON_MIN LAT_MIN LON_MAX LAT_MAX (default: the ground two images or more see)")
+          ->expected(4);
+  auto* aoi_utm = c->add_option("--aoi-utm", aoi_utm_, "E_MIN N_MIN E_MAX N_MAX in --epsg")->expected(4);
+  aoi->excludes(aoi_utm);
+  c->add_option("--epsg", epsg_, "Output UTM CRS, 326zz or 327zz (default: the AOI centre's zone)");
+  c->add_option("--resolution", resolution_, "Grid resolution in metres (default: the first image's GSD, to 0.1 m)");
+  c->add_option(
+       "--labels", labels_,
+       "One label image per image (UInt8, US3D codes): fused labels; building points that the other views see as "
+       "something else are dropped, ground points above the terrain too, and each cell's height comes from its "
+       "label's points (a crown's from their 0.8 quantile)")
+      ->expected(1, -1);
+  c->add_option("--max-pairs", max_pairs_, "Keep the best N pairs (default: all accepted)");
+  auto* heights = c->add_option("--height-range", heights_, "HMIN HMAX, ellipsoidal metres")->expected(2);
+  auto* dem =
+      c->add_option("--dem", dem_, "DEM for the height range of each tile (e.g. SRTM)")->check(CLI::ExistingFile);
+  heights->excludes(dem);
+  c->add_option("--geoid", geoid_, "Geoid grid the DEM's heights are above (e.g. EGM96)")->check(CLI::ExistingFile);
+  c->add_option("--config", config_file_, "Configuration JSON (README: every key); options here override it")
+      ->check(CLI::ExistingFile);
+  c->add_option("--threads", threads_, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
+  c->add_flag("--label-prior", prior_,
+              "Let the labels steer matching too (each census counts only neighbours of the same label; "
+              "by default the labels act in fusion only)");
+  c->add_flag("--fill-holes", fill_holes_,
+              "Fill enclosed holes with their lowest surroundings (fusion.fill_holes; flagged in filled.tif)");
+}
+
+PipelineConfig RunConfigOptions::Config() const {
+  PipelineConfig config;
+  if (!config_file_.empty()) {
+    std::ifstream in(config_file_);
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(in);
+    } catch (const nlohmann::json::exception& e) {
+      throw Error(ErrorCategory::kInvalidInput, config_file_ + ": not JSON: " + e.what());
+    }
+    config = PipelineConfigFromJson(j, config_file_);
+  }
+  if (!images_.empty()) config.images = images_;
+  if (!labels_.empty()) config.labels = labels_;
+  if (aoi_.size() == 4) config.aoi_lonlat = std::array<double, 4>{aoi_[0], aoi_[1], aoi_[2], aoi_[3]};
+  if (aoi_utm_.size() == 4) config.aoi_utm = std::array<double, 4>{aoi_utm_[0], aoi_utm_[1], aoi_utm_[2], aoi_utm_[3]};
+  if (epsg_) config.utm_epsg = epsg_;
+  if (resolution_ > 0) config.resolution_m = resolution_;
+  if (max_pairs_ >= 0) config.selection.max_pairs = max_pairs_;
+  if (heights_.size() == 2) config.height_range = std::array<double, 2>{heights_[0], heights_[1]};
+  if (!dem_.empty()) config.dem = dem_;
+  if (!geoid_.empty()) config.geoid = geoid_;
+  if (threads_ > 0) config.threads = threads_;
+  if (prior_) config.matching.use_labels = true;
+  if (fill_holes_) config.fusion.fill_holes = true;
+  std::string why;
+  if (!config.Check(&why)) throw Error(ErrorCategory::kInvalidInput, why);
+  return config;
+}
+
+InterruptibleProgress::InterruptibleProgress(bool quiet) {
+  line_.quiet = quiet;
+  interrupted = false;
+  std::signal(SIGINT, OnInterrupt);
+  std::signal(SIGTERM, OnInterrupt);
+}
+
+InterruptibleProgress::~InterruptibleProgress() {
+  std::signal(SIGINT, SIG_DFL);
+  std::signal(SIGTERM, SIG_DFL);
+}
+
+satstereo::Progress InterruptibleProgress::progress() { return satstereo::Progress(&ReportUnlessInterrupted, &line_); }
+
+void AddThreadsOption(CLI::App* command, int* threads) {
+  command->add_option("--threads", *threads, "OpenMP threads (default: all, or the plan's)")
+      ->check(CLI::PositiveNumber);
+}
+
+void ApplyThreads(int threads) {
+  if (threads > 0) omp_set_num_threads(threads);
+}
+
+}  // namespace satstereo::cli

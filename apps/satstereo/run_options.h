@@ -1,0 +1,48 @@
+#pragma once
+
+// The options `satstereo dsm` and `satstereo plan` share: everything a run's configuration holds,
+// from --config and the flags that override it; and the interrupt flag of the stage commands.
+
+#include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
+
+#include "cli_support.h"
+#include "satstereo/core/progress.h"
+#include "satstereo/pipeline/pipeline_config.h"
+
+namespace satstereo::cli {
+
+class RunConfigOptions {
+ public:
+  // Adds the images, --out and the configuration flags to `command`.
+  void Register(CLI::App* command);
+  // The configuration file merged with the flags, checked. Throws Error(kInvalidInput).
+  PipelineConfig Config() const;
+  const std::string& out() const { return out_; }
+
+ private:
+  std::vector<std::string> images_, labels_;
+  std::vector<double> aoi_, aoi_utm_, heights_;
+  std::string out_, dem_, geoid_, config_file_;
+  int epsg_ = 0, max_pairs_ = -1, threads_ = 0;
+  double resolution_ = 0;
+  bool prior_ = false, fill_holes_ = false;
+};
+
+// SIGINT and SIGTERM (what batch systems send) stop a stage cleanly at the next progress report.
+class InterruptibleProgress {
+ public:
+  explicit InterruptibleProgress(bool quiet);
+  ~InterruptibleProgress();
+  satstereo::Progress progress();
+
+ private:
+  ProgressLine line_;
+};
+
+// "--threads N" for the stage commands (0: all).
+void AddThreadsOption(CLI::App* command, int* threads);
+void ApplyThreads(int threads);
+
+}  // namespace satstereo::cli

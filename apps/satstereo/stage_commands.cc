@@ -1,0 +1,227 @@
+// The stages of a run, each a verb with files as its contract (README, "City scale"):
+//   satstereo plan IMAGE... --out DIR [the options of dsm] [--overwrite] [--json]
+//   satstereo run DIR [--jobs LIST | --index I --count N] [--threads N] [--json]
+//   satstereo fuse DIR [--tiles LIST | --index I --count N] [--allow-missing] [--threads N] [--json]
+//   satstereo finish DIR [--allow-missing] [--json]
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include "cli_support.h"
+#include "command.h"
+#include "run_options.h"
+#include "satstereo/core/error.h"
+#include "satstereo/pipeline/pipeline.h"
+#include "satstereo/pipeline/schedule.h"
+
+namespace satstereo::cli {
+
+namespace {
+
+// --jobs / --tiles LIST, or --index I --count N.
+struct Selection {
+  std::string list;
+  int index = -1, count = 0;
+  void Register(CLI::App* c, const char* flag, const char* what) {
+    auto* l = c->add_option(flag, list, std::string("Ids of the plan's ") + what + ": 0-5,9,12- (default: all)");
+    auto* i = c->add_option("--index", index,
+                            "This worker's share: ids with id % COUNT == INDEX (e.g. $SLURM_ARRAY_TASK_ID)");
+    auto* n = c->add_option("--count", count, "Number of shares (workers)");
+    i->needs(n);
+    n->needs(i);
+    l->excludes(i);
+  }
+  std::vector<int> Ids(int total, const char* what) const {
+    return count > 0 ? ShareOf(index, count, total) : ParseIdList(list, total, what);
+  }
+};
+
+class PlanCommand : public Command {
+ public:
+  CLI::App* Register(CLI::App* app) override {
+    CLI::App* c = app->add_subcommand(
+        "plan", "Stage 1: decide everything once (AOI, heights, pairs, tiles, jobs, fusion tiles) into DIR/plan.json");
+    run_.Register(c);
+    c->add_flag("--overwrite", overwrite_, "Start over in an existing --out");
+    AddCommonOptions(c, &common_);
+    c->footer("Then: satstereo run DIR, satstereo fuse DIR, satstereo finish DIR (any engine, any number of workers).");
+    return c;
+  }
+  void Run() override {
+    InstallStderrLog(common_.quiet);
+    const PipelineConfig config = run_.Config();
+    InterruptibleProgress interrupt(common_.quiet);
+    PlanSummary s;
+    const RunPlan plan = MakePlan(config, interrupt.progress(), &s);
+    PrepareRunFolder(run_.out(), plan, /*resume=*/true, overwrite_);
+    WritePlanFile(plan, PlanPath(run_.out()));
+    if (common_.json) {
+      std::cout << nlohmann::json{{"plan", PlanPath(run_.out())},
+                                  {"jobs", s.jobs},
+                                  {"tiles", s.tiles},
+                                  {"pairs", s.pairs},
+                                  {"fusion_tiles", s.fusion_tiles},
+                                  {"jobs_on_rpc", s.jobs_on_rpc},
+                                  {"camera_fit_max_px", s.camera_fit_max_px},
+                                  {"seconds", s.seconds}}
+                       .dump(2)
+                << "\n";
+      return;
+    }
+    std::printf("%s\n", PlanPath(run_.out()).c_str());
+    std::printf("  jobs         %d (%d tiles x %d pairs), %d fusion tiles\n", s.jobs, s.tiles, s.pairs, s.fusion_tiles);
+    std::printf("  cameras      3x4 fits within %.3f px; %d jobs triangulate on the RPCs\n", s.camera_fit_max_px,
+                s.jobs_on_rpc);
+    std::printf("  time         %.1f s\n", s.seconds);
+  }
+
+ private:
+  RunConfigOptions run_;
+  bool overwrite_ = false;
+  CommonOptions common_;
+};
+
+class RunJobsCommand : public Command {
+ public:
+  CLI::App* Register(CLI::App* app) override {
+    CLI::App* c = app->add_subcommand("run", "Stage 2: run any subset of a plan's jobs (idempotent)");
+    c->add_option("dir", dir_, "Run folder (holds plan.json)")->required();
+    selection_.Register(c, "--jobs", "jobs");
+    AddThreadsOption(c, &threads_);
+    AddCommonOptions(c, &common_);
+    c->footer(
+        "A finished job is skipped, a failed one run again; a job another worker runs now is left to it.\n"
+        "Exit 0 when every selected job ended (failures are in jobs/NAME/status.json); a worker killed\n"
+        "at any moment leaves nothing a rerun cannot mend.");
+    return c;
+  }
+  void Run() override {
+    InstallStderrLog(common_.quiet);
+    RunPlan plan = ReadPlanFile(PlanPath(dir_));
+    if (threads_ > 0) plan.config.threads = threads_;
+    const std::vector<int> ids = selection_.Ids(static_cast<int>(plan.jobs.size()), "job");
+    InterruptibleProgress interrupt(common_.quiet);
+    RunJobsOptions options;
+    options.progress = interrupt.progress();
+    const RunJobsSummary s = RunJobs(plan, dir_, ids, options);
+    if (common_.json) {
+      nlohmann::json failed = nlohmann::json::array();
+      for (std::size_t k = 0; k < ids.size(); ++k) {
+        if (s.statuses[k].state == JobState::kFailed)
+          failed.push_back({{"id", ids[k]}, {"name", plan.jobs[ids[k]].name}, {"reason", s.statuses[k].reason}});
+      }
+      std::cout << nlohmann::json{{"selected", s.selected}, {"done", s.done},       {"reused", s.reused},
+                                  {"failed", failed},       {"outside", s.outside}, {"busy", s.busy},
+                                  {"points", s.points},     {"seconds", s.seconds}}
+                       .dump(2)
+                << "\n";
+      return;
+    }
+    std::printf("%s: %d jobs: %d done, %d reused, %d failed, %d outside, %d run by another worker (%.1f s)\n",
+                dir_.c_str(), s.selected, s.done, s.reused, s.failed, s.outside, s.busy, s.seconds);
+    for (std::size_t k = 0; k < ids.size(); ++k) {
+      if (s.statuses[k].state == JobState::kFailed)
+        std::printf("  job %d (%s) failed: %s\n", ids[k], plan.jobs[ids[k]].name.c_str(), s.statuses[k].reason.c_str());
+    }
+  }
+
+ private:
+  std::string dir_;
+  Selection selection_;
+  int threads_ = 0;
+  CommonOptions common_;
+};
+
+class FuseCommand : public Command {
+ public:
+  CLI::App* Register(CLI::App* app) override {
+    CLI::App* c = app->add_subcommand("fuse", "Stage 3: fuse any subset of a plan's output tiles (idempotent)");
+    c->add_option("dir", dir_, "Run folder (holds plan.json)")->required();
+    selection_.Register(c, "--tiles", "fusion tiles");
+    c->add_flag("--allow-missing", allow_missing_,
+                "Fuse the jobs that finished when some have not (the report lists the missing ones)");
+    AddThreadsOption(c, &threads_);
+    AddCommonOptions(c, &common_);
+    return c;
+  }
+  void Run() override {
+    InstallStderrLog(common_.quiet);
+    const RunPlan plan = ReadPlanFile(PlanPath(dir_));
+    ApplyThreads(threads_ > 0 ? threads_ : plan.config.threads);
+    const std::vector<int> ids = selection_.Ids(static_cast<int>(plan.fusion_tiles.size()), "fusion tile");
+    InterruptibleProgress interrupt(common_.quiet);
+    FuseTilesOptions options;
+    options.allow_missing = allow_missing_;
+    options.progress = interrupt.progress();
+    const FuseTilesSummary s = FuseTiles(plan, dir_, ids, options);
+    if (common_.json) {
+      std::cout << nlohmann::json{{"selected", s.selected},
+                                  {"fused", s.fused},
+                                  {"reused", s.reused},
+                                  {"busy", s.busy},
+                                  {"missing_jobs", s.missing_jobs},
+                                  {"seconds", s.seconds}}
+                       .dump(2)
+                << "\n";
+      return;
+    }
+    std::printf("%s: %d fusion tiles: %d fused, %d reused, %d fused by another worker (%.1f s)\n", dir_.c_str(),
+                s.selected, s.fused, s.reused, s.busy, s.seconds);
+    if (!s.missing_jobs.empty()) std::printf("  without %zu unfinished jobs\n", s.missing_jobs.size());
+  }
+
+ private:
+  std::string dir_;
+  Selection selection_;
+  bool allow_missing_ = false;
+  int threads_ = 0;
+  CommonOptions common_;
+};
+
+class FinishCommand : public Command {
+ public:
+  CLI::App* Register(CLI::App* app) override {
+    CLI::App* c =
+        app->add_subcommand("finish", "Stage 4: mosaics (COG), cloud.ply, preview.png and report.json of a run");
+    c->add_option("dir", dir_, "Run folder (holds plan.json and fused/)")->required();
+    c->add_flag("--allow-missing", allow_missing_, "Leave the cells of missing fusion tiles empty");
+    AddCommonOptions(c, &common_);
+    return c;
+  }
+  void Run() override {
+    InstallStderrLog(common_.quiet);
+    const RunPlan plan = ReadPlanFile(PlanPath(dir_));
+    InterruptibleProgress interrupt(common_.quiet);
+    FinishOptions options;
+    options.allow_missing = allow_missing_;
+    options.progress = interrupt.progress();
+    const PipelineSummary s = FinishRun(plan, dir_, options);
+    if (common_.json) {
+      std::ifstream in(s.report);
+      std::cout << nlohmann::json::parse(in).dump(2) << "\n";
+      return;
+    }
+    std::printf("%s\n", dir_.c_str());
+    std::printf("  jobs         %d: %d done, %d failed, %d outside\n", s.jobs, s.done, s.failed, s.outside);
+    std::printf("  points       %lld, grid completeness %.1f %%\n", static_cast<long long>(s.points),
+                100 * s.completeness);
+    std::printf("  time         %.1f s; report %s\n", s.seconds, s.report.c_str());
+  }
+
+ private:
+  std::string dir_;
+  bool allow_missing_ = false;
+  CommonOptions common_;
+};
+
+}  // namespace
+
+std::unique_ptr<Command> MakePlanCommand() { return std::make_unique<PlanCommand>(); }
+std::unique_ptr<Command> MakeRunJobsCommand() { return std::make_unique<RunJobsCommand>(); }
+std::unique_ptr<Command> MakeFuseCommand() { return std::make_unique<FuseCommand>(); }
+std::unique_ptr<Command> MakeFinishCommand() { return std::make_unique<FinishCommand>(); }
+
+}  // namespace satstereo::cli

@@ -1,0 +1,44 @@
+#pragma once
+
+// The third stage of a run: the plan's fusion tiles, any subset, in any number of processes. Each
+// tile reads only the jobs whose points can reach it (FusionTilePlan::jobs) and writes
+// fused/NAME.tile under a lock, atomically; a tile already fused from the same jobs is not fused again.
+
+#include <string>
+#include <vector>
+
+#include "satstereo/core/progress.h"
+#include "satstereo/pipeline/plan.h"
+
+namespace satstereo {
+
+struct FuseTilesOptions {
+  // A tile whose jobs are not all finished (failed, or not run yet) is refused with the list of the
+  // missing jobs; true fuses what exists, and the tile records the jobs it missed.
+  bool allow_missing = false;
+  Progress progress;
+};
+
+struct FuseTilesSummary {
+  int selected = 0, fused = 0, reused = 0, busy = 0;
+  std::vector<int> missing_jobs;  // jobs the fused tiles had to do without (allow_missing)
+  FusedTileCounts counts;         // of the tiles fused or reused
+  double seconds = 0;
+  double peak_rss_mb = 0;
+};
+
+// Errors: kInvalidInput (an id not in the plan; missing jobs without allow_missing, named), kIo,
+// kCancelled.
+FuseTilesSummary FuseTiles(const RunPlan& plan, const std::string& run_dir, const std::vector<int>& ids,
+                           const FuseTilesOptions& options = {});
+
+std::string FusedTilePath(const std::string& run_dir, const FusionTilePlan& tile);
+
+// The key a fused tile of the plan holds when fused from `used_jobs` (FusionKey plus those ids).
+std::string FusedTileKey(const RunPlan& plan, const std::vector<int>& used_jobs);
+
+// The jobs of a tile that hold no finished result yet (failed, or not run), and those that do.
+void SplitTileJobs(const RunPlan& plan, const std::string& run_dir, const FusionTilePlan& tile,
+                   std::vector<int>* finished, std::vector<int>* missing);
+
+}  // namespace satstereo

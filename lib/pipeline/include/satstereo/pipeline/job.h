@@ -1,0 +1,81 @@
+#pragma once
+
+// The second stage of a run: the plan's jobs (a pair over a processing tile: rectify, match,
+// triangulate), any subset of them, in any number of processes at once. Each job is idempotent: it
+// runs under a lock (jobs/.locks/NAME.lock, released by the kernel when its process dies), writes
+// into a temporary folder, and renames it to jobs/NAME when complete; a job whose folder holds a
+// result of the same plan is not run again, so an engine may retry a job, run it twice, or kill it
+// at any moment.
+
+#include <cstdint>
+#include <functional>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "satstereo/core/error.h"
+#include "satstereo/core/progress.h"
+#include "satstereo/pipeline/plan.h"
+#include "satstereo/rectify/rectify_tile.h"
+#include "satstereo/sgm/sgm.h"
+
+namespace satstereo {
+
+enum class JobState {
+  kDone,     // points written
+  kFailed,   // see reason and category
+  kOutside,  // the pair does not see the tile
+  kReused,   // finished by an earlier run (its result is reused)
+  kBusy,     // another process holds the job's lock: it runs it now
+};
+// "done", "failed", "outside", "skipped", "busy" (the names of status.json and report.json).
+const char* JobStateName(JobState state);
+std::optional<JobState> JobStateFromName(std::string_view name);
+
+struct JobStatus {
+  JobState state = JobState::kFailed;
+  std::string reason;                                         // for failed, outside and busy
+  ErrorCategory category = ErrorCategory::kNumericalFailure;  // of a failure
+  std::int64_t points = 0;
+  double seconds = 0, seconds_rectify = 0, seconds_match = 0, seconds_triangulate = 0, seconds_label_check = 0;
+  double peak_rss_mb = 0;  // of the process that ran it, when it finished
+  nlohmann::json details;  // rectification, matching and triangulation figures
+  bool finished() const { return state == JobState::kDone || state == JobState::kReused; }
+};
+
+// Replaceable stages. An empty function uses satstereo's own.
+struct PipelineHooks {
+  // The disparity of a rectified tile (x_right = x_left - d, NaN invalid) and a confidence in [0, 1].
+  std::function<DisparityMaps(const RectifiedTile& tile, const SgmOptions& options, const SemanticPrior* prior)> match;
+  // The rectified tile of a job (e.g. precomputed); `request` is what satstereo would do.
+  std::function<RectifiedTile(const PlannedJob& job, const TileRectifyRequest& request)> rectify;
+};
+
+struct RunJobsOptions {
+  bool reuse = true;  // false: run every selected job again (dsm --overwrite starts from an empty folder anyway)
+  Progress progress;  // jobs i/n, elapsed and remaining time in the message
+  std::function<void(const PlannedJob&, const JobStatus&)> on_job;  // each job as it ends (failures included)
+};
+
+struct RunJobsSummary {
+  int selected = 0, done = 0, failed = 0, outside = 0, reused = 0, busy = 0;
+  std::int64_t points = 0;
+  std::vector<JobStatus> statuses;  // one per selected job, in the order given
+  double seconds = 0;
+};
+
+// Runs the jobs `ids` of the plan in `run_dir` (which holds the plan). A job that fails is recorded
+// with its reason and the others go on; a failed job is run again by the next call that selects it.
+// Errors: kInvalidInput (an id not in the plan), kIo (the run folder), kCancelled (progress).
+RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const std::vector<int>& ids,
+                       const RunJobsOptions& options = {}, const PipelineHooks& hooks = {});
+
+// A job's folder, and what it holds: nullopt when it holds no result of this plan.
+std::string JobFolder(const std::string& run_dir, const PlannedJob& job);
+std::optional<JobStatus> ReadJobStatus(const RunPlan& plan, const std::string& run_dir, const PlannedJob& job);
+
+nlohmann::json JobStatusToJson(const JobStatus& status);
+
+}  // namespace satstereo

@@ -1,0 +1,239 @@
+#include "satstereo/pipeline/finish.h"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <optional>
+
+#include "report.h"
+#include "run_inputs.h"
+#include "satstereo/core/error.h"
+#include "satstereo/io/geotiff_writer.h"
+#include "satstereo/io/json_file.h"
+#include "satstereo/io/label_colors.h"
+#include "satstereo/io/ply_writer.h"
+#include "satstereo/mvs/flat_regions.h"
+#include "satstereo/mvs/fused_tile_file.h"
+#include "satstereo/mvs/point_cloud_file.h"
+#include "satstereo/pipeline/fusion_run.h"
+#include "satstereo/pipeline/preview.h"
+
+namespace satstereo {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+// The rasters of fusion_files.h, written tile by tile.
+class MosaicWriter {
+ public:
+  MosaicWriter(const fs::path& dir, const FusionGrid& grid, bool labels, bool filled) {
+    GeoReference geo;
+    geo.geotransform = grid.Geotransform();
+    geo.crs = grid.Crs();
+    GeoTiffOptions heights;
+    heights.nodata = std::numeric_limits<double>::quiet_NaN();
+    const int w = grid.width, h = grid.height;
+    dsm_.emplace((dir / "dsm.tif").string(), w, h, 1, PixelType::kFloat32, geo, heights);
+    spread_.emplace((dir / "spread.tif").string(), w, h, 1, PixelType::kFloat32, geo, heights);
+    if (labels) {
+      GeoTiffOptions o;
+      o.nodata = 0;
+      o.color_table = LabelColorTable();
+      labels_.emplace((dir / "labels.tif").string(), w, h, 1, PixelType::kUInt8, geo, o);
+    }
+    count_.emplace((dir / "count.tif").string(), w, h, 2, PixelType::kUInt16, geo);
+    if (filled) filled_.emplace((dir / "filled.tif").string(), w, h, 1, PixelType::kUInt8, geo);
+  }
+  void Write(const FusedRasters& r) {
+    dsm_->Write<float>(1, r.col0, r.row0, r.dsm.view());
+    spread_->Write<float>(1, r.col0, r.row0, r.mad.view());
+    if (labels_) labels_->Write<std::uint8_t>(1, r.col0, r.row0, r.labels.view());
+    Image<std::uint16_t> pairs(r.pairs.width(), r.pairs.height());
+    for (int y = 0; y < pairs.height(); ++y) {
+      for (int x = 0; x < pairs.width(); ++x) pairs(x, y) = r.pairs(x, y);
+    }
+    count_->Write<std::uint16_t>(1, r.col0, r.row0, r.count.view());
+    count_->Write<std::uint16_t>(2, r.col0, r.row0, pairs.view());
+    if (filled_) filled_->Write<std::uint8_t>(1, r.col0, r.row0, r.filled.view());
+  }
+  void Commit() {
+    for (std::optional<GeoTiffStream>* s : {&dsm_, &spread_, &labels_, &count_, &filled_}) {
+      if (*s) (*s)->Commit();
+    }
+  }
+
+ private:
+  std::optional<GeoTiffStream> dsm_, spread_, labels_, count_, filled_;
+};
+
+// cloud.ply from the jobs' point files, one job at a time (PLY fields as fusion_files.h).
+void WriteCloud(const std::string& path, const RunPlan& plan, const std::string& run_dir,
+                const std::vector<JobStatus>& statuses) {
+  std::vector<std::string> comments;
+  for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
+    if (statuses[k].finished() && statuses[k].points > 0) {
+      comments.push_back("crs EPSG:" + std::to_string(plan.zone.Epsg()));
+      break;
+    }
+  }
+  PlyWriter ply(path,
+                {{"x", PlyType::kFloat64},
+                 {"y", PlyType::kFloat64},
+                 {"z", PlyType::kFloat64},
+                 {"label", PlyType::kUInt8},
+                 {"confidence", PlyType::kFloat32},
+                 {"intensity", PlyType::kFloat32},
+                 {"residual", PlyType::kFloat32},
+                 {"pair", PlyType::kUInt16}},
+                comments);
+  for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
+    if (!statuses[k].finished()) continue;
+    const PointCloud c = ReadPointCloudFile((fs::path(JobFolder(run_dir, plan.jobs[k])) / "points.bin").string());
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      const double values[] = {c.easting_m[i],  c.northing_m[i], c.height_m[i],   static_cast<double>(c.label[i]),
+                               c.confidence[i], c.intensity[i],  c.residual_m[i], static_cast<double>(c.pair_id[i])};
+      ply.AddPoint(values);
+    }
+  }
+  ply.Commit();
+}
+
+}  // namespace
+
+const std::vector<std::string>& RunOutputNames() {
+  static const std::vector<std::string> names = {"dsm.tif",     "labels.tif",  "count.tif",
+                                                 "spread.tif",  "filled.tif",  "cloud.ply",
+                                                 "preview.png", "report.json", "config.effective.json"};
+  return names;
+}
+
+PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const FinishOptions& options) {
+  const auto start = Clock::now();
+  const PipelineConfig& config = plan.config;
+  // The jobs as this process ran them, else as their folders hold them.
+  std::vector<JobStatus> statuses = options.job_statuses;
+  if (statuses.size() != plan.jobs.size()) {
+    statuses.assign(plan.jobs.size(), JobStatus{});
+    for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
+      if (std::optional<JobStatus> s = ReadJobStatus(plan, run_dir, plan.jobs[k])) {
+        statuses[k] = *s;
+      } else {
+        statuses[k].state = JobState::kFailed;
+        statuses[k].reason = "not run";
+      }
+    }
+  }
+  // The fused tiles, each fused from the jobs finished now.
+  std::vector<bool> present(plan.fusion_tiles.size(), false);
+  std::vector<std::string> missing;
+  std::vector<int> missing_jobs;
+  for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
+    const FusionTilePlan& tile = plan.fusion_tiles[t];
+    std::vector<int> finished, lacking;
+    SplitTileJobs(plan, run_dir, tile, &finished, &lacking);
+    missing_jobs.insert(missing_jobs.end(), lacking.begin(), lacking.end());
+    present[t] = ReadFusedTileKey(FusedTilePath(run_dir, tile)) == FusedTileKey(plan, finished);
+    if (!present[t]) missing.push_back(tile.name);
+  }
+  std::sort(missing_jobs.begin(), missing_jobs.end());
+  missing_jobs.erase(std::unique(missing_jobs.begin(), missing_jobs.end()), missing_jobs.end());
+  if (!missing.empty() && !options.allow_missing) {
+    std::string names;
+    for (std::size_t i = 0; i < missing.size() && i < 20; ++i) {
+      if (i > 0) names += ", ";
+      names += missing[i];
+    }
+    if (missing.size() > 20) names += ", ... (" + std::to_string(missing.size()) + " in all)";
+    throw Error(ErrorCategory::kInvalidInput, run_dir + ": fusion tiles missing or older than their jobs: " + names +
+                                                  "; run satstereo fuse, or finish without them (--allow-missing)");
+  }
+
+  const fs::path staging = fs::path(run_dir) / ".staging";
+  std::error_code ec;
+  fs::remove_all(staging, ec);
+  fs::create_directories(staging, ec);
+  if (ec) throw Error(ErrorCategory::kIo, staging.string() + ": cannot create: " + ec.message());
+  PipelineSummary summary;
+  try {
+    const bool labels = !config.labels.empty();
+    const auto read = [&](std::size_t t) { return ReadFusedTileFile(FusedTilePath(run_dir, plan.fusion_tiles[t])); };
+    // Flat regions across tiles (labels only): a first pass finds them.
+    TiledFlatRegions flat(labels ? config.flat_regions : FlatRegionOptions{}, plan.grid.width, plan.grid.height);
+    FlatRegionSummary flat_summary;
+    if (labels && !config.flat_regions.labels.empty()) {
+      for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
+        if (present[t]) flat.Scan(read(t).rasters);
+      }
+      flat_summary = flat.Resolve();
+    }
+    options.progress.Report(0.2, "finish: flat regions");
+    MosaicWriter mosaic(staging, plan.grid, labels, config.fusion.fill_holes);
+    PreviewSamples preview(plan.grid);
+    FusedTileCounts counts;
+    for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
+      if (!present[t]) continue;
+      FusedTileFile tile = read(t);
+      if (labels) flat.Apply(&tile.rasters);
+      mosaic.Write(tile.rasters);
+      preview.Take(tile.rasters);
+      counts.points_in += tile.counts.points_in;
+      counts.cells_valid += tile.counts.cells_valid;
+      counts.cells_filled += tile.counts.cells_filled;
+      counts.cells_from_neighbours += tile.counts.cells_from_neighbours;
+      counts.ground_points_dropped += tile.counts.ground_points_dropped;
+      options.progress.Report(0.2 + 0.5 * (t + 1) / plan.fusion_tiles.size(), "finish: mosaics");
+    }
+    mosaic.Commit();
+    if (config.write_cloud) WriteCloud((staging / "cloud.ply").string(), plan, run_dir, statuses);
+    WritePreview((staging / "preview.png").string(), plan.grid, preview, labels);
+    WriteJsonFile((staging / "config.effective.json").string(), PipelineConfigToJson(config));
+
+    const std::int64_t cells = std::int64_t{plan.grid.width} * plan.grid.height;
+    summary.jobs = static_cast<int>(plan.jobs.size());
+    for (const JobStatus& s : statuses) {
+      summary.done += s.finished();
+      summary.reused += s.state == JobState::kReused;
+      summary.failed += s.state == JobState::kFailed;
+      summary.outside += s.state == JobState::kOutside;
+      if (s.finished()) summary.points += s.points;
+    }
+    summary.completeness = static_cast<double>(counts.cells_valid) / std::max<std::int64_t>(1, cells);
+    internal::RunReport report;
+    report.plan = &plan;
+    report.run_dir = run_dir;
+    report.statuses = &statuses;
+    report.counts = counts;
+    report.flat = &flat_summary;
+    report.missing_tiles = missing;
+    report.missing_jobs = missing_jobs;
+    report.seconds = options.seconds.is_object() ? options.seconds : nlohmann::json::object();
+    report.seconds["write"] = Since(start);
+    report.seconds["total"] = options.seconds_before + Since(start);
+    report.summary = &summary;
+    WriteJsonFile((staging / "report.json").string(), internal::ReportToJson(report));
+    for (const std::string& name : RunOutputNames()) {
+      const fs::path from = staging / name;
+      if (!fs::exists(from, ec)) continue;
+      fs::rename(from, fs::path(run_dir) / name, ec);
+      if (ec) {
+        throw Error(ErrorCategory::kIo,
+                    (fs::path(run_dir) / name).string() + ": cannot move into place: " + ec.message());
+      }
+    }
+  } catch (...) {
+    fs::remove_all(staging, ec);
+    throw;
+  }
+  fs::remove_all(staging, ec);
+  options.progress.Report(1.0, "done");
+  summary.report = (fs::path(run_dir) / "report.json").string();
+  summary.seconds = Since(start);
+  return summary;
+}
+
+}  // namespace satstereo

@@ -1,0 +1,221 @@
+#include "satstereo/pipeline/fusion_run.h"
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+#include <optional>
+
+#include "run_inputs.h"
+#include "satstereo/core/error.h"
+#include "satstereo/io/json_file.h"
+#include "satstereo/mvs/fused_tile_file.h"
+#include "satstereo/mvs/point_cloud_file.h"
+#include "satstereo/pipeline/job.h"
+#include "work_item.h"
+
+namespace satstereo {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+std::string IdList(const std::vector<int>& ids) {
+  std::string text;
+  for (const int id : ids) {
+    if (!text.empty()) text += ',';
+    text += std::to_string(id);
+  }
+  return text;
+}
+
+CloudChunk JobChunk(const std::string& run_dir, const PlannedJob& job) {
+  const std::string file = (fs::path(JobFolder(run_dir, job)) / "points.bin").string();
+  CloudChunk chunk;
+  chunk.bounds = {job.core_utm[0], job.core_utm[1], job.core_utm[2], job.core_utm[3]};
+  chunk.load = [file] { return std::make_shared<const PointCloud>(ReadPointCloudFile(file)); };
+  return chunk;
+}
+
+// FusionOptions::co_register: the pairs' shifts from the central window, computed once per run
+// folder (fused/shifts.json, under a lock) from every finished job.
+std::vector<PairShift> Shifts(const RunPlan& plan, const std::string& run_dir) {
+  const FusionOptions& options = plan.config.fusion;
+  if (!options.co_register) return {};
+  const fs::path fused = fs::path(run_dir) / "fused";
+  const fs::path path = fused / "shifts.json";
+  const std::string key = plan.FusionKey();
+  const auto read = [&]() -> std::optional<std::vector<PairShift>> {
+    std::ifstream in(path);
+    if (!in) return std::nullopt;
+    try {
+      const nlohmann::json j = nlohmann::json::parse(in);
+      if (j.at("key") != key) return std::nullopt;
+      std::vector<PairShift> shifts;
+      for (const auto& s : j.at("shifts")) {
+        PairShift p;
+        p.pair_id = s.at("pair").get<std::uint16_t>();
+        p.dx_m = s.at("dx_m").get<double>();
+        p.dy_m = s.at("dy_m").get<double>();
+        p.dz_m = s.at("dz_m").get<double>();
+        p.cells = s.at("cells").get<std::int64_t>();
+        p.applied = s.at("applied").get<bool>();
+        shifts.push_back(p);
+      }
+      return shifts;
+    } catch (const std::exception&) {
+      return std::nullopt;
+    }
+  };
+  if (auto shifts = read()) return *shifts;
+  // Every worker computes the same shifts; the lock only saves the others the work.
+  internal::WorkItemLock lock((fused / ".locks" / "shifts.lock").string());
+  if (auto shifts = read()) return *shifts;
+  std::vector<CloudChunk> chunks;
+  for (const PlannedJob& job : plan.jobs) {
+    const std::optional<JobStatus> s = ReadJobStatus(plan, run_dir, job);
+    if (s && s->state == JobState::kDone) chunks.push_back(JobChunk(run_dir, job));
+  }
+  const std::vector<PairShift> shifts = RegisterPairShifts(plan.grid, chunks, options);
+  nlohmann::json list = nlohmann::json::array();
+  for (const PairShift& s : shifts) {
+    list.push_back({{"pair", s.pair_id},
+                    {"dx_m", s.dx_m},
+                    {"dy_m", s.dy_m},
+                    {"dz_m", s.dz_m},
+                    {"cells", s.cells},
+                    {"applied", s.applied}});
+  }
+  WriteJsonFile(path.string(), {{"key", key}, {"shifts", list}});
+  return shifts;
+}
+
+}  // namespace
+
+std::string FusedTilePath(const std::string& run_dir, const FusionTilePlan& tile) {
+  return (fs::path(run_dir) / "fused" / (tile.name + ".tile")).string();
+}
+
+std::string FusedTileKey(const RunPlan& plan, const std::vector<int>& used_jobs) {
+  return plan.FusionKey() + " jobs " + std::to_string(used_jobs.size()) + ":" + IdList(used_jobs);
+}
+
+void SplitTileJobs(const RunPlan& plan, const std::string& run_dir, const FusionTilePlan& tile,
+                   std::vector<int>* finished, std::vector<int>* missing) {
+  finished->clear();
+  missing->clear();
+  for (const int id : tile.jobs) {
+    const std::optional<JobStatus> s = ReadJobStatus(plan, run_dir, plan.jobs[static_cast<std::size_t>(id)]);
+    if (s && s->state == JobState::kDone) {
+      finished->push_back(id);
+    } else if (!s || s->state == JobState::kFailed) {
+      missing->push_back(id);
+    }  // outside: nothing to fuse
+  }
+}
+
+FuseTilesSummary FuseTiles(const RunPlan& plan, const std::string& run_dir, const std::vector<int>& ids,
+                           const FuseTilesOptions& options) {
+  const auto start = Clock::now();
+  for (const int id : ids) {
+    if (id < 0 || id >= static_cast<int>(plan.fusion_tiles.size())) {
+      throw Error(ErrorCategory::kInvalidInput, "fusion tile " + std::to_string(id) + " is not in the plan (" +
+                                                    std::to_string(plan.fusion_tiles.size()) + " tiles)");
+    }
+  }
+  // Refuse before any work when jobs are missing.
+  std::vector<std::vector<int>> finished(ids.size()), missing(ids.size());
+  std::vector<int> all_missing;
+  for (std::size_t k = 0; k < ids.size(); ++k) {
+    SplitTileJobs(plan, run_dir, plan.fusion_tiles[static_cast<std::size_t>(ids[k])], &finished[k], &missing[k]);
+    all_missing.insert(all_missing.end(), missing[k].begin(), missing[k].end());
+  }
+  std::sort(all_missing.begin(), all_missing.end());
+  all_missing.erase(std::unique(all_missing.begin(), all_missing.end()), all_missing.end());
+  if (!all_missing.empty() && !options.allow_missing) {
+    std::string names;
+    for (std::size_t i = 0; i < all_missing.size() && i < 20; ++i) {
+      const PlannedJob& j = plan.jobs[static_cast<std::size_t>(all_missing[i])];
+      if (!names.empty()) names += ", ";
+      names += std::to_string(j.id) + " (" + j.name + ")";
+    }
+    if (all_missing.size() > 20) names += ", ... (" + std::to_string(all_missing.size()) + " in all)";
+    throw Error(ErrorCategory::kInvalidInput, run_dir +
+                                                  ": the fusion tiles need jobs that have not finished: " + names +
+                                                  "; run them (satstereo run), or fuse what exists (--allow-missing)");
+  }
+  std::error_code ec;
+  const fs::path fused = fs::path(run_dir) / "fused";
+  fs::create_directories(fused / ".locks", ec);
+  if (ec) throw Error(ErrorCategory::kIo, fused.string() + ": cannot create: " + ec.message());
+  const std::vector<PairShift> shifts = Shifts(plan, run_dir);
+
+  FuseTilesSummary summary;
+  summary.selected = static_cast<int>(ids.size());
+  summary.missing_jobs = all_missing;
+  const auto add = [&](const FusedTileCounts& c) {
+    summary.counts.points_in += c.points_in;
+    summary.counts.cells_valid += c.cells_valid;
+    summary.counts.cells_filled += c.cells_filled;
+    summary.counts.cells_from_neighbours += c.cells_from_neighbours;
+    summary.counts.ground_points_dropped += c.ground_points_dropped;
+  };
+  const int n = static_cast<int>(ids.size());
+  std::mutex mutex;
+  std::optional<Error> failure;
+  int done = 0;
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 0; k < n; ++k) {
+    {
+      std::lock_guard<std::mutex> guard(mutex);
+      if (failure) continue;
+    }
+    try {
+      const FusionTilePlan& tile = plan.fusion_tiles[static_cast<std::size_t>(ids[static_cast<std::size_t>(k)])];
+      const std::string path = FusedTilePath(run_dir, tile);
+      const std::string key = FusedTileKey(plan, finished[static_cast<std::size_t>(k)]);
+      internal::WorkItemLock lock((fused / ".locks" / (tile.name + ".lock")).string());
+      bool busy = !lock.held(), reused = false;
+      FusedTileCounts counts;
+      if (!busy && ReadFusedTileKey(path) == key) {
+        counts = ReadFusedTileFile(path).counts;
+        reused = true;
+      } else if (!busy) {
+        internal::RemoveAtomicTemporaries(fused.string(), tile.name);
+        std::vector<CloudChunk> chunks;
+        for (const int id : finished[static_cast<std::size_t>(k)]) {
+          chunks.push_back(JobChunk(run_dir, plan.jobs[static_cast<std::size_t>(id)]));
+        }
+        FusedTileFile file;
+        file.key = key;
+        file.rasters = FuseTile(plan.grid, CellWindow{tile.col0, tile.row0, tile.width, tile.height}, chunks, shifts,
+                                plan.config.fusion, &file.counts);
+        WriteFusedTileFile(path, file);
+        counts = file.counts;
+      }
+      {
+        std::lock_guard<std::mutex> guard(mutex);
+        if (busy) {
+          ++summary.busy;
+        } else {
+          add(counts);
+          ++(reused ? summary.reused : summary.fused);
+        }
+        ++done;
+        if (!failure) options.progress.Report(static_cast<double>(done) / n, "fusion");
+      }
+    } catch (const Error& e) {
+      std::lock_guard<std::mutex> guard(mutex);
+      if (!failure) failure = e;
+    }
+  }
+  if (failure) throw *failure;
+  summary.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  summary.peak_rss_mb = internal::PeakRssMb();
+  return summary;
+}
+
+}  // namespace satstereo

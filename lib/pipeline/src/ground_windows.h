@@ -1,0 +1,21 @@
+#pragma once
+
+// Where a UTM box of the AOI falls in an image, shared by the plan (certification) and the jobs.
+
+#include <array>
+
+#include "satstereo/geo/utm.h"
+#include "satstereo/rectify/rectification.h"
+#include "satstereo/rpc/rpc_model.h"
+
+namespace satstereo::internal {
+
+// The image window of a UTM box at the heights, clipped; empty when the image sees less than
+// min_size_px x min_size_px of it.
+TileWindow WindowOf(const RpcModel& rpc, int width, int height, const std::array<double, 4>& box, const UtmZone& zone,
+                    double min_h, double max_h, int min_size_px = 32);
+
+// `window` widened by `margin_px` on each side, clipped to the image.
+TileWindow Widened(const TileWindow& window, int margin_px, int width, int height);
+
+}  // namespace satstereo::internal

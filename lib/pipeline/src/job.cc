@@ -1,0 +1,454 @@
+#include "satstereo/pipeline/job.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <mutex>
+
+#include "ground_windows.h"
+#include "run_inputs.h"
+#include "satstereo/core/log.h"
+#include "satstereo/io/json_file.h"
+#include "satstereo/mvs/label_consistency.h"
+#include "satstereo/mvs/point_cloud_file.h"
+#include "satstereo/mvs/triangulation.h"
+#include "satstereo/sgm/intensity_step.h"
+#include "work_item.h"
+
+namespace satstereo {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using internal::RunInputs;
+using internal::WindowOf;
+
+double Since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+std::string Duration(double seconds) {
+  char text[32];
+  if (seconds < 90) {
+    std::snprintf(text, sizeof(text), "%.0f s", seconds);
+  } else {
+    std::snprintf(text, sizeof(text), "%.0f min %02.0f s", std::floor(seconds / 60), std::fmod(seconds, 60));
+  }
+  return text;
+}
+
+// `left_step`: the left crop's median horizontal step (MatchingConfig::p2_gamma is in its units).
+SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int budget_mb, double left_step, int pairs) {
+  SgmOptions o;
+  o.min_disparity = r.min_disparity;
+  o.max_disparity = r.max_disparity;
+  o.aggregation = c.matching.method == "mgm" ? Aggregation::kMgm : Aggregation::kSgm;
+  MatchingCostFromName(c.matching.cost, &o.cost);  // checked by PipelineConfig::Check
+  o.paths = c.matching.paths;
+  o.p1 = c.matching.p1;
+  o.p2 = c.matching.p2;
+  // At least one grey level: a flat crop (step 0) must not make every P2 P1.
+  o.p2_gamma = c.matching.p2_gamma > 0.0 ? c.matching.p2_gamma * std::max(left_step, 1.0) : 0.0;
+  o.refine_radius = c.matching.refine_radius;
+  o.median_radius = c.matching.median_radius;
+  o.lr_max_difference_px = c.matching.lr_max_difference_px;
+  o.uniqueness_percent =
+      pairs >= c.matching.many_pairs ? c.matching.uniqueness_percent_many_pairs : c.matching.uniqueness_percent;
+  o.speckle_max_size = c.matching.speckle_max_size;
+  o.memory_budget_mb = budget_mb;
+  return o;
+}
+
+// PipelineConfig::label_consistency: the job's points against the label windows of the other views
+// around its tile (at its rectification's heights).
+LabelConsistencySummary CheckLabels(const RunPlan& plan, const RunInputs& in, const PlannedJob& job,
+                                    const Rectification& r, PointCloud* points) {
+  const PipelineConfig& c = plan.config;
+  if (c.labels.empty() || c.label_consistency.labels.empty()) return {};
+  std::vector<Image<std::uint8_t>> windows;
+  windows.reserve(in.views.size());
+  std::vector<LabelledView> views;
+  for (std::size_t v = 0; v < in.views.size(); ++v) {
+    if (static_cast<int>(v) == job.first) continue;  // the labels' own view
+    const ViewInfo& view = in.views[v];
+    const TileWindow w = WindowOf(view.rpc, view.width, view.height, job.core_utm, plan.zone, r.min_h_m, r.max_h_m);
+    if (w.width == 0) continue;
+    windows.push_back(RasterDataset(c.labels[v]).Read<std::uint8_t>(1, PixelWindow{w.x, w.y, w.width, w.height}));
+    views.push_back({&view.rpc, windows.back().view(), w.x, w.y});
+  }
+  return FilterByLabelConsistency(views, c.label_consistency, points);
+}
+
+// One job into `folder` (which exists): points.bin and the status it returns.
+JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job, const PipelineHooks& hooks,
+                 int budget_mb, const std::string& folder) {
+  const auto start = Clock::now();
+  const PipelineConfig& c = plan.config;
+  JobStatus status;
+  const ViewInfo& left = in.views[static_cast<std::size_t>(job.first)];
+  const ViewInfo& right = in.views[static_cast<std::size_t>(job.second)];
+  TileRectifyRequest q;
+  q.tile = WindowOf(left.rpc, left.width, left.height, job.core_utm, plan.zone, plan.min_h, plan.max_h);
+  if (q.tile.width == 0) {
+    status.state = JobState::kOutside;
+    status.reason = left.name + " does not see the tile";
+    return status;
+  }
+  // The window of the core box widened by the overlap, in pixels.
+  q.tile = internal::Widened(q.tile, c.tile_overlap_px, left.width, left.height);
+  q.has_height_range = c.height_range.has_value() || plan.jobs_use_run_heights;
+  if (c.height_range) {
+    q.min_h = (*c.height_range)[0];
+    q.max_h = (*c.height_range)[1];
+  } else if (plan.jobs_use_run_heights) {
+    q.min_h = plan.min_h;
+    q.max_h = plan.max_h;
+  }
+  q.dem = in.dem.get();
+  q.geoid = in.geoid.get();
+  q.dem_name = c.dem;
+  q.geoid_name = c.geoid;
+  q.dem_margin_m = c.height_margin_m;
+  q.correct_pointing = c.pointing_correction;
+  std::vector<PointMatch> known_matches;
+  if (plan.jobs_use_run_heights && plan.height_pair[0] == job.first && plan.height_pair[1] == job.second) {
+    q.image_matches = &plan.height_matches;
+  } else if (plan.jobs_use_run_heights && plan.height_pair[0] == job.second && plan.height_pair[1] == job.first) {
+    for (const PointMatch& m : plan.height_matches) known_matches.push_back({m.x2, m.y2, m.x1, m.y1, m.h});
+    q.image_matches = &known_matches;
+  }
+  const RasterDataset left_image(in.specs[static_cast<std::size_t>(job.first)].image);
+  const RasterDataset right_image(in.specs[static_cast<std::size_t>(job.second)].image);
+  std::unique_ptr<RasterDataset> labels;
+  if (!c.labels.empty()) {
+    labels = std::make_unique<RasterDataset>(c.labels[static_cast<std::size_t>(job.first)]);
+    q.left_labels = labels.get();
+  }
+  auto t = Clock::now();
+  const auto rectify = [&](const TileRectifyRequest& request) {
+    return hooks.rectify ? hooks.rectify(job, request)
+                         : RectifyTile(left_image, right_image, left.rpc, right.rpc, request);
+  };
+  RectifiedTile tile;
+  try {
+    tile = rectify(q);
+  } catch (const Error& e) {
+    // Too few SIFT matches for the heights (little texture, very different views), or outliers that
+    // widen the range past the matcher's limit: the run's own height range instead.
+    const bool sift_failed =
+        e.category() == ErrorCategory::kNoOverlap || e.category() == ErrorCategory::kOutOfMemoryBudget;
+    if (!sift_failed || q.has_height_range || q.dem) throw;
+    const std::string fallback = e.what();
+    q.has_height_range = true;
+    q.min_h = plan.min_h;
+    q.max_h = plan.max_h;
+    tile = rectify(q);
+    tile.height_range_source = "the run's heights " + std::to_string(plan.min_h) + " - " + std::to_string(plan.max_h) +
+                               " m (" + fallback + ")";
+  }
+  status.seconds_rectify = Since(t);
+  const Rectification& r = tile.rect;
+
+  t = Clock::now();
+  const int pairs = static_cast<int>(plan.pairs.size());
+  const SgmOptions sgm =
+      MatchOptions(c, r, budget_mb, MedianHorizontalStep(tile.left.view(), tile.left_mask.view()), pairs);
+  SemanticPrior prior;
+  const bool use_labels = c.matching.use_labels && !tile.left_labels.empty();
+  if (use_labels) prior.labels = tile.left_labels.view();
+  prior.water_invalid = c.matching.prior_water_invalid;
+  prior.relax_across_boundaries = c.matching.prior_relax_boundaries;
+  DisparityMaps maps = hooks.match ? hooks.match(tile, sgm, use_labels ? &prior : nullptr)
+                                   : MatchStereo(tile.left.view(), tile.right.view(), sgm, tile.left_mask.view(),
+                                                 tile.right_mask.view(), {}, nullptr, use_labels ? &prior : nullptr);
+  status.seconds_match = Since(t);
+
+  t = Clock::now();
+  Image<float> intensity(tile.left.width(), tile.left.height());
+  for (int y = 0; y < intensity.height(); ++y) {
+    for (int x = 0; x < intensity.width(); ++x) intensity(x, y) = tile.left(x, y);
+  }
+  for (int y = 0; y < maps.confidence.height(); ++y) {
+    for (int x = 0; x < maps.confidence.width(); ++x) maps.confidence(x, y) = std::max(0.0f, maps.confidence(x, y));
+  }
+  TriangulationLayers layers;
+  if (!tile.left_labels.empty()) layers.labels = tile.left_labels.view();
+  layers.intensity = intensity.view();
+  if (!maps.confidence.empty()) layers.confidence = maps.confidence.view();
+  const StereoGeometry geometry{&left.rpc, &right.rpc, r.left_map, r.right_map, r.min_h_m, r.max_h_m};
+  TriangulationOptions triangulation = c.triangulation;
+  // The plan's certificate, and the target enforced on the job's own fit.
+  triangulation.refine_on_rpc = triangulation.refine_on_rpc || job.triangulate_on_rpc;
+  triangulation.rpc_above_fit_px = plan.camera_fit_target_px;
+  TriangulationSummary ts;
+  const PointCloud all = TriangulateDisparity(geometry, maps.left.view(), plan.zone,
+                                              static_cast<std::uint16_t>(job.pair), layers, triangulation, &ts);
+  // Keep the points of the core box only: each point belongs to one tile.
+  PointCloud kept;
+  kept.zone = all.zone;
+  const auto& b = job.core_utm;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    const double e = all.easting_m[i], n = all.northing_m[i];
+    if (e < b[0] || e >= b[2] || n < b[1] || n >= b[3]) continue;
+    kept.Add(e, n, all.height_m[i], all.label[i], all.intensity[i], all.confidence[i], all.residual_m[i],
+             all.pair_id[i]);
+  }
+  status.seconds_triangulate = Since(t);
+  t = Clock::now();
+  const LabelConsistencySummary consistency = CheckLabels(plan, in, job, r, &kept);
+  status.seconds_label_check = Since(t);
+  WritePointCloudFile((fs::path(folder) / "points.bin").string(), kept);
+  status.state = JobState::kDone;
+  status.points = static_cast<std::int64_t>(kept.size());
+  status.seconds = Since(start);
+  status.details = {{"window", {r.tile.x, r.tile.y, r.tile.width, r.tile.height}},
+                    {"crop", {r.width, r.height}},
+                    {"disparity_range", {r.min_disparity, r.max_disparity}},
+                    {"height_range", {r.min_h_m, r.max_h_m}},
+                    {"height_range_source", tile.height_range_source},
+                    {"residual_max_px", r.residual_max_px},
+                    {"pointing",
+                     {{"applied", tile.pointing.applied},
+                      {"shift_px", tile.pointing.shift_px},
+                      {"after_median_abs_px", tile.pointing.after_median_abs_px},
+                      {"matches", tile.pointing.matches},
+                      {"matches_from", tile.pointing_matches},
+                      {"note", tile.pointing.note}}},
+                    {"matching", maps.summary.BriefReport()},
+                    {"p2_gamma", sgm.p2_gamma},
+                    {"uniqueness_percent", sgm.uniqueness_percent},
+                    {"semantic_prior", use_labels},
+                    {"label_consistency", {{"checked", consistency.checked}, {"dropped", consistency.dropped}}},
+                    {"triangulation",
+                     {{"valid_disparities", ts.valid_disparities},
+                      {"triangulated", ts.triangulated},
+                      {"dropped_residual", ts.dropped_residual},
+                      {"dropped_angle", ts.dropped_angle},
+                      {"median_residual_m", ts.median_residual_m},
+                      {"projection_fit_max_px", std::max(ts.left_fit_max_px, ts.right_fit_max_px)},
+                      {"plan_camera_fit_max_px", job.camera_fit_max_px},
+                      {"on_rpc", ts.refined_on_rpc}}}};
+  return status;
+}
+
+ErrorCategory CategoryFromName(const std::string& name) {
+  for (const ErrorCategory c :
+       {ErrorCategory::kInvalidInput, ErrorCategory::kMissingRpc, ErrorCategory::kDegenerateGeometry,
+        ErrorCategory::kNoOverlap, ErrorCategory::kNumericalFailure, ErrorCategory::kIo,
+        ErrorCategory::kOutOfMemoryBudget, ErrorCategory::kCancelled}) {
+    if (name == ErrorCategoryName(c)) return c;
+  }
+  return ErrorCategory::kNumericalFailure;
+}
+
+std::string LocksFolder(const std::string& run_dir) { return (fs::path(run_dir) / "jobs" / ".locks").string(); }
+
+// One job under the protocol of work_item.h.
+JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string& run_dir, const PlannedJob& job,
+                    const RunJobsOptions& options, const PipelineHooks& hooks, int budget_mb) {
+  const fs::path jobs = fs::path(run_dir) / "jobs";
+  internal::WorkItemLock lock((fs::path(LocksFolder(run_dir)) / (job.name + ".lock")).string());
+  if (!lock.held()) {
+    JobStatus busy;
+    busy.state = JobState::kBusy;
+    busy.reason = "another process runs it";
+    return busy;
+  }
+  const std::string folder = JobFolder(run_dir, job);
+  std::optional<JobStatus> earlier = ReadJobStatus(plan, run_dir, job);
+  if (earlier && options.reuse && earlier->state != JobState::kFailed) {
+    if (earlier->state == JobState::kDone) {
+      earlier->state = JobState::kReused;
+      earlier->reason = "finished by an earlier run";
+    }
+    return *earlier;
+  }
+  std::error_code ec;
+  internal::RemoveTemporaries(jobs.string(), job.name);
+  const fs::path temp = jobs / internal::TemporaryName(job.name);
+  fs::create_directories(temp, ec);
+  if (ec) throw Error(ErrorCategory::kIo, temp.string() + ": cannot create the job folder: " + ec.message());
+  JobStatus s;
+  try {
+    s = RunJob(plan, in, job, hooks, budget_mb, temp.string());
+  } catch (const Error& e) {
+    if (e.category() == ErrorCategory::kCancelled) {
+      fs::remove_all(temp, ec);
+      throw;
+    }
+    s = JobStatus{};
+    s.state = JobState::kFailed;
+    s.category = e.category();
+    s.reason = std::string(ErrorCategoryName(e.category())) + ": " + e.what();
+  } catch (const std::exception& e) {
+    s = JobStatus{};
+    s.state = JobState::kFailed;
+    s.reason = std::string("internal: ") + e.what();
+  }
+  s.peak_rss_mb = internal::PeakRssMb();
+  nlohmann::json j = JobStatusToJson(s);
+  j["plan"] = plan.JobsKey();
+  j["name"] = job.name;
+  WriteJsonFile((temp / "status.json").string(), j);
+  fs::remove_all(folder, ec);  // an earlier failure, or a result of another plan
+  fs::rename(temp, folder, ec);
+  if (ec) {
+    fs::remove_all(temp, ec);
+    throw Error(ErrorCategory::kIo, folder + ": cannot move the finished job into place: " + ec.message());
+  }
+  return s;
+}
+
+}  // namespace
+
+const char* JobStateName(JobState state) {
+  switch (state) {
+    case JobState::kDone: return "done";
+    case JobState::kFailed: return "failed";
+    case JobState::kOutside: return "outside";
+    case JobState::kReused: return "skipped";
+    case JobState::kBusy: return "busy";
+  }
+  return "failed";
+}
+
+std::optional<JobState> JobStateFromName(std::string_view name) {
+  for (const JobState s :
+       {JobState::kDone, JobState::kFailed, JobState::kOutside, JobState::kReused, JobState::kBusy}) {
+    if (name == JobStateName(s)) return s;
+  }
+  return std::nullopt;
+}
+
+nlohmann::json JobStatusToJson(const JobStatus& s) {
+  return {{"status", JobStateName(s.state)},
+          {"reason", s.reason},
+          {"category", s.state == JobState::kFailed ? ErrorCategoryName(s.category) : ""},
+          {"points", s.points},
+          {"seconds", s.seconds},
+          {"seconds_rectify", s.seconds_rectify},
+          {"seconds_match", s.seconds_match},
+          {"seconds_triangulate", s.seconds_triangulate},
+          {"seconds_label_check", s.seconds_label_check},
+          {"peak_rss_mb", s.peak_rss_mb},
+          {"details", s.details}};
+}
+
+std::string JobFolder(const std::string& run_dir, const PlannedJob& job) {
+  return (fs::path(run_dir) / "jobs" / job.name).string();
+}
+
+std::optional<JobStatus> ReadJobStatus(const RunPlan& plan, const std::string& run_dir, const PlannedJob& job) {
+  const fs::path folder = JobFolder(run_dir, job);
+  std::error_code ec;
+  const fs::path path = folder / "status.json";
+  if (!fs::exists(path, ec)) return std::nullopt;
+  try {
+    std::ifstream in(path);
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (j.value("plan", std::string()) != plan.JobsKey() || j.value("name", std::string()) != job.name) {
+      return std::nullopt;
+    }
+    const std::optional<JobState> state = JobStateFromName(j.at("status").get<std::string>());
+    if (!state || (*state != JobState::kDone && *state != JobState::kFailed && *state != JobState::kOutside)) {
+      return std::nullopt;
+    }
+    if (*state == JobState::kDone && !fs::exists(folder / "points.bin", ec)) return std::nullopt;
+    JobStatus s;
+    s.state = *state;
+    s.reason = j.at("reason").get<std::string>();
+    s.category = CategoryFromName(j.value("category", std::string()));
+    s.points = j.at("points").get<std::int64_t>();
+    s.seconds = j.value("seconds", 0.0);
+    s.seconds_rectify = j.value("seconds_rectify", 0.0);
+    s.seconds_match = j.value("seconds_match", 0.0);
+    s.seconds_triangulate = j.value("seconds_triangulate", 0.0);
+    s.seconds_label_check = j.value("seconds_label_check", 0.0);
+    s.peak_rss_mb = j.value("peak_rss_mb", 0.0);
+    s.details = j.value("details", nlohmann::json());
+    return s;
+  } catch (const std::exception&) {
+    return std::nullopt;  // unreadable: run it again
+  }
+}
+
+RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const std::vector<int>& ids,
+                       const RunJobsOptions& options, const PipelineHooks& hooks) {
+  const auto start = Clock::now();
+  for (const int id : ids) {
+    if (id < 0 || id >= static_cast<int>(plan.jobs.size())) {
+      throw Error(ErrorCategory::kInvalidInput,
+                  "job " + std::to_string(id) + " is not in the plan (" + std::to_string(plan.jobs.size()) + " jobs)");
+    }
+  }
+  if (plan.config.threads > 0) omp_set_num_threads(plan.config.threads);
+  std::error_code ec;
+  fs::create_directories(LocksFolder(run_dir), ec);
+  if (ec) throw Error(ErrorCategory::kIo, run_dir + ": cannot create jobs/: " + ec.message());
+  const RunInputs in = internal::LoadRunInputs(plan.config);
+
+  // In parallel when there are enough jobs, else one at a time with parallel kernels.
+  const int threads = std::max(1, omp_get_max_threads());
+  const int n = static_cast<int>(ids.size());
+  const bool outer = n >= 2 * threads;
+  const int budget_mb = outer ? plan.config.memory_budget_mb / threads : plan.config.memory_budget_mb;
+  RunJobsSummary summary;
+  summary.selected = n;
+  summary.statuses.resize(static_cast<std::size_t>(n));
+  std::mutex mutex;
+  int finished = 0;
+  std::optional<Error> cancelled;
+  const auto run = [&](int k) {
+    const PlannedJob& job = plan.jobs[static_cast<std::size_t>(ids[static_cast<std::size_t>(k)])];
+    const JobStatus s = RunLocked(plan, in, run_dir, job, options, hooks, budget_mb);
+    std::lock_guard<std::mutex> lock(mutex);
+    summary.statuses[static_cast<std::size_t>(k)] = s;
+    if (s.state == JobState::kFailed) LogWarning("job " + job.name + " failed: " + s.reason);
+    if (options.on_job) options.on_job(job, s);
+    ++finished;
+    const double elapsed = Since(start);
+    const double left = finished < n ? elapsed / finished * (n - finished) : 0.0;
+    const std::string message = "jobs " + std::to_string(finished) + "/" + std::to_string(n) + ", " +
+                                Duration(elapsed) + " elapsed, " + Duration(left) + " left";
+    options.progress.Report(static_cast<double>(finished) / n, message.c_str());
+  };
+  if (outer) {
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int k = 0; k < n; ++k) {
+      {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (cancelled) continue;
+      }
+      try {
+        run(k);
+      } catch (const Error& e) {
+        std::lock_guard<std::mutex> lock(mutex);
+        if (!cancelled) cancelled = e;
+      }
+    }
+  } else {
+    for (int k = 0; k < n && !cancelled; ++k) {
+      try {
+        run(k);
+      } catch (const Error& e) {
+        cancelled = e;
+      }
+    }
+  }
+  if (cancelled) throw *cancelled;
+  for (const JobStatus& s : summary.statuses) {
+    summary.done += s.state == JobState::kDone;
+    summary.reused += s.state == JobState::kReused;
+    summary.failed += s.state == JobState::kFailed;
+    summary.outside += s.state == JobState::kOutside;
+    summary.busy += s.state == JobState::kBusy;
+    if (s.finished()) summary.points += s.points;
+  }
+  summary.seconds = Since(start);
+  return summary;
+}
+
+}  // namespace satstereo

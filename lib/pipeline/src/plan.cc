@@ -1,0 +1,627 @@
+#include "satstereo/pipeline/plan.h"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <numbers>
+#include <optional>
+
+#include "ground_windows.h"
+#include "run_inputs.h"
+#include "satstereo/core/error.h"
+#include "satstereo/core/log.h"
+#include "satstereo/io/json_file.h"
+#include "satstereo/mvs/pair_selection_json.h"
+#include "satstereo/mvs/triangulation.h"
+#include "satstereo/rectify/rectify_tile.h"
+#include "satstereo/rpc/projection_fit.h"
+
+namespace satstereo {
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using internal::RunInputs;
+using internal::WindowOf;
+
+double Since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+
+UtmBounds UtmBoundsOf(const GroundVolume& v, const UtmZone& zone) {
+  UtmBounds b{1e300, 1e300, -1e300, -1e300};
+  for (int i = 0; i <= 8; ++i) {
+    for (int j = 0; j <= 8; ++j) {
+      if (i != 0 && i != 8 && j != 0 && j != 8) continue;
+      const double lon = v.min_lon_deg + (v.max_lon_deg - v.min_lon_deg) * i / 8.0;
+      const double lat = v.min_lat_deg + (v.max_lat_deg - v.min_lat_deg) * j / 8.0;
+      const UtmPoint p = GeodeticToUtm(lon, lat, zone);
+      b.min_e = std::min(b.min_e, p.easting_m);
+      b.max_e = std::max(b.max_e, p.easting_m);
+      b.min_n = std::min(b.min_n, p.northing_m);
+      b.max_n = std::max(b.max_n, p.northing_m);
+    }
+  }
+  return b;
+}
+
+GroundVolume LonLatOf(const UtmBounds& b, const UtmZone& zone, double min_h, double max_h) {
+  GroundVolume v{1e300, -1e300, 1e300, -1e300, min_h, max_h};
+  for (const auto& [e, n] : {std::pair{b.min_e, b.min_n}, {b.max_e, b.min_n}, {b.min_e, b.max_n}, {b.max_e, b.max_n}}) {
+    double lon = 0, lat = 0;
+    UtmToGeodetic({e, n}, zone, &lon, &lat);
+    v.min_lon_deg = std::min(v.min_lon_deg, lon);
+    v.max_lon_deg = std::max(v.max_lon_deg, lon);
+    v.min_lat_deg = std::min(v.min_lat_deg, lat);
+    v.max_lat_deg = std::max(v.max_lat_deg, lat);
+  }
+  return v;
+}
+
+// The AOI in UTM (bounds of the lon/lat box's edges) and its zone.
+struct Aoi {
+  UtmZone zone;
+  UtmBounds utm;
+  GroundVolume lonlat;
+};
+
+Aoi ResolveAoi(const PipelineConfig& c, const std::vector<ViewInfo>& views, double min_h, double max_h) {
+  Aoi aoi;
+  if (c.aoi_utm) {
+    aoi.zone = UtmZoneFromEpsg(c.utm_epsg);
+    const auto& a = *c.aoi_utm;
+    aoi.utm = {a[0], a[1], a[2], a[3]};
+    aoi.lonlat = LonLatOf(aoi.utm, aoi.zone, min_h, max_h);
+    return aoi;
+  }
+  aoi.lonlat =
+      c.aoi_lonlat
+          ? GroundVolume{(*c.aoi_lonlat)[0], (*c.aoi_lonlat)[2], (*c.aoi_lonlat)[1], (*c.aoi_lonlat)[3], min_h, max_h}
+          : StereoFootprint(views, 0.5 * (min_h + max_h), min_h, max_h);
+  const double lon = 0.5 * (aoi.lonlat.min_lon_deg + aoi.lonlat.max_lon_deg);
+  const double lat = 0.5 * (aoi.lonlat.min_lat_deg + aoi.lonlat.max_lat_deg);
+  aoi.zone = c.utm_epsg ? UtmZoneFromEpsg(c.utm_epsg) : UtmZoneOf(lon, lat);
+  aoi.utm = UtmBoundsOf(aoi.lonlat, aoi.zone);
+  return aoi;
+}
+
+// Ground distance of one pixel of the first image at the AOI centre.
+double GroundSampleDistance(const ViewInfo& v, const GroundVolume& aoi) {
+  const double lon = 0.5 * (aoi.min_lon_deg + aoi.max_lon_deg), lat = 0.5 * (aoi.min_lat_deg + aoi.max_lat_deg);
+  const double h = 0.5 * (aoi.min_h_m + aoi.max_h_m);
+  const ImagePoint p = v.rpc.Project(lon, lat, h);
+  double lon1 = 0, lat1 = 0, lon2 = 0, lat2 = 0;
+  v.rpc.Localize(p.col + 1, p.row, h, &lon1, &lat1);
+  v.rpc.Localize(p.col, p.row + 1, h, &lon2, &lat2);
+  const double m_lat = 111320.0, m_lon = 111320.0 * std::cos(lat * std::numbers::pi / 180);
+  const double gx = std::hypot((lon1 - lon) * m_lon, (lat1 - lat) * m_lat);
+  const double gy = std::hypot((lon2 - lon) * m_lon, (lat2 - lat) * m_lat);
+  return std::sqrt(gx * gy);
+}
+
+// The pairs to match: the given list (with their figures, each unordered pair once), else the
+// selection's; `ranked` gets every pair's figures for the report.
+std::vector<PairFigures> ChoosePairs(const PipelineConfig& config, const std::vector<ViewInfo>& views,
+                                     const GroundVolume& aoi, PairSelection* ranked_out) {
+  PairSelectionOptions selection = config.selection;
+  if (!config.pairs.empty()) selection.max_pairs = 0;
+  *ranked_out = SelectPairs(views, aoi, selection);
+  const PairSelection& ranked = *ranked_out;
+  std::vector<PairFigures> pairs;
+  if (!config.pairs.empty()) {
+    for (const auto& p : config.pairs) {
+      for (const PairFigures& f : ranked.pairs) {
+        if ((f.first == p[0] && f.second == p[1]) || (f.first == p[1] && f.second == p[0])) {
+          PairFigures chosen = f;
+          chosen.first = p[0];
+          chosen.second = p[1];
+          chosen.selected = true;
+          chosen.reason = "given";
+          pairs.push_back(chosen);
+        }
+      }
+    }
+  } else {
+    for (const int k : ranked.selected) pairs.push_back(ranked.pairs[static_cast<std::size_t>(k)]);
+  }
+  if (pairs.empty()) {
+    std::string reasons;
+    bool overlap = true;
+    for (const PairFigures& f : ranked.pairs) {
+      reasons += (reasons.empty() ? "" : "; ") + views[f.first].name + " + " + views[f.second].name + ": " + f.reason;
+      overlap = overlap && f.reason.rfind("overlap", 0) == 0;
+    }
+    throw Error(overlap ? ErrorCategory::kNoOverlap : ErrorCategory::kDegenerateGeometry,
+                "no usable pair of images: " + reasons);
+  }
+  return pairs;
+}
+
+// The pair whose SIFT matches give the scene's heights: the best one of the selection (the heights
+// are the scene's, whichever pairs are matched), else the first given pair, else (the footprints
+// measured at wrong heights can hide every overlap) the pair with the most overlap and enough
+// parallax. None when no two images overlap at all.
+std::optional<std::array<int, 2>> HeightPair(const PipelineConfig& config, const std::vector<ViewInfo>& views,
+                                             const GroundVolume& aoi) {
+  const PairSelection ranked = SelectPairs(views, aoi, config.selection);
+  if (!ranked.selected.empty()) {
+    const PairFigures& f = ranked.pairs[static_cast<std::size_t>(ranked.selected.front())];
+    return std::array<int, 2>{f.first, f.second};
+  }
+  if (!config.pairs.empty()) return config.pairs.front();
+  const PairFigures* best = nullptr;
+  for (const PairFigures& f : ranked.pairs) {
+    if (f.overlap > 0 && f.intersection_deg >= config.selection.min_intersection_deg &&
+        (!best || f.overlap > best->overlap)) {
+      best = &f;
+    }
+  }
+  if (!best) return std::nullopt;
+  return std::array<int, 2>{best->first, best->second};
+}
+
+// Paths as the plan keeps them: absolute, so that any worker in any folder reads the same files.
+std::string Absolute(const std::string& path) {
+  if (path.empty()) return path;
+  std::error_code ec;
+  const fs::path p = fs::absolute(path, ec);
+  return ec ? path : p.lexically_normal().string();
+}
+
+std::string AbsoluteImageSpec(const std::string& text) {
+  const ImageSpec spec = ParseImageSpec(text);
+  return spec.rpc_file.empty() ? Absolute(spec.image) : Absolute(spec.image) + ":" + Absolute(spec.rpc_file);
+}
+
+// 64-bit FNV-1a of a text, as 16 hex digits.
+std::string HashHex(const std::string& text) {
+  std::uint64_t h = 1469598103934665603ull;
+  for (const unsigned char c : text) {
+    h ^= c;
+    h *= 1099511628211ull;
+  }
+  char out[17];
+  std::snprintf(out, sizeof(out), "%016llx", static_cast<unsigned long long>(h));
+  return out;
+}
+
+// Each job's certificate: the residuals of the two projections its triangulation fits
+// (FitPairProjections) over windows that hold the job's: on the left, the square of the diagonal of
+// the tile's window widened by the overlap (a rectified crop's bounding box maps back to at most
+// that); on the right, the box of where the left square's rays fall between the plan's heights.
+void CertifyJobs(const RunInputs& in, RunPlan* plan) {
+  const PipelineConfig& c = plan->config;
+  const int n = static_cast<int>(plan->jobs.size());
+  const auto clip = [](double x0, double y0, double x1, double y1, const ViewInfo& v) -> std::optional<ImageWindow> {
+    x0 = std::max(0.0, std::floor(x0));
+    y0 = std::max(0.0, std::floor(y0));
+    x1 = std::min(v.width - 1.0, std::ceil(x1));
+    y1 = std::min(v.height - 1.0, std::ceil(y1));
+    if (x1 - x0 < 1 || y1 - y0 < 1) return std::nullopt;
+    return ImageWindow{x0, y0, x1 - x0 + 1, y1 - y0 + 1};
+  };
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 0; k < n; ++k) {
+    PlannedJob& job = plan->jobs[static_cast<std::size_t>(k)];
+    const ViewInfo& left = in.views[static_cast<std::size_t>(job.first)];
+    const ViewInfo& right = in.views[static_cast<std::size_t>(job.second)];
+    const TileWindow core =
+        WindowOf(left.rpc, left.width, left.height, job.core_utm, plan->zone, plan->min_h, plan->max_h);
+    if (core.width == 0) {
+      job.camera_fit_max_px = std::numeric_limits<double>::quiet_NaN();  // the job will be "outside"
+      continue;
+    }
+    const TileWindow w = internal::Widened(core, c.tile_overlap_px, left.width, left.height);
+    const double cx = w.x + 0.5 * w.width, cy = w.y + 0.5 * w.height;
+    const double half = 0.5 * std::hypot(w.width, w.height);
+    std::optional<ImageWindow> lw = clip(cx - half, cy - half, cx + half, cy + half, left);
+    std::optional<ImageWindow> rw;
+    try {
+      double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+      for (int i = 0; i <= 8; ++i) {
+        for (int j = 0; j <= 8; ++j) {
+          if (i != 0 && i != 8 && j != 0 && j != 8) continue;
+          for (const double h : {plan->min_h, plan->max_h}) {
+            double lon = 0, lat = 0;
+            left.rpc.Localize(lw->x + lw->width * i / 8.0, lw->y + lw->height * j / 8.0, h, &lon, &lat);
+            const ImagePoint p = right.rpc.Project(lon, lat, h);
+            x0 = std::min(x0, p.col);
+            y0 = std::min(y0, p.row);
+            x1 = std::max(x1, p.col);
+            y1 = std::max(y1, p.row);
+          }
+        }
+      }
+      rw = clip(x0, y0, x1, y1, right);
+      if (!lw || !rw) throw Error(ErrorCategory::kNoOverlap, "no right window");
+      const PairProjections fits =
+          FitPairProjections(left.rpc, right.rpc, *lw, *rw, plan->min_h, plan->max_h, c.triangulation);
+      job.camera_fit_max_px = std::max(fits.left.summary.max_px, fits.right.summary.max_px);
+    } catch (const Error&) {
+      job.camera_fit_max_px = std::numeric_limits<double>::infinity();  // no 3x4 fit: the RPCs then
+    }
+    job.triangulate_on_rpc = !c.triangulation.refine_on_rpc && job.camera_fit_max_px > plan->camera_fit_target_px;
+  }
+}
+
+void PlanFusionTiles(RunPlan* plan) {
+  const std::vector<CellWindow> windows = FusionTiles(plan->grid, plan->config.fusion);
+  for (std::size_t t = 0; t < windows.size(); ++t) {
+    FusionTilePlan f;
+    f.id = static_cast<int>(t);
+    char name[32];
+    std::snprintf(name, sizeof(name), "f%04zu", t);
+    f.name = name;
+    f.col0 = windows[t].col0;
+    f.row0 = windows[t].row0;
+    f.width = windows[t].width;
+    f.height = windows[t].height;
+    const UtmBounds reach = FusionTileReach(plan->grid, windows[t], plan->config.fusion);
+    for (const PlannedJob& j : plan->jobs) {
+      const UtmBounds core{j.core_utm[0], j.core_utm[1], j.core_utm[2], j.core_utm[3]};
+      if (core.Intersects(reach)) f.jobs.push_back(j.id);
+    }
+    plan->fusion_tiles.push_back(std::move(f));
+  }
+}
+
+}  // namespace
+
+RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, PlanSummary* summary_out) {
+  const auto start = Clock::now();
+  std::string why;
+  if (!config_in.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "configuration: " + why);
+  if (config_in.threads > 0) omp_set_num_threads(config_in.threads);
+  RunPlan plan;
+  plan.config = config_in;
+  PipelineConfig& config = plan.config;
+  for (std::string& image : config.images) image = AbsoluteImageSpec(image);
+  for (std::string& labels : config.labels) labels = Absolute(labels);
+  config.dem = Absolute(config.dem);
+  config.geoid = Absolute(config.geoid);
+
+  // Views.
+  auto t = Clock::now();
+  const RunInputs in = internal::LoadRunInputs(config);
+  for (std::size_t i = 0; i < config.labels.size(); ++i) {
+    const RasterDataset labels(config.labels[i]);
+    if (labels.width() != in.views[i].width || labels.height() != in.views[i].height) {
+      throw Error(ErrorCategory::kInvalidInput,
+                  config.labels[i] + ": the label image is " + std::to_string(labels.width()) + " x " +
+                      std::to_string(labels.height()) + ", its image " + std::to_string(in.views[i].width) + " x " +
+                      std::to_string(in.views[i].height));
+    }
+  }
+  // Heights for the AOI and the windows: the given range, the DEM's range, or the RPCs' height
+  // offsets +- 100 m (SIFT gives each tile its own range later).
+  double min_h = 0, max_h = 0;
+  if (config.height_range) {
+    min_h = (*config.height_range)[0];
+    max_h = (*config.height_range)[1];
+  } else if (in.dem) {
+    min_h = in.dem->min_h() - config.height_margin_m;
+    max_h = in.dem->max_h() + config.height_margin_m;
+    if (in.geoid) {
+      min_h -= 120;  // the geoid's range of undulation, until the tiles measure it
+      max_h += 120;
+    }
+  } else {
+    double mean = 0;
+    for (const ViewInfo& v : in.views) mean += v.rpc.height_off / static_cast<double>(in.views.size());
+    min_h = mean - 100;
+    max_h = mean + 100;
+  }
+  Aoi aoi = ResolveAoi(config, in.views, min_h, max_h);
+  plan.seconds["views"] = Since(t);
+  progress.Report(0.01, "plan: views");
+
+  // Heights when none are given: SIFT matches of one pair over the whole AOI. The RPCs' height offsets
+  // can be far from the scene (cropped or refitted RPCs), which moves every footprint: the AOI and the
+  // pairs' overlaps are measured again with the heights found.
+  plan.height_source = config.height_range ? "given"
+                       : in.dem            ? "DEM " + config.dem
+                                           : "the RPCs' height offsets +- 100 m";
+  if (!config.height_range && !in.dem) {
+    t = Clock::now();
+    if (const std::optional<std::array<int, 2>> pair = HeightPair(config, in.views, aoi.lonlat)) {
+      const ViewInfo& l = in.views[static_cast<std::size_t>((*pair)[0])];
+      const ViewInfo& r = in.views[static_cast<std::size_t>((*pair)[1])];
+      const std::array<double, 4> box{aoi.utm.min_e, aoi.utm.min_n, aoi.utm.max_e, aoi.utm.max_n};
+      TileRectifyRequest q;
+      q.tile = WindowOf(l.rpc, l.width, l.height, box, aoi.zone, l.rpc.height_off - l.rpc.height_scale,
+                        l.rpc.height_off + l.rpc.height_scale);
+      q.has_height_range = false;
+      q.dem_margin_m = config.height_margin_m;
+      q.correct_pointing = false;
+      q.crops = false;
+      if (q.tile.width > 0) {
+        try {
+          const RasterDataset li(in.specs[static_cast<std::size_t>((*pair)[0])].image);
+          const RasterDataset ri(in.specs[static_cast<std::size_t>((*pair)[1])].image);
+          const RectifiedTile estimate = RectifyTile(li, ri, l.rpc, r.rpc, q);
+          min_h = estimate.rect.min_h_m;
+          max_h = estimate.rect.max_h_m;
+          plan.height_source = "run: " + estimate.height_range_source + " (" + l.name + " + " + r.name + ")";
+          plan.jobs_use_run_heights = true;  // refined per tile below when there are several
+          plan.height_pair = *pair;
+          plan.height_matches = estimate.image_matches;
+          aoi = ResolveAoi(config, in.views, min_h, max_h);
+        } catch (const Error& e) {
+          LogWarning(std::string("scene heights from SIFT failed, using the RPCs' height offsets: ") + e.what());
+        }
+      }
+    }
+    plan.seconds["heights"] = Since(t);
+  }
+  plan.min_h = min_h;
+  plan.max_h = max_h;
+  plan.zone = aoi.zone;
+  plan.aoi_utm = {aoi.utm.min_e, aoi.utm.min_n, aoi.utm.max_e, aoi.utm.max_n};
+  plan.aoi_lonlat = {aoi.lonlat.min_lon_deg, aoi.lonlat.min_lat_deg, aoi.lonlat.max_lon_deg, aoi.lonlat.max_lat_deg};
+  progress.Report(0.02, "plan: heights");
+
+  // Pairs.
+  t = Clock::now();
+  bool seen = false;
+  for (const ViewInfo& v : in.views) {
+    const std::vector<bool> mask = FootprintMask(v.rpc, v.width, v.height, aoi.lonlat);
+    seen = seen || std::count(mask.begin(), mask.end(), true) > 0;
+  }
+  if (!seen) throw Error(ErrorCategory::kNoOverlap, "the AOI is outside every image");
+  PairSelection ranked;
+  const std::vector<PairFigures> pairs = ChoosePairs(config, in.views, aoi.lonlat, &ranked);
+  plan.pairs = nlohmann::json::array();
+  for (const PairFigures& f : pairs) plan.pairs.push_back(PairFiguresToJson(f, in.views));
+  plan.pairs_considered = PairSelectionToJson(ranked, in.views)["pairs"];
+  plan.seconds["pairs"] = Since(t);
+
+  // Tiles: squares of tile_px pixels of the first image's GSD, aligned to the grid.
+  t = Clock::now();
+  plan.gsd_m = GroundSampleDistance(in.views[0], aoi.lonlat);
+  const double resolution =
+      config.resolution_m > 0 ? config.resolution_m : std::max(0.1, std::round(plan.gsd_m * 10) / 10);
+  plan.grid = MakeFusionGrid(aoi.zone, aoi.utm, resolution);
+  plan.tile_px = config.tile_size_px;
+  if (plan.tile_px == 0) {
+    // The matcher needs about 3 bytes per padded disparity (128 assumed) per pixel of the crop, per job in
+    // flight: the budget decides, up to 768 px (affine rectification stays within 0.02 px there).
+    const int in_flight = std::max(1, omp_get_max_threads());
+    const double pixels = config.memory_budget_mb * 1048576.0 / in_flight / (3.0 * 128.0);
+    plan.tile_px = std::clamp(static_cast<int>(std::sqrt(pixels)) - 2 * config.tile_overlap_px, 128, 768);
+  }
+  plan.tile_m = std::max(plan.grid.resolution_m,
+                         std::round(plan.tile_px * plan.gsd_m / plan.grid.resolution_m) * plan.grid.resolution_m);
+  const UtmBounds b = plan.grid.Bounds();
+  const int nx = std::max(1, static_cast<int>(std::ceil((b.max_e - b.min_e) / plan.tile_m - 1e-9)));
+  const int ny = std::max(1, static_cast<int>(std::ceil((b.max_n - b.min_n) / plan.tile_m - 1e-9)));
+  for (int j = 0; j < ny; ++j) {
+    for (int i = 0; i < nx; ++i) {
+      plan.tiles.push_back({b.min_e + i * plan.tile_m, std::max(b.min_n, b.max_n - (j + 1) * plan.tile_m),
+                            std::min(b.max_e, b.min_e + (i + 1) * plan.tile_m), b.max_n - j * plan.tile_m});
+    }
+  }
+  // Several tiles: each measures its own heights with SIFT (tighter disparity ranges), within the run's.
+  if (plan.tiles.size() > 1) plan.jobs_use_run_heights = false;
+  for (std::size_t ti = 0; ti < plan.tiles.size(); ++ti) {
+    for (std::size_t pi = 0; pi < pairs.size(); ++pi) {
+      PlannedJob job;
+      job.id = static_cast<int>(plan.jobs.size());
+      char name[64];
+      std::snprintf(name, sizeof(name), "t%03zu_p%02zu", ti, pi);
+      job.name = name;
+      job.tile = static_cast<int>(ti);
+      job.pair = static_cast<int>(pi);
+      job.first = pairs[pi].first;
+      job.second = pairs[pi].second;
+      job.core_utm = plan.tiles[ti];
+      plan.jobs.push_back(job);
+    }
+  }
+  CertifyJobs(in, &plan);
+  PlanFusionTiles(&plan);
+  plan.seconds["tiling"] = Since(t);
+  plan.seconds["plan"] = Since(start);
+  plan.peak_rss_mb = internal::PeakRssMb();
+  if (summary_out) {
+    PlanSummary& s = *summary_out;
+    s = {};
+    s.jobs = static_cast<int>(plan.jobs.size());
+    s.tiles = static_cast<int>(plan.tiles.size());
+    s.pairs = static_cast<int>(pairs.size());
+    s.fusion_tiles = static_cast<int>(plan.fusion_tiles.size());
+    for (const PlannedJob& j : plan.jobs) {
+      s.jobs_on_rpc += j.triangulate_on_rpc;
+      if (std::isfinite(j.camera_fit_max_px)) s.camera_fit_max_px = std::max(s.camera_fit_max_px, j.camera_fit_max_px);
+    }
+    s.seconds = Since(start);
+  }
+  plan.FreezeKeys();
+  progress.Report(0.03, "plan: done");
+  return plan;
+}
+
+std::string RunPlan::JobsKey() const {
+  if (!jobs_key_.empty()) return jobs_key_;
+  nlohmann::json j = PlanToJson(*this);
+  j.erase("seconds");
+  j.erase("peak_rss_mb");
+  j.erase("fusion_tiles");
+  nlohmann::json& c = j["config"];
+  for (const char* key : {"threads", "write_cloud", "fusion", "flat_regions"}) c.erase(key);
+  return HashHex(j.dump());
+}
+
+std::string RunPlan::FusionKey() const { return HashHex(JobsKey() + PipelineConfigToJson(config)["fusion"].dump()); }
+
+void RunPlan::FreezeKeys() {
+  jobs_key_.clear();
+  fusion_key_.clear();
+  const std::string jobs = JobsKey(), fusion = FusionKey();
+  jobs_key_ = jobs;
+  fusion_key_ = fusion;
+}
+
+nlohmann::json PlanToJson(const RunPlan& p) {
+  nlohmann::json matches = nlohmann::json::array();
+  for (const PointMatch& m : p.height_matches) matches.push_back({m.x1, m.y1, m.x2, m.y2, m.h});
+  nlohmann::json jobs = nlohmann::json::array(), tiles = nlohmann::json::array(), fusion = nlohmann::json::array();
+  for (std::size_t i = 0; i < p.tiles.size(); ++i) tiles.push_back({{"id", i}, {"utm", p.tiles[i]}});
+  for (const PlannedJob& j : p.jobs) {
+    jobs.push_back({{"id", j.id},
+                    {"name", j.name},
+                    {"tile", j.tile},
+                    {"pair", j.pair},
+                    {"images", {j.first, j.second}},
+                    {"utm", j.core_utm},
+                    {"camera_fit_max_px", std::isfinite(j.camera_fit_max_px) ? nlohmann::json(j.camera_fit_max_px)
+                                                                             : nlohmann::json(nullptr)},
+                    {"triangulate_on_rpc", j.triangulate_on_rpc}});
+  }
+  for (const FusionTilePlan& f : p.fusion_tiles) {
+    fusion.push_back(
+        {{"id", f.id}, {"name", f.name}, {"cells", {f.col0, f.row0, f.width, f.height}}, {"jobs", f.jobs}});
+  }
+  return {{"format_version", p.format_version},
+          {"config", PipelineConfigToJson(p.config)},
+          {"crs", p.grid.Crs()},
+          {"utm_epsg", p.zone.Epsg()},
+          {"aoi_utm", p.aoi_utm},
+          {"aoi_lonlat", p.aoi_lonlat},
+          {"height_range", {p.min_h, p.max_h}},
+          {"height_range_source", p.height_source},
+          {"jobs_use_run_heights", p.jobs_use_run_heights},
+          {"height_pair", p.height_pair},
+          {"height_matches", matches},
+          {"pairs", p.pairs},
+          {"pairs_considered", p.pairs_considered},
+          {"grid",
+           {{"resolution_m", p.grid.resolution_m},
+            {"min_e", p.grid.min_e},
+            {"max_n", p.grid.max_n},
+            {"width", p.grid.width},
+            {"height", p.grid.height}}},
+          {"gsd_m", p.gsd_m},
+          {"tile_m", p.tile_m},
+          {"tile_px", p.tile_px},
+          {"camera_fit_target_px", p.camera_fit_target_px},
+          {"tiles", tiles},
+          {"jobs", jobs},
+          {"fusion_tiles", fusion},
+          {"seconds", p.seconds},
+          {"peak_rss_mb", p.peak_rss_mb}};
+}
+
+RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
+  if (!j.is_object() || !j.contains("format_version") || !j["format_version"].is_number_integer()) {
+    throw Error(ErrorCategory::kInvalidInput, source + ": not a satstereo plan (no format_version)");
+  }
+  const int version = j["format_version"].get<int>();
+  if (version != kPlanFormatVersion) {
+    throw Error(ErrorCategory::kInvalidInput, source + ": plan format version " + std::to_string(version) +
+                                                  ", this satstereo reads version " +
+                                                  std::to_string(kPlanFormatVersion) + ": plan the run again");
+  }
+  RunPlan p;
+  try {
+    p.format_version = version;
+    p.config = PipelineConfigFromJson(j.at("config"), source + ": config");
+    p.zone = UtmZoneFromEpsg(j.at("utm_epsg").get<int>());
+    p.aoi_utm = j.at("aoi_utm").get<std::array<double, 4>>();
+    p.aoi_lonlat = j.at("aoi_lonlat").get<std::array<double, 4>>();
+    const auto h = j.at("height_range").get<std::array<double, 2>>();
+    p.min_h = h[0];
+    p.max_h = h[1];
+    p.height_source = j.at("height_range_source").get<std::string>();
+    p.jobs_use_run_heights = j.at("jobs_use_run_heights").get<bool>();
+    p.height_pair = j.at("height_pair").get<std::array<int, 2>>();
+    for (const auto& m : j.at("height_matches")) {
+      const auto v = m.get<std::array<double, 5>>();
+      p.height_matches.push_back({v[0], v[1], v[2], v[3], v[4]});
+    }
+    p.pairs = j.at("pairs");
+    p.pairs_considered = j.at("pairs_considered");
+    const auto& g = j.at("grid");
+    p.grid.zone = p.zone;
+    p.grid.resolution_m = g.at("resolution_m").get<double>();
+    p.grid.min_e = g.at("min_e").get<double>();
+    p.grid.max_n = g.at("max_n").get<double>();
+    p.grid.width = g.at("width").get<int>();
+    p.grid.height = g.at("height").get<int>();
+    p.gsd_m = j.at("gsd_m").get<double>();
+    p.tile_m = j.at("tile_m").get<double>();
+    p.tile_px = j.at("tile_px").get<int>();
+    p.camera_fit_target_px = j.at("camera_fit_target_px").get<double>();
+    for (const auto& t : j.at("tiles")) p.tiles.push_back(t.at("utm").get<std::array<double, 4>>());
+    const int images = static_cast<int>(p.config.images.size());
+    for (const auto& jj : j.at("jobs")) {
+      PlannedJob job;
+      job.id = jj.at("id").get<int>();
+      job.name = jj.at("name").get<std::string>();
+      job.tile = jj.at("tile").get<int>();
+      job.pair = jj.at("pair").get<int>();
+      const auto images_of = jj.at("images").get<std::array<int, 2>>();
+      job.first = images_of[0];
+      job.second = images_of[1];
+      job.core_utm = jj.at("utm").get<std::array<double, 4>>();
+      const auto& fit = jj.at("camera_fit_max_px");
+      job.camera_fit_max_px = fit.is_null() ? std::numeric_limits<double>::quiet_NaN() : fit.get<double>();
+      job.triangulate_on_rpc = jj.at("triangulate_on_rpc").get<bool>();
+      if (job.id != static_cast<int>(p.jobs.size()) || job.first < 0 || job.first >= images || job.second < 0 ||
+          job.second >= images || job.tile < 0 || job.tile >= static_cast<int>(p.tiles.size()) || job.name.empty() ||
+          job.name.find('/') != std::string::npos || job.name[0] == '.') {
+        throw Error(ErrorCategory::kInvalidInput, source + ": job " + std::to_string(p.jobs.size()) + " is malformed");
+      }
+      p.jobs.push_back(job);
+    }
+    for (const auto& ff : j.at("fusion_tiles")) {
+      FusionTilePlan f;
+      f.id = ff.at("id").get<int>();
+      f.name = ff.at("name").get<std::string>();
+      const auto cells = ff.at("cells").get<std::array<int, 4>>();
+      f.col0 = cells[0];
+      f.row0 = cells[1];
+      f.width = cells[2];
+      f.height = cells[3];
+      f.jobs = ff.at("jobs").get<std::vector<int>>();
+      const bool inside = f.col0 >= 0 && f.row0 >= 0 && f.width > 0 && f.height > 0 &&
+                          f.col0 + f.width <= p.grid.width && f.row0 + f.height <= p.grid.height;
+      bool jobs_known = true;
+      for (const int id : f.jobs) jobs_known = jobs_known && id >= 0 && id < static_cast<int>(p.jobs.size());
+      if (f.id != static_cast<int>(p.fusion_tiles.size()) || !inside || !jobs_known || f.name.empty() ||
+          f.name.find('/') != std::string::npos || f.name[0] == '.') {
+        throw Error(ErrorCategory::kInvalidInput,
+                    source + ": fusion tile " + std::to_string(p.fusion_tiles.size()) + " is malformed");
+      }
+      p.fusion_tiles.push_back(f);
+    }
+    p.seconds = j.value("seconds", nlohmann::json::object());
+    p.peak_rss_mb = j.value("peak_rss_mb", 0.0);
+    p.FreezeKeys();
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ErrorCategory::kInvalidInput, source + ": malformed plan: " + e.what());
+  }
+  return p;
+}
+
+std::string PlanPath(const std::string& run_dir) { return (fs::path(run_dir) / "plan.json").string(); }
+
+void WritePlanFile(const RunPlan& plan, const std::string& path) { WriteJsonFile(path, PlanToJson(plan)); }
+
+RunPlan ReadPlanFile(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw Error(ErrorCategory::kIo, path + ": cannot read the plan (run `satstereo plan` first)");
+  nlohmann::json j;
+  try {
+    j = nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ErrorCategory::kInvalidInput, path + ": not JSON: " + e.what());
+  }
+  return PlanFromJson(j, path);
+}
+
+}  // namespace satstereo

@@ -1,0 +1,106 @@
+#include "report.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+
+#include "run_inputs.h"
+
+namespace satstereo::internal {
+
+namespace {
+
+// fused/shifts.json (FusionOptions::co_register), as the report lists it.
+nlohmann::json Shifts(const std::string& run_dir) {
+  std::ifstream in(std::filesystem::path(run_dir) / "fused" / "shifts.json");
+  nlohmann::json shifts = nlohmann::json::array();
+  if (!in) return shifts;
+  try {
+    for (const auto& s : nlohmann::json::parse(in).at("shifts")) {
+      shifts.push_back({{"pair", s.at("pair")},
+                        {"dx_m", s.at("dx_m")},
+                        {"dy_m", s.at("dy_m")},
+                        {"dz_m", s.at("dz_m")},
+                        {"applied", s.at("applied")}});
+    }
+  } catch (const std::exception&) {
+  }
+  return shifts;
+}
+
+}  // namespace
+
+nlohmann::json ReportToJson(const RunReport& r) {
+  const RunPlan& plan = *r.plan;
+  const PipelineSummary& summary = *r.summary;
+  nlohmann::json seconds = plan.seconds;
+  double rectify = 0, match = 0, triangulate = 0, label_check = 0, jobs_peak = 0;
+  std::int64_t labels_checked = 0, labels_dropped = 0;  // PipelineConfig::label_consistency
+  nlohmann::json tiles = nlohmann::json::array();
+  for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
+    const JobStatus& s = (*r.statuses)[k];
+    rectify += s.seconds_rectify;
+    match += s.seconds_match;
+    triangulate += s.seconds_triangulate;
+    label_check += s.seconds_label_check;
+    jobs_peak = std::max(jobs_peak, s.peak_rss_mb);
+    if (s.details.contains("label_consistency")) {
+      labels_checked += s.details["label_consistency"].value("checked", std::int64_t{0});
+      labels_dropped += s.details["label_consistency"].value("dropped", std::int64_t{0});
+    }
+    nlohmann::json j = JobStatusToJson(s);
+    j["id"] = plan.jobs[k].id;
+    j["name"] = plan.jobs[k].name;
+    j["tile"] = plan.jobs[k].tile;
+    j["pair"] = plan.jobs[k].pair;
+    j["utm"] = plan.jobs[k].core_utm;
+    j["camera_fit_max_px"] = plan.jobs[k].camera_fit_max_px;
+    j["triangulate_on_rpc"] = plan.jobs[k].triangulate_on_rpc;
+    tiles.push_back(j);
+  }
+  for (const auto& [key, value] : r.seconds.items()) seconds[key] = value;
+  seconds["rectify_job_seconds"] = rectify;
+  seconds["match_job_seconds"] = match;
+  seconds["triangulate_job_seconds"] = triangulate;
+  seconds["label_check_job_seconds"] = label_check;
+  if (!seconds.contains("tiles")) seconds["tiles"] = rectify + match + triangulate + label_check;
+  const double finish_peak = PeakRssMb();
+  const FusionGrid& grid = plan.grid;
+  const FlatRegionSummary& flat = *r.flat;
+  return {{"seconds", seconds},
+          {"peak_rss_mb", std::max({plan.peak_rss_mb, jobs_peak, finish_peak})},
+          {"peak_rss_mb_by_stage", {{"plan", plan.peak_rss_mb}, {"jobs", jobs_peak}, {"finish", finish_peak}}},
+          {"crs", grid.Crs()},
+          {"resolution_m", grid.resolution_m},
+          {"grid", {{"geotransform", grid.Geotransform()}, {"width", grid.width}, {"height", grid.height}}},
+          {"aoi_lonlat", plan.aoi_lonlat},
+          {"height_range", {plan.min_h, plan.max_h}},
+          {"height_range_source", plan.height_source},
+          {"aoi_utm", plan.aoi_utm},
+          {"images", plan.config.images},
+          {"pairs", plan.pairs},
+          {"pairs_considered", plan.pairs_considered},
+          {"tile_m", plan.tile_m},
+          {"tiles", tiles},
+          {"jobs",
+           {{"total", summary.jobs},
+            {"done", summary.done},
+            {"reused", summary.reused},
+            {"failed", summary.failed},
+            {"outside", summary.outside},
+            {"missing_from_fusion", r.missing_jobs}}},
+          {"fusion_tiles", {{"total", plan.fusion_tiles.size()}, {"missing", r.missing_tiles}}},
+          {"label_consistency", {{"checked", labels_checked}, {"dropped", labels_dropped}}},
+          {"fusion",
+           {{"cells", std::int64_t{grid.width} * grid.height},
+            {"cells_valid", r.counts.cells_valid},
+            {"cells_filled", r.counts.cells_filled},
+            {"cells_from_neighbours", r.counts.cells_from_neighbours},
+            {"ground_points_dropped", r.counts.ground_points_dropped},
+            {"completeness", summary.completeness},
+            {"points", summary.points},
+            {"shifts", Shifts(r.run_dir)},
+            {"flat_regions", {{"regions", flat.regions}, {"cells", flat.cells}, {"heights", flat.heights}}}}}};
+}
+
+}  // namespace satstereo::internal

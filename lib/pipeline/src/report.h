@@ -1,0 +1,28 @@
+#pragma once
+
+// report.json of a finished run: every stage's figures, the pairs and why, each job's status.
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "satstereo/mvs/flat_regions.h"
+#include "satstereo/pipeline/finish.h"
+
+namespace satstereo::internal {
+
+struct RunReport {
+  const RunPlan* plan = nullptr;
+  std::string run_dir;
+  const std::vector<JobStatus>* statuses = nullptr;  // by job id
+  FusedTileCounts counts;
+  const FlatRegionSummary* flat = nullptr;
+  std::vector<std::string> missing_tiles;
+  std::vector<int> missing_jobs;
+  nlohmann::json seconds;
+  const PipelineSummary* summary = nullptr;
+};
+
+nlohmann::json ReportToJson(const RunReport& report);
+
+}  // namespace satstereo::internal

@@ -1,0 +1,51 @@
+#include "work_item.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+
+#include "satstereo/core/error.h"
+
+namespace satstereo::internal {
+
+namespace fs = std::filesystem;
+
+WorkItemLock::WorkItemLock(const std::string& path) {
+  std::error_code ec;
+  fs::create_directories(fs::path(path).parent_path(), ec);
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw Error(ErrorCategory::kIo, path + ": cannot create the lock file: " + std::strerror(errno));
+  held_ = ::flock(fd_, LOCK_EX | LOCK_NB) == 0;
+}
+
+WorkItemLock::~WorkItemLock() {
+  if (fd_ >= 0) ::close(fd_);  // releases the lock
+}
+
+std::string TemporaryName(const std::string& name) {
+  char host[256] = {};
+  if (::gethostname(host, sizeof(host) - 1) != 0) std::strcpy(host, "host");
+  return ".tmp-" + name + "-" + host + "-" + std::to_string(::getpid());
+}
+
+void RemoveTemporaries(const std::string& folder, const std::string& name) {
+  const std::string prefix = ".tmp-" + name + "-";
+  std::error_code ec;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().filename().string().rfind(prefix, 0) == 0) fs::remove_all(it->path(), ec);
+  }
+}
+
+void RemoveAtomicTemporaries(const std::string& folder, const std::string& stem) {
+  const std::string prefix = "." + stem + ".tmp-";
+  std::error_code ec;
+  for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().filename().string().rfind(prefix, 0) == 0) fs::remove(it->path(), ec);
+  }
+}
+
+}  // namespace satstereo::internal

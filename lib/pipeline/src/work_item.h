@@ -1,0 +1,35 @@
+#pragma once
+
+// The protocol that makes a job or a fusion tile idempotent in a shared run folder: a lock file held
+// while it runs (flock: released by the kernel when the process dies, on NFS too), its output built
+// under a temporary name and renamed into place when complete. Under the lock, the temporaries of
+// earlier holders that died are stale and removed.
+
+#include <string>
+
+namespace satstereo::internal {
+
+class WorkItemLock {
+ public:
+  // Takes the lock at `path` (creating its folder) without waiting; held() false when another
+  // process holds it. Throws Error(kIo) when the lock file cannot be created.
+  explicit WorkItemLock(const std::string& path);
+  ~WorkItemLock();
+  WorkItemLock(const WorkItemLock&) = delete;
+  WorkItemLock& operator=(const WorkItemLock&) = delete;
+  bool held() const { return held_; }
+
+ private:
+  int fd_ = -1;
+  bool held_ = false;
+};
+
+// ".tmp-NAME-HOST-PID": the temporary name of `name` in this process.
+std::string TemporaryName(const std::string& name);
+// Removes every temporary of `name` (any host, any process) in `folder`.
+void RemoveTemporaries(const std::string& folder, const std::string& name);
+
+// Removes the temporaries AtomicOutput left for files named `stem`.EXT in `folder` (".STEM.tmp-...").
+void RemoveAtomicTemporaries(const std::string& folder, const std::string& stem);
+
+}  // namespace satstereo::internal

@@ -1,0 +1,231 @@
+// The stages of a run, each on its own, on a synthetic three-view set cut into many processing tiles
+// and many fusion tiles: the plan (stable ids, certified cameras, fusion tiles that cover the grid,
+// its file round trip and version), the jobs (subsets, reuse, stale temporaries, a held lock, a
+// result of another plan, failures), fusion (refusal naming the missing jobs, fusing what exists,
+// re-fusing when jobs change) and finish (the same bytes as the one-process composition).
+
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <filesystem>
+#include <fstream>
+#include <iterator>
+#include <nlohmann/json.hpp>
+#include <set>
+
+#include "satstereo/core/error.h"
+#include "satstereo/pipeline/pipeline.h"
+#include "satstereo/pipeline/schedule.h"
+#include "test_support.h"
+
+namespace satstereo {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string Bytes(const fs::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
+class Stages : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    data_ = new test::TempDir;
+    const auto r =
+        test::RunCli({"synth", "--out", data_->path(), "--preset", "tiny", "--views", "3", "--seed", "7", "-q"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    plan_ = new RunPlan(MakePlan(Config()));
+  }
+  static void TearDownTestSuite() {
+    delete plan_;
+    delete data_;
+  }
+  static PipelineConfig Config() {
+    PipelineConfig c;
+    for (int v = 0; v < 3; ++v) {
+      c.images.push_back(data_->File("view_0" + std::to_string(v) + ".ntf"));
+      c.labels.push_back(data_->File("view_0" + std::to_string(v) + "_labels.tif"));
+    }
+    c.tile_size_px = 128;      // several processing tiles
+    c.fusion.tile_cells = 64;  // several fusion tiles
+    return c;
+  }
+  // A run folder holding the plan.
+  static std::string NewRun(const test::TempDir& dir, const RunPlan& plan) {
+    const std::string run = dir.File("run");
+    PrepareRunFolder(run, plan, false, false);
+    WritePlanFile(plan, PlanPath(run));
+    return run;
+  }
+  static std::vector<int> All(int n) { return ParseIdList("", n); }
+  static test::TempDir* data_;
+  static RunPlan* plan_;
+};
+
+test::TempDir* Stages::data_ = nullptr;
+RunPlan* Stages::plan_ = nullptr;
+
+TEST_F(Stages, ThePlanHasStableJobsCertifiedCamerasAndFusionTilesThatCoverTheGrid) {
+  const RunPlan& p = *plan_;
+  ASSERT_GE(p.tiles.size(), 4u);
+  ASSERT_GE(p.fusion_tiles.size(), 4u);
+  EXPECT_EQ(p.jobs.size(), p.tiles.size() * p.pairs.size());
+  std::set<std::string> names;
+  for (std::size_t k = 0; k < p.jobs.size(); ++k) {
+    const PlannedJob& j = p.jobs[k];
+    EXPECT_EQ(j.id, static_cast<int>(k));
+    names.insert(j.name);
+    // Every job sees its tile here, and its certificate decides where it triangulates.
+    ASSERT_TRUE(std::isfinite(j.camera_fit_max_px)) << j.name;
+    EXPECT_EQ(j.triangulate_on_rpc, j.camera_fit_max_px > p.camera_fit_target_px) << j.name;
+  }
+  EXPECT_EQ(names.size(), p.jobs.size());
+  // The fusion tiles tile the grid: every cell once.
+  std::int64_t cells = 0;
+  for (const FusionTilePlan& f : p.fusion_tiles) {
+    cells += std::int64_t{f.width} * f.height;
+    EXPECT_FALSE(f.jobs.empty()) << f.name;
+  }
+  EXPECT_EQ(cells, std::int64_t{p.grid.width} * p.grid.height);
+  // Planning again decides the same.
+  EXPECT_EQ(MakePlan(Config()).JobsKey(), p.JobsKey());
+}
+
+TEST_F(Stages, ThePlanFileRoundTripsAndAnotherVersionIsRefused) {
+  test::TempDir dir;
+  const std::string path = dir.File("plan.json");
+  WritePlanFile(*plan_, path);
+  const RunPlan back = ReadPlanFile(path);
+  EXPECT_EQ(PlanToJson(back).dump(), PlanToJson(*plan_).dump());
+  EXPECT_EQ(back.JobsKey(), plan_->JobsKey());
+  nlohmann::json j = PlanToJson(*plan_);
+  j["format_version"] = kPlanFormatVersion + 1;
+  std::ofstream(path) << j.dump();
+  try {
+    ReadPlanFile(path);
+    FAIL() << "a plan of another version was read";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.category(), ErrorCategory::kInvalidInput);
+    const std::string what = e.what();
+    EXPECT_NE(what.find("version " + std::to_string(kPlanFormatVersion + 1)), std::string::npos) << what;
+    EXPECT_NE(what.find("reads version " + std::to_string(kPlanFormatVersion)), std::string::npos) << what;
+  }
+}
+
+TEST_F(Stages, JobsRunInAnySubsetOnceAndLeaveNoTemporaries) {
+  test::TempDir dir;
+  const std::string run = NewRun(dir, *plan_);
+  const int n = static_cast<int>(plan_->jobs.size());
+  // Two shares, as two array tasks would take them.
+  const RunJobsSummary a = RunJobs(*plan_, run, ShareOf(0, 2, n));
+  const RunJobsSummary b = RunJobs(*plan_, run, ShareOf(1, 2, n));
+  EXPECT_EQ(a.done + b.done + a.outside + b.outside, n);
+  EXPECT_EQ(a.failed + b.failed, 0);
+  // A stale temporary of a killed worker, and a job folder of another plan.
+  const PlannedJob& j0 = plan_->jobs[0];
+  fs::create_directories(fs::path(run) / "jobs" / (".tmp-" + j0.name + "-elsewhere-999"));
+  nlohmann::json status = nlohmann::json::parse(std::ifstream(fs::path(JobFolder(run, j0)) / "status.json"));
+  status["plan"] = "0000000000000000";
+  std::ofstream(fs::path(JobFolder(run, j0)) / "status.json") << status.dump();
+  const RunJobsSummary again = RunJobs(*plan_, run, All(n));
+  EXPECT_EQ(again.done, 1);  // job 0 only
+  EXPECT_EQ(again.reused + again.outside + again.done, n);
+  EXPECT_EQ(again.statuses[0].state, JobState::kDone);
+  for (const auto& entry : fs::directory_iterator(fs::path(run) / "jobs")) {
+    EXPECT_NE(entry.path().filename().string().rfind(".tmp-", 0), 0u) << entry.path();
+  }
+  EXPECT_THROW(RunJobs(*plan_, run, {n}), Error);
+}
+
+TEST_F(Stages, AJobWhoseLockAnotherProcessHoldsIsLeftToIt) {
+  test::TempDir dir;
+  const std::string run = NewRun(dir, *plan_);
+  fs::create_directories(fs::path(run) / "jobs" / ".locks");
+  const std::string lock = (fs::path(run) / "jobs" / ".locks" / (plan_->jobs[1].name + ".lock")).string();
+  const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT, 0644);
+  ASSERT_GE(fd, 0);
+  // flock locks belong to the open file: a second open in this process is another holder.
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const RunJobsSummary held = RunJobs(*plan_, run, {1});
+  EXPECT_EQ(held.busy, 1);
+  EXPECT_EQ(held.statuses[0].state, JobState::kBusy);
+  EXPECT_FALSE(fs::exists(JobFolder(run, plan_->jobs[1])));
+  ::close(fd);
+  EXPECT_EQ(RunJobs(*plan_, run, {1}).statuses[0].state, JobState::kDone);
+}
+
+TEST_F(Stages, FailedJobsAreNamedAndFusionRefusesOrFusesWhatExists) {
+  test::TempDir dir;
+  const std::string run = NewRun(dir, *plan_);
+  const int n = static_cast<int>(plan_->jobs.size());
+  PipelineHooks failing;
+  failing.match = [](const RectifiedTile&, const SgmOptions&, const SemanticPrior*) -> DisparityMaps {
+    throw Error(ErrorCategory::kNumericalFailure, "the test's matcher gives up");
+  };
+  const RunJobsSummary first = RunJobs(*plan_, run, {0}, {}, failing);
+  ASSERT_EQ(first.failed, 1);
+  EXPECT_NE(first.statuses[0].reason.find("the test's matcher gives up"), std::string::npos);
+  RunJobs(*plan_, run, ParseIdList("1-", n));
+  // Fusion names the missing job, or fuses without it when told to.
+  const int tiles = static_cast<int>(plan_->fusion_tiles.size());
+  try {
+    FuseTiles(*plan_, run, All(tiles));
+    FAIL() << "fused with a failed job";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("0 (" + plan_->jobs[0].name + ")"), std::string::npos) << e.what();
+  }
+  FuseTilesOptions partial;
+  partial.allow_missing = true;
+  const FuseTilesSummary fused = FuseTiles(*plan_, run, All(tiles), partial);
+  EXPECT_EQ(fused.missing_jobs, std::vector<int>{0});
+  const PipelineSummary without = FinishRun(*plan_, run);
+  const nlohmann::json report = nlohmann::json::parse(std::ifstream(without.report));
+  EXPECT_EQ(report["jobs"]["missing_from_fusion"], nlohmann::json::array({0}));
+  EXPECT_EQ(report["tiles"][0]["status"], "failed");
+  // The failed job run again: the tiles it reaches are fused again, and finish refuses until they are.
+  EXPECT_EQ(RunJobs(*plan_, run, {0}).done, 1);
+  EXPECT_THROW(FinishRun(*plan_, run), Error);
+  const FuseTilesSummary refused = FuseTiles(*plan_, run, All(tiles));
+  EXPECT_GT(refused.fused, 0);
+  EXPECT_GT(refused.reused, 0);  // the tiles job 0 does not reach
+  const PipelineSummary complete = FinishRun(*plan_, run);
+  EXPECT_GT(complete.completeness, without.completeness);
+}
+
+TEST_F(Stages, TheStagesOneByOneGiveTheBytesOfTheComposition) {
+  test::TempDir dir;
+  const std::string whole = dir.File("whole");
+  RunPipeline(Config(), whole);
+  const std::string run = NewRun(dir, MakePlan(Config()));
+  const RunPlan plan = ReadPlanFile(PlanPath(run));
+  const int n = static_cast<int>(plan.jobs.size()), tiles = static_cast<int>(plan.fusion_tiles.size());
+  for (int share = 2; share >= 0; --share) RunJobs(plan, run, ShareOf(share, 3, n));  // any order
+  FuseTiles(plan, run, ParseIdList("3-", tiles));
+  FuseTiles(plan, run, ParseIdList("0-2", tiles));
+  FinishRun(plan, run);
+  for (const char* f :
+       {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "cloud.ply", "preview.png", "config.effective.json"}) {
+    const std::string a = Bytes(fs::path(whole) / f), b = Bytes(fs::path(run) / f);
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_TRUE(a == b) << f << " differs";
+  }
+  EXPECT_FALSE(fs::exists(fs::path(run) / ".staging"));
+}
+
+TEST(Schedule, IdListsAndShares) {
+  EXPECT_EQ(ParseIdList("", 3), (std::vector<int>{0, 1, 2}));
+  EXPECT_EQ(ParseIdList("4,0-2,1,8-", 10), (std::vector<int>{4, 0, 1, 2, 8, 9}));
+  EXPECT_EQ(ShareOf(1, 3, 8), (std::vector<int>{1, 4, 7}));
+  EXPECT_TRUE(ShareOf(5, 6, 3).empty());
+  for (const char* bad : {"x", "1-0", "3", "-", "1,,2", "2-x", "99999999999999"}) {
+    EXPECT_THROW(ParseIdList(bad, 3), Error) << bad;
+  }
+  EXPECT_THROW(ShareOf(2, 2, 5), Error);
+  EXPECT_THROW(ShareOf(0, 0, 5), Error);
+}
+
+}  // namespace
+}  // namespace satstereo
