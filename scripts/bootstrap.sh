@@ -13,6 +13,8 @@ packages=(
   libopencv-dev libopencv-contrib-dev libeigen3-dev libceres-dev
   libgdal-dev gdal-bin libproj-dev libgeographiclib-dev
   libhwy-dev libbenchmark-dev libgtest-dev libcli11-dev nlohmann-json3-dev
+  # the engines' tests: GNU Parallel, a single-node Slurm, and strace to kill a worker mid-write
+  parallel slurm-wlm munge strace
 )
 
 missing=()

@@ -46,6 +46,7 @@ satstereo_add_test(io png_writer LIBS satstereo::io)
 satstereo_add_test(io ply_writer LIBS satstereo::io)
 satstereo_add_test(io rpc_io LIBS satstereo::io GDAL::GDAL)
 
+satstereo_add_test(apps stages_cli LIBS nlohmann_json::nlohmann_json)
 satstereo_add_test(apps info LIBS satstereo::io GDAL::GDAL nlohmann_json::nlohmann_json)
 satstereo_add_test(apps rpc_cli LIBS satstereo::rpc satstereo::io GDAL::GDAL nlohmann_json::nlohmann_json)
 satstereo_add_test(apps match_cli LIBS satstereo::io nlohmann_json::nlohmann_json)
@@ -88,3 +89,8 @@ satstereo_add_test(pipeline pipeline_hooks LIBS satstereo::pipeline satstereo::i
 satstereo_add_test(pipeline stages LIBS satstereo::pipeline satstereo::io nlohmann_json::nlohmann_json)
 
 satstereo_add_test(e2e zy3 LIBS satstereo::pipeline satstereo::io nlohmann_json::nlohmann_json)
+
+# The engines, for real: a single-node Slurm started by the test (skipped when it cannot start, unless CI=true).
+add_test(NAME engines/slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engines/slurm_test.sh $<TARGET_FILE:satstereo>
+                                    ${PROJECT_SOURCE_DIR})
+set_tests_properties(engines/slurm PROPERTIES TIMEOUT 600 LABELS engines SKIP_RETURN_CODE 77)

@@ -1,0 +1,104 @@
+#!/usr/bin/env bash
+# A planned run on a real Slurm: a single-node cluster (munged, slurmctld, slurmd) started by this
+# test and stopped after it; scripts/slurm_submit.sh submits the jobs as an array of 2 tasks, fusion
+# as a dependent array of 2, finish after it. The outputs must be the bytes of `satstereo dsm`.
+# Usage: slurm_test.sh SATSTEREO_BINARY REPOSITORY_ROOT. Exit 77 (skipped) when Slurm cannot be
+# started, unless CI=true.
+set -uo pipefail
+cli="$1"
+root="$2"
+skip() {
+  if [ "${CI:-}" = true ]; then echo "FAIL: $1 (and CI=true)"; exit 1; fi
+  echo "SKIP: $1"; exit 77
+}
+fail() { echo "FAIL: $1"; exit 1; }
+for program in munged munge slurmctld slurmd sbatch squeue sinfo scontrol; do
+  command -v "$program" >/dev/null || skip "$program is not installed (scripts/bootstrap.sh installs slurm-wlm and munge)"
+done
+[ "$(id -u)" = 0 ] || skip "starting slurmd needs root"
+
+work="$(mktemp -d /tmp/satstereo-slurm-XXXXXX)"
+daemons=()
+started_munge=""
+cleanup() {
+  [ ${#daemons[@]} -gt 0 ] && kill "${daemons[@]}" 2>/dev/null
+  [ ${#daemons[@]} -gt 0 ] && wait "${daemons[@]}" 2>/dev/null
+  [ -n "$started_munge" ] && kill "$(cat "$work/munged.pid")" 2>/dev/null
+  rm -rf "$work"
+}
+trap cleanup EXIT
+
+# Munge: the one running, else one of our own.
+if ! munge -n </dev/null 2>/dev/null | unmunge >/dev/null 2>&1; then
+  mkdir -p /run/munge && chown munge:munge /run/munge && chmod 755 /run/munge
+  touch "$work/munged.pid" && chown munge:munge "$work/munged.pid" "$work"
+  runuser -u munge -- munged --pid-file="$work/munged.pid" || skip "munged does not start"
+  started_munge=1
+  sleep 1
+  munge -n </dev/null | unmunge >/dev/null 2>&1 || skip "munged does not answer"
+fi
+
+# Slurm on ports of its own, its state in $work.
+host="$(hostname -s)"
+port=$((20000 + ($$ % 10000) * 2))
+mkdir -p "$work/state" "$work/spool" "$work/logs"
+cat > "$work/slurm.conf" <<CONF
+ClusterName=satstereo-test
+SlurmctldHost=$host
+SlurmUser=root
+SlurmdUser=root
+AuthType=auth/munge
+SlurmctldPort=$port
+SlurmdPort=$((port + 1))
+StateSaveLocation=$work/state
+SlurmdSpoolDir=$work/spool
+SlurmctldPidFile=$work/slurmctld.pid
+SlurmdPidFile=$work/slurmd.pid
+SlurmctldLogFile=$work/logs/slurmctld.log
+SlurmdLogFile=$work/logs/slurmd.log
+ProctrackType=proctrack/linuxproc
+TaskPlugin=task/none
+JobAcctGatherType=jobacct_gather/none
+MpiDefault=none
+SelectType=select/cons_tres
+SelectTypeParameters=CR_Core
+ReturnToService=2
+NodeName=$host CPUs=$(nproc) RealMemory=4000 State=UNKNOWN
+PartitionName=test Nodes=ALL Default=YES MaxTime=INFINITE State=UP
+CONF
+export SLURM_CONF="$work/slurm.conf"
+slurmctld -D -f "$SLURM_CONF" >/dev/null 2>&1 &
+daemons+=($!)
+slurmd -D -f "$SLURM_CONF" >/dev/null 2>&1 &
+daemons+=($!)
+for _ in $(seq 60); do
+  sinfo -h -o %T 2>/dev/null | grep -q idle && break
+  sleep 0.5
+done
+sinfo -h -o %T 2>/dev/null | grep -q idle || skip "the single-node Slurm did not come up: $(tail -3 "$work/logs/"*.log)"
+
+# The scene, the one-process reference, and the plan.
+"$cli" synth --out "$work/data" --preset tiny --views 3 --seed 7 -q || fail "synth"
+echo '{"tile_size_px": 128, "fusion": {"tile_cells": 64}}' > "$work/config.json"
+images=("$work"/data/view_0{0,1,2}.ntf --labels "$work"/data/view_0{0,1,2}_labels.tif --config "$work/config.json")
+"$cli" dsm "${images[@]}" --out "$work/reference" -q >/dev/null || fail "satstereo dsm"
+"$cli" plan "${images[@]}" --out "$work/run" -q >/dev/null || fail "satstereo plan"
+
+start=$(date +%s.%N)
+mapfile -t ids < <("$root/scripts/slurm_submit.sh" "$work/run" --workers 2 --satstereo "$cli")
+[ ${#ids[@]} -eq 3 ] || fail "slurm_submit.sh printed ${#ids[@]} job ids"
+for _ in $(seq 600); do
+  [ -z "$(squeue -h -j "${ids[0]},${ids[1]},${ids[2]}" 2>/dev/null)" ] && break
+  sleep 0.5
+done
+[ -z "$(squeue -h -j "${ids[2]}" 2>/dev/null)" ] || fail "the Slurm jobs did not end within 300 s"
+wall=$(python3 -c "import sys; print('%.1f' % (float(sys.argv[2]) - float(sys.argv[1])))" "$start" "$(date +%s.%N)")
+
+tasks=$(ls "$work/run/slurm/logs" | wc -l)
+[ "$tasks" -eq 5 ] || fail "expected 5 task logs (2 jobs, 2 fusion, 1 finish), found $tasks: $(ls "$work/run/slurm/logs")"
+for f in dsm.tif labels.tif count.tif spread.tif cloud.ply preview.png; do
+  cmp -s "$work/reference/$f" "$work/run/$f" || fail "$f from Slurm differs from satstereo dsm's ($(cat "$work/run/slurm/logs/"*.log | tail -5))"
+done
+jobs=$(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["jobs"]))' "$work/run/plan.json")
+echo "slurm: $jobs jobs in 2 array tasks, fusion in 2, finish: the bytes of satstereo dsm, ${wall} s from submission"
+echo "1 passed, 0 failed"
