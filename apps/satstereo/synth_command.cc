@@ -1,4 +1,4 @@
-// satstereo synth --out DIR [--preset tiny|small|us3d] [--views N] [--seed S] [--pointing-error PX]
+// satstereo synth --out DIR [--preset tiny|small|us3d|city] [--views N] [--seed S] [--pointing-error PX]
 
 #include <omp.h>
 
@@ -22,8 +22,10 @@ class SynthCommand : public Command {
     CLI::App* c = app->add_subcommand(
         "synth", "Generate a synthetic city with multi-date satellite views (NITF + RPC) and exact ground truth");
     c->add_option("--out", out_, "Output folder (created if missing)")->required();
-    c->add_option("--preset", options_.preset, "tiny (seconds, for tests), small (the demo), us3d (2048 px tiles)")
-        ->check(CLI::IsMember({"tiny", "small", "us3d"}))
+    c->add_option(
+         "--preset", options_.preset,
+         "tiny (seconds, for tests), small (the demo), us3d (2048 px tiles), city (2 km, 12 views: city-scale runs)")
+        ->check(CLI::IsMember({"tiny", "small", "us3d", "city"}))
         ->capture_default_str();
     c->add_option("--views", options_.views, "Number of views (default: the preset's)")->check(CLI::Range(2, 64));
     c->add_option("--seed", options_.seed, "Random seed: the same seed gives the same bytes")->capture_default_str();

@@ -25,8 +25,6 @@ namespace satstereo {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
-constexpr double kOrbitAltitudeM = 617e3;  // WorldView-3
-constexpr double kOrbitSpeedMs = 7500.0;
 constexpr double kMaxIncidenceDeg = 40.0;
 
 // Civil date of a day count from 1970-01-01 (Howard Hinnant's algorithm).
@@ -49,33 +47,11 @@ std::string Idatim(const AcquisitionTime& t) {
   return text;
 }
 
-// The camera of a view: the satellite `incidence` off the scene's zenith in direction `azimuth`,
-// flying along `heading`, looking at the scene centre; pixels of `gsd` across and along the track.
-PushbroomCamera MakeCamera(double incidence_deg, double azimuth_deg, double heading_deg, double gsd_m) {
-  const double th = incidence_deg * kDeg, ph = azimuth_deg * kDeg, hd = heading_deg * kDeg;
-  const Eigen::Vector3d towards(std::sin(th) * std::sin(ph), std::sin(th) * std::cos(ph), std::cos(th));
-  const double range = kOrbitAltitudeM / std::cos(th);
-  PushbroomCamera cam;
-  cam.position = range * towards;
-  cam.velocity = kOrbitSpeedMs * Eigen::Vector3d(std::sin(hd), std::cos(hd), 0.0);
-  const Eigen::Vector3d z = -towards;
-  const Eigen::Vector3d y = (cam.velocity - cam.velocity.dot(z) * z).normalized();
-  const Eigen::Vector3d x = y.cross(z);
-  cam.rotation.col(0) = x;
-  cam.rotation.col(1) = y;
-  cam.rotation.col(2) = z;
-  cam.focal_px = range / gsd_m;
-  // Rows per second so that a row is gsd on flat ground along the sweep direction.
-  const Eigen::Vector3d g = Eigen::Vector3d(y.x(), y.y(), 0.0).normalized();
-  cam.line_rate_hz = y.dot(cam.velocity) / (y.dot(g) * gsd_m);
-  return cam;
-}
-
 }  // namespace
 
 bool SynthOptions::Check(std::string* why) const {
-  if (preset != "tiny" && preset != "small" && preset != "us3d") {
-    return *why = "unknown preset '" + preset + "' (tiny, small, us3d)", false;
+  if (preset != "tiny" && preset != "small" && preset != "us3d" && preset != "city") {
+    return *why = "unknown preset '" + preset + "' (tiny, small, us3d, city)", false;
   }
   if (views < 0 || views > 64) return *why = "views must be in [2, 64] (0: the preset's)", false;
   if (views == 1) return *why = "one view makes no stereo: ask for 2 or more", false;
@@ -96,6 +72,7 @@ SynthOptions SynthOptions::Resolved() const {
   };
   const Preset p = preset == "tiny"    ? Preset{100, 0.5, 20, 3, 1}
                    : preset == "small" ? Preset{700, 0.5, 80, 8, 2}
+                   : preset == "city"  ? Preset{2000, 0.5, 80, 12, 2}
                                        : Preset{2048 * 0.3, 0.3, 80, 12, 2};
   if (o.aoi_m == 0) o.aoi_m = p.aoi;
   if (o.gsd_m == 0) o.gsd_m = p.gsd;
@@ -108,12 +85,20 @@ SynthOptions SynthOptions::Resolved() const {
 Scene GenerateSceneFor(const SynthOptions& options) {
   const SynthOptions o = options.Resolved();
   // The AOI plus a margin that every oblique ray of the AOI's pixels lands in.
-  const double margin = o.max_building_m * std::tan(kMaxIncidenceDeg * kDeg) + 25.0;  // + terrain and water
+  double margin = o.max_building_m * std::tan(kMaxIncidenceDeg * kDeg) + 25.0;  // + terrain and water
   CityOptions city;
-  city.size_x_m = city.size_y_m = o.aoi_m + 2 * margin;
   city.resolution_m = o.gsd_m;
   city.max_building_m = o.max_building_m;
-  return GenerateCity(city, o.seed * 7919 + 1);
+  // A large AOI has more relief than the margin holds: the scene is grown until it does (the tiny
+  // and small presets fit at once, so their scenes stay as they were).
+  for (int attempt = 0;; ++attempt) {
+    city.size_x_m = city.size_y_m = o.aoi_m + 2 * margin;
+    Scene scene = GenerateCity(city, o.seed * 7919 + 1);
+    const double relief = scene.max_height_m - scene.min_height_m;
+    const double needed_margin = relief * std::tan(kMaxIncidenceDeg * kDeg) + 5.0;
+    if (needed_margin <= margin || attempt == 3) return scene;
+    margin = needed_margin + 10.0;
+  }
 }
 
 SynthSummary GenerateDataset(const SynthOptions& options, const std::string& out_dir, const Progress& progress) {
@@ -218,7 +203,7 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
     sv.sun = SunPosition(sv.time.year, sv.time.month, sv.time.day, utc, scene.center_lon_deg, scene.center_lat_deg);
     sv.construction_done = day >= construction_day;
 
-    PushbroomCamera camera = MakeCamera(sv.incidence_deg, sv.satellite_azimuth_deg, heading, o.gsd_m);
+    PushbroomCamera camera = SatelliteCamera(sv.incidence_deg, sv.satellite_azimuth_deg, heading, o.gsd_m);
     // The image window: the AOI's projection at the ground height, starting at pixel (0, 0).
     double min_c = 1e300, max_c = -1e300, min_r = 1e300, max_r = -1e300;
     for (double ex : {-0.5, 0.5}) {

@@ -26,4 +26,30 @@ ImagePoint GeodeticPushbroom::operator()(const GeodeticPoint& p) const {
   return q;
 }
 
+namespace {
+constexpr double kDegrees = 3.14159265358979323846 / 180.0;
+constexpr double kOrbitAltitudeM = 617e3;  // WorldView-3
+constexpr double kOrbitSpeedMs = 7500.0;
+}  // namespace
+
+PushbroomCamera SatelliteCamera(double incidence_deg, double azimuth_deg, double heading_deg, double gsd_m) {
+  const double th = incidence_deg * kDegrees, ph = azimuth_deg * kDegrees, hd = heading_deg * kDegrees;
+  const Eigen::Vector3d towards(std::sin(th) * std::sin(ph), std::sin(th) * std::cos(ph), std::cos(th));
+  const double range = kOrbitAltitudeM / std::cos(th);
+  PushbroomCamera cam;
+  cam.position = range * towards;
+  cam.velocity = kOrbitSpeedMs * Eigen::Vector3d(std::sin(hd), std::cos(hd), 0.0);
+  const Eigen::Vector3d z = -towards;
+  const Eigen::Vector3d y = (cam.velocity - cam.velocity.dot(z) * z).normalized();
+  const Eigen::Vector3d x = y.cross(z);
+  cam.rotation.col(0) = x;
+  cam.rotation.col(1) = y;
+  cam.rotation.col(2) = z;
+  cam.focal_px = range / gsd_m;
+  // Rows per second so that a row is gsd on flat ground along the sweep direction.
+  const Eigen::Vector3d g = Eigen::Vector3d(y.x(), y.y(), 0.0).normalized();
+  cam.line_rate_hz = y.dot(cam.velocity) / (y.dot(g) * gsd_m);
+  return cam;
+}
+
 }  // namespace satstereo

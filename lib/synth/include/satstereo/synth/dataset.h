@@ -13,8 +13,9 @@
 namespace satstereo {
 
 // A synthetic multi-date dataset: presets "tiny" (unit tests: a 100 m AOI, 3 views), "small" (the
-// demo: a 700 m AOI, about 0.5 km2 at 0.5 m, 8 views over 2 years) and "us3d" (2048 x 2048 px tiles
-// at 0.3 m, 12 views over 2 years).
+// demo: a 700 m AOI, about 0.5 km2 at 0.5 m, 8 views over 2 years), "us3d" (2048 x 2048 px tiles
+// at 0.3 m, 12 views over 2 years) and "city" (the city-scale runs: a 2 km AOI, 4 km2 at 0.5 m, 12
+// views over 2 years).
 struct SynthOptions {
   std::string preset = "small";
   int views = 0;  // 0: the preset's count

@@ -28,6 +28,11 @@ struct PushbroomCamera {
   void Ray(double col, double row, Eigen::Vector3d* origin, Eigen::Vector3d* direction) const;
 };
 
+// A WorldView-3-like satellite (617 km orbit, 7.5 km/s) `incidence_deg` off the zenith of the ENU
+// origin in direction `azimuth_deg` (clockwise from north), flying along `heading_deg`, looking at
+// the origin; pixels of `gsd_m` across and along the track. col0 and row0 are left at 0.
+PushbroomCamera SatelliteCamera(double incidence_deg, double azimuth_deg, double heading_deg, double gsd_m);
+
 // The camera seen through geodetic coordinates, plus an optional pointing bias added to its pixels:
 // what an RPC is fitted to.
 struct GeodeticPushbroom {
