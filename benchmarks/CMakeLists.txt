@@ -24,3 +24,4 @@ endfunction()
 
 satstereo_add_benchmark(rpc_bench LIBS satstereo::rpc satstereo::io GDAL::GDAL OpenMP::OpenMP_CXX)
 satstereo_add_benchmark(sgm_bench LIBS satstereo::sgm OpenMP::OpenMP_CXX opencv_core)
+satstereo_add_benchmark(plan_bench LIBS satstereo::pipeline satstereo::synth satstereo::io satstereo::geo satstereo::rpc)

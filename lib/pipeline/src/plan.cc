@@ -194,7 +194,7 @@ std::string HashHex(const std::string& text) {
 // (FitPairProjections) over windows that hold the job's: on the left, the square of the diagonal of
 // the tile's window widened by the overlap (a rectified crop's bounding box maps back to at most
 // that); on the right, the box of where the left square's rays fall between the plan's heights.
-void CertifyJobs(const RunInputs& in, RunPlan* plan) {
+void CertifyEachJob(const RunInputs& in, RunPlan* plan) {
   const PipelineConfig& c = plan->config;
   const int n = static_cast<int>(plan->jobs.size());
   const auto clip = [](double x0, double y0, double x1, double y1, const ViewInfo& v) -> std::optional<ImageWindow> {
@@ -246,6 +246,72 @@ void CertifyJobs(const RunInputs& in, RunPlan* plan) {
       job.camera_fit_max_px = std::numeric_limits<double>::infinity();  // no 3x4 fit: the RPCs then
     }
     job.triangulate_on_rpc = !c.triangulation.refine_on_rpc && job.camera_fit_max_px > plan->camera_fit_target_px;
+  }
+}
+
+// A city's plan holds too many jobs to fit each (two fits of a few milliseconds per job): each view
+// is certified on a lattice of sampled tiles (the corners and edges of the AOI among them), over the
+// square of the diagonal of its window of the tile (which holds a left window and the right windows
+// of every pair), and a job takes the worse of its two views. An estimate, not a bound: the jobs
+// enforce the target on their own fits (TriangulationOptions::rpc_above_fit_px).
+void CertifyEachView(const RunInputs& in, int lattice, RunPlan* plan) {
+  const PipelineConfig& c = plan->config;
+  const UtmBounds b = plan->grid.Bounds();
+  const int nx = std::max(1, static_cast<int>(std::ceil((b.max_e - b.min_e) / plan->tile_m - 1e-9)));
+  const int ny = static_cast<int>(plan->tiles.size()) / nx;
+  std::vector<int> samples;
+  for (int j = 0; j < lattice; ++j) {
+    for (int i = 0; i < lattice; ++i) {
+      samples.push_back((j * (ny - 1) / (lattice - 1)) * nx + i * (nx - 1) / (lattice - 1));
+    }
+  }
+  std::sort(samples.begin(), samples.end());
+  samples.erase(std::unique(samples.begin(), samples.end()), samples.end());
+  std::vector<bool> used(in.views.size(), false);
+  for (const PlannedJob& j : plan->jobs) used[j.first] = used[j.second] = true;
+  const int views = static_cast<int>(in.views.size()), n = static_cast<int>(samples.size()) * views;
+  std::vector<double> fit(static_cast<std::size_t>(n), 0.0);
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 0; k < n; ++k) {
+    const int v = k % views;
+    if (!used[v]) continue;
+    const ViewInfo& view = in.views[static_cast<std::size_t>(v)];
+    const TileWindow core = WindowOf(view.rpc, view.width, view.height, plan->tiles[samples[k / views]], plan->zone,
+                                     plan->min_h, plan->max_h, 2);
+    if (core.width == 0) continue;
+    const TileWindow w = internal::Widened(core, c.tile_overlap_px, view.width, view.height);
+    const double cx = w.x + 0.5 * w.width, cy = w.y + 0.5 * w.height, half = 0.5 * std::hypot(w.width, w.height);
+    const double x0 = std::max(0.0, std::floor(cx - half)), y0 = std::max(0.0, std::floor(cy - half));
+    const double x1 = std::min(view.width - 1.0, std::ceil(cx + half)),
+                 y1 = std::min(view.height - 1.0, std::ceil(cy + half));
+    ProjectionFitOptions options;
+    options.grid_size = c.triangulation.projection_grid;
+    try {
+      fit[static_cast<std::size_t>(k)] =
+          FitProjection(view.rpc, ImageWindow{x0, y0, x1 - x0 + 1, y1 - y0 + 1}, plan->min_h, plan->max_h, options)
+              .summary.max_px;
+    } catch (const Error&) {
+      fit[static_cast<std::size_t>(k)] = std::numeric_limits<double>::infinity();
+    }
+  }
+  std::vector<double> per_view(in.views.size(), 0.0);
+  for (int k = 0; k < n; ++k) per_view[k % views] = std::max(per_view[k % views], fit[static_cast<std::size_t>(k)]);
+  for (PlannedJob& job : plan->jobs) {
+    job.camera_fit_max_px = std::max(per_view[job.first], per_view[job.second]);
+    job.triangulate_on_rpc = !c.triangulation.refine_on_rpc && job.camera_fit_max_px > plan->camera_fit_target_px;
+  }
+  plan->camera_certification = "each view on " + std::to_string(samples.size()) + " sampled tiles";
+}
+
+// Up to this many jobs each is certified on its own.
+constexpr int kJobsCertifiedEach = 512;
+
+void CertifyJobs(const RunInputs& in, RunPlan* plan) {
+  if (static_cast<int>(plan->jobs.size()) <= kJobsCertifiedEach) {
+    CertifyEachJob(in, plan);
+    plan->camera_certification = "each job";
+  } else {
+    CertifyEachView(in, 4, plan);
   }
 }
 
@@ -509,6 +575,7 @@ nlohmann::json PlanToJson(const RunPlan& p) {
           {"tile_m", p.tile_m},
           {"tile_px", p.tile_px},
           {"camera_fit_target_px", p.camera_fit_target_px},
+          {"camera_certification", p.camera_certification},
           {"tiles", tiles},
           {"jobs", jobs},
           {"fusion_tiles", fusion},
@@ -556,6 +623,7 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
     p.tile_m = j.at("tile_m").get<double>();
     p.tile_px = j.at("tile_px").get<int>();
     p.camera_fit_target_px = j.at("camera_fit_target_px").get<double>();
+    p.camera_certification = j.at("camera_certification").get<std::string>();
     for (const auto& t : j.at("tiles")) p.tiles.push_back(t.at("utm").get<std::array<double, 4>>());
     const int images = static_cast<int>(p.config.images.size());
     for (const auto& jj : j.at("jobs")) {

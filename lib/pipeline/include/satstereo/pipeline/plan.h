@@ -62,6 +62,7 @@ struct RunPlan {
   double gsd_m = 0, tile_m = 0;
   int tile_px = 0;
   double camera_fit_target_px = 0.05;
+  std::string camera_certification;          // "each job", or "each view on N sampled tiles" (large plans)
   std::vector<std::array<double, 4>> tiles;  // processing tiles' core boxes
   std::vector<PlannedJob> jobs;
   std::vector<FusionTilePlan> fusion_tiles;
