@@ -2,8 +2,11 @@
 // Exit codes: 0 success, 1 unexpected internal error, 2 usage error, 3..10 one per error category
 // (satstereo::ExitCodeFor; README.md lists them).
 
+#include <gdal.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
+#include <cstdlib>
 #include <exception>
 #include <memory>
 #include <new>
@@ -16,6 +19,9 @@ int main(int argc, char** argv) {
   using namespace satstereo;
   CLI::App app{"satstereo: digital surface models and label maps from incidental satellite images with RPCs"};
   app.require_subcommand(1);
+  // GDAL's block cache would take 5 % of the RAM while the mosaics are written: a bounded one, unless
+  // the user chose (GDAL_CACHEMAX).
+  if (std::getenv("GDAL_CACHEMAX") == nullptr) GDALSetCacheMax64(std::int64_t{128} << 20);
   app.set_version_flag("--version", "satstereo 0.1.0");
 
   std::vector<std::unique_ptr<cli::Command>> commands;

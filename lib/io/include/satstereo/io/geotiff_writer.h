@@ -72,12 +72,13 @@ void WriteGeoTiff(const std::string& path, ImageView<const T> band, const GeoRef
 
 // A GeoTIFF written window by window, for rasters that need not sit in memory whole: the windows go
 // into an intermediate raster (in memory up to memory_limit_bytes, else a tiled, lightly compressed
-// GeoTIFF under a temporary name beside `path`), which Commit() copies into the COG (or the plain
+// GeoTIFF under a temporary name beside `path`, each window flushed out of GDAL's block cache as it
+// is written), which Commit() copies into the COG (or the plain
 // tiled GeoTIFF) that WriteGeoTiff would write for the same pixels, to the byte. Cells never written
 // read as 0. Without Commit() nothing is left behind. Errors: Error(kIo) naming `path`.
 class GeoTiffStream {
  public:
-  static constexpr std::size_t kDefaultMemoryLimitBytes = std::size_t{128} << 20;
+  static constexpr std::size_t kDefaultMemoryLimitBytes = std::size_t{16} << 20;
   GeoTiffStream(const std::string& path, int width, int height, int bands, PixelType type, const GeoReference& geo,
                 const GeoTiffOptions& options = {}, std::size_t memory_limit_bytes = kDefaultMemoryLimitBytes);
   ~GeoTiffStream();
