@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# A planned run on a real Slurm: a single-node cluster (munged, slurmctld, slurmd) started by this
-# test and stopped after it; scripts/slurm_submit.sh submits the jobs as an array of 2 tasks, fusion
+# A planned run on a real Slurm: a single-node cluster (scripts/local_slurm.sh: munged, slurmctld,
+# slurmd) started by this test and stopped after it; scripts/slurm_submit.sh submits the jobs as an array of 2 tasks, fusion
 # as a dependent array of 2, finish after it. The outputs must be the bytes of `satstereo dsm`.
 # Usage: slurm_test.sh SATSTEREO_BINARY REPOSITORY_ROOT. Exit 77 (skipped) when Slurm cannot be
 # started, unless CI=true.
@@ -12,70 +12,18 @@ skip() {
   echo "SKIP: $1"; exit 77
 }
 fail() { echo "FAIL: $1"; exit 1; }
-for program in munged munge slurmctld slurmd sbatch squeue sinfo scontrol; do
-  command -v "$program" >/dev/null || skip "$program is not installed (scripts/bootstrap.sh installs slurm-wlm and munge)"
-done
-[ "$(id -u)" = 0 ] || skip "starting slurmd needs root"
+command -v sbatch >/dev/null || skip "sbatch is not installed (scripts/bootstrap.sh installs slurm-wlm and munge)"
 
 work="$(mktemp -d /tmp/satstereo-slurm-XXXXXX)"
-daemons=()
-started_munge=""
 cleanup() {
-  [ ${#daemons[@]} -gt 0 ] && kill "${daemons[@]}" 2>/dev/null
-  [ ${#daemons[@]} -gt 0 ] && wait "${daemons[@]}" 2>/dev/null
-  [ -n "$started_munge" ] && kill "$(cat "$work/munged.pid")" 2>/dev/null
+  "$root/scripts/local_slurm.sh" stop "$work/slurm" >/dev/null 2>&1
   rm -rf "$work"
 }
 trap cleanup EXIT
-
-# Munge: the one running, else one of our own.
-if ! munge -n </dev/null 2>/dev/null | unmunge >/dev/null 2>&1; then
-  mkdir -p /run/munge && chown munge:munge /run/munge && chmod 755 /run/munge
-  touch "$work/munged.pid" && chown munge:munge "$work/munged.pid" "$work"
-  runuser -u munge -- munged --pid-file="$work/munged.pid" || skip "munged does not start"
-  started_munge=1
-  sleep 1
-  munge -n </dev/null | unmunge >/dev/null 2>&1 || skip "munged does not answer"
-fi
-
-# Slurm on ports of its own, its state in $work.
-host="$(hostname -s)"
-port=$((20000 + ($$ % 10000) * 2))
-mkdir -p "$work/state" "$work/spool" "$work/logs"
-cat > "$work/slurm.conf" <<CONF
-ClusterName=satstereo-test
-SlurmctldHost=$host
-SlurmUser=root
-SlurmdUser=root
-AuthType=auth/munge
-SlurmctldPort=$port
-SlurmdPort=$((port + 1))
-StateSaveLocation=$work/state
-SlurmdSpoolDir=$work/spool
-SlurmctldPidFile=$work/slurmctld.pid
-SlurmdPidFile=$work/slurmd.pid
-SlurmctldLogFile=$work/logs/slurmctld.log
-SlurmdLogFile=$work/logs/slurmd.log
-ProctrackType=proctrack/linuxproc
-TaskPlugin=task/none
-JobAcctGatherType=jobacct_gather/none
-MpiDefault=none
-SelectType=select/cons_tres
-SelectTypeParameters=CR_Core
-ReturnToService=2
-NodeName=$host CPUs=$(nproc) RealMemory=4000 State=UNKNOWN
-PartitionName=test Nodes=ALL Default=YES MaxTime=INFINITE State=UP
-CONF
-export SLURM_CONF="$work/slurm.conf"
-slurmctld -D -f "$SLURM_CONF" >/dev/null 2>&1 &
-daemons+=($!)
-slurmd -D -f "$SLURM_CONF" >/dev/null 2>&1 &
-daemons+=($!)
-for _ in $(seq 60); do
-  sinfo -h -o %T 2>/dev/null | grep -q idle && break
-  sleep 0.5
-done
-sinfo -h -o %T 2>/dev/null | grep -q idle || skip "the single-node Slurm did not come up: $(tail -3 "$work/logs/"*.log)"
+started="$("$root/scripts/local_slurm.sh" start "$work/slurm" 2>"$work/slurm_start.err")"
+status=$?
+[ $status -eq 0 ] || skip "the single-node Slurm cannot start: $(cat "$work/slurm_start.err")"
+eval "$started"
 
 # The scene, the one-process reference, and the plan.
 "$cli" synth --out "$work/data" --preset tiny --views 3 --seed 7 -q || fail "synth"
