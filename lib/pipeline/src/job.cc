@@ -92,9 +92,12 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   const ViewInfo& right = in.views[static_cast<std::size_t>(job.second)];
   TileRectifyRequest q;
   q.tile = WindowOf(left.rpc, left.width, left.height, job.core_utm, plan.zone, plan.min_h, plan.max_h);
-  if (q.tile.width == 0) {
+  // A view that does not see the tile makes the job "outside", not failed: it is the same in every run.
+  const TileWindow seen_right =
+      WindowOf(right.rpc, right.width, right.height, job.core_utm, plan.zone, plan.min_h, plan.max_h);
+  if (q.tile.width == 0 || seen_right.width == 0) {
     status.state = JobState::kOutside;
-    status.reason = left.name + " does not see the tile";
+    status.reason = (q.tile.width == 0 ? left.name : right.name) + " does not see the tile";
     return status;
   }
   // The window of the core box widened by the overlap, in pixels.
