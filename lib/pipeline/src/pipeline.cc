@@ -18,19 +18,29 @@ double Since(Clock::time_point start) { return std::chrono::duration<double>(Clo
 
 }  // namespace
 
-void PrepareRunFolder(const std::string& out_dir, const RunPlan& plan, bool resume, bool overwrite) {
+void CheckRunFolder(const std::string& out_dir, bool resume, bool overwrite) {
   if (out_dir.empty()) throw Error(ErrorCategory::kInvalidInput, "the output folder is empty (\"\")");
   std::error_code ec;
   const bool exists = fs::exists(out_dir, ec);
   if (exists && !fs::is_directory(out_dir, ec)) {
     throw Error(ErrorCategory::kIo, out_dir + ": exists and is not a folder");
   }
-  const bool empty = !exists || fs::is_empty(out_dir, ec);
-  if (!empty && !resume && !overwrite) {
+  if (!exists || fs::is_empty(out_dir, ec) || overwrite) return;
+  if (!resume) {
     throw Error(
         ErrorCategory::kInvalidInput,
         out_dir + ": the output folder exists: use --resume to reuse its finished jobs or --overwrite to start over");
   }
+  if (!fs::exists(PlanPath(out_dir), ec)) {
+    throw Error(ErrorCategory::kInvalidInput,
+                out_dir + ": not a run folder (it holds no plan.json): use --overwrite, or another folder");
+  }
+}
+
+void PrepareRunFolder(const std::string& out_dir, const RunPlan& plan, bool resume, bool overwrite) {
+  CheckRunFolder(out_dir, resume, overwrite);
+  std::error_code ec;
+  const bool empty = !fs::exists(out_dir, ec) || fs::is_empty(out_dir, ec);
   if (!empty && overwrite) {
     for (const std::string& name : RunOutputNames()) fs::remove(fs::path(out_dir) / name, ec);
     for (const char* name : {"jobs", "fused", ".staging"}) fs::remove_all(fs::path(out_dir) / name, ec);
@@ -64,13 +74,7 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
   const auto start = Clock::now();
   std::string why;
   if (!config.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "configuration: " + why);
-  if (out_dir.empty()) throw Error(ErrorCategory::kInvalidInput, "the output folder is empty (\"\")");
-  // An existing folder is refused before the plan's work.
-  std::error_code ec;
-  if (!options.resume && !options.overwrite && fs::exists(out_dir, ec) && fs::is_directory(out_dir, ec) &&
-      !fs::is_empty(out_dir, ec)) {
-    PrepareRunFolder(out_dir, RunPlan{}, false, false);
-  }
+  CheckRunFolder(out_dir, options.resume, options.overwrite);  // before the plan's work
   nlohmann::json seconds;
   const RunPlan plan = MakePlan(config, options.progress.Sub(0.0, 0.05));
   PrepareRunFolder(out_dir, plan, options.resume, options.overwrite);

@@ -165,6 +165,31 @@ std::optional<std::array<int, 2>> HeightPair(const PipelineConfig& config, const
   return std::array<int, 2>{best->first, best->second};
 }
 
+// The windows of the AOI whose SIFT matches give the scene's heights: the AOI's window of the left
+// image when it is at most kHeightWindowPx on a side, else up to 3 x 3 windows of at most that side
+// spread over it (its corners, edges and centre), so that planning a city reads a bounded number of
+// pixels. Empty for an empty window.
+constexpr int kHeightWindowPx = 1536;
+std::vector<TileWindow> HeightWindows(const TileWindow& aoi) {
+  if (aoi.width == 0) return {};
+  if (aoi.width <= kHeightWindowPx && aoi.height <= kHeightWindowPx) return {aoi};
+  const int nx = (aoi.width + kHeightWindowPx - 1) / kHeightWindowPx;
+  const int ny = (aoi.height + kHeightWindowPx - 1) / kHeightWindowPx;
+  const int w = (aoi.width + nx - 1) / nx, h = (aoi.height + ny - 1) / ny;
+  std::vector<TileWindow> windows;
+  for (int j = 0; j < 3; ++j) {
+    for (int i = 0; i < 3; ++i) {
+      const int cx = i * (nx - 1) / 2, cy = j * (ny - 1) / 2;
+      const TileWindow t{aoi.x + cx * w, aoi.y + cy * h, std::min(w, aoi.x + aoi.width - (aoi.x + cx * w)),
+                         std::min(h, aoi.y + aoi.height - (aoi.y + cy * h))};
+      bool seen = false;
+      for (const TileWindow& o : windows) seen = seen || (o.x == t.x && o.y == t.y);
+      if (!seen) windows.push_back(t);
+    }
+  }
+  return windows;
+}
+
 // Paths as the plan keeps them: absolute, so that any worker in any folder reads the same files.
 std::string Absolute(const std::string& path) {
   if (path.empty()) return path;
@@ -304,7 +329,7 @@ void CertifyEachView(const RunInputs& in, int lattice, RunPlan* plan) {
 }
 
 // Up to this many jobs each is certified on its own.
-constexpr int kJobsCertifiedEach = 512;
+constexpr int kJobsCertifiedEach = 2048;
 
 void CertifyJobs(const RunInputs& in, RunPlan* plan) {
   if (static_cast<int>(plan->jobs.size()) <= kJobsCertifiedEach) {
@@ -386,7 +411,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   plan.seconds["views"] = Since(t);
   progress.Report(0.01, "plan: views");
 
-  // Heights when none are given: SIFT matches of one pair over the whole AOI. The RPCs' height offsets
+  // Heights when none are given: SIFT matches of one pair over the AOI (HeightWindows). The RPCs' height offsets
   // can be far from the scene (cropped or refitted RPCs), which moves every footprint: the AOI and the
   // pairs' overlaps are measured again with the heights found.
   plan.height_source = config.height_range ? "given"
@@ -405,21 +430,35 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
       q.dem_margin_m = config.height_margin_m;
       q.correct_pointing = false;
       q.crops = false;
-      if (q.tile.width > 0) {
+      const std::vector<TileWindow> windows = HeightWindows(q.tile);
+      const RasterDataset li(in.specs[static_cast<std::size_t>((*pair)[0])].image);
+      const RasterDataset ri(in.specs[static_cast<std::size_t>((*pair)[1])].image);
+      double lo = 1e300, hi = -1e300;
+      std::string source, failure;
+      for (const TileWindow& w : windows) {
+        q.tile = w;
         try {
-          const RasterDataset li(in.specs[static_cast<std::size_t>((*pair)[0])].image);
-          const RasterDataset ri(in.specs[static_cast<std::size_t>((*pair)[1])].image);
           const RectifiedTile estimate = RectifyTile(li, ri, l.rpc, r.rpc, q);
-          min_h = estimate.rect.min_h_m;
-          max_h = estimate.rect.max_h_m;
-          plan.height_source = "run: " + estimate.height_range_source + " (" + l.name + " + " + r.name + ")";
-          plan.jobs_use_run_heights = true;  // refined per tile below when there are several
-          plan.height_pair = *pair;
-          plan.height_matches = estimate.image_matches;
-          aoi = ResolveAoi(config, in.views, min_h, max_h);
+          lo = std::min(lo, estimate.rect.min_h_m);
+          hi = std::max(hi, estimate.rect.max_h_m);
+          source = estimate.height_range_source;
+          if (windows.size() == 1) plan.height_matches = estimate.image_matches;
         } catch (const Error& e) {
-          LogWarning(std::string("scene heights from SIFT failed, using the RPCs' height offsets: ") + e.what());
+          failure = e.what();
         }
+      }
+      if (lo <= hi) {
+        min_h = lo;
+        max_h = hi;
+        plan.height_source = windows.size() == 1 ? "run: " + source + " (" + l.name + " + " + r.name + ")"
+                                                 : "run: SIFT on " + std::to_string(windows.size()) +
+                                                       " windows of the AOI, the union of their ranges (" + l.name +
+                                                       " + " + r.name + ")";
+        plan.jobs_use_run_heights = windows.size() == 1;  // refined per tile below when there are several
+        plan.height_pair = *pair;
+        aoi = ResolveAoi(config, in.views, min_h, max_h);
+      } else if (!windows.empty()) {
+        LogWarning("scene heights from SIFT failed, using the RPCs' height offsets: " + failure);
       }
     }
     plan.seconds["heights"] = Since(t);

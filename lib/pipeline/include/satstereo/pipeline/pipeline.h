@@ -36,9 +36,12 @@ struct PipelineRunOptions {
 PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out_dir,
                             const PipelineRunOptions& options = {}, const PipelineHooks& hooks = {});
 
-// The output folder for a run: refuses an existing, non-empty folder without resume or overwrite,
-// and (resume) a folder whose plan.json is of another plan; empties it with overwrite; checks that
-// it is writable. Errors: kInvalidInput, kIo.
+// Whether out_dir may hold a run: a new or empty folder; with resume, a run folder (it holds a
+// plan.json); anything with overwrite. Errors: kInvalidInput, kIo (not a folder).
+void CheckRunFolder(const std::string& out_dir, bool resume, bool overwrite);
+
+// The output folder for a run: CheckRunFolder, then (resume) refuses a folder whose plan.json is of
+// another plan, empties it with overwrite, and checks that it is writable. Errors: kInvalidInput, kIo.
 void PrepareRunFolder(const std::string& out_dir, const RunPlan& plan, bool resume, bool overwrite);
 
 }  // namespace satstereo
