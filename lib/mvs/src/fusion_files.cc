@@ -1,6 +1,7 @@
 #include "satstereo/mvs/fusion_files.h"
 
 #include <filesystem>
+#include <limits>
 
 #include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/label_colors.h"
@@ -8,57 +9,104 @@
 
 namespace satstereo {
 
-void WriteFusedRasters(const std::string& out_dir, const FusionGrid& grid, const FusedRasters& rasters,
-                       const FusionFileOptions& options) {
+struct FusedRasterFiles::Impl {
+  std::optional<GeoTiffStream> dsm, spread, labels, count, filled;
+};
+
+FusedRasterFiles::FusedRasterFiles(const std::string& out_dir, const FusionGrid& grid, const FusionFileOptions& options)
+    : impl_(std::make_unique<Impl>()) {
   const std::filesystem::path dir(out_dir);
   GeoReference geo;
   geo.geotransform = grid.Geotransform();
   geo.crs = grid.Crs();
   GeoTiffOptions heights;
   heights.nodata = std::numeric_limits<double>::quiet_NaN();
-  WriteGeoTiff<float>((dir / "dsm.tif").string(), rasters.dsm.view(), geo, heights);
-  WriteGeoTiff<float>((dir / "spread.tif").string(), rasters.mad.view(), geo, heights);
+  const int w = grid.width, h = grid.height;
+  impl_->dsm.emplace((dir / "dsm.tif").string(), w, h, 1, PixelType::kFloat32, geo, heights);
+  impl_->spread.emplace((dir / "spread.tif").string(), w, h, 1, PixelType::kFloat32, geo, heights);
   if (options.labels) {
     GeoTiffOptions labels;
     labels.nodata = 0;
     labels.color_table = LabelColorTable();
-    WriteGeoTiff<std::uint8_t>((dir / "labels.tif").string(), rasters.labels.view(), geo, labels);
+    impl_->labels.emplace((dir / "labels.tif").string(), w, h, 1, PixelType::kUInt8, geo, labels);
   }
-  Image<std::uint16_t> pairs(rasters.pairs.width(), rasters.pairs.height());
-  for (int y = 0; y < pairs.height(); ++y) {
-    for (int x = 0; x < pairs.width(); ++x) pairs(x, y) = rasters.pairs(x, y);
-  }
-  WriteGeoTiff<std::uint16_t>((dir / "count.tif").string(), {rasters.count.view(), pairs.view()}, geo);
-  if (options.filled) WriteGeoTiff<std::uint8_t>((dir / "filled.tif").string(), rasters.filled.view(), geo);
+  impl_->count.emplace((dir / "count.tif").string(), w, h, 2, PixelType::kUInt16, geo);
+  if (options.filled) impl_->filled.emplace((dir / "filled.tif").string(), w, h, 1, PixelType::kUInt8, geo);
 }
 
-void WriteCloudPly(const std::string& path, const std::vector<const PointCloud*>& clouds) {
+FusedRasterFiles::~FusedRasterFiles() = default;
+
+void FusedRasterFiles::Write(const FusedRasters& r) {
+  Impl& m = *impl_;
+  m.dsm->Write<float>(1, r.col0, r.row0, r.dsm.view());
+  m.spread->Write<float>(1, r.col0, r.row0, r.mad.view());
+  if (m.labels) m.labels->Write<std::uint8_t>(1, r.col0, r.row0, r.labels.view());
+  Image<std::uint16_t> pairs(r.pairs.width(), r.pairs.height());
+  for (int y = 0; y < pairs.height(); ++y) {
+    for (int x = 0; x < pairs.width(); ++x) pairs(x, y) = r.pairs(x, y);
+  }
+  m.count->Write<std::uint16_t>(1, r.col0, r.row0, r.count.view());
+  m.count->Write<std::uint16_t>(2, r.col0, r.row0, pairs.view());
+  if (m.filled) m.filled->Write<std::uint8_t>(1, r.col0, r.row0, r.filled.view());
+}
+
+void FusedRasterFiles::Commit() {
+  Impl& m = *impl_;
+  for (std::optional<GeoTiffStream>* s : {&m.dsm, &m.spread, &m.labels, &m.count, &m.filled}) {
+    if (*s) (*s)->Commit();
+  }
+}
+
+void WriteFusedRasters(const std::string& out_dir, const FusionGrid& grid, const FusedRasters& rasters,
+                       const FusionFileOptions& options) {
+  FusedRasterFiles files(out_dir, grid, options);
+  files.Write(rasters);
+  files.Commit();
+}
+
+struct CloudPlyFile::Impl {
+  std::optional<PlyWriter> ply;
+};
+
+CloudPlyFile::CloudPlyFile(const std::string& path, const std::optional<UtmZone>& zone)
+    : impl_(std::make_unique<Impl>()) {
   std::vector<std::string> comments;
+  if (zone) comments.push_back("crs EPSG:" + std::to_string(zone->Epsg()));
+  impl_->ply.emplace(path,
+                     std::vector<PlyProperty>{{"x", PlyType::kFloat64},
+                                              {"y", PlyType::kFloat64},
+                                              {"z", PlyType::kFloat64},
+                                              {"label", PlyType::kUInt8},
+                                              {"confidence", PlyType::kFloat32},
+                                              {"intensity", PlyType::kFloat32},
+                                              {"residual", PlyType::kFloat32},
+                                              {"pair", PlyType::kUInt16}},
+                     comments);
+}
+
+CloudPlyFile::~CloudPlyFile() = default;
+
+void CloudPlyFile::Add(const PointCloud& c) {
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    const double values[] = {c.easting_m[i],  c.northing_m[i], c.height_m[i],   static_cast<double>(c.label[i]),
+                             c.confidence[i], c.intensity[i],  c.residual_m[i], static_cast<double>(c.pair_id[i])};
+    impl_->ply->AddPoint(values);
+  }
+}
+
+void CloudPlyFile::Commit() { impl_->ply->Commit(); }
+
+void WriteCloudPly(const std::string& path, const std::vector<const PointCloud*>& clouds) {
+  std::optional<UtmZone> zone;
   for (const PointCloud* c : clouds) {
     if (!c->empty()) {
-      comments.push_back("crs EPSG:" + std::to_string(c->zone.Epsg()));
+      zone = c->zone;
       break;
     }
   }
-  PlyWriter ply(path,
-                {{"x", PlyType::kFloat64},
-                 {"y", PlyType::kFloat64},
-                 {"z", PlyType::kFloat64},
-                 {"label", PlyType::kUInt8},
-                 {"confidence", PlyType::kFloat32},
-                 {"intensity", PlyType::kFloat32},
-                 {"residual", PlyType::kFloat32},
-                 {"pair", PlyType::kUInt16}},
-                comments);
-  for (const PointCloud* c : clouds) {
-    for (std::size_t i = 0; i < c->size(); ++i) {
-      const double values[] = {
-          c->easting_m[i],  c->northing_m[i], c->height_m[i],   static_cast<double>(c->label[i]),
-          c->confidence[i], c->intensity[i],  c->residual_m[i], static_cast<double>(c->pair_id[i])};
-      ply.AddPoint(values);
-    }
-  }
-  ply.Commit();
+  CloudPlyFile file(path, zone);
+  for (const PointCloud* c : clouds) file.Add(*c);
+  file.Commit();
 }
 
 }  // namespace satstereo

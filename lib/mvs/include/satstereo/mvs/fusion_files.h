@@ -7,6 +7,8 @@
 // when it ran) and cloud.ply (binary PLY: x y z as UTM Float64, label, confidence, intensity, residual
 // and pair per point). Every file appears only when complete.
 
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,11 +22,39 @@ struct FusionFileOptions {
   bool filled = false;  // write filled.tif
 };
 
-// Writes the rasters into `out_dir` (which must exist). Throws Error(kIo) naming the file on failure.
+// The rasters written window by window (FusedRasters with their col0 / row0), so that a grid larger
+// than memory is written one fused tile at a time; the bytes are those of WriteFusedRasters. The
+// files appear in `out_dir` (which must exist) on Commit(). Throws Error(kIo) naming the file.
+class FusedRasterFiles {
+ public:
+  FusedRasterFiles(const std::string& out_dir, const FusionGrid& grid, const FusionFileOptions& options = {});
+  ~FusedRasterFiles();
+  void Write(const FusedRasters& window);
+  void Commit();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Writes the rasters of the whole grid into `out_dir`.
 void WriteFusedRasters(const std::string& out_dir, const FusionGrid& grid, const FusedRasters& rasters,
                        const FusionFileOptions& options = {});
 
-// Streams the clouds into one PLY, with a "comment crs EPSG:326zz" line. Throws Error(kIo).
+// cloud.ply, cloud by cloud: the file holds "comment crs EPSG:326zz" when `zone` is given.
+class CloudPlyFile {
+ public:
+  CloudPlyFile(const std::string& path, const std::optional<UtmZone>& zone);
+  ~CloudPlyFile();
+  void Add(const PointCloud& cloud);
+  void Commit();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// Streams the clouds into one PLY, with the CRS of the first cloud that has points. Throws Error(kIo).
 void WriteCloudPly(const std::string& path, const std::vector<const PointCloud*>& clouds);
 
 }  // namespace satstereo
