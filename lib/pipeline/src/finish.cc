@@ -9,95 +9,32 @@
 #include "report.h"
 #include "run_inputs.h"
 #include "satstereo/core/error.h"
-#include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/json_file.h"
-#include "satstereo/io/label_colors.h"
-#include "satstereo/io/ply_writer.h"
 #include "satstereo/mvs/flat_regions.h"
 #include "satstereo/mvs/fused_tile_file.h"
+#include "satstereo/mvs/fusion_files.h"
 #include "satstereo/mvs/point_cloud_file.h"
 #include "satstereo/pipeline/fusion_run.h"
 #include "satstereo/pipeline/preview.h"
+#include "stage_clock.h"
 
 namespace satstereo {
 
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using Clock = internal::StageClock;
+using internal::SecondsSince;
 
-double Since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
-
-// The rasters of fusion_files.h, written tile by tile.
-class MosaicWriter {
- public:
-  MosaicWriter(const fs::path& dir, const FusionGrid& grid, bool labels, bool filled) {
-    GeoReference geo;
-    geo.geotransform = grid.Geotransform();
-    geo.crs = grid.Crs();
-    GeoTiffOptions heights;
-    heights.nodata = std::numeric_limits<double>::quiet_NaN();
-    const int w = grid.width, h = grid.height;
-    dsm_.emplace((dir / "dsm.tif").string(), w, h, 1, PixelType::kFloat32, geo, heights);
-    spread_.emplace((dir / "spread.tif").string(), w, h, 1, PixelType::kFloat32, geo, heights);
-    if (labels) {
-      GeoTiffOptions o;
-      o.nodata = 0;
-      o.color_table = LabelColorTable();
-      labels_.emplace((dir / "labels.tif").string(), w, h, 1, PixelType::kUInt8, geo, o);
-    }
-    count_.emplace((dir / "count.tif").string(), w, h, 2, PixelType::kUInt16, geo);
-    if (filled) filled_.emplace((dir / "filled.tif").string(), w, h, 1, PixelType::kUInt8, geo);
-  }
-  void Write(const FusedRasters& r) {
-    dsm_->Write<float>(1, r.col0, r.row0, r.dsm.view());
-    spread_->Write<float>(1, r.col0, r.row0, r.mad.view());
-    if (labels_) labels_->Write<std::uint8_t>(1, r.col0, r.row0, r.labels.view());
-    Image<std::uint16_t> pairs(r.pairs.width(), r.pairs.height());
-    for (int y = 0; y < pairs.height(); ++y) {
-      for (int x = 0; x < pairs.width(); ++x) pairs(x, y) = r.pairs(x, y);
-    }
-    count_->Write<std::uint16_t>(1, r.col0, r.row0, r.count.view());
-    count_->Write<std::uint16_t>(2, r.col0, r.row0, pairs.view());
-    if (filled_) filled_->Write<std::uint8_t>(1, r.col0, r.row0, r.filled.view());
-  }
-  void Commit() {
-    for (std::optional<GeoTiffStream>* s : {&dsm_, &spread_, &labels_, &count_, &filled_}) {
-      if (*s) (*s)->Commit();
-    }
-  }
-
- private:
-  std::optional<GeoTiffStream> dsm_, spread_, labels_, count_, filled_;
-};
-
-// cloud.ply from the jobs' point files, one job at a time (PLY fields as fusion_files.h).
+// cloud.ply from the jobs' point files, one job at a time.
 void WriteCloud(const std::string& path, const RunPlan& plan, const std::string& run_dir,
                 const std::vector<JobStatus>& statuses) {
-  std::vector<std::string> comments;
+  bool points = false;
+  for (const JobStatus& s : statuses) points = points || (s.finished() && s.points > 0);
+  CloudPlyFile ply(path, points ? std::optional<UtmZone>(plan.zone) : std::nullopt);
   for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
-    if (statuses[k].finished() && statuses[k].points > 0) {
-      comments.push_back("crs EPSG:" + std::to_string(plan.zone.Epsg()));
-      break;
-    }
-  }
-  PlyWriter ply(path,
-                {{"x", PlyType::kFloat64},
-                 {"y", PlyType::kFloat64},
-                 {"z", PlyType::kFloat64},
-                 {"label", PlyType::kUInt8},
-                 {"confidence", PlyType::kFloat32},
-                 {"intensity", PlyType::kFloat32},
-                 {"residual", PlyType::kFloat32},
-                 {"pair", PlyType::kUInt16}},
-                comments);
-  for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
-    if (!statuses[k].finished()) continue;
-    const PointCloud c = ReadPointCloudFile((fs::path(JobFolder(run_dir, plan.jobs[k])) / "points.bin").string());
-    for (std::size_t i = 0; i < c.size(); ++i) {
-      const double values[] = {c.easting_m[i],  c.northing_m[i], c.height_m[i],   static_cast<double>(c.label[i]),
-                               c.confidence[i], c.intensity[i],  c.residual_m[i], static_cast<double>(c.pair_id[i])};
-      ply.AddPoint(values);
+    if (statuses[k].finished()) {
+      ply.Add(ReadPointCloudFile((fs::path(JobFolder(run_dir, plan.jobs[k])) / "points.bin").string()));
     }
   }
   ply.Commit();
@@ -172,7 +109,10 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
       flat_summary = flat.Resolve();
     }
     options.progress.Report(0.2, "finish: flat regions");
-    MosaicWriter mosaic(staging, plan.grid, labels, config.fusion.fill_holes);
+    FusionFileOptions files;
+    files.labels = labels;
+    files.filled = config.fusion.fill_holes;
+    FusedRasterFiles mosaic(staging.string(), plan.grid, files);
     PreviewSamples preview(plan.grid);
     FusedTileCounts counts;
     for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
@@ -212,9 +152,14 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
     report.missing_tiles = missing;
     report.missing_jobs = missing_jobs;
     report.seconds = options.seconds.is_object() ? options.seconds : nlohmann::json::object();
-    report.seconds["write"] = Since(start);
-    report.seconds["total"] = options.seconds_before + Since(start);
-    report.summary = &summary;
+    report.seconds["write"] = SecondsSince(start);
+    report.seconds["total"] = options.seconds_before + SecondsSince(start);
+    report.done = summary.done;
+    report.reused = summary.reused;
+    report.failed = summary.failed;
+    report.outside = summary.outside;
+    report.points = summary.points;
+    report.completeness = summary.completeness;
     WriteJsonFile((staging / "report.json").string(), internal::ReportToJson(report));
     for (const std::string& name : RunOutputNames()) {
       const fs::path from = staging / name;
@@ -232,7 +177,7 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
   fs::remove_all(staging, ec);
   options.progress.Report(1.0, "done");
   summary.report = (fs::path(run_dir) / "report.json").string();
-  summary.seconds = Since(start);
+  summary.seconds = SecondsSince(start);
   return summary;
 }
 

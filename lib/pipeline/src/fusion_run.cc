@@ -14,6 +14,7 @@
 #include "satstereo/mvs/fused_tile_file.h"
 #include "satstereo/mvs/point_cloud_file.h"
 #include "satstereo/pipeline/job.h"
+#include "stage_clock.h"
 #include "work_item.h"
 
 namespace satstereo {
@@ -21,7 +22,8 @@ namespace satstereo {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using Clock = internal::StageClock;
+using internal::SecondsSince;
 
 std::string IdList(const std::vector<int>& ids) {
   std::string text;
@@ -213,7 +215,7 @@ FuseTilesSummary FuseTiles(const RunPlan& plan, const std::string& run_dir, cons
     }
   }
   if (failure) throw *failure;
-  summary.seconds = std::chrono::duration<double>(Clock::now() - start).count();
+  summary.seconds = SecondsSince(start);
   summary.peak_rss_mb = internal::PeakRssMb();
   return summary;
 }

@@ -17,6 +17,7 @@
 #include "satstereo/mvs/point_cloud_file.h"
 #include "satstereo/mvs/triangulation.h"
 #include "satstereo/sgm/intensity_step.h"
+#include "stage_clock.h"
 #include "work_item.h"
 
 namespace satstereo {
@@ -24,11 +25,10 @@ namespace satstereo {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using Clock = internal::StageClock;
 using internal::RunInputs;
+using internal::SecondsSince;
 using internal::WindowOf;
-
-double Since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 std::string Duration(double seconds) {
   char text[32];
@@ -152,7 +152,23 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
     tile.height_range_source = "the run's heights " + std::to_string(plan.min_h) + " - " + std::to_string(plan.max_h) +
                                " m (" + fallback + ")";
   }
-  status.seconds_rectify = Since(t);
+  // A tile's SIFT heights from a few matches (an edge tile that sees little of the scene) can span
+  // hundreds of metres the scene does not hold; such a range is cut to the plan's heights widened by
+  // their own extent on each side, which bounds the job's disparity range, memory and time.
+  const double extent = plan.max_h - plan.min_h;
+  const double lowest = plan.min_h - extent, highest = plan.max_h + extent;
+  if (!q.has_height_range && !q.dem && (tile.rect.min_h_m < lowest || tile.rect.max_h_m > highest)) {
+    const std::string measured = tile.height_range_source + ": " + std::to_string(tile.rect.min_h_m) + " - " +
+                                 std::to_string(tile.rect.max_h_m) + " m";
+    q.has_height_range = true;
+    q.min_h = std::max(tile.rect.min_h_m, lowest);
+    q.max_h = std::min(tile.rect.max_h_m, highest);
+    const std::vector<PointMatch> matches = tile.image_matches;  // the pointing correction measures on them
+    q.image_matches = &matches;
+    tile = rectify(q);
+    tile.height_range_source = measured + ", cut to the scene's heights widened by their extent";
+  }
+  status.seconds_rectify = SecondsSince(t);
   const Rectification& r = tile.rect;
 
   t = Clock::now();
@@ -167,7 +183,7 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   DisparityMaps maps = hooks.match ? hooks.match(tile, sgm, use_labels ? &prior : nullptr)
                                    : MatchStereo(tile.left.view(), tile.right.view(), sgm, tile.left_mask.view(),
                                                  tile.right_mask.view(), {}, nullptr, use_labels ? &prior : nullptr);
-  status.seconds_match = Since(t);
+  status.seconds_match = SecondsSince(t);
 
   t = Clock::now();
   Image<float> intensity(tile.left.width(), tile.left.height());
@@ -199,14 +215,14 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
     kept.Add(e, n, all.height_m[i], all.label[i], all.intensity[i], all.confidence[i], all.residual_m[i],
              all.pair_id[i]);
   }
-  status.seconds_triangulate = Since(t);
+  status.seconds_triangulate = SecondsSince(t);
   t = Clock::now();
   const LabelConsistencySummary consistency = CheckLabels(plan, in, job, r, &kept);
-  status.seconds_label_check = Since(t);
+  status.seconds_label_check = SecondsSince(t);
   WritePointCloudFile((fs::path(folder) / "points.bin").string(), kept);
   status.state = JobState::kDone;
   status.points = static_cast<std::int64_t>(kept.size());
-  status.seconds = Since(start);
+  status.seconds = SecondsSince(start);
   status.details = {{"window", {r.tile.x, r.tile.y, r.tile.width, r.tile.height}},
                     {"crop", {r.width, r.height}},
                     {"disparity_range", {r.min_disparity, r.max_disparity}},
@@ -412,7 +428,7 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
     if (s.state == JobState::kFailed) LogWarning("job " + job.name + " failed: " + s.reason);
     if (options.on_job) options.on_job(job, s);
     ++finished;
-    const double elapsed = Since(start);
+    const double elapsed = SecondsSince(start);
     const double left = finished < n ? elapsed / finished * (n - finished) : 0.0;
     const std::string message = "jobs " + std::to_string(finished) + "/" + std::to_string(n) + ", " +
                                 Duration(elapsed) + " elapsed, " + Duration(left) + " left";
@@ -450,7 +466,7 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
     summary.busy += s.state == JobState::kBusy;
     if (s.finished()) summary.points += s.points;
   }
-  summary.seconds = Since(start);
+  summary.seconds = SecondsSince(start);
   return summary;
 }
 

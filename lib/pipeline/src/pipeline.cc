@@ -6,15 +6,15 @@
 
 #include "satstereo/core/error.h"
 #include "satstereo/pipeline/schedule.h"
+#include "stage_clock.h"
 
 namespace satstereo {
 
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
-double Since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
+using Clock = internal::StageClock;
+using internal::SecondsSince;
 
 }  // namespace
 
@@ -79,7 +79,7 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
   const RunPlan plan = MakePlan(config, options.progress.Sub(0.0, 0.05));
   PrepareRunFolder(out_dir, plan, options.resume, options.overwrite);
   WritePlanFile(plan, PlanPath(out_dir));
-  seconds["plan"] = Since(start);
+  seconds["plan"] = SecondsSince(start);
 
   auto t = Clock::now();
   RunJobsOptions jobs;
@@ -87,7 +87,7 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
   jobs.progress = options.progress.Sub(0.05, 0.9);
   jobs.on_job = options.on_job;
   const RunJobsSummary run = RunJobs(plan, out_dir, ParseIdList("", static_cast<int>(plan.jobs.size())), jobs, hooks);
-  seconds["tiles"] = Since(t);
+  seconds["tiles"] = SecondsSince(t);
   if (run.done + run.reused == 0) {
     const JobStatus* first = nullptr;
     for (const JobStatus& s : run.statuses) {
@@ -102,15 +102,15 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
   fuse.allow_missing = true;  // the failed jobs are in the report
   fuse.progress = options.progress.Sub(0.9, 0.97);
   FuseTiles(plan, out_dir, ParseIdList("", static_cast<int>(plan.fusion_tiles.size())), fuse);
-  seconds["fusion"] = Since(t);
+  seconds["fusion"] = SecondsSince(t);
 
   FinishOptions finish;
   finish.job_statuses = run.statuses;
   finish.progress = options.progress.Sub(0.97, 1.0);
   finish.seconds = seconds;
-  finish.seconds_before = Since(start);
+  finish.seconds_before = SecondsSince(start);
   PipelineSummary summary = FinishRun(plan, out_dir, finish);
-  summary.seconds = Since(start);
+  summary.seconds = SecondsSince(start);
   return summary;
 }
 

@@ -21,17 +21,17 @@
 #include "satstereo/mvs/triangulation.h"
 #include "satstereo/rectify/rectify_tile.h"
 #include "satstereo/rpc/projection_fit.h"
+#include "stage_clock.h"
 
 namespace satstereo {
 
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using Clock = internal::StageClock;
 using internal::RunInputs;
+using internal::SecondsSince;
 using internal::WindowOf;
-
-double Since(Clock::time_point start) { return std::chrono::duration<double>(Clock::now() - start).count(); }
 
 UtmBounds UtmBoundsOf(const GroundVolume& v, const UtmZone& zone) {
   UtmBounds b{1e300, 1e300, -1e300, -1e300};
@@ -166,25 +166,21 @@ std::optional<std::array<int, 2>> HeightPair(const PipelineConfig& config, const
 }
 
 // The windows of the AOI whose SIFT matches give the scene's heights: the AOI's window of the left
-// image when it is at most kHeightWindowPx on a side, else up to 3 x 3 windows of at most that side
-// spread over it (its corners, edges and centre), so that planning a city reads a bounded number of
-// pixels. Empty for an empty window.
-constexpr int kHeightWindowPx = 1536;
+// image when it is at most kHeightWindowPx on a side (the ZY-3 and Pleiades AOIs: 768 x 384 and
+// 791 x 821 px), else windows of that side at its corners, the middles of its edges and its centre,
+// so that planning reads the same pixels, and needs the same memory, for a district or a city.
+// Empty for an empty window.
+constexpr int kHeightWindowPx = 1024;
 std::vector<TileWindow> HeightWindows(const TileWindow& aoi) {
   if (aoi.width == 0) return {};
   if (aoi.width <= kHeightWindowPx && aoi.height <= kHeightWindowPx) return {aoi};
-  const int nx = (aoi.width + kHeightWindowPx - 1) / kHeightWindowPx;
-  const int ny = (aoi.height + kHeightWindowPx - 1) / kHeightWindowPx;
-  const int w = (aoi.width + nx - 1) / nx, h = (aoi.height + ny - 1) / ny;
+  const int w = std::min(kHeightWindowPx, aoi.width), h = std::min(kHeightWindowPx, aoi.height);
   std::vector<TileWindow> windows;
-  for (int j = 0; j < 3; ++j) {
-    for (int i = 0; i < 3; ++i) {
-      const int cx = i * (nx - 1) / 2, cy = j * (ny - 1) / 2;
-      const TileWindow t{aoi.x + cx * w, aoi.y + cy * h, std::min(w, aoi.x + aoi.width - (aoi.x + cx * w)),
-                         std::min(h, aoi.y + aoi.height - (aoi.y + cy * h))};
+  for (const int y : {aoi.y, aoi.y + (aoi.height - h) / 2, aoi.y + aoi.height - h}) {
+    for (const int x : {aoi.x, aoi.x + (aoi.width - w) / 2, aoi.x + aoi.width - w}) {
       bool seen = false;
-      for (const TileWindow& o : windows) seen = seen || (o.x == t.x && o.y == t.y);
-      if (!seen) windows.push_back(t);
+      for (const TileWindow& o : windows) seen = seen || (o.x == x && o.y == y);
+      if (!seen) windows.push_back({x, y, w, h});
     }
   }
   return windows;
@@ -408,7 +404,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
     max_h = mean + 100;
   }
   Aoi aoi = ResolveAoi(config, in.views, min_h, max_h);
-  plan.seconds["views"] = Since(t);
+  plan.seconds["views"] = SecondsSince(t);
   progress.Report(0.01, "plan: views");
 
   // Heights when none are given: SIFT matches of one pair over the AOI (HeightWindows). The RPCs' height offsets
@@ -461,7 +457,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
         LogWarning("scene heights from SIFT failed, using the RPCs' height offsets: " + failure);
       }
     }
-    plan.seconds["heights"] = Since(t);
+    plan.seconds["heights"] = SecondsSince(t);
   }
   plan.min_h = min_h;
   plan.max_h = max_h;
@@ -483,7 +479,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   plan.pairs = nlohmann::json::array();
   for (const PairFigures& f : pairs) plan.pairs.push_back(PairFiguresToJson(f, in.views));
   plan.pairs_considered = PairSelectionToJson(ranked, in.views)["pairs"];
-  plan.seconds["pairs"] = Since(t);
+  plan.seconds["pairs"] = SecondsSince(t);
 
   // Tiles: squares of tile_px pixels of the first image's GSD, aligned to the grid.
   t = Clock::now();
@@ -529,8 +525,8 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   }
   CertifyJobs(in, &plan);
   PlanFusionTiles(&plan);
-  plan.seconds["tiling"] = Since(t);
-  plan.seconds["plan"] = Since(start);
+  plan.seconds["tiling"] = SecondsSince(t);
+  plan.seconds["plan"] = SecondsSince(start);
   plan.peak_rss_mb = internal::PeakRssMb();
   if (summary_out) {
     PlanSummary& s = *summary_out;
@@ -543,7 +539,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
       s.jobs_on_rpc += j.triangulate_on_rpc;
       if (std::isfinite(j.camera_fit_max_px)) s.camera_fit_max_px = std::max(s.camera_fit_max_px, j.camera_fit_max_px);
     }
-    s.seconds = Since(start);
+    s.seconds = SecondsSince(start);
   }
   plan.FreezeKeys();
   progress.Report(0.03, "plan: done");

@@ -32,7 +32,6 @@ nlohmann::json Shifts(const std::string& run_dir) {
 
 nlohmann::json ReportToJson(const RunReport& r) {
   const RunPlan& plan = *r.plan;
-  const PipelineSummary& summary = *r.summary;
   nlohmann::json seconds = plan.seconds;
   double rectify = 0, match = 0, triangulate = 0, label_check = 0, jobs_peak = 0;
   std::int64_t labels_checked = 0, labels_dropped = 0;  // PipelineConfig::label_consistency
@@ -83,11 +82,11 @@ nlohmann::json ReportToJson(const RunReport& r) {
           {"tile_m", plan.tile_m},
           {"tiles", tiles},
           {"jobs",
-           {{"total", summary.jobs},
-            {"done", summary.done},
-            {"reused", summary.reused},
-            {"failed", summary.failed},
-            {"outside", summary.outside},
+           {{"total", plan.jobs.size()},
+            {"done", r.done},
+            {"reused", r.reused},
+            {"failed", r.failed},
+            {"outside", r.outside},
             {"missing_from_fusion", r.missing_jobs}}},
           {"fusion_tiles", {{"total", plan.fusion_tiles.size()}, {"missing", r.missing_tiles}}},
           {"label_consistency", {{"checked", labels_checked}, {"dropped", labels_dropped}}},
@@ -97,8 +96,8 @@ nlohmann::json ReportToJson(const RunReport& r) {
             {"cells_filled", r.counts.cells_filled},
             {"cells_from_neighbours", r.counts.cells_from_neighbours},
             {"ground_points_dropped", r.counts.ground_points_dropped},
-            {"completeness", summary.completeness},
-            {"points", summary.points},
+            {"completeness", r.completeness},
+            {"points", r.points},
             {"shifts", Shifts(r.run_dir)},
             {"flat_regions", {{"regions", flat.regions}, {"cells", flat.cells}, {"heights", flat.heights}}}}}};
 }

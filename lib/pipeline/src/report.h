@@ -7,7 +7,8 @@
 #include <vector>
 
 #include "satstereo/mvs/flat_regions.h"
-#include "satstereo/pipeline/finish.h"
+#include "satstereo/pipeline/job.h"
+#include "satstereo/pipeline/plan.h"
 
 namespace satstereo::internal {
 
@@ -20,7 +21,9 @@ struct RunReport {
   std::vector<std::string> missing_tiles;
   std::vector<int> missing_jobs;
   nlohmann::json seconds;
-  const PipelineSummary* summary = nullptr;
+  int done = 0, reused = 0, failed = 0, outside = 0;  // jobs
+  std::int64_t points = 0;
+  double completeness = 0;
 };
 
 nlohmann::json ReportToJson(const RunReport& report);
