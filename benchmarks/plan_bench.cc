@@ -41,20 +41,8 @@ std::vector<std::string> WriteViews(const std::string& dir, int count) {
   std::vector<std::string> paths;
   for (int v = 0; v < count; ++v) {
     PushbroomCamera camera = SatelliteCamera(5 + 25 * u(rng), 360 * u(rng), 188 + 12 * (u(rng) - 0.5), kGsdM);
-    double min_c = 1e300, max_c = -1e300, min_r = 1e300, max_r = -1e300;
-    for (const double ex : {-0.5, 0.5}) {
-      for (const double ny : {-0.5, 0.5}) {
-        const ImagePoint q = camera.Project({ex * (kAoiM + 2 * margin), ny * (kAoiM + 2 * margin), 0.0});
-        min_c = std::min(min_c, q.col);
-        max_c = std::max(max_c, q.col);
-        min_r = std::min(min_r, q.row);
-        max_r = std::max(max_r, q.row);
-      }
-    }
-    camera.col0 = -std::floor(min_c);
-    camera.row0 = -std::floor(min_r);
-    const int width = static_cast<int>(std::ceil(max_c) - std::floor(min_c)) + 1;
-    const int height = static_cast<int>(std::ceil(max_r) - std::floor(min_r)) + 1;
+    int width = 0, height = 0;
+    FrameSquare(kAoiM + 2 * margin, &camera, &width, &height);
     const GeodeticPushbroom geodetic{&camera, &frame, 0.0, 0.0};
     const RpcModel rpc = FitRpcToCamera(geodetic, volume);
     // A date over two years, near 10:30 local solar time.

@@ -205,21 +205,7 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
 
     PushbroomCamera camera = SatelliteCamera(sv.incidence_deg, sv.satellite_azimuth_deg, heading, o.gsd_m);
     // The image window: the AOI's projection at the ground height, starting at pixel (0, 0).
-    double min_c = 1e300, max_c = -1e300, min_r = 1e300, max_r = -1e300;
-    for (double ex : {-0.5, 0.5}) {
-      for (double ny : {-0.5, 0.5}) {
-        const Eigen::Vector3d p(ex * o.aoi_m, ny * o.aoi_m, 0.0);
-        const ImagePoint q = camera.Project(p);
-        min_c = std::min(min_c, q.col);
-        max_c = std::max(max_c, q.col);
-        min_r = std::min(min_r, q.row);
-        max_r = std::max(max_r, q.row);
-      }
-    }
-    camera.col0 = -std::floor(min_c);
-    camera.row0 = -std::floor(min_r);
-    sv.width = static_cast<int>(std::ceil(max_c) - std::floor(min_c)) + 1;
-    sv.height = static_cast<int>(std::ceil(max_r) - std::floor(min_r)) + 1;
+    FrameSquare(o.aoi_m, &camera, &sv.width, &sv.height);
 
     // The RPC of the (biased) camera, as the NITF will store it, and its residual.
     GeodeticPushbroom geodetic{&camera, &frame, sv.bias_col_px, sv.bias_row_px};

@@ -1,6 +1,8 @@
 #include "satstereo/synth/pushbroom_camera.h"
 
 #include <Eigen/Geometry>
+#include <algorithm>
+#include <cmath>
 
 namespace satstereo {
 
@@ -50,6 +52,23 @@ PushbroomCamera SatelliteCamera(double incidence_deg, double azimuth_deg, double
   const Eigen::Vector3d g = Eigen::Vector3d(y.x(), y.y(), 0.0).normalized();
   cam.line_rate_hz = y.dot(cam.velocity) / (y.dot(g) * gsd_m);
   return cam;
+}
+
+void FrameSquare(double side_m, PushbroomCamera* camera, int* width, int* height) {
+  double min_c = 1e300, max_c = -1e300, min_r = 1e300, max_r = -1e300;
+  for (const double ex : {-0.5, 0.5}) {
+    for (const double ny : {-0.5, 0.5}) {
+      const ImagePoint q = camera->Project(Eigen::Vector3d(ex * side_m, ny * side_m, 0.0));
+      min_c = std::min(min_c, q.col);
+      max_c = std::max(max_c, q.col);
+      min_r = std::min(min_r, q.row);
+      max_r = std::max(max_r, q.row);
+    }
+  }
+  camera->col0 = -std::floor(min_c);
+  camera->row0 = -std::floor(min_r);
+  *width = static_cast<int>(std::ceil(max_c) - std::floor(min_c)) + 1;
+  *height = static_cast<int>(std::ceil(max_r) - std::floor(min_r)) + 1;
 }
 
 }  // namespace satstereo

@@ -33,6 +33,10 @@ struct PushbroomCamera {
 // the origin; pixels of `gsd_m` across and along the track. col0 and row0 are left at 0.
 PushbroomCamera SatelliteCamera(double incidence_deg, double azimuth_deg, double heading_deg, double gsd_m);
 
+// Sets col0 and row0 so that the image begins where the projection of a square of `side_m` around
+// the ENU origin (at height 0) begins, and gives the size of the image that holds that projection.
+void FrameSquare(double side_m, PushbroomCamera* camera, int* width, int* height);
+
 // The camera seen through geodetic coordinates, plus an optional pointing bias added to its pixels:
 // what an RPC is fitted to.
 struct GeodeticPushbroom {
