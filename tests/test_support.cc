@@ -62,9 +62,44 @@ std::string ReadAll(const std::string& path) {
   s << in.rdbuf();
   return s.str();
 }
+
+// In a forked child: exec the binary under test with the arguments.
+[[noreturn]] void ExecCli(const std::vector<std::string>& args) {
+  std::vector<char*> argv;
+  std::string program = SATSTEREO_CLI_PATH;
+  argv.push_back(program.data());
+  std::vector<std::string> copy = args;
+  for (auto& a : copy) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  ::execv(program.c_str(), argv.data());
+  ::_exit(127);
+}
+
+int ExitCode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status); }
+
 }  // namespace
 
 std::string CliPath() { return SATSTEREO_CLI_PATH; }
+
+std::string FileBytes(const std::string& path) { return ReadAll(path); }
+
+int SpawnCli(const std::vector<std::string>& args) {
+  const pid_t pid = ::fork();
+  if (pid == 0) {
+    const int null = ::open("/dev/null", O_RDWR);
+    ::dup2(null, 0);
+    ::dup2(null, 1);
+    ::dup2(null, 2);
+    ExecCli(args);
+  }
+  return pid;
+}
+
+int WaitCli(int pid) {
+  int status = 0;
+  ::waitpid(pid, &status, 0);
+  return ExitCode(status);
+}
 
 CommandResult RunCli(const std::vector<std::string>& args) { return RunCli(args, ""); }
 
@@ -85,19 +120,10 @@ CommandResult RunCli(const std::vector<std::string>& args, const std::string& st
     ::dup2(out, 1);
     ::dup2(err, 2);
     ::dup2(in, 0);
-    std::vector<char*> argv;
-    std::string program = SATSTEREO_CLI_PATH;
-    argv.push_back(program.data());
-    std::vector<std::string> copy = args;
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(program.c_str(), argv.data());
-    ::_exit(127);
+    ExecCli(args);
   }
-  int status = 0;
-  ::waitpid(pid, &status, 0);
   CommandResult result;
-  result.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  result.exit_code = WaitCli(pid);
   result.out = ReadAll(out_path);
   result.err = ReadAll(err_path);
   return result;

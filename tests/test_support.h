@@ -38,6 +38,14 @@ struct CommandResult {
 // The path of the satstereo binary under test.
 std::string CliPath();
 
+// A file's bytes ("" when it cannot be read).
+std::string FileBytes(const std::string& path);
+
+// Starts the satstereo binary in the background, its output thrown away; WaitCli gives its exit code
+// (128 + the signal when a signal ended it).
+int SpawnCli(const std::vector<std::string>& args);
+int WaitCli(int pid);
+
 // Runs the satstereo binary with the arguments (no shell) and collects its output.
 CommandResult RunCli(const std::vector<std::string>& args);
 // The same with `stdin_text` as the command's standard input.

@@ -23,34 +23,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
-
-// The CLI started in the background, its output thrown away.
-pid_t Spawn(const std::vector<std::string>& args) {
-  const pid_t pid = ::fork();
-  if (pid == 0) {
-    std::freopen("/dev/null", "w", stdout);
-    std::freopen("/dev/null", "w", stderr);
-    std::vector<char*> argv;
-    std::string program = test::CliPath();
-    argv.push_back(program.data());
-    std::vector<std::string> copy = args;
-    for (auto& a : copy) argv.push_back(a.data());
-    argv.push_back(nullptr);
-    ::execv(program.c_str(), argv.data());
-    ::_exit(127);
-  }
-  return pid;
-}
-
-int Wait(pid_t pid) {
-  int status = 0;
-  ::waitpid(pid, &status, 0);
-  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-}
+std::string Bytes(const fs::path& path) { return test::FileBytes(path.string()); }
 
 // Entries of `dir` whose name holds ".tmp-" (the temporaries of jobs and fused tiles).
 std::vector<std::string> Temporaries(const fs::path& dir) {
@@ -136,10 +109,10 @@ TEST_F(StagesCli, WorkersKilledAtAnyMomentAreMendedByARerun) {
   // job killed while it runs leaves its temporary folder.
   int left_behind = 0;
   for (const int ms : {30, 120, 300, 600, 900, 1300, 1800}) {
-    const pid_t pid = Spawn({"run", run, "-q", "--threads", "1"});
+    const int pid = test::SpawnCli({"run", run, "-q", "--threads", "1"});
     std::this_thread::sleep_for(std::chrono::milliseconds(ms));
     ::kill(pid, SIGKILL);
-    Wait(pid);
+    test::WaitCli(pid);
     left_behind += !Temporaries(fs::path(run) / "jobs").empty();
   }
   EXPECT_GT(left_behind, 0) << "no kill landed inside a job";
@@ -165,10 +138,10 @@ TEST_F(StagesCli, WorkersKilledAtAnyMomentAreMendedByARerun) {
   }
   EXPECT_EQ(test::RunCli({"fuse", run, "-q"}).exit_code, 0);
   EXPECT_TRUE(Temporaries(fs::path(run) / "fused").empty());
-  const pid_t finisher = Spawn({"finish", run, "-q"});
+  const int finisher = test::SpawnCli({"finish", run, "-q"});
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   ::kill(finisher, SIGKILL);
-  Wait(finisher);
+  test::WaitCli(finisher);
   const auto f = test::RunCli({"finish", run, "-q"});
   ASSERT_EQ(f.exit_code, 0) << f.err;
   ExpectReferenceBytes(run);
@@ -183,10 +156,10 @@ TEST_F(StagesCli, TwoWorkersOnOneJobDoNotCorruptIt) {
   std::string points;
   for (int trial = 0; trial < 8; ++trial) {
     fs::remove_all(fs::path(run) / "jobs" / job);
-    const pid_t a = Spawn({"run", run, "--jobs", "1", "-q"});
-    const pid_t b = Spawn({"run", run, "--jobs", "1", "-q"});
-    EXPECT_EQ(Wait(a), 0) << "trial " << trial;
-    EXPECT_EQ(Wait(b), 0) << "trial " << trial;
+    const int a = test::SpawnCli({"run", run, "--jobs", "1", "-q"});
+    const int b = test::SpawnCli({"run", run, "--jobs", "1", "-q"});
+    EXPECT_EQ(test::WaitCli(a), 0) << "trial " << trial;
+    EXPECT_EQ(test::WaitCli(b), 0) << "trial " << trial;
     const nlohmann::json status = nlohmann::json::parse(std::ifstream(fs::path(run) / "jobs" / job / "status.json"));
     EXPECT_EQ(status["status"], "done") << "trial " << trial;
     const std::string p = Bytes(fs::path(run) / "jobs" / job / "points.bin");

@@ -25,10 +25,7 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Bytes(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), {});
-}
+std::string Bytes(const fs::path& path) { return test::FileBytes(path.string()); }
 
 class Stages : public ::testing::Test {
  protected:
