@@ -2,10 +2,10 @@
 # The city-scale measurements (README "City scale"): the synthetic `city` preset (2 x 2 km at 0.5 m,
 # 12 views over 2 years), its 10 best pairs, run
 #   - by `satstereo dsm` (one process),
-#   - stage by stage (plan, run, fuse, finish: wall time and peak RSS of each, /usr/bin/time -v),
+#   - stage by stage through a local single-node Slurm (scripts/local_slurm.sh, slurm_submit.sh, 2
+#     workers), every process timed (wall, peak RSS) by a wrapper the batch scripts call,
 #   - stage by stage on a sixteenth of the AOI (its central 500 x 500 m: a quarter of the side),
-#   - through a local single-node Slurm (scripts/local_slurm.sh, scripts/slurm_submit.sh, 2 workers),
-# then the DSM against the ground truth (eval dsm, registered, --crop-to-dsm).
+# then the DSM against the ground truth (eval dsm, registered, --crop-to-dsm). About 60 min here.
 # Usage: scripts/measure_city.sh [DATA_DIR] [OUT_DIR] (defaults out/city_data, out/city). As root, for Slurm.
 set -euo pipefail
 
@@ -27,16 +27,8 @@ timed() {  # NAME COMMAND...: runs it, appends "NAME wall_s peak_mb" to $out/sta
   printf "%-22s %8.1f s %8.0f MB\n" "$name" "$wall" "$((kb / 1024))" | tee -a "$out/stages.txt"
 }
 : > "$out/stages.txt"
-rm -rf "$out/dsm" "$out/stages" "$out/sixteenth" "$out/slurm"
+rm -rf "$out/dsm" "$out/sixteenth" "$out/slurm" "$out/slurm_cluster"
 timed "dsm" "$satstereo" dsm "${args[@]}" --out "$out/dsm" -q
-timed "plan" "$satstereo" plan "${args[@]}" --out "$out/stages" -q
-timed "run" "$satstereo" run "$out/stages" -q
-timed "fuse" "$satstereo" fuse "$out/stages" -q
-timed "finish" "$satstereo" finish "$out/stages" -q
-for f in dsm.tif labels.tif count.tif spread.tif cloud.ply preview.png; do
-  cmp -s "$out/dsm/$f" "$out/stages/$f" || echo "stages: $f differs from dsm's" | tee -a "$out/stages.txt"
-done
-
 # A sixteenth: the central square of a quarter of the side.
 read -r epsg e0 n0 e1 n1 < <(python3 - "$out/dsm/report.json" <<'PY'
 import json, sys
@@ -52,17 +44,25 @@ timed "run (1/16)" "$satstereo" run "$out/sixteenth" -q
 timed "fuse (1/16)" "$satstereo" fuse "$out/sixteenth" -q
 timed "finish (1/16)" "$satstereo" finish "$out/sixteenth" -q
 
-# Slurm: plan, then the arrays; wall time from the plan's start to the end of finish.
+# Slurm: plan, then the arrays; wall time from the plan's start to the end of finish. Each task runs
+# satstereo through a wrapper that appends its wall time and peak RSS to $out/tasks.txt.
 if started="$("$root/scripts/local_slurm.sh" start "$out/slurm_cluster")"; then
   eval "$started"
+  : > "$out/tasks.txt"
+  cat > "$out/timed_satstereo" <<WRAP
+#!/usr/bin/env bash
+exec /usr/bin/time -a -o "$out/tasks.txt" -f "\$1 %e s %M KB" "$satstereo" "\$@"
+WRAP
+  chmod +x "$out/timed_satstereo"
   start=$(date +%s.%N)
-  "$satstereo" plan "${args[@]}" --out "$out/slurm" -q >/dev/null
-  mapfile -t ids < <("$root/scripts/slurm_submit.sh" "$out/slurm" --workers 2 --satstereo "$satstereo")
+  "$out/timed_satstereo" plan "${args[@]}" --out "$out/slurm" -q >/dev/null
+  mapfile -t ids < <("$root/scripts/slurm_submit.sh" "$out/slurm" --workers 2 --satstereo "$out/timed_satstereo")
   while [ -n "$(squeue -h -j "${ids[0]},${ids[1]},${ids[2]}" 2>/dev/null)" ]; do sleep 0.5; done
   python3 -c "import sys; print('%-22s %8.1f s' % ('slurm (plan to finish)', float(sys.argv[2]) - float(sys.argv[1])))" \
     "$start" "$(date +%s.%N)" | tee -a "$out/stages.txt"
   "$root/scripts/local_slurm.sh" stop "$out/slurm_cluster"
-  for f in dsm.tif labels.tif; do
+  awk '{printf "%-22s %8.1f s %8.0f MB\n", "slurm task: " $1, $2, $4 / 1024}' "$out/tasks.txt" | tee -a "$out/stages.txt"
+  for f in dsm.tif labels.tif count.tif spread.tif cloud.ply preview.png; do
     cmp -s "$out/dsm/$f" "$out/slurm/$f" || echo "slurm: $f differs from dsm's" | tee -a "$out/stages.txt"
   done
 else
