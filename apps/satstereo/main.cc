@@ -21,7 +21,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   // GDAL's block cache would take 5 % of the RAM while the mosaics are written: a bounded one, unless
   // the user chose (GDAL_CACHEMAX).
-  if (std::getenv("GDAL_CACHEMAX") == nullptr) GDALSetCacheMax64(std::int64_t{128} << 20);
+  if (std::getenv("GDAL_CACHEMAX") == nullptr) GDALSetCacheMax64(std::int64_t{32} << 20);
   app.set_version_flag("--version", "satstereo 0.1.0");
 
   std::vector<std::unique_ptr<cli::Command>> commands;
