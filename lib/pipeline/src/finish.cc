@@ -66,13 +66,17 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
     }
   }
   // The fused tiles, each fused from the jobs finished now.
+  std::vector<std::optional<JobState>> states(plan.jobs.size());
+  for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
+    if (statuses[k].state != JobState::kBusy) states[k] = statuses[k].state;  // busy: no result yet
+  }
   std::vector<bool> present(plan.fusion_tiles.size(), false);
   std::vector<std::string> missing;
   std::vector<int> missing_jobs;
   for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
     const FusionTilePlan& tile = plan.fusion_tiles[t];
     std::vector<int> finished, lacking;
-    SplitTileJobs(plan, run_dir, tile, &finished, &lacking);
+    SplitTileJobs(tile, states, &finished, &lacking);
     missing_jobs.insert(missing_jobs.end(), lacking.begin(), lacking.end());
     present[t] = ReadFusedTileKey(FusedTilePath(run_dir, tile)) == FusedTileKey(plan, finished);
     if (!present[t]) missing.push_back(tile.name);

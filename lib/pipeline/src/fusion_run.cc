@@ -105,15 +105,15 @@ std::string FusedTileKey(const RunPlan& plan, const std::vector<int>& used_jobs)
   return plan.FusionKey() + " jobs " + std::to_string(used_jobs.size()) + ":" + IdList(used_jobs);
 }
 
-void SplitTileJobs(const RunPlan& plan, const std::string& run_dir, const FusionTilePlan& tile,
+void SplitTileJobs(const FusionTilePlan& tile, const std::vector<std::optional<JobState>>& states,
                    std::vector<int>* finished, std::vector<int>* missing) {
   finished->clear();
   missing->clear();
   for (const int id : tile.jobs) {
-    const std::optional<JobStatus> s = ReadJobStatus(plan, run_dir, plan.jobs[static_cast<std::size_t>(id)]);
-    if (s && s->state == JobState::kDone) {
+    const std::optional<JobState>& s = states[static_cast<std::size_t>(id)];
+    if (s == JobState::kDone || s == JobState::kReused) {
       finished->push_back(id);
-    } else if (!s || s->state == JobState::kFailed) {
+    } else if (!s || *s == JobState::kFailed) {
       missing->push_back(id);
     }  // outside: nothing to fuse
   }
@@ -131,8 +131,20 @@ FuseTilesSummary FuseTiles(const RunPlan& plan, const std::string& run_dir, cons
   // Refuse before any work when jobs are missing.
   std::vector<std::vector<int>> finished(ids.size()), missing(ids.size());
   std::vector<int> all_missing;
+  // Each job's status read once, only those of the selected tiles.
+  std::vector<std::optional<JobState>> states(plan.jobs.size());
+  std::vector<bool> read(plan.jobs.size(), false);
+  for (const int t : ids) {
+    for (const int id : plan.fusion_tiles[static_cast<std::size_t>(t)].jobs) {
+      if (read[static_cast<std::size_t>(id)]) continue;
+      read[static_cast<std::size_t>(id)] = true;
+      if (const std::optional<JobStatus> s = ReadJobStatus(plan, run_dir, plan.jobs[static_cast<std::size_t>(id)])) {
+        states[static_cast<std::size_t>(id)] = s->state;
+      }
+    }
+  }
   for (std::size_t k = 0; k < ids.size(); ++k) {
-    SplitTileJobs(plan, run_dir, plan.fusion_tiles[static_cast<std::size_t>(ids[k])], &finished[k], &missing[k]);
+    SplitTileJobs(plan.fusion_tiles[static_cast<std::size_t>(ids[k])], states, &finished[k], &missing[k]);
     all_missing.insert(all_missing.end(), missing[k].begin(), missing[k].end());
   }
   std::sort(all_missing.begin(), all_missing.end());

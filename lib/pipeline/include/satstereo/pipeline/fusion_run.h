@@ -7,7 +7,10 @@
 #include <string>
 #include <vector>
 
+#include <optional>
+
 #include "satstereo/core/progress.h"
+#include "satstereo/pipeline/job.h"
 #include "satstereo/pipeline/plan.h"
 
 namespace satstereo {
@@ -37,8 +40,9 @@ std::string FusedTilePath(const std::string& run_dir, const FusionTilePlan& tile
 // The key a fused tile of the plan holds when fused from `used_jobs` (FusionKey plus those ids).
 std::string FusedTileKey(const RunPlan& plan, const std::vector<int>& used_jobs);
 
-// The jobs of a tile that hold no finished result yet (failed, or not run), and those that do.
-void SplitTileJobs(const RunPlan& plan, const std::string& run_dir, const FusionTilePlan& tile,
+// The jobs of a tile that hold no finished result yet (failed, or not run), and those that do, from
+// the jobs' states by job id (nullopt: no result of this plan).
+void SplitTileJobs(const FusionTilePlan& tile, const std::vector<std::optional<JobState>>& states,
                    std::vector<int>* finished, std::vector<int>* missing);
 
 }  // namespace satstereo
