@@ -33,6 +33,7 @@ satstereo_add_test(core atomic_output)
 satstereo_add_test(core progress)
 satstereo_add_test(core log)
 satstereo_add_test(core order_statistics)
+satstereo_add_test(core streamed_median)
 
 satstereo_add_test(geo local_enu_frame LIBS satstereo::geo)
 satstereo_add_test(geo utm LIBS satstereo::geo)

@@ -5,4 +5,5 @@ satstereo_add_module(core
     src/image.cc
     src/log.cc
     src/order_statistics.cc
+    src/streamed_median.cc
     src/progress.cc)

@@ -133,6 +133,16 @@ TEST(TiledFlatRegions, EqualsTheWholeGridToTheBitOnOddTilings) {
       ASSERT_GT(expected.regions, 2) << "the scene must hold regions to flatten";
       TiledFlatRegions tiled(o, width, height);
       for (std::size_t i = tiles.size(); i-- > 0;) tiled.Scan(tiles[i]);  // any order
+      tiled.Join();
+      int refined = 0;
+      for (const FusedRasters& t : tiles) {
+        if (tiled.NeedsRefine(t.col0, t.row0)) {
+          tiled.Refine(t);
+          ++refined;
+        }
+      }
+      EXPECT_GT(refined, 0);
+      EXPECT_LE(refined, static_cast<int>(tiles.size()));
       const FlatRegionSummary got = tiled.Resolve();
       EXPECT_EQ(got.regions, expected.regions);
       EXPECT_EQ(got.cells, expected.cells);
@@ -149,6 +159,19 @@ TEST(TiledFlatRegions, EqualsTheWholeGridToTheBitOnOddTilings) {
       }
     }
   }
+}
+
+TEST(TiledFlatRegions, ResolveWithoutRefineIsRefused) {
+  FlatRegionOptions o;
+  o.labels = {9, 17};
+  o.min_cells = 30;
+  const FusedRasters whole = RandomScene(101, 77, 1);
+  TiledFlatRegions tiled(o, 101, 77);
+  tiled.Scan(whole);
+  tiled.Join();
+  ASSERT_TRUE(tiled.NeedsRefine(0, 0));
+  EXPECT_THROW(tiled.Resolve(), Error);
+  EXPECT_THROW(tiled.Scan(whole), Error);  // the regions are joined: no more tiles
 }
 
 }  // namespace

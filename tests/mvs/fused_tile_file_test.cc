@@ -72,6 +72,27 @@ TEST(FusedTileFile, RoundTripsToTheBit) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1);
 }
 
+TEST(FusedTileFile, ReadsIntoABufferOfAnySizeAndReadsTheCountsAlone) {
+  test::TempDir dir;
+  const FusedTileFile a = Sample();
+  WriteFusedTileFile(dir.File("a.tile"), a);
+  FusedTileFile small;
+  small.key = "old";
+  small.rasters.dsm = Image<float>(3, 2, 1.0f);  // another size: reallocated
+  ReadFusedTileFile(dir.File("a.tile"), &small);
+  EXPECT_EQ(small.key, a.key);
+  EXPECT_TRUE(Same(a.rasters.dsm, small.rasters.dsm));
+  const float* buffer = small.rasters.dsm.data();
+  ReadFusedTileFile(dir.File("a.tile"), &small);  // the same size: the buffer is kept
+  EXPECT_EQ(small.rasters.dsm.data(), buffer);
+  EXPECT_TRUE(Same(a.rasters.mad, small.rasters.mad));
+  EXPECT_TRUE(Same(a.rasters.filled, small.rasters.filled));
+  const FusedTileCounts counts = ReadFusedTileCounts(dir.File("a.tile"));
+  EXPECT_EQ(counts.points_in, 123456789012LL);
+  EXPECT_EQ(counts.ground_points_dropped, 8);
+  EXPECT_THROW(ReadFusedTileCounts(dir.File("missing.tile")), Error);
+}
+
 TEST(FusedTileFile, RefusesTruncatedAndForeignFiles) {
   test::TempDir dir;
   const std::string path = dir.File("f.tile");

@@ -36,7 +36,7 @@ void WriteImage(std::FILE* f, const Image<T>& image, bool* ok) {
 
 template <typename T>
 bool ReadImage(std::FILE* f, int width, int height, Image<T>* image) {
-  *image = Image<T>(width, height);
+  if (image->width() != width || image->height() != height) image->Reset(width, height);
   for (int y = 0; y < height; ++y) {
     if (std::fread(&(*image)(0, y), sizeof(T), static_cast<std::size_t>(width), f) != static_cast<std::size_t>(width))
       return false;
@@ -92,20 +92,33 @@ void WriteFusedTileFile(const std::string& path, const FusedTileFile& tile) {
   output.Commit();
 }
 
-FusedTileFile ReadFusedTileFile(const std::string& path) {
+void ReadFusedTileFile(const std::string& path, FusedTileFile* tile) {
   Header h{};
-  FusedTileFile tile;
-  File f = OpenHeader(path, &h, &tile.key);
+  File f = OpenHeader(path, &h, &tile->key);
   if (!f) throw Error(ErrorCategory::kIo, path + ": missing, or not a fused tile of this satstereo");
-  FusedRasters& r = tile.rasters;
+  FusedRasters& r = tile->rasters;
   r.col0 = h.col0;
   r.row0 = h.row0;
-  tile.counts = {h.points_in, h.cells_valid, h.cells_filled, h.cells_from_neighbours, h.ground_points_dropped};
+  tile->counts = {h.points_in, h.cells_valid, h.cells_filled, h.cells_from_neighbours, h.ground_points_dropped};
   const bool ok = ReadImage(f.get(), h.width, h.height, &r.dsm) && ReadImage(f.get(), h.width, h.height, &r.labels) &&
                   ReadImage(f.get(), h.width, h.height, &r.count) && ReadImage(f.get(), h.width, h.height, &r.pairs) &&
                   ReadImage(f.get(), h.width, h.height, &r.mad) && ReadImage(f.get(), h.width, h.height, &r.filled);
   if (!ok) throw Error(ErrorCategory::kIo, path + ": truncated fused tile");
+}
+
+FusedTileFile ReadFusedTileFile(const std::string& path) {
+  FusedTileFile tile;
+  ReadFusedTileFile(path, &tile);
   return tile;
+}
+
+FusedTileCounts ReadFusedTileCounts(const std::string& path) {
+  Header h{};
+  std::string key;
+  if (!OpenHeader(path, &h, &key)) {
+    throw Error(ErrorCategory::kIo, path + ": missing, or not a fused tile of this satstereo");
+  }
+  return {h.points_in, h.cells_valid, h.cells_filled, h.cells_from_neighbours, h.ground_points_dropped};
 }
 
 std::string ReadFusedTileKey(const std::string& path) {

@@ -93,7 +93,6 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
     throw Error(ErrorCategory::kInvalidInput, run_dir + ": fusion tiles missing or older than their jobs: " + names +
                                                   "; run satstereo fuse, or finish without them (--allow-missing)");
   }
-
   const fs::path staging = fs::path(run_dir) / ".staging";
   std::error_code ec;
   fs::remove_all(staging, ec);
@@ -102,13 +101,23 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
   PipelineSummary summary;
   try {
     const bool labels = !config.labels.empty();
-    const auto read = [&](std::size_t t) { return ReadFusedTileFile(FusedTilePath(run_dir, plan.fusion_tiles[t])); };
-    // Flat regions across tiles (labels only): a first pass finds them.
+    FusedTileFile tile;  // one buffer for every read
+    const auto read = [&](std::size_t t) -> FusedTileFile& {
+      ReadFusedTileFile(FusedTilePath(run_dir, plan.fusion_tiles[t]), &tile);
+      return tile;
+    };
+    // Flat regions across tiles (labels only): a first pass finds them, a second (over the tiles
+    // they touch) their median heights.
     TiledFlatRegions flat(labels ? config.flat_regions : FlatRegionOptions{}, plan.grid.width, plan.grid.height);
     FlatRegionSummary flat_summary;
     if (labels && !config.flat_regions.labels.empty()) {
       for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
         if (present[t]) flat.Scan(read(t).rasters);
+      }
+      flat.Join();
+      for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
+        const FusionTilePlan& tile = plan.fusion_tiles[t];
+        if (present[t] && flat.NeedsRefine(tile.col0, tile.row0)) flat.Refine(read(t).rasters);
       }
       flat_summary = flat.Resolve();
     }
@@ -121,7 +130,7 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
     FusedTileCounts counts;
     for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
       if (!present[t]) continue;
-      FusedTileFile tile = read(t);
+      read(t);
       if (labels) flat.Apply(&tile.rasters);
       mosaic.Write(tile.rasters);
       preview.Take(tile.rasters);

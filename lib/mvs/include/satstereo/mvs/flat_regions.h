@@ -7,9 +7,12 @@
 // river's cells are wrong, but not the same way. The 12-view synthetic city: water within 1 m 18 -> 41 %.
 
 #include <cstdint>
+#include <map>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include "satstereo/core/streamed_median.h"
 #include "satstereo/mvs/fusion.h"
 
 namespace satstereo {
@@ -33,14 +36,21 @@ struct FlatRegionSummary {
 FlatRegionSummary FlattenRegions(const FlatRegionOptions& options, FusedRasters* rasters);
 
 // The same over a grid held in tiles (FusedRasters with col0 / row0, tiling the grid without gaps or
-// overlaps), for grids that never sit in memory whole: Scan() every tile (any order), Resolve() once,
+// overlaps), for grids that never sit in memory whole. Each step visits the tiles in any order:
+// Scan() every tile, Join() once, Refine() every tile for which NeedsRefine() says so, Resolve() once,
 // then Apply() to every tile. The result is FlattenRegions' on the mosaic, to the bit; memory is one
-// tile plus the heights of the listed cells.
+// tile, the tiles' edges, and per region a histogram of its heights (StreamedMedian), not its heights.
 class TiledFlatRegions {
  public:
   // Throws Error(kInvalidInput) for bad options.
   TiledFlatRegions(const FlatRegionOptions& options, int grid_width, int grid_height);
   void Scan(const FusedRasters& tile);
+  // Joins the tiles' components into regions across their edges.
+  void Join();
+  // Whether the tile at (col0, row0) holds cells of a region large enough to be levelled.
+  bool NeedsRefine(int col0, int row0) const;
+  void Refine(const FusedRasters& tile);
+  // Throws Error(kInvalidInput) when a tile that needed it was not refined.
   FlatRegionSummary Resolve();
   void Apply(FusedRasters* tile) const;
 
@@ -49,16 +59,19 @@ class TiledFlatRegions {
     std::int64_t cells = 0;
     std::int64_t first_cell = 0;  // row-major index in the grid
     std::uint8_t label = 0;
-    std::vector<float> heights;  // finite heights, until Resolve()
+    StreamedMedian heights;  // finite heights
   };
   struct TileEdges {
     int col0 = 0, row0 = 0, width = 0, height = 0;
-    int first_component = 0;
+    int first_component = 0, components = 0;
+    bool needs_refine = false;
     // Component ids (-1: none) along the edges: top and bottom rows, left and right columns.
     std::vector<int> top, bottom, left, right;
   };
   // Labels the tile's components (8-neighbours, same listed label), ids from `first`; -1 elsewhere.
   std::vector<int> LabelComponents(const FusedRasters& tile, int first, std::vector<Component>* found) const;
+  const TileEdges& EdgesOf(int col0, int row0) const;
+  bool Levelled(int root) const;
   int Find(int id) const;
   void Union(int a, int b);
 
@@ -67,6 +80,8 @@ class TiledFlatRegions {
   std::vector<Component> components_;
   mutable std::vector<int> parent_;
   std::vector<TileEdges> tiles_;
+  std::map<std::pair<int, int>, std::size_t> tile_at_;  // (col0, row0) -> index in tiles_
+  bool joined_ = false;
   std::vector<float> level_;  // per root after Resolve(): NaN when the region keeps its heights
 };
 

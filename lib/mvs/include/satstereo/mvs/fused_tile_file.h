@@ -20,6 +20,11 @@ struct FusedTileFile {
 void WriteFusedTileFile(const std::string& path, const FusedTileFile& tile);
 // Throws Error(kIo) for a missing, truncated or foreign file.
 FusedTileFile ReadFusedTileFile(const std::string& path);
+// The same into `tile`, whose buffers are kept when the size is theirs: a stage that reads tile after
+// tile allocates once, instead of leaving the heap of freed tiles that malloc keeps.
+void ReadFusedTileFile(const std::string& path, FusedTileFile* tile);
+// The counts alone (the header); throws Error(kIo) like ReadFusedTileFile.
+FusedTileCounts ReadFusedTileCounts(const std::string& path);
 // The key alone (the header), or "" when the file is missing or not a fused tile.
 std::string ReadFusedTileKey(const std::string& path);
 
