@@ -11,6 +11,7 @@ namespace satstereo {
 
 struct FusedRasterFiles::Impl {
   std::optional<GeoTiffStream> dsm, spread, labels, count, filled;
+  Image<std::uint16_t> pairs;  // the pair counts as UInt16, kept from tile to tile
 };
 
 FusedRasterFiles::FusedRasterFiles(const std::string& out_dir, const FusionGrid& grid, const FusionFileOptions& options)
@@ -41,7 +42,10 @@ void FusedRasterFiles::Write(const FusedRasters& r) {
   m.dsm->Write<float>(1, r.col0, r.row0, r.dsm.view());
   m.spread->Write<float>(1, r.col0, r.row0, r.mad.view());
   if (m.labels) m.labels->Write<std::uint8_t>(1, r.col0, r.row0, r.labels.view());
-  Image<std::uint16_t> pairs(r.pairs.width(), r.pairs.height());
+  Image<std::uint16_t>& pairs = m.pairs;
+  if (pairs.width() != r.pairs.width() || pairs.height() != r.pairs.height()) {
+    pairs.Reset(r.pairs.width(), r.pairs.height());
+  }
   for (int y = 0; y < pairs.height(); ++y) {
     for (int x = 0; x < pairs.width(); ++x) pairs(x, y) = r.pairs(x, y);
   }

@@ -195,7 +195,7 @@ FuseTilesSummary FuseTiles(const RunPlan& plan, const std::string& run_dir, cons
       bool busy = !lock.held(), reused = false;
       FusedTileCounts counts;
       if (!busy && ReadFusedTileKey(path) == key) {
-        counts = ReadFusedTileFile(path).counts;
+        counts = ReadFusedTileCounts(path);
         reused = true;
       } else if (!busy) {
         internal::RemoveAtomicTemporaries(fused.string(), tile.name);
