@@ -4,7 +4,11 @@
 //   satstereo fuse DIR [--tiles LIST | --index I --count N] [--allow-missing] [--threads N] [--json]
 //   satstereo finish DIR [--allow-missing] [--json]
 
+#include <gdal.h>
+
+#include <cstdint>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
@@ -193,6 +197,10 @@ class FinishCommand : public Command {
   }
   void Run() override {
     InstallStderrLog(common_.quiet);
+    // finish reads GDAL blocks once each (the mosaics window by window, then their COG copies in
+    // order): 4 MB of block cache run as fast as 32 and keep the stage's peak that of its buffers
+    // (benchmarks/README.md, "City scale"), unless the user chose (GDAL_CACHEMAX).
+    if (std::getenv("GDAL_CACHEMAX") == nullptr) GDALSetCacheMax64(std::int64_t{4} << 20);
     const RunPlan plan = ReadPlanFile(PlanPath(dir_));
     InterruptibleProgress interrupt(common_.quiet);
     FinishOptions options;

@@ -2,6 +2,7 @@ satstereo_add_module(core
   SOURCES
     src/atomic_output.cc
     src/error.cc
+    src/free_memory.cc
     src/image.cc
     src/log.cc
     src/order_statistics.cc

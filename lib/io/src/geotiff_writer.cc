@@ -9,6 +9,7 @@
 #include "gdal_session.h"
 #include "satstereo/core/atomic_output.h"
 #include "satstereo/core/error.h"
+#include "satstereo/core/free_memory.h"
 
 namespace satstereo {
 
@@ -246,6 +247,8 @@ void GeoTiffStream::Commit() {
   if (!errors.first_error().empty()) {
     throw Error(ErrorCategory::kIo, m.path + ": writing failed (disk full?)" + errors.Suffix());
   }
+  // The copy's buffers (GDAL's overview chunks and blocks) then take the pages the windows freed.
+  ReleaseFreeMemory();
   CopyInto(m.dataset.get(), m.output->temp_path(), m.path, m.options, CreateOptions(m.options, m.type), errors);
   GDALClose(m.dataset.release());
   m.output->Commit();
