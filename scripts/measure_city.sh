@@ -39,9 +39,11 @@ print(r["crs"].split(":")[1], ce - q, cn - q, ce + q, cn + q)
 PY
 )
 sixteenth=("${images[@]}" --labels "${labels[@]}" --max-pairs 10 --aoi-utm "$e0" "$n0" "$e1" "$n1" --epsg "$epsg")
+# Its stages run as the Slurm tasks below run them (two workers of one thread each), so that each
+# stage's peak compares with the whole AOI's for the same command.
 timed "plan (1/16)" "$satstereo" plan "${sixteenth[@]}" --out "$out/sixteenth" -q
-timed "run (1/16)" "$satstereo" run "$out/sixteenth" -q
-timed "fuse (1/16)" "$satstereo" fuse "$out/sixteenth" -q
+for i in 0 1; do timed "run (1/16)" "$satstereo" run "$out/sixteenth" --index $i --count 2 --threads 1 -q; done
+for i in 0 1; do timed "fuse (1/16)" "$satstereo" fuse "$out/sixteenth" --index $i --count 2 --threads 1 -q; done
 timed "finish (1/16)" "$satstereo" finish "$out/sixteenth" -q
 
 # Slurm: plan, then the arrays; wall time from the plan's start to the end of finish. Each task runs
