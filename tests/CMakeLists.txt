@@ -88,6 +88,7 @@ satstereo_add_test(mvs fused_tile_file LIBS satstereo::mvs)
 satstereo_add_test(pipeline pipeline_config LIBS satstereo::pipeline nlohmann_json::nlohmann_json)
 satstereo_add_test(pipeline pipeline_hooks LIBS satstereo::pipeline satstereo::io nlohmann_json::nlohmann_json)
 satstereo_add_test(pipeline stages LIBS satstereo::pipeline satstereo::io nlohmann_json::nlohmann_json)
+satstereo_add_test(pipeline run_lock LIBS satstereo::pipeline)
 
 satstereo_add_test(e2e zy3 LIBS satstereo::pipeline satstereo::io nlohmann_json::nlohmann_json)
 

@@ -1,6 +1,7 @@
 #include "test_support.h"
 
 #include <fcntl.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -104,6 +105,11 @@ int WaitCli(int pid) {
 CommandResult RunCli(const std::vector<std::string>& args) { return RunCli(args, ""); }
 
 CommandResult RunCli(const std::vector<std::string>& args, const std::string& stdin_text) {
+  return RunCliWithLimit(args, -1, 0, stdin_text);
+}
+
+CommandResult RunCliWithLimit(const std::vector<std::string>& args, int resource, unsigned long long limit,
+                              const std::string& stdin_text) {
   TempDir dir;
   const std::string out_path = dir.File("stdout");
   const std::string err_path = dir.File("stderr");
@@ -120,6 +126,10 @@ CommandResult RunCli(const std::vector<std::string>& args, const std::string& st
     ::dup2(out, 1);
     ::dup2(err, 2);
     ::dup2(in, 0);
+    if (resource >= 0) {
+      const rlimit r{static_cast<rlim_t>(limit), static_cast<rlim_t>(limit)};
+      if (::setrlimit(resource, &r) != 0) ::_exit(254);
+    }
     ExecCli(args);
   }
   CommandResult result;

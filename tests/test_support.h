@@ -50,6 +50,10 @@ int WaitCli(int pid);
 CommandResult RunCli(const std::vector<std::string>& args);
 // The same with `stdin_text` as the command's standard input.
 CommandResult RunCli(const std::vector<std::string>& args, const std::string& stdin_text);
+// The same under a resource limit of the child process (setrlimit(resource, limit): RLIMIT_FSIZE,
+// RLIMIT_AS, ...).
+CommandResult RunCliWithLimit(const std::vector<std::string>& args, int resource, unsigned long long limit,
+                              const std::string& stdin_text = "");
 
 // Runs `body` in a child process as an unprivileged user (uid/gid 65534) when the test runs as root
 // (permission bits do not stop root), directly otherwise. Returns body's return value, or -1 when

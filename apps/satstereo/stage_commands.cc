@@ -60,7 +60,7 @@ class PlanCommand : public Command {
     InterruptibleProgress interrupt(common_.quiet);
     PlanSummary s;
     const RunPlan plan = MakePlan(config, interrupt.progress(), &s);
-    PrepareRunFolder(run_.out(), plan, /*resume=*/true, overwrite_);
+    const RunFolderLock lock = PrepareRunFolder(run_.out(), plan, /*resume=*/true, overwrite_, "plan");
     WritePlanFile(plan, PlanPath(run_.out()));
     if (common_.json) {
       std::cout << nlohmann::json{{"plan", PlanPath(run_.out())},

@@ -7,4 +7,5 @@ satstereo_add_module(core
     src/log.cc
     src/order_statistics.cc
     src/streamed_median.cc
+    src/thread_count.cc
     src/progress.cc)

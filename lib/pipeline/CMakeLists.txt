@@ -5,14 +5,16 @@ satstereo_add_module(pipeline
     src/finish.cc
     src/fusion_run.cc
     src/ground_windows.cc
+    src/input_fingerprint.cc
     src/job.cc
     src/pipeline.cc
     src/pipeline_config.cc
     src/plan.cc
     src/preview.cc
     src/report.cc
+    src/run_lock.cc
     src/run_inputs.cc
     src/schedule.cc
     src/work_item.cc
   PUBLIC_DEPS satstereo::core satstereo::mvs satstereo::rectify satstereo::sgm nlohmann_json::nlohmann_json
-  PRIVATE_DEPS satstereo::io satstereo::geo satstereo::rpc OpenMP::OpenMP_CXX)
+  PRIVATE_DEPS satstereo::io satstereo::geo satstereo::rpc opencv_core OpenMP::OpenMP_CXX)

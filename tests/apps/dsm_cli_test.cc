@@ -2,12 +2,15 @@
 // overwrite, and every bad input of the issue with its exit code and no partial output.
 
 #include <gtest/gtest.h>
+#include <sys/resource.h>
 #include <sys/wait.h>
 
+#include <chrono>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <nlohmann/json.hpp>
 
 #include "satstereo/io/raster_dataset.h"
@@ -144,6 +147,95 @@ TEST_F(DsmCli, ResumesOverwritesAndRefusesAnExistingFolder) {
   for (const auto& t : over_report["tiles"]) EXPECT_EQ(t["status"], "done");
 }
 
+TEST_F(DsmCli, ResumeRecomputesTheJobsOfAViewThatChangedAndSaysSo) {
+  test::TempDir out;
+  std::vector<std::string> args = {"dsm"};
+  for (int v = 0; v < 3; ++v) {
+    const std::string copy = out.File("view_0" + std::to_string(v) + ".ntf");
+    fs::copy_file(F("view_0" + std::to_string(v) + ".ntf"), copy);
+    args.push_back(copy);
+  }
+  // Heights given: the plan reads no pixels, so a view's new pixels leave it as it was.
+  const std::string o = out.File("run");
+  const nlohmann::json manifest = nlohmann::json::parse(std::ifstream(F("manifest.json")));
+  const double h0 = manifest["scene"]["height_range_m"][0], h1 = manifest["scene"]["height_range_m"][1];
+  args.insert(args.end(), {"--out", o, "--height-range", std::to_string(h0 - 2), std::to_string(h1 + 2)});
+  const auto first = test::RunCli(args);
+  ASSERT_EQ(first.exit_code, 0) << first.err;
+  std::vector<std::string> resume = args;
+  resume.insert(resume.end(), {"--resume", "--json"});
+  // The same files: every job reused.
+  const auto same = test::RunCli(resume);
+  ASSERT_EQ(same.exit_code, 0) << same.err;
+  const nlohmann::json same_report = nlohmann::json::parse(same.out);  // not a temporary: the loop reads into it
+  for (const auto& t : same_report["tiles"]) EXPECT_NE(t["status"], "done") << t.dump();
+  // view_01 rewritten (a new modification time): its jobs run again, the others are reused.
+  fs::last_write_time(args[2], fs::last_write_time(args[2]) + std::chrono::seconds(5));
+  const auto changed = test::RunCli(resume);
+  ASSERT_EQ(changed.exit_code, 0) << changed.err;
+  EXPECT_NE(changed.err.find("changed since it ran: run again"), std::string::npos) << changed.err;
+  const nlohmann::json plan = nlohmann::json::parse(std::ifstream(fs::path(o) / "plan.json"));
+  std::map<std::string, bool> uses_view_01;
+  for (const auto& j : plan["jobs"]) uses_view_01[j["name"]] = j["images"][0] == 1 || j["images"][1] == 1;
+  int redone = 0, reused = 0;
+  const nlohmann::json changed_report = nlohmann::json::parse(changed.out);
+  for (const auto& t : changed_report["tiles"]) {
+    if (t["status"] == "outside") continue;
+    if (uses_view_01[t["name"]]) {
+      EXPECT_EQ(t["status"], "done") << t.dump();
+      ++redone;
+    } else {
+      EXPECT_EQ(t["status"], "skipped") << t.dump();
+      ++reused;
+    }
+  }
+  EXPECT_GT(redone, 0);
+  EXPECT_GT(reused, 0);
+  // A plan made before the change is not run on the changed view.
+  const std::string staged = out.File("staged");
+  std::vector<std::string> plan_args = args;
+  plan_args[0] = "plan";
+  plan_args[std::find(plan_args.begin(), plan_args.end(), "--out") - plan_args.begin() + 1] = staged;
+  ASSERT_EQ(test::RunCli(plan_args).exit_code, 0);
+  fs::last_write_time(args[3], fs::last_write_time(args[3]) + std::chrono::seconds(5));
+  const auto refused = test::RunCli({"run", staged, "-q"});
+  EXPECT_EQ(refused.exit_code, 3) << refused.err;
+  EXPECT_NE(refused.err.find("inputs changed since the plan was made (" + args[3] + ")"), std::string::npos)
+      << refused.err;
+}
+
+TEST_F(DsmCli, ResourceFailuresFailTheRunWithTheirExitCode) {
+  // A file-size limit (ulimit -f): the first job's points cannot be written. Not a killed process (SIGXFSZ),
+  // not a run that counts failed tiles and exits 0: exit 8 naming the write, no output.
+  test::TempDir out;
+  const std::string o = out.File("run");
+  const auto small_files = test::RunCliWithLimit(Args(o), RLIMIT_FSIZE, 64 * 1024);
+  EXPECT_EQ(small_files.exit_code, 8) << small_files.err;
+  EXPECT_NE(small_files.err.find("job "), std::string::npos) << small_files.err;
+  EXPECT_TRUE(NoOutputs(o));
+  // An address-space limit the matcher cannot fit in: exit 9, no output.
+  const std::string m = out.File("memory");
+  const auto small_memory = test::RunCliWithLimit(Args(m, {"--threads", "1"}), RLIMIT_AS, 420ull * 1024 * 1024);
+  EXPECT_EQ(small_memory.exit_code, 9) << small_memory.err;
+  EXPECT_TRUE(NoOutputs(m));
+}
+
+TEST_F(DsmCli, AbsurdThreadCountsAreCappedAndRepeatedPairsRunOnce) {
+  // 100000 threads crashed inside libgomp; 0 means all of them.
+  test::TempDir out;
+  const auto many = test::RunCli(Args(out.File("many"), {"--threads", "100000"}));
+  ASSERT_EQ(many.exit_code, 0) << many.err;
+  EXPECT_NE(many.err.find("100000 threads asked: capped at"), std::string::npos) << many.err;
+  EXPECT_EQ(test::RunCli(Args(out.File("all"), {"--threads", "0"})).exit_code, 0);
+  // One pair given three times, in both orders: one job.
+  std::ofstream(out.File("pairs.json")) << R"({"pairs": [[0, 1], [0, 1], [1, 0]], "threads": 100000})";
+  const auto once = test::RunCli(Args(out.File("once"), {"--config", out.File("pairs.json"), "--json"}));
+  ASSERT_EQ(once.exit_code, 0) << once.err;
+  EXPECT_NE(once.err.find("pairs: 2 given again (in either order), each runs once"), std::string::npos) << once.err;
+  const nlohmann::json report = nlohmann::json::parse(once.out);
+  EXPECT_EQ(report["jobs"]["total"], 1) << report["jobs"].dump();
+}
+
 TEST_F(DsmCli, BadInputsGiveTheirExitCodesAndNoOutput) {
   test::TempDir out;
   const auto expect = [&](const std::vector<std::string>& args, int code, const std::string& needle) {
@@ -159,6 +251,11 @@ TEST_F(DsmCli, BadInputsGiveTheirExitCodesAndNoOutput) {
   expect({"dsm", a, F("gt/dsm.tif"), "--out", out.File("2"), "-q"}, 4, "dsm.tif");
   expect({"dsm", a, "--out", out.File("3"), "-q"}, 3, "two images");
   expect({"dsm", a, a, "--out", out.File("4"), "-q"}, 5, "too little parallax");
+  // Values that fell back to the default, or were taken as they came (usage errors now: exit 2).
+  expect({"dsm", a, b, "--resolution", "-1", "--out", out.File("r1"), "-q"}, 2, "must be a finite number > 0");
+  expect({"dsm", a, b, "--resolution", "nan", "--out", out.File("r2"), "-q"}, 2, "must be a finite number > 0");
+  expect({"dsm", a, b, "--max-pairs", "-1", "--out", out.File("r3"), "-q"}, 2, "must be a whole number >= 1");
+  expect({"dsm", a, b, "--threads", "2e9", "--out", out.File("r4"), "-q"}, 2, "whole number of threads");
   // An RPC of another place (the Pléiades pair's) and an AOI outside every image.
   SATSTEREO_DATA_OR_SKIP(pleiades, "s2p_pleiades/input_pair/img_01.tif");
   WriteRpcText(out.File("elsewhere_rpc.txt"), ReadImageRpc(pleiades));

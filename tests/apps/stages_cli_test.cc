@@ -170,6 +170,50 @@ TEST_F(StagesCli, TwoWorkersOnOneJobDoNotCorruptIt) {
   EXPECT_TRUE(points == Bytes(fs::path(dir_->File("reference")) / "jobs" / job / "points.bin"));
 }
 
+TEST_F(StagesCli, TwoRunsOfOneFolderNeverBothWriteIt) {
+  // Two `dsm --resume` of one folder, the second started at growing delays: each finishes with every
+  // output or is refused (exit 3, the folder in use); never a success with outputs missing.
+  int refused = 0;
+  for (int trial = 0; trial < 10; ++trial) {
+    test::TempDir dir;
+    const std::string out = dir.File("o");
+    fs::create_directories(out);
+    const int a = test::SpawnCli(Images({"dsm", "--out", out, "--resume", "-q"}));
+    std::this_thread::sleep_for(std::chrono::milliseconds(60 * trial));
+    const auto b = test::RunCli(Images({"dsm", "--out", out, "--resume", "-q"}));
+    const int a_exit = test::WaitCli(a);
+    EXPECT_TRUE(a_exit == 0 || a_exit == 3) << "trial " << trial << ": " << a_exit;
+    EXPECT_TRUE(b.exit_code == 0 || b.exit_code == 3) << "trial " << trial << ": " << b.err;
+    EXPECT_TRUE(a_exit == 0 || b.exit_code == 0) << "trial " << trial << ": both refused";
+    if (b.exit_code == 3) {
+      ++refused;
+      EXPECT_NE(b.err.find("in use (satstereo "), std::string::npos) << b.err;
+    }
+    ExpectReferenceBytes(out);
+  }
+  EXPECT_GT(refused, 0) << "no trial started the second run while the first held the folder";
+  // A worker of the run shares it; a second plan, finish or dsm does not.
+  test::TempDir dir;
+  const std::string run = Plan(dir);
+  const int worker = test::SpawnCli({"run", run, "-q", "--threads", "1"});
+  const std::string lock = (fs::path(run) / ".satstereo.lock").string();
+  for (int i = 0; i < 200 && Bytes(lock).find("satstereo run, pid " + std::to_string(worker)) == std::string::npos;
+       ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ::kill(worker, SIGSTOP);  // holding the folder (a stopped process keeps its locks)
+  const auto finish = test::RunCli({"finish", run, "-q"});
+  const auto again = test::RunCli(Images({"plan", "--out", run, "-q"}));
+  const auto second = test::RunCli({"run", run, "-q", "--jobs", "0", "--threads", "1"});
+  ::kill(worker, SIGCONT);
+  const int worker_exit = test::WaitCli(worker);
+  EXPECT_EQ(worker_exit, 0);
+  EXPECT_EQ(finish.exit_code, 3) << finish.err;
+  EXPECT_NE(finish.err.find("satstereo run, pid " + std::to_string(worker)), std::string::npos) << finish.err;
+  EXPECT_EQ(again.exit_code, 3) << again.err;
+  EXPECT_EQ(second.exit_code, 0) << second.err;  // a second worker
+}
+
 TEST_F(StagesCli, APlanOfAnotherVersionIsRefusedAndFusionNamesTheMissingJobs) {
   test::TempDir dir;
   const std::string run = Plan(dir);

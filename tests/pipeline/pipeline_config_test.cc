@@ -39,6 +39,33 @@ TEST(PipelineConfig, UnknownKeysAreNamed) {
   }
 }
 
+// Numbers are converted only when they fit: no wrap-around modulo 2^32, no fraction dropped, no
+// boolean taken for 1 (each was accepted silently).
+TEST(PipelineConfig, NumbersThatDoNotFitTheirKeyAreRefused) {
+  const auto refused = [](const char* text, const std::string& needle) {
+    try {
+      PipelineConfigFromJson(nlohmann::json::parse(text), "t.json");
+      ADD_FAILURE() << "accepted " << text;
+    } catch (const Error& e) {
+      EXPECT_EQ(e.category(), ErrorCategory::kInvalidInput) << text;
+      EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << text << ": " << e.what();
+    }
+  };
+  refused(R"({"utm_epsg": 4295000036})", "utm_epsg must be a whole number in [-2147483648, 2147483647], got 4295000036");
+  refused(R"({"tile_size_px": 1e12})", "tile_size_px must be a whole number");
+  refused(R"({"tile_size_px": 8.7})", "tile_size_px must be a whole number, got 8.7");
+  refused(R"({"threads": true})", "threads must be a whole number, got true");
+  refused(R"({"write_cloud": 1})", "write_cloud must be true or false, got 1");
+  refused(R"({"resolution_m": "0.5"})", "resolution_m must be a finite number");
+  refused(R"({"pairs": [[0, 1.5]]})", "pairs [0] [1] must be a whole number");
+  refused(R"({"aoi_utm": [1, 2, 3]})", "aoi_utm must be a list of 4");
+  // What fits is read: an integer for a real number, a real number written with an exponent.
+  const PipelineConfig c =
+      PipelineConfigFromJson(nlohmann::json::parse(R"({"resolution_m": 1, "height_margin_m": 2.5e1})"), "t.json");
+  EXPECT_EQ(c.resolution_m, 1.0);
+  EXPECT_EQ(c.height_margin_m, 25.0);
+}
+
 // Label lists are numbers 0 - 255: a larger one is named rather than wrapped to another label.
 TEST(PipelineConfig, GroundLabelsAreLabelCodes) {
   const PipelineConfig c =

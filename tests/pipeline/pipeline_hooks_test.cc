@@ -105,6 +105,28 @@ TEST_F(PipelineHooksTest, AnotherMatcherIsCalledForEveryJobWithTheLabelsPrior) {
 
 // The first run records every job's rectification (satstereo's own, called by the hook); the second
 // is given them back and must not rectify, with the same DSM to the bit. Both on one given pair.
+TEST_F(PipelineHooksTest, ARunThatFailsInANewFolderLeavesNothingToOverwrite) {
+  test::TempDir out;
+  const std::string run = out.File("run");
+  PipelineHooks failing;
+  failing.match = [](const RectifiedTile&, const SgmOptions&, const SemanticPrior*) -> DisparityMaps {
+    throw Error(ErrorCategory::kNumericalFailure, "the matcher gave up");
+  };
+  try {
+    RunPipeline(Config(), run, PipelineRunOptions{}, failing);
+    ADD_FAILURE() << "every job failed, and the run succeeded";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.category(), ErrorCategory::kNumericalFailure);
+    EXPECT_NE(std::string(e.what()).find("the matcher gave up"), std::string::npos) << e.what();
+  }
+  for (const auto& entry : fs::directory_iterator(run)) {
+    EXPECT_EQ(entry.path().filename(), ".satstereo.lock") << "left behind: " << entry.path();
+  }
+  // The same run again, without --overwrite: as if the first had never been.
+  const PipelineSummary s = RunPipeline(Config(), run, PipelineRunOptions{});
+  EXPECT_GT(s.done, 0);
+}
+
 TEST_F(PipelineHooksTest, PrecomputedRectificationsAndAGivenPair) {
   PipelineConfig c = Config();
   c.pairs = {{0, 2}};

@@ -53,7 +53,7 @@ class Stages : public ::testing::Test {
   // A run folder holding the plan.
   static std::string NewRun(const test::TempDir& dir, const RunPlan& plan) {
     const std::string run = dir.File("run");
-    PrepareRunFolder(run, plan, false, false);
+    const RunFolderLock lock = PrepareRunFolder(run, plan, false, false, "plan");
     WritePlanFile(plan, PlanPath(run));
     return run;
   }

@@ -124,6 +124,14 @@ std::string RasterDataset::crs_wkt() const {
   return wkt != nullptr ? wkt : "";
 }
 
+std::vector<std::string> RasterDataset::files() const {
+  std::vector<std::string> out;
+  char** list = GDALGetFileList(impl_->dataset.get());
+  for (char** f = list; f != nullptr && *f != nullptr; ++f) out.push_back(*f);
+  CSLDestroy(list);
+  return out;
+}
+
 std::map<std::string, std::string> RasterDataset::Metadata(const std::string& domain) const {
   std::map<std::string, std::string> out;
   char** items = GDALGetMetadata(impl_->dataset.get(), domain.empty() ? nullptr : domain.c_str());

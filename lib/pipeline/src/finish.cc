@@ -16,6 +16,7 @@
 #include "satstereo/mvs/point_cloud_file.h"
 #include "satstereo/pipeline/fusion_run.h"
 #include "satstereo/pipeline/preview.h"
+#include "satstereo/pipeline/run_lock.h"
 #include "stage_clock.h"
 
 namespace satstereo {
@@ -51,6 +52,7 @@ const std::vector<std::string>& RunOutputNames() {
 
 PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const FinishOptions& options) {
   const auto start = Clock::now();
+  const RunFolderLock folder(run_dir, RunFolderLock::Mode::kExclusive, "finish");
   const PipelineConfig& config = plan.config;
   // The jobs as this process ran them, else as their folders hold them.
   std::vector<JobStatus> statuses = options.job_statuses;

@@ -14,6 +14,7 @@
 #include "satstereo/mvs/fused_tile_file.h"
 #include "satstereo/mvs/point_cloud_file.h"
 #include "satstereo/pipeline/job.h"
+#include "satstereo/pipeline/run_lock.h"
 #include "stage_clock.h"
 #include "work_item.h"
 
@@ -128,6 +129,7 @@ FuseTilesSummary FuseTiles(const RunPlan& plan, const std::string& run_dir, cons
                                                     std::to_string(plan.fusion_tiles.size()) + " tiles)");
     }
   }
+  const RunFolderLock folder(run_dir, RunFolderLock::Mode::kShared, "fuse");
   // Refuse before any work when jobs are missing.
   std::vector<std::vector<int>> finished(ids.size()), missing(ids.size());
   std::vector<int> all_missing;

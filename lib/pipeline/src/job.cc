@@ -2,6 +2,8 @@
 
 #include <omp.h>
 
+#include <opencv2/core.hpp>
+
 #include <algorithm>
 #include <chrono>
 #include <filesystem>
@@ -10,12 +12,15 @@
 #include <mutex>
 
 #include "ground_windows.h"
+#include "input_fingerprint.h"
 #include "run_inputs.h"
 #include "satstereo/core/log.h"
+#include "satstereo/core/thread_count.h"
 #include "satstereo/io/json_file.h"
 #include "satstereo/mvs/label_consistency.h"
 #include "satstereo/mvs/point_cloud_file.h"
 #include "satstereo/mvs/triangulation.h"
+#include "satstereo/pipeline/run_lock.h"
 #include "satstereo/sgm/intensity_step.h"
 #include "stage_clock.h"
 #include "work_item.h"
@@ -23,6 +28,14 @@
 namespace satstereo {
 
 namespace {
+
+// A failure of the machine, not of the job (writing its own output, memory): no other job would fare
+// better, so the run stops with it instead of counting a failed job.
+class ResourceFailure : public Error {
+ public:
+  explicit ResourceFailure(const Error& e) : Error(e) {}
+  ResourceFailure(ErrorCategory category, const std::string& message) : Error(category, message) {}
+};
 
 namespace fs = std::filesystem;
 using Clock = internal::StageClock;
@@ -219,7 +232,11 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   t = Clock::now();
   const LabelConsistencySummary consistency = CheckLabels(plan, in, job, r, &kept);
   status.seconds_label_check = SecondsSince(t);
-  WritePointCloudFile((fs::path(folder) / "points.bin").string(), kept);
+  try {
+    WritePointCloudFile((fs::path(folder) / "points.bin").string(), kept);
+  } catch (const Error& e) {
+    throw ResourceFailure(e);  // the job's own output: the disk, not the job, failed
+  }
   status.state = JobState::kDone;
   status.points = static_cast<std::int64_t>(kept.size());
   status.seconds = SecondsSince(start);
@@ -265,6 +282,17 @@ ErrorCategory CategoryFromName(const std::string& name) {
 
 std::string LocksFolder(const std::string& run_dir) { return (fs::path(run_dir) / "jobs" / ".locks").string(); }
 
+// Whether the job's folder holds a result of this plan from views that have changed since.
+bool ViewsChangedSince(const RunPlan& plan, const std::string& run_dir, const PlannedJob& job) {
+  try {
+    const nlohmann::json j = nlohmann::json::parse(std::ifstream(fs::path(JobFolder(run_dir, job)) / "status.json"));
+    return j.value("plan", std::string()) == plan.JobsKey() &&
+           j.value("inputs", std::string()) != internal::JobInputsKey(plan.input_fingerprints, job.first, job.second);
+  } catch (const std::exception&) {
+    return false;
+  }
+}
+
 // One job under the protocol of work_item.h.
 JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string& run_dir, const PlannedJob& job,
                     const RunJobsOptions& options, const PipelineHooks& hooks, int budget_mb) {
@@ -278,6 +306,10 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
   }
   const std::string folder = JobFolder(run_dir, job);
   std::optional<JobStatus> earlier = ReadJobStatus(plan, run_dir, job);
+  if (!earlier && options.reuse && ViewsChangedSince(plan, run_dir, job)) {
+    LogInfo("job " + job.name + ": " + plan.config.images[static_cast<std::size_t>(job.first)] + " or " +
+            plan.config.images[static_cast<std::size_t>(job.second)] + " changed since it ran: run again");
+  }
   if (earlier && options.reuse && earlier->state != JobState::kFailed) {
     if (earlier->state == JobState::kDone) {
       earlier->state = JobState::kReused;
@@ -293,8 +325,23 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
   JobStatus s;
   try {
     s = RunJob(plan, in, job, hooks, budget_mb, temp.string());
+  } catch (const ResourceFailure& e) {
+    fs::remove_all(temp, ec);
+    throw Error(e.category(), "job " + job.name + ": " + e.what());
+  } catch (const std::bad_alloc&) {
+    fs::remove_all(temp, ec);
+    throw Error(ErrorCategory::kOutOfMemoryBudget, "job " + job.name + ": out of memory");
+  } catch (const cv::Exception& e) {
+    if (e.code == cv::Error::StsNoMem) {
+      fs::remove_all(temp, ec);
+      throw Error(ErrorCategory::kOutOfMemoryBudget, "job " + job.name + ": out of memory (" + e.err + ")");
+    }
+    s = JobStatus{};
+    s.state = JobState::kFailed;
+    s.reason = std::string("internal: ") + e.what();
   } catch (const Error& e) {
-    if (e.category() == ErrorCategory::kCancelled) {
+    // Stopped, or past the memory budget (which a retry of another job would meet too): the run ends.
+    if (e.category() == ErrorCategory::kCancelled || e.category() == ErrorCategory::kOutOfMemoryBudget) {
       fs::remove_all(temp, ec);
       throw;
     }
@@ -310,6 +357,7 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
   s.peak_rss_mb = internal::PeakRssMb();
   nlohmann::json j = JobStatusToJson(s);
   j["plan"] = plan.JobsKey();
+  j["inputs"] = internal::JobInputsKey(plan.input_fingerprints, job.first, job.second);
   j["name"] = job.name;
   WriteJsonFile((temp / "status.json").string(), j);
   fs::remove_all(folder, ec);  // an earlier failure, or a result of another plan
@@ -368,7 +416,8 @@ std::optional<JobStatus> ReadJobStatus(const RunPlan& plan, const std::string& r
   try {
     std::ifstream in(path);
     const nlohmann::json j = nlohmann::json::parse(in);
-    if (j.value("plan", std::string()) != plan.JobsKey() || j.value("name", std::string()) != job.name) {
+    if (j.value("plan", std::string()) != plan.JobsKey() || j.value("name", std::string()) != job.name ||
+        j.value("inputs", std::string()) != internal::JobInputsKey(plan.input_fingerprints, job.first, job.second)) {
       return std::nullopt;
     }
     const std::optional<JobState> state = JobStateFromName(j.at("status").get<std::string>());
@@ -403,11 +452,29 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
                   "job " + std::to_string(id) + " is not in the plan (" + std::to_string(plan.jobs.size()) + " jobs)");
     }
   }
-  if (plan.config.threads > 0) omp_set_num_threads(plan.config.threads);
+  if (plan.config.threads > 0) {
+    std::string note;
+    omp_set_num_threads(UsableThreadCount(plan.config.threads, &note));
+    if (!note.empty()) LogWarning(note);
+  }
+  const RunFolderLock folder(run_dir, RunFolderLock::Mode::kShared, "run");
   std::error_code ec;
   fs::create_directories(LocksFolder(run_dir), ec);
   if (ec) throw Error(ErrorCategory::kIo, run_dir + ": cannot create jobs/: " + ec.message());
   const RunInputs in = internal::LoadRunInputs(plan.config);
+  // The views as the plan read them, or the plan's decisions (heights, cameras, tiles) would not be theirs.
+  const std::vector<std::string> now = internal::ViewFingerprints(plan.config, in);
+  std::string changed;
+  for (std::size_t v = 0; v < now.size(); ++v) {
+    if (v >= plan.input_fingerprints.size() || now[v] != plan.input_fingerprints[v]) {
+      changed += (changed.empty() ? "" : ", ") + plan.config.images[v];
+    }
+  }
+  if (!changed.empty()) {
+    throw Error(ErrorCategory::kInvalidInput,
+                run_dir + ": inputs changed since the plan was made (" + changed +
+                    "): plan again (satstereo plan --overwrite), or run satstereo dsm --resume");
+  }
 
   // In parallel when there are enough jobs, else one at a time with parallel kernels.
   const int threads = std::max(1, omp_get_max_threads());

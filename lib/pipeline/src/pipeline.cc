@@ -16,6 +16,24 @@ namespace fs = std::filesystem;
 using Clock = internal::StageClock;
 using internal::SecondsSince;
 
+// Nothing, or only the folder's lock file (a run that failed before its first job leaves it).
+bool HoldsNothing(const std::string& dir) {
+  std::error_code ec;
+  for (fs::directory_iterator it(dir, ec), end; !ec && it != end; it.increment(ec)) {
+    if (it->path().filename() != fs::path(RunFolderLock::LockPath(dir)).filename()) return false;
+  }
+  return !ec;
+}
+
+// What a run wrote into a folder that held nothing, so that the same command may run again as if it
+// never had; the lock file stays (others may have it open).
+void RemoveRunFiles(const std::string& dir) {
+  std::error_code ec;
+  for (const std::string& name : RunOutputNames()) fs::remove(fs::path(dir) / name, ec);
+  for (const char* name : {"jobs", "fused", ".staging"}) fs::remove_all(fs::path(dir) / name, ec);
+  fs::remove(PlanPath(dir), ec);
+}
+
 }  // namespace
 
 void CheckRunFolder(const std::string& out_dir, bool resume, bool overwrite) {
@@ -25,7 +43,7 @@ void CheckRunFolder(const std::string& out_dir, bool resume, bool overwrite) {
   if (exists && !fs::is_directory(out_dir, ec)) {
     throw Error(ErrorCategory::kIo, out_dir + ": exists and is not a folder");
   }
-  if (!exists || fs::is_empty(out_dir, ec) || overwrite) return;
+  if (!exists || HoldsNothing(out_dir) || overwrite) return;
   if (!resume) {
     throw Error(
         ErrorCategory::kInvalidInput,
@@ -37,15 +55,16 @@ void CheckRunFolder(const std::string& out_dir, bool resume, bool overwrite) {
   }
 }
 
-void PrepareRunFolder(const std::string& out_dir, const RunPlan& plan, bool resume, bool overwrite) {
+RunFolderLock PrepareRunFolder(const std::string& out_dir, const RunPlan& plan, bool resume, bool overwrite,
+                               const std::string& what) {
   CheckRunFolder(out_dir, resume, overwrite);
   std::error_code ec;
-  const bool empty = !fs::exists(out_dir, ec) || fs::is_empty(out_dir, ec);
-  if (!empty && overwrite) {
-    for (const std::string& name : RunOutputNames()) fs::remove(fs::path(out_dir) / name, ec);
-    for (const char* name : {"jobs", "fused", ".staging"}) fs::remove_all(fs::path(out_dir) / name, ec);
-    fs::remove(PlanPath(out_dir), ec);
-  }
+  fs::create_directories(out_dir, ec);
+  if (ec) throw Error(ErrorCategory::kIo, out_dir + ": cannot create the output folder: " + ec.message());
+  RunFolderLock lock(out_dir, RunFolderLock::Mode::kExclusive, what);
+  CheckRunFolder(out_dir, resume, overwrite);  // again, now that no other run can change it
+  const bool empty = HoldsNothing(out_dir);
+  if (!empty && overwrite) RemoveRunFiles(out_dir);
   if (!empty && resume && !overwrite && fs::exists(PlanPath(out_dir), ec)) {
     RunPlan old;
     try {
@@ -54,8 +73,19 @@ void PrepareRunFolder(const std::string& out_dir, const RunPlan& plan, bool resu
       throw Error(ErrorCategory::kIo, std::string(e.what()) + ": use --overwrite");
     }
     if (old.JobsKey() != plan.JobsKey()) {
+      // Say what changed when it is an input (its pixels move the heights, its RPC the geometry).
+      std::string changed;
+      for (std::size_t v = 0; v < plan.config.images.size(); ++v) {
+        if (v < old.config.images.size() && old.config.images[v] == plan.config.images[v] &&
+            v < old.input_fingerprints.size() && v < plan.input_fingerprints.size() &&
+            old.input_fingerprints[v] != plan.input_fingerprints[v]) {
+          changed += (changed.empty() ? "" : ", ") + plan.config.images[v];
+        }
+      }
       throw Error(ErrorCategory::kInvalidInput,
-                  out_dir + ": the folder holds a run of another plan: use --overwrite, or another folder");
+                  out_dir + ": the folder holds a run of another plan" +
+                      (changed.empty() ? std::string(" (other options)") : " (changed since: " + changed + ")") +
+                      ": use --overwrite, or another folder");
     }
   }
   fs::create_directories(fs::path(out_dir) / "jobs", ec);
@@ -67,17 +97,15 @@ void PrepareRunFolder(const std::string& out_dir, const RunPlan& plan, bool resu
     if (!test) throw Error(ErrorCategory::kIo, out_dir + ": the output folder is not writable");
   }
   fs::remove(probe, ec);
+  return lock;
 }
 
-PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out_dir, const PipelineRunOptions& options,
-                            const PipelineHooks& hooks) {
-  const auto start = Clock::now();
-  std::string why;
-  if (!config.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "configuration: " + why);
-  CheckRunFolder(out_dir, options.resume, options.overwrite);  // before the plan's work
+namespace {
+
+// The run after its plan, in the folder it holds.
+PipelineSummary RunPlanned(const RunPlan& plan, const std::string& out_dir, const PipelineRunOptions& options,
+                           const PipelineHooks& hooks, Clock::time_point start) {
   nlohmann::json seconds;
-  const RunPlan plan = MakePlan(config, options.progress.Sub(0.0, 0.05));
-  PrepareRunFolder(out_dir, plan, options.resume, options.overwrite);
   WritePlanFile(plan, PlanPath(out_dir));
   seconds["plan"] = SecondsSince(start);
 
@@ -112,6 +140,28 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
   PipelineSummary summary = FinishRun(plan, out_dir, finish);
   summary.seconds = SecondsSince(start);
   return summary;
+}
+
+}  // namespace
+
+PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out_dir, const PipelineRunOptions& options,
+                            const PipelineHooks& hooks) {
+  const auto start = Clock::now();
+  std::string why;
+  if (!config.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "configuration: " + why);
+  CheckRunFolder(out_dir, options.resume, options.overwrite);  // before the plan's work
+  const RunPlan plan = MakePlan(config, options.progress.Sub(0.0, 0.05));
+  std::error_code ec;
+  const bool fresh = !fs::exists(out_dir, ec) || HoldsNothing(out_dir);
+  const RunFolderLock lock = PrepareRunFolder(out_dir, plan, options.resume, options.overwrite, "dsm");
+  try {
+    return RunPlanned(plan, out_dir, options, hooks, start);
+  } catch (const Error& e) {
+    // A run that failed in a folder that held nothing leaves nothing, unless it was stopped (its
+    // finished jobs are there for --resume).
+    if (fresh && e.category() != ErrorCategory::kCancelled) RemoveRunFiles(out_dir);
+    throw;
+  }
 }
 
 }  // namespace satstereo

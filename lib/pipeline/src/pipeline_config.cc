@@ -1,6 +1,12 @@
 #include "satstereo/pipeline/pipeline_config.h"
 
+#include <array>
+#include <cmath>
+#include <cstdint>
+#include <limits>
 #include <set>
+#include <type_traits>
+#include <vector>
 
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
@@ -9,6 +15,68 @@
 namespace satstereo {
 
 namespace {
+
+template <typename T>
+struct IsVector : std::false_type {};
+template <typename E>
+struct IsVector<std::vector<E>> : std::true_type {};
+template <typename T>
+struct IsArray : std::false_type {};
+template <typename E, std::size_t N>
+struct IsArray<std::array<E, N>> : std::true_type {};
+
+// Strict conversions of JSON values: an integer must be a JSON integer within its type's range (no
+// fraction, no boolean, no wrap-around), a number a finite JSON number, a boolean a JSON boolean.
+// False with *why ("must be ..., got ...") otherwise.
+std::string Shown(const nlohmann::json& j) {
+  std::string s = j.dump();
+  return s.size() > 40 ? s.substr(0, 40) + "..." : s;
+}
+
+template <typename T>
+bool Convert(const nlohmann::json& j, T* out, std::string* why) {
+  if constexpr (std::is_same_v<T, bool>) {
+    if (!j.is_boolean()) return CheckFailed(why, "must be true or false, got " + Shown(j));
+    *out = j.get<bool>();
+  } else if constexpr (std::is_integral_v<T>) {
+    const bool fits = j.is_number_unsigned()  ? j.get<std::uint64_t>() <= std::uint64_t{std::numeric_limits<T>::max()}
+                      : j.is_number_integer() ? j.get<std::int64_t>() >= std::int64_t{std::numeric_limits<T>::min()} &&
+                                                    j.get<std::int64_t>() <= std::int64_t{std::numeric_limits<T>::max()}
+                                              : false;
+    if (!j.is_number_integer()) return CheckFailed(why, "must be a whole number, got " + Shown(j));
+    if (!fits) {
+      return CheckFailed(why, "must be a whole number in [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
+                                  std::to_string(std::numeric_limits<T>::max()) + "], got " + Shown(j));
+    }
+    *out = static_cast<T>(j.is_number_unsigned() ? static_cast<std::int64_t>(j.get<std::uint64_t>())
+                                                 : j.get<std::int64_t>());
+  } else if constexpr (std::is_floating_point_v<T>) {
+    if (!j.is_number() || !std::isfinite(j.get<double>())) {
+      return CheckFailed(why, "must be a finite number, got " + Shown(j));
+    }
+    *out = static_cast<T>(j.get<double>());
+  } else if constexpr (std::is_same_v<T, std::string>) {
+    if (!j.is_string()) return CheckFailed(why, "must be a string, got " + Shown(j));
+    *out = j.get<std::string>();
+  } else if constexpr (IsArray<T>::value) {
+    if (!j.is_array() || j.size() != std::tuple_size_v<T>) {
+      return CheckFailed(why, "must be a list of " + std::to_string(std::tuple_size_v<T>) + ", got " + Shown(j));
+    }
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      std::string sub;
+      if (!Convert(j[i], &(*out)[i], &sub)) return CheckFailed(why, "[" + std::to_string(i) + "] " + sub);
+    }
+  } else {
+    static_assert(IsVector<T>::value, "a type the configuration does not hold");
+    if (!j.is_array()) return CheckFailed(why, "must be a list, got " + Shown(j));
+    out->assign(j.size(), typename T::value_type{});
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      std::string sub;
+      if (!Convert(j[i], &(*out)[i], &sub)) return CheckFailed(why, "[" + std::to_string(i) + "] " + sub);
+    }
+  }
+  return true;
+}
 
 // Reads the keys of one JSON object, each at most once, and refuses the keys nobody asked for.
 class ObjectReader {
@@ -22,11 +90,10 @@ class ObjectReader {
   void Get(const char* key, T* value) {
     known_.insert(key);
     if (!object_.contains(key)) return;
-    try {
-      *value = object_.at(key).get<T>();
-    } catch (const nlohmann::json::exception& e) {
-      Throw(Name(key) + " has the wrong type (" + object_.at(key).type_name() + ")");
-    }
+    std::string why;
+    T v{};
+    if (!Convert(object_.at(key), &v, &why)) Throw(Name(key) + " " + why);
+    *value = std::move(v);
   }
   template <typename T>
   void Get(const char* key, std::optional<T>* value) {

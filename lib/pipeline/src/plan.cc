@@ -11,11 +11,14 @@
 #include <memory>
 #include <numbers>
 #include <optional>
+#include <set>
 
 #include "ground_windows.h"
+#include "input_fingerprint.h"
 #include "run_inputs.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/log.h"
+#include "satstereo/core/thread_count.h"
 #include "satstereo/io/json_file.h"
 #include "satstereo/mvs/pair_selection_json.h"
 #include "satstereo/mvs/triangulation.h"
@@ -126,6 +129,7 @@ std::vector<PairFigures> ChoosePairs(const PipelineConfig& config, const std::ve
         }
       }
     }
+
   } else {
     for (const int k : ranked.selected) pairs.push_back(ranked.pairs[static_cast<std::size_t>(k)]);
   }
@@ -200,17 +204,6 @@ std::string AbsoluteImageSpec(const std::string& text) {
 }
 
 // 64-bit FNV-1a of a text, as 16 hex digits.
-std::string HashHex(const std::string& text) {
-  std::uint64_t h = 1469598103934665603ull;
-  for (const unsigned char c : text) {
-    h ^= c;
-    h *= 1099511628211ull;
-  }
-  char out[17];
-  std::snprintf(out, sizeof(out), "%016llx", static_cast<unsigned long long>(h));
-  return out;
-}
-
 // Each job's certificate: the residuals of the two projections its triangulation fits
 // (FitPairProjections) over windows that hold the job's: on the left, the square of the diagonal of
 // the tile's window widened by the overlap (a rectified crop's bounding box maps back to at most
@@ -363,11 +356,26 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   const auto start = Clock::now();
   std::string why;
   if (!config_in.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "configuration: " + why);
-  if (config_in.threads > 0) omp_set_num_threads(config_in.threads);
+  if (config_in.threads > 0) {
+    std::string note;
+    omp_set_num_threads(UsableThreadCount(config_in.threads, &note));
+    if (!note.empty()) LogWarning(note);
+  }
   RunPlan plan;
   plan.config = config_in;
   PipelineConfig& config = plan.config;
   for (std::string& image : config.images) image = AbsoluteImageSpec(image);
+  // A pair given again, in either order, would match the same views twice: each runs once.
+  std::set<std::pair<int, int>> given;
+  std::vector<std::array<int, 2>> unique;
+  for (const auto& p : config.pairs) {
+    if (given.insert({std::min(p[0], p[1]), std::max(p[0], p[1])}).second) unique.push_back(p);
+  }
+  if (unique.size() < config.pairs.size()) {
+    LogWarning("pairs: " + std::to_string(config.pairs.size() - unique.size()) +
+               " given again (in either order), each runs once");
+    config.pairs = std::move(unique);
+  }
   for (std::string& labels : config.labels) labels = Absolute(labels);
   config.dem = Absolute(config.dem);
   config.geoid = Absolute(config.geoid);
@@ -375,6 +383,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   // Views.
   auto t = Clock::now();
   const RunInputs in = internal::LoadRunInputs(config);
+  plan.input_fingerprints = internal::ViewFingerprints(config, in);
   for (std::size_t i = 0; i < config.labels.size(); ++i) {
     const RasterDataset labels(config.labels[i]);
     if (labels.width() != in.views[i].width || labels.height() != in.views[i].height) {
@@ -551,13 +560,16 @@ std::string RunPlan::JobsKey() const {
   nlohmann::json j = PlanToJson(*this);
   j.erase("seconds");
   j.erase("peak_rss_mb");
+  j.erase("inputs");  // each job's own (JobInputsKey) decides
   j.erase("fusion_tiles");
   nlohmann::json& c = j["config"];
   for (const char* key : {"threads", "write_cloud", "fusion", "flat_regions"}) c.erase(key);
-  return HashHex(j.dump());
+  return internal::HashHex(j.dump());
 }
 
-std::string RunPlan::FusionKey() const { return HashHex(JobsKey() + PipelineConfigToJson(config)["fusion"].dump()); }
+std::string RunPlan::FusionKey() const {
+  return internal::HashHex(JobsKey() + PipelineConfigToJson(config)["fusion"].dump());
+}
 
 void RunPlan::FreezeKeys() {
   jobs_key_.clear();
@@ -572,6 +584,10 @@ nlohmann::json PlanToJson(const RunPlan& p) {
   for (const PointMatch& m : p.height_matches) matches.push_back({m.x1, m.y1, m.x2, m.y2, m.h});
   nlohmann::json jobs = nlohmann::json::array(), tiles = nlohmann::json::array(), fusion = nlohmann::json::array();
   for (std::size_t i = 0; i < p.tiles.size(); ++i) tiles.push_back({{"id", i}, {"utm", p.tiles[i]}});
+  nlohmann::json inputs = nlohmann::json::array();
+  for (std::size_t v = 0; v < p.input_fingerprints.size() && v < p.config.images.size(); ++v) {
+    inputs.push_back({{"image", p.config.images[v]}, {"fingerprint", p.input_fingerprints[v]}});
+  }
   for (const PlannedJob& j : p.jobs) {
     jobs.push_back({{"id", j.id},
                     {"name", j.name},
@@ -611,6 +627,7 @@ nlohmann::json PlanToJson(const RunPlan& p) {
           {"tile_px", p.tile_px},
           {"camera_fit_target_px", p.camera_fit_target_px},
           {"camera_certification", p.camera_certification},
+          {"inputs", inputs},
           {"tiles", tiles},
           {"jobs", jobs},
           {"fusion_tiles", fusion},
@@ -659,6 +676,7 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
     p.tile_px = j.at("tile_px").get<int>();
     p.camera_fit_target_px = j.at("camera_fit_target_px").get<double>();
     p.camera_certification = j.at("camera_certification").get<std::string>();
+    for (const auto& input : j.at("inputs")) p.input_fingerprints.push_back(input.at("fingerprint").get<std::string>());
     for (const auto& t : j.at("tiles")) p.tiles.push_back(t.at("utm").get<std::array<double, 4>>());
     const int images = static_cast<int>(p.config.images.size());
     for (const auto& jj : j.at("jobs")) {

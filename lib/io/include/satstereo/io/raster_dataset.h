@@ -46,6 +46,9 @@ class RasterDataset {
   std::optional<std::array<double, 6>> geotransform() const;
   // The CRS as WKT ("" when none).
   std::string crs_wkt() const;
+  // The files the dataset reads (GDAL's file list: the file itself, a VRT's sources, sidecars such
+  // as _RPC.TXT or .aux.xml).
+  std::vector<std::string> files() const;
 
   // All KEY=VALUE items of a metadata domain ("" = default, "RPC", "IMAGE_STRUCTURE", ...).
   std::map<std::string, std::string> Metadata(const std::string& domain = "") const;

@@ -16,6 +16,7 @@
 #include "satstereo/pipeline/fusion_run.h"
 #include "satstereo/pipeline/job.h"
 #include "satstereo/pipeline/plan.h"
+#include "satstereo/pipeline/run_lock.h"
 
 namespace satstereo {
 
@@ -36,12 +37,16 @@ struct PipelineRunOptions {
 PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out_dir,
                             const PipelineRunOptions& options = {}, const PipelineHooks& hooks = {});
 
-// Whether out_dir may hold a run: a new or empty folder; with resume, a run folder (it holds a
-// plan.json); anything with overwrite. Errors: kInvalidInput, kIo (not a folder).
+// Whether out_dir may hold a run: a new or empty folder (its lock file alone counts as empty); with
+// resume, a run folder (it holds a plan.json); anything with overwrite. Errors: kInvalidInput, kIo
+// (not a folder).
 void CheckRunFolder(const std::string& out_dir, bool resume, bool overwrite);
 
-// The output folder for a run: CheckRunFolder, then (resume) refuses a folder whose plan.json is of
-// another plan, empties it with overwrite, and checks that it is writable. Errors: kInvalidInput, kIo.
-void PrepareRunFolder(const std::string& out_dir, const RunPlan& plan, bool resume, bool overwrite);
+// The output folder for a run, held exclusively (RunFolderLock, as `what`: "dsm", "plan") until the
+// returned lock ends: CheckRunFolder, then (resume) refuses a folder whose plan.json is of another
+// plan, empties it with overwrite, and checks that it is writable. Errors: kInvalidInput (also: the
+// folder is in use), kIo.
+RunFolderLock PrepareRunFolder(const std::string& out_dir, const RunPlan& plan, bool resume, bool overwrite,
+                               const std::string& what);
 
 }  // namespace satstereo

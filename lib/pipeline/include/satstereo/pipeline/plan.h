@@ -19,7 +19,7 @@
 namespace satstereo {
 
 // plan.json's format: a plan of another version is refused with a message naming both.
-inline constexpr int kPlanFormatVersion = 1;
+inline constexpr int kPlanFormatVersion = 2;
 
 // One job: a pair over one processing tile of the AOI.
 struct PlannedJob {
@@ -62,7 +62,10 @@ struct RunPlan {
   double gsd_m = 0, tile_m = 0;
   int tile_px = 0;
   double camera_fit_target_px = 0.05;
-  std::string camera_certification;          // "each job", or "each view on N sampled tiles" (large plans)
+  std::string camera_certification;  // "each job", or "each view on N sampled tiles" (large plans)
+  // Per view (config.images order): what the plan read of it (its files' sizes and times, its RPC);
+  // a job is reused only while its views' fingerprints are those it ran with.
+  std::vector<std::string> input_fingerprints;
   std::vector<std::array<double, 4>> tiles;  // processing tiles' core boxes
   std::vector<PlannedJob> jobs;
   std::vector<FusionTilePlan> fusion_tiles;

@@ -1,0 +1,107 @@
+#include "satstereo/pipeline/run_lock.h"
+
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+#include "satstereo/core/error.h"
+
+namespace satstereo {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string HostName() {
+  char host[256] = {};
+  if (::gethostname(host, sizeof(host) - 1) != 0) std::strcpy(host, "unknown host");
+  return host;
+}
+
+// What the lock file says of its holder(s): the last line each holder wrote.
+std::string HolderOf(int fd) {
+  char text[512] = {};
+  const ssize_t n = ::pread(fd, text, sizeof(text) - 1, 0);
+  std::string s = n > 0 ? std::string(text, static_cast<std::size_t>(n)) : std::string();
+  while (!s.empty() && (s.back() == '\n' || s.back() == '\0')) s.pop_back();
+  return s.empty() ? "another process" : s;
+}
+
+}  // namespace
+
+// One per folder and process: flock locks belong to an open file, so the process opens it once.
+struct RunFolderLock::Hold {
+  std::string path;
+  int fd = -1;
+  Mode mode = Mode::kShared;
+  ~Hold() {
+    if (fd >= 0) ::close(fd);  // releases the lock
+  }
+};
+
+namespace {
+
+std::mutex& RegistryMutex() {
+  static std::mutex m;
+  return m;
+}
+
+std::map<std::string, std::weak_ptr<RunFolderLock::Hold>>& Registry() {
+  static std::map<std::string, std::weak_ptr<RunFolderLock::Hold>> holds;
+  return holds;
+}
+
+}  // namespace
+
+std::string RunFolderLock::LockPath(const std::string& run_dir) {
+  return (fs::path(run_dir) / ".satstereo.lock").string();
+}
+
+RunFolderLock::RunFolderLock(const std::string& run_dir, Mode mode, const std::string& what) {
+  std::error_code ec;
+  const fs::path canonical = fs::weakly_canonical(fs::absolute(run_dir, ec), ec);
+  const std::string key = canonical.string();
+  const std::string path = LockPath(run_dir);
+  std::lock_guard<std::mutex> guard(RegistryMutex());
+  if (std::shared_ptr<Hold> held = Registry()[key].lock()) {
+    if (held->mode == Mode::kExclusive || mode == Mode::kShared) {
+      hold_ = held;
+      return;
+    }
+    throw Error(ErrorCategory::kInvalidInput,
+                run_dir + ": " + what + " needs the run folder alone, and this process works in it already");
+  }
+  auto hold = std::make_shared<Hold>();
+  hold->path = path;
+  hold->mode = mode;
+  hold->fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (hold->fd < 0) {
+    throw Error(ErrorCategory::kIo, path + ": cannot create the run folder's lock file: " + std::strerror(errno));
+  }
+  if (::flock(hold->fd, (mode == Mode::kExclusive ? LOCK_EX : LOCK_SH) | LOCK_NB) != 0) {
+    const std::string holder = HolderOf(hold->fd);
+    throw Error(ErrorCategory::kInvalidInput,
+                run_dir + ": the run folder is in use (" + holder + "); " + what +
+                    " cannot start until it ends. Workers of one run share a folder (run, fuse); a dsm, plan or "
+                    "finish needs it alone");
+  }
+  // Who holds it, for the next one who cannot take it.
+  const std::string line = "satstereo " + what + ", pid " + std::to_string(::getpid()) + " on " + HostName() + "\n";
+  if (::ftruncate(hold->fd, 0) == 0) (void)!::pwrite(hold->fd, line.data(), line.size(), 0);
+  Registry()[key] = hold;
+  hold_ = std::move(hold);
+}
+
+RunFolderLock::~RunFolderLock() {
+  if (!hold_) return;  // moved from
+  std::lock_guard<std::mutex> guard(RegistryMutex());
+  hold_.reset();
+}
+
+}  // namespace satstereo
