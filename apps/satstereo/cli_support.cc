@@ -2,7 +2,11 @@
 
 #include <unistd.h>
 
+#include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
+#include <limits>
 
 #include "satstereo/core/log.h"
 
@@ -19,6 +23,52 @@ void AddRpcOption(CLI::App* command, std::string* rpc_file) {
                    "External RPC file used instead of the image's own (_RPC.TXT, IKONOS/WHU text, .RPB, OSSIM "
                    ".geom, DIMAP RPC_*.XML, DigitalGlobe .XML, rpcm JSON)")
       ->check(CLI::ExistingFile);
+}
+
+namespace {
+
+// The whole number `text` holds, or false (fractions, exponents, trailing text, overflow).
+bool ParseWhole(const std::string& text, long long* value) {
+  if (text.empty()) return false;
+  char* end = nullptr;
+  errno = 0;
+  *value = std::strtoll(text.c_str(), &end, 10);
+  return errno == 0 && end && *end == '\0';
+}
+
+}  // namespace
+
+const CLI::Validator kPositiveFinite(
+    [](std::string& text) -> std::string {
+      char* end = nullptr;
+      const double v = std::strtod(text.c_str(), &end);
+      if (text.empty() || !end || *end != '\0' || !std::isfinite(v) || !(v > 0)) {
+        return "must be a finite number > 0, got " + text;
+      }
+      return "";
+    },
+    "POSITIVE");
+
+const CLI::Validator kThreadCount(
+    [](std::string& text) -> std::string {
+      long long v = 0;
+      if (!ParseWhole(text, &v) || v < 0 || v > std::numeric_limits<int>::max()) {
+        return "must be a whole number of threads >= 0 (0: all), got " + text;
+      }
+      return "";
+    },
+    "THREADS");
+
+CLI::Validator WholeNumberAtLeast(long long min) {
+  return CLI::Validator(
+      [min](std::string& text) -> std::string {
+        long long v = 0;
+        if (!ParseWhole(text, &v) || v < min || v > std::numeric_limits<int>::max()) {
+          return "must be a whole number >= " + std::to_string(min) + ", got " + text;
+        }
+        return "";
+      },
+      "INT>=" + std::to_string(min));
 }
 
 namespace {

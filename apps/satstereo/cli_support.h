@@ -17,6 +17,16 @@ void AddCommonOptions(CLI::App* command, CommonOptions* options, bool with_json 
 // Adds --rpc FILE: an external RPC file to use instead of the image's own (every image-taking command).
 void AddRpcOption(CLI::App* command, std::string* rpc_file);
 
+// Validators whose messages say what is expected (CLI11's own print the range of a double to 300
+// digits, and let NaN through).
+// A finite number > 0 (not nan, not inf).
+extern const CLI::Validator kPositiveFinite;
+// A whole number >= 0, 0 meaning all the hardware threads; above MaxThreadCount() it is capped with a
+// warning where it is applied (ApplyThreads, the pipeline).
+extern const CLI::Validator kThreadCount;
+// A whole number >= `min`.
+CLI::Validator WholeNumberAtLeast(long long min);
+
 // Routes the library's log messages to stderr (warnings and errors even with -q).
 void InstallStderrLog(bool quiet);
 

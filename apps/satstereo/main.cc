@@ -5,11 +5,13 @@
 #include <gdal.h>
 
 #include <CLI/CLI.hpp>
+#include <csignal>
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
 #include <memory>
 #include <new>
+#include <opencv2/core.hpp>
 #include <vector>
 
 #include "command.h"
@@ -23,6 +25,9 @@ int main(int argc, char** argv) {
   // the user chose (GDAL_CACHEMAX).
   if (std::getenv("GDAL_CACHEMAX") == nullptr) GDALSetCacheMax64(std::int64_t{32} << 20);
   app.set_version_flag("--version", "satstereo 0.1.0");
+  // Past a file-size limit (ulimit -f) the kernel would kill the process without a word; ignored, the
+  // write fails with EFBIG and the run stops with its I/O error (exit 8), its outputs never partial.
+  std::signal(SIGXFSZ, SIG_IGN);
 
   std::vector<std::unique_ptr<cli::Command>> commands;
   commands.push_back(cli::MakeInfoCommand());
@@ -64,6 +69,15 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "satstereo: error (%s): out of memory\n",
                  ErrorCategoryName(ErrorCategory::kOutOfMemoryBudget));
     return ExitCodeFor(ErrorCategory::kOutOfMemoryBudget);
+  } catch (const cv::Exception& e) {
+    // OpenCV's allocator failing (ulimit -v, an allocation past the RAM): out of memory, not a bug.
+    if (e.code == cv::Error::StsNoMem) {
+      std::fprintf(stderr, "satstereo: error (%s): out of memory (%s)\n",
+                   ErrorCategoryName(ErrorCategory::kOutOfMemoryBudget), e.err.c_str());
+      return ExitCodeFor(ErrorCategory::kOutOfMemoryBudget);
+    }
+    std::fprintf(stderr, "satstereo: internal error: %s\n", e.what());
+    return 1;
   } catch (const std::exception& e) {
     std::fprintf(stderr, "satstereo: internal error: %s\n", e.what());
     return 1;

@@ -13,6 +13,7 @@
 
 #include "cli_support.h"
 #include "command.h"
+#include "run_options.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/log.h"
 #include "satstereo/io/geotiff_writer.h"
@@ -109,7 +110,7 @@ class MatchCommand : public Command {
     c->add_flag("--match-water", match_water_, "With --labels: match water like any surface");
     c->add_option("--memory-budget", sgm_.memory_budget_mb,
                   "Scratch memory limit in MiB (about 3 bytes per padded disparity per pixel of a strip)");
-    c->add_option("--threads", threads_, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
+    c->add_option("--threads", threads_, "OpenMP threads (default and 0: all)")->check(kThreadCount);
     AddCommonOptions(c, &common_);
     c->footer(
         "Images with a nodata value get a validity mask: no-data pixels are never matched and come out NaN.\n"
@@ -119,7 +120,7 @@ class MatchCommand : public Command {
 
   void Run() override {
     InstallStderrLog(common_.quiet);
-    if (threads_ > 0) omp_set_num_threads(threads_);
+    ApplyThreads(threads_);
     if (range_.empty()) {
       range_ = {-64, 63};
       LogWarning("no --disparity-range given: searching [-64, 63]");

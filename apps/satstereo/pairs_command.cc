@@ -27,8 +27,7 @@ class PairsCommand : public Command {
     c->add_option("--height-range", heights_,
                   "HMIN HMAX of the AOI, ellipsoidal metres (default: the RPCs' mean height offset +- 50 m)")
         ->expected(2);
-    c->add_option("--max", options_.max_pairs, "Keep the best N accepted pairs (0: all)")
-        ->check(CLI::NonNegativeNumber);
+    c->add_option("--max", options_.max_pairs, "Keep the best N accepted pairs (0: all)")->check(WholeNumberAtLeast(0));
     c->add_option("--min-angle", options_.min_intersection_deg, "Smallest intersection angle, degrees");
     c->add_option("--max-angle", options_.max_intersection_deg, "Largest intersection angle, degrees");
     c->add_option("--max-incidence", options_.max_incidence_deg, "Largest incidence (off-nadir) angle, degrees");

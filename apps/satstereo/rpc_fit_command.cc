@@ -53,7 +53,7 @@ class RpcFitCommand : public Command {
                      "Ellipsoidal heights HMIN HMAX in metres (default: the RPC's HEIGHT_OFF +- HEIGHT_SCALE)")
         ->expected(2);
     command->add_option("--target-px", target_px_, "Max residual target of the window-size recommendation")
-        ->check(CLI::PositiveNumber);
+        ->check(kPositiveFinite);
     command->add_flag("--decompose", decompose_, "Also print P = K [R | t] and the camera centre");
     AddRpcOption(command, &rpc_file_);
     AddCommonOptions(command, &common_);

@@ -32,6 +32,42 @@ int CountOutsideVolume(const RpcModel& rpc, const std::vector<std::array<double,
   return outside;
 }
 
+// Beyond ten times the validity volume (normalized coordinates past +-10) a rational polynomial
+// gives numbers, not positions (a height of 1e12 m "localizes" at latitude 1e6): such points are
+// refused, naming the first, instead of printed.
+void RefuseFarOutside(const RpcModel& rpc, const std::vector<std::array<double, 3>>& points, bool project) {
+  constexpr double kFar = 10.0;
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const auto& p = points[i];
+    const double u = project ? (p[0] - rpc.lon_off) / rpc.lon_scale : (p[0] - rpc.samp_off) / rpc.samp_scale;
+    const double v = project ? (p[1] - rpc.lat_off) / rpc.lat_scale : (p[1] - rpc.line_off) / rpc.line_scale;
+    const double z = (p[2] - rpc.height_off) / rpc.height_scale;
+    if (!(std::abs(u) <= kFar && std::abs(v) <= kFar && std::abs(z) <= kFar)) {
+      char text[160];
+      std::snprintf(text, sizeof(text), "point %zu (%.10g %.10g %.10g) is far outside the RPC's validity volume", i + 1,
+                    p[0], p[1], p[2]);
+      throw Error(ErrorCategory::kInvalidInput, std::string(text) +
+                                                    " (more than 10 times its scale from its offset in " +
+                                                    (!(std::abs(z) <= kFar) ? "height"
+                                                     : project              ? "lon / lat"
+                                                                            : "col / row") +
+                                                    ")");
+    }
+  }
+}
+
+// A result that is not a position (non-finite, a latitude past the pole) names its point.
+void RefuseImpossible(const std::vector<double>& a, const std::vector<double>& b, bool project) {
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    const bool ok = std::isfinite(a[i]) && std::isfinite(b[i]) && (project || std::abs(b[i]) <= 90.0);
+    if (!ok) {
+      throw Error(ErrorCategory::kNumericalFailure, "point " + std::to_string(i + 1) + ": the RPC gives no " +
+                                                        (project ? "pixel" : "ground point") + " there (" +
+                                                        std::to_string(a[i]) + ", " + std::to_string(b[i]) + ")");
+    }
+  }
+}
+
 // Both commands: IMAGE, three numbers or "-", --rpc, --json, -q.
 class RpcPointsCommand : public Command {
  public:
@@ -70,6 +106,7 @@ class RpcPointsCommand : public Command {
       b[i] = points[i][1];
       h[i] = points[i][2];
     }
+    RefuseFarOutside(rpc, points, project);
     if (project) {
       const int outside = CountOutsideVolume(rpc, points);
       if (outside > 0) {
@@ -87,6 +124,7 @@ class RpcPointsCommand : public Command {
         }
       }
     }
+    RefuseImpossible(out_a, out_b, project);
     Print(points, out_a, out_b);
   }
 

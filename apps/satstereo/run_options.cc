@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "satstereo/core/error.h"
+#include "satstereo/core/log.h"
+#include "satstereo/core/thread_count.h"
 
 namespace satstereo::cli {
 
@@ -33,14 +35,16 @@ void RunConfigOptions::Register(CLI::App* c) {
   auto* aoi_utm = c->add_option("--aoi-utm", aoi_utm_, "E_MIN N_MIN E_MAX N_MAX in --epsg")->expected(4);
   aoi->excludes(aoi_utm);
   c->add_option("--epsg", epsg_, "Output UTM CRS, 326zz or 327zz (default: the AOI centre's zone)");
-  c->add_option("--resolution", resolution_, "Grid resolution in metres (default: the first image's GSD, to 0.1 m)");
+  c->add_option("--resolution", resolution_, "Grid resolution in metres (default: the first image's GSD, to 0.1 m)")
+      ->check(kPositiveFinite);
   c->add_option(
        "--labels", labels_,
        "One label image per image (UInt8, US3D codes): fused labels; building points that the other views see as "
        "something else are dropped, ground points above the terrain too, and each cell's height comes from its "
        "label's points (a crown's from their 0.8 quantile)")
       ->expected(1, -1);
-  c->add_option("--max-pairs", max_pairs_, "Keep the best N pairs (default: all accepted)");
+  c->add_option("--max-pairs", max_pairs_, "Keep the best N pairs (default: all accepted)")
+      ->check(WholeNumberAtLeast(1));
   auto* heights = c->add_option("--height-range", heights_, "HMIN HMAX, ellipsoidal metres")->expected(2);
   auto* dem =
       c->add_option("--dem", dem_, "DEM for the height range of each tile (e.g. SRTM)")->check(CLI::ExistingFile);
@@ -48,7 +52,7 @@ void RunConfigOptions::Register(CLI::App* c) {
   c->add_option("--geoid", geoid_, "Geoid grid the DEM's heights are above (e.g. EGM96)")->check(CLI::ExistingFile);
   c->add_option("--config", config_file_, "Configuration JSON (README: every key); options here override it")
       ->check(CLI::ExistingFile);
-  c->add_option("--threads", threads_, "OpenMP threads (default: all)")->check(CLI::PositiveNumber);
+  c->add_option("--threads", threads_, "OpenMP threads (default and 0: all)")->check(kThreadCount);
   c->add_flag("--label-prior", prior_,
               "Let the labels steer matching too (each census counts only neighbours of the same label; "
               "by default the labels act in fusion only)");
@@ -101,12 +105,14 @@ InterruptibleProgress::~InterruptibleProgress() {
 satstereo::Progress InterruptibleProgress::progress() { return satstereo::Progress(&ReportUnlessInterrupted, &line_); }
 
 void AddThreadsOption(CLI::App* command, int* threads) {
-  command->add_option("--threads", *threads, "OpenMP threads (default: all, or the plan's)")
-      ->check(CLI::PositiveNumber);
+  command->add_option("--threads", *threads, "OpenMP threads (default: the plan's; 0: all)")->check(kThreadCount);
 }
 
 void ApplyThreads(int threads) {
-  if (threads > 0) omp_set_num_threads(threads);
+  if (threads <= 0) return;
+  std::string note;
+  omp_set_num_threads(UsableThreadCount(threads, &note));
+  if (!note.empty()) LogWarning(note);
 }
 
 }  // namespace satstereo::cli

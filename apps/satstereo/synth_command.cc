@@ -9,6 +9,7 @@
 
 #include "cli_support.h"
 #include "command.h"
+#include "run_options.h"
 #include "satstereo/core/progress.h"
 #include "satstereo/synth/dataset.h"
 
@@ -32,15 +33,15 @@ class SynthCommand : public Command {
     c->add_option("--pointing-error", options_.pointing_error_px,
                   "Bias of each view's RPC, in pixels, in a random direction (exercises pointing correction)")
         ->check(CLI::Range(0.0, 50.0));
-    c->add_option("--threads", threads_, "OpenMP threads (default: all; the output does not depend on it)")
-        ->check(CLI::PositiveNumber);
+    c->add_option("--threads", threads_, "OpenMP threads (default and 0: all; the output does not depend on it)")
+        ->check(kThreadCount);
     AddCommonOptions(c, &common_);
     return c;
   }
 
   void Run() override {
     InstallStderrLog(common_.quiet);
-    if (threads_ > 0) omp_set_num_threads(threads_);
+    ApplyThreads(threads_);
     ProgressLine line;
     line.quiet = common_.quiet || common_.json;
     const SynthSummary summary = GenerateDataset(options_, out_, Progress(&StderrProgress, &line));

@@ -9,6 +9,7 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
+#include "satstereo/core/error.h"
 #include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/raster_dataset.h"
 #include "test_support.h"
@@ -136,7 +137,7 @@ TEST(EvalCli, DsmRegistersDemcomparesShiftedSrtm) {
   EXPECT_GT(nlohmann::json::parse(raw.out)["rmse_m"].get<double>(), j["rmse_m"].get<double>() * 1.5);
 }
 
-TEST(EvalCli, DsmWithoutOverlapReportsZeroCoverage) {
+TEST(EvalCli, ADsmThatMissesTheTruthIsNoOverlap) {
   test::TempDir dir;
   Image<float> truth(20, 20, 10.0f), dsm(20, 20, 10.0f);
   GeoTiffOptions o;
@@ -146,12 +147,23 @@ TEST(EvalCli, DsmWithoutOverlapReportsZeroCoverage) {
                       o);
   WriteGeoTiff<float>(dir.File("dsm.tif"), dsm.view(), GeoReference{{436000, 1, 0, 3356000, 0, -1}, "EPSG:32617"}, o);
   const auto r = test::RunCli({"eval", "dsm", "--dsm", dir.File("dsm.tif"), "--gt", dir.File("truth.tif"), "--json"});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(r.exit_code, ExitCodeFor(ErrorCategory::kNoOverlap)) << r.err;
+  EXPECT_NE(r.err.find("does not meet the ground truth"), std::string::npos) << r.err;
+  EXPECT_TRUE(r.out.empty()) << r.out;
+  // 100 km off in the same CRS: the same.
+  WriteGeoTiff<float>(dir.File("far.tif"), dsm.view(), GeoReference{{548000, 1, 0, 5411000, 0, -1}, "EPSG:32631"}, o);
+  EXPECT_EQ(test::RunCli({"eval", "dsm", "--dsm", dir.File("far.tif"), "--gt", dir.File("truth.tif")}).exit_code,
+            ExitCodeFor(ErrorCategory::kNoOverlap));
+  // In place but empty (a run that produced nothing there): scored, completeness 0.
+  Image<float> empty(20, 20, std::numeric_limits<float>::quiet_NaN());
+  WriteGeoTiff<float>(dir.File("empty.tif"), empty.view(), GeoReference{{448000, 1, 0, 5411000, 0, -1}, "EPSG:32631"},
+                      o);
+  const auto e = test::RunCli({"eval", "dsm", "--dsm", dir.File("empty.tif"), "--gt", dir.File("truth.tif"), "--json"});
+  ASSERT_EQ(e.exit_code, 0) << e.err;
+  const nlohmann::json j = nlohmann::json::parse(e.out);
   EXPECT_EQ(j["both_cells"], 0);
   EXPECT_EQ(j["completeness"], 0.0);
   EXPECT_TRUE(j["rmse_m"].is_null());
-  EXPECT_FALSE(j["registration"]["applied"].get<bool>());
   // A truth without a CRS: a clear error.
   WriteGeoTiff<float>(dir.File("bare.tif"), truth.view(), GeoReference{}, o);
   EXPECT_EQ(test::RunCli({"eval", "dsm", "--dsm", dir.File("dsm.tif"), "--gt", dir.File("bare.tif")}).exit_code, 3);

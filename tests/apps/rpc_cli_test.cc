@@ -109,6 +109,17 @@ TEST(RpcCli, BadPointsAreInvalidInput) {
   r = RunCli({"rpc", "localize", image, "1", "2", "abc"});
   EXPECT_EQ(r.exit_code, invalid);
   EXPECT_NE(r.err.find("'abc'"), std::string::npos) << r.err;
+  // Far outside the RPC's volume a polynomial gives numbers, not positions (a latitude of 1e6 for a
+  // height of 1e12 m, NaN at 1e300): refused, naming the point, nothing printed.
+  for (const std::vector<std::string>& args :
+       {std::vector<std::string>{"rpc", "localize", image, "500", "500", "1e12"},
+        std::vector<std::string>{"rpc", "project", image, "-58.5", "-34.5", "1e300"},
+        std::vector<std::string>{"rpc", "project", image, "120", "-34.5", "10"}}) {
+    r = RunCli(args);
+    EXPECT_EQ(r.exit_code, invalid) << args[1] << " " << args[3] << " " << args[4] << " " << args[5];
+    EXPECT_NE(r.err.find("far outside the RPC's validity volume"), std::string::npos) << r.err;
+    EXPECT_TRUE(r.out.empty()) << r.out;
+  }
 }
 
 TEST(RpcCli, ExternalRpcFileReplacesTheImagesOwn) {

@@ -100,6 +100,17 @@ TEST(StereoMetrics, BadInputsAndEmptyCoverage) {
   EXPECT_EQ(m.coverage, 0.0);
   EXPECT_TRUE(std::isnan(m.epe_px));
   EXPECT_TRUE(std::isnan(m.d1));
+  // Infinite disparities are no estimate either (they counted as coverage, with a null EPE).
+  const float inf = std::numeric_limits<float>::infinity();
+  const Image<float> infinite(4, 3, inf);
+  const StereoMetrics i = EvaluateStereo(infinite.view(), c.gt.view());
+  EXPECT_EQ(i.evaluated_pixels, 10);
+  EXPECT_EQ(i.estimated_pixels, 0);
+  EXPECT_EQ(i.coverage, 0.0);
+  EXPECT_DOUBLE_EQ(i.d1, 1.0);
+  Image<float> one_infinite = c.d.Clone();
+  one_infinite(0, 0) = -inf;
+  EXPECT_EQ(EvaluateStereo(one_infinite.view(), c.gt.view()).estimated_pixels, 7);
 }
 
 TEST(StereoMetrics, MiddleburyConesAgainstItselfAndShiftedByOneAndAHalfPixels) {

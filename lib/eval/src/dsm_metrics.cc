@@ -310,6 +310,32 @@ DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, co
       }
     }
   }
+  // A DSM that misses the truth (elsewhere, or labelled with another CRS) has nothing to score: an
+  // error, not metrics of nothing. Its raster's corners, in the truth's CRS, against the truth's.
+  {
+    const RasterDataset dsm_file(dsm);
+    const auto dg = dsm_file.geotransform();
+    if (dg && !dsm_file.crs_wkt().empty()) {
+      const CrsTransform to_truth(dsm_file.crs_wkt(), grid.crs);
+      double e0 = std::numeric_limits<double>::infinity(), e1 = -e0, n0 = e0, n1 = -e0;
+      for (const auto& [c, r] : {std::pair<double, double>{0, 0},
+                                 {1.0 * dsm_file.width(), 0},
+                                 {0, 1.0 * dsm_file.height()},
+                                 {1.0 * dsm_file.width(), 1.0 * dsm_file.height()}}) {
+        double x = (*dg)[0] + c * (*dg)[1] + r * (*dg)[2], y = (*dg)[3] + c * (*dg)[4] + r * (*dg)[5], z = 0;
+        to_truth.Forward(&x, &y, &z);
+        e0 = std::min(e0, x), e1 = std::max(e1, x), n0 = std::min(n0, y), n1 = std::max(n1, y);
+      }
+      const double te0 = std::min((*gt)[0], (*gt)[0] + grid.width * (*gt)[1] + grid.height * (*gt)[2]);
+      const double te1 = std::max((*gt)[0], (*gt)[0] + grid.width * (*gt)[1] + grid.height * (*gt)[2]);
+      const double tn0 = std::min((*gt)[3], (*gt)[3] + grid.width * (*gt)[4] + grid.height * (*gt)[5]);
+      const double tn1 = std::max((*gt)[3], (*gt)[3] + grid.width * (*gt)[4] + grid.height * (*gt)[5]);
+      if (!(e0 < te1 && te0 < e1 && n0 < tn1 && tn0 < n1)) {
+        throw Error(ErrorCategory::kNoOverlap, dsm + ": its extent does not meet the ground truth " + truth +
+                                                   " (another place, or another CRS than its georeferencing says?)");
+      }
+    }
+  }
   std::array<double, 2> cell{std::hypot((*gt)[1], (*gt)[4]), std::hypot((*gt)[2], (*gt)[5])};
   if (IsGeographicCrs(grid.crs)) {
     // Degrees to metres on the ground at the grid's centre latitude (WGS84 radii of curvature).

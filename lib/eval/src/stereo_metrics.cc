@@ -62,7 +62,7 @@ StereoMetrics EvaluateStereo(ImageView<const float> disparity, ImageView<const f
       if (!mask.empty() && mask(x, y) == 0) continue;
       const float g = ground_truth(x, y), d = disparity(x, y);
       const bool gt_valid = GroundTruthValid(g) && !(options.ground_truth_nodata && g == *options.ground_truth_nodata);
-      const bool estimated = !std::isnan(d);
+      const bool estimated = std::isfinite(d);  // NaN and +-inf: no estimate
       const double error = gt_valid && estimated ? std::abs(static_cast<double>(d) - g) : 0.0;
       if (abs_error != nullptr && gt_valid && estimated) (*abs_error)(x, y) = static_cast<float>(error);
       if (gt_valid) {
