@@ -51,7 +51,8 @@ TEST(PipelineConfig, NumbersThatDoNotFitTheirKeyAreRefused) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << text << ": " << e.what();
     }
   };
-  refused(R"({"utm_epsg": 4295000036})", "utm_epsg must be a whole number in [-2147483648, 2147483647], got 4295000036");
+  refused(R"({"utm_epsg": 4295000036})",
+          "utm_epsg must be a whole number in [-2147483648, 2147483647], got 4295000036");
   refused(R"({"tile_size_px": 1e12})", "tile_size_px must be a whole number");
   refused(R"({"tile_size_px": 8.7})", "tile_size_px must be a whole number, got 8.7");
   refused(R"({"threads": true})", "threads must be a whole number, got true");
