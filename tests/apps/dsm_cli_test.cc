@@ -170,6 +170,11 @@ TEST_F(DsmCli, ResumeRecomputesTheJobsOfAViewThatChangedAndSaysSo) {
   const nlohmann::json same_report = nlohmann::json::parse(same.out);  // not a temporary: the loop reads into it
   for (const auto& t : same_report["tiles"]) EXPECT_NE(t["status"], "done") << t.dump();
   // view_01 rewritten (a new modification time): its jobs run again, the others are reused.
+  std::map<std::string, fs::file_time_type> fused_before;
+  for (const auto& e : fs::directory_iterator(fs::path(o) / "fused")) {
+    if (e.path().extension() == ".tile") fused_before[e.path().string()] = fs::last_write_time(e.path());
+  }
+  ASSERT_FALSE(fused_before.empty());
   fs::last_write_time(args[2], fs::last_write_time(args[2]) + std::chrono::seconds(5));
   const auto changed = test::RunCli(resume);
   ASSERT_EQ(changed.exit_code, 0) << changed.err;
@@ -191,6 +196,8 @@ TEST_F(DsmCli, ResumeRecomputesTheJobsOfAViewThatChangedAndSaysSo) {
   }
   EXPECT_GT(redone, 0);
   EXPECT_GT(reused, 0);
+  // The fusion tiles those jobs reach are fused again, not reused from their old points.
+  for (const auto& [tile, time] : fused_before) EXPECT_NE(fs::last_write_time(tile), time) << tile << " reused";
   // A plan made before the change is not run on the changed view.
   const std::string staged = out.File("staged");
   std::vector<std::string> plan_args = args;

@@ -8,6 +8,7 @@
 #include <mutex>
 #include <optional>
 
+#include "input_fingerprint.h"
 #include "run_inputs.h"
 #include "satstereo/core/error.h"
 #include "satstereo/io/json_file.h"
@@ -103,7 +104,14 @@ std::string FusedTilePath(const std::string& run_dir, const FusionTilePlan& tile
 }
 
 std::string FusedTileKey(const RunPlan& plan, const std::vector<int>& used_jobs) {
-  return plan.FusionKey() + " jobs " + std::to_string(used_jobs.size()) + ":" + IdList(used_jobs);
+  // The jobs' inputs too: a job run again on a changed view makes its tiles stale.
+  std::string inputs;
+  for (const int id : used_jobs) {
+    const PlannedJob& job = plan.jobs[static_cast<std::size_t>(id)];
+    inputs += internal::JobInputsKey(plan.input_fingerprints, job.first, job.second);
+  }
+  return plan.FusionKey() + " jobs " + std::to_string(used_jobs.size()) + ":" + IdList(used_jobs) + " inputs " +
+         internal::HashHex(inputs);
 }
 
 void SplitTileJobs(const FusionTilePlan& tile, const std::vector<std::optional<JobState>>& states,
