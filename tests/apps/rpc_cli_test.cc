@@ -231,6 +231,28 @@ TEST(RpcCli, CheckReportsAVanishingDenominator) {
   bool denominator = false;
   for (const auto& issue : j["issues"]) denominator |= issue["check"] == "denominator";
   EXPECT_TRUE(denominator) << j.dump(2);
+  // dsm runs the same checks on every view: exit 4 naming the RPC file, not a failed fit (7) or a
+  // tile outside the image (6).
+  const auto d = RunCli({"dsm", image, image + ":" + rpc_file, "--out", dir.File("run"), "-q"});
+  EXPECT_EQ(d.exit_code, ExitCodeFor(ErrorCategory::kMissingRpc)) << d.err;
+  EXPECT_NE(d.err.find("broken_RPC.TXT: the RPC is unusable"), std::string::npos) << d.err;
+}
+
+TEST(RpcCli, CheckRefusesAVolumeBeyondTheGlobe) {
+  SATSTEREO_DATA_OR_SKIP(image, kWv3);
+  test::TempDir dir;
+  const auto refused = [&](void (*edit)(RpcModel*), const std::string& needle) {
+    RpcModel rpc = ReadImageRpc(image);
+    edit(&rpc);
+    const std::string rpc_file = dir.File("edited_RPC.TXT");
+    WriteRpcText(rpc_file, rpc);
+    const auto r = RunCli({"rpc", "check", image, "--rpc", rpc_file});
+    EXPECT_EQ(r.exit_code, ExitCodeFor(ErrorCategory::kMissingRpc)) << needle << ": " << r.out << r.err;
+    EXPECT_NE((r.out + r.err).find(needle), std::string::npos) << r.out << r.err;
+  };
+  refused([](RpcModel* r) { r->lat_scale = 1e300; }, "LAT_SCALE");
+  refused([](RpcModel* r) { r->lon_off = 400; }, "LONG_OFF 400");
+  refused([](RpcModel* r) { r->height_scale = 5e4; }, "heights beyond 10 km");
 }
 
 }  // namespace

@@ -183,6 +183,10 @@ TEST(RpcIo, UnsupportedAndMalformedFilesNameTheProblem) {
   expect_error(write("garbage_rpc.txt", garbage), ErrorCategory::kInvalidInput, "is not a number");
   expect_error(write("truncated_rpc.txt", original.substr(0, original.size() / 2)), ErrorCategory::kMissingRpc,
                "is missing");
+  // A key given twice (the last copy was taken silently).
+  const std::size_t line_scale = original.find("LINE_SCALE");
+  const std::string again = original.substr(line_scale, original.find('\n', line_scale) - line_scale + 1);
+  expect_error(write("twice_rpc.txt", original + again), ErrorCategory::kMissingRpc, "LINE_SCALE is given twice");
   std::ifstream xml_in(dimap);
   std::stringstream xml;
   xml << xml_in.rdbuf();

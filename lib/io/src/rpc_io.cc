@@ -108,16 +108,34 @@ std::string ReadText(const std::string& path) {
   return s.str();
 }
 
-// "KEY: value units" lines; LINE_NUM_COEFF_1..20 are gathered into LINE_NUM_COEFF.
-Items ParseKeyValueText(const std::string& text, char separator, bool zero_based_coefficients) {
+// "KEY: value units" lines; LINE_NUM_COEFF_1..20 are gathered into LINE_NUM_COEFF. A key given twice
+// is refused (Error(kMissingRpc) naming `source`): which copy holds the RPC cannot be told.
+Items ParseKeyValueText(const std::string& text, char separator, bool zero_based_coefficients,
+                        const std::string& source) {
   Items items;
   std::map<std::string, std::array<std::string, 20>> coefficient_parts;
+  std::map<std::string, int> seen;  // key -> line
   std::istringstream in(text);
   std::string line;
+  int number = 0;
   while (std::getline(in, line)) {
+    ++number;
     const auto sep = line.find(separator);
     if (sep == std::string::npos) continue;
     const std::string key = Upper(Trim(line.substr(0, sep)));
+    const auto ends_with = [&](const char* tail) {
+      const std::string t = tail;
+      return key.size() > t.size() && key.compare(key.size() - t.size(), t.size(), t) == 0;
+    };
+    const bool rpc_key = ends_with("_OFF") || ends_with("_SCALE") || key.find("_COEFF") != std::string::npos;
+    if (rpc_key) {  // other keys (an OSSIM .geom's "type:") may repeat
+      const auto [at, first] = seen.emplace(key, number);
+      if (!first) {
+        throw Error(ErrorCategory::kMissingRpc, source + ": " + key + " is given twice (lines " +
+                                                    std::to_string(at->second) + " and " + std::to_string(number) +
+                                                    "): which one holds the RPC cannot be told");
+      }
+    }
     const std::string value = Trim(line.substr(sep + 1));
     bool is_coefficient = false;
     for (const char* base : kCoefficientKeys) {
@@ -449,7 +467,7 @@ RpcModel ReadRpcFile(const std::string& path) {
   }
   // Text formats.
   if (text.find("ossimPleiadesModel") != std::string::npos || text.find("polynomial_format:") != std::string::npos) {
-    const Items items = ParseKeyValueText(text, ':', /*zero_based_coefficients=*/true);
+    const Items items = ParseKeyValueText(text, ':', /*zero_based_coefficients=*/true, path);
     const auto format = items.find("POLYNOMIAL_FORMAT");
     if (format != items.end() && Trim(format->second) != "B") {
       throw Error(ErrorCategory::kInvalidInput,
@@ -460,7 +478,7 @@ RpcModel ReadRpcFile(const std::string& path) {
   if (Upper(text).find("LINEOFFSET") != std::string::npos && text.find('=') != std::string::npos) {
     return RpcFromGdalMetadata(ParseRpb(text), path);
   }
-  return RpcFromGdalMetadata(ParseKeyValueText(text, ':', /*zero_based_coefficients=*/false), path);
+  return RpcFromGdalMetadata(ParseKeyValueText(text, ':', /*zero_based_coefficients=*/false, path), path);
 }
 
 RpcModel ReadRpc(const std::string& image_path, const std::string& rpc_file) {

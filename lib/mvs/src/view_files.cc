@@ -5,6 +5,7 @@
 #include "satstereo/core/error.h"
 #include "satstereo/io/image_metadata.h"
 #include "satstereo/io/rpc_io.h"
+#include "satstereo/rpc/rpc_validation.h"
 
 namespace satstereo {
 
@@ -33,6 +34,13 @@ ViewInfo ReadViewInfo(const ImageSpec& spec) {
                 spec.image + ": the image has no RPC (give one as " + spec.image + ":RPCFILE)");
   }
   view.rpc = ReadRpc(spec.image, spec.rpc_file);
+  // The checks of `satstereo rpc check`: a degenerate RPC is named here, not met later as a failed
+  // fit or a tile outside the image.
+  const RpcValidationReport check = ValidateRpc(view.rpc);
+  if (!check.ok()) {
+    throw Error(ErrorCategory::kMissingRpc,
+                (spec.rpc_file.empty() ? spec.image : spec.rpc_file) + ": the RPC is unusable: " + check.BriefReport());
+  }
   view.width = metadata.width;
   view.height = metadata.height;
   if (metadata.acquisition_time) {

@@ -74,6 +74,18 @@ RpcValidationReport ValidateRpc(const RpcModel& rpc) {
     if (!std::isfinite(value)) add(kError, "scales", std::string(name) + " is not finite");
   }
   if (std::abs(rpc.lat_off) > 90.0) add(kError, "scales", "LAT_OFF " + std::to_string(rpc.lat_off) + " is beyond 90");
+  if (std::abs(rpc.lon_off) > 180.0)
+    add(kError, "scales", "LONG_OFF " + std::to_string(rpc.lon_off) + " is beyond 180");
+  // A scene's volume: less than a hemisphere, heights within 10 km of the ellipsoid.
+  if (std::abs(rpc.lat_scale) > 90.0)
+    add(kError, "scales", "LAT_SCALE " + std::to_string(rpc.lat_scale) + " is beyond 90");
+  if (std::abs(rpc.lon_scale) > 180.0)
+    add(kError, "scales", "LONG_SCALE " + std::to_string(rpc.lon_scale) + " is beyond 180");
+  if (std::abs(rpc.height_off) > 1e4 || std::abs(rpc.height_scale) > 1e4) {
+    add(kError, "scales",
+        "HEIGHT_OFF " + std::to_string(rpc.height_off) + " / HEIGHT_SCALE " + std::to_string(rpc.height_scale) +
+            ": heights beyond 10 km");
+  }
   const std::pair<const char*, const std::array<double, 20>*> polys[] = {{"LINE_NUM_COEFF", &rpc.line.num},
                                                                          {"LINE_DEN_COEFF", &rpc.line.den},
                                                                          {"SAMP_NUM_COEFF", &rpc.samp.num},
