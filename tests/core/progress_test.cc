@@ -53,6 +53,15 @@ TEST(Progress, ZeroFromTheCallbackCancels) {
   }
 }
 
+TEST(Progress, DoneIsReportedButCannotCancel) {
+  Recorder recorder;
+  recorder.cancel_above = 0.5;
+  const Progress progress = Progress(&Record, &recorder).Sub(0.2, 0.8);
+  EXPECT_NO_THROW(progress.Done("done"));  // the callback says 0: too late, not an error
+  ASSERT_FALSE(recorder.fractions.empty());
+  EXPECT_DOUBLE_EQ(recorder.fractions.back(), 0.8);  // the end of its sub-range
+}
+
 TEST(Progress, WithoutCallbackNothingHappens) {
   Progress progress;
   EXPECT_FALSE(progress.has_callback());

@@ -127,6 +127,20 @@ TEST_F(PipelineHooksTest, ARunThatFailsInANewFolderLeavesNothingToOverwrite) {
   EXPECT_GT(s.done, 0);
 }
 
+// A stop asked once every output is in place (SIGINT during the last rename) comes too late: the run
+// succeeds (it exited 10 with every output complete).
+int StopAtTheEnd(double fraction, const char*, void*) { return fraction >= 1.0 ? 0 : 1; }
+
+TEST_F(PipelineHooksTest, AStopAskedAfterTheLastOutputIsNotACancellation) {
+  test::TempDir out;
+  PipelineRunOptions options;
+  options.progress = Progress(&StopAtTheEnd, nullptr);
+  const PipelineSummary s = RunPipeline(Config(), out.File("run"), options);
+  EXPECT_GT(s.done, 0);
+  EXPECT_TRUE(fs::exists(fs::path(out.File("run")) / "dsm.tif"));
+  EXPECT_TRUE(fs::exists(fs::path(out.File("run")) / "report.json"));
+}
+
 TEST_F(PipelineHooksTest, PrecomputedRectificationsAndAGivenPair) {
   PipelineConfig c = Config();
   c.pairs = {{0, 2}};

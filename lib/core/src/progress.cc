@@ -17,6 +17,11 @@ void Progress::Report(double fraction, const char* message) const {
   }
 }
 
+void Progress::Done(const char* message) const {
+  if (func_ == nullptr) return;
+  (void)func_(end_, message != nullptr ? message : "", user_);  // too late to stop: not a cancellation
+}
+
 Progress Progress::Sub(double begin, double end) const {
   Progress sub = *this;
   const double span = end_ - begin_;

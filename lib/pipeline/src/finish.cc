@@ -190,7 +190,7 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
     throw;
   }
   fs::remove_all(staging, ec);
-  options.progress.Report(1.0, "done");
+  options.progress.Done("done");  // every output is in place
   summary.report = (fs::path(run_dir) / "report.json").string();
   summary.seconds = SecondsSince(start);
   return summary;

@@ -19,6 +19,10 @@ class Progress {
   // callback returns 0. Without a callback it does nothing.
   void Report(double fraction, const char* message) const;
 
+  // Reports the end of work that is complete: a stop asked now comes too late to undo anything, so the
+  // callback's 0 is not a cancellation (an interrupt during a run's last rename is not exit 10).
+  void Done(const char* message) const;
+
   // The progress of a sub-step covering [begin, end] of this one (fractions of this one).
   Progress Sub(double begin, double end) const;
 
