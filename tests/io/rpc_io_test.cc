@@ -1,6 +1,8 @@
 #include "satstereo/io/rpc_io.h"
+#include "satstereo/io/raster_dataset.h"
 
 #include <gtest/gtest.h>
+#include <sys/stat.h>
 
 #include <cmath>
 #include <filesystem>
@@ -194,6 +196,17 @@ TEST(RpcIo, UnsupportedAndMalformedFilesNameTheProblem) {
                "malformed XML");
   expect_error(write("empty.txt", ""), ErrorCategory::kInvalidInput, "empty");
   expect_error(dir.File("absent.txt"), ErrorCategory::kIo, "cannot read");
+  // A named pipe blocked the open until something wrote to it.
+  ASSERT_EQ(::mkfifo(dir.File("pipe_rpc.txt").c_str(), 0600), 0);
+  expect_error(dir.File("pipe_rpc.txt"), ErrorCategory::kIo, "not a regular file");
+  ASSERT_EQ(::mkfifo(dir.File("pipe.tif").c_str(), 0600), 0);
+  try {
+    RasterDataset pipe(dir.File("pipe.tif"));
+    ADD_FAILURE() << "opened a named pipe";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.category(), ErrorCategory::kIo);
+    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
+  }
 }
 
 TEST(RpcIo, ImageWithoutRpcIsMissingRpc) {

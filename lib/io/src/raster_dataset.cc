@@ -56,6 +56,10 @@ RasterDataset::RasterDataset(const std::string& path) : path_(path), impl_(std::
   if (std::filesystem::is_directory(path, ec)) {
     throw Error(ErrorCategory::kIo, path + ": is a directory, not an image");
   }
+  // A named pipe (or a device) would block the open until something writes to it.
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw Error(ErrorCategory::kIo, path + ": not a regular file (a pipe or a device), not an image");
+  }
   GdalErrorCapture errors;
   impl_->dataset.reset(GDALOpenEx(path.c_str(), GDAL_OF_RASTER | GDAL_OF_READONLY, nullptr, nullptr, nullptr));
   if (!impl_->dataset) {

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
@@ -101,6 +102,10 @@ std::string JoinNumbers(const std::vector<double>& values) {
 }
 
 std::string ReadText(const std::string& path) {
+  std::error_code ec;
+  if (std::filesystem::exists(path, ec) && !std::filesystem::is_regular_file(path, ec)) {
+    throw Error(ErrorCategory::kIo, path + ": not a regular file (a pipe, a device or a folder), not an RPC file");
+  }
   std::ifstream in(path, std::ios::binary);
   if (!in) throw Error(ErrorCategory::kIo, path + ": cannot read the RPC file (missing or unreadable)");
   std::stringstream s;
