@@ -72,6 +72,17 @@ std::vector<std::string> ViewFingerprints(const PipelineConfig& config, const Ru
   return out;
 }
 
+std::string ChangedViews(const std::vector<std::string>& images, const std::vector<std::string>& before,
+                         const std::vector<std::string>& now) {
+  std::string changed;
+  for (std::size_t v = 0; v < images.size(); ++v) {
+    if (v >= before.size() || v >= now.size() || before[v] != now[v]) {
+      changed += (changed.empty() ? "" : ", ") + images[v];
+    }
+  }
+  return changed;
+}
+
 std::string JobInputsKey(const std::vector<std::string>& fingerprints, int first, int second) {
   const auto at = [&](int v) {
     return v >= 0 && v < static_cast<int>(fingerprints.size()) ? fingerprints[static_cast<std::size_t>(v)]

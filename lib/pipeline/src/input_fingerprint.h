@@ -18,6 +18,10 @@ std::string HashHex(const std::string& text);
 // One fingerprint per view of `in` (config.images order); the DEM and geoid are part of each.
 std::vector<std::string> ViewFingerprints(const PipelineConfig& config, const RunInputs& in);
 
+// The images (comma-separated) whose fingerprint in `now` is not the one in `before`, "" when none.
+std::string ChangedViews(const std::vector<std::string>& images, const std::vector<std::string>& before,
+                         const std::vector<std::string>& now);
+
 // The key of a job's inputs: the fingerprints of its two views.
 std::string JobInputsKey(const std::vector<std::string>& fingerprints, int first, int second);
 

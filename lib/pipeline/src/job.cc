@@ -463,13 +463,8 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
   if (ec) throw Error(ErrorCategory::kIo, run_dir + ": cannot create jobs/: " + ec.message());
   const RunInputs in = internal::LoadRunInputs(plan.config);
   // The views as the plan read them, or the plan's decisions (heights, cameras, tiles) would not be theirs.
-  const std::vector<std::string> now = internal::ViewFingerprints(plan.config, in);
-  std::string changed;
-  for (std::size_t v = 0; v < now.size(); ++v) {
-    if (v >= plan.input_fingerprints.size() || now[v] != plan.input_fingerprints[v]) {
-      changed += (changed.empty() ? "" : ", ") + plan.config.images[v];
-    }
-  }
+  const std::string changed =
+      internal::ChangedViews(plan.config.images, plan.input_fingerprints, internal::ViewFingerprints(plan.config, in));
   if (!changed.empty()) {
     throw Error(ErrorCategory::kInvalidInput,
                 run_dir + ": inputs changed since the plan was made (" + changed +

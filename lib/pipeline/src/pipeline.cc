@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 
+#include "input_fingerprint.h"
 #include "satstereo/core/error.h"
 #include "satstereo/pipeline/schedule.h"
 #include "stage_clock.h"
@@ -74,14 +75,10 @@ RunFolderLock PrepareRunFolder(const std::string& out_dir, const RunPlan& plan, 
     }
     if (old.JobsKey() != plan.JobsKey()) {
       // Say what changed when it is an input (its pixels move the heights, its RPC the geometry).
-      std::string changed;
-      for (std::size_t v = 0; v < plan.config.images.size(); ++v) {
-        if (v < old.config.images.size() && old.config.images[v] == plan.config.images[v] &&
-            v < old.input_fingerprints.size() && v < plan.input_fingerprints.size() &&
-            old.input_fingerprints[v] != plan.input_fingerprints[v]) {
-          changed += (changed.empty() ? "" : ", ") + plan.config.images[v];
-        }
-      }
+      const std::string changed =
+          old.config.images == plan.config.images
+              ? internal::ChangedViews(plan.config.images, old.input_fingerprints, plan.input_fingerprints)
+              : std::string();
       throw Error(ErrorCategory::kInvalidInput,
                   out_dir + ": the folder holds a run of another plan" +
                       (changed.empty() ? std::string(" (other options)") : " (changed since: " + changed + ")") +
