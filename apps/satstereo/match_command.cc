@@ -92,6 +92,8 @@ class MatchCommand : public Command {
     c->add_option("--p2-gamma", sgm_.p2_gamma, "Intensity-adaptive P2: P2 / (1 + |dI| / gamma); 0 = constant");
     c->add_option("--lr-threshold", sgm_.lr_max_difference_px, "Left-right check threshold in px (< 0: off)");
     c->add_option("--uniqueness", sgm_.uniqueness_percent, "Uniqueness margin in percent (0: off)");
+    c->add_flag("--keep-range-ends", keep_range_ends_,
+                "Keep winners at the first or last disparity (default: invalid, the minimum may lie outside)");
     c->add_option("--speckle-size", sgm_.speckle_max_size, "Largest speckle removed, in pixels (0: off)");
     c->add_option("--speckle-range", sgm_.speckle_max_difference_px, "Disparity step inside a speckle, px");
     c->add_option("--subpixel", subpixel_, "none, parabola or equiangular")
@@ -136,6 +138,7 @@ class MatchCommand : public Command {
                     : subpixel_ == "parabola" ? SubpixelMethod::kParabola
                                               : SubpixelMethod::kEquiangular;
     sgm_.fill_background_is_smaller = !fill_larger_;
+    sgm_.reject_range_ends = !keep_range_ends_;
     if (wls_options_.fill || wls_options_.keep_input) wls_ = true;
     std::string why;
     if (!sgm_.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "match: " + why);
@@ -208,6 +211,7 @@ class MatchCommand : public Command {
                                   {"matched_pixels", s.valid_pixels},                    // before WLS filling
                                   {"lr_rejected", s.lr_rejected},
                                   {"uniqueness_rejected", s.uniqueness_rejected},
+                                  {"range_end_rejected", s.range_end_rejected},
                                   {"speckle_rejected", s.speckle_rejected},
                                   {"filled_pixels", s.filled_pixels},
                                   {"wls", wls_},
@@ -232,6 +236,7 @@ class MatchCommand : public Command {
   std::vector<int> range_;
   int threads_ = 0;
   bool fill_larger_ = false;
+  bool keep_range_ends_ = false;
   std::string labels_;
   bool match_water_ = false;
   bool wls_ = false;

@@ -311,6 +311,64 @@ TEST(Sgm, MemoryBudgetShortensStripsAndNeverDependsOnThreads) {
   }
 }
 
+// A left pixel whose whole range lands on masked right pixels has no match, though the paths carry a
+// winner in from its neighbours; nor has a right pixel that is masked.
+TEST(Sgm, NoMatchWhereTheRightCandidatesAreMasked) {
+  const Scene s = MakeScene(
+      90, 40, [](int, int) { return -8; }, 9);
+  Image<std::uint8_t> right_valid(90, 40, 1);
+  for (int y = 0; y < 40; ++y) {
+    for (int x = 0; x < 30; ++x) right_valid.view()(x, y) = 0;
+  }
+  SgmOptions o;
+  o.min_disparity = -12;
+  o.max_disparity = -4;
+  const DisparityMaps m = MatchStereo(s.left.view(), s.right.view(), o, {}, right_valid.view());
+  std::int64_t matched_on_masked = 0, right_on_masked = 0, correct = 0;
+  for (int y = 10; y < 30; ++y) {
+    for (int x = 0; x < 90; ++x) {
+      const float d = m.left.view()(x, y);
+      if (std::isfinite(d) && x - std::lround(d) < 30) ++matched_on_masked;
+      if (x < 30 && std::isfinite(m.right.view()(x, y))) ++right_on_masked;
+      if (x >= 30 && x < 70 && std::abs(d + 8.0f) <= 0.5f) ++correct;
+    }
+  }
+  EXPECT_EQ(matched_on_masked, 0);
+  EXPECT_EQ(right_on_masked, 0);
+  EXPECT_GT(correct, 20 * 40 * 95 / 100);
+}
+
+// A scene beyond the range: the winners pile up at its end and are invalid, unless asked for.
+TEST(Sgm, WinnersAtTheEndsOfTheRangeAreInvalid) {
+  const Scene s = MakeScene(
+      90, 40, [](int x, int) { return x < 45 ? 6 : 14; }, 10);
+  SgmOptions o;
+  o.min_disparity = 0;
+  o.max_disparity = 10;  // the right half (14) is past the end
+  o.speckle_max_size = 0;
+  const DisparityMaps m = MatchStereo(s.left.view(), s.right.view(), o);
+  std::int64_t at_end = 0, good = 0;
+  for (int y = 5; y < 35; ++y) {
+    for (int x = 15; x < 85; ++x) {
+      const float d = m.left.view()(x, y);
+      at_end += d == 0.0f || d == 10.0f;
+      good += x < 40 && std::abs(d - 6.0f) <= 0.5f;
+    }
+  }
+  EXPECT_EQ(at_end, 0);
+  EXPECT_GT(good, 25 * 30 * 9 / 10);
+  EXPECT_GT(m.summary.range_end_rejected, 0);
+  o.reject_range_ends = false;
+  const DisparityMaps kept = MatchStereo(s.left.view(), s.right.view(), o);
+  EXPECT_EQ(kept.summary.range_end_rejected, 0);
+  std::int64_t kept_at_end = 0;
+  for (int y = 5; y < 35; ++y) {
+    for (int x = 50; x < 85; ++x)
+      kept_at_end += std::isfinite(kept.left.view()(x, y)) && kept.left.view()(x, y) >= 9.5f;
+  }
+  EXPECT_GT(kept_at_end, 0);
+}
+
 TEST(Sgm, MasksAndBadOptions) {
   const Scene s = MakeScene(
       64, 40, [](int, int) { return 6; }, 6);

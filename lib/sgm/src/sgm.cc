@@ -79,6 +79,7 @@ struct PathRow {
 struct StripResult {
   std::int64_t lr_rejected = 0;
   std::int64_t uniqueness_rejected = 0;
+  std::int64_t range_end_rejected = 0;
   double seconds_costs = 0, seconds_forward = 0, seconds_backward = 0;  // census + costs, the two sweeps
 };
 
@@ -274,7 +275,10 @@ std::vector<SweepPlan> PlanSweeps(const SgmOptions& o) {
 }
 
 // Winner-take-all of one row of totals: left disparity with uniqueness, left-right check and
-// subpixel refinement, the right disparity, and the confidence.
+// subpixel refinement, the right disparity, and the confidence. A right pixel that is masked has no
+// disparity, and a left winner that lands on one (or outside the right image) is no match: where a
+// left pixel's whole range falls outside the right image's valid pixels, the paths still carry a
+// winner in from the neighbours, which the left-right check would otherwise accept.
 class RowWinners {
  public:
   RowWinners(int width, int padded_d)
@@ -285,7 +289,8 @@ class RowWinners {
         winners_(width) {}
 
   void Decide(const std::uint16_t* total, int y, const SgmOptions& o, const k::KernelSet& kernels,
-              ImageView<const std::uint8_t> left_valid, DisparityMaps* maps, StripResult* result) {
+              ImageView<const std::uint8_t> left_valid, ImageView<const std::uint8_t> right_valid, DisparityMaps* maps,
+              StripResult* result) {
     const int D = o.disparities(), Dp = padded_d_, width = width_;
     std::fill(right_cost_.begin(), right_cost_.end(), std::uint16_t{0xFFFF});
     std::fill(right_lane_.begin(), right_lane_.end(), std::uint16_t{0xFFFF});
@@ -296,7 +301,8 @@ class RowWinners {
     const float nan = std::numeric_limits<float>::quiet_NaN();
     for (int xr = 0; xr < width; ++xr) {
       const int kk = width - 1 - o.min_disparity - xr;
-      const bool has = kk >= 0 && kk < width + Dp && right_lane_[kk] != 0xFFFF;
+      const bool has =
+          kk >= 0 && kk < width + Dp && right_lane_[kk] != 0xFFFF && (right_valid.empty() || right_valid(xr, y) != 0);
       out_right[xr] = has ? static_cast<float>(o.min_disparity + right_lane_[kk]) : nan;
     }
     for (int x = 0; x < width; ++x) {
@@ -305,6 +311,17 @@ class RowWinners {
       out_confidence[x] = 0.0f;
       if (!left_valid.empty() && left_valid(x, y) == 0) continue;
       const int d = o.min_disparity + w.best;
+      const int xr = x - d;
+      if (xr < 0 || xr >= width || (!right_valid.empty() && right_valid(xr, y) == 0)) {
+        ++result->lr_rejected;
+        continue;
+      }
+      // A winner at either end of the range is where the cost was still falling: the minimum may lie
+      // outside it.
+      if (o.reject_range_ends && D > 2 && (w.best == 0 || w.best == D - 1)) {
+        ++result->range_end_rejected;
+        continue;
+      }
       // Uniqueness: the second best (outside +-1) must exceed the best by uniqueness_percent.
       if (o.uniqueness_percent > 0 && w.second_cost != 0xFFFF &&
           static_cast<std::int64_t>(w.second_cost) * 100 <
@@ -313,8 +330,7 @@ class RowWinners {
         continue;
       }
       if (o.lr_max_difference_px >= 0.0) {
-        const int xr = x - d;
-        const float dr = xr >= 0 && xr < width ? out_right[xr] : nan;
+        const float dr = out_right[xr];
         if (!(std::abs(dr - static_cast<float>(d)) <= o.lr_max_difference_px)) {
           ++result->lr_rejected;
           continue;
@@ -483,7 +499,7 @@ StripResult MatchStrip(StripBuffers& buffers, const SemanticPrior* prior, int bi
       sweep, buffers.rows, plans.back(), sum.get(),
       [&](int, int x) { return total.get() + static_cast<std::size_t>(x) * Dp; },
       [&](int y) {
-        if (y >= y0 && y < y1) winners.Decide(total.get(), y, o, kernels, left_valid, maps, &result);
+        if (y >= y0 && y < y1) winners.Decide(total.get(), y, o, kernels, left_valid, right_valid, maps, &result);
       });
   result.seconds_backward = SecondsSince(backward_start);
   return result;
@@ -624,12 +640,15 @@ bool SgmOptions::Check(std::string* why) const {
 std::string MatchSummary::BriefReport() const {
   char text[256];
   const double total = static_cast<double>(width) * height;
-  std::snprintf(text, sizeof(text),
-                "%dx%d, %d disparities: %.1f%% valid (LR rejected %.1f%%, not unique %.1f%%, speckles %.1f%%), "
-                "%.3f s, %s",
-                width, height, disparities, 100.0 * valid_pixels / std::max(total, 1.0),
-                100.0 * lr_rejected / std::max(total, 1.0), 100.0 * uniqueness_rejected / std::max(total, 1.0),
-                100.0 * speckle_rejected / std::max(total, 1.0), seconds, simd_target.c_str());
+  std::snprintf(
+      text, sizeof(text),
+      "%dx%d, %d disparities: %.1f%% valid (LR rejected %.1f%%, not unique %.1f%%, at the range's ends %.1f%%, "
+      "speckles %.1f%%), "
+      "%.3f s, %s",
+      width, height, disparities, 100.0 * valid_pixels / std::max(total, 1.0),
+      100.0 * lr_rejected / std::max(total, 1.0), 100.0 * uniqueness_rejected / std::max(total, 1.0),
+      100.0 * range_end_rejected / std::max(total, 1.0), 100.0 * speckle_rejected / std::max(total, 1.0), seconds,
+      simd_target.c_str());
   return text;
 }
 
@@ -754,6 +773,7 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
   for (const StripResult& r : results) {
     summary.lr_rejected += r.lr_rejected;
     summary.uniqueness_rejected += r.uniqueness_rejected;
+    summary.range_end_rejected += r.range_end_rejected;
     summary.thread_seconds_costs += r.seconds_costs;
     summary.thread_seconds_forward += r.seconds_forward;
     summary.thread_seconds_backward += r.seconds_backward;

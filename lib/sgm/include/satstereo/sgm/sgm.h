@@ -60,6 +60,10 @@ struct SgmOptions {
   double lr_max_difference_px = 1.0;
   // Uniqueness: the winner must beat every disparity outside its +-1 neighbourhood by this percentage.
   int uniqueness_percent = 5;
+  // A winner at the first or the last disparity of the range (more than two) is invalid: the cost
+  // was still falling there, so the minimum may lie outside the range (a range too narrow for the
+  // scene, or a pixel whose candidates are all masked).
+  bool reject_range_ends = true;
   // Speckle removal (cv::filterSpeckles): connected regions of at most speckle_max_size pixels whose
   // disparities differ by at most speckle_max_difference_px from a neighbour are removed. 0: off.
   int speckle_max_size = 100;
@@ -93,8 +97,9 @@ struct MatchSummary {
   int width = 0, height = 0, disparities = 0;
   std::int64_t valid_pixels = 0;         // finite left disparities in the output
   std::int64_t masked_pixels = 0;        // invalid in the left mask
-  std::int64_t lr_rejected = 0;          // failed the left-right check
+  std::int64_t lr_rejected = 0;          // failed the left-right check, or no valid right pixel there
   std::int64_t uniqueness_rejected = 0;  // failed the uniqueness test
+  std::int64_t range_end_rejected = 0;   // won at the first or last disparity (reject_range_ends)
   std::int64_t speckle_rejected = 0;     // removed as speckles
   std::int64_t filled_pixels = 0;        // given a disparity by hole filling
   std::int64_t refined_pixels = 0;       // moved by the intensity refinement
