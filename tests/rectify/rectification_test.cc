@@ -196,6 +196,20 @@ TEST(Rectification, Zy3TrueCorrespondencesAreOnTheRowsAndInTheRange) {
   }
 }
 
+// ZY-3's nadir view (2.1 m) against the forward one (3.5 m) see the ground at different scales along
+// the track: at one height, the disparity must still be one value over the whole block (the range is
+// then the margin alone), so that the range spans the heights and not the views' difference of scale.
+TEST(Rectification, OneHeightHasOneDisparityOverTheTile) {
+  SATSTEREO_DATA_OR_SKIP(root, "whu_tlc_dev");
+  const std::string block = "base0126block0066";
+  auto rpc_of = [&](int v) { return ReadRpcFile(root + "/rpc/" + std::to_string(v) + "/" + block + ".rpc"); };
+  for (int v : {1, 2}) {
+    const Rectification r = ComputeRectification(rpc_of(0), rpc_of(v), TileWindow{0, 0, 768, 384}, 20, 20.01, {});
+    const double margin = RectifyOptions{}.disparity_margin_px;
+    EXPECT_LE(r.max_disparity - r.min_disparity, 2 * margin + 2) << "view 0-" << v;
+  }
+}
+
 // A synthetic pair whose RPCs are each 3 px off their cameras: the true correspondences (from the
 // generator's 3-D points and cameras) have pixels of vertical parallax after rectification from the
 // RPCs, and under 0.3 px once SIFT matches have corrected the relative pointing.

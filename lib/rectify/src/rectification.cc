@@ -124,24 +124,33 @@ Rectification ComputeRectification(const RpcModel& left, const RpcModel& right, 
   // Left: a rotation making the epipolar lines a x1 + b y1 = const horizontal.
   Eigen::Matrix3d l = Eigen::Matrix3d::Identity();
   l << f.b / n1, -f.a / n1, 0, f.a / n1, f.b / n1, 0, 0, 0, 1;
-  // Right: a rotation and the zoom that gives y2' = y1' on the constraint, then a shear and shift of
-  // x that make the disparity as constant as possible (only x moves: the epipolar property is kept).
+  // Right: a rotation and the zoom that gives y2' = y1' on the constraint, then an affine map of x
+  // alone (the epipolar property is kept) that makes the disparity of a constant height constant over
+  // the tile: x2'' = (1 + k) x2' + s y2' + t, from the fit x1' - x2' = k x2' + s y2' + t + c h. Views of
+  // different incidences see the ground at different scales across the track (cos 12 / cos 37 = 1.22:
+  // 270 px of disparity over a 1260 px tile at one height); the height term keeps the parallax out
+  // of k, which would otherwise partly absorb it through x2'.
   Eigen::Matrix3d r = Eigen::Matrix3d::Identity();
   r << -f.d / n1, f.c / n1, 0, -f.c / n1, -f.d / n1, -f.e / n1, 0, 0, 1;
   {
-    Eigen::MatrixXd design(matches.size(), 2);
+    double mean_h = 0;
+    for (const PointMatch& m : matches) mean_h += m.h / static_cast<double>(matches.size());
+    Eigen::MatrixXd design(matches.size(), 4);
     Eigen::VectorXd rhs(matches.size());
     for (std::size_t i = 0; i < matches.size(); ++i) {
       const Eigen::Vector2d p1 = Apply(l, matches[i].x1, matches[i].y1), p2 = Apply(r, matches[i].x2, matches[i].y2);
-      design(i, 0) = p2.y();
-      design(i, 1) = 1.0;
+      design(i, 0) = p2.x();
+      design(i, 1) = p2.y();
+      design(i, 2) = 1.0;
+      design(i, 3) = matches[i].h - mean_h;
       rhs(i) = p1.x() - p2.x();
     }
-    const Eigen::Vector2d st = design.colPivHouseholderQr().solve(rhs);
-    Eigen::Matrix3d shear = Eigen::Matrix3d::Identity();
-    shear(0, 1) = st(0);
-    shear(0, 2) = st(1);
-    r = shear * r;
+    const Eigen::Vector4d kst = design.colPivHouseholderQr().solve(rhs);
+    Eigen::Matrix3d x_map = Eigen::Matrix3d::Identity();
+    x_map(0, 0) = 1.0 + kst(0);
+    x_map(0, 1) = kst(1);
+    x_map(0, 2) = kst(2);
+    r = x_map * r;
   }
   // The left crop: the tile's rectified bounding box, from (0, 0).
   double min_u = 1e300, max_u = -1e300, min_v = 1e300, max_v = -1e300;

@@ -5,7 +5,8 @@
 // camera, virtual correspondences (a grid of left pixels localized at several heights and projected
 // into the right image) determine an affine fundamental matrix; affine rectifying maps (rotation, zoom,
 // shear, translation) make its epipolar lines horizontal while keeping the left image's ground
-// sampling.
+// sampling, and the right's x is scaled to the left's so that a constant height has one disparity
+// over the tile (the range then spans the heights, not the views' difference of scale).
 //
 // Pixel convention: satstereo's (RPC00B: the centre of the first pixel is (0, 0)) in both the full
 // images and the rectified crops.
