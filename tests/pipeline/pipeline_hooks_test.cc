@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
@@ -139,6 +140,58 @@ TEST_F(PipelineHooksTest, AStopAskedAfterTheLastOutputIsNotACancellation) {
   EXPECT_GT(s.done, 0);
   EXPECT_TRUE(fs::exists(fs::path(out.File("run")) / "dsm.tif"));
   EXPECT_TRUE(fs::exists(fs::path(out.File("run")) / "report.json"));
+}
+
+// A job whose SIFT heights span far more than the scene (outlier matches on an edge tile) is
+// rectified again over the plan's heights widened by the margin, and says so.
+TEST_F(PipelineHooksTest, ATileWhoseSiftHeightsPassTheScenesByMoreThanTheMarginIsCut) {
+  PipelineConfig c = Config();
+  c.pairs = {{0, 1}};
+  c.tile_size_px = 96;  // several tiles: each measures its own heights
+  c.height_margin_m = 15;
+  std::mutex mutex;
+  std::vector<std::array<double, 2>> cut_requests;
+  PipelineHooks outliers;
+  outliers.rectify = [&](const PipelineJob& job, const TileRectifyRequest& request) {
+    const std::string left = c.images[job.first], right = c.images[job.second];
+    const RasterDataset li(left), ri(right);
+    if (request.has_height_range) {
+      const std::lock_guard<std::mutex> lock(mutex);
+      cut_requests.push_back({request.min_h, request.max_h});
+    } else {
+      // What SIFT would say with a few wild matches: a hundred metres past the scene on either side.
+      TileRectifyRequest wide = request;
+      wide.has_height_range = true;
+      wide.min_h = -200;
+      wide.max_h = 220;
+      RectifiedTile tile = RectifyTile(li, ri, ReadImageRpc(left), ReadImageRpc(right), wide);
+      tile.height_range_source = "SIFT: 3 consistent matches of 9";
+      return tile;
+    }
+    return RectifyTile(li, ri, ReadImageRpc(left), ReadImageRpc(right), request);
+  };
+  test::TempDir out;
+  const PipelineSummary s = RunPipeline(c, out.File("run"), {}, outliers);
+  ASSERT_GT(s.done, 1);
+  const nlohmann::json plan = nlohmann::json::parse(std::ifstream(fs::path(out.File("run")) / "plan.json"));
+  ASSERT_FALSE(plan["jobs_use_run_heights"].get<bool>());
+  const double min_h = plan["height_range"][0], max_h = plan["height_range"][1];
+  EXPECT_EQ(static_cast<int>(cut_requests.size()), s.done);
+  for (const auto& [lo, hi] : cut_requests) {
+    EXPECT_DOUBLE_EQ(lo, min_h - 15);
+    EXPECT_DOUBLE_EQ(hi, max_h + 15);
+  }
+  int checked = 0;
+  const nlohmann::json report = Report(s);
+  for (const auto& t : report["tiles"]) {
+    if (t["status"] != "done") continue;
+    ++checked;
+    EXPECT_EQ(t["details"]["height_range"], nlohmann::json::array({min_h - 15, max_h + 15})) << t.dump();
+    const std::string source = t["details"]["height_range_source"];
+    EXPECT_NE(source.find("SIFT: 3 consistent matches of 9"), std::string::npos) << source;
+    EXPECT_NE(source.find("cut to the scene's heights widened by the margin"), std::string::npos) << source;
+  }
+  EXPECT_EQ(checked, s.done);
 }
 
 TEST_F(PipelineHooksTest, PrecomputedRectificationsAndAGivenPair) {

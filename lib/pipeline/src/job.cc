@@ -166,10 +166,10 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
                                " m (" + fallback + ")";
   }
   // A tile's SIFT heights from a few matches (an edge tile that sees little of the scene) can span
-  // hundreds of metres the scene does not hold; such a range is cut to the plan's heights widened by
-  // their own extent on each side, which bounds the job's disparity range, memory and time.
-  const double extent = plan.max_h - plan.min_h;
-  const double lowest = plan.min_h - extent, highest = plan.max_h + extent;
+  // hundreds of metres the scene does not hold. The plan's heights are the scene's, measured over the
+  // whole AOI with the margin; a tile's range past them by more than the margin again is cut there,
+  // which bounds the job's disparity range, and with it the matcher's memory and time.
+  const double lowest = plan.min_h - c.height_margin_m, highest = plan.max_h + c.height_margin_m;
   if (!q.has_height_range && !q.dem && (tile.rect.min_h_m < lowest || tile.rect.max_h_m > highest)) {
     const std::string measured = tile.height_range_source + ": " + std::to_string(tile.rect.min_h_m) + " - " +
                                  std::to_string(tile.rect.max_h_m) + " m";
@@ -179,7 +179,7 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
     const std::vector<PointMatch> matches = tile.image_matches;  // the pointing correction measures on them
     q.image_matches = &matches;
     tile = rectify(q);
-    tile.height_range_source = measured + ", cut to the scene's heights widened by their extent";
+    tile.height_range_source = measured + ", cut to the scene's heights widened by the margin";
   }
   status.seconds_rectify = SecondsSince(t);
   const Rectification& r = tile.rect;
