@@ -311,6 +311,42 @@ TEST(Sgm, MemoryBudgetShortensStripsAndNeverDependsOnThreads) {
   }
 }
 
+// strip_memory_mb shortens the strips as memory_budget_mb does, whatever the budget and the thread
+// count, and never fails: a strip of 8 rows is the least.
+TEST(Sgm, StripMemoryShortensStripsOnAnyThreadCount) {
+  const Scene s = MakeScene(
+      150, 120, [](int x, int) { return 3 + x / 40; }, 24);
+  SgmOptions o;
+  o.max_disparity = 63;
+  o.tile_overlap_rows = 8;
+  o.strip_memory_mb = 1;  // 30 rows of 150 px at 64 lanes, minus the overlaps: 14
+  omp_set_num_threads(1);
+  const DisparityMaps one = MatchStereo(s.left.view(), s.right.view(), o);
+  omp_set_num_threads(2);
+  o.memory_budget_mb = 4;  // room for both threads' strips
+  const DisparityMaps two = MatchStereo(s.left.view(), s.right.view(), o);
+  omp_set_num_threads(omp_get_num_procs());
+  SgmOptions explicit_rows;
+  explicit_rows.max_disparity = 63;
+  explicit_rows.tile_overlap_rows = 8;
+  explicit_rows.tile_rows = 14;
+  const DisparityMaps reference = MatchStereo(s.left.view(), s.right.view(), explicit_rows);
+  SgmOptions whole = explicit_rows;
+  whole.tile_rows = 256;
+  const DisparityMaps uncut = MatchStereo(s.left.view(), s.right.view(), whole);
+  bool differs_from_uncut = false;
+  for (int y = 0; y < 120; ++y) {
+    ASSERT_EQ(std::memcmp(one.left.view().row(y), two.left.view().row(y), 4 * 150), 0) << y;
+    ASSERT_EQ(std::memcmp(one.left.view().row(y), reference.left.view().row(y), 4 * 150), 0) << y;
+    differs_from_uncut |= std::memcmp(one.left.view().row(y), uncut.left.view().row(y), 4 * 150) != 0;
+  }
+  EXPECT_TRUE(differs_from_uncut) << "the strips were not shortened";
+  SgmOptions wide = o;
+  wide.memory_budget_mb = 0;
+  wide.max_disparity = 1023;  // one row alone is past 1 MiB: strips of 8 rows, no error
+  EXPECT_NO_THROW(MatchStereo(s.left.view(), s.right.view(), wide));
+}
+
 // A left pixel whose whole range lands on masked right pixels has no match, though the paths carry a
 // winner in from its neighbours; nor has a right pixel that is masked.
 TEST(Sgm, NoMatchWhereTheRightCandidatesAreMasked) {

@@ -72,6 +72,7 @@ SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int bud
       pairs >= c.matching.many_pairs ? c.matching.uniqueness_percent_many_pairs : c.matching.uniqueness_percent;
   o.speckle_max_size = c.matching.speckle_max_size;
   o.memory_budget_mb = budget_mb;
+  o.strip_memory_mb = c.matching.strip_memory_mb;
   return o;
 }
 

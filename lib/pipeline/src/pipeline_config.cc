@@ -190,6 +190,7 @@ bool PipelineConfig::Check(std::string* why) const {
   if (matching.uniqueness_percent_many_pairs < 0 || matching.uniqueness_percent_many_pairs > 100)
     return CheckFailed(why, "matching.uniqueness_percent_many_pairs must be in [0, 100]");
   if (matching.many_pairs < 1) return CheckFailed(why, "matching.many_pairs must be >= 1");
+  if (matching.strip_memory_mb < 0) return CheckFailed(why, "matching.strip_memory_mb must be >= 0");
   if (!(matching.p2_gamma >= 0.0 && matching.p2_gamma <= 1000.0))
     return CheckFailed(why, "matching.p2_gamma must be in [0, 1000] (0: constant P2)");
   std::string sub;
@@ -253,6 +254,7 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
     r.Get("uniqueness_percent_many_pairs", &c.matching.uniqueness_percent_many_pairs);
     r.Get("many_pairs", &c.matching.many_pairs);
     r.Get("speckle_max_size", &c.matching.speckle_max_size);
+    r.Get("strip_memory_mb", &c.matching.strip_memory_mb);
     r.Get("use_labels", &c.matching.use_labels);
     r.Get("prior_water_invalid", &c.matching.prior_water_invalid);
     r.Get("prior_relax_boundaries", &c.matching.prior_relax_boundaries);
@@ -351,6 +353,7 @@ nlohmann::json PipelineConfigToJson(const PipelineConfig& c) {
                    {"uniqueness_percent_many_pairs", m.uniqueness_percent_many_pairs},
                    {"many_pairs", m.many_pairs},
                    {"speckle_max_size", m.speckle_max_size},
+                   {"strip_memory_mb", m.strip_memory_mb},
                    {"use_labels", m.use_labels},
                    {"prior_water_invalid", m.prior_water_invalid},
                    {"prior_relax_boundaries", m.prior_relax_boundaries}};

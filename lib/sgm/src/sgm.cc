@@ -633,6 +633,7 @@ bool SgmOptions::Check(std::string* why) const {
   if (speckle_max_size < 0 || !(speckle_max_difference_px >= 0.0)) return fail("speckle parameters must be >= 0");
   if (bit_depth < 0 || bit_depth > 16) return fail("bit_depth must be in [0, 16]");
   if (memory_budget_mb < 0) return fail("memory_budget_mb must be >= 0");
+  if (strip_memory_mb < 0) return fail("strip_memory_mb must be >= 0");
   if (tile_rows < 8 || tile_overlap_rows < 0) return fail("tile_rows must be >= 8 and tile_overlap_rows >= 0");
   return true;
 }
@@ -728,6 +729,11 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
   const std::int64_t row_bytes = StripBytesPerRow(width, options);
   int tile_rows = options.tile_rows;
   int concurrent = omp_get_max_threads();
+  if (options.strip_memory_mb > 0) {
+    const std::int64_t fitting_rows =
+        (static_cast<std::int64_t>(options.strip_memory_mb) << 20) / row_bytes - 2 * options.tile_overlap_rows;
+    tile_rows = static_cast<int>(std::clamp<std::int64_t>(fitting_rows, 8, tile_rows));
+  }
   if (options.memory_budget_mb > 0) {
     const std::int64_t budget = static_cast<std::int64_t>(options.memory_budget_mb) << 20;
     const std::int64_t fitting_rows = budget / row_bytes - 2 * options.tile_overlap_rows;

@@ -62,6 +62,10 @@ struct MatchingConfig {
   int uniqueness_percent_many_pairs = 10;
   int many_pairs = 6;
   int speckle_max_size = 100;
+  // The most one strip of the matcher may use (SgmOptions::strip_memory_mb), in MiB: a job with a
+  // wider crop or range matches in shorter strips, so that a worker's memory is bounded by the tile
+  // and not by the AOI's relief. 0: strips of 256 rows whatever they hold.
+  int strip_memory_mb = 256;
   // The labels as a matching prior (when label images are given; sgm.h SemanticPrior: the census of
   // a pixel counts only neighbours of its own label). Off by default: on the 12-view synthetic city
   // (10 pairs, holes filled; scripts/measure_pipeline.sh, with the fusion's ground filter) it lowers

@@ -87,6 +87,10 @@ struct SgmOptions {
   // plus 24, per strip running at once. The budget shortens the strips if one does not fit, then
   // runs fewer at once; Error(kOutOfMemoryBudget) when even 8 rows do not fit.
   int memory_budget_mb = 0;
+  // The most one strip may use, in MiB (0: no limit): a wider image or range is matched in shorter
+  // strips, so that the memory of a match does not grow with its crop. Unlike a budget split over
+  // threads, it gives the same strips, and so the same result, on any thread count.
+  int strip_memory_mb = 0;
   // The scalar reference kernels instead of the SIMD ones (tests and benchmarks; same bits).
   bool use_reference_kernels = false;
   bool Check(std::string* why) const;
