@@ -142,6 +142,38 @@ TEST_F(PipelineHooksTest, AStopAskedAfterTheLastOutputIsNotACancellation) {
   EXPECT_TRUE(fs::exists(fs::path(out.File("run")) / "report.json"));
 }
 
+// An ordinary job failure keeps the run going; the report says what it cost: the tile whose only pair
+// failed is lost, its share of the AOI with it.
+TEST_F(PipelineHooksTest, TheReportSaysHowMuchOfTheAoiFailedJobsCost) {
+  PipelineConfig c = Config();
+  c.pairs = {{0, 1}};
+  c.tile_size_px = 96;
+  PipelineHooks failing;
+  failing.rectify = [&](const PipelineJob& job, const TileRectifyRequest& request) {
+    if (job.tile == 0) throw Error(ErrorCategory::kNumericalFailure, "tile 0 gave up");
+    const std::string left = c.images[job.first], right = c.images[job.second];
+    return RectifyTile(RasterDataset(left), RasterDataset(right), ReadImageRpc(left), ReadImageRpc(right), request);
+  };
+  test::TempDir out;
+  const PipelineSummary s = RunPipeline(c, out.File("run"), {}, failing);
+  EXPECT_EQ(s.failed, 1);
+  EXPECT_GT(s.done, 1);
+  const nlohmann::json report = Report(s);
+  const nlohmann::json plan = nlohmann::json::parse(std::ifstream(fs::path(out.File("run")) / "plan.json"));
+  double area = 0, first = 0;
+  for (const auto& tile : plan["tiles"]) {
+    const auto& t = tile["utm"];
+    const double a = (t[2].get<double>() - t[0].get<double>()) * (t[3].get<double>() - t[1].get<double>());
+    if (area == 0) first = a;
+    area += a;
+  }
+  const nlohmann::json& f = report["jobs"]["failures"];
+  EXPECT_EQ(f["tiles_with_a_failed_job"], 1) << f.dump();
+  EXPECT_EQ(f["tiles_lost"], 1) << f.dump();
+  EXPECT_NEAR(f["aoi_fraction_lost"].get<double>(), first / area, 1e-12) << f.dump();
+  EXPECT_NEAR(f["aoi_fraction_with_a_failed_job"].get<double>(), first / area, 1e-12) << f.dump();
+}
+
 // A job whose SIFT heights span far more than the scene (outlier matches on an edge tile) is
 // rectified again over the plan's heights widened by the margin, and says so.
 TEST_F(PipelineHooksTest, ATileWhoseSiftHeightsPassTheScenesByMoreThanTheMarginIsCut) {

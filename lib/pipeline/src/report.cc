@@ -28,6 +28,35 @@ nlohmann::json Shifts(const std::string& run_dir) {
   return shifts;
 }
 
+// What the failed jobs cost: the tiles (and their share of the AOI) that lost a pair, and those
+// that lost every pair that sees them (no points from this run there).
+nlohmann::json FailureCost(const RunPlan& plan, const std::vector<JobStatus>& statuses) {
+  std::vector<int> failed(plan.tiles.size(), 0), done(plan.tiles.size(), 0);
+  for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
+    const auto tile = static_cast<std::size_t>(plan.jobs[k].tile);
+    failed[tile] += statuses[k].state == JobState::kFailed;
+    done[tile] += statuses[k].state == JobState::kDone || statuses[k].state == JobState::kReused;
+  }
+  double area = 0, area_with_failure = 0, area_lost = 0;
+  int tiles_with_failure = 0, tiles_lost = 0;
+  for (std::size_t t = 0; t < plan.tiles.size(); ++t) {
+    const std::array<double, 4>& b = plan.tiles[t];
+    const double a = std::max(0.0, b[2] - b[0]) * std::max(0.0, b[3] - b[1]);
+    area += a;
+    if (failed[t] == 0) continue;
+    ++tiles_with_failure;
+    area_with_failure += a;
+    if (done[t] == 0) {
+      ++tiles_lost;
+      area_lost += a;
+    }
+  }
+  return {{"tiles_with_a_failed_job", tiles_with_failure},
+          {"tiles_lost", tiles_lost},
+          {"aoi_fraction_with_a_failed_job", area > 0 ? area_with_failure / area : 0.0},
+          {"aoi_fraction_lost", area > 0 ? area_lost / area : 0.0}};
+}
+
 }  // namespace
 
 nlohmann::json ReportToJson(const RunReport& r) {
@@ -87,7 +116,8 @@ nlohmann::json ReportToJson(const RunReport& r) {
             {"reused", r.reused},
             {"failed", r.failed},
             {"outside", r.outside},
-            {"missing_from_fusion", r.missing_jobs}}},
+            {"missing_from_fusion", r.missing_jobs},
+            {"failures", FailureCost(plan, *r.statuses)}}},
           {"fusion_tiles", {{"total", plan.fusion_tiles.size()}, {"missing", r.missing_tiles}}},
           {"label_consistency", {{"checked", labels_checked}, {"dropped", labels_dropped}}},
           {"fusion",
