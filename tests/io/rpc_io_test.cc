@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <sstream>
 
 #include "../rpc/gdal_rpc_reference.h"
@@ -220,6 +221,33 @@ TEST(RpcIo, ImageWithoutRpcIsMissingRpc) {
     EXPECT_EQ(e.category(), ErrorCategory::kMissingRpc);
     EXPECT_NE(std::string(e.what()).find("plain.png: the image has no RPC"), std::string::npos) << e.what();
   }
+}
+
+// GDAL reads an RPC00B field that is not a number as 0 (another camera, silently): the raw TRE is
+// checked first, and the error names the field.
+TEST(RpcIo, ANitfRpcCoefficientThatIsNotANumberIsRefused) {
+  SATSTEREO_DATA_OR_SKIP(path, "shareloc_pleiades_wv3/wv3_nitf/wv3_20.NTF");
+  test::TempDir dir;
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+  }
+  const std::size_t tre = bytes.find("RPC00B");
+  ASSERT_NE(tre, std::string::npos);
+  // After the tag (6) and the length (5): 81 characters of offsets and scales, then 12 per coefficient.
+  bytes.replace(tre + 11 + 81 + 5 * 12, 12, "+ABCDEFGHIJK");
+  std::ofstream(dir.File("garbled.ntf"), std::ios::binary) << bytes;
+  try {
+    ReadImageRpc(dir.File("garbled.ntf"));
+    FAIL() << "read as another camera";
+  } catch (const Error& e) {
+    EXPECT_EQ(e.category(), ErrorCategory::kInvalidInput);
+    EXPECT_NE(std::string(e.what()).find("garbled.ntf: the RPC00B TRE's LINE_NUM_COEFF_6 is not a number"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NO_THROW(ReadImageRpc(path));
 }
 
 TEST(RpcIo, RpcTextAndGeoTiffTagsRoundTrip) {

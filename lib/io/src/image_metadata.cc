@@ -92,20 +92,20 @@ void FindAcquisitionTime(const RasterDataset& raster, const std::map<std::string
 }  // namespace
 
 std::string AcquisitionTime::ToIso8601() const {
+  // Whole milliseconds, truncated (14.9999999993 is 14.999, never "15.000" with a carry the fields
+  // above would not see); the epsilon keeps 14.4 from reading as 14.399.
+  const auto ms = static_cast<long long>(std::floor(second * 1000.0 + 1e-6));
   char buffer[64];
-  const double whole = std::floor(second);
-  if (second - whole > 1e-9) {
-    std::snprintf(buffer, sizeof(buffer), "%04d-%02d-%02dT%02d:%02d:%06.3fZ", year, month, day, hour, minute, second);
-    // Drop trailing zeros of the fraction: 14.400 -> 14.4.
-    std::string text(buffer);
-    const auto z = text.size() - 1;
-    std::size_t last = z - 1;
-    while (text[last] == '0') --last;
-    return text.substr(0, last + 1) + "Z";
+  if (ms % 1000 == 0) {
+    std::snprintf(buffer, sizeof(buffer), "%04d-%02d-%02dT%02d:%02d:%02lldZ", year, month, day, hour, minute,
+                  ms / 1000);
+    return buffer;
   }
-  std::snprintf(buffer, sizeof(buffer), "%04d-%02d-%02dT%02d:%02d:%02dZ", year, month, day, hour, minute,
-                static_cast<int>(whole));
-  return buffer;
+  std::snprintf(buffer, sizeof(buffer), "%04d-%02d-%02dT%02d:%02d:%02lld.%03lld", year, month, day, hour, minute,
+                ms / 1000, ms % 1000);
+  std::string text(buffer);
+  while (text.back() == '0') text.pop_back();  // 14.400 -> 14.4
+  return text + "Z";
 }
 
 std::optional<AcquisitionTime> ParseAcquisitionTime(const std::string& raw) {

@@ -148,8 +148,15 @@ Items ParseKeyValueText(const std::string& text, char separator, bool zero_based
       if (key.rfind(prefix, 0) == 0 && key.size() > prefix.size()) {
         const std::string index_text = key.substr(prefix.size());
         if (index_text.find_first_not_of("0123456789") != std::string::npos) continue;
-        const int index = std::stoi(index_text) - (zero_based_coefficients ? 0 : 1);
-        if (index >= 0 && index < 20) coefficient_parts[base][index] = value;
+        int number_in_key = -1;
+        std::from_chars(index_text.data(), index_text.data() + index_text.size(), number_in_key);
+        const int index = number_in_key - (zero_based_coefficients ? 0 : 1);
+        if (number_in_key < 0 || index < 0 || index >= 20) {
+          throw Error(ErrorCategory::kInvalidInput, source + ": " + key + " (line " + std::to_string(number) +
+                                                        "): the coefficients are numbered " +
+                                                        (zero_based_coefficients ? "0 to 19" : "1 to 20"));
+        }
+        coefficient_parts[base][index] = value;
         is_coefficient = true;
       }
     }
@@ -423,23 +430,71 @@ RpcModel RoundedForRpc00b(const RpcModel& rpc) {
   return out;
 }
 
+namespace {
+
+// GDAL's NITF driver reads each field of the RPC00B (or RPC00A) TRE with atof: a field that is not a
+// number becomes 0 and the model is silently another. The raw TRE is checked field by field first
+// (STDI-0002 Appendix E: 13 fields of fixed width, then 80 coefficients of 12 characters).
+void CheckRpc00bFields(const std::string& tre, const std::string& tag, const std::string& source) {
+  static const struct {
+    const char* name;
+    int width;
+  } kFields[] = {{"SUCCESS", 1},   {"ERR_BIAS", 7},   {"ERR_RAND", 7},    {"LINE_OFF", 6},   {"SAMP_OFF", 5},
+                 {"LAT_OFF", 8},   {"LONG_OFF", 9},   {"HEIGHT_OFF", 5},  {"LINE_SCALE", 6}, {"SAMP_SCALE", 5},
+                 {"LAT_SCALE", 8}, {"LONG_SCALE", 9}, {"HEIGHT_SCALE", 5}};
+  static const char* const kCoefficients[] = {"LINE_NUM_COEFF", "LINE_DEN_COEFF", "SAMP_NUM_COEFF", "SAMP_DEN_COEFF"};
+  constexpr std::size_t kLength = 81 + 80 * 12;
+  if (tre.size() < kLength) {
+    throw Error(ErrorCategory::kInvalidInput, source + ": the " + tag + " TRE is truncated (" +
+                                                  std::to_string(tre.size()) + " of " + std::to_string(kLength) +
+                                                  " characters)");
+  }
+  const auto check = [&](std::size_t at, int width, const std::string& name) {
+    const std::string field = tre.substr(at, static_cast<std::size_t>(width));
+    const std::string value = Trim(field);
+    char* end = nullptr;
+    const double v = value.empty() ? 0.0 : std::strtod(value.c_str(), &end);
+    if (value.empty() || end != value.c_str() + value.size() || !std::isfinite(v)) {
+      throw Error(ErrorCategory::kInvalidInput,
+                  source + ": the " + tag + " TRE's " + name + " is not a number: \"" + field + "\"");
+    }
+  };
+  std::size_t at = 0;
+  for (const auto& f : kFields) {
+    check(at, f.width, f.name);
+    at += static_cast<std::size_t>(f.width);
+  }
+  for (int k = 0; k < 80; ++k, at += 12) {
+    check(at, 12, std::string(kCoefficients[k / 20]) + "_" + std::to_string(k % 20 + 1));
+  }
+}
+
+}  // namespace
+
 RpcModel ReadImageRpc(const std::string& image_path) {
   const RasterDataset raster(image_path);
   const auto items = raster.Metadata("RPC");
   if (items.empty()) {
     throw Error(ErrorCategory::kMissingRpc, image_path + ": the image has no RPC (give one with --rpc FILE)");
   }
+  if (raster.driver_name() == "NITF") {
+    const auto tres = raster.Metadata("TRE");
+    for (const char* tag : {"RPC00B", "RPC00A"}) {
+      if (const auto it = tres.find(tag); it != tres.end()) CheckRpc00bFields(it->second, tag, image_path);
+    }
+  }
   return RpcFromGdalMetadata(items, image_path);
 }
 
-RpcModel ReadRpcFile(const std::string& path) {
-  const std::string text = ReadText(path);
+RpcModel ReadRpcFile(const std::string& path) { return ParseRpcText(ReadText(path), path); }
+
+RpcModel ParseRpcText(const std::string& text, const std::string& source) {
   const std::string trimmed = Trim(text.substr(0, 4096));
-  if (trimmed.empty()) throw Error(ErrorCategory::kInvalidInput, path + ": the RPC file is empty");
+  if (trimmed.empty()) throw Error(ErrorCategory::kInvalidInput, source + ": the RPC file is empty");
 
   if (trimmed[0] == '{') {
     RpcModel extra;
-    RpcModel rpc = RpcFromGdalMetadata(ParseRpcmJson(text, path, &extra), path);
+    RpcModel rpc = RpcFromGdalMetadata(ParseRpcmJson(text, source, &extra), source);
     rpc.inverse_lon = extra.inverse_lon;
     rpc.inverse_lat = extra.inverse_lat;
     return rpc;
@@ -447,12 +502,12 @@ RpcModel ReadRpcFile(const std::string& path) {
   if (trimmed[0] == '<') {
     XmlTree tree(CPLParseXMLString(text.c_str()));
     if (tree.root == nullptr) {
-      throw Error(ErrorCategory::kInvalidInput, path + ": malformed XML (truncated?)");
+      throw Error(ErrorCategory::kInvalidInput, source + ": malformed XML (truncated?)");
     }
     if (CPLXMLNode* rfm = CPLSearchXMLNode(tree.root, "=Global_RFM")) {
       RationalPolynomial lon, lat;
       bool has_inverse = false;
-      RpcModel rpc = RpcFromGdalMetadata(ParseDimap(rfm, &lon, &lat, &has_inverse, path), path);
+      RpcModel rpc = RpcFromGdalMetadata(ParseDimap(rfm, &lon, &lat, &has_inverse, source), source);
       if (has_inverse) {
         rpc.inverse_lon = lon;
         rpc.inverse_lat = lat;
@@ -461,29 +516,29 @@ RpcModel ReadRpcFile(const std::string& path) {
     }
     if (CPLXMLNode* rpb = CPLSearchXMLNode(tree.root, "=RPB")) {
       CPLXMLNode* image = CPLGetXMLNode(rpb, "IMAGE");
-      if (image == nullptr) throw Error(ErrorCategory::kMissingRpc, path + ": <RPB> has no <IMAGE> block");
-      return RpcFromGdalMetadata(ParseDigitalGlobeXml(image), path);
+      if (image == nullptr) throw Error(ErrorCategory::kMissingRpc, source + ": <RPB> has no <IMAGE> block");
+      return RpcFromGdalMetadata(ParseDigitalGlobeXml(image), source);
     }
     const CPLXMLNode* first = tree.root;
     while (first != nullptr && first->eType != CXT_Element) first = first->psNext;
-    throw Error(ErrorCategory::kInvalidInput, path + ": unsupported RPC XML (root element <" +
+    throw Error(ErrorCategory::kInvalidInput, source + ": unsupported RPC XML (root element <" +
                                                   std::string(first ? first->pszValue : "?") +
                                                   ">); expected Airbus DIMAP (Global_RFM) or DigitalGlobe (<RPB>)");
   }
   // Text formats.
   if (text.find("ossimPleiadesModel") != std::string::npos || text.find("polynomial_format:") != std::string::npos) {
-    const Items items = ParseKeyValueText(text, ':', /*zero_based_coefficients=*/true, path);
+    const Items items = ParseKeyValueText(text, ':', /*zero_based_coefficients=*/true, source);
     const auto format = items.find("POLYNOMIAL_FORMAT");
     if (format != items.end() && Trim(format->second) != "B") {
       throw Error(ErrorCategory::kInvalidInput,
-                  path + ": OSSIM polynomial_format " + format->second + " is not supported (only B = RPC00B)");
+                  source + ": OSSIM polynomial_format " + format->second + " is not supported (only B = RPC00B)");
     }
-    return RpcFromGdalMetadata(items, path);
+    return RpcFromGdalMetadata(items, source);
   }
   if (Upper(text).find("LINEOFFSET") != std::string::npos && text.find('=') != std::string::npos) {
-    return RpcFromGdalMetadata(ParseRpb(text), path);
+    return RpcFromGdalMetadata(ParseRpb(text), source);
   }
-  return RpcFromGdalMetadata(ParseKeyValueText(text, ':', /*zero_based_coefficients=*/false, path), path);
+  return RpcFromGdalMetadata(ParseKeyValueText(text, ':', /*zero_based_coefficients=*/false, source), source);
 }
 
 RpcModel ReadRpc(const std::string& image_path, const std::string& rpc_file) {

@@ -39,6 +39,9 @@ RpcModel ReadImageRpc(const std::string& image_path);
 // key, Error(kInvalidInput) for an unsupported format or a malformed value.
 RpcModel ReadRpcFile(const std::string& path);
 
+// The same on the file's text, already read; `source` names it in the errors.
+RpcModel ParseRpcText(const std::string& text, const std::string& source);
+
 // The RPC of an image, or of `rpc_file` instead when it is not empty (the CLI's --rpc FILE).
 RpcModel ReadRpc(const std::string& image_path, const std::string& rpc_file);
 
