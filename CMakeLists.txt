@@ -16,6 +16,9 @@ option(SATSTEREO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(SATSTEREO_WERROR "Treat compiler warnings as errors" OFF)
 option(SATSTEREO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SATSTEREO_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ON)
+# The libFuzzer targets of fuzz/ (scripts/fuzz.sh): clang, every library instrumented for coverage,
+# ASan and UBSan; the CLI, the tests and the benchmarks are not built.
+option(SATSTEREO_FUZZ "Build the libFuzzer targets (clang only) instead of the CLI, tests and benchmarks" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
@@ -34,6 +37,16 @@ if(SATSTEREO_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+if(SATSTEREO_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "SATSTEREO_FUZZ needs clang (libFuzzer): -DCMAKE_CXX_COMPILER=clang++-14")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined -g)
+  add_link_options(-fsanitize=address,undefined)
+  set(SATSTEREO_BUILD_TESTS OFF)
+  set(SATSTEREO_BUILD_BENCHMARKS OFF)
+endif()
 
 # Modules in dependency order (DESIGN.md): each only uses those before it.
 set(SATSTEREO_MODULES core geo rpc io sgm synth rectify eval mvs pipeline)
@@ -41,7 +54,11 @@ foreach(module IN LISTS SATSTEREO_MODULES)
   add_subdirectory(lib/${module})
 endforeach()
 
-add_subdirectory(apps/satstereo)
+if(SATSTEREO_FUZZ)
+  add_subdirectory(fuzz)
+else()
+  add_subdirectory(apps/satstereo)
+endif()
 
 if(SATSTEREO_BUILD_TESTS)
   enable_testing()

@@ -85,6 +85,7 @@ satstereo_add_test(mvs fusion LIBS satstereo::mvs satstereo::eval satstereo::rec
 satstereo_add_test(mvs label_consistency LIBS satstereo::mvs)
 satstereo_add_test(mvs flat_regions LIBS satstereo::mvs)
 satstereo_add_test(mvs fused_tile_file LIBS satstereo::mvs)
+satstereo_add_test(mvs point_cloud_file LIBS satstereo::mvs)
 satstereo_add_test(pipeline pipeline_config LIBS satstereo::pipeline nlohmann_json::nlohmann_json)
 satstereo_add_test(pipeline pipeline_hooks LIBS satstereo::pipeline satstereo::io nlohmann_json::nlohmann_json)
 satstereo_add_test(pipeline stages LIBS satstereo::pipeline satstereo::io nlohmann_json::nlohmann_json)
@@ -96,3 +97,17 @@ satstereo_add_test(e2e zy3 LIBS satstereo::pipeline satstereo::io nlohmann_json:
 add_test(NAME engines/slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engines/slurm_test.sh $<TARGET_FILE:satstereo>
                                     ${PROJECT_SOURCE_DIR})
 set_tests_properties(engines/slurm PROPERTIES TIMEOUT 600 LABELS engines SKIP_RETURN_CODE 77)
+
+# The fuzz targets replayed on their regression inputs (fuzz/regressions/NAME/: the hostile cases
+# they were seeded with and every crash or hang a fuzzing run found), with an ordinary driver.
+include(${PROJECT_SOURCE_DIR}/fuzz/targets.cmake)
+foreach(entry IN LISTS SATSTEREO_FUZZ_TARGETS)
+  string(REPLACE ":" ";" parts "${entry}")
+  list(GET parts 0 name)
+  list(GET parts 1 library)
+  add_executable(fuzz_replay_${name} fuzz/replay_main.cc ${PROJECT_SOURCE_DIR}/fuzz/fuzz_${name}.cc)
+  target_include_directories(fuzz_replay_${name} PRIVATE ${PROJECT_SOURCE_DIR}/fuzz)
+  target_link_libraries(fuzz_replay_${name} PRIVATE satstereo::${library})
+  add_test(NAME fuzz/${name} COMMAND fuzz_replay_${name} ${PROJECT_SOURCE_DIR}/fuzz/regressions/${name})
+  set_tests_properties(fuzz/${name} PROPERTIES TIMEOUT 120 LABELS fuzz)
+endforeach()

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <cstring>
 #include <memory>
+#include <string>
 
 #include "satstereo/core/atomic_output.h"
 #include "satstereo/core/error.h"
@@ -73,10 +74,24 @@ PointCloud ReadPointCloudFile(const std::string& path) {
   std::uint64_t count = 0;
   if (std::fread(magic, 1, sizeof(magic), f.get()) != sizeof(magic) || std::memcmp(magic, kMagic, 8) != 0 ||
       std::fread(zone, sizeof(zone), 1, f.get()) != 1 || std::fread(&count, sizeof(count), 1, f.get()) != 1 ||
-      count > (std::uint64_t{1} << 40)) {
+      zone[0] < 0 || zone[0] > 60 || (zone[1] != 0 && zone[1] != 1)) {
     throw Error(ErrorCategory::kIo, path + ": not a satstereo point cloud file");
   }
+  // The count must match the file's size before anything is allocated for it.
   PointCloud cloud;
+  const std::uint64_t point_bytes =
+      sizeof(cloud.easting_m[0]) + sizeof(cloud.northing_m[0]) + sizeof(cloud.height_m[0]) + sizeof(cloud.label[0]) +
+      sizeof(cloud.intensity[0]) + sizeof(cloud.confidence[0]) + sizeof(cloud.residual_m[0]) + sizeof(cloud.pair_id[0]);
+  const long header = std::ftell(f.get());
+  if (std::fseek(f.get(), 0, SEEK_END) != 0) {
+    throw Error(ErrorCategory::kIo, path + ": cannot read the point cloud: " + std::strerror(errno));
+  }
+  const auto payload = static_cast<std::uint64_t>(std::ftell(f.get()) - header);
+  std::fseek(f.get(), header, SEEK_SET);
+  if (count > payload / point_bytes || payload != count * point_bytes) {
+    throw Error(ErrorCategory::kIo, path + ": the point cloud file is truncated or has trailing bytes (" +
+                                        std::to_string(count) + " points, " + std::to_string(payload) + " bytes)");
+  }
   cloud.zone = UtmZone{zone[0], zone[1] != 0};
   const auto n = static_cast<std::size_t>(count);
   ReadArray(f.get(), &cloud.easting_m, n, path);

@@ -1,0 +1,1 @@
+<isd><RPB><SATID>WV03</SATID></RPB></isd>

@@ -1,0 +1,1 @@
+<Dimap_Document><Global_RFM><Inverse_Model><SAMP_NUM_COEFF_1>1e400</SAMP_NUM_COEFF_1></Inverse_Model></Global_RFM></Dimap_Document>

@@ -1,0 +1,2 @@
+type: ossimPleiadesModel
+polynomial_format: A

@@ -1,0 +1,58 @@
+// A job's point file: what is written is read back to the bit, and a foreign, truncated or padded
+// file is refused with kIo before anything is allocated for the count it claims.
+
+#include "satstereo/mvs/point_cloud_file.h"
+
+#include <gtest/gtest.h>
+
+#include <cstdint>
+#include <filesystem>
+#include <fstream>
+
+#include "satstereo/core/error.h"
+#include "test_support.h"
+
+namespace satstereo {
+namespace {
+
+ErrorCategory ReadCategory(const std::string& path) {
+  try {
+    ReadPointCloudFile(path);
+  } catch (const Error& e) {
+    return e.category();
+  }
+  ADD_FAILURE() << path << " was read";
+  return ErrorCategory::kCancelled;
+}
+
+TEST(PointCloudFile, RoundTripAndForeignTruncatedOrPaddedFiles) {
+  test::TempDir dir;
+  PointCloud cloud;
+  cloud.zone = UtmZone{31, false};
+  for (int i = 0; i < 13; ++i)
+    cloud.Add(400000.0 + i, 5000000.0 - i, 10.5f * i, static_cast<std::uint8_t>(i % 7), i, 0.5f, 0.01f, i % 3);
+  const std::string path = dir.File("points.bin");
+  WritePointCloudFile(path, cloud);
+  const PointCloud back = ReadPointCloudFile(path);
+  EXPECT_EQ(back.zone.zone, 31);
+  EXPECT_FALSE(back.zone.north);
+  EXPECT_EQ(back.easting_m, cloud.easting_m);
+  EXPECT_EQ(back.height_m, cloud.height_m);
+  EXPECT_EQ(back.pair_id, cloud.pair_id);
+
+  const auto size = std::filesystem::file_size(path);
+  std::filesystem::copy_file(path, dir.File("cut.bin"));
+  std::filesystem::resize_file(dir.File("cut.bin"), size - 1);
+  EXPECT_EQ(ReadCategory(dir.File("cut.bin")), ErrorCategory::kIo);
+  std::filesystem::copy_file(path, dir.File("padded.bin"));
+  std::filesystem::resize_file(dir.File("padded.bin"), size + 8);
+  EXPECT_EQ(ReadCategory(dir.File("padded.bin")), ErrorCategory::kIo);
+  // A header that claims 2^40 points (8 TB per array): refused, not allocated (bad_alloc before).
+  std::ofstream(dir.File("huge.bin"), std::ios::binary).write("SSPCLD01\x1f\0\0\0\0\0\0\0\0\0\0\0\0\x01\0\0", 24);
+  EXPECT_EQ(ReadCategory(dir.File("huge.bin")), ErrorCategory::kIo);
+  std::ofstream(dir.File("foreign.bin"), std::ios::binary) << "not points at all";
+  EXPECT_EQ(ReadCategory(dir.File("foreign.bin")), ErrorCategory::kIo);
+}
+
+}  // namespace
+}  // namespace satstereo
