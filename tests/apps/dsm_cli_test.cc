@@ -279,6 +279,18 @@ TEST_F(DsmCli, BadInputsGiveTheirExitCodesAndNoOutput) {
   std::ofstream(out.File("file")) << "x";
   const auto unwritable = test::RunCli({"dsm", a, b, "--out", out.File("file") + "/run", "-q"});
   EXPECT_EQ(unwritable.exit_code, 8) << unwritable.err;
+  // An empty --out (it was the current folder, past the existing-folder check), refused before any work.
+  for (const char* verb : {"dsm", "plan"}) {
+    const auto r = test::RunCli({verb, a, b, "--out", ""});  // not quiet: any planning would show
+    EXPECT_EQ(r.exit_code, 3) << verb << ": " << r.err;
+    EXPECT_NE(r.err.find("the output folder is empty"), std::string::npos) << r.err;
+    EXPECT_EQ(r.err.find("plan:"), std::string::npos) << verb << " planned first: " << r.err;
+    EXPECT_FALSE(std::filesystem::exists("plan.json"));
+  }
+  // Tiles too large for the memory budget: refused by the plan's estimate (exit 9), before any job.
+  std::ofstream(out.File("big_tiles.json")) << R"({"tile_size_px": 8192, "memory_budget_mb": 256})";
+  expect({"dsm", a, b, "--config", out.File("big_tiles.json"), "--out", out.File("m"), "-q"}, 9,
+         "tiles of 8192 px need about");
   // An unknown configuration key.
   std::ofstream(out.File("config.json")) << R"({"resolution_m": 0.5, "matchng": {}})";
   expect({"dsm", a, b, "--config", out.File("config.json"), "--out", out.File("8"), "-q"}, 3, "matchng");

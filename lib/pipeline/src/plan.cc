@@ -329,6 +329,32 @@ void CertifyJobs(const RunInputs& in, RunPlan* plan) {
   }
 }
 
+// A job's memory besides the matcher's strips, in MiB, estimated before any is run: its crops (the tile
+// with its overlap, turned to the epipolar direction and widened by the range: 2.4 - 2.9 times the
+// square on the city's jobs, 3 here), each crop pixel holding about 100 bytes (two images, masks and
+// labels, three disparity and confidence maps, intensity, up to one point of 39 bytes and its kept
+// copy); then a strip of the least height the matcher accepts (8 rows and the overlaps) at 128
+// disparities.
+double JobMemoryMb(const PipelineConfig& config, int tile_px) {
+  const double side = tile_px + 2.0 * config.tile_overlap_px;
+  const double crop_px = 3.0 * side * side;
+  return (100.0 * crop_px + (8.0 + 2 * 32) * std::sqrt(crop_px) * (3 * 128 + 24)) / 1048576.0;
+}
+
+// The jobs in flight must fit memory_budget_mb: a tile too large for it is refused here, not met as
+// an allocation that fails in the middle of the run.
+void CheckJobMemory(const PipelineConfig& config, int tile_px, int in_flight) {
+  const double job_mb = JobMemoryMb(config, tile_px), need_mb = in_flight * job_mb;
+  if (need_mb > config.memory_budget_mb) {
+    char text[320];
+    std::snprintf(text, sizeof(text),
+                  "tiles of %d px need about %.0f MiB per job, %.0f MiB for the %d jobs in flight, more than "
+                  "memory_budget_mb %d: give a smaller tile_size_px (or 0), fewer threads or a larger budget",
+                  tile_px, job_mb, need_mb, in_flight, config.memory_budget_mb);
+    throw Error(ErrorCategory::kOutOfMemoryBudget, text);
+  }
+}
+
 void PlanFusionTiles(RunPlan* plan) {
   const std::vector<CellWindow> windows = FusionTiles(plan->grid, plan->config.fusion);
   for (std::size_t t = 0; t < windows.size(); ++t) {
@@ -497,13 +523,18 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
       config.resolution_m > 0 ? config.resolution_m : std::max(0.1, std::round(plan.gsd_m * 10) / 10);
   plan.grid = MakeFusionGrid(aoi.zone, aoi.utm, resolution);
   plan.tile_px = config.tile_size_px;
+  const int in_flight = std::max(1, omp_get_max_threads());
   if (plan.tile_px == 0) {
     // The matcher needs about 3 bytes per padded disparity (128 assumed) per pixel of the crop, per job in
-    // flight: the budget decides, up to 768 px (affine rectification stays within 0.02 px there).
-    const int in_flight = std::max(1, omp_get_max_threads());
+    // flight: the budget decides, up to 768 px (affine rectification stays within 0.02 px there), and
+    // smaller while the jobs' other memory does not fit.
     const double pixels = config.memory_budget_mb * 1048576.0 / in_flight / (3.0 * 128.0);
     plan.tile_px = std::clamp(static_cast<int>(std::sqrt(pixels)) - 2 * config.tile_overlap_px, 128, 768);
+    while (plan.tile_px > 128 && in_flight * JobMemoryMb(config, plan.tile_px) > config.memory_budget_mb) {
+      plan.tile_px = std::max(128, plan.tile_px - 32);
+    }
   }
+  CheckJobMemory(config, plan.tile_px, in_flight);
   plan.tile_m = std::max(plan.grid.resolution_m,
                          std::round(plan.tile_px * plan.gsd_m / plan.grid.resolution_m) * plan.grid.resolution_m);
   const UtmBounds b = plan.grid.Bounds();
