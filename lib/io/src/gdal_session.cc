@@ -3,6 +3,7 @@
 #include <cpl_conv.h>
 #include <cpl_error.h>
 
+#include <cctype>
 #include <mutex>
 
 namespace satstereo::internal {
@@ -28,10 +29,22 @@ GdalErrorCapture::~GdalErrorCapture() {
 
 std::string GdalErrorCapture::Suffix() const { return first_error_.empty() ? "" : "; GDAL: " + first_error_; }
 
-void GdalErrorCapture::Handler(CPLErr level, CPLErrorNum /*number*/, const char* message) {
+void GdalErrorCapture::ThrowWriteFailure(const std::string& what) const {
+  if (out_of_memory_) throw Error(ErrorCategory::kOutOfMemoryBudget, what + " (out of memory)" + Suffix());
+  throw Error(ErrorCategory::kIo, what + " (disk full?)" + Suffix());
+}
+
+void GdalErrorCapture::Handler(CPLErr level, CPLErrorNum number, const char* message) {
   if (current_capture == nullptr) return;
-  if ((level == CE_Failure || level == CE_Fatal) && current_capture->first_error_.empty()) {
-    current_capture->first_error_ = message != nullptr ? message : "";
+  if (level != CE_Failure && level != CE_Fatal) return;
+  std::string text = message != nullptr ? message : "";
+  if (current_capture->first_error_.empty()) current_capture->first_error_ = text;
+  // The compressors report their allocation failures as their own errors ("ZSTD_compress(): Allocation
+  // error", "Out of memory allocating ...").
+  for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (number == CPLE_OutOfMemory || text.find("out of memory") != std::string::npos ||
+      text.find("allocation") != std::string::npos || text.find("cannot allocate") != std::string::npos) {
+    current_capture->out_of_memory_ = true;
   }
 }
 

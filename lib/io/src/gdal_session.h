@@ -27,10 +27,15 @@ class GdalErrorCapture {
   const std::string& first_error() const { return first_error_; }
   // "; GDAL: <first error>" or "" — ready to append to a message.
   std::string Suffix() const;
+  // An error said memory ran out (CPLE_OutOfMemory, or a codec's allocation failure in its text).
+  bool out_of_memory() const { return out_of_memory_; }
+  // A write that failed: out of memory (exit 9) or else the disk (exit 8), with GDAL's message.
+  [[noreturn]] void ThrowWriteFailure(const std::string& what) const;
 
  private:
   static void Handler(CPLErr level, CPLErrorNum number, const char* message);
   std::string first_error_;
+  bool out_of_memory_ = false;
   GdalErrorCapture* previous_;
 };
 

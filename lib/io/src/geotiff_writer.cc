@@ -103,12 +103,10 @@ void CopyInto(GDALDatasetH source, const std::string& temp, const std::string& p
   GDALDriverH driver = GDALGetDriverByName(options.cloud_optimized ? "COG" : "GTiff");
   if (driver == nullptr) throw Error(ErrorCategory::kIo, path + ": GDAL has no COG/GTiff driver");
   GdalDatasetPtr written(GDALCreateCopy(driver, temp.c_str(), source, FALSE, create.List(), nullptr, nullptr));
-  if (!written) throw Error(ErrorCategory::kIo, path + ": cannot write GeoTIFF" + errors.Suffix());
+  if (!written) errors.ThrowWriteFailure(path + ": cannot write GeoTIFF");
   // Closing flushes the last tiles: a full disk shows up here, not at CreateCopy.
   GDALClose(written.release());
-  if (!errors.first_error().empty()) {
-    throw Error(ErrorCategory::kIo, path + ": writing failed (disk full?)" + errors.Suffix());
-  }
+  if (!errors.first_error().empty()) errors.ThrowWriteFailure(path + ": writing failed");
 }
 
 }  // namespace
@@ -233,7 +231,7 @@ void GeoTiffStream::WriteRaw(int band, int x0, int y0, const internal::BandBuffe
   const int size = PixelTypeSize(type);
   if (GDALRasterIO(GDALGetRasterBand(m.dataset.get(), band), GF_Write, x0, y0, w.width, w.height,
                    const_cast<void*>(w.data), w.width, w.height, ToGdalType(type), size, w.line_bytes) != CE_None) {
-    throw Error(ErrorCategory::kIo, m.path + ": writing a window failed (disk full?)" + errors.Suffix());
+    errors.ThrowWriteFailure(m.path + ": writing a window failed");
   }
   // On disk, the window's blocks leave the cache now: memory stays that of a window, not the raster's.
   if (m.intermediate) GDALFlushRasterCache(GDALGetRasterBand(m.dataset.get(), band));
@@ -244,9 +242,7 @@ void GeoTiffStream::Commit() {
   ScopedNoAuxFiles no_aux;
   GdalErrorCapture errors;
   GDALFlushCache(m.dataset.get());
-  if (!errors.first_error().empty()) {
-    throw Error(ErrorCategory::kIo, m.path + ": writing failed (disk full?)" + errors.Suffix());
-  }
+  if (!errors.first_error().empty()) errors.ThrowWriteFailure(m.path + ": writing failed");
   // The copy's buffers (GDAL's overview chunks and blocks) then take the pages the windows freed.
   ReleaseFreeMemory();
   CopyInto(m.dataset.get(), m.output->temp_path(), m.path, m.options, CreateOptions(m.options, m.type), errors);

@@ -98,9 +98,7 @@ void WriteNitf(const std::string& path, ImageView<const std::uint16_t> image, co
                                           create.List(), nullptr, nullptr));
     if (!written) throw Error(ErrorCategory::kIo, path + ": cannot write NITF" + errors.Suffix());
     GDALClose(written.release());
-    if (!errors.first_error().empty()) {
-      throw Error(ErrorCategory::kIo, path + ": writing failed (disk full?)" + errors.Suffix());
-    }
+    if (!errors.first_error().empty()) errors.ThrowWriteFailure(path + ": writing failed");
   }
   output.Commit();
 }
