@@ -148,6 +148,32 @@ TEST_F(StagesCli, WorkersKilledAtAnyMomentAreMendedByARerun) {
   for (const std::string& t : Temporaries(run)) ADD_FAILURE() << "stale temporary " << t;
 }
 
+// SIGTERM (what Slurm and batch systems send) stops a worker or a whole run as Ctrl-C does: exit 10,
+// no temporary left, the finished jobs kept; the rerun gives the bytes of an uninterrupted run.
+TEST_F(StagesCli, SigtermStopsCleanlyAndTheRerunFinishes) {
+  test::TempDir dir;
+  const std::string run = Plan(dir);
+  const int worker = test::SpawnCli({"run", run, "-q", "--threads", "1"});
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  ::kill(worker, SIGTERM);
+  EXPECT_EQ(test::WaitCli(worker), 10);
+  for (const std::string& t : Temporaries(run)) ADD_FAILURE() << "left by SIGTERM: " << t;
+  const std::string whole = dir.File("whole");
+  const int dsm = test::SpawnCli(Images({"dsm", "--out", whole, "-q", "--threads", "1"}));
+  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  ::kill(dsm, SIGTERM);
+  EXPECT_EQ(test::WaitCli(dsm), 10);
+  for (const std::string& t : Temporaries(whole)) ADD_FAILURE() << "left by SIGTERM: " << t;
+  EXPECT_FALSE(fs::exists(fs::path(whole) / ".staging") && !fs::is_empty(fs::path(whole) / ".staging"));
+  const auto again = test::RunCli(Images({"dsm", "--out", whole, "--resume", "-q"}));
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  ExpectReferenceBytes(whole);
+  ASSERT_EQ(test::RunCli({"run", run, "-q"}).exit_code, 0);
+  ASSERT_EQ(test::RunCli({"fuse", run, "-q"}).exit_code, 0);
+  ASSERT_EQ(test::RunCli({"finish", run, "-q"}).exit_code, 0);
+  ExpectReferenceBytes(run);
+}
+
 TEST_F(StagesCli, TwoWorkersOnOneJobDoNotCorruptIt) {
   test::TempDir dir;
   const std::string run = Plan(dir);
