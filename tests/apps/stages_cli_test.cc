@@ -150,17 +150,28 @@ TEST_F(StagesCli, WorkersKilledAtAnyMomentAreMendedByARerun) {
 
 // SIGTERM (what Slurm and batch systems send) stops a worker or a whole run as Ctrl-C does: exit 10,
 // no temporary left, the finished jobs kept; the rerun gives the bytes of an uninterrupted run.
+// Waits until `dir/jobs` has an entry (the process is in its jobs, its handlers installed: a signal
+// before them ends it as the default does), at most a minute.
+void WaitForTheFirstJob(const fs::path& dir) {
+  for (int i = 0; i < 6000; ++i) {
+    std::error_code ec;
+    if (fs::exists(dir / "jobs", ec) && !fs::is_empty(dir / "jobs", ec)) return;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  ADD_FAILURE() << dir << ": no job started within a minute";
+}
+
 TEST_F(StagesCli, SigtermStopsCleanlyAndTheRerunFinishes) {
   test::TempDir dir;
   const std::string run = Plan(dir);
   const int worker = test::SpawnCli({"run", run, "-q", "--threads", "1"});
-  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  WaitForTheFirstJob(run);
   ::kill(worker, SIGTERM);
   EXPECT_EQ(test::WaitCli(worker), 10);
   for (const std::string& t : Temporaries(run)) ADD_FAILURE() << "left by SIGTERM: " << t;
   const std::string whole = dir.File("whole");
   const int dsm = test::SpawnCli(Images({"dsm", "--out", whole, "-q", "--threads", "1"}));
-  std::this_thread::sleep_for(std::chrono::milliseconds(700));
+  WaitForTheFirstJob(whole);
   ::kill(dsm, SIGTERM);
   EXPECT_EQ(test::WaitCli(dsm), 10);
   for (const std::string& t : Temporaries(whole)) ADD_FAILURE() << "left by SIGTERM: " << t;
