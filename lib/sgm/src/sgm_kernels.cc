@@ -98,7 +98,7 @@ void AggregatePixelKernel(const std::uint8_t* cost, const PixelPaths& paths, std
                           const std::uint16_t* sum_in, std::uint16_t* sum_out) {
   const hn::ScalableTag<std::uint8_t> d8;
   const hn::ScalableTag<std::uint16_t> d16;
-  const hn::Rebind<std::uint8_t, decltype(d16)> d8_16;  // half-width u8 vectors promoted to u16
+  [[maybe_unused]] const hn::Rebind<std::uint8_t, decltype(d16)> d8_16;  // half-width u8 vectors promoted to u16
   using V8 = hn::Vec<decltype(d8)>;
   const int lanes8 = static_cast<int>(hn::Lanes(d8));
   const int lanes16 = static_cast<int>(hn::Lanes(d16));

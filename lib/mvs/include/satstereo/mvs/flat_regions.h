@@ -76,7 +76,7 @@ class TiledFlatRegions {
   void Union(int a, int b);
 
   FlatRegionOptions options_;
-  int grid_width_ = 0, grid_height_ = 0;
+  int grid_width_ = 0;
   std::vector<Component> components_;
   mutable std::vector<int> parent_;
   std::vector<TileEdges> tiles_;
