@@ -131,7 +131,7 @@ TEST(TiledFlatRegions, EqualsTheWholeGridToTheBitOnOddTilings) {
       }
       const FlatRegionSummary expected = FlattenRegions(o, &whole);
       ASSERT_GT(expected.regions, 2) << "the scene must hold regions to flatten";
-      TiledFlatRegions tiled(o, width, height);
+      TiledFlatRegions tiled(o, width);
       for (std::size_t i = tiles.size(); i-- > 0;) tiled.Scan(tiles[i]);  // any order
       tiled.Join();
       int refined = 0;
@@ -166,7 +166,7 @@ TEST(TiledFlatRegions, ResolveWithoutRefineIsRefused) {
   o.labels = {9, 17};
   o.min_cells = 30;
   const FusedRasters whole = RandomScene(101, 77, 1);
-  TiledFlatRegions tiled(o, 101, 77);
+  TiledFlatRegions tiled(o, 101);
   tiled.Scan(whole);
   tiled.Join();
   ASSERT_TRUE(tiled.NeedsRefine(0, 0));

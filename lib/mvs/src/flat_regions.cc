@@ -80,9 +80,8 @@ FlatRegionSummary FlattenRegions(const FlatRegionOptions& options, FusedRasters*
 
 namespace satstereo {
 
-TiledFlatRegions::TiledFlatRegions(const FlatRegionOptions& options, int grid_width, int grid_height)
+TiledFlatRegions::TiledFlatRegions(const FlatRegionOptions& options, int grid_width)
     : options_(options), grid_width_(grid_width) {
-  static_cast<void>(grid_height);  // the rows come tile by tile; only the width indexes cells
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "flat regions: " + why);
 }

@@ -110,7 +110,7 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
     };
     // Flat regions across tiles (labels only): a first pass finds them, a second (over the tiles
     // they touch) their median heights.
-    TiledFlatRegions flat(labels ? config.flat_regions : FlatRegionOptions{}, plan.grid.width, plan.grid.height);
+    TiledFlatRegions flat(labels ? config.flat_regions : FlatRegionOptions{}, plan.grid.width);
     FlatRegionSummary flat_summary;
     if (labels && !config.flat_regions.labels.empty()) {
       for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {

@@ -729,14 +729,16 @@ DisparityMaps MatchStereo(ImageView<const std::uint16_t> left, ImageView<const s
   const std::int64_t row_bytes = StripBytesPerRow(width, options);
   int tile_rows = options.tile_rows;
   int concurrent = omp_get_max_threads();
+  // The rows of a strip that `mb` MiB hold besides the strip's overlaps above and below.
+  const auto rows_in = [&](int mb) {
+    return (static_cast<std::int64_t>(mb) << 20) / row_bytes - 2 * options.tile_overlap_rows;
+  };
   if (options.strip_memory_mb > 0) {
-    const std::int64_t fitting_rows =
-        (static_cast<std::int64_t>(options.strip_memory_mb) << 20) / row_bytes - 2 * options.tile_overlap_rows;
-    tile_rows = static_cast<int>(std::clamp<std::int64_t>(fitting_rows, 8, tile_rows));
+    tile_rows = static_cast<int>(std::clamp<std::int64_t>(rows_in(options.strip_memory_mb), 8, tile_rows));
   }
   if (options.memory_budget_mb > 0) {
     const std::int64_t budget = static_cast<std::int64_t>(options.memory_budget_mb) << 20;
-    const std::int64_t fitting_rows = budget / row_bytes - 2 * options.tile_overlap_rows;
+    const std::int64_t fitting_rows = rows_in(options.memory_budget_mb);
     if (fitting_rows < 8) {
       throw Error(ErrorCategory::kOutOfMemoryBudget,
                   "stereo matching: " + std::to_string(options.memory_budget_mb) + " MiB cannot hold one strip of " +

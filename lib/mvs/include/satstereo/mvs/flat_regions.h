@@ -43,7 +43,7 @@ FlatRegionSummary FlattenRegions(const FlatRegionOptions& options, FusedRasters*
 class TiledFlatRegions {
  public:
   // Throws Error(kInvalidInput) for bad options.
-  TiledFlatRegions(const FlatRegionOptions& options, int grid_width, int grid_height);
+  TiledFlatRegions(const FlatRegionOptions& options, int grid_width);
   void Scan(const FusedRasters& tile);
   // Joins the tiles' components into regions across their edges.
   void Join();
