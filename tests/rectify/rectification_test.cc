@@ -272,6 +272,19 @@ TEST(Rectification, PointingCorrectionCancelsAThreePixelBias) {
   EXPECT_NEAR(j["pointing_correction"]["vertical_shift_px"].get<double>(), fixed.pointing.shift_px, 1e-12);
   EXPECT_EQ(fixed.pointing_matches, "SIFT on the rectified crops");
 
+  // SIFT in blocks (here 128 px, about 4 x 4 of them on each crop) corrects as well as on the whole
+  // crops (the 520 px crops are one block by default).
+  q.sift.block_px = 128;
+  const RectifyFilesResult blocks = RectifyFiles(q, dir.File("blocks"));
+  q.sift = SiftMatchOptions{};
+  ASSERT_TRUE(blocks.pointing.applied) << blocks.pointing.note;
+  const auto [blocks_median, blocks_p95] = parallax(blocks.rect);
+  std::printf("SIFT in 128 px blocks: after median %.3f px (95%% %.3f); %d matches, shift %.3f px\n", blocks_median,
+              blocks_p95, blocks.pointing.matches, blocks.pointing.shift_px);
+  EXPECT_GT(blocks.pointing.matches, fixed.pointing.matches * 8 / 10);
+  EXPECT_LT(blocks_median, median + 0.02);
+  EXPECT_LT(blocks_p95, p95 + 0.02);
+
   // Without a height range the heights' SIFT matches (2 x 2-averaged unrectified images) would be
   // reused, but on these views most of them are false: the crops are matched instead, and the same
   // truth holds.
@@ -401,6 +414,12 @@ TEST(Rectification, DegenerateInputsAreClearErrors) {
   narrow.max_disparities = 5;
   EXPECT_EQ(CategoryOf([&] { ComputeRectification(left, right, tile, 2200, 2450, narrow); }),
             ErrorCategory::kOutOfMemoryBudget);
+  // SIFT blocks smaller than its own support.
+  SiftMatchOptions tiny_blocks;
+  tiny_blocks.block_px = 64;
+  const Image<std::uint16_t> image(200, 200);
+  EXPECT_EQ(CategoryOf([&] { SiftMatches(image.view(), {}, image.view(), {}, tiny_blocks); }),
+            ErrorCategory::kInvalidInput);
 }
 
 TEST(Rectification, JsonRoundTripAndResampling) {

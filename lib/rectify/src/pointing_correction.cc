@@ -15,6 +15,9 @@ bool SiftMatchOptions::Check(std::string* why) const {
   if (!(epipolar_threshold_px > 0)) return *why = "epipolar_threshold_px must be > 0", false;
   if (min_matches < 3) return *why = "min_matches must be >= 3", false;
   if (heights_downsample < 1 || heights_downsample > 8) return *why = "heights_downsample must be in [1, 8]", false;
+  if (block_px != 0 && (block_px < 128 || block_px > 65536)) {
+    return *why = "block_px must be 0 (whole images) or in [128, 65536]", false;
+  }
   return true;
 }
 
@@ -46,6 +49,66 @@ cv::Mat Stretch(ImageView<const std::uint16_t> image, ImageView<const std::uint8
   return out;
 }
 
+struct SiftFeatures {
+  std::vector<cv::KeyPoint> keypoints;
+  cv::Mat descriptors;  // one row per keypoint
+};
+
+// SIFT of an 8-bit image, block by block (SiftMatchOptions::block_px): each block is seen with a margin
+// of its neighbours so that the keypoints near its edges have their surroundings, and keeps the
+// keypoints of its own pixels. Each block keeps at most max_features (the image's strongest are among
+// the blocks' strongest), the image the max_features of strongest response.
+SiftFeatures DetectAndDescribe(const cv::Mat& image, const cv::Mat& mask, const SiftMatchOptions& options) {
+  constexpr int kMarginPx = 32;
+  cv::Ptr<cv::SIFT> sift = cv::SIFT::create(options.max_features);
+  SiftFeatures all;
+  const int side = options.block_px > 0 ? options.block_px : std::max(image.cols, image.rows);
+  // Blocks of equal size, at most `side`.
+  const int nx = std::max(1, (image.cols + side - 1) / side), ny = std::max(1, (image.rows + side - 1) / side);
+  const int bw = (image.cols + nx - 1) / nx, bh = (image.rows + ny - 1) / ny;
+  std::vector<cv::Mat> descriptors;
+  for (int by = 0; by < ny; ++by) {
+    for (int bx = 0; bx < nx; ++bx) {
+      const cv::Rect own(bx * bw, by * bh, std::min(bw, image.cols - bx * bw), std::min(bh, image.rows - by * bh));
+      const cv::Rect seen =
+          cv::Rect(own.x - kMarginPx, own.y - kMarginPx, own.width + 2 * kMarginPx, own.height + 2 * kMarginPx) &
+          cv::Rect(0, 0, image.cols, image.rows);
+      if (own.width <= 0 || own.height <= 0 || cv::countNonZero(mask(own)) == 0) continue;
+      std::vector<cv::KeyPoint> k;
+      cv::Mat d;
+      sift->detectAndCompute(image(seen), mask(seen), k, d);
+      for (std::size_t i = 0; i < k.size(); ++i) {
+        k[i].pt.x += static_cast<float>(seen.x);
+        k[i].pt.y += static_cast<float>(seen.y);
+        // Whose pixel holds the keypoint (centres at integers + 0.25, see SiftMatches).
+        const int px = static_cast<int>(std::floor(k[i].pt.x)), py = static_cast<int>(std::floor(k[i].pt.y));
+        if (!own.contains(cv::Point(px, py))) continue;
+        all.keypoints.push_back(k[i]);
+        descriptors.push_back(d.row(static_cast<int>(i)));
+      }
+    }
+  }
+  if (static_cast<int>(all.keypoints.size()) > options.max_features) {
+    // The strongest, in the order found (ties by that order).
+    std::vector<int> order(all.keypoints.size());
+    for (std::size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::stable_sort(order.begin(), order.end(),
+                     [&](int a, int b) { return all.keypoints[a].response > all.keypoints[b].response; });
+    order.resize(static_cast<std::size_t>(options.max_features));
+    std::sort(order.begin(), order.end());
+    SiftFeatures kept;
+    std::vector<cv::Mat> kept_descriptors;
+    for (const int i : order) {
+      kept.keypoints.push_back(all.keypoints[static_cast<std::size_t>(i)]);
+      kept_descriptors.push_back(descriptors[static_cast<std::size_t>(i)]);
+    }
+    all.keypoints = std::move(kept.keypoints);
+    descriptors = std::move(kept_descriptors);
+  }
+  if (!descriptors.empty()) cv::vconcat(descriptors, all.descriptors);
+  return all;
+}
+
 double Median(std::vector<double> v) {
   if (v.empty()) return 0;
   std::nth_element(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(v.size() / 2), v.end());
@@ -61,12 +124,10 @@ std::vector<PointMatch> SiftMatches(ImageView<const std::uint16_t> left, ImageVi
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "SIFT matching: " + why);
   cv::Mat lm, rm;
   const cv::Mat l8 = Stretch(left, left_mask, &lm), r8 = Stretch(right, right_mask, &rm);
-  // Deterministic: OpenCV's SIFT is single-threaded per image here, its output order fixed.
-  cv::Ptr<cv::SIFT> sift = cv::SIFT::create(options.max_features);
-  std::vector<cv::KeyPoint> kl, kr;
-  cv::Mat dl, dr;
-  sift->detectAndCompute(l8, lm, kl, dl);
-  sift->detectAndCompute(r8, rm, kr, dr);
+  // Deterministic: OpenCV's SIFT output order is fixed, and so is the blocks'.
+  const SiftFeatures fl = DetectAndDescribe(l8, lm, options), fr = DetectAndDescribe(r8, rm, options);
+  const std::vector<cv::KeyPoint>&kl = fl.keypoints, &kr = fr.keypoints;
+  const cv::Mat &dl = fl.descriptors, &dr = fr.descriptors;
   std::vector<PointMatch> out;
   if (kl.size() < 2 || kr.size() < 2) return out;
   cv::BFMatcher matcher(cv::NORM_L2);
