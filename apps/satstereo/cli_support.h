@@ -22,7 +22,7 @@ void AddRpcOption(CLI::App* command, std::string* rpc_file);
 // A finite number > 0 (not nan, not inf).
 extern const CLI::Validator kPositiveFinite;
 // A whole number >= 0, 0 meaning all the hardware threads; above MaxThreadCount() it is capped with a
-// warning where it is applied (ApplyThreads, the pipeline).
+// warning where it is applied (UseThreads).
 extern const CLI::Validator kThreadCount;
 // A whole number >= `min`.
 CLI::Validator WholeNumberAtLeast(long long min);

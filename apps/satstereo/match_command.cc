@@ -2,8 +2,6 @@
 //                [--disparity-range DMIN DMAX] [--fill] ...
 // Writes the left disparity (Float32 GeoTIFF, NaN = invalid) and its confidence beside it.
 
-#include <omp.h>
-
 #include <cmath>
 #include <cstdio>
 #include <iostream>
@@ -18,6 +16,7 @@
 #include "satstereo/core/log.h"
 #include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/raster_dataset.h"
+#include "satstereo/pipeline/threads.h"
 #include "satstereo/sgm/opencv_sgbm.h"
 #include "satstereo/sgm/sgm.h"
 #include "satstereo/sgm/wls_filter.h"
@@ -112,7 +111,7 @@ class MatchCommand : public Command {
     c->add_flag("--match-water", match_water_, "With --labels: match water like any surface");
     c->add_option("--memory-budget", sgm_.memory_budget_mb,
                   "Scratch memory limit in MiB (about 3 bytes per padded disparity per pixel of a strip)");
-    c->add_option("--threads", threads_, "OpenMP threads (default and 0: all)")->check(kThreadCount);
+    c->add_option("--threads", threads_, "Threads (OpenMP and OpenCV; default and 0: all)")->check(kThreadCount);
     AddCommonOptions(c, &common_);
     c->footer(
         "Images with a nodata value get a validity mask: no-data pixels are never matched and come out NaN.\n"
@@ -122,7 +121,7 @@ class MatchCommand : public Command {
 
   void Run() override {
     InstallStderrLog(common_.quiet);
-    ApplyThreads(threads_);
+    UseThreads(threads_);
     if (range_.empty()) {
       range_ = {-64, 63};
       LogWarning("no --disparity-range given: searching [-64, 63]");

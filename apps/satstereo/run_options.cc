@@ -1,7 +1,5 @@
 #include "run_options.h"
 
-#include <omp.h>
-
 #include <atomic>
 #include <csignal>
 #include <fstream>
@@ -9,7 +7,7 @@
 
 #include "satstereo/core/error.h"
 #include "satstereo/core/log.h"
-#include "satstereo/core/thread_count.h"
+#include "satstereo/pipeline/threads.h"
 
 namespace satstereo::cli {
 
@@ -52,7 +50,7 @@ void RunConfigOptions::Register(CLI::App* c) {
   c->add_option("--geoid", geoid_, "Geoid grid the DEM's heights are above (e.g. EGM96)")->check(CLI::ExistingFile);
   c->add_option("--config", config_file_, "Configuration JSON (README: every key); options here override it")
       ->check(CLI::ExistingFile);
-  c->add_option("--threads", threads_, "OpenMP threads (default and 0: all)")->check(kThreadCount);
+  c->add_option("--threads", threads_, "Threads (OpenMP and OpenCV; default and 0: all)")->check(kThreadCount);
   c->add_flag("--label-prior", prior_,
               "Let the labels steer matching too (each census counts only neighbours of the same label; "
               "by default the labels act in fusion only)");
@@ -105,14 +103,8 @@ InterruptibleProgress::~InterruptibleProgress() {
 satstereo::Progress InterruptibleProgress::progress() { return satstereo::Progress(&ReportUnlessInterrupted, &line_); }
 
 void AddThreadsOption(CLI::App* command, int* threads) {
-  command->add_option("--threads", *threads, "OpenMP threads (default: the plan's; 0: all)")->check(kThreadCount);
-}
-
-void ApplyThreads(int threads) {
-  if (threads <= 0) return;
-  std::string note;
-  omp_set_num_threads(UsableThreadCount(threads, &note));
-  if (!note.empty()) LogWarning(note);
+  command->add_option("--threads", *threads, "Threads (OpenMP and OpenCV; default: the plan's; 0: all)")
+      ->check(kThreadCount);
 }
 
 }  // namespace satstereo::cli

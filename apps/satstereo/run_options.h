@@ -43,6 +43,5 @@ class InterruptibleProgress {
 
 // "--threads N" for the stage commands (0: all).
 void AddThreadsOption(CLI::App* command, int* threads);
-void ApplyThreads(int threads);
 
 }  // namespace satstereo::cli

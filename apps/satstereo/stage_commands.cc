@@ -20,6 +20,7 @@
 #include "satstereo/core/error.h"
 #include "satstereo/pipeline/pipeline.h"
 #include "satstereo/pipeline/schedule.h"
+#include "satstereo/pipeline/threads.h"
 
 namespace satstereo::cli {
 
@@ -155,7 +156,7 @@ class FuseCommand : public Command {
   void Run() override {
     InstallStderrLog(common_.quiet);
     const RunPlan plan = ReadPlanFile(PlanPath(dir_));
-    ApplyThreads(threads_ > 0 ? threads_ : plan.config.threads);
+    UseThreads(threads_ > 0 ? threads_ : plan.config.threads);
     const std::vector<int> ids = selection_.Ids(static_cast<int>(plan.fusion_tiles.size()), "fusion tile");
     InterruptibleProgress interrupt(common_.quiet);
     FuseTilesOptions options;

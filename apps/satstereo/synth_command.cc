@@ -1,7 +1,5 @@
 // satstereo synth --out DIR [--preset tiny|small|us3d|city] [--views N] [--seed S] [--pointing-error PX]
 
-#include <omp.h>
-
 #include <cstdio>
 #include <iostream>
 #include <nlohmann/json.hpp>
@@ -11,6 +9,7 @@
 #include "command.h"
 #include "run_options.h"
 #include "satstereo/core/progress.h"
+#include "satstereo/pipeline/threads.h"
 #include "satstereo/synth/dataset.h"
 
 namespace satstereo::cli {
@@ -33,7 +32,7 @@ class SynthCommand : public Command {
     c->add_option("--pointing-error", options_.pointing_error_px,
                   "Bias of each view's RPC, in pixels, in a random direction (exercises pointing correction)")
         ->check(CLI::Range(0.0, 50.0));
-    c->add_option("--threads", threads_, "OpenMP threads (default and 0: all; the output does not depend on it)")
+    c->add_option("--threads", threads_, "Threads (default and 0: all; the output does not depend on it)")
         ->check(kThreadCount);
     AddCommonOptions(c, &common_);
     return c;
@@ -41,7 +40,7 @@ class SynthCommand : public Command {
 
   void Run() override {
     InstallStderrLog(common_.quiet);
-    ApplyThreads(threads_);
+    UseThreads(threads_);
     ProgressLine line;
     line.quiet = common_.quiet || common_.json;
     const SynthSummary summary = GenerateDataset(options_, out_, Progress(&StderrProgress, &line));

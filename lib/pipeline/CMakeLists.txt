@@ -15,6 +15,7 @@ satstereo_add_module(pipeline
     src/run_lock.cc
     src/run_inputs.cc
     src/schedule.cc
+    src/threads.cc
     src/work_item.cc
   PUBLIC_DEPS satstereo::core satstereo::mvs satstereo::rectify satstereo::sgm nlohmann_json::nlohmann_json
   PRIVATE_DEPS satstereo::io satstereo::geo satstereo::rpc opencv_core OpenMP::OpenMP_CXX)

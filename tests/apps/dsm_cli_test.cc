@@ -240,7 +240,8 @@ TEST_F(DsmCli, AbsurdThreadCountsAreCappedAndRepeatedPairsRunOnce) {
   ASSERT_EQ(once.exit_code, 0) << once.err;
   EXPECT_NE(once.err.find("pairs: 2 given again (in either order), each runs once"), std::string::npos) << once.err;
   const nlohmann::json report = nlohmann::json::parse(once.out);
-  EXPECT_EQ(report["jobs"]["total"], 1) << report["jobs"].dump();
+  const nlohmann::json plan = nlohmann::json::parse(std::ifstream(out.File("once/plan.json")));
+  EXPECT_EQ(report["jobs"]["total"], plan["tiles"].size()) << report["jobs"].dump();  // one pair per tile
 }
 
 TEST_F(DsmCli, BadInputsGiveTheirExitCodesAndNoOutput) {

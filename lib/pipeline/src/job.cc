@@ -15,12 +15,12 @@
 #include "input_fingerprint.h"
 #include "run_inputs.h"
 #include "satstereo/core/log.h"
-#include "satstereo/core/thread_count.h"
 #include "satstereo/io/json_file.h"
 #include "satstereo/mvs/label_consistency.h"
 #include "satstereo/mvs/point_cloud_file.h"
 #include "satstereo/mvs/triangulation.h"
 #include "satstereo/pipeline/run_lock.h"
+#include "satstereo/pipeline/threads.h"
 #include "satstereo/sgm/intensity_step.h"
 #include "stage_clock.h"
 #include "work_item.h"
@@ -453,11 +453,7 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
                   "job " + std::to_string(id) + " is not in the plan (" + std::to_string(plan.jobs.size()) + " jobs)");
     }
   }
-  if (plan.config.threads > 0) {
-    std::string note;
-    omp_set_num_threads(UsableThreadCount(plan.config.threads, &note));
-    if (!note.empty()) LogWarning(note);
-  }
+  UseThreads(plan.config.threads);
   const RunFolderLock folder(run_dir, RunFolderLock::Mode::kShared, "run");
   std::error_code ec;
   fs::create_directories(LocksFolder(run_dir), ec);

@@ -18,10 +18,11 @@
 #include "run_inputs.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/log.h"
-#include "satstereo/core/thread_count.h"
 #include "satstereo/io/json_file.h"
 #include "satstereo/mvs/pair_selection_json.h"
 #include "satstereo/mvs/triangulation.h"
+#include "satstereo/pipeline/threads.h"
+#include "satstereo/rectify/pointing_correction.h"
 #include "satstereo/rectify/rectify_tile.h"
 #include "satstereo/rpc/projection_fit.h"
 #include "stage_clock.h"
@@ -129,7 +130,6 @@ std::vector<PairFigures> ChoosePairs(const PipelineConfig& config, const std::ve
         }
       }
     }
-
   } else {
     for (const int k : ranked.selected) pairs.push_back(ranked.pairs[static_cast<std::size_t>(k)]);
   }
@@ -203,7 +203,6 @@ std::string AbsoluteImageSpec(const std::string& text) {
   return spec.rpc_file.empty() ? Absolute(spec.image) : Absolute(spec.image) + ":" + Absolute(spec.rpc_file);
 }
 
-// 64-bit FNV-1a of a text, as 16 hex digits.
 // Each job's certificate: the residuals of the two projections its triangulation fits
 // (FitPairProjections) over windows that hold the job's: on the left, the square of the diagonal of
 // the tile's window widened by the overlap (a rectified crop's bounding box maps back to at most
@@ -329,16 +328,19 @@ void CertifyJobs(const RunInputs& in, RunPlan* plan) {
   }
 }
 
-// A job's memory besides the matcher's strips, in MiB, estimated before any is run: its crops (the tile
-// with its overlap, turned to the epipolar direction and widened by the range: 2.4 - 2.9 times the
-// square on the city's jobs, 3 here), each crop pixel holding about 100 bytes (two images, masks and
-// labels, three disparity and confidence maps, intensity, up to one point of 39 bytes and its kept
-// copy); then a strip of the least height the matcher accepts (8 rows and the overlaps) at 128
-// disparities.
+// A job's memory, in MiB, estimated before any is run: its crops (the tile with its overlap, turned to
+// the epipolar direction and widened by the range: 2.4 - 2.9 times the square on the city's jobs, 3
+// here), each crop pixel holding about 100 bytes (two images, masks and labels, three disparity and
+// confidence maps, intensity, up to one point of 39 bytes and its kept copy); then the larger of SIFT
+// on one block of a crop (235 bytes per pixel it sees, SiftMatchOptions::block_px with its margins)
+// and a strip of the least height the matcher accepts (8 rows and the overlaps) at 128 disparities.
 double JobMemoryMb(const PipelineConfig& config, int tile_px) {
   const double side = tile_px + 2.0 * config.tile_overlap_px;
   const double crop_px = 3.0 * side * side;
-  return (100.0 * crop_px + (8.0 + 2 * 32) * std::sqrt(crop_px) * (3 * 128 + 24)) / 1048576.0;
+  const double sift_side = SiftMatchOptions{}.block_px + 64.0;
+  const double sift_bytes = 235.0 * std::min(crop_px, sift_side * sift_side);
+  const double strip_bytes = (8.0 + 2 * 32) * std::sqrt(crop_px) * (3 * 128 + 24);
+  return (100.0 * crop_px + std::max(sift_bytes, strip_bytes)) / 1048576.0;
 }
 
 // The jobs in flight must fit memory_budget_mb: a tile too large for it is refused here, not met as
@@ -382,11 +384,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   const auto start = Clock::now();
   std::string why;
   if (!config_in.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "configuration: " + why);
-  if (config_in.threads > 0) {
-    std::string note;
-    omp_set_num_threads(UsableThreadCount(config_in.threads, &note));
-    if (!note.empty()) LogWarning(note);
-  }
+  UseThreads(config_in.threads);
   RunPlan plan;
   plan.config = config_in;
   PipelineConfig& config = plan.config;

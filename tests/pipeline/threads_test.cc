@@ -1,0 +1,60 @@
+// UseThreads: --threads binds OpenCV's pool as well as OpenMP's.
+
+#include "satstereo/pipeline/threads.h"
+
+#include <gtest/gtest.h>
+#include <omp.h>
+
+#include <mutex>
+#include <opencv2/core.hpp>
+#include <set>
+#include <thread>
+
+#include "satstereo/core/thread_count.h"
+
+namespace satstereo {
+namespace {
+
+// The threads an OpenCV parallel loop of `n` slow items runs on.
+int OpenCvThreadsUsed(int n) {
+  std::mutex mutex;
+  std::set<std::thread::id> ids;
+  cv::parallel_for_(cv::Range(0, n), [&](const cv::Range& r) {
+    for (int i = r.start; i < r.end; ++i) {
+      std::this_thread::sleep_for(std::chrono::milliseconds(2));
+      const std::lock_guard<std::mutex> lock(mutex);
+      ids.insert(std::this_thread::get_id());
+    }
+  });
+  return static_cast<int>(ids.size());
+}
+
+TEST(UseThreads, BindsOpenMpAndOpenCv) {
+  UseThreads(1);
+  EXPECT_EQ(omp_get_max_threads(), 1);
+  EXPECT_EQ(cv::getNumThreads(), 1);
+  EXPECT_EQ(OpenCvThreadsUsed(64), 1);
+  int used = 0;
+#pragma omp parallel
+  {
+#pragma omp atomic
+    ++used;
+  }
+  EXPECT_EQ(used, 1);
+
+  UseThreads(3);
+  EXPECT_EQ(omp_get_max_threads(), 3);
+  EXPECT_EQ(cv::getNumThreads(), 3);
+  EXPECT_LE(OpenCvThreadsUsed(64), 3);
+
+  UseThreads(0);  // leaves both as they are
+  EXPECT_EQ(omp_get_max_threads(), 3);
+  EXPECT_EQ(cv::getNumThreads(), 3);
+
+  UseThreads(1 << 20);  // capped, with a warning
+  EXPECT_EQ(omp_get_max_threads(), MaxThreadCount());
+  EXPECT_EQ(cv::getNumThreads(), MaxThreadCount());
+}
+
+}  // namespace
+}  // namespace satstereo
