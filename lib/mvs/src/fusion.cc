@@ -57,7 +57,10 @@ BinnedWindow Bin(const FusionGrid& grid, const CellWindow& window, const std::ve
   reach.max_e += shift_margin_m;
   reach.max_n += shift_margin_m;
   const double r = grid.resolution_m;
-  std::vector<std::pair<std::uint32_t, Sample>> hits;
+  // Each chunk's hits in a vector of its own, reserved for all its points, then fitted, and freed once
+  // placed: the peak is the window's samples twice and one chunk, where one vector grown by doubling
+  // held up to three times as many.
+  std::vector<std::vector<std::pair<std::uint32_t, Sample>>> hits;
   for (const CloudChunk& chunk : chunks) {
     if (!chunk.bounds.Intersects(reach)) continue;
     const std::shared_ptr<const PointCloud> cloud = chunk.cloud ? chunk.cloud : chunk.load();
@@ -66,11 +69,11 @@ BinnedWindow Bin(const FusionGrid& grid, const CellWindow& window, const std::ve
       throw Error(ErrorCategory::kInvalidInput,
                   "fusion: a point cloud is in UTM zone " + cloud->zone.Name() + ", the grid in " + grid.zone.Name());
     }
-    for (std::size_t i = 0; i < cloud->size(); ++i) {
+    // The cell of point i in the window, or -1.
+    const auto cell_of = [&](std::size_t i, float* h_out) -> std::int64_t {
       double e = cloud->easting_m[i], n = cloud->northing_m[i], h = cloud->height_m[i];
-      const std::uint16_t pair = cloud->pair_id[i];
       if (!shifts.empty()) {
-        const auto s = shifts.find(pair);
+        const auto s = shifts.find(cloud->pair_id[i]);
         if (s != shifts.end() && s->second.applied) {
           e += s->second.dx_m;
           n += s->second.dy_m;
@@ -79,20 +82,39 @@ BinnedWindow Bin(const FusionGrid& grid, const CellWindow& window, const std::ve
       }
       const double fc = std::floor((e - grid.min_e) / r) - window.col0;
       const double fr = std::floor((grid.max_n - n) / r) - window.row0;
-      if (!(fc >= 0 && fc < window.width && fr >= 0 && fr < window.height) || !std::isfinite(h)) continue;
-      const auto cell = static_cast<std::uint32_t>(fr * window.width + fc);
-      hits.push_back({cell, Sample{static_cast<float>(h), pair, cloud->label[i], cloud->confidence[i]}});
+      if (!(fc >= 0 && fc < window.width && fr >= 0 && fr < window.height) || !std::isfinite(h)) return -1;
+      *h_out = static_cast<float>(h);
+      return static_cast<std::int64_t>(fr * window.width + fc);
+    };
+    float h = 0;
+    std::vector<std::pair<std::uint32_t, Sample>> mine;
+    mine.reserve(cloud->size());
+    for (std::size_t i = 0; i < cloud->size(); ++i) {
+      const std::int64_t cell = cell_of(i, &h);
+      if (cell < 0) continue;
+      mine.push_back(
+          {static_cast<std::uint32_t>(cell), Sample{h, cloud->pair_id[i], cloud->label[i], cloud->confidence[i]}});
     }
+    if (mine.empty()) continue;
+    mine.shrink_to_fit();
+    hits.push_back(std::move(mine));
   }
   BinnedWindow binned;
   binned.window = window;
   const std::size_t cells = static_cast<std::size_t>(window.width) * static_cast<std::size_t>(window.height);
   binned.offset.assign(cells + 1, 0);
-  for (const auto& [cell, sample] : hits) ++binned.offset[cell + 1];
+  std::size_t total = 0;
+  for (const auto& mine : hits) {
+    total += mine.size();
+    for (const auto& [cell, sample] : mine) ++binned.offset[cell + 1];
+  }
   for (std::size_t k = 0; k < cells; ++k) binned.offset[k + 1] += binned.offset[k];
-  binned.samples.resize(hits.size());
+  binned.samples.resize(total);
   std::vector<std::uint32_t> next(binned.offset.begin(), binned.offset.end() - 1);
-  for (const auto& [cell, sample] : hits) binned.samples[next[cell]++] = sample;
+  for (auto& mine : hits) {
+    for (const auto& [cell, sample] : mine) binned.samples[next[cell]++] = sample;
+    std::vector<std::pair<std::uint32_t, Sample>>().swap(mine);  // freed as soon as placed
+  }
   for (std::size_t k = 0; k < cells; ++k) {
     std::sort(binned.samples.begin() + binned.offset[k], binned.samples.begin() + binned.offset[k + 1], SampleLess);
   }
