@@ -269,6 +269,15 @@ TEST_F(DsmCli, BadInputsGiveTheirExitCodesAndNoOutput) {
   WriteRpcText(out.File("elsewhere_rpc.txt"), ReadImageRpc(pleiades));
   expect({"dsm", a, b + ":" + out.File("elsewhere_rpc.txt"), "--out", out.File("5"), "-q"}, 6, "");
   expect({"dsm", a, b, "--aoi", "10", "10", "10.01", "10.01", "--out", out.File("6"), "-q"}, 6, "outside every image");
+  // An RPC whose denominator vanishes inside its volume: the checks of `rpc check` refuse it (it gave 7,
+  // "did not converge", or 6).
+  RpcModel vanishing = ReadImageRpc(b);
+  vanishing.samp.den = {};
+  vanishing.samp.den[0] = 1.0;
+  vanishing.samp.den[1] = 2.0;  // 1 + 2 L vanishes at L = -0.5
+  WriteRpcText(out.File("vanishing_rpc.txt"), vanishing);
+  expect({"dsm", a, b + ":" + out.File("vanishing_rpc.txt"), "--out", out.File("6b"), "-q"}, 4,
+         "vanishing_rpc.txt: the RPC is unusable");
   // A corrupt (truncated) NITF.
   {
     std::ifstream in(b, std::ios::binary);
