@@ -70,10 +70,10 @@ SiftFeatures DetectAndDescribe(const cv::Mat& image, const cv::Mat& mask, const 
   for (int by = 0; by < ny; ++by) {
     for (int bx = 0; bx < nx; ++bx) {
       const cv::Rect own(bx * bw, by * bh, std::min(bw, image.cols - bx * bw), std::min(bh, image.rows - by * bh));
+      if (own.width <= 0 || own.height <= 0 || cv::countNonZero(mask(own)) == 0) continue;
       const cv::Rect seen =
           cv::Rect(own.x - kMarginPx, own.y - kMarginPx, own.width + 2 * kMarginPx, own.height + 2 * kMarginPx) &
           cv::Rect(0, 0, image.cols, image.rows);
-      if (own.width <= 0 || own.height <= 0 || cv::countNonZero(mask(own)) == 0) continue;
       std::vector<cv::KeyPoint> k;
       cv::Mat d;
       sift->detectAndCompute(image(seen), mask(seen), k, d);
@@ -96,13 +96,13 @@ SiftFeatures DetectAndDescribe(const cv::Mat& image, const cv::Mat& mask, const 
                      [&](int a, int b) { return all.keypoints[a].response > all.keypoints[b].response; });
     order.resize(static_cast<std::size_t>(options.max_features));
     std::sort(order.begin(), order.end());
-    SiftFeatures kept;
+    std::vector<cv::KeyPoint> kept;
     std::vector<cv::Mat> kept_descriptors;
     for (const int i : order) {
-      kept.keypoints.push_back(all.keypoints[static_cast<std::size_t>(i)]);
+      kept.push_back(all.keypoints[static_cast<std::size_t>(i)]);
       kept_descriptors.push_back(descriptors[static_cast<std::size_t>(i)]);
     }
-    all.keypoints = std::move(kept.keypoints);
+    all.keypoints = std::move(kept);
     descriptors = std::move(kept_descriptors);
   }
   if (!descriptors.empty()) cv::vconcat(descriptors, all.descriptors);
@@ -126,13 +126,13 @@ std::vector<PointMatch> SiftMatches(ImageView<const std::uint16_t> left, ImageVi
   const cv::Mat l8 = Stretch(left, left_mask, &lm), r8 = Stretch(right, right_mask, &rm);
   // Deterministic: OpenCV's SIFT output order is fixed, and so is the blocks'.
   const SiftFeatures fl = DetectAndDescribe(l8, lm, options), fr = DetectAndDescribe(r8, rm, options);
-  const std::vector<cv::KeyPoint>&kl = fl.keypoints, &kr = fr.keypoints;
-  const cv::Mat &dl = fl.descriptors, &dr = fr.descriptors;
+  const std::vector<cv::KeyPoint>& kl = fl.keypoints;
+  const std::vector<cv::KeyPoint>& kr = fr.keypoints;
   std::vector<PointMatch> out;
   if (kl.size() < 2 || kr.size() < 2) return out;
   cv::BFMatcher matcher(cv::NORM_L2);
   std::vector<std::vector<cv::DMatch>> knn;
-  matcher.knnMatch(dl, dr, knn, 2);
+  matcher.knnMatch(fl.descriptors, fr.descriptors, knn, 2);
   for (const auto& pair : knn) {
     if (pair.size() < 2 || !(pair[0].distance < options.ratio * pair[1].distance)) continue;
     const cv::Point2f& a = kl[pair[0].queryIdx].pt;
