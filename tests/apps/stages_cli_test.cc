@@ -119,7 +119,11 @@ TEST_F(StagesCli, WorkersKilledAtAnyMomentAreMendedByARerun) {
   EXPECT_EQ(test::RunCli({"run", run, "-q"}).exit_code, 0);
   EXPECT_TRUE(Temporaries(fs::path(run) / "jobs").empty());
   // Killed in the middle of writing: strace sends SIGKILL at the K-th write(2) of the process, inside
-  // a job's points and status, and inside a fused tile.
+  // a job's points and status, and inside a fused tile. Not under AddressSanitizer, whose runtime
+  // writes to a pipe of its own (probing memory), so that the K-th write lands before any job.
+#if defined(__SANITIZE_ADDRESS__)
+  GTEST_SKIP() << "the K-th write(2) of an AddressSanitizer build is its runtime's";
+#endif
   RequireOrSkip("strace");
   for (const int k : {1, 3, 6}) {
     fs::remove_all(fs::path(run) / "jobs" / FirstJob(run));
