@@ -69,11 +69,13 @@ BinnedWindow Bin(const FusionGrid& grid, const CellWindow& window, const std::ve
       throw Error(ErrorCategory::kInvalidInput,
                   "fusion: a point cloud is in UTM zone " + cloud->zone.Name() + ", the grid in " + grid.zone.Name());
     }
-    // The cell of point i in the window, or -1.
-    const auto cell_of = [&](std::size_t i, float* h_out) -> std::int64_t {
+    std::vector<std::pair<std::uint32_t, Sample>> mine;
+    mine.reserve(cloud->size());
+    for (std::size_t i = 0; i < cloud->size(); ++i) {
       double e = cloud->easting_m[i], n = cloud->northing_m[i], h = cloud->height_m[i];
+      const std::uint16_t pair = cloud->pair_id[i];
       if (!shifts.empty()) {
-        const auto s = shifts.find(cloud->pair_id[i]);
+        const auto s = shifts.find(pair);
         if (s != shifts.end() && s->second.applied) {
           e += s->second.dx_m;
           n += s->second.dy_m;
@@ -82,18 +84,9 @@ BinnedWindow Bin(const FusionGrid& grid, const CellWindow& window, const std::ve
       }
       const double fc = std::floor((e - grid.min_e) / r) - window.col0;
       const double fr = std::floor((grid.max_n - n) / r) - window.row0;
-      if (!(fc >= 0 && fc < window.width && fr >= 0 && fr < window.height) || !std::isfinite(h)) return -1;
-      *h_out = static_cast<float>(h);
-      return static_cast<std::int64_t>(fr * window.width + fc);
-    };
-    float h = 0;
-    std::vector<std::pair<std::uint32_t, Sample>> mine;
-    mine.reserve(cloud->size());
-    for (std::size_t i = 0; i < cloud->size(); ++i) {
-      const std::int64_t cell = cell_of(i, &h);
-      if (cell < 0) continue;
-      mine.push_back(
-          {static_cast<std::uint32_t>(cell), Sample{h, cloud->pair_id[i], cloud->label[i], cloud->confidence[i]}});
+      if (!(fc >= 0 && fc < window.width && fr >= 0 && fr < window.height) || !std::isfinite(h)) continue;
+      const auto cell = static_cast<std::uint32_t>(fr * window.width + fc);
+      mine.push_back({cell, Sample{static_cast<float>(h), pair, cloud->label[i], cloud->confidence[i]}});
     }
     if (mine.empty()) continue;
     mine.shrink_to_fit();

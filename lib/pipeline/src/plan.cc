@@ -337,7 +337,7 @@ void CertifyJobs(const RunInputs& in, RunPlan* plan) {
 double JobMemoryMb(const PipelineConfig& config, int tile_px) {
   const double side = tile_px + 2.0 * config.tile_overlap_px;
   const double crop_px = 3.0 * side * side;
-  const double sift_side = SiftMatchOptions{}.block_px + 64.0;
+  const double sift_side = SiftMatchOptions{}.block_px + 2.0 * kSiftBlockMarginPx;
   const double sift_bytes = 235.0 * std::min(crop_px, sift_side * sift_side);
   const double strip_bytes = (8.0 + 2 * 32) * std::sqrt(crop_px) * (3 * 128 + 24);
   return (100.0 * crop_px + std::max(sift_bytes, strip_bytes)) / 1048576.0;

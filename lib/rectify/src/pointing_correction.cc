@@ -59,7 +59,6 @@ struct SiftFeatures {
 // keypoints of its own pixels. Each block keeps at most max_features (the image's strongest are among
 // the blocks' strongest), the image the max_features of strongest response.
 SiftFeatures DetectAndDescribe(const cv::Mat& image, const cv::Mat& mask, const SiftMatchOptions& options) {
-  constexpr int kMarginPx = 32;
   cv::Ptr<cv::SIFT> sift = cv::SIFT::create(options.max_features);
   SiftFeatures all;
   const int side = options.block_px > 0 ? options.block_px : std::max(image.cols, image.rows);
@@ -71,9 +70,9 @@ SiftFeatures DetectAndDescribe(const cv::Mat& image, const cv::Mat& mask, const 
     for (int bx = 0; bx < nx; ++bx) {
       const cv::Rect own(bx * bw, by * bh, std::min(bw, image.cols - bx * bw), std::min(bh, image.rows - by * bh));
       if (own.width <= 0 || own.height <= 0 || cv::countNonZero(mask(own)) == 0) continue;
-      const cv::Rect seen =
-          cv::Rect(own.x - kMarginPx, own.y - kMarginPx, own.width + 2 * kMarginPx, own.height + 2 * kMarginPx) &
-          cv::Rect(0, 0, image.cols, image.rows);
+      const cv::Rect seen = cv::Rect(own.x - kSiftBlockMarginPx, own.y - kSiftBlockMarginPx,
+                                     own.width + 2 * kSiftBlockMarginPx, own.height + 2 * kSiftBlockMarginPx) &
+                            cv::Rect(0, 0, image.cols, image.rows);
       std::vector<cv::KeyPoint> k;
       cv::Mat d;
       sift->detectAndCompute(image(seen), mask(seen), k, d);

@@ -14,6 +14,9 @@
 
 namespace satstereo {
 
+// The margin of its neighbours each SIFT block is seen with (SiftMatchOptions::block_px).
+inline constexpr int kSiftBlockMarginPx = 32;
+
 struct SiftMatchOptions {
   int max_features = 6000;
   double ratio = 0.8;                 // Lowe's ratio test
@@ -24,9 +27,10 @@ struct SiftMatchOptions {
   // still the images' own pixels, with a quarter of the memory (whose first touch dominated: 0.9 of
   // the 1.5 s of the Pléiades ROI's heights) and of the work.
   int heights_downsample = 2;
-  // SIFT runs on blocks of at most this side, each seen with 32 px of its neighbours around it (the
-  // keypoints found there are the neighbours'): its pyramid of floats at twice the resolution holds
-  // about 235 bytes per pixel it sees, 440 MiB on a whole crop of 1.9 Mpx. 0: whole images.
+  // SIFT runs on blocks of at most this side, each seen with kSiftBlockMarginPx of its neighbours
+  // around it (the keypoints found there are the neighbours'): its pyramid of floats at twice the
+  // resolution holds about 235 bytes per pixel it sees, 440 MiB on a whole crop of 1.9 Mpx. 0: whole
+  // images.
   int block_px = 768;
   bool Check(std::string* why) const;
 };
