@@ -7,7 +7,7 @@
 #include <string>
 
 #include "fuzz_json_input.h"
-#include "satstereo/pipeline/pipeline_config.h"
+#include "satstereo/pipeline/pipeline_config_json.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace satstereo;

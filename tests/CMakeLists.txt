@@ -34,6 +34,7 @@ satstereo_add_test(core progress)
 satstereo_add_test(core log)
 satstereo_add_test(core order_statistics)
 satstereo_add_test(core streamed_median)
+satstereo_add_test(core schema)
 
 satstereo_add_test(geo local_enu_frame LIBS satstereo::geo)
 satstereo_add_test(geo utm LIBS satstereo::geo)
@@ -46,11 +47,14 @@ satstereo_add_test(io geotiff_writer LIBS satstereo::io GDAL::GDAL)
 satstereo_add_test(io png_writer LIBS satstereo::io)
 satstereo_add_test(io ply_writer LIBS satstereo::io)
 satstereo_add_test(io rpc_io LIBS satstereo::io GDAL::GDAL)
+satstereo_add_test(io options_json LIBS satstereo::io nlohmann_json::nlohmann_json)
 
 satstereo_add_test(apps stages_cli LIBS nlohmann_json::nlohmann_json)
 satstereo_add_test(apps info LIBS satstereo::io GDAL::GDAL nlohmann_json::nlohmann_json)
 satstereo_add_test(apps rpc_cli LIBS satstereo::rpc satstereo::io GDAL::GDAL nlohmann_json::nlohmann_json)
 satstereo_add_test(apps match_cli LIBS satstereo::io nlohmann_json::nlohmann_json)
+satstereo_add_test(apps config_cli LIBS satstereo::pipeline nlohmann_json::nlohmann_json)
+target_compile_definitions(test_apps_config_cli PRIVATE SATSTEREO_README="${PROJECT_SOURCE_DIR}/README.md")
 
 add_subdirectory(install)
 

@@ -73,7 +73,7 @@ CLI::Validator WholeNumberAtLeast(long long min) {
 
 namespace {
 void StderrLog(LogLevel level, const char* message, void* /*user*/) {
-  std::fprintf(stderr, "satstereo: %s: %s\n", LogLevelName(level), message);
+  std::fprintf(stderr, "satstereo: %s: %s\n", EnumName(level), message);
 }
 }  // namespace
 

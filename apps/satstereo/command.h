@@ -21,7 +21,8 @@ std::unique_ptr<Command> MakeSynthCommand();
 std::unique_ptr<Command> MakeRectifyCommand();
 std::unique_ptr<Command> MakePairsCommand();
 std::unique_ptr<Command> MakeDsmCommand();
-std::unique_ptr<Command> MakePlanCommand();  // the stages of a run
+std::unique_ptr<Command> MakeConfigCommand();  // the keys of the configuration dsm and plan read
+std::unique_ptr<Command> MakePlanCommand();    // the stages of a run
 std::unique_ptr<Command> MakeRunJobsCommand();
 std::unique_ptr<Command> MakeFuseCommand();
 std::unique_ptr<Command> MakeFinishCommand();

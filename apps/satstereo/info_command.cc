@@ -26,7 +26,7 @@ void PrintText(const ImageMetadata& m) {
   std::printf("%s\n", m.path.c_str());
   std::printf("  driver       %s\n", m.driver.c_str());
   std::printf("  size         %d x %d, %d band%s, %s, %d significant bits\n", m.width, m.height, m.band_count,
-              m.band_count == 1 ? "" : "s", PixelTypeName(m.pixel_type), m.bit_depth);
+              m.band_count == 1 ? "" : "s", EnumName(m.pixel_type), m.bit_depth);
   if (m.acquisition_time) {
     std::printf("  acquired     %s (%s)\n", m.acquisition_time->ToIso8601().c_str(), m.acquisition_time_source.c_str());
   } else {

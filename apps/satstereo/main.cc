@@ -35,6 +35,7 @@ int main(int argc, char** argv) {
   commands.push_back(cli::MakeRectifyCommand());
   commands.push_back(cli::MakePairsCommand());
   commands.push_back(cli::MakeDsmCommand());
+  commands.push_back(cli::MakeConfigCommand());
   commands.push_back(cli::MakePlanCommand());
   commands.push_back(cli::MakeRunJobsCommand());
   commands.push_back(cli::MakeFuseCommand());
@@ -63,17 +64,16 @@ int main(int argc, char** argv) {
       if (sub->parsed()) command->Run();
     }
   } catch (const Error& e) {
-    std::fprintf(stderr, "satstereo: error (%s): %s\n", ErrorCategoryName(e.category()), e.what());
+    std::fprintf(stderr, "satstereo: error (%s): %s\n", EnumName(e.category()), e.what());
     return ExitCodeFor(e.category());
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "satstereo: error (%s): out of memory\n",
-                 ErrorCategoryName(ErrorCategory::kOutOfMemoryBudget));
+    std::fprintf(stderr, "satstereo: error (%s): out of memory\n", EnumName(ErrorCategory::kOutOfMemoryBudget));
     return ExitCodeFor(ErrorCategory::kOutOfMemoryBudget);
   } catch (const cv::Exception& e) {
     // OpenCV's allocator failing (ulimit -v, an allocation past the RAM): out of memory, not a bug.
     if (e.code == cv::Error::StsNoMem) {
-      std::fprintf(stderr, "satstereo: error (%s): out of memory (%s)\n",
-                   ErrorCategoryName(ErrorCategory::kOutOfMemoryBudget), e.err.c_str());
+      std::fprintf(stderr, "satstereo: error (%s): out of memory (%s)\n", EnumName(ErrorCategory::kOutOfMemoryBudget),
+                   e.err.c_str());
       return ExitCodeFor(ErrorCategory::kOutOfMemoryBudget);
     }
     std::fprintf(stderr, "satstereo: internal error: %s\n", e.what());

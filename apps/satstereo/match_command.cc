@@ -1,9 +1,10 @@
-// satstereo match LEFT RIGHT --out DISP.tif [--method sgm|opencv-sgbm] [--paths N]
-//                [--disparity-range DMIN DMAX] [--fill] ...
+// satstereo match LEFT RIGHT --out DISP.tif [--method sgm|mgm|opencv-sgbm] [--disparity-range DMIN DMAX]
+//                [a flag for every SgmOptions field] [--wls] ...
 // Writes the left disparity (Float32 GeoTIFF, NaN = invalid) and its confidence beside it.
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -11,6 +12,7 @@
 
 #include "cli_support.h"
 #include "command.h"
+#include "option_flags.h"
 #include "run_options.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/log.h"
@@ -47,7 +49,7 @@ MatchImage ReadMatchImage(const std::string& path) {
   } else if (type == PixelType::kUInt16) {
     m.pixels = raster.Read<std::uint16_t>(1);
   } else {
-    throw Error(ErrorCategory::kInvalidInput, path + ": " + PixelTypeName(type) +
+    throw Error(ErrorCategory::kInvalidInput, path + ": " + EnumName(type) +
                                                   " pixels; matching takes 8- or 16-bit unsigned images (convert "
                                                   "with gdal_translate -ot UInt16, choosing the scaling yourself)");
   }
@@ -82,25 +84,12 @@ class MatchCommand : public Command {
                   "MODE_HH, the baseline)")
         ->check(CLI::IsMember({"sgm", "mgm", "opencv-sgbm"}));
     c->add_option("--disparity-range", range_, "DMIN DMAX, inclusive, may be negative (default -64 63)")->expected(2);
-    c->add_option("--paths", sgm_.paths, "SGM paths: 4, 8 or 16")->check(CLI::IsMember({4, 8, 16}));
-    c->add_option("--cost", cost_, "census5x5, census9x7, ad or census9x7+ad")
-        ->check(CLI::IsMember({"census5x5", "census9x7", "ad", "census9x7+ad"}));
-    c->add_option("--bit-depth", sgm_.bit_depth, "Significant bits for the AD scaling (0: from the data)");
-    c->add_option("--p1", sgm_.p1, "Penalty of a 1-pixel disparity change (cost units)");
-    c->add_option("--p2", sgm_.p2, "Penalty of a larger jump (max cost + P2 <= 255)");
-    c->add_option("--p2-gamma", sgm_.p2_gamma, "Intensity-adaptive P2: P2 / (1 + |dI| / gamma); 0 = constant");
-    c->add_option("--lr-threshold", sgm_.lr_max_difference_px, "Left-right check threshold in px (< 0: off)");
-    c->add_option("--uniqueness", sgm_.uniqueness_percent, "Uniqueness margin in percent (0: off)");
-    c->add_flag("--keep-range-ends", keep_range_ends_,
-                "Keep winners at the first or last disparity (default: invalid, the minimum may lie outside)");
-    c->add_option("--speckle-size", sgm_.speckle_max_size, "Largest speckle removed, in pixels (0: off)");
-    c->add_option("--speckle-range", sgm_.speckle_max_difference_px, "Disparity step inside a speckle, px");
-    c->add_option("--subpixel", subpixel_, "none, parabola or equiangular")
-        ->check(CLI::IsMember({"none", "parabola", "equiangular"}));
-    c->add_option("--refine", sgm_.refine_radius, "Intensity subpixel refinement window radius (0: off)");
-    c->add_option("--median", sgm_.median_radius, "Median filter of the disparities, window radius (0: off)");
-    c->add_flag("--fill", sgm_.fill, "Fill holes with the background disparity (confidence -1 there)");
-    c->add_flag("--fill-larger", fill_larger_, "For --fill: the background is the larger disparity");
+    AddOptionFlags(c, &sgm_, [](const char* key) {
+      // The range is --disparity-range; --method also offers OpenCV's matcher.
+      return std::strcmp(key, "min_disparity") != 0 && std::strcmp(key, "max_disparity") != 0 &&
+             std::strcmp(key, "method") != 0;
+    });
+    c->get_option("--paths")->check(CLI::IsMember({4, 8, 16}));
     c->add_flag("--wls", wls_, "Edge-aware WLS filtering (OpenCV ximgproc) of the disparity");
     c->add_flag("--wls-fill", wls_options_.fill, "Let WLS fill invalid pixels (never no-data ones)");
     c->add_flag("--wls-keep", wls_options_.keep_input, "Keep the matched values; WLS only fills (with --wls-fill)");
@@ -109,8 +98,6 @@ class MatchCommand : public Command {
     c->add_option("--labels", labels_, "Left semantic labels (US3D codes, 8-bit): water invalid, label-aware costs")
         ->check(CLI::ExistingFile);
     c->add_flag("--match-water", match_water_, "With --labels: match water like any surface");
-    c->add_option("--memory-budget", sgm_.memory_budget_mb,
-                  "Scratch memory limit in MiB (about 3 bytes per padded disparity per pixel of a strip)");
     c->add_option("--threads", threads_, "Threads (OpenMP and OpenCV; default and 0: all)")->check(kThreadCount);
     AddCommonOptions(c, &common_);
     c->footer(
@@ -126,18 +113,12 @@ class MatchCommand : public Command {
       range_ = {-64, 63};
       LogWarning("no --disparity-range given: searching [-64, 63]");
     }
-    if (method_ == "mgm") {
-      sgm_.aggregation = Aggregation::kMgm;
+    if (method_ != "opencv-sgbm") EnumFromName(method_, &sgm_.aggregation);  // --method checks the name
+    if (sgm_.aggregation == Aggregation::kMgm) {
       if (sgm_.paths == 16) throw Error(ErrorCategory::kInvalidInput, "match: MGM runs 4 or 8 directions");
     }
     sgm_.min_disparity = range_[0];
     sgm_.max_disparity = range_[1];
-    MatchingCostFromName(cost_, &sgm_.cost);  // the option's check allows only the four names
-    sgm_.subpixel = subpixel_ == "none"       ? SubpixelMethod::kNone
-                    : subpixel_ == "parabola" ? SubpixelMethod::kParabola
-                                              : SubpixelMethod::kEquiangular;
-    sgm_.fill_background_is_smaller = !fill_larger_;
-    sgm_.reject_range_ends = !keep_range_ends_;
     if (wls_options_.fill || wls_options_.keep_input) wls_ = true;
     std::string why;
     if (!sgm_.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "match: " + why);
@@ -230,12 +211,8 @@ class MatchCommand : public Command {
  private:
   std::string left_, right_, out_, confidence_, right_out_;
   std::string method_ = "sgm";
-  std::string cost_ = "census9x7";
-  std::string subpixel_ = "equiangular";
   std::vector<int> range_;
   int threads_ = 0;
-  bool fill_larger_ = false;
-  bool keep_range_ends_ = false;
   std::string labels_;
   bool match_water_ = false;
   bool wls_ = false;

@@ -7,6 +7,7 @@
 
 #include "satstereo/core/error.h"
 #include "satstereo/core/log.h"
+#include "satstereo/pipeline/pipeline_config_json.h"
 #include "satstereo/pipeline/threads.h"
 
 namespace satstereo::cli {

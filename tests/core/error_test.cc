@@ -16,8 +16,8 @@ TEST(Error, EveryCategoryHasItsOwnExitCodeAboveTheUsageCodes) {
   std::set<int> codes;
   for (ErrorCategory c : kAll) {
     const int code = ExitCodeFor(c);
-    EXPECT_GE(code, 3) << ErrorCategoryName(c);    // 0 success, 1 internal, 2 usage
-    EXPECT_LE(code, 125) << ErrorCategoryName(c);  // shells reserve 126+
+    EXPECT_GE(code, 3) << EnumName(c);    // 0 success, 1 internal, 2 usage
+    EXPECT_LE(code, 125) << EnumName(c);  // shells reserve 126+
     codes.insert(code);
   }
   EXPECT_EQ(codes.size(), std::size(kAll));
@@ -39,7 +39,7 @@ TEST(Error, CarriesCategoryAndMessage) {
     const auto* error = dynamic_cast<const Error*>(&e);
     ASSERT_NE(error, nullptr);
     EXPECT_EQ(error->category(), ErrorCategory::kMissingRpc);
-    EXPECT_STREQ(ErrorCategoryName(error->category()), "missing RPC");
+    EXPECT_STREQ(EnumName(error->category()), "missing RPC");
   }
 }
 

@@ -1,7 +1,7 @@
 // The pipeline's JSON configuration: a partial block keeps the pipeline's own defaults for the keys it
 // leaves out, unknown keys are named, and the effective configuration reads back to itself.
 
-#include "satstereo/pipeline/pipeline_config.h"
+#include "satstereo/pipeline/pipeline_config_json.h"
 
 #include <gtest/gtest.h>
 

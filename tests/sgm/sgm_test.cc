@@ -440,17 +440,24 @@ namespace {
 
 TEST(MatchingCostNames, EveryNameAndNothingElse) {
   MatchingCost c = MatchingCost::kAbsoluteDifference;
-  ASSERT_TRUE(MatchingCostFromName("census5x5", &c));
+  ASSERT_TRUE(EnumFromName("census5x5", &c));
   EXPECT_EQ(c, MatchingCost::kCensus5x5);
-  ASSERT_TRUE(MatchingCostFromName("census9x7", &c));
+  ASSERT_TRUE(EnumFromName("census9x7", &c));
   EXPECT_EQ(c, MatchingCost::kCensus9x7);
-  ASSERT_TRUE(MatchingCostFromName("ad", &c));
+  ASSERT_TRUE(EnumFromName("ad", &c));
   EXPECT_EQ(c, MatchingCost::kAbsoluteDifference);
-  ASSERT_TRUE(MatchingCostFromName("census9x7+ad", &c));
+  ASSERT_TRUE(EnumFromName("census9x7+ad", &c));
   EXPECT_EQ(c, MatchingCost::kCensus9x7PlusAd);
-  EXPECT_FALSE(MatchingCostFromName("census7x7", &c));
-  EXPECT_FALSE(MatchingCostFromName("", &c));
+  EXPECT_FALSE(EnumFromName("census7x7", &c));
+  EXPECT_FALSE(EnumFromName("", &c));
   EXPECT_EQ(c, MatchingCost::kCensus9x7PlusAd);  // untouched on failure
+  for (const MatchingCost cost : {MatchingCost::kCensus5x5, MatchingCost::kCensus9x7, MatchingCost::kAbsoluteDifference,
+                                  MatchingCost::kCensus9x7PlusAd}) {
+    MatchingCost back = MatchingCost::kCensus5x5;
+    ASSERT_TRUE(EnumFromName(EnumName(cost), &back)) << EnumName(cost);
+    EXPECT_EQ(back, cost);
+  }
+  EXPECT_EQ(EnumNameList<MatchingCost>(), "census5x5, census9x7, ad or census9x7+ad");
 }
 
 }  // namespace

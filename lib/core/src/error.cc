@@ -2,20 +2,6 @@
 
 namespace satstereo {
 
-const char* ErrorCategoryName(ErrorCategory category) {
-  switch (category) {
-    case ErrorCategory::kInvalidInput: return "invalid input";
-    case ErrorCategory::kMissingRpc: return "missing RPC";
-    case ErrorCategory::kDegenerateGeometry: return "degenerate geometry";
-    case ErrorCategory::kNoOverlap: return "no overlap";
-    case ErrorCategory::kNumericalFailure: return "numerical failure";
-    case ErrorCategory::kIo: return "I/O";
-    case ErrorCategory::kOutOfMemoryBudget: return "out of memory budget";
-    case ErrorCategory::kCancelled: return "cancelled";
-  }
-  return "unknown";
-}
-
 int ExitCodeFor(ErrorCategory category) {
   switch (category) {
     case ErrorCategory::kInvalidInput: return 3;

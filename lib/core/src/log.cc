@@ -18,16 +18,6 @@ LogSink& Sink() {
 }
 }  // namespace
 
-const char* LogLevelName(LogLevel level) {
-  switch (level) {
-    case LogLevel::kDebug: return "debug";
-    case LogLevel::kInfo: return "info";
-    case LogLevel::kWarning: return "warning";
-    case LogLevel::kError: return "error";
-  }
-  return "?";
-}
-
 void SetLogCallback(LogFunc func, void* user, LogLevel min_level) {
   LogSink& sink = Sink();
   std::lock_guard<std::mutex> lock(sink.mutex);

@@ -18,7 +18,7 @@ nlohmann::json ToJson(const ImageMetadata& m) {
   j["width"] = m.width;
   j["height"] = m.height;
   j["bands"] = m.band_count;
-  j["data_type"] = PixelTypeName(m.pixel_type);
+  j["data_type"] = EnumName(m.pixel_type);
   j["bit_depth"] = m.bit_depth;
   j["acquisition_time"] = m.acquisition_time ? nlohmann::json(m.acquisition_time->ToIso8601()) : nlohmann::json();
   j["acquisition_time_source"] = m.acquisition_time ? nlohmann::json(m.acquisition_time_source) : nlohmann::json();

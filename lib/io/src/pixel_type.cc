@@ -2,19 +2,6 @@
 
 namespace satstereo {
 
-const char* PixelTypeName(PixelType type) {
-  switch (type) {
-    case PixelType::kUInt8: return "UInt8";
-    case PixelType::kUInt16: return "UInt16";
-    case PixelType::kInt16: return "Int16";
-    case PixelType::kUInt32: return "UInt32";
-    case PixelType::kInt32: return "Int32";
-    case PixelType::kFloat32: return "Float32";
-    case PixelType::kFloat64: return "Float64";
-  }
-  return "?";
-}
-
 std::size_t PixelTypeSize(PixelType type) {
   switch (type) {
     case PixelType::kUInt8: return 1;

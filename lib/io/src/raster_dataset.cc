@@ -164,8 +164,8 @@ void RasterDataset::ReadInto(int band, const PixelWindow& window, PixelType type
   auto* h = static_cast<GDALRasterBandH>(Band(band));
   const PixelType native = pixel_type(band);
   if (!convert && native != type) {
-    throw Error(ErrorCategory::kInvalidInput, path_ + ": band " + std::to_string(band) + " is " +
-                                                  PixelTypeName(native) + ", not " + PixelTypeName(type));
+    throw Error(ErrorCategory::kInvalidInput,
+                path_ + ": band " + std::to_string(band) + " is " + EnumName(native) + ", not " + EnumName(type));
   }
   if (window.width < 0 || window.height < 0 || window.x < 0 || window.y < 0 ||
       window.x + static_cast<long long>(window.width) > width() ||

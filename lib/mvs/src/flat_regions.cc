@@ -13,11 +13,14 @@
 namespace satstereo {
 
 bool FlatRegionOptions::Check(std::string* why) const {
-  if (min_cells < 1) return CheckFailed(why, "min_cells must be >= 1");
-  for (const std::uint8_t l : labels) {
-    if (l == kNoLabel) return CheckFailed(why, "labels must not hold 0 (the empty cells' label)");
-  }
-  return true;
+  // Label 0 is the empty cells' (kNoLabel): the schema's range starts at 1.
+  return CheckFieldRanges(*this, why);
+}
+
+FlatRegionOptions FlatRegionOptions::Water() {
+  FlatRegionOptions o;
+  o.labels = {9};
+  return o;
 }
 
 FlatRegionSummary FlattenRegions(const FlatRegionOptions& options, FusedRasters* rasters) {

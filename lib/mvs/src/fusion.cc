@@ -530,20 +530,19 @@ FusionGrid MakeFusionGrid(const UtmZone& zone, const UtmBounds& box, double reso
 }
 
 bool FusionOptions::Check(std::string* why) const {
-  if (min_points < 1) return CheckFailed(why, "min_points must be >= 1");
-  if (min_neighbours < 0 || min_neighbours > 9) return CheckFailed(why, "min_neighbours must be in 0..9");
-  if (support_below < 0 || support_below > 65535) return CheckFailed(why, "support_below must be in 0..65535");
-  if (co_register && !(max_shift_m > 0)) return CheckFailed(why, "max_shift_m must be > 0");
-  if (registration_window_cells < 16) return CheckFailed(why, "registration_window_cells must be >= 16");
-  if (fill_holes && max_hole_cells < 1) return CheckFailed(why, "max_hole_cells must be >= 1");
-  if (!ground_labels.empty() && !(ground_max_above_m >= 0 && ground_max_above_m < 1e4))
-    return CheckFailed(why, "ground_max_above_m must be in [0, 1e4)");
-  if (!ground_labels.empty() && !(ground_window_m > 0 && ground_window_m <= 1e4))
-    return CheckFailed(why, "ground_window_m must be in (0, 1e4]");
-  if (!canopy_labels.empty() && !(canopy_quantile >= 0 && canopy_quantile <= 1))
-    return CheckFailed(why, "canopy_quantile must be in [0, 1]");
-  if (tile_cells < 16) return CheckFailed(why, "tile_cells must be >= 16");
-  return true;
+  if (!(ground_max_above_m < 1e4)) return CheckFailed(why, "ground_max_above_m must be below 1e4");
+  return CheckFieldRanges(*this, why);
+}
+
+FusionOptions FusionOptions::Semantic() {
+  FusionOptions f;
+  f.label_fusion = LabelFusion::kWeightedVote;
+  f.support_below = 6;
+  f.max_hole_cells = 40;
+  f.ground_labels = {2};
+  f.height_from_label = true;
+  f.canopy_labels = {5};
+  return f;
 }
 
 CloudChunk InMemoryChunk(std::shared_ptr<const PointCloud> cloud) {

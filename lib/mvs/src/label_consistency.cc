@@ -10,10 +10,12 @@
 
 namespace satstereo {
 
-bool LabelConsistencyOptions::Check(std::string* why) const {
-  if (!(min_agreement >= 0 && min_agreement <= 1)) return CheckFailed(why, "min_agreement must be in [0, 1]");
-  if (min_views < 1) return CheckFailed(why, "min_views must be >= 1");
-  return true;
+bool LabelConsistencyOptions::Check(std::string* why) const { return CheckFieldRanges(*this, why); }
+
+LabelConsistencyOptions LabelConsistencyOptions::Buildings() {
+  LabelConsistencyOptions o;
+  o.labels = {6};
+  return o;
 }
 
 LabelConsistencySummary FilterByLabelConsistency(const std::vector<LabelledView>& views,

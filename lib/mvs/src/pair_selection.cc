@@ -33,21 +33,14 @@ std::string Degrees(double value) {
 }  // namespace
 
 bool PairSelectionOptions::Check(std::string* why) const {
-  if (!(min_intersection_deg >= 0 && min_intersection_deg < max_intersection_deg && max_intersection_deg <= 180)) {
+  if (!(min_intersection_deg < max_intersection_deg)) {
     return CheckFailed(why, "intersection angle limits must satisfy 0 <= min < max <= 180");
   }
-  if (!(max_incidence_deg > 0 && max_incidence_deg < 90))
-    return CheckFailed(why, "max_incidence_deg must be in (0, 90)");
-  if (!(min_overlap >= 0 && min_overlap <= 1)) return CheckFailed(why, "min_overlap must be in [0, 1]");
-  if (max_pairs < 0) return CheckFailed(why, "max_pairs must be >= 0");
+  if (!(max_incidence_deg < 90)) return CheckFailed(why, "max_incidence_deg must be below 90");
   if (!(ideal_min_intersection_deg <= ideal_max_intersection_deg)) {
     return CheckFailed(why, "ideal intersection range is empty");
   }
-  if (!(max_gap_days > 0)) return CheckFailed(why, "max_gap_days must be > 0");
-  for (const double w : {weight_angle, weight_gap, weight_season, weight_sun, weight_incidence}) {
-    if (!(w >= 0 && std::isfinite(w))) return CheckFailed(why, "cost weights must be finite and >= 0");
-  }
-  return true;
+  return CheckFieldRanges(*this, why);
 }
 
 PairSelection SelectPairs(const std::vector<ViewInfo>& views, const GroundVolume& aoi,

@@ -106,12 +106,8 @@ struct RowPoints {
 }  // namespace
 
 bool TriangulationOptions::Check(std::string* why) const {
-  if (!(max_residual_m > 0)) return CheckFailed(why, "max_residual_m must be > 0");
-  if (!(min_intersection_deg >= 0 && min_intersection_deg < 90)) {
-    return CheckFailed(why, "min_intersection_deg must be in [0, 90)");
-  }
-  if (projection_grid < 3) return CheckFailed(why, "projection_grid must be >= 3");
-  return true;
+  if (!(min_intersection_deg < 90)) return CheckFailed(why, "min_intersection_deg must be below 90");
+  return CheckFieldRanges(*this, why);
 }
 
 PairProjections FitPairProjections(const RpcModel& left, const RpcModel& right, const ImageWindow& left_window,

@@ -15,6 +15,7 @@
 #include "satstereo/mvs/fusion_files.h"
 #include "satstereo/mvs/point_cloud_file.h"
 #include "satstereo/pipeline/fusion_run.h"
+#include "satstereo/pipeline/pipeline_config_json.h"
 #include "satstereo/pipeline/preview.h"
 #include "satstereo/pipeline/run_lock.h"
 #include "stage_clock.h"

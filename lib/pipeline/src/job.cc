@@ -55,24 +55,13 @@ std::string Duration(double seconds) {
 
 // `left_step`: the left crop's median horizontal step (MatchingConfig::p2_gamma is in its units).
 SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int budget_mb, double left_step, int pairs) {
-  SgmOptions o;
+  SgmOptions o = c.matching.sgm;
   o.min_disparity = r.min_disparity;
   o.max_disparity = r.max_disparity;
-  o.aggregation = c.matching.method == "mgm" ? Aggregation::kMgm : Aggregation::kSgm;
-  MatchingCostFromName(c.matching.cost, &o.cost);  // checked by PipelineConfig::Check
-  o.paths = c.matching.paths;
-  o.p1 = c.matching.p1;
-  o.p2 = c.matching.p2;
   // At least one grey level: a flat crop (step 0) must not make every P2 P1.
   o.p2_gamma = c.matching.p2_gamma > 0.0 ? c.matching.p2_gamma * std::max(left_step, 1.0) : 0.0;
-  o.refine_radius = c.matching.refine_radius;
-  o.median_radius = c.matching.median_radius;
-  o.lr_max_difference_px = c.matching.lr_max_difference_px;
-  o.uniqueness_percent =
-      pairs >= c.matching.many_pairs ? c.matching.uniqueness_percent_many_pairs : c.matching.uniqueness_percent;
-  o.speckle_max_size = c.matching.speckle_max_size;
+  if (pairs >= c.matching.many_pairs) o.uniqueness_percent = c.matching.uniqueness_percent_many_pairs;
   o.memory_budget_mb = budget_mb;
-  o.strip_memory_mb = c.matching.strip_memory_mb;
   return o;
 }
 
@@ -272,13 +261,9 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
 }
 
 ErrorCategory CategoryFromName(const std::string& name) {
-  for (const ErrorCategory c :
-       {ErrorCategory::kInvalidInput, ErrorCategory::kMissingRpc, ErrorCategory::kDegenerateGeometry,
-        ErrorCategory::kNoOverlap, ErrorCategory::kNumericalFailure, ErrorCategory::kIo,
-        ErrorCategory::kOutOfMemoryBudget, ErrorCategory::kCancelled}) {
-    if (name == ErrorCategoryName(c)) return c;
-  }
-  return ErrorCategory::kNumericalFailure;
+  ErrorCategory c = ErrorCategory::kNumericalFailure;
+  EnumFromName(name, &c);
+  return c;
 }
 
 std::string LocksFolder(const std::string& run_dir) { return (fs::path(run_dir) / "jobs" / ".locks").string(); }
@@ -349,7 +334,7 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
     s = JobStatus{};
     s.state = JobState::kFailed;
     s.category = e.category();
-    s.reason = std::string(ErrorCategoryName(e.category())) + ": " + e.what();
+    s.reason = std::string(EnumName(e.category())) + ": " + e.what();
   } catch (const std::exception& e) {
     s = JobStatus{};
     s.state = JobState::kFailed;
@@ -372,29 +357,10 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
 
 }  // namespace
 
-const char* JobStateName(JobState state) {
-  switch (state) {
-    case JobState::kDone: return "done";
-    case JobState::kFailed: return "failed";
-    case JobState::kOutside: return "outside";
-    case JobState::kReused: return "skipped";
-    case JobState::kBusy: return "busy";
-  }
-  return "failed";
-}
-
-std::optional<JobState> JobStateFromName(std::string_view name) {
-  for (const JobState s :
-       {JobState::kDone, JobState::kFailed, JobState::kOutside, JobState::kReused, JobState::kBusy}) {
-    if (name == JobStateName(s)) return s;
-  }
-  return std::nullopt;
-}
-
 nlohmann::json JobStatusToJson(const JobStatus& s) {
-  return {{"status", JobStateName(s.state)},
+  return {{"status", EnumName(s.state)},
           {"reason", s.reason},
-          {"category", s.state == JobState::kFailed ? ErrorCategoryName(s.category) : ""},
+          {"category", s.state == JobState::kFailed ? EnumName(s.category) : ""},
           {"points", s.points},
           {"seconds", s.seconds},
           {"seconds_rectify", s.seconds_rectify},
@@ -421,13 +387,14 @@ std::optional<JobStatus> ReadJobStatus(const RunPlan& plan, const std::string& r
         j.value("inputs", std::string()) != internal::JobInputsKey(plan.input_fingerprints, job.first, job.second)) {
       return std::nullopt;
     }
-    const std::optional<JobState> state = JobStateFromName(j.at("status").get<std::string>());
-    if (!state || (*state != JobState::kDone && *state != JobState::kFailed && *state != JobState::kOutside)) {
+    JobState state = JobState::kFailed;
+    if (!EnumFromName(j.at("status").get<std::string>(), &state) ||
+        (state != JobState::kDone && state != JobState::kFailed && state != JobState::kOutside)) {
       return std::nullopt;
     }
-    if (*state == JobState::kDone && !fs::exists(folder / "points.bin", ec)) return std::nullopt;
+    if (state == JobState::kDone && !fs::exists(folder / "points.bin", ec)) return std::nullopt;
     JobStatus s;
-    s.state = *state;
+    s.state = state;
     s.reason = j.at("reason").get<std::string>();
     s.category = CategoryFromName(j.value("category", std::string()));
     s.points = j.at("points").get<std::int64_t>();

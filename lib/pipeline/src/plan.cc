@@ -21,6 +21,7 @@
 #include "satstereo/io/json_file.h"
 #include "satstereo/mvs/pair_selection_json.h"
 #include "satstereo/mvs/triangulation.h"
+#include "satstereo/pipeline/pipeline_config_json.h"
 #include "satstereo/pipeline/threads.h"
 #include "satstereo/rectify/pointing_correction.h"
 #include "satstereo/rectify/rectify_tile.h"
@@ -290,7 +291,7 @@ void CertifyEachView(const RunInputs& in, int lattice, RunPlan* plan) {
     if (!used[v]) continue;
     const ViewInfo& view = in.views[static_cast<std::size_t>(v)];
     const TileWindow core = WindowOf(view.rpc, view.width, view.height, plan->tiles[samples[k / views]], plan->zone,
-                                     plan->min_h, plan->max_h, 2);
+                                      plan->min_h, plan->max_h, 2);
     if (core.width == 0) continue;
     const TileWindow w = internal::Widened(core, c.tile_overlap_px, view.width, view.height);
     const double cx = w.x + 0.5 * w.width, cy = w.y + 0.5 * w.height, half = 0.5 * std::hypot(w.width, w.height);

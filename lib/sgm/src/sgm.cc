@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "large_buffer.h"
+#include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
 #include "satstereo/sgm/disparity_median.h"
 #include "satstereo/sgm/sgm_kernels.h"
@@ -594,48 +595,37 @@ int MaxMatchingCost(MatchingCost cost) {
   return 62;
 }
 
-bool MatchingCostFromName(const std::string& name, MatchingCost* cost) {
-  if (name == "census5x5") {
-    *cost = MatchingCost::kCensus5x5;
-  } else if (name == "census9x7") {
-    *cost = MatchingCost::kCensus9x7;
-  } else if (name == "ad") {
-    *cost = MatchingCost::kAbsoluteDifference;
-  } else if (name == "census9x7+ad") {
-    *cost = MatchingCost::kCensus9x7PlusAd;
-  } else {
-    return false;
-  }
-  return true;
+SgmOptions SgmOptions::Satellite() {
+  SgmOptions o;
+  o.aggregation = Aggregation::kMgm;
+  o.cost = MatchingCost::kCensus5x5;
+  o.median_radius = 4;
+  o.uniqueness_percent = 20;
+  o.strip_memory_mb = 256;
+  return o;
 }
 
 bool SgmOptions::Check(std::string* why) const {
-  auto fail = [why](const std::string& message) {
-    *why = message;
-    return false;
-  };
   if (max_disparity < min_disparity) {
-    return fail("empty disparity range [" + std::to_string(min_disparity) + ", " + std::to_string(max_disparity) + "]");
+    return CheckFailed(
+        why, "empty disparity range [" + std::to_string(min_disparity) + ", " + std::to_string(max_disparity) + "]");
   }
-  if (disparities() > 1024) return fail("more than 1024 disparities (" + std::to_string(disparities()) + ")");
-  if (std::abs(min_disparity) > 100000 || std::abs(max_disparity) > 100000) return fail("absurd disparity bound");
-  if (paths != 4 && paths != 8 && paths != 16) return fail("paths must be 4, 8 or 16, not " + std::to_string(paths));
-  if (aggregation == Aggregation::kMgm && paths != 4 && paths != 8) return fail("MGM runs 4 or 8 directions");
-  if (p1 < 0 || p2 < p1) return fail("penalties must satisfy 0 <= P1 <= P2");
+  if (std::abs(min_disparity) > 100000 || std::abs(max_disparity) > 100000) {
+    return CheckFailed(why, "absurd disparity bound");
+  }
+  if (disparities() > 1024)
+    return CheckFailed(why, "more than 1024 disparities (" + std::to_string(disparities()) + ")");
+  if (paths != 4 && paths != 8 && paths != 16) {
+    return CheckFailed(why, "paths must be 4, 8 or 16, not " + std::to_string(paths));
+  }
+  if (aggregation == Aggregation::kMgm && paths != 4 && paths != 8)
+    return CheckFailed(why, "MGM runs 4 or 8 directions");
+  if (p1 < 0 || p2 < p1) return CheckFailed(why, "penalties must satisfy 0 <= P1 <= P2");
   if (MaxMatchingCost(cost) + p2 > 255) {
-    return fail("P2 = " + std::to_string(p2) + " too large for 8-bit path costs (max cost " +
-                std::to_string(MaxMatchingCost(cost)) + " + P2 must be <= 255)");
+    return CheckFailed(why, "P2 = " + std::to_string(p2) + " too large for 8-bit path costs (max cost " +
+                                std::to_string(MaxMatchingCost(cost)) + " + P2 must be <= 255)");
   }
-  if (refine_radius < 0 || refine_radius > 15) return fail("refine_radius must be in [0, 15]");
-  if (median_radius < 0 || median_radius > 15) return fail("median_radius must be in [0, 15]");
-  if (!(p2_gamma >= 0.0) || !std::isfinite(p2_gamma)) return fail("p2_gamma must be finite and >= 0");
-  if (uniqueness_percent < 0 || uniqueness_percent > 100) return fail("uniqueness_percent must be in [0, 100]");
-  if (speckle_max_size < 0 || !(speckle_max_difference_px >= 0.0)) return fail("speckle parameters must be >= 0");
-  if (bit_depth < 0 || bit_depth > 16) return fail("bit_depth must be in [0, 16]");
-  if (memory_budget_mb < 0) return fail("memory_budget_mb must be >= 0");
-  if (strip_memory_mb < 0) return fail("strip_memory_mb must be >= 0");
-  if (tile_rows < 8 || tile_overlap_rows < 0) return fail("tile_rows must be >= 8 and tile_overlap_rows >= 0");
-  return true;
+  return CheckFieldRanges(*this, why);
 }
 
 std::string MatchSummary::BriefReport() const {

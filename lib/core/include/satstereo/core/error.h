@@ -3,6 +3,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "satstereo/core/schema.h"
+
 namespace satstereo {
 
 // What kind of user or data problem an Error reports. Each category has its own CLI exit code,
@@ -18,8 +20,18 @@ enum class ErrorCategory {
   kCancelled,           // the progress callback asked to stop
 };
 
-// Stable lower-case name of a category ("invalid input", "I/O", ...).
-const char* ErrorCategoryName(ErrorCategory category);
+// Stable names of the categories ("invalid input", "I/O", ...): EnumName(category).
+template <>
+struct EnumNames<ErrorCategory> {
+  static constexpr EnumEntry<ErrorCategory> kValues[] = {{ErrorCategory::kInvalidInput, "invalid input"},
+                                                         {ErrorCategory::kMissingRpc, "missing RPC"},
+                                                         {ErrorCategory::kDegenerateGeometry, "degenerate geometry"},
+                                                         {ErrorCategory::kNoOverlap, "no overlap"},
+                                                         {ErrorCategory::kNumericalFailure, "numerical failure"},
+                                                         {ErrorCategory::kIo, "I/O"},
+                                                         {ErrorCategory::kOutOfMemoryBudget, "out of memory budget"},
+                                                         {ErrorCategory::kCancelled, "cancelled"}};
+};
 
 // Exit code of the CLI for a category: 3 .. 10 (0 = success, 1 = unexpected internal error,
 // 2 = command-line usage error). Documented in README.md; do not renumber.

@@ -2,11 +2,19 @@
 
 #include <string_view>
 
+#include "satstereo/core/schema.h"
+
 namespace satstereo {
 
 enum class LogLevel { kDebug, kInfo, kWarning, kError };
 
-const char* LogLevelName(LogLevel level);
+template <>
+struct EnumNames<LogLevel> {
+  static constexpr EnumEntry<LogLevel> kValues[] = {{LogLevel::kDebug, "debug"},
+                                                    {LogLevel::kInfo, "info"},
+                                                    {LogLevel::kWarning, "warning"},
+                                                    {LogLevel::kError, "error"}};
+};
 
 // The application's log sink. The library never writes to stdout or stderr itself: without a sink,
 // messages are dropped. The callback may be called from several threads at once (calls are serialized).

@@ -3,12 +3,21 @@
 #include <cstddef>
 #include <cstdint>
 
+#include "satstereo/core/schema.h"
+
 namespace satstereo {
 
 // Raster sample types satstereo reads and writes without conversion.
 enum class PixelType { kUInt8, kUInt16, kInt16, kUInt32, kInt32, kFloat32, kFloat64 };
 
-const char* PixelTypeName(PixelType type);  // "UInt8", "UInt16", ... (GDAL's names, Byte -> UInt8)
+// "UInt8", "UInt16", ...: GDAL's names (Byte -> UInt8), EnumName(type).
+template <>
+struct EnumNames<PixelType> {
+  static constexpr EnumEntry<PixelType> kValues[] = {{PixelType::kUInt8, "UInt8"},    {PixelType::kUInt16, "UInt16"},
+                                                     {PixelType::kInt16, "Int16"},    {PixelType::kUInt32, "UInt32"},
+                                                     {PixelType::kInt32, "Int32"},    {PixelType::kFloat32, "Float32"},
+                                                     {PixelType::kFloat64, "Float64"}};
+};
 std::size_t PixelTypeSize(PixelType type);
 bool IsFloatingPoint(PixelType type);
 

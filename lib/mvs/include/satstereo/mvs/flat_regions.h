@@ -4,7 +4,7 @@
 // the dates and the views, so a pair matches it at random or drags in the disparity of its banks,
 // and its cells scatter metres around the surface. Each connected region of fused cells whose label
 // is listed (US3D / LAS 9, water) takes one height, the median of its cells' heights: most of a
-// river's cells are wrong, but not the same way. The 12-view synthetic city: water within 1 m 18 -> 41 %.
+// river's cells are wrong, but not the same way (docs/tuning.md has what it gains).
 
 #include <cstdint>
 #include <map>
@@ -12,16 +12,30 @@
 #include <utility>
 #include <vector>
 
+#include "satstereo/core/schema.h"
 #include "satstereo/core/streamed_median.h"
 #include "satstereo/mvs/fusion.h"
 
 namespace satstereo {
 
 struct FlatRegionOptions {
-  std::vector<std::uint8_t> labels;  // empty: off
-  // Regions of fewer cells keep their heights (a pond of a few cells: its median is its cells').
+  std::vector<std::uint8_t> labels;
   int min_cells = 400;
   bool Check(std::string* why) const;
+
+  // Water (US3D 9) levelled: the pipeline's setting with label images.
+  static FlatRegionOptions Water();
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"labels", "", 1, 255,
+                "each connected region of fused cells of one of these labels takes the median height of its "
+                "cells; []: off"},
+          o.labels);
+    visit(Field{"min_cells", "cells", 1, kUnbounded,
+                "smaller regions keep their heights (a pond of a few cells: its median is its cells')"},
+          o.min_cells);
+  }
 };
 
 struct FlatRegionSummary {

@@ -20,6 +20,7 @@
 
 #include "satstereo/core/image.h"
 #include "satstereo/core/progress.h"
+#include "satstereo/core/schema.h"
 #include "satstereo/geo/utm.h"
 #include "satstereo/mvs/point_cloud.h"
 
@@ -47,60 +48,86 @@ enum class LabelFusion {
   kMedianSample,  // the label of the median-height point of the cell
   kWeightedVote,  // the label with the largest sum of confidences (ties: more points, then smaller code)
 };
+template <>
+struct EnumNames<LabelFusion> {
+  static constexpr EnumEntry<LabelFusion> kValues[] = {{LabelFusion::kMedianSample, "median"},
+                                                       {LabelFusion::kWeightedVote, "vote"}};
+};
 
 struct FusionOptions {
   LabelFusion label_fusion = LabelFusion::kMedianSample;
-  int min_points = 1;  // cells with fewer points stay empty
-  // Rasterization radius for cells without points of their own: such a cell takes the median of the
-  // points of its 8 neighbour cells when at least `min_neighbours` of them have points (CARS
-  // rasterizes every cell from a one-cell radius). At the images' GSD the points of an oblique view
-  // land unevenly and leave single empty cells among full ones; interpolating them costs nothing at
-  // edges, which need 5 of 8 neighbours (a straight edge has 3 or 5 on one side, never across).
-  // Counted in FusionSummary::cells_from_neighbours; their `count` stays 0. 0 (or 9): off.
+  int min_points = 1;
   int min_neighbours = 5;
-  // Height support: a cell with fewer than `support_below` points of its own takes the median height
-  // of the points of its 3 x 3 neighbourhood (its own included); its label, count and pairs stay its
-  // own, `mad` is that of the support. Where the points are sparse (a few per cell: one pair, or the
-  // ZY-3 views at their GSD) one cell's median is mostly noise, and 9 cells' is a robust estimate at
-  // a cell of resolution. 0: off (each cell its own points).
   int support_below = 0;
-  // Per-pair co-registration: each pair's own DSM is registered (eval's RegisterDsm: horizontal search
-  // within max_shift_m, then the median height offset) to the median DSM of all pairs over the central
-  // registration_window_cells x registration_window_cells cells, and its points are moved by the
-  // result before fusion.
   bool co_register = false;
   double max_shift_m = 3.0;
   int registration_window_cells = 1024;
-  // Hole filling: an empty cell enclosed by valid cells, with one within max_hole_cells on both
-  // sides along at least 2 of the 4 grid lines through it (the row, the column, the diagonals), takes
-  // the lowest of the valid cells found in the 8 directions (the holes of stereo are mostly occluded
-  // ground beside something taller) and that cell's label; filled cells are flagged in `filled`.
-  // Nothing is extrapolated beyond the edge of the data: a cell beside a straight edge or outside a
-  // corner has valid cells on one side of every line.
   bool fill_holes = false;
   int max_hole_cells = 10;
-  // Ground filter: points whose label is in ground_labels (US3D / LAS 2) are dropped when they stand
-  // more than ground_max_above_m above the local terrain: the median, over about ground_window_m,
-  // of the lower quartiles of blocks of cells' ground-point medians. A ground pixel that took a roof's
-  // disparity (census fattening at a wall, or occluded ground matched to the wall) gives a point at
-  // roof height thrown beside the building, where other pairs saw little of the ground; its label
-  // says it belongs on the ground. Where too few cells have ground points the terrain is unknown and
-  // nothing is dropped. Counted in FusionSummary::ground_points_dropped. Empty: off.
   std::vector<std::uint8_t> ground_labels;
   double ground_max_above_m = 1.0;
   double ground_window_m = 20.0;
-  // The height of a cell from the points of its fused label only, when it has labelled points: a
-  // ground cell keeps its ground points' height when a wall's points at roof height land in it too,
-  // a crown keeps its tree points' height over the ground points under its edge.
   bool height_from_label = false;
-  // Canopy (with height_from_label): a cell whose fused label is in canopy_labels (US3D / LAS 5, high
-  // vegetation) takes the canopy_quantile of its label's heights instead of their median. A crown is
-  // porous and steep: its points spread through the crown and down its flanks, which the oblique views
-  // see, and the surface model is its top. Empty: off.
   std::vector<std::uint8_t> canopy_labels;
   double canopy_quantile = 0.8;
-  int tile_cells = 512;  // output tile side
+  int tile_cells = 512;
   bool Check(std::string* why) const;
+
+  // The semantic fusion of satstereo's pipeline: labels by the confidence-weighted vote, heights from a
+  // 3 x 3 support below 6 points, holes of up to 40 cells when filling is asked for, ground (2) more
+  // than 1 m above the terrain dropped, heights from the cell's label, crowns (5) from the 0.8
+  // quantile. Without labels only the support and the hole size act. docs/tuning.md has the figures.
+  static FusionOptions Semantic();
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"label_fusion", "", 0, 0,
+                "median: the label of the cell's median-height point; vote: the label with the largest sum of "
+                "matching confidences (ties: more points, then the smaller code)"},
+          o.label_fusion);
+    visit(Field{"min_points", "points", 1, kUnbounded, "cells with fewer points stay empty"}, o.min_points);
+    visit(Field{"min_neighbours", "cells", 0, 9,
+                "a cell without points of its own takes the median of its 8 neighbours' points when at least this "
+                "many have points (5 keeps edges: a straight edge has 3 or 5 on one side); 0 or 9: off"},
+          o.min_neighbours);
+    visit(Field{"support_below", "points", 0, 65535,
+                "a cell with fewer points of its own takes the median height of its 3 x 3 neighbourhood's points "
+                "(its label, count and pairs stay its own); 0: off"},
+          o.support_below);
+    visit(Field{"co_register", "", 0, 0,
+                "register each pair's own DSM to the median DSM of all pairs (horizontal search, then the median "
+                "height offset) and move its points by the result before fusion"},
+          o.co_register);
+    visit(Field{"max_shift_m", "m", kAboveZero, kUnbounded, "co_register's horizontal search radius"}, o.max_shift_m);
+    visit(Field{"registration_window_cells", "cells", 16, kUnbounded,
+                "co_register estimates each shift over the central N x N cells"},
+          o.registration_window_cells);
+    visit(Field{"fill_holes", "", 0, 0,
+                "an empty cell enclosed by valid cells (within max_hole_cells on both sides along 2 of its 4 grid "
+                "lines) takes the lowest valid cell of the 8 directions and its label; flagged in filled.tif"},
+          o.fill_holes);
+    visit(Field{"max_hole_cells", "cells", 1, kUnbounded, "fill_holes looks this far along each line"},
+          o.max_hole_cells);
+    visit(Field{"ground_labels", "", 0, 255,
+                "points of these labels more than ground_max_above_m above the local terrain are dropped (ground "
+                "pixels that took a roof's disparity); []: off"},
+          o.ground_labels);
+    visit(Field{"ground_max_above_m", "m", 0, 1e4,
+                "the ground filter's height above the terrain: the median, over ground_window_m, of the lower "
+                "quartiles of blocks of cells' ground-point medians"},
+          o.ground_max_above_m);
+    visit(Field{"ground_window_m", "m", kAboveZero, 1e4, "the ground filter's terrain window"}, o.ground_window_m);
+    visit(Field{"height_from_label", "", 0, 0,
+                "a cell's height from the points of its fused label only, when it has some (a ground cell keeps "
+                "its ground height when a wall's points land in it)"},
+          o.height_from_label);
+    visit(Field{"canopy_labels", "", 0, 255,
+                "with height_from_label, cells of these labels take the canopy_quantile of their label's heights, "
+                "not the median: a crown's points spread down its flanks; []: off"},
+          o.canopy_labels);
+    visit(Field{"canopy_quantile", "", 0, 1, "the quantile of a crown's heights"}, o.canopy_quantile);
+    visit(Field{"tile_cells", "cells", 16, kUnbounded, "side of an output tile of fusion"}, o.tile_cells);
+  }
 };
 
 // A source of points: bounds of the points it holds (after nothing is moved) and how to get them.

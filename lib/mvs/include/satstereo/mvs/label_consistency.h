@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "satstereo/core/image.h"
+#include "satstereo/core/schema.h"
 #include "satstereo/mvs/point_cloud.h"
 #include "satstereo/rpc/rpc_model.h"
 
@@ -32,14 +33,28 @@ struct LabelledView {
 };
 
 struct LabelConsistencyOptions {
-  // The labels whose points are checked (US3D 6, building). Ground points are not: the ground beside
-  // a building is hidden from the views on its other side, and fusion filters ground on its own.
   std::vector<std::uint8_t> labels;
-  // A point is dropped when fewer than this share of the views that see it agree.
   double min_agreement = 0.9;
-  // Points inside fewer views' windows than this are kept: too few witnesses to judge.
   int min_views = 2;
   bool Check(std::string* why) const;
+
+  // The buildings' points (US3D 6) checked: the pipeline's setting with label images.
+  static LabelConsistencyOptions Buildings();
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"labels", "", 0, 255,
+                "the labels whose points are checked (ground is not: the ground beside a building is hidden from "
+                "the views on its other side, and fusion filters it on its own); []: off"},
+          o.labels);
+    visit(Field{"min_agreement", "", 0, 1,
+                "a point is dropped when fewer than this share of the views that see it have its label on one of "
+                "the four pixels around its projection"},
+          o.min_agreement);
+    visit(Field{"min_views", "views", 1, kUnbounded,
+                "points inside fewer views' windows are kept: too few witnesses to judge"},
+          o.min_views);
+  }
 };
 
 struct LabelConsistencySummary {

@@ -12,40 +12,67 @@
 #include <string>
 #include <vector>
 
+#include "satstereo/core/schema.h"
 #include "satstereo/mvs/view_geometry.h"
 #include "satstereo/rpc/rpc_from_camera.h"
 
 namespace satstereo {
 
+// Hard limits reject a pair, with the reason; the cost terms rank the accepted ones (lower is better).
+// Each cost term is a weight times a figure in the unit its field names; a weight of 0 switches it off.
 struct PairSelectionOptions {
-  // Hard limits: a pair outside them is rejected, with the reason.
   double min_intersection_deg = 5;
-  // Facciolo et al. keep multi-date pairs under about 45 degrees; along-track triplets (ZY-3, Pléiades
-  // tri-stereo) have a fore-aft pair near 50 degrees taken seconds apart, the most precise of the three:
-  // on the ZY-3 blocks it raised completeness from 77 to 94 %. Pairs wider than the ideal range pay
-  // for it in the cost (angle term), so they come after every good narrower pair.
   double max_intersection_deg = 60;
   double max_incidence_deg = 40;
-  double min_overlap = 0.25;  // share of the AOI both images see (a pair is used only on the tiles it sees)
-  int max_pairs = 0;          // keep the best N accepted pairs (0: all)
-
-  // Cost terms (each weight multiplies a figure in the unit given; a weight of 0 switches it off):
-  // - the intersection angle's distance, in units of 5 degrees, outside [ideal_min, ideal_max]
-  //   (wide enough for height precision, narrow enough for similar-looking images);
+  double min_overlap = 0.25;
+  int max_pairs = 0;
   double ideal_min_intersection_deg = 10;
   double ideal_max_intersection_deg = 30;
   double weight_angle = 1;
-  // - the date gap in months of 30 days, capped at `max_gap_days` (beyond it the season decides);
   double max_gap_days = 180;
   double weight_gap = 1;
-  // - the cyclic month difference (0..6): vegetation, snow and sun height follow the season;
   double weight_season = 1;
-  // - the angle between the two sun directions in units of 10 degrees (0 when unknown);
   double weight_sun = 1;
-  // - the larger incidence of the two views in units of 10 degrees (occlusions, resolution).
   double weight_incidence = 0.5;
 
   bool Check(std::string* why) const;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"min_intersection_deg", "deg", 0, 180, "pairs whose rays meet at a smaller angle are rejected"},
+          o.min_intersection_deg);
+    visit(Field{"max_intersection_deg", "deg", 0, 180,
+                "pairs at a wider angle are rejected (along-track triplets have a fore-aft pair near 50 degrees, "
+                "taken seconds apart: the most precise of the three)"},
+          o.max_intersection_deg);
+    visit(Field{"max_incidence_deg", "deg", kAboveZero, 90,
+                "pairs with a view farther from nadir are rejected (below 90)"},
+          o.max_incidence_deg);
+    visit(Field{"min_overlap", "", 0, 1,
+                "share of the AOI both images must see (a pair is used only on the tiles it sees)"},
+          o.min_overlap);
+    visit(Field{"max_pairs", "", 0, kUnbounded, "keep the best N accepted pairs; 0: all"}, o.max_pairs);
+    visit(Field{"ideal_min_intersection_deg", "deg", -kUnbounded, kUnbounded,
+                "the angle term is the distance, in units of 5 degrees, outside [ideal_min, ideal_max]: wide enough "
+                "for height precision, narrow enough for images that look alike"},
+          o.ideal_min_intersection_deg);
+    visit(Field{"ideal_max_intersection_deg", "deg", -kUnbounded, kUnbounded, "see ideal_min_intersection_deg"},
+          o.ideal_max_intersection_deg);
+    visit(Field{"weight_angle", "", 0, kUnbounded, "weight of the angle term"}, o.weight_angle);
+    visit(Field{"max_gap_days", "days", kAboveZero, kUnbounded,
+                "the gap term is the date gap in months of 30 days, capped here (beyond it the season decides)"},
+          o.max_gap_days);
+    visit(Field{"weight_gap", "", 0, kUnbounded, "weight of the date gap term"}, o.weight_gap);
+    visit(Field{"weight_season", "", 0, kUnbounded,
+                "weight of the cyclic month difference (0 - 6): vegetation, snow and sun height follow the season"},
+          o.weight_season);
+    visit(Field{"weight_sun", "", 0, kUnbounded,
+                "weight of the angle between the two sun directions, in units of 10 degrees (0 when unknown)"},
+          o.weight_sun);
+    visit(Field{"weight_incidence", "", 0, kUnbounded,
+                "weight of the larger incidence of the two views, in units of 10 degrees (occlusions, resolution)"},
+          o.weight_incidence);
+  }
 };
 
 // Every figure of one pair (i < j) at the AOI centre.

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "satstereo/core/image.h"
+#include "satstereo/core/schema.h"
 #include "satstereo/geo/utm.h"
 #include "satstereo/mvs/point_cloud.h"
 #include "satstereo/rpc/projection_fit.h"
@@ -39,17 +40,30 @@ struct TriangulationLayers {
 };
 
 struct TriangulationOptions {
-  // Points whose rays pass farther apart than this are dropped (a vertical parallax the rectification
-  // did not remove, or a wrong match of the left-right check's blind spot).
   double max_residual_m = 1.0;
-  // Points whose rays meet at a smaller angle are dropped: their height is noise.
   double min_intersection_deg = 1.0;
   bool refine_on_rpc = false;
-  // Refine on the RPCs when either projection's fit residual exceeds this many pixels (0: never): the
-  // 3x4 approximation then only seeds the intersection.
   double rpc_above_fit_px = 0;
-  int projection_grid = 11;  // virtual points per axis for the projection fits
+  int projection_grid = 11;
   bool Check(std::string* why) const;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"max_residual_m", "m", kAboveZero, kUnbounded,
+                "points whose rays pass farther apart are dropped (a vertical parallax the rectification left, or "
+                "a wrong match in the left-right check's blind spot)"},
+          o.max_residual_m);
+    visit(Field{"min_intersection_deg", "deg", 0, 90,
+                "points whose rays meet at a smaller angle (below 90) are dropped: their height is noise"},
+          o.min_intersection_deg);
+    visit(Field{"refine_on_rpc", "", 0, 0, "refine every point on the RPCs, the 3x4 projections only seeding it"},
+          o.refine_on_rpc);
+    visit(Field{"rpc_above_fit_px", "px", 0, kUnbounded,
+                "refine on the RPCs when either projection's fit residual exceeds this; 0: never"},
+          o.rpc_above_fit_px);
+    visit(Field{"projection_grid", "points", 3, kUnbounded, "virtual points per axis of the projection fits"},
+          o.projection_grid);
+  }
 };
 
 struct TriangulationSummary {

@@ -30,9 +30,15 @@ enum class JobState {
   kReused,   // finished by an earlier run (its result is reused)
   kBusy,     // another process holds the job's lock: it runs it now
 };
-// "done", "failed", "outside", "skipped", "busy" (the names of status.json and report.json).
-const char* JobStateName(JobState state);
-std::optional<JobState> JobStateFromName(std::string_view name);
+// The names of status.json and report.json.
+template <>
+struct EnumNames<JobState> {
+  static constexpr EnumEntry<JobState> kValues[] = {{JobState::kDone, "done"},
+                                                    {JobState::kFailed, "failed"},
+                                                    {JobState::kOutside, "outside"},
+                                                    {JobState::kReused, "skipped"},
+                                                    {JobState::kBusy, "busy"}};
+};
 
 struct JobStatus {
   JobState state = JobState::kFailed;

@@ -7,6 +7,7 @@
 
 #include "satstereo/core/image.h"
 #include "satstereo/core/progress.h"
+#include "satstereo/core/schema.h"
 #include "satstereo/sgm/subpixel_refinement.h"
 
 namespace satstereo {
@@ -17,10 +18,21 @@ enum class MatchingCost {
   kAbsoluteDifference,  // |left - right| scaled to the bit depth: min(63, AD >> (bits - 6)) (0 - 63)
   kCensus9x7PlusAd,     // 9x7 census + min(31, AD >> (bits - 5)) (0 - 93): census robustness, AD precision
 };
+template <>
+struct EnumNames<MatchingCost> {
+  static constexpr EnumEntry<MatchingCost> kValues[] = {{MatchingCost::kCensus5x5, "census5x5"},
+                                                        {MatchingCost::kCensus9x7, "census9x7"},
+                                                        {MatchingCost::kAbsoluteDifference, "ad"},
+                                                        {MatchingCost::kCensus9x7PlusAd, "census9x7+ad"}};
+};
 
 enum class Aggregation {
   kSgm,  // semi-global matching, Hirschmüller 2008: independent 1-D paths
   kMgm,  // more global matching, Facciolo et al. 2015: each direction averages two neighbours
+};
+template <>
+struct EnumNames<Aggregation> {
+  static constexpr EnumEntry<Aggregation> kValues[] = {{Aggregation::kSgm, "sgm"}, {Aggregation::kMgm, "mgm"}};
 };
 
 enum class SubpixelMethod {
@@ -28,73 +40,140 @@ enum class SubpixelMethod {
   kParabola,     // fit of a parabola through the best cost and its two neighbours
   kEquiangular,  // symmetric V through the same three costs (better for census-like costs)
 };
+template <>
+struct EnumNames<SubpixelMethod> {
+  static constexpr EnumEntry<SubpixelMethod> kValues[] = {{SubpixelMethod::kNone, "none"},
+                                                          {SubpixelMethod::kParabola, "parabola"},
+                                                          {SubpixelMethod::kEquiangular, "equiangular"}};
+};
 
 // Semi-global matching of a rectified pair: disparity d maps left pixel (x, y) to right pixel
-// (x - d, y). Options are validated by Check(); MatchStereo throws Error(kInvalidInput) naming the
-// first bad one.
+// (x - d, y). Each field's meaning, unit and range are in Fields(); Check() validates them and
+// MatchStereo throws Error(kInvalidInput) naming the first bad one.
 struct SgmOptions {
-  int min_disparity = 0;   // may be negative: satellite pairs are bidirectional
-  int max_disparity = 63;  // inclusive
+  int min_disparity = 0;
+  int max_disparity = 63;
   MatchingCost cost = MatchingCost::kCensus9x7;
-  // Significant bits of the pixels, for the AD scaling; 0: the highest bit set in either image.
   int bit_depth = 0;
   Aggregation aggregation = Aggregation::kSgm;
-  // SGM: 4 (horizontal and vertical), 8 (and diagonals) or 16 (and the (2, 1) / (1, 2) directions)
-  // paths. MGM: 4 directions (each from one side, averaging the neighbour on that side and the one a
-  // quarter-turn from it) or 8 (and the diagonals, two of them swept by columns).
   int paths = 8;
-  // Smoothness penalties in cost units: P1 for a one-pixel disparity change, P2 for a larger jump.
-  // Path costs are 8-bit and exact while max cost + P2 <= 255 (max cost 62 for 9x7, 24 for 5x5).
   int p1 = 8;
   int p2 = 48;
-  // Intensity-adaptive P2 (Hirschmüller 2008): P2 / (1 + |I(p) - I(p - r)| / gamma), at least P1, so
-  // that disparity jumps are cheaper across intensity edges. gamma in grey levels of the image's
-  // native range; 0 keeps P2 constant.
   double p2_gamma = 0.0;
   SubpixelMethod subpixel = SubpixelMethod::kEquiangular;
-  // Then refine on the intensities (subpixel_refinement.h) over a (2 r + 1)^2 window; 0: off. Census
-  // costs lock disparities onto integers; this removes most of it (Pandora2D shifts: 0.17 -> 0.03 px).
   int refine_radius = 0;
-  // Left-right consistency: a left disparity is kept when the right image's winner at x - d agrees
-  // within this many pixels (integer disparities). Negative: no check.
   double lr_max_difference_px = 1.0;
-  // Uniqueness: the winner must beat every disparity outside its +-1 neighbourhood by this percentage.
   int uniqueness_percent = 5;
-  // A winner at the first or the last disparity of the range (more than two) is invalid: the cost
-  // was still falling there, so the minimum may lie outside the range (a range too narrow for the
-  // scene, or a pixel whose candidates are all masked).
   bool reject_range_ends = true;
-  // Speckle removal (cv::filterSpeckles): connected regions of at most speckle_max_size pixels whose
-  // disparities differ by at most speckle_max_difference_px from a neighbour are removed. 0: off.
   int speckle_max_size = 100;
   double speckle_max_difference_px = 1.0;
-  // Then a median filter of the valid disparities over a (2 r + 1)^2 window (disparity_median.h); 0: off.
   int median_radius = 0;
-  // Hole filling (Hirschmüller 2008): each invalid run of a row takes the lower (background) of the
-  // valid disparities at its two ends; filled pixels get confidence -1. Masked pixels stay invalid.
   bool fill = false;
-  // Which end of a hole is the background: the smaller disparity (true: x_right = x_left - d with the
-  // right camera to the right, as in Middlebury) or the larger one (mirrored geometry; for satellite
-  // pairs, the sign of the height / disparity relation decides).
   bool fill_background_is_smaller = true;
-  // Work is split into strips of tile_rows output rows, each computed with tile_overlap_rows extra
-  // rows above and below so that the vertical paths start away from the strip boundary. The strips do
-  // not depend on the number of threads: results are identical for any thread count.
   int tile_rows = 256;
   int tile_overlap_rows = 32;
-  // Scratch memory limit in MiB (0: none). Memory per pixel of a strip (with its overlap rows):
-  // about 3 bytes per padded disparity (cost 1, path sum 2; disparities padded to a multiple of 64)
-  // plus 24, per strip running at once. The budget shortens the strips if one does not fit, then
-  // runs fewer at once; Error(kOutOfMemoryBudget) when even 8 rows do not fit.
   int memory_budget_mb = 0;
-  // The most one strip may use, in MiB (0: no limit): a wider image or range is matched in shorter
-  // strips, so that the memory of a match does not grow with its crop. Unlike a budget split over
-  // threads, it gives the same strips, and so the same result, on any thread count.
   int strip_memory_mb = 0;
-  // The scalar reference kernels instead of the SIMD ones (tests and benchmarks; same bits).
   bool use_reference_kernels = false;
+
   bool Check(std::string* why) const;
   int disparities() const { return max_disparity - min_disparity + 1; }
+
+  // The settings of satstereo's satellite pipeline (`satstereo dsm`): MGM on a 5 x 5 census, a 9 x 9
+  // median of the disparities, 20 % uniqueness, strips of at most 256 MiB. docs/tuning.md has the
+  // measurements that chose them.
+  static SgmOptions Satellite();
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"min_disparity", "px", -100000, 100000, "smallest disparity searched; may be negative"},
+          o.min_disparity);
+    visit(Field{"max_disparity", "px", -100000, 100000, "largest disparity searched, inclusive (at most 1024 in all)"},
+          o.max_disparity);
+    visit(Field{"cost", "", 0, 0,
+                "matching cost: census5x5 (24 bits), census9x7 (62 bits), ad (absolute difference scaled to the "
+                "bit depth, 0 - 63) or census9x7+ad (the two summed, 0 - 93)"},
+          o.cost);
+    visit(
+        Field{"bit_depth", "bits", 0, 16, "significant bits of the pixels, for the AD scaling; 0: the highest bit set"},
+        o.bit_depth);
+    visit(Field{"method", "", 0, 0,
+                "aggregation: sgm (Hirschmüller 2008, independent 1-D paths) or mgm (Facciolo et al. 2015, each "
+                "direction averages two neighbours)"},
+          o.aggregation);
+    visit(Field{"paths", "", 4, 16,
+                "directions: SGM 4 (horizontal and vertical), 8 (and diagonals) or 16 (and the (2, 1) / (1, 2) "
+                "directions); MGM 4 or 8"},
+          o.paths);
+    visit(Field{"p1", "cost", 0, 255, "penalty of a one-pixel disparity change"}, o.p1);
+    visit(Field{"p2", "cost", 0, 255,
+                "penalty of a larger jump, at least P1; path costs are 8-bit, so the cost's maximum + P2 <= 255"},
+          o.p2);
+    visit(Field{"p2_gamma", "grey levels", 0, kUnbounded,
+                "intensity-adaptive P2 (Hirschmüller 2008): P2 / (1 + |I(p) - I(p - r)| / gamma), at least P1, so "
+                "that jumps are cheaper across intensity edges; 0: constant P2"},
+          o.p2_gamma);
+    visit(Field{"subpixel", "", 0, 0,
+                "none, parabola (through the best cost and its two neighbours) or equiangular (a symmetric V "
+                "through them, better for census costs)"},
+          o.subpixel);
+    visit(Field{"refine_radius", "px", 0, 15,
+                "then refine on the intensities (subpixel_refinement.h) over a (2 r + 1)^2 window; 0: off", "--refine"},
+          o.refine_radius);
+    visit(Field{"lr_max_difference_px", "px", -kUnbounded, kUnbounded,
+                "left-right check: a left disparity is kept when the right image's winner at x - d agrees within "
+                "this; negative: no check",
+                "--lr-threshold"},
+          o.lr_max_difference_px);
+    visit(Field{"uniqueness_percent", "%", 0, 100,
+                "the winner must beat every disparity outside its +-1 neighbourhood by this much; 0: off",
+                "--uniqueness"},
+          o.uniqueness_percent);
+    visit(Field{"reject_range_ends", "", 0, 0,
+                "a winner at the first or last disparity of a range of more than two is invalid (the cost was "
+                "still falling: the minimum may lie outside the range)",
+                "!--keep-range-ends"},
+          o.reject_range_ends);
+    visit(Field{"speckle_max_size", "px", 0, kUnbounded,
+                "speckle removal (cv::filterSpeckles): connected regions of at most this many pixels are removed; "
+                "0: off",
+                "--speckle-size"},
+          o.speckle_max_size);
+    visit(Field{"speckle_max_difference_px", "px", 0, kUnbounded,
+                "the disparity step between neighbours inside one speckle region", "--speckle-range"},
+          o.speckle_max_difference_px);
+    visit(Field{"median_radius", "px", 0, 15,
+                "median filter of the valid disparities over a (2 r + 1)^2 window (disparity_median.h); 0: off",
+                "--median"},
+          o.median_radius);
+    visit(Field{"fill", "", 0, 0,
+                "hole filling (Hirschmüller 2008): each invalid run of a row takes the lower (background) of the "
+                "valid disparities at its ends; filled pixels get confidence -1, masked ones stay invalid"},
+          o.fill);
+    visit(Field{"fill_background_is_smaller", "", 0, 0,
+                "for fill: the background is the smaller disparity (x_right = x_left - d with the right camera to "
+                "the right, as Middlebury), else the larger",
+                "!--fill-larger"},
+          o.fill_background_is_smaller);
+    visit(Field{"tile_rows", "rows", 8, kUnbounded,
+                "output rows per strip; the strips do not depend on the thread count, so neither does the result"},
+          o.tile_rows);
+    visit(Field{"tile_overlap_rows", "rows", 0, kUnbounded,
+                "extra rows above and below each strip, so that the vertical paths start away from its boundary"},
+          o.tile_overlap_rows);
+    visit(Field{"memory_budget_mb", "MiB", 0, kUnbounded,
+                "scratch memory limit (about 3 bytes per padded disparity plus 24 per pixel of each strip running): "
+                "strips get shorter, then fewer run at once; Error(kOutOfMemoryBudget) below 8 rows; 0: none",
+                "--memory-budget"},
+          o.memory_budget_mb);
+    visit(Field{"strip_memory_mb", "MiB", 0, kUnbounded,
+                "the most one strip may use: a wider image or range is matched in shorter strips, the same on any "
+                "thread count; 0: no limit"},
+          o.strip_memory_mb);
+    visit(Field{"use_reference_kernels", "", 0, 0,
+                "the scalar reference kernels instead of the SIMD ones (the same bits; tests and benchmarks)"},
+          o.use_reference_kernels);
+  }
 };
 
 struct MatchSummary {
@@ -176,9 +255,5 @@ DisparityMaps MatchStereo(ImageView<const std::uint8_t> left, ImageView<const st
 
 // The maximum matching cost of a census window (its number of bits).
 int MaxMatchingCost(MatchingCost cost);
-
-// The cost's name on the command line and in configurations: "census5x5", "census9x7", "ad",
-// "census9x7+ad". MatchingCostFromName returns false for any other name.
-bool MatchingCostFromName(const std::string& name, MatchingCost* cost);
 
 }  // namespace satstereo

@@ -1,0 +1,50 @@
+#pragma once
+
+// Command-line flags from an option struct's field list (core/schema.h): "--" + the key with dashes
+// (and the field's other name, if it has one), its help with unit and range, its default shown.
+// Booleans are flags (a default-true one takes --key=false, or its "!--name" negation); enums take
+// their names; numbers are checked by the struct's Check() once the command has parsed them.
+
+#include <CLI/CLI.hpp>
+#include <functional>
+#include <string>
+#include <type_traits>
+
+#include "satstereo/core/schema.h"
+
+namespace satstereo::cli {
+
+inline std::string FlagNames(const Field& f) {
+  std::string name = std::string("--") + f.key;
+  for (char& c : name) c = c == '_' ? '-' : c;
+  return f.flag ? name + "," + f.flag : name;
+}
+
+// Adds a flag for every field of *options that `exposed` accepts (by key); they write into *options.
+template <HasFields T>
+void AddOptionFlags(CLI::App* command, T* options, const std::function<bool(const char* key)>& exposed) {
+  T::Fields(*options, [&](const Field& f, auto& member) {
+    using M = std::remove_cvref_t<decltype(member)>;
+    if (!exposed(f.key)) return;
+    std::string help = f.help;
+    const std::string range = schema_internal::RangeOf<M>(f);
+    // The unit and the range after the help: "(px, [0, 15])"; an enum's names are in its flag's type.
+    std::string unit_range = f.unit;
+    if (!range.empty() && !std::is_enum_v<M>) unit_range += (unit_range.empty() ? "" : ", ") + range;
+    if (!unit_range.empty()) help += " (" + unit_range + ")";
+    if constexpr (std::is_same_v<M, bool>) {
+      command->add_flag(FlagNames(f), member, help)->capture_default_str();
+    } else if constexpr (std::is_enum_v<M>) {
+      M* target = &member;
+      command
+          ->add_option_function<std::string>(
+              FlagNames(f), [target](const std::string& name) { EnumFromName(name, target); }, help)
+          ->check(CLI::IsMember(EnumNameVector<M>()))
+          ->default_str(EnumName(member));
+    } else {
+      command->add_option(FlagNames(f), member, help)->capture_default_str();
+    }
+  });
+}
+
+}  // namespace satstereo::cli

@@ -1,0 +1,18 @@
+#pragma once
+
+// The pipeline's configuration as JSON: --config files, config.effective.json, plan.json's copy.
+
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "satstereo/pipeline/pipeline_config.h"
+
+namespace satstereo {
+
+// Throws Error(kInvalidInput) naming `source` and the key for unknown keys and wrong types. Values are
+// checked by Check() once the command line has been merged in (RunPipeline checks again).
+PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::string& source);
+// Every key, defaults filled in.
+nlohmann::json PipelineConfigToJson(const PipelineConfig& config);
+
+}  // namespace satstereo
