@@ -48,8 +48,8 @@ if(SATSTEREO_FUZZ)
   set(SATSTEREO_BUILD_BENCHMARKS OFF)
 endif()
 
-# Modules in dependency order (DESIGN.md): each only uses those before it.
-set(SATSTEREO_MODULES core geo rpc io sgm synth rectify eval mvs pipeline)
+# Modules in dependency order (docs/architecture.md): each only uses those before it.
+set(SATSTEREO_MODULES core geo rpc io draw sgm synth rectify mvs eval pipeline)
 foreach(module IN LISTS SATSTEREO_MODULES)
   add_subdirectory(lib/${module})
 endforeach()

@@ -13,7 +13,7 @@
 #include "command_group.h"
 #include "satstereo/core/error.h"
 #include "satstereo/eval/dsm_metrics.h"
-#include "satstereo/eval/report.h"
+#include "satstereo/eval/report_json.h"
 #include "satstereo/eval/stereo_metrics.h"
 #include "satstereo/io/raster_dataset.h"
 

@@ -64,7 +64,7 @@ class RectifyCommand : public Command {
 
   void Run() override {
     InstallStderrLog(common_.quiet);
-    if (!window_.empty()) request_.window = TileWindow{window_[0], window_[1], window_[2], window_[3]};
+    if (!window_.empty()) request_.window = PixelWindow{window_[0], window_[1], window_[2], window_[3]};
     if (!aoi_.empty()) request_.aoi = LonLatBox{aoi_[0], aoi_[1], aoi_[2], aoi_[3]};
     request_.has_height_range = !heights_.empty();
     if (request_.has_height_range) {

@@ -1,6 +1,7 @@
 satstereo_add_module(core
   SOURCES
     src/atomic_output.cc
+    src/calendar.cc
     src/error.cc
     src/free_memory.cc
     src/image.cc

@@ -1,8 +1,8 @@
 satstereo_add_module(eval
   SOURCES
     src/dsm_metrics.cc
-    src/report.cc
+    src/report_json.cc
     src/semantic_tally.cc
     src/stereo_metrics.cc
-  PUBLIC_DEPS satstereo::core nlohmann_json::nlohmann_json
-  PRIVATE_DEPS satstereo::io)
+  PUBLIC_DEPS satstereo::core satstereo::mvs nlohmann_json::nlohmann_json
+  PRIVATE_DEPS satstereo::io satstereo::draw)

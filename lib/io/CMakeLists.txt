@@ -1,16 +1,15 @@
 satstereo_add_module(io
   SOURCES
+    src/dsm_surface.cc
     src/gdal_session.cc
     src/geotiff_writer.cc
     src/nitf_writer.cc
     src/image_metadata.cc
     src/image_metadata_json.cc
     src/json_file.cc
-    src/label_colors.cc
     src/pixel_type.cc
     src/ply_writer.cc
     src/png_writer.cc
-    src/rgb_canvas.cc
     src/raster_dataset.cc
     src/raster_warp.cc
     src/rpc_io.cc

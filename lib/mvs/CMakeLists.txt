@@ -1,8 +1,9 @@
 # Multi-view stereo: pair selection, triangulation of rectified disparities, median fusion of heights
-# and labels onto a UTM grid. The algorithms use rpc, geo and core; the fusion's co-registration
-# reuses eval's DSM registration, and only fusion_files.cc and view_files.cc touch files (io).
+# and labels onto a UTM grid, and the DSM registration fusion's co-registration uses (eval scores with
+# it too). The algorithms use rpc, geo and core; only fusion_files.cc and view_files.cc touch files (io).
 satstereo_add_module(mvs
   SOURCES
+    src/dsm_registration.cc
     src/fusion.cc
     src/flat_regions.cc
     src/fused_tile_file.cc
@@ -16,4 +17,4 @@ satstereo_add_module(mvs
     src/view_files.cc
     src/view_geometry.cc
   PUBLIC_DEPS satstereo::core satstereo::geo satstereo::rpc Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE_DEPS satstereo::eval satstereo::io OpenMP::OpenMP_CXX)
+  PRIVATE_DEPS satstereo::io satstereo::draw OpenMP::OpenMP_CXX)

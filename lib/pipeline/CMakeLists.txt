@@ -18,4 +18,4 @@ satstereo_add_module(pipeline
     src/threads.cc
     src/work_item.cc
   PUBLIC_DEPS satstereo::core satstereo::mvs satstereo::rectify satstereo::sgm nlohmann_json::nlohmann_json
-  PRIVATE_DEPS satstereo::io satstereo::geo satstereo::rpc opencv_core OpenMP::OpenMP_CXX)
+  PRIVATE_DEPS satstereo::io satstereo::draw satstereo::geo satstereo::rpc opencv_core OpenMP::OpenMP_CXX)

@@ -1,6 +1,7 @@
 satstereo_add_module(rectify
   SOURCES
     src/ground_truth_disparity.cc
+    src/height_range_from_dem.cc
     src/pointing_correction.cc
     src/rectification.cc
     src/rectification_json.cc

@@ -372,7 +372,7 @@ class SyntheticCity : public ::testing::Test {
       const SynthView& b = summary.views[static_cast<std::size_t>(f.second)];
       const RpcModel& left = views[static_cast<std::size_t>(f.first)].rpc;
       const RpcModel& right = views[static_cast<std::size_t>(f.second)].rpc;
-      const TileWindow tile{8, 8, a.width - 16, a.height - 16};
+      const PixelWindow tile{8, 8, a.width - 16, a.height - 16};
       const Rectification r = ComputeRectification(left, right, tile, hmin, hmax, {}, b.width, b.height);
       const RasterDataset left_image(dir_->File(a.image)), right_image(dir_->File(b.image));
       Image<std::uint8_t> left_mask, right_mask;

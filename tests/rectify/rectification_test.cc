@@ -19,6 +19,7 @@
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rectify/ground_truth_disparity.h"
+#include "satstereo/rectify/height_range_from_dem.h"
 #include "satstereo/rectify/pointing_correction.h"
 #include "satstereo/rectify/rectification_json.h"
 #include "satstereo/rectify/rectify_files.h"
@@ -60,8 +61,8 @@ TEST(Rectification, PleiadesTilesHaveSubHundredthPixelVerticalParallax) {
   SATSTEREO_DATA_OR_SKIP(pair, "s2p_pleiades/input_pair");
   const RpcModel left = ReadImageRpc(pair + "/img_01.tif"), right = ReadImageRpc(pair + "/img_02.tif");
   // Réunion, terrain 2270 - 2380 m: the range with a margin.
-  for (const TileWindow tile :
-       {TileWindow{100, 100, 800, 800}, TileWindow{0, 0, 512, 512}, TileWindow{400, 300, 600, 700}}) {
+  for (const PixelWindow tile :
+       {PixelWindow{100, 100, 800, 800}, PixelWindow{0, 0, 512, 512}, PixelWindow{400, 300, 600, 700}}) {
     const Rectification r = ComputeRectification(left, right, tile, 2200, 2450, {}, 1031, 1102);
     EXPECT_LT(r.residual_max_px, 0.05) << tile.x << "," << tile.y;
     EXPECT_LT(r.residual_rms_px, 0.02);
@@ -107,7 +108,7 @@ TEST(Rectification, SameEpipolarGeometryAsS2p) {
   // puts each of their matches on one row, as their homographies do.
   RectifyOptions wide;
   wide.max_disparities = 4096;
-  const Rectification r = ComputeRectification(left, right, TileWindow{100, 100, 200, 200}, -20, 2610, wide);
+  const Rectification r = ComputeRectification(left, right, PixelWindow{100, 100, 200, 200}, -20, 2610, wide);
   const Eigen::Matrix3d h1 = ReadMatrix(units + "/H1.txt"), h2 = ReadMatrix(units + "/H2.txt");
   double ours = 0, s2p = 0;
   for (const PointMatch& m : theirs) {
@@ -132,7 +133,7 @@ TEST(Rectification, SyntheticGroundTruthDisparityIsOnTheRows) {
   const RpcModel left = ReadImageRpc(left_path), right = ReadImageRpc(right_path);
   const DsmSurface dsm(dir.File("gt/dsm.tif"));
   const RasterDataset right_image(right_path);
-  const TileWindow tile{20, 20, summary.views[0].width - 40, summary.views[0].height - 40};
+  const PixelWindow tile{20, 20, summary.views[0].width - 40, summary.views[0].height - 40};
   const Rectification r = ComputeRectification(left, right, tile, dsm.min_h() - 2, dsm.max_h() + 2, {},
                                                right_image.width(), right_image.height());
   const GroundTruthDisparity gt = DisparityFromDsm(r, left, right, dsm);
@@ -167,7 +168,7 @@ TEST(Rectification, Zy3TrueCorrespondencesAreOnTheRowsAndInTheRange) {
     ASSERT_LT(lo, hi);
     for (int v : {1, 2}) {
       const RpcModel other = rpc_of(v);
-      const TileWindow tile{0, 0, heights.width(), heights.height()};
+      const PixelWindow tile{0, 0, heights.width(), heights.height()};
       // The range the user would give: the block's heights with 10 m on either side.
       const Rectification r = ComputeRectification(reference, other, tile, lo - 10, hi + 10, {}, 768, 384);
       std::int64_t count = 0, on_row = 0, in_range = 0;
@@ -204,7 +205,7 @@ TEST(Rectification, OneHeightHasOneDisparityOverTheTile) {
   const std::string block = "base0126block0066";
   auto rpc_of = [&](int v) { return ReadRpcFile(root + "/rpc/" + std::to_string(v) + "/" + block + ".rpc"); };
   for (int v : {1, 2}) {
-    const Rectification r = ComputeRectification(rpc_of(0), rpc_of(v), TileWindow{0, 0, 768, 384}, 20, 20.01, {});
+    const Rectification r = ComputeRectification(rpc_of(0), rpc_of(v), PixelWindow{0, 0, 768, 384}, 20, 20.01, {});
     const double margin = RectifyOptions{}.disparity_margin_px;
     EXPECT_LE(r.max_disparity - r.min_disparity, 2 * margin + 2) << "view 0-" << v;
   }
@@ -233,7 +234,7 @@ TEST(Rectification, PointingCorrectionCancelsAThreePixelBias) {
   RectifyFilesRequest q;
   q.left_image = dir.File(summary.views[0].image);
   q.right_image = dir.File(summary.views[1].image);
-  q.window = TileWindow{40, 40, summary.views[0].width - 80, summary.views[0].height - 80};
+  q.window = PixelWindow{40, 40, summary.views[0].width - 80, summary.views[0].height - 80};
   q.min_h = manifest["scene"]["height_range_m"][0].get<double>() - 2;
   q.max_h = manifest["scene"]["height_range_m"][1].get<double>() + 2;
   // |v_right - v_left| of the true correspondences over the tile: median and 95th percentile.
@@ -310,7 +311,7 @@ TEST(Rectification, HeightRangeFromSrtmAndTheGeoid) {
   const RpcModel right = ReadRpcFile(root + "/phr_ventoux/right_image.geom").Crop(4915, 5162);
   const DsmSurface srtm(root + "/srtm_ventoux/N44E005.hgt");
   const GeoidGrid egm96(root + "/geoid/egm96_15.gtx");
-  const TileWindow tile{0, 0, 500, 500};
+  const PixelWindow tile{0, 0, 500, 500};
   const DemHeightRange with_geoid = HeightRangeFromDem(left, tile, srtm, &egm96, 0.0);
   const DemHeightRange without = HeightRangeFromDem(left, tile, srtm, nullptr, 0.0);
   EXPECT_EQ(with_geoid.samples, 256);
@@ -342,7 +343,7 @@ TEST(Rectification, HeightRangeFromSiftMatches) {
   RectifyFilesRequest q;
   q.left_image = pair + "/img_01.tif";
   q.right_image = pair + "/img_02.tif";
-  q.window = TileWindow{100, 100, 800, 800};
+  q.window = PixelWindow{100, 100, 800, 800};
   q.has_height_range = false;
   q.dem_margin_m = 10;
   const RectifyFilesResult result = RectifyFiles(q, dir.path());
@@ -397,7 +398,7 @@ TEST(Rectification, DegenerateInputsAreClearErrors) {
   SATSTEREO_DATA_OR_SKIP(pair, "s2p_pleiades/input_pair");
   SATSTEREO_DATA_OR_SKIP(triplet, "s2p_pleiades/input_triplet");
   const RpcModel left = ReadImageRpc(pair + "/img_01.tif"), right = ReadImageRpc(pair + "/img_02.tif");
-  const TileWindow tile{100, 100, 300, 300};
+  const PixelWindow tile{100, 100, 300, 300};
   // The same image twice: no parallax between the heights.
   EXPECT_EQ(CategoryOf([&] { ComputeRectification(left, left, tile, 2200, 2450); }),
             ErrorCategory::kDegenerateGeometry);

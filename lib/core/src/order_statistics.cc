@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 
 namespace satstereo {
 
@@ -23,6 +24,13 @@ double QuantileInPlace(std::vector<float>* values, double q) {
   if (fraction == 0) return low;
   const double high = *std::min_element(v.begin() + below + 1, v.end());
   return low + fraction * (high - low);
+}
+
+double UpperMedianInPlace(std::vector<double>* values) {
+  if (values->empty()) return std::numeric_limits<double>::quiet_NaN();
+  const auto middle = values->begin() + static_cast<std::ptrdiff_t>(values->size() / 2);
+  std::nth_element(values->begin(), middle, values->end());
+  return *middle;
 }
 
 }  // namespace satstereo

@@ -11,7 +11,7 @@
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/order_statistics.h"
-#include "satstereo/eval/dsm_metrics.h"
+#include "satstereo/mvs/dsm_registration.h"
 #include "satstereo/mvs/label_set.h"
 
 namespace satstereo {

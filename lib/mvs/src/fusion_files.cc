@@ -3,8 +3,8 @@
 #include <filesystem>
 #include <limits>
 
+#include "satstereo/draw/label_colors.h"
 #include "satstereo/io/geotiff_writer.h"
-#include "satstereo/io/label_colors.h"
 #include "satstereo/io/ply_writer.h"
 
 namespace satstereo {

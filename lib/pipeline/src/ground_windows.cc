@@ -5,8 +5,8 @@
 
 namespace satstereo::internal {
 
-TileWindow WindowOf(const RpcModel& rpc, int width, int height, const std::array<double, 4>& box, const UtmZone& zone,
-                    double min_h, double max_h, int min_size_px) {
+PixelWindow WindowOf(const RpcModel& rpc, int width, int height, const std::array<double, 4>& box, const UtmZone& zone,
+                     double min_h, double max_h, int min_size_px) {
   std::vector<GeodeticPoint> points;
   for (int i = 0; i <= 2; ++i) {
     for (int j = 0; j <= 2; ++j) {
@@ -19,10 +19,10 @@ TileWindow WindowOf(const RpcModel& rpc, int width, int height, const std::array
   return WindowOfGroundPoints(rpc, width, height, points, min_size_px);
 }
 
-TileWindow Widened(const TileWindow& w, int margin_px, int width, int height) {
+PixelWindow Widened(const PixelWindow& w, int margin_px, int width, int height) {
   const int x0 = std::max(0, w.x - margin_px), y0 = std::max(0, w.y - margin_px);
-  return TileWindow{x0, y0, std::min(width, w.x + w.width + margin_px) - x0,
-                    std::min(height, w.y + w.height + margin_px) - y0};
+  return PixelWindow{x0, y0, std::min(width, w.x + w.width + margin_px) - x0,
+                     std::min(height, w.y + w.height + margin_px) - y0};
 }
 
 }  // namespace satstereo::internal

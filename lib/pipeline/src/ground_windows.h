@@ -12,10 +12,10 @@ namespace satstereo::internal {
 
 // The image window of a UTM box at the heights, clipped; empty when the image sees less than
 // min_size_px x min_size_px of it.
-TileWindow WindowOf(const RpcModel& rpc, int width, int height, const std::array<double, 4>& box, const UtmZone& zone,
-                    double min_h, double max_h, int min_size_px = 32);
+PixelWindow WindowOf(const RpcModel& rpc, int width, int height, const std::array<double, 4>& box, const UtmZone& zone,
+                     double min_h, double max_h, int min_size_px = 32);
 
 // `window` widened by `margin_px` on each side, clipped to the image.
-TileWindow Widened(const TileWindow& window, int margin_px, int width, int height);
+PixelWindow Widened(const PixelWindow& window, int margin_px, int width, int height);
 
 }  // namespace satstereo::internal

@@ -77,9 +77,9 @@ LabelConsistencySummary CheckLabels(const RunPlan& plan, const RunInputs& in, co
   for (std::size_t v = 0; v < in.views.size(); ++v) {
     if (static_cast<int>(v) == job.first) continue;  // the labels' own view
     const ViewInfo& view = in.views[v];
-    const TileWindow w = WindowOf(view.rpc, view.width, view.height, job.core_utm, plan.zone, r.min_h_m, r.max_h_m);
+    const PixelWindow w = WindowOf(view.rpc, view.width, view.height, job.core_utm, plan.zone, r.min_h_m, r.max_h_m);
     if (w.width == 0) continue;
-    windows.push_back(RasterDataset(c.labels[v]).Read<std::uint8_t>(1, PixelWindow{w.x, w.y, w.width, w.height}));
+    windows.push_back(RasterDataset(c.labels[v]).Read<std::uint8_t>(1, w));
     views.push_back({&view.rpc, windows.back().view(), w.x, w.y});
   }
   return FilterByLabelConsistency(views, c.label_consistency, points);
@@ -96,7 +96,7 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   TileRectifyRequest q;
   q.tile = WindowOf(left.rpc, left.width, left.height, job.core_utm, plan.zone, plan.min_h, plan.max_h);
   // A view that does not see the tile makes the job "outside", not failed: it is the same in every run.
-  const TileWindow seen_right =
+  const PixelWindow seen_right =
       WindowOf(right.rpc, right.width, right.height, job.core_utm, plan.zone, plan.min_h, plan.max_h);
   if (q.tile.width == 0 || seen_right.width == 0) {
     status.state = JobState::kOutside;

@@ -176,15 +176,15 @@ std::optional<std::array<int, 2>> HeightPair(const PipelineConfig& config, const
 // so that planning reads the same pixels, and needs the same memory, for a district or a city.
 // Empty for an empty window.
 constexpr int kHeightWindowPx = 1024;
-std::vector<TileWindow> HeightWindows(const TileWindow& aoi) {
+std::vector<PixelWindow> HeightWindows(const PixelWindow& aoi) {
   if (aoi.width == 0) return {};
   if (aoi.width <= kHeightWindowPx && aoi.height <= kHeightWindowPx) return {aoi};
   const int w = std::min(kHeightWindowPx, aoi.width), h = std::min(kHeightWindowPx, aoi.height);
-  std::vector<TileWindow> windows;
+  std::vector<PixelWindow> windows;
   for (const int y : {aoi.y, aoi.y + (aoi.height - h) / 2, aoi.y + aoi.height - h}) {
     for (const int x : {aoi.x, aoi.x + (aoi.width - w) / 2, aoi.x + aoi.width - w}) {
       bool seen = false;
-      for (const TileWindow& o : windows) seen = seen || (o.x == x && o.y == y);
+      for (const PixelWindow& o : windows) seen = seen || (o.x == x && o.y == y);
       if (!seen) windows.push_back({x, y, w, h});
     }
   }
@@ -224,13 +224,13 @@ void CertifyEachJob(const RunInputs& in, RunPlan* plan) {
     PlannedJob& job = plan->jobs[static_cast<std::size_t>(k)];
     const ViewInfo& left = in.views[static_cast<std::size_t>(job.first)];
     const ViewInfo& right = in.views[static_cast<std::size_t>(job.second)];
-    const TileWindow core =
+    const PixelWindow core =
         WindowOf(left.rpc, left.width, left.height, job.core_utm, plan->zone, plan->min_h, plan->max_h);
     if (core.width == 0) {
       job.camera_fit_max_px = std::numeric_limits<double>::quiet_NaN();  // the job will be "outside"
       continue;
     }
-    const TileWindow w = internal::Widened(core, c.tile_overlap_px, left.width, left.height);
+    const PixelWindow w = internal::Widened(core, c.tile_overlap_px, left.width, left.height);
     const double cx = w.x + 0.5 * w.width, cy = w.y + 0.5 * w.height;
     const double half = 0.5 * std::hypot(w.width, w.height);
     std::optional<ImageWindow> lw = clip(cx - half, cy - half, cx + half, cy + half, left);
@@ -290,10 +290,10 @@ void CertifyEachView(const RunInputs& in, int lattice, RunPlan* plan) {
     const int v = k % views;
     if (!used[v]) continue;
     const ViewInfo& view = in.views[static_cast<std::size_t>(v)];
-    const TileWindow core = WindowOf(view.rpc, view.width, view.height, plan->tiles[samples[k / views]], plan->zone,
+    const PixelWindow core = WindowOf(view.rpc, view.width, view.height, plan->tiles[samples[k / views]], plan->zone,
                                       plan->min_h, plan->max_h, 2);
     if (core.width == 0) continue;
-    const TileWindow w = internal::Widened(core, c.tile_overlap_px, view.width, view.height);
+    const PixelWindow w = internal::Widened(core, c.tile_overlap_px, view.width, view.height);
     const double cx = w.x + 0.5 * w.width, cy = w.y + 0.5 * w.height, half = 0.5 * std::hypot(w.width, w.height);
     const double x0 = std::max(0.0, std::floor(cx - half)), y0 = std::max(0.0, std::floor(cy - half));
     const double x1 = std::min(view.width - 1.0, std::ceil(cx + half)),
@@ -460,12 +460,12 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
       q.dem_margin_m = config.height_margin_m;
       q.correct_pointing = false;
       q.crops = false;
-      const std::vector<TileWindow> windows = HeightWindows(q.tile);
+      const std::vector<PixelWindow> windows = HeightWindows(q.tile);
       const RasterDataset li(in.specs[static_cast<std::size_t>((*pair)[0])].image);
       const RasterDataset ri(in.specs[static_cast<std::size_t>((*pair)[1])].image);
       double lo = 1e300, hi = -1e300;
       std::string source, failure;
-      for (const TileWindow& w : windows) {
+      for (const PixelWindow& w : windows) {
         q.tile = w;
         try {
           const RectifiedTile estimate = RectifyTile(li, ri, l.rpc, r.rpc, q);

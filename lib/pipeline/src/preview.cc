@@ -6,8 +6,8 @@
 #include <map>
 #include <numbers>
 
-#include "satstereo/io/label_colors.h"
-#include "satstereo/io/rgb_canvas.h"
+#include "satstereo/draw/label_colors.h"
+#include "satstereo/draw/rgb_canvas.h"
 
 namespace satstereo {
 

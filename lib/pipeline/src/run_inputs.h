@@ -7,9 +7,9 @@
 #include <vector>
 
 #include "satstereo/geo/geoid.h"
+#include "satstereo/io/dsm_surface.h"
 #include "satstereo/mvs/view_files.h"
 #include "satstereo/pipeline/pipeline_config.h"
-#include "satstereo/rectify/ground_truth_disparity.h"
 
 namespace satstereo::internal {
 

@@ -9,7 +9,7 @@
 
 namespace satstereo {
 
-std::vector<PointMatch> VirtualCorrespondences(const RpcModel& left, const RpcModel& right, const TileWindow& tile,
+std::vector<PointMatch> VirtualCorrespondences(const RpcModel& left, const RpcModel& right, const PixelWindow& tile,
                                                double min_h, double max_h, int grid, int heights) {
   std::vector<PointMatch> matches;
   matches.reserve(static_cast<std::size_t>(grid) * grid * heights);
@@ -93,7 +93,7 @@ void SetDisparityRange(Rectification* rect, int min_disparity, int max_disparity
   rect->width = rect->right_width = rect->tile_box_width + (max_disparity - min_disparity);
 }
 
-Rectification ComputeRectification(const RpcModel& left, const RpcModel& right, const TileWindow& tile, double min_h,
+Rectification ComputeRectification(const RpcModel& left, const RpcModel& right, const PixelWindow& tile, double min_h,
                                    double max_h, const RectifyOptions& options, int right_image_width,
                                    int right_image_height) {
   std::string why;
@@ -207,8 +207,8 @@ Rectification ComputeRectification(const RpcModel& left, const RpcModel& right, 
   return out;
 }
 
-TileWindow WindowOfGroundPoints(const RpcModel& rpc, int width, int height, const std::vector<GeodeticPoint>& points,
-                                int min_size) {
+PixelWindow WindowOfGroundPoints(const RpcModel& rpc, int width, int height, const std::vector<GeodeticPoint>& points,
+                                 int min_size) {
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (const GeodeticPoint& g : points) {
     const ImagePoint p = rpc.Project(g.lon_deg, g.lat_deg, g.h_m);
@@ -223,7 +223,7 @@ TileWindow WindowOfGroundPoints(const RpcModel& rpc, int width, int height, cons
   const int bx = std::min(width, static_cast<int>(std::ceil(std::min(x1, 1e9))) + 1);
   const int by = std::min(height, static_cast<int>(std::ceil(std::min(y1, 1e9))) + 1);
   if (bx - ax < min_size || by - ay < min_size) return {};
-  return TileWindow{ax, ay, bx - ax, by - ay};
+  return PixelWindow{ax, ay, bx - ax, by - ay};
 }
 
 }  // namespace satstereo

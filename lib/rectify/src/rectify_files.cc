@@ -24,8 +24,8 @@ namespace {
 
 // The left-image window of a lon/lat box at height h: the bounding box of its projected corners
 // and edge midpoints, clipped to the image.
-TileWindow WindowOfAoi(const RpcModel& rpc, const LonLatBox& box, double h, int width, int height,
-                       const std::string& image) {
+PixelWindow WindowOfAoi(const RpcModel& rpc, const LonLatBox& box, double h, int width, int height,
+                        const std::string& image) {
   if (!(box.min_lon < box.max_lon && box.min_lat < box.max_lat)) {
     throw Error(ErrorCategory::kInvalidInput, "rectify: the AOI is empty or inverted");
   }
@@ -36,7 +36,7 @@ TileWindow WindowOfAoi(const RpcModel& rpc, const LonLatBox& box, double h, int 
           {box.min_lon + u * (box.max_lon - box.min_lon), box.min_lat + v * (box.max_lat - box.min_lat), h});
     }
   }
-  const TileWindow window = WindowOfGroundPoints(rpc, width, height, points, 8);
+  const PixelWindow window = WindowOfGroundPoints(rpc, width, height, points, 8);
   if (window.width == 0) throw Error(ErrorCategory::kNoOverlap, image + ": the AOI is not in the image");
   return window;
 }
@@ -55,7 +55,7 @@ RectifyFilesResult RectifyFiles(const RectifyFilesRequest& q, const std::string&
   double min_h = q.min_h, max_h = q.max_h;
   RectifyFilesResult result;
   result.height_range_source = "given";
-  TileWindow tile;
+  PixelWindow tile;
   if (q.window) {
     tile = *q.window;
     if (tile.x < 0 || tile.y < 0 || tile.x + tile.width > left_image.width() ||

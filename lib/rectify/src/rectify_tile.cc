@@ -6,7 +6,7 @@
 
 #include "satstereo/core/error.h"
 #include "satstereo/geo/geoid.h"
-#include "satstereo/rectify/ground_truth_disparity.h"
+#include "satstereo/rectify/height_range_from_dem.h"
 #include "satstereo/rectify/resample.h"
 
 namespace satstereo {
@@ -34,7 +34,7 @@ Image<std::uint16_t> BoxDownsample(const Image<std::uint16_t>& image, int factor
 // in full-image pixels.
 std::vector<PointMatch> SiftMatchesOfTile(const RasterDataset& left_image, const RasterDataset& right_image,
                                           const Rectification& rect, const SiftMatchOptions& options) {
-  const TileWindow& t = rect.tile;
+  const PixelWindow& t = rect.tile;
   // The right window: the rectified crop's corners and the range, back in the right image.
   double x0 = 1e300, x1 = -1e300, y0 = 1e300, y1 = -1e300;
   for (double u : {0.0, static_cast<double>(rect.width - 1)}) {
@@ -118,7 +118,7 @@ RectifiedTile RectifyTile(const RasterDataset& left_image, const RasterDataset& 
   RectifiedTile out;
   out.height_range_source = "given";
   double min_h = q.min_h, max_h = q.max_h;
-  const TileWindow& tile = q.tile;
+  const PixelWindow& tile = q.tile;
   const bool from_sift = !q.has_height_range && q.dem == nullptr;
   if (from_sift) {
     // No heights known: the maps from the RPC's whole height range; the disparity range from SIFT below.

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "satstereo/core/image.h"
+#include "satstereo/mvs/dsm_registration.h"
 
 namespace satstereo {
 
@@ -31,14 +32,6 @@ struct DsmEvalOptions {
   // extent), for a DSM made over an AOI smaller than the truth.
   bool crop_to_dsm = false;
   bool Check(std::string* why) const;
-};
-
-struct DsmRegistration {
-  bool applied = false;
-  double dx_px = 0, dy_px = 0;  // the DSM moved by (+dx, +dy) cells (east, south) matches the truth
-  double dx_m = 0, dy_m = 0;    // the same on the ground (east, north positive)
-  double dz_m = 0;              // the DSM's heights minus this match the truth
-  double score_m = 0;           // mean |dz - median dz| at the shift found
 };
 
 struct DsmClassScore {
@@ -58,14 +51,6 @@ struct DsmMetrics {
   std::map<std::uint8_t, double> iou, combined_iou;
   std::vector<std::vector<std::int64_t>> confusion;  // as StereoMetrics::confusion
 };
-
-// Finds the registration of `dsm` to `truth` (the same grid). `cell_m` is the grid's cell size on
-// the ground (x, y), to express the shifts and the search radius in metres.
-DsmRegistration RegisterDsm(ImageView<const float> dsm, ImageView<const float> truth, std::array<double, 2> cell_m,
-                            double max_shift_m);
-
-// `dsm` moved by (dx, dy) cells (bilinear), minus dz.
-Image<float> ApplyRegistration(ImageView<const float> dsm, const DsmRegistration& registration);
 
 // Scores a DSM on the truth's grid (after RegisterDsm when asked). Label images on the same grid are
 // optional (both or neither). Throws Error(kInvalidInput) for size mismatches or bad options; no

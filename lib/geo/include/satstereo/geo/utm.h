@@ -36,4 +36,13 @@ UtmPoint GeodeticToUtm(double lon_deg, double lat_deg, const UtmZone& zone);
 // Inverse of GeodeticToUtm; returns (lon, lat) in degrees.
 void UtmToGeodetic(const UtmPoint& p, const UtmZone& zone, double* lon_deg, double* lat_deg);
 
+// A box of eastings and northings in one zone (min > max: empty).
+struct UtmBounds {
+  double min_e = 0, min_n = 0, max_e = -1, max_n = -1;
+  bool empty() const { return min_e > max_e; }
+  bool Intersects(const UtmBounds& o) const {
+    return !empty() && !o.empty() && min_e <= o.max_e && o.min_e <= max_e && min_n <= o.max_n && o.min_n <= max_n;
+  }
+};
+
 }  // namespace satstereo

@@ -8,19 +8,12 @@
 #include <vector>
 
 #include "satstereo/core/image.h"
+#include "satstereo/core/pixel_window.h"
 #include "satstereo/io/pixel_type.h"
 
 namespace satstereo {
 
 // A pixel rectangle [x, x + width) x [y, y + height) of an image, (col, row) order.
-struct PixelWindow {
-  int x = 0;
-  int y = 0;
-  int width = 0;
-  int height = 0;
-  bool operator==(const PixelWindow&) const = default;
-};
-
 // A raster opened read-only through GDAL (any format GDAL reads: NITF, GeoTIFF, PNG, JP2, VRT...).
 // The file is never modified. Not thread-safe (GDAL datasets are not): open one per thread.
 class RasterDataset {

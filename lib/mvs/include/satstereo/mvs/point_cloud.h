@@ -35,13 +35,6 @@ struct PointCloud {
 };
 
 // The horizontal bounding box of a cloud (empty clouds give min > max).
-struct UtmBounds {
-  double min_e = 0, min_n = 0, max_e = -1, max_n = -1;
-  bool empty() const { return min_e > max_e; }
-  bool Intersects(const UtmBounds& o) const {
-    return !empty() && !o.empty() && min_e <= o.max_e && o.min_e <= max_e && min_n <= o.max_n && o.min_n <= max_n;
-  }
-};
 UtmBounds BoundsOf(const PointCloud& cloud);
 
 }  // namespace satstereo

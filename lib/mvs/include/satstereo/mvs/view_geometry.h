@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "satstereo/core/calendar.h"
 #include "satstereo/geo/geodetic.h"
 #include "satstereo/rpc/rpc_from_camera.h"
 #include "satstereo/rpc/rpc_model.h"
@@ -25,13 +26,6 @@ struct ViewInfo {
   double sun_azimuth_deg = std::numeric_limits<double>::quiet_NaN();
   double sun_elevation_deg = std::numeric_limits<double>::quiet_NaN();
 };
-
-// UTC days since 1970-01-01 of a civil date and time (proleptic Gregorian).
-double DaysSinceEpoch(int year, int month, int day, int hour = 0, int minute = 0, double second = 0);
-// The calendar month (1..12) of a DaysSinceEpoch value.
-int MonthOfDays(double days);
-// "YYYY-MM-DDThh:mm:ssZ" of a DaysSinceEpoch value (to the second).
-std::string IsoDateTimeOfDays(double days);
 
 // The viewing geometry of a view at a ground point, from its RPC alone.
 struct ViewingGeometry {

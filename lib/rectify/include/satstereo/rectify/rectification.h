@@ -15,21 +15,17 @@
 #include <string>
 #include <vector>
 
+#include "satstereo/core/pixel_window.h"
 #include "satstereo/geo/geodetic.h"
 #include "satstereo/rpc/rpc_model.h"
 
 namespace satstereo {
 
-// A pixel rectangle of an image: [x, x + width) x [y, y + height).
-struct TileWindow {
-  int x = 0, y = 0, width = 0, height = 0;
-};
-
 // The window of an image (width x height) holding the projections of ground points: their bounding box
 // widened to whole pixels and clipped to the image; empty (width 0) when less than min_size x min_size
 // of it is inside.
-TileWindow WindowOfGroundPoints(const RpcModel& rpc, int width, int height, const std::vector<GeodeticPoint>& points,
-                                int min_size);
+PixelWindow WindowOfGroundPoints(const RpcModel& rpc, int width, int height, const std::vector<GeodeticPoint>& points,
+                                 int min_size);
 
 // A correspondence (x1, y1) <-> (x2, y2) in full-image pixels, and the height that made it.
 struct PointMatch {
@@ -39,7 +35,7 @@ struct PointMatch {
 
 // The grid of left pixels over the tile (grid x grid, corners included) localized at `heights`
 // heights evenly spread over [min_h, max_h] and projected into the right image.
-std::vector<PointMatch> VirtualCorrespondences(const RpcModel& left, const RpcModel& right, const TileWindow& tile,
+std::vector<PointMatch> VirtualCorrespondences(const RpcModel& left, const RpcModel& right, const PixelWindow& tile,
                                                double min_h, double max_h, int grid = 10, int heights = 5);
 
 // The affine epipolar constraint a x1 + b y1 + c x2 + d y2 + e = 0 (an affine fundamental matrix),
@@ -77,7 +73,7 @@ struct Rectification {
   double residual_rms_px = 0, residual_max_px = 0;  // vertical parallax of the virtual correspondences
   int num_correspondences = 0;
   double min_h_m = 0, max_h_m = 0;
-  TileWindow tile;
+  PixelWindow tile;
 
   Eigen::Vector2d LeftToRectified(double x, double y) const;
   Eigen::Vector2d RightToRectified(double x, double y) const;
@@ -95,7 +91,7 @@ void SetDisparityRange(Rectification* rect, int min_disparity, int max_disparity
 // virtual correspondences fall outside the right image (`right_width` x `right_height` when given,
 // > 0), Error(kDegenerateGeometry) as FitAffineEpipolar, Error(kOutOfMemoryBudget) for a range wider
 // than max_disparities.
-Rectification ComputeRectification(const RpcModel& left, const RpcModel& right, const TileWindow& tile, double min_h,
+Rectification ComputeRectification(const RpcModel& left, const RpcModel& right, const PixelWindow& tile, double min_h,
                                    double max_h, const RectifyOptions& options = {}, int right_image_width = 0,
                                    int right_image_height = 0);
 

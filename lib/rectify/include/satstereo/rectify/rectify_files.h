@@ -15,9 +15,9 @@ struct LonLatBox {
 
 struct RectifyFilesRequest {
   std::string left_image, right_image;
-  std::string left_rpc, right_rpc;   // external RPC files, or "" for the images' own
-  std::optional<TileWindow> window;  // of the left image; or
-  std::optional<LonLatBox> aoi;      // projected into the left image at the middle height
+  std::string left_rpc, right_rpc;    // external RPC files, or "" for the images' own
+  std::optional<PixelWindow> window;  // of the left image; or
+  std::optional<LonLatBox> aoi;       // projected into the left image at the middle height
   // Ellipsoidal height range of the tile: given (has_height_range), else from a DEM, else from the
   // heights of SIFT matches (the 1st to 99th percentile of those that agree on the vertical
   // parallax); dem_margin_m widens the last two.

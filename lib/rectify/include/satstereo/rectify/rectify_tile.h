@@ -20,7 +20,7 @@ class DsmSurface;
 class GeoidGrid;
 
 struct TileRectifyRequest {
-  TileWindow tile;  // of the left image, inside it
+  PixelWindow tile;  // of the left image, inside it
   // Heights: the range given (has_height_range), else from `dem` (+ `geoid`), else from the heights
   // of SIFT matches (1st to 99th percentile of those that agree on the vertical parallax); the
   // margin widens the last two.

@@ -1,4 +1,4 @@
-#include "satstereo/io/label_colors.h"
+#include "satstereo/draw/label_colors.h"
 
 namespace satstereo {
 

@@ -20,7 +20,7 @@
 
 namespace satstereo {
 
-// The JSON of the CLI (DESIGN.md keys; NaN as null).
+// The JSON of the CLI (the keys the README documents; NaN as null).
 nlohmann::json StereoMetricsToJson(const StereoMetrics& m, const StereoEvalOptions& options);
 nlohmann::json DsmMetricsToJson(const DsmMetrics& m);
 

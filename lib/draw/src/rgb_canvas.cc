@@ -1,4 +1,4 @@
-#include "satstereo/io/rgb_canvas.h"
+#include "satstereo/draw/rgb_canvas.h"
 
 #include <cctype>
 #include <cstdint>

@@ -1,4 +1,4 @@
-#include "satstereo/eval/report.h"
+#include "satstereo/eval/report_json.h"
 
 #include <algorithm>
 #include <cmath>
@@ -8,9 +8,9 @@
 
 #include "satstereo/core/atomic_output.h"
 #include "satstereo/core/error.h"
+#include "satstereo/draw/rgb_canvas.h"
 #include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/json_file.h"
-#include "satstereo/io/rgb_canvas.h"
 
 namespace satstereo {
 

@@ -1,0 +1,17 @@
+#pragma once
+
+// Dates as satellite metadata and pair selection use them: UTC days since 1970-01-01, fractional.
+
+#include <string>
+
+namespace satstereo {
+
+// UTC days since 1970-01-01 of a civil date and time (proleptic Gregorian). Throws
+// Error(kInvalidInput) for a date the calendar does not have.
+double DaysSinceEpoch(int year, int month, int day, int hour = 0, int minute = 0, double second = 0);
+// The calendar month (1..12) of a DaysSinceEpoch value.
+int MonthOfDays(double days);
+// "YYYY-MM-DDThh:mm:ssZ" of a DaysSinceEpoch value (to the second).
+std::string IsoDateTimeOfDays(double days);
+
+}  // namespace satstereo

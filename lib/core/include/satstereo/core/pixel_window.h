@@ -1,0 +1,15 @@
+#pragma once
+
+// A rectangle of whole pixels of an image: its first column and row, its size (width 0: empty).
+
+namespace satstereo {
+
+struct PixelWindow {
+  int x = 0;
+  int y = 0;
+  int width = 0;
+  int height = 0;
+  bool operator==(const PixelWindow&) const = default;
+};
+
+}  // namespace satstereo

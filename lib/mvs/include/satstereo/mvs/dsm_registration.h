@@ -1,0 +1,31 @@
+#pragma once
+
+// Registration of one DSM to another on the same grid: a horizontal shift searched over
+// +-max_shift_m at the grid's resolution (the integer shift with the least mean |dz - median dz|, then
+// a quadratic refinement of the best cell), then the vertical offset as the median height
+// difference. Fusion's co-registration moves each pair's points by it; eval registers a DSM to its
+// ground truth with it before scoring, as the IARPA MVS3DM / DFC2019 protocols do.
+
+#include <array>
+
+#include "satstereo/core/image.h"
+
+namespace satstereo {
+
+struct DsmRegistration {
+  bool applied = false;
+  double dx_px = 0, dy_px = 0;  // the DSM moved by (+dx, +dy) cells (east, south) matches the truth
+  double dx_m = 0, dy_m = 0;    // the same on the ground (east, north positive)
+  double dz_m = 0;              // the DSM's heights minus this match the truth
+  double score_m = 0;           // mean |dz - median dz| at the shift found
+};
+
+// Finds the registration of `dsm` to `truth` (the same grid). `cell_m` is the grid's cell size on
+// the ground (x, y), to express the shifts and the search radius in metres.
+DsmRegistration RegisterDsm(ImageView<const float> dsm, ImageView<const float> truth, std::array<double, 2> cell_m,
+                            double max_shift_m);
+
+// `dsm` moved by (dx, dy) cells (bilinear), minus dz.
+Image<float> ApplyRegistration(ImageView<const float> dsm, const DsmRegistration& registration);
+
+}  // namespace satstereo
