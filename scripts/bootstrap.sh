@@ -7,7 +7,7 @@ set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build_dir="${SATSTEREO_BUILD_DIR:-$root/build}"
 
-# Exactly what the project uses (DESIGN.md, "Dependencies").
+# Exactly what the project uses (docs/architecture.md, "Dependencies").
 packages=(
   cmake g++ make
   libopencv-dev libopencv-contrib-dev libeigen3-dev libceres-dev

@@ -5,7 +5,7 @@
 
 namespace satstereo::cli {
 
-// Options every subcommand has (DESIGN.md, "Command line").
+// Options every subcommand has (README: every subcommand has them).
 struct CommonOptions {
   bool quiet = false;  // -q: no progress and no log lines on stderr
   bool json = false;   // --json: one JSON object on stdout

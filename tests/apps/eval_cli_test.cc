@@ -1,4 +1,4 @@
-// satstereo eval stereo on files: the JSON keys of DESIGN.md with the values of the hand-computed
+// satstereo eval stereo on files: the documented JSON keys (README) with the values of the hand-computed
 // case of tests/eval/stereo_metrics_test.cc, the strict mode, and the usage and input errors.
 
 #include <gtest/gtest.h>

@@ -1,5 +1,5 @@
 // satstereo rectify as an analyst runs it on a synthetic pair, then satstereo match on its output:
-// the files, the JSON keys of DESIGN.md, and a disparity that agrees with the exact ground truth.
+// the files, the documented JSON keys (README), and a disparity that agrees with the exact ground truth.
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 #pragma once
 
-// The files of a fused DSM, as DESIGN.md lists them: dsm.tif (COG Float32, NaN nodata, UTM CRS),
+// The files of a fused DSM, as docs/architecture.md lists them: dsm.tif (COG Float32, NaN nodata, UTM CRS),
 // labels.tif (COG UInt8 with the label colour table, 0 = no data), count.tif (COG UInt16: band 1 the
 // points per cell, band 2 the distinct pairs per cell), spread.tif (COG Float32: the median absolute
 // deviation of the heights per cell), filled.tif (COG UInt8, 1 where hole filling set the cell; only

@@ -1,7 +1,7 @@
 #pragma once
 
 // `satstereo dsm` as a library call: the one-process composition of the four stages of a run
-// (DESIGN.md, "Scale"), with the same files as running them one by one:
+// (docs/architecture.md, "A run"), with the same files as running them one by one:
 //   plan.h        plan.json: views, AOI, grid, heights, pairs, tiles, jobs, fusion tiles
 //   job.h         jobs/NAME/: each job's points and status
 //   fusion_run.h  fused/NAME.tile: each output tile of fusion

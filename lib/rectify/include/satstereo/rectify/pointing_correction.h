@@ -24,8 +24,7 @@ struct SiftMatchOptions {
   int min_matches = 12;               // fewer: no correction, and the report says so
   // The heights' SIFT (RectifyTile without a height range, on the unrectified images) runs on images
   // box-averaged by this factor. OpenCV's SIFT doubles its input first, so at 2 its finest octave is
-  // still the images' own pixels, with a quarter of the memory (whose first touch dominated: 0.9 of
-  // the 1.5 s of the Pléiades ROI's heights) and of the work.
+  // still the images' own pixels, with a quarter of the memory and of the work.
   int heights_downsample = 2;
   // SIFT runs on blocks of at most this side, each seen with kSiftBlockMarginPx of its neighbours
   // around it (the keypoints found there are the neighbours'): its pyramid of floats at twice the

@@ -7,7 +7,7 @@
 
 namespace satstereo {
 
-// rectification.json (DESIGN.md): left_map, right_map (3 x 3 rows, full-image pixel -> rectified
+// rectification.json (README, Rectification): left_map, right_map (3 x 3 rows, full-image pixel -> rectified
 // pixel), disparity_range [dmin, dmax], residual_px {rms, max}, pixel_convention, plus the crop
 // sizes, the tile, the height range and whatever `extra` holds (files, dates, RPC sources).
 nlohmann::json RectificationToJson(const Rectification& rect);

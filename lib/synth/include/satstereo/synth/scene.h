@@ -13,7 +13,7 @@
 
 namespace satstereo {
 
-// US3D label codes (DESIGN.md).
+// US3D label codes (docs/architecture.md, Conventions).
 namespace us3d {
 inline constexpr std::uint8_t kGround = 2, kHighVegetation = 5, kBuilding = 6, kWater = 9, kBridge = 17,
                               kUnlabeled = 65;
