@@ -91,10 +91,8 @@ class MatchCommand : public Command {
     });
     c->get_option("--paths")->check(CLI::IsMember({4, 8, 16}));
     c->add_flag("--wls", wls_, "Edge-aware WLS filtering (OpenCV ximgproc) of the disparity");
-    c->add_flag("--wls-fill", wls_options_.fill, "Let WLS fill invalid pixels (never no-data ones)");
-    c->add_flag("--wls-keep", wls_options_.keep_input, "Keep the matched values; WLS only fills (with --wls-fill)");
-    c->add_option("--wls-lambda", wls_options_.lambda, "WLS regularization");
-    c->add_option("--wls-sigma", wls_options_.sigma_color, "WLS edge sensitivity (grey levels of the 8-bit guide)");
+    AddOptionFlags(
+        c, &wls_options_, [](const char*) { return true; }, "wls-");
     c->add_option("--labels", labels_, "Left semantic labels (US3D codes, 8-bit): water invalid, label-aware costs")
         ->check(CLI::ExistingFile);
     c->add_flag("--match-water", match_water_, "With --labels: match water like any surface");

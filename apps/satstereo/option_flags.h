@@ -14,15 +14,20 @@
 
 namespace satstereo::cli {
 
-inline std::string FlagNames(const Field& f) {
-  std::string name = std::string("--") + f.key;
+// "--PREFIXkey-with-dashes" and the field's second name, "--PREFIXname" (or "!--PREFIXname").
+inline std::string FlagNames(const Field& f, const std::string& prefix) {
+  std::string name = "--" + prefix + f.key;
   for (char& c : name) c = c == '_' ? '-' : c;
-  return f.flag ? name + "," + f.flag : name;
+  if (!f.flag) return name;
+  const bool negation = f.flag[0] == '!';
+  return name + "," + (negation ? "!--" : "--") + prefix + (f.flag + (negation ? 1 : 0));
 }
 
-// Adds a flag for every field of *options that `exposed` accepts (by key); they write into *options.
+// Adds a flag for every field of *options that `exposed` accepts (by key), named after `prefix`
+// ("wls-": --wls-lambda); they write into *options.
 template <HasFields T>
-void AddOptionFlags(CLI::App* command, T* options, const std::function<bool(const char* key)>& exposed) {
+void AddOptionFlags(CLI::App* command, T* options, const std::function<bool(const char* key)>& exposed,
+                    const std::string& prefix = "") {
   T::Fields(*options, [&](const Field& f, auto& member) {
     using M = std::remove_cvref_t<decltype(member)>;
     if (!exposed(f.key)) return;
@@ -33,16 +38,16 @@ void AddOptionFlags(CLI::App* command, T* options, const std::function<bool(cons
     if (!range.empty() && !std::is_enum_v<M>) unit_range += (unit_range.empty() ? "" : ", ") + range;
     if (!unit_range.empty()) help += " (" + unit_range + ")";
     if constexpr (std::is_same_v<M, bool>) {
-      command->add_flag(FlagNames(f), member, help)->capture_default_str();
+      command->add_flag(FlagNames(f, prefix), member, help)->capture_default_str();
     } else if constexpr (std::is_enum_v<M>) {
       M* target = &member;
       command
           ->add_option_function<std::string>(
-              FlagNames(f), [target](const std::string& name) { EnumFromName(name, target); }, help)
+              FlagNames(f, prefix), [target](const std::string& name) { EnumFromName(name, target); }, help)
           ->check(CLI::IsMember(EnumNameVector<M>()))
           ->default_str(EnumName(member));
     } else {
-      command->add_option(FlagNames(f), member, help)->capture_default_str();
+      command->add_option(FlagNames(f, prefix), member, help)->capture_default_str();
     }
   });
 }

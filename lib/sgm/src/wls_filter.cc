@@ -12,13 +12,7 @@
 
 namespace satstereo {
 
-bool WlsOptions::Check(std::string* why) const {
-  if (!(lambda > 0.0) || !std::isfinite(lambda)) return *why = "WLS lambda must be positive", false;
-  if (!(sigma_color > 0.0) || !std::isfinite(sigma_color)) return *why = "WLS sigma_color must be positive", false;
-  if (!(lr_threshold_px > 0.0)) return *why = "WLS lr_threshold_px must be positive", false;
-  if (discontinuity_radius < 1 || discontinuity_radius > 50) return *why = "WLS discontinuity_radius in [1, 50]", false;
-  return true;
-}
+bool WlsOptions::Check(std::string* why) const { return CheckFieldRanges(*this, why, "WLS "); }
 
 WlsSummary ApplyWls(ImageView<const std::uint16_t> left_image, int min_disparity, int max_disparity,
                     const WlsOptions& o, DisparityMaps* maps, ImageView<const std::uint8_t> left_valid) {

@@ -39,8 +39,9 @@ struct Field {
   double min;
   double max;
   const char* help;  // what the field does
-  // A second name on the command line of a command that exposes the field, besides "--" + the key with
-  // dashes: a shorter one, or for a boolean "!--name", a flag that sets it false.
+  // A second name on the command line of a command that exposes the field, besides the key with dashes
+  // (both after "--" and the command's prefix): a shorter one, or for a boolean "!name", a flag that
+  // sets it false.
   const char* flag = nullptr;
 };
 

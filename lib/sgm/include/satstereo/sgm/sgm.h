@@ -118,33 +118,33 @@ struct SgmOptions {
                 "through them, better for census costs)"},
           o.subpixel);
     visit(Field{"refine_radius", "px", 0, 15,
-                "then refine on the intensities (subpixel_refinement.h) over a (2 r + 1)^2 window; 0: off", "--refine"},
+                "then refine on the intensities (subpixel_refinement.h) over a (2 r + 1)^2 window; 0: off", "refine"},
           o.refine_radius);
     visit(Field{"lr_max_difference_px", "px", -kUnbounded, kUnbounded,
                 "left-right check: a left disparity is kept when the right image's winner at x - d agrees within "
                 "this; negative: no check",
-                "--lr-threshold"},
+                "lr-threshold"},
           o.lr_max_difference_px);
-    visit(Field{"uniqueness_percent", "%", 0, 100,
-                "the winner must beat every disparity outside its +-1 neighbourhood by this much; 0: off",
-                "--uniqueness"},
-          o.uniqueness_percent);
+    visit(
+        Field{"uniqueness_percent", "%", 0, 100,
+              "the winner must beat every disparity outside its +-1 neighbourhood by this much; 0: off", "uniqueness"},
+        o.uniqueness_percent);
     visit(Field{"reject_range_ends", "", 0, 0,
                 "a winner at the first or last disparity of a range of more than two is invalid (the cost was "
                 "still falling: the minimum may lie outside the range)",
-                "!--keep-range-ends"},
+                "!keep-range-ends"},
           o.reject_range_ends);
     visit(Field{"speckle_max_size", "px", 0, kUnbounded,
                 "speckle removal (cv::filterSpeckles): connected regions of at most this many pixels are removed; "
                 "0: off",
-                "--speckle-size"},
+                "speckle-size"},
           o.speckle_max_size);
     visit(Field{"speckle_max_difference_px", "px", 0, kUnbounded,
-                "the disparity step between neighbours inside one speckle region", "--speckle-range"},
+                "the disparity step between neighbours inside one speckle region", "speckle-range"},
           o.speckle_max_difference_px);
     visit(Field{"median_radius", "px", 0, 15,
                 "median filter of the valid disparities over a (2 r + 1)^2 window (disparity_median.h); 0: off",
-                "--median"},
+                "median"},
           o.median_radius);
     visit(Field{"fill", "", 0, 0,
                 "hole filling (Hirschmüller 2008): each invalid run of a row takes the lower (background) of the "
@@ -153,7 +153,7 @@ struct SgmOptions {
     visit(Field{"fill_background_is_smaller", "", 0, 0,
                 "for fill: the background is the smaller disparity (x_right = x_left - d with the right camera to "
                 "the right, as Middlebury), else the larger",
-                "!--fill-larger"},
+                "!fill-larger"},
           o.fill_background_is_smaller);
     visit(Field{"tile_rows", "rows", 8, kUnbounded,
                 "output rows per strip; the strips do not depend on the thread count, so neither does the result"},
@@ -164,7 +164,7 @@ struct SgmOptions {
     visit(Field{"memory_budget_mb", "MiB", 0, kUnbounded,
                 "scratch memory limit (about 3 bytes per padded disparity plus 24 per pixel of each strip running): "
                 "strips get shorter, then fewer run at once; Error(kOutOfMemoryBudget) below 8 rows; 0: none",
-                "--memory-budget"},
+                "memory-budget"},
           o.memory_budget_mb);
     visit(Field{"strip_memory_mb", "MiB", 0, kUnbounded,
                 "the most one strip may use: a wider image or range is matched in shorter strips, the same on any "

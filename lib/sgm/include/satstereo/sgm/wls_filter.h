@@ -17,18 +17,33 @@ namespace satstereo {
 //   occlusions or no-data. With `fill`, every pixel with data gets the filtered value (confidence -1).
 // - OpenCV works in 1/16 px: the filtered disparity has that resolution.
 struct WlsOptions {
-  // Regularization and edge sensitivity to the guide's grey levels. OpenCV's defaults (8000, 1.5)
-  // smooth more: on Middlebury Cones after MGM, 1-px errors on valid pixels rose from 5.8 % to 8.6 %
-  // with them and to 7.3 % with these.
   double lambda = 300.0;
   double sigma_color = 1.5;
-  double lr_threshold_px = 1.5;  // OpenCV's LRC threshold, here in pixels
-  int discontinuity_radius = 3;  // window of OpenCV's depth-discontinuity confidence
+  double lr_threshold_px = 1.5;
+  int discontinuity_radius = 3;
   bool fill = false;
-  // Keep the input disparity where it was valid and use the filter only to fill (with `fill`): the
-  // matcher's values are usually sharper at depth edges than the smoothed ones.
   bool keep_input = false;
   bool Check(std::string* why) const;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"lambda", "", kAboveZero, kUnbounded,
+                "the filter's regularization (docs/tuning.md: why not OpenCV's 8000)"},
+          o.lambda);
+    visit(Field{"sigma_color", "grey levels", kAboveZero, kUnbounded,
+                "edge sensitivity to the guide's grey levels (of the 8-bit guide)", "sigma"},
+          o.sigma_color);
+    visit(Field{"lr_threshold_px", "px", kAboveZero, kUnbounded, "OpenCV's left-right consistency threshold"},
+          o.lr_threshold_px);
+    visit(Field{"discontinuity_radius", "px", 1, 50, "window of OpenCV's depth-discontinuity confidence"},
+          o.discontinuity_radius);
+    visit(Field{"fill", "", 0, 0, "let the filter fill invalid pixels (never no-data ones)"}, o.fill);
+    visit(Field{"keep_input", "", 0, 0,
+                "keep the matched values where they were valid and use the filter only to fill (with fill): the "
+                "matcher's values are sharper at depth edges than the smoothed ones",
+                "keep"},
+          o.keep_input);
+  }
 };
 
 struct WlsSummary {
