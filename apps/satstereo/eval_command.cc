@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -11,6 +12,7 @@
 #include "cli_support.h"
 #include "command.h"
 #include "command_group.h"
+#include "option_flags.h"
 #include "satstereo/core/error.h"
 #include "satstereo/eval/dsm_metrics.h"
 #include "satstereo/eval/report_json.h"
@@ -55,8 +57,9 @@ class EvalStereoCommand : public Command {
     c->add_option("--mask", mask_, "Pixels to score: non-zero (e.g. non-occluded)")->check(CLI::ExistingFile);
     c->add_option("--class", class_, "Score only the pixels whose ground-truth label is this code (needs --gt-labels)")
         ->check(CLI::Range(0, 255));
-    c->add_option("--bad", options_.bad_thresholds_px, "Bad-pixel thresholds in px (default 1 2 3)");
-    c->add_flag("--strict", options_.strict, "Combined IoU: a correct label with a wrong disparity is a miss");
+    AddOptionFlags(c, &options_, [](const char* key) {
+      return std::strcmp(key, "classes") != 0 && std::strcmp(key, "ground_truth_nodata") != 0;  // the raster's
+    });
     AddCommonOptions(c, &common_);
     c->callback([this] {
       extra_.Check();
@@ -134,16 +137,7 @@ class EvalDsmCommand : public Command {
         ->required()
         ->check(CLI::ExistingFile);
     extra_.Add(c, "DSM", "m");
-    c->add_flag("!--no-register", options_.register_dsm, "Score as given, without the translation registration");
-    c->add_option("--max-shift", options_.max_shift_m, "Horizontal search radius of the registration, metres")
-        ->capture_default_str();
-    c->add_option("--threshold", options_.threshold_m, "Completeness / correctness / combined IoU threshold, metres")
-        ->capture_default_str();
-    c->add_flag("--strict", options_.strict, "Combined IoU: a correct label with a wrong height is a miss");
-    c->add_option("--outlier-sigma", options_.outlier_sigma,
-                  "Leave |dz - mean| > K sigma out of the error statistics, as demcompare does with 3 (0: keep all)");
-    c->add_flag("--crop-to-dsm", options_.crop_to_dsm,
-                "Score only the truth inside the DSM's extent (a DSM of an AOI smaller than the truth)");
+    AddOptionFlags(c, &options_, [](const char* key) { return std::strcmp(key, "classes") != 0; });
     AddCommonOptions(c, &common_);
     c->callback([this] { extra_.Check(); });
     return c;

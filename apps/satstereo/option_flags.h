@@ -7,8 +7,10 @@
 
 #include <CLI/CLI.hpp>
 #include <functional>
+#include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "satstereo/core/schema.h"
 
@@ -46,8 +48,12 @@ void AddOptionFlags(CLI::App* command, T* options, const std::function<bool(cons
               FlagNames(f, prefix), [target](const std::string& name) { EnumFromName(name, target); }, help)
           ->check(CLI::IsMember(EnumNameVector<M>()))
           ->default_str(EnumName(member));
-    } else {
+    } else if constexpr (std::is_arithmetic_v<M> || std::is_same_v<M, std::string> ||
+                         std::is_same_v<M, std::vector<double>> || std::is_same_v<M, std::vector<int>>) {
       command->add_option(FlagNames(f, prefix), member, help)->capture_default_str();
+    } else {
+      // Optionals and label lists have no flag form here: the command leaves them out (`exposed`).
+      throw std::logic_error(std::string("no command-line form for the field ") + f.key);
     }
   });
 }

@@ -15,11 +15,8 @@
 namespace satstereo {
 
 bool DsmEvalOptions::Check(std::string* why) const {
-  if (!(max_shift_m >= 0 && max_shift_m <= 100000)) return *why = "max_shift_m must be in [0, 1e5]", false;
-  if (!(threshold_m > 0)) return *why = "the threshold must be > 0", false;
-  if (classes.empty()) return *why = "no class to score", false;
-  if (!(outlier_sigma >= 0)) return *why = "outlier_sigma must be >= 0", false;
-  return true;
+  if (classes.empty()) return CheckFailed(why, "no class to score");
+  return CheckFieldRanges(*this, why);
 }
 
 namespace {

@@ -10,12 +10,8 @@
 namespace satstereo {
 
 bool StereoEvalOptions::Check(std::string* why) const {
-  for (double t : bad_thresholds_px) {
-    if (!(t > 0)) return *why = "bad-pixel thresholds must be > 0", false;
-  }
-  if (!(d1_threshold_px > 0)) return *why = "the D1 threshold must be > 0", false;
-  if (classes.empty()) return *why = "no class to score", false;
-  return true;
+  if (classes.empty()) return CheckFailed(why, "no class to score");
+  return CheckFieldRanges(*this, why);
 }
 
 namespace {

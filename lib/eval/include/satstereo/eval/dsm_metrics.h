@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "satstereo/core/image.h"
+#include "satstereo/core/schema.h"
 #include "satstereo/mvs/dsm_registration.h"
 
 namespace satstereo {
@@ -22,16 +23,33 @@ namespace satstereo {
 struct DsmEvalOptions {
   bool register_dsm = true;
   double max_shift_m = 10.0;
-  double threshold_m = 1.0;  // completeness, correctness and the combined IoU
+  double threshold_m = 1.0;
   std::vector<std::uint8_t> classes = {2, 5, 6, 9, 17};
-  bool strict = false;  // as StereoEvalOptions::strict, for the combined IoU
-  // > 0: the error statistics (not completeness) leave out cells with |dz - mean dz| above this many
-  // standard deviations, as demcompare's statistics do (it uses 3).
+  bool strict = false;
   double outlier_sigma = 0;
-  // EvaluateDsmFiles: score only the truth cells inside the DSM raster's extent (demcompare's common
-  // extent), for a DSM made over an AOI smaller than the truth.
   bool crop_to_dsm = false;
   bool Check(std::string* why) const;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"register_dsm", "", 0, 0, "register the DSM to the truth (a 3-D translation) before scoring",
+                "!no-register"},
+          o.register_dsm);
+    visit(Field{"max_shift_m", "m", 0, 1e5, "the registration's horizontal search radius", "max-shift"}, o.max_shift_m);
+    visit(Field{"threshold_m", "m", kAboveZero, kUnbounded, "completeness, correctness and the combined IoU's test",
+                "threshold"},
+          o.threshold_m);
+    visit(Field{"classes", "", 0, 255, "the label codes scored in the IoUs"}, o.classes);
+    visit(Field{"strict", "", 0, 0, "combined IoU: a correct label with a wrong height is a miss (StereoEvalOptions)"},
+          o.strict);
+    visit(Field{"outlier_sigma", "", 0, kUnbounded,
+                "the error statistics (not completeness) leave out cells with |dz - mean dz| above this many standard "
+                "deviations, as demcompare's do with 3; 0: keep all"},
+          o.outlier_sigma);
+    visit(Field{"crop_to_dsm", "", 0, 0,
+                "score only the truth cells inside the DSM raster's extent (a DSM of an AOI smaller than the truth)"},
+          o.crop_to_dsm);
+  }
 };
 
 struct DsmClassScore {

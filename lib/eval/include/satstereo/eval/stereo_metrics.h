@@ -17,21 +17,34 @@
 #include <vector>
 
 #include "satstereo/core/image.h"
+#include "satstereo/core/schema.h"
 
 namespace satstereo {
 
 struct StereoEvalOptions {
-  std::vector<double> bad_thresholds_px = {1, 2, 3};  // Middlebury bad-pixel rates, error > t
-  double d1_threshold_px = 3;                         // D1 and the combined IoU's disparity test
+  std::vector<double> bad_thresholds_px = {1, 2, 3};
+  double d1_threshold_px = 3;
   std::vector<std::uint8_t> classes = {2, 5, 6, 9, 17};
-  // DFC2019's rules (default): in the combined IoU a correct label whose disparity is wrong is not a
-  // true positive, and it is not counted as a false negative either (it drops out); water pixels and
-  // pixels without ground-truth disparity need the label only. Strict: such a pixel is a miss (a
-  // false negative of its class), and water needs the disparity like any class.
   bool strict = false;
-  // Another no-data value of the ground truth (e.g. 0 in Middlebury files, or the raster's nodata).
   std::optional<float> ground_truth_nodata;
   bool Check(std::string* why) const;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"bad_thresholds_px", "px", kAboveZero, kUnbounded, "Middlebury's bad-pixel rates: error > t", "bad"},
+          o.bad_thresholds_px);
+    visit(Field{"d1_threshold_px", "px", kAboveZero, kUnbounded, "D1 and the combined IoU's disparity test"},
+          o.d1_threshold_px);
+    visit(Field{"classes", "", 0, 255, "the label codes scored in the IoUs"}, o.classes);
+    visit(Field{"strict", "", 0, 0,
+                "off, DFC2019's rules: in the combined IoU a correct label with a wrong disparity drops out (neither "
+                "a true positive nor a false negative), and water and pixels without ground-truth disparity need the "
+                "label only; on: such a pixel is a miss, and water needs the disparity like any class"},
+          o.strict);
+    visit(Field{"ground_truth_nodata", "", -kUnbounded, kUnbounded,
+                "another no-data value of the ground truth (0 in Middlebury files, or the raster's nodata)"},
+          o.ground_truth_nodata);
+  }
 };
 
 struct ClassScore {
