@@ -9,6 +9,7 @@
 #include <limits>
 
 #include "satstereo/core/error.h"
+#include "satstereo/eval/dsm_metrics.h"
 #include "satstereo/io/raster_dataset.h"
 #include "test_support.h"
 
@@ -132,6 +133,12 @@ TEST(StereoMetrics, MiddleburyConesAgainstItselfAndShiftedByOneAndAHalfPixels) {
   EXPECT_EQ(off.bad.at(2), 0.0);
   EXPECT_EQ(off.bad.at(3), 0.0);
   EXPECT_NEAR(off.epe_px, 1.5, 1e-9);
+}
+
+// The evaluation options' field lists (the eval commands' flags) hold every member.
+TEST(FieldLists, HoldEveryEvaluationOption) {
+  EXPECT_EQ(FieldCount<StereoEvalOptions>(), MemberCount<StereoEvalOptions>());
+  EXPECT_EQ(FieldCount<DsmEvalOptions>(), MemberCount<DsmEvalOptions>());
 }
 
 }  // namespace

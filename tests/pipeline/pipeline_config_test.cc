@@ -137,5 +137,27 @@ TEST(PipelineConfig, TheEffectiveConfigurationReadsBackToItself) {
   EXPECT_EQ(PipelineConfigToJson(PipelineConfigFromJson(j, "effective")), j);
 }
 
+// Every member of every option struct of a run is in its struct's field list (a member added to the
+// struct alone would be neither read, written, checked nor documented).
+TEST(FieldLists, HoldEveryMember) {
+  EXPECT_EQ(FieldCount<SgmOptions>(), MemberCount<SgmOptions>());
+  EXPECT_EQ(FieldCount<PairSelectionOptions>(), MemberCount<PairSelectionOptions>());
+  EXPECT_EQ(FieldCount<TriangulationOptions>(), MemberCount<TriangulationOptions>());
+  EXPECT_EQ(FieldCount<LabelConsistencyOptions>(), MemberCount<LabelConsistencyOptions>());
+  EXPECT_EQ(FieldCount<FusionOptions>(), MemberCount<FusionOptions>());
+  EXPECT_EQ(FieldCount<FlatRegionOptions>(), MemberCount<FlatRegionOptions>());
+  EXPECT_EQ(FieldCount<PipelineConfig>(), MemberCount<PipelineConfig>());
+  // The matching section: SgmOptions' fields but the four each job sets, then its own members.
+  EXPECT_EQ(FieldCount<MatchingConfig>(), FieldCount<SgmOptions>() - 4 + MemberCount<MatchingConfig>() - 1);
+  // The count itself: a struct of three members, one of them a section.
+  struct Three {
+    int a = 0;
+    std::vector<int> b;
+    SgmOptions c;
+  };
+  EXPECT_EQ(MemberCount<Three>(), 3u);
+  EXPECT_EQ(MemberCount<SgmOptions>(), 24u);
+}
+
 }  // namespace
 }  // namespace satstereo

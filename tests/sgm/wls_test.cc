@@ -146,5 +146,8 @@ TEST(Wls, NoDataStaysEmptyEvenWhenFilling) {
   EXPECT_THROW(ApplyWls(p.left.view(), 0, 63, bad, &m), Error);
 }
 
+// Its field list (match's --wls-* flags) holds every member.
+TEST(Wls, TheFieldListHoldsEveryMember) { EXPECT_EQ(FieldCount<WlsOptions>(), MemberCount<WlsOptions>()); }
+
 }  // namespace
 }  // namespace satstereo

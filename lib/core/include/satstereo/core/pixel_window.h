@@ -5,10 +5,7 @@
 namespace satstereo {
 
 struct PixelWindow {
-  int x = 0;
-  int y = 0;
-  int width = 0;
-  int height = 0;
+  int x = 0, y = 0, width = 0, height = 0;
   bool operator==(const PixelWindow&) const = default;
 };
 

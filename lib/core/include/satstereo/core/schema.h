@@ -21,6 +21,7 @@
 #include <string>
 #include <string_view>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "satstereo/core/check.h"
@@ -208,6 +209,38 @@ std::string Shown(const T& v) {
 }
 
 }  // namespace schema_internal
+
+namespace schema_internal {
+// Converts to any member type; declared only, for the unevaluated brace-initializations below.
+struct AnyMember {
+  template <typename T>
+  operator T() const;
+};
+template <typename T, std::size_t... I>
+constexpr bool BracesTake(std::index_sequence<I...>) {
+  return requires { T{(void(I), AnyMember{})...}; };
+}
+}  // namespace schema_internal
+
+// The number of members of an aggregate (the most initializers its braces take): a test compares it
+// with the fields Fields() visits, so that a member added to a struct and not to its list is caught.
+template <typename T, std::size_t N = 0>
+constexpr std::size_t MemberCount() {
+  if constexpr (!schema_internal::BracesTake<T>(std::make_index_sequence<N + 1>{})) {
+    return N;
+  } else {
+    return MemberCount<T, N + 1>();
+  }
+}
+
+// How many fields Fields() visits (a section counts as one).
+template <HasFields T>
+std::size_t FieldCount() {
+  std::size_t n = 0;
+  T t{};
+  T::Fields(t, [&](const Field&, auto&) { ++n; });
+  return n;
+}
 
 // The range of every number field of `o` (sections are left to their own Check()), each message
 // naming `prefix` + the key: "matching.p1 must be >= 0, got -1".

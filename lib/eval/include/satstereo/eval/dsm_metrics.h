@@ -22,8 +22,7 @@ namespace satstereo {
 
 struct DsmEvalOptions {
   bool register_dsm = true;
-  double max_shift_m = 10.0;
-  double threshold_m = 1.0;
+  double max_shift_m = 10.0, threshold_m = 1.0;
   std::vector<std::uint8_t> classes = {2, 5, 6, 9, 17};
   bool strict = false;
   double outlier_sigma = 0;

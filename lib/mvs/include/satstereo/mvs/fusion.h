@@ -56,17 +56,14 @@ struct EnumNames<LabelFusion> {
 
 struct FusionOptions {
   LabelFusion label_fusion = LabelFusion::kMedianSample;
-  int min_points = 1;
-  int min_neighbours = 5;
-  int support_below = 0;
+  int min_points = 1, min_neighbours = 5, support_below = 0;
   bool co_register = false;
   double max_shift_m = 3.0;
   int registration_window_cells = 1024;
   bool fill_holes = false;
   int max_hole_cells = 10;
   std::vector<std::uint8_t> ground_labels;
-  double ground_max_above_m = 1.0;
-  double ground_window_m = 20.0;
+  double ground_max_above_m = 1.0, ground_window_m = 20.0;
   bool height_from_label = false;
   std::vector<std::uint8_t> canopy_labels;
   double canopy_quantile = 0.8;

@@ -21,19 +21,14 @@ namespace satstereo {
 // Hard limits reject a pair, with the reason; the cost terms rank the accepted ones (lower is better).
 // Each cost term is a weight times a figure in the unit its field names; a weight of 0 switches it off.
 struct PairSelectionOptions {
-  double min_intersection_deg = 5;
-  double max_intersection_deg = 60;
+  double min_intersection_deg = 5, max_intersection_deg = 60;
   double max_incidence_deg = 40;
   double min_overlap = 0.25;
   int max_pairs = 0;
-  double ideal_min_intersection_deg = 10;
-  double ideal_max_intersection_deg = 30;
+  double ideal_min_intersection_deg = 10, ideal_max_intersection_deg = 30;
   double weight_angle = 1;
   double max_gap_days = 180;
-  double weight_gap = 1;
-  double weight_season = 1;
-  double weight_sun = 1;
-  double weight_incidence = 0.5;
+  double weight_gap = 1, weight_season = 1, weight_sun = 1, weight_incidence = 0.5;
 
   bool Check(std::string* why) const;
 

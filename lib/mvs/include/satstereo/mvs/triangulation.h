@@ -40,8 +40,7 @@ struct TriangulationLayers {
 };
 
 struct TriangulationOptions {
-  double max_residual_m = 1.0;
-  double min_intersection_deg = 1.0;
+  double max_residual_m = 1.0, min_intersection_deg = 1.0;
   bool refine_on_rpc = false;
   double rpc_above_fit_px = 0;
   int projection_grid = 11;

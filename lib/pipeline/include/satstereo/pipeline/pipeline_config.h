@@ -28,11 +28,8 @@ struct MatchingConfig {
   // (intensity_step.h), which makes it independent of bit depth and gain; each job converts it to
   // SgmOptions::p2_gamma in grey levels.
   double p2_gamma = 6.0;
-  int uniqueness_percent_many_pairs = 10;
-  int many_pairs = 6;
-  bool use_labels = false;
-  bool prior_water_invalid = false;
-  bool prior_relax_boundaries = false;
+  int uniqueness_percent_many_pairs = 10, many_pairs = 6;
+  bool use_labels = false, prior_water_invalid = false, prior_relax_boundaries = false;
 
   // The SgmOptions fields a job sets from its rectification, its crop and the memory budget.
   static bool SetByEachJob(const char* key);
@@ -62,10 +59,8 @@ struct MatchingConfig {
 };
 
 struct PipelineConfig {
-  std::vector<std::string> images;
-  std::vector<std::string> labels;
-  std::optional<std::array<double, 4>> aoi_lonlat;
-  std::optional<std::array<double, 4>> aoi_utm;
+  std::vector<std::string> images, labels;
+  std::optional<std::array<double, 4>> aoi_lonlat, aoi_utm;
   int utm_epsg = 0;
   double resolution_m = 0;
   std::optional<std::array<double, 2>> height_range;
@@ -73,10 +68,8 @@ struct PipelineConfig {
   double height_margin_m = 20;
   std::vector<std::array<int, 2>> pairs;
   PairSelectionOptions selection;
-  int tile_size_px = 0;
-  int tile_overlap_px = 32;
-  int memory_budget_mb = 4096;
-  int threads = 0;
+  int tile_size_px = 0, tile_overlap_px = 32;
+  int memory_budget_mb = 4096, threads = 0;
   bool pointing_correction = true;
   MatchingConfig matching;
   TriangulationOptions triangulation;

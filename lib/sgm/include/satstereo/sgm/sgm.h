@@ -51,14 +51,11 @@ struct EnumNames<SubpixelMethod> {
 // (x - d, y). Each field's meaning, unit and range are in Fields(); Check() validates them and
 // MatchStereo throws Error(kInvalidInput) naming the first bad one.
 struct SgmOptions {
-  int min_disparity = 0;
-  int max_disparity = 63;
+  int min_disparity = 0, max_disparity = 63;
   MatchingCost cost = MatchingCost::kCensus9x7;
   int bit_depth = 0;
   Aggregation aggregation = Aggregation::kSgm;
-  int paths = 8;
-  int p1 = 8;
-  int p2 = 48;
+  int paths = 8, p1 = 8, p2 = 48;
   double p2_gamma = 0.0;
   SubpixelMethod subpixel = SubpixelMethod::kEquiangular;
   int refine_radius = 0;
@@ -68,12 +65,9 @@ struct SgmOptions {
   int speckle_max_size = 100;
   double speckle_max_difference_px = 1.0;
   int median_radius = 0;
-  bool fill = false;
-  bool fill_background_is_smaller = true;
-  int tile_rows = 256;
-  int tile_overlap_rows = 32;
-  int memory_budget_mb = 0;
-  int strip_memory_mb = 0;
+  bool fill = false, fill_background_is_smaller = true;
+  int tile_rows = 256, tile_overlap_rows = 32;
+  int memory_budget_mb = 0, strip_memory_mb = 0;
   bool use_reference_kernels = false;
 
   bool Check(std::string* why) const;

@@ -17,12 +17,9 @@ namespace satstereo {
 //   occlusions or no-data. With `fill`, every pixel with data gets the filtered value (confidence -1).
 // - OpenCV works in 1/16 px: the filtered disparity has that resolution.
 struct WlsOptions {
-  double lambda = 300.0;
-  double sigma_color = 1.5;
-  double lr_threshold_px = 1.5;
+  double lambda = 300.0, sigma_color = 1.5, lr_threshold_px = 1.5;
   int discontinuity_radius = 3;
-  bool fill = false;
-  bool keep_input = false;
+  bool fill = false, keep_input = false;
   bool Check(std::string* why) const;
 
   template <typename Self, typename Visit>
