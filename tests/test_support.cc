@@ -152,4 +152,12 @@ int RunUnprivileged(int (*body)(const std::string&), const std::string& argument
   return WEXITSTATUS(status);
 }
 
+TempDir* NewTinyCity() {
+  auto* dir = new TempDir;
+  const CommandResult r =
+      RunCli({"synth", "--out", dir->path(), "--preset", "tiny", "--views", "3", "--seed", "7", "-q"});
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return dir;
+}
+
 }  // namespace satstereo::test

@@ -5,6 +5,8 @@
 #include <string>
 #include <vector>
 
+#include "satstereo/core/non_copyable.h"
+
 namespace satstereo::test {
 
 // The folder of real test data (../shared/data, or $SATSTEREO_DATA_DIR).
@@ -15,12 +17,10 @@ std::string DataPath(const std::string& relative);
 bool InCi();
 
 // A fresh temporary directory, removed with everything in it at the end of the scope.
-class TempDir {
+class TempDir : NonCopyable {
  public:
   TempDir();
   ~TempDir();
-  TempDir(const TempDir&) = delete;
-  TempDir& operator=(const TempDir&) = delete;
   const std::string& path() const { return path_; }
   std::string File(const std::string& name) const { return path_ + "/" + name; }
   // Names of the entries in the directory (sorted).
@@ -45,6 +45,10 @@ std::string FileBytes(const std::string& path);
 // (128 + the signal when a signal ended it).
 int SpawnCli(const std::vector<std::string>& args);
 int WaitCli(int pid);
+
+// A new temporary folder holding `satstereo synth --preset tiny --views 3 --seed 7`, the three-view
+// city the pipeline and dsm tests run on; a failure of synth fails the calling test.
+TempDir* NewTinyCity();
 
 // Runs the satstereo binary with the arguments (no shell) and collects its output.
 CommandResult RunCli(const std::vector<std::string>& args);

@@ -23,11 +23,15 @@ namespace satstereo::cli {
 
 namespace {
 
-// What both evaluations take besides their own inputs: the two label maps (both or neither) and
-// the report folder.
-struct LabelsAndReport {
-  std::string labels, truth_labels, report;
-  void Add(CLI::App* c, const std::string& what, const std::string& unit) {
+// What both evaluations take: the estimate and its ground truth, the two label maps (both or
+// neither) and the report folder.
+struct EvaluationFiles {
+  std::string estimate, truth, labels, truth_labels, report;
+  // `flag` names the estimate ("--disparity"); `what` is what the labels are of.
+  void Add(CLI::App* c, const char* flag, const std::string& estimate_help, const std::string& truth_help,
+           const std::string& what, const std::string& unit) {
+    c->add_option(flag, estimate, estimate_help)->required()->check(CLI::ExistingFile);
+    c->add_option("--gt", truth, truth_help)->required()->check(CLI::ExistingFile);
     c->add_option("--labels", labels, "Predicted labels of the " + what + " (UInt8, US3D codes)")
         ->check(CLI::ExistingFile);
     c->add_option("--gt-labels", truth_labels, "Ground-truth labels")->check(CLI::ExistingFile);
@@ -47,13 +51,8 @@ class EvalStereoCommand : public Command {
   CLI::App* Register(CLI::App* app) override {
     CLI::App* c = app->add_subcommand(
         "stereo", "Score a disparity map: EPE, D1, bad-pixel rates, IoU and the combined IoU of DFC2019 Track 2");
-    c->add_option("--disparity", disparity_, "Disparity to score (Float32, NaN = no estimate)")
-        ->required()
-        ->check(CLI::ExistingFile);
-    c->add_option("--gt", gt_, "Ground-truth disparity (NaN, <= -999 or the raster's nodata = none)")
-        ->required()
-        ->check(CLI::ExistingFile);
-    extra_.Add(c, "disparity's left image", "px");
+    files_.Add(c, "--disparity", "Disparity to score (Float32, NaN = no estimate)",
+               "Ground-truth disparity (NaN, <= -999 or the raster's nodata = none)", "disparity's left image", "px");
     c->add_option("--mask", mask_, "Pixels to score: non-zero (e.g. non-occluded)")->check(CLI::ExistingFile);
     c->add_option("--class", class_, "Score only the pixels whose ground-truth label is this code (needs --gt-labels)")
         ->check(CLI::Range(0, 255));
@@ -62,8 +61,8 @@ class EvalStereoCommand : public Command {
     });
     AddCommonOptions(c, &common_);
     c->callback([this] {
-      extra_.Check();
-      if (class_ >= 0 && extra_.truth_labels.empty()) {
+      files_.Check();
+      if (class_ >= 0 && files_.truth_labels.empty()) {
         throw CLI::ValidationError("--class", "--class needs --gt-labels");
       }
     });
@@ -72,17 +71,17 @@ class EvalStereoCommand : public Command {
 
   void Run() override {
     InstallStderrLog(common_.quiet);
-    const RasterDataset gt_file(gt_);
+    const RasterDataset gt_file(files_.truth);
     const Image<float> gt = gt_file.ReadAs<float>(1, PixelWindow{0, 0, gt_file.width(), gt_file.height()});
     if (gt_file.nodata() && std::isfinite(*gt_file.nodata()))
       options_.ground_truth_nodata = static_cast<float>(*gt_file.nodata());
-    const RasterDataset d_file(disparity_);
+    const RasterDataset d_file(files_.estimate);
     const Image<float> d = d_file.ReadAs<float>(1, PixelWindow{0, 0, d_file.width(), d_file.height()});
     Image<std::uint8_t> mask, labels, gt_labels;
     if (!mask_.empty()) mask = RasterDataset(mask_).Read<std::uint8_t>();
-    if (!extra_.labels.empty()) {
-      labels = RasterDataset(extra_.labels).Read<std::uint8_t>();
-      gt_labels = RasterDataset(extra_.truth_labels).Read<std::uint8_t>();
+    if (!files_.labels.empty()) {
+      labels = RasterDataset(files_.labels).Read<std::uint8_t>();
+      gt_labels = RasterDataset(files_.truth_labels).Read<std::uint8_t>();
     }
     if (class_ >= 0) {  // the class mask, combined with --mask
       if (mask.empty()) mask = Image<std::uint8_t>(gt_labels.width(), gt_labels.height(), 1);
@@ -94,23 +93,23 @@ class EvalStereoCommand : public Command {
     }
     Image<float> abs_error;
     const StereoMetrics m = EvaluateStereo(d.view(), gt.view(), mask.view(), labels.view(), gt_labels.view(), options_,
-                                           extra_.report.empty() ? nullptr : &abs_error);
+                                           files_.report.empty() ? nullptr : &abs_error);
     const nlohmann::json j = StereoMetricsToJson(m, options_);
-    if (!extra_.report.empty()) {
+    if (!files_.report.empty()) {
       ReportMaps maps;
       maps.abs_error = abs_error.view();
       maps.scale = 5;
       maps.unit = "px";
       maps.classes = options_.classes;
       maps.confusion = m.confusion;
-      WriteEvaluationReport(extra_.report, j, maps);
+      WriteEvaluationReport(files_.report, j, maps);
     }
     if (common_.json) {
       std::cout << j.dump(2) << "\n";
       return;
     }
-    std::printf("%s against %s: %lld pixels with ground truth, %.2f%% estimated\n", disparity_.c_str(), gt_.c_str(),
-                static_cast<long long>(m.evaluated_pixels), 100 * m.coverage);
+    std::printf("%s against %s: %lld pixels with ground truth, %.2f%% estimated\n", files_.estimate.c_str(),
+                files_.truth.c_str(), static_cast<long long>(m.evaluated_pixels), 100 * m.coverage);
     std::printf("  EPE %.3f px, D1 %.2f%% (>= 3 px: %.2f%%)\n", m.epe_px, 100 * m.d1, 100 * m.d1_at_least);
     for (const auto& [t, rate] : m.bad) std::printf("  bad > %g px: %.2f%%\n", t, 100 * rate);
     if (m.has_labels)
@@ -118,8 +117,8 @@ class EvalStereoCommand : public Command {
   }
 
  private:
-  std::string disparity_, gt_, mask_;
-  LabelsAndReport extra_;
+  std::string mask_;
+  EvaluationFiles files_;
   int class_ = -1;
   StereoEvalOptions options_;
   CommonOptions common_;
@@ -130,16 +129,11 @@ class EvalDsmCommand : public Command {
   CLI::App* Register(CLI::App* app) override {
     CLI::App* c = app->add_subcommand(
         "dsm", "Score a DSM against a ground-truth DSM after a 3-D translation registration (IARPA MVS3DM, DFC2019)");
-    c->add_option("--dsm", dsm_, "DSM to score (any CRS and resolution: reprojected onto the ground truth's grid)")
-        ->required()
-        ->check(CLI::ExistingFile);
-    c->add_option("--gt", gt_, "Ground-truth DSM (its grid is the evaluation grid)")
-        ->required()
-        ->check(CLI::ExistingFile);
-    extra_.Add(c, "DSM", "m");
+    files_.Add(c, "--dsm", "DSM to score (any CRS and resolution: reprojected onto the ground truth's grid)",
+               "Ground-truth DSM (its grid is the evaluation grid)", "DSM", "m");
     AddOptionFlags(c, &options_, [](const char* key) { return std::strcmp(key, "classes") != 0; });
     AddCommonOptions(c, &common_);
-    c->callback([this] { extra_.Check(); });
+    c->callback([this] { files_.Check(); });
     return c;
   }
 
@@ -147,24 +141,24 @@ class EvalDsmCommand : public Command {
     InstallStderrLog(common_.quiet);
     Image<float> abs_error;
     ReportMaps maps;
-    const DsmMetrics m = EvaluateDsmFiles(dsm_, gt_, options_, extra_.labels, extra_.truth_labels,
-                                          extra_.report.empty() ? nullptr : &abs_error, &maps.geotransform, &maps.crs);
+    const DsmMetrics m = EvaluateDsmFiles(files_.estimate, files_.truth, options_, files_.labels, files_.truth_labels,
+                                          files_.report.empty() ? nullptr : &abs_error, &maps.geotransform, &maps.crs);
     const DsmRegistration& r = m.registration;
     const nlohmann::json j = DsmMetricsToJson(m);
-    if (!extra_.report.empty()) {
+    if (!files_.report.empty()) {
       maps.abs_error = abs_error.view();
       maps.scale = 5;
       maps.unit = "m";
       maps.georeferenced = true;
       maps.classes = options_.classes;
       maps.confusion = m.confusion;
-      WriteEvaluationReport(extra_.report, j, maps);
+      WriteEvaluationReport(files_.report, j, maps);
     }
     if (common_.json) {
       std::cout << j.dump(2) << "\n";
       return;
     }
-    std::printf("%s against %s: %lld cells compared\n", dsm_.c_str(), gt_.c_str(),
+    std::printf("%s against %s: %lld cells compared\n", files_.estimate.c_str(), files_.truth.c_str(),
                 static_cast<long long>(m.both_cells));
     if (r.applied) {
       std::printf("  registration  dx %.2f m, dy %.2f m (%.2f, %.2f cells), dz %.3f m\n", r.dx_m, r.dy_m, r.dx_px,
@@ -178,8 +172,7 @@ class EvalDsmCommand : public Command {
   }
 
  private:
-  std::string dsm_, gt_;
-  LabelsAndReport extra_;
+  EvaluationFiles files_;
   DsmEvalOptions options_;
   CommonOptions common_;
 };

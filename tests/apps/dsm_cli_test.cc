@@ -24,12 +24,7 @@ namespace fs = std::filesystem;
 
 class DsmCli : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new test::TempDir;
-    const auto r =
-        test::RunCli({"synth", "--out", dir_->path(), "--preset", "tiny", "--views", "3", "--seed", "7", "-q"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-  }
+  static void SetUpTestSuite() { dir_ = test::NewTinyCity(); }
   static void TearDownTestSuite() { delete dir_; }
   static std::string F(const std::string& name) { return dir_->File(name); }
   static std::vector<std::string> Images() { return {F("view_00.ntf"), F("view_01.ntf"), F("view_02.ntf")}; }

@@ -25,12 +25,7 @@ namespace fs = std::filesystem;
 
 class PipelineHooksTest : public ::testing::Test {
  protected:
-  static void SetUpTestSuite() {
-    dir_ = new test::TempDir;
-    const auto r =
-        test::RunCli({"synth", "--out", dir_->path(), "--preset", "tiny", "--views", "3", "--seed", "7", "-q"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-  }
+  static void SetUpTestSuite() { dir_ = test::NewTinyCity(); }
   static void TearDownTestSuite() { delete dir_; }
   static PipelineConfig Config() {
     PipelineConfig c;

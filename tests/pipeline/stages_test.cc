@@ -30,10 +30,7 @@ std::string Bytes(const fs::path& path) { return test::FileBytes(path.string());
 class Stages : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    data_ = new test::TempDir;
-    const auto r =
-        test::RunCli({"synth", "--out", data_->path(), "--preset", "tiny", "--views", "3", "--seed", "7", "-q"});
-    ASSERT_EQ(r.exit_code, 0) << r.err;
+    data_ = test::NewTinyCity();
     plan_ = new RunPlan(MakePlan(Config()));
   }
   static void TearDownTestSuite() {

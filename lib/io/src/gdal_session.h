@@ -6,6 +6,7 @@
 #include <string>
 
 #include "satstereo/core/error.h"
+#include "satstereo/core/non_copyable.h"
 #include "satstereo/io/pixel_type.h"
 
 namespace satstereo::internal {
@@ -16,12 +17,10 @@ void EnsureGdalRegistered();
 // Collects the GDAL errors raised on this thread while it lives (GDAL error handlers are per
 // thread), so that a failure can name GDAL's own reason; warnings are kept too. It also keeps GDAL
 // from printing to stderr: the library never owns the terminal.
-class GdalErrorCapture {
+class GdalErrorCapture : NonCopyable {
  public:
   GdalErrorCapture();
   ~GdalErrorCapture();
-  GdalErrorCapture(const GdalErrorCapture&) = delete;
-  GdalErrorCapture& operator=(const GdalErrorCapture&) = delete;
 
   // The first error message (or "" when none).
   const std::string& first_error() const { return first_error_; }

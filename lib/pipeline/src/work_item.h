@@ -7,16 +7,16 @@
 
 #include <string>
 
+#include "satstereo/core/non_copyable.h"
+
 namespace satstereo::internal {
 
-class WorkItemLock {
+class WorkItemLock : NonCopyable {
  public:
   // Takes the lock at `path` (creating its folder) without waiting; held() false when another
   // process holds it. Throws Error(kIo) when the lock file cannot be created.
   explicit WorkItemLock(const std::string& path);
   ~WorkItemLock();
-  WorkItemLock(const WorkItemLock&) = delete;
-  WorkItemLock& operator=(const WorkItemLock&) = delete;
   bool held() const { return held_; }
 
  private:

@@ -2,19 +2,19 @@
 
 #include <string>
 
+#include "satstereo/core/non_copyable.h"
+
 namespace satstereo {
 
 // An output file that appears under its final name only when complete. Writers write to temp_path()
 // (same directory, so the rename is atomic, same extension, so format drivers recognize it) and call
 // Commit(); if Commit() is never reached (an exception, a crash), the destructor removes the temporary
 // file and the final name is untouched. An existing file at the final name is replaced on Commit().
-class AtomicOutput {
+class AtomicOutput : NonCopyable {
  public:
   // Throws Error(kIo) naming the path when its directory does not exist or is not a directory.
   explicit AtomicOutput(const std::string& final_path);
   ~AtomicOutput();
-  AtomicOutput(const AtomicOutput&) = delete;
-  AtomicOutput& operator=(const AtomicOutput&) = delete;
 
   const std::string& final_path() const { return final_path_; }
   const std::string& temp_path() const { return temp_path_; }

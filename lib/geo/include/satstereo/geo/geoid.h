@@ -3,18 +3,18 @@
 #include <memory>
 #include <string>
 
+#include "satstereo/core/non_copyable.h"
+
 namespace satstereo {
 
 // A geoid undulation grid (EGM96 .gtx, or any vertical grid PROJ reads: GTX, GeoTIFF) used through
 // PROJ's vgridshift with bilinear interpolation. RPC heights are ellipsoidal; DEMs such as SRTM are
 // geoid heights: h_ellipsoid = h_geoid + N(lon, lat). Not thread-safe: use one object per thread.
-class GeoidGrid {
+class GeoidGrid : NonCopyable {
  public:
   // Throws Error(kIo) naming the file when it is missing or PROJ cannot read it.
   explicit GeoidGrid(const std::string& grid_path);
   ~GeoidGrid();
-  GeoidGrid(const GeoidGrid&) = delete;
-  GeoidGrid& operator=(const GeoidGrid&) = delete;
 
   const std::string& path() const { return path_; }
 

@@ -3,17 +3,17 @@
 #include <memory>
 #include <string>
 
+#include "satstereo/core/non_copyable.h"
+
 namespace satstereo {
 
 // A DSM raster (ellipsoidal heights, any projected or geographic CRS GDAL and PROJ know) read whole,
 // sampled bilinearly at (lon, lat). NaN cells are holes.
-class DsmSurface {
+class DsmSurface : NonCopyable {
  public:
   // Throws Error(kIo) when the file cannot be read, Error(kInvalidInput) without a geotransform or CRS.
   explicit DsmSurface(const std::string& path);
   ~DsmSurface();
-  DsmSurface(const DsmSurface&) = delete;
-  DsmSurface& operator=(const DsmSurface&) = delete;
   // NaN outside the raster or in a hole. Thread-safe.
   double HeightAt(double lon_deg, double lat_deg) const;
   // The same in two steps, for many samples along one line: (lon, lat) to the DSM's CRS, then the

@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "satstereo/core/image.h"
+#include "satstereo/core/non_copyable.h"
 #include "satstereo/core/progress.h"
 #include "satstereo/core/schema.h"
 #include "satstereo/sgm/subpixel_refinement.h"
@@ -221,12 +222,10 @@ struct SemanticPrior {
 // 3 * padded disparities bytes per pixel of a strip with its overlap). Keeping one across calls saves
 // the allocation and the kernel's zeroing of fresh pages, a large share of a match otherwise.
 // Not thread-safe: one workspace per concurrent MatchStereo call.
-class MatchWorkspace {
+class MatchWorkspace : NonCopyable {
  public:
   MatchWorkspace();
   ~MatchWorkspace();
-  MatchWorkspace(const MatchWorkspace&) = delete;
-  MatchWorkspace& operator=(const MatchWorkspace&) = delete;
   struct Impl;
   Impl& impl() { return *impl_; }
 
