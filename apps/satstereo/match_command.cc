@@ -91,8 +91,7 @@ class MatchCommand : public Command {
     });
     c->get_option("--paths")->check(CLI::IsMember({4, 8, 16}));
     c->add_flag("--wls", wls_, "Edge-aware WLS filtering (OpenCV ximgproc) of the disparity");
-    AddOptionFlags(
-        c, &wls_options_, [](const char*) { return true; }, "wls-");
+    AddOptionFlags(c, &wls_options_, "wls-");
     c->add_option("--labels", labels_, "Left semantic labels (US3D codes, 8-bit): water invalid, label-aware costs")
         ->check(CLI::ExistingFile);
     c->add_flag("--match-water", match_water_, "With --labels: match water like any surface");

@@ -2,8 +2,8 @@
 
 // Command-line flags from an option struct's field list (core/schema.h): "--" + the key with dashes
 // (and the field's other name, if it has one), its help with unit and range, its default shown.
-// Booleans are flags (a default-true one takes --key=false, or its "!--name" negation); enums take
-// their names; numbers are checked by the struct's Check() once the command has parsed them.
+// Booleans are flags (a default-true one takes --key=false, or its second name's negation); enums
+// take their names; numbers are checked by the struct's Check() once the command has parsed them.
 
 #include <CLI/CLI.hpp>
 #include <functional>
@@ -34,7 +34,7 @@ void AddOptionFlags(CLI::App* command, T* options, const std::function<bool(cons
     using M = std::remove_cvref_t<decltype(member)>;
     if (!exposed(f.key)) return;
     std::string help = f.help;
-    const std::string range = schema_internal::RangeOf<M>(f);
+    const std::string range = FieldRangeText<M>(f);
     // The unit and the range after the help: "(px, [0, 15])"; an enum's names are in its flag's type.
     std::string unit_range = f.unit;
     if (!range.empty() && !std::is_enum_v<M>) unit_range += (unit_range.empty() ? "" : ", ") + range;
@@ -56,6 +56,13 @@ void AddOptionFlags(CLI::App* command, T* options, const std::function<bool(cons
       throw std::logic_error(std::string("no command-line form for the field ") + f.key);
     }
   });
+}
+
+// Every field, named after `prefix`.
+template <HasFields T>
+void AddOptionFlags(CLI::App* command, T* options, const std::string& prefix) {
+  const auto every = [](const char*) { return true; };
+  AddOptionFlags(command, options, every, prefix);
 }
 
 }  // namespace satstereo::cli

@@ -242,6 +242,13 @@ std::size_t FieldCount() {
   return n;
 }
 
+// How a field of type T is bounded, as the README and --help say it: "[0, 15]", "> 0", "sgm or mgm"
+// (an enum's names), "" for none.
+template <typename T>
+std::string FieldRangeText(const Field& f) {
+  return schema_internal::RangeOf<T>(f);
+}
+
 // The range of every number field of `o` (sections are left to their own Check()), each message
 // naming `prefix` + the key: "matching.p1 must be >= 0, got -1".
 template <HasFields T>
