@@ -7,6 +7,7 @@
 
 #include "satstereo/core/error.h"
 #include "satstereo/core/log.h"
+#include "satstereo/io/json_file.h"
 #include "satstereo/pipeline/pipeline_config_json.h"
 #include "satstereo/pipeline/threads.h"
 
@@ -62,14 +63,7 @@ void RunConfigOptions::Register(CLI::App* c) {
 PipelineConfig RunConfigOptions::Config() const {
   PipelineConfig config;
   if (!config_file_.empty()) {
-    std::ifstream in(config_file_);
-    nlohmann::json j;
-    try {
-      j = nlohmann::json::parse(in);
-    } catch (const nlohmann::json::exception& e) {
-      throw Error(ErrorCategory::kInvalidInput, config_file_ + ": not JSON: " + e.what());
-    }
-    config = PipelineConfigFromJson(j, config_file_);
+    config = PipelineConfigFromJson(ReadJsonFile(config_file_), config_file_);
   }
   if (!images_.empty()) config.images = images_;
   if (!labels_.empty()) config.labels = labels_;

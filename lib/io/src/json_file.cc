@@ -18,4 +18,14 @@ void WriteJsonFile(const std::string& path, const nlohmann::json& json) {
   output.Commit();
 }
 
+nlohmann::json ReadJsonFile(const std::string& path, const std::string& unreadable) {
+  std::ifstream in(path);
+  if (!in) throw Error(ErrorCategory::kIo, path + ": " + unreadable);
+  try {
+    return nlohmann::json::parse(in);
+  } catch (const nlohmann::json::exception& e) {
+    throw Error(ErrorCategory::kInvalidInput, path + ": not JSON: " + e.what());
+  }
+}
+
 }  // namespace satstereo

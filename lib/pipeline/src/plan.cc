@@ -764,15 +764,7 @@ std::string PlanPath(const std::string& run_dir) { return (fs::path(run_dir) / "
 void WritePlanFile(const RunPlan& plan, const std::string& path) { WriteJsonFile(path, PlanToJson(plan)); }
 
 RunPlan ReadPlanFile(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(ErrorCategory::kIo, path + ": cannot read the plan (run `satstereo plan` first)");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(ErrorCategory::kInvalidInput, path + ": not JSON: " + e.what());
-  }
-  return PlanFromJson(j, path);
+  return PlanFromJson(ReadJsonFile(path, "cannot read the plan (run `satstereo plan` first)"), path);
 }
 
 }  // namespace satstereo

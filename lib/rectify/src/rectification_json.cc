@@ -109,16 +109,6 @@ void WriteRectificationJson(const std::string& path, const Rectification& rect, 
   WriteJsonFile(path, j);
 }
 
-Rectification ReadRectificationJson(const std::string& path) {
-  std::ifstream in(path);
-  if (!in) throw Error(ErrorCategory::kIo, path + ": cannot open");
-  nlohmann::json j;
-  try {
-    j = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(ErrorCategory::kInvalidInput, path + ": not JSON: " + e.what());
-  }
-  return RectificationFromJson(j, path);
-}
+Rectification ReadRectificationJson(const std::string& path) { return RectificationFromJson(ReadJsonFile(path), path); }
 
 }  // namespace satstereo
