@@ -84,6 +84,33 @@ std::string CliPath() { return SATSTEREO_CLI_PATH; }
 
 std::string FileBytes(const std::string& path) { return ReadAll(path); }
 
+void CopyTruncated(const std::string& source, const std::string& path, double fraction) {
+  fs::copy_file(source, path);
+  fs::resize_file(path, static_cast<std::uintmax_t>(static_cast<double>(fs::file_size(source)) * fraction));
+}
+
+::testing::AssertionResult ThrowsError(const std::function<void()>& f, ErrorCategory category,
+                                       const std::vector<std::string>& contains) {
+  try {
+    f();
+  } catch (const Error& e) {
+    const std::string what = e.what();
+    if (e.category() != category) {
+      return ::testing::AssertionFailure()
+             << "threw " << EnumName(e.category()) << " (expected " << EnumName(category) << "): " << what;
+    }
+    for (const std::string& c : contains) {
+      if (what.find(c) == std::string::npos) {
+        return ::testing::AssertionFailure() << "the message \"" << what << "\" does not hold \"" << c << "\"";
+      }
+    }
+    return ::testing::AssertionSuccess();
+  } catch (const std::exception& e) {
+    return ::testing::AssertionFailure() << "threw a std::exception, not an Error: " << e.what();
+  }
+  return ::testing::AssertionFailure() << "nothing was thrown (expected " << EnumName(category) << ")";
+}
+
 int SpawnCli(const std::vector<std::string>& args) {
   const pid_t pid = ::fork();
   if (pid == 0) {

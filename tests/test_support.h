@@ -2,9 +2,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
+#include <functional>
 #include <string>
 #include <vector>
 
+#include "satstereo/core/error.h"
+#include "satstereo/core/image.h"
 #include "satstereo/core/non_copyable.h"
 
 namespace satstereo::test {
@@ -40,6 +44,34 @@ std::string CliPath();
 
 // A file's bytes ("" when it cannot be read).
 std::string FileBytes(const std::string& path);
+// Copies `source` to `path` cut to `fraction` of its size (a truncated input).
+void CopyTruncated(const std::string& source, const std::string& path, double fraction = 0.5);
+
+// Success when `f` throws satstereo::Error of `category` whose message holds every one of `contains`;
+// the failure says what was thrown instead, or that nothing was.
+::testing::AssertionResult ThrowsError(const std::function<void()>& f, ErrorCategory category,
+                                       const std::vector<std::string>& contains = {});
+
+// Success when `options.Check()` refuses them with a reason that holds `contains`.
+template <typename Options>
+::testing::AssertionResult CheckRefuses(const Options& options, const std::string& contains) {
+  std::string why;
+  if (options.Check(&why)) return ::testing::AssertionFailure() << "Check() accepted the options";
+  if (why.find(contains) == std::string::npos) {
+    return ::testing::AssertionFailure() << "Check()'s reason \"" << why << "\" does not hold \"" << contains << "\"";
+  }
+  return ::testing::AssertionSuccess();
+}
+
+// Same size and the same bytes in every row.
+template <typename T>
+bool BitIdentical(const Image<T>& a, const Image<T>& b) {
+  if (a.width() != b.width() || a.height() != b.height()) return false;
+  for (int y = 0; y < a.height(); ++y) {
+    if (std::memcmp(a.row(y), b.row(y), sizeof(T) * a.width()) != 0) return false;
+  }
+  return true;
+}
 
 // Starts the satstereo binary in the background, its output thrown away; WaitCli gives its exit code
 // (128 + the signal when a signal ended it).
@@ -49,6 +81,19 @@ int WaitCli(int pid);
 // A new temporary folder holding `satstereo synth --preset tiny --views 3 --seed 7`, the three-view
 // city the pipeline and dsm tests run on; a failure of synth fails the calling test.
 TempDir* NewTinyCity();
+
+// A suite over one tiny city (NewTinyCity), made once before its first test and removed after its last.
+class TinyCitySuite : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() { city_ = NewTinyCity(); }
+  static void TearDownTestSuite() {
+    delete city_;
+    city_ = nullptr;
+  }
+  static std::string CityFile(const std::string& name) { return city_->File(name); }
+
+  inline static TempDir* city_ = nullptr;
+};
 
 // Runs the satstereo binary with the arguments (no shell) and collects its output.
 CommandResult RunCli(const std::vector<std::string>& args);

@@ -22,11 +22,9 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class DsmCli : public ::testing::Test {
+class DsmCli : public test::TinyCitySuite {
  protected:
-  static void SetUpTestSuite() { dir_ = test::NewTinyCity(); }
-  static void TearDownTestSuite() { delete dir_; }
-  static std::string F(const std::string& name) { return dir_->File(name); }
+  static std::string F(const std::string& name) { return CityFile(name); }
   static std::vector<std::string> Images() { return {F("view_00.ntf"), F("view_01.ntf"), F("view_02.ntf")}; }
   static std::vector<std::string> Args(const std::string& out, std::vector<std::string> extra = {}) {
     std::vector<std::string> a = {"dsm"};
@@ -42,10 +40,7 @@ class DsmCli : public ::testing::Test {
     }
     return true;
   }
-  static test::TempDir* dir_;
 };
-
-test::TempDir* DsmCli::dir_ = nullptr;
 
 TEST_F(DsmCli, WritesTheDsmLabelsAndReport) {
   test::TempDir out;

@@ -86,8 +86,7 @@ TEST(InfoCli, TruncatedNitfFailsWithIoExitCodeAndPrintsNothingOnStdout) {
   SATSTEREO_DATA_OR_SKIP(source, "shareloc_pleiades_wv3/wv3_nitf/wv3_20.NTF");
   test::TempDir dir;
   const std::string path = dir.File("half.NTF");
-  std::filesystem::copy_file(source, path);
-  std::filesystem::resize_file(path, std::filesystem::file_size(source) / 2);
+  test::CopyTruncated(source, path);
   const auto r = RunCli({"info", "--json", source, path});
   EXPECT_EQ(r.exit_code, ExitCodeFor(ErrorCategory::kIo));
   EXPECT_NE(r.err.find("half.NTF: truncated NITF"), std::string::npos) << r.err;

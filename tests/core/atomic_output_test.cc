@@ -50,14 +50,8 @@ TEST(AtomicOutput, AbandonedOutputLeavesNothingAndKeepsThePreviousFile) {
 
 TEST(AtomicOutput, MissingDirectoryIsAnIoErrorNamingIt) {
   test::TempDir dir;
-  try {
-    AtomicOutput output(dir.File("no/such/dir/out.tif"));
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kIo);
-    EXPECT_NE(std::string(e.what()).find("does not exist"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("no/such/dir"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::ThrowsError([&] { AtomicOutput output(dir.File("no/such/dir/out.tif")); }, ErrorCategory::kIo,
+                                {"does not exist", "no/such/dir"}));
   EXPECT_TRUE(dir.List().empty());
 }
 

@@ -5,6 +5,7 @@
 #include <cstdint>
 
 #include "satstereo/core/error.h"
+#include "test_support.h"
 
 namespace satstereo {
 namespace {
@@ -52,23 +53,12 @@ TEST(Image, FillCloneAndMove) {
 }
 
 TEST(Image, NegativeSizeIsInvalidInput) {
-  try {
-    Image<std::uint8_t> image(-3, 4);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kInvalidInput);
-    EXPECT_NE(std::string(e.what()).find("-3"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::ThrowsError([&] { Image<std::uint8_t> image(-3, 4); }, ErrorCategory::kInvalidInput, {"-3"}));
 }
 
 TEST(Image, AbsurdSizeIsRefusedBeforeAllocating) {
-  try {
-    Image<double> image(2000000000, 2000000000);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kInvalidInput);
-    EXPECT_NE(std::string(e.what()).find("absurd"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::ThrowsError([&] { Image<double> image(2000000000, 2000000000); }, ErrorCategory::kInvalidInput,
+                                {"absurd"}));
 }
 
 TEST(Image, EmptyImageIsValid) {

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "satstereo/core/error.h"
+#include "test_support.h"
 
 namespace satstereo {
 namespace {
@@ -44,13 +45,7 @@ TEST(Progress, ZeroFromTheCallbackCancels) {
   recorder.cancel_above = 0.5;
   Progress progress(&Record, &recorder);
   EXPECT_NO_THROW(progress.Report(0.4, "matching"));
-  try {
-    progress.Report(0.6, "matching");
-    FAIL() << "expected cancellation";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kCancelled);
-    EXPECT_NE(std::string(e.what()).find("matching"), std::string::npos);
-  }
+  EXPECT_TRUE(test::ThrowsError([&] { progress.Report(0.6, "matching"); }, ErrorCategory::kCancelled, {"matching"}));
 }
 
 TEST(Progress, DoneIsReportedButCannotCancel) {

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "satstereo/core/error.h"
+#include "test_support.h"
 
 namespace satstereo {
 namespace {
@@ -15,13 +16,7 @@ TEST(Crs, WktFromEpsgNamesTheCrs) {
 }
 
 TEST(Crs, UnknownEpsgIsInvalidInput) {
-  try {
-    CrsWktFromEpsg(999999);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kInvalidInput);
-    EXPECT_NE(std::string(e.what()).find("999999"), std::string::npos);
-  }
+  EXPECT_TRUE(test::ThrowsError([&] { CrsWktFromEpsg(999999); }, ErrorCategory::kInvalidInput, {"999999"}));
 }
 
 TEST(Crs, TransformRoundTripUsesLonLatOrder) {

@@ -92,13 +92,8 @@ TEST(Geoid, AgreesWithAnIndependentGtxReaderWorldwide) {
 }
 
 TEST(Geoid, MissingGridIsAnIoErrorNamingTheFile) {
-  try {
-    GeoidGrid geoid("/nonexistent/egm96_15.gtx");
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kIo);
-    EXPECT_NE(std::string(e.what()).find("/nonexistent/egm96_15.gtx"), std::string::npos);
-  }
+  EXPECT_TRUE(test::ThrowsError([&] { GeoidGrid geoid("/nonexistent/egm96_15.gtx"); }, ErrorCategory::kIo,
+                                {"/nonexistent/egm96_15.gtx"}));
 }
 
 }  // namespace

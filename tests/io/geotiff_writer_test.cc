@@ -32,15 +32,6 @@ Image<T> RandomImage(int width, int height, unsigned seed) {
   return image;
 }
 
-template <typename T>
-bool BitIdentical(const Image<T>& a, const Image<T>& b) {
-  if (a.width() != b.width() || a.height() != b.height()) return false;
-  for (int y = 0; y < a.height(); ++y) {
-    if (std::memcmp(a.row(y), b.row(y), sizeof(T) * a.width()) != 0) return false;
-  }
-  return true;
-}
-
 TEST(GeoTiffWriter, Float32CogRoundTripIsBitIdenticalWithNanNodataAndCrs) {
   test::TempDir dir;
   // Odd size, larger than one 512 tile in both directions, with NaN holes.
@@ -58,7 +49,7 @@ TEST(GeoTiffWriter, Float32CogRoundTripIsBitIdenticalWithNanNodataAndCrs) {
   EXPECT_EQ(dir.List(), std::vector<std::string>{"dsm.tif"});  // no temporary or sidecar left
 
   const RasterDataset back(path);
-  EXPECT_TRUE(BitIdentical(back.Read<float>(), dsm));
+  EXPECT_TRUE(test::BitIdentical(back.Read<float>(), dsm));
   EXPECT_EQ(back.Metadata("IMAGE_STRUCTURE").at("LAYOUT"), "COG");
   EXPECT_EQ(back.Metadata("IMAGE_STRUCTURE").at("COMPRESSION"), "DEFLATE");
   EXPECT_EQ(back.Metadata("IMAGE_STRUCTURE").at("PREDICTOR"), "3");  // floating-point predictor
@@ -88,8 +79,8 @@ TEST(GeoTiffWriter, IntegerTypesAndMultipleBandsRoundTrip) {
   WriteGeoTiff<std::uint16_t>(path, {a.view(), b.view()}, kUtm31);
   const RasterDataset back(path);
   EXPECT_EQ(back.band_count(), 2);
-  EXPECT_TRUE(BitIdentical(back.Read<std::uint16_t>(1), a));
-  EXPECT_TRUE(BitIdentical(back.Read<std::uint16_t>(2), b));
+  EXPECT_TRUE(test::BitIdentical(back.Read<std::uint16_t>(1), a));
+  EXPECT_TRUE(test::BitIdentical(back.Read<std::uint16_t>(2), b));
 
   Image<std::uint8_t> labels(301, 199);
   const std::uint8_t codes[] = {2, 5, 6, 9, 17, 65};
@@ -100,7 +91,7 @@ TEST(GeoTiffWriter, IntegerTypesAndMultipleBandsRoundTrip) {
   const std::string label_path = dir.File("labels.tif");
   WriteGeoTiff<std::uint8_t>(label_path, labels.view(), kUtm31, options);
   const RasterDataset label_back(label_path);
-  EXPECT_TRUE(BitIdentical(label_back.Read<std::uint8_t>(), labels));
+  EXPECT_TRUE(test::BitIdentical(label_back.Read<std::uint8_t>(), labels));
   GDALDatasetH h = GDALOpen(label_path.c_str(), GA_ReadOnly);
   GDALColorTableH table = GDALGetRasterColorTable(GDALGetRasterBand(h, 1));
   ASSERT_NE(table, nullptr);
@@ -117,20 +108,15 @@ TEST(GeoTiffWriter, PlainTiledGeoTiffForIntermediates) {
   const std::string path = dir.File("plain.tif");
   WriteGeoTiff<double>(path, values.view(), kUtm31, options);
   const RasterDataset back(path);
-  EXPECT_TRUE(BitIdentical(back.Read<double>(), values));
+  EXPECT_TRUE(test::BitIdentical(back.Read<double>(), values));
   EXPECT_FALSE(back.Metadata("IMAGE_STRUCTURE").count("LAYOUT"));
 }
 
 TEST(GeoTiffWriter, MissingDirectoryFailsAndLeavesNothing) {
   test::TempDir dir;
   const Image<float> image(8, 8, 1.0f);
-  try {
-    WriteGeoTiff<float>(dir.File("missing/dsm.tif"), image.view(), kUtm31);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kIo);
-    EXPECT_NE(std::string(e.what()).find("missing/dsm.tif"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::ThrowsError([&] { WriteGeoTiff<float>(dir.File("missing/dsm.tif"), image.view(), kUtm31); },
+                                ErrorCategory::kIo, {"missing/dsm.tif"}));
   EXPECT_TRUE(dir.List().empty());
 }
 
@@ -158,9 +144,7 @@ TEST(GeoTiffWriter, BadOptionsAndInputsAreNamed) {
   const Image<float> image(8, 8, 1.0f);
   GeoTiffOptions options;
   options.block_size = 100;
-  std::string why;
-  EXPECT_FALSE(options.Check(&why));
-  EXPECT_NE(why.find("block_size 100"), std::string::npos);
+  EXPECT_TRUE(test::CheckRefuses(options, "block_size 100"));
   EXPECT_THROW(WriteGeoTiff<float>(dir.File("a.tif"), image.view(), kUtm31, options), Error);
   EXPECT_THROW(WriteGeoTiff<float>(dir.File("b.tif"), image.view(), GeoReference{{0, 1, 0, 0, 0, 1}, "nonsense"}),
                Error);

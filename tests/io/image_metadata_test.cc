@@ -106,15 +106,8 @@ TEST(ImageMetadata, TruncatedNitfFailsWithTheFileName) {
   SATSTEREO_DATA_OR_SKIP(source, "shareloc_pleiades_wv3/wv3_nitf/wv3_30.NTF");
   test::TempDir dir;
   const std::string path = dir.File("cut.ntf");
-  std::filesystem::copy_file(source, path);
-  std::filesystem::resize_file(path, std::filesystem::file_size(source) / 2);
-  try {
-    ReadImageMetadata(path);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kIo);
-    EXPECT_NE(std::string(e.what()).find("cut.ntf: truncated NITF"), std::string::npos) << e.what();
-  }
+  test::CopyTruncated(source, path);
+  EXPECT_TRUE(test::ThrowsError([&] { ReadImageMetadata(path); }, ErrorCategory::kIo, {"cut.ntf: truncated NITF"}));
 }
 
 }  // namespace

@@ -110,20 +110,11 @@ TEST(NitfWriter, BadOptionsAndUnwritablePathsAreClearErrors) {
   Image<std::uint16_t> pixels(8, 8, 5);
   NitfOptions o;
   o.idatim = "2015-04-08";
-  try {
-    WriteNitf(dir.File("a.ntf"), pixels.view(), o);
-    FAIL() << "a malformed IDATIM was accepted";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kInvalidInput);
-    EXPECT_NE(std::string(e.what()).find("a.ntf"), std::string::npos);
-  }
+  EXPECT_TRUE(test::ThrowsError([&] { WriteNitf(dir.File("a.ntf"), pixels.view(), o); }, ErrorCategory::kInvalidInput,
+                                {"a.ntf"}));
   o.idatim.clear();
-  try {
-    WriteNitf(dir.File("missing/folder/a.ntf"), pixels.view(), o);
-    FAIL() << "a missing folder was accepted";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kIo);
-  }
+  EXPECT_TRUE(
+      test::ThrowsError([&] { WriteNitf(dir.File("missing/folder/a.ntf"), pixels.view(), o); }, ErrorCategory::kIo));
   EXPECT_TRUE(dir.List().empty());  // nothing half-written
 }
 

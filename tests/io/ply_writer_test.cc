@@ -12,13 +12,6 @@
 namespace satstereo {
 namespace {
 
-std::string ReadBytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
-
 template <typename T>
 T At(const std::string& bytes, std::size_t offset) {
   T v;
@@ -41,7 +34,7 @@ TEST(PlyWriter, BinaryLittleEndianWithExtraFields) {
     EXPECT_TRUE(dir.List().size() == 1 && dir.List()[0] != "cloud.ply");            // not there yet
     ply.Commit();
   }
-  const std::string bytes = ReadBytes(path);
+  const std::string bytes = test::FileBytes(path);
   const std::string end = "end_header\n";
   const auto header_end = bytes.find(end);
   ASSERT_NE(header_end, std::string::npos);

@@ -33,13 +33,11 @@ TEST(RasterDataset, ReadsNitfInItsNativeType) {
 TEST(RasterDataset, WrongTypeIsRefusedNotSqueezed) {
   SATSTEREO_DATA_OR_SKIP(path, kWv3);
   const RasterDataset raster(path);
-  try {
-    raster.Read<std::uint8_t>(1, PixelWindow{0, 0, 4, 4});
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kInvalidInput);
-    EXPECT_NE(std::string(e.what()).find("UInt16, not UInt8"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::ThrowsError(
+      [&] {
+        raster.Read<std::uint8_t>(1, PixelWindow{0, 0, 4, 4});
+      },
+      ErrorCategory::kInvalidInput, {"UInt16, not UInt8"}));
   // An explicit conversion is available for previews.
   EXPECT_EQ(raster.ReadAs<float>(1, PixelWindow{0, 0, 4, 4}).width(), 4);
 }
@@ -47,32 +45,21 @@ TEST(RasterDataset, WrongTypeIsRefusedNotSqueezed) {
 TEST(RasterDataset, WindowOutsideTheImageIsNoOverlap) {
   SATSTEREO_DATA_OR_SKIP(path, kWv3);
   const RasterDataset raster(path);
-  try {
-    raster.Read<std::uint16_t>(1, PixelWindow{490, 0, 20, 10});
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kNoOverlap);
-  }
+  EXPECT_TRUE(test::ThrowsError(
+      [&] {
+        raster.Read<std::uint16_t>(1, PixelWindow{490, 0, 20, 10});
+      },
+      ErrorCategory::kNoOverlap));
   EXPECT_THROW(raster.Read<std::uint16_t>(2, PixelWindow{0, 0, 1, 1}), Error);  // band 2 does not exist
 }
 
 TEST(RasterDataset, MissingAndNonRasterFilesAreIoErrors) {
   test::TempDir dir;
-  try {
-    RasterDataset raster(dir.File("missing.tif"));
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kIo);
-    EXPECT_NE(std::string(e.what()).find("missing.tif: no such file"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::ThrowsError([&] { RasterDataset raster(dir.File("missing.tif")); }, ErrorCategory::kIo,
+                                {"missing.tif: no such file"}));
   std::ofstream(dir.File("garbage.tif")) << "this is not an image";
-  try {
-    RasterDataset raster(dir.File("garbage.tif"));
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kIo);
-    EXPECT_NE(std::string(e.what()).find("garbage.tif"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(
+      test::ThrowsError([&] { RasterDataset raster(dir.File("garbage.tif")); }, ErrorCategory::kIo, {"garbage.tif"}));
   EXPECT_THROW(RasterDataset raster(dir.path()), Error);
 }
 
@@ -106,14 +93,12 @@ TEST(RasterDataset, CheckReadableCatchesTruncatedPixelsOfOtherFormats) {
   std::filesystem::copy_file(path, truncated);
   std::filesystem::resize_file(truncated, std::filesystem::file_size(path) * 3 / 4);
   // GeoTIFF keeps its directory at the start: it opens, and reading the end must fail clearly.
-  try {
-    const RasterDataset raster(truncated);
-    raster.CheckReadable();
-    FAIL() << "expected a read error";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kIo);
-    EXPECT_NE(std::string(e.what()).find("cut.tif"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::ThrowsError(
+      [&] {
+        const RasterDataset raster(truncated);
+        raster.CheckReadable();
+      },
+      ErrorCategory::kIo, {"cut.tif"}));
 }
 
 }  // namespace

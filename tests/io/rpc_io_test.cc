@@ -201,26 +201,16 @@ TEST(RpcIo, UnsupportedAndMalformedFilesNameTheProblem) {
   ASSERT_EQ(::mkfifo(dir.File("pipe_rpc.txt").c_str(), 0600), 0);
   expect_error(dir.File("pipe_rpc.txt"), ErrorCategory::kIo, "not a regular file");
   ASSERT_EQ(::mkfifo(dir.File("pipe.tif").c_str(), 0600), 0);
-  try {
-    RasterDataset pipe(dir.File("pipe.tif"));
-    ADD_FAILURE() << "opened a named pipe";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kIo);
-    EXPECT_NE(std::string(e.what()).find("not a regular file"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(
+      test::ThrowsError([&] { RasterDataset pipe(dir.File("pipe.tif")); }, ErrorCategory::kIo, {"not a regular file"}));
 }
 
 TEST(RpcIo, ImageWithoutRpcIsMissingRpc) {
   test::TempDir dir;
   Image<unsigned char> grey(8, 8, 1);
   WritePng(dir.File("plain.png"), {grey.view()});
-  try {
-    ReadImageRpc(dir.File("plain.png"));
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kMissingRpc);
-    EXPECT_NE(std::string(e.what()).find("plain.png: the image has no RPC"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::ThrowsError([&] { ReadImageRpc(dir.File("plain.png")); }, ErrorCategory::kMissingRpc,
+                                {"plain.png: the image has no RPC"}));
 }
 
 // GDAL reads an RPC00B field that is not a number as 0 (another camera, silently): the raw TRE is

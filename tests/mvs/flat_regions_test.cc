@@ -10,6 +10,7 @@
 #include <random>
 
 #include "satstereo/core/error.h"
+#include "test_support.h"
 
 namespace satstereo {
 namespace {
@@ -72,13 +73,10 @@ TEST(FlatRegions, OffWithoutLabelsAndRefusesBadOptions) {
   EXPECT_FLOAT_EQ(r.dsm(0, 1), 90.0f);
   FlatRegionOptions o;
   o.labels = {0};
-  std::string why;
-  EXPECT_FALSE(o.Check(&why));
-  EXPECT_NE(why.find("0"), std::string::npos) << why;
+  EXPECT_TRUE(test::CheckRefuses(o, "0"));
   o.labels = {9};
   o.min_cells = 0;
-  EXPECT_FALSE(o.Check(&why));
-  EXPECT_NE(why.find("min_cells"), std::string::npos) << why;
+  EXPECT_TRUE(test::CheckRefuses(o, "min_cells"));
   EXPECT_THROW(FlattenRegions(o, &r), Error);
 }
 

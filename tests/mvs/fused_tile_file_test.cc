@@ -14,15 +14,6 @@
 namespace satstereo {
 namespace {
 
-template <typename T>
-bool Same(const Image<T>& a, const Image<T>& b) {
-  if (a.width() != b.width() || a.height() != b.height()) return false;
-  for (int y = 0; y < a.height(); ++y) {
-    if (std::memcmp(a.row(y), b.row(y), sizeof(T) * a.width()) != 0) return false;
-  }
-  return true;
-}
-
 FusedTileFile Sample() {
   FusedTileFile f;
   const int w = 37, h = 23;  // odd sizes
@@ -62,12 +53,12 @@ TEST(FusedTileFile, RoundTripsToTheBit) {
   EXPECT_EQ(b.rasters.row0, 1024);
   EXPECT_EQ(b.counts.points_in, 123456789012LL);
   EXPECT_EQ(b.counts.ground_points_dropped, 8);
-  EXPECT_TRUE(Same(a.rasters.dsm, b.rasters.dsm));
-  EXPECT_TRUE(Same(a.rasters.labels, b.rasters.labels));
-  EXPECT_TRUE(Same(a.rasters.count, b.rasters.count));
-  EXPECT_TRUE(Same(a.rasters.pairs, b.rasters.pairs));
-  EXPECT_TRUE(Same(a.rasters.mad, b.rasters.mad));
-  EXPECT_TRUE(Same(a.rasters.filled, b.rasters.filled));
+  EXPECT_TRUE(test::BitIdentical(a.rasters.dsm, b.rasters.dsm));
+  EXPECT_TRUE(test::BitIdentical(a.rasters.labels, b.rasters.labels));
+  EXPECT_TRUE(test::BitIdentical(a.rasters.count, b.rasters.count));
+  EXPECT_TRUE(test::BitIdentical(a.rasters.pairs, b.rasters.pairs));
+  EXPECT_TRUE(test::BitIdentical(a.rasters.mad, b.rasters.mad));
+  EXPECT_TRUE(test::BitIdentical(a.rasters.filled, b.rasters.filled));
   // Nothing but the file is left in the folder.
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1);
 }
@@ -81,12 +72,12 @@ TEST(FusedTileFile, ReadsIntoABufferOfAnySizeAndReadsTheCountsAlone) {
   small.rasters.dsm = Image<float>(3, 2, 1.0f);  // another size: reallocated
   ReadFusedTileFile(dir.File("a.tile"), &small);
   EXPECT_EQ(small.key, a.key);
-  EXPECT_TRUE(Same(a.rasters.dsm, small.rasters.dsm));
+  EXPECT_TRUE(test::BitIdentical(a.rasters.dsm, small.rasters.dsm));
   const float* buffer = small.rasters.dsm.data();
   ReadFusedTileFile(dir.File("a.tile"), &small);  // the same size: the buffer is kept
   EXPECT_EQ(small.rasters.dsm.data(), buffer);
-  EXPECT_TRUE(Same(a.rasters.mad, small.rasters.mad));
-  EXPECT_TRUE(Same(a.rasters.filled, small.rasters.filled));
+  EXPECT_TRUE(test::BitIdentical(a.rasters.mad, small.rasters.mad));
+  EXPECT_TRUE(test::BitIdentical(a.rasters.filled, small.rasters.filled));
   const FusedTileCounts counts = ReadFusedTileCounts(dir.File("a.tile"));
   EXPECT_EQ(counts.points_in, 123456789012LL);
   EXPECT_EQ(counts.ground_points_dropped, 8);

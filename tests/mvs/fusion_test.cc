@@ -244,9 +244,7 @@ TEST(Canopy, CrownsTakeAnUpperQuantileOfTheirPoints) {
   o.canopy_quantile = 0.8;
   EXPECT_FLOAT_EQ(FuseInMemory(grid, {InMemoryChunk(cloud)}, o).dsm(0, 0), 5.5f);
   o.canopy_quantile = 1.5;
-  std::string why;
-  EXPECT_FALSE(o.Check(&why));
-  EXPECT_NE(why.find("canopy_quantile"), std::string::npos) << why;
+  EXPECT_TRUE(test::CheckRefuses(o, "canopy_quantile"));
 }
 
 // A 12 x 12 block of data in a 20 x 20 grid, heights rising east, with a 4 x 4 hole (a building's

@@ -9,6 +9,7 @@
 
 #include "satstereo/core/error.h"
 #include "satstereo/geo/utm.h"
+#include "test_support.h"
 
 namespace satstereo {
 namespace {
@@ -131,19 +132,11 @@ TEST_F(LabelConsistency, RefusesBadOptionsByName) {
   LabelConsistencyOptions o;
   o.labels = {6};
   o.min_agreement = 1.5;
-  std::string why;
-  EXPECT_FALSE(o.Check(&why));
-  EXPECT_NE(why.find("min_agreement"), std::string::npos) << why;
+  EXPECT_TRUE(test::CheckRefuses(o, "min_agreement"));
   o.min_agreement = 0.8;
   o.min_views = 0;
-  EXPECT_FALSE(o.Check(&why));
-  EXPECT_NE(why.find("min_views"), std::string::npos) << why;
-  try {
-    FilterByLabelConsistency(views_, o, &cloud_);
-    FAIL() << "accepted min_views 0";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kInvalidInput);
-  }
+  EXPECT_TRUE(test::CheckRefuses(o, "min_views"));
+  EXPECT_TRUE(test::ThrowsError([&] { FilterByLabelConsistency(views_, o, &cloud_); }, ErrorCategory::kInvalidInput));
   o.min_views = 2;
   views_[1].rpc = nullptr;
   EXPECT_THROW(FilterByLabelConsistency(views_, o, &cloud_), Error);

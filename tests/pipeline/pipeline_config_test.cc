@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "satstereo/core/error.h"
+#include "test_support.h"
 
 namespace satstereo {
 namespace {
@@ -29,14 +30,9 @@ TEST(PipelineConfig, APartialFusionBlockKeepsThePipelineDefaults) {
 }
 
 TEST(PipelineConfig, UnknownKeysAreNamed) {
-  try {
-    PipelineConfigFromJson(nlohmann::json::parse(R"({"fusion": {"min_point": 3}})"), "t.json");
-    FAIL() << "accepted an unknown key";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kInvalidInput);
-    EXPECT_NE(std::string(e.what()).find("min_point"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("t.json"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::ThrowsError(
+      [&] { PipelineConfigFromJson(nlohmann::json::parse(R"({"fusion": {"min_point": 3}})"), "t.json"); },
+      ErrorCategory::kInvalidInput, {"min_point", "t.json"}));
 }
 
 // Numbers are converted only when they fit: no wrap-around modulo 2^32, no fraction dropped, no
@@ -78,14 +74,9 @@ TEST(PipelineConfig, GroundLabelsAreLabelCodes) {
   EXPECT_EQ(PipelineConfigFromJson(nlohmann::json::parse(R"({"fusion": {"canopy_labels": [3, 4, 5]}})"), "t.json")
                 .fusion.canopy_labels,
             (std::vector<std::uint8_t>{3, 4, 5}));
-  try {
-    PipelineConfigFromJson(nlohmann::json::parse(R"({"fusion": {"ground_labels": [2, 258]}})"), "t.json");
-    FAIL() << "accepted label 258";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kInvalidInput);
-    EXPECT_NE(std::string(e.what()).find("fusion.ground_labels"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("258"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::ThrowsError(
+      [&] { PipelineConfigFromJson(nlohmann::json::parse(R"({"fusion": {"ground_labels": [2, 258]}})"), "t.json"); },
+      ErrorCategory::kInvalidInput, {"fusion.ground_labels", "258"}));
   try {
     PipelineConfigFromJson(nlohmann::json::parse(R"({"fusion": {"canopy_labels": [-1]}})"), "t.json");
     FAIL() << "accepted label -1";
@@ -112,12 +103,10 @@ TEST(PipelineConfig, ManyPairsMustBePositive) {
   std::string why;
   EXPECT_TRUE(c.Check(&why)) << why;
   c.matching.many_pairs = 0;
-  EXPECT_FALSE(c.Check(&why));
-  EXPECT_NE(why.find("matching.many_pairs"), std::string::npos) << why;
+  EXPECT_TRUE(test::CheckRefuses(c, "matching.many_pairs"));
   c.matching.many_pairs = 6;
   c.matching.uniqueness_percent_many_pairs = 101;
-  EXPECT_FALSE(c.Check(&why));
-  EXPECT_NE(why.find("uniqueness_percent_many_pairs"), std::string::npos) << why;
+  EXPECT_TRUE(test::CheckRefuses(c, "uniqueness_percent_many_pairs"));
 }
 
 TEST(PipelineConfig, TheEffectiveConfigurationReadsBackToItself) {

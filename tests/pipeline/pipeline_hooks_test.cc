@@ -23,24 +23,19 @@ namespace {
 
 namespace fs = std::filesystem;
 
-class PipelineHooksTest : public ::testing::Test {
+class PipelineHooksTest : public test::TinyCitySuite {
  protected:
-  static void SetUpTestSuite() { dir_ = test::NewTinyCity(); }
-  static void TearDownTestSuite() { delete dir_; }
   static PipelineConfig Config() {
     PipelineConfig c;
     for (int v = 0; v < 3; ++v) {
-      c.images.push_back(dir_->File("view_0" + std::to_string(v) + ".ntf"));
-      c.labels.push_back(dir_->File("view_0" + std::to_string(v) + "_labels.tif"));
+      c.images.push_back(CityFile("view_0" + std::to_string(v) + ".ntf"));
+      c.labels.push_back(CityFile("view_0" + std::to_string(v) + "_labels.tif"));
     }
     c.write_cloud = false;
     return c;
   }
   static nlohmann::json Report(const PipelineSummary& s) { return nlohmann::json::parse(std::ifstream(s.report)); }
-  static test::TempDir* dir_;
 };
-
-test::TempDir* PipelineHooksTest::dir_ = nullptr;
 
 // Images are move-only: a deep copy.
 RectifiedTile CopyOf(const RectifiedTile& t) {
@@ -108,13 +103,8 @@ TEST_F(PipelineHooksTest, ARunThatFailsInANewFolderLeavesNothingToOverwrite) {
   failing.match = [](const RectifiedTile&, const SgmOptions&, const SemanticPrior*) -> DisparityMaps {
     throw Error(ErrorCategory::kNumericalFailure, "the matcher gave up");
   };
-  try {
-    RunPipeline(Config(), run, PipelineRunOptions{}, failing);
-    ADD_FAILURE() << "every job failed, and the run succeeded";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kNumericalFailure);
-    EXPECT_NE(std::string(e.what()).find("the matcher gave up"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::ThrowsError([&] { RunPipeline(Config(), run, PipelineRunOptions{}, failing); },
+                                ErrorCategory::kNumericalFailure, {"the matcher gave up"}));
   for (const auto& entry : fs::directory_iterator(run)) {
     EXPECT_EQ(entry.path().filename(), ".satstereo.lock") << "left behind: " << entry.path();
   }

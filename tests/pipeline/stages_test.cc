@@ -27,21 +27,21 @@ namespace fs = std::filesystem;
 
 std::string Bytes(const fs::path& path) { return test::FileBytes(path.string()); }
 
-class Stages : public ::testing::Test {
+class Stages : public test::TinyCitySuite {
  protected:
   static void SetUpTestSuite() {
-    data_ = test::NewTinyCity();
+    TinyCitySuite::SetUpTestSuite();
     plan_ = new RunPlan(MakePlan(Config()));
   }
   static void TearDownTestSuite() {
     delete plan_;
-    delete data_;
+    TinyCitySuite::TearDownTestSuite();
   }
   static PipelineConfig Config() {
     PipelineConfig c;
     for (int v = 0; v < 3; ++v) {
-      c.images.push_back(data_->File("view_0" + std::to_string(v) + ".ntf"));
-      c.labels.push_back(data_->File("view_0" + std::to_string(v) + "_labels.tif"));
+      c.images.push_back(CityFile("view_0" + std::to_string(v) + ".ntf"));
+      c.labels.push_back(CityFile("view_0" + std::to_string(v) + "_labels.tif"));
     }
     c.tile_size_px = 128;      // several processing tiles
     c.fusion.tile_cells = 64;  // several fusion tiles
@@ -55,11 +55,9 @@ class Stages : public ::testing::Test {
     return run;
   }
   static std::vector<int> All(int n) { return ParseIdList("", n); }
-  static test::TempDir* data_;
   static RunPlan* plan_;
 };
 
-test::TempDir* Stages::data_ = nullptr;
 RunPlan* Stages::plan_ = nullptr;
 
 TEST_F(Stages, ThePlanHasStableJobsCertifiedCamerasAndFusionTilesThatCoverTheGrid) {

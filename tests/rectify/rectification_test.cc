@@ -327,12 +327,7 @@ TEST(Rectification, HeightRangeFromSrtmAndTheGeoid) {
   EXPECT_LT(r.residual_max_px, 0.05);
   // Outside the DEM: a clear error.
   const RpcModel far = ReadImageRpc(pair + "/img_01.tif");
-  try {
-    HeightRangeFromDem(far, tile, srtm, &egm96, 30.0);
-    ADD_FAILURE() << "a tile off the DEM gave a range";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kNoOverlap);
-  }
+  EXPECT_TRUE(test::ThrowsError([&] { HeightRangeFromDem(far, tile, srtm, &egm96, 30.0); }, ErrorCategory::kNoOverlap));
 }
 
 // Without heights or a DEM, the range comes from the heights of SIFT matches: on the Pléiades pair

@@ -143,9 +143,7 @@ TEST(ProjectionFit, BadInputsAreRejected) {
   EXPECT_THROW(FitProjection(rpc, ImageWindow{0, 0, 100, 100}, std::nan(""), 0), Error);
   ProjectionFitOptions options;
   options.grid_size = 2;
-  std::string why;
-  EXPECT_FALSE(options.Check(&why));
-  EXPECT_NE(why.find("grid_size 2"), std::string::npos);
+  EXPECT_TRUE(test::CheckRefuses(options, "grid_size 2"));
 }
 
 }  // namespace

@@ -10,6 +10,7 @@
 
 #include "satstereo/core/error.h"
 #include "satstereo/rpc/projection_fit.h"
+#include "test_support.h"
 
 namespace satstereo {
 namespace {
@@ -113,13 +114,8 @@ TEST(RpcFromCamera, BadInputsAreNamed) {
   auto project = [&](const GeodeticPoint& g) { return camera.Project(g); };
   GroundVolume flat = kVolume;
   flat.max_h_m = flat.min_h_m;
-  try {
-    FitRpcToCamera(project, flat);
-    FAIL() << "a single height cannot define an RPC";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kInvalidInput);
-    EXPECT_NE(std::string(e.what()).find("height range"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(
+      test::ThrowsError([&] { FitRpcToCamera(project, flat); }, ErrorCategory::kInvalidInput, {"height range"}));
   auto blind = [](const GeodeticPoint&) { return ImagePoint{std::nan(""), 0.0}; };
   EXPECT_THROW(FitRpcToCamera(blind, kVolume), Error);
   RpcFitOptions few;

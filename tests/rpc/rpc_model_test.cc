@@ -136,13 +136,8 @@ TEST(RpcModel, LocalizationThatCannotConvergeThrows) {
   RpcModel rpc = ReadImageRpc(path);
   rpc.samp.num.fill(0.0);  // the column no longer depends on the ground: no solution
   double lon = 0, lat = 0;
-  try {
-    rpc.Localize(100.0, 100.0, 0.0, &lon, &lat);
-    FAIL() << "expected a convergence failure";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kNumericalFailure);
-    EXPECT_NE(std::string(e.what()).find("did not converge"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::ThrowsError([&] { rpc.Localize(100.0, 100.0, 0.0, &lon, &lat); }, ErrorCategory::kNumericalFailure,
+                                {"did not converge"}));
   EXPECT_THROW(rpc.Localize(std::nan(""), 0.0, 0.0, &lon, &lat), Error);
 }
 

@@ -14,6 +14,7 @@
 #include <vector>
 
 #include "satstereo/sgm/sgm.h"
+#include "test_support.h"
 
 namespace satstereo {
 namespace {
@@ -142,9 +143,7 @@ TEST(DisparityMedian, EqualsSortingEveryWindow) {
 TEST(DisparityMedian, OptionIsChecked) {
   SgmOptions o;
   o.median_radius = 16;
-  std::string why;
-  EXPECT_FALSE(o.Check(&why));
-  EXPECT_NE(why.find("median_radius"), std::string::npos);
+  EXPECT_TRUE(test::CheckRefuses(o, "median_radius"));
 }
 
 }  // namespace

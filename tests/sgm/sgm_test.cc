@@ -12,6 +12,7 @@
 #include <random>
 
 #include "satstereo/core/error.h"
+#include "test_support.h"
 
 namespace satstereo {
 namespace {
@@ -303,12 +304,8 @@ TEST(Sgm, MemoryBudgetShortensStripsAndNeverDependsOnThreads) {
   }
   SgmOptions tiny = o;
   tiny.max_disparity = 1023;
-  try {
-    MatchStereo(s.left.view(), s.right.view(), tiny);
-    FAIL() << "1 MiB cannot hold 8 rows of 1024 disparities";
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kOutOfMemoryBudget);
-  }
+  EXPECT_TRUE(
+      test::ThrowsError([&] { MatchStereo(s.left.view(), s.right.view(), tiny); }, ErrorCategory::kOutOfMemoryBudget));
 }
 
 // strip_memory_mb shortens the strips as memory_budget_mb does, whatever the budget and the thread
@@ -418,13 +415,8 @@ TEST(Sgm, MasksAndBadOptions) {
 
   SgmOptions bad = o;
   bad.max_disparity = -1;
-  try {
-    MatchStereo(s.left.view(), s.right.view(), bad);
-    FAIL();
-  } catch (const Error& e) {
-    EXPECT_EQ(e.category(), ErrorCategory::kInvalidInput);
-    EXPECT_NE(std::string(e.what()).find("empty disparity range"), std::string::npos) << e.what();
-  }
+  EXPECT_TRUE(test::ThrowsError([&] { MatchStereo(s.left.view(), s.right.view(), bad); }, ErrorCategory::kInvalidInput,
+                                {"empty disparity range"}));
   bad = o;
   bad.p2 = 250;
   EXPECT_THROW(MatchStereo(s.left.view(), s.right.view(), bad), Error);
