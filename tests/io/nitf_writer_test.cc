@@ -66,16 +66,9 @@ TEST(NitfWriter, GdalReadsBackPixelsDatesAnglesAndTheRoundedRpc) {
   // Every field of the RPC GDAL reads equals the rounding we predicted, bit for bit.
   const RpcModel read = ReadImageRpc(path);
   const RpcModel expected = RoundedForRpc00b(o.rpc);
-  EXPECT_EQ(read.line_off, expected.line_off);
-  EXPECT_EQ(read.samp_off, expected.samp_off);
-  EXPECT_EQ(read.lat_off, expected.lat_off);
-  EXPECT_EQ(read.lon_off, expected.lon_off);
-  EXPECT_EQ(read.height_off, expected.height_off);
-  EXPECT_EQ(read.line_scale, expected.line_scale);
-  EXPECT_EQ(read.samp_scale, expected.samp_scale);
-  EXPECT_EQ(read.lat_scale, expected.lat_scale);
-  EXPECT_EQ(read.lon_scale, expected.lon_scale);
-  EXPECT_EQ(read.height_scale, expected.height_scale);
+  for (const RpcNormalizationTerm& term : kRpcNormalization) {
+    EXPECT_EQ(read.*term.member, expected.*term.member) << term.name;
+  }
   for (int k = 0; k < 20; ++k) {
     EXPECT_EQ(read.line.num[k], expected.line.num[k]) << k;
     EXPECT_EQ(read.line.den[k], expected.line.den[k]) << k;

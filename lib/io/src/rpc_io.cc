@@ -21,8 +21,6 @@ namespace satstereo {
 
 namespace {
 
-const char* const kScalarKeys[] = {"LINE_OFF",   "SAMP_OFF",   "LAT_OFF",   "LONG_OFF",   "HEIGHT_OFF",
-                                   "LINE_SCALE", "SAMP_SCALE", "LAT_SCALE", "LONG_SCALE", "HEIGHT_SCALE"};
 const char* const kCoefficientKeys[] = {"LINE_NUM_COEFF", "LINE_DEN_COEFF", "SAMP_NUM_COEFF", "SAMP_DEN_COEFF"};
 
 std::string Trim(const std::string& s) {
@@ -224,9 +222,9 @@ Items ParseDimap(CPLXMLNode* rfm, RationalPolynomial* inverse_lon, RationalPolyn
   Items items;
   CPLXMLNode* validity = CPLGetXMLNode(rfm, "RFM_Validity");
   if (validity == nullptr) throw Error(ErrorCategory::kMissingRpc, source + ": DIMAP RFM_Validity is missing");
-  for (const char* key : kScalarKeys) {
-    const char* value = CPLGetXMLValue(validity, key, nullptr);
-    if (value != nullptr) items[key] = value;
+  for (const RpcNormalizationTerm& term : kRpcNormalization) {
+    const char* value = CPLGetXMLValue(validity, term.name, nullptr);
+    if (value != nullptr) items[term.name] = value;
   }
   for (const char* key : {"LINE_OFF", "SAMP_OFF"}) {
     if (items.count(key)) {
@@ -343,30 +341,16 @@ RpcModel RpcFromGdalMetadata(const Items& items, const std::string& source) {
   RpcModel rpc;
   rpc.source = source;
   auto number = [&](const char* key) { return ParseLeadingNumber(Require(items, key, source), key, source); };
-  rpc.line_off = number("LINE_OFF");
-  rpc.samp_off = number("SAMP_OFF");
-  rpc.lat_off = number("LAT_OFF");
-  rpc.lon_off = number("LONG_OFF");
-  rpc.height_off = number("HEIGHT_OFF");
-  rpc.line_scale = number("LINE_SCALE");
-  rpc.samp_scale = number("SAMP_SCALE");
-  rpc.lat_scale = number("LAT_SCALE");
-  rpc.lon_scale = number("LONG_SCALE");
-  rpc.height_scale = number("HEIGHT_SCALE");
+  for (const RpcNormalizationTerm& term : kRpcNormalization) rpc.*term.member = number(term.name);
   rpc.line.num = Coefficients(items, "LINE_NUM_COEFF", source);
   rpc.line.den = Coefficients(items, "LINE_DEN_COEFF", source);
   rpc.samp.num = Coefficients(items, "SAMP_NUM_COEFF", source);
   rpc.samp.den = Coefficients(items, "SAMP_DEN_COEFF", source);
   if (items.count("ERR_BIAS")) rpc.err_bias_m = ParseLeadingNumber(items.at("ERR_BIAS"), "ERR_BIAS", source);
   if (items.count("ERR_RAND")) rpc.err_rand_m = ParseLeadingNumber(items.at("ERR_RAND"), "ERR_RAND", source);
-  const std::pair<const char*, double> scales[] = {{"LINE_SCALE", rpc.line_scale},
-                                                   {"SAMP_SCALE", rpc.samp_scale},
-                                                   {"LAT_SCALE", rpc.lat_scale},
-                                                   {"LONG_SCALE", rpc.lon_scale},
-                                                   {"HEIGHT_SCALE", rpc.height_scale}};
-  for (const auto& [key, value] : scales) {
-    if (value == 0.0) {
-      throw Error(ErrorCategory::kInvalidInput, source + ": RPC " + key + " is 0 (must be non-zero)");
+  for (const RpcNormalizationTerm& term : kRpcNormalization) {
+    if (term.is_scale && rpc.*term.member == 0.0) {
+      throw Error(ErrorCategory::kInvalidInput, source + ": RPC " + term.name + " is 0 (must be non-zero)");
     }
   }
   return rpc;
@@ -375,16 +359,7 @@ RpcModel RpcFromGdalMetadata(const Items& items, const std::string& source) {
 std::map<std::string, std::string> RpcToGdalMetadata(const RpcModel& rpc) {
   std::map<std::string, std::string> items;
   auto put = [&items](const char* key, double v) { items[key] = JoinNumbers({v}); };
-  put("LINE_OFF", rpc.line_off);
-  put("SAMP_OFF", rpc.samp_off);
-  put("LAT_OFF", rpc.lat_off);
-  put("LONG_OFF", rpc.lon_off);
-  put("HEIGHT_OFF", rpc.height_off);
-  put("LINE_SCALE", rpc.line_scale);
-  put("SAMP_SCALE", rpc.samp_scale);
-  put("LAT_SCALE", rpc.lat_scale);
-  put("LONG_SCALE", rpc.lon_scale);
-  put("HEIGHT_SCALE", rpc.height_scale);
+  for (const RpcNormalizationTerm& term : kRpcNormalization) put(term.name, rpc.*term.member);
   put("ERR_BIAS", rpc.err_bias_m);
   put("ERR_RAND", rpc.err_rand_m);
   auto list = [](const std::array<double, 20>& a) { return JoinNumbers(std::vector<double>(a.begin(), a.end())); };

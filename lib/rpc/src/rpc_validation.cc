@@ -53,25 +53,20 @@ RpcValidationReport ValidateRpc(const RpcModel& rpc) {
   constexpr auto kError = RpcIssue::Severity::kError;
   constexpr auto kWarning = RpcIssue::Severity::kWarning;
 
-  const std::pair<const char*, double> scales[] = {{"LINE_SCALE", rpc.line_scale},
-                                                   {"SAMP_SCALE", rpc.samp_scale},
-                                                   {"LAT_SCALE", rpc.lat_scale},
-                                                   {"LONG_SCALE", rpc.lon_scale},
-                                                   {"HEIGHT_SCALE", rpc.height_scale}};
-  for (const auto& [name, value] : scales) {
+  for (const RpcNormalizationTerm& term : kRpcNormalization) {
+    if (!term.is_scale) continue;
+    const std::string name = term.name;
+    const double value = rpc.*term.member;
     if (!std::isfinite(value) || value == 0.0) {
-      add(kError, "scales", std::string(name) + " is " + std::to_string(value) + " (must be finite and non-zero)");
+      add(kError, "scales", name + " is " + std::to_string(value) + " (must be finite and non-zero)");
     } else if (value < 0.0) {
-      add(kWarning, "scales", std::string(name) + " is negative (" + std::to_string(value) + ")");
+      add(kWarning, "scales", name + " is negative (" + std::to_string(value) + ")");
     }
   }
-  const std::pair<const char*, double> offsets[] = {{"LINE_OFF", rpc.line_off},
-                                                    {"SAMP_OFF", rpc.samp_off},
-                                                    {"LAT_OFF", rpc.lat_off},
-                                                    {"LONG_OFF", rpc.lon_off},
-                                                    {"HEIGHT_OFF", rpc.height_off}};
-  for (const auto& [name, value] : offsets) {
-    if (!std::isfinite(value)) add(kError, "scales", std::string(name) + " is not finite");
+  for (const RpcNormalizationTerm& term : kRpcNormalization) {
+    if (!term.is_scale && !std::isfinite(rpc.*term.member)) {
+      add(kError, "scales", std::string(term.name) + " is not finite");
+    }
   }
   if (std::abs(rpc.lat_off) > 90.0) add(kError, "scales", "LAT_OFF " + std::to_string(rpc.lat_off) + " is beyond 90");
   if (std::abs(rpc.lon_off) > 180.0)

@@ -86,4 +86,18 @@ struct RpcModel {
   RpcModel Scale(double factor) const;
 };
 
+// The ten normalization terms under their RPC00B / GDAL metadata names, offsets first, in the order
+// the formats list them.
+struct RpcNormalizationTerm {
+  const char* name;
+  double RpcModel::*member;
+  bool is_scale;
+};
+inline constexpr RpcNormalizationTerm kRpcNormalization[] = {
+    {"LINE_OFF", &RpcModel::line_off, false},     {"SAMP_OFF", &RpcModel::samp_off, false},
+    {"LAT_OFF", &RpcModel::lat_off, false},       {"LONG_OFF", &RpcModel::lon_off, false},
+    {"HEIGHT_OFF", &RpcModel::height_off, false}, {"LINE_SCALE", &RpcModel::line_scale, true},
+    {"SAMP_SCALE", &RpcModel::samp_scale, true},  {"LAT_SCALE", &RpcModel::lat_scale, true},
+    {"LONG_SCALE", &RpcModel::lon_scale, true},   {"HEIGHT_SCALE", &RpcModel::height_scale, true}};
+
 }  // namespace satstereo
