@@ -29,20 +29,14 @@ int main(int argc, char** argv) {
   // write fails with EFBIG and the run stops with its I/O error (exit 8), its outputs never partial.
   std::signal(SIGXFSZ, SIG_IGN);
 
+  // In the order of `satstereo --help`.
   std::vector<std::unique_ptr<cli::Command>> commands;
-  commands.push_back(cli::MakeInfoCommand());
-  commands.push_back(cli::MakeRpcCommand());
-  commands.push_back(cli::MakeRectifyCommand());
-  commands.push_back(cli::MakePairsCommand());
-  commands.push_back(cli::MakeDsmCommand());
-  commands.push_back(cli::MakeConfigCommand());
-  commands.push_back(cli::MakePlanCommand());
-  commands.push_back(cli::MakeRunJobsCommand());
-  commands.push_back(cli::MakeFuseCommand());
-  commands.push_back(cli::MakeFinishCommand());
-  commands.push_back(cli::MakeMatchCommand());
-  commands.push_back(cli::MakeEvalCommand());
-  commands.push_back(cli::MakeSynthCommand());
+  for (const auto make :
+       {cli::MakeInfoCommand, cli::MakeRpcCommand, cli::MakeRectifyCommand, cli::MakePairsCommand, cli::MakeDsmCommand,
+        cli::MakeConfigCommand, cli::MakePlanCommand, cli::MakeRunJobsCommand, cli::MakeFuseCommand,
+        cli::MakeFinishCommand, cli::MakeMatchCommand, cli::MakeEvalCommand, cli::MakeSynthCommand}) {
+    commands.push_back(make());
+  }
   std::vector<std::pair<CLI::App*, cli::Command*>> registered;
   for (auto& command : commands) registered.emplace_back(command->Register(&app), command.get());
 

@@ -22,6 +22,14 @@ struct RasterDataset::Impl {
 
 namespace {
 
+// The strings of a GDAL string list, which is then freed (CSLDestroy).
+std::vector<std::string> TakeStringList(char** list) {
+  std::vector<std::string> out;
+  for (char** s = list; s != nullptr && *s != nullptr; ++s) out.emplace_back(*s);
+  CSLDestroy(list);
+  return out;
+}
+
 // NITF 2.1 / NSIF 1.0 file header: FL (file length, 12 digits) sits at byte 342 (MIL-STD-2500C,
 // Table A-1: the fields before it have fixed widths). A file shorter than FL is truncated.
 constexpr std::size_t kNitf21FileLengthOffset = 342;
@@ -128,13 +136,7 @@ std::string RasterDataset::crs_wkt() const {
   return wkt != nullptr ? wkt : "";
 }
 
-std::vector<std::string> RasterDataset::files() const {
-  std::vector<std::string> out;
-  char** list = GDALGetFileList(impl_->dataset.get());
-  for (char** f = list; f != nullptr && *f != nullptr; ++f) out.push_back(*f);
-  CSLDestroy(list);
-  return out;
-}
+std::vector<std::string> RasterDataset::files() const { return TakeStringList(GDALGetFileList(impl_->dataset.get())); }
 
 std::map<std::string, std::string> RasterDataset::Metadata(const std::string& domain) const {
   std::map<std::string, std::string> out;
@@ -152,11 +154,7 @@ std::map<std::string, std::string> RasterDataset::Metadata(const std::string& do
 }
 
 std::vector<std::string> RasterDataset::MetadataDomains() const {
-  std::vector<std::string> out;
-  char** domains = GDALGetMetadataDomainList(impl_->dataset.get());
-  for (char** d = domains; d != nullptr && *d != nullptr; ++d) out.emplace_back(*d);
-  CSLDestroy(domains);
-  return out;
+  return TakeStringList(GDALGetMetadataDomainList(impl_->dataset.get()));
 }
 
 void RasterDataset::ReadInto(int band, const PixelWindow& window, PixelType type, void* data, std::ptrdiff_t line_bytes,

@@ -2,6 +2,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <tuple>
+#include <type_traits>
 
 #include "satstereo/core/schema.h"
 
@@ -21,35 +23,19 @@ struct EnumNames<PixelType> {
 std::size_t PixelTypeSize(PixelType type);
 bool IsFloatingPoint(PixelType type);
 
-template <typename T>
-constexpr PixelType PixelTypeOf();
-template <>
-constexpr PixelType PixelTypeOf<std::uint8_t>() {
-  return PixelType::kUInt8;
-}
-template <>
-constexpr PixelType PixelTypeOf<std::uint16_t>() {
-  return PixelType::kUInt16;
-}
-template <>
-constexpr PixelType PixelTypeOf<std::int16_t>() {
-  return PixelType::kInt16;
-}
-template <>
-constexpr PixelType PixelTypeOf<std::uint32_t>() {
-  return PixelType::kUInt32;
-}
-template <>
-constexpr PixelType PixelTypeOf<std::int32_t>() {
-  return PixelType::kInt32;
-}
-template <>
-constexpr PixelType PixelTypeOf<float>() {
-  return PixelType::kFloat32;
-}
-template <>
-constexpr PixelType PixelTypeOf<double>() {
-  return PixelType::kFloat64;
+// The C++ sample type of each PixelType, in the enum's order.
+using PixelSampleTypes =
+    std::tuple<std::uint8_t, std::uint16_t, std::int16_t, std::uint32_t, std::int32_t, float, double>;
+
+// The PixelType of a C++ sample type; any other type does not compile.
+template <typename T, std::size_t I = 0>
+constexpr PixelType PixelTypeOf() {
+  static_assert(I < std::tuple_size_v<PixelSampleTypes>, "not a raster sample type");
+  if constexpr (std::is_same_v<T, std::tuple_element_t<I, PixelSampleTypes>>) {
+    return static_cast<PixelType>(I);
+  } else {
+    return PixelTypeOf<T, I + 1>();
+  }
 }
 
 }  // namespace satstereo
