@@ -15,17 +15,19 @@ namespace {
 
 using test::RunCli;
 
-nlohmann::json ParseImages(const test::CommandResult& r) {
-  const nlohmann::json j = nlohmann::json::parse(r.out);
-  return j.at("images");
+// The "images" of `satstereo info --json` on the paths; an empty array (and a failed test) when it fails.
+nlohmann::json InfoImages(const std::vector<std::string>& paths) {
+  std::vector<std::string> args = {"info", "--json"};
+  args.insert(args.end(), paths.begin(), paths.end());
+  const auto r = RunCli(args);
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  return r.exit_code == 0 ? nlohmann::json::parse(r.out).at("images") : nlohmann::json::array();
 }
 
 TEST(InfoCli, Wv3NitfJson) {
   SATSTEREO_DATA_OR_SKIP(a, "shareloc_pleiades_wv3/wv3_nitf/wv3_20.NTF");
   SATSTEREO_DATA_OR_SKIP(b, "shareloc_pleiades_wv3/wv3_nitf/wv3_30.NTF");
-  const auto r = RunCli({"info", "--json", a, b});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto images = ParseImages(r);
+  const auto images = InfoImages({a, b});
   ASSERT_EQ(images.size(), 2u);
   for (const auto& image : images) {
     EXPECT_EQ(image["driver"], "NITF");
@@ -42,9 +44,8 @@ TEST(InfoCli, Wv3NitfJson) {
 TEST(InfoCli, PleiadesGeoTiffsHaveRpcAndDate) {
   SATSTEREO_DATA_OR_SKIP(a, "s2p_pleiades/input_pair/img_01.tif");
   SATSTEREO_DATA_OR_SKIP(b, "s2p_pleiades/input_pair/img_02.tif");
-  const auto r = RunCli({"info", "--json", a, b});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto images = ParseImages(r);
+  const auto images = InfoImages({a, b});
+  ASSERT_EQ(images.size(), 2u);
   EXPECT_EQ(images[0]["has_rpc"], true);
   EXPECT_EQ(images[0]["acquisition_time"], "2013-06-29T06:37:14.4Z");
   EXPECT_EQ(images[1]["acquisition_time"], "2013-06-29T06:37:38.9Z");
@@ -57,9 +58,9 @@ TEST(InfoCli, SunAndSatelliteAnglesFromUse00a) {
   test::TempDir dir;
   const std::string path = dir.File("angles.ntf");
   ASSERT_TRUE(WriteNitfWithAngles(source, path, 201.5, 33.1, 27.05, "20160102030405"));
-  const auto r = RunCli({"info", "--json", path});
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto image = ParseImages(r)[0];
+  const auto images = InfoImages({path});
+  ASSERT_EQ(images.size(), 1u);
+  const auto& image = images[0];
   EXPECT_DOUBLE_EQ(image["sun_azimuth_deg"].get<double>(), 201.5);
   EXPECT_DOUBLE_EQ(image["sun_elevation_deg"].get<double>(), 33.1);
   EXPECT_DOUBLE_EQ(image["satellite_obliquity_deg"].get<double>(), 27.05);
@@ -77,9 +78,10 @@ TEST(InfoCli, PngWithoutRpcSaysNoRpc) {
   const auto r = RunCli({"info", dir.File("plain.png")});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_NE(r.out.find("no RPC"), std::string::npos) << r.out;
-  const auto j = RunCli({"info", "--json", dir.File("plain.png")});
-  EXPECT_EQ(ParseImages(j)[0]["has_rpc"], false);
-  EXPECT_TRUE(ParseImages(j)[0]["rpc"].is_null());
+  const auto images = InfoImages({dir.File("plain.png")});
+  ASSERT_EQ(images.size(), 1u);
+  EXPECT_EQ(images[0]["has_rpc"], false);
+  EXPECT_TRUE(images[0]["rpc"].is_null());
 }
 
 TEST(InfoCli, TruncatedNitfFailsWithIoExitCodeAndPrintsNothingOnStdout) {

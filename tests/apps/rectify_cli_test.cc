@@ -96,20 +96,21 @@ TEST(RectifyCli, UsageAndInputErrorsHaveTheirCodes) {
                           "-21.2", "--height-range", "2200", "2450", "--out", dir.path()})
                 .exit_code,
             2);
-  // The same image twice: degenerate geometry; a window outside the image: invalid input.
-  EXPECT_EQ(test::RunCli({"rectify", l, l, "--window", "0", "0", "300", "300", "--height-range", "2200", "2450",
-                          "--out", dir.File("same")})
-                .exit_code,
-            5);
-  EXPECT_EQ(test::RunCli({"rectify", l, r, "--window", "900", "0", "300", "300", "--height-range", "2200", "2450",
-                          "--out", dir.File("outside")})
-                .exit_code,
-            3);
-  // An inverted height range.
-  EXPECT_EQ(test::RunCli({"rectify", l, r, "--window", "0", "0", "300", "300", "--height-range", "2450", "2200",
-                          "--out", dir.File("inverted")})
-                .exit_code,
-            3);
+  // The same image twice: degenerate geometry (5); a window outside the image, an inverted height
+  // range: invalid input (3).
+  const struct {
+    std::string right, x0, h0, h1, out;
+    int exit_code;
+  } refused[] = {{l, "0", "2200", "2450", "same", 5},
+                 {r, "900", "2200", "2450", "outside", 3},
+                 {r, "0", "2450", "2200", "inverted", 3}};
+  for (const auto& c : refused) {
+    EXPECT_EQ(test::RunCli({"rectify", l, c.right, "--window", c.x0, "0", "300", "300", "--height-range", c.h0, c.h1,
+                            "--out", dir.File(c.out)})
+                  .exit_code,
+              c.exit_code)
+        << c.out;
+  }
   // Nothing was written for the failures.
   EXPECT_FALSE(std::ifstream(dir.File("same/rectification.json")).good());
   // The AOI form: about 200 x 200 m around pixel (400, 400).

@@ -30,7 +30,7 @@ TEST(RasterDataset, ReadsNitfInItsNativeType) {
   EXPECT_TRUE(raster.Metadata("RPC").count("LINE_OFF"));
 }
 
-TEST(RasterDataset, WrongTypeIsRefusedNotSqueezed) {
+TEST(RasterDataset, WrongTypeAndWindowsOutsideAreRefusedNotSqueezed) {
   SATSTEREO_DATA_OR_SKIP(path, kWv3);
   const RasterDataset raster(path);
   EXPECT_TRUE(test::ThrowsError(
@@ -40,11 +40,6 @@ TEST(RasterDataset, WrongTypeIsRefusedNotSqueezed) {
       ErrorCategory::kInvalidInput, {"UInt16, not UInt8"}));
   // An explicit conversion is available for previews.
   EXPECT_EQ(raster.ReadAs<float>(1, PixelWindow{0, 0, 4, 4}).width(), 4);
-}
-
-TEST(RasterDataset, WindowOutsideTheImageIsNoOverlap) {
-  SATSTEREO_DATA_OR_SKIP(path, kWv3);
-  const RasterDataset raster(path);
   EXPECT_TRUE(test::ThrowsError(
       [&] {
         raster.Read<std::uint16_t>(1, PixelWindow{490, 0, 20, 10});
