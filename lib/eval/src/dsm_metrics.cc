@@ -14,10 +14,7 @@
 
 namespace satstereo {
 
-bool DsmEvalOptions::Check(std::string* why) const {
-  if (classes.empty()) return CheckFailed(why, "no class to score");
-  return CheckFieldRanges(*this, why);
-}
+bool DsmEvalOptions::Check(std::string* why) const { return internal::CheckEvalOptions(*this, why); }
 
 namespace {
 

@@ -46,6 +46,12 @@ void Flatten(const nlohmann::json& j, const std::string& prefix, std::string* ou
   }
 }
 
+// miou and combined_miou: numbers with labels, null without.
+void PutMeanIous(bool has_labels, double miou, double combined_miou, nlohmann::json* j) {
+  (*j)["miou"] = has_labels ? Number(miou) : nlohmann::json();
+  (*j)["combined_miou"] = has_labels ? Number(combined_miou) : nlohmann::json();
+}
+
 }  // namespace
 
 nlohmann::json StereoMetricsToJson(const StereoMetrics& m, const StereoEvalOptions& options) {
@@ -58,9 +64,8 @@ nlohmann::json StereoMetricsToJson(const StereoMetrics& m, const StereoEvalOptio
                       {"bad_px", bad},
                       {"evaluated_pixels", m.evaluated_pixels},
                       {"estimated_pixels", m.estimated_pixels},
-                      {"strict", options.strict},
-                      {"miou", m.has_labels ? Number(m.miou) : nlohmann::json()},
-                      {"combined_miou", m.has_labels ? Number(m.combined_miou) : nlohmann::json()}};
+                      {"strict", options.strict}};
+  PutMeanIous(m.has_labels, m.miou, m.combined_miou, &j);
   if (m.has_labels) {
     nlohmann::json classes, combined;
     for (const auto& [c, s] : m.classes) classes[std::to_string(c)] = Number(s.iou);
@@ -92,9 +97,8 @@ nlohmann::json DsmMetricsToJson(const DsmMetrics& m) {
                       {"truth_cells", m.truth_cells},
                       {"dsm_cells", m.dsm_cells},
                       {"both_cells", m.both_cells},
-                      {"outlier_cells", m.outlier_cells},
-                      {"miou", m.has_labels ? Number(m.miou) : nlohmann::json()},
-                      {"combined_miou", m.has_labels ? Number(m.combined_miou) : nlohmann::json()}};
+                      {"outlier_cells", m.outlier_cells}};
+  PutMeanIous(m.has_labels, m.miou, m.combined_miou, &j);
   if (m.has_labels) {
     nlohmann::json per_class, iou, combined;
     for (const auto& [c, s] : m.per_class) {

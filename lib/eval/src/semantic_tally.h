@@ -6,11 +6,19 @@
 
 #include <cstdint>
 #include <map>
+#include <string>
 #include <vector>
 
 #include "satstereo/eval/stereo_metrics.h"
 
 namespace satstereo::internal {
+
+// Check() of both evaluations' options: a class to score, and every field in its range.
+template <typename Options>
+bool CheckEvalOptions(const Options& options, std::string* why) {
+  if (options.classes.empty()) return CheckFailed(why, "no class to score");
+  return CheckFieldRanges(options, why);
+}
 
 class SemanticTally {
  public:

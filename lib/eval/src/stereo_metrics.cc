@@ -9,10 +9,7 @@
 
 namespace satstereo {
 
-bool StereoEvalOptions::Check(std::string* why) const {
-  if (classes.empty()) return CheckFailed(why, "no class to score");
-  return CheckFieldRanges(*this, why);
-}
+bool StereoEvalOptions::Check(std::string* why) const { return internal::CheckEvalOptions(*this, why); }
 
 namespace {
 

@@ -170,12 +170,7 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
     report.seconds = options.seconds.is_object() ? options.seconds : nlohmann::json::object();
     report.seconds["write"] = SecondsSince(start);
     report.seconds["total"] = options.seconds_before + SecondsSince(start);
-    report.done = summary.done;
-    report.reused = summary.reused;
-    report.failed = summary.failed;
-    report.outside = summary.outside;
-    report.points = summary.points;
-    report.completeness = summary.completeness;
+    report.summary = &summary;
     WriteJsonFile((staging / "report.json").string(), internal::ReportToJson(report));
     for (const std::string& name : RunOutputNames()) {
       const fs::path from = staging / name;

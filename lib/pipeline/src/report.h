@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "satstereo/mvs/flat_regions.h"
+#include "satstereo/pipeline/finish.h"
 #include "satstereo/pipeline/job.h"
 #include "satstereo/pipeline/plan.h"
 
@@ -21,9 +22,7 @@ struct RunReport {
   std::vector<std::string> missing_tiles;
   std::vector<int> missing_jobs;
   nlohmann::json seconds;
-  int done = 0, reused = 0, failed = 0, outside = 0;  // jobs
-  std::int64_t points = 0;
-  double completeness = 0;
+  const PipelineSummary* summary = nullptr;  // the jobs' counts, points, completeness
 };
 
 nlohmann::json ReportToJson(const RunReport& report);
