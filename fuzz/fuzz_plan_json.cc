@@ -5,7 +5,7 @@
 #include <cstdint>
 
 #include "fuzz_json_input.h"
-#include "satstereo/pipeline/plan.h"
+#include "satstereo/pipeline/plan_json.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace satstereo;

@@ -5,6 +5,7 @@
 //   satstereo finish DIR [--allow-missing] [--json]
 
 #include <gdal.h>
+#include <nlohmann/json.hpp>
 
 #include <cstdint>
 #include <cstdio>

@@ -7,6 +7,7 @@ satstereo_add_module(pipeline
     src/ground_windows.cc
     src/input_fingerprint.cc
     src/job.cc
+    src/job_json.cc
     src/pipeline.cc
     src/pipeline_config.cc
     src/plan.cc

@@ -17,6 +17,7 @@
 
 #include "satstereo/core/error.h"
 #include "satstereo/pipeline/pipeline.h"
+#include "satstereo/pipeline/plan_json.h"
 #include "satstereo/pipeline/schedule.h"
 #include "test_support.h"
 

@@ -3,18 +3,37 @@
 namespace satstereo {
 
 namespace {
-// Unknown figures (-1) become null.
+
+// Unknown figures (-1) become null, and null -1 again.
 nlohmann::json Known(double value) { return value < 0 ? nlohmann::json(nullptr) : nlohmann::json(value); }
+double KnownOrMinusOne(const nlohmann::json& j) { return j.is_null() ? -1.0 : j.get<double>(); }
+nlohmann::json DateOrNull(const std::string& date) {
+  return date.empty() ? nlohmann::json(nullptr) : nlohmann::json(date);
+}
+
 }  // namespace
 
-nlohmann::json PairFiguresToJson(const PairFigures& f, const std::vector<ViewInfo>& views) {
+std::array<std::string, 2> PairImageNames(const PairFigures& f, const std::vector<ViewInfo>& views) {
+  return {views[static_cast<std::size_t>(f.first)].name, views[static_cast<std::size_t>(f.second)].name};
+}
+
+std::array<std::string, 2> PairImageDates(const PairFigures& f, const std::vector<ViewInfo>& views) {
   const auto date = [&](int i) {
     const auto& t = views[static_cast<std::size_t>(i)].time_days;
-    return t ? nlohmann::json(IsoDateTimeOfDays(*t)) : nlohmann::json(nullptr);
+    return t ? IsoDateTimeOfDays(*t) : std::string();
   };
-  return {{"images", {views[static_cast<std::size_t>(f.first)].name, views[static_cast<std::size_t>(f.second)].name}},
+  return {date(f.first), date(f.second)};
+}
+
+nlohmann::json PairFiguresToJson(const PairFigures& f, const std::vector<ViewInfo>& views) {
+  return PairFiguresToJson(f, PairImageNames(f, views), PairImageDates(f, views));
+}
+
+nlohmann::json PairFiguresToJson(const PairFigures& f, const std::array<std::string, 2>& images,
+                                 const std::array<std::string, 2>& dates) {
+  return {{"images", images},
           {"indices", {f.first, f.second}},
-          {"dates", {date(f.first), date(f.second)}},
+          {"dates", {DateOrNull(dates[0]), DateOrNull(dates[1])}},
           {"intersection_deg", f.intersection_deg},
           {"incidence_deg", {f.incidence_first_deg, f.incidence_second_deg}},
           {"baseline_to_along_track_deg", f.baseline_to_along_track_deg},
@@ -35,6 +54,40 @@ nlohmann::json PairFiguresToJson(const PairFigures& f, const std::vector<ViewInf
           {"selected", f.selected},
           {"rank", f.rank},
           {"reason", f.reason}};
+}
+
+PairFigures PairFiguresFromJson(const nlohmann::json& j, std::array<std::string, 2>* images,
+                                std::array<std::string, 2>* dates) {
+  PairFigures f;
+  *images = j.at("images").get<std::array<std::string, 2>>();
+  for (int k = 0; k < 2; ++k) {
+    const nlohmann::json& d = j.at("dates").at(k);
+    (*dates)[k] = d.is_null() ? std::string() : d.get<std::string>();
+  }
+  f.first = j.at("indices").at(0);
+  f.second = j.at("indices").at(1);
+  f.intersection_deg = j.at("intersection_deg");
+  f.incidence_first_deg = j.at("incidence_deg").at(0);
+  f.incidence_second_deg = j.at("incidence_deg").at(1);
+  f.baseline_to_along_track_deg = j.at("baseline_to_along_track_deg");
+  f.overlap = j.at("overlap");
+  f.gap_days = KnownOrMinusOne(j.at("gap_days"));
+  f.month_difference = j.at("month_difference").is_null() ? -1 : j.at("month_difference").get<int>();
+  f.sun_angle_deg = KnownOrMinusOne(j.at("sun_angle_deg"));
+  f.sun_azimuth_difference_deg = KnownOrMinusOne(j.at("sun_azimuth_difference_deg"));
+  f.sun_elevation_difference_deg = KnownOrMinusOne(j.at("sun_elevation_difference_deg"));
+  f.cost = j.at("cost");
+  const nlohmann::json& terms = j.at("cost_terms");
+  f.cost_angle = terms.at("angle");
+  f.cost_gap = terms.at("gap");
+  f.cost_season = terms.at("season");
+  f.cost_sun = terms.at("sun");
+  f.cost_incidence = terms.at("incidence");
+  f.accepted = j.at("accepted");
+  f.selected = j.at("selected");
+  f.rank = j.at("rank");
+  f.reason = j.at("reason");
+  return f;
 }
 
 nlohmann::json PairSelectionToJson(const PairSelection& selection, const std::vector<ViewInfo>& views) {

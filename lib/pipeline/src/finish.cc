@@ -167,7 +167,7 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
     report.flat = &flat_summary;
     report.missing_tiles = missing;
     report.missing_jobs = missing_jobs;
-    report.seconds = options.seconds.is_object() ? options.seconds : nlohmann::json::object();
+    report.seconds = options.seconds;
     report.seconds["write"] = SecondsSince(start);
     report.seconds["total"] = options.seconds_before + SecondsSince(start);
     report.summary = &summary;

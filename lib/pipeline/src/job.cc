@@ -1,4 +1,5 @@
 #include "satstereo/pipeline/job.h"
+#include "satstereo/pipeline/job_json.h"
 
 #include <omp.h>
 
@@ -230,33 +231,25 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   status.state = JobState::kDone;
   status.points = static_cast<std::int64_t>(kept.size());
   status.seconds = SecondsSince(start);
-  status.details = {{"window", {r.tile.x, r.tile.y, r.tile.width, r.tile.height}},
-                    {"crop", {r.width, r.height}},
-                    {"disparity_range", {r.min_disparity, r.max_disparity}},
-                    {"height_range", {r.min_h_m, r.max_h_m}},
-                    {"height_range_source", tile.height_range_source},
-                    {"residual_max_px", r.residual_max_px},
-                    {"pointing",
-                     {{"applied", tile.pointing.applied},
-                      {"shift_px", tile.pointing.shift_px},
-                      {"after_median_abs_px", tile.pointing.after_median_abs_px},
-                      {"matches", tile.pointing.matches},
-                      {"matches_from", tile.pointing_matches},
-                      {"note", tile.pointing.note}}},
-                    {"matching", maps.summary.BriefReport()},
-                    {"p2_gamma", sgm.p2_gamma},
-                    {"uniqueness_percent", sgm.uniqueness_percent},
-                    {"semantic_prior", use_labels},
-                    {"label_consistency", {{"checked", consistency.checked}, {"dropped", consistency.dropped}}},
-                    {"triangulation",
-                     {{"valid_disparities", ts.valid_disparities},
-                      {"triangulated", ts.triangulated},
-                      {"dropped_residual", ts.dropped_residual},
-                      {"dropped_angle", ts.dropped_angle},
-                      {"median_residual_m", ts.median_residual_m},
-                      {"projection_fit_max_px", std::max(ts.left_fit_max_px, ts.right_fit_max_px)},
-                      {"plan_camera_fit_max_px", job.camera_fit_max_px},
-                      {"on_rpc", ts.refined_on_rpc}}}};
+  JobDetails& d = status.details.emplace();
+  d.window = r.tile;
+  d.crop_width = r.width;
+  d.crop_height = r.height;
+  d.min_disparity = r.min_disparity;
+  d.max_disparity = r.max_disparity;
+  d.min_h_m = r.min_h_m;
+  d.max_h_m = r.max_h_m;
+  d.height_range_source = tile.height_range_source;
+  d.residual_max_px = r.residual_max_px;
+  d.pointing = tile.pointing;
+  d.pointing_matches = tile.pointing_matches;
+  d.matching = maps.summary.BriefReport();
+  d.p2_gamma = sgm.p2_gamma;
+  d.uniqueness_percent = sgm.uniqueness_percent;
+  d.semantic_prior = use_labels;
+  d.label_consistency = consistency;
+  d.triangulation = ts;
+  d.plan_camera_fit_max_px = job.camera_fit_max_px;
   return status;
 }
 
@@ -357,20 +350,6 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
 
 }  // namespace
 
-nlohmann::json JobStatusToJson(const JobStatus& s) {
-  return {{"status", EnumName(s.state)},
-          {"reason", s.reason},
-          {"category", s.state == JobState::kFailed ? EnumName(s.category) : ""},
-          {"points", s.points},
-          {"seconds", s.seconds},
-          {"seconds_rectify", s.seconds_rectify},
-          {"seconds_match", s.seconds_match},
-          {"seconds_triangulate", s.seconds_triangulate},
-          {"seconds_label_check", s.seconds_label_check},
-          {"peak_rss_mb", s.peak_rss_mb},
-          {"details", s.details}};
-}
-
 std::string JobFolder(const std::string& run_dir, const PlannedJob& job) {
   return (fs::path(run_dir) / "jobs" / job.name).string();
 }
@@ -404,7 +383,7 @@ std::optional<JobStatus> ReadJobStatus(const RunPlan& plan, const std::string& r
     s.seconds_triangulate = j.value("seconds_triangulate", 0.0);
     s.seconds_label_check = j.value("seconds_label_check", 0.0);
     s.peak_rss_mb = j.value("peak_rss_mb", 0.0);
-    s.details = j.value("details", nlohmann::json());
+    if (!j.at("details").is_null()) s.details = JobDetailsFromJson(j.at("details"));
     return s;
   } catch (const std::exception&) {
     return std::nullopt;  // unreadable: run it again

@@ -102,7 +102,7 @@ namespace {
 // The run after its plan, in the folder it holds.
 PipelineSummary RunPlanned(const RunPlan& plan, const std::string& out_dir, const PipelineRunOptions& options,
                            const PipelineHooks& hooks, Clock::time_point start) {
-  nlohmann::json seconds;
+  std::map<std::string, double> seconds;
   WritePlanFile(plan, PlanPath(out_dir));
   seconds["plan"] = SecondsSince(start);
 

@@ -22,6 +22,7 @@
 #include "satstereo/mvs/pair_selection_json.h"
 #include "satstereo/mvs/triangulation.h"
 #include "satstereo/pipeline/pipeline_config_json.h"
+#include "satstereo/pipeline/plan_json.h"
 #include "satstereo/pipeline/threads.h"
 #include "satstereo/rectify/pointing_correction.h"
 #include "satstereo/rectify/rectify_tile.h"
@@ -510,9 +511,11 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   if (!seen) throw Error(ErrorCategory::kNoOverlap, "the AOI is outside every image");
   PairSelection ranked;
   const std::vector<PairFigures> pairs = ChoosePairs(config, in.views, aoi.lonlat, &ranked);
-  plan.pairs = nlohmann::json::array();
-  for (const PairFigures& f : pairs) plan.pairs.push_back(PairFiguresToJson(f, in.views));
-  plan.pairs_considered = PairSelectionToJson(ranked, in.views)["pairs"];
+  const auto planned = [&](const PairFigures& f) {
+    return PlannedPair{f, PairImageNames(f, in.views), PairImageDates(f, in.views)};
+  };
+  for (const PairFigures& f : pairs) plan.pairs.push_back(planned(f));
+  for (const PairFigures& f : ranked.pairs) plan.pairs_considered.push_back(planned(f));
   plan.seconds["pairs"] = SecondsSince(t);
 
   // Tiles: squares of tile_px pixels of the first image's GSD, aligned to the grid.
@@ -609,6 +612,26 @@ void RunPlan::FreezeKeys() {
   fusion_key_ = fusion;
 }
 
+nlohmann::json PlannedPairsToJson(const std::vector<PlannedPair>& pairs) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const PlannedPair& p : pairs) rows.push_back(PairFiguresToJson(p.figures, p.images, p.dates));
+  return rows;
+}
+
+namespace {
+
+std::vector<PlannedPair> PlannedPairsFromJson(const nlohmann::json& rows) {
+  std::vector<PlannedPair> pairs;
+  for (const nlohmann::json& row : rows) {
+    PlannedPair p;
+    p.figures = PairFiguresFromJson(row, &p.images, &p.dates);
+    pairs.push_back(std::move(p));
+  }
+  return pairs;
+}
+
+}  // namespace
+
 nlohmann::json PlanToJson(const RunPlan& p) {
   nlohmann::json matches = nlohmann::json::array();
   for (const PointMatch& m : p.height_matches) matches.push_back({m.x1, m.y1, m.x2, m.y2, m.h});
@@ -644,8 +667,8 @@ nlohmann::json PlanToJson(const RunPlan& p) {
           {"jobs_use_run_heights", p.jobs_use_run_heights},
           {"height_pair", p.height_pair},
           {"height_matches", matches},
-          {"pairs", p.pairs},
-          {"pairs_considered", p.pairs_considered},
+          {"pairs", PlannedPairsToJson(p.pairs)},
+          {"pairs_considered", PlannedPairsToJson(p.pairs_considered)},
           {"grid",
            {{"resolution_m", p.grid.resolution_m},
             {"min_e", p.grid.min_e},
@@ -692,8 +715,8 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
       const auto v = m.get<std::array<double, 5>>();
       p.height_matches.push_back({v[0], v[1], v[2], v[3], v[4]});
     }
-    p.pairs = j.at("pairs");
-    p.pairs_considered = j.at("pairs_considered");
+    p.pairs = PlannedPairsFromJson(j.at("pairs"));
+    p.pairs_considered = PlannedPairsFromJson(j.at("pairs_considered"));
     const auto& g = j.at("grid");
     p.grid.zone = p.zone;
     p.grid.resolution_m = g.at("resolution_m").get<double>();
@@ -750,7 +773,7 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
       }
       p.fusion_tiles.push_back(f);
     }
-    p.seconds = j.value("seconds", nlohmann::json::object());
+    p.seconds = j.value("seconds", std::map<std::string, double>());
     p.peak_rss_mb = j.value("peak_rss_mb", 0.0);
     p.FreezeKeys();
   } catch (const nlohmann::json::exception& e) {

@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "run_inputs.h"
+#include "satstereo/pipeline/job_json.h"
+#include "satstereo/pipeline/plan_json.h"
 
 namespace satstereo::internal {
 
@@ -72,9 +74,9 @@ nlohmann::json ReportToJson(const RunReport& r) {
     triangulate += s.seconds_triangulate;
     label_check += s.seconds_label_check;
     jobs_peak = std::max(jobs_peak, s.peak_rss_mb);
-    if (s.details.contains("label_consistency")) {
-      labels_checked += s.details["label_consistency"].value("checked", std::int64_t{0});
-      labels_dropped += s.details["label_consistency"].value("dropped", std::int64_t{0});
+    if (s.details) {
+      labels_checked += s.details->label_consistency.checked;
+      labels_dropped += s.details->label_consistency.dropped;
     }
     nlohmann::json j = JobStatusToJson(s);
     j["id"] = plan.jobs[k].id;
@@ -86,7 +88,7 @@ nlohmann::json ReportToJson(const RunReport& r) {
     j["triangulate_on_rpc"] = plan.jobs[k].triangulate_on_rpc;
     tiles.push_back(j);
   }
-  for (const auto& [key, value] : r.seconds.items()) seconds[key] = value;
+  for (const auto& [key, value] : r.seconds) seconds[key] = value;
   seconds["rectify_job_seconds"] = rectify;
   seconds["match_job_seconds"] = match;
   seconds["triangulate_job_seconds"] = triangulate;
@@ -106,8 +108,8 @@ nlohmann::json ReportToJson(const RunReport& r) {
           {"height_range_source", plan.height_source},
           {"aoi_utm", plan.aoi_utm},
           {"images", plan.config.images},
-          {"pairs", plan.pairs},
-          {"pairs_considered", plan.pairs_considered},
+          {"pairs", PlannedPairsToJson(plan.pairs)},
+          {"pairs_considered", PlannedPairsToJson(plan.pairs_considered)},
           {"tile_m", plan.tile_m},
           {"tiles", tiles},
           {"jobs",

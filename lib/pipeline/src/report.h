@@ -21,7 +21,7 @@ struct RunReport {
   const FlatRegionSummary* flat = nullptr;
   std::vector<std::string> missing_tiles;
   std::vector<int> missing_jobs;
-  nlohmann::json seconds;
+  std::map<std::string, double> seconds;
   const PipelineSummary* summary = nullptr;  // the jobs' counts, points, completeness
 };
 

@@ -5,7 +5,7 @@
 // job by job; preview.png; report.json and config.effective.json. One fused tile is in memory at a
 // time; the outputs are staged and moved into place together.
 
-#include <nlohmann/json.hpp>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -25,7 +25,7 @@ struct FinishOptions {
   std::vector<JobStatus> job_statuses;
   // Wall seconds of the earlier stages when one process ran them ("tiles": the jobs, "fusion"), and
   // since the run began; without them the report gives the jobs' summed seconds.
-  nlohmann::json seconds;
+  std::map<std::string, double> seconds;
   double seconds_before = 0;
 };
 

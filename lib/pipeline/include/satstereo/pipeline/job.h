@@ -9,7 +9,6 @@
 
 #include <cstdint>
 #include <functional>
-#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -17,6 +16,8 @@
 
 #include "satstereo/core/error.h"
 #include "satstereo/core/progress.h"
+#include "satstereo/mvs/label_consistency.h"
+#include "satstereo/mvs/triangulation.h"
 #include "satstereo/pipeline/plan.h"
 #include "satstereo/rectify/rectify_tile.h"
 #include "satstereo/sgm/sgm.h"
@@ -40,14 +41,33 @@ struct EnumNames<JobState> {
                                                     {JobState::kBusy, "busy"}};
 };
 
+// What a finished job measured (status.json's and report.json's "details").
+struct JobDetails {
+  PixelWindow window;                   // the left image's tile, full-image pixels
+  int crop_width = 0, crop_height = 0;  // the rectified tile
+  int min_disparity = 0, max_disparity = 0;
+  double min_h_m = 0, max_h_m = 0;  // the heights the rectification covers
+  std::string height_range_source;
+  double residual_max_px = 0;    // the rectification's vertical parallax
+  PointingCorrection pointing;   // written: applied, shift_px, after_median_abs_px, matches, note
+  std::string pointing_matches;  // where the pointing correction's matches came from
+  std::string matching;          // MatchSummary::BriefReport()
+  double p2_gamma = 0;           // the matcher's, after the pipeline's choice
+  int uniqueness_percent = 0;    // likewise
+  bool semantic_prior = false;   // the labels steered matching
+  LabelConsistencySummary label_consistency;
+  TriangulationSummary triangulation;  // written: the counts, median residual, fit (the worse side), on_rpc
+  double plan_camera_fit_max_px = 0;   // PlannedJob::camera_fit_max_px
+};
+
 struct JobStatus {
   JobState state = JobState::kFailed;
   std::string reason;                                         // for failed, outside and busy
   ErrorCategory category = ErrorCategory::kNumericalFailure;  // of a failure
   std::int64_t points = 0;
   double seconds = 0, seconds_rectify = 0, seconds_match = 0, seconds_triangulate = 0, seconds_label_check = 0;
-  double peak_rss_mb = 0;  // of the process that ran it, when it finished
-  nlohmann::json details;  // rectification, matching and triangulation figures
+  double peak_rss_mb = 0;             // of the process that ran it, when it finished
+  std::optional<JobDetails> details;  // of a finished job
   bool finished() const { return state == JobState::kDone || state == JobState::kReused; }
 };
 
@@ -81,7 +101,5 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
 // A job's folder, and what it holds: nullopt when it holds no result of this plan.
 std::string JobFolder(const std::string& run_dir, const PlannedJob& job);
 std::optional<JobStatus> ReadJobStatus(const RunPlan& plan, const std::string& run_dir, const PlannedJob& job);
-
-nlohmann::json JobStatusToJson(const JobStatus& status);
 
 }  // namespace satstereo

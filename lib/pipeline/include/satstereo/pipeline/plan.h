@@ -7,12 +7,13 @@
 
 #include <array>
 #include <cstdint>
-#include <nlohmann/json.hpp>
+#include <map>
 #include <string>
 #include <vector>
 
 #include "satstereo/core/progress.h"
 #include "satstereo/mvs/fusion.h"
+#include "satstereo/mvs/pair_selection.h"
 #include "satstereo/pipeline/pipeline_config.h"
 #include "satstereo/rectify/rectification.h"
 
@@ -33,6 +34,14 @@ struct PlannedJob {
   // the RPCs themselves (TriangulationOptions::refine_on_rpc). NaN: the left image does not see the tile.
   double camera_fit_max_px = 0;
   bool triangulate_on_rpc = false;
+};
+
+// A pair as the plan holds it: its figures and reason, and its views' names and dates as the
+// tables give them.
+struct PlannedPair {
+  PairFigures figures;
+  std::array<std::string, 2> images;  // the views' file names
+  std::array<std::string, 2> dates;   // ISO 8601; "" when unknown
 };
 
 // One output tile of fusion: a window of the grid and the jobs whose points can reach it.
@@ -56,8 +65,8 @@ struct RunPlan {
   bool jobs_use_run_heights = false;
   std::array<int, 2> height_pair{-1, -1};
   std::vector<PointMatch> height_matches;
-  nlohmann::json pairs;             // the pairs used, best first, with their figures
-  nlohmann::json pairs_considered;  // every pair's figures and reason
+  std::vector<PlannedPair> pairs;             // the pairs used, best first
+  std::vector<PlannedPair> pairs_considered;  // every pair, with its reason
   FusionGrid grid;
   double gsd_m = 0, tile_m = 0;
   int tile_px = 0;
@@ -69,8 +78,8 @@ struct RunPlan {
   std::vector<std::array<double, 4>> tiles;  // processing tiles' core boxes
   std::vector<PlannedJob> jobs;
   std::vector<FusionTilePlan> fusion_tiles;
-  nlohmann::json seconds;  // views, heights, pairs, certification, total
-  double peak_rss_mb = 0;  // of the planning process
+  std::map<std::string, double> seconds;  // views, heights, pairs, tiling, plan
+  double peak_rss_mb = 0;                 // of the planning process
 
   // What the jobs' results depend on (hex of a 64-bit hash of the plan without its timings and
   // without the settings of fusion and finish): a job folder of another plan is not reused.
@@ -94,10 +103,6 @@ struct PlanSummary {
 // Plans the configuration. Errors: kInvalidInput (configuration), kIo, kMissingRpc, kNoOverlap (no
 // AOI or no pair sees it), kDegenerateGeometry (no usable pair), kCancelled.
 RunPlan MakePlan(const PipelineConfig& config, const Progress& progress = {}, PlanSummary* summary = nullptr);
-
-nlohmann::json PlanToJson(const RunPlan& plan);
-// Throws Error(kInvalidInput) naming `source` for another format version or a malformed plan.
-RunPlan PlanFromJson(const nlohmann::json& json, const std::string& source);
 
 // plan.json inside a run folder.
 std::string PlanPath(const std::string& run_dir);
