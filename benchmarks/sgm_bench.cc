@@ -1,7 +1,8 @@
 // Matching speed: census, one SGM sweep's worth of path aggregation, the complete 8-path SGM (census,
 // 8 paths, winner-take-all, subpixel, right disparity, LR check) at 1024 x 1024 with D = 64, 128, 256
 // on 1 and 2 threads, and OpenCV's StereoSGBM (MODE_HH, MODE_SGBM_3WAY) on the same images in the same
-// binary. MDE/s = W * H * D / time (million disparity evaluations per second).
+// binary. MDE/s = W * H * D / time (million disparity evaluations per second). The disparity median
+// (radius 4, the pipeline's 9 x 9) over a 1024 x 1024 map of subpixel values with 10 % invalid.
 //
 //   build/benchmarks/sgm_bench --benchmark_filter=Sgm8/128
 
@@ -12,9 +13,11 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <random>
 #include <vector>
 
+#include "satstereo/sgm/disparity_median.h"
 #include "satstereo/sgm/opencv_sgbm.h"
 #include "satstereo/sgm/sgm.h"
 #include "satstereo/sgm/sgm_kernels.h"
@@ -240,6 +243,38 @@ void BM_MemoryWrite(benchmark::State& state) {
   state.SetBytesProcessed(static_cast<std::int64_t>(state.iterations()) * static_cast<std::int64_t>(kBandwidthBytes));
 }
 
+// The map the median filters: steps of a few pixels with subpixel noise, 10 % invalid (NaN).
+const Image<float>& GetDisparityMap() {
+  static const Image<float> map = [] {
+    Image<float> d(kSize, kSize);
+    std::mt19937 rng(5);
+    std::normal_distribution<float> noise(0.0f, 0.3f);
+    std::uniform_int_distribution<int> coin(0, 9);
+    for (int y = 0; y < kSize; ++y) {
+      for (int x = 0; x < kSize; ++x) {
+        const float step = static_cast<float>(((x / 37) * 7 + (y / 53) * 3) % 11);
+        d(x, y) = coin(rng) == 0 ? std::numeric_limits<float>::quiet_NaN() : 20.0f + step + noise(rng);
+      }
+    }
+    return d;
+  }();
+  return map;
+}
+
+void BM_DisparityMedian(benchmark::State& state) {
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  Image<float> d(kSize, kSize);
+  for (auto _ : state) {
+    state.PauseTiming();
+    for (int y = 0; y < kSize; ++y) std::copy_n(GetDisparityMap().view().row(y), kSize, d.view().row(y));
+    state.ResumeTiming();
+    benchmark::DoNotOptimize(MedianFilterDisparity(d.view(), static_cast<int>(state.range(0))));
+  }
+  state.counters["ns/px"] =
+      benchmark::Counter(static_cast<double>(kSize) * kSize * 1e-9,
+                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+}
+
 BENCHMARK(BM_MemoryRead)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_MemoryWrite)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Census9x7)->Unit(benchmark::kMillisecond);
@@ -247,6 +282,7 @@ BENCHMARK(BM_AggregateRow4Paths)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::k
 BENCHMARK(BM_Sgm8)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Mgm4)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Mgm8)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_DisparityMedian)->Args({4, 1})->Args({4, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Wls)->Args({128, 1})->Args({128, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvSgbm3Way)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvHh)->Args({128, 2})->UseRealTime()->Unit(benchmark::kMillisecond)->Iterations(2);
