@@ -2,7 +2,8 @@
 // 8 paths, winner-take-all, subpixel, right disparity, LR check) at 1024 x 1024 with D = 64, 128, 256
 // on 1 and 2 threads, and OpenCV's StereoSGBM (MODE_HH, MODE_SGBM_3WAY) on the same images in the same
 // binary. MDE/s = W * H * D / time (million disparity evaluations per second). The disparity median
-// (radius 4, the pipeline's 9 x 9) over a 1024 x 1024 map of subpixel values with 10 % invalid.
+// (radius 4, the pipeline's 9 x 9) over a 1024 x 1024 map of subpixel values with 10 % invalid, in
+// pixels per second.
 //
 //   build/benchmarks/sgm_bench --benchmark_filter=Sgm8/128
 
@@ -270,9 +271,8 @@ void BM_DisparityMedian(benchmark::State& state) {
     state.ResumeTiming();
     benchmark::DoNotOptimize(MedianFilterDisparity(d.view(), static_cast<int>(state.range(0))));
   }
-  state.counters["ns/px"] =
-      benchmark::Counter(static_cast<double>(kSize) * kSize * 1e-9,
-                         benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["px/s"] =
+      benchmark::Counter(static_cast<double>(kSize) * kSize, benchmark::Counter::kIsIterationInvariantRate);
 }
 
 BENCHMARK(BM_MemoryRead)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
