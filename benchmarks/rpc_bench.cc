@@ -4,6 +4,9 @@
 //   build/benchmarks/rpc_bench                      all of it
 //   build/benchmarks/rpc_bench --benchmark_filter=Project
 //
+// The per-point geodesy of triangulation: a job's ENU points to UTM and ellipsoidal height, by the
+// exact chain (LocalEnuFrame::ToGeodetic, GeodeticToUtm) and by the job's LocalUtmMap, one thread.
+//
 // items_per_second is points/s over all threads. GDAL's transformer is one call per thread on that
 // thread's share of the points, one transformer per thread.
 
@@ -23,6 +26,9 @@
 #include <vector>
 
 #include "bench_support.h"
+#include "satstereo/geo/local_enu_frame.h"
+#include "satstereo/geo/local_utm_map.h"
+#include "satstereo/geo/utm.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rpc/projection_fit.h"
 #include "satstereo/rpc/rpc_kernels.h"
@@ -205,11 +211,58 @@ void BM_FitProjection2048(benchmark::State& state) {
   state.SetLabel(label);
 }
 
+// Points of a 3 km x 3 km x 1.6 km job box around a ZY-3-like origin.
+struct GeodesyCase {
+  LocalEnuFrame frame{GeodeticPoint{-135.0, 30.0, 500.0}};
+  UtmZone zone = UtmZoneOf(-135.0, 30.0);
+  std::vector<EnuPoint> points;
+  GeodesyCase() {
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> horizontal(-1500, 1500), vertical(-800, 800);
+    points.resize(1 << 18);
+    for (EnuPoint& p : points) p = {horizontal(rng), horizontal(rng), vertical(rng)};
+  }
+};
+
+void BM_GeodesyExact(benchmark::State& state) {
+  static const GeodesyCase c;
+  double sum = 0;
+  for (auto _ : state) {
+    for (const EnuPoint& p : c.points) {
+      const GeodeticPoint g = c.frame.ToGeodetic(p);
+      const UtmPoint u = GeodeticToUtm(g.lon_deg, g.lat_deg, c.zone);
+      sum += u.easting_m + u.northing_m + g.h_m;
+    }
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * c.points.size()));
+}
+
+void BM_GeodesyLocalUtmMap(benchmark::State& state) {
+  static const GeodesyCase c;
+  const LocalUtmMap map(c.frame, c.zone, {-1500, -1500, -800}, {1500, 1500, 800});
+  double sum = 0;
+  for (auto _ : state) {
+    for (const EnuPoint& p : c.points) {
+      double e = 0, n = 0, h = 0;
+      map.Map(p, &e, &n, &h);
+      sum += e + n + h;
+    }
+  }
+  benchmark::DoNotOptimize(sum);
+  state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * c.points.size()));
+  char label[64];
+  std::snprintf(label, sizeof(label), "check grid within %.1g m", map.max_error_m());
+  state.SetLabel(label);
+}
+
 BENCHMARK(BM_SatstereoProjectBatch)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GdalProject)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_SatstereoLocalizeBatch)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GdalLocalize)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FitProjection2048)->Arg(1)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeodesyExact)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeodesyLocalUtmMap)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace satstereo

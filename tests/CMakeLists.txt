@@ -37,6 +37,7 @@ satstereo_add_test(core streamed_median)
 satstereo_add_test(core schema)
 
 satstereo_add_test(geo local_enu_frame LIBS satstereo::geo)
+satstereo_add_test(geo local_utm_map LIBS satstereo::geo)
 satstereo_add_test(geo utm LIBS satstereo::geo)
 satstereo_add_test(geo crs LIBS satstereo::geo)
 satstereo_add_test(geo geoid LIBS satstereo::geo)

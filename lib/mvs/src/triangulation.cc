@@ -5,12 +5,14 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <memory>
 #include <numbers>
 #include <vector>
 
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
 #include "satstereo/geo/local_enu_frame.h"
+#include "satstereo/geo/local_utm_map.h"
 #include "satstereo/rpc/projection_fit.h"
 
 namespace satstereo {
@@ -97,6 +99,40 @@ void CheckLayer(int width, int height, int disparity_width, int disparity_height
   }
 }
 
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+// The local UTM map is used where its check grid is within this of the exact conversions.
+constexpr double kLocalMapBoundM = 1e-3;
+
+// The UTM map over the frame's part of the job: the left window's corners at the heights the
+// projections were fitted over, widened by half on each side. Null when the corners do not localize
+// or the fit misses kLocalMapBoundM; the points then take the exact conversions, as do the points
+// outside the box.
+std::unique_ptr<LocalUtmMap> JobUtmMap(const RpcModel& left, const ImageWindow& window, double min_h_m, double max_h_m,
+                                       const LocalEnuFrame& frame, const UtmZone& zone) {
+  const double margin = 0.1 * (max_h_m - min_h_m) + 10.0;  // as FitPairProjections
+  EnuPoint low{kInfinity, kInfinity, kInfinity}, high{-kInfinity, -kInfinity, -kInfinity};
+  try {
+    for (const double h : {min_h_m - margin, max_h_m + margin}) {
+      for (const double col : {window.x, window.x + window.width}) {
+        for (const double row : {window.y, window.y + window.height}) {
+          double lon = 0, lat = 0;
+          left.Localize(col, row, h, &lon, &lat);
+          const EnuPoint p = frame.FromGeodetic({lon, lat, h});
+          low = {std::min(low.east_m, p.east_m), std::min(low.north_m, p.north_m), std::min(low.up_m, p.up_m)};
+          high = {std::max(high.east_m, p.east_m), std::max(high.north_m, p.north_m), std::max(high.up_m, p.up_m)};
+        }
+      }
+    }
+    const double we = 0.5 * (high.east_m - low.east_m), wn = 0.5 * (high.north_m - low.north_m);
+    const double wu = 0.5 * (high.up_m - low.up_m) + 10.0;
+    auto map = std::make_unique<LocalUtmMap>(frame, zone, EnuPoint{low.east_m - we, low.north_m - wn, low.up_m - wu},
+                                             EnuPoint{high.east_m + we, high.north_m + wn, high.up_m + wu});
+    if (map->max_error_m() < kLocalMapBoundM) return map;
+  } catch (const Error&) {
+  }
+  return nullptr;
+}
+
 struct RowPoints {
   PointCloud cloud;
   std::vector<float> angles;
@@ -180,6 +216,9 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
       options.refine_on_rpc || (options.rpc_above_fit_px > 0 &&
                                 std::max(local.left_fit_max_px, local.right_fit_max_px) > options.rpc_above_fit_px);
   local.refined_on_rpc = on_rpc;
+  const std::unique_ptr<LocalUtmMap> utm_map =
+      on_rpc ? nullptr
+             : JobUtmMap(*geometry.left, window_of(left_box), geometry.min_h_m, geometry.max_h_m, frame, zone);
 
   std::vector<RowPoints> rows(static_cast<std::size_t>(disparity.height));
   std::string failure;
@@ -209,12 +248,19 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
           ++out.dropped_residual;
           continue;
         }
-        GeodeticPoint g = frame.ToGeodetic({X.x(), X.y(), X.z()});
-        if (on_rpc && !RefineOnRpcs(*geometry.left, *geometry.right, p, q, &g)) {
-          ++out.dropped_numerical;
-          continue;
+        const EnuPoint enu{X.x(), X.y(), X.z()};
+        UtmPoint e;
+        GeodeticPoint g;
+        if (utm_map && utm_map->Contains(enu)) {
+          utm_map->Map(enu, &e.easting_m, &e.northing_m, &g.h_m);
+        } else {
+          g = frame.ToGeodetic(enu);
+          if (on_rpc && !RefineOnRpcs(*geometry.left, *geometry.right, p, q, &g)) {
+            ++out.dropped_numerical;
+            continue;
+          }
+          e = GeodeticToUtm(g.lon_deg, g.lat_deg, zone);
         }
-        const UtmPoint e = GeodeticToUtm(g.lon_deg, g.lat_deg, zone);
         const std::uint8_t label = layers.labels.empty() ? kNoLabel : layers.labels(u, v);
         const float intensity = layers.intensity.empty() ? 0.0f : layers.intensity(u, v);
         const float confidence = layers.confidence.empty() ? 1.0f : layers.confidence(u, v);

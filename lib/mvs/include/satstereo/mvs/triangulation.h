@@ -89,7 +89,10 @@ PairProjections FitPairProjections(const RpcModel& left, const RpcModel& right, 
                                    const TriangulationOptions& options = {});
 
 // Points in the UTM zone `zone`, in row-major pixel order, tagged with `pair_id`; their label is the
-// label layer's (kNoLabel without one), intensity 0 and confidence 1 without those layers.
+// label layer's (kNoLabel without one), intensity 0 and confidence 1 without those layers. A point's
+// UTM coordinates and height come from the job's LocalUtmMap (geo/local_utm_map.h, within 1 mm of
+// the exact conversions; measured within micrometres) when its box holds the point, else from the
+// exact conversions, as every point refined on the RPCs.
 // Deterministic and independent of the thread count. Throws Error(kInvalidInput) for missing cameras,
 // bad options, a height range that is empty or layers of another size than the disparity,
 // Error(kNumericalFailure) when a projection fit fails.

@@ -1,0 +1,118 @@
+#include "satstereo/geo/local_utm_map.h"
+
+#include <Eigen/Dense>
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <string>
+
+#include "satstereo/core/error.h"
+
+namespace satstereo {
+
+namespace {
+
+// The monomials x^i y^j z^k, i + j + k <= 3, of normalized coordinates.
+template <typename T>
+void Monomials(double x, double y, double z, T* m) {
+  const double x2 = x * x, y2 = y * y, z2 = z * z;
+  m[0] = 1;
+  m[1] = x;
+  m[2] = y;
+  m[3] = z;
+  m[4] = x2;
+  m[5] = x * y;
+  m[6] = x * z;
+  m[7] = y2;
+  m[8] = y * z;
+  m[9] = z2;
+  m[10] = x2 * x;
+  m[11] = x2 * y;
+  m[12] = x2 * z;
+  m[13] = x * y2;
+  m[14] = x * y * z;
+  m[15] = x * z2;
+  m[16] = y2 * y;
+  m[17] = y2 * z;
+  m[18] = y * z2;
+  m[19] = z2 * z;
+}
+
+// The exact chain: easting, northing, height.
+std::array<double, 3> Exact(const LocalEnuFrame& frame, const UtmZone& zone, const EnuPoint& p) {
+  const GeodeticPoint g = frame.ToGeodetic(p);
+  const UtmPoint u = GeodeticToUtm(g.lon_deg, g.lat_deg, zone);
+  return {u.easting_m, u.northing_m, g.h_m};
+}
+
+}  // namespace
+
+LocalUtmMap::LocalUtmMap(const LocalEnuFrame& frame, const UtmZone& zone, const EnuPoint& low, const EnuPoint& high) {
+  const std::array<double, 3> lo{low.east_m, low.north_m, low.up_m}, hi{high.east_m, high.north_m, high.up_m};
+  for (int a = 0; a < 3; ++a) {
+    if (!std::isfinite(lo[a]) || !std::isfinite(hi[a]) || !(lo[a] < hi[a])) {
+      throw Error(ErrorCategory::kInvalidInput, "local UTM map: the box is empty or not finite");
+    }
+    centre_[a] = 0.5 * (lo[a] + hi[a]);
+    half_[a] = 0.5 * (hi[a] - lo[a]);
+  }
+  // The fit on a 7 x 7 x 5 grid of the box (Chebyshev-like nodes keep the ends tight); the check on
+  // the 6 x 6 x 4 grid between its nodes.
+  const auto node = [](int i, int n) { return -std::cos(std::numbers::pi * i / (n - 1)); };
+  const auto point = [&](double x, double y, double z) {
+    return EnuPoint{centre_[0] + half_[0] * x, centre_[1] + half_[1] * y, centre_[2] + half_[2] * z};
+  };
+  constexpr int kXy = 7, kZ = 5;
+  Eigen::MatrixXd design(kXy * kXy * kZ, kTerms);
+  Eigen::MatrixXd values(kXy * kXy * kZ, 3);
+  int row = 0;
+  for (int k = 0; k < kZ; ++k) {
+    for (int j = 0; j < kXy; ++j) {
+      for (int i = 0; i < kXy; ++i, ++row) {
+        const double x = node(i, kXy), y = node(j, kXy), z = node(k, kZ);
+        double m[kTerms];
+        Monomials(x, y, z, m);
+        for (int t = 0; t < kTerms; ++t) design(row, t) = m[t];
+        const std::array<double, 3> e = Exact(frame, zone, point(x, y, z));
+        for (int a = 0; a < 3; ++a) values(row, a) = e[a];
+      }
+    }
+  }
+  const Eigen::MatrixXd solution = design.colPivHouseholderQr().solve(values);
+  for (int a = 0; a < 3; ++a) {
+    for (int t = 0; t < kTerms; ++t) coefficients_[a][t] = solution(t, a);
+  }
+  for (int k = 0; k < kZ - 1; ++k) {
+    for (int j = 0; j < kXy - 1; ++j) {
+      for (int i = 0; i < kXy - 1; ++i) {
+        const double x = 0.5 * (node(i, kXy) + node(i + 1, kXy)), y = 0.5 * (node(j, kXy) + node(j + 1, kXy));
+        const double z = 0.5 * (node(k, kZ) + node(k + 1, kZ));
+        const EnuPoint p = point(x, y, z);
+        const std::array<double, 3> e = Exact(frame, zone, p);
+        double f[3];
+        Map(p, &f[0], &f[1], &f[2]);
+        for (int a = 0; a < 3; ++a) max_error_m_ = std::max(max_error_m_, std::abs(f[a] - e[a]));
+      }
+    }
+  }
+}
+
+bool LocalUtmMap::Contains(const EnuPoint& p) const {
+  return std::abs(p.east_m - centre_[0]) <= half_[0] && std::abs(p.north_m - centre_[1]) <= half_[1] &&
+         std::abs(p.up_m - centre_[2]) <= half_[2];
+}
+
+void LocalUtmMap::Map(const EnuPoint& p, double* easting_m, double* northing_m, double* h_m) const {
+  double m[kTerms];
+  Monomials((p.east_m - centre_[0]) / half_[0], (p.north_m - centre_[1]) / half_[1], (p.up_m - centre_[2]) / half_[2],
+            m);
+  double out[3] = {0, 0, 0};
+  for (int a = 0; a < 3; ++a) {
+    for (int t = 0; t < kTerms; ++t) out[a] += coefficients_[a][t] * m[t];
+  }
+  *easting_m = out[0];
+  *northing_m = out[1];
+  *h_m = out[2];
+}
+
+}  // namespace satstereo
