@@ -13,8 +13,7 @@ namespace satstereo {
 namespace {
 
 // The monomials x^i y^j z^k, i + j + k <= 3, of normalized coordinates.
-template <typename T>
-void Monomials(double x, double y, double z, T* m) {
+void Monomials(double x, double y, double z, double* m) {
   const double x2 = x * x, y2 = y * y, z2 = z * z;
   m[0] = 1;
   m[1] = x;

@@ -100,6 +100,10 @@ void CheckLayer(int width, int height, int disparity_width, int disparity_height
 }
 
 constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// How far beyond the tile's heights the projections are fitted: the points a wrong match puts
+// outside the range stay well modelled.
+double FitHeightMargin(double min_h_m, double max_h_m) { return 0.1 * (max_h_m - min_h_m) + 10.0; }
 // The local UTM map is used where its check grid is within this of the exact conversions.
 constexpr double kLocalMapBoundM = 1e-3;
 
@@ -109,7 +113,7 @@ constexpr double kLocalMapBoundM = 1e-3;
 // outside the box.
 std::unique_ptr<LocalUtmMap> JobUtmMap(const RpcModel& left, const ImageWindow& window, double min_h_m, double max_h_m,
                                        const LocalEnuFrame& frame, const UtmZone& zone) {
-  const double margin = 0.1 * (max_h_m - min_h_m) + 10.0;  // as FitPairProjections
+  const double margin = FitHeightMargin(min_h_m, max_h_m);
   EnuPoint low{kInfinity, kInfinity, kInfinity}, high{-kInfinity, -kInfinity, -kInfinity};
   try {
     for (const double h : {min_h_m - margin, max_h_m + margin}) {
@@ -149,8 +153,7 @@ bool TriangulationOptions::Check(std::string* why) const {
 PairProjections FitPairProjections(const RpcModel& left, const RpcModel& right, const ImageWindow& left_window,
                                    const ImageWindow& right_window, double min_h_m, double max_h_m,
                                    const TriangulationOptions& options) {
-  // A little beyond the tile's range: the points a wrong match puts outside it stay well modelled.
-  const double margin = 0.1 * (max_h_m - min_h_m) + 10.0;
+  const double margin = FitHeightMargin(min_h_m, max_h_m);
   const double hmin = min_h_m - margin, hmax = max_h_m + margin;
   const double hmid = 0.5 * (hmin + hmax);
   double lon0 = 0, lat0 = 0;
