@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "satstereo/sgm/disparity_median.h"
+#include "satstereo/sgm/intensity_step.h"
 #include "satstereo/sgm/opencv_sgbm.h"
 #include "satstereo/sgm/sgm.h"
 #include "satstereo/sgm/sgm_kernels.h"
@@ -156,6 +157,35 @@ void RunMgm(benchmark::State& state, int directions) {
 void BM_Mgm4(benchmark::State& state) { RunMgm(state, 4); }
 void BM_Mgm8(benchmark::State& state) { RunMgm(state, 8); }
 
+// MatchStereo as a pipeline job runs it: the pipeline's matching defaults (SgmOptions::Satellite():
+// MGM 8, census 5 x 5, uniqueness, LR check, speckle filter, filling, the 9 x 9 median), P2 adapted
+// to the left image's median step as MatchingConfig's default gamma of 6 steps makes it, and a fresh
+// workspace each time. The counters split the time: census and costs, the two sweeps (thread-seconds
+// per iteration) and the wall time after the strips.
+void BM_MatchAsThePipeline(benchmark::State& state) {
+  const Pair& p = GetPair();
+  omp_set_num_threads(static_cast<int>(state.range(1)));
+  SgmOptions o = SgmOptions::Satellite();
+  o.min_disparity = 0;
+  o.max_disparity = static_cast<int>(state.range(0)) - 1;
+  o.p2_gamma = 6.0 * std::max(MedianHorizontalStep(p.left.view()), 1.0);
+  MatchSummary total;
+  for (auto _ : state) {
+    const DisparityMaps m = MatchStereo(p.left.view(), p.right.view(), o);
+    benchmark::DoNotOptimize(m.left.view().data);
+    total.thread_seconds_costs += m.summary.thread_seconds_costs;
+    total.thread_seconds_forward += m.summary.thread_seconds_forward;
+    total.thread_seconds_backward += m.summary.thread_seconds_backward;
+    total.seconds_post += m.summary.seconds_post;
+  }
+  const double n = static_cast<double>(state.iterations());
+  state.counters["costs_ms"] = 1e3 * total.thread_seconds_costs / n;
+  state.counters["forward_ms"] = 1e3 * total.thread_seconds_forward / n;
+  state.counters["backward_ms"] = 1e3 * total.thread_seconds_backward / n;
+  state.counters["post_ms"] = 1e3 * total.seconds_post / n;
+  SetMde(state, static_cast<int>(state.range(0)));
+}
+
 // WLS filtering of a 1024 x 1024 disparity map (the match itself outside the timing).
 void BM_Wls(benchmark::State& state) {
   const Pair& p = GetPair();
@@ -196,6 +226,24 @@ void RunOpenCv(benchmark::State& state, OpenCvSgbmOptions::Mode mode) {
 }
 void BM_OpenCvHh(benchmark::State& state) { RunOpenCv(state, OpenCvSgbmOptions::Mode::kHh); }
 void BM_OpenCvSgbm3Way(benchmark::State& state) { RunOpenCv(state, OpenCvSgbmOptions::Mode::kSgbm3Way); }
+
+// OpenCV's 3WAY as its users run it, the reference for BM_MatchAsThePipeline: uniqueness 10 %, the
+// LR check at 1 px and its speckle filter (100 px windows, 1 px range) on.
+void BM_OpenCvSgbm3WayFiltered(benchmark::State& state) {
+  const Pair& p = GetPair();
+  cv::setNumThreads(static_cast<int>(state.range(1)));
+  OpenCvSgbmOptions o;
+  o.max_disparity = static_cast<int>(state.range(0)) - 1;
+  o.block_size = 3;
+  o.p1 = 8 * 9;
+  o.p2 = 32 * 9;
+  o.mode = OpenCvSgbmOptions::Mode::kSgbm3Way;
+  for (auto _ : state) {
+    const DisparityMaps m = MatchOpenCvSgbm(p.left8.view(), p.right8.view(), o);
+    benchmark::DoNotOptimize(m.left.view().data);
+  }
+  SetMde(state, static_cast<int>(state.range(0)));
+}
 
 void DisparityAndThreads(benchmark::internal::Benchmark* b) {
   for (int d : {64, 128, 256}) {
@@ -282,6 +330,8 @@ BENCHMARK(BM_AggregateRow4Paths)->Arg(64)->Arg(128)->Arg(256)->Unit(benchmark::k
 BENCHMARK(BM_Sgm8)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Mgm4)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Mgm8)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_MatchAsThePipeline)->Args({128, 1})->Args({128, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_OpenCvSgbm3WayFiltered)->Args({128, 1})->Args({128, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_DisparityMedian)->Args({4, 1})->Args({4, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_Wls)->Args({128, 1})->Args({128, 2})->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_OpenCvSgbm3Way)->Apply(DisparityAndThreads)->UseRealTime()->Unit(benchmark::kMillisecond);
