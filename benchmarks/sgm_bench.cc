@@ -3,7 +3,8 @@
 // on 1 and 2 threads, and OpenCV's StereoSGBM (MODE_HH, MODE_SGBM_3WAY) on the same images in the same
 // binary. MDE/s = W * H * D / time (million disparity evaluations per second). The disparity median
 // (radius 4, the pipeline's 9 x 9) over a 1024 x 1024 map of subpixel values with 10 % invalid, in
-// pixels per second.
+// pixels per second. MatchStereo with the pipeline's matching defaults beside OpenCV's 3WAY with its
+// filters on (issue 26's target 2).
 //
 //   build/benchmarks/sgm_bench --benchmark_filter=Sgm8/128
 
