@@ -16,12 +16,19 @@ option(SATSTEREO_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSani
 option(SATSTEREO_WERROR "Treat compiler warnings as errors" OFF)
 option(SATSTEREO_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(SATSTEREO_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" ON)
+# Shared libraries (libsatstereo_<module>.so) instead of static archives; the installed binary finds
+# them through its RPATH ($ORIGIN/../lib...).
+option(SATSTEREO_BUILD_SHARED "Build the modules as shared libraries" OFF)
+set(BUILD_SHARED_LIBS ${SATSTEREO_BUILD_SHARED})
 # The libFuzzer targets of fuzz/ (scripts/fuzz.sh): clang, every library instrumented for coverage,
 # ASan and UBSan; the CLI, the tests and the benchmarks are not built.
 option(SATSTEREO_FUZZ "Build the libFuzzer targets (clang only) instead of the CLI, tests and benchmarks" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
 include(GNUInstallDirs)
+if(SATSTEREO_BUILD_SHARED)
+  set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+endif()
 include(SatStereoDependencies)
 include(SatStereoModule)
 
@@ -78,8 +85,22 @@ configure_package_config_file(cmake/SatStereoConfig.cmake.in
   INSTALL_DESTINATION "${SATSTEREO_CMAKE_INSTALL_DIR}")
 write_basic_package_version_file("${CMAKE_CURRENT_BINARY_DIR}/SatStereoConfigVersion.cmake"
   COMPATIBILITY SameMinorVersion)
+# pkg-config: satstereo.pc lists the modules' libraries, most dependent first, and what they use.
+list(REVERSE SATSTEREO_MODULES)
+set(SATSTEREO_PC_LIBS "")
+foreach(module IN LISTS SATSTEREO_MODULES)
+  string(APPEND SATSTEREO_PC_LIBS " -lsatstereo_${module}")
+endforeach()
+list(REVERSE SATSTEREO_MODULES)
+string(REGEX REPLACE "[^/]+" ".." SATSTEREO_PC_UP "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+configure_file(cmake/satstereo.pc.in "${CMAKE_CURRENT_BINARY_DIR}/satstereo.pc" @ONLY)
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/satstereo.pc" DESTINATION "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
+install(FILES LICENSE DESTINATION "${CMAKE_INSTALL_DOCDIR}")
+
 install(FILES
   "${CMAKE_CURRENT_BINARY_DIR}/SatStereoConfig.cmake"
   "${CMAKE_CURRENT_BINARY_DIR}/SatStereoConfigVersion.cmake"
   cmake/SatStereoGeographicLib.cmake
   DESTINATION "${SATSTEREO_CMAKE_INSTALL_DIR}")
+
+include(SatStereoPackage)

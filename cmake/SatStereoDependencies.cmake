@@ -11,7 +11,9 @@ macro(satstereo_require package debian_package)
   endif()
 endmacro()
 
-satstereo_require(OpenCV "libopencv-dev libopencv-contrib-dev" COMPONENTS core imgproc calib3d features2d ximgproc)
+# The OpenCV modules linked; SatStereoConfig.cmake finds the same ones.
+set(SATSTEREO_OPENCV_COMPONENTS core imgproc calib3d features2d ximgproc)
+satstereo_require(OpenCV "libopencv-dev libopencv-contrib-dev" COMPONENTS ${SATSTEREO_OPENCV_COMPONENTS})
 satstereo_require(Eigen3 libeigen3-dev NO_MODULE)
 satstereo_require(Ceres libceres-dev)
 satstereo_require(GDAL "libgdal-dev gdal-bin" CONFIG)

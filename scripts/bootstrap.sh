@@ -15,6 +15,8 @@ packages=(
   libhwy-dev libbenchmark-dev libgtest-dev libcli11-dev nlohmann-json3-dev
   # the engines' tests: GNU Parallel, a single-node Slurm, and strace to kill a worker mid-write
   parallel slurm-wlm munge strace
+  # the package's tests: pkg-config for satstereo.pc, dpkg-shlibdeps for the .deb's dependencies
+  pkgconf dpkg-dev
   # the fuzz targets (scripts/fuzz.sh): clang with its libFuzzer, sanitizers and OpenMP runtime
   clang-14 libclang-rt-14-dev libomp-14-dev
 )

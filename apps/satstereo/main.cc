@@ -12,10 +12,12 @@
 #include <memory>
 #include <new>
 #include <opencv2/core.hpp>
+#include <string>
 #include <vector>
 
 #include "command.h"
 #include "satstereo/core/error.h"
+#include "satstereo/core/version.h"
 
 int main(int argc, char** argv) {
   using namespace satstereo;
@@ -24,7 +26,7 @@ int main(int argc, char** argv) {
   // GDAL's block cache would take 5 % of the RAM while the mosaics are written: a bounded one, unless
   // the user chose (GDAL_CACHEMAX).
   if (std::getenv("GDAL_CACHEMAX") == nullptr) GDALSetCacheMax64(std::int64_t{32} << 20);
-  app.set_version_flag("--version", "satstereo 0.1.0");
+  app.set_version_flag("--version", std::string("satstereo ") + LibraryVersion());
   // Past a file-size limit (ulimit -f) the kernel would kill the process without a word; ignored, the
   // write fails with EFBIG and the run stops with its I/O error (exit 8), its outputs never partial.
   std::signal(SIGXFSZ, SIG_IGN);

@@ -9,4 +9,12 @@ satstereo_add_module(core
     src/order_statistics.cc
     src/streamed_median.cc
     src/thread_count.cc
-    src/progress.cc)
+    src/progress.cc
+    src/version.cc)
+
+# satstereo/core/version.h from project(VERSION): generated into the build tree, installed with the
+# other headers.
+set(generated "${CMAKE_CURRENT_BINARY_DIR}/generated/include")
+configure_file(version.h.in "${generated}/satstereo/core/version.h" @ONLY)
+target_include_directories(satstereo_core PUBLIC $<BUILD_INTERFACE:${generated}>)
+install(FILES "${generated}/satstereo/core/version.h" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/satstereo/core)

@@ -1,4 +1,10 @@
-# Script mode (cmake -P): install, configure the consumer against the installed tree, build, run.
+cmake_minimum_required(VERSION 3.22)
+# Script mode (cmake -P): installs the build into a scratch prefix, then builds and runs a consumer
+# against it twice, as users do:
+# - with CMake, find_package(SatStereo), and OpenCV found under another prefix (OpenCV_DIR given
+#   explicitly, a copy of OpenCV's CMake files whose libraries live elsewhere): the link line must
+#   name that OpenCV's libraries by path, never as bare -lopencv_* names;
+# - with pkg-config and the compiler alone.
 set(prefix "${WORK_DIR}/prefix")
 set(build "${WORK_DIR}/build")
 file(REMOVE_RECURSE "${WORK_DIR}")
@@ -11,25 +17,78 @@ function(run)
   set(last_output "${out}" PARENT_SCOPE)
 endfunction()
 
+function(expect_consumer_output output)
+  if(NOT output MATCHES "consumer ok: 33x5 image, I/O exit code 8, satstereo ${VERSION}, WLS filled")
+    message(FATAL_ERROR "unexpected consumer output: ${output}")
+  endif()
+endfunction()
+
 run(${CMAKE_COMMAND} --install "${SATSTEREO_BUILD_DIR}" --prefix "${prefix}")
-if(NOT EXISTS "${prefix}/include/satstereo/core/image.h")
-  message(FATAL_ERROR "headers were not installed as satstereo/core/...")
-endif()
-if(NOT EXISTS "${prefix}/bin/satstereo")
-  message(FATAL_ERROR "the satstereo binary was not installed")
-endif()
+foreach(file include/satstereo/core/image.h include/satstereo/core/version.h bin/satstereo
+             ${LIBDIR}/pkgconfig/satstereo.pc ${LIBDIR}/cmake/SatStereo/SatStereoConfig.cmake
+             share/doc/SatStereo/LICENSE)
+  if(NOT EXISTS "${prefix}/${file}")
+    message(FATAL_ERROR "${file} was not installed")
+  endif()
+endforeach()
+
+# OpenCV under another prefix: its CMake files copied, its headers and libraries linked in.
+get_filename_component(opencv_prefix "${OPENCV_DIR}/../../../.." ABSOLUTE)
+file(RELATIVE_PATH opencv_cmake_dir "${opencv_prefix}" "${OPENCV_DIR}")
+get_filename_component(opencv_lib_dir "${OPENCV_DIR}/../.." ABSOLUTE)
+file(RELATIVE_PATH opencv_lib_rel "${opencv_prefix}" "${opencv_lib_dir}")
+set(moved "${WORK_DIR}/opt/opencv")
+file(COPY "${OPENCV_DIR}/" DESTINATION "${moved}/${opencv_cmake_dir}")
+file(GLOB opencv_libraries "${opencv_lib_dir}/libopencv_*.so*")
+foreach(library IN LISTS opencv_libraries)
+  get_filename_component(name "${library}" NAME)
+  file(CREATE_LINK "${library}" "${moved}/${opencv_lib_rel}/${name}" SYMBOLIC)
+endforeach()
+file(MAKE_DIRECTORY "${moved}/include")
+file(CREATE_LINK "${opencv_prefix}/include/opencv4" "${moved}/include/opencv4" SYMBOLIC)
 
 set(extra)
+set(sanitize_flags)
 if(SANITIZE)
+  set(sanitize_flags -fsanitize=address,undefined)
   list(APPEND extra "-DCMAKE_EXE_LINKER_FLAGS=-fsanitize=address,undefined")
 endif()
 # CMAKE_PREFIX_PATH only: nothing of the build tree is visible to the consumer.
 run(${CMAKE_COMMAND} -S "${CONSUMER_SOURCE_DIR}" -B "${build}" -DCMAKE_PREFIX_PATH=${prefix}
-    -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release ${extra})
+    "-DOpenCV_DIR=${moved}/${opencv_cmake_dir}" -DCMAKE_CXX_COMPILER=${CXX_COMPILER} -DCMAKE_BUILD_TYPE=Release
+    ${extra})
 run(${CMAKE_COMMAND} --build "${build}" -j 2)
-run("${build}/consumer")
-if(NOT last_output MATCHES "consumer ok: 33x5 image, I/O exit code 8")
-  message(FATAL_ERROR "unexpected consumer output: ${last_output}")
+file(READ "${build}/CMakeFiles/consumer.dir/link.txt" link_line)
+if(link_line MATCHES "-lopencv_")
+  message(FATAL_ERROR "the consumer links OpenCV by bare names, not through OpenCV_DIR:\n${link_line}")
 endif()
+# The static archives put OpenCV's libraries on the link line; the shared libraries link them
+# themselves, and the line shows the folder they are found in (-rpath-link).
+set(expected "${moved}/${opencv_lib_rel}/libopencv_ximgproc")
+if(SHARED)
+  set(expected "-rpath-link,${moved}/${opencv_lib_rel}")
+endif()
+if(NOT link_line MATCHES "${expected}")
+  message(FATAL_ERROR "the consumer does not link the OpenCV of OpenCV_DIR (${moved}):\n${link_line}")
+endif()
+run("${build}/consumer")
+expect_consumer_output("${last_output}")
+
+# pkg-config and the compiler alone.
+set(ENV{PKG_CONFIG_PATH} "${prefix}/${LIBDIR}/pkgconfig")
+set(rpath)
+if(SHARED)
+  set(rpath "-Wl,-rpath,${prefix}/${LIBDIR}")
+endif()
+run(pkg-config --cflags --libs satstereo)
+string(STRIP "${last_output}" flags)
+separate_arguments(flags UNIX_COMMAND "${flags}")
+run(${CXX_COMPILER} -O1 ${sanitize_flags} "${CONSUMER_SOURCE_DIR}/main.cc" -o "${WORK_DIR}/consumer_pc" ${flags} ${rpath})
+run("${WORK_DIR}/consumer_pc")
+expect_consumer_output("${last_output}")
+
 run("${prefix}/bin/satstereo" --version)
-message(STATUS "installed package works: ${last_output}")
+if(NOT last_output STREQUAL "satstereo ${VERSION}\n")
+  message(FATAL_ERROR "satstereo --version printed '${last_output}', not satstereo ${VERSION}")
+endif()
+message(STATUS "installed package works with CMake (OpenCV from ${moved}) and pkg-config: ${last_output}")
