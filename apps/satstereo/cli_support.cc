@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <limits>
 
 #include "satstereo/core/log.h"
@@ -22,7 +23,7 @@ void AddRpcOption(CLI::App* command, std::string* rpc_file) {
       ->add_option("--rpc", *rpc_file,
                    "External RPC file used instead of the image's own (_RPC.TXT, IKONOS/WHU text, .RPB, OSSIM "
                    ".geom, DIMAP RPC_*.XML, DigitalGlobe .XML, rpcm JSON)")
-      ->check(CLI::ExistingFile);
+      ->check(kInputFile);
 }
 
 namespace {
@@ -58,6 +59,15 @@ const CLI::Validator kThreadCount(
       return "";
     },
     "THREADS");
+
+const CLI::Validator kInputFile(
+    [](std::string& text) -> std::string {
+      std::error_code ec;
+      if (std::filesystem::is_directory(text, ec)) return std::string(kMissingInputFile) + text + " is a folder";
+      if (!std::filesystem::exists(text, ec)) return std::string(kMissingInputFile) + text;
+      return "";
+    },
+    "FILE");
 
 CLI::Validator WholeNumberAtLeast(long long min) {
   return CLI::Validator(

@@ -26,6 +26,10 @@ extern const CLI::Validator kPositiveFinite;
 extern const CLI::Validator kThreadCount;
 // A whole number >= `min`.
 CLI::Validator WholeNumberAtLeast(long long min);
+// An existing file (not a folder). A missing input is an I/O error (exit 8, README), not a usage
+// error: its message holds kMissingInputFile, by which main() tells it from the other validators.
+extern const CLI::Validator kInputFile;
+inline constexpr const char* kMissingInputFile = "input file not found: ";
 
 // Routes the library's log messages to stderr (warnings and errors even with -q).
 void InstallStderrLog(bool quiet);

@@ -30,11 +30,10 @@ struct EvaluationFiles {
   // `flag` names the estimate ("--disparity"); `what` is what the labels are of.
   void Add(CLI::App* c, const char* flag, const std::string& estimate_help, const std::string& truth_help,
            const std::string& what, const std::string& unit) {
-    c->add_option(flag, estimate, estimate_help)->required()->check(CLI::ExistingFile);
-    c->add_option("--gt", truth, truth_help)->required()->check(CLI::ExistingFile);
-    c->add_option("--labels", labels, "Predicted labels of the " + what + " (UInt8, US3D codes)")
-        ->check(CLI::ExistingFile);
-    c->add_option("--gt-labels", truth_labels, "Ground-truth labels")->check(CLI::ExistingFile);
+    c->add_option(flag, estimate, estimate_help)->required()->check(kInputFile);
+    c->add_option("--gt", truth, truth_help)->required()->check(kInputFile);
+    c->add_option("--labels", labels, "Predicted labels of the " + what + " (UInt8, US3D codes)")->check(kInputFile);
+    c->add_option("--gt-labels", truth_labels, "Ground-truth labels")->check(kInputFile);
     c->add_option("--report", report,
                   "Also write metrics.json, metrics.csv, error.tif, error_rgb.tif, error.png (0 - 5 " + unit +
                       ") and confusion.png here");
@@ -53,7 +52,7 @@ class EvalStereoCommand : public Command {
         "stereo", "Score a disparity map: EPE, D1, bad-pixel rates, IoU and the combined IoU of DFC2019 Track 2");
     files_.Add(c, "--disparity", "Disparity to score (Float32, NaN = no estimate)",
                "Ground-truth disparity (NaN, <= -999 or the raster's nodata = none)", "disparity's left image", "px");
-    c->add_option("--mask", mask_, "Pixels to score: non-zero (e.g. non-occluded)")->check(CLI::ExistingFile);
+    c->add_option("--mask", mask_, "Pixels to score: non-zero (e.g. non-occluded)")->check(kInputFile);
     c->add_option("--class", class_, "Score only the pixels whose ground-truth label is this code (needs --gt-labels)")
         ->check(CLI::Range(0, 255));
     AddOptionFlags(c, &options_, [](const char* key) {

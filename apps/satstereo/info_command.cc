@@ -62,7 +62,7 @@ class InfoCommand : public Command {
     command
         ->add_option("--rpc", rpc_files_,
                      "External RPC file used instead of an image's own; repeat once per image, in the same order")
-        ->check(CLI::ExistingFile);
+        ->check(kInputFile);
     command->callback([this] {
       if (!rpc_files_.empty() && rpc_files_.size() != images_.size()) {
         throw CLI::ValidationError("--rpc", "give one RPC file per image (" + std::to_string(images_.size()) +

@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_support.h"
 #include "command.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/version.h"
@@ -50,6 +51,13 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::ValidationError& e) {
+    if (std::string(e.what()).find(cli::kMissingInputFile) != std::string::npos) {
+      std::fprintf(stderr, "satstereo: error (%s): %s\n", EnumName(ErrorCategory::kIo), e.what());
+      return ExitCodeFor(ErrorCategory::kIo);
+    }
+    app.exit(e);
+    return 2;
   } catch (const CLI::ParseError& e) {
     app.exit(e);  // prints the reason and a pointer to --help
     return 2;

@@ -74,8 +74,8 @@ class MatchCommand : public Command {
   CLI::App* Register(CLI::App* app) override {
     CLI::App* c = app->add_subcommand(
         "match", "Dense disparity of a rectified pair (SGM or MGM on census and/or AD costs, WLS, semantic prior)");
-    c->add_option("left", left_, "Rectified left image (8- or 16-bit)")->required()->check(CLI::ExistingFile);
-    c->add_option("right", right_, "Rectified right image, same size")->required()->check(CLI::ExistingFile);
+    c->add_option("left", left_, "Rectified left image (8- or 16-bit)")->required()->check(kInputFile);
+    c->add_option("right", right_, "Rectified right image, same size")->required()->check(kInputFile);
     c->add_option("--out", out_, "Left disparity, Float32 GeoTIFF (NaN = invalid); x_right = x_left - d")->required();
     c->add_option("--confidence", confidence_, "Confidence GeoTIFF (default: OUT with _confidence.tif)");
     c->add_option("--right-out", right_out_, "Also write the right disparity (integer, from the same costs)");
@@ -93,7 +93,7 @@ class MatchCommand : public Command {
     c->add_flag("--wls", wls_, "Edge-aware WLS filtering (OpenCV ximgproc) of the disparity");
     AddOptionFlags(c, &wls_options_, "wls-");
     c->add_option("--labels", labels_, "Left semantic labels (US3D codes, 8-bit): water invalid, label-aware costs")
-        ->check(CLI::ExistingFile);
+        ->check(kInputFile);
     c->add_flag("--match-water", match_water_, "With --labels: match water like any surface");
     c->add_option("--threads", threads_, "Threads (OpenMP and OpenCV; default and 0: all)")->check(kThreadCount);
     AddCommonOptions(c, &common_);

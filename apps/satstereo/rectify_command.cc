@@ -22,10 +22,8 @@ class RectifyCommand : public Command {
   CLI::App* Register(CLI::App* app) override {
     CLI::App* c = app->add_subcommand(
         "rectify", "Epipolar rectification of a tile of an RPC pair (affine, de Franchis et al. 2014)");
-    c->add_option("left", request_.left_image, "Left image (its RPC, or --left-rpc)")
-        ->required()
-        ->check(CLI::ExistingFile);
-    c->add_option("right", request_.right_image, "Right image")->required()->check(CLI::ExistingFile);
+    c->add_option("left", request_.left_image, "Left image (its RPC, or --left-rpc)")->required()->check(kInputFile);
+    c->add_option("right", request_.right_image, "Right image")->required()->check(kInputFile);
     auto* window = c->add_option("--window", window_, "Tile of the left image: X Y W H (pixels)")->expected(4);
     auto* aoi = c->add_option("--aoi", aoi_, "Tile as LON_MIN LAT_MIN LON_MAX LAT_MAX (degrees)")->expected(4);
     window->excludes(aoi);
@@ -34,19 +32,19 @@ class RectifyCommand : public Command {
     auto* dem = c->add_option("--dem", request_.dem,
                               "DEM for the height range when none is given (e.g. SRTM); without either, the disparity "
                               "range comes from SIFT matches")
-                    ->check(CLI::ExistingFile);
+                    ->check(kInputFile);
     heights->excludes(dem);
     c->add_option("--geoid", request_.geoid, "Geoid grid the DEM's heights are above (e.g. EGM96 .gtx for SRTM)")
-        ->check(CLI::ExistingFile);
+        ->check(kInputFile);
     c->add_option("--dem-margin", request_.dem_margin_m, "Metres added on both sides of the DEM's heights");
     c->add_option("--out", out_, "Output folder (created if missing)")->required();
-    c->add_option("--left-rpc", request_.left_rpc, "External RPC file of the left image")->check(CLI::ExistingFile);
-    c->add_option("--right-rpc", request_.right_rpc, "External RPC file of the right image")->check(CLI::ExistingFile);
+    c->add_option("--left-rpc", request_.left_rpc, "External RPC file of the left image")->check(kInputFile);
+    c->add_option("--right-rpc", request_.right_rpc, "External RPC file of the right image")->check(kInputFile);
     c->add_option("--labels", request_.left_labels, "Left label image (UInt8, US3D codes), resampled nearest")
-        ->check(CLI::ExistingFile);
+        ->check(kInputFile);
     c->add_option("--gt-dsm", request_.ground_truth_dsm,
                   "Ground-truth DSM (ellipsoidal heights): writes gt_disparity.tif (disparity, vertical parallax)")
-        ->check(CLI::ExistingFile);
+        ->check(kInputFile);
     c->add_flag("!--no-pointing-correction", request_.correct_pointing,
                 "Keep the RPCs' relative pointing (default: corrected from SIFT matches)");
     c->add_option("--margin", request_.options.disparity_margin_px, "Disparity margin on both sides, in px");

@@ -46,12 +46,11 @@ void RunConfigOptions::Register(CLI::App* c) {
   c->add_option("--max-pairs", max_pairs_, "Keep the best N pairs (default: all accepted)")
       ->check(WholeNumberAtLeast(1));
   auto* heights = c->add_option("--height-range", heights_, "HMIN HMAX, ellipsoidal metres")->expected(2);
-  auto* dem =
-      c->add_option("--dem", dem_, "DEM for the height range of each tile (e.g. SRTM)")->check(CLI::ExistingFile);
+  auto* dem = c->add_option("--dem", dem_, "DEM for the height range of each tile (e.g. SRTM)")->check(kInputFile);
   heights->excludes(dem);
-  c->add_option("--geoid", geoid_, "Geoid grid the DEM's heights are above (e.g. EGM96)")->check(CLI::ExistingFile);
+  c->add_option("--geoid", geoid_, "Geoid grid the DEM's heights are above (e.g. EGM96)")->check(kInputFile);
   c->add_option("--config", config_file_, "Configuration JSON (README: every key); options here override it")
-      ->check(CLI::ExistingFile);
+      ->check(kInputFile);
   c->add_option("--threads", threads_, "Threads (OpenMP and OpenCV; default and 0: all)")->check(kThreadCount);
   c->add_flag("--label-prior", prior_,
               "Let the labels steer matching too (each census counts only neighbours of the same label; "

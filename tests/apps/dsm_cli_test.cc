@@ -250,6 +250,9 @@ TEST_F(DsmCli, BadInputsGiveTheirExitCodesAndNoOutput) {
   const std::string a = F("view_00.ntf"), b = F("view_01.ntf");
   // A missing file, an image without RPC, a single image, the same image twice.
   expect({"dsm", a, F("missing.ntf"), "--out", out.File("1"), "-q"}, 8, "missing.ntf");
+  // A missing file behind an option is an I/O error too (it was a usage error, exit 2).
+  expect({"dsm", a, b, "--dem", F("missing_dem.tif"), "--out", out.File("1b"), "-q"}, 8,
+         "input file not found: " + F("missing_dem.tif"));
   expect({"dsm", a, F("gt/dsm.tif"), "--out", out.File("2"), "-q"}, 4, "dsm.tif");
   expect({"dsm", a, "--out", out.File("3"), "-q"}, 3, "two images");
   expect({"dsm", a, a, "--out", out.File("4"), "-q"}, 5, "too little parallax");
