@@ -35,6 +35,7 @@ satstereo_add_test(core log)
 satstereo_add_test(core order_statistics)
 satstereo_add_test(core streamed_median)
 satstereo_add_test(core schema)
+satstereo_add_test(core invocation)
 
 satstereo_add_test(geo local_enu_frame LIBS satstereo::geo)
 satstereo_add_test(geo local_utm_map LIBS satstereo::geo)

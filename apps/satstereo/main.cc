@@ -18,10 +18,12 @@
 #include "cli_support.h"
 #include "command.h"
 #include "satstereo/core/error.h"
+#include "satstereo/core/invocation.h"
 #include "satstereo/core/version.h"
 
 int main(int argc, char** argv) {
   using namespace satstereo;
+  SetInvocation(argc, argv);
   CLI::App app{"satstereo: digital surface models and label maps from incidental satellite images with RPCs"};
   app.require_subcommand(1);
   // GDAL's block cache would take 5 % of the RAM while the mosaics are written: a bounded one, unless

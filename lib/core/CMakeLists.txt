@@ -5,6 +5,7 @@ satstereo_add_module(core
     src/error.cc
     src/free_memory.cc
     src/image.cc
+    src/invocation.cc
     src/log.cc
     src/order_statistics.cc
     src/streamed_median.cc

@@ -12,7 +12,9 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <regex>
 
+#include "satstereo/core/version.h"
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/io/rpc_io.h"
 #include "test_support.h"
@@ -80,6 +82,47 @@ TEST_F(DsmCli, WritesTheDsmLabelsAndReport) {
 
 // --fill-holes on a resumed run (fusion always reruns): only empty cells change, each flagged in
 // filled.tif with no points of its own, and the effective configuration says so.
+// The run's files say which satstereo made them, run how and when; its pairs name their images by
+// index and absolute path; and config.effective.json, from a run given relative paths, runs again
+// from the run's own folder.
+TEST_F(DsmCli, DescribesItselfAndItsConfigurationRerunsFromItsOwnFolder) {
+  test::TempDir out;
+  const std::string o = out.File("run");
+  const fs::path cwd = fs::current_path();
+  fs::current_path(fs::path(F("view_00.ntf")).parent_path());
+  const auto r = test::RunCli({"dsm", "view_00.ntf", "view_01.ntf", "view_02.ntf", "--out", o, "-q"});
+  fs::current_path(cwd);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+
+  const nlohmann::json report = nlohmann::json::parse(std::ifstream(fs::path(o) / "report.json"));
+  EXPECT_EQ(report["satstereo_version"], SATSTEREO_VERSION_STRING);
+  EXPECT_NE(report["command_line"].get<std::string>().find(" dsm view_00.ntf view_01.ntf view_02.ntf --out " + o),
+            std::string::npos)
+      << report["command_line"];
+  const std::regex iso(R"(20[0-9]{2}-[01][0-9]-[0-3][0-9]T[0-2][0-9]:[0-5][0-9]:[0-5][0-9]Z)");
+  const std::string started = report["started"], finished = report["finished"];
+  EXPECT_TRUE(std::regex_match(started, iso)) << started;
+  EXPECT_TRUE(std::regex_match(finished, iso)) << finished;
+  EXPECT_LE(started, finished);  // ISO 8601 strings order as their times
+  EXPECT_EQ(report["plan"]["time"], started);
+  ASSERT_GE(report["pairs"].size(), 1u);
+  for (const auto& pair : report["pairs"]) {
+    for (int k = 0; k < 2; ++k) {
+      const std::string image = pair["images"][k];
+      EXPECT_EQ(image, F("view_0" + std::to_string(pair["indices"][k].get<int>()) + ".ntf")) << pair.dump();
+    }
+  }
+
+  const nlohmann::json config = nlohmann::json::parse(std::ifstream(fs::path(o) / "config.effective.json"));
+  for (const auto& image : config["images"]) EXPECT_TRUE(fs::path(image.get<std::string>()).is_absolute()) << image;
+  fs::current_path(o);
+  const auto again = test::RunCli({"plan", "--config", "config.effective.json", "--out", out.File("replan"), "-q"});
+  fs::current_path(cwd);
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const nlohmann::json replan = nlohmann::json::parse(std::ifstream(fs::path(out.File("replan")) / "plan.json"));
+  EXPECT_EQ(replan["config"]["images"], config["images"]);
+}
+
 TEST_F(DsmCli, FillsHolesOnlyWhereTheDsmWasEmpty) {
   test::TempDir out;
   const std::string o = out.File("run");

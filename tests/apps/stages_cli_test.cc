@@ -16,6 +16,7 @@
 #include <nlohmann/json.hpp>
 #include <thread>
 
+#include "satstereo/core/version.h"
 #include "test_support.h"
 
 namespace satstereo {
@@ -253,6 +254,32 @@ TEST_F(StagesCli, TwoRunsOfOneFolderNeverBothWriteIt) {
   EXPECT_NE(finish.err.find("satstereo run, pid " + std::to_string(worker)), std::string::npos) << finish.err;
   EXPECT_EQ(again.exit_code, 3) << again.err;
   EXPECT_EQ(second.exit_code, 0) << second.err;  // a second worker
+}
+
+// Views of one file name in different folders (as WHU-TLC's image/{0,1,2}/base0126block0066.png):
+// the plan's pairs tell them apart by index and absolute path.
+TEST_F(StagesCli, PairsNameTheirImagesByIndexAndPath) {
+  test::TempDir dir;
+  std::vector<std::string> args = {"plan", "--out", dir.File("run"), "-q"};
+  for (int v = 0; v < 3; ++v) {
+    const fs::path folder = fs::path(dir.File("views")) / std::to_string(v);
+    fs::create_directories(folder);
+    fs::create_symlink(dir_->File("data/view_0" + std::to_string(v) + ".ntf"), folder / "view.ntf");
+    args.push_back((folder / "view.ntf").string());
+  }
+  const auto r = test::RunCli(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const nlohmann::json plan = nlohmann::json::parse(std::ifstream(fs::path(dir.File("run")) / "plan.json"));
+  ASSERT_GE(plan["pairs_considered"].size(), 3u);
+  for (const auto& pair : plan["pairs_considered"]) {
+    EXPECT_NE(pair["images"][0], pair["images"][1]) << pair.dump();
+    for (int k = 0; k < 2; ++k) {
+      const int index = pair["indices"][k];
+      EXPECT_EQ(pair["images"][k], (fs::path(dir.File("views")) / std::to_string(index) / "view.ntf").string());
+    }
+  }
+  EXPECT_EQ(plan["created"]["satstereo_version"], SATSTEREO_VERSION_STRING);
+  EXPECT_NE(plan["created"]["command_line"].get<std::string>().find(" plan --out "), std::string::npos);
 }
 
 TEST_F(StagesCli, APlanOfAnotherVersionIsRefusedAndFusionNamesTheMissingJobs) {

@@ -29,12 +29,15 @@ int MonthOfDays(double days) {
 
 std::string IsoDateTimeOfDays(double days) {
   using namespace std::chrono;
-  const double whole = std::floor(days);
-  const year_month_day date{sys_days(std::chrono::days(static_cast<int>(whole)))};
-  const auto seconds = static_cast<long>(std::llround((days - whole) * 86400.0));
+  // Rounded to the second first, so that a time within half a second of midnight is the next day's
+  // 00:00:00.
+  const long long total = std::llround(days * 86400.0);
+  const long long day = total >= 0 ? total / 86400 : -((-total + 86399) / 86400);
+  const long long seconds = total - day * 86400;
+  const year_month_day date{sys_days(std::chrono::days(day))};
   char text[64];
-  std::snprintf(text, sizeof(text), "%04d-%02u-%02uT%02ld:%02ld:%02ldZ", static_cast<int>(date.year()),
-                static_cast<unsigned>(date.month()), static_cast<unsigned>(date.day()), std::min(23L, seconds / 3600),
+  std::snprintf(text, sizeof(text), "%04d-%02u-%02uT%02lld:%02lld:%02lldZ", static_cast<int>(date.year()),
+                static_cast<unsigned>(date.month()), static_cast<unsigned>(date.day()), seconds / 3600,
                 seconds % 3600 / 60, seconds % 60);
   return text;
 }

@@ -17,7 +17,9 @@
 #include "input_fingerprint.h"
 #include "run_inputs.h"
 #include "satstereo/core/error.h"
+#include "satstereo/core/invocation.h"
 #include "satstereo/core/log.h"
+#include "satstereo/core/version.h"
 #include "satstereo/io/json_file.h"
 #include "satstereo/mvs/pair_selection_json.h"
 #include "satstereo/mvs/triangulation.h"
@@ -388,6 +390,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   if (!config_in.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "configuration: " + why);
   UseThreads(config_in.threads);
   RunPlan plan;
+  plan.created = {LibraryVersion(), Invocation(), UtcTimeNow()};
   plan.config = config_in;
   PipelineConfig& config = plan.config;
   for (std::string& image : config.images) image = AbsoluteImageSpec(image);
@@ -512,7 +515,8 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   PairSelection ranked;
   const std::vector<PairFigures> pairs = ChoosePairs(config, in.views, aoi.lonlat, &ranked);
   const auto planned = [&](const PairFigures& f) {
-    return PlannedPair{f, PairImageNames(f, in.views), PairImageDates(f, in.views)};
+    const auto path = [&](int view) { return ParseImageSpec(config.images[static_cast<std::size_t>(view)]).image; };
+    return PlannedPair{f, {path(f.first), path(f.second)}, PairImageDates(f, in.views)};
   };
   for (const PairFigures& f : pairs) plan.pairs.push_back(planned(f));
   for (const PairFigures& f : ranked.pairs) plan.pairs_considered.push_back(planned(f));
@@ -591,6 +595,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
 std::string RunPlan::JobsKey() const {
   if (!jobs_key_.empty()) return jobs_key_;
   nlohmann::json j = PlanToJson(*this);
+  j.erase("created");
   j.erase("seconds");
   j.erase("peak_rss_mb");
   j.erase("inputs");  // each job's own (JobInputsKey) decides
@@ -610,6 +615,15 @@ void RunPlan::FreezeKeys() {
   const std::string jobs = JobsKey(), fusion = FusionKey();
   jobs_key_ = jobs;
   fusion_key_ = fusion;
+}
+
+nlohmann::json RunProvenanceToJson(const RunProvenance& p) {
+  return {{"satstereo_version", p.version}, {"command_line", p.command_line}, {"time", p.time}};
+}
+
+RunProvenance RunProvenanceFromJson(const nlohmann::json& j) {
+  return {j.at("satstereo_version").get<std::string>(), j.at("command_line").get<std::string>(),
+          j.at("time").get<std::string>()};
 }
 
 nlohmann::json PlannedPairsToJson(const std::vector<PlannedPair>& pairs) {
@@ -657,6 +671,7 @@ nlohmann::json PlanToJson(const RunPlan& p) {
         {{"id", f.id}, {"name", f.name}, {"cells", {f.col0, f.row0, f.width, f.height}}, {"jobs", f.jobs}});
   }
   return {{"format_version", p.format_version},
+          {"created", RunProvenanceToJson(p.created)},
           {"config", PipelineConfigToJson(p.config)},
           {"crs", p.grid.Crs()},
           {"utm_epsg", p.zone.Epsg()},
@@ -701,6 +716,7 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
   RunPlan p;
   try {
     p.format_version = version;
+    if (j.contains("created")) p.created = RunProvenanceFromJson(j["created"]);  // absent from older plans
     p.config = PipelineConfigFromJson(j.at("config"), source + ": config");
     p.zone = UtmZoneFromEpsg(j.at("utm_epsg").get<int>());
     p.aoi_utm = j.at("aoi_utm").get<std::array<double, 4>>();

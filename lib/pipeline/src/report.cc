@@ -5,6 +5,8 @@
 #include <fstream>
 
 #include "run_inputs.h"
+#include "satstereo/core/invocation.h"
+#include "satstereo/core/version.h"
 #include "satstereo/pipeline/job_json.h"
 #include "satstereo/pipeline/plan_json.h"
 
@@ -97,7 +99,12 @@ nlohmann::json ReportToJson(const RunReport& r) {
   const double finish_peak = PeakRssMb();
   const FusionGrid& grid = plan.grid;
   const FlatRegionSummary& flat = *r.flat;
-  return {{"seconds", seconds},
+  return {{"satstereo_version", LibraryVersion()},
+          {"command_line", Invocation()},
+          {"started", plan.created.time},
+          {"finished", UtcTimeNow()},
+          {"plan", RunProvenanceToJson(plan.created)},
+          {"seconds", seconds},
           {"peak_rss_mb", std::max({plan.peak_rss_mb, jobs_peak, finish_peak})},
           {"peak_rss_mb_by_stage", {{"plan", plan.peak_rss_mb}, {"jobs", jobs_peak}, {"finish", finish_peak}}},
           {"crs", grid.Crs()},

@@ -36,12 +36,19 @@ struct PlannedJob {
   bool triangulate_on_rpc = false;
 };
 
-// A pair as the plan holds it: its figures and reason, and its views' names and dates as the
-// tables give them.
+// A pair as the plan holds it: its figures and reason (with the views' indices), and its views'
+// images and dates.
 struct PlannedPair {
   PairFigures figures;
-  std::array<std::string, 2> images;  // the views' file names
+  std::array<std::string, 2> images;  // the views' image paths, absolute (config.images without ":RPCFILE")
   std::array<std::string, 2> dates;   // ISO 8601; "" when unknown
+};
+
+// Who made a plan, and when: the files of a run say which satstereo, run how.
+struct RunProvenance {
+  std::string version;       // satstereo's (LibraryVersion)
+  std::string command_line;  // the process's (Invocation), quoted for a shell; "" from a library call
+  std::string time;          // UTC, ISO 8601
 };
 
 // One output tile of fusion: a window of the grid and the jobs whose points can reach it.
@@ -54,6 +61,7 @@ struct FusionTilePlan {
 
 struct RunPlan {
   int format_version = kPlanFormatVersion;
+  RunProvenance created;  // when MakePlan ran (plan.json's "created")
   PipelineConfig config;  // the effective configuration, paths absolute
   UtmZone zone;
   std::array<double, 4> aoi_utm{};     // e_min n_min e_max n_max
