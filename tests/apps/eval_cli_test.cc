@@ -110,9 +110,10 @@ TEST(EvalCli, StereoErrorsHaveTheirCodes) {
                           dir.File("l.tif")})
                 .exit_code,
             2);
+  // A missing input is an I/O error (README's exit codes), not a usage error.
   EXPECT_EQ(
       test::RunCli({"eval", "stereo", "--disparity", dir.File("missing.tif"), "--gt", dir.File("gt.tif")}).exit_code,
-      2);
+      8);
   EXPECT_EQ(test::RunCli({"eval"}).exit_code, 2);
 }
 

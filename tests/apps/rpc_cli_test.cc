@@ -162,7 +162,8 @@ TEST(RpcCli, InfoNeedsOneRpcFilePerImage) {
   EXPECT_EQ(r.exit_code, 2);  // usage error
   EXPECT_NE(r.err.find("one RPC file per image"), std::string::npos) << r.err;
   const auto nonexistent = RunCli({"rpc", "check", png, "--rpc", "/nonexistent/file.rpc"});
-  EXPECT_EQ(nonexistent.exit_code, 2);
+  EXPECT_EQ(nonexistent.exit_code, 8);  // a missing input: I/O
+  EXPECT_NE(nonexistent.err.find("input file not found: /nonexistent/file.rpc"), std::string::npos) << nonexistent.err;
 }
 
 TEST(RpcCli, FitJsonHasTheDocumentedKeysAndReproducesTheRpc) {
