@@ -96,6 +96,7 @@ satstereo_add_test(pipeline pipeline_config LIBS satstereo::pipeline nlohmann_js
 satstereo_add_test(pipeline pipeline_hooks LIBS satstereo::pipeline satstereo::io nlohmann_json::nlohmann_json)
 satstereo_add_test(pipeline stages LIBS satstereo::pipeline satstereo::io nlohmann_json::nlohmann_json)
 satstereo_add_test(pipeline run_lock LIBS satstereo::pipeline)
+satstereo_add_test(pipeline preview LIBS satstereo::pipeline satstereo::io)
 satstereo_add_test(pipeline threads LIBS satstereo::pipeline opencv_core OpenMP::OpenMP_CXX)
 
 satstereo_add_test(e2e zy3 LIBS satstereo::pipeline satstereo::io nlohmann_json::nlohmann_json)

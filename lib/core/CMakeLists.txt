@@ -6,6 +6,7 @@ satstereo_add_module(core
     src/free_memory.cc
     src/image.cc
     src/invocation.cc
+    src/label_codes.cc
     src/log.cc
     src/order_statistics.cc
     src/streamed_median.cc

@@ -15,6 +15,7 @@
 #include <regex>
 
 #include "satstereo/core/version.h"
+#include "satstereo/io/image_metadata.h"
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/io/rpc_io.h"
 #include "test_support.h"
@@ -50,8 +51,8 @@ TEST_F(DsmCli, WritesTheDsmLabelsAndReport) {
   const auto r = test::RunCli(
       Args(o, {"--labels", F("view_00_labels.tif"), F("view_01_labels.tif"), F("view_02_labels.tif"), "--json"}));
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  for (const char* f : {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "cloud.ply", "preview.png", "report.json",
-                        "config.effective.json", "plan.json"}) {
+  for (const char* f : {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "ortho.tif", "cloud.ply", "preview.png",
+                        "report.json", "config.effective.json", "plan.json"}) {
     EXPECT_TRUE(fs::exists(fs::path(o) / f)) << f;
   }
   const nlohmann::json report = nlohmann::json::parse(r.out);
@@ -78,6 +79,32 @@ TEST_F(DsmCli, WritesTheDsmLabelsAndReport) {
   for (const char* key : {"images", "labels", "resolution_m", "matching", "fusion", "selection", "triangulation"}) {
     EXPECT_TRUE(config.contains(key)) << key;
   }
+
+  // Every raster describes its bands and has a nodata value; the labels name their classes.
+  for (const char* f : {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "ortho.tif"}) {
+    const ImageMetadata m = ReadImageMetadata((fs::path(o) / f).string());
+    EXPECT_TRUE(m.nodata.has_value()) << f;
+    for (int b = 0; b < m.band_count; ++b) EXPECT_FALSE(m.band_descriptions[b].empty()) << f << " band " << b + 1;
+    // GeoTIFF holds all but the category names, which GDAL keeps in its sidecar.
+    EXPECT_EQ(fs::exists(fs::path(o) / (std::string(f) + ".aux.xml")), std::string(f) == "labels.tif") << f;
+  }
+  const ImageMetadata labels = ReadImageMetadata((fs::path(o) / "labels.tif").string());
+  ASSERT_EQ(labels.category_names.size(), 66u);  // up to 65, unlabeled
+  EXPECT_EQ(labels.category_names[6], "building");
+  EXPECT_EQ(labels.category_names[9], "water");
+  EXPECT_EQ(ReadImageMetadata((fs::path(o) / "dsm.tif").string()).band_units, std::vector<std::string>{"m"});
+  // The ortho image has an intensity wherever the cell has points of its own, in the views' 11 bits.
+  const Image<std::uint16_t> count = RasterDataset(fs::path(o) / "count.tif").Read<std::uint16_t>();
+  const Image<float> ortho = RasterDataset(fs::path(o) / "ortho.tif").Read<float>();
+  std::int64_t with_points = 0;
+  for (int y = 0; y < ortho.height(); ++y) {
+    for (int x = 0; x < ortho.width(); ++x) {
+      if (count(x, y) == 0) continue;
+      ++with_points;
+      ASSERT_TRUE(ortho(x, y) >= 0 && ortho(x, y) < 2048) << x << " " << y << ": " << ortho(x, y);
+    }
+  }
+  EXPECT_GT(with_points, 1000);
 }
 
 // --fill-holes on a resumed run (fusion always reruns): only empty cells change, each flagged in
@@ -139,7 +166,8 @@ TEST_F(DsmCli, FillsHolesOnlyWhereTheDsmWasEmpty) {
   std::int64_t filled = 0;
   for (int y = 0; y < after.height(); ++y) {
     for (int x = 0; x < after.width(); ++x) {
-      if (flags(x, y) != 0) {
+      ASSERT_EQ(flags(x, y) == 255, std::isnan(after(x, y))) << x << " " << y;  // nodata: no height
+      if (flags(x, y) == 1) {
         ++filled;
         ASSERT_TRUE(std::isnan(before(x, y))) << x << " " << y;
         ASSERT_TRUE(std::isfinite(after(x, y))) << x << " " << y;

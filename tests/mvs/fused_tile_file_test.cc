@@ -26,6 +26,7 @@ FusedTileFile Sample() {
   r.pairs = Image<std::uint8_t>(w, h);
   r.mad = Image<float>(w, h);
   r.filled = Image<std::uint8_t>(w, h);
+  r.ortho = Image<float>(w, h);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       r.dsm(x, y) = (x + y) % 7 == 0 ? std::numeric_limits<float>::quiet_NaN() : 100.0f + 0.37f * x - 0.11f * y;
@@ -34,6 +35,7 @@ FusedTileFile Sample() {
       r.pairs(x, y) = static_cast<std::uint8_t>(y);
       r.mad(x, y) = 0.01f * x;
       r.filled(x, y) = (x + y) % 2;
+      r.ortho(x, y) = (x * y) % 5 == 0 ? std::numeric_limits<float>::quiet_NaN() : 300.0f + 1.5f * x;
     }
   }
   f.counts = {123456789012LL, 5, 6, 7, 8};
@@ -59,8 +61,18 @@ TEST(FusedTileFile, RoundTripsToTheBit) {
   EXPECT_TRUE(test::BitIdentical(a.rasters.pairs, b.rasters.pairs));
   EXPECT_TRUE(test::BitIdentical(a.rasters.mad, b.rasters.mad));
   EXPECT_TRUE(test::BitIdentical(a.rasters.filled, b.rasters.filled));
+  EXPECT_TRUE(test::BitIdentical(a.rasters.ortho, b.rasters.ortho));
   // Nothing but the file is left in the folder.
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1);
+}
+
+TEST(FusedTileFile, RefusesRastersOfDifferentSizes) {
+  test::TempDir dir;
+  FusedTileFile a = Sample();
+  a.rasters.ortho = Image<float>();  // a tile made without its ortho layer
+  EXPECT_TRUE(test::ThrowsError([&] { WriteFusedTileFile(dir.File("a.tile"), a); }, ErrorCategory::kInvalidInput,
+                                {"a.tile", "ortho"}));
+  EXPECT_FALSE(std::filesystem::exists(dir.File("a.tile")));
 }
 
 TEST(FusedTileFile, ReadsIntoABufferOfAnySizeAndReadsTheCountsAlone) {

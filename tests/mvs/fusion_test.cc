@@ -15,6 +15,7 @@
 #include <tuple>
 
 #include "satstereo/eval/dsm_metrics.h"
+#include "satstereo/io/image_metadata.h"
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/mvs/fusion_files.h"
@@ -71,6 +72,40 @@ TEST(NeighbourRasterization, FillsGapsInsideTheDataNotBesideIt) {
   EXPECT_TRUE(std::isnan(unfilled.dsm(4, 4)));
   EXPECT_EQ(plain.cells_from_neighbours, 0);
   EXPECT_EQ(plain.cells_valid, 85);
+}
+
+// The ortho image is the median intensity of each cell's own points, whatever their order or
+// pairs; a cell without points is NaN; the rasters written describe their bands.
+TEST(Ortho, IsTheMedianIntensityOfTheCellsPoints) {
+  const UtmZone zone = UtmZoneFromEpsg(32631);
+  const FusionGrid grid = MakeFusionGrid(zone, {500000, 4000000, 500004, 4000004}, 1.0);
+  auto cloud = std::make_shared<PointCloud>();
+  cloud->zone = zone;
+  const auto add = [&](int col, int row, double h, float intensity, std::uint16_t pair) {
+    cloud->Add(grid.min_e + col + 0.5, grid.max_n - row - 0.5, h, 6, intensity, 1.0f, 0.0f, pair);
+  };
+  // Cell (1, 1): intensities 700, 50, 300 from three pairs; the median is 300, not the mean 350,
+  // nor the intensity of the median height (50).
+  add(1, 1, 10.0, 700, 0);
+  add(1, 1, 11.0, 50, 1);
+  add(1, 1, 12.0, 300, 2);
+  add(2, 3, 5.0, 1234, 0);
+  FusionOptions options;
+  options.min_neighbours = 0;
+  FusionSummary summary;
+  const FusedRasters fused = FuseInMemory(grid, {InMemoryChunk(cloud)}, options, &summary);
+  EXPECT_EQ(fused.ortho(1, 1), 300.0f);
+  EXPECT_EQ(fused.ortho(2, 3), 1234.0f);
+  EXPECT_TRUE(std::isnan(fused.ortho(0, 0)));
+
+  test::TempDir dir;
+  WriteFusedRasters(dir.path(), grid, fused);
+  const RasterDataset ortho(dir.File("ortho.tif"));
+  EXPECT_EQ(ortho.Read<float>()(1, 1), 300.0f);
+  const ImageMetadata dsm = ReadImageMetadata(dir.File("dsm.tif"));
+  ASSERT_EQ(dsm.band_descriptions.size(), 1u);
+  EXPECT_NE(dsm.band_descriptions[0].find("WGS 84 ellipsoid"), std::string::npos) << dsm.band_descriptions[0];
+  EXPECT_EQ(dsm.band_units, std::vector<std::string>{"m"});
 }
 
 // One point per cell on a plane, with one cell's point 30 m off (a gross error) and one cell holding 6
@@ -672,7 +707,8 @@ TEST_F(SyntheticCity, WritesTheFusionFiles) {
   std::vector<const PointCloud*> clouds;
   for (const PairData& p : *pairs_) clouds.push_back(p.sgm.get());
   WriteCloudPly(out.File("cloud.ply"), clouds);
-  EXPECT_EQ(out.List(), (std::vector<std::string>{"cloud.ply", "count.tif", "dsm.tif", "labels.tif", "spread.tif"}));
+  EXPECT_EQ(out.List(), (std::vector<std::string>{"cloud.ply", "count.tif", "dsm.tif", "labels.tif",
+                                                  "labels.tif.aux.xml", "ortho.tif", "spread.tif"}));
   const RasterDataset dsm(out.File("dsm.tif"));
   EXPECT_NE(dsm.crs_wkt().find(std::to_string(grid_->zone.Epsg())), std::string::npos);
   EXPECT_TRUE(std::isnan(*dsm.nodata()));

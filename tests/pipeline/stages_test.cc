@@ -200,7 +200,7 @@ TEST_F(Stages, TheStagesOneByOneGiveTheBytesOfTheComposition) {
   FuseTiles(plan, run, ParseIdList("0-2", tiles));
   FinishRun(plan, run);
   for (const char* f :
-       {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "cloud.ply", "preview.png", "config.effective.json"}) {
+       {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "ortho.tif", "cloud.ply", "preview.png", "config.effective.json"}) {
     const std::string a = Bytes(fs::path(whole) / f), b = Bytes(fs::path(run) / f);
     EXPECT_FALSE(a.empty()) << f;
     EXPECT_TRUE(a == b) << f << " differs";

@@ -5,6 +5,7 @@
 #include <ogr_srs_api.h>
 
 #include <atomic>
+#include <filesystem>
 
 #include "gdal_session.h"
 #include "satstereo/core/atomic_output.h"
@@ -53,7 +54,13 @@ void Describe(GDALDatasetH ds, int band_count, const std::string& path, const Ge
   for (int b = 1; b <= band_count; ++b) {
     GDALRasterBandH h = GDALGetRasterBand(ds, b);
     if (options.nodata) GDALSetRasterNoDataValue(h, *options.nodata);
+    if (b <= static_cast<int>(options.bands.size())) {
+      const GeoTiffOptions::Band& band = options.bands[static_cast<std::size_t>(b - 1)];
+      if (!band.description.empty()) GDALSetDescription(h, band.description.c_str());
+      if (!band.unit.empty()) GDALSetRasterUnitType(h, band.unit.c_str());
+    }
   }
+
   if (!options.color_table.empty()) {
     GDALColorTableH table = GDALCreateColorTable(GPI_RGB);
     for (const auto& [index, rgba] : options.color_table) {
@@ -109,6 +116,30 @@ void CopyInto(GDALDatasetH source, const std::string& temp, const std::string& p
   if (!errors.first_error().empty()) errors.ThrowWriteFailure(path + ": writing failed");
 }
 
+// GeoTIFF has no place for category names: GDAL keeps them in its PAM sidecar, `path`.aux.xml, which
+// GDAL and QGIS read with the file. The sidecar is made from the written `temp` (PAM on for this one
+// open) and appears under its name before the raster does.
+void WriteCategoryNames(const std::string& temp, const std::string& path, const std::vector<std::string>& names) {
+  AtomicOutput sidecar(path + ".aux.xml");
+  const char* previous = CPLGetThreadLocalConfigOption("GDAL_PAM_ENABLED", nullptr);
+  const std::string restore = previous != nullptr ? previous : "";
+  CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", "YES");
+  GdalErrorCapture errors;
+  {
+    GdalDatasetPtr ds(GDALOpen(temp.c_str(), GA_ReadOnly));
+    if (!ds) errors.ThrowWriteFailure(path + ": cannot reopen for its category names");
+    CPLStringList list;
+    for (const std::string& name : names) list.AddString(name.c_str());
+    GDALSetRasterCategoryNames(GDALGetRasterBand(ds.get(), 1), list.List());
+    GDALClose(ds.release());  // writes temp.aux.xml
+  }
+  CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", previous != nullptr ? restore.c_str() : nullptr);
+  std::error_code ec;
+  std::filesystem::rename(temp + ".aux.xml", sidecar.temp_path(), ec);
+  if (ec) throw Error(ErrorCategory::kIo, path + ".aux.xml: cannot write the category names: " + ec.message());
+  sidecar.Commit();
+}
+
 }  // namespace
 
 namespace internal {
@@ -154,6 +185,7 @@ void WriteGeoTiff(const std::string& path, const std::vector<BandBuffer>& bands,
   Describe(mem.get(), static_cast<int>(bands.size()), path, geo, options);
   CPLStringList create = CreateOptions(options, type);
   CopyInto(mem.get(), output.temp_path(), path, options, create, errors);
+  if (!options.category_names.empty()) WriteCategoryNames(output.temp_path(), path, options.category_names);
   output.Commit();
 }
 
@@ -247,6 +279,7 @@ void GeoTiffStream::Commit() {
   ReleaseFreeMemory();
   CopyInto(m.dataset.get(), m.output->temp_path(), m.path, m.options, CreateOptions(m.options, m.type), errors);
   GDALClose(m.dataset.release());
+  if (!m.options.category_names.empty()) WriteCategoryNames(m.output->temp_path(), m.path, m.options.category_names);
   m.output->Commit();
   m.intermediate.reset();  // removes the intermediate
 }

@@ -160,6 +160,11 @@ ImageMetadata ReadImageMetadata(const std::string& path) {
   out.geotransform = raster.geotransform();
   out.crs_wkt = raster.crs_wkt();
   out.nodata = raster.nodata(1);
+  for (int b = 1; b <= out.band_count; ++b) {
+    out.band_descriptions.push_back(raster.band_description(b));
+    out.band_units.push_back(raster.band_unit(b));
+  }
+  out.category_names = raster.category_names(1);
 
   const auto md = raster.Metadata("");
   FindAcquisitionTime(raster, md, &out);

@@ -31,6 +31,13 @@ nlohmann::json ToJson(const ImageMetadata& m) {
   j["rpc_source"] = m.has_rpc ? nlohmann::json(m.rpc_source) : nlohmann::json();
   j["geotransform"] = m.geotransform ? nlohmann::json(*m.geotransform) : nlohmann::json();
   j["crs_wkt"] = m.crs_wkt;
+  j["band_descriptions"] = m.band_descriptions;
+  j["band_units"] = m.band_units;
+  nlohmann::json categories = nlohmann::json::object();  // value -> name, the named ones
+  for (std::size_t v = 0; v < m.category_names.size(); ++v) {
+    if (!m.category_names[v].empty()) categories[std::to_string(v)] = m.category_names[v];
+  }
+  j["categories"] = categories;
   // NaN is not JSON: a NaN nodata is written as the string "nan".
   if (!m.nodata) {
     j["nodata"] = nullptr;

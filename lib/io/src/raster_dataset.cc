@@ -124,6 +124,23 @@ std::optional<double> RasterDataset::nodata(int band) const {
   return value;
 }
 
+std::string RasterDataset::band_description(int band) const {
+  const char* text = GDALGetDescription(static_cast<GDALRasterBandH>(Band(band)));
+  return text != nullptr ? text : "";
+}
+
+std::string RasterDataset::band_unit(int band) const {
+  const char* text = GDALGetRasterUnitType(static_cast<GDALRasterBandH>(Band(band)));
+  return text != nullptr ? text : "";
+}
+
+std::vector<std::string> RasterDataset::category_names(int band) const {
+  std::vector<std::string> names;
+  char** list = GDALGetRasterCategoryNames(static_cast<GDALRasterBandH>(Band(band)));
+  for (int i = 0; list != nullptr && list[i] != nullptr; ++i) names.emplace_back(list[i]);
+  return names;
+}
+
 std::optional<std::array<double, 6>> RasterDataset::geotransform() const {
   std::array<double, 6> gt{};
   // GDAL returns the default (0,1,0,0,0,1) with CE_Failure when the file has none.

@@ -12,7 +12,7 @@ namespace satstereo {
 
 namespace {
 
-constexpr char kMagic[8] = {'S', 'S', 'F', 'U', 'S', 'E', 'D', '1'};
+constexpr char kMagic[8] = {'S', 'S', 'F', 'U', 'S', 'E', 'D', '2'};
 constexpr std::uint32_t kMaxKey = 4096;
 
 struct FileCloser {
@@ -63,6 +63,18 @@ File OpenHeader(const std::string& path, Header* h, std::string* key) {
 void WriteFusedTileFile(const std::string& path, const FusedTileFile& tile) {
   const FusedRasters& r = tile.rasters;
   if (tile.key.size() > kMaxKey) throw Error(ErrorCategory::kInvalidInput, path + ": the tile's key is too long");
+  const int w = r.dsm.width(), h = r.dsm.height();
+  const auto check = [&](const auto& image, const char* name) {
+    if (image.width() != w || image.height() != h) {
+      throw Error(ErrorCategory::kInvalidInput, path + ": the " + name + " raster is not the DSM's size");
+    }
+  };
+  check(r.labels, "labels");
+  check(r.count, "count");
+  check(r.pairs, "pairs");
+  check(r.mad, "spread");
+  check(r.filled, "filled");
+  check(r.ortho, "ortho");
   AtomicOutput output(path);
   {
     File f(std::fopen(output.temp_path().c_str(), "wb"));
@@ -85,6 +97,7 @@ void WriteFusedTileFile(const std::string& path, const FusedTileFile& tile) {
     WriteImage(f.get(), r.pairs, &ok);
     WriteImage(f.get(), r.mad, &ok);
     WriteImage(f.get(), r.filled, &ok);
+    WriteImage(f.get(), r.ortho, &ok);
     ok = ok && std::fflush(f.get()) == 0;
     if (std::fclose(f.release()) != 0) ok = false;
     if (!ok) throw Error(ErrorCategory::kIo, path + ": writing failed (disk full?)");
@@ -102,7 +115,8 @@ void ReadFusedTileFile(const std::string& path, FusedTileFile* tile) {
   tile->counts = {h.points_in, h.cells_valid, h.cells_filled, h.cells_from_neighbours, h.ground_points_dropped};
   const bool ok = ReadImage(f.get(), h.width, h.height, &r.dsm) && ReadImage(f.get(), h.width, h.height, &r.labels) &&
                   ReadImage(f.get(), h.width, h.height, &r.count) && ReadImage(f.get(), h.width, h.height, &r.pairs) &&
-                  ReadImage(f.get(), h.width, h.height, &r.mad) && ReadImage(f.get(), h.width, h.height, &r.filled);
+                  ReadImage(f.get(), h.width, h.height, &r.mad) && ReadImage(f.get(), h.width, h.height, &r.filled) &&
+                  ReadImage(f.get(), h.width, h.height, &r.ortho);
   if (!ok) throw Error(ErrorCategory::kIo, path + ": truncated fused tile");
 }
 

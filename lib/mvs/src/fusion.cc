@@ -25,6 +25,7 @@ struct Sample {
   std::uint16_t pair;
   std::uint8_t label;
   float confidence;
+  float intensity;  // the left image's, for ortho
 };
 
 // A total order on the samples, so that a cell's statistics do not depend on the order its points came in.
@@ -32,7 +33,8 @@ bool SampleLess(const Sample& a, const Sample& b) {
   if (a.h != b.h) return a.h < b.h;
   if (a.pair != b.pair) return a.pair < b.pair;
   if (a.label != b.label) return a.label < b.label;
-  return a.confidence < b.confidence;
+  if (a.confidence != b.confidence) return a.confidence < b.confidence;
+  return a.intensity < b.intensity;
 }
 
 // Every sample of a window, grouped by cell (compressed rows: cell k's samples are
@@ -86,7 +88,8 @@ BinnedWindow Bin(const FusionGrid& grid, const CellWindow& window, const std::ve
       const double fr = std::floor((grid.max_n - n) / r) - window.row0;
       if (!(fc >= 0 && fc < window.width && fr >= 0 && fr < window.height) || !std::isfinite(h)) continue;
       const auto cell = static_cast<std::uint32_t>(fr * window.width + fc);
-      mine.push_back({cell, Sample{static_cast<float>(h), pair, cloud->label[i], cloud->confidence[i]}});
+      mine.push_back(
+          {cell, Sample{static_cast<float>(h), pair, cloud->label[i], cloud->confidence[i], cloud->intensity[i]}});
     }
     if (mine.empty()) continue;
     mine.shrink_to_fit();
@@ -147,6 +150,7 @@ FusedRasters Allocate(const CellWindow& w) {
   out.count = Image<std::uint16_t>(w.width, w.height, 0);
   out.pairs = Image<std::uint8_t>(w.width, w.height, 0);
   out.mad = Image<float>(w.width, w.height, kNaN);
+  out.ortho = Image<float>(w.width, w.height, kNaN);
   out.filled = Image<std::uint8_t>(w.width, w.height, 0);
   return out;
 }
@@ -176,7 +180,7 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
   FusedRasters out = Allocate(w);
   const LabelSet canopy_labels(options.canopy_labels);
   std::vector<Sample> subset, gathered;
-  std::vector<float> heights, deviation;
+  std::vector<float> heights, deviation, intensities;
   std::vector<std::uint16_t> pair_ids;
   for (int row = 0; row < w.height; ++row) {
     for (int col = 0; col < w.width; ++col) {
@@ -241,6 +245,9 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
       for (const float h : heights) deviation.push_back(static_cast<float>(std::abs(h - height)));
       for (std::size_t i = 0; i < n; ++i) pair_ids.push_back(s[i].pair);
       out.mad(col, row) = static_cast<float>(MedianInPlace(&deviation));
+      intensities.clear();
+      for (std::size_t i = 0; i < n; ++i) intensities.push_back(s[i].intensity);
+      out.ortho(col, row) = static_cast<float>(MedianInPlace(&intensities));
       std::sort(pair_ids.begin(), pair_ids.end());
       const auto distinct = std::unique(pair_ids.begin(), pair_ids.end()) - pair_ids.begin();
       out.pairs(col, row) = static_cast<std::uint8_t>(std::min<std::ptrdiff_t>(distinct, 255));
@@ -446,6 +453,7 @@ FusedRasters FuseWindow(const FusionGrid& grid, const CellWindow& tile, const st
     CopyInto(r.count, dx, dy, tile.width, tile.height, &out.count);
     CopyInto(r.pairs, dx, dy, tile.width, tile.height, &out.pairs);
     CopyInto(r.mad, dx, dy, tile.width, tile.height, &out.mad);
+    CopyInto(r.ortho, dx, dy, tile.width, tile.height, &out.ortho);
     CopyInto(r.filled, dx, dy, tile.width, tile.height, &out.filled);
   }
   for (int y = 0; y < tile.height; ++y) {
@@ -672,6 +680,7 @@ FusedRasters FuseInMemory(const FusionGrid& grid, const std::vector<CloudChunk>&
     copy(tile.count, all.count);
     copy(tile.pairs, all.pairs);
     copy(tile.mad, all.mad);
+    copy(tile.ortho, all.ortho);
     copy(tile.filled, all.filled);
   };
   const FusionSummary s = FuseClouds(grid, chunks, options, paste, progress);

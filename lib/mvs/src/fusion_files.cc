@@ -1,17 +1,24 @@
 #include "satstereo/mvs/fusion_files.h"
 
+#include <cmath>
 #include <filesystem>
 #include <limits>
 
+#include "satstereo/core/label_codes.h"
 #include "satstereo/draw/label_colors.h"
 #include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/ply_writer.h"
 
 namespace satstereo {
 
+namespace {
+constexpr std::uint8_t kFilledNoHeight = 255;  // filled.tif where the DSM has no height
+}  // namespace
+
 struct FusedRasterFiles::Impl {
-  std::optional<GeoTiffStream> dsm, spread, labels, count, filled;
+  std::optional<GeoTiffStream> dsm, spread, ortho, labels, count, filled;
   Image<std::uint16_t> pairs;  // the pair counts as UInt16, kept from tile to tile
+  Image<std::uint8_t> flags;   // filled.tif's values
 };
 
 FusedRasterFiles::FusedRasterFiles(const std::string& out_dir, const FusionGrid& grid, const FusionFileOptions& options)
@@ -20,19 +27,36 @@ FusedRasterFiles::FusedRasterFiles(const std::string& out_dir, const FusionGrid&
   GeoReference geo;
   geo.geotransform = grid.Geotransform();
   geo.crs = grid.Crs();
+  // Each band says what it holds and in which unit; every file has a nodata value.
   GeoTiffOptions heights;
   heights.nodata = std::numeric_limits<double>::quiet_NaN();
+  heights.bands = {{"height above the WGS 84 ellipsoid (median of the points in the cell)", "m"}};
+  GeoTiffOptions spread = heights;
+  spread.bands = {{"median absolute deviation of the heights of the points in the cell", "m"}};
   const int w = grid.width, h = grid.height;
   impl_->dsm.emplace((dir / "dsm.tif").string(), w, h, 1, PixelType::kFloat32, geo, heights);
-  impl_->spread.emplace((dir / "spread.tif").string(), w, h, 1, PixelType::kFloat32, geo, heights);
+  impl_->spread.emplace((dir / "spread.tif").string(), w, h, 1, PixelType::kFloat32, geo, spread);
+  GeoTiffOptions ortho = heights;
+  ortho.bands = {{"intensity: median of the points' left-image values in the cell", "DN"}};
+  impl_->ortho.emplace((dir / "ortho.tif").string(), w, h, 1, PixelType::kFloat32, geo, ortho);
   if (options.labels) {
     GeoTiffOptions labels;
-    labels.nodata = 0;
+    labels.nodata = kLabelNoData;
     labels.color_table = LabelColorTable();
+    labels.category_names = LabelCategoryNames();
+    labels.bands = {{"label: US3D / ASPRS class code (vote of the points in the cell)", ""}};
     impl_->labels.emplace((dir / "labels.tif").string(), w, h, 1, PixelType::kUInt8, geo, labels);
   }
-  impl_->count.emplace((dir / "count.tif").string(), w, h, 2, PixelType::kUInt16, geo);
-  if (options.filled) impl_->filled.emplace((dir / "filled.tif").string(), w, h, 1, PixelType::kUInt8, geo);
+  GeoTiffOptions count;
+  count.nodata = 0;  // no point in the cell
+  count.bands = {{"points in the cell", "points"}, {"distinct pairs among the points in the cell", "pairs"}};
+  impl_->count.emplace((dir / "count.tif").string(), w, h, 2, PixelType::kUInt16, geo, count);
+  if (options.filled) {
+    GeoTiffOptions filled;
+    filled.nodata = kFilledNoHeight;
+    filled.bands = {{"1: height set by hole filling, 0: measured, 255: no height", ""}};
+    impl_->filled.emplace((dir / "filled.tif").string(), w, h, 1, PixelType::kUInt8, geo, filled);
+  }
 }
 
 FusedRasterFiles::~FusedRasterFiles() = default;
@@ -41,6 +65,7 @@ void FusedRasterFiles::Write(const FusedRasters& r) {
   Impl& m = *impl_;
   m.dsm->Write<float>(1, r.col0, r.row0, r.dsm.view());
   m.spread->Write<float>(1, r.col0, r.row0, r.mad.view());
+  m.ortho->Write<float>(1, r.col0, r.row0, r.ortho.view());
   if (m.labels) m.labels->Write<std::uint8_t>(1, r.col0, r.row0, r.labels.view());
   Image<std::uint16_t>& pairs = m.pairs;
   if (pairs.width() != r.pairs.width() || pairs.height() != r.pairs.height()) {
@@ -51,12 +76,21 @@ void FusedRasterFiles::Write(const FusedRasters& r) {
   }
   m.count->Write<std::uint16_t>(1, r.col0, r.row0, r.count.view());
   m.count->Write<std::uint16_t>(2, r.col0, r.row0, pairs.view());
-  if (m.filled) m.filled->Write<std::uint8_t>(1, r.col0, r.row0, r.filled.view());
+  if (m.filled) {
+    Image<std::uint8_t>& flags = m.flags;
+    if (flags.width() != r.filled.width() || flags.height() != r.filled.height()) {
+      flags.Reset(r.filled.width(), r.filled.height());
+    }
+    for (int y = 0; y < flags.height(); ++y) {
+      for (int x = 0; x < flags.width(); ++x) flags(x, y) = std::isnan(r.dsm(x, y)) ? kFilledNoHeight : r.filled(x, y);
+    }
+    m.filled->Write<std::uint8_t>(1, r.col0, r.row0, flags.view());
+  }
 }
 
 void FusedRasterFiles::Commit() {
   Impl& m = *impl_;
-  for (std::optional<GeoTiffStream>* s : {&m.dsm, &m.spread, &m.labels, &m.count, &m.filled}) {
+  for (std::optional<GeoTiffStream>* s : {&m.dsm, &m.spread, &m.ortho, &m.labels, &m.count, &m.filled}) {
     if (*s) (*s)->Commit();
   }
 }

@@ -45,9 +45,9 @@ void WriteCloud(const std::string& path, const RunPlan& plan, const std::string&
 }  // namespace
 
 const std::vector<std::string>& RunOutputNames() {
-  static const std::vector<std::string> names = {"dsm.tif",     "labels.tif",  "count.tif",
-                                                 "spread.tif",  "filled.tif",  "cloud.ply",
-                                                 "preview.png", "report.json", "config.effective.json"};
+  static const std::vector<std::string> names = {
+      "dsm.tif",    "labels.tif.aux.xml", "labels.tif",  "count.tif",   "spread.tif",           "ortho.tif",
+      "filled.tif", "cloud.ply",          "preview.png", "report.json", "config.effective.json"};
   return names;
 }
 

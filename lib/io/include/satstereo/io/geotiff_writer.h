@@ -36,6 +36,16 @@ struct GeoTiffOptions {
   std::map<std::string, std::string> rpc_metadata;
   // A colour table for single-band UInt8 rasters: index -> (r, g, b, a).
   std::vector<std::pair<int, std::array<unsigned char, 4>>> color_table;
+  // What each band holds, in band order (GDAL's band description and unit type, which QGIS and
+  // gdalinfo show); fewer entries than bands leave the rest undescribed.
+  struct Band {
+    std::string description, unit;
+  };
+  std::vector<Band> bands;
+  // Category names of band 1, by value: value i is category_names[i], "" for the values without a
+  // class. GeoTIFF cannot hold them: they go into GDAL's sidecar, path.aux.xml, written before the
+  // raster appears.
+  std::vector<std::string> category_names;
   // Returns false and says why when the options cannot work.
   bool Check(std::string* why) const;
 };

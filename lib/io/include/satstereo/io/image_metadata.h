@@ -4,6 +4,7 @@
 #include <map>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "satstereo/io/pixel_type.h"
 
@@ -49,6 +50,9 @@ struct ImageMetadata {
   std::optional<std::array<double, 6>> geotransform;
   std::string crs_wkt;
   std::optional<double> nodata;
+  // Per band: what it holds and its unit, as the file says ("" when it does not).
+  std::vector<std::string> band_descriptions, band_units;
+  std::vector<std::string> category_names;  // of band 1, by value
 };
 
 // Opens the image, checks that its pixels can be read to the end (a truncated file is an error here,

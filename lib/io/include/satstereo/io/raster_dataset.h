@@ -35,6 +35,10 @@ class RasterDataset {
   // 11 bits stored in UInt16), else the size of the type.
   int bit_depth(int band = 1) const;
   std::optional<double> nodata(int band = 1) const;
+  // The band's description and unit type ("" when none), and its category names by value.
+  std::string band_description(int band = 1) const;
+  std::string band_unit(int band = 1) const;
+  std::vector<std::string> category_names(int band = 1) const;
   // The affine geotransform when the file has one (GDAL order: x0, dx/dcol, dx/drow, y0, dy/dcol, dy/drow).
   std::optional<std::array<double, 6>> geotransform() const;
   // The CRS as WKT ("" when none).

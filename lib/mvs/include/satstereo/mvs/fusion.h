@@ -153,6 +153,7 @@ struct FusedRasters {
   Image<std::uint16_t> count;  // points per cell (saturating)
   Image<std::uint8_t> pairs;   // distinct pairs per cell
   Image<float> mad;            // median absolute deviation of the heights from the height, NaN where empty
+  Image<float> ortho;          // median intensity of the cell's points (their left image's), NaN where empty
   Image<std::uint8_t> filled;  // 1 where hole filling set the cell
 };
 

@@ -1,11 +1,13 @@
 #pragma once
 
-// The files of a fused DSM, as docs/architecture.md lists them: dsm.tif (COG Float32, NaN nodata, UTM CRS),
-// labels.tif (COG UInt8 with the label colour table, 0 = no data), count.tif (COG UInt16: band 1 the
-// points per cell, band 2 the distinct pairs per cell), spread.tif (COG Float32: the median absolute
-// deviation of the heights per cell), filled.tif (COG UInt8, 1 where hole filling set the cell; only
-// when it ran) and cloud.ply (binary PLY: x y z as UTM Float64, label, confidence, intensity, residual
-// and pair per point). Every file appears only when complete.
+// The files of a fused DSM, as docs/architecture.md lists them, each band with its description and
+// unit, each file with a nodata value: dsm.tif (COG Float32, NaN nodata, UTM CRS), labels.tif (COG
+// UInt8 with the label colour table and category names, 0 = no data), count.tif (COG UInt16: band 1
+// the points per cell, band 2 the distinct pairs per cell, 0 = no point), spread.tif (COG Float32:
+// the median absolute deviation of the heights per cell), ortho.tif (COG Float32: the median
+// intensity of the cell's points), filled.tif (COG UInt8, 1 where hole filling set the cell, 0 where
+// measured, 255 = no height; only when it ran) and cloud.ply (binary PLY: x y z as UTM Float64,
+// label, confidence, intensity, residual and pair per point). Every file appears only when complete.
 
 #include <memory>
 #include <optional>

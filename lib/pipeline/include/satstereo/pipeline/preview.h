@@ -1,7 +1,8 @@
 #pragma once
 
-// preview.png: the hillshaded DSM beside the label map (when there are labels), at most 800 px per
-// panel, with a scale bar and the colour legend of the labels present.
+// preview.png: the hillshaded DSM, its colour relief (the 2nd to 98th percentile of the heights) and
+// the label map (when there are labels), at most 800 px per panel, with a scale bar, the relief's
+// height legend and the colour legend of the labels present.
 
 #include <string>
 
