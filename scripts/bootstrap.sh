@@ -17,6 +17,8 @@ packages=(
   parallel slurm-wlm munge strace
   # the package's tests: pkg-config for satstereo.pc, dpkg-shlibdeps for the .deb's dependencies
   pkgconf dpkg-dev
+  # the outputs' tests: the readers of the field (Open3D and meshio for cloud.ply)
+  python3-open3d python3-meshio
   # the fuzz targets (scripts/fuzz.sh): clang with its libFuzzer, sanitizers and OpenMP runtime
   clang-14 libclang-rt-14-dev libomp-14-dev
 )

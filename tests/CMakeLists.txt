@@ -87,6 +87,8 @@ satstereo_add_test(eval dsm_metrics LIBS satstereo::eval)
 
 satstereo_add_test(mvs pair_selection LIBS satstereo::mvs)
 satstereo_add_test(mvs triangulation LIBS satstereo::mvs satstereo::io)
+satstereo_add_test(mvs cloud_readers LIBS satstereo::mvs nlohmann_json::nlohmann_json)
+target_compile_definitions(test_mvs_cloud_readers PRIVATE SATSTEREO_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 satstereo_add_test(mvs fusion LIBS satstereo::mvs satstereo::eval satstereo::rectify satstereo::sgm satstereo::synth satstereo::io)
 satstereo_add_test(mvs label_consistency LIBS satstereo::mvs)
 satstereo_add_test(mvs flat_regions LIBS satstereo::mvs)

@@ -64,10 +64,9 @@ std::string ReadAll(const std::string& path) {
   return s.str();
 }
 
-// In a forked child: exec the binary under test with the arguments.
-[[noreturn]] void ExecCli(const std::vector<std::string>& args) {
+// In a forked child: exec `program` with the arguments.
+[[noreturn]] void ExecProgram(std::string program, const std::vector<std::string>& args) {
   std::vector<char*> argv;
-  std::string program = SATSTEREO_CLI_PATH;
   argv.push_back(program.data());
   std::vector<std::string> copy = args;
   for (auto& a : copy) argv.push_back(a.data());
@@ -75,6 +74,9 @@ std::string ReadAll(const std::string& path) {
   ::execv(program.c_str(), argv.data());
   ::_exit(127);
 }
+
+// In a forked child: exec the binary under test with the arguments.
+[[noreturn]] void ExecCli(const std::vector<std::string>& args) { ExecProgram(SATSTEREO_CLI_PATH, args); }
 
 int ExitCode(int status) { return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status); }
 
@@ -135,8 +137,11 @@ CommandResult RunCli(const std::vector<std::string>& args, const std::string& st
   return RunCliWithLimit(args, -1, 0, stdin_text);
 }
 
-CommandResult RunCliWithLimit(const std::vector<std::string>& args, int resource, unsigned long long limit,
-                              const std::string& stdin_text) {
+namespace {
+
+// Runs `program` (the CLI when empty) in a child with the files as its standard streams.
+CommandResult RunChild(const std::string& program, const std::vector<std::string>& args, int resource,
+                       unsigned long long limit, const std::string& stdin_text) {
   TempDir dir;
   const std::string out_path = dir.File("stdout");
   const std::string err_path = dir.File("stderr");
@@ -157,13 +162,25 @@ CommandResult RunCliWithLimit(const std::vector<std::string>& args, int resource
       const rlimit r{static_cast<rlim_t>(limit), static_cast<rlim_t>(limit)};
       if (::setrlimit(resource, &r) != 0) ::_exit(254);
     }
-    ExecCli(args);
+    if (program.empty()) ExecCli(args);
+    ExecProgram(program, args);
   }
   CommandResult result;
   result.exit_code = WaitCli(pid);
   result.out = ReadAll(out_path);
   result.err = ReadAll(err_path);
   return result;
+}
+
+}  // namespace
+
+CommandResult RunCliWithLimit(const std::vector<std::string>& args, int resource, unsigned long long limit,
+                              const std::string& stdin_text) {
+  return RunChild("", args, resource, limit, stdin_text);
+}
+
+CommandResult RunProgram(const std::string& program, const std::vector<std::string>& args) {
+  return RunChild(program, args, -1, 0, "");
 }
 
 int RunUnprivileged(int (*body)(const std::string&), const std::string& argument) {

@@ -104,6 +104,9 @@ CommandResult RunCli(const std::vector<std::string>& args, const std::string& st
 CommandResult RunCliWithLimit(const std::vector<std::string>& args, int resource, unsigned long long limit,
                               const std::string& stdin_text = "");
 
+// Runs `program` (an absolute path) with the arguments (no shell) and collects its output.
+CommandResult RunProgram(const std::string& program, const std::vector<std::string>& args);
+
 // Runs `body` in a child process as an unprivileged user (uid/gid 65534) when the test runs as root
 // (permission bits do not stop root), directly otherwise. Returns body's return value, or -1 when
 // the child could not drop privileges.

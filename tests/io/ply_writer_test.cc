@@ -49,8 +49,8 @@ TEST(PlyWriter, BinaryLittleEndianWithExtraFields) {
     if (line.rfind("property ", 0) == 0) properties.push_back(line.substr(9));
   }
   EXPECT_EQ(count, 2);
-  EXPECT_EQ(properties, (std::vector<std::string>{"double x", "double y", "double z", "uchar label", "float confidence",
-                                                  "ushort pair"}));
+  EXPECT_EQ(properties, (std::vector<std::string>{"double x", "double y", "double z", "uint8 label", "float confidence",
+                                                  "uint16 pair"}));
   const std::size_t record = 3 * 8 + 1 + 4 + 2;
   const std::size_t data = header.size();
   ASSERT_EQ(bytes.size(), data + 2 * record);

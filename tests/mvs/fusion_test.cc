@@ -728,7 +728,7 @@ TEST_F(SyntheticCity, WritesTheFusionFiles) {
       header.find("element vertex " + std::string(15 - std::to_string(points).size(), '0') + std::to_string(points)),
       std::string::npos)
       << header;
-  EXPECT_NE(header.find("property uchar label"), std::string::npos);
+  EXPECT_NE(header.find("property uint8 label"), std::string::npos);
   EXPECT_NE(header.find("property float confidence"), std::string::npos);
   EXPECT_NE(header.find("comment crs EPSG:" + std::to_string(grid_->zone.Epsg())), std::string::npos);
   // The points carry the rectified left image's values (11-bit) and the matcher's confidence.

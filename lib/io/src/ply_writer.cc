@@ -19,10 +19,12 @@ namespace {
 // that it can be patched in place once the number of points is known.
 constexpr int kCountWidth = 15;
 
+// The small unsigned types by their sized names, which every reader knows (Open3D 0.16 drops a
+// "ushort" property, meshio 7.0 refuses the file), the others by the PLY 1.0 names.
 const char* PlyTypeName(PlyType type) {
   switch (type) {
-    case PlyType::kUInt8: return "uchar";
-    case PlyType::kUInt16: return "ushort";
+    case PlyType::kUInt8: return "uint8";
+    case PlyType::kUInt16: return "uint16";
     case PlyType::kInt32: return "int";
     case PlyType::kUInt32: return "uint";
     case PlyType::kFloat32: return "float";

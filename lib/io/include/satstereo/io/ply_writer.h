@@ -9,7 +9,7 @@
 
 namespace satstereo {
 
-// Sample types of PLY properties (the PLY 1.0 names uchar, ushort, int, uint, float, double).
+// Sample types of PLY properties, written as uint8, uint16, int, uint, float and double.
 enum class PlyType { kUInt8, kUInt16, kInt32, kUInt32, kFloat32, kFloat64 };
 
 struct PlyProperty {
