@@ -40,7 +40,19 @@ void AddOptionFlags(CLI::App* command, T* options, const std::function<bool(cons
     if (!range.empty() && !std::is_enum_v<M>) unit_range += (unit_range.empty() ? "" : ", ") + range;
     if (!unit_range.empty()) help += " (" + unit_range + ")";
     if constexpr (std::is_same_v<M, bool>) {
-      command->add_flag(FlagNames(f, prefix), member, help)->capture_default_str();
+      help += member ? " (default: on)" : " (default: off)";
+      if (f.flag != nullptr && f.flag[0] == '!') {
+        // The negation as a flag of its own: as an alias ("--a,!--b") CLI11's help printed
+        // "--b{false}".
+        std::string key = "--" + prefix + f.key;
+        for (char& c : key) c = c == '_' ? '-' : c;
+        command->add_flag(key, member, help)->capture_default_str();
+        bool* target = &member;
+        command->add_flag_callback(
+            "--" + prefix + (f.flag + 1), [target] { *target = false; }, "the same as " + key + "=false");
+      } else {
+        command->add_flag(FlagNames(f, prefix), member, help)->capture_default_str();
+      }
     } else if constexpr (std::is_enum_v<M>) {
       M* target = &member;
       command

@@ -45,8 +45,9 @@ class RectifyCommand : public Command {
     c->add_option("--gt-dsm", request_.ground_truth_dsm,
                   "Ground-truth DSM (ellipsoidal heights): writes gt_disparity.tif (disparity, vertical parallax)")
         ->check(kInputFile);
-    c->add_flag("!--no-pointing-correction", request_.correct_pointing,
-                "Keep the RPCs' relative pointing (default: corrected from SIFT matches)");
+    c->add_flag_callback(
+        "--no-pointing-correction", [this] { request_.correct_pointing = false; },
+        "Keep the RPCs' relative pointing (default: corrected from SIFT matches)");
     c->add_option("--margin", request_.options.disparity_margin_px, "Disparity margin on both sides, in px");
     c->add_option("--max-disparities", request_.options.max_disparities,
                   "Refuse wider disparity ranges (the matcher's memory)");

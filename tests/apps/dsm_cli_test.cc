@@ -317,8 +317,9 @@ TEST_F(DsmCli, BadInputsGiveTheirExitCodesAndNoOutput) {
     EXPECT_EQ(r.exit_code, code) << r.err;
     EXPECT_NE(r.err.find(needle), std::string::npos) << "expected '" << needle << "' in: " << r.err;
     EXPECT_TRUE(NoOutputs(o)) << o;
-  };
-  const std::string a = F("view_00.ntf"), b = F("view_01.ntf");
+    // A run that fails before any job finished leaves no folder behind: the next run needs no --overwrite.
+    EXPECT_FALSE(fs::exists(o)) << o << " was left behind";
+  };  const std::string a = F("view_00.ntf"), b = F("view_01.ntf");
   // A missing file, an image without RPC, a single image, the same image twice.
   expect({"dsm", a, F("missing.ntf"), "--out", out.File("1"), "-q"}, 8, "missing.ntf");
   // A missing file behind an option is an I/O error too (it was a usage error, exit 2).
@@ -337,6 +338,7 @@ TEST_F(DsmCli, BadInputsGiveTheirExitCodesAndNoOutput) {
   WriteRpcText(out.File("elsewhere_rpc.txt"), ReadImageRpc(pleiades));
   expect({"dsm", a, b + ":" + out.File("elsewhere_rpc.txt"), "--out", out.File("5"), "-q"}, 6, "");
   expect({"dsm", a, b, "--aoi", "10", "10", "10.01", "10.01", "--out", out.File("6"), "-q"}, 6, "outside every image");
+  expect({"dsm", a, b, "--aoi", "0", "0", "1", "1", "--out", out.File("6a"), "-q"}, 6, "outside every image");
   // An RPC whose denominator vanishes inside its volume: the checks of `rpc check` refuse it (it gave 7,
   // "did not converge", or 6).
   RpcModel vanishing = ReadImageRpc(b);
