@@ -29,6 +29,13 @@ for package in "${packages[@]}"; do
     missing+=("$package")
   fi
 done
+# node and npm run the independent LAS reader of tests/io/las_writer_test.cc. Checked as commands: a
+# machine may have them from another source (NodeSource's nodejs carries its own npm).
+for command in node npm; do
+  if ! command -v "$command" >/dev/null 2>&1; then
+    missing+=("$([ "$command" = node ] && echo nodejs || echo npm)")
+  fi
+done
 
 if [ "${#missing[@]}" -gt 0 ]; then
   if [ "$(id -u)" -ne 0 ]; then

@@ -48,6 +48,9 @@ satstereo_add_test(io image_metadata LIBS satstereo::io GDAL::GDAL)
 satstereo_add_test(io geotiff_writer LIBS satstereo::io GDAL::GDAL)
 satstereo_add_test(io png_writer LIBS satstereo::io)
 satstereo_add_test(io ply_writer LIBS satstereo::io)
+satstereo_add_test(io las_writer LIBS satstereo::io satstereo::geo nlohmann_json::nlohmann_json)
+target_compile_definitions(test_io_las_writer PRIVATE SATSTEREO_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}"
+                                                      SATSTEREO_LAS_READER_DIR="${CMAKE_CURRENT_BINARY_DIR}/las_reader")
 satstereo_add_test(io rpc_io LIBS satstereo::io GDAL::GDAL)
 satstereo_add_test(io options_json LIBS satstereo::io nlohmann_json::nlohmann_json)
 

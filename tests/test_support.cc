@@ -91,6 +91,14 @@ void CopyTruncated(const std::string& source, const std::string& path, double fr
   fs::resize_file(path, static_cast<std::uintmax_t>(static_cast<double>(fs::file_size(source)) * fraction));
 }
 
+std::string RunOutputBytes(const std::string& path) {
+  std::string bytes = FileBytes(path);
+  if (path.size() > 4 && path.compare(path.size() - 4, 4, ".las") == 0 && bytes.size() >= 94) {
+    std::fill(bytes.begin() + 90, bytes.begin() + 94, '\0');  // file creation day and year
+  }
+  return bytes;
+}
+
 ::testing::AssertionResult ThrowsError(const std::function<void()>& f, ErrorCategory category,
                                        const std::vector<std::string>& contains) {
   try {

@@ -44,6 +44,9 @@ std::string CliPath();
 
 // A file's bytes ("" when it cannot be read).
 std::string FileBytes(const std::string& path);
+// A run output's bytes as two runs of one plan must share them: a LAS file's header creation date
+// (the day it was written) is zeroed, any other file is as it is.
+std::string RunOutputBytes(const std::string& path);
 // Copies `source` to `path` cut to `fraction` of its size (a truncated input).
 void CopyTruncated(const std::string& source, const std::string& path, double fraction = 0.5);
 

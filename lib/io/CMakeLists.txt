@@ -7,6 +7,7 @@ satstereo_add_module(io
     src/image_metadata.cc
     src/image_metadata_json.cc
     src/json_file.cc
+    src/las_writer.cc
     src/pixel_type.cc
     src/ply_writer.cc
     src/png_writer.cc

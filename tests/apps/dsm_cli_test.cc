@@ -8,12 +8,14 @@
 #include <chrono>
 #include <cmath>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <regex>
 
+#include "satstereo/core/label_codes.h"
 #include "satstereo/core/version.h"
 #include "satstereo/io/image_metadata.h"
 #include "satstereo/io/raster_dataset.h"
@@ -105,6 +107,42 @@ TEST_F(DsmCli, WritesTheDsmLabelsAndReport) {
     }
   }
   EXPECT_GT(with_points, 1000);
+
+  // cloud.las holds cloud.ply's points, point by point: the same coordinates to the millimetre, the
+  // labels as ASPRS classes (and as they are in the user data), the pairs as point sources.
+  const std::string ply = test::FileBytes((fs::path(o) / "cloud.ply").string());
+  const std::string las = test::FileBytes((fs::path(o) / "cloud.las").string());
+  const std::size_t ply_data = ply.find("end_header\n") + 11;
+  const std::size_t ply_record = 3 * 8 + 1 + 3 * 4 + 2;
+  const std::size_t points = (ply.size() - ply_data) / ply_record;
+  ASSERT_GT(points, 1000u);
+  std::uint64_t las_points = 0;
+  std::memcpy(&las_points, las.data() + 247, 8);
+  ASSERT_EQ(las_points, points);
+  std::uint32_t las_data = 0;
+  std::memcpy(&las_data, las.data() + 96, 4);
+  double offset[3], scale[3];
+  std::memcpy(scale, las.data() + 131, 24);
+  std::memcpy(offset, las.data() + 155, 24);
+  ASSERT_EQ(las.size(), las_data + 30 * points);
+  for (std::size_t i = 0; i < points; ++i) {
+    const char* a = ply.data() + ply_data + i * ply_record;
+    const char* b = las.data() + las_data + i * 30;
+    for (int k = 0; k < 3; ++k) {
+      double v = 0;
+      std::int32_t stored = 0;
+      std::memcpy(&v, a + 8 * k, 8);
+      std::memcpy(&stored, b + 4 * k, 4);
+      ASSERT_NEAR(offset[k] + stored * scale[k], v, 0.0005 + 1e-9) << i;
+    }
+    const auto label = static_cast<std::uint8_t>(a[24]);
+    std::uint16_t ply_pair = 0, las_source = 0;
+    std::memcpy(&ply_pair, a + 37, 2);
+    std::memcpy(&las_source, b + 20, 2);
+    ASSERT_EQ(static_cast<std::uint8_t>(b[16]), AsprsClassOfLabel(label)) << i;
+    ASSERT_EQ(static_cast<std::uint8_t>(b[17]), label) << i;
+    ASSERT_EQ(las_source, ply_pair) << i;
+  }
 }
 
 // --fill-holes on a resumed run (fusion always reruns): only empty cells change, each flagged in
@@ -319,7 +357,8 @@ TEST_F(DsmCli, BadInputsGiveTheirExitCodesAndNoOutput) {
     EXPECT_TRUE(NoOutputs(o)) << o;
     // A run that fails before any job finished leaves no folder behind: the next run needs no --overwrite.
     EXPECT_FALSE(fs::exists(o)) << o << " was left behind";
-  };  const std::string a = F("view_00.ntf"), b = F("view_01.ntf");
+  };
+  const std::string a = F("view_00.ntf"), b = F("view_01.ntf");
   // A missing file, an image without RPC, a single image, the same image twice.
   expect({"dsm", a, F("missing.ntf"), "--out", out.File("1"), "-q"}, 8, "missing.ntf");
   // A missing file behind an option is an I/O error too (it was a usage error, exit 2).

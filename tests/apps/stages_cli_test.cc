@@ -24,7 +24,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Bytes(const fs::path& path) { return test::FileBytes(path.string()); }
+// A run output's bytes, a LAS file's creation date aside (test::RunOutputBytes).
+std::string Bytes(const fs::path& path) { return test::RunOutputBytes(path.string()); }
 
 // Entries of `dir` whose name holds ".tmp-" (the temporaries of jobs and fused tiles).
 std::vector<std::string> Temporaries(const fs::path& dir) {
@@ -92,7 +93,7 @@ class StagesCli : public ::testing::Test {
     return run;
   }
   static void ExpectReferenceBytes(const std::string& run) {
-    for (const char* f : {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "ortho.tif", "cloud.ply", "preview.png"}) {
+    for (const char* f : {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "ortho.tif", "labels.tif.aux.xml", "cloud.ply", "cloud.las", "preview.png"}) {
       const std::string a = Bytes(fs::path(dir_->File("reference")) / f);
       EXPECT_FALSE(a.empty()) << f;
       EXPECT_TRUE(a == Bytes(fs::path(run) / f)) << run << ": " << f << " differs from satstereo dsm's";

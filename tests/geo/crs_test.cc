@@ -15,6 +15,13 @@ TEST(Crs, WktFromEpsgNamesTheCrs) {
   EXPECT_NE(CrsWktFromEpsg(4326).find("WGS 84"), std::string::npos);
 }
 
+TEST(Crs, Wkt1IsOneLineWithTheEpsgAuthority) {
+  const std::string wkt = CrsWktFromEpsg(32631, WktVersion::kWkt1);
+  EXPECT_EQ(wkt.rfind("PROJCS[\"WGS 84 / UTM zone 31N\"", 0), 0u) << wkt.substr(0, 200);
+  EXPECT_NE(wkt.find("AUTHORITY[\"EPSG\",\"32631\"]"), std::string::npos) << wkt;
+  EXPECT_EQ(wkt.find('\n'), std::string::npos);
+}
+
 TEST(Crs, UnknownEpsgIsInvalidInput) {
   EXPECT_TRUE(test::ThrowsError([&] { CrsWktFromEpsg(999999); }, ErrorCategory::kInvalidInput, {"999999"}));
 }

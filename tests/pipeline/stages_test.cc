@@ -26,7 +26,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Bytes(const fs::path& path) { return test::FileBytes(path.string()); }
+// A run output's bytes, a LAS file's creation date aside (test::RunOutputBytes).
+std::string Bytes(const fs::path& path) { return test::RunOutputBytes(path.string()); }
 
 class Stages : public test::TinyCitySuite {
  protected:
@@ -200,7 +201,7 @@ TEST_F(Stages, TheStagesOneByOneGiveTheBytesOfTheComposition) {
   FuseTiles(plan, run, ParseIdList("0-2", tiles));
   FinishRun(plan, run);
   for (const char* f :
-       {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "ortho.tif", "cloud.ply", "preview.png", "config.effective.json"}) {
+       {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "ortho.tif", "labels.tif.aux.xml", "cloud.ply", "cloud.las", "preview.png", "config.effective.json"}) {
     const std::string a = Bytes(fs::path(whole) / f), b = Bytes(fs::path(run) / f);
     EXPECT_FALSE(a.empty()) << f;
     EXPECT_TRUE(a == b) << f << " differs";

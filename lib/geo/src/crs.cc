@@ -11,7 +11,7 @@ namespace satstereo {
 using internal::PjDeleter;
 using internal::ProjContext;
 
-std::string CrsWktFromEpsg(int epsg) {
+std::string CrsWktFromEpsg(int epsg, WktVersion version) {
   ProjContext context;
   std::unique_ptr<PJ, PjDeleter> crs(
       proj_create_from_database(context.get(), "EPSG", std::to_string(epsg).c_str(), PJ_CATEGORY_CRS, 0, nullptr));
@@ -19,7 +19,9 @@ std::string CrsWktFromEpsg(int epsg) {
     throw Error(ErrorCategory::kInvalidInput,
                 "EPSG:" + std::to_string(epsg) + " is not a CRS in PROJ's database (" + context.LastError() + ")");
   }
-  const char* wkt = proj_as_wkt(context.get(), crs.get(), PJ_WKT2_2019, nullptr);
+  const char* const one_line[] = {"MULTILINE=NO", nullptr};
+  const char* wkt = version == WktVersion::kWkt1 ? proj_as_wkt(context.get(), crs.get(), PJ_WKT1_GDAL, one_line)
+                                                 : proj_as_wkt(context.get(), crs.get(), PJ_WKT2_2019, nullptr);
   if (wkt == nullptr) {
     throw Error(ErrorCategory::kInvalidInput, "EPSG:" + std::to_string(epsg) + ": PROJ cannot write it as WKT");
   }

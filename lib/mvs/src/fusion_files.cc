@@ -1,12 +1,16 @@
 #include "satstereo/mvs/fusion_files.h"
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <limits>
 
 #include "satstereo/core/label_codes.h"
+#include "satstereo/core/version.h"
 #include "satstereo/draw/label_colors.h"
+#include "satstereo/geo/crs.h"
 #include "satstereo/io/geotiff_writer.h"
+#include "satstereo/io/las_writer.h"
 #include "satstereo/io/ply_writer.h"
 
 namespace satstereo {
@@ -133,6 +137,37 @@ void CloudPlyFile::Add(const PointCloud& c) {
 }
 
 void CloudPlyFile::Commit() { impl_->ply->Commit(); }
+
+struct CloudLasFile::Impl {
+  std::optional<LasWriter> las;
+};
+
+CloudLasFile::CloudLasFile(const std::string& path, const std::optional<UtmZone>& zone)
+    : impl_(std::make_unique<Impl>()) {
+  LasWriterOptions options;
+  options.generating_software = std::string("satstereo ") + LibraryVersion();
+  if (zone) options.wkt = CrsWktFromEpsg(zone->Epsg(), WktVersion::kWkt1);
+  impl_->las.emplace(path, options);
+}
+
+CloudLasFile::~CloudLasFile() = default;
+
+void CloudLasFile::Add(const PointCloud& c) {
+  for (std::size_t i = 0; i < c.size(); ++i) {
+    LasPoint p;
+    p.x = c.easting_m[i];
+    p.y = c.northing_m[i];
+    p.z = c.height_m[i];
+    const float intensity = std::isfinite(c.intensity[i]) ? std::clamp(c.intensity[i], 0.0f, 65535.0f) : 0.0f;
+    p.intensity = static_cast<std::uint16_t>(std::lround(intensity));
+    p.classification = AsprsClassOfLabel(c.label[i]);
+    p.user_data = c.label[i];
+    p.point_source_id = c.pair_id[i];
+    impl_->las->Add(p);
+  }
+}
+
+void CloudLasFile::Commit() { impl_->las->Commit(); }
 
 void WriteCloudPly(const std::string& path, const std::vector<const PointCloud*>& clouds) {
   std::optional<UtmZone> zone;

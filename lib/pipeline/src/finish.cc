@@ -28,26 +28,31 @@ namespace fs = std::filesystem;
 using Clock = internal::StageClock;
 using internal::SecondsSince;
 
-// cloud.ply from the jobs' point files, one job at a time.
-void WriteCloud(const std::string& path, const RunPlan& plan, const std::string& run_dir,
-                const std::vector<JobStatus>& statuses) {
+// cloud.ply and cloud.las from the jobs' point files, one job at a time.
+void WriteClouds(const fs::path& staging, const RunPlan& plan, const std::string& run_dir,
+                 const std::vector<JobStatus>& statuses) {
   bool points = false;
   for (const JobStatus& s : statuses) points = points || (s.finished() && s.points > 0);
-  CloudPlyFile ply(path, points ? std::optional<UtmZone>(plan.zone) : std::nullopt);
+  const std::optional<UtmZone> zone = points ? std::optional<UtmZone>(plan.zone) : std::nullopt;
+  CloudPlyFile ply((staging / "cloud.ply").string(), zone);
+  CloudLasFile las((staging / "cloud.las").string(), zone);
   for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
     if (statuses[k].finished()) {
-      ply.Add(ReadPointCloudFile((fs::path(JobFolder(run_dir, plan.jobs[k])) / "points.bin").string()));
+      const PointCloud cloud = ReadPointCloudFile((fs::path(JobFolder(run_dir, plan.jobs[k])) / "points.bin").string());
+      ply.Add(cloud);
+      las.Add(cloud);
     }
   }
   ply.Commit();
+  las.Commit();
 }
 
 }  // namespace
 
 const std::vector<std::string>& RunOutputNames() {
   static const std::vector<std::string> names = {
-      "dsm.tif",    "labels.tif.aux.xml", "labels.tif",  "count.tif",   "spread.tif",           "ortho.tif",
-      "filled.tif", "cloud.ply",          "preview.png", "report.json", "config.effective.json"};
+      "dsm.tif",    "labels.tif.aux.xml", "labels.tif", "count.tif",   "spread.tif",  "ortho.tif",
+      "filled.tif", "cloud.ply",          "cloud.las",  "preview.png", "report.json", "config.effective.json"};
   return names;
 }
 
@@ -145,7 +150,7 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
       options.progress.Report(0.2 + 0.5 * (t + 1) / plan.fusion_tiles.size(), "finish: mosaics");
     }
     mosaic.Commit();
-    if (config.write_cloud) WriteCloud((staging / "cloud.ply").string(), plan, run_dir, statuses);
+    if (config.write_cloud) WriteClouds(staging, plan, run_dir, statuses);
     WritePreview((staging / "preview.png").string(), plan.grid, preview, labels);
     WriteJsonFile((staging / "config.effective.json").string(), PipelineConfigToJson(config));
 

@@ -5,9 +5,14 @@
 
 namespace satstereo {
 
-// The WKT (WKT2:2019) of a CRS given by its EPSG code, from PROJ's database.
+enum class WktVersion {
+  kWkt2_2019,
+  kWkt1,  // OGC 01-009 as GDAL writes it, on one line: what LAS 1.4's WKT record holds
+};
+
+// The WKT of a CRS given by its EPSG code, from PROJ's database.
 // Throws Error(kInvalidInput) for an unknown code.
-std::string CrsWktFromEpsg(int epsg);
+std::string CrsWktFromEpsg(int epsg, WktVersion version = WktVersion::kWkt2_2019);
 
 // A coordinate operation between two CRSs (PROJ proj_create_crs_to_crs), with traditional GIS axis
 // order on both sides: (lon, lat) or (easting, northing). Each object owns its PROJ context: use one

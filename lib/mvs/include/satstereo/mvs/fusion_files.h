@@ -6,8 +6,9 @@
 // the points per cell, band 2 the distinct pairs per cell, 0 = no point), spread.tif (COG Float32:
 // the median absolute deviation of the heights per cell), ortho.tif (COG Float32: the median
 // intensity of the cell's points), filled.tif (COG UInt8, 1 where hole filling set the cell, 0 where
-// measured, 255 = no height; only when it ran) and cloud.ply (binary PLY: x y z as UTM Float64,
-// label, confidence, intensity, residual and pair per point). Every file appears only when complete.
+// measured, 255 = no height; only when it ran), cloud.ply (binary PLY: x y z as UTM Float64, label,
+// confidence, intensity, residual and pair per point) and cloud.las (LAS 1.4 of the same points).
+// Every file appears only when complete.
 
 #include <memory>
 #include <optional>
@@ -48,6 +49,22 @@ class CloudPlyFile {
  public:
   CloudPlyFile(const std::string& path, const std::optional<UtmZone>& zone);
   ~CloudPlyFile();
+  void Add(const PointCloud& cloud);
+  void Commit();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+// cloud.las (LAS 1.4, point format 6, 1 mm), cloud by cloud: the classification is the label's ASPRS
+// class (AsprsClassOfLabel), the user data the label itself, the point source the pair, the
+// intensity the left image's value (rounded, clamped to 16 bits); the CRS (EPSG:326zz / 327zz) as a
+// WKT record when `zone` is given.
+class CloudLasFile {
+ public:
+  CloudLasFile(const std::string& path, const std::optional<UtmZone>& zone);
+  ~CloudLasFile();
   void Add(const PointCloud& cloud);
   void Commit();
 

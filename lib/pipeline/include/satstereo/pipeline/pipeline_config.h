@@ -122,7 +122,7 @@ struct PipelineConfig {
     visit(Field{"fusion", "", 0, 0, "fusion.h"}, o.fusion);
     visit(Field{"flat_regions", "", 0, 0, "with label images: regions levelled after fusion (flat_regions.h)"},
           o.flat_regions);
-    visit(Field{"write_cloud", "", 0, 0, "write cloud.ply"}, o.write_cloud);
+    visit(Field{"write_cloud", "", 0, 0, "write cloud.ply and cloud.las"}, o.write_cloud);
   }
 };
 
