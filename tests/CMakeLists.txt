@@ -59,6 +59,7 @@ satstereo_add_test(apps info LIBS satstereo::io GDAL::GDAL nlohmann_json::nlohma
 satstereo_add_test(apps rpc_cli LIBS satstereo::rpc satstereo::io GDAL::GDAL nlohmann_json::nlohmann_json)
 satstereo_add_test(apps match_cli LIBS satstereo::io nlohmann_json::nlohmann_json)
 satstereo_add_test(apps cli_help)
+satstereo_add_test(apps s2p_config_cli LIBS nlohmann_json::nlohmann_json)
 satstereo_add_test(apps config_cli LIBS satstereo::pipeline nlohmann_json::nlohmann_json)
 target_compile_definitions(test_apps_config_cli PRIVATE SATSTEREO_README="${PROJECT_SOURCE_DIR}/README.md")
 
@@ -103,6 +104,7 @@ satstereo_add_test(pipeline pipeline_hooks LIBS satstereo::pipeline satstereo::i
 satstereo_add_test(pipeline stages LIBS satstereo::pipeline satstereo::io nlohmann_json::nlohmann_json)
 satstereo_add_test(pipeline run_lock LIBS satstereo::pipeline)
 satstereo_add_test(pipeline preview LIBS satstereo::pipeline satstereo::io)
+satstereo_add_test(pipeline s2p_config LIBS satstereo::pipeline nlohmann_json::nlohmann_json)
 satstereo_add_test(pipeline threads LIBS satstereo::pipeline opencv_core OpenMP::OpenMP_CXX)
 
 satstereo_add_test(e2e zy3 LIBS satstereo::pipeline satstereo::io nlohmann_json::nlohmann_json)

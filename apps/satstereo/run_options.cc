@@ -9,6 +9,7 @@
 #include "satstereo/core/log.h"
 #include "satstereo/io/json_file.h"
 #include "satstereo/pipeline/pipeline_config_json.h"
+#include "satstereo/pipeline/s2p_config.h"
 #include "satstereo/pipeline/threads.h"
 
 namespace satstereo::cli {
@@ -28,12 +29,18 @@ int ReportUnlessInterrupted(double fraction, const char* message, void* user) {
 
 void RunConfigOptions::Register(CLI::App* c) {
   c->add_option("images", images_, "Images (NITF, GeoTIFF, any GDAL raster) as IMAGE or IMAGE:RPCFILE");
-  c->add_option("--out", out_, "Output folder (the run folder)")->required();
+  auto* out = c->add_option("--out", out_, "Output folder (the run folder; with --s2p-config, default: its out_dir)");
   auto* aoi =
       c->add_option("--aoi", aoi_, "LON_MIN LAT_MIN LON_MAX LAT_MAX (default: the ground two images or more see)")
           ->expected(4);
   auto* aoi_utm = c->add_option("--aoi-utm", aoi_utm_, "E_MIN N_MIN E_MAX N_MAX in --epsg")->expected(4);
+  auto* roi = c->add_option("--roi", roi_,
+                            "X Y W H in pixels of the first image (as s2p's roi): the ground it sees between the "
+                            "scene's heights")
+                  ->expected(4);
   aoi->excludes(aoi_utm);
+  roi->excludes(aoi)->excludes(aoi_utm);
+  out_given_option_ = out;
   c->add_option("--epsg", epsg_, "Output UTM CRS, 326zz or 327zz (default: the AOI centre's zone)");
   c->add_option("--resolution", resolution_, "Grid resolution in metres (default: the first image's GSD, to 0.1 m)")
       ->check(kPositiveFinite);
@@ -49,8 +56,14 @@ void RunConfigOptions::Register(CLI::App* c) {
   auto* dem = c->add_option("--dem", dem_, "DEM for the height range of each tile (e.g. SRTM)")->check(kInputFile);
   heights->excludes(dem);
   c->add_option("--geoid", geoid_, "Geoid grid the DEM's heights are above (e.g. EGM96)")->check(kInputFile);
-  c->add_option("--config", config_file_, "Configuration JSON (README: every key); options here override it")
-      ->check(kInputFile);
+  auto* config =
+      c->add_option("--config", config_file_, "Configuration JSON (README: every key); options here override it")
+          ->check(kInputFile);
+  c->add_option("--s2p-config", s2p_config_file_,
+                "s2p's config.json (images, roi, dsm_resolution, out_dir, tile_size as a hint; s2p's own tuning "
+                "keys are listed and ignored); options here override it")
+      ->check(kInputFile)
+      ->excludes(config);
   c->add_option("--threads", threads_, "Threads (OpenMP and OpenCV; default and 0: all)")->check(kThreadCount);
   c->add_flag("--label-prior", prior_,
               "Let the labels steer matching too (each census counts only neighbours of the same label; "
@@ -59,15 +72,35 @@ void RunConfigOptions::Register(CLI::App* c) {
               "Fill enclosed holes with their lowest surroundings (fusion.fill_holes; flagged in filled.tif)");
 }
 
-PipelineConfig RunConfigOptions::Config() const {
+PipelineConfig RunConfigOptions::Config() {
   PipelineConfig config;
   if (!config_file_.empty()) {
     config = PipelineConfigFromJson(ReadJsonFile(config_file_), config_file_);
   }
+  if (!s2p_config_file_.empty()) {
+    S2pConfig s2p = ReadS2pConfigFile(s2p_config_file_);
+    if (!s2p.ignored.empty()) {
+      std::string keys;
+      for (const std::string& k : s2p.ignored) keys += (keys.empty() ? "" : ", ") + k;
+      LogInfo(s2p_config_file_ + ": s2p's own settings, not used by satstereo: " + keys);
+    }
+    config = std::move(s2p.config);
+    if (out_given_option_->count() == 0) out_ = s2p.out_dir;
+  }
+  if (out_given_option_->count() == 0 && out_.empty()) {
+    throw Error(ErrorCategory::kInvalidInput, "no output folder: give --out DIR");
+  }
   if (!images_.empty()) config.images = images_;
   if (!labels_.empty()) config.labels = labels_;
+  // A region given as a flag replaces the file's, whatever its form.
+  if (aoi_.size() == 4 || aoi_utm_.size() == 4 || roi_.size() == 4) {
+    config.aoi_lonlat.reset();
+    config.aoi_utm.reset();
+    config.roi_px.reset();
+  }
   if (aoi_.size() == 4) config.aoi_lonlat = std::array<double, 4>{aoi_[0], aoi_[1], aoi_[2], aoi_[3]};
   if (aoi_utm_.size() == 4) config.aoi_utm = std::array<double, 4>{aoi_utm_[0], aoi_utm_[1], aoi_utm_[2], aoi_utm_[3]};
+  if (roi_.size() == 4) config.roi_px = std::array<double, 4>{roi_[0], roi_[1], roi_[2], roi_[3]};
   if (epsg_) config.utm_epsg = epsg_;
   if (resolution_ > 0) config.resolution_m = resolution_;
   if (max_pairs_ >= 0) config.selection.max_pairs = max_pairs_;

@@ -17,14 +17,17 @@ class RunConfigOptions {
  public:
   // Adds the images, --out and the configuration flags to `command`.
   void Register(CLI::App* command);
-  // The configuration file merged with the flags, checked. Throws Error(kInvalidInput).
-  PipelineConfig Config() const;
+  // The configuration file (ours, or s2p's) merged with the flags, checked; it also settles out().
+  // Throws Error(kInvalidInput), and Error(kInvalidInput) when no output folder is given.
+  PipelineConfig Config();
+  // After Config(): --out, else an s2p configuration's out_dir.
   const std::string& out() const { return out_; }
 
  private:
   std::vector<std::string> images_, labels_;
-  std::vector<double> aoi_, aoi_utm_, heights_;
-  std::string out_, dem_, geoid_, config_file_;
+  std::vector<double> aoi_, aoi_utm_, roi_, heights_;
+  std::string out_, dem_, geoid_, config_file_, s2p_config_file_;
+  CLI::Option* out_given_option_ = nullptr;
   int epsg_ = 0, max_pairs_ = -1, threads_ = 0;
   double resolution_ = 0;
   bool prior_ = false, fill_holes_ = false;

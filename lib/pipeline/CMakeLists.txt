@@ -15,6 +15,7 @@ satstereo_add_module(pipeline
     src/report.cc
     src/run_lock.cc
     src/run_inputs.cc
+    src/s2p_config.cc
     src/schedule.cc
     src/threads.cc
     src/work_item.cc

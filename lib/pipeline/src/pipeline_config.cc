@@ -23,7 +23,12 @@ bool PipelineConfig::Check(std::string* why) const {
     return CheckFailed(why, "give one label image per image (" + std::to_string(images.size()) + "), got " +
                                 std::to_string(labels.size()));
   }
-  if (aoi_lonlat && aoi_utm) return CheckFailed(why, "give aoi_lonlat or aoi_utm, not both");
+  if ((aoi_lonlat ? 1 : 0) + (aoi_utm ? 1 : 0) + (roi_px ? 1 : 0) > 1) {
+    return CheckFailed(why, "give one of aoi_lonlat, aoi_utm and roi_px");
+  }
+  if (roi_px && !((*roi_px)[2] > 0 && (*roi_px)[3] > 0 && (*roi_px)[0] >= 0 && (*roi_px)[1] >= 0)) {
+    return CheckFailed(why, "roi_px must be X Y W H with X, Y >= 0 and W, H > 0");
+  }
   if (aoi_lonlat) {
     const auto& a = *aoi_lonlat;
     if (!(a[0] < a[2] && a[1] < a[3] && a[0] >= -180 && a[2] <= 180 && a[1] >= -90 && a[3] <= 90)) {

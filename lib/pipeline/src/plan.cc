@@ -78,6 +78,35 @@ struct Aoi {
   GroundVolume lonlat;
 };
 
+// PipelineConfig::roi_px: the lon/lat box of the ground the first image's pixel window sees between
+// the heights (its border, 8 points a side, localized at both).
+GroundVolume RoiFootprint(const ViewInfo& v, const std::array<double, 4>& roi, double min_h, double max_h) {
+  const double x0 = roi[0], y0 = roi[1], x1 = std::min<double>(roi[0] + roi[2], v.width);
+  const double y1 = std::min<double>(roi[1] + roi[3], v.height);
+  if (!(x0 < x1 && y0 < y1)) {
+    throw Error(ErrorCategory::kNoOverlap, v.name + ": roi_px lies outside the image (" + std::to_string(v.width) +
+                                               " x " + std::to_string(v.height) + " px)");
+  }
+  GroundVolume g{1e300, -1e300, 1e300, -1e300, min_h, max_h};
+  constexpr int kSteps = 8;
+  for (int k = 0; k <= kSteps; ++k) {
+    const double f = static_cast<double>(k) / kSteps;
+    const double border[4][2] = {
+        {x0 + f * (x1 - x0), y0}, {x0 + f * (x1 - x0), y1}, {x0, y0 + f * (y1 - y0)}, {x1, y0 + f * (y1 - y0)}};
+    for (const auto& p : border) {
+      for (const double h : {min_h, max_h}) {
+        double lon = 0, lat = 0;
+        v.rpc.Localize(p[0], p[1], h, &lon, &lat);
+        g.min_lon_deg = std::min(g.min_lon_deg, lon);
+        g.max_lon_deg = std::max(g.max_lon_deg, lon);
+        g.min_lat_deg = std::min(g.min_lat_deg, lat);
+        g.max_lat_deg = std::max(g.max_lat_deg, lat);
+      }
+    }
+  }
+  return g;
+}
+
 Aoi ResolveAoi(const PipelineConfig& c, const std::vector<ViewInfo>& views, double min_h, double max_h) {
   Aoi aoi;
   if (c.aoi_utm) {
@@ -87,10 +116,14 @@ Aoi ResolveAoi(const PipelineConfig& c, const std::vector<ViewInfo>& views, doub
     aoi.lonlat = LonLatOf(aoi.utm, aoi.zone, min_h, max_h);
     return aoi;
   }
-  aoi.lonlat =
-      c.aoi_lonlat
-          ? GroundVolume{(*c.aoi_lonlat)[0], (*c.aoi_lonlat)[2], (*c.aoi_lonlat)[1], (*c.aoi_lonlat)[3], min_h, max_h}
-          : StereoFootprint(views, 0.5 * (min_h + max_h), min_h, max_h);
+  if (c.aoi_lonlat) {
+    const auto& a = *c.aoi_lonlat;
+    aoi.lonlat = GroundVolume{a[0], a[2], a[1], a[3], min_h, max_h};
+  } else if (c.roi_px) {
+    aoi.lonlat = RoiFootprint(views.front(), *c.roi_px, min_h, max_h);
+  } else {
+    aoi.lonlat = StereoFootprint(views, 0.5 * (min_h + max_h), min_h, max_h);
+  }
   const double lon = 0.5 * (aoi.lonlat.min_lon_deg + aoi.lonlat.max_lon_deg);
   const double lat = 0.5 * (aoi.lonlat.min_lat_deg + aoi.lonlat.max_lat_deg);
   aoi.zone = c.utm_epsg ? UtmZoneFromEpsg(c.utm_epsg) : UtmZoneOf(lon, lat);

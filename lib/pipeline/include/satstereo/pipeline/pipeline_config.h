@@ -61,6 +61,7 @@ struct MatchingConfig {
 struct PipelineConfig {
   std::vector<std::string> images, labels;
   std::optional<std::array<double, 4>> aoi_lonlat, aoi_utm;
+  std::optional<std::array<double, 4>> roi_px;  // x y w h in the first image's pixels
   int utm_epsg = 0;
   double resolution_m = 0;
   std::optional<std::array<double, 2>> height_range;
@@ -90,6 +91,10 @@ struct PipelineConfig {
           o.aoi_lonlat);
     visit(Field{"aoi_utm", "m", -kUnbounded, kUnbounded, "the AOI as [e_min, n_min, e_max, n_max] in utm_epsg"},
           o.aoi_utm);
+    visit(Field{"roi_px", "px", 0, kUnbounded,
+                "the AOI as [x, y, w, h] in the first image's pixels (s2p's roi): the box of the ground it sees "
+                "between the scene's heights"},
+          o.roi_px);
     visit(Field{"utm_epsg", "", 0, 32760, "output CRS, 326zz or 327zz; 0: the AOI centre's zone"}, o.utm_epsg);
     visit(Field{"resolution_m", "m", 0, 1000, "grid cell; 0: the first image's GSD at the AOI centre, to 0.1 m"},
           o.resolution_m);
