@@ -56,6 +56,9 @@ void RunConfigOptions::Register(CLI::App* c) {
   auto* dem = c->add_option("--dem", dem_, "DEM for the height range of each tile (e.g. SRTM)")->check(kInputFile);
   heights->excludes(dem);
   c->add_option("--geoid", geoid_, "Geoid grid the DEM's heights are above (e.g. EGM96)")->check(kInputFile);
+  c->add_option("--vertical-datum", vertical_datum_,
+                "Heights written: ellipsoid (WGS 84, the default), egm96 (orthometric above PROJ's egm96_15.gtx, "
+                "CRS EPSG:326zz+5773) or GRID, a geoid grid PROJ reads");
   auto* config =
       c->add_option("--config", config_file_, "Configuration JSON (README: every key); options here override it")
           ->check(kInputFile);
@@ -107,6 +110,7 @@ PipelineConfig RunConfigOptions::Config() {
   if (heights_.size() == 2) config.height_range = std::array<double, 2>{heights_[0], heights_[1]};
   if (!dem_.empty()) config.dem = dem_;
   if (!geoid_.empty()) config.geoid = geoid_;
+  if (!vertical_datum_.empty()) config.vertical_datum = vertical_datum_;
   if (threads_ > 0) config.threads = threads_;
   if (prior_) config.matching.use_labels = true;
   if (fill_holes_) config.fusion.fill_holes = true;

@@ -15,6 +15,7 @@ satstereo_add_module(mvs
     src/point_cloud_file.cc
     src/triangulation.cc
     src/view_files.cc
+    src/vertical_datum.cc
     src/view_geometry.cc
   PUBLIC_DEPS satstereo::core satstereo::geo satstereo::rpc Eigen3::Eigen nlohmann_json::nlohmann_json
-  PRIVATE_DEPS satstereo::io satstereo::draw OpenMP::OpenMP_CXX)
+  PRIVATE_DEPS satstereo::io satstereo::draw OpenMP::OpenMP_CXX PROJ::proj)

@@ -17,9 +17,12 @@
 
 #include "satstereo/core/label_codes.h"
 #include "satstereo/core/version.h"
+#include "satstereo/geo/geoid.h"
+#include "satstereo/geo/utm.h"
 #include "satstereo/io/image_metadata.h"
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/io/rpc_io.h"
+#include "satstereo/mvs/vertical_datum.h"
 #include "test_support.h"
 
 namespace satstereo {
@@ -186,6 +189,50 @@ TEST_F(DsmCli, DescribesItselfAndItsConfigurationRerunsFromItsOwnFolder) {
   ASSERT_EQ(again.exit_code, 0) << again.err;
   const nlohmann::json replan = nlohmann::json::parse(std::ifstream(fs::path(out.File("replan")) / "plan.json"));
   EXPECT_EQ(replan["config"]["images"], config["images"]);
+}
+
+// --vertical-datum egm96: every height of the DSM and of the clouds is the ellipsoidal one less the
+// EGM96 undulation PROJ gives at its place (within 1 mm), and the files say so in their CRS.
+TEST_F(DsmCli, WritesOrthometricHeightsAboveEgm96) {
+  test::TempDir out;
+  ASSERT_EQ(test::RunCli(Args(out.File("ellipsoid"))).exit_code, 0);
+  const auto r = test::RunCli(Args(out.File("egm96"), {"--vertical-datum", "egm96"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const RasterDataset ellipsoidal(out.File("ellipsoid/dsm.tif")), orthometric(out.File("egm96/dsm.tif"));
+  EXPECT_NE(orthometric.crs_wkt().find("EGM96 height"), std::string::npos) << orthometric.crs_wkt();
+  EXPECT_EQ(ellipsoidal.crs_wkt().find("EGM96"), std::string::npos);
+  const Image<float> a = ellipsoidal.Read<float>(), b = orthometric.Read<float>();
+  const auto gt = *orthometric.geotransform();
+  const nlohmann::json plan = nlohmann::json::parse(std::ifstream(fs::path(out.File("egm96")) / "plan.json"));
+  const UtmZone zone = UtmZoneFromEpsg(plan["utm_epsg"].get<int>());
+  const GeoidGrid geoid(VerticalDatum{"egm96"}.GridPath());
+  std::int64_t cells = 0;
+  double worst = 0;
+  for (int y = 0; y < a.height(); y += 3) {
+    for (int x = 0; x < a.width(); x += 3) {
+      ASSERT_EQ(std::isnan(a(x, y)), std::isnan(b(x, y)));
+      if (std::isnan(a(x, y))) continue;
+      double lon = 0, lat = 0;
+      UtmToGeodetic({gt[0] + (x + 0.5) * gt[1], gt[3] + (y + 0.5) * gt[5]}, zone, &lon, &lat);
+      worst = std::max(worst, std::abs((a(x, y) - b(x, y)) - geoid.UndulationM(lon, lat)));
+      ++cells;
+    }
+  }
+  EXPECT_GT(cells, 1000);
+  EXPECT_LT(worst, 2e-3) << "float32 heights: 1 mm of the lattice and the rounding of two values";
+  const nlohmann::json report = nlohmann::json::parse(std::ifstream(fs::path(out.File("egm96")) / "report.json"));
+  EXPECT_EQ(report["vertical_datum"]["name"], "egm96");
+  EXPECT_EQ(report["crs"], "EPSG:" + std::to_string(zone.Epsg()) + "+5773");
+  const std::string las = test::FileBytes(out.File("egm96/cloud.las"));
+  EXPECT_NE(las.find("COMPD_CS[\"WGS 84 / UTM zone"), std::string::npos);
+  EXPECT_NE(las.find("VERT_CS[\"EGM96 height\""), std::string::npos);
+  EXPECT_NE(test::FileBytes(out.File("egm96/cloud.ply")).find("comment z height above the EGM96 geoid"),
+            std::string::npos);
+  // A geoid grid that is not there: I/O, before any work.
+  const auto missing = test::RunCli(Args(out.File("missing"), {"--vertical-datum", out.File("no_geoid.gtx")}));
+  EXPECT_EQ(missing.exit_code, 8) << missing.err;
+  EXPECT_NE(missing.err.find("no_geoid.gtx"), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(out.File("missing")));
 }
 
 TEST_F(DsmCli, FillsHolesOnlyWhereTheDsmWasEmpty) {

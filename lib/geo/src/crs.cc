@@ -11,6 +11,18 @@ namespace satstereo {
 using internal::PjDeleter;
 using internal::ProjContext;
 
+namespace {
+
+std::string WktOf(ProjContext& context, PJ* crs, WktVersion version, const std::string& name) {
+  const char* const one_line[] = {"MULTILINE=NO", nullptr};
+  const char* wkt = version == WktVersion::kWkt1 ? proj_as_wkt(context.get(), crs, PJ_WKT1_GDAL, one_line)
+                                                 : proj_as_wkt(context.get(), crs, PJ_WKT2_2019, nullptr);
+  if (wkt == nullptr) throw Error(ErrorCategory::kInvalidInput, name + ": PROJ cannot write it as WKT");
+  return wkt;
+}
+
+}  // namespace
+
 std::string CrsWktFromEpsg(int epsg, WktVersion version) {
   ProjContext context;
   std::unique_ptr<PJ, PjDeleter> crs(
@@ -19,13 +31,14 @@ std::string CrsWktFromEpsg(int epsg, WktVersion version) {
     throw Error(ErrorCategory::kInvalidInput,
                 "EPSG:" + std::to_string(epsg) + " is not a CRS in PROJ's database (" + context.LastError() + ")");
   }
-  const char* const one_line[] = {"MULTILINE=NO", nullptr};
-  const char* wkt = version == WktVersion::kWkt1 ? proj_as_wkt(context.get(), crs.get(), PJ_WKT1_GDAL, one_line)
-                                                 : proj_as_wkt(context.get(), crs.get(), PJ_WKT2_2019, nullptr);
-  if (wkt == nullptr) {
-    throw Error(ErrorCategory::kInvalidInput, "EPSG:" + std::to_string(epsg) + ": PROJ cannot write it as WKT");
-  }
-  return wkt;
+  return WktOf(context, crs.get(), version, "EPSG:" + std::to_string(epsg));
+}
+
+std::string CrsWkt(const std::string& text, WktVersion version) {
+  ProjContext context;
+  std::unique_ptr<PJ, PjDeleter> crs(proj_create(context.get(), text.c_str()));
+  if (!crs) throw Error(ErrorCategory::kInvalidInput, text + " is not a CRS PROJ knows (" + context.LastError() + ")");
+  return WktOf(context, crs.get(), version, text);
 }
 
 struct CrsTransform::Impl {

@@ -30,36 +30,38 @@ FusedRasterFiles::FusedRasterFiles(const std::string& out_dir, const FusionGrid&
   const std::filesystem::path dir(out_dir);
   GeoReference geo;
   geo.geotransform = grid.Geotransform();
-  geo.crs = grid.Crs();
+  geo.crs = options.vertical.Crs(grid.zone);
   // Each band says what it holds and in which unit; every file has a nodata value.
   GeoTiffOptions heights;
   heights.nodata = std::numeric_limits<double>::quiet_NaN();
-  heights.bands = {{"height above the WGS 84 ellipsoid (median of the points in the cell)", "m"}};
+  heights.bands = {{options.vertical.HeightDescription() + " (median of the points in the cell)", "m"}};
+  GeoReference horizontal = geo;  // the other rasters hold no heights
+  horizontal.crs = grid.Crs();
   GeoTiffOptions spread = heights;
   spread.bands = {{"median absolute deviation of the heights of the points in the cell", "m"}};
   const int w = grid.width, h = grid.height;
   impl_->dsm.emplace((dir / "dsm.tif").string(), w, h, 1, PixelType::kFloat32, geo, heights);
-  impl_->spread.emplace((dir / "spread.tif").string(), w, h, 1, PixelType::kFloat32, geo, spread);
+  impl_->spread.emplace((dir / "spread.tif").string(), w, h, 1, PixelType::kFloat32, horizontal, spread);
   GeoTiffOptions ortho = heights;
   ortho.bands = {{"intensity: median of the points' left-image values in the cell", "DN"}};
-  impl_->ortho.emplace((dir / "ortho.tif").string(), w, h, 1, PixelType::kFloat32, geo, ortho);
+  impl_->ortho.emplace((dir / "ortho.tif").string(), w, h, 1, PixelType::kFloat32, horizontal, ortho);
   if (options.labels) {
     GeoTiffOptions labels;
     labels.nodata = kLabelNoData;
     labels.color_table = LabelColorTable();
     labels.category_names = LabelCategoryNames();
     labels.bands = {{"label: US3D / ASPRS class code (vote of the points in the cell)", ""}};
-    impl_->labels.emplace((dir / "labels.tif").string(), w, h, 1, PixelType::kUInt8, geo, labels);
+    impl_->labels.emplace((dir / "labels.tif").string(), w, h, 1, PixelType::kUInt8, horizontal, labels);
   }
   GeoTiffOptions count;
   count.nodata = 0;  // no point in the cell
   count.bands = {{"points in the cell", "points"}, {"distinct pairs among the points in the cell", "pairs"}};
-  impl_->count.emplace((dir / "count.tif").string(), w, h, 2, PixelType::kUInt16, geo, count);
+  impl_->count.emplace((dir / "count.tif").string(), w, h, 2, PixelType::kUInt16, horizontal, count);
   if (options.filled) {
     GeoTiffOptions filled;
     filled.nodata = kFilledNoHeight;
     filled.bands = {{"1: height set by hole filling, 0: measured, 255: no height", ""}};
-    impl_->filled.emplace((dir / "filled.tif").string(), w, h, 1, PixelType::kUInt8, geo, filled);
+    impl_->filled.emplace((dir / "filled.tif").string(), w, h, 1, PixelType::kUInt8, horizontal, filled);
   }
 }
 
@@ -110,10 +112,11 @@ struct CloudPlyFile::Impl {
   std::optional<PlyWriter> ply;
 };
 
-CloudPlyFile::CloudPlyFile(const std::string& path, const std::optional<UtmZone>& zone)
+CloudPlyFile::CloudPlyFile(const std::string& path, const std::optional<UtmZone>& zone, const VerticalDatum& vertical)
     : impl_(std::make_unique<Impl>()) {
   std::vector<std::string> comments;
-  if (zone) comments.push_back("crs EPSG:" + std::to_string(zone->Epsg()));
+  if (zone) comments.push_back("crs " + vertical.Crs(*zone));
+  if (zone && !vertical.ellipsoidal()) comments.push_back("z " + vertical.HeightDescription());
   impl_->ply.emplace(path,
                      std::vector<PlyProperty>{{"x", PlyType::kFloat64},
                                               {"y", PlyType::kFloat64},
@@ -142,11 +145,11 @@ struct CloudLasFile::Impl {
   std::optional<LasWriter> las;
 };
 
-CloudLasFile::CloudLasFile(const std::string& path, const std::optional<UtmZone>& zone)
+CloudLasFile::CloudLasFile(const std::string& path, const std::optional<UtmZone>& zone, const VerticalDatum& vertical)
     : impl_(std::make_unique<Impl>()) {
   LasWriterOptions options;
   options.generating_software = std::string("satstereo ") + LibraryVersion();
-  if (zone) options.wkt = CrsWktFromEpsg(zone->Epsg(), WktVersion::kWkt1);
+  if (zone) options.wkt = CrsWkt(vertical.Crs(*zone), WktVersion::kWkt1);
   impl_->las.emplace(path, options);
 }
 

@@ -14,6 +14,7 @@
 #include "satstereo/mvs/fused_tile_file.h"
 #include "satstereo/mvs/fusion_files.h"
 #include "satstereo/mvs/point_cloud_file.h"
+#include "satstereo/mvs/vertical_datum.h"
 #include "satstereo/pipeline/fusion_run.h"
 #include "satstereo/pipeline/pipeline_config_json.h"
 #include "satstereo/pipeline/preview.h"
@@ -28,17 +29,23 @@ namespace fs = std::filesystem;
 using Clock = internal::StageClock;
 using internal::SecondsSince;
 
-// cloud.ply and cloud.las from the jobs' point files, one job at a time.
+// cloud.ply and cloud.las from the jobs' point files, one job at a time; with `geoid`, the points'
+// heights orthometric.
 void WriteClouds(const fs::path& staging, const RunPlan& plan, const std::string& run_dir,
-                 const std::vector<JobStatus>& statuses) {
+                 const std::vector<JobStatus>& statuses, const VerticalDatum& vertical, const GeoidOnGrid* geoid) {
   bool points = false;
   for (const JobStatus& s : statuses) points = points || (s.finished() && s.points > 0);
   const std::optional<UtmZone> zone = points ? std::optional<UtmZone>(plan.zone) : std::nullopt;
-  CloudPlyFile ply((staging / "cloud.ply").string(), zone);
-  CloudLasFile las((staging / "cloud.las").string(), zone);
+  CloudPlyFile ply((staging / "cloud.ply").string(), zone, vertical);
+  CloudLasFile las((staging / "cloud.las").string(), zone, vertical);
   for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
     if (statuses[k].finished()) {
-      const PointCloud cloud = ReadPointCloudFile((fs::path(JobFolder(run_dir, plan.jobs[k])) / "points.bin").string());
+      PointCloud cloud = ReadPointCloudFile((fs::path(JobFolder(run_dir, plan.jobs[k])) / "points.bin").string());
+      if (geoid != nullptr) {
+        for (std::size_t i = 0; i < cloud.size(); ++i) {
+          cloud.height_m[i] -= geoid->UndulationM(cloud.easting_m[i], cloud.northing_m[i]);
+        }
+      }
       ply.Add(cloud);
       las.Add(cloud);
     }
@@ -133,6 +140,9 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
     FusionFileOptions files;
     files.labels = labels;
     files.filled = config.fusion.fill_holes;
+    files.vertical.name = config.vertical_datum;
+    std::optional<GeoidOnGrid> geoid;
+    if (!files.vertical.ellipsoidal()) geoid.emplace(files.vertical, plan.grid);
     FusedRasterFiles mosaic(staging.string(), plan.grid, files);
     PreviewSamples preview(plan.grid);
     FusedTileCounts counts;
@@ -140,6 +150,7 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
       if (!present[t]) continue;
       read(t);
       if (labels) flat.Apply(&tile.rasters);
+      if (geoid) geoid->ToOrthometric(&tile.rasters);
       mosaic.Write(tile.rasters);
       preview.Take(tile.rasters);
       counts.points_in += tile.counts.points_in;
@@ -150,7 +161,7 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
       options.progress.Report(0.2 + 0.5 * (t + 1) / plan.fusion_tiles.size(), "finish: mosaics");
     }
     mosaic.Commit();
-    if (config.write_cloud) WriteClouds(staging, plan, run_dir, statuses);
+    if (config.write_cloud) WriteClouds(staging, plan, run_dir, statuses, files.vertical, geoid ? &*geoid : nullptr);
     WritePreview((staging / "preview.png").string(), plan.grid, preview, labels);
     WriteJsonFile((staging / "config.effective.json").string(), PipelineConfigToJson(config));
 

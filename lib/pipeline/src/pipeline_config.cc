@@ -46,6 +46,7 @@ bool PipelineConfig::Check(std::string* why) const {
     return CheckFailed(why, "height_range must be HMIN < HMAX");
   if (height_range && !dem.empty()) return CheckFailed(why, "give height_range or dem, not both");
   if (!geoid.empty() && dem.empty()) return CheckFailed(why, "geoid needs dem");
+  if (vertical_datum.empty()) return CheckFailed(why, "vertical_datum must be ellipsoid, egm96 or a geoid grid's path");
   for (const auto& p : pairs) {
     const int n = static_cast<int>(images.size());
     if (p[0] < 0 || p[1] < 0 || p[0] >= n || p[1] >= n || p[0] == p[1]) {

@@ -23,6 +23,7 @@
 #include "satstereo/io/json_file.h"
 #include "satstereo/mvs/pair_selection_json.h"
 #include "satstereo/mvs/triangulation.h"
+#include "satstereo/mvs/vertical_datum.h"
 #include "satstereo/pipeline/pipeline_config_json.h"
 #include "satstereo/pipeline/plan_json.h"
 #include "satstereo/pipeline/threads.h"
@@ -441,6 +442,13 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   for (std::string& labels : config.labels) labels = Absolute(labels);
   config.dem = Absolute(config.dem);
   config.geoid = Absolute(config.geoid);
+  if (config.vertical_datum != "ellipsoid" && config.vertical_datum != "egm96") {
+    config.vertical_datum = Absolute(config.vertical_datum);
+    if (!fs::is_regular_file(config.vertical_datum)) {
+      throw Error(ErrorCategory::kIo, config.vertical_datum + ": vertical_datum: no such geoid grid");
+    }
+  }
+  (void)VerticalDatum{config.vertical_datum}.GridPath();  // egm96's grid must be installed: said now, not at the end
 
   // Views.
   auto t = Clock::now();
@@ -634,7 +642,7 @@ std::string RunPlan::JobsKey() const {
   j.erase("inputs");  // each job's own (JobInputsKey) decides
   j.erase("fusion_tiles");
   nlohmann::json& c = j["config"];
-  for (const char* key : {"threads", "write_cloud", "fusion", "flat_regions"}) c.erase(key);
+  for (const char* key : {"threads", "write_cloud", "fusion", "flat_regions", "vertical_datum"}) c.erase(key);
   return internal::HashHex(j.dump());
 }
 

@@ -7,6 +7,7 @@
 #include "run_inputs.h"
 #include "satstereo/core/invocation.h"
 #include "satstereo/core/version.h"
+#include "satstereo/mvs/vertical_datum.h"
 #include "satstereo/pipeline/job_json.h"
 #include "satstereo/pipeline/plan_json.h"
 
@@ -107,7 +108,10 @@ nlohmann::json ReportToJson(const RunReport& r) {
           {"seconds", seconds},
           {"peak_rss_mb", std::max({plan.peak_rss_mb, jobs_peak, finish_peak})},
           {"peak_rss_mb_by_stage", {{"plan", plan.peak_rss_mb}, {"jobs", jobs_peak}, {"finish", finish_peak}}},
-          {"crs", grid.Crs()},
+          {"crs", VerticalDatum{plan.config.vertical_datum}.Crs(grid.zone)},
+          {"vertical_datum",
+           {{"name", plan.config.vertical_datum},
+            {"heights", VerticalDatum{plan.config.vertical_datum}.HeightDescription()}}},
           {"resolution_m", grid.resolution_m},
           {"grid", {{"geotransform", grid.Geotransform()}, {"width", grid.width}, {"height", grid.height}}},
           {"aoi_lonlat", plan.aoi_lonlat},

@@ -13,6 +13,8 @@ enum class WktVersion {
 // The WKT of a CRS given by its EPSG code, from PROJ's database.
 // Throws Error(kInvalidInput) for an unknown code.
 std::string CrsWktFromEpsg(int epsg, WktVersion version = WktVersion::kWkt2_2019);
+// The same for any CRS PROJ accepts ("EPSG:32631+5773": compound). Throws Error(kInvalidInput).
+std::string CrsWkt(const std::string& crs, WktVersion version = WktVersion::kWkt2_2019);
 
 // A coordinate operation between two CRSs (PROJ proj_create_crs_to_crs), with traditional GIS axis
 // order on both sides: (lon, lat) or (easting, northing). Each object owns its PROJ context: use one

@@ -17,12 +17,16 @@
 
 #include "satstereo/mvs/fusion.h"
 #include "satstereo/mvs/point_cloud.h"
+#include "satstereo/mvs/vertical_datum.h"
 
 namespace satstereo {
 
 struct FusionFileOptions {
   bool labels = true;   // write labels.tif
   bool filled = false;  // write filled.tif
+  // The heights' datum: dsm.tif's CRS (compound for egm96) and its band's description. The heights
+  // themselves are converted by the caller (GeoidOnGrid).
+  VerticalDatum vertical;
 };
 
 // The rasters written window by window (FusedRasters with their col0 / row0), so that a grid larger
@@ -44,10 +48,11 @@ class FusedRasterFiles {
 void WriteFusedRasters(const std::string& out_dir, const FusionGrid& grid, const FusedRasters& rasters,
                        const FusionFileOptions& options = {});
 
-// cloud.ply, cloud by cloud: the file holds "comment crs EPSG:326zz" when `zone` is given.
+// cloud.ply, cloud by cloud: the file holds "comment crs EPSG:326zz" (the vertical datum's CRS,
+// VerticalDatum::Crs) when `zone` is given.
 class CloudPlyFile {
  public:
-  CloudPlyFile(const std::string& path, const std::optional<UtmZone>& zone);
+  CloudPlyFile(const std::string& path, const std::optional<UtmZone>& zone, const VerticalDatum& vertical = {});
   ~CloudPlyFile();
   void Add(const PointCloud& cloud);
   void Commit();
@@ -63,7 +68,7 @@ class CloudPlyFile {
 // WKT record when `zone` is given.
 class CloudLasFile {
  public:
-  CloudLasFile(const std::string& path, const std::optional<UtmZone>& zone);
+  CloudLasFile(const std::string& path, const std::optional<UtmZone>& zone, const VerticalDatum& vertical = {});
   ~CloudLasFile();
   void Add(const PointCloud& cloud);
   void Commit();

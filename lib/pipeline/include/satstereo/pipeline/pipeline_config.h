@@ -78,6 +78,7 @@ struct PipelineConfig {
   FusionOptions fusion = FusionOptions::Semantic();
   FlatRegionOptions flat_regions = FlatRegionOptions::Water();
   bool write_cloud = true;
+  std::string vertical_datum = "ellipsoid";  // mvs/vertical_datum.h
 
   bool Check(std::string* why) const;
 
@@ -128,6 +129,10 @@ struct PipelineConfig {
     visit(Field{"flat_regions", "", 0, 0, "with label images: regions levelled after fusion (flat_regions.h)"},
           o.flat_regions);
     visit(Field{"write_cloud", "", 0, 0, "write cloud.ply and cloud.las"}, o.write_cloud);
+    visit(Field{"vertical_datum", "", 0, 0,
+                "the heights written: ellipsoid (WGS 84), egm96 (orthometric above PROJ's egm96_15.gtx; CRS "
+                "EPSG:326zz+5773) or the path of a geoid grid PROJ reads"},
+          o.vertical_datum);
   }
 };
 
