@@ -78,7 +78,15 @@ void RunConfigOptions::Register(CLI::App* c) {
 PipelineConfig RunConfigOptions::Config() {
   PipelineConfig config;
   if (!config_file_.empty()) {
-    config = PipelineConfigFromJson(ReadJsonFile(config_file_), config_file_);
+    const nlohmann::json json = ReadJsonFile(config_file_);
+    if (LooksLikeS2pConfig(json)) {
+      throw Error(ErrorCategory::kInvalidInput,
+                  config_file_ +
+                      ": this is s2p's configuration format (images as {\"img\": ...}): run it with "
+                      "--s2p-config " +
+                      config_file_);
+    }
+    config = PipelineConfigFromJson(json, config_file_);
   }
   if (!s2p_config_file_.empty()) {
     S2pConfig s2p = ReadS2pConfigFile(s2p_config_file_);

@@ -29,6 +29,13 @@ TEST(S2pConfigCli, RunsS2psPleiadesConfigAsTheEquivalentRoiAndAoiRuns) {
   ASSERT_EQ(s2p.exit_code, 0) << s2p.err;
   EXPECT_NE(s2p.err.find("s2p's own settings, not used by satstereo: 3d_filtering_n"), std::string::npos) << s2p.err;
 
+  // Given as satstereo's own configuration, it is refused with the option that reads it.
+  const auto as_ours = test::RunCli({"dsm", "--config", config, "--out", dir.File("ours"), "-q"});
+  EXPECT_EQ(as_ours.exit_code, 3);
+  EXPECT_NE(as_ours.err.find("this is s2p's configuration format"), std::string::npos) << as_ours.err;
+  EXPECT_NE(as_ours.err.find("--s2p-config " + config), std::string::npos) << as_ours.err;
+  EXPECT_FALSE(fs::exists(dir.File("ours")));
+
   // The same run by satstereo's own options: s2p's roi, dsm_resolution and tile_size.
   std::ofstream(dir.File("tiles.json")) << R"({"tile_size_px": 300})";
   const std::vector<std::string> images = {data + "/img_01.tif", data + "/img_02.tif"};

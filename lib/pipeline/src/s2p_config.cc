@@ -117,6 +117,14 @@ S2pConfig S2pConfigFromJson(const nlohmann::json& j, const std::string& path) {
   return out;
 }
 
+bool LooksLikeS2pConfig(const nlohmann::json& j) {
+  if (!j.is_object() || !j.contains("images") || !j["images"].is_array()) return false;
+  for (const nlohmann::json& image : j["images"]) {
+    if (image.is_object() && image.contains("img")) return true;
+  }
+  return false;
+}
+
 S2pConfig ReadS2pConfigFile(const std::string& path) { return S2pConfigFromJson(ReadJsonFile(path), path); }
 
 }  // namespace satstereo

@@ -25,6 +25,9 @@ struct S2pConfig {
 // Throws Error(kInvalidInput) naming `path` and the key for a wrong type, a missing "images", a
 // region given only as "roi_geojson" / "roi_kml" (not read) or an output CRS other than UTM.
 S2pConfig S2pConfigFromJson(const nlohmann::json& json, const std::string& path);
+// Whether a JSON document is in s2p's format rather than satstereo's: its images are {"img": ...}
+// objects (satstereo's are strings).
+bool LooksLikeS2pConfig(const nlohmann::json& json);
 // ReadJsonFile, then S2pConfigFromJson. Errors: kIo (unreadable), kInvalidInput.
 S2pConfig ReadS2pConfigFile(const std::string& path);
 
