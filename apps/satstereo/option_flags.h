@@ -16,10 +16,16 @@
 
 namespace satstereo::cli {
 
-// "--PREFIXkey-with-dashes" and the field's second name, "--PREFIXname" (or "!--PREFIXname").
-inline std::string FlagNames(const Field& f, const std::string& prefix) {
+// "--PREFIXkey-with-dashes".
+inline std::string FlagKey(const Field& f, const std::string& prefix) {
   std::string name = "--" + prefix + f.key;
   for (char& c : name) c = c == '_' ? '-' : c;
+  return name;
+}
+
+// FlagKey and the field's second name, "--PREFIXname" (or "!--PREFIXname").
+inline std::string FlagNames(const Field& f, const std::string& prefix) {
+  const std::string name = FlagKey(f, prefix);
   if (!f.flag) return name;
   const bool negation = f.flag[0] == '!';
   return name + "," + (negation ? "!--" : "--") + prefix + (f.flag + (negation ? 1 : 0));
@@ -44,8 +50,7 @@ void AddOptionFlags(CLI::App* command, T* options, const std::function<bool(cons
       if (f.flag != nullptr && f.flag[0] == '!') {
         // The negation as a flag of its own: as an alias ("--a,!--b") CLI11's help printed
         // "--b{false}".
-        std::string key = "--" + prefix + f.key;
-        for (char& c : key) c = c == '_' ? '-' : c;
+        const std::string key = FlagKey(f, prefix);
         command->add_flag(key, member, help)->capture_default_str();
         bool* target = &member;
         command->add_flag_callback(

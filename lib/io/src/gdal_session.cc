@@ -76,14 +76,14 @@ PixelType FromGdalType(GDALDataType type, const std::string& path) {
   }
 }
 
-ScopedNoAuxFiles::ScopedNoAuxFiles() {
+ScopedAuxFiles::ScopedAuxFiles(bool enabled) {
   const char* previous = CPLGetThreadLocalConfigOption("GDAL_PAM_ENABLED", nullptr);
   had_previous_ = previous != nullptr;
   if (had_previous_) previous_ = previous;
-  CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", "NO");
+  CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", enabled ? "YES" : "NO");
 }
 
-ScopedNoAuxFiles::~ScopedNoAuxFiles() {
+ScopedAuxFiles::~ScopedAuxFiles() {
   CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", had_previous_ ? previous_.c_str() : nullptr);
 }
 

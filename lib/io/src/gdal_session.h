@@ -49,16 +49,23 @@ GDALDataType ToGdalType(PixelType type);
 // Throws Error(kInvalidInput) naming `path` for a GDAL type satstereo does not handle.
 PixelType FromGdalType(GDALDataType type, const std::string& path);
 
-// For the lifetime of the object, this thread does not write .aux.xml side files: an output must be
-// one file that appears complete, never a file plus a stray sidecar.
-class ScopedNoAuxFiles {
+// For the lifetime of the object, this thread writes GDAL's .aux.xml side files (PAM) or not; the
+// setting before is restored after.
+class ScopedAuxFiles {
  public:
-  ScopedNoAuxFiles();
-  ~ScopedNoAuxFiles();
+  explicit ScopedAuxFiles(bool enabled);
+  ~ScopedAuxFiles();
 
  private:
   std::string previous_;
   bool had_previous_;
+};
+
+// No .aux.xml side files: an output must be one file that appears complete, never a file plus a
+// stray sidecar.
+class ScopedNoAuxFiles : public ScopedAuxFiles {
+ public:
+  ScopedNoAuxFiles() : ScopedAuxFiles(false) {}
 };
 
 }  // namespace satstereo::internal

@@ -121,11 +121,9 @@ void CopyInto(GDALDatasetH source, const std::string& temp, const std::string& p
 // open) and appears under its name before the raster does.
 void WriteCategoryNames(const std::string& temp, const std::string& path, const std::vector<std::string>& names) {
   AtomicOutput sidecar(path + ".aux.xml");
-  const char* previous = CPLGetThreadLocalConfigOption("GDAL_PAM_ENABLED", nullptr);
-  const std::string restore = previous != nullptr ? previous : "";
-  CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", "YES");
-  GdalErrorCapture errors;
   {
+    const internal::ScopedAuxFiles pam(true);  // for this one open
+    GdalErrorCapture errors;
     GdalDatasetPtr ds(GDALOpen(temp.c_str(), GA_ReadOnly));
     if (!ds) errors.ThrowWriteFailure(path + ": cannot reopen for its category names");
     CPLStringList list;
@@ -133,7 +131,6 @@ void WriteCategoryNames(const std::string& temp, const std::string& path, const 
     GDALSetRasterCategoryNames(GDALGetRasterBand(ds.get(), 1), list.List());
     GDALClose(ds.release());  // writes temp.aux.xml
   }
-  CPLSetThreadLocalConfigOption("GDAL_PAM_ENABLED", previous != nullptr ? restore.c_str() : nullptr);
   std::error_code ec;
   std::filesystem::rename(temp + ".aux.xml", sidecar.temp_path(), ec);
   if (ec) throw Error(ErrorCategory::kIo, path + ".aux.xml: cannot write the category names: " + ec.message());

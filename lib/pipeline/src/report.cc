@@ -100,6 +100,7 @@ nlohmann::json ReportToJson(const RunReport& r) {
   const double finish_peak = PeakRssMb();
   const FusionGrid& grid = plan.grid;
   const FlatRegionSummary& flat = *r.flat;
+  const VerticalDatum vertical{plan.config.vertical_datum};
   return {{"satstereo_version", LibraryVersion()},
           {"command_line", Invocation()},
           {"started", plan.created.time},
@@ -108,10 +109,8 @@ nlohmann::json ReportToJson(const RunReport& r) {
           {"seconds", seconds},
           {"peak_rss_mb", std::max({plan.peak_rss_mb, jobs_peak, finish_peak})},
           {"peak_rss_mb_by_stage", {{"plan", plan.peak_rss_mb}, {"jobs", jobs_peak}, {"finish", finish_peak}}},
-          {"crs", VerticalDatum{plan.config.vertical_datum}.Crs(grid.zone)},
-          {"vertical_datum",
-           {{"name", plan.config.vertical_datum},
-            {"heights", VerticalDatum{plan.config.vertical_datum}.HeightDescription()}}},
+          {"crs", vertical.Crs(grid.zone)},
+          {"vertical_datum", {{"name", vertical.name}, {"heights", vertical.HeightDescription()}}},
           {"resolution_m", grid.resolution_m},
           {"grid", {{"geotransform", grid.Geotransform()}, {"width", grid.width}, {"height", grid.height}}},
           {"aoi_lonlat", plan.aoi_lonlat},
