@@ -5,7 +5,7 @@
 //   build/benchmarks/rpc_bench --benchmark_filter=Project
 //
 // The per-point geodesy of triangulation: a job's ENU points to UTM and ellipsoidal height, by the
-// exact chain (LocalEnuFrame::ToGeodetic, GeodeticToUtm) and by the job's LocalUtmMap, one thread.
+// exact chain (LocalEnuFrame::ToGeodetic, GeodeticToUtm) and by the job's LocalMapProjection, one thread.
 //
 // items_per_second is points/s over all threads. GDAL's transformer is one call per thread on that
 // thread's share of the points, one transformer per thread.
@@ -27,7 +27,7 @@
 
 #include "bench_support.h"
 #include "satstereo/geo/local_enu_frame.h"
-#include "satstereo/geo/local_utm_map.h"
+#include "satstereo/geo/local_map_projection.h"
 #include "satstereo/geo/utm.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rpc/projection_fit.h"
@@ -230,7 +230,7 @@ void BM_GeodesyExact(benchmark::State& state) {
   for (auto _ : state) {
     for (const EnuPoint& p : c.points) {
       const GeodeticPoint g = c.frame.ToGeodetic(p);
-      const UtmPoint u = GeodeticToUtm(g.lon_deg, g.lat_deg, c.zone);
+      const MapPoint u = GeodeticToUtm(g.lon_deg, g.lat_deg, c.zone);
       sum += u.easting_m + u.northing_m + g.h_m;
     }
   }
@@ -238,9 +238,9 @@ void BM_GeodesyExact(benchmark::State& state) {
   state.SetItemsProcessed(static_cast<int64_t>(state.iterations() * c.points.size()));
 }
 
-void BM_GeodesyLocalUtmMap(benchmark::State& state) {
+void BM_GeodesyLocalMapProjection(benchmark::State& state) {
   static const GeodesyCase c;
-  const LocalUtmMap map(c.frame, c.zone, {-1500, -1500, -800}, {1500, 1500, 800});
+  const LocalMapProjection map(c.frame, c.zone, {-1500, -1500, -800}, {1500, 1500, 800});
   double sum = 0;
   for (auto _ : state) {
     for (const EnuPoint& p : c.points) {
@@ -262,7 +262,7 @@ BENCHMARK(BM_SatstereoLocalizeBatch)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchm
 BENCHMARK(BM_GdalLocalize)->Arg(1)->Arg(2)->UseRealTime()->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_FitProjection2048)->Arg(1)->Unit(benchmark::kMillisecond);
 BENCHMARK(BM_GeodesyExact)->Unit(benchmark::kMillisecond);
-BENCHMARK(BM_GeodesyLocalUtmMap)->Unit(benchmark::kMillisecond);
+BENCHMARK(BM_GeodesyLocalMapProjection)->Unit(benchmark::kMillisecond);
 
 }  // namespace
 }  // namespace satstereo

@@ -38,9 +38,10 @@ satstereo_add_test(core schema)
 satstereo_add_test(core invocation)
 
 satstereo_add_test(geo local_enu_frame LIBS satstereo::geo)
-satstereo_add_test(geo local_utm_map LIBS satstereo::geo)
+satstereo_add_test(geo local_map_projection LIBS satstereo::geo)
 satstereo_add_test(geo utm LIBS satstereo::geo)
 satstereo_add_test(geo crs LIBS satstereo::geo)
+satstereo_add_test(geo projected_crs LIBS satstereo::geo OpenMP::OpenMP_CXX)
 satstereo_add_test(geo geoid LIBS satstereo::geo)
 
 satstereo_add_test(io raster_dataset LIBS satstereo::io GDAL::GDAL)

@@ -21,7 +21,8 @@ namespace {
 class DsmCommand : public Command {
  public:
   CLI::App* Register(CLI::App* app) override {
-    CLI::App* c = app->add_subcommand("dsm", "End to end: images with RPCs -> DSM and label map on a UTM grid");
+    CLI::App* c =
+        app->add_subcommand("dsm", "End to end: images with RPCs -> DSM and label map on a map grid (UTM or --epsg)");
     run_.Register(c);
     auto* resume = c->add_flag("--resume", resume_, "Reuse the finished jobs of an earlier run in --out");
     auto* overwrite = c->add_flag("--overwrite", overwrite_, "Start over in an existing --out");

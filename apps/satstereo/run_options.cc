@@ -33,7 +33,7 @@ void RunConfigOptions::Register(CLI::App* c) {
   auto* aoi =
       c->add_option("--aoi", aoi_, "LON_MIN LAT_MIN LON_MAX LAT_MAX (default: the ground two images or more see)")
           ->expected(4);
-  auto* aoi_utm = c->add_option("--aoi-utm", aoi_utm_, "E_MIN N_MIN E_MAX N_MAX in --epsg")->expected(4);
+  auto* aoi_utm = c->add_option("--aoi-utm", aoi_utm_, "E_MIN N_MIN E_MAX N_MAX in --epsg's CRS")->expected(4);
   auto* roi = c->add_option("--roi", roi_,
                             "X Y W H in pixels of the first image (as s2p's roi): the ground it sees between the "
                             "scene's heights")
@@ -41,7 +41,9 @@ void RunConfigOptions::Register(CLI::App* c) {
   aoi->excludes(aoi_utm);
   roi->excludes(aoi)->excludes(aoi_utm);
   out_given_option_ = out;
-  c->add_option("--epsg", epsg_, "Output UTM CRS, 326zz or 327zz (default: the AOI centre's zone)");
+  c->add_option("--epsg", epsg_,
+                "Output CRS: any projected EPSG CRS in metres (UTM 326zz / 327zz, Lambert-93 2154, ...; default: the "
+                "UTM zone of the AOI's centre)");
   c->add_option("--resolution", resolution_, "Grid resolution in metres (default: the first image's GSD, to 0.1 m)")
       ->check(kPositiveFinite);
   c->add_option(
@@ -58,7 +60,7 @@ void RunConfigOptions::Register(CLI::App* c) {
   c->add_option("--geoid", geoid_, "Geoid grid the DEM's heights are above (e.g. EGM96)")->check(kInputFile);
   c->add_option("--vertical-datum", vertical_datum_,
                 "Heights written: ellipsoid (WGS 84, the default), egm96 (orthometric above PROJ's egm96_15.gtx, "
-                "CRS EPSG:326zz+5773) or GRID, a geoid grid PROJ reads");
+                "CRS EPSG:<epsg>+5773) or GRID, a geoid grid PROJ reads");
   auto* config =
       c->add_option("--config", config_file_, "Configuration JSON (README: every key); options here override it")
           ->check(kInputFile);
@@ -112,7 +114,7 @@ PipelineConfig RunConfigOptions::Config() {
   if (aoi_.size() == 4) config.aoi_lonlat = std::array<double, 4>{aoi_[0], aoi_[1], aoi_[2], aoi_[3]};
   if (aoi_utm_.size() == 4) config.aoi_utm = std::array<double, 4>{aoi_utm_[0], aoi_utm_[1], aoi_utm_[2], aoi_utm_[3]};
   if (roi_.size() == 4) config.roi_px = std::array<double, 4>{roi_[0], roi_[1], roi_[2], roi_[3]};
-  if (epsg_) config.utm_epsg = epsg_;
+  if (epsg_) config.epsg = epsg_;
   if (resolution_ > 0) config.resolution_m = resolution_;
   if (max_pairs_ >= 0) config.selection.max_pairs = max_pairs_;
   if (heights_.size() == 2) config.height_range = std::array<double, 2>{heights_[0], heights_[1]};

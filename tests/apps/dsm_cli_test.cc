@@ -204,7 +204,7 @@ TEST_F(DsmCli, WritesOrthometricHeightsAboveEgm96) {
   const Image<float> a = ellipsoidal.Read<float>(), b = orthometric.Read<float>();
   const auto gt = *orthometric.geotransform();
   const nlohmann::json plan = nlohmann::json::parse(std::ifstream(fs::path(out.File("egm96")) / "plan.json"));
-  const UtmZone zone = UtmZoneFromEpsg(plan["utm_epsg"].get<int>());
+  const UtmZone zone = UtmZoneFromEpsg(plan["epsg"].get<int>());
   const GeoidGrid geoid(VerticalDatum{"egm96"}.GridPath());
   std::int64_t cells = 0;
   double worst = 0;
@@ -233,6 +233,59 @@ TEST_F(DsmCli, WritesOrthometricHeightsAboveEgm96) {
   EXPECT_EQ(missing.exit_code, 8) << missing.err;
   EXPECT_NE(missing.err.find("no_geoid.gtx"), std::string::npos) << missing.err;
   EXPECT_FALSE(fs::exists(out.File("missing")));
+}
+
+// --epsg lays the grid in any projected CRS in metres: here NAD83 / Florida GDL Albers (an equal-area
+// conic) over the Jacksonville scene, against the default UTM run and the truth (both in UTM; eval
+// warps the DSM onto the truth's grid).
+TEST_F(DsmCli, LaysItsGridInAnyProjectedCrs) {
+  test::TempDir out;
+  ASSERT_EQ(test::RunCli(Args(out.File("utm"))).exit_code, 0);
+  const auto r = test::RunCli(Args(out.File("albers"), {"--epsg", "3086"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const RasterDataset dsm(out.File("albers/dsm.tif"));
+  EXPECT_NE(dsm.crs_wkt().find("Florida GDL Albers"), std::string::npos) << dsm.crs_wkt();
+  EXPECT_EQ((*dsm.geotransform())[1], 0.5);
+  const nlohmann::json plan = nlohmann::json::parse(std::ifstream(out.File("albers/plan.json")));
+  EXPECT_EQ(plan["epsg"], 3086);
+  EXPECT_EQ(nlohmann::json::parse(std::ifstream(out.File("albers/report.json")))["crs"], "EPSG:3086");
+  EXPECT_NE(test::FileBytes(out.File("albers/cloud.las")).find("PROJCS[\"NAD83 / Florida GDL Albers\""),
+            std::string::npos);
+  EXPECT_NE(test::FileBytes(out.File("albers/cloud.ply")).find("comment crs EPSG:3086"), std::string::npos);
+  const auto eval = [&](const std::string& dsm_file, const std::string& truth) {
+    const auto e = test::RunCli({"eval", "dsm", "--dsm", dsm_file, "--gt", truth, "--json", "-q"});
+    EXPECT_EQ(e.exit_code, 0) << e.err;
+    return nlohmann::json::parse(e.out);
+  };
+  // The two runs' DSMs agree: no shift between them beyond a fraction of a cell (a wrong conversion
+  // would be one), heights within the bilinear warp's centimetre.
+  const nlohmann::json between = eval(out.File("albers/dsm.tif"), out.File("utm/dsm.tif"));
+  std::printf("Albers DSM against the UTM DSM: shift (%.3f, %.3f) m, median |dZ| %.3f m, completeness %.3f\n",
+              between["registration"]["dx_m"].get<double>(), between["registration"]["dy_m"].get<double>(),
+              between["median_abs_dz_m"].get<double>(), between["completeness"].get<double>());
+  EXPECT_LT(std::abs(between["registration"]["dx_m"].get<double>()), 0.1);
+  EXPECT_LT(std::abs(between["registration"]["dy_m"].get<double>()), 0.1);
+  EXPECT_LT(between["median_abs_dz_m"].get<double>(), 0.05);
+  EXPECT_GT(between["completeness"].get<double>(), 0.95);
+  // And score alike against the truth.
+  const nlohmann::json utm = eval(out.File("utm/dsm.tif"), F("gt/dsm.tif"));
+  const nlohmann::json albers = eval(out.File("albers/dsm.tif"), F("gt/dsm.tif"));
+  std::printf("against the truth: UTM median |dZ| %.3f m, completeness %.3f; Albers %.3f m, %.3f\n",
+              utm["median_abs_dz_m"].get<double>(), utm["completeness"].get<double>(),
+              albers["median_abs_dz_m"].get<double>(), albers["completeness"].get<double>());
+  EXPECT_NEAR(albers["median_abs_dz_m"].get<double>(), utm["median_abs_dz_m"].get<double>(), 0.02);
+  EXPECT_NEAR(albers["completeness"].get<double>(), utm["completeness"].get<double>(), 0.01);
+
+  // A CRS made for elsewhere, and codes that are no grid's: invalid input, nothing written.
+  const auto france = test::RunCli(Args(out.File("france"), {"--epsg", "2154"}));
+  EXPECT_EQ(france.exit_code, 3) << france.err;
+  EXPECT_NE(france.err.find("outside the area of use of EPSG:2154 (RGF93 v1 / Lambert-93)"), std::string::npos)
+      << france.err;
+  EXPECT_FALSE(fs::exists(out.File("france")));
+  const auto geographic = test::RunCli(Args(out.File("geographic"), {"--epsg", "4326"}));
+  EXPECT_EQ(geographic.exit_code, 3) << geographic.err;
+  EXPECT_NE(geographic.err.find("not a projected CRS"), std::string::npos) << geographic.err;
+  EXPECT_FALSE(fs::exists(out.File("geographic")));
 }
 
 TEST_F(DsmCli, FillsHolesOnlyWhereTheDsmWasEmpty) {

@@ -93,7 +93,7 @@ BlockRun RunBlock(const std::string& root, const std::string& block, const std::
 
 // A valid pixel of view 0's ground truth, localized with view 0's RPC at its true height.
 struct TruthPoint {
-  UtmPoint ground;
+  MapPoint ground;
   double height_m;
 };
 

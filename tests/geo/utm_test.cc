@@ -51,7 +51,7 @@ TEST(Utm, StandardZonesIncludingExceptions) {
 TEST(Utm, GeographicLibAndProjAgreeOnEveryZone) {
   for (const ZoneCase& c : kCases) {
     const UtmZone zone = UtmZoneOf(c.lon, c.lat);
-    const UtmPoint ours = GeodeticToUtm(c.lon, c.lat, zone);
+    const MapPoint ours = GeodeticToUtm(c.lon, c.lat, zone);
     CrsTransform proj("EPSG:4326", "EPSG:" + std::to_string(zone.Epsg()));
     double x = c.lon, y = c.lat, z = 0.0;
     proj.Forward(&x, &y, &z);
@@ -67,7 +67,7 @@ TEST(Utm, GeographicLibAndProjAgreeOnEveryZone) {
 TEST(Utm, ForcedZoneAcrossTheEquatorKeepsOneHemisphere) {
   // An AOI centred south of the equator keeps its southern zone for points just north of it.
   const UtmZone south{32, false};
-  const UtmPoint p = GeodeticToUtm(9.0, 0.001, south);
+  const MapPoint p = GeodeticToUtm(9.0, 0.001, south);
   EXPECT_GT(p.northing_m, 10000000.0);
   CrsTransform proj("EPSG:4326", "EPSG:32732");
   double x = 9.0, y = 0.001, z = 0.0;

@@ -23,7 +23,7 @@ TEST(CloudReaders, Open3dAndMeshioReadEveryField) {
     GTEST_SKIP() << "python3-open3d or python3-meshio is missing (scripts/bootstrap.sh installs them): " << probe.err;
   }
   PointCloud cloud;
-  cloud.zone = UtmZoneFromEpsg(32631);
+  cloud.crs = UtmZoneFromEpsg(32631);
   cloud.Add(500000.125, 4000000.25, 101.5, 6, 1234.0f, 0.75f, 0.125f, 3);
   cloud.Add(500001.5, 4000002.75, -3.25, 65, 17.0f, 0.5f, 0.0f, 300);  // pair > 255: 16 bits
   cloud.Add(500003.0, 4000001.0, 2000.0, 2, 2047.0f, 1.0f, 1.5f, 65535);

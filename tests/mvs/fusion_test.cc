@@ -42,7 +42,7 @@ TEST(NeighbourRasterization, FillsGapsInsideTheDataNotBesideIt) {
   ASSERT_EQ(grid.height, 10);
   const auto plane = [&](int col, int row) { return 100.0 + 2.0 * col - 0.5 * row; };
   auto cloud = std::make_shared<PointCloud>();
-  cloud->zone = zone;
+  cloud->crs = zone;
   for (int row = 0; row < 10; ++row) {
     for (int col = 0; col < 9; ++col) {
       if ((col == 4 && row == 4) || (col >= 6 && col <= 7 && row >= 2 && row <= 3)) continue;
@@ -80,7 +80,7 @@ TEST(Ortho, IsTheMedianIntensityOfTheCellsPoints) {
   const UtmZone zone = UtmZoneFromEpsg(32631);
   const FusionGrid grid = MakeFusionGrid(zone, {500000, 4000000, 500004, 4000004}, 1.0);
   auto cloud = std::make_shared<PointCloud>();
-  cloud->zone = zone;
+  cloud->crs = zone;
   const auto add = [&](int col, int row, double h, float intensity, std::uint16_t pair) {
     cloud->Add(grid.min_e + col + 0.5, grid.max_n - row - 0.5, h, 6, intensity, 1.0f, 0.0f, pair);
   };
@@ -117,7 +117,7 @@ TEST(HeightSupport, SparseCellsTakeTheirNeighbourhoodsMedian) {
   const FusionGrid grid = MakeFusionGrid(zone, {500000, 4000000, 500009, 4000009}, 1.0);
   const auto plane = [](int col, int row) { return 20.0 + 0.5 * col + 0.25 * row; };
   auto cloud = std::make_shared<PointCloud>();
-  cloud->zone = zone;
+  cloud->crs = zone;
   for (int row = 0; row < 9; ++row) {
     for (int col = 0; col < 9; ++col) {
       const double e = grid.min_e + col + 0.5, n = grid.max_n - row - 0.5;
@@ -167,7 +167,7 @@ TEST(GroundFilter, DropsGroundPointsAtRoofHeightBesideABuilding) {
   const auto ground = [](int col) { return 50.0 + 0.05 * col; };
   const auto building = [](int col, int row) { return col >= 20 && col < 30 && row >= 20 && row < 30; };
   auto cloud = std::make_shared<PointCloud>();
-  cloud->zone = zone;
+  cloud->crs = zone;
   int fattened = 0;
   for (int row = 0; row < 60; ++row) {
     for (int col = 0; col < 60; ++col) {
@@ -208,7 +208,7 @@ TEST(GroundFilter, DropsGroundPointsAtRoofHeightBesideABuilding) {
 
   // Only the building and its fattened strip: no terrain, nothing dropped.
   auto sparse = std::make_shared<PointCloud>();
-  sparse->zone = zone;
+  sparse->crs = zone;
   for (std::size_t i = 0; i < cloud->size(); ++i) {
     if (cloud->height_m[i] > 60) {
       sparse->Add(cloud->easting_m[i], cloud->northing_m[i], cloud->height_m[i], cloud->label[i], 100, 1.0f, 0.0f, 0);
@@ -228,7 +228,7 @@ TEST(HeightFromLabel, TakesTheHeightOfTheCellsLabel) {
   const FusionGrid grid = MakeFusionGrid(zone, {500000, 4000000, 500001, 4000001}, 1.0);
   ASSERT_EQ(grid.width, 1);
   auto cloud = std::make_shared<PointCloud>(), unlabelled = std::make_shared<PointCloud>();
-  cloud->zone = unlabelled->zone = zone;
+  cloud->crs = unlabelled->crs = zone;
   const double e = grid.min_e + 0.5, n = grid.max_n - 0.5;
   for (const auto& [h, label, confidence] :
        {std::tuple{50.0, 2, 1.0f}, std::tuple{51.0, 2, 1.0f}, std::tuple{64.0, 6, 0.3f}, std::tuple{65.0, 6, 0.3f},
@@ -258,7 +258,7 @@ TEST(Canopy, CrownsTakeAnUpperQuantileOfTheirPoints) {
   const FusionGrid grid = MakeFusionGrid(zone, {500000, 4000000, 500002, 4000001}, 1.0);
   ASSERT_EQ(grid.width, 2);
   auto cloud = std::make_shared<PointCloud>();
-  cloud->zone = zone;
+  cloud->crs = zone;
   for (int k = 10; k >= 1; --k) {
     cloud->Add(grid.min_e + 0.5, grid.max_n - 0.5, k, 5, 100, 1.0f, 0.0f, 0);
     cloud->Add(grid.min_e + 1.5, grid.max_n - 0.5, k, 6, 100, 1.0f, 0.0f, 0);
@@ -292,7 +292,7 @@ TEST(HoleFilling, FillsEnclosedHolesNotBeyondTheEdges) {
   const auto height = [](int col, int row) { return 50.0 + 1.0 * col + 0.25 * row; };
   const auto in_hole = [](int col, int row) { return col >= 6 && col <= 9 && row >= 6 && row <= 9; };
   auto cloud = std::make_shared<PointCloud>();
-  cloud->zone = zone;
+  cloud->crs = zone;
   for (int row = 2; row < 14; ++row) {
     for (int col = 2; col < 14; ++col) {
       if (in_hole(col, row)) continue;
@@ -667,12 +667,12 @@ TEST_F(SyntheticCity, StreamedChunksLoadOnlyWhereNeeded) {
   // Split every pair's cloud into quarters by easting / northing, as processing tiles would.
   std::vector<CloudChunk> chunks;
   auto loads = std::make_shared<std::atomic<int>>(0);
-  const UtmBounds all = grid_->Bounds();
+  const MapBounds all = grid_->Bounds();
   const double mid_e = 0.5 * (all.min_e + all.max_e), mid_n = 0.5 * (all.min_n + all.max_n);
   for (const PairData& p : *pairs_) {
     for (int q = 0; q < 4; ++q) {
       auto part = std::make_shared<PointCloud>();
-      part->zone = p.sgm->zone;
+      part->crs = p.sgm->crs;
       for (std::size_t i = 0; i < p.sgm->size(); ++i) {
         const bool east = p.sgm->easting_m[i] >= mid_e, north = p.sgm->northing_m[i] >= mid_n;
         if (east + 2 * north != q) continue;
@@ -710,7 +710,7 @@ TEST_F(SyntheticCity, WritesTheFusionFiles) {
   EXPECT_EQ(out.List(), (std::vector<std::string>{"cloud.ply", "count.tif", "dsm.tif", "labels.tif",
                                                   "labels.tif.aux.xml", "ortho.tif", "spread.tif"}));
   const RasterDataset dsm(out.File("dsm.tif"));
-  EXPECT_NE(dsm.crs_wkt().find(std::to_string(grid_->zone.Epsg())), std::string::npos);
+  EXPECT_NE(dsm.crs_wkt().find(std::to_string(grid_->crs.Epsg())), std::string::npos);
   EXPECT_TRUE(std::isnan(*dsm.nodata()));
   EXPECT_EQ(*dsm.geotransform(), grid_->Geotransform());
   const Image<float> back = dsm.Read<float>();
@@ -730,7 +730,7 @@ TEST_F(SyntheticCity, WritesTheFusionFiles) {
       << header;
   EXPECT_NE(header.find("property uint8 label"), std::string::npos);
   EXPECT_NE(header.find("property float confidence"), std::string::npos);
-  EXPECT_NE(header.find("comment crs EPSG:" + std::to_string(grid_->zone.Epsg())), std::string::npos);
+  EXPECT_NE(header.find("comment crs EPSG:" + std::to_string(grid_->crs.Epsg())), std::string::npos);
   // The points carry the rectified left image's values (11-bit) and the matcher's confidence.
   const PointCloud& c = *(*pairs_)[0].sgm;
   const auto [lo, hi] = std::minmax_element(c.intensity.begin(), c.intensity.end());

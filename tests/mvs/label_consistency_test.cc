@@ -50,7 +50,7 @@ std::vector<std::uint8_t> RenderLabels(double shift_px_per_m) {
 }
 
 // The UTM position of ground pixel (col, row).
-UtmPoint GroundPoint(double col, double row, const UtmZone& zone) {
+MapPoint GroundPoint(double col, double row, const UtmZone& zone) {
   return GeodeticToUtm(3.0 + (col - 100) / 100 * 0.001, 43.0 - (row - 100) / 100 * 0.001, zone);
 }
 
@@ -68,7 +68,7 @@ class LabelConsistency : public ::testing::Test {
     }
   }
   void Add(double col, double row, double h, std::uint8_t label) {
-    const UtmPoint p = GroundPoint(col, row, zone_);
+    const MapPoint p = GroundPoint(col, row, zone_);
     cloud_.Add(p.easting_m, p.northing_m, h, label, 0, 1, 0, 0);
   }
 
@@ -78,7 +78,7 @@ class LabelConsistency : public ::testing::Test {
   std::vector<LabelledView> views_;
   PointCloud cloud_ = [this] {
     PointCloud c;
-    c.zone = zone_;
+    c.crs = zone_;
     return c;
   }();
 };

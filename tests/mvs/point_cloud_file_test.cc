@@ -28,14 +28,15 @@ ErrorCategory ReadCategory(const std::string& path) {
 TEST(PointCloudFile, RoundTripAndForeignTruncatedOrPaddedFiles) {
   test::TempDir dir;
   PointCloud cloud;
-  cloud.zone = UtmZone{31, false};
+  cloud.crs = UtmZone{31, false};
   for (int i = 0; i < 13; ++i)
     cloud.Add(400000.0 + i, 5000000.0 - i, 10.5f * i, static_cast<std::uint8_t>(i % 7), i, 0.5f, 0.01f, i % 3);
   const std::string path = dir.File("points.bin");
   WritePointCloudFile(path, cloud);
   const PointCloud back = ReadPointCloudFile(path);
-  EXPECT_EQ(back.zone.zone, 31);
-  EXPECT_FALSE(back.zone.north);
+  ASSERT_TRUE(back.crs.utm());
+  EXPECT_EQ(back.crs.utm()->zone, 31);
+  EXPECT_FALSE(back.crs.utm()->north);
   EXPECT_EQ(back.easting_m, cloud.easting_m);
   EXPECT_EQ(back.height_m, cloud.height_m);
   EXPECT_EQ(back.pair_id, cloud.pair_id);

@@ -64,7 +64,7 @@ void LoadS2pTile(const std::string& dir, const Eigen::Matrix3d& pointing, S2pTil
   const RasterDataset reference(dir + "/expected_output/pair/dsm.tif");
   const auto gt = *reference.geotransform();
   tile->dsm = reference.Read<float>();
-  tile->grid.zone = UtmZoneFromEpsg(32740);
+  tile->grid.crs = UtmZoneFromEpsg(32740);
   tile->grid.resolution_m = gt[1];
   tile->grid.min_e = gt[0];
   tile->grid.max_n = gt[3];
@@ -80,7 +80,7 @@ struct Comparison {
 Comparison CompareWithS2p(const S2pTile& tile, const TriangulationOptions& options, TriangulationSummary* summary,
                           PointCloud* points = nullptr) {
   const auto cloud = std::make_shared<PointCloud>(
-      TriangulateDisparity(tile.geometry, tile.disparity.view(), tile.grid.zone, 1, {}, options, summary));
+      TriangulateDisparity(tile.geometry, tile.disparity.view(), tile.grid.crs, 1, {}, options, summary));
   const FusedRasters fused = FuseInMemory(tile.grid, {InMemoryChunk(cloud)});
   std::vector<double> dz, abs_dz;
   for (int y = 0; y < tile.grid.height; ++y) {
@@ -155,9 +155,9 @@ TEST(Triangulation, IsIndependentOfTheThreadCount) {
   LoadS2pTile(dir, Eigen::Matrix3d::Identity(), &tile);
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
-  const PointCloud one = TriangulateDisparity(tile.geometry, tile.disparity.view(), tile.grid.zone, 3);
+  const PointCloud one = TriangulateDisparity(tile.geometry, tile.disparity.view(), tile.grid.crs, 3);
   omp_set_num_threads(std::max(2, threads));
-  const PointCloud many = TriangulateDisparity(tile.geometry, tile.disparity.view(), tile.grid.zone, 3);
+  const PointCloud many = TriangulateDisparity(tile.geometry, tile.disparity.view(), tile.grid.crs, 3);
   omp_set_num_threads(threads);
   ASSERT_EQ(one.size(), many.size());
   EXPECT_EQ(0, std::memcmp(one.height_m.data(), many.height_m.data(), one.size() * sizeof(double)));

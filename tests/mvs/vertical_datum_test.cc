@@ -9,6 +9,7 @@
 #include <random>
 
 #include "satstereo/core/error.h"
+#include "satstereo/geo/crs.h"
 #include "satstereo/geo/geoid.h"
 #include "satstereo/geo/utm.h"
 #include "test_support.h"
@@ -21,6 +22,13 @@ TEST(VerticalDatum, NamesItsCrsAndHeights) {
   EXPECT_EQ(VerticalDatum{}.Crs(zone), "EPSG:32631");
   EXPECT_EQ(VerticalDatum{"egm96"}.Crs(zone), "EPSG:32631+5773");
   EXPECT_EQ(VerticalDatum{"/grids/my_geoid.tif"}.Crs(zone), "EPSG:32631");
+  // Any projected CRS: a compound CRS PROJ knows, with both parts.
+  const std::string lambert = VerticalDatum{"egm96"}.Crs(ProjectedCrs::FromEpsg(2154));
+  EXPECT_EQ(lambert, "EPSG:2154+5773");
+  const std::string wkt = CrsWkt(lambert, WktVersion::kWkt1);
+  EXPECT_NE(wkt.find("COMPD_CS"), std::string::npos) << wkt;
+  EXPECT_NE(wkt.find("Lambert-93"), std::string::npos) << wkt;
+  EXPECT_NE(wkt.find("EGM96 height"), std::string::npos) << wkt;
   EXPECT_EQ(VerticalDatum{}.HeightDescription(), "height above the WGS 84 ellipsoid");
   EXPECT_EQ(VerticalDatum{"/grids/my_geoid.tif"}.HeightDescription(), "height above the geoid of my_geoid.tif");
   EXPECT_EQ(VerticalDatum{}.GridPath(), "");
@@ -32,7 +40,7 @@ TEST(VerticalDatum, NamesItsCrsAndHeights) {
 TEST(GeoidOnGrid, IsWithinAMillimetreOfTheGeoidGrid) {
   const VerticalDatum egm96{"egm96"};
   const UtmZone zone = UtmZoneFromEpsg(32645);
-  const UtmPoint origin = GeodeticToUtm(86.9, 28.0, zone);
+  const MapPoint origin = GeodeticToUtm(86.9, 28.0, zone);
   const FusionGrid grid = MakeFusionGrid(
       zone, {origin.easting_m, origin.northing_m, origin.easting_m + 4000, origin.northing_m + 3000}, 0.5);
   const GeoidOnGrid lattice(egm96, grid);

@@ -29,6 +29,34 @@ TEST(PipelineConfig, APartialFusionBlockKeepsThePipelineDefaults) {
   EXPECT_EQ(median.fusion.label_fusion, LabelFusion::kMedianSample);
 }
 
+// epsg takes any projected CRS in metres with east and north axes; utm_epsg, its old name, still reads.
+TEST(PipelineConfig, EpsgIsAnyProjectedCrsInMetres) {
+  const auto config = [](const char* text) { return PipelineConfigFromJson(nlohmann::json::parse(text), "t.json"); };
+  EXPECT_EQ(config(R"({"utm_epsg": 32631})").epsg, 32631);
+  EXPECT_TRUE(test::ThrowsError([&] { config(R"({"utm_epsg": 32631, "epsg": 2154})"); }, ErrorCategory::kInvalidInput,
+                                {"t.json", "epsg", "utm_epsg", "not both"}));
+  std::string why;
+  for (const int good : {32631, 32761, 2154, 3086, 27700}) {
+    PipelineConfig c;
+    c.images = {"a.tif", "b.tif"};
+    c.epsg = good;
+    EXPECT_TRUE(c.Check(&why)) << good << ": " << why;
+  }
+  const std::pair<int, const char*> bad[] = {{4326, "not a projected CRS"},    // WGS 84 geographic
+                                             {2236, "not metres"},             // Florida East, US feet
+                                             {3413, "east and north axes"},    // polar stereographic
+                                             {999999, "not a CRS in PROJ's"},  // no such code
+                                             {-3, "an EPSG code or 0"}};
+  for (const auto& [code, needle] : bad) {
+    PipelineConfig c;
+    c.images = {"a.tif", "b.tif"};
+    c.epsg = code;
+    EXPECT_FALSE(c.Check(&why)) << code;
+    EXPECT_NE(why.find(needle), std::string::npos) << code << ": " << why;
+    EXPECT_NE(why.find("epsg"), std::string::npos) << why;
+  }
+}
+
 TEST(PipelineConfig, UnknownKeysAreNamed) {
   EXPECT_TRUE(test::ThrowsError(
       [&] { PipelineConfigFromJson(nlohmann::json::parse(R"({"fusion": {"min_point": 3}})"), "t.json"); },
@@ -47,8 +75,7 @@ TEST(PipelineConfig, NumbersThatDoNotFitTheirKeyAreRefused) {
       EXPECT_NE(std::string(e.what()).find(needle), std::string::npos) << text << ": " << e.what();
     }
   };
-  refused(R"({"utm_epsg": 4295000036})",
-          "utm_epsg must be a whole number in [-2147483648, 2147483647], got 4295000036");
+  refused(R"({"epsg": 4295000036})", "epsg must be a whole number in [-2147483648, 2147483647], got 4295000036");
   refused(R"({"tile_size_px": 1e12})", "tile_size_px must be a whole number");
   refused(R"({"tile_size_px": 8.7})", "tile_size_px must be a whole number, got 8.7");
   refused(R"({"threads": true})", "threads must be a whole number, got true");

@@ -29,7 +29,7 @@ TEST(S2pConfig, ReadsImagesRoiResolutionTilesAndOutput) {
   EXPECT_EQ(*s.config.roi_px, (std::array<double, 4>{150, 160, 700, 710}));
   EXPECT_EQ(s.config.resolution_m, 0.5);
   EXPECT_EQ(s.config.tile_size_px, 300);
-  EXPECT_EQ(s.config.utm_epsg, 32740);
+  EXPECT_EQ(s.config.epsg, 32740);
   EXPECT_EQ(s.out_dir, "/data/out/pair");
   EXPECT_EQ(s.ignored, (std::vector<std::string>{"disp_range_method", "horizontal_margin"}));
   // The rest keeps satstereo's defaults.
@@ -42,7 +42,13 @@ TEST(S2pConfig, FullImageUtmZoneAndSmallTiles) {
           R"({"images": [{"img": "a.tif"}, {"img": "b.tif"}], "full_img": true, "utm_zone": "31s", "tile_size": 20})"),
       "/d/c.json");
   EXPECT_FALSE(s.config.roi_px.has_value());
-  EXPECT_EQ(s.config.utm_epsg, 32731);
+  EXPECT_EQ(s.config.epsg, 32731);
+  // Any projected CRS in metres, as PipelineConfig::epsg.
+  EXPECT_EQ(
+      S2pConfigFromJson(nlohmann::json::parse(R"({"images": [{"img": "a"}, {"img": "b"}], "out_crs": "EPSG:2154"})"),
+                        "/d/config.json")
+          .config.epsg,
+      2154);
   EXPECT_EQ(s.config.tile_size_px, 64);  // a hint, held to satstereo's least tile
   EXPECT_TRUE(s.out_dir.empty());
 }
@@ -59,7 +65,9 @@ TEST(S2pConfig, RefusesWhatItCannotMeanNamingTheKey) {
   EXPECT_TRUE(
       refuses(R"({"images": [{"img": "a"}, {"img": "b"}], "dsm_resolution": "half"})", {"dsm_resolution", "number"}));
   EXPECT_TRUE(refuses(R"({"images": [{"img": "a"}, {"img": "b"}], "roi_geojson": {}})", {"roi_geojson", "--aoi"}));
-  EXPECT_TRUE(refuses(R"({"images": [{"img": "a"}, {"img": "b"}], "out_crs": "epsg:2154"})", {"out_crs", "UTM"}));
+  EXPECT_TRUE(refuses(R"({"images": [{"img": "a"}, {"img": "b"}], "out_crs": "epsg:4326"})",
+                      {"/d/config.json", "epsg", "not a projected CRS"}));
+  EXPECT_TRUE(refuses(R"({"images": [{"img": "a"}, {"img": "b"}], "out_crs": "+proj=utm +zone=31"})", {"out_crs"}));
   EXPECT_TRUE(refuses(R"({"images": [{"img": "a"}]})", {"at least two images"}));
   EXPECT_TRUE(
       refuses(R"({"images": [{"img": "a"}, {"img": "b"}], "roi": {"x": 0, "y": 0, "w": 0, "h": 5}})", {"roi_px"}));

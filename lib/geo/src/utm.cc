@@ -40,9 +40,9 @@ UtmZone UtmZoneFromEpsg(int epsg) {
               "EPSG:" + std::to_string(epsg) + " is not a WGS84 UTM/UPS zone (326zz, 327zz, 32661, 32761)");
 }
 
-UtmPoint GeodeticToUtm(double lon_deg, double lat_deg, const UtmZone& zone) {
+MapPoint GeodeticToUtm(double lon_deg, double lat_deg, const UtmZone& zone) {
   CheckLonLat(lon_deg, lat_deg);
-  UtmPoint out;
+  MapPoint out;
   int zone_out = 0;
   bool north_out = true;
   try {
@@ -59,7 +59,7 @@ UtmPoint GeodeticToUtm(double lon_deg, double lat_deg, const UtmZone& zone) {
   return out;
 }
 
-void UtmToGeodetic(const UtmPoint& p, const UtmZone& zone, double* lon_deg, double* lat_deg) {
+void UtmToGeodetic(const MapPoint& p, const UtmZone& zone, double* lon_deg, double* lat_deg) {
   try {
     GeographicLib::UTMUPS::Reverse(zone.zone, zone.north, p.easting_m, p.northing_m, *lat_deg, *lon_deg);
   } catch (const GeographicLib::GeographicErr& e) {

@@ -45,7 +45,7 @@ struct BinnedWindow {
   std::vector<Sample> samples;
 };
 
-UtmBounds WindowBounds(const FusionGrid& grid, const CellWindow& w) {
+MapBounds WindowBounds(const FusionGrid& grid, const CellWindow& w) {
   const double r = grid.resolution_m;
   return {grid.min_e + w.col0 * r, grid.max_n - (w.row0 + w.height) * r, grid.min_e + (w.col0 + w.width) * r,
           grid.max_n - w.row0 * r};
@@ -53,7 +53,7 @@ UtmBounds WindowBounds(const FusionGrid& grid, const CellWindow& w) {
 
 BinnedWindow Bin(const FusionGrid& grid, const CellWindow& window, const std::vector<CloudChunk>& chunks,
                  const std::map<std::uint16_t, PairShift>& shifts, double shift_margin_m) {
-  UtmBounds reach = WindowBounds(grid, window);
+  MapBounds reach = WindowBounds(grid, window);
   reach.min_e -= shift_margin_m;
   reach.min_n -= shift_margin_m;
   reach.max_e += shift_margin_m;
@@ -67,9 +67,9 @@ BinnedWindow Bin(const FusionGrid& grid, const CellWindow& window, const std::ve
     if (!chunk.bounds.Intersects(reach)) continue;
     const std::shared_ptr<const PointCloud> cloud = chunk.cloud ? chunk.cloud : chunk.load();
     if (!cloud) continue;
-    if (!cloud->empty() && !(cloud->zone == grid.zone)) {
+    if (!cloud->empty() && !(cloud->crs == grid.crs)) {
       throw Error(ErrorCategory::kInvalidInput,
-                  "fusion: a point cloud is in UTM zone " + cloud->zone.Name() + ", the grid in " + grid.zone.Name());
+                  "fusion: a point cloud is in " + cloud->crs.Name() + ", the grid in " + grid.crs.Name());
     }
     std::vector<std::pair<std::uint32_t, Sample>> mine;
     mine.reserve(cloud->size());
@@ -504,13 +504,13 @@ std::vector<PairShift> RegisterPairs(const FusionGrid& grid, const std::vector<C
 
 std::array<double, 6> FusionGrid::Geotransform() const { return {min_e, resolution_m, 0.0, max_n, 0.0, -resolution_m}; }
 
-std::string FusionGrid::Crs() const { return "EPSG:" + std::to_string(zone.Epsg()); }
+std::string FusionGrid::Crs() const { return "EPSG:" + std::to_string(crs.Epsg()); }
 
-UtmBounds FusionGrid::Bounds() const {
+MapBounds FusionGrid::Bounds() const {
   return {min_e, max_n - height * resolution_m, min_e + width * resolution_m, max_n};
 }
 
-FusionGrid MakeFusionGrid(const UtmZone& zone, const UtmBounds& box, double resolution_m) {
+FusionGrid MakeFusionGrid(const ProjectedCrs& crs, const MapBounds& box, double resolution_m) {
   if (!(resolution_m > 0) || !std::isfinite(resolution_m)) {
     throw Error(ErrorCategory::kInvalidInput,
                 "fusion grid: resolution must be > 0, got " + std::to_string(resolution_m));
@@ -519,7 +519,7 @@ FusionGrid MakeFusionGrid(const UtmZone& zone, const UtmBounds& box, double reso
     throw Error(ErrorCategory::kInvalidInput, "fusion grid: the area is empty");
   }
   FusionGrid g;
-  g.zone = zone;
+  g.crs = crs;
   g.resolution_m = resolution_m;
   g.min_e = std::floor(box.min_e / resolution_m) * resolution_m;
   g.max_n = std::ceil(box.max_n / resolution_m) * resolution_m;
@@ -577,8 +577,8 @@ std::vector<CellWindow> FusionTiles(const FusionGrid& grid, const FusionOptions&
   return tiles;
 }
 
-UtmBounds FusionTileReach(const FusionGrid& grid, const CellWindow& tile, const FusionOptions& options) {
-  UtmBounds reach = WindowBounds(grid, WidenedTile(grid, tile, TileHalo(grid, options)));
+MapBounds FusionTileReach(const FusionGrid& grid, const CellWindow& tile, const FusionOptions& options) {
+  MapBounds reach = WindowBounds(grid, WidenedTile(grid, tile, TileHalo(grid, options)));
   const double margin = ShiftMargin(grid, options);
   reach.min_e -= margin;
   reach.min_n -= margin;

@@ -30,7 +30,7 @@ FusedRasterFiles::FusedRasterFiles(const std::string& out_dir, const FusionGrid&
   const std::filesystem::path dir(out_dir);
   GeoReference geo;
   geo.geotransform = grid.Geotransform();
-  geo.crs = options.vertical.Crs(grid.zone);
+  geo.crs = options.vertical.Crs(grid.crs);
   // Each band says what it holds and in which unit; every file has a nodata value.
   GeoTiffOptions heights;
   heights.nodata = std::numeric_limits<double>::quiet_NaN();
@@ -112,11 +112,12 @@ struct CloudPlyFile::Impl {
   std::optional<PlyWriter> ply;
 };
 
-CloudPlyFile::CloudPlyFile(const std::string& path, const std::optional<UtmZone>& zone, const VerticalDatum& vertical)
+CloudPlyFile::CloudPlyFile(const std::string& path, const std::optional<ProjectedCrs>& crs,
+                           const VerticalDatum& vertical)
     : impl_(std::make_unique<Impl>()) {
   std::vector<std::string> comments;
-  if (zone) comments.push_back("crs " + vertical.Crs(*zone));
-  if (zone && !vertical.ellipsoidal()) comments.push_back("z " + vertical.HeightDescription());
+  if (crs) comments.push_back("crs " + vertical.Crs(*crs));
+  if (crs && !vertical.ellipsoidal()) comments.push_back("z " + vertical.HeightDescription());
   impl_->ply.emplace(path,
                      std::vector<PlyProperty>{{"x", PlyType::kFloat64},
                                               {"y", PlyType::kFloat64},
@@ -145,11 +146,12 @@ struct CloudLasFile::Impl {
   std::optional<LasWriter> las;
 };
 
-CloudLasFile::CloudLasFile(const std::string& path, const std::optional<UtmZone>& zone, const VerticalDatum& vertical)
+CloudLasFile::CloudLasFile(const std::string& path, const std::optional<ProjectedCrs>& crs,
+                           const VerticalDatum& vertical)
     : impl_(std::make_unique<Impl>()) {
   LasWriterOptions options;
   options.generating_software = std::string("satstereo ") + LibraryVersion();
-  if (zone) options.wkt = CrsWkt(vertical.Crs(*zone), WktVersion::kWkt1);
+  if (crs) options.wkt = CrsWkt(vertical.Crs(*crs), WktVersion::kWkt1);
   impl_->las.emplace(path, options);
 }
 
@@ -173,14 +175,14 @@ void CloudLasFile::Add(const PointCloud& c) {
 void CloudLasFile::Commit() { impl_->las->Commit(); }
 
 void WriteCloudPly(const std::string& path, const std::vector<const PointCloud*>& clouds) {
-  std::optional<UtmZone> zone;
+  std::optional<ProjectedCrs> crs;
   for (const PointCloud* c : clouds) {
     if (!c->empty()) {
-      zone = c->zone;
+      crs = c->crs;
       break;
     }
   }
-  CloudPlyFile file(path, zone);
+  CloudPlyFile file(path, crs);
   for (const PointCloud* c : clouds) file.Add(*c);
   file.Commit();
 }

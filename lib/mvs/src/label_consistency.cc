@@ -5,7 +5,7 @@
 
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
-#include "satstereo/geo/utm.h"
+#include "satstereo/geo/projected_crs.h"
 #include "satstereo/mvs/label_set.h"
 
 namespace satstereo {
@@ -35,7 +35,7 @@ LabelConsistencySummary FilterByLabelConsistency(const std::vector<LabelledView>
     const std::uint8_t label = c.label[i];
     if (!checked_labels.Contains(label)) continue;
     double lon = 0, lat = 0;
-    UtmToGeodetic({c.easting_m[i], c.northing_m[i]}, c.zone, &lon, &lat);
+    c.crs.Inverse({c.easting_m[i], c.northing_m[i]}, &lon, &lat);
     int seen = 0, agree = 0;
     for (const LabelledView& v : views) {
       const ImagePoint p = v.rpc->Project(lon, lat, c.height_m[i]);

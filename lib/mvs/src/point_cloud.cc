@@ -29,8 +29,8 @@ void PointCloud::Add(double easting, double northing, double height, std::uint8_
 }
 
 void PointCloud::Append(const PointCloud& other) {
-  assert(other.empty() || empty() || other.zone == zone);
-  if (empty()) zone = other.zone;
+  assert(other.empty() || empty() || other.crs == crs);
+  if (empty()) crs = other.crs;
   const auto append = [](auto& to, const auto& from) { to.insert(to.end(), from.begin(), from.end()); };
   append(easting_m, other.easting_m);
   append(northing_m, other.northing_m);
@@ -61,8 +61,8 @@ void PointCloud::KeepIf(const std::vector<std::uint8_t>& keep) {
   compact(pair_id);
 }
 
-UtmBounds BoundsOf(const PointCloud& cloud) {
-  UtmBounds b;
+MapBounds BoundsOf(const PointCloud& cloud) {
+  MapBounds b;
   if (cloud.empty()) return b;
   const auto [min_e, max_e] = std::minmax_element(cloud.easting_m.begin(), cloud.easting_m.end());
   const auto [min_n, max_n] = std::minmax_element(cloud.northing_m.begin(), cloud.northing_m.end());

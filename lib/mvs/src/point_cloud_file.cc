@@ -17,7 +17,8 @@ static_assert(std::endian::native == std::endian::little, "point cloud files are
 
 namespace {
 
-constexpr char kMagic[8] = {'S', 'S', 'P', 'C', 'L', 'D', '0', '1'};
+// Version 2: the header holds the CRS's EPSG code (version 1 held a UTM zone).
+constexpr char kMagic[8] = {'S', 'S', 'P', 'C', 'L', 'D', '0', '2'};
 
 struct FileCloser {
   void operator()(std::FILE* f) const {
@@ -46,10 +47,10 @@ void WritePointCloudFile(const std::string& path, const PointCloud& cloud) {
   AtomicOutput output(path);
   std::unique_ptr<std::FILE, FileCloser> f(std::fopen(output.temp_path().c_str(), "wb"));
   if (!f) throw Error(ErrorCategory::kIo, path + ": cannot create the file: " + std::strerror(errno));
-  const std::int32_t zone[2] = {cloud.zone.zone, cloud.zone.north ? 1 : 0};
+  const std::int32_t crs[2] = {cloud.crs.Epsg(), 0};
   const std::uint64_t count = cloud.size();
   if (std::fwrite(kMagic, 1, sizeof(kMagic), f.get()) != sizeof(kMagic) ||
-      std::fwrite(zone, sizeof(zone), 1, f.get()) != 1 || std::fwrite(&count, sizeof(count), 1, f.get()) != 1) {
+      std::fwrite(crs, sizeof(crs), 1, f.get()) != 1 || std::fwrite(&count, sizeof(count), 1, f.get()) != 1) {
     throw Error(ErrorCategory::kIo, path + ": cannot write the point cloud: " + std::strerror(errno));
   }
   WriteArray(f.get(), cloud.easting_m, path);
@@ -70,11 +71,11 @@ PointCloud ReadPointCloudFile(const std::string& path) {
   std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
   if (!f) throw Error(ErrorCategory::kIo, path + ": cannot open the point cloud: " + std::strerror(errno));
   char magic[8];
-  std::int32_t zone[2];
+  std::int32_t crs[2];
   std::uint64_t count = 0;
   if (std::fread(magic, 1, sizeof(magic), f.get()) != sizeof(magic) || std::memcmp(magic, kMagic, 8) != 0 ||
-      std::fread(zone, sizeof(zone), 1, f.get()) != 1 || std::fread(&count, sizeof(count), 1, f.get()) != 1 ||
-      zone[0] < 0 || zone[0] > 60 || (zone[1] != 0 && zone[1] != 1)) {
+      std::fread(crs, sizeof(crs), 1, f.get()) != 1 || std::fread(&count, sizeof(count), 1, f.get()) != 1 ||
+      crs[0] <= 0 || crs[1] != 0) {
     throw Error(ErrorCategory::kIo, path + ": not a satstereo point cloud file");
   }
   // The count must match the file's size before anything is allocated for it.
@@ -92,7 +93,11 @@ PointCloud ReadPointCloudFile(const std::string& path) {
     throw Error(ErrorCategory::kIo, path + ": the point cloud file is truncated or has trailing bytes (" +
                                         std::to_string(count) + " points, " + std::to_string(payload) + " bytes)");
   }
-  cloud.zone = UtmZone{zone[0], zone[1] != 0};
+  try {
+    cloud.crs = ProjectedCrs::FromEpsg(crs[0]);
+  } catch (const Error& e) {
+    throw Error(ErrorCategory::kIo, path + ": " + e.what());
+  }
   const auto n = static_cast<std::size_t>(count);
   ReadArray(f.get(), &cloud.easting_m, n, path);
   ReadArray(f.get(), &cloud.northing_m, n, path);

@@ -12,7 +12,7 @@
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
 #include "satstereo/geo/local_enu_frame.h"
-#include "satstereo/geo/local_utm_map.h"
+#include "satstereo/geo/local_map_projection.h"
 #include "satstereo/rpc/projection_fit.h"
 
 namespace satstereo {
@@ -104,15 +104,16 @@ constexpr double kInfinity = std::numeric_limits<double>::infinity();
 // How far beyond the tile's heights the projections are fitted: the points a wrong match puts
 // outside the range stay well modelled.
 double FitHeightMargin(double min_h_m, double max_h_m) { return 0.1 * (max_h_m - min_h_m) + 10.0; }
-// The local UTM map is used where its check grid is within this of the exact conversions.
+// The local map projection is used where its check grid is within this of the exact conversions.
 constexpr double kLocalMapBoundM = 1e-3;
 
-// The UTM map over the frame's part of the job: the left window's corners at the heights the
+// The map projection over the frame's part of the job: the left window's corners at the heights the
 // projections were fitted over, widened by half on each side. Null when the corners do not localize
 // or the fit misses kLocalMapBoundM; the points then take the exact conversions, as do the points
 // outside the box.
-std::unique_ptr<LocalUtmMap> JobUtmMap(const RpcModel& left, const ImageWindow& window, double min_h_m, double max_h_m,
-                                       const LocalEnuFrame& frame, const UtmZone& zone) {
+std::unique_ptr<LocalMapProjection> JobMapProjection(const RpcModel& left, const ImageWindow& window, double min_h_m,
+                                                     double max_h_m, const LocalEnuFrame& frame,
+                                                     const ProjectedCrs& crs) {
   const double margin = FitHeightMargin(min_h_m, max_h_m);
   EnuPoint low{kInfinity, kInfinity, kInfinity}, high{-kInfinity, -kInfinity, -kInfinity};
   try {
@@ -129,7 +130,8 @@ std::unique_ptr<LocalUtmMap> JobUtmMap(const RpcModel& left, const ImageWindow& 
     }
     const double we = 0.5 * (high.east_m - low.east_m), wn = 0.5 * (high.north_m - low.north_m);
     const double wu = 0.5 * (high.up_m - low.up_m) + 10.0;
-    auto map = std::make_unique<LocalUtmMap>(frame, zone, EnuPoint{low.east_m - we, low.north_m - wn, low.up_m - wu},
+    auto map =
+        std::make_unique<LocalMapProjection>(frame, crs, EnuPoint{low.east_m - we, low.north_m - wn, low.up_m - wu},
                                              EnuPoint{high.east_m + we, high.north_m + wn, high.up_m + wu});
     if (map->max_error_m() < kLocalMapBoundM) return map;
   } catch (const Error&) {
@@ -165,8 +167,8 @@ PairProjections FitPairProjections(const RpcModel& left, const RpcModel& right, 
           FitProjection(right, right_window, hmin, hmax, frame, fit_options)};
 }
 
-PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const float> disparity, const UtmZone& zone,
-                                std::uint16_t pair_id, const TriangulationLayers& layers,
+PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const float> disparity,
+                                const ProjectedCrs& crs, std::uint16_t pair_id, const TriangulationLayers& layers,
                                 const TriangulationOptions& options, TriangulationSummary* summary) {
   const auto start = std::chrono::steady_clock::now();
   std::string why;
@@ -196,7 +198,7 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
   }
   TriangulationSummary local;
   PointCloud cloud;
-  cloud.zone = zone;
+  cloud.crs = crs;
   if (left_box.isEmpty()) {
     local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (summary) *summary = local;
@@ -219,16 +221,16 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
       options.refine_on_rpc || (options.rpc_above_fit_px > 0 &&
                                 std::max(local.left_fit_max_px, local.right_fit_max_px) > options.rpc_above_fit_px);
   local.refined_on_rpc = on_rpc;
-  const std::unique_ptr<LocalUtmMap> utm_map =
+  const std::unique_ptr<LocalMapProjection> map_projection =
       on_rpc ? nullptr
-             : JobUtmMap(*geometry.left, window_of(left_box), geometry.min_h_m, geometry.max_h_m, frame, zone);
+             : JobMapProjection(*geometry.left, window_of(left_box), geometry.min_h_m, geometry.max_h_m, frame, crs);
 
   std::vector<RowPoints> rows(static_cast<std::size_t>(disparity.height));
   std::string failure;
 #pragma omp parallel for schedule(dynamic, 8)
   for (int v = 0; v < disparity.height; ++v) {
     RowPoints& out = rows[static_cast<std::size_t>(v)];
-    out.cloud.zone = zone;
+    out.cloud.crs = crs;
     const float* d = disparity.row(v);
     try {
       for (int u = 0; u < disparity.width; ++u) {
@@ -252,17 +254,17 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
           continue;
         }
         const EnuPoint enu{X.x(), X.y(), X.z()};
-        UtmPoint e;
+        MapPoint e;
         GeodeticPoint g;
-        if (utm_map && utm_map->Contains(enu)) {
-          utm_map->Map(enu, &e.easting_m, &e.northing_m, &g.h_m);
+        if (map_projection && map_projection->Contains(enu)) {
+          map_projection->Map(enu, &e.easting_m, &e.northing_m, &g.h_m);
         } else {
           g = frame.ToGeodetic(enu);
           if (on_rpc && !RefineOnRpcs(*geometry.left, *geometry.right, p, q, &g)) {
             ++out.dropped_numerical;
             continue;
           }
-          e = GeodeticToUtm(g.lon_deg, g.lat_deg, zone);
+          e = crs.Forward(g.lon_deg, g.lat_deg);
         }
         const std::uint8_t label = layers.labels.empty() ? kNoLabel : layers.labels(u, v);
         const float intensity = layers.intensity.empty() ? 0.0f : layers.intensity(u, v);

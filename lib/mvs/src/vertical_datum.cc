@@ -9,12 +9,12 @@
 
 #include "satstereo/core/error.h"
 #include "satstereo/geo/geoid.h"
-#include "satstereo/geo/utm.h"
+#include "satstereo/geo/projected_crs.h"
 
 namespace satstereo {
 
-std::string VerticalDatum::Crs(const UtmZone& zone) const {
-  const std::string horizontal = "EPSG:" + std::to_string(zone.Epsg());
+std::string VerticalDatum::Crs(const ProjectedCrs& crs) const {
+  const std::string horizontal = "EPSG:" + std::to_string(crs.Epsg());
   return name == "egm96" ? horizontal + "+5773" : horizontal;
 }
 
@@ -63,7 +63,7 @@ GeoidOnGrid::GeoidOnGrid(const VerticalDatum& datum, const FusionGrid& grid, int
   for (int r = 0; r < m.rows; ++r) {
     for (int c = 0; c < m.cols; ++c) {
       double lon = 0, lat = 0;
-      UtmToGeodetic({m.min_e + c * m.spacing_m, m.max_n - r * m.spacing_m}, grid.zone, &lon, &lat);
+      grid.crs.Inverse({m.min_e + c * m.spacing_m, m.max_n - r * m.spacing_m}, &lon, &lat);
       m.n[static_cast<std::size_t>(r) * m.cols + c] = geoid.UndulationM(lon, lat);
     }
   }

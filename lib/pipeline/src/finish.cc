@@ -35,9 +35,9 @@ void WriteClouds(const fs::path& staging, const RunPlan& plan, const std::string
                  const std::vector<JobStatus>& statuses, const VerticalDatum& vertical, const GeoidOnGrid* geoid) {
   bool points = false;
   for (const JobStatus& s : statuses) points = points || (s.finished() && s.points > 0);
-  const std::optional<UtmZone> zone = points ? std::optional<UtmZone>(plan.zone) : std::nullopt;
-  CloudPlyFile ply((staging / "cloud.ply").string(), zone, vertical);
-  CloudLasFile las((staging / "cloud.las").string(), zone, vertical);
+  const std::optional<ProjectedCrs> crs = points ? std::optional<ProjectedCrs>(plan.crs) : std::nullopt;
+  CloudPlyFile ply((staging / "cloud.ply").string(), crs, vertical);
+  CloudLasFile las((staging / "cloud.las").string(), crs, vertical);
   for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
     if (statuses[k].finished()) {
       PointCloud cloud = ReadPointCloudFile((fs::path(JobFolder(run_dir, plan.jobs[k])) / "points.bin").string());

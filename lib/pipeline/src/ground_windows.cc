@@ -5,13 +5,13 @@
 
 namespace satstereo::internal {
 
-PixelWindow WindowOf(const RpcModel& rpc, int width, int height, const std::array<double, 4>& box, const UtmZone& zone,
-                     double min_h, double max_h, int min_size_px) {
+PixelWindow WindowOf(const RpcModel& rpc, int width, int height, const std::array<double, 4>& box,
+                     const ProjectedCrs& crs, double min_h, double max_h, int min_size_px) {
   std::vector<GeodeticPoint> points;
   for (int i = 0; i <= 2; ++i) {
     for (int j = 0; j <= 2; ++j) {
       double lon = 0, lat = 0;
-      UtmToGeodetic({box[0] + (box[2] - box[0]) * i / 2.0, box[1] + (box[3] - box[1]) * j / 2.0}, zone, &lon, &lat);
+      crs.Inverse({box[0] + (box[2] - box[0]) * i / 2.0, box[1] + (box[3] - box[1]) * j / 2.0}, &lon, &lat);
       points.push_back({lon, lat, min_h});
       points.push_back({lon, lat, max_h});
     }

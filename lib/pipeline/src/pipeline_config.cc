@@ -4,6 +4,8 @@
 #include <string>
 
 #include "satstereo/core/check.h"
+#include "satstereo/core/error.h"
+#include "satstereo/geo/projected_crs.h"
 #include "satstereo/io/options_json.h"
 #include "satstereo/pipeline/pipeline_config_json.h"
 
@@ -38,9 +40,14 @@ bool PipelineConfig::Check(std::string* why) const {
   if (aoi_utm && !((*aoi_utm)[0] < (*aoi_utm)[2] && (*aoi_utm)[1] < (*aoi_utm)[3])) {
     return CheckFailed(why, "aoi_utm must be E_MIN N_MIN E_MAX N_MAX with min < max");
   }
-  if (aoi_utm && utm_epsg == 0) return CheckFailed(why, "aoi_utm needs utm_epsg (the zone of its coordinates)");
-  if (utm_epsg != 0 && !((utm_epsg > 32600 && utm_epsg <= 32660) || (utm_epsg > 32700 && utm_epsg <= 32760))) {
-    return CheckFailed(why, "utm_epsg must be a WGS84 UTM code (326zz or 327zz), got " + std::to_string(utm_epsg));
+  if (aoi_utm && epsg == 0) return CheckFailed(why, "aoi_utm needs epsg (the CRS of its coordinates)");
+  if (epsg < 0) return CheckFailed(why, "epsg must be an EPSG code or 0, got " + std::to_string(epsg));
+  if (epsg != 0) {
+    try {
+      ProjectedCrs::FromEpsg(epsg);
+    } catch (const Error& e) {
+      return CheckFailed(why, std::string("epsg: ") + e.what());
+    }
   }
   if (height_range && !((*height_range)[0] < (*height_range)[1]))
     return CheckFailed(why, "height_range must be HMIN < HMAX");
@@ -70,6 +77,17 @@ bool PipelineConfig::Check(std::string* why) const {
 
 PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::string& source) {
   PipelineConfig c;
+  // "utm_epsg", the key's name while the grid could only be UTM, is still read.
+  if (json.is_object() && json.contains("utm_epsg")) {
+    if (json.contains("epsg")) {
+      throw Error(ErrorCategory::kInvalidInput, source + ": give epsg or its old name utm_epsg, not both");
+    }
+    nlohmann::json renamed = json;
+    renamed["epsg"] = renamed["utm_epsg"];
+    renamed.erase("utm_epsg");
+    ReadOptionsJson(renamed, &c, "", source);
+    return c;
+  }
   ReadOptionsJson(json, &c, "", source);
   return c;
 }

@@ -42,14 +42,14 @@ using internal::RunInputs;
 using internal::SecondsSince;
 using internal::WindowOf;
 
-UtmBounds UtmBoundsOf(const GroundVolume& v, const UtmZone& zone) {
-  UtmBounds b{1e300, 1e300, -1e300, -1e300};
+MapBounds MapBoundsOf(const GroundVolume& v, const ProjectedCrs& crs) {
+  MapBounds b{1e300, 1e300, -1e300, -1e300};
   for (int i = 0; i <= 8; ++i) {
     for (int j = 0; j <= 8; ++j) {
       if (i != 0 && i != 8 && j != 0 && j != 8) continue;
       const double lon = v.min_lon_deg + (v.max_lon_deg - v.min_lon_deg) * i / 8.0;
       const double lat = v.min_lat_deg + (v.max_lat_deg - v.min_lat_deg) * j / 8.0;
-      const UtmPoint p = GeodeticToUtm(lon, lat, zone);
+      const MapPoint p = crs.Forward(lon, lat);
       b.min_e = std::min(b.min_e, p.easting_m);
       b.max_e = std::max(b.max_e, p.easting_m);
       b.min_n = std::min(b.min_n, p.northing_m);
@@ -59,11 +59,11 @@ UtmBounds UtmBoundsOf(const GroundVolume& v, const UtmZone& zone) {
   return b;
 }
 
-GroundVolume LonLatOf(const UtmBounds& b, const UtmZone& zone, double min_h, double max_h) {
+GroundVolume LonLatOf(const MapBounds& b, const ProjectedCrs& crs, double min_h, double max_h) {
   GroundVolume v{1e300, -1e300, 1e300, -1e300, min_h, max_h};
   for (const auto& [e, n] : {std::pair{b.min_e, b.min_n}, {b.max_e, b.min_n}, {b.min_e, b.max_n}, {b.max_e, b.max_n}}) {
     double lon = 0, lat = 0;
-    UtmToGeodetic({e, n}, zone, &lon, &lat);
+    crs.Inverse({e, n}, &lon, &lat);
     v.min_lon_deg = std::min(v.min_lon_deg, lon);
     v.max_lon_deg = std::max(v.max_lon_deg, lon);
     v.min_lat_deg = std::min(v.min_lat_deg, lat);
@@ -72,10 +72,10 @@ GroundVolume LonLatOf(const UtmBounds& b, const UtmZone& zone, double min_h, dou
   return v;
 }
 
-// The AOI in UTM (bounds of the lon/lat box's edges) and its zone.
+// The AOI in the output CRS (bounds of the lon/lat box's edges) and that CRS.
 struct Aoi {
-  UtmZone zone;
-  UtmBounds utm;
+  ProjectedCrs crs;
+  MapBounds utm;
   GroundVolume lonlat;
 };
 
@@ -108,13 +108,31 @@ GroundVolume RoiFootprint(const ViewInfo& v, const std::array<double, 4>& roi, d
   return g;
 }
 
+// A CRS other than UTM is used in its area of use only: far outside it a projection's scale and
+// its datum shift are what nobody chose (UTM refuses points too far from its zone by itself).
+void CheckAreaOfUse(const ProjectedCrs& crs, double lon, double lat) {
+  const std::optional<AreaOfUse>& area = crs.area_of_use();
+  if (!area || area->Contains(lon, lat)) return;
+  char box[160];
+  std::snprintf(box, sizeof(box), " (lon %.3f to %.3f, lat %.3f to %.3f)", area->west_deg, area->east_deg,
+                area->south_deg, area->north_deg);
+  char centre[80];
+  std::snprintf(centre, sizeof(centre), "(lon %.4f, lat %.4f)", lon, lat);
+  std::string name = area->name;
+  while (!name.empty() && name.back() == '.') name.pop_back();
+  throw Error(ErrorCategory::kInvalidInput, "the AOI's centre " + std::string(centre) +
+                                                " is outside the area of use of " + crs.Name() + ": " + name + box);
+}
+
 Aoi ResolveAoi(const PipelineConfig& c, const std::vector<ViewInfo>& views, double min_h, double max_h) {
   Aoi aoi;
   if (c.aoi_utm) {
-    aoi.zone = UtmZoneFromEpsg(c.utm_epsg);
+    aoi.crs = ProjectedCrs::FromEpsg(c.epsg);
     const auto& a = *c.aoi_utm;
     aoi.utm = {a[0], a[1], a[2], a[3]};
-    aoi.lonlat = LonLatOf(aoi.utm, aoi.zone, min_h, max_h);
+    aoi.lonlat = LonLatOf(aoi.utm, aoi.crs, min_h, max_h);
+    CheckAreaOfUse(aoi.crs, 0.5 * (aoi.lonlat.min_lon_deg + aoi.lonlat.max_lon_deg),
+                   0.5 * (aoi.lonlat.min_lat_deg + aoi.lonlat.max_lat_deg));
     return aoi;
   }
   if (c.aoi_lonlat) {
@@ -127,8 +145,9 @@ Aoi ResolveAoi(const PipelineConfig& c, const std::vector<ViewInfo>& views, doub
   }
   const double lon = 0.5 * (aoi.lonlat.min_lon_deg + aoi.lonlat.max_lon_deg);
   const double lat = 0.5 * (aoi.lonlat.min_lat_deg + aoi.lonlat.max_lat_deg);
-  aoi.zone = c.utm_epsg ? UtmZoneFromEpsg(c.utm_epsg) : UtmZoneOf(lon, lat);
-  aoi.utm = UtmBoundsOf(aoi.lonlat, aoi.zone);
+  aoi.crs = c.epsg ? ProjectedCrs::FromEpsg(c.epsg) : ProjectedCrs(UtmZoneOf(lon, lat));
+  CheckAreaOfUse(aoi.crs, lon, lat);
+  aoi.utm = MapBoundsOf(aoi.lonlat, aoi.crs);
   return aoi;
 }
 
@@ -262,7 +281,7 @@ void CertifyEachJob(const RunInputs& in, RunPlan* plan) {
     const ViewInfo& left = in.views[static_cast<std::size_t>(job.first)];
     const ViewInfo& right = in.views[static_cast<std::size_t>(job.second)];
     const PixelWindow core =
-        WindowOf(left.rpc, left.width, left.height, job.core_utm, plan->zone, plan->min_h, plan->max_h);
+        WindowOf(left.rpc, left.width, left.height, job.core_utm, plan->crs, plan->min_h, plan->max_h);
     if (core.width == 0) {
       job.camera_fit_max_px = std::numeric_limits<double>::quiet_NaN();  // the job will be "outside"
       continue;
@@ -307,7 +326,7 @@ void CertifyEachJob(const RunInputs& in, RunPlan* plan) {
 // enforce the target on their own fits (TriangulationOptions::rpc_above_fit_px).
 void CertifyEachView(const RunInputs& in, int lattice, RunPlan* plan) {
   const PipelineConfig& c = plan->config;
-  const UtmBounds b = plan->grid.Bounds();
+  const MapBounds b = plan->grid.Bounds();
   const int nx = std::max(1, static_cast<int>(std::ceil((b.max_e - b.min_e) / plan->tile_m - 1e-9)));
   const int ny = static_cast<int>(plan->tiles.size()) / nx;
   std::vector<int> samples;
@@ -327,7 +346,7 @@ void CertifyEachView(const RunInputs& in, int lattice, RunPlan* plan) {
     const int v = k % views;
     if (!used[v]) continue;
     const ViewInfo& view = in.views[static_cast<std::size_t>(v)];
-    const PixelWindow core = WindowOf(view.rpc, view.width, view.height, plan->tiles[samples[k / views]], plan->zone,
+    const PixelWindow core = WindowOf(view.rpc, view.width, view.height, plan->tiles[samples[k / views]], plan->crs,
                                       plan->min_h, plan->max_h, 2);
     if (core.width == 0) continue;
     const PixelWindow w = internal::Widened(core, c.tile_overlap_px, view.width, view.height);
@@ -407,9 +426,9 @@ void PlanFusionTiles(RunPlan* plan) {
     f.row0 = windows[t].row0;
     f.width = windows[t].width;
     f.height = windows[t].height;
-    const UtmBounds reach = FusionTileReach(plan->grid, windows[t], plan->config.fusion);
+    const MapBounds reach = FusionTileReach(plan->grid, windows[t], plan->config.fusion);
     for (const PlannedJob& j : plan->jobs) {
-      const UtmBounds core{j.core_utm[0], j.core_utm[1], j.core_utm[2], j.core_utm[3]};
+      const MapBounds core{j.core_utm[0], j.core_utm[1], j.core_utm[2], j.core_utm[3]};
       if (core.Intersects(reach)) f.jobs.push_back(j.id);
     }
     plan->fusion_tiles.push_back(std::move(f));
@@ -499,7 +518,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
       const ViewInfo& r = in.views[static_cast<std::size_t>((*pair)[1])];
       const std::array<double, 4> box{aoi.utm.min_e, aoi.utm.min_n, aoi.utm.max_e, aoi.utm.max_n};
       TileRectifyRequest q;
-      q.tile = WindowOf(l.rpc, l.width, l.height, box, aoi.zone, l.rpc.height_off - l.rpc.height_scale,
+      q.tile = WindowOf(l.rpc, l.width, l.height, box, aoi.crs, l.rpc.height_off - l.rpc.height_scale,
                         l.rpc.height_off + l.rpc.height_scale);
       q.has_height_range = false;
       q.dem_margin_m = config.height_margin_m;
@@ -540,7 +559,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   }
   plan.min_h = min_h;
   plan.max_h = max_h;
-  plan.zone = aoi.zone;
+  plan.crs = aoi.crs;
   plan.aoi_utm = {aoi.utm.min_e, aoi.utm.min_n, aoi.utm.max_e, aoi.utm.max_n};
   plan.aoi_lonlat = {aoi.lonlat.min_lon_deg, aoi.lonlat.min_lat_deg, aoi.lonlat.max_lon_deg, aoi.lonlat.max_lat_deg};
   progress.Report(0.02, "plan: heights");
@@ -568,7 +587,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   plan.gsd_m = GroundSampleDistance(in.views[0], aoi.lonlat);
   const double resolution =
       config.resolution_m > 0 ? config.resolution_m : std::max(0.1, std::round(plan.gsd_m * 10) / 10);
-  plan.grid = MakeFusionGrid(aoi.zone, aoi.utm, resolution);
+  plan.grid = MakeFusionGrid(aoi.crs, aoi.utm, resolution);
   plan.tile_px = config.tile_size_px;
   const int in_flight = std::max(1, omp_get_max_threads());
   if (plan.tile_px == 0) {
@@ -584,7 +603,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   CheckJobMemory(config, plan.tile_px, in_flight);
   plan.tile_m = std::max(plan.grid.resolution_m,
                          std::round(plan.tile_px * plan.gsd_m / plan.grid.resolution_m) * plan.grid.resolution_m);
-  const UtmBounds b = plan.grid.Bounds();
+  const MapBounds b = plan.grid.Bounds();
   const int nx = std::max(1, static_cast<int>(std::ceil((b.max_e - b.min_e) / plan.tile_m - 1e-9)));
   const int ny = std::max(1, static_cast<int>(std::ceil((b.max_n - b.min_n) / plan.tile_m - 1e-9)));
   for (int j = 0; j < ny; ++j) {
@@ -715,7 +734,7 @@ nlohmann::json PlanToJson(const RunPlan& p) {
           {"created", RunProvenanceToJson(p.created)},
           {"config", PipelineConfigToJson(p.config)},
           {"crs", p.grid.Crs()},
-          {"utm_epsg", p.zone.Epsg()},
+          {"epsg", p.crs.Epsg()},
           {"aoi_utm", p.aoi_utm},
           {"aoi_lonlat", p.aoi_lonlat},
           {"height_range", {p.min_h, p.max_h}},
@@ -759,7 +778,7 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
     p.format_version = version;
     if (j.contains("created")) p.created = RunProvenanceFromJson(j["created"]);  // absent from older plans
     p.config = PipelineConfigFromJson(j.at("config"), source + ": config");
-    p.zone = UtmZoneFromEpsg(j.at("utm_epsg").get<int>());
+    p.crs = ProjectedCrs::FromEpsg(j.at("epsg").get<int>());
     p.aoi_utm = j.at("aoi_utm").get<std::array<double, 4>>();
     p.aoi_lonlat = j.at("aoi_lonlat").get<std::array<double, 4>>();
     const auto h = j.at("height_range").get<std::array<double, 2>>();
@@ -775,7 +794,7 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
     p.pairs = PlannedPairsFromJson(j.at("pairs"));
     p.pairs_considered = PlannedPairsFromJson(j.at("pairs_considered"));
     const auto& g = j.at("grid");
-    p.grid.zone = p.zone;
+    p.grid.crs = p.crs;
     p.grid.resolution_m = g.at("resolution_m").get<double>();
     p.grid.min_e = g.at("min_e").get<double>();
     p.grid.max_n = g.at("max_n").get<double>();

@@ -109,7 +109,7 @@ nlohmann::json ReportToJson(const RunReport& r) {
           {"seconds", seconds},
           {"peak_rss_mb", std::max({plan.peak_rss_mb, jobs_peak, finish_peak})},
           {"peak_rss_mb_by_stage", {{"plan", plan.peak_rss_mb}, {"jobs", jobs_peak}, {"finish", finish_peak}}},
-          {"crs", vertical.Crs(grid.zone)},
+          {"crs", vertical.Crs(grid.crs)},
           {"vertical_datum", {{"name", vertical.name}, {"heights", vertical.HeightDescription()}}},
           {"resolution_m", grid.resolution_m},
           {"grid", {{"geotransform", grid.Geotransform()}, {"width", grid.width}, {"height", grid.height}}},

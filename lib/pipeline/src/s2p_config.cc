@@ -29,8 +29,9 @@ double Number(const nlohmann::json& j, const std::string& path, const std::strin
   return j.get<double>();
 }
 
-// "epsg:32631" / "EPSG:32631" -> 32631; a UTM zone "31N" / "31s" -> 32631 / 32731.
-int UtmEpsg(const nlohmann::json& j, const std::string& path, const std::string& key) {
+// "epsg:2154" / "EPSG:32631" -> the code; a UTM zone "31N" / "31s" -> 32631 / 32731. Whether the code
+// is a CRS a grid can be in is PipelineConfig::Check's to say.
+int EpsgOf(const nlohmann::json& j, const std::string& path, const std::string& key) {
   if (!j.is_string()) Refuse(path, key, "must be a string");
   std::string text = j.get<std::string>();
   for (char& c : text) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
@@ -49,9 +50,7 @@ int UtmEpsg(const nlohmann::json& j, const std::string& path, const std::string&
   } catch (const std::exception&) {
     Refuse(path, key, "is not understood: " + j.get<std::string>());
   }
-  if (!((epsg > 32600 && epsg <= 32660) || (epsg > 32700 && epsg <= 32760))) {
-    Refuse(path, key, "names EPSG:" + std::to_string(epsg) + ": satstereo writes WGS 84 / UTM grids only");
-  }
+  if (epsg <= 0) Refuse(path, key, "is not understood: " + j.get<std::string>());
   return epsg;
 }
 
@@ -104,7 +103,7 @@ S2pConfig S2pConfigFromJson(const nlohmann::json& j, const std::string& path) {
       if (!v.is_string()) Refuse(path, key, "must be a path");
       out.out_dir = NextTo(path, v.get<std::string>());
     } else if (key == "out_crs" || key == "utm_zone") {
-      c.utm_epsg = UtmEpsg(v, path, key);
+      c.epsg = EpsgOf(v, path, key);
     } else {
       out.ignored.push_back(key);
     }

@@ -50,7 +50,7 @@ EnuToGridMap::EnuToGridMap(const LocalEnuFrame& frame, const UtmZone& zone, cons
 
 Eigen::Vector3d EnuToGridMap::Exact(const Eigen::Vector3d& enu) const {
   const GeodeticPoint g = frame_->ToGeodetic({enu.x(), enu.y(), enu.z()});
-  const UtmPoint u = GeodeticToUtm(g.lon_deg, g.lat_deg, zone_);
+  const MapPoint u = GeodeticToUtm(g.lon_deg, g.lat_deg, zone_);
   return {u.easting_m, u.northing_m, g.h_m};
 }
 

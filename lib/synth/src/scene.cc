@@ -45,7 +45,7 @@ Scene MakeFlatScene(double center_lon_deg, double center_lat_deg, double size_x_
   scene.center_lon_deg = center_lon_deg;
   scene.center_lat_deg = center_lat_deg;
   scene.grid.zone = UtmZoneOf(center_lon_deg, center_lat_deg);
-  const UtmPoint c = GeodeticToUtm(center_lon_deg, center_lat_deg, scene.grid.zone);
+  const MapPoint c = GeodeticToUtm(center_lon_deg, center_lat_deg, scene.grid.zone);
   scene.grid.resolution_m = resolution_m;
   scene.grid.width = static_cast<int>(std::lround(size_x_m / resolution_m));
   scene.grid.height = static_cast<int>(std::lround(size_y_m / resolution_m));

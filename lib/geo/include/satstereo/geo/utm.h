@@ -2,6 +2,8 @@
 
 #include <string>
 
+#include "satstereo/geo/map_coordinates.h"
+
 namespace satstereo {
 
 // A UTM zone (1..60, north or south hemisphere) or a UPS polar zone (zone 0).
@@ -16,11 +18,6 @@ struct UtmZone {
   bool operator==(const UtmZone&) const = default;
 };
 
-struct UtmPoint {
-  double easting_m = 0.0;
-  double northing_m = 0.0;
-};
-
 // The standard zone of a point (GeographicLib UTMUPS::StandardZone): 6-degree zones with the
 // Norway (32V) and Svalbard (31X, 33X, 35X, 37X) exceptions, UPS beyond 84 N / 80 S.
 // Throws Error(kInvalidInput) for non-finite or out-of-range coordinates.
@@ -31,18 +28,9 @@ UtmZone UtmZoneFromEpsg(int epsg);
 
 // Projects into the given zone (which need not be the point's standard zone: a whole AOI uses the
 // zone of its centre). Throws Error(kInvalidInput) when the point is too far from the zone.
-UtmPoint GeodeticToUtm(double lon_deg, double lat_deg, const UtmZone& zone);
+MapPoint GeodeticToUtm(double lon_deg, double lat_deg, const UtmZone& zone);
 
 // Inverse of GeodeticToUtm; returns (lon, lat) in degrees.
-void UtmToGeodetic(const UtmPoint& p, const UtmZone& zone, double* lon_deg, double* lat_deg);
-
-// A box of eastings and northings in one zone (min > max: empty).
-struct UtmBounds {
-  double min_e = 0, min_n = 0, max_e = -1, max_n = -1;
-  bool empty() const { return min_e > max_e; }
-  bool Intersects(const UtmBounds& o) const {
-    return !empty() && !o.empty() && min_e <= o.max_e && o.min_e <= max_e && min_n <= o.max_n && o.min_n <= max_n;
-  }
-};
+void UtmToGeodetic(const MapPoint& p, const UtmZone& zone, double* lon_deg, double* lat_deg);
 
 }  // namespace satstereo

@@ -1,6 +1,6 @@
 #pragma once
 
-// Median fusion of every pair's points onto one UTM grid (Facciolo et al. 2017: the per-cell median of
+// Median fusion of every pair's points onto one map grid (Facciolo et al. 2017: the per-cell median of
 // all pairs' heights is what makes multi-date stereo robust to the pairs that failed somewhere), with
 // the labels fused by the same median: each cell's label is the label of its median-height point, or
 // optionally a vote weighted by the matching confidence. With labels, three semantic rules: ground
@@ -21,28 +21,28 @@
 #include "satstereo/core/image.h"
 #include "satstereo/core/progress.h"
 #include "satstereo/core/schema.h"
-#include "satstereo/geo/utm.h"
+#include "satstereo/geo/projected_crs.h"
 #include "satstereo/mvs/point_cloud.h"
 
 namespace satstereo {
 
-// A north-up UTM grid: cell (col, row) covers easting [min_e + col r, min_e + (col + 1) r) and
-// northing (max_n - (row + 1) r, max_n - row r].
+// A north-up grid of a projected CRS (UTM by default): cell (col, row) covers easting
+// [min_e + col r, min_e + (col + 1) r) and northing (max_n - (row + 1) r, max_n - row r].
 struct FusionGrid {
-  UtmZone zone;
+  ProjectedCrs crs;
   double resolution_m = 0.5;
   double min_e = 0, max_n = 0;  // outer corner of cell (0, 0)
   int width = 0, height = 0;
-  // GDAL geotransform (x0, dx, 0, y0, 0, -dy) and the CRS "EPSG:326zz".
+  // GDAL geotransform (x0, dx, 0, y0, 0, -dy) and the CRS, "EPSG:326zz" or the code given.
   std::array<double, 6> Geotransform() const;
   std::string Crs() const;
-  UtmBounds Bounds() const;
+  MapBounds Bounds() const;
 };
 
 // The grid of resolution r whose corners are multiples of r and which covers `box`. Throws
 // Error(kInvalidInput) for an empty box or a resolution <= 0, Error(kOutOfMemoryBudget) beyond
 // 2^31 cells.
-FusionGrid MakeFusionGrid(const UtmZone& zone, const UtmBounds& box, double resolution_m);
+FusionGrid MakeFusionGrid(const ProjectedCrs& crs, const MapBounds& box, double resolution_m);
 
 enum class LabelFusion {
   kMedianSample,  // the label of the median-height point of the cell
@@ -131,7 +131,7 @@ struct FusionOptions {
 // In memory: `cloud` is set. On disk: `load` reads them (called once per output tile they touch, from
 // any thread).
 struct CloudChunk {
-  UtmBounds bounds;
+  MapBounds bounds;
   std::shared_ptr<const PointCloud> cloud;
   std::function<std::shared_ptr<const PointCloud>()> load;
 };
@@ -181,7 +181,7 @@ std::vector<CellWindow> FusionTiles(const FusionGrid& grid, const FusionOptions&
 // The ground whose points can change a tile: the tile, the halo its neighbourhood rules read
 // (neighbour cells, hole filling, the ground filter's terrain) and the co-registration margin. A
 // chunk whose bounds miss it is never read for the tile.
-UtmBounds FusionTileReach(const FusionGrid& grid, const CellWindow& tile, const FusionOptions& options);
+MapBounds FusionTileReach(const FusionGrid& grid, const CellWindow& tile, const FusionOptions& options);
 
 // Each pair's registration to the all-pairs median over the central registration window
 // (FusionOptions::co_register); empty when co_register is off.
@@ -205,7 +205,7 @@ using FusedTileSink = std::function<void(const FusedRasters& tile)>;
 
 // Fuses the chunks onto the grid, output tile by output tile (OpenMP over tiles). The result does not
 // depend on the order of the chunks nor on the thread count. Throws Error(kInvalidInput) for bad
-// options or a chunk of another UTM zone, Error(kCancelled) when the progress callback asks.
+// options or a chunk of another CRS, Error(kCancelled) when the progress callback asks.
 FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& chunks, const FusionOptions& options,
                          const FusedTileSink& sink, const Progress& progress = {});
 

@@ -1,12 +1,12 @@
 #pragma once
 
 // The files of a fused DSM, as docs/architecture.md lists them, each band with its description and
-// unit, each file with a nodata value: dsm.tif (COG Float32, NaN nodata, UTM CRS), labels.tif (COG
+// unit, each file with a nodata value: dsm.tif (COG Float32, NaN nodata, the run's projected CRS), labels.tif (COG
 // UInt8 with the label colour table and category names, 0 = no data), count.tif (COG UInt16: band 1
 // the points per cell, band 2 the distinct pairs per cell, 0 = no point), spread.tif (COG Float32:
 // the median absolute deviation of the heights per cell), ortho.tif (COG Float32: the median
 // intensity of the cell's points), filled.tif (COG UInt8, 1 where hole filling set the cell, 0 where
-// measured, 255 = no height; only when it ran), cloud.ply (binary PLY: x y z as UTM Float64, label,
+// measured, 255 = no height; only when it ran), cloud.ply (binary PLY: x y z as Float64 in that CRS, label,
 // confidence, intensity, residual and pair per point) and cloud.las (LAS 1.4 of the same points).
 // Every file appears only when complete.
 
@@ -49,10 +49,10 @@ void WriteFusedRasters(const std::string& out_dir, const FusionGrid& grid, const
                        const FusionFileOptions& options = {});
 
 // cloud.ply, cloud by cloud: the file holds "comment crs EPSG:326zz" (the vertical datum's CRS,
-// VerticalDatum::Crs) when `zone` is given.
+// VerticalDatum::Crs) when `crs` is given.
 class CloudPlyFile {
  public:
-  CloudPlyFile(const std::string& path, const std::optional<UtmZone>& zone, const VerticalDatum& vertical = {});
+  CloudPlyFile(const std::string& path, const std::optional<ProjectedCrs>& crs, const VerticalDatum& vertical = {});
   ~CloudPlyFile();
   void Add(const PointCloud& cloud);
   void Commit();
@@ -65,10 +65,10 @@ class CloudPlyFile {
 // cloud.las (LAS 1.4, point format 6, 1 mm), cloud by cloud: the classification is the label's ASPRS
 // class (AsprsClassOfLabel), the user data the label itself, the point source the pair, the
 // intensity the left image's value (rounded, clamped to 16 bits); the CRS (EPSG:326zz / 327zz) as a
-// WKT record when `zone` is given.
+// WKT record when `crs` is given.
 class CloudLasFile {
  public:
-  CloudLasFile(const std::string& path, const std::optional<UtmZone>& zone, const VerticalDatum& vertical = {});
+  CloudLasFile(const std::string& path, const std::optional<ProjectedCrs>& crs, const VerticalDatum& vertical = {});
   ~CloudLasFile();
   void Add(const PointCloud& cloud);
   void Commit();

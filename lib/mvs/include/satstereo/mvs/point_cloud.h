@@ -1,13 +1,13 @@
 #pragma once
 
-// The 3-D points of one pair (or one tile of one pair) in a UTM zone, structure of arrays: what
+// The 3-D points of one pair (or one tile of one pair) in a projected CRS, structure of arrays: what
 // triangulation produces, fusion bins and the PLY writer streams.
 
 #include <cstddef>
 #include <cstdint>
 #include <vector>
 
-#include "satstereo/geo/utm.h"
+#include "satstereo/geo/projected_crs.h"
 
 namespace satstereo {
 
@@ -15,8 +15,8 @@ namespace satstereo {
 inline constexpr std::uint8_t kNoLabel = 0;
 
 struct PointCloud {
-  UtmZone zone;
-  std::vector<double> easting_m, northing_m, height_m;  // UTM and ellipsoidal height
+  ProjectedCrs crs;
+  std::vector<double> easting_m, northing_m, height_m;  // in crs, and the WGS 84 ellipsoidal height
   std::vector<std::uint8_t> label;                      // US3D / LAS code, kNoLabel when none
   std::vector<float> intensity;                         // the left image's value at the pixel
   std::vector<float> confidence;                        // the matcher's, in [0, 1] (1 when none)
@@ -28,13 +28,13 @@ struct PointCloud {
   void Reserve(std::size_t n);
   void Add(double easting, double northing, double height, std::uint8_t point_label, float point_intensity,
            float point_confidence, float point_residual, std::uint16_t point_pair);
-  // Appends all of another cloud of the same zone.
+  // Appends all of another cloud of the same CRS.
   void Append(const PointCloud& other);
   // Keeps the points i with keep[i] != 0, in their order; keep has size() entries.
   void KeepIf(const std::vector<std::uint8_t>& keep);
 };
 
 // The horizontal bounding box of a cloud (empty clouds give min > max).
-UtmBounds BoundsOf(const PointCloud& cloud);
+MapBounds BoundsOf(const PointCloud& cloud);
 
 }  // namespace satstereo

@@ -15,7 +15,7 @@
 
 #include "satstereo/core/image.h"
 #include "satstereo/core/schema.h"
-#include "satstereo/geo/utm.h"
+#include "satstereo/geo/projected_crs.h"
 #include "satstereo/mvs/point_cloud.h"
 #include "satstereo/rpc/projection_fit.h"
 #include "satstereo/rpc/rpc_model.h"
@@ -88,16 +88,16 @@ PairProjections FitPairProjections(const RpcModel& left, const RpcModel& right, 
                                    const ImageWindow& right_window, double min_h_m, double max_h_m,
                                    const TriangulationOptions& options = {});
 
-// Points in the UTM zone `zone`, in row-major pixel order, tagged with `pair_id`; their label is the
+// Points in the projected CRS `crs`, in row-major pixel order, tagged with `pair_id`; their label is the
 // label layer's (kNoLabel without one), intensity 0 and confidence 1 without those layers. A point's
-// UTM coordinates and height come from the job's LocalUtmMap (geo/local_utm_map.h, within 1 mm of
-// the exact conversions; measured within micrometres) when its box holds the point, else from the
-// exact conversions, as every point refined on the RPCs.
+// map coordinates and height come from the job's LocalMapProjection (geo/local_map_projection.h,
+// within 1 mm of the exact conversions; measured within micrometres) when its box holds the point,
+// else from the exact conversions, as every point refined on the RPCs.
 // Deterministic and independent of the thread count. Throws Error(kInvalidInput) for missing cameras,
 // bad options, a height range that is empty or layers of another size than the disparity,
 // Error(kNumericalFailure) when a projection fit fails.
-PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const float> disparity, const UtmZone& zone,
-                                std::uint16_t pair_id, const TriangulationLayers& layers = {},
+PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const float> disparity,
+                                const ProjectedCrs& crs, std::uint16_t pair_id, const TriangulationLayers& layers = {},
                                 const TriangulationOptions& options = {}, TriangulationSummary* summary = nullptr);
 
 }  // namespace satstereo

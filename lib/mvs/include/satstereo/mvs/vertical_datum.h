@@ -22,7 +22,7 @@ struct VerticalDatum {
   bool ellipsoidal() const { return name == "ellipsoid"; }
   // The output CRS: "EPSG:326zz" for ellipsoidal heights, "EPSG:326zz+5773" (EGM96 height) for egm96;
   // a grid of unknown vertical CRS keeps the horizontal CRS alone (the band says what the heights are).
-  std::string Crs(const UtmZone& zone) const;
+  std::string Crs(const ProjectedCrs& crs) const;
   // "height above the WGS 84 ellipsoid", "height above the EGM96 geoid", "height above the geoid of FILE".
   std::string HeightDescription() const;
   // The grid file to read: PROJ's egm96_15.gtx found in its data folder for "egm96", the path
@@ -36,7 +36,7 @@ class GeoidOnGrid {
   // Throws Error(kIo) for an unreadable grid, Error(kNoOverlap) where the grid does not cover the AOI.
   GeoidOnGrid(const VerticalDatum& datum, const FusionGrid& grid, int step = 64);
   ~GeoidOnGrid();
-  // N at a UTM position of the grid's zone (outside the grid: the nearest lattice value's cell).
+  // N at a position in the grid's CRS (outside the grid: the nearest lattice value's cell).
   double UndulationM(double easting, double northing) const;
   // Subtracts N from every finite height of the window's DSM.
   void ToOrthometric(FusedRasters* window) const;

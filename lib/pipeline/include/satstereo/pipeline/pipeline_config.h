@@ -62,7 +62,7 @@ struct PipelineConfig {
   std::vector<std::string> images, labels;
   std::optional<std::array<double, 4>> aoi_lonlat, aoi_utm;
   std::optional<std::array<double, 4>> roi_px;  // x y w h in the first image's pixels
-  int utm_epsg = 0;
+  int epsg = 0;                                 // geo/projected_crs.h; 0: the UTM zone of the AOI's centre
   double resolution_m = 0;
   std::optional<std::array<double, 2>> height_range;
   std::string dem, geoid;
@@ -90,13 +90,17 @@ struct PipelineConfig {
                 "the AOI as [lon_min, lat_min, lon_max, lat_max]; null (and no aoi_utm): the ground two images or "
                 "more see"},
           o.aoi_lonlat);
-    visit(Field{"aoi_utm", "m", -kUnbounded, kUnbounded, "the AOI as [e_min, n_min, e_max, n_max] in utm_epsg"},
+    visit(Field{"aoi_utm", "m", -kUnbounded, kUnbounded, "the AOI as [e_min, n_min, e_max, n_max] in epsg's CRS"},
           o.aoi_utm);
     visit(Field{"roi_px", "px", 0, kUnbounded,
                 "the AOI as [x, y, w, h] in the first image's pixels (s2p's roi): the box of the ground it sees "
                 "between the scene's heights"},
           o.roi_px);
-    visit(Field{"utm_epsg", "", 0, 32760, "output CRS, 326zz or 327zz; 0: the AOI centre's zone"}, o.utm_epsg);
+    visit(Field{"epsg", "", 0, kUnbounded,
+                "output CRS: any projected EPSG CRS in metres with east and north axes (UTM 326zz / 327zz, "
+                "Lambert-93 2154, a state plane in metres); 0: the UTM zone of the AOI's centre. Read as utm_epsg "
+                "too, its old name"},
+          o.epsg);
     visit(Field{"resolution_m", "m", 0, 1000, "grid cell; 0: the first image's GSD at the AOI centre, to 0.1 m"},
           o.resolution_m);
     visit(Field{"height_range", "m", -kUnbounded, kUnbounded,
@@ -131,7 +135,7 @@ struct PipelineConfig {
     visit(Field{"write_cloud", "", 0, 0, "write cloud.ply and cloud.las"}, o.write_cloud);
     visit(Field{"vertical_datum", "", 0, 0,
                 "the heights written: ellipsoid (WGS 84), egm96 (orthometric above PROJ's egm96_15.gtx; CRS "
-                "EPSG:326zz+5773) or the path of a geoid grid PROJ reads"},
+                "EPSG:<epsg>+5773) or the path of a geoid grid PROJ reads"},
           o.vertical_datum);
   }
 };

@@ -19,8 +19,9 @@
 
 namespace satstereo {
 
-// plan.json's format: a plan of another version is refused with a message naming both.
-inline constexpr int kPlanFormatVersion = 2;
+// plan.json's format: a plan of another version is refused with a message naming both. Version 3:
+// "epsg" (any projected CRS) replaced "utm_epsg".
+inline constexpr int kPlanFormatVersion = 3;
 
 // One job: a pair over one processing tile of the AOI.
 struct PlannedJob {
@@ -61,10 +62,10 @@ struct FusionTilePlan {
 
 struct RunPlan {
   int format_version = kPlanFormatVersion;
-  RunProvenance created;  // when MakePlan ran (plan.json's "created")
-  PipelineConfig config;  // the effective configuration, paths absolute
-  UtmZone zone;
-  std::array<double, 4> aoi_utm{};     // e_min n_min e_max n_max
+  RunProvenance created;               // when MakePlan ran (plan.json's "created")
+  PipelineConfig config;               // the effective configuration, paths absolute
+  ProjectedCrs crs;                    // the grid's (PipelineConfig::epsg)
+  std::array<double, 4> aoi_utm{};     // e_min n_min e_max n_max in crs
   std::array<double, 4> aoi_lonlat{};  // lon_min lat_min lon_max lat_max
   double min_h = 0, max_h = 0;         // the scene's heights (given, the DEM's, SIFT's or the RPCs' guess)
   std::string height_source;

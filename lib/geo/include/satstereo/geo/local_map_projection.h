@@ -1,27 +1,28 @@
 #pragma once
 
-// UTM coordinates and ellipsoidal heights of the points of a local ENU frame from cubic polynomials
-// in (east, north, up), fitted over a box of the frame: per point 3 x 20 multiply-adds instead of the
-// exact chain (ENU -> geocentric -> geodetic -> transverse Mercator). Over a box a few kilometres
-// wide the polynomials are within micrometres of the exact chain; max_error_m() is what a check grid
-// offset from the fit's measured, and a caller uses the map only when that is below its bound.
+// Map coordinates (a projected CRS's) and ellipsoidal heights of the points of a local ENU frame from
+// cubic polynomials in (east, north, up), fitted over a box of the frame: per point 3 x 20
+// multiply-adds instead of the exact chain (ENU -> geocentric -> geodetic -> the CRS's projection,
+// a PROJ call for a CRS other than UTM). Over a box a few kilometres wide the polynomials are within
+// micrometres of the exact chain; max_error_m() is what a check grid offset from the fit's measured,
+// and a caller uses the map only when that is below its bound.
 
 #include <array>
 
 #include "satstereo/geo/geodetic.h"
 #include "satstereo/geo/local_enu_frame.h"
-#include "satstereo/geo/utm.h"
+#include "satstereo/geo/projected_crs.h"
 
 namespace satstereo {
 
-class LocalUtmMap {
+class LocalMapProjection {
  public:
   // The box: its lowest and highest corners in the frame (metres). Throws Error(kInvalidInput) for an
   // empty or non-finite box.
-  LocalUtmMap(const LocalEnuFrame& frame, const UtmZone& zone, const EnuPoint& low, const EnuPoint& high);
+  LocalMapProjection(const LocalEnuFrame& frame, const ProjectedCrs& crs, const EnuPoint& low, const EnuPoint& high);
 
   bool Contains(const EnuPoint& p) const;
-  // Easting, northing (metres, `zone`) and ellipsoidal height of a point of the box.
+  // Easting, northing (metres, in `crs`) and ellipsoidal height of a point of the box.
   void Map(const EnuPoint& p, double* easting_m, double* northing_m, double* h_m) const;
   // The largest difference (metres, horizontal or vertical) from the exact chain on the check grid.
   double max_error_m() const { return max_error_m_; }

@@ -1,4 +1,4 @@
-#include "satstereo/geo/local_utm_map.h"
+#include "satstereo/geo/local_map_projection.h"
 
 #include <Eigen/Dense>
 #include <algorithm>
@@ -38,19 +38,20 @@ void Monomials(double x, double y, double z, double* m) {
 }
 
 // The exact chain: easting, northing, height.
-std::array<double, 3> Exact(const LocalEnuFrame& frame, const UtmZone& zone, const EnuPoint& p) {
+std::array<double, 3> Exact(const LocalEnuFrame& frame, const ProjectedCrs& crs, const EnuPoint& p) {
   const GeodeticPoint g = frame.ToGeodetic(p);
-  const UtmPoint u = GeodeticToUtm(g.lon_deg, g.lat_deg, zone);
+  const MapPoint u = crs.Forward(g.lon_deg, g.lat_deg);
   return {u.easting_m, u.northing_m, g.h_m};
 }
 
 }  // namespace
 
-LocalUtmMap::LocalUtmMap(const LocalEnuFrame& frame, const UtmZone& zone, const EnuPoint& low, const EnuPoint& high) {
+LocalMapProjection::LocalMapProjection(const LocalEnuFrame& frame, const ProjectedCrs& crs, const EnuPoint& low,
+                                       const EnuPoint& high) {
   const std::array<double, 3> lo{low.east_m, low.north_m, low.up_m}, hi{high.east_m, high.north_m, high.up_m};
   for (int a = 0; a < 3; ++a) {
     if (!std::isfinite(lo[a]) || !std::isfinite(hi[a]) || !(lo[a] < hi[a])) {
-      throw Error(ErrorCategory::kInvalidInput, "local UTM map: the box is empty or not finite");
+      throw Error(ErrorCategory::kInvalidInput, "local map projection: the box is empty or not finite");
     }
     centre_[a] = 0.5 * (lo[a] + hi[a]);
     half_[a] = 0.5 * (hi[a] - lo[a]);
@@ -72,7 +73,7 @@ LocalUtmMap::LocalUtmMap(const LocalEnuFrame& frame, const UtmZone& zone, const 
         double m[kTerms];
         Monomials(x, y, z, m);
         for (int t = 0; t < kTerms; ++t) design(row, t) = m[t];
-        const std::array<double, 3> e = Exact(frame, zone, point(x, y, z));
+        const std::array<double, 3> e = Exact(frame, crs, point(x, y, z));
         for (int a = 0; a < 3; ++a) values(row, a) = e[a];
       }
     }
@@ -87,7 +88,7 @@ LocalUtmMap::LocalUtmMap(const LocalEnuFrame& frame, const UtmZone& zone, const 
         const double x = 0.5 * (node(i, kXy) + node(i + 1, kXy)), y = 0.5 * (node(j, kXy) + node(j + 1, kXy));
         const double z = 0.5 * (node(k, kZ) + node(k + 1, kZ));
         const EnuPoint p = point(x, y, z);
-        const std::array<double, 3> e = Exact(frame, zone, p);
+        const std::array<double, 3> e = Exact(frame, crs, p);
         double f[3];
         Map(p, &f[0], &f[1], &f[2]);
         for (int a = 0; a < 3; ++a) max_error_m_ = std::max(max_error_m_, std::abs(f[a] - e[a]));
@@ -96,12 +97,12 @@ LocalUtmMap::LocalUtmMap(const LocalEnuFrame& frame, const UtmZone& zone, const 
   }
 }
 
-bool LocalUtmMap::Contains(const EnuPoint& p) const {
+bool LocalMapProjection::Contains(const EnuPoint& p) const {
   return std::abs(p.east_m - centre_[0]) <= half_[0] && std::abs(p.north_m - centre_[1]) <= half_[1] &&
          std::abs(p.up_m - centre_[2]) <= half_[2];
 }
 
-void LocalUtmMap::Map(const EnuPoint& p, double* easting_m, double* northing_m, double* h_m) const {
+void LocalMapProjection::Map(const EnuPoint& p, double* easting_m, double* northing_m, double* h_m) const {
   double m[kTerms];
   Monomials((p.east_m - centre_[0]) / half_[0], (p.north_m - centre_[1]) / half_[1], (p.up_m - centre_[2]) / half_[2],
             m);
