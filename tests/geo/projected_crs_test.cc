@@ -71,25 +71,15 @@ TEST(ProjectedCrs, IsTheSameFromEveryThread) {
   const ProjectedCrs crs = ProjectedCrs::FromEpsg(2154);
   constexpr int kPoints = 4000;
   std::vector<double> serial(2 * kPoints), parallel(2 * kPoints);
-  const auto point = [](int i, double* lon, double* lat) {
-    *lon = -1.0 + 0.001 * (i % 100);
-    *lat = 45.0 + 0.001 * (i / 100);
+  // Point i of a 100 x 40 lattice, into its two slots of `out`.
+  const auto forward = [&](int i, std::vector<double>* out) {
+    const MapPoint p = crs.Forward(-1.0 + 0.001 * (i % 100), 45.0 + 0.001 * (i / 100));
+    (*out)[2 * i] = p.easting_m;
+    (*out)[2 * i + 1] = p.northing_m;
   };
-  for (int i = 0; i < kPoints; ++i) {
-    double lon = 0, lat = 0;
-    point(i, &lon, &lat);
-    const MapPoint p = crs.Forward(lon, lat);
-    serial[2 * i] = p.easting_m;
-    serial[2 * i + 1] = p.northing_m;
-  }
+  for (int i = 0; i < kPoints; ++i) forward(i, &serial);
 #pragma omp parallel for num_threads(4)
-  for (int i = 0; i < kPoints; ++i) {
-    double lon = 0, lat = 0;
-    point(i, &lon, &lat);
-    const MapPoint p = crs.Forward(lon, lat);
-    parallel[2 * i] = p.easting_m;
-    parallel[2 * i + 1] = p.northing_m;
-  }
+  for (int i = 0; i < kPoints; ++i) forward(i, &parallel);
   EXPECT_EQ(serial, parallel);
 }
 
