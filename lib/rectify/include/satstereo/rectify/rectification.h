@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "satstereo/core/pixel_window.h"
+#include "satstereo/core/schema.h"
 #include "satstereo/geo/geodetic.h"
 #include "satstereo/rpc/rpc_model.h"
 
@@ -55,6 +56,17 @@ struct RectifyOptions {
   // Refuse ranges wider than this (memory of the matcher): an error, never a silent crop.
   int max_disparities = 1024;
   bool Check(std::string* why) const;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"grid", "", 2, 100, "virtual correspondences per tile side"}, o.grid);
+    visit(Field{"heights", "", 2, 100, "heights of the virtual correspondences, from min to max"}, o.heights);
+    visit(Field{"disparity_margin_px", "px", 0, 1000, "added on both sides of the range the heights give"},
+          o.disparity_margin_px);
+    visit(Field{"max_disparities", "", 1, kUnbounded,
+                "ranges wider than this are refused (the matcher's memory): an error, never a silent crop"},
+          o.max_disparities);
+  }
 };
 
 // The rectification of one tile.
