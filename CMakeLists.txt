@@ -19,6 +19,13 @@ option(SATSTEREO_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" O
 # Shared libraries (libsatstereo_<module>.so) instead of static archives; the installed binary finds
 # them through its RPATH ($ORIGIN/../lib...).
 option(SATSTEREO_BUILD_SHARED "Build the modules as shared libraries" OFF)
+# The Python module (python/, pybind11). Off in sanitizer builds: the interpreter is not instrumented,
+# so the module would need ASan preloaded into it.
+option(SATSTEREO_BUILD_PYTHON "Build the Python module satstereo (pybind11)" ON)
+set(SATSTEREO_PYTHON "/usr/bin/python3" CACHE FILEPATH "The Python interpreter the module is built for")
+# Debian's layout for modules of every python3 (/usr/lib/python3/dist-packages with the prefix /usr).
+set(SATSTEREO_PYTHON_INSTALL_DIR "lib/python3/dist-packages" CACHE STRING
+    "Where cmake --install puts the Python package, relative to the prefix")
 set(BUILD_SHARED_LIBS ${SATSTEREO_BUILD_SHARED})
 # The libFuzzer targets of fuzz/ (scripts/fuzz.sh): clang, every library instrumented for coverage,
 # ASan and UBSan; the CLI, the tests and the benchmarks are not built.
@@ -65,6 +72,9 @@ if(SATSTEREO_FUZZ)
   add_subdirectory(fuzz)
 else()
   add_subdirectory(apps/satstereo)
+  if(SATSTEREO_BUILD_PYTHON AND NOT SATSTEREO_SANITIZE)
+    add_subdirectory(python)
+  endif()
 endif()
 
 if(SATSTEREO_BUILD_TESTS)

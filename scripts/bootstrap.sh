@@ -19,6 +19,9 @@ packages=(
   pkgconf dpkg-dev
   # the outputs' tests: the readers of the field (Open3D and meshio for cloud.ply)
   python3-open3d python3-meshio
+  # the Python module (pybind11 over Debian's python3) and its tests: NumPy, pytest, GDAL's Python
+  # bindings (the examples read images with them) and Dask's distributed (the Dask engine)
+  pybind11-dev python3-dev python3-numpy python3-pytest python3-gdal python3-distributed
   # the fuzz targets (scripts/fuzz.sh): clang with its libFuzzer, sanitizers and OpenMP runtime
   clang-14 libclang-rt-14-dev libomp-14-dev
 )

@@ -129,3 +129,25 @@ foreach(entry IN LISTS SATSTEREO_FUZZ_TARGETS)
   add_test(NAME fuzz/${name} COMMAND fuzz_replay_${name} ${PROJECT_SOURCE_DIR}/fuzz/regressions/${name})
   set_tests_properties(fuzz/${name} PROPERTIES TIMEOUT 120 LABELS fuzz)
 endforeach()
+
+# The Python module: the pytest suite (tests/python) with Debian's interpreter and this build's
+# package, then the examples against an installed prefix (tests/examples/run_examples.cmake).
+if(TARGET satstereo_python)
+  add_test(NAME python/bindings
+    COMMAND ${CMAKE_COMMAND} -E env PYTHONPATH=${SATSTEREO_PYTHONPATH} PYTHONDONTWRITEBYTECODE=1
+            SATSTEREO_CLI=$<TARGET_FILE:satstereo>
+            SATSTEREO_DATA_DIR=${SATSTEREO_DEFAULT_DATA_DIR}
+            ${SATSTEREO_PYTHON} -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python/bindings PROPERTIES TIMEOUT 900 LABELS python)
+  add_test(NAME python/examples
+    COMMAND ${CMAKE_COMMAND}
+      -DSATSTEREO_BUILD_DIR=${PROJECT_BINARY_DIR}
+      -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
+      -DWORK_DIR=${CMAKE_CURRENT_BINARY_DIR}/examples_work
+      -DDATA_DIR=${SATSTEREO_DEFAULT_DATA_DIR}
+      -DPYTHON=${SATSTEREO_PYTHON}
+      -DPYTHON_INSTALL_DIR=${SATSTEREO_PYTHON_INSTALL_DIR}
+      -DCXX_COMPILER=${CMAKE_CXX_COMPILER}
+      -P ${CMAKE_CURRENT_SOURCE_DIR}/examples/run_examples.cmake)
+  set_tests_properties(python/examples PROPERTIES TIMEOUT 600 LABELS python)
+endif()

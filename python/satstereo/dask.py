@@ -1,0 +1,88 @@
+"""Dask as an engine of satstereo's stages: a plan's jobs and fusion tiles as Dask tasks.
+
+The stages have files as their contract (DIR/plan.json, DIR/jobs/<job>/, DIR/fused/<tile>.tile), so
+any `distributed` client runs them: a LocalCluster, dask-jobqueue on Slurm or PBS, Kubernetes. Every
+worker needs the run folder on a shared file system and satstereo importable. Each job is one task,
+each fusion tile one task that waits for the jobs it needs (the plan names them), and the finish runs
+in the calling process once the tiles are fused. Idempotent like the other engines: a finished job or
+tile is reused, so running again after a lost worker does only what is missing.
+
+    from distributed import Client
+    import satstereo, satstereo.dask
+    client = Client("scheduler:8786")
+    satstereo.plan(images, "run")
+    report = satstereo.dask.run("run", client)
+"""
+
+import os
+import uuid
+
+import satstereo
+
+
+def _run_job(run_dir, job_id, threads):
+    summary = satstereo.run_jobs(run_dir, [job_id], threads=threads)
+    return {"id": job_id, "failed": [f["reason"] for f in summary["failed"]], "outside": summary["outside"]}
+
+
+def _fuse_tile(run_dir, tile_id, threads, allow_missing, *jobs):
+    return satstereo.fuse_tiles(run_dir, [tile_id], allow_missing=allow_missing, threads=threads)
+
+
+def run(run_dir, client, *, threads_per_task=1, allow_missing=None, progress=None):
+    """Runs a planned run folder's jobs and fusion tiles on `client`, then finishes it here.
+
+    threads_per_task: the kernels' threads of each task (match the workers' threads).
+    allow_missing: fuse and finish without the jobs that failed. None (default) does as `satstereo dsm`:
+    the run goes on without failed jobs, and fails (satstereo.Error) when every job failed.
+    progress: progress(fraction, message) as tasks end; False cancels the tasks left (CancelledError).
+    Returns report.json as a dict, as satstereo.finish does.
+    """
+    from distributed import as_completed
+
+    run_dir = os.path.abspath(str(run_dir))
+    plan = satstereo.read_plan(run_dir)
+    # Task keys name the job and this call, so no two calls share a result on one cluster.
+    tag = uuid.uuid4().hex[:8]
+    jobs = {
+        job["id"]: client.submit(_run_job, run_dir, job["id"], threads_per_task, key=f"satstereo-{tag}-{job['name']}",
+                                 pure=False)
+        for job in plan["jobs"]
+    }
+    total = len(jobs) + len(plan["fusion_tiles"])
+    done = 0
+    failed = []
+
+    def report(message):
+        nonlocal done
+        done += 1
+        if progress is not None and progress(done / (total + 1), message) is False:
+            for future in list(jobs.values()) + tiles:
+                future.cancel()
+            raise satstereo.CancelledError(f"dask: cancelled by the progress callback after {done} of {total} tasks")
+
+    tiles = []
+    for result in as_completed(list(jobs.values())):
+        outcome = result.result()
+        failed.extend(outcome["failed"])
+        report(f"job {outcome['id']}")
+    finished = len(jobs) - len(failed)
+    if jobs and finished == 0 and allow_missing is not True:
+        raise satstereo.Error(f"dask: every job failed; the first: {failed[0]}")
+    missing_ok = bool(failed) if allow_missing is None else allow_missing
+    tiles = [
+        client.submit(_fuse_tile, run_dir, tile["id"], threads_per_task, missing_ok,
+                      *[jobs[i] for i in tile["jobs"]], key=f"satstereo-{tag}-{tile['name']}", pure=False)
+        for tile in plan["fusion_tiles"]
+    ]
+    for result in as_completed(tiles):
+        result.result()
+        report("fusion tile")
+    return satstereo.finish(run_dir, allow_missing=missing_ok)
+
+
+def dsm(client, images=None, out=None, config=None, *, overwrite=False, threads_per_task=1, progress=None,
+        **kwargs):
+    """Plans here (satstereo.plan with the same arguments), then runs the plan on `client` (run)."""
+    satstereo.plan(images, out, config, overwrite=overwrite, **kwargs)
+    return run(out, client, threads_per_task=threads_per_task, progress=progress)

@@ -1,0 +1,229 @@
+// satstereo.Rpc: the RPC00B model read from any file the io module reads or built from its
+// coefficients, projection and localization of arrays of any shape (the batch kernels, GIL released),
+// the validation report and the 3x4 projection fit.
+
+#include <pybind11/stl.h>
+
+#include <chrono>
+#include <cstdio>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "bindings.h"
+#include "satstereo/io/rpc_io.h"
+#include "satstereo/rpc/projection_fit.h"
+#include "satstereo/rpc/rpc_model.h"
+#include "satstereo/rpc/rpc_validation.h"
+
+namespace satstereo::python {
+
+namespace {
+
+// Three arrays broadcast to one shape, as contiguous float64 copies only where needed.
+struct Broadcast {
+  std::vector<py::array_t<double, py::array::c_style | py::array::forcecast>> arrays;
+  std::vector<py::ssize_t> shape;
+};
+
+Broadcast BroadcastOf(const py::object& a, const py::object& b, const py::object& c) {
+  const py::module_ np = py::module_::import("numpy");
+  const py::tuple broadcast = np.attr("broadcast_arrays")(
+      np.attr("asarray")(a, "float64"), np.attr("asarray")(b, "float64"), np.attr("asarray")(c, "float64"));
+  Broadcast out;
+  for (const auto& x : broadcast) {
+    out.arrays.push_back(np.attr("ascontiguousarray")(x).cast<py::array_t<double, py::array::c_style>>());
+  }
+  for (const auto& n : py::tuple(broadcast[0].attr("shape"))) out.shape.push_back(n.cast<py::ssize_t>());
+  return out;
+}
+
+std::span<const double> SpanOf(const py::array_t<double, py::array::c_style | py::array::forcecast>& a) {
+  return {a.data(), static_cast<std::size_t>(a.size())};
+}
+
+std::string Number(double v) {
+  char text[40];
+  std::snprintf(text, sizeof(text), "%.17g", v);
+  return text;
+}
+
+// {"LINE_OFF": 1.0, "LINE_NUM_COEFF": [20 numbers], ...} (numbers or GDAL's strings) as GDAL metadata.
+std::map<std::string, std::string> GdalMetadataOf(const py::dict& coefficients) {
+  std::map<std::string, std::string> items;
+  for (const auto& [k, v] : coefficients) {
+    const std::string key = py::str(k);
+    if (py::isinstance<py::str>(v)) {
+      items[key] = v.cast<std::string>();
+    } else if (py::isinstance<py::sequence>(v) || py::isinstance<py::array>(v)) {
+      std::string text;
+      for (const auto& x : py::list(py::module_::import("numpy").attr("ravel")(v).attr("tolist")())) {
+        if (!text.empty()) text += ' ';
+        text += Number(x.cast<double>());
+      }
+      items[key] = text;
+    } else {
+      items[key] = Number(v.cast<double>());
+    }
+  }
+  return items;
+}
+
+py::dict ReportOf(const RpcValidationReport& r) {
+  py::list issues;
+  for (const RpcIssue& i : r.issues) {
+    py::dict d;
+    d["severity"] = i.severity == RpcIssue::Severity::kError ? "error" : "warning";
+    d["check"] = i.check;
+    d["message"] = i.message;
+    issues.append(d);
+  }
+  py::dict d;
+  d["ok"] = r.ok();
+  d["issues"] = issues;
+  d["localization_points"] = r.localization_points;
+  d["localization_failures"] = r.localization_failures;
+  d["max_round_trip_px"] = r.max_round_trip_px;
+  d["min_abs_denominator"] = r.min_abs_denominator;
+  d["brief"] = r.BriefReport();
+  return d;
+}
+
+}  // namespace
+
+void BindRpc(py::module_& m) {
+  py::class_<RpcModel>(m, "Rpc",
+                       "An RPC00B camera model: ground (lon, lat in degrees, WGS 84 ellipsoidal height in metres) "
+                       "to image (col, row) in pixels, RPC00B convention (integers are pixel centres; GDAL's RPC "
+                       "transformer is 0.5 px apart). Immutable; thread-safe.")
+      .def_static(
+          "read", [](const Path& image, const Path& rpc_file) { return ReadRpc(image.string(), rpc_file.string()); },
+          py::arg("image"), py::arg("rpc_file") = "",
+          "The RPC of an image (its GDAL RPC metadata, RPB, _RPC.TXT or DIMAP beside it), or of `rpc_file` when "
+          "given (RPC00B text, RPB, Pleiades / SPOT XML, rpcm JSON). Raises MissingRpcError or IoError.")
+      .def_static(
+          "from_coefficients", [](const py::dict& c) { return RpcFromGdalMetadata(GdalMetadataOf(c), "coefficients"); },
+          py::arg("coefficients"),
+          "A model from GDAL's RPC metadata names: LINE_OFF, SAMP_OFF, LAT_OFF, LONG_OFF, HEIGHT_OFF, the five "
+          "*_SCALE, and LINE_NUM_COEFF, LINE_DEN_COEFF, SAMP_NUM_COEFF, SAMP_DEN_COEFF (20 numbers each, RPC00B "
+          "order); numbers or GDAL's strings. Raises MissingRpcError for a missing or degenerate term.")
+      .def(
+          "coefficients",
+          [](const RpcModel& rpc) {
+            py::dict d;
+            for (const auto& [k, v] : RpcToGdalMetadata(rpc)) {
+              std::vector<double> numbers;
+              for (std::size_t start = 0; start < v.size();) {
+                std::size_t used = 0;
+                numbers.push_back(std::stod(v.substr(start), &used));
+                start += used;
+                while (start < v.size() && v[start] == ' ') ++start;
+              }
+              if (numbers.size() == 1) {
+                d[py::str(k)] = numbers[0];
+              } else {
+                d[py::str(k)] = numbers;
+              }
+            }
+            return d;
+          },
+          "The model as from_coefficients takes it (numbers; lists of 20 for the polynomials).")
+      .def_readonly("source", &RpcModel::source, "Where the model came from, for messages.")
+      .def(
+          "project",
+          [](const RpcModel& rpc, const py::object& lon, const py::object& lat, const py::object& h) {
+            const Broadcast b = BroadcastOf(lon, lat, h);
+            py::array_t<double> col(b.shape), row(b.shape);
+            const std::span<double> c(col.mutable_data(), static_cast<std::size_t>(col.size()));
+            const std::span<double> r(row.mutable_data(), static_cast<std::size_t>(row.size()));
+            const auto x = SpanOf(b.arrays[0]), y = SpanOf(b.arrays[1]), z = SpanOf(b.arrays[2]);
+            WithoutGil(nullptr, [&] { rpc.ProjectBatch(x, y, z, c, r); });
+            return py::make_tuple(col, row);
+          },
+          py::arg("lon"), py::arg("lat"), py::arg("h"),
+          "(col, row) of ground points: lon, lat in degrees, h in metres above the WGS 84 ellipsoid; arrays of "
+          "any shape or scalars, broadcast together (NumPy rules). The batch kernel runs with the GIL released.")
+      .def(
+          "localize",
+          [](const RpcModel& rpc, const py::object& col, const py::object& row, const py::object& h) {
+            const Broadcast b = BroadcastOf(col, row, h);
+            py::array_t<double> lon(b.shape), lat(b.shape);
+            const std::span<double> x(lon.mutable_data(), static_cast<std::size_t>(lon.size()));
+            const std::span<double> y(lat.mutable_data(), static_cast<std::size_t>(lat.size()));
+            const auto c = SpanOf(b.arrays[0]), r = SpanOf(b.arrays[1]), z = SpanOf(b.arrays[2]);
+            WithoutGil(nullptr, [&] { rpc.LocalizeBatch(c, r, z, x, y); });
+            return py::make_tuple(lon, lat);
+          },
+          py::arg("col"), py::arg("row"), py::arg("h"),
+          "(lon, lat) in degrees of pixels at heights h (metres above the ellipsoid), by Newton iterations on "
+          "project to 1e-7 px; NaN where an iteration does not converge. Broadcast as project.")
+      .def(
+          "validate",
+          [](const RpcModel& rpc) { return ReportOf(WithoutGil(nullptr, [&] { return ValidateRpc(rpc); })); },
+          "The validation report (satstereo rpc check): ok, issues [{severity, check, message}], the round trip's "
+          "worst pixel error, the smallest denominator.")
+      .def(
+          "fit_projection",
+          [](const RpcModel& rpc, const std::array<double, 4>& window, double min_h, double max_h, int grid_size,
+             int height_levels, int check_grid_size, int check_height_levels, int max_iterations) {
+            ProjectionFitOptions o;
+            o.grid_size = grid_size;
+            o.height_levels = height_levels;
+            o.check_grid_size = check_grid_size;
+            o.check_height_levels = check_height_levels;
+            o.max_iterations = max_iterations;
+            const ProjectionFit fit = WithoutGil(nullptr, [&] {
+              return FitProjection(rpc, ImageWindow{window[0], window[1], window[2], window[3]}, min_h, max_h, o);
+            });
+            py::array_t<double> P({3, 4});
+            for (int r = 0; r < 3; ++r) {
+              for (int c = 0; c < 4; ++c) P.mutable_at(r, c) = fit.P(r, c);
+            }
+            py::dict d;
+            d["P"] = P;
+            d["frame_origin"] =
+                py::make_tuple(fit.frame.origin().lon_deg, fit.frame.origin().lat_deg, fit.frame.origin().h_m);
+            d["rms_px"] = fit.summary.rms_px;
+            d["max_px"] = fit.summary.max_px;
+            d["fit_points"] = fit.summary.num_fit_points;
+            d["check_points"] = fit.summary.num_check_points;
+            d["iterations"] = fit.summary.iterations;
+            d["termination"] = fit.summary.termination;
+            d["seconds"] = fit.summary.seconds;
+            return d;
+          },
+          py::arg("window"), py::arg("min_h"), py::arg("max_h"),
+          py::arg("grid_size") = ProjectionFitOptions{}.grid_size,
+          py::arg("height_levels") = ProjectionFitOptions{}.height_levels,
+          py::arg("check_grid_size") = ProjectionFitOptions{}.check_grid_size,
+          py::arg("check_height_levels") = ProjectionFitOptions{}.check_height_levels,
+          py::arg("max_iterations") = ProjectionFitOptions{}.max_iterations,
+          "The 3x4 projection P fitted (Ceres) to the RPC over window (x, y, width, height in pixels) and the "
+          "heights [min_h, max_h]: P maps homogeneous ENU metres of the local frame at frame_origin (lon, lat, "
+          "h) to homogeneous pixels. rms_px and max_px are measured on a denser, offset check grid.")
+      .def(
+          "_project_seconds_in_cpp",
+          [](const RpcModel& rpc, const py::array_t<double, py::array::c_style | py::array::forcecast>& lon,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& lat,
+             const py::array_t<double, py::array::c_style | py::array::forcecast>& h, int repeats) {
+            std::vector<double> col(static_cast<std::size_t>(lon.size())), row(col.size());
+            py::list seconds;
+            for (int k = 0; k < repeats; ++k) {
+              const auto start = std::chrono::steady_clock::now();
+              WithoutGil(nullptr, [&] { rpc.ProjectBatch(SpanOf(lon), SpanOf(lat), SpanOf(h), col, row); });
+              seconds.append(std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+            }
+            return seconds;
+          },
+          py::arg("lon"), py::arg("lat"), py::arg("h"), py::arg("repeats"),
+          "Benchmark helper (benchmarks/python_bench.py): the wall seconds of `repeats` ProjectBatch calls made from "
+          "C++ on flat float64 arrays of one size, into C++ vectors.")
+      .def("crop", &RpcModel::Crop, py::arg("x0"), py::arg("y0"),
+           "The model of the window whose first pixel is full-image pixel (x0, y0).")
+      .def("scale", &RpcModel::Scale, py::arg("factor"), "The model of the image resampled by `factor`.")
+      .def("__repr__", [](const RpcModel& rpc) {
+        return "<satstereo.Rpc of " + (rpc.source.empty() ? std::string("coefficients") : rpc.source) + ">";
+      });
+}
+
+}  // namespace satstereo::python
