@@ -56,6 +56,16 @@ def test_dsm_metrics_equal_the_cli(tiny_city, cli_run, cli):
         satstereo.eval_dsm(cli_run / "dsm.tif", truth, threshold_m=0)
 
 
+def test_dsm_on_the_zy3_triple_gives_the_cli_bytes(data, cli, tmp_path):
+    folder = data("whu_tlc_dev")
+    images = [f"{folder}/image/{v}/base0126block0066.png:{folder}/rpc/{v}/base0126block0066.rpc" for v in range(3)]
+    cli("dsm", *images, "--out", tmp_path / "cli", "-q")
+    report = satstereo.dsm(images, tmp_path / "python")
+    for name in ("dsm.tif", "count.tif", "spread.tif", "ortho.tif"):
+        assert (tmp_path / "cli" / name).read_bytes() == (tmp_path / "python" / name).read_bytes(), name
+    assert report["jobs"]["done"] > 0 and len(report["pairs"]) == 3
+
+
 def test_the_four_stages_give_the_same_bytes(tiny_city, cli_run, tmp_path):
     images, labels = inputs(tiny_city)
     run = tmp_path / "run"
