@@ -74,6 +74,18 @@ void CheckImages(const py::handle& left, const py::handle& right) {
   }
 }
 
+// match(left, right) on views of the images' own depth (checked: uint8 or uint16, one dtype), as a dict.
+template <typename F>
+py::dict AtTheirDepth(const py::handle& left, const py::handle& right, F&& match) {
+  CheckImages(left, right);
+  if (IsUint8(left)) {
+    const auto l = ImageOf<std::uint8_t>(left, "left"), r = ImageOf<std::uint8_t>(right, "right");
+    return ResultOf(match(l.view, r.view));
+  }
+  const auto l = ImageOf<std::uint16_t>(left, "left"), r = ImageOf<std::uint16_t>(right, "right");
+  return ResultOf(match(l.view, r.view));
+}
+
 std::optional<ArrayImage<std::uint8_t>> OptionalMask(const py::object& a, const char* what) {
   if (a.is_none()) return std::nullopt;
   return ImageOf<std::uint8_t>(a, what);
@@ -112,14 +124,9 @@ void BindMatch(py::module_& m) {
         const ImageView<const std::uint8_t> lvv = lv ? lv->view : ImageView<const std::uint8_t>();
         const ImageView<const std::uint8_t> rvv = rv ? rv->view : ImageView<const std::uint8_t>();
         const SemanticPrior* prior_ptr = lab ? &prior : nullptr;
-        if (IsUint8(left)) {
-          const auto l = ImageOf<std::uint8_t>(left, "left"), r = ImageOf<std::uint8_t>(right, "right");
-          return ResultOf(WithoutGil(
-              &p, [&] { return MatchStereo(l.view, r.view, o, lvv, rvv, p.progress(), workspace, prior_ptr); }));
-        }
-        const auto l = ImageOf<std::uint16_t>(left, "left"), r = ImageOf<std::uint16_t>(right, "right");
-        return ResultOf(WithoutGil(
-            &p, [&] { return MatchStereo(l.view, r.view, o, lvv, rvv, p.progress(), workspace, prior_ptr); }));
+        return AtTheirDepth(left, right, [&](auto l, auto r) {
+          return WithoutGil(&p, [&] { return MatchStereo(l, r, o, lvv, rvv, p.progress(), workspace, prior_ptr); });
+        });
       },
       py::arg("left"), py::arg("right"), py::kw_only(), py::arg("left_valid") = py::none(),
       py::arg("right_valid") = py::none(), py::arg("labels") = py::none(), py::arg("water_invalid") = true,
@@ -179,14 +186,9 @@ void BindMatch(py::module_& m) {
   m.def(
       "match_opencv",
       [](const py::handle& left, const py::handle& right, const py::kwargs& options) {
-        CheckImages(left, right);
         const OpenCvSgbmOptions o = OptionsFrom<OpenCvSgbmOptions>(options, "match_opencv");
-        if (IsUint8(left)) {
-          const auto l = ImageOf<std::uint8_t>(left, "left"), r = ImageOf<std::uint8_t>(right, "right");
-          return ResultOf(WithoutGil(nullptr, [&] { return MatchOpenCvSgbm(l.view, r.view, o); }));
-        }
-        const auto l = ImageOf<std::uint16_t>(left, "left"), r = ImageOf<std::uint16_t>(right, "right");
-        return ResultOf(WithoutGil(nullptr, [&] { return MatchOpenCvSgbm(l.view, r.view, o); }));
+        return AtTheirDepth(
+            left, right, [&](auto l, auto r) { return WithoutGil(nullptr, [&] { return MatchOpenCvSgbm(l, r, o); }); });
       },
       py::arg("left"), py::arg("right"),
       (std::string("OpenCV's StereoSGBM, the baseline, with the same conventions and result as match. ") +

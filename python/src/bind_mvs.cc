@@ -20,18 +20,6 @@ namespace satstereo::python {
 
 namespace {
 
-Eigen::Matrix3d Matrix3(const py::handle& h, const std::string& what) {
-  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(h);
-  if (!a || a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3) {
-    throw Error(ErrorCategory::kInvalidInput, what + " must be a 3 x 3 matrix");
-  }
-  Eigen::Matrix3d m;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) m(r, c) = a.at(r, c);
-  }
-  return m;
-}
-
 // EPSG code 0: the UTM zone of (lon, lat).
 ProjectedCrs CrsOf(int epsg, double lon, double lat) {
   return epsg != 0 ? ProjectedCrs::FromEpsg(epsg) : ProjectedCrs(UtmZoneOf(lon, lat));
@@ -96,8 +84,8 @@ void BindMvs(py::module_& m) {
         StereoGeometry g;
         g.left = &left_rpc;
         g.right = &right_rpc;
-        g.left_map = Matrix3(rectified["left_map"], "left_map");
-        g.right_map = Matrix3(rectified["right_map"], "right_map");
+        g.left_map = Matrix3Of(rectified["left_map"], "left_map");
+        g.right_map = Matrix3Of(rectified["right_map"], "right_map");
         g.min_h_m = rectified["min_h"].cast<double>();
         g.max_h_m = rectified["max_h"].cast<double>();
         const auto d = ImageOf<float>(disparity, "disparity");

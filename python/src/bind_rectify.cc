@@ -17,26 +17,6 @@ namespace satstereo::python {
 
 namespace {
 
-py::array_t<double> MatrixOf(const Eigen::Matrix3d& m) {
-  py::array_t<double> a({3, 3});
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) a.mutable_at(r, c) = m(r, c);
-  }
-  return a;
-}
-
-Eigen::Matrix3d Matrix3Of(const py::handle& h, const std::string& what) {
-  const auto a = py::array_t<double, py::array::c_style | py::array::forcecast>::ensure(h);
-  if (!a || a.ndim() != 2 || a.shape(0) != 3 || a.shape(1) != 3) {
-    throw Error(ErrorCategory::kInvalidInput, what + " must be a 3 x 3 matrix");
-  }
-  Eigen::Matrix3d m;
-  for (int r = 0; r < 3; ++r) {
-    for (int c = 0; c < 3; ++c) m(r, c) = a.at(r, c);
-  }
-  return m;
-}
-
 RpcModel RpcFor(const std::string& image, const std::optional<RpcModel>& given) {
   return given ? *given : ReadRpc(image, "");
 }

@@ -7,6 +7,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <Eigen/Core>
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
@@ -60,6 +61,11 @@ struct ArrayImage {
 };
 template <typename T>
 ArrayImage<T> ImageOf(const py::handle& array, const std::string& what);
+
+// A 3 x 3 matrix (a rectification's map) to NumPy and back; Error(kInvalidInput) naming `what` for
+// anything but a 3 x 3 array of numbers.
+py::array_t<double> MatrixOf(const Eigen::Matrix3d& m);
+Eigen::Matrix3d Matrix3Of(const py::handle& h, const std::string& what);
 
 // An image as a NumPy array that owns it, without a copy (its rows keep their 64-byte aligned stride).
 template <typename T>
