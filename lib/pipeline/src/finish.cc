@@ -35,7 +35,7 @@ void WriteClouds(const fs::path& staging, const RunPlan& plan, const std::string
                  const std::vector<JobStatus>& statuses, const VerticalDatum& vertical, const GeoidOnGrid* geoid) {
   bool points = false;
   for (const JobStatus& s : statuses) points = points || (s.finished() && s.points > 0);
-  const std::optional<ProjectedCrs> crs = points ? std::optional<ProjectedCrs>(plan.crs) : std::nullopt;
+  const std::optional<ProjectedCrs> crs = points ? std::optional<ProjectedCrs>(plan.grid.crs) : std::nullopt;
   CloudPlyFile ply((staging / "cloud.ply").string(), crs, vertical);
   CloudLasFile las((staging / "cloud.las").string(), crs, vertical);
   for (std::size_t k = 0; k < plan.jobs.size(); ++k) {

@@ -78,7 +78,8 @@ LabelConsistencySummary CheckLabels(const RunPlan& plan, const RunInputs& in, co
   for (std::size_t v = 0; v < in.views.size(); ++v) {
     if (static_cast<int>(v) == job.first) continue;  // the labels' own view
     const ViewInfo& view = in.views[v];
-    const PixelWindow w = WindowOf(view.rpc, view.width, view.height, job.core_utm, plan.crs, r.min_h_m, r.max_h_m);
+    const PixelWindow w =
+        WindowOf(view.rpc, view.width, view.height, job.core_utm, plan.grid.crs, r.min_h_m, r.max_h_m);
     if (w.width == 0) continue;
     windows.push_back(RasterDataset(c.labels[v]).Read<std::uint8_t>(1, w));
     views.push_back({&view.rpc, windows.back().view(), w.x, w.y});
@@ -95,10 +96,10 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   const ViewInfo& left = in.views[static_cast<std::size_t>(job.first)];
   const ViewInfo& right = in.views[static_cast<std::size_t>(job.second)];
   TileRectifyRequest q;
-  q.tile = WindowOf(left.rpc, left.width, left.height, job.core_utm, plan.crs, plan.min_h, plan.max_h);
+  q.tile = WindowOf(left.rpc, left.width, left.height, job.core_utm, plan.grid.crs, plan.min_h, plan.max_h);
   // A view that does not see the tile makes the job "outside", not failed: it is the same in every run.
   const PixelWindow seen_right =
-      WindowOf(right.rpc, right.width, right.height, job.core_utm, plan.crs, plan.min_h, plan.max_h);
+      WindowOf(right.rpc, right.width, right.height, job.core_utm, plan.grid.crs, plan.min_h, plan.max_h);
   if (q.tile.width == 0 || seen_right.width == 0) {
     status.state = JobState::kOutside;
     status.reason = (q.tile.width == 0 ? left.name : right.name) + " does not see the tile";
@@ -207,7 +208,7 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   triangulation.refine_on_rpc = triangulation.refine_on_rpc || job.triangulate_on_rpc;
   triangulation.rpc_above_fit_px = plan.camera_fit_target_px;
   TriangulationSummary ts;
-  const PointCloud all = TriangulateDisparity(geometry, maps.left.view(), plan.crs,
+  const PointCloud all = TriangulateDisparity(geometry, maps.left.view(), plan.grid.crs,
                                               static_cast<std::uint16_t>(job.pair), layers, triangulation, &ts);
   // Keep the points of the core box only: each point belongs to one tile.
   PointCloud kept;

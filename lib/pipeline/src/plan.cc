@@ -281,7 +281,7 @@ void CertifyEachJob(const RunInputs& in, RunPlan* plan) {
     const ViewInfo& left = in.views[static_cast<std::size_t>(job.first)];
     const ViewInfo& right = in.views[static_cast<std::size_t>(job.second)];
     const PixelWindow core =
-        WindowOf(left.rpc, left.width, left.height, job.core_utm, plan->crs, plan->min_h, plan->max_h);
+        WindowOf(left.rpc, left.width, left.height, job.core_utm, plan->grid.crs, plan->min_h, plan->max_h);
     if (core.width == 0) {
       job.camera_fit_max_px = std::numeric_limits<double>::quiet_NaN();  // the job will be "outside"
       continue;
@@ -346,8 +346,8 @@ void CertifyEachView(const RunInputs& in, int lattice, RunPlan* plan) {
     const int v = k % views;
     if (!used[v]) continue;
     const ViewInfo& view = in.views[static_cast<std::size_t>(v)];
-    const PixelWindow core = WindowOf(view.rpc, view.width, view.height, plan->tiles[samples[k / views]], plan->crs,
-                                      plan->min_h, plan->max_h, 2);
+    const PixelWindow core = WindowOf(view.rpc, view.width, view.height, plan->tiles[samples[k / views]],
+                                      plan->grid.crs, plan->min_h, plan->max_h, 2);
     if (core.width == 0) continue;
     const PixelWindow w = internal::Widened(core, c.tile_overlap_px, view.width, view.height);
     const double cx = w.x + 0.5 * w.width, cy = w.y + 0.5 * w.height, half = 0.5 * std::hypot(w.width, w.height);
@@ -559,7 +559,6 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   }
   plan.min_h = min_h;
   plan.max_h = max_h;
-  plan.crs = aoi.crs;
   plan.aoi_utm = {aoi.utm.min_e, aoi.utm.min_n, aoi.utm.max_e, aoi.utm.max_n};
   plan.aoi_lonlat = {aoi.lonlat.min_lon_deg, aoi.lonlat.min_lat_deg, aoi.lonlat.max_lon_deg, aoi.lonlat.max_lat_deg};
   progress.Report(0.02, "plan: heights");
@@ -734,7 +733,7 @@ nlohmann::json PlanToJson(const RunPlan& p) {
           {"created", RunProvenanceToJson(p.created)},
           {"config", PipelineConfigToJson(p.config)},
           {"crs", p.grid.Crs()},
-          {"epsg", p.crs.Epsg()},
+          {"epsg", p.grid.crs.Epsg()},
           {"aoi_utm", p.aoi_utm},
           {"aoi_lonlat", p.aoi_lonlat},
           {"height_range", {p.min_h, p.max_h}},
@@ -778,7 +777,7 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
     p.format_version = version;
     if (j.contains("created")) p.created = RunProvenanceFromJson(j["created"]);  // absent from older plans
     p.config = PipelineConfigFromJson(j.at("config"), source + ": config");
-    p.crs = ProjectedCrs::FromEpsg(j.at("epsg").get<int>());
+    p.grid.crs = ProjectedCrs::FromEpsg(j.at("epsg").get<int>());
     p.aoi_utm = j.at("aoi_utm").get<std::array<double, 4>>();
     p.aoi_lonlat = j.at("aoi_lonlat").get<std::array<double, 4>>();
     const auto h = j.at("height_range").get<std::array<double, 2>>();
@@ -794,7 +793,6 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
     p.pairs = PlannedPairsFromJson(j.at("pairs"));
     p.pairs_considered = PlannedPairsFromJson(j.at("pairs_considered"));
     const auto& g = j.at("grid");
-    p.grid.crs = p.crs;
     p.grid.resolution_m = g.at("resolution_m").get<double>();
     p.grid.min_e = g.at("min_e").get<double>();
     p.grid.max_n = g.at("max_n").get<double>();

@@ -64,8 +64,7 @@ struct RunPlan {
   int format_version = kPlanFormatVersion;
   RunProvenance created;               // when MakePlan ran (plan.json's "created")
   PipelineConfig config;               // the effective configuration, paths absolute
-  ProjectedCrs crs;                    // the grid's (PipelineConfig::epsg)
-  std::array<double, 4> aoi_utm{};     // e_min n_min e_max n_max in crs
+  std::array<double, 4> aoi_utm{};     // e_min n_min e_max n_max in grid.crs
   std::array<double, 4> aoi_lonlat{};  // lon_min lat_min lon_max lat_max
   double min_h = 0, max_h = 0;         // the scene's heights (given, the DEM's, SIFT's or the RPCs' guess)
   std::string height_source;
