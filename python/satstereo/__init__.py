@@ -42,7 +42,6 @@ from ._satstereo import (
 from . import _satstereo as _core
 
 Options = _options.Options
-globals().update(_options.CLASSES)
 SgmOptions = _options.CLASSES["SgmOptions"]
 WlsOptions = _options.CLASSES["WlsOptions"]
 OpenCvSgbmOptions = _options.CLASSES["OpenCvSgbmOptions"]

@@ -111,7 +111,6 @@ void BindMatch(py::module_& m) {
       [](const py::handle& left, const py::handle& right, const py::object& left_valid, const py::object& right_valid,
          const py::object& labels, bool water_invalid, MatchWorkspace* workspace, const py::object& progress,
          const py::kwargs& options) {
-        CheckImages(left, right);
         const SgmOptions o = OptionsFrom<SgmOptions>(options, "match");
         const auto lv = OptionalMask(left_valid, "left_valid"), rv = OptionalMask(right_valid, "right_valid");
         const auto lab = OptionalMask(labels, "labels");
@@ -200,7 +199,6 @@ void BindMatch(py::module_& m) {
   m.def(
       "_match_seconds_in_cpp",
       [](const py::handle& left, const py::handle& right, int repeats, const py::kwargs& options) {
-        CheckImages(left, right);
         const SgmOptions o = OptionsFrom<SgmOptions>(options, "match");
         const auto l = ImageOf<std::uint16_t>(left, "left"), r = ImageOf<std::uint16_t>(right, "right");
         py::list seconds;
