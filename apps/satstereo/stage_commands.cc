@@ -60,11 +60,8 @@ class PlanCommand : public Command {
     InstallStderrLog(common_.quiet);
     const PipelineConfig config = run_.Config();
     InterruptibleProgress interrupt(common_.quiet);
-    CheckRunFolder(run_.out(), /*resume=*/true, overwrite_);  // before the plan's work
     PlanSummary s;
-    const RunPlan plan = MakePlan(config, interrupt.progress(), &s);
-    const RunFolderLock lock = PrepareRunFolder(run_.out(), plan, /*resume=*/true, overwrite_, "plan");
-    WritePlanFile(plan, PlanPath(run_.out()));
+    PlanRunFolder(config, run_.out(), overwrite_, interrupt.progress(), &s);
     if (common_.json) {
       std::cout << nlohmann::json{{"plan", PlanPath(run_.out())},
                                   {"jobs", s.jobs},

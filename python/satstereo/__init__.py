@@ -127,7 +127,7 @@ def _config(images, config, kwargs):
     values = _options.merged(PipelineConfig, config, kwargs)
     if images is not None:
         values["images"] = [str(i) for i in images]
-    return PipelineConfig(**values).check().to_dict()
+    return PipelineConfig(**values).to_dict()  # checked by the call it is given to
 
 
 @_with_doc(_core.plan)

@@ -111,12 +111,12 @@ class PairSelectionOptions(Options):
 class PipelineConfig(Options):
     images: list[Any]
     labels: list[Any]
-    aoi_lonlat: Optional[Any]
-    aoi_utm: Optional[Any]
-    roi_px: Optional[Any]
+    aoi_lonlat: Any
+    aoi_utm: Any
+    roi_px: Any
     epsg: int
     resolution_m: float
-    height_range: Optional[Any]
+    height_range: Any
     dem: str
     geoid: str
     height_margin_m: float
@@ -175,7 +175,7 @@ class StereoEvalOptions(Options):
     d1_threshold_px: float
     classes: list[Any]
     strict: bool
-    ground_truth_nodata: Optional[Any]
+    ground_truth_nodata: Any
     def __init__(self, *, bad_thresholds_px: list[Any] = ..., d1_threshold_px: float = ..., classes: list[Any] = ..., strict: bool = ..., ground_truth_nodata: Any = ...) -> None: ...
 
 class TriangulationOptions(Options):

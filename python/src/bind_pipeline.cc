@@ -64,14 +64,7 @@ void BindPipeline(py::module_& m) {
         const std::string out = out_path.string();
         const PipelineConfig c = ConfigOf(config);
         PyProgress p(progress);
-        return WithoutGil(&p, [&] {
-          CheckRunFolder(out, /*resume=*/true, overwrite);
-          PlanSummary s;
-          const RunPlan plan = MakePlan(c, p.progress(), &s);
-          const RunFolderLock lock = PrepareRunFolder(out, plan, /*resume=*/true, overwrite, "plan");
-          WritePlanFile(plan, PlanPath(out));
-          return PlanPath(out);
-        });
+        return WithoutGil(&p, [&] { return PlanRunFolder(c, out, overwrite, p.progress()); });
       },
       py::arg("config"), py::arg("out"), py::kw_only(), py::arg("overwrite") = false, py::arg("progress") = py::none(),
       "Stage 1: decides everything once (AOI, heights, pairs, tiles, jobs, fusion tiles) into out/plan.json and "

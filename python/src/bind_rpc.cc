@@ -42,6 +42,19 @@ std::span<const double> SpanOf(const py::array_t<double, py::array::c_style | py
   return {a.data(), static_cast<std::size_t>(a.size())};
 }
 
+// batch(a, b, c, out1, out2) on the three inputs broadcast to one shape, GIL released: the two outputs
+// as arrays of that shape.
+template <typename F>
+py::tuple Batch(const py::object& a, const py::object& b, const py::object& c, F&& batch) {
+  const Broadcast in = BroadcastOf(a, b, c);
+  py::array_t<double> first(in.shape), second(in.shape);
+  const std::span<double> f(first.mutable_data(), static_cast<std::size_t>(first.size()));
+  const std::span<double> s(second.mutable_data(), static_cast<std::size_t>(second.size()));
+  const auto x = SpanOf(in.arrays[0]), y = SpanOf(in.arrays[1]), z = SpanOf(in.arrays[2]);
+  WithoutGil(nullptr, [&] { batch(x, y, z, f, s); });
+  return py::make_tuple(first, second);
+}
+
 std::string Number(double v) {
   char text[40];
   std::snprintf(text, sizeof(text), "%.17g", v);
@@ -111,34 +124,22 @@ void BindRpc(py::module_& m) {
           "coefficients",
           [](const RpcModel& rpc) {
             py::dict d;
-            for (const auto& [k, v] : RpcToGdalMetadata(rpc)) {
-              std::vector<double> numbers;
-              for (std::size_t start = 0; start < v.size();) {
-                std::size_t used = 0;
-                numbers.push_back(std::stod(v.substr(start), &used));
-                start += used;
-                while (start < v.size() && v[start] == ' ') ++start;
-              }
-              if (numbers.size() == 1) {
-                d[py::str(k)] = numbers[0];
-              } else {
-                d[py::str(k)] = numbers;
-              }
-            }
+            for (const RpcNormalizationTerm& term : kRpcNormalization) d[term.name] = rpc.*term.member;
+            d["ERR_BIAS"] = rpc.err_bias_m;
+            d["ERR_RAND"] = rpc.err_rand_m;
+            d["LINE_NUM_COEFF"] = rpc.line.num;
+            d["LINE_DEN_COEFF"] = rpc.line.den;
+            d["SAMP_NUM_COEFF"] = rpc.samp.num;
+            d["SAMP_DEN_COEFF"] = rpc.samp.den;
             return d;
           },
-          "The model as from_coefficients takes it (numbers; lists of 20 for the polynomials).")
+          "The model as from_coefficients takes it: GDAL's metadata names, numbers, lists of 20 for the "
+          "polynomials.")
       .def_readonly("source", &RpcModel::source, "Where the model came from, for messages.")
       .def(
           "project",
           [](const RpcModel& rpc, const py::object& lon, const py::object& lat, const py::object& h) {
-            const Broadcast b = BroadcastOf(lon, lat, h);
-            py::array_t<double> col(b.shape), row(b.shape);
-            const std::span<double> c(col.mutable_data(), static_cast<std::size_t>(col.size()));
-            const std::span<double> r(row.mutable_data(), static_cast<std::size_t>(row.size()));
-            const auto x = SpanOf(b.arrays[0]), y = SpanOf(b.arrays[1]), z = SpanOf(b.arrays[2]);
-            WithoutGil(nullptr, [&] { rpc.ProjectBatch(x, y, z, c, r); });
-            return py::make_tuple(col, row);
+            return Batch(lon, lat, h, [&](auto x, auto y, auto z, auto c, auto r) { rpc.ProjectBatch(x, y, z, c, r); });
           },
           py::arg("lon"), py::arg("lat"), py::arg("h"),
           "(col, row) of ground points: lon, lat in degrees, h in metres above the WGS 84 ellipsoid; arrays of "
@@ -146,13 +147,8 @@ void BindRpc(py::module_& m) {
       .def(
           "localize",
           [](const RpcModel& rpc, const py::object& col, const py::object& row, const py::object& h) {
-            const Broadcast b = BroadcastOf(col, row, h);
-            py::array_t<double> lon(b.shape), lat(b.shape);
-            const std::span<double> x(lon.mutable_data(), static_cast<std::size_t>(lon.size()));
-            const std::span<double> y(lat.mutable_data(), static_cast<std::size_t>(lat.size()));
-            const auto c = SpanOf(b.arrays[0]), r = SpanOf(b.arrays[1]), z = SpanOf(b.arrays[2]);
-            WithoutGil(nullptr, [&] { rpc.LocalizeBatch(c, r, z, x, y); });
-            return py::make_tuple(lon, lat);
+            return Batch(col, row, h,
+                         [&](auto c, auto r, auto z, auto x, auto y) { rpc.LocalizeBatch(c, r, z, x, y); });
           },
           py::arg("col"), py::arg("row"), py::arg("h"),
           "(lon, lat) in degrees of pixels at heights h (metres above the ellipsoid), by Newton iterations on "

@@ -112,6 +112,7 @@ def dsm(images: Optional[Sequence[Path]] = ..., out: Optional[Path] = ...,
 
 
 def type_of(value):
+    """The annotation of a field from its default (None: any, as an optional list or number)."""
     if isinstance(value, bool):
         return "bool"
     if isinstance(value, int):
@@ -131,11 +132,8 @@ def option_class(cls):
     fields = cls.fields()
     lines = [f"class {cls.__name__}(Options):"]
     for f in fields:
-        t = type_of(f["default"])
-        t = f"Optional[{t}]" if f["default"] is None else t
-        lines.append(f"    {f['name']}: {t}")
-    arguments = ", ".join(f"{f['name']}: {('Any' if f['default'] is None else type_of(f['default']))} = ..."
-                          for f in fields)
+        lines.append(f"    {f['name']}: {type_of(f['default'])}")
+    arguments = ", ".join(f"{f['name']}: {type_of(f['default'])} = ..." for f in fields)
     lines.append(f"    def __init__(self, *, {arguments}) -> None: ...")
     return "\n".join(lines) + "\n"
 

@@ -97,6 +97,15 @@ RunFolderLock PrepareRunFolder(const std::string& out_dir, const RunPlan& plan, 
   return lock;
 }
 
+std::string PlanRunFolder(const PipelineConfig& config, const std::string& out_dir, bool overwrite,
+                          const Progress& progress, PlanSummary* summary) {
+  CheckRunFolder(out_dir, /*resume=*/true, overwrite);  // before the plan's work
+  const RunPlan plan = MakePlan(config, progress, summary);
+  const RunFolderLock lock = PrepareRunFolder(out_dir, plan, /*resume=*/true, overwrite, "plan");
+  WritePlanFile(plan, PlanPath(out_dir));
+  return PlanPath(out_dir);
+}
+
 namespace {
 
 // The run after its plan, in the folder it holds.

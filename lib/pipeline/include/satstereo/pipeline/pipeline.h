@@ -49,4 +49,10 @@ void CheckRunFolder(const std::string& out_dir, bool resume, bool overwrite);
 RunFolderLock PrepareRunFolder(const std::string& out_dir, const RunPlan& plan, bool resume, bool overwrite,
                                const std::string& what);
 
+// Stage 1 into a run folder (`satstereo plan`): CheckRunFolder before the plan's work, MakePlan, then
+// plan.json written while PrepareRunFolder holds the folder as "plan". A folder holding the same plan
+// keeps it (its finished jobs are reused); another needs overwrite. Returns plan.json's path.
+std::string PlanRunFolder(const PipelineConfig& config, const std::string& out_dir, bool overwrite,
+                          const Progress& progress = {}, PlanSummary* summary = nullptr);
+
 }  // namespace satstereo
