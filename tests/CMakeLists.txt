@@ -36,6 +36,7 @@ satstereo_add_test(core order_statistics)
 satstereo_add_test(core streamed_median)
 satstereo_add_test(core schema)
 satstereo_add_test(core invocation)
+satstereo_add_test(core concurrent_tasks)
 
 satstereo_add_test(geo local_enu_frame LIBS satstereo::geo)
 satstereo_add_test(geo local_map_projection LIBS satstereo::geo)

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <functional>
 #include <iostream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -14,6 +15,7 @@
 #include "command.h"
 #include "option_flags.h"
 #include "run_options.h"
+#include "satstereo/core/concurrent_tasks.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/log.h"
 #include "satstereo/io/geotiff_writer.h"
@@ -168,13 +170,21 @@ class MatchCommand : public Command {
     options.metadata = {
         {"SATSTEREO_DISPARITY_CONVENTION", "x_right = x_left - d"},
         {"SATSTEREO_DISPARITY_RANGE", std::to_string(sgm_.min_disparity) + " " + std::to_string(sgm_.max_disparity)}};
-    WriteGeoTiff<float>(out_, ImageView<const float>(maps.left.view()), geo, options);
     GeoTiffOptions confidence_options;
     confidence_options.metadata = {{"SATSTEREO_CONFIDENCE",
                                     "(second - best) / second of the aggregated costs; "
                                     "0 invalid, -1 filled"}};
-    WriteGeoTiff<float>(confidence_, ImageView<const float>(maps.confidence.view()), geo, confidence_options);
-    if (!right_out_.empty()) WriteGeoTiff<float>(right_out_, ImageView<const float>(maps.right.view()), geo, options);
+    // The files are independent: written side by side.
+    std::vector<std::function<void()>> writes = {
+        [&] { WriteGeoTiff<float>(out_, ImageView<const float>(maps.left.view()), geo, options); },
+        [&] {
+          WriteGeoTiff<float>(confidence_, ImageView<const float>(maps.confidence.view()), geo, confidence_options);
+        }};
+    if (!right_out_.empty()) {
+      writes.push_back(
+          [&] { WriteGeoTiff<float>(right_out_, ImageView<const float>(maps.right.view()), geo, options); });
+    }
+    RunConcurrently(writes);
 
     const MatchSummary& s = maps.summary;
     if (common_.json) {

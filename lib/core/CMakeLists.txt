@@ -2,6 +2,7 @@ satstereo_add_module(core
   SOURCES
     src/atomic_output.cc
     src/calendar.cc
+    src/concurrent_tasks.cc
     src/error.cc
     src/free_memory.cc
     src/image.cc
@@ -12,7 +13,8 @@ satstereo_add_module(core
     src/streamed_median.cc
     src/thread_count.cc
     src/progress.cc
-    src/version.cc)
+    src/version.cc
+  PRIVATE_DEPS OpenMP::OpenMP_CXX)
 
 # satstereo/core/version.h from project(VERSION): generated into the build tree, installed with the
 # other headers.

@@ -139,12 +139,48 @@ TEST(GeoTiffWriter, ReadOnlyDirectoryFailsAndLeavesNothing) {
   EXPECT_TRUE(std::filesystem::is_empty(ro));
 }
 
+// The codec's level changes the file's size, never its pixels: COG and plain tiled GeoTIFF, DEFLATE
+// and ZSTD, from the fastest level to the smallest file.
+TEST(GeoTiffWriter, CompressionLevelsKeepThePixels) {
+  test::TempDir dir;
+  Image<float> dsm = RandomImage<float>(611, 523, 3);
+  for (int y = 0; y < dsm.height(); ++y) {
+    for (int x = 0; x < dsm.width(); ++x) dsm(x, y) = std::round(dsm(x, y) / 64.0f) + 0.25f * ((x / 16) % 3);
+  }
+  for (const bool cog : {true, false}) {
+    for (const char* codec : {"DEFLATE", "ZSTD"}) {
+      std::uintmax_t fastest = 0, smallest = 0;
+      for (const int level : {1, 9}) {
+        GeoTiffOptions options;
+        options.cloud_optimized = cog;
+        options.compression = codec;
+        options.compression_level = level;
+        const std::string path =
+            dir.File(std::string(codec) + (cog ? "_cog_" : "_tiled_") + std::to_string(level) + ".tif");
+        WriteGeoTiff<float>(path, dsm.view(), kUtm31, options);
+        EXPECT_TRUE(test::BitIdentical(RasterDataset(path).Read<float>(), dsm)) << path;
+        (level == 1 ? fastest : smallest) = std::filesystem::file_size(path);
+      }
+      EXPECT_LT(smallest, fastest) << codec << (cog ? " COG" : " tiled");
+    }
+  }
+}
+
 TEST(GeoTiffWriter, BadOptionsAndInputsAreNamed) {
   test::TempDir dir;
   const Image<float> image(8, 8, 1.0f);
   GeoTiffOptions options;
   options.block_size = 100;
   EXPECT_TRUE(test::CheckRefuses(options, "block_size 100"));
+  EXPECT_THROW(WriteGeoTiff<float>(dir.File("a.tif"), image.view(), kUtm31, options), Error);
+  options = GeoTiffOptions{};
+  options.compression_level = 10;
+  EXPECT_TRUE(test::CheckRefuses(options, "compression_level 10 must be in [0, 9] for DEFLATE"));
+  options.compression = "ZSTD";
+  std::string why;
+  EXPECT_TRUE(options.Check(&why)) << why;  // ZSTD goes to 22
+  options.compression_level = -1;
+  EXPECT_TRUE(test::CheckRefuses(options, "compression_level -1"));
   EXPECT_THROW(WriteGeoTiff<float>(dir.File("a.tif"), image.view(), kUtm31, options), Error);
   EXPECT_THROW(WriteGeoTiff<float>(dir.File("b.tif"), image.view(), GeoReference{{0, 1, 0, 0, 0, 1}, "nonsense"}),
                Error);

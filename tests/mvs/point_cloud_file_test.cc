@@ -55,5 +55,32 @@ TEST(PointCloudFile, RoundTripAndForeignTruncatedOrPaddedFiles) {
   EXPECT_EQ(ReadCategory(dir.File("foreign.bin")), ErrorCategory::kIo);
 }
 
+// Read into a cloud that held a larger file: the smaller file's points, nothing of the earlier ones.
+TEST(PointCloudFile, ReadIntoAUsedCloudHoldsOnlyTheFilesPoints) {
+  test::TempDir dir;
+  PointCloud large, small;
+  large.crs = UtmZone{31, true};
+  small.crs = UtmZone{32, false};
+  for (int i = 0; i < 40; ++i) large.Add(1.0 * i, 2.0 * i, 3.0 * i, 1, 4.0f, 0.5f, 0.1f, 2);
+  for (int i = 0; i < 9; ++i) small.Add(-1.0 * i, -2.0 * i, -3.0 * i, 5, 6.0f, 0.25f, 0.2f, 7);
+  WritePointCloudFile(dir.File("large.bin"), large);
+  WritePointCloudFile(dir.File("small.bin"), small);
+  PointCloud cloud;
+  ReadPointCloudFile(dir.File("large.bin"), &cloud);
+  ASSERT_EQ(cloud.size(), 40u);
+  ReadPointCloudFile(dir.File("small.bin"), &cloud);
+  ASSERT_EQ(cloud.size(), 9u);
+  ASSERT_TRUE(cloud.crs.utm());
+  EXPECT_EQ(cloud.crs.utm()->zone, 32);
+  EXPECT_EQ(cloud.easting_m, small.easting_m);
+  EXPECT_EQ(cloud.northing_m, small.northing_m);
+  EXPECT_EQ(cloud.height_m, small.height_m);
+  EXPECT_EQ(cloud.label, small.label);
+  EXPECT_EQ(cloud.intensity, small.intensity);
+  EXPECT_EQ(cloud.confidence, small.confidence);
+  EXPECT_EQ(cloud.residual_m, small.residual_m);
+  EXPECT_EQ(cloud.pair_id, small.pair_id);
+}
+
 }  // namespace
 }  // namespace satstereo

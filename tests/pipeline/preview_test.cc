@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 #include <limits>
 
@@ -46,6 +47,37 @@ TEST(Preview, ShowsTheColourReliefBesideTheHillshadeAndLabels) {
   // The legend under the relief starts with the ramp's first colour.
   const int legend_y = grid.height + 2 * gap + 6;
   EXPECT_EQ(rgb(relief, legend_y), (std::array<int, 3>{40, 90, 160}));
+}
+
+// The hillshade's sun stands in the north-west, 45 degrees up: slopes facing north and west are
+// brighter than flat ground, those facing south and east darker, and flat ground is lit at
+// 40 + 215 sin 45 degrees. Lambert's law on the unit normal gives the grey levels.
+TEST(Preview, HillshadeIsLitFromTheNorthWest) {
+  const FusionGrid grid = MakeFusionGrid(UtmZoneFromEpsg(32631), {500000, 4000000, 500080, 4000080}, 1.0);
+  ASSERT_EQ(grid.width, 80);
+  FusedRasters r;
+  r.dsm = Image<float>(grid.width, grid.height, 0.0f);
+  r.labels = Image<std::uint8_t>(grid.width, grid.height, 6);
+  // Quadrants: flat (north-west), rising to the south = facing north (north-east), rising to the
+  // east = facing west (south-west), rising to the north = facing south (south-east); slope 1.
+  for (int y = 0; y < 80; ++y) {
+    for (int x = 0; x < 80; ++x) {
+      if (y < 40 && x >= 40) r.dsm(x, y) = static_cast<float>(y);
+      if (y >= 40 && x < 40) r.dsm(x, y) = static_cast<float>(x);
+      if (y >= 40 && x >= 40) r.dsm(x, y) = static_cast<float>(-y);
+    }
+  }
+  test::TempDir dir;
+  WritePreview(dir.File("preview.png"), grid, r, false);
+  const Image<std::uint8_t> grey = RasterDataset(dir.File("preview.png")).Read<std::uint8_t>(1);
+  const int gap = 10;
+  const auto at = [&](int x, int y) { return static_cast<int>(grey(gap + x, gap + y)); };
+  // (sin 45 + cos 45 * cos 45) / sqrt 2 facing north or west, (sin 45 - cos 45 * cos 45) / sqrt 2 facing south.
+  const double s = std::sqrt(0.5);
+  EXPECT_EQ(at(20, 20), static_cast<int>(40 + 215 * s));
+  EXPECT_EQ(at(60, 20), static_cast<int>(40 + 215 * (s + 0.5) / std::sqrt(2.0)));
+  EXPECT_EQ(at(20, 60), static_cast<int>(40 + 215 * (s + 0.5) / std::sqrt(2.0)));
+  EXPECT_EQ(at(60, 60), static_cast<int>(40 + 215 * (s - 0.5) / std::sqrt(2.0)));
 }
 
 }  // namespace

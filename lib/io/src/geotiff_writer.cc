@@ -1,5 +1,6 @@
 #include "satstereo/io/geotiff_writer.h"
 
+#include <cpl_conv.h>
 #include <cpl_string.h>
 #include <gdal.h>
 #include <ogr_srs_api.h>
@@ -26,6 +27,11 @@ bool GeoTiffOptions::Check(std::string* why) const {
   bool known = false;
   for (const char* c : kCompressions) known = known || compression == c;
   if (!known) return fail("compression '" + compression + "' is not one of NONE, DEFLATE, LZW, ZSTD, LZMA");
+  const int max_level = compression == "ZSTD" ? 22 : 9;
+  if (compression_level < 0 || compression_level > max_level) {
+    return fail("compression_level " + std::to_string(compression_level) + " must be in [0, " +
+                std::to_string(max_level) + "] for " + compression);
+  }
   return true;
 }
 
@@ -89,6 +95,19 @@ CPLStringList CreateOptions(const GeoTiffOptions& options, PixelType type) {
   create.SetNameValue("BIGTIFF", "IF_SAFER");
   create.SetNameValue("NUM_THREADS", "1");  // the caller owns the threads
   if (options.compression != "NONE") create.SetNameValue("PREDICTOR", is_float ? "FLOATING_POINT" : "STANDARD");
+  const bool has_level =
+      options.compression == "DEFLATE" || options.compression == "ZSTD" || options.compression == "LZMA";
+  const std::string level = std::to_string(options.compression_level);
+  if (has_level && options.compression_level > 0) {
+    if (options.cloud_optimized) {
+      create.SetNameValue("LEVEL", level.c_str());
+    } else {
+      const char* key = options.compression == "DEFLATE" ? "ZLEVEL"
+                        : options.compression == "ZSTD"  ? "ZSTD_LEVEL"
+                                                         : "LZMA_PRESET";
+      create.SetNameValue(key, level.c_str());
+    }
+  }
   if (options.cloud_optimized) {
     const std::string resampling =
         !options.overview_resampling.empty() ? options.overview_resampling : (is_float ? "AVERAGE" : "NEAREST");
@@ -109,7 +128,13 @@ void CopyInto(GDALDatasetH source, const std::string& temp, const std::string& p
               const CPLStringList& create, const GdalErrorCapture& errors) {
   GDALDriverH driver = GDALGetDriverByName(options.cloud_optimized ? "COG" : "GTiff");
   if (driver == nullptr) throw Error(ErrorCategory::kIo, path + ": GDAL has no COG/GTiff driver");
+  // The COG driver builds the overviews in a temporary ZSTD file at ZSTD's level 9 unless told otherwise:
+  // level 1 leaves the output's bytes as they are and saves a tenth of a small raster's copy.
+  const bool temporary_level = options.cloud_optimized && options.compression != "ZSTD" &&
+                               CPLGetConfigOption("ZSTD_LEVEL_OVERVIEW", nullptr) == nullptr;
+  if (temporary_level) CPLSetThreadLocalConfigOption("ZSTD_LEVEL_OVERVIEW", "1");
   GdalDatasetPtr written(GDALCreateCopy(driver, temp.c_str(), source, FALSE, create.List(), nullptr, nullptr));
+  if (temporary_level) CPLSetThreadLocalConfigOption("ZSTD_LEVEL_OVERVIEW", nullptr);
   if (!written) errors.ThrowWriteFailure(path + ": cannot write GeoTIFF");
   // Closing flushes the last tiles: a full disk shows up here, not at CreateCopy.
   GDALClose(written.release());

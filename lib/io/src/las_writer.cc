@@ -21,6 +21,7 @@ constexpr std::uint8_t kPointFormat = 6;
 constexpr std::uint16_t kPointRecordLength = 30;
 constexpr std::uint16_t kGlobalEncodingWkt = 1u << 4;
 constexpr std::uint16_t kWktRecordId = 2112;
+constexpr std::size_t kRecordBufferBytes = std::size_t{1} << 20;
 
 // Little-endian fields into a byte buffer (no struct padding, whatever the compiler).
 class Bytes {
@@ -29,7 +30,7 @@ class Bytes {
   void Put(T value) {
     unsigned char raw[sizeof(T)];
     std::memcpy(raw, &value, sizeof(T));
-    for (const unsigned char b : raw) bytes_.push_back(b);
+    bytes_.insert(bytes_.end(), raw, raw + sizeof(T));
   }
   // `text` in a field of `size` bytes, zero-padded (cut if longer).
   void PutText(const std::string& text, std::size_t size) {
@@ -59,7 +60,7 @@ struct LasWriter::Impl {
   std::array<double, 3> min{0, 0, 0}, max{0, 0, 0};
   std::uint64_t count = 0;
   bool ok = true;
-  Bytes record;
+  Bytes records;  // point records not yet written, up to kRecordBufferBytes
 
   explicit Impl(const std::string& p, const LasWriterOptions& o) : path(p), options(o), output(p) {}
 
@@ -107,6 +108,10 @@ struct LasWriter::Impl {
 
   void Write(const std::vector<unsigned char>& bytes) {
     ok = ok && std::fwrite(bytes.data(), 1, bytes.size(), file.get()) == bytes.size();
+  }
+  void WriteRecords() {
+    Write(records.data());
+    records.clear();
   }
 };
 
@@ -164,8 +169,7 @@ void LasWriter::Add(const LasPoint& p) {
     m.min[i] = m.count == 0 ? value : std::min(m.min[i], value);
     m.max[i] = m.count == 0 ? value : std::max(m.max[i], value);
   }
-  Bytes& r = m.record;
-  r.clear();
+  Bytes& r = m.records;
   for (const std::int32_t v : stored) r.Put<std::int32_t>(v);
   r.Put<std::uint16_t>(p.intensity);
   r.Put<std::uint8_t>(0x11);  // return 1 of 1
@@ -175,9 +179,11 @@ void LasWriter::Add(const LasPoint& p) {
   r.Put<std::int16_t>(0);  // scan angle
   r.Put<std::uint16_t>(p.point_source_id);
   r.Put<double>(0.0);  // GPS time
-  m.Write(r.data());
-  if (!m.ok) throw Error(ErrorCategory::kIo, m.path + ": writing failed (disk full?)");
   ++m.count;
+  if (r.data().size() >= kRecordBufferBytes) {
+    m.WriteRecords();
+    if (!m.ok) throw Error(ErrorCategory::kIo, m.path + ": writing failed (disk full?)");
+  }
 }
 
 std::uint64_t LasWriter::point_count() const { return impl_->count; }
@@ -186,6 +192,7 @@ std::array<double, 3> LasWriter::offset() const { return impl_->offset; }
 
 void LasWriter::Commit() {
   Impl& m = *impl_;
+  m.WriteRecords();
   m.ok = m.ok && std::fseek(m.file.get(), 0, SEEK_SET) == 0;
   m.Write(m.Header());
   m.ok = m.ok && std::fflush(m.file.get()) == 0;

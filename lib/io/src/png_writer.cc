@@ -11,7 +11,10 @@ namespace satstereo {
 
 using internal::GdalDatasetPtr;
 
-void WritePng(const std::string& path, const std::vector<ImageView<const unsigned char>>& bands) {
+void WritePng(const std::string& path, const std::vector<ImageView<const unsigned char>>& bands, int level) {
+  if (level < 1 || level > 9) {
+    throw Error(ErrorCategory::kInvalidInput, path + ": PNG level " + std::to_string(level) + " is not in [1, 9]");
+  }
   if (bands.empty() || bands.size() == 2 || bands.size() > 4) {
     throw Error(ErrorCategory::kInvalidInput,
                 path + ": a PNG has 1, 3 or 4 bands, not " + std::to_string(bands.size()));
@@ -45,8 +48,10 @@ void WritePng(const std::string& path, const std::vector<ImageView<const unsigne
     }
   }
   {
-    GdalDatasetPtr png(GDALCreateCopy(GDALGetDriverByName("PNG"), output.temp_path().c_str(), mem.get(), FALSE, nullptr,
-                                      nullptr, nullptr));
+    CPLStringList create;
+    create.SetNameValue("ZLEVEL", std::to_string(level).c_str());
+    GdalDatasetPtr png(GDALCreateCopy(GDALGetDriverByName("PNG"), output.temp_path().c_str(), mem.get(), FALSE,
+                                      create.List(), nullptr, nullptr));
     if (!png) throw Error(ErrorCategory::kIo, path + ": cannot write PNG" + errors.Suffix());
     GDALClose(png.release());
     if (!errors.first_error().empty()) throw Error(ErrorCategory::kIo, path + ": writing failed" + errors.Suffix());

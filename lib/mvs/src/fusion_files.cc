@@ -95,10 +95,16 @@ void FusedRasterFiles::Write(const FusedRasters& r) {
 }
 
 void FusedRasterFiles::Commit() {
+  for (const std::function<void()>& commit : CommitTasks()) commit();
+}
+
+std::vector<std::function<void()>> FusedRasterFiles::CommitTasks() {
   Impl& m = *impl_;
-  for (std::optional<GeoTiffStream>* s : {&m.dsm, &m.spread, &m.ortho, &m.labels, &m.count, &m.filled}) {
-    if (*s) (*s)->Commit();
+  std::vector<std::function<void()>> tasks;
+  for (std::optional<GeoTiffStream>* s : {&m.dsm, &m.spread, &m.ortho, &m.count, &m.labels, &m.filled}) {
+    if (*s) tasks.push_back([s] { (*s)->Commit(); });
   }
+  return tasks;
 }
 
 void WriteFusedRasters(const std::string& out_dir, const FusionGrid& grid, const FusedRasters& rasters,

@@ -67,7 +67,7 @@ void WritePointCloudFile(const std::string& path, const PointCloud& cloud) {
   output.Commit();
 }
 
-PointCloud ReadPointCloudFile(const std::string& path) {
+void ReadPointCloudFile(const std::string& path, PointCloud* out) {
   std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
   if (!f) throw Error(ErrorCategory::kIo, path + ": cannot open the point cloud: " + std::strerror(errno));
   char magic[8];
@@ -79,7 +79,7 @@ PointCloud ReadPointCloudFile(const std::string& path) {
     throw Error(ErrorCategory::kIo, path + ": not a satstereo point cloud file");
   }
   // The count must match the file's size before anything is allocated for it.
-  PointCloud cloud;
+  PointCloud& cloud = *out;
   const std::uint64_t point_bytes =
       sizeof(cloud.easting_m[0]) + sizeof(cloud.northing_m[0]) + sizeof(cloud.height_m[0]) + sizeof(cloud.label[0]) +
       sizeof(cloud.intensity[0]) + sizeof(cloud.confidence[0]) + sizeof(cloud.residual_m[0]) + sizeof(cloud.pair_id[0]);
@@ -107,6 +107,11 @@ PointCloud ReadPointCloudFile(const std::string& path) {
   ReadArray(f.get(), &cloud.confidence, n, path);
   ReadArray(f.get(), &cloud.residual_m, n, path);
   ReadArray(f.get(), &cloud.pair_id, n, path);
+}
+
+PointCloud ReadPointCloudFile(const std::string& path) {
+  PointCloud cloud;
+  ReadPointCloudFile(path, &cloud);
   return cloud;
 }
 

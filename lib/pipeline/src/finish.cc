@@ -4,11 +4,14 @@
 #include <chrono>
 #include <cmath>
 #include <filesystem>
+#include <functional>
 #include <optional>
 
 #include "report.h"
 #include "run_inputs.h"
+#include "satstereo/core/concurrent_tasks.h"
 #include "satstereo/core/error.h"
+#include "satstereo/core/thread_count.h"
 #include "satstereo/io/json_file.h"
 #include "satstereo/mvs/flat_regions.h"
 #include "satstereo/mvs/fused_tile_file.h"
@@ -29,29 +32,27 @@ namespace fs = std::filesystem;
 using Clock = internal::StageClock;
 using internal::SecondsSince;
 
-// cloud.ply and cloud.las from the jobs' point files, one job at a time; with `geoid`, the points'
-// heights orthometric.
-void WriteClouds(const fs::path& staging, const RunPlan& plan, const std::string& run_dir,
-                 const std::vector<JobStatus>& statuses, const VerticalDatum& vertical, const GeoidOnGrid* geoid) {
+// Writes the jobs' points into one cloud file (CloudPlyFile or CloudLasFile), one job at a time
+// through one buffer; with `geoid`, the points' heights orthometric.
+template <typename CloudFile>
+void WriteCloud(const fs::path& path, const RunPlan& plan, const std::string& run_dir,
+                const std::vector<JobStatus>& statuses, const VerticalDatum& vertical, const GeoidOnGrid* geoid) {
   bool points = false;
   for (const JobStatus& s : statuses) points = points || (s.finished() && s.points > 0);
   const std::optional<ProjectedCrs> crs = points ? std::optional<ProjectedCrs>(plan.grid.crs) : std::nullopt;
-  CloudPlyFile ply((staging / "cloud.ply").string(), crs, vertical);
-  CloudLasFile las((staging / "cloud.las").string(), crs, vertical);
+  CloudFile file(path.string(), crs, vertical);
+  PointCloud cloud;
   for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
-    if (statuses[k].finished()) {
-      PointCloud cloud = ReadPointCloudFile((fs::path(JobFolder(run_dir, plan.jobs[k])) / "points.bin").string());
-      if (geoid != nullptr) {
-        for (std::size_t i = 0; i < cloud.size(); ++i) {
-          cloud.height_m[i] -= geoid->UndulationM(cloud.easting_m[i], cloud.northing_m[i]);
-        }
+    if (!statuses[k].finished()) continue;
+    ReadPointCloudFile((fs::path(JobFolder(run_dir, plan.jobs[k])) / "points.bin").string(), &cloud);
+    if (geoid != nullptr) {
+      for (std::size_t i = 0; i < cloud.size(); ++i) {
+        cloud.height_m[i] -= geoid->UndulationM(cloud.easting_m[i], cloud.northing_m[i]);
       }
-      ply.Add(cloud);
-      las.Add(cloud);
     }
+    file.Add(cloud);
   }
-  ply.Commit();
-  las.Commit();
+  file.Commit();
 }
 
 }  // namespace
@@ -160,9 +161,21 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
       counts.ground_points_dropped += tile.counts.ground_points_dropped;
       options.progress.Report(0.2 + 0.5 * (t + 1) / plan.fusion_tiles.size(), "finish: mosaics");
     }
-    mosaic.Commit();
-    if (config.write_cloud) WriteClouds(staging, plan, run_dir, statuses, files.vertical, geoid ? &*geoid : nullptr);
-    WritePreview((staging / "preview.png").string(), plan.grid, preview, labels);
+    // The files are independent: the two clouds (the longest), the preview and each raster's COG copy
+    // run side by side on the run's threads.
+    std::vector<std::function<void()>> writes;
+    const GeoidOnGrid* undulations = geoid ? &*geoid : nullptr;
+    if (config.write_cloud) {
+      writes.push_back([&] {
+        WriteCloud<CloudPlyFile>(staging / "cloud.ply", plan, run_dir, statuses, files.vertical, undulations);
+      });
+      writes.push_back([&] {
+        WriteCloud<CloudLasFile>(staging / "cloud.las", plan, run_dir, statuses, files.vertical, undulations);
+      });
+    }
+    writes.push_back([&] { WritePreview((staging / "preview.png").string(), plan.grid, preview, labels); });
+    for (std::function<void()>& commit : mosaic.CommitTasks()) writes.push_back(std::move(commit));
+    RunConcurrently(writes, UsableThreadCount(config.threads));
     WriteJsonFile((staging / "config.effective.json").string(), PipelineConfigToJson(config));
 
     const std::int64_t cells = std::int64_t{plan.grid.width} * plan.grid.height;

@@ -52,9 +52,13 @@ bool ReliefRange(const Image<float>& dsm, int pw, int ph, double* low, double* h
     }
   }
   if (heights.empty()) return false;
-  std::sort(heights.begin(), heights.end());
-  *low = heights[static_cast<std::size_t>(0.02 * static_cast<double>(heights.size() - 1))];
-  *high = heights[static_cast<std::size_t>(0.98 * static_cast<double>(heights.size() - 1))];
+  const auto kth = [&](double q) {
+    const auto k = heights.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(heights.size() - 1));
+    std::nth_element(heights.begin(), k, heights.end());
+    return *k;
+  };
+  *low = kth(0.02);
+  *high = kth(0.98);
   if (!(*high > *low)) *high = *low + 1.0;
   return true;
 }
@@ -129,6 +133,8 @@ void WritePreview(const std::string& path, const FusionGrid& grid, const Preview
   // Hillshade (sun at azimuth 315, elevation 45 degrees), no data in dark red.
   const double cell = grid.resolution_m * step;
   const double az = 315 * std::numbers::pi / 180, el = 45 * std::numbers::pi / 180;
+  // The sun's unit vector (east, north, up).
+  const double sun_e = std::cos(el) * std::sin(az), sun_n = std::cos(el) * std::cos(az), sun_z = std::sin(el);
   const auto at = [&](int px, int py) { return r.dsm(std::clamp(px, 0, pw), std::clamp(py, 0, ph)); };
   double low = 0, high = 1;
   const bool relief = ReliefRange(r.dsm, pw, ph, &low, &high);
@@ -146,10 +152,8 @@ void WritePreview(const std::string& path, const FusionGrid& grid, const Preview
       };
       const double dzdx = (value(1, 0) - value(-1, 0)) / (2 * cell);
       const double dzdy = (value(0, 1) - value(0, -1)) / (2 * cell);  // rows run south
-      const double slope = std::atan(std::hypot(dzdx, dzdy));
-      const double aspect = std::atan2(dzdy, -dzdx);
-      double shade = std::cos(el) * std::sin(slope) * std::cos(az - std::numbers::pi / 2 - aspect) +
-                     std::sin(el) * std::cos(slope);
+      // Lambert: the sun against the unit normal, (-dz/de, -dz/dn, 1) = (-dzdx, dzdy, 1) normalized.
+      const double shade = (sun_z - sun_e * dzdx + sun_n * dzdy) / std::sqrt(1 + dzdx * dzdx + dzdy * dzdy);
       const auto g = static_cast<unsigned char>(std::clamp(40.0 + 215.0 * std::max(0.0, shade), 0.0, 255.0));
       canvas.Set(panel_x(0) + x, gap + y, {g, g, g});
       if (relief) canvas.Set(panel_x(1) + x, gap + y, ReliefColor((z - low) / (high - low)));

@@ -25,6 +25,10 @@ struct GeoTiffOptions {
   // tiled GeoTIFF, for intermediates that are read back whole.
   bool cloud_optimized = true;
   std::string compression = "DEFLATE";
+  // The codec's level for DEFLATE, ZSTD and LZMA (1: fastest), 0 for GDAL's default (DEFLATE's is 6).
+  // 3: DEFLATE's time on a run's rasters falls by a fifth (a UInt16 count raster's by three fifths)
+  // for files at most 1.5 % (count: 15 %) larger (benchmarks/README.md, "Writing a run's outputs").
+  int compression_level = 3;
   int block_size = 512;
   // Overview resampling; "" picks NEAREST for integer types (labels, counts) and AVERAGE for floats.
   std::string overview_resampling;

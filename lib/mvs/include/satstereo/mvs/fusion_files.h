@@ -10,6 +10,7 @@
 // confidence, intensity, residual and pair per point) and cloud.las (LAS 1.4 of the same points).
 // Every file appears only when complete.
 
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -38,6 +39,9 @@ class FusedRasterFiles {
   ~FusedRasterFiles();
   void Write(const FusedRasters& window);
   void Commit();
+  // Commit() as one task per raster, independent of each other (RunConcurrently runs them side by
+  // side), the largest first. Run each once, after the last Write().
+  std::vector<std::function<void()>> CommitTasks();
 
  private:
   struct Impl;

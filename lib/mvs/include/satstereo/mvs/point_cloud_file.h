@@ -14,5 +14,8 @@ namespace satstereo {
 void WritePointCloudFile(const std::string& path, const PointCloud& cloud);
 // Throws Error(kIo) for a missing, truncated or foreign file.
 PointCloud ReadPointCloudFile(const std::string& path);
+// The same into `cloud`, whose buffers are kept: a reader of many files takes fresh pages only for
+// the largest.
+void ReadPointCloudFile(const std::string& path, PointCloud* cloud);
 
 }  // namespace satstereo
