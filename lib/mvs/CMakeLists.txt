@@ -13,6 +13,7 @@ satstereo_add_module(mvs
     src/pair_selection_json.cc
     src/point_cloud.cc
     src/point_cloud_file.cc
+    src/rpc_intersection.cc
     src/triangulation.cc
     src/view_files.cc
     src/vertical_datum.cc

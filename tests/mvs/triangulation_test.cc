@@ -149,6 +149,55 @@ TEST(Triangulation, ProjectionRaysAgreeWithTheRpcs) {
   EXPECT_LT(worst_xy, 0.05);
 }
 
+// The refinement on the RPCs ends at the least-squares intersection: from each refined point, a
+// Gauss-Newton step with both RPCs' exact Jacobians there (written here, one point at a time) moves
+// it by less than a millimetre. The points are those of the valid pixels, in pixel order.
+TEST(Triangulation, RpcRefinementEndsAtTheLeastSquaresIntersection) {
+  SATSTEREO_DATA_OR_SKIP(dir, "s2p_pleiades");
+  S2pTile tile;
+  LoadS2pTile(dir, ReadMatrix(dir + "/input_triangulation/global_pointing_pair_1.txt"), &tile);
+  TriangulationOptions refine;
+  refine.refine_on_rpc = true;
+  TriangulationSummary summary;
+  const PointCloud cloud =
+      TriangulateDisparity(tile.geometry, tile.disparity.view(), tile.grid.crs, 1, {}, refine, &summary);
+  ASSERT_TRUE(summary.refined_on_rpc);
+  ASSERT_EQ(summary.triangulated, summary.valid_disparities);
+  const Eigen::Matrix3d left_inverse = tile.geometry.left_map.inverse();
+  const Eigen::Matrix3d right_inverse = tile.geometry.right_map.inverse();
+  const auto apply = [](const Eigen::Matrix3d& H, double x, double y) {
+    const Eigen::Vector3d h = H * Eigen::Vector3d(x, y, 1.0);
+    return Eigen::Vector2d(h.x() / h.z(), h.y() / h.z());
+  };
+  std::size_t i = 0;
+  double worst_step_m = 0;
+  for (int v = 0; v < tile.disparity.height(); ++v) {
+    for (int u = 0; u < tile.disparity.width(); ++u) {
+      const float d = tile.disparity(u, v);
+      if (!std::isfinite(d)) continue;
+      ASSERT_LT(i, cloud.size());
+      const Eigen::Vector2d p = apply(left_inverse, u, v), q = apply(right_inverse, u - d, v);
+      double lon = 0, lat = 0;
+      tile.grid.crs.Inverse({cloud.easting_m[i], cloud.northing_m[i]}, &lon, &lat);
+      const double h = cloud.height_m[i];
+      RpcJacobian jl, jr;
+      const ImagePoint a = tile.left.Project(lon, lat, h, &jl), b = tile.right.Project(lon, lat, h, &jr);
+      Eigen::Matrix<double, 4, 3> J;
+      J << jl.dcol_dlon, jl.dcol_dlat, jl.dcol_dh, jl.drow_dlon, jl.drow_dlat, jl.drow_dh, jr.dcol_dlon, jr.dcol_dlat,
+          jr.dcol_dh, jr.drow_dlon, jr.drow_dlat, jr.drow_dh;
+      const Eigen::Vector4d r(a.col - p.x(), a.row - p.y(), b.col - q.x(), b.row - q.y());
+      const Eigen::Vector3d step = (J.transpose() * J).ldlt().solve(-J.transpose() * r);
+      // Degrees to metres: 111 km a degree of latitude, cos(latitude) of that for longitude.
+      const double step_m = std::hypot(step(0) * 111.32e3 * std::cos(lat * M_PI / 180), step(1) * 110.57e3, step(2));
+      worst_step_m = std::max(worst_step_m, step_m);
+      ++i;
+    }
+  }
+  EXPECT_EQ(i, cloud.size());
+  std::printf("RPC refinement: %zu points, largest exact Gauss-Newton step from them %.2e m\n", i, worst_step_m);
+  EXPECT_LT(worst_step_m, 1e-3);
+}
+
 TEST(Triangulation, IsIndependentOfTheThreadCount) {
   SATSTEREO_DATA_OR_SKIP(dir, "s2p_pleiades");
   S2pTile tile;
@@ -158,7 +207,17 @@ TEST(Triangulation, IsIndependentOfTheThreadCount) {
   const PointCloud one = TriangulateDisparity(tile.geometry, tile.disparity.view(), tile.grid.crs, 3);
   omp_set_num_threads(std::max(2, threads));
   const PointCloud many = TriangulateDisparity(tile.geometry, tile.disparity.view(), tile.grid.crs, 3);
+  TriangulationOptions refine;
+  refine.refine_on_rpc = true;
+  const PointCloud refined_many =
+      TriangulateDisparity(tile.geometry, tile.disparity.view(), tile.grid.crs, 3, {}, refine);
+  omp_set_num_threads(1);
+  const PointCloud refined_one =
+      TriangulateDisparity(tile.geometry, tile.disparity.view(), tile.grid.crs, 3, {}, refine);
   omp_set_num_threads(threads);
+  ASSERT_EQ(refined_one.size(), refined_many.size());
+  EXPECT_EQ(
+      0, std::memcmp(refined_one.height_m.data(), refined_many.height_m.data(), refined_one.size() * sizeof(double)));
   ASSERT_EQ(one.size(), many.size());
   EXPECT_EQ(0, std::memcmp(one.height_m.data(), many.height_m.data(), one.size() * sizeof(double)));
   EXPECT_EQ(0, std::memcmp(one.easting_m.data(), many.easting_m.data(), one.size() * sizeof(double)));

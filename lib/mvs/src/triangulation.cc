@@ -9,6 +9,7 @@
 #include <numbers>
 #include <vector>
 
+#include "rpc_intersection.h"
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
 #include "satstereo/geo/local_enu_frame.h"
@@ -18,6 +19,8 @@
 namespace satstereo {
 
 namespace {
+
+using internal::RefineOnRpcs;
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
@@ -59,27 +62,6 @@ bool Intersect(const Ray& a, const Ray& b, Eigen::Vector3d* midpoint, double* di
   *distance = (pa - pb).norm();
   *angle_deg = std::acos(std::min(1.0, std::abs(uv))) / kDeg;
   return midpoint->allFinite();
-}
-
-// Gauss-Newton on (lon, lat, h): the four reprojection equations of both RPCs.
-bool RefineOnRpcs(const RpcModel& left, const RpcModel& right, const Eigen::Vector2d& p, const Eigen::Vector2d& q,
-                  GeodeticPoint* g) {
-  for (int iteration = 0; iteration < 6; ++iteration) {
-    RpcJacobian jl, jr;
-    const ImagePoint a = left.Project(g->lon_deg, g->lat_deg, g->h_m, &jl);
-    const ImagePoint b = right.Project(g->lon_deg, g->lat_deg, g->h_m, &jr);
-    Eigen::Matrix<double, 4, 3> J;
-    J << jl.dcol_dlon, jl.dcol_dlat, jl.dcol_dh, jl.drow_dlon, jl.drow_dlat, jl.drow_dh, jr.dcol_dlon, jr.dcol_dlat,
-        jr.dcol_dh, jr.drow_dlon, jr.drow_dlat, jr.drow_dh;
-    const Eigen::Vector4d r(a.col - p.x(), a.row - p.y(), b.col - q.x(), b.row - q.y());
-    const Eigen::Vector3d step = (J.transpose() * J).ldlt().solve(-J.transpose() * r);
-    if (!step.allFinite()) return false;
-    g->lon_deg += step(0);
-    g->lat_deg += step(1);
-    g->h_m += step(2);
-    if (std::abs(step(2)) < 1e-6 && std::abs(step(0)) + std::abs(step(1)) < 1e-11) return true;
-  }
-  return std::isfinite(g->h_m);
 }
 
 double Median(std::vector<float> values) {
@@ -138,6 +120,38 @@ std::unique_ptr<LocalMapProjection> JobMapProjection(const RpcModel& left, const
   }
   return nullptr;
 }
+
+// A row's points for RefineOnRpcs, in pixel order.
+struct RowIntersections {
+  std::vector<int> u;
+  std::vector<double> left_col, left_row, right_col, right_row, lon, lat, h, distance, angle;
+  std::vector<std::uint8_t> ok;
+
+  void Clear() {
+    for (std::vector<double>* v : {&left_col, &left_row, &right_col, &right_row, &lon, &lat, &h, &distance, &angle}) {
+      v->clear();
+    }
+    u.clear();
+  }
+  void Push(int column, const Eigen::Vector2d& p, const Eigen::Vector2d& q, const GeodeticPoint& g, double d,
+            double a) {
+    u.push_back(column);
+    left_col.push_back(p.x());
+    left_row.push_back(p.y());
+    right_col.push_back(q.x());
+    right_row.push_back(q.y());
+    lon.push_back(g.lon_deg);
+    lat.push_back(g.lat_deg);
+    h.push_back(g.h_m);
+    distance.push_back(d);
+    angle.push_back(a);
+  }
+  internal::RpcIntersections Points() {
+    ok.resize(u.size());
+    return {left_col.data(), left_row.data(), right_col.data(), right_row.data(), lon.data(),
+            lat.data(),      h.data(),        ok.data(),        u.size()};
+  }
+};
 
 struct RowPoints {
   PointCloud cloud;
@@ -227,55 +241,74 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
 
   std::vector<RowPoints> rows(static_cast<std::size_t>(disparity.height));
   std::string failure;
-#pragma omp parallel for schedule(dynamic, 8)
-  for (int v = 0; v < disparity.height; ++v) {
-    RowPoints& out = rows[static_cast<std::size_t>(v)];
-    out.cloud.crs = crs;
-    const float* d = disparity.row(v);
-    try {
-      for (int u = 0; u < disparity.width; ++u) {
-        if (!std::isfinite(d[u])) continue;
-        ++out.valid;
-        const Eigen::Vector2d p = Apply(left_inverse, u, v);
-        const Eigen::Vector2d q = Apply(right_inverse, u - d[u], v);
-        Ray a, b;
-        Eigen::Vector3d X;
-        double distance = 0, angle = 0;
-        if (!RayOf(left_fit.P, p, &a) || !RayOf(right_fit.P, q, &b) || !Intersect(a, b, &X, &distance, &angle)) {
-          ++out.dropped_numerical;
-          continue;
-        }
-        if (angle < options.min_intersection_deg) {
-          ++out.dropped_angle;
-          continue;
-        }
-        if (distance > options.max_residual_m) {
-          ++out.dropped_residual;
-          continue;
-        }
-        const EnuPoint enu{X.x(), X.y(), X.z()};
-        MapPoint e;
-        GeodeticPoint g;
-        if (map_projection && map_projection->Contains(enu)) {
-          map_projection->Map(enu, &e.easting_m, &e.northing_m, &g.h_m);
-        } else {
-          g = frame.ToGeodetic(enu);
-          if (on_rpc && !RefineOnRpcs(*geometry.left, *geometry.right, p, q, &g)) {
-            ++out.dropped_numerical;
-            continue;
-          }
-          e = crs.Forward(g.lon_deg, g.lat_deg);
-        }
+#pragma omp parallel
+  {
+    RowIntersections refine;  // on the RPCs: a row's points, refined together
+#pragma omp for schedule(dynamic, 8)
+    for (int v = 0; v < disparity.height; ++v) {
+      RowPoints& out = rows[static_cast<std::size_t>(v)];
+      out.cloud.crs = crs;
+      const float* d = disparity.row(v);
+      refine.Clear();
+      const auto add = [&](int u, const MapPoint& e, double h_m, double distance, double angle) {
         const std::uint8_t label = layers.labels.empty() ? kNoLabel : layers.labels(u, v);
         const float intensity = layers.intensity.empty() ? 0.0f : layers.intensity(u, v);
         const float confidence = layers.confidence.empty() ? 1.0f : layers.confidence(u, v);
-        out.cloud.Add(e.easting_m, e.northing_m, g.h_m, label, intensity, confidence, static_cast<float>(distance),
+        out.cloud.Add(e.easting_m, e.northing_m, h_m, label, intensity, confidence, static_cast<float>(distance),
                       pair_id);
         out.angles.push_back(static_cast<float>(angle));
-      }
-    } catch (const Error& error) {
+      };
+      try {
+        for (int u = 0; u < disparity.width; ++u) {
+          if (!std::isfinite(d[u])) continue;
+          ++out.valid;
+          const Eigen::Vector2d p = Apply(left_inverse, u, v);
+          const Eigen::Vector2d q = Apply(right_inverse, u - d[u], v);
+          Ray a, b;
+          Eigen::Vector3d X;
+          double distance = 0, angle = 0;
+          if (!RayOf(left_fit.P, p, &a) || !RayOf(right_fit.P, q, &b) || !Intersect(a, b, &X, &distance, &angle)) {
+            ++out.dropped_numerical;
+            continue;
+          }
+          if (angle < options.min_intersection_deg) {
+            ++out.dropped_angle;
+            continue;
+          }
+          if (distance > options.max_residual_m) {
+            ++out.dropped_residual;
+            continue;
+          }
+          const EnuPoint enu{X.x(), X.y(), X.z()};
+          MapPoint e;
+          GeodeticPoint g;
+          if (map_projection && map_projection->Contains(enu)) {
+            map_projection->Map(enu, &e.easting_m, &e.northing_m, &g.h_m);
+          } else {
+            g = frame.ToGeodetic(enu);
+            if (on_rpc) {
+              refine.Push(u, p, q, g, distance, angle);
+              continue;
+            }
+            e = crs.Forward(g.lon_deg, g.lat_deg);
+          }
+          add(u, e, g.h_m, distance, angle);
+        }
+        if (on_rpc) {
+          RefineOnRpcs(*geometry.left, *geometry.right, refine.Points());
+          for (std::size_t i = 0; i < refine.u.size(); ++i) {
+            if (!refine.ok[i]) {
+              ++out.dropped_numerical;
+              continue;
+            }
+            add(refine.u[i], crs.Forward(refine.lon[i], refine.lat[i]), refine.h[i], refine.distance[i],
+                refine.angle[i]);
+          }
+        }
+      } catch (const Error& error) {
 #pragma omp critical(satstereo_triangulation_failure)
-      if (failure.empty()) failure = error.what();
+        if (failure.empty()) failure = error.what();
+      }
     }
   }
   if (!failure.empty()) throw Error(ErrorCategory::kInvalidInput, "triangulation: " + failure);
