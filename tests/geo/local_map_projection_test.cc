@@ -1,7 +1,7 @@
 // The local map projection against the exact chain (LocalEnuFrame::ToGeodetic, then the CRS's
-// Forward) at random points of boxes of a job's size and larger, in UTM at the equator, near a zone's
-// edge and far north, and in conic and azimuthal CRSs through PROJ: far inside the 1 mm the
-// triangulation relies on.
+// Forward; the geodetic coordinates against ToGeodetic alone) at random points of boxes of a job's size and larger, in
+// UTM at the equator, near a zone's edge and far north, and in conic and azimuthal CRSs through PROJ: far inside the 1
+// mm the triangulation relies on.
 
 #include "satstereo/geo/local_map_projection.h"
 
@@ -41,7 +41,7 @@ TEST(LocalMapProjection, WithinMicrometresOfTheExactChain) {
         c.epsg ? ProjectedCrs::FromEpsg(c.epsg) : ProjectedCrs(UtmZoneOf(c.origin.lon_deg, c.origin.lat_deg));
     const LocalMapProjection map(frame, crs, {-c.half_width_m, -c.half_width_m, -c.half_height_m},
                                  {c.half_width_m, c.half_width_m, c.half_height_m});
-    double worst = 0;
+    double worst = 0, worst_geodetic = 0;
     for (int n = 0; n < 2000; ++n) {
       const EnuPoint p{c.half_width_m * u(rng), c.half_width_m * u(rng), c.half_height_m * u(rng)};
       ASSERT_TRUE(map.Contains(p));
@@ -50,11 +50,22 @@ TEST(LocalMapProjection, WithinMicrometresOfTheExactChain) {
       double e = 0, nn = 0, h = 0;
       map.Map(p, &e, &nn, &h);
       worst = std::max({worst, std::abs(e - exact.easting_m), std::abs(nn - exact.northing_m), std::abs(h - g.h_m)});
+      // The geodetic cubics, their angles as metres on the ground (111.32 km a degree).
+      const GeodeticPoint f = map.Geodetic(p);
+      worst_geodetic = std::max({worst_geodetic, std::abs(f.h_m - g.h_m),
+                                 111.32e3 * std::cos(g.lat_deg * M_PI / 180) * std::abs(f.lon_deg - g.lon_deg),
+                                 111.32e3 * std::abs(f.lat_deg - g.lat_deg)});
     }
     EXPECT_LT(worst, c.bound_m) << c.origin.lat_deg << " " << c.half_width_m;
     EXPECT_LT(map.max_error_m(), c.bound_m);
-    std::printf("%s, box %.0f x %.0f m at lat %.1f: worst %.2g m, check grid %.2g m\n", crs.Name().c_str(),
-                2 * c.half_width_m, 2 * c.half_height_m, c.origin.lat_deg, worst, map.max_error_m());
+    // The geodetic cubics start the triangulation's refinement on the RPCs, which takes them the rest
+    // of the way: measured 0.02 - 21 um over these boxes (the most far north, where longitude curves most).
+    EXPECT_LT(worst_geodetic, 5e-5) << c.origin.lat_deg << " " << c.half_width_m;
+    EXPECT_LT(map.max_geodetic_error_m(), 5e-5);
+    EXPECT_GT(map.max_geodetic_error_m(), 0.0);
+    std::printf("%s, box %.0f x %.0f m at lat %.1f: worst %.2g m, check grid %.2g m; geodetic %.2g / %.2g m\n",
+                crs.Name().c_str(), 2 * c.half_width_m, 2 * c.half_height_m, c.origin.lat_deg, worst, map.max_error_m(),
+                worst_geodetic, map.max_geodetic_error_m());
     EXPECT_GE(map.max_error_m(), 0.0);
     EXPECT_FALSE(map.Contains({c.half_width_m * 1.01, 0, 0}));
   }

@@ -37,12 +37,14 @@ void Monomials(double x, double y, double z, double* m) {
   m[19] = z2 * z;
 }
 
-// The exact chain: easting, northing, height.
-std::array<double, 3> Exact(const LocalEnuFrame& frame, const ProjectedCrs& crs, const EnuPoint& p) {
+// The exact chain: easting, northing, height, longitude, latitude.
+std::array<double, 5> Exact(const LocalEnuFrame& frame, const ProjectedCrs& crs, const EnuPoint& p) {
   const GeodeticPoint g = frame.ToGeodetic(p);
   const MapPoint u = crs.Forward(g.lon_deg, g.lat_deg);
-  return {u.easting_m, u.northing_m, g.h_m};
+  return {u.easting_m, u.northing_m, g.h_m, g.lon_deg, g.lat_deg};
 }
+
+constexpr double kMetresPerDegree = 111.32e3;  // of latitude, and of longitude at the equator
 
 }  // namespace
 
@@ -64,7 +66,7 @@ LocalMapProjection::LocalMapProjection(const LocalEnuFrame& frame, const Project
   };
   constexpr int kXy = 7, kZ = 5;
   Eigen::MatrixXd design(kXy * kXy * kZ, kTerms);
-  Eigen::MatrixXd values(kXy * kXy * kZ, 3);
+  Eigen::MatrixXd values(kXy * kXy * kZ, kOutputs);
   int row = 0;
   for (int k = 0; k < kZ; ++k) {
     for (int j = 0; j < kXy; ++j) {
@@ -73,13 +75,13 @@ LocalMapProjection::LocalMapProjection(const LocalEnuFrame& frame, const Project
         double m[kTerms];
         Monomials(x, y, z, m);
         for (int t = 0; t < kTerms; ++t) design(row, t) = m[t];
-        const std::array<double, 3> e = Exact(frame, crs, point(x, y, z));
-        for (int a = 0; a < 3; ++a) values(row, a) = e[a];
+        const std::array<double, kOutputs> e = Exact(frame, crs, point(x, y, z));
+        for (int a = 0; a < kOutputs; ++a) values(row, a) = e[a];
       }
     }
   }
   const Eigen::MatrixXd solution = design.colPivHouseholderQr().solve(values);
-  for (int a = 0; a < 3; ++a) {
+  for (int a = 0; a < kOutputs; ++a) {
     for (int t = 0; t < kTerms; ++t) coefficients_[a][t] = solution(t, a);
   }
   for (int k = 0; k < kZ - 1; ++k) {
@@ -88,10 +90,13 @@ LocalMapProjection::LocalMapProjection(const LocalEnuFrame& frame, const Project
         const double x = 0.5 * (node(i, kXy) + node(i + 1, kXy)), y = 0.5 * (node(j, kXy) + node(j + 1, kXy));
         const double z = 0.5 * (node(k, kZ) + node(k + 1, kZ));
         const EnuPoint p = point(x, y, z);
-        const std::array<double, 3> e = Exact(frame, crs, p);
-        double f[3];
-        Map(p, &f[0], &f[1], &f[2]);
+        const std::array<double, kOutputs> e = Exact(frame, crs, p);
+        double f[kOutputs];
+        Evaluate(p, f);
         for (int a = 0; a < 3; ++a) max_error_m_ = std::max(max_error_m_, std::abs(f[a] - e[a]));
+        const double lon_m = kMetresPerDegree * std::cos(e[4] * std::numbers::pi / 180);
+        max_geodetic_error_m_ = std::max({max_geodetic_error_m_, std::abs(f[2] - e[2]), lon_m * std::abs(f[3] - e[3]),
+                                          kMetresPerDegree * std::abs(f[4] - e[4])});
       }
     }
   }
@@ -100,6 +105,16 @@ LocalMapProjection::LocalMapProjection(const LocalEnuFrame& frame, const Project
 bool LocalMapProjection::Contains(const EnuPoint& p) const {
   return std::abs(p.east_m - centre_[0]) <= half_[0] && std::abs(p.north_m - centre_[1]) <= half_[1] &&
          std::abs(p.up_m - centre_[2]) <= half_[2];
+}
+
+void LocalMapProjection::Evaluate(const EnuPoint& p, double out[kOutputs]) const {
+  double m[kTerms];
+  Monomials((p.east_m - centre_[0]) / half_[0], (p.north_m - centre_[1]) / half_[1], (p.up_m - centre_[2]) / half_[2],
+            m);
+  for (int a = 0; a < kOutputs; ++a) {
+    out[a] = 0;
+    for (int t = 0; t < kTerms; ++t) out[a] += coefficients_[a][t] * m[t];
+  }
 }
 
 void LocalMapProjection::Map(const EnuPoint& p, double* easting_m, double* northing_m, double* h_m) const {
@@ -113,6 +128,12 @@ void LocalMapProjection::Map(const EnuPoint& p, double* easting_m, double* north
   *easting_m = out[0];
   *northing_m = out[1];
   *h_m = out[2];
+}
+
+GeodeticPoint LocalMapProjection::Geodetic(const EnuPoint& p) const {
+  double out[kOutputs];
+  Evaluate(p, out);
+  return {out[3], out[4], out[2]};
 }
 
 }  // namespace satstereo

@@ -235,9 +235,10 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
       options.refine_on_rpc || (options.rpc_above_fit_px > 0 &&
                                 std::max(local.left_fit_max_px, local.right_fit_max_px) > options.rpc_above_fit_px);
   local.refined_on_rpc = on_rpc;
+  // The exact chain's cubics over the job's box: the map coordinates of the points, and on the RPCs
+  // the geodetic start of each point's refinement.
   const std::unique_ptr<LocalMapProjection> map_projection =
-      on_rpc ? nullptr
-             : JobMapProjection(*geometry.left, window_of(left_box), geometry.min_h_m, geometry.max_h_m, frame, crs);
+      JobMapProjection(*geometry.left, window_of(left_box), geometry.min_h_m, geometry.max_h_m, frame, crs);
 
   std::vector<RowPoints> rows(static_cast<std::size_t>(disparity.height));
   std::string failure;
@@ -282,14 +283,15 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
           const EnuPoint enu{X.x(), X.y(), X.z()};
           MapPoint e;
           GeodeticPoint g;
-          if (map_projection && map_projection->Contains(enu)) {
+          const bool mapped = map_projection && map_projection->Contains(enu);
+          if (on_rpc) {
+            refine.Push(u, p, q, mapped ? map_projection->Geodetic(enu) : frame.ToGeodetic(enu), distance, angle);
+            continue;
+          }
+          if (mapped) {
             map_projection->Map(enu, &e.easting_m, &e.northing_m, &g.h_m);
           } else {
             g = frame.ToGeodetic(enu);
-            if (on_rpc) {
-              refine.Push(u, p, q, g, distance, angle);
-              continue;
-            }
             e = crs.Forward(g.lon_deg, g.lat_deg);
           }
           add(u, e, g.h_m, distance, angle);
@@ -301,8 +303,17 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
               ++out.dropped_numerical;
               continue;
             }
-            add(refine.u[i], crs.Forward(refine.lon[i], refine.lat[i]), refine.h[i], refine.distance[i],
-                refine.angle[i]);
+            // Back into the frame (a closed form) and through the map's cubic, else the CRS itself.
+            const GeodeticPoint g{refine.lon[i], refine.lat[i], refine.h[i]};
+            const EnuPoint enu = frame.FromGeodetic(g);
+            MapPoint e;
+            if (map_projection && map_projection->Contains(enu)) {
+              double h_m = 0;
+              map_projection->Map(enu, &e.easting_m, &e.northing_m, &h_m);
+            } else {
+              e = crs.Forward(g.lon_deg, g.lat_deg);
+            }
+            add(refine.u[i], e, g.h_m, refine.distance[i], refine.angle[i]);
           }
         }
       } catch (const Error& error) {
