@@ -5,6 +5,7 @@ satstereo_add_module(core
     src/concurrent_tasks.cc
     src/error.cc
     src/free_memory.cc
+    src/huge_pages.cc
     src/image.cc
     src/invocation.cc
     src/label_codes.cc

@@ -198,6 +198,33 @@ TEST(Triangulation, RpcRefinementEndsAtTheLeastSquaresIntersection) {
   EXPECT_LT(worst_step_m, 1e-3);
 }
 
+// Dropped points leave no gap and no reordering: with a residual bound at about the median, the
+// cloud is the unbounded cloud's points within the bound, in the same order, to the bit.
+TEST(Triangulation, DroppedPointsLeaveTheOthersInOrder) {
+  SATSTEREO_DATA_OR_SKIP(dir, "s2p_pleiades");
+  S2pTile tile;
+  LoadS2pTile(dir, ReadMatrix(dir + "/input_triangulation/global_pointing_pair_1.txt"), &tile);
+  const PointCloud all = TriangulateDisparity(tile.geometry, tile.disparity.view(), tile.grid.crs, 1);
+  TriangulationOptions bounded;
+  bounded.max_residual_m = 0.016;
+  TriangulationSummary summary;
+  const PointCloud some =
+      TriangulateDisparity(tile.geometry, tile.disparity.view(), tile.grid.crs, 1, {}, bounded, &summary);
+  std::vector<std::size_t> within;
+  for (std::size_t i = 0; i < all.size(); ++i) {
+    if (all.residual_m[i] <= bounded.max_residual_m) within.push_back(i);
+  }
+  ASSERT_EQ(some.size(), within.size());
+  EXPECT_GT(summary.dropped_residual, static_cast<std::int64_t>(all.size() / 4));
+  EXPECT_EQ(summary.triangulated + summary.dropped_residual, summary.valid_disparities);
+  for (std::size_t k = 0; k < within.size(); ++k) {
+    const std::size_t i = within[k];
+    ASSERT_EQ(some.height_m[k], all.height_m[i]) << k;
+    ASSERT_EQ(some.easting_m[k], all.easting_m[i]) << k;
+    ASSERT_EQ(some.residual_m[k], all.residual_m[i]) << k;
+  }
+}
+
 TEST(Triangulation, IsIndependentOfTheThreadCount) {
   SATSTEREO_DATA_OR_SKIP(dir, "s2p_pleiades");
   S2pTile tile;

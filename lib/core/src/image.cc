@@ -1,7 +1,5 @@
 #include "satstereo/core/image.h"
 
-#include <sys/mman.h>
-
 #include <cstdint>
 #include <cstdlib>
 #include <limits>
@@ -9,6 +7,7 @@
 #include <string>
 
 #include "satstereo/core/error.h"
+#include "satstereo/core/huge_pages.h"
 
 namespace satstereo::internal {
 
@@ -41,17 +40,7 @@ void* AllocateImageBuffer(std::size_t bytes) {
     throw Error(ErrorCategory::kOutOfMemoryBudget,
                 "cannot allocate an image buffer of " + std::to_string(bytes >> 20) + " MiB");
   }
-#ifdef MADV_HUGEPAGE
-  // Large rasters: ask for transparent huge pages on the whole pages inside the block (first touch
-  // then faults once per 2 MiB instead of once per 4 KiB; a hint, ignored where THP is off).
-  constexpr std::size_t kHugeThreshold = std::size_t{4} << 20;
-  if (rounded >= kHugeThreshold) {
-    const std::uintptr_t page = 4096;
-    const std::uintptr_t begin = (reinterpret_cast<std::uintptr_t>(pointer) + page - 1) / page * page;
-    const std::uintptr_t end = (reinterpret_cast<std::uintptr_t>(pointer) + rounded) / page * page;
-    if (end > begin) madvise(reinterpret_cast<void*>(begin), end - begin, MADV_HUGEPAGE);
-  }
-#endif
+  AdviseHugePages(pointer, rounded);  // large rasters: first touch faults once per 2 MiB
   return pointer;
 }
 

@@ -1,5 +1,7 @@
 #include "satstereo/mvs/point_cloud.h"
 
+#include "satstereo/core/huge_pages.h"
+
 #include <algorithm>
 #include <cassert>
 
@@ -14,6 +16,29 @@ void PointCloud::Reserve(std::size_t n) {
   confidence.reserve(n);
   residual_m.reserve(n);
   pair_id.reserve(n);
+}
+
+void PointCloud::Resize(std::size_t n) {
+  ResizeOnHugePages(easting_m, n);
+  ResizeOnHugePages(northing_m, n);
+  ResizeOnHugePages(height_m, n);
+  ResizeOnHugePages(label, n);
+  ResizeOnHugePages(intensity, n);
+  ResizeOnHugePages(confidence, n);
+  ResizeOnHugePages(residual_m, n);
+  ResizeOnHugePages(pair_id, n);
+}
+
+void PointCloud::Set(std::size_t i, double easting, double northing, double height, std::uint8_t point_label,
+                     float point_intensity, float point_confidence, float point_residual, std::uint16_t point_pair) {
+  easting_m[i] = easting;
+  northing_m[i] = northing;
+  height_m[i] = height;
+  label[i] = point_label;
+  intensity[i] = point_intensity;
+  confidence[i] = point_confidence;
+  residual_m[i] = point_residual;
+  pair_id[i] = point_pair;
 }
 
 void PointCloud::Add(double easting, double northing, double height, std::uint8_t point_label, float point_intensity,

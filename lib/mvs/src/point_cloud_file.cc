@@ -10,6 +10,7 @@
 
 #include "satstereo/core/atomic_output.h"
 #include "satstereo/core/error.h"
+#include "satstereo/core/huge_pages.h"
 
 namespace satstereo {
 
@@ -35,7 +36,7 @@ void WriteArray(std::FILE* f, const std::vector<T>& v, const std::string& path) 
 
 template <typename T>
 void ReadArray(std::FILE* f, std::vector<T>* v, std::size_t n, const std::string& path) {
-  v->resize(n);
+  ResizeOnHugePages(*v, n);
   if (n > 0 && std::fread(v->data(), sizeof(T), n, f) != n) {
     throw Error(ErrorCategory::kIo, path + ": the point cloud file is truncated");
   }

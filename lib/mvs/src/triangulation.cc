@@ -123,6 +123,7 @@ std::unique_ptr<LocalMapProjection> JobMapProjection(const RpcModel& left, const
 
 // A row's points for RefineOnRpcs, in pixel order.
 struct RowIntersections {
+  std::vector<std::int64_t> slot;  // the point's place among the row's valid disparities
   std::vector<int> u;
   std::vector<double> left_col, left_row, right_col, right_row, lon, lat, h, distance, angle;
   std::vector<std::uint8_t> ok;
@@ -132,9 +133,11 @@ struct RowIntersections {
       v->clear();
     }
     u.clear();
+    slot.clear();
   }
-  void Push(int column, const Eigen::Vector2d& p, const Eigen::Vector2d& q, const GeodeticPoint& g, double d,
-            double a) {
+  void Push(std::int64_t k, int column, const Eigen::Vector2d& p, const Eigen::Vector2d& q, const GeodeticPoint& g,
+            double d, double a) {
+    slot.push_back(k);
     u.push_back(column);
     left_col.push_back(p.x());
     left_row.push_back(p.y());
@@ -154,9 +157,7 @@ struct RowIntersections {
 };
 
 struct RowPoints {
-  PointCloud cloud;
-  std::vector<float> angles;
-  std::int64_t valid = 0, dropped_residual = 0, dropped_angle = 0, dropped_numerical = 0;
+  std::int64_t valid = 0, kept = 0, dropped_residual = 0, dropped_angle = 0, dropped_numerical = 0;
 };
 
 }  // namespace
@@ -240,7 +241,19 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
   const std::unique_ptr<LocalMapProjection> map_projection =
       JobMapProjection(*geometry.left, window_of(left_box), geometry.min_h_m, geometry.max_h_m, frame, crs);
 
+  // Each row's points go straight into the cloud, at most one a valid disparity from the row's
+  // offset; the slots of dropped points are removed after.
   std::vector<RowPoints> rows(static_cast<std::size_t>(disparity.height));
+  std::vector<std::size_t> offsets(static_cast<std::size_t>(disparity.height) + 1, 0);
+  for (int v = 0; v < disparity.height; ++v) {
+    const float* d = disparity.row(v);
+    std::size_t valid = 0;
+    for (int u = 0; u < disparity.width; ++u) valid += std::isfinite(d[u]) ? 1 : 0;
+    offsets[static_cast<std::size_t>(v) + 1] = offsets[static_cast<std::size_t>(v)] + valid;
+  }
+  cloud.Resize(offsets.back());
+  std::vector<float> angles(offsets.back());
+  std::vector<std::uint8_t> kept(offsets.back(), 0);
   std::string failure;
 #pragma omp parallel
   {
@@ -248,21 +261,24 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
 #pragma omp for schedule(dynamic, 8)
     for (int v = 0; v < disparity.height; ++v) {
       RowPoints& out = rows[static_cast<std::size_t>(v)];
-      out.cloud.crs = crs;
       const float* d = disparity.row(v);
       refine.Clear();
-      const auto add = [&](int u, const MapPoint& e, double h_m, double distance, double angle) {
+      // The slot of the row's k-th valid disparity.
+      const auto add = [&](std::int64_t k, int u, const MapPoint& e, double h_m, double distance, double angle) {
         const std::uint8_t label = layers.labels.empty() ? kNoLabel : layers.labels(u, v);
         const float intensity = layers.intensity.empty() ? 0.0f : layers.intensity(u, v);
         const float confidence = layers.confidence.empty() ? 1.0f : layers.confidence(u, v);
-        out.cloud.Add(e.easting_m, e.northing_m, h_m, label, intensity, confidence, static_cast<float>(distance),
-                      pair_id);
-        out.angles.push_back(static_cast<float>(angle));
+        const std::size_t i = offsets[static_cast<std::size_t>(v)] + static_cast<std::size_t>(k);
+        cloud.Set(i, e.easting_m, e.northing_m, h_m, label, intensity, confidence, static_cast<float>(distance),
+                  pair_id);
+        angles[i] = static_cast<float>(angle);
+        kept[i] = 1;
+        ++out.kept;
       };
       try {
         for (int u = 0; u < disparity.width; ++u) {
           if (!std::isfinite(d[u])) continue;
-          ++out.valid;
+          const std::int64_t slot = out.valid++;
           const Eigen::Vector2d p = Apply(left_inverse, u, v);
           const Eigen::Vector2d q = Apply(right_inverse, u - d[u], v);
           Ray a, b;
@@ -285,7 +301,7 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
           GeodeticPoint g;
           const bool mapped = map_projection && map_projection->Contains(enu);
           if (on_rpc) {
-            refine.Push(u, p, q, mapped ? map_projection->Geodetic(enu) : frame.ToGeodetic(enu), distance, angle);
+            refine.Push(slot, u, p, q, mapped ? map_projection->Geodetic(enu) : frame.ToGeodetic(enu), distance, angle);
             continue;
           }
           if (mapped) {
@@ -294,7 +310,7 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
             g = frame.ToGeodetic(enu);
             e = crs.Forward(g.lon_deg, g.lat_deg);
           }
-          add(u, e, g.h_m, distance, angle);
+          add(slot, u, e, g.h_m, distance, angle);
         }
         if (on_rpc) {
           RefineOnRpcs(*geometry.left, *geometry.right, refine.Points());
@@ -313,7 +329,7 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
             } else {
               e = crs.Forward(g.lon_deg, g.lat_deg);
             }
-            add(refine.u[i], e, g.h_m, refine.distance[i], refine.angle[i]);
+            add(refine.slot[i], refine.u[i], e, g.h_m, refine.distance[i], refine.angle[i]);
           }
         }
       } catch (const Error& error) {
@@ -324,18 +340,21 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
   }
   if (!failure.empty()) throw Error(ErrorCategory::kInvalidInput, "triangulation: " + failure);
 
-  std::size_t total = 0;
-  for (const RowPoints& r : rows) total += r.cloud.size();
-  cloud.Reserve(total);
-  std::vector<float> angles;
-  angles.reserve(total);
+  std::int64_t total = 0;
   for (const RowPoints& r : rows) {
-    cloud.Append(r.cloud);
-    angles.insert(angles.end(), r.angles.begin(), r.angles.end());
+    total += r.kept;
     local.valid_disparities += r.valid;
     local.dropped_residual += r.dropped_residual;
     local.dropped_angle += r.dropped_angle;
     local.dropped_numerical += r.dropped_numerical;
+  }
+  if (total < static_cast<std::int64_t>(cloud.size())) {
+    cloud.KeepIf(kept);
+    std::size_t out = 0;
+    for (std::size_t i = 0; i < kept.size(); ++i) {
+      if (kept[i]) angles[out++] = angles[i];
+    }
+    angles.resize(out);
   }
   local.triangulated = static_cast<std::int64_t>(cloud.size());
   local.median_residual_m = Median(cloud.residual_m);

@@ -238,18 +238,16 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   triangulation.refine_on_rpc = triangulation.refine_on_rpc || job.triangulate_on_rpc;
   triangulation.rpc_above_fit_px = plan.camera_fit_target_px;
   TriangulationSummary ts;
-  const PointCloud all = TriangulateDisparity(geometry, maps.left.view(), plan.grid.crs,
-                                              static_cast<std::uint16_t>(job.pair), layers, triangulation, &ts);
-  // Keep the points of the core box only: each point belongs to one tile.
-  PointCloud kept;
-  kept.crs = all.crs;
+  PointCloud kept = TriangulateDisparity(geometry, maps.left.view(), plan.grid.crs,
+                                         static_cast<std::uint16_t>(job.pair), layers, triangulation, &ts);
+  // Keep the points of the core box only (in place): each point belongs to one tile.
   const auto& b = job.core_utm;
-  for (std::size_t i = 0; i < all.size(); ++i) {
-    const double e = all.easting_m[i], n = all.northing_m[i];
-    if (e < b[0] || e >= b[2] || n < b[1] || n >= b[3]) continue;
-    kept.Add(e, n, all.height_m[i], all.label[i], all.intensity[i], all.confidence[i], all.residual_m[i],
-             all.pair_id[i]);
+  std::vector<std::uint8_t> in_core(kept.size());
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const double e = kept.easting_m[i], n = kept.northing_m[i];
+    in_core[i] = e >= b[0] && e < b[2] && n >= b[1] && n < b[3];
   }
+  kept.KeepIf(in_core);
   status.seconds_triangulate = SecondsSince(t);
   t = Clock::now();
   const LabelConsistencySummary consistency = CheckLabels(plan, in, job, r, &kept);

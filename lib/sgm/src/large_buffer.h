@@ -10,6 +10,7 @@
 #include <new>
 
 #include "satstereo/core/error.h"
+#include "satstereo/core/huge_pages.h"
 
 namespace satstereo::internal {
 
@@ -32,9 +33,7 @@ class LargeBuffer {
       throw Error(ErrorCategory::kOutOfMemoryBudget,
                   "cannot map " + std::to_string(bytes >> 20) + " MiB for the matching volumes");
     }
-#ifdef MADV_HUGEPAGE
-    madvise(p, bytes, MADV_HUGEPAGE);  // a hint: ignored where huge pages are off
-#endif
+    AdviseHugePages(p, bytes);
     data_ = static_cast<T*>(p);
     bytes_ = bytes;
   }

@@ -26,6 +26,10 @@ struct PointCloud {
   std::size_t size() const { return height_m.size(); }
   bool empty() const { return height_m.empty(); }
   void Reserve(std::size_t n);
+  // n points (new ones zero), and point i set in place: for writers that know where each point goes.
+  void Resize(std::size_t n);
+  void Set(std::size_t i, double easting, double northing, double height, std::uint8_t point_label,
+           float point_intensity, float point_confidence, float point_residual, std::uint16_t point_pair);
   void Add(double easting, double northing, double height, std::uint8_t point_label, float point_intensity,
            float point_confidence, float point_residual, std::uint16_t point_pair);
   // Appends all of another cloud of the same CRS.
