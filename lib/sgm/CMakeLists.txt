@@ -19,5 +19,23 @@ satstereo_add_module(sgm
     src/subpixel_refinement.cc
     src/sweep_plan.cc
     src/wls_filter.cc
+    src/wls_plugin_loader.cc
   PUBLIC_DEPS satstereo::core
-  PRIVATE_DEPS hwy::hwy OpenMP::OpenMP_CXX opencv_core opencv_calib3d opencv_ximgproc)
+  PRIVATE_DEPS hwy::hwy OpenMP::OpenMP_CXX opencv_core opencv_calib3d ${CMAKE_DL_LIBS})
+
+# OpenCV ximgproc's WLS filter as a plug-in loaded when WLS is asked for (src/wls_plugin.h: loading
+# ximgproc cost every process 44 ms at start-up). Installed under <libdir>/satstereo/.
+add_library(satstereo_wls MODULE src/wls_plugin.cc)
+target_link_libraries(satstereo_wls PRIVATE opencv_core opencv_ximgproc)
+target_compile_features(satstereo_wls PRIVATE cxx_std_20)
+set_target_properties(satstereo_wls PROPERTIES OUTPUT_NAME satstereo_wls PREFIX lib
+                                               LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/satstereo"
+                                               CXX_VISIBILITY_PRESET hidden)
+install(TARGETS satstereo_wls LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/satstereo")
+file(RELATIVE_PATH wls_from_bindir "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}/satstereo/libsatstereo_wls.so")
+target_compile_definitions(satstereo_sgm PRIVATE
+  SATSTEREO_WLS_PLUGIN_FROM_BINDIR="${wls_from_bindir}"
+  SATSTEREO_WLS_PLUGIN_FROM_LIBDIR="satstereo/libsatstereo_wls.so"
+  SATSTEREO_WLS_PLUGIN_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/satstereo/libsatstereo_wls.so"
+  SATSTEREO_WLS_PLUGIN_BUILT="$<TARGET_FILE:satstereo_wls>")
+add_dependencies(satstereo_sgm satstereo_wls)

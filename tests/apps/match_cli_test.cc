@@ -3,7 +3,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "satstereo/core/error.h"
@@ -114,6 +117,39 @@ TEST(MatchCli, LabelsMakeWaterInvalid) {
   const auto small = RunCli({"match", dir + "/Cones_LEFT.tif", dir + "/Cones_RIGHT.tif", "--out", tmp.File("e.tif"),
                              "--disparity-range", "0", "63", "--memory-budget", "1", "-q"});
   EXPECT_EQ(small.exit_code, ExitCodeFor(ErrorCategory::kOutOfMemoryBudget)) << small.err;
+}
+
+// WLS's OpenCV ximgproc plug-in is loaded only when WLS is asked for: without it, matching runs and
+// WLS fails with kIo naming the place looked at and the loader's reason, leaving no output.
+TEST(MatchCli, WlsLoadsItsPluginOnlyWhenAskedFor) {
+  SATSTEREO_DATA_OR_SKIP(dir, "middlebury_cones_pandora");
+  test::TempDir tmp;
+  const std::string missing = tmp.File("missing.so");
+  const std::string foreign = tmp.File("foreign.so");
+  std::ofstream(foreign) << "not a shared object";
+  const std::vector<std::string> match = {
+      "match", dir + "/Cones_LEFT.tif", dir + "/Cones_RIGHT.tif", "--disparity-range", "0", "63", "-q"};
+  const auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = match;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return args;
+  };
+  setenv("SATSTEREO_WLS_PLUGIN", missing.c_str(), 1);
+  const auto plain = RunCli(with({"--out", tmp.File("plain.tif")}));
+  const auto absent = RunCli(with({"--out", tmp.File("absent.tif"), "--wls"}));
+  setenv("SATSTEREO_WLS_PLUGIN", foreign.c_str(), 1);
+  const auto unloadable = RunCli(with({"--out", tmp.File("foreign.tif"), "--wls"}));
+  unsetenv("SATSTEREO_WLS_PLUGIN");
+  EXPECT_EQ(plain.exit_code, 0) << plain.err;
+  EXPECT_EQ(absent.exit_code, ExitCodeFor(ErrorCategory::kIo)) << absent.err;
+  EXPECT_NE(absent.err.find(missing + " (absent)"), std::string::npos) << absent.err;
+  EXPECT_NE(absent.err.find("SATSTEREO_WLS_PLUGIN"), std::string::npos) << absent.err;
+  EXPECT_EQ(unloadable.exit_code, ExitCodeFor(ErrorCategory::kIo)) << unloadable.err;
+  EXPECT_NE(unloadable.err.find(foreign + " ("), std::string::npos) << unloadable.err;
+  const std::vector<std::string> files = tmp.List();
+  EXPECT_EQ(std::count(files.begin(), files.end(), "absent.tif"), 0);
+  EXPECT_EQ(std::count(files.begin(), files.end(), "foreign.tif"), 0);
+  EXPECT_EQ(std::count(files.begin(), files.end(), "plain.tif"), 1);
 }
 
 TEST(MatchCli, BadInputsHaveDistinctExitCodes) {

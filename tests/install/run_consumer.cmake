@@ -20,7 +20,7 @@ endfunction()
 run(${CMAKE_COMMAND} --install "${SATSTEREO_BUILD_DIR}" --prefix "${prefix}")
 foreach(file include/satstereo/core/image.h include/satstereo/core/version.h bin/satstereo
              ${LIBDIR}/pkgconfig/satstereo.pc ${LIBDIR}/cmake/SatStereo/SatStereoConfig.cmake
-             share/doc/SatStereo/LICENSE)
+             ${LIBDIR}/satstereo/libsatstereo_wls.so share/doc/SatStereo/LICENSE)
   if(NOT EXISTS "${prefix}/${file}")
     message(FATAL_ERROR "${file} was not installed")
   endif()
@@ -57,15 +57,22 @@ if(link_line MATCHES "-lopencv_")
   message(FATAL_ERROR "the consumer links OpenCV by bare names, not through OpenCV_DIR:\n${link_line}")
 endif()
 # The static archives put OpenCV's libraries on the link line; the shared libraries link them
-# themselves, and the line shows the folder they are found in (-rpath-link).
-set(expected "${moved}/${opencv_lib_rel}/libopencv_ximgproc")
+# themselves, and the line shows the folder they are found in (-rpath-link). ximgproc is not among
+# them: WLS loads it through its plug-in.
+set(expected "${moved}/${opencv_lib_rel}/libopencv_core")
 if(SHARED)
   set(expected "-rpath-link,${moved}/${opencv_lib_rel}")
 endif()
 if(NOT link_line MATCHES "${expected}")
   message(FATAL_ERROR "the consumer does not link the OpenCV of OpenCV_DIR (${moved}):\n${link_line}")
 endif()
+if(link_line MATCHES "ximgproc")
+  message(FATAL_ERROR "the consumer links OpenCV ximgproc, which only WLS's plug-in should load:\n${link_line}")
+endif()
 run("${build}/consumer")
+expect_consumer_output("${last_output}")
+# WLS through the installed plug-in itself.
+run(${CMAKE_COMMAND} -E env "SATSTEREO_WLS_PLUGIN=${prefix}/${LIBDIR}/satstereo/libsatstereo_wls.so" "${build}/consumer")
 expect_consumer_output("${last_output}")
 
 # pkg-config and the compiler alone.

@@ -4,11 +4,11 @@
 #include <chrono>
 #include <cmath>
 #include <limits>
-#include <opencv2/core.hpp>
-#include <opencv2/ximgproc/disparity_filter.hpp>
+#include <vector>
 
 #include "eight_bit.h"
 #include "satstereo/core/error.h"
+#include "wls_plugin_loader.h"
 
 namespace satstereo {
 
@@ -35,12 +35,12 @@ WlsSummary ApplyWls(ImageView<const std::uint16_t> left_image, int min_disparity
   const int offset = 2 - min_disparity;
   const int shift = min_disparity - 2;
   const float invalid_right = 16.0f * 4000.0f;  // fails every left-right test
-  cv::Mat left16(h, w, CV_32F), right16(h, w, CV_32F, cv::Scalar(invalid_right));
+  std::vector<float> left16(static_cast<std::size_t>(w) * h), right16(left16.size(), invalid_right);
   for (int y = 0; y < h; ++y) {
     const float* l = left.view().row(y);
     const float* r = right.view().row(y);
-    auto* lo = left16.ptr<float>(y);
-    auto* ro = right16.ptr<float>(y);
+    float* lo = left16.data() + static_cast<std::size_t>(y) * w;
+    float* ro = right16.data() + static_cast<std::size_t>(y) * w;
     for (int x = 0; x < w; ++x) {
       lo[x] = std::isfinite(l[x]) ? std::round(16.0f * (l[x] + offset)) : 0.0f;
       const int u = x + shift;
@@ -49,21 +49,30 @@ WlsSummary ApplyWls(ImageView<const std::uint16_t> left_image, int min_disparity
   }
   Image<std::uint8_t> guide8;
   internal::ScaleTo8Bits(left_image, {}, &guide8, nullptr);
-  const cv::Mat guide(h, w, CV_8U, guide8.view().data, guide8.view().stride);
 
-  auto wls = cv::ximgproc::createDisparityWLSFilterGeneric(true);
-  wls->setLambda(o.lambda);
-  wls->setSigmaColor(o.sigma_color);
-  wls->setLRCthresh(static_cast<int>(std::lround(16.0 * o.lr_threshold_px)));
-  wls->setDepthDiscontinuityRadius(o.discontinuity_radius);
-  cv::Mat filtered;
-  wls->filter(left16, guide, filtered, right16, cv::Rect(0, 0, w, h));
+  std::vector<float> filtered(left16.size());
+  internal::WlsPluginCall call;
+  call.width = w;
+  call.height = h;
+  call.left16 = left16.data();
+  call.right16 = right16.data();
+  call.guide = guide8.view().data;
+  call.guide_stride = guide8.view().stride;
+  call.lambda = o.lambda;
+  call.sigma_color = o.sigma_color;
+  call.lr_threshold16 = static_cast<int>(std::lround(16.0 * o.lr_threshold_px));
+  call.discontinuity_radius = o.discontinuity_radius;
+  call.filtered = filtered.data();
+  char error[512] = {};
+  if (internal::WlsPlugin()(&call, error, sizeof(error)) != 0) {
+    throw Error(ErrorCategory::kInvalidInput, std::string("WLS: OpenCV ximgproc failed: ") + error);
+  }
 
   WlsSummary summary;
   for (int y = 0; y < h; ++y) {
     float* l = left.view().row(y);
     float* c = maps->confidence.view().row(y);
-    const auto* f = filtered.ptr<float>(y);
+    const float* f = filtered.data() + static_cast<std::size_t>(y) * w;
     for (int x = 0; x < w; ++x) {
       const float value = f[x] / 16.0f - static_cast<float>(offset);
       const bool has_data = left_valid.empty() || left_valid(x, y) != 0;
