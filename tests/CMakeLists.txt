@@ -40,6 +40,7 @@ satstereo_add_test(core concurrent_tasks)
 
 satstereo_add_test(geo local_enu_frame LIBS satstereo::geo)
 satstereo_add_test(geo local_map_projection LIBS satstereo::geo)
+satstereo_add_test(geo local_inverse_projection LIBS satstereo::geo)
 satstereo_add_test(geo utm LIBS satstereo::geo)
 satstereo_add_test(geo crs LIBS satstereo::geo)
 satstereo_add_test(geo projected_crs LIBS satstereo::geo OpenMP::OpenMP_CXX)

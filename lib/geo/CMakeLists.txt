@@ -3,6 +3,7 @@ satstereo_add_module(geo
     src/crs.cc
     src/geoid.cc
     src/local_enu_frame.cc
+    src/local_inverse_projection.cc
     src/local_map_projection.cc
     src/proj_context.cc
     src/projected_crs.cc
