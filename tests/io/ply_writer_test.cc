@@ -4,6 +4,7 @@
 
 #include <cstring>
 #include <fstream>
+#include <span>
 #include <sstream>
 
 #include "satstereo/core/error.h"
@@ -62,6 +63,54 @@ TEST(PlyWriter, BinaryLittleEndianWithExtraFields) {
   EXPECT_EQ(At<std::uint16_t>(bytes, data + 29), 3);
   EXPECT_EQ(At<std::uint8_t>(bytes, data + record + 24), 255);
   EXPECT_EQ(At<std::uint16_t>(bytes, data + record + 29), 65535);
+}
+
+std::string Bytes(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// Points packed by the caller make the file AddPoint makes, and a record count that does not fit
+// the bytes is refused.
+TEST(PlyWriter, PackedRecordsAreThePointsFile) {
+  test::TempDir dir;
+  const std::vector<PlyProperty> layout = {
+      {"x", PlyType::kFloat64}, {"label", PlyType::kUInt8}, {"c", PlyType::kFloat32}, {"pair", PlyType::kUInt16}};
+  const auto write = [&](const std::string& name, bool packed) {
+    PlyWriter ply(dir.File(name), layout, {"crs EPSG:32631"});
+    EXPECT_EQ(ply.record_bytes(), 15u);
+    std::vector<unsigned char> records;
+    for (int i = 0; i < 1000; ++i) {
+      const double x = 400000.25 + i;
+      const std::uint8_t label = static_cast<std::uint8_t>(i % 7);
+      const float c = 0.001f * i;
+      const std::uint16_t pair = static_cast<std::uint16_t>(i % 5);
+      if (!packed) {
+        ply.AddPoint(std::vector<double>{x, static_cast<double>(label), c, static_cast<double>(pair)});
+        continue;
+      }
+      unsigned char r[15];
+      std::memcpy(r, &x, 8);
+      std::memcpy(r + 8, &label, 1);
+      std::memcpy(r + 9, &c, 4);
+      std::memcpy(r + 13, &pair, 2);
+      records.insert(records.end(), r, r + 15);
+    }
+    if (packed) {
+      EXPECT_THROW(ply.AddRecords(records, 999), Error);
+      ply.AddRecords(std::span<const unsigned char>(records).first(15 * 400), 400);
+      ply.AddRecords(std::span<const unsigned char>(records).subspan(15 * 400), 600);
+    }
+    EXPECT_EQ(ply.point_count(), 1000);
+    ply.Commit();
+  };
+  write("points.ply", false);
+  write("records.ply", true);
+  const std::string a = Bytes(dir.File("points.ply")), b = Bytes(dir.File("records.ply"));
+  EXPECT_GT(a.size(), 15000u);
+  EXPECT_EQ(a, b);
 }
 
 TEST(PlyWriter, UncommittedCloudLeavesNoFile) {

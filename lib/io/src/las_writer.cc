@@ -36,6 +36,7 @@ class Bytes {
   void PutText(const std::string& text, std::size_t size) {
     for (std::size_t i = 0; i < size; ++i) bytes_.push_back(i < text.size() ? static_cast<unsigned char>(text[i]) : 0);
   }
+  void PutRaw(const unsigned char* data, std::size_t size) { bytes_.insert(bytes_.end(), data, data + size); }
   const std::vector<unsigned char>& data() const { return bytes_; }
   void clear() { bytes_.clear(); }
 
@@ -169,16 +170,24 @@ void LasWriter::Add(const LasPoint& p) {
     m.min[i] = m.count == 0 ? value : std::min(m.min[i], value);
     m.max[i] = m.count == 0 ? value : std::max(m.max[i], value);
   }
+  // The record, packed field by field (no struct padding, whatever the compiler).
+  unsigned char record[kPointRecordLength];
+  unsigned char* out = record;
+  const auto put = [&out](const auto value) {
+    std::memcpy(out, &value, sizeof(value));
+    out += sizeof(value);
+  };
+  for (const std::int32_t v : stored) put(v);
+  put(p.intensity);
+  put(std::uint8_t{0x11});  // return 1 of 1
+  put(std::uint8_t{0});     // classification flags, scanner channel, scan direction, edge of flight line
+  put(p.classification);
+  put(p.user_data);
+  put(std::int16_t{0});  // scan angle
+  put(p.point_source_id);
+  put(0.0);  // GPS time
   Bytes& r = m.records;
-  for (const std::int32_t v : stored) r.Put<std::int32_t>(v);
-  r.Put<std::uint16_t>(p.intensity);
-  r.Put<std::uint8_t>(0x11);  // return 1 of 1
-  r.Put<std::uint8_t>(0);     // classification flags, scanner channel, scan direction, edge of flight line
-  r.Put<std::uint8_t>(p.classification);
-  r.Put<std::uint8_t>(p.user_data);
-  r.Put<std::int16_t>(0);  // scan angle
-  r.Put<std::uint16_t>(p.point_source_id);
-  r.Put<double>(0.0);  // GPS time
+  r.PutRaw(record, sizeof(record));
   ++m.count;
   if (r.data().size() >= kRecordBufferBytes) {
     m.WriteRecords();

@@ -33,6 +33,18 @@ const char* PlyTypeName(PlyType type) {
   return "?";
 }
 
+std::size_t PlyTypeSize(PlyType type) {
+  switch (type) {
+    case PlyType::kUInt8: return 1;
+    case PlyType::kUInt16: return 2;
+    case PlyType::kInt32:
+    case PlyType::kUInt32:
+    case PlyType::kFloat32: return 4;
+    case PlyType::kFloat64: return 8;
+  }
+  return 0;
+}
+
 template <typename T>
 void AppendInteger(double value, std::vector<unsigned char>* out) {
   T v = 0;
@@ -119,6 +131,28 @@ void PlyWriter::AddPoint(std::span<const double> values) {
     }
   }
   ++count_;
+  if (buffer.size() >= (1u << 20)) {
+    if (std::fwrite(buffer.data(), 1, buffer.size(), impl_->file) != buffer.size()) {
+      throw Error(ErrorCategory::kIo, impl_->output.final_path() + ": write failed: " + std::strerror(errno));
+    }
+    buffer.clear();
+  }
+}
+
+std::size_t PlyWriter::record_bytes() const {
+  std::size_t bytes = 0;
+  for (const PlyProperty& p : properties_) bytes += PlyTypeSize(p.type);
+  return bytes;
+}
+
+void PlyWriter::AddRecords(std::span<const unsigned char> records, std::int64_t count) {
+  if (count < 0 || records.size() != static_cast<std::size_t>(count) * record_bytes()) {
+    throw Error(ErrorCategory::kInvalidInput, impl_->output.final_path() + ": " + std::to_string(records.size()) +
+                                                  " bytes are not " + std::to_string(count) + " PLY records");
+  }
+  auto& buffer = impl_->buffer;
+  buffer.insert(buffer.end(), records.begin(), records.end());
+  count_ += count;
   if (buffer.size() >= (1u << 20)) {
     if (std::fwrite(buffer.data(), 1, buffer.size(), impl_->file) != buffer.size()) {
       throw Error(ErrorCategory::kIo, impl_->output.final_path() + ": write failed: " + std::strerror(errno));

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <limits>
 
@@ -116,6 +117,7 @@ void WriteFusedRasters(const std::string& out_dir, const FusionGrid& grid, const
 
 struct CloudPlyFile::Impl {
   std::optional<PlyWriter> ply;
+  std::vector<unsigned char> records;  // a chunk of points, packed
 };
 
 CloudPlyFile::CloudPlyFile(const std::string& path, const std::optional<ProjectedCrs>& crs,
@@ -139,10 +141,31 @@ CloudPlyFile::CloudPlyFile(const std::string& path, const std::optional<Projecte
 CloudPlyFile::~CloudPlyFile() = default;
 
 void CloudPlyFile::Add(const PointCloud& c) {
-  for (std::size_t i = 0; i < c.size(); ++i) {
-    const double values[] = {c.easting_m[i],  c.northing_m[i], c.height_m[i],   static_cast<double>(c.label[i]),
-                             c.confidence[i], c.intensity[i],  c.residual_m[i], static_cast<double>(c.pair_id[i])};
-    impl_->ply->AddPoint(values);
+  // The constructor's layout, packed here a few thousand points at a time: x y z, label, confidence,
+  // intensity, residual, pair.
+  constexpr std::size_t kRecord = 3 * 8 + 1 + 3 * 4 + 2, kChunk = 4096;
+  static_assert(kRecord == 39);
+  unsigned char* out = nullptr;
+  std::vector<unsigned char>& records = impl_->records;
+  const auto put = [&out](const auto& value) {
+    std::memcpy(out, &value, sizeof(value));
+    out += sizeof(value);
+  };
+  for (std::size_t begin = 0; begin < c.size(); begin += kChunk) {
+    const std::size_t n = std::min(kChunk, c.size() - begin);
+    records.resize(n * kRecord);
+    out = records.data();
+    for (std::size_t i = begin; i < begin + n; ++i) {
+      put(c.easting_m[i]);
+      put(c.northing_m[i]);
+      put(c.height_m[i]);
+      put(c.label[i]);
+      put(c.confidence[i]);
+      put(c.intensity[i]);
+      put(c.residual_m[i]);
+      put(c.pair_id[i]);
+    }
+    impl_->ply->AddRecords(records, static_cast<std::int64_t>(n));
   }
 }
 

@@ -35,6 +35,11 @@ class PlyWriter {
   // One value per property, in order; each is converted to the property's type (integers are
   // rounded and clamped to their range, NaN becomes 0 for integers).
   void AddPoint(std::span<const double> values);
+  // `count` points already packed in the file's layout: the properties' types in order, little-endian,
+  // record_bytes() each (for writers of millions of points that know their layout). Throws
+  // Error(kInvalidInput) when the size does not match.
+  void AddRecords(std::span<const unsigned char> records, std::int64_t count);
+  std::size_t record_bytes() const;
   std::int64_t point_count() const { return count_; }
   const std::vector<PlyProperty>& properties() const { return properties_; }
 
