@@ -235,16 +235,25 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
         }
       }
       const bool canopy = by_label && canopy_labels.Contains(label);
-      const double height = canopy ? QuantileInPlace(&heights, options.canopy_quantile) : MedianInPlace(&heights);
+      // A cell's own samples (or its neighbours', gathered) come sorted by height (SampleLess), and so
+      // do those of its label: their median and deviation need no selection.
+      const bool sorted = !supported && !canopy;
+      const double height = canopy   ? QuantileInPlace(&heights, options.canopy_quantile)
+                            : sorted ? MedianOfSorted(heights)
+                                     : MedianInPlace(&heights);
       out.dsm(col, row) = static_cast<float>(height);
       if (own) out.count(col, row) = static_cast<std::uint16_t>(std::min<std::size_t>(n, 65535));
       if (only_pair) continue;
       out.labels(col, row) = label;
       deviation.clear();
       pair_ids.clear();
-      for (const float h : heights) deviation.push_back(static_cast<float>(std::abs(h - height)));
       for (std::size_t i = 0; i < n; ++i) pair_ids.push_back(s[i].pair);
-      out.mad(col, row) = static_cast<float>(MedianInPlace(&deviation));
+      if (sorted) {
+        out.mad(col, row) = static_cast<float>(MedianDeviationOfSorted(heights, height));
+      } else {
+        for (const float h : heights) deviation.push_back(static_cast<float>(std::abs(h - height)));
+        out.mad(col, row) = static_cast<float>(MedianInPlace(&deviation));
+      }
       intensities.clear();
       for (std::size_t i = 0; i < n; ++i) intensities.push_back(s[i].intensity);
       out.ortho(col, row) = static_cast<float>(MedianInPlace(&intensities));
