@@ -241,6 +241,7 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
   const std::unique_ptr<LocalMapProjection> map_projection =
       JobMapProjection(*geometry.left, window_of(left_box), geometry.min_h_m, geometry.max_h_m, frame, crs);
 
+  const bool geodetic_fit = map_projection && map_projection->max_geodetic_error_m() < kLocalMapBoundM;
   // Each row's points go straight into the cloud, at most one a valid disparity from the row's
   // offset; the slots of dropped points are removed after.
   std::vector<RowPoints> rows(static_cast<std::size_t>(disparity.height));
@@ -301,7 +302,9 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
           GeodeticPoint g;
           const bool mapped = map_projection && map_projection->Contains(enu);
           if (on_rpc) {
-            refine.Push(slot, u, p, q, mapped ? map_projection->Geodetic(enu) : frame.ToGeodetic(enu), distance, angle);
+            const bool from_fit = mapped && geodetic_fit;
+            refine.Push(slot, u, p, q, from_fit ? map_projection->Geodetic(enu) : frame.ToGeodetic(enu), distance,
+                        angle);
             continue;
           }
           if (mapped) {
