@@ -204,6 +204,7 @@ class MatchCommand : public Command {
                                   {"wls", wls_},
                                   {"wls_filtered_pixels", wls.filtered_pixels},
                                   {"wls_filled_pixels", wls.filled_pixels},
+                                  {"wls_plugin", wls.plugin},
                                   {"masked_pixels", s.masked_pixels},
                                   {"water_pixels", s.water_pixels},
                                   {"seconds", s.seconds},

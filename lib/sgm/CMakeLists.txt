@@ -32,10 +32,13 @@ set_target_properties(satstereo_wls PROPERTIES OUTPUT_NAME satstereo_wls PREFIX 
                                                LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/satstereo"
                                                CXX_VISIBILITY_PRESET hidden)
 install(TARGETS satstereo_wls LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/satstereo")
-file(RELATIVE_PATH wls_from_bindir "${CMAKE_INSTALL_FULL_BINDIR}" "${CMAKE_INSTALL_FULL_LIBDIR}/satstereo/libsatstereo_wls.so")
+set(wls_installed "${CMAKE_INSTALL_FULL_LIBDIR}/satstereo/libsatstereo_wls.so")
+file(RELATIVE_PATH wls_from_bindir "${CMAKE_INSTALL_FULL_BINDIR}" "${wls_installed}")
+file(RELATIVE_PATH wls_from_python "${CMAKE_INSTALL_PREFIX}/${SATSTEREO_PYTHON_INSTALL_DIR}/satstereo" "${wls_installed}")
 target_compile_definitions(satstereo_sgm PRIVATE
   SATSTEREO_WLS_PLUGIN_FROM_BINDIR="${wls_from_bindir}"
   SATSTEREO_WLS_PLUGIN_FROM_LIBDIR="satstereo/libsatstereo_wls.so"
+  SATSTEREO_WLS_PLUGIN_FROM_PYTHON="${wls_from_python}"
   SATSTEREO_WLS_PLUGIN_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/satstereo/libsatstereo_wls.so"
   SATSTEREO_WLS_PLUGIN_BUILT="$<TARGET_FILE:satstereo_wls>")
 add_dependencies(satstereo_sgm satstereo_wls)

@@ -171,6 +171,7 @@ void BindMatch(py::module_& m) {
         summary["filtered_pixels"] = s.filtered_pixels;
         summary["filled_pixels"] = s.filled_pixels;
         summary["seconds"] = s.seconds;
+        summary["plugin"] = s.plugin;
         d["summary"] = summary;
         return d;
       },

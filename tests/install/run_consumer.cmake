@@ -88,6 +88,33 @@ run(${CXX_COMPILER} -O1 ${sanitize_flags} "${CONSUMER_SOURCE_DIR}/main.cc" -o "$
 run("${WORK_DIR}/consumer_pc")
 expect_consumer_output("${last_output}")
 
+# The installed program finds the installed plug-in beside itself (before the build tree's): its
+# --json names the plug-in that filtered.
+run("${prefix}/bin/satstereo" synth --out "${WORK_DIR}/scene" --preset tiny -q)
+set(view "${WORK_DIR}/scene/view_00.ntf")
+run(${CMAKE_COMMAND} -E env --unset=SATSTEREO_WLS_PLUGIN "${prefix}/bin/satstereo" match "${view}" "${view}"
+    --out "${WORK_DIR}/d.tif" --disparity-range 0 7 --wls --json -q)
+string(JSON plugin GET "${last_output}" wls_plugin)
+file(REAL_PATH "${prefix}/${LIBDIR}/satstereo/libsatstereo_wls.so" expected_plugin)
+file(REAL_PATH "${plugin}" found_plugin)
+if(NOT found_plugin STREQUAL expected_plugin)
+  message(FATAL_ERROR "the installed satstereo loaded ${plugin}, not ${expected_plugin}")
+endif()
+# So does the installed Python package, from its own folder.
+set(python_package "${prefix}/${PYTHON_INSTALL_DIR}")
+if(PYTHON AND PYTHON_INSTALL_DIR AND EXISTS "${python_package}/satstereo/__init__.py")
+  file(WRITE "${WORK_DIR}/wls.py" "import numpy as np\nimport satstereo as s\n"
+       "image = np.full((30, 40), 100, np.uint16)\n"
+       "result = s.match(image, image, min_disparity=0, max_disparity=7)\n"
+       "print(s.wls(image, result, 0, 7)['summary']['plugin'])\n")
+  run(${CMAKE_COMMAND} -E env --unset=SATSTEREO_WLS_PLUGIN "PYTHONPATH=${python_package}" "${PYTHON}" "${WORK_DIR}/wls.py")
+  string(STRIP "${last_output}" python_plugin)
+  file(REAL_PATH "${python_plugin}" found_plugin)
+  if(NOT found_plugin STREQUAL expected_plugin)
+    message(FATAL_ERROR "the installed Python package loaded ${python_plugin}, not ${expected_plugin}")
+  endif()
+endif()
+
 run("${prefix}/bin/satstereo" --version)
 if(NOT last_output STREQUAL "satstereo ${VERSION}\n")
   message(FATAL_ERROR "satstereo --version printed '${last_output}', not satstereo ${VERSION}")

@@ -18,7 +18,8 @@ run(dpkg-deb --contents "${packages}")
 set(contents "${last_output}")
 foreach(file usr/bin/satstereo usr/include/satstereo/core/version.h usr/include/satstereo/pipeline/pipeline.h
              usr/${LIBDIR}/cmake/SatStereo/SatStereoConfig.cmake usr/${LIBDIR}/cmake/SatStereo/SatStereoTargets.cmake
-             usr/${LIBDIR}/pkgconfig/satstereo.pc usr/share/doc/SatStereo/LICENSE)
+             usr/${LIBDIR}/pkgconfig/satstereo.pc usr/${LIBDIR}/satstereo/libsatstereo_wls.so
+             usr/share/doc/SatStereo/LICENSE)
   string(FIND "${contents}" "./${file}\n" at)
   if(at EQUAL -1)
     message(FATAL_ERROR "the package does not hold ${file}:\n${contents}")

@@ -88,6 +88,7 @@ WlsSummary ApplyWls(ImageView<const std::uint16_t> left_image, int min_disparity
       }
     }
   }
+  summary.plugin = internal::WlsPluginPath();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

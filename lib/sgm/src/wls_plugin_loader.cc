@@ -16,6 +16,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
+std::string loaded_path;  // set once, under WlsPlugin's call_once
+
 std::vector<std::string> Candidates() {
   std::vector<std::string> paths;
   // The user's choice is the only place looked at.
@@ -25,6 +27,7 @@ std::vector<std::string> Candidates() {
     const fs::path module_dir = fs::absolute(info.dli_fname).parent_path();
     paths.push_back((module_dir / SATSTEREO_WLS_PLUGIN_FROM_BINDIR).lexically_normal().string());
     paths.push_back((module_dir / SATSTEREO_WLS_PLUGIN_FROM_LIBDIR).lexically_normal().string());
+    paths.push_back((module_dir / SATSTEREO_WLS_PLUGIN_FROM_PYTHON).lexically_normal().string());
   }
   paths.push_back(SATSTEREO_WLS_PLUGIN_INSTALLED);
   paths.push_back(SATSTEREO_WLS_PLUGIN_BUILT);
@@ -32,6 +35,8 @@ std::vector<std::string> Candidates() {
 }
 
 }  // namespace
+
+const std::string& WlsPluginPath() { return loaded_path; }
 
 WlsPluginFunction WlsPlugin() {
   static std::once_flag once;
@@ -53,6 +58,7 @@ WlsPluginFunction WlsPlugin() {
       }
       if (void* symbol = dlsym(handle, kWlsPluginSymbol)) {
         function = reinterpret_cast<WlsPluginFunction>(symbol);
+        loaded_path = path;
         return;
       }
       tried += "\n  " + path + " (no " + kWlsPluginSymbol + ")";

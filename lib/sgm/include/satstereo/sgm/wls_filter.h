@@ -47,6 +47,7 @@ struct WlsSummary {
   std::int64_t filtered_pixels = 0;  // valid on input, replaced by their filtered value
   std::int64_t filled_pixels = 0;    // invalid on input, given a value (fill only)
   double seconds = 0.0;
+  std::string plugin;  // the path of the OpenCV ximgproc plug-in that filtered (libsatstereo_wls.so)
 };
 
 // Filters maps->left in place, guided by the left image (8 or 16 bits; 16-bit guides are scaled to
