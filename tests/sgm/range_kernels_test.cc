@@ -89,8 +89,8 @@ TEST(RangeKernels, CostRangeRowEqualsReference) {
   }
 }
 
-// Random lines of per-pixel ranges: spans of 0 - 6 units (a whole AVX-512 vector and more), first disparities that move by up to 40
-// from pixel to pixel (past the guards, which the kernels then copy), path values in place.
+// Random lines of per-pixel ranges: spans of 0 - 6 units (a whole AVX-512 vector and more), first disparities that move
+// by up to 40 from pixel to pixel (past the guards, which the kernels then copy), path values in place.
 struct TestLine {
   std::vector<std::uint32_t> slot;
   std::vector<std::uint16_t> span;

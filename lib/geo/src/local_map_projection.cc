@@ -92,7 +92,7 @@ LocalMapProjection::LocalMapProjection(const LocalEnuFrame& frame, const Project
         const EnuPoint p = point(x, y, z);
         const std::array<double, kOutputs> e = Exact(frame, crs, p);
         double f[kOutputs];
-        Evaluate(p, f);
+        Evaluate(p, 0, kOutputs, f);
         for (int a = 0; a < 3; ++a) max_error_m_ = std::max(max_error_m_, std::abs(f[a] - e[a]));
         const double lon_m = kMetresPerDegree * std::cos(e[4] * std::numbers::pi / 180);
         max_geodetic_error_m_ = std::max({max_geodetic_error_m_, std::abs(f[2] - e[2]), lon_m * std::abs(f[3] - e[3]),
@@ -107,33 +107,28 @@ bool LocalMapProjection::Contains(const EnuPoint& p) const {
          std::abs(p.up_m - centre_[2]) <= half_[2];
 }
 
-void LocalMapProjection::Evaluate(const EnuPoint& p, double out[kOutputs]) const {
+void LocalMapProjection::Evaluate(const EnuPoint& p, int first, int count, double* out) const {
   double m[kTerms];
   Monomials((p.east_m - centre_[0]) / half_[0], (p.north_m - centre_[1]) / half_[1], (p.up_m - centre_[2]) / half_[2],
             m);
-  for (int a = 0; a < kOutputs; ++a) {
+  for (int a = 0; a < count; ++a) {
     out[a] = 0;
-    for (int t = 0; t < kTerms; ++t) out[a] += coefficients_[a][t] * m[t];
+    for (int t = 0; t < kTerms; ++t) out[a] += coefficients_[first + a][t] * m[t];
   }
 }
 
 void LocalMapProjection::Map(const EnuPoint& p, double* easting_m, double* northing_m, double* h_m) const {
-  double m[kTerms];
-  Monomials((p.east_m - centre_[0]) / half_[0], (p.north_m - centre_[1]) / half_[1], (p.up_m - centre_[2]) / half_[2],
-            m);
-  double out[3] = {0, 0, 0};
-  for (int a = 0; a < 3; ++a) {
-    for (int t = 0; t < kTerms; ++t) out[a] += coefficients_[a][t] * m[t];
-  }
+  double out[3];
+  Evaluate(p, 0, 3, out);  // easting, northing, height
   *easting_m = out[0];
   *northing_m = out[1];
   *h_m = out[2];
 }
 
 GeodeticPoint LocalMapProjection::Geodetic(const EnuPoint& p) const {
-  double out[kOutputs];
-  Evaluate(p, out);
-  return {out[3], out[4], out[2]};
+  double out[3];
+  Evaluate(p, 2, 3, out);  // height, longitude, latitude
+  return {out[1], out[2], out[0]};
 }
 
 }  // namespace satstereo

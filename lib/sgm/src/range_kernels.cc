@@ -9,6 +9,7 @@
 #include <hwy/highway.h>
 
 #include "cost_lanes-inl.h"
+#include "path_term-inl.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -93,12 +94,6 @@ HWY_INLINE void AggregateLinePixel(const RangeLineArgs& a, int n) {
   using V16 = hn::Vec<decltype(d16)>;
   const int lanes = static_cast<int>(hn::Lanes(d16));
   const V8 vp1 = hn::Set(d8, a.p1);
-  const auto term = [&](const std::uint8_t* l, int j, V8 lmin, V8 ljump) HWY_ATTR {
-    const V8 same = hn::LoadU(d8, l + j);
-    const V8 below = hn::SaturatedAdd(hn::LoadU(d8, l + j - 1), vp1);
-    const V8 above = hn::SaturatedAdd(hn::LoadU(d8, l + j + 1), vp1);
-    return hn::Sub(hn::Min(hn::Min(same, ljump), hn::Min(below, above)), lmin);
-  };
   const int paths = a.paths;
   {
     const int i = a.reverse ? a.length - 1 - n : n;
@@ -145,12 +140,6 @@ HWY_INLINE void AggregateLinePixel(const RangeLineArgs& a, int n) {
       const hn::Repartition<std::uint16_t, decltype(dw)> dw16;
       const hn::Half<decltype(dw)> dwh;
       const VW wp1 = hn::Set(dw, a.p1);
-      const auto wterm = [&](const std::uint8_t* l, int k, VW lmin, VW ljump) HWY_ATTR {
-        const VW same = hn::LoadU(dw, l + k);
-        const VW below = hn::SaturatedAdd(hn::LoadU(dw, l + k - 1), wp1);
-        const VW above = hn::SaturatedAdd(hn::LoadU(dw, l + k + 1), wp1);
-        return hn::Sub(hn::Min(hn::Min(same, ljump), hn::Min(below, above)), lmin);
-      };
       VW wm1[kMax], wj1[kMax], wm2[kMax], wj2[kMax], wmin[kMax];
       for (int r = 0; r < kMax; ++r) {
         const VW p2 = hn::Set(dw, step_p2[r]);
@@ -169,8 +158,9 @@ HWY_INLINE void AggregateLinePixel(const RangeLineArgs& a, int n) {
           if (r >= paths) break;
           VW value = c;
           if (first[r] != nullptr) {
-            VW t = wterm(first[r], j, wm1[r], wj1[r]);
-            if (second[r] != nullptr) t = hn::AverageRound(t, wterm(second[r], j, wm2[r], wj2[r]));
+            VW t = k::HWY_NAMESPACE::PathTerm(dw, first[r], j, wp1, wm1[r], wj1[r]);
+            if (second[r] != nullptr)
+              t = hn::AverageRound(t, k::HWY_NAMESPACE::PathTerm(dw, second[r], j, wp1, wm2[r], wj2[r]));
             value = hn::SaturatedAdd(c, t);
           }
           hn::StoreU(value, dw, out[r] + j);
@@ -197,9 +187,9 @@ HWY_INLINE void AggregateLinePixel(const RangeLineArgs& a, int n) {
         if (r >= paths) break;
         V8 value = c;
         if (first[r] != nullptr) {
-          V8 t = term(first[r], j, m1[r], jump1[r]);
+          V8 t = k::HWY_NAMESPACE::PathTerm(d8, first[r], j, vp1, m1[r], jump1[r]);
           if (second[r] != nullptr) {
-            t = hn::AverageRound(t, term(second[r], j, m2[r], jump2[r]));
+            t = hn::AverageRound(t, k::HWY_NAMESPACE::PathTerm(d8, second[r], j, vp1, m2[r], jump2[r]));
           }
           value = hn::SaturatedAdd(c, t);
         }

@@ -8,6 +8,7 @@
 #include <hwy/highway.h>
 
 #include "cost_lanes-inl.h"
+#include "path_term-inl.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -95,13 +96,6 @@ void AggregatePixelKernel(const std::uint8_t* cost, const PixelPaths& paths, std
     jump2[r] = hn::SaturatedAdd(m2[r], hn::Set(d8, paths.p2[r]));
     minimum[r] = hn::Set(d8, 255);
   }
-  // min(L(d), L(d-1) + P1, L(d+1) + P1, min L + P2) - min L for one previous pixel.
-  auto term = [&](const std::uint8_t* l, int j, V8 lmin, V8 ljump) {
-    const V8 same = hn::LoadU(d8, l + j);
-    const V8 below = hn::SaturatedAdd(hn::LoadU(d8, l + j - 1), vp1);
-    const V8 above = hn::SaturatedAdd(hn::LoadU(d8, l + j + 1), vp1);
-    return hn::Sub(hn::Min(hn::Min(same, ljump), hn::Min(below, above)), lmin);
-  };
   // One pass over the lanes: every path's new costs, their minima, and the 16-bit sum.
 #if HWY_TARGET == HWY_SCALAR
   HWY_ALIGN std::uint8_t values[4][HWY_MAX_BYTES];
@@ -119,8 +113,10 @@ void AggregatePixelKernel(const std::uint8_t* cost, const PixelPaths& paths, std
       const std::uint8_t* lp = paths.previous[r];
       V8 value = c;
       if (lp != nullptr) {
-        V8 t = term(lp, j, m[r], jump[r]);
-        if (paths.previous2[r] != nullptr) t = hn::AverageRound(t, term(paths.previous2[r], j, m2[r], jump2[r]));
+        V8 t = PathTerm(d8, lp, j, vp1, m[r], jump[r]);
+        if (paths.previous2[r] != nullptr) {
+          t = hn::AverageRound(t, PathTerm(d8, paths.previous2[r], j, vp1, m2[r], jump2[r]));
+        }
         value = hn::SaturatedAdd(c, t);
       }
       hn::StoreU(value, d8, paths.out[r] + j);

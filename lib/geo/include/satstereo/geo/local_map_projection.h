@@ -33,7 +33,8 @@ class LocalMapProjection {
  private:
   static constexpr int kTerms = 20;  // the monomials of degree <= 3 in three variables
   static constexpr int kOutputs = 5;
-  void Evaluate(const EnuPoint& p, double out[kOutputs]) const;
+  // Outputs [first, first + count) of the cubics at p (easting, northing, height, lon, lat).
+  void Evaluate(const EnuPoint& p, int first, int count, double* out) const;
   std::array<double, 3> centre_{}, half_{};
   std::array<std::array<double, kTerms>, kOutputs> coefficients_{};  // easting, northing, height, lon, lat
   double max_error_m_ = 0, max_geodetic_error_m_ = 0;
