@@ -37,6 +37,7 @@ satstereo_add_test(core streamed_median)
 satstereo_add_test(core schema)
 satstereo_add_test(core invocation)
 satstereo_add_test(core concurrent_tasks)
+satstereo_add_test(core loop_failure LIBS OpenMP::OpenMP_CXX)
 
 satstereo_add_test(geo local_enu_frame LIBS satstereo::geo)
 satstereo_add_test(geo local_map_projection LIBS satstereo::geo)

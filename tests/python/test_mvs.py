@@ -96,6 +96,29 @@ def test_fusion_is_the_median_of_each_cell(pleiades):
         satstereo.fuse([], 1.0)
 
 
+def _scattered_cloud(n=5000):
+    rng = np.random.default_rng(3)
+    return {"easting": 437000 + 60 * rng.random(n), "northing": 3355700 + 60 * rng.random(n),
+            "height": 10 * rng.random(n)}
+
+
+def test_a_fusion_callback_that_stops_or_raises_ends_the_call_not_the_interpreter():
+    # The fusion reports progress from its OpenMP loop: a cancellation or the callback's exception
+    # used to leave the loop's critical section and terminate the process (SIGABRT).
+    cloud = _scattered_cloud()
+    with pytest.raises(satstereo.CancelledError, match="fusion"):
+        satstereo.fuse([cloud], 0.5, epsg=32617, tile_cells=32, progress=lambda f, m: False)
+
+    def broken(fraction, message):
+        raise KeyError("from the fusion callback")
+
+    with pytest.raises(KeyError, match="from the fusion callback"):
+        satstereo.fuse([cloud], 0.5, epsg=32617, tile_cells=32, progress=broken)
+    seen = []
+    fused = satstereo.fuse([cloud], 0.5, epsg=32617, tile_cells=32, progress=lambda f, m: seen.append(f))
+    assert fused["summary"]["points_in"] == 5000 and len(seen) == fused["summary"]["tiles"] > 1
+
+
 def test_pair_selection_is_the_clis(data, cli):
     folder = data("whu_tlc_dev")
     images = [f"{folder}/image/{v}/base0126block0066.png:{folder}/rpc/{v}/base0126block0066.rpc" for v in range(3)]

@@ -1,15 +1,16 @@
 #include "satstereo/mvs/fusion.h"
 
 #include <algorithm>
-#include <atomic>
 #include <chrono>
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <optional>
 
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
+#include "satstereo/core/loop_failure.h"
 #include "satstereo/core/order_statistics.h"
 #include "satstereo/mvs/dsm_registration.h"
 #include "satstereo/mvs/label_set.h"
@@ -641,36 +642,30 @@ FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& 
   const std::vector<CellWindow> tiles = FusionTiles(grid, options);
   const int n = static_cast<int>(tiles.size());
   summary.tiles = n;
-  std::atomic<bool> stop{false};
-  std::optional<Error> failure;
+  // The sink and the progress callback run one at a time, under a mutex (not an OpenMP critical
+  // section: what they throw must reach LoopFailure).
+  std::mutex sink_mutex;
+  LoopFailure failure;
   int done = 0;
 #pragma omp parallel for schedule(dynamic, 1)
   for (int t = 0; t < n; ++t) {
-    if (stop.load()) continue;
-    try {
+    failure.Run([&] {
       FusedTileCounts counts;
       const FusedRasters fused =
           FuseTile(grid, tiles[static_cast<std::size_t>(t)], chunks, summary.shifts, options, &counts);
-#pragma omp critical(satstereo_fusion_sink)
-      {
-        if (!stop.load()) {
-          summary.points_in += counts.points_in;
-          summary.cells_valid += counts.cells_valid;
-          summary.cells_filled += counts.cells_filled;
-          summary.cells_from_neighbours += counts.cells_from_neighbours;
-          summary.ground_points_dropped += counts.ground_points_dropped;
-          if (sink) sink(fused);
-          ++done;
-          progress.Report(static_cast<double>(done) / n, "fusion");
-        }
-      }
-    } catch (const Error& error) {
-#pragma omp critical(satstereo_fusion_failure)
-      if (!failure) failure = error;
-      stop = true;
-    }
+      std::lock_guard<std::mutex> lock(sink_mutex);
+      if (failure.failed()) return;
+      summary.points_in += counts.points_in;
+      summary.cells_valid += counts.cells_valid;
+      summary.cells_filled += counts.cells_filled;
+      summary.cells_from_neighbours += counts.cells_from_neighbours;
+      summary.ground_points_dropped += counts.ground_points_dropped;
+      if (sink) sink(fused);
+      ++done;
+      progress.Report(static_cast<double>(done) / n, "fusion");
+    });
   }
-  if (failure) throw *failure;
+  failure.Rethrow();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return summary;
 }

@@ -12,6 +12,7 @@
 #include "rpc_intersection.h"
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
+#include "satstereo/core/loop_failure.h"
 #include "satstereo/geo/local_enu_frame.h"
 #include "satstereo/geo/local_map_projection.h"
 #include "satstereo/rpc/projection_fit.h"
@@ -256,91 +257,94 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
   std::vector<float> angles(offsets.back());
   std::vector<std::uint8_t> kept(offsets.back(), 0);
   std::string failure;
+  LoopFailure other_failure;  // anything else thrown in the region (memory), rethrown after it
 #pragma omp parallel
   {
     RowIntersections refine;  // on the RPCs: a row's points, refined together
 #pragma omp for schedule(dynamic, 8)
-    for (int v = 0; v < disparity.height; ++v) {
-      RowPoints& out = rows[static_cast<std::size_t>(v)];
-      const float* d = disparity.row(v);
-      refine.Clear();
-      // The slot of the row's k-th valid disparity.
-      const auto add = [&](std::int64_t k, int u, const MapPoint& e, double h_m, double distance, double angle) {
-        const std::uint8_t label = layers.labels.empty() ? kNoLabel : layers.labels(u, v);
-        const float intensity = layers.intensity.empty() ? 0.0f : layers.intensity(u, v);
-        const float confidence = layers.confidence.empty() ? 1.0f : layers.confidence(u, v);
-        const std::size_t i = offsets[static_cast<std::size_t>(v)] + static_cast<std::size_t>(k);
-        cloud.Set(i, e.easting_m, e.northing_m, h_m, label, intensity, confidence, static_cast<float>(distance),
-                  pair_id);
-        angles[i] = static_cast<float>(angle);
-        kept[i] = 1;
-        ++out.kept;
-      };
-      try {
-        for (int u = 0; u < disparity.width; ++u) {
-          if (!std::isfinite(d[u])) continue;
-          const std::int64_t slot = out.valid++;
-          const Eigen::Vector2d p = Apply(left_inverse, u, v);
-          const Eigen::Vector2d q = Apply(right_inverse, u - d[u], v);
-          Ray a, b;
-          Eigen::Vector3d X;
-          double distance = 0, angle = 0;
-          if (!RayOf(left_fit.P, p, &a) || !RayOf(right_fit.P, q, &b) || !Intersect(a, b, &X, &distance, &angle)) {
-            ++out.dropped_numerical;
-            continue;
-          }
-          if (angle < options.min_intersection_deg) {
-            ++out.dropped_angle;
-            continue;
-          }
-          if (distance > options.max_residual_m) {
-            ++out.dropped_residual;
-            continue;
-          }
-          const EnuPoint enu{X.x(), X.y(), X.z()};
-          MapPoint e;
-          GeodeticPoint g;
-          const bool mapped = map_projection && map_projection->Contains(enu);
-          if (on_rpc) {
-            const bool from_fit = mapped && geodetic_fit;
-            refine.Push(slot, u, p, q, from_fit ? map_projection->Geodetic(enu) : frame.ToGeodetic(enu), distance,
-                        angle);
-            continue;
-          }
-          if (mapped) {
-            map_projection->Map(enu, &e.easting_m, &e.northing_m, &g.h_m);
-          } else {
-            g = frame.ToGeodetic(enu);
-            e = crs.Forward(g.lon_deg, g.lat_deg);
-          }
-          add(slot, u, e, g.h_m, distance, angle);
-        }
-        if (on_rpc) {
-          RefineOnRpcs(*geometry.left, *geometry.right, refine.Points());
-          for (std::size_t i = 0; i < refine.u.size(); ++i) {
-            if (!refine.ok[i]) {
+    for (int v = 0; v < disparity.height; ++v)
+      other_failure.Run([&] {
+        RowPoints& out = rows[static_cast<std::size_t>(v)];
+        const float* d = disparity.row(v);
+        refine.Clear();
+        // The slot of the row's k-th valid disparity.
+        const auto add = [&](std::int64_t k, int u, const MapPoint& e, double h_m, double distance, double angle) {
+          const std::uint8_t label = layers.labels.empty() ? kNoLabel : layers.labels(u, v);
+          const float intensity = layers.intensity.empty() ? 0.0f : layers.intensity(u, v);
+          const float confidence = layers.confidence.empty() ? 1.0f : layers.confidence(u, v);
+          const std::size_t i = offsets[static_cast<std::size_t>(v)] + static_cast<std::size_t>(k);
+          cloud.Set(i, e.easting_m, e.northing_m, h_m, label, intensity, confidence, static_cast<float>(distance),
+                    pair_id);
+          angles[i] = static_cast<float>(angle);
+          kept[i] = 1;
+          ++out.kept;
+        };
+        try {
+          for (int u = 0; u < disparity.width; ++u) {
+            if (!std::isfinite(d[u])) continue;
+            const std::int64_t slot = out.valid++;
+            const Eigen::Vector2d p = Apply(left_inverse, u, v);
+            const Eigen::Vector2d q = Apply(right_inverse, u - d[u], v);
+            Ray a, b;
+            Eigen::Vector3d X;
+            double distance = 0, angle = 0;
+            if (!RayOf(left_fit.P, p, &a) || !RayOf(right_fit.P, q, &b) || !Intersect(a, b, &X, &distance, &angle)) {
               ++out.dropped_numerical;
               continue;
             }
-            // Back into the frame (a closed form) and through the map's cubic, else the CRS itself.
-            const GeodeticPoint g{refine.lon[i], refine.lat[i], refine.h[i]};
-            const EnuPoint enu = frame.FromGeodetic(g);
+            if (angle < options.min_intersection_deg) {
+              ++out.dropped_angle;
+              continue;
+            }
+            if (distance > options.max_residual_m) {
+              ++out.dropped_residual;
+              continue;
+            }
+            const EnuPoint enu{X.x(), X.y(), X.z()};
             MapPoint e;
-            if (map_projection && map_projection->Contains(enu)) {
-              double h_m = 0;
-              map_projection->Map(enu, &e.easting_m, &e.northing_m, &h_m);
+            GeodeticPoint g;
+            const bool mapped = map_projection && map_projection->Contains(enu);
+            if (on_rpc) {
+              const bool from_fit = mapped && geodetic_fit;
+              refine.Push(slot, u, p, q, from_fit ? map_projection->Geodetic(enu) : frame.ToGeodetic(enu), distance,
+                          angle);
+              continue;
+            }
+            if (mapped) {
+              map_projection->Map(enu, &e.easting_m, &e.northing_m, &g.h_m);
             } else {
+              g = frame.ToGeodetic(enu);
               e = crs.Forward(g.lon_deg, g.lat_deg);
             }
-            add(refine.slot[i], refine.u[i], e, g.h_m, refine.distance[i], refine.angle[i]);
+            add(slot, u, e, g.h_m, distance, angle);
           }
-        }
-      } catch (const Error& error) {
+          if (on_rpc) {
+            RefineOnRpcs(*geometry.left, *geometry.right, refine.Points());
+            for (std::size_t i = 0; i < refine.u.size(); ++i) {
+              if (!refine.ok[i]) {
+                ++out.dropped_numerical;
+                continue;
+              }
+              // Back into the frame (a closed form) and through the map's cubic, else the CRS itself.
+              const GeodeticPoint g{refine.lon[i], refine.lat[i], refine.h[i]};
+              const EnuPoint enu = frame.FromGeodetic(g);
+              MapPoint e;
+              if (map_projection && map_projection->Contains(enu)) {
+                double h_m = 0;
+                map_projection->Map(enu, &e.easting_m, &e.northing_m, &h_m);
+              } else {
+                e = crs.Forward(g.lon_deg, g.lat_deg);
+              }
+              add(refine.slot[i], refine.u[i], e, g.h_m, refine.distance[i], refine.angle[i]);
+            }
+          }
+        } catch (const Error& error) {
 #pragma omp critical(satstereo_triangulation_failure)
-        if (failure.empty()) failure = error.what();
-      }
-    }
+          if (failure.empty()) failure = error.what();
+        }
+      });
   }
+  other_failure.Rethrow();
   if (!failure.empty()) throw Error(ErrorCategory::kInvalidInput, "triangulation: " + failure);
 
   std::int64_t total = 0;

@@ -11,6 +11,7 @@
 #include "input_fingerprint.h"
 #include "run_inputs.h"
 #include "satstereo/core/error.h"
+#include "satstereo/core/loop_failure.h"
 #include "satstereo/io/json_file.h"
 #include "satstereo/mvs/fused_tile_file.h"
 #include "satstereo/mvs/point_cloud_file.h"
@@ -189,15 +190,11 @@ FuseTilesSummary FuseTiles(const RunPlan& plan, const std::string& run_dir, cons
   };
   const int n = static_cast<int>(ids.size());
   std::mutex mutex;
-  std::optional<Error> failure;
+  LoopFailure failure;
   int done = 0;
 #pragma omp parallel for schedule(dynamic, 1)
   for (int k = 0; k < n; ++k) {
-    {
-      std::lock_guard<std::mutex> guard(mutex);
-      if (failure) continue;
-    }
-    try {
+    failure.Run([&] {
       const FusionTilePlan& tile = plan.fusion_tiles[static_cast<std::size_t>(ids[static_cast<std::size_t>(k)])];
       const std::string path = FusedTilePath(run_dir, tile);
       const std::string key = FusedTileKey(plan, finished[static_cast<std::size_t>(k)]);
@@ -229,14 +226,11 @@ FuseTilesSummary FuseTiles(const RunPlan& plan, const std::string& run_dir, cons
           ++(reused ? summary.reused : summary.fused);
         }
         ++done;
-        if (!failure) options.progress.Report(static_cast<double>(done) / n, "fusion");
+        if (!failure.failed()) options.progress.Report(static_cast<double>(done) / n, "fusion");
       }
-    } catch (const Error& e) {
-      std::lock_guard<std::mutex> guard(mutex);
-      if (!failure) failure = e;
-    }
+    });
   }
-  if (failure) throw *failure;
+  failure.Rethrow();
   summary.seconds = SecondsSince(start);
   summary.peak_rss_mb = internal::PeakRssMb();
   return summary;

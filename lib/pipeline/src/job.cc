@@ -16,6 +16,7 @@
 #include "input_fingerprint.h"
 #include "run_inputs.h"
 #include "satstereo/core/log.h"
+#include "satstereo/core/loop_failure.h"
 #include "satstereo/io/json_file.h"
 #include "satstereo/mvs/label_consistency.h"
 #include "satstereo/mvs/point_cloud_file.h"
@@ -458,7 +459,6 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
   summary.statuses.resize(static_cast<std::size_t>(n));
   std::mutex mutex;
   int finished = 0;
-  std::optional<Error> cancelled;
   const auto run = [&](int k) {
     const PlannedJob& job = plan.jobs[static_cast<std::size_t>(ids[static_cast<std::size_t>(k)])];
     const JobStatus s = RunLocked(plan, in, run_dir, job, options, hooks, budget_mb);
@@ -474,29 +474,13 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
     options.progress.Report(static_cast<double>(finished) / n, message.c_str());
   };
   if (outer) {
+    LoopFailure failure;
 #pragma omp parallel for schedule(dynamic, 1)
-    for (int k = 0; k < n; ++k) {
-      {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (cancelled) continue;
-      }
-      try {
-        run(k);
-      } catch (const Error& e) {
-        std::lock_guard<std::mutex> lock(mutex);
-        if (!cancelled) cancelled = e;
-      }
-    }
+    for (int k = 0; k < n; ++k) failure.Run([&] { run(k); });
+    failure.Rethrow();
   } else {
-    for (int k = 0; k < n && !cancelled; ++k) {
-      try {
-        run(k);
-      } catch (const Error& e) {
-        cancelled = e;
-      }
-    }
+    for (int k = 0; k < n; ++k) run(k);
   }
-  if (cancelled) throw *cancelled;
   for (const JobStatus& s : summary.statuses) {
     summary.done += s.state == JobState::kDone;
     summary.reused += s.state == JobState::kReused;

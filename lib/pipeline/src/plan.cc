@@ -20,6 +20,7 @@
 #include "satstereo/core/error.h"
 #include "satstereo/core/invocation.h"
 #include "satstereo/core/log.h"
+#include "satstereo/core/loop_failure.h"
 #include "satstereo/core/version.h"
 #include "satstereo/io/json_file.h"
 #include "satstereo/mvs/pair_selection_json.h"
@@ -310,48 +311,52 @@ void CertifyEachJob(const RunInputs& in, RunPlan* plan) {
     if (x1 - x0 < 1 || y1 - y0 < 1) return std::nullopt;
     return ImageWindow{x0, y0, x1 - x0 + 1, y1 - y0 + 1};
   };
+  LoopFailure failure;
 #pragma omp parallel for schedule(dynamic, 1)
-  for (int k = 0; k < n; ++k) {
-    PlannedJob& job = plan->jobs[static_cast<std::size_t>(k)];
-    const ViewInfo& left = in.views[static_cast<std::size_t>(job.first)];
-    const ViewInfo& right = in.views[static_cast<std::size_t>(job.second)];
-    const PixelWindow core =
-        WindowOf(left.rpc, left.width, left.height, job.core_utm, plan->grid.crs, plan->min_h, plan->max_h);
-    if (core.width == 0) {
-      job.camera_fit_max_px = std::numeric_limits<double>::quiet_NaN();  // the job will be "outside"
-      continue;
-    }
-    const PixelWindow w = internal::Widened(core, c.tile_overlap_px, left.width, left.height);
-    const double cx = w.x + 0.5 * w.width, cy = w.y + 0.5 * w.height;
-    const double half = 0.5 * std::hypot(w.width, w.height);
-    std::optional<ImageWindow> lw = clip(cx - half, cy - half, cx + half, cy + half, left);
-    std::optional<ImageWindow> rw;
-    try {
-      double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
-      for (int i = 0; i <= 8; ++i) {
-        for (int j = 0; j <= 8; ++j) {
-          if (i != 0 && i != 8 && j != 0 && j != 8) continue;
-          for (const double h : {plan->min_h, plan->max_h}) {
-            double lon = 0, lat = 0;
-            left.rpc.Localize(lw->x + lw->width * i / 8.0, lw->y + lw->height * j / 8.0, h, &lon, &lat);
-            const ImagePoint p = right.rpc.Project(lon, lat, h);
-            x0 = std::min(x0, p.col);
-            y0 = std::min(y0, p.row);
-            x1 = std::max(x1, p.col);
-            y1 = std::max(y1, p.row);
+  for (int k = 0; k < n; ++k)
+    failure.Run([&] {
+      PlannedJob& job = plan->jobs[static_cast<std::size_t>(k)];
+      const ViewInfo& left = in.views[static_cast<std::size_t>(job.first)];
+      const ViewInfo& right = in.views[static_cast<std::size_t>(job.second)];
+      const PixelWindow core =
+          WindowOf(left.rpc, left.width, left.height, job.core_utm, plan->grid.crs, plan->min_h, plan->max_h);
+      if (core.width == 0) {
+        job.camera_fit_max_px = std::numeric_limits<double>::quiet_NaN();  // the job will be "outside"
+        return;
+      }
+      const PixelWindow w = internal::Widened(core, c.tile_overlap_px, left.width, left.height);
+      const double cx = w.x + 0.5 * w.width, cy = w.y + 0.5 * w.height;
+      const double half = 0.5 * std::hypot(w.width, w.height);
+      std::optional<ImageWindow> lw = clip(cx - half, cy - half, cx + half, cy + half, left);
+      std::optional<ImageWindow> rw;
+      try {
+        if (!lw) throw Error(ErrorCategory::kNoOverlap, "no left window");
+        double x0 = 1e300, y0 = 1e300, x1 = -1e300, y1 = -1e300;
+        for (int i = 0; i <= 8; ++i) {
+          for (int j = 0; j <= 8; ++j) {
+            if (i != 0 && i != 8 && j != 0 && j != 8) continue;
+            for (const double h : {plan->min_h, plan->max_h}) {
+              double lon = 0, lat = 0;
+              left.rpc.Localize(lw->x + lw->width * i / 8.0, lw->y + lw->height * j / 8.0, h, &lon, &lat);
+              const ImagePoint p = right.rpc.Project(lon, lat, h);
+              x0 = std::min(x0, p.col);
+              y0 = std::min(y0, p.row);
+              x1 = std::max(x1, p.col);
+              y1 = std::max(y1, p.row);
+            }
           }
         }
+        rw = clip(x0, y0, x1, y1, right);
+        if (!lw || !rw) throw Error(ErrorCategory::kNoOverlap, "no right window");
+        const PairProjections fits =
+            FitPairProjections(left.rpc, right.rpc, *lw, *rw, plan->min_h, plan->max_h, c.triangulation);
+        job.camera_fit_max_px = std::max(fits.left.summary.max_px, fits.right.summary.max_px);
+      } catch (const Error&) {
+        job.camera_fit_max_px = std::numeric_limits<double>::infinity();  // no 3x4 fit: the RPCs then
       }
-      rw = clip(x0, y0, x1, y1, right);
-      if (!lw || !rw) throw Error(ErrorCategory::kNoOverlap, "no right window");
-      const PairProjections fits =
-          FitPairProjections(left.rpc, right.rpc, *lw, *rw, plan->min_h, plan->max_h, c.triangulation);
-      job.camera_fit_max_px = std::max(fits.left.summary.max_px, fits.right.summary.max_px);
-    } catch (const Error&) {
-      job.camera_fit_max_px = std::numeric_limits<double>::infinity();  // no 3x4 fit: the RPCs then
-    }
-    job.triangulate_on_rpc = !c.triangulation.refine_on_rpc && job.camera_fit_max_px > plan->camera_fit_target_px;
-  }
+      job.triangulate_on_rpc = !c.triangulation.refine_on_rpc && job.camera_fit_max_px > plan->camera_fit_target_px;
+    });
+  failure.Rethrow();
 }
 
 // A city's plan holds too many jobs to fit each (two fits of a few milliseconds per job): each view
@@ -376,29 +381,32 @@ void CertifyEachView(const RunInputs& in, int lattice, RunPlan* plan) {
   for (const PlannedJob& j : plan->jobs) used[j.first] = used[j.second] = true;
   const int views = static_cast<int>(in.views.size()), n = static_cast<int>(samples.size()) * views;
   std::vector<double> fit(static_cast<std::size_t>(n), 0.0);
+  LoopFailure failure;
 #pragma omp parallel for schedule(dynamic, 1)
-  for (int k = 0; k < n; ++k) {
-    const int v = k % views;
-    if (!used[v]) continue;
-    const ViewInfo& view = in.views[static_cast<std::size_t>(v)];
-    const PixelWindow core = WindowOf(view.rpc, view.width, view.height, plan->tiles[samples[k / views]],
-                                      plan->grid.crs, plan->min_h, plan->max_h, 2);
-    if (core.width == 0) continue;
-    const PixelWindow w = internal::Widened(core, c.tile_overlap_px, view.width, view.height);
-    const double cx = w.x + 0.5 * w.width, cy = w.y + 0.5 * w.height, half = 0.5 * std::hypot(w.width, w.height);
-    const double x0 = std::max(0.0, std::floor(cx - half)), y0 = std::max(0.0, std::floor(cy - half));
-    const double x1 = std::min(view.width - 1.0, std::ceil(cx + half)),
-                 y1 = std::min(view.height - 1.0, std::ceil(cy + half));
-    ProjectionFitOptions options;
-    options.grid_size = c.triangulation.projection_grid;
-    try {
-      fit[static_cast<std::size_t>(k)] =
-          FitProjection(view.rpc, ImageWindow{x0, y0, x1 - x0 + 1, y1 - y0 + 1}, plan->min_h, plan->max_h, options)
-              .summary.max_px;
-    } catch (const Error&) {
-      fit[static_cast<std::size_t>(k)] = std::numeric_limits<double>::infinity();
-    }
-  }
+  for (int k = 0; k < n; ++k)
+    failure.Run([&] {
+      const int v = k % views;
+      if (!used[v]) return;
+      const ViewInfo& view = in.views[static_cast<std::size_t>(v)];
+      const PixelWindow core = WindowOf(view.rpc, view.width, view.height, plan->tiles[samples[k / views]],
+                                        plan->grid.crs, plan->min_h, plan->max_h, 2);
+      if (core.width == 0) return;
+      const PixelWindow w = internal::Widened(core, c.tile_overlap_px, view.width, view.height);
+      const double cx = w.x + 0.5 * w.width, cy = w.y + 0.5 * w.height, half = 0.5 * std::hypot(w.width, w.height);
+      const double x0 = std::max(0.0, std::floor(cx - half)), y0 = std::max(0.0, std::floor(cy - half));
+      const double x1 = std::min(view.width - 1.0, std::ceil(cx + half)),
+                   y1 = std::min(view.height - 1.0, std::ceil(cy + half));
+      ProjectionFitOptions options;
+      options.grid_size = c.triangulation.projection_grid;
+      try {
+        fit[static_cast<std::size_t>(k)] =
+            FitProjection(view.rpc, ImageWindow{x0, y0, x1 - x0 + 1, y1 - y0 + 1}, plan->min_h, plan->max_h, options)
+                .summary.max_px;
+      } catch (const Error&) {
+        fit[static_cast<std::size_t>(k)] = std::numeric_limits<double>::infinity();
+      }
+    });
+  failure.Rethrow();
   std::vector<double> per_view(in.views.size(), 0.0);
   for (int k = 0; k < n; ++k) per_view[k % views] = std::max(per_view[k % views], fit[static_cast<std::size_t>(k)]);
   for (PlannedJob& job : plan->jobs) {

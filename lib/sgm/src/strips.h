@@ -10,9 +10,9 @@
 #include <atomic>
 #include <chrono>
 #include <cstdint>
-#include <exception>
 #include <vector>
 
+#include "satstereo/core/loop_failure.h"
 #include "satstereo/core/progress.h"
 #include "satstereo/sgm/sgm.h"
 
@@ -47,25 +47,18 @@ void MatchStrips(int height, int tile_rows, int overlap, int concurrent, const P
                  MatchSummary* summary) {
   const int strips = (height + tile_rows - 1) / tile_rows;
   std::vector<StripResult> results(strips);
-  std::atomic<bool> stop{false};
-  std::exception_ptr failure;
+  LoopFailure failure;
   std::atomic<int> done{0};
 #pragma omp parallel for schedule(dynamic, 1) num_threads(concurrent)
-  for (int s = 0; s < strips; ++s) {
-    if (stop.load()) continue;
-    try {
+  for (int s = 0; s < strips; ++s)
+    failure.Run([&] {
       const int y0 = s * tile_rows, y1 = std::min(height, y0 + tile_rows);
       const int a = std::max(0, y0 - overlap), b = std::min(height, y1 + overlap);
       results[s] = strip(a, b, y0, y1);
       const int finished = ++done;
       if (omp_get_thread_num() == 0) progress.Report(static_cast<double>(finished) / strips, "matching");
-    } catch (...) {
-#pragma omp critical(satstereo_strip_failure)
-      if (!failure) failure = std::current_exception();
-      stop = true;
-    }
-  }
-  if (failure) std::rethrow_exception(failure);
+    });
+  failure.Rethrow();
   for (const StripResult& r : results) r.AddTo(summary);
 }
 
