@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <filesystem>
+#include <iostream>
 #include <memory>
 #include <new>
 #include <opencv2/core.hpp>
@@ -17,6 +19,7 @@
 
 #include "cli_support.h"
 #include "command.h"
+#include "run_options.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/invocation.h"
 #include "satstereo/core/version.h"
@@ -65,28 +68,45 @@ int main(int argc, char** argv) {
     return 2;
   }
 
+  const auto fail = [](ErrorCategory category, const std::string& message) {
+    std::fprintf(stderr, "satstereo: error (%s): %s\n", EnumName(category), message.c_str());
+    return ExitCodeFor(category);
+  };
   try {
     for (auto& [sub, command] : registered) {
       if (sub->parsed()) command->Run();
     }
   } catch (const Error& e) {
-    std::fprintf(stderr, "satstereo: error (%s): %s\n", EnumName(e.category()), e.what());
-    return ExitCodeFor(e.category());
+    std::string message = e.what();
+    // A signal stopped the run through its progress callback: say which.
+    static const std::string kByCallback = "cancelled by the progress callback";
+    if (const int signal = cli::InterruptingSignal();
+        e.category() == ErrorCategory::kCancelled && signal != 0 && message.starts_with(kByCallback)) {
+      message = std::string("interrupted by ") + (signal == SIGTERM ? "SIGTERM" : signal == SIGINT ? "SIGINT" : "a signal") +
+                message.substr(kByCallback.size());
+    }
+    std::fflush(stdout);
+    return fail(e.category(), message);
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "satstereo: error (%s): out of memory\n", EnumName(ErrorCategory::kOutOfMemoryBudget));
-    return ExitCodeFor(ErrorCategory::kOutOfMemoryBudget);
+    return fail(ErrorCategory::kOutOfMemoryBudget, "out of memory");
   } catch (const cv::Exception& e) {
     // OpenCV's allocator failing (ulimit -v, an allocation past the RAM): out of memory, not a bug.
-    if (e.code == cv::Error::StsNoMem) {
-      std::fprintf(stderr, "satstereo: error (%s): out of memory (%s)\n", EnumName(ErrorCategory::kOutOfMemoryBudget),
-                   e.err.c_str());
-      return ExitCodeFor(ErrorCategory::kOutOfMemoryBudget);
-    }
+    if (e.code == cv::Error::StsNoMem) return fail(ErrorCategory::kOutOfMemoryBudget, "out of memory (" + e.err + ")");
     std::fprintf(stderr, "satstereo: internal error: %s\n", e.what());
     return 1;
+  } catch (const std::filesystem::filesystem_error& e) {
+    return fail(ErrorCategory::kIo, e.what());  // a file or folder the library did not check first
+  } catch (const std::ios_base::failure& e) {
+    return fail(ErrorCategory::kIo, e.what());
   } catch (const std::exception& e) {
     std::fprintf(stderr, "satstereo: internal error: %s\n", e.what());
     return 1;
+  }
+  // What went to standard output must have arrived: a full disk or /dev/full is an I/O error, not
+  // a success with nothing written.
+  std::cout.flush();
+  if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout) {
+    return fail(ErrorCategory::kIo, "cannot write to the standard output (disk full?)");
   }
   return 0;
 }

@@ -16,12 +16,12 @@ namespace satstereo::cli {
 
 namespace {
 
-std::atomic<bool> interrupted{false};
+std::atomic<int> interrupted{0};  // the signal that asked the stop; 0: none
 
-void OnInterrupt(int) { interrupted = true; }
+void OnInterrupt(int signal) { interrupted = signal; }
 
 int ReportUnlessInterrupted(double fraction, const char* message, void* user) {
-  if (interrupted) return 0;
+  if (interrupted != 0) return 0;
   return StderrProgress(fraction, message, user);
 }
 
@@ -131,7 +131,7 @@ PipelineConfig RunConfigOptions::Config() {
 
 InterruptibleProgress::InterruptibleProgress(bool quiet) {
   line_.quiet = quiet;
-  interrupted = false;
+  interrupted = 0;
   std::signal(SIGINT, OnInterrupt);
   std::signal(SIGTERM, OnInterrupt);
 }
@@ -140,6 +140,8 @@ InterruptibleProgress::~InterruptibleProgress() {
   std::signal(SIGINT, SIG_DFL);
   std::signal(SIGTERM, SIG_DFL);
 }
+
+int InterruptingSignal() { return interrupted.load(); }
 
 satstereo::Progress InterruptibleProgress::progress() { return satstereo::Progress(&ReportUnlessInterrupted, &line_); }
 

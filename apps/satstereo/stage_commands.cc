@@ -35,10 +35,17 @@ struct Selection {
     auto* l = c->add_option(flag, list, std::string("Ids of the plan's ") + what + ": 0-5,9,12- (default: all)");
     auto* i = c->add_option("--index", index,
                             "This worker's share: ids with id % COUNT == INDEX (e.g. $SLURM_ARRAY_TASK_ID)");
-    auto* n = c->add_option("--count", count, "Number of shares (workers)");
+    auto* n = c->add_option("--count", count, "Number of shares (workers)")
+                  ->check(CLI::Range(1, std::numeric_limits<int>::max()));
+    i->check(CLI::Range(0, std::numeric_limits<int>::max()));
     i->needs(n);
     n->needs(i);
     l->excludes(i);
+    c->parse_complete_callback([this] {
+      if (count > 0 && index >= count) {
+        throw CLI::ValidationError("--index", std::to_string(index) + " must be below --count " + std::to_string(count));
+      }
+    });
   }
   std::vector<int> Ids(int total, const char* what) const {
     return count > 0 ? ShareOf(index, count, total) : ParseIdList(list, total, what);

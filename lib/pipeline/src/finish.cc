@@ -81,6 +81,7 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
       }
     }
   }
+  CheckSomeJobFinished(statuses);  // as dsm refuses a run without a point
   // The fused tiles, each fused from the jobs finished now.
   std::vector<std::optional<JobState>> states(plan.jobs.size());
   for (std::size_t k = 0; k < plan.jobs.size(); ++k) {

@@ -425,6 +425,19 @@ std::optional<JobStatus> ReadJobStatus(const RunPlan& plan, const std::string& r
   }
 }
 
+void CheckSomeJobFinished(const std::vector<JobStatus>& statuses) {
+  const JobStatus* failed = nullptr;
+  bool not_run = false;
+  for (const JobStatus& s : statuses) {
+    if (s.finished()) return;
+    not_run = not_run || s.state == JobState::kBusy || (s.state == JobState::kFailed && s.reason == "not run");
+    if (s.state == JobState::kFailed && s.reason != "not run" && !failed) failed = &s;
+  }
+  if (failed) throw Error(failed->category, "every tile failed; the first: " + failed->reason);
+  if (not_run) throw Error(ErrorCategory::kInvalidInput, "no job has finished: run satstereo run first");
+  throw Error(ErrorCategory::kNoOverlap, "no pair sees any tile of the AOI");
+}
+
 RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const std::vector<int>& ids,
                        const RunJobsOptions& options, const PipelineHooks& hooks) {
   const auto start = Clock::now();

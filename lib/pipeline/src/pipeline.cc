@@ -71,7 +71,7 @@ RunFolderLock PrepareRunFolder(const std::string& out_dir, const RunPlan& plan, 
     try {
       old = ReadPlanFile(PlanPath(out_dir));
     } catch (const Error& e) {
-      throw Error(ErrorCategory::kIo, std::string(e.what()) + ": use --overwrite");
+      throw Error(e.category(), std::string(e.what()) + ": use --overwrite");
     }
     if (old.JobsKey() != plan.JobsKey()) {
       // Say what changed when it is an input (its pixels move the heights, its RPC the geometry).
@@ -122,14 +122,7 @@ PipelineSummary RunPlanned(const RunPlan& plan, const std::string& out_dir, cons
   jobs.on_job = options.on_job;
   const RunJobsSummary run = RunJobs(plan, out_dir, ParseIdList("", static_cast<int>(plan.jobs.size())), jobs, hooks);
   seconds["tiles"] = SecondsSince(t);
-  if (run.done + run.reused == 0) {
-    const JobStatus* first = nullptr;
-    for (const JobStatus& s : run.statuses) {
-      if (s.state == JobState::kFailed && !first) first = &s;
-    }
-    throw Error(first ? first->category : ErrorCategory::kNoOverlap,
-                first ? "every tile failed; the first: " + first->reason : "no pair sees any tile of the AOI");
-  }
+  CheckSomeJobFinished(run.statuses);
 
   t = Clock::now();
   FuseTilesOptions fuse;

@@ -12,6 +12,7 @@
 #include <numbers>
 #include <optional>
 #include <set>
+#include <tuple>
 
 #include "dense_heights.h"
 #include "ground_windows.h"
@@ -870,6 +871,41 @@ nlohmann::json PlanToJson(const RunPlan& p) {
           {"peak_rss_mb", p.peak_rss_mb}};
 }
 
+namespace {
+
+// The fusion tiles of a plan cover its grid once: no cell in two tiles (each tile writes its own cells
+// of the mosaic), none in no tile. Tile names are unique (each has a file).
+void CheckFusionTilesPartitionTheGrid(const RunPlan& p, const std::string& source) {
+  std::int64_t covered = 0;
+  std::set<std::string> names;
+  for (const FusionTilePlan& f : p.fusion_tiles) {
+    covered += std::int64_t{f.width} * f.height;
+    if (!names.insert(f.name).second) {
+      throw Error(ErrorCategory::kInvalidInput, source + ": two fusion tiles are named " + f.name);
+    }
+  }
+  // Tiles inside the grid whose areas sum to the grid's cover it once exactly when none overlap.
+  std::vector<const FusionTilePlan*> by_row;
+  for (const FusionTilePlan& f : p.fusion_tiles) by_row.push_back(&f);
+  std::sort(by_row.begin(), by_row.end(), [](const FusionTilePlan* a, const FusionTilePlan* b) {
+    return std::tie(a->row0, a->col0) < std::tie(b->row0, b->col0);
+  });
+  for (std::size_t a = 0; a < by_row.size(); ++a) {
+    for (std::size_t b = a + 1; b < by_row.size() && by_row[b]->row0 < by_row[a]->row0 + by_row[a]->height; ++b) {
+      const FusionTilePlan& x = *by_row[a];
+      const FusionTilePlan& y = *by_row[b];
+      if (x.col0 < y.col0 + y.width && y.col0 < x.col0 + x.width) {
+        throw Error(ErrorCategory::kInvalidInput, source + ": fusion tiles " + x.name + " and " + y.name + " overlap");
+      }
+    }
+  }
+  if (covered != std::int64_t{p.grid.width} * p.grid.height) {
+    throw Error(ErrorCategory::kInvalidInput, source + ": the fusion tiles do not cover the grid");
+  }
+}
+
+}  // namespace
+
 RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
   if (!j.is_object() || !j.contains("format_version") || !j["format_version"].is_number_integer()) {
     throw Error(ErrorCategory::kInvalidInput, source + ": not a satstereo plan (no format_version)");
@@ -885,6 +921,10 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
     p.format_version = version;
     if (j.contains("created")) p.created = RunProvenanceFromJson(j["created"]);  // absent from older plans
     p.config = PipelineConfigFromJson(j.at("config"), source + ": config");
+    // A plan is validated as fully as a configuration: a value no job can run with fails here, once.
+    if (std::string why; !p.config.Check(&why)) {
+      throw Error(ErrorCategory::kInvalidInput, source + ": config: " + why);
+    }
     p.grid.crs = ProjectedCrs::FromEpsg(j.at("epsg").get<int>());
     p.aoi_utm = j.at("aoi_utm").get<std::array<double, 4>>();
     p.aoi_lonlat = j.at("aoi_lonlat").get<std::array<double, 4>>();
@@ -923,6 +963,15 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
     for (const auto& input : j.at("inputs")) p.input_fingerprints.push_back(input.at("fingerprint").get<std::string>());
     for (const auto& t : j.at("tiles")) p.tiles.push_back(t.at("utm").get<std::array<double, 4>>());
     const int images = static_cast<int>(p.config.images.size());
+    for (const PlannedPair& pair : p.pairs) {
+      const PairFigures& f = pair.figures;
+      if (f.first < 0 || f.first >= images || f.second < 0 || f.second >= images || f.first == f.second) {
+        throw Error(ErrorCategory::kInvalidInput, source + ": a pair names images " + std::to_string(f.first) +
+                                                      " and " + std::to_string(f.second) + " of " +
+                                                      std::to_string(images));
+      }
+    }
+    std::set<std::string> names;
     for (const auto& jj : j.at("jobs")) {
       PlannedJob job;
       job.id = jj.at("id").get<int>();
@@ -936,10 +985,17 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
       const auto& fit = jj.at("camera_fit_max_px");
       job.camera_fit_max_px = fit.is_null() ? std::numeric_limits<double>::quiet_NaN() : fit.get<double>();
       job.triangulate_on_rpc = jj.at("triangulate_on_rpc").get<bool>();
-      if (job.id != static_cast<int>(p.jobs.size()) || job.first < 0 || job.first >= images || job.second < 0 ||
-          job.second >= images || job.tile < 0 || job.tile >= static_cast<int>(p.tiles.size()) || job.name.empty() ||
+      // A job's images are its pair's (in either order: the rectification chooses the left view).
+      const bool pair_known = job.pair >= 0 && job.pair < static_cast<int>(p.pairs.size());
+      const PairFigures* pair = pair_known ? &p.pairs[static_cast<std::size_t>(job.pair)].figures : nullptr;
+      const bool images_of_pair = pair && std::minmax(job.first, job.second) == std::minmax(pair->first, pair->second);
+      if (job.id != static_cast<int>(p.jobs.size()) || !images_of_pair || job.tile < 0 ||
+          job.tile >= static_cast<int>(p.tiles.size()) || job.name.empty() ||
           job.name.find('/') != std::string::npos || job.name[0] == '.') {
         throw Error(ErrorCategory::kInvalidInput, source + ": job " + std::to_string(p.jobs.size()) + " is malformed");
+      }
+      if (!names.insert(job.name).second) {
+        throw Error(ErrorCategory::kInvalidInput, source + ": two jobs are named " + job.name);
       }
       p.jobs.push_back(job);
     }
@@ -953,9 +1009,11 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
       f.width = cells[2];
       f.height = cells[3];
       f.jobs = ff.at("jobs").get<std::vector<int>>();
+      // In 64 bits: col0 + width must not wrap.
       const bool inside = f.col0 >= 0 && f.row0 >= 0 && f.width > 0 && f.height > 0 &&
-                          f.col0 + f.width <= p.grid.width && f.row0 + f.height <= p.grid.height;
-      bool jobs_known = true;
+                          std::int64_t{f.col0} + f.width <= p.grid.width &&
+                          std::int64_t{f.row0} + f.height <= p.grid.height;
+      bool jobs_known = std::set<int>(f.jobs.begin(), f.jobs.end()).size() == f.jobs.size();
       for (const int id : f.jobs) jobs_known = jobs_known && id >= 0 && id < static_cast<int>(p.jobs.size());
       if (f.id != static_cast<int>(p.fusion_tiles.size()) || !inside || !jobs_known || f.name.empty() ||
           f.name.find('/') != std::string::npos || f.name[0] == '.') {
@@ -964,6 +1022,7 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
       }
       p.fusion_tiles.push_back(f);
     }
+    CheckFusionTilesPartitionTheGrid(p, source);
     p.seconds = j.value("seconds", std::map<std::string, double>());
     p.peak_rss_mb = j.value("peak_rss_mb", 0.0);
     p.FreezeKeys();

@@ -10,7 +10,11 @@ namespace satstereo {
 void WriteJsonFile(const std::string& path, const nlohmann::json& json);
 
 // The JSON document in `path`. Throws Error(kIo) "path: <unreadable>" when the file cannot be opened
-// and Error(kInvalidInput) "path: not JSON: ..." when it does not parse.
+// or read (a folder, for one) and "path: truncated or not JSON: ..." when it does not parse (a corrupt
+// file, as the exit codes have it); Error(kInvalidInput) when an object gives a key twice.
 nlohmann::json ReadJsonFile(const std::string& path, const std::string& unreadable = "cannot open");
+
+// The same for a document already read; `source` names it in errors.
+nlohmann::json ParseJsonText(const std::string& text, const std::string& source);
 
 }  // namespace satstereo

@@ -15,6 +15,7 @@
 #include <string>
 #include <type_traits>
 
+#include "satstereo/core/abbreviated.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/schema.h"
 
@@ -26,10 +27,7 @@ using schema_internal::IsArray;
 using schema_internal::IsOptional;
 using schema_internal::IsVector;
 
-inline std::string Shown(const nlohmann::json& j) {
-  std::string s = j.dump();
-  return s.size() > 40 ? s.substr(0, 40) + "..." : s;
-}
+inline std::string Shown(const nlohmann::json& j) { return Abbreviated(j.dump(), 40); }
 
 // False with *why ("must be ..., got ...") when `j` is not a T.
 template <typename T>
@@ -138,7 +136,7 @@ void ReadOptionsJson(const nlohmann::json& object, T* options, const std::string
     }
   });
   for (const auto& [key, value] : object.items()) {
-    if (!known.count(key)) fail("unknown key \"" + name(key) + "\" (README: the table of configuration keys)");
+    if (!known.count(key)) fail("unknown key \"" + Abbreviated(name(key)) + "\" (README: the table of configuration keys)");
   }
 }
 

@@ -75,6 +75,11 @@ struct JobStatus {
   bool finished() const { return state == JobState::kDone || state == JobState::kReused; }
 };
 
+// Throws when no job of `statuses` finished: a run with no point can only make an empty DSM. The
+// error is the first failed job's (its category and reason), kNoOverlap when every job is outside
+// its images, kInvalidInput when none has run.
+void CheckSomeJobFinished(const std::vector<JobStatus>& statuses);
+
 // Replaceable stages. An empty function uses satstereo's own.
 struct PipelineHooks {
   // The disparity of a rectified tile (x_right = x_left - d, NaN invalid) and a confidence in [0, 1].

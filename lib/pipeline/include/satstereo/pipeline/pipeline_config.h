@@ -103,7 +103,8 @@ struct PipelineConfig {
           o.epsg);
     visit(Field{"resolution_m", "m", 0, 1000, "grid cell; 0: the first image's GSD at the AOI centre, to 0.1 m"},
           o.resolution_m);
-    visit(Field{"height_range", "m", -kUnbounded, kUnbounded,
+    // Within 12 km of the ellipsoid: the Earth's surface lies between about -500 m and 8,900 m.
+    visit(Field{"height_range", "m", -12000, 12000,
                 "ellipsoidal [hmin, hmax]; null: from dem, else per tile from SIFT matches"},
           o.height_range);
     visit(Field{"dem", "", 0, 0, "DEM for the height range of each tile (e.g. SRTM)"}, o.dem);

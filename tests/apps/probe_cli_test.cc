@@ -1,0 +1,178 @@
+// The reproductions of a hostile probe of the CLI (issue 38), each with the exit code the README's
+// table gives: plans and configurations refused as fully as `dsm` refuses them, standard output that
+// cannot be written, worker shares, folders where files belong.
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+
+#include <filesystem>
+#include <fstream>
+#include <functional>
+#include <nlohmann/json.hpp>
+
+#include "test_support.h"
+
+namespace satstereo {
+namespace {
+
+namespace fs = std::filesystem;
+
+class ProbeCli : public test::TinyCitySuite {
+ protected:
+  static void SetUpTestSuite() {
+    TinyCitySuite::SetUpTestSuite();
+    std::ofstream(CityFile("cfg.json")) << R"({"tile_size_px": 96, "fusion": {"tile_cells": 64},
+                                              "height_range": [-30, 30]})";
+  }
+  static std::vector<std::string> Images(std::vector<std::string> args) {
+    for (int v = 0; v < 3; ++v) args.push_back(CityFile("view_0" + std::to_string(v) + ".ntf"));
+    return args;
+  }
+  // A plan of the tiny city in `dir`/run.
+  static std::string Plan(const test::TempDir& dir) {
+    const std::string run = dir.File("run");
+    const auto r = test::RunCli(Images({"plan", "--out", run, "--config", CityFile("cfg.json"), "-q"}));
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return run;
+  }
+  static void EditPlan(const std::string& run, const std::function<void(nlohmann::json&)>& edit) {
+    const fs::path path = fs::path(run) / "plan.json";
+    nlohmann::json plan = nlohmann::json::parse(std::ifstream(path));
+    edit(plan);
+    std::ofstream(path) << plan.dump();
+  }
+};
+
+// Exit code and a piece of stderr.
+::testing::AssertionResult Exits(const test::CommandResult& r, int code, const std::string& says) {
+  if (r.exit_code != code || r.err.find(says) == std::string::npos) {
+    return ::testing::AssertionFailure() << "exit " << r.exit_code << " (expected " << code << ", \"" << says
+                                         << "\"): " << r.err;
+  }
+  return ::testing::AssertionSuccess();
+}
+
+TEST_F(ProbeCli, AMalformedPlanIsRefusedByEveryStageBeforeAnyWork) {
+  test::TempDir dir;
+  const std::string base = Plan(dir);
+  struct Edit {
+    const char* what;
+    std::function<void(nlohmann::json&)> edit;
+    const char* says;
+  };
+  const std::vector<Edit> edits = {
+      // col0 + width wrapped in 32 bits and passed the bound check: fuse aborted (SIGABRT).
+      {"a fusion tile past the grid", [](nlohmann::json& p) { p["fusion_tiles"][0]["cells"] = {2147483647, 0, 10, 10}; },
+       "fusion tile 0 is malformed"},
+      {"two jobs of one name", [](nlohmann::json& p) { p["jobs"][1]["name"] = p["jobs"][0]["name"]; },
+       "two jobs are named"},
+      {"a fusion tile twice",
+       [](nlohmann::json& p) {
+         nlohmann::json copy = p["fusion_tiles"][0];
+         copy["id"] = 1;
+         p["fusion_tiles"][1] = copy;
+       },
+       "two fusion tiles are named"},
+      {"overlapping fusion tiles",
+       [](nlohmann::json& p) {
+         p["fusion_tiles"][1]["cells"] = p["fusion_tiles"][0]["cells"];
+       },
+       "overlap"},
+      {"a job's job listed twice", [](nlohmann::json& p) { p["fusion_tiles"][0]["jobs"] = {0, 0}; },
+       "fusion tile 0 is malformed"},
+      {"pair 99", [](nlohmann::json& p) { p["jobs"][0]["pair"] = 99; }, "job 0 is malformed"},
+      {"pair -1", [](nlohmann::json& p) { p["jobs"][0]["pair"] = -1; }, "job 0 is malformed"},
+      {"images [0, 0]", [](nlohmann::json& p) { p["jobs"][0]["images"] = {0, 0}; }, "job 0 is malformed"},
+      {"images not the pair's",
+       [](nlohmann::json& p) {
+         const int a = p["jobs"][0]["images"][0], b = p["jobs"][0]["images"][1];
+         p["jobs"][0]["images"] = {a, 3 - a - b};
+       },
+       "job 0 is malformed"},
+      // Every job failed and `run` exited 0.
+      {"P1 above P2", [](nlohmann::json& p) { p["config"]["matching"]["p1"] = 300; }, "P1 <= P2"},
+      {"absurd heights", [](nlohmann::json& p) { p["config"]["height_range"] = {-1e308, 1e308}; },
+       "height_range must be in [-12000, 12000]"},
+  };
+  for (const Edit& e : edits) {
+    SCOPED_TRACE(e.what);
+    test::TempDir copy;
+    const std::string run = copy.File("run");
+    fs::copy(base, run, fs::copy_options::recursive);
+    EditPlan(run, e.edit);
+    EXPECT_TRUE(Exits(test::RunCli({"run", run, "-q"}), 3, e.says));
+    EXPECT_TRUE(Exits(test::RunCli({"fuse", run, "--threads", "1", "-q"}), 3, e.says));
+    EXPECT_TRUE(Exits(test::RunCli({"finish", run, "-q"}), 3, e.says));
+    EXPECT_FALSE(fs::exists(fs::path(run) / "dsm.tif"));
+  }
+}
+
+TEST_F(ProbeCli, AConfigurationDsmRefusesIsRefusedByPlanToo) {
+  test::TempDir dir;
+  std::ofstream(dir.File("huge.json")) << R"({"height_range": [-1e308, 1e308]})";
+  const auto plan = test::RunCli(Images({"plan", "--out", dir.File("run"), "--config", dir.File("huge.json"), "-q"}));
+  EXPECT_TRUE(Exits(plan, 3, "height_range must be in [-12000, 12000]"));
+  const auto dsm = test::RunCli(Images({"dsm", "--out", dir.File("whole"), "--config", dir.File("huge.json"), "-q"}));
+  EXPECT_TRUE(Exits(dsm, 3, "height_range must be in [-12000, 12000]"));
+  EXPECT_FALSE(fs::exists(dir.File("run"))) << "plan left a folder";
+}
+
+TEST_F(ProbeCli, FinishRefusesARunWithoutAFinishedJobAsDsmDoes) {
+  test::TempDir dir;
+  const std::string run = Plan(dir);
+  // Nothing run yet: no point, nothing to finish (it wrote an empty DSM and exited 0).
+  EXPECT_TRUE(Exits(test::RunCli({"finish", run, "--allow-missing", "-q"}), 3, "no job has finished"));
+  EXPECT_FALSE(fs::exists(fs::path(run) / "dsm.tif"));
+}
+
+TEST_F(ProbeCli, ATruncatedPlanIsAnIoErrorForEveryStageAndForResume) {
+  test::TempDir dir;
+  const std::string run = Plan(dir);
+  const fs::path plan = fs::path(run) / "plan.json";
+  test::CopyTruncated(plan.string(), dir.File("cut.json"), 0.5);
+  fs::copy_file(dir.File("cut.json"), plan, fs::copy_options::overwrite_existing);
+  for (const char* stage : {"run", "fuse", "finish"}) {
+    EXPECT_TRUE(Exits(test::RunCli({stage, run, "-q"}), 8, "truncated or not JSON")) << stage;
+  }
+  const auto resume =
+      test::RunCli(Images({"dsm", "--out", run, "--config", CityFile("cfg.json"), "--resume", "-q"}));
+  EXPECT_TRUE(Exits(resume, 8, "truncated or not JSON"));
+}
+
+TEST_F(ProbeCli, AFolderWhereThePlanBelongsIsAnIoError) {
+  test::TempDir dir;
+  fs::create_directories(dir.File("run/plan.json"));
+  EXPECT_TRUE(Exits(test::RunCli({"run", dir.File("run")}), 8, "is a folder, not a file"));
+}
+
+TEST_F(ProbeCli, AWorkerShareOfNoWorkersIsAUsageError) {
+  test::TempDir dir;
+  const std::string run = Plan(dir);
+  for (const char* stage : {"run", "fuse"}) {
+    SCOPED_TRACE(stage);
+    EXPECT_TRUE(Exits(test::RunCli({stage, run, "--index", "0", "--count", "0"}), 2, "--count"));
+    EXPECT_TRUE(Exits(test::RunCli({stage, run, "--index", "0", "--count", "-1"}), 2, "--count"));
+    EXPECT_TRUE(Exits(test::RunCli({stage, run, "--index", "-1", "--count", "2"}), 2, "--index"));
+    EXPECT_TRUE(Exits(test::RunCli({stage, run, "--index", "2", "--count", "2"}), 2, "must be below --count 2"));
+  }
+  EXPECT_TRUE(fs::is_empty(fs::path(run) / "jobs")) << "a refused share ran jobs";
+}
+
+TEST_F(ProbeCli, AStandardOutputThatCannotBeWrittenIsAnIoError) {
+  // /dev/full takes the bytes and fails every write with ENOSPC: the commands exited 0.
+  const std::string points = "-81.6557 30.3322 10\n";
+  const auto full = [&](const std::string& args, const std::string& input = "") {
+    const std::string command = test::CliPath() + " " + args + " > /dev/full 2>/dev/null" +
+                                (input.empty() ? "" : " <<'EOF'\n" + input + "EOF\n");
+    const int status = std::system(command.c_str());
+    return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+  };
+  EXPECT_EQ(full("rpc project " + CityFile("view_00.ntf") + " -", points), 8);
+  EXPECT_EQ(full("config"), 8);
+  EXPECT_EQ(full("info --json " + CityFile("view_00.ntf")), 8);
+  EXPECT_EQ(full("eval dsm --json --dsm " + CityFile("gt/dsm.tif") + " --gt " + CityFile("gt/dsm.tif")), 8);
+}
+
+}  // namespace
+}  // namespace satstereo
