@@ -82,7 +82,10 @@ int main(int argc, char** argv) {
     static const std::string kByCallback = "cancelled by the progress callback";
     if (const int signal = cli::InterruptingSignal();
         e.category() == ErrorCategory::kCancelled && signal != 0 && message.starts_with(kByCallback)) {
-      message = std::string("interrupted by ") + (signal == SIGTERM ? "SIGTERM" : signal == SIGINT ? "SIGINT" : "a signal") +
+      message = std::string("interrupted by ") +
+                (signal == SIGTERM  ? "SIGTERM"
+                 : signal == SIGINT ? "SIGINT"
+                                    : "a signal") +
                 message.substr(kByCallback.size());
     }
     std::fflush(stdout);

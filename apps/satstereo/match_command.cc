@@ -18,6 +18,7 @@
 #include "satstereo/core/concurrent_tasks.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/log.h"
+#include "satstereo/core/outputs_and_inputs.h"
 #include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/pipeline/threads.h"
@@ -123,6 +124,7 @@ class MatchCommand : public Command {
     if (!sgm_.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "match: " + why);
     if (wls_ && !wls_options_.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "match: " + why);
     if (confidence_.empty()) confidence_ = DefaultConfidencePath(out_);
+    CheckOutputsSpareInputs({out_, confidence_, right_out_}, {left_, right_, labels_});
 
     const MatchImage left = ReadMatchImage(left_);
     const MatchImage right = ReadMatchImage(right_);

@@ -43,7 +43,8 @@ struct Selection {
     l->excludes(i);
     c->parse_complete_callback([this] {
       if (count > 0 && index >= count) {
-        throw CLI::ValidationError("--index", std::to_string(index) + " must be below --count " + std::to_string(count));
+        throw CLI::ValidationError("--index",
+                                   std::to_string(index) + " must be below --count " + std::to_string(count));
       }
     });
   }

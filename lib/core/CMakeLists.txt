@@ -3,6 +3,7 @@ satstereo_add_module(core
     src/atomic_output.cc
     src/calendar.cc
     src/concurrent_tasks.cc
+    src/outputs_and_inputs.cc
     src/error.cc
     src/free_memory.cc
     src/huge_pages.cc

@@ -63,7 +63,10 @@ TEST_F(ProbeCli, AMalformedPlanIsRefusedByEveryStageBeforeAnyWork) {
   };
   const std::vector<Edit> edits = {
       // col0 + width wrapped in 32 bits and passed the bound check: fuse aborted (SIGABRT).
-      {"a fusion tile past the grid", [](nlohmann::json& p) { p["fusion_tiles"][0]["cells"] = {2147483647, 0, 10, 10}; },
+      {"a fusion tile past the grid",
+       [](nlohmann::json& p) {
+         p["fusion_tiles"][0]["cells"] = {2147483647, 0, 10, 10};
+       },
        "fusion tile 0 is malformed"},
       {"two jobs of one name", [](nlohmann::json& p) { p["jobs"][1]["name"] = p["jobs"][0]["name"]; },
        "two jobs are named"},
@@ -75,15 +78,19 @@ TEST_F(ProbeCli, AMalformedPlanIsRefusedByEveryStageBeforeAnyWork) {
        },
        "two fusion tiles are named"},
       {"overlapping fusion tiles",
+       [](nlohmann::json& p) { p["fusion_tiles"][1]["cells"] = p["fusion_tiles"][0]["cells"]; }, "overlap"},
+      {"a job's job listed twice",
        [](nlohmann::json& p) {
-         p["fusion_tiles"][1]["cells"] = p["fusion_tiles"][0]["cells"];
+         p["fusion_tiles"][0]["jobs"] = {0, 0};
        },
-       "overlap"},
-      {"a job's job listed twice", [](nlohmann::json& p) { p["fusion_tiles"][0]["jobs"] = {0, 0}; },
        "fusion tile 0 is malformed"},
       {"pair 99", [](nlohmann::json& p) { p["jobs"][0]["pair"] = 99; }, "job 0 is malformed"},
       {"pair -1", [](nlohmann::json& p) { p["jobs"][0]["pair"] = -1; }, "job 0 is malformed"},
-      {"images [0, 0]", [](nlohmann::json& p) { p["jobs"][0]["images"] = {0, 0}; }, "job 0 is malformed"},
+      {"images [0, 0]",
+       [](nlohmann::json& p) {
+         p["jobs"][0]["images"] = {0, 0};
+       },
+       "job 0 is malformed"},
       {"images not the pair's",
        [](nlohmann::json& p) {
          const int a = p["jobs"][0]["images"][0], b = p["jobs"][0]["images"][1];
@@ -92,7 +99,10 @@ TEST_F(ProbeCli, AMalformedPlanIsRefusedByEveryStageBeforeAnyWork) {
        "job 0 is malformed"},
       // Every job failed and `run` exited 0.
       {"P1 above P2", [](nlohmann::json& p) { p["config"]["matching"]["p1"] = 300; }, "P1 <= P2"},
-      {"absurd heights", [](nlohmann::json& p) { p["config"]["height_range"] = {-1e308, 1e308}; },
+      {"absurd heights",
+       [](nlohmann::json& p) {
+         p["config"]["height_range"] = {-1e308, 1e308};
+       },
        "height_range must be in [-12000, 12000]"},
   };
   for (const Edit& e : edits) {
@@ -135,8 +145,7 @@ TEST_F(ProbeCli, ATruncatedPlanIsAnIoErrorForEveryStageAndForResume) {
   for (const char* stage : {"run", "fuse", "finish"}) {
     EXPECT_TRUE(Exits(test::RunCli({stage, run, "-q"}), 8, "truncated or not JSON")) << stage;
   }
-  const auto resume =
-      test::RunCli(Images({"dsm", "--out", run, "--config", CityFile("cfg.json"), "--resume", "-q"}));
+  const auto resume = test::RunCli(Images({"dsm", "--out", run, "--config", CityFile("cfg.json"), "--resume", "-q"}));
   EXPECT_TRUE(Exits(resume, 8, "truncated or not JSON"));
 }
 
@@ -172,6 +181,73 @@ TEST_F(ProbeCli, AStandardOutputThatCannotBeWrittenIsAnIoError) {
   EXPECT_EQ(full("config"), 8);
   EXPECT_EQ(full("info --json " + CityFile("view_00.ntf")), 8);
   EXPECT_EQ(full("eval dsm --json --dsm " + CityFile("gt/dsm.tif") + " --gt " + CityFile("gt/dsm.tif")), 8);
+}
+
+TEST_F(ProbeCli, NoOutputReplacesAnInputWhateverItsName) {
+  test::TempDir dir;
+  // rectify D/left.tif D/right.tif --out D: the images' own names in the output folder.
+  fs::create_directories(dir.File("D"));
+  fs::copy_file(CityFile("view_00.ntf"), dir.File("D/left.tif"));
+  fs::copy_file(CityFile("view_01.ntf"), dir.File("D/right.tif"));
+  const std::string left_bytes = test::FileBytes(dir.File("D/left.tif"));
+  const auto rectify = test::RunCli({"rectify", dir.File("D/left.tif"), dir.File("D/right.tif"), "--window", "40", "40",
+                                     "120", "120", "--height-range", "-30", "30", "--out", dir.File("D"), "-q"});
+  EXPECT_TRUE(Exits(rectify, 3, "is the input"));
+  EXPECT_EQ(test::FileBytes(dir.File("D/left.tif")), left_bytes);
+  // A rectified pair to match.
+  const auto r = test::RunCli({"rectify", CityFile("view_00.ntf"), CityFile("view_01.ntf"), "--window", "40", "40",
+                               "120", "120", "--height-range", "-30", "30", "--out", dir.File("R"), "-q"});
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string L = dir.File("R/left.tif"), R = dir.File("R/right.tif");
+  const std::string before = test::FileBytes(L);
+  const std::vector<std::string> match = {"match", L, R, "--disparity-range", "-16", "15", "-q"};
+  const auto with = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = match;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return test::RunCli(args);
+  };
+  EXPECT_TRUE(Exits(with({"--out", L}), 3, "is the input"));
+  fs::create_symlink(L, dir.File("alias.tif"));  // the input under another name
+  EXPECT_TRUE(Exits(with({"--out", dir.File("alias.tif")}), 3, "is the input"));
+  EXPECT_TRUE(Exits(with({"--out", dir.File("d.tif"), "--right-out", dir.File("d.tif")}), 3, "are one file"));
+  EXPECT_TRUE(Exits(with({"--out", dir.File("d.tif"), "--right-out", dir.File("R/../d.tif")}), 3, "are one file"));
+  EXPECT_EQ(test::FileBytes(L), before);
+  EXPECT_FALSE(fs::exists(dir.File("d.tif")));
+  // An output that is a symlink to a file that is no input: the target is written, the link stays.
+  std::ofstream(dir.File("target.tif")) << "old";
+  fs::create_symlink(dir.File("target.tif"), dir.File("link.tif"));
+  const auto linked = with({"--out", dir.File("link.tif")});
+  ASSERT_EQ(linked.exit_code, 0) << linked.err;
+  EXPECT_TRUE(fs::is_symlink(dir.File("link.tif")));
+  EXPECT_GT(fs::file_size(dir.File("target.tif")), 1000u);
+}
+
+TEST_F(ProbeCli, OverwriteNeverRemovesWhatTheRunReads) {
+  test::TempDir dir;
+  // The user's DEM and labels under the names of run outputs, in the output folder.
+  fs::create_directories(dir.File("D"));
+  fs::copy_file(CityFile("gt/dsm.tif"), dir.File("D/dsm.tif"));
+  const std::string dem = test::FileBytes(dir.File("D/dsm.tif"));
+  const auto d =
+      test::RunCli(Images({"dsm", "--out", dir.File("D"), "--dem", dir.File("D/dsm.tif"), "--overwrite", "-q"}));
+  EXPECT_TRUE(Exits(d, 3, "is the input"));
+  EXPECT_EQ(test::FileBytes(dir.File("D/dsm.tif")), dem) << "the DEM was removed or replaced";
+  fs::create_directories(dir.File("E"));
+  fs::copy_file(CityFile("view_00_labels.tif"), dir.File("E/labels.tif"));
+  std::vector<std::string> args = Images({"plan", "--out", dir.File("E"), "--overwrite", "-q"});
+  args.push_back("--labels");
+  args.push_back(dir.File("E/labels.tif"));
+  args.push_back(CityFile("view_01_labels.tif"));
+  args.push_back(CityFile("view_02_labels.tif"));
+  EXPECT_TRUE(Exits(test::RunCli(args), 3, "is the input"));
+  EXPECT_TRUE(fs::exists(dir.File("E/labels.tif")));
+  // An input inside jobs/, which --overwrite removes whole.
+  fs::create_directories(dir.File("F/jobs"));
+  fs::copy_file(CityFile("gt/dsm.tif"), dir.File("F/jobs/dem.tif"));
+  const auto f =
+      test::RunCli(Images({"dsm", "--out", dir.File("F"), "--dem", dir.File("F/jobs/dem.tif"), "--overwrite", "-q"}));
+  EXPECT_TRUE(Exits(f, 3, "inside the run's jobs folder"));
+  EXPECT_TRUE(fs::exists(dir.File("F/jobs/dem.tif")));
 }
 
 }  // namespace

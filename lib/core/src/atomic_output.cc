@@ -12,8 +12,25 @@ namespace satstereo {
 
 namespace fs = std::filesystem;
 
+namespace {
+
+// The file a path names: a symlink is followed (to a bounded depth), so that the output replaces
+// the link's target and the link stays.
+fs::path Followed(fs::path path) {
+  std::error_code ec;
+  for (int depth = 0; depth < 40 && fs::is_symlink(path, ec); ++depth) {
+    const fs::path target = fs::read_symlink(path, ec);
+    if (ec) break;
+    path = target.is_absolute() ? target : path.parent_path() / target;
+  }
+  return path;
+}
+
+}  // namespace
+
 AtomicOutput::AtomicOutput(const std::string& final_path) : final_path_(final_path) {
-  const fs::path path(final_path);
+  const fs::path path = Followed(final_path);
+  write_path_ = path.string();
   if (path.filename().empty()) {
     throw Error(ErrorCategory::kIo, final_path + ": not a file name");
   }
@@ -47,7 +64,7 @@ void AtomicOutput::Commit() {
   if (!fs::exists(temp_path_, ec)) {
     throw Error(ErrorCategory::kIo, final_path_ + ": the writer produced no file");
   }
-  fs::rename(temp_path_, final_path_, ec);
+  fs::rename(temp_path_, write_path_, ec);
   if (ec) {
     throw Error(ErrorCategory::kIo, final_path_ + ": cannot rename the completed file into place: " + ec.message());
   }

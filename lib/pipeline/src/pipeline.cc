@@ -1,11 +1,14 @@
 #include "satstereo/pipeline/pipeline.h"
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 
 #include "input_fingerprint.h"
 #include "satstereo/core/error.h"
+#include "satstereo/core/outputs_and_inputs.h"
+#include "satstereo/mvs/view_files.h"
 #include "satstereo/pipeline/schedule.h"
 #include "stage_clock.h"
 
@@ -36,6 +39,39 @@ void RemoveRunFiles(const std::string& dir) {
 }
 
 }  // namespace
+
+std::vector<std::string> RunInputFiles(const PipelineConfig& config) {
+  std::vector<std::string> files;
+  for (const std::string& image : config.images) {
+    const ImageSpec spec = ParseImageSpec(image);
+    files.push_back(spec.image);
+    files.push_back(spec.rpc_file);
+  }
+  files.insert(files.end(), config.labels.begin(), config.labels.end());
+  for (const std::string* f : {&config.dem, &config.geoid, &config.vertical_datum}) files.push_back(*f);
+  std::erase(files, std::string());
+  return files;
+}
+
+void CheckRunSparesInputs(const PipelineConfig& config, const std::string& out_dir) {
+  const std::vector<std::string> inputs = RunInputFiles(config);
+  std::vector<std::string> outputs = {PlanPath(out_dir)};
+  for (const std::string& name : RunOutputNames()) outputs.push_back((fs::path(out_dir) / name).string());
+  CheckOutputsSpareInputs(outputs, inputs);
+  // The folders a run removes whole (--overwrite) and rewrites.
+  std::error_code ec;
+  for (const char* name : {"jobs", "fused", ".staging"}) {
+    const fs::path folder = fs::weakly_canonical(fs::absolute(fs::path(out_dir) / name, ec), ec);
+    for (const std::string& in : inputs) {
+      const fs::path file = fs::weakly_canonical(fs::absolute(in, ec), ec);
+      const auto [f, i] = std::mismatch(folder.begin(), folder.end(), file.begin(), file.end());
+      if (f == folder.end()) {
+        throw Error(ErrorCategory::kInvalidInput,
+                    in + ": an input inside the run's " + name + " folder, which the run rewrites: move it");
+      }
+    }
+  }
+}
 
 void CheckRunFolder(const std::string& out_dir, bool resume, bool overwrite) {
   if (out_dir.empty()) throw Error(ErrorCategory::kInvalidInput, "the output folder is empty (\"\")");
@@ -100,6 +136,7 @@ RunFolderLock PrepareRunFolder(const std::string& out_dir, const RunPlan& plan, 
 std::string PlanRunFolder(const PipelineConfig& config, const std::string& out_dir, bool overwrite,
                           const Progress& progress, PlanSummary* summary) {
   CheckRunFolder(out_dir, /*resume=*/true, overwrite);  // before the plan's work
+  CheckRunSparesInputs(config, out_dir);
   const RunPlan plan = MakePlan(config, progress, summary);
   const RunFolderLock lock = PrepareRunFolder(out_dir, plan, /*resume=*/true, overwrite, "plan");
   WritePlanFile(plan, PlanPath(out_dir));
@@ -149,6 +186,7 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
   std::string why;
   if (!config.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "configuration: " + why);
   CheckRunFolder(out_dir, options.resume, options.overwrite);  // before the plan's work
+  CheckRunSparesInputs(config, out_dir);
   const RunPlan plan = MakePlan(config, options.progress.Sub(0.0, 0.05));
   std::error_code ec;
   const bool fresh = !fs::exists(out_dir, ec) || HoldsNothing(out_dir);

@@ -990,8 +990,8 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
       const PairFigures* pair = pair_known ? &p.pairs[static_cast<std::size_t>(job.pair)].figures : nullptr;
       const bool images_of_pair = pair && std::minmax(job.first, job.second) == std::minmax(pair->first, pair->second);
       if (job.id != static_cast<int>(p.jobs.size()) || !images_of_pair || job.tile < 0 ||
-          job.tile >= static_cast<int>(p.tiles.size()) || job.name.empty() ||
-          job.name.find('/') != std::string::npos || job.name[0] == '.') {
+          job.tile >= static_cast<int>(p.tiles.size()) || job.name.empty() || job.name.find('/') != std::string::npos ||
+          job.name[0] == '.') {
         throw Error(ErrorCategory::kInvalidInput, source + ": job " + std::to_string(p.jobs.size()) + " is malformed");
       }
       if (!names.insert(job.name).second) {

@@ -8,6 +8,7 @@
 #include <memory>
 
 #include "satstereo/core/error.h"
+#include "satstereo/core/outputs_and_inputs.h"
 #include "satstereo/geo/geoid.h"
 #include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/image_metadata.h"
@@ -94,6 +95,17 @@ RectifyFilesResult RectifyFiles(const RectifyFilesRequest& q, const std::string&
   if (!q.left_labels.empty()) {
     labels = std::make_unique<RasterDataset>(q.left_labels);
     t.left_labels = labels.get();
+  }
+  {
+    // Before the work: no output may replace an input (rectify A/left.tif A/right.tif --out A).
+    const std::filesystem::path d(out_dir);
+    std::vector<std::string> outputs;
+    for (const char* name : {"left.tif", "right.tif", "left_mask.tif", "right_mask.tif", "left_labels.tif",
+                             "gt_disparity.tif", "rectification.json"}) {
+      outputs.push_back((d / name).string());
+    }
+    CheckOutputsSpareInputs(outputs, {q.left_image, q.right_image, q.left_rpc, q.right_rpc, q.dem, q.geoid,
+                                      q.left_labels, q.ground_truth_dsm});
   }
   RectifiedTile crops = RectifyTile(left_image, right_image, left, right, t);
   result.rect = crops.rect;

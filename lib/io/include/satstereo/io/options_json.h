@@ -136,7 +136,8 @@ void ReadOptionsJson(const nlohmann::json& object, T* options, const std::string
     }
   });
   for (const auto& [key, value] : object.items()) {
-    if (!known.count(key)) fail("unknown key \"" + Abbreviated(name(key)) + "\" (README: the table of configuration keys)");
+    if (!known.count(key))
+      fail("unknown key \"" + Abbreviated(name(key)) + "\" (README: the table of configuration keys)");
   }
 }
 

@@ -42,6 +42,14 @@ PipelineSummary RunPipeline(const PipelineConfig& config, const std::string& out
 // (not a folder).
 void CheckRunFolder(const std::string& out_dir, bool resume, bool overwrite);
 
+// The files a run reads: images, RPC files, labels, DEM, geoid, vertical datum grid.
+std::vector<std::string> RunInputFiles(const PipelineConfig& config);
+
+// Throws Error(kInvalidInput) when a file the run would write (plan.json, its outputs) is one of its
+// inputs, or an input lies in a folder the run removes (jobs/, fused/): `--overwrite` never removes
+// what the run reads (dsm --out D --dem D/dsm.tif).
+void CheckRunSparesInputs(const PipelineConfig& config, const std::string& out_dir);
+
 // The output folder for a run, held exclusively (RunFolderLock, as `what`: "dsm", "plan") until the
 // returned lock ends: CheckRunFolder, then (resume) refuses a folder whose plan.json is of another
 // plan, empties it with overwrite, and checks that it is writable. Errors: kInvalidInput (also: the
