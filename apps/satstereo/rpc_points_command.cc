@@ -14,6 +14,7 @@
 #include "satstereo/core/log.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rpc/rpc_model.h"
+#include "satstereo/rpc/rpc_validity.h"
 
 namespace satstereo::cli {
 
@@ -30,30 +31,6 @@ int CountOutsideVolume(const RpcModel& rpc, const std::vector<std::array<double,
     if (std::abs(x) > 1.1 || std::abs(y) > 1.1 || std::abs(z) > 1.1) ++outside;
   }
   return outside;
-}
-
-// Beyond ten times the validity volume (normalized coordinates past +-10) a rational polynomial
-// gives numbers, not positions (a height of 1e12 m "localizes" at latitude 1e6): such points are
-// refused, naming the first, instead of printed.
-void RefuseFarOutside(const RpcModel& rpc, const std::vector<std::array<double, 3>>& points, bool project) {
-  constexpr double kFar = 10.0;
-  for (std::size_t i = 0; i < points.size(); ++i) {
-    const auto& p = points[i];
-    const double u = project ? (p[0] - rpc.lon_off) / rpc.lon_scale : (p[0] - rpc.samp_off) / rpc.samp_scale;
-    const double v = project ? (p[1] - rpc.lat_off) / rpc.lat_scale : (p[1] - rpc.line_off) / rpc.line_scale;
-    const double z = (p[2] - rpc.height_off) / rpc.height_scale;
-    if (!(std::abs(u) <= kFar && std::abs(v) <= kFar && std::abs(z) <= kFar)) {
-      char text[160];
-      std::snprintf(text, sizeof(text), "point %zu (%.10g %.10g %.10g) is far outside the RPC's validity volume", i + 1,
-                    p[0], p[1], p[2]);
-      throw Error(ErrorCategory::kInvalidInput, std::string(text) +
-                                                    " (more than 10 times its scale from its offset in " +
-                                                    (!(std::abs(z) <= kFar) ? "height"
-                                                     : project              ? "lon / lat"
-                                                                            : "col / row") +
-                                                    ")");
-    }
-  }
 }
 
 // A result that is not a position (non-finite, a latitude past the pole) names its point.
@@ -106,8 +83,8 @@ class RpcPointsCommand : public Command {
       b[i] = points[i][1];
       h[i] = points[i][2];
     }
-    RefuseFarOutside(rpc, points, project);
     if (project) {
+      RefuseFarOutsideVolume(rpc, a, b, h);
       const int outside = CountOutsideVolume(rpc, points);
       if (outside > 0) {
         LogWarning(std::to_string(outside) + " of " + std::to_string(n) +
@@ -115,6 +92,7 @@ class RpcPointsCommand : public Command {
       }
       rpc.ProjectBatch(a, b, h, out_a, out_b);
     } else {
+      RefuseFarOutsideVolume(rpc, {}, {}, h);
       rpc.LocalizeBatch(a, b, h, out_a, out_b);
       // Every point must converge: name the first one that did not (never print a silent NaN).
       for (std::size_t i = 0; i < n; ++i) {
@@ -125,6 +103,7 @@ class RpcPointsCommand : public Command {
       }
     }
     RefuseImpossible(out_a, out_b, project);
+    if (!project) RefuseFarOutsideVolume(rpc, out_a, out_b, h);  // a pixel far from what the RPC covers
     Print(points, out_a, out_b);
   }
 

@@ -6,6 +6,7 @@ satstereo_add_module(rpc
     src/rpc_kernels_reference.cc
     src/rpc_model.cc
     src/rpc_validation.cc
+    src/rpc_validity.cc
   PUBLIC_DEPS satstereo::core satstereo::geo Eigen3::Eigen
   PRIVATE_DEPS Ceres::ceres OpenMP::OpenMP_CXX hwy::hwy)
 # The batch kernels and their scalar references must round identically: no contraction of a * b + c

@@ -15,6 +15,7 @@
 #include "satstereo/rpc/projection_fit.h"
 #include "satstereo/rpc/rpc_model.h"
 #include "satstereo/rpc/rpc_validation.h"
+#include "satstereo/rpc/rpc_validity.h"
 
 namespace satstereo::python {
 
@@ -139,20 +140,29 @@ void BindRpc(py::module_& m) {
       .def(
           "project",
           [](const RpcModel& rpc, const py::object& lon, const py::object& lat, const py::object& h) {
-            return Batch(lon, lat, h, [&](auto x, auto y, auto z, auto c, auto r) { rpc.ProjectBatch(x, y, z, c, r); });
+            return Batch(lon, lat, h, [&](auto x, auto y, auto z, auto c, auto r) {
+              RefuseFarOutsideVolume(rpc, x, y, z);
+              rpc.ProjectBatch(x, y, z, c, r);
+            });
           },
           py::arg("lon"), py::arg("lat"), py::arg("h"),
           "(col, row) of ground points: lon, lat in degrees, h in metres above the WGS 84 ellipsoid; arrays of "
-          "any shape or scalars, broadcast together (NumPy rules). The batch kernel runs with the GIL released.")
+          "any shape or scalars, broadcast together (NumPy rules). The batch kernel runs with the GIL released. "
+          "Raises InvalidInputError for a point more than 10 times the RPC's scales from its offsets (a "
+          "polynomial's number, not a position); NaN gives NaN.")
       .def(
           "localize",
           [](const RpcModel& rpc, const py::object& col, const py::object& row, const py::object& h) {
-            return Batch(col, row, h,
-                         [&](auto c, auto r, auto z, auto x, auto y) { rpc.LocalizeBatch(c, r, z, x, y); });
+            return Batch(col, row, h, [&](auto c, auto r, auto z, auto x, auto y) {
+              RefuseFarOutsideVolume(rpc, {}, {}, z);
+              rpc.LocalizeBatch(c, r, z, x, y);
+              RefuseFarOutsideVolume(rpc, x, y, z);
+            });
           },
           py::arg("col"), py::arg("row"), py::arg("h"),
           "(lon, lat) in degrees of pixels at heights h (metres above the ellipsoid), by Newton iterations on "
-          "project to 1e-7 px; NaN where an iteration does not converge. Broadcast as project.")
+          "project to 1e-7 px; NaN where an iteration does not converge. Broadcast as project; heights and the "
+          "ground points found are held to the RPC's validity volume as project's.")
       .def(
           "validate",
           [](const RpcModel& rpc) { return ReportOf(WithoutGil(nullptr, [&] { return ValidateRpc(rpc); })); },

@@ -250,5 +250,39 @@ TEST_F(ProbeCli, OverwriteNeverRemovesWhatTheRunReads) {
   EXPECT_TRUE(fs::exists(dir.File("F/jobs/dem.tif")));
 }
 
+TEST_F(ProbeCli, AnImageIsAnRpcFileToo) {
+  // The README: any format of the io module is read as an RPC file, an image's RPC domain among them
+  // (exit 4 "RPC key LINE_OFF is missing").
+  const auto own = test::RunCli({"rpc", "project", CityFile("view_00.ntf"), "-81.6557", "30.3322", "10"});
+  ASSERT_EQ(own.exit_code, 0) << own.err;
+  const auto given = test::RunCli(
+      {"rpc", "project", CityFile("view_01.ntf"), "--rpc", CityFile("view_00.ntf"), "-81.6557", "30.3322", "10"});
+  ASSERT_EQ(given.exit_code, 0) << given.err;
+  EXPECT_EQ(given.out, own.out);
+  test::TempDir dir;
+  std::vector<std::string> args = {"plan",
+                                   "--out",
+                                   dir.File("run"),
+                                   "--config",
+                                   CityFile("cfg.json"),
+                                   "-q",
+                                   CityFile("view_00.ntf") + ":" + CityFile("view_00.ntf")};
+  args.push_back(CityFile("view_01.ntf"));
+  args.push_back(CityFile("view_02.ntf"));
+  const auto plan = test::RunCli(args);
+  EXPECT_EQ(plan.exit_code, 0) << plan.err;
+  // An image without an RPC given as the RPC: missing RPC, naming it.
+  EXPECT_TRUE(Exits(test::RunCli({"rpc", "project", CityFile("view_00.ntf"), "--rpc", CityFile("gt/dsm.tif"),
+                                  "-81.6557", "30.3322", "10"}),
+                    4, "dsm.tif: the image has no RPC"));
+}
+
+TEST_F(ProbeCli, AFitOverOneHeightIsRefused) {
+  // One height leaves the 3x4 projection's height column undetermined: exit 0 with RMS 0.
+  EXPECT_TRUE(Exits(test::RunCli({"rpc", "fit", CityFile("view_00.ntf"), "--height-range", "10", "10"}), 3,
+                    "a fit needs HMIN < HMAX"));
+  EXPECT_EQ(test::RunCli({"rpc", "fit", CityFile("view_00.ntf"), "--height-range", "0", "10"}).exit_code, 0);
+}
+
 }  // namespace
 }  // namespace satstereo

@@ -258,3 +258,28 @@ TEST(RpcCli, CheckRefusesAVolumeBeyondTheGlobe) {
 
 }  // namespace
 }  // namespace satstereo
+
+namespace satstereo {
+namespace {
+
+TEST(RpcCli, EveryPixelOfAnRpcRefittedToACropLocalizesAsGdalDoes) {
+  // s2p's Pleiades crops keep their scene's image offsets (SAMP_OFF 19999.5, SAMP_SCALE 512 for a
+  // 1024-pixel crop): every pixel was refused as "far outside the RPC's validity volume".
+  SATSTEREO_DATA_OR_SKIP(image, "s2p_pleiades/input_pair/img_01.tif");
+  const GdalRpcReference gdal(image);
+  for (const auto& [col, row] : std::vector<std::pair<double, double>>{{500, 500}, {0, 0}, {1023, 1023}, {0, 1023}}) {
+    const auto r = test::RunCli({"rpc", "localize", image, std::to_string(col), std::to_string(row), "1300", "--json"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    const nlohmann::json j = nlohmann::json::parse(r.out);
+    // GDAL's transformer puts the first pixel's corner at (0, 0): +0.5.
+    double x = col + 0.5, y = row + 0.5, z = 1300;
+    int ok = 0;
+    GDALRPCTransform(gdal.handle(), FALSE, 1, &x, &y, &z, &ok);
+    ASSERT_TRUE(ok);
+    EXPECT_NEAR(j["points"][0]["lon_deg"].get<double>(), x, 1e-7) << col << " " << row;
+    EXPECT_NEAR(j["points"][0]["lat_deg"].get<double>(), y, 1e-7) << col << " " << row;
+  }
+}
+
+}  // namespace
+}  // namespace satstereo

@@ -11,6 +11,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
+#include <string_view>
 #include <vector>
 
 #include "satstereo/core/atomic_output.h"
@@ -461,7 +462,32 @@ RpcModel ReadImageRpc(const std::string& image_path) {
   return RpcFromGdalMetadata(items, image_path);
 }
 
-RpcModel ReadRpcFile(const std::string& path) { return ParseRpcText(ReadText(path), path); }
+namespace {
+
+// True when the file starts as a raster does (NITF / NSIF, TIFF, BigTIFF, JPEG 2000, PNG, JPEG) or
+// holds a NUL byte in its first 4 KiB (no RPC text format does).
+bool LooksLikeRaster(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::string head(4096, '\0');
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
+  head.resize(static_cast<std::size_t>(in.gcount()));
+  for (const std::string_view magic :
+       {std::string_view("NITF"), std::string_view("NSIF"), std::string_view("II*\0", 4), std::string_view("MM\0*", 4),
+        std::string_view("II+\0", 4), std::string_view("MM\0+", 4), std::string_view("\x89PNG"),
+        std::string_view("\xFF\xD8\xFF"), std::string_view("\0\0\0\x0CjP", 6)}) {
+    if (head.starts_with(magic)) return true;
+  }
+  return head.find('\0') != std::string::npos;
+}
+
+}  // namespace
+
+RpcModel ReadRpcFile(const std::string& path) {
+  // An image's RPC domain is one of the formats read (--rpc other.ntf, IMAGE:other.tif).
+  std::error_code ec;
+  if (std::filesystem::is_regular_file(path, ec) && LooksLikeRaster(path)) return ReadImageRpc(path);
+  return ParseRpcText(ReadText(path), path);
+}
 
 RpcModel ParseRpcText(const std::string& text, const std::string& source) {
   const std::string trimmed = Trim(text.substr(0, 4096));

@@ -51,9 +51,11 @@ void CheckInputs(const RpcModel& rpc, const ImageWindow& w, double hmin, double 
   if (!(w.width >= 2 && w.height >= 2) || !std::isfinite(w.x) || !std::isfinite(w.y)) {
     throw Error(ErrorCategory::kInvalidInput, rpc.source + ": fit window must be at least 2 x 2 pixels");
   }
-  if (!std::isfinite(hmin) || !std::isfinite(hmax) || hmin > hmax) {
+  // Points of one height leave the projection's height column undetermined (RMS 0, any column).
+  if (!std::isfinite(hmin) || !std::isfinite(hmax) || !(hmin < hmax)) {
     throw Error(ErrorCategory::kInvalidInput, rpc.source + ": height range [" + std::to_string(hmin) + ", " +
-                                                  std::to_string(hmax) + "] is empty or not finite");
+                                                  std::to_string(hmax) +
+                                                  "] is empty, flat or not finite: a fit needs HMIN < HMAX");
   }
 }
 

@@ -58,8 +58,8 @@ struct AffineCameraFit {
 
 // Fits P to virtual correspondences: a grid over the window localized through the RPC at several
 // heights, normalized DLT (Hartley & Zisserman, Alg. 7.1) then Ceres Levenberg-Marquardt on the
-// reprojection error. Throws Error(kInvalidInput) for a bad window or heights, Error(kNumericalFailure)
-// when localization or the solve fails.
+// reprojection error. Throws Error(kInvalidInput) for a bad window or heights (they need HMIN < HMAX),
+// Error(kNumericalFailure) when localization or the solve fails.
 ProjectionFit FitProjection(const RpcModel& rpc, const ImageWindow& window, double min_height_m, double max_height_m,
                             const ProjectionFitOptions& options = {});
 // The same in a frame the caller chooses: two cameras fitted in one frame triangulate without a change
