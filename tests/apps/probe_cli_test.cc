@@ -284,5 +284,28 @@ TEST_F(ProbeCli, AFitOverOneHeightIsRefused) {
   EXPECT_EQ(test::RunCli({"rpc", "fit", CityFile("view_00.ntf"), "--height-range", "0", "10"}).exit_code, 0);
 }
 
+TEST_F(ProbeCli, DamagedWorkIsDoneAgainNotReused) {
+  // A points.bin or a fused tile one byte short was "reused" for ever, and every later fuse or
+  // finish failed with exit 8.
+  test::TempDir dir;
+  const std::string run = Plan(dir);
+  for (const char* stage : {"run", "fuse", "finish"}) ASSERT_EQ(test::RunCli({stage, run, "-q"}).exit_code, 0) << stage;
+  const std::string dsm = test::FileBytes(run + "/dsm.tif");
+  const nlohmann::json plan = nlohmann::json::parse(std::ifstream(fs::path(run) / "plan.json"));
+  const fs::path points = fs::path(run) / "jobs" / plan["jobs"][0]["name"].get<std::string>() / "points.bin";
+  const fs::path tile = fs::path(run) / "fused" / (plan["fusion_tiles"][1]["name"].get<std::string>() + ".tile");
+  ASSERT_TRUE(fs::exists(points) && fs::exists(tile));
+  fs::resize_file(points, fs::file_size(points) - 1);
+  fs::resize_file(tile, fs::file_size(tile) - 1);
+  const auto again = test::RunCli({"run", run, "--json", "-q"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["done"], 1) << again.out;
+  const auto fuse = test::RunCli({"fuse", run, "--json", "-q"});
+  ASSERT_EQ(fuse.exit_code, 0) << fuse.err;
+  EXPECT_GE(nlohmann::json::parse(fuse.out)["fused"].get<int>(), 1) << fuse.out;
+  ASSERT_EQ(test::RunCli({"finish", run, "-q"}).exit_code, 0);
+  EXPECT_TRUE(test::FileBytes(run + "/dsm.tif") == dsm) << "the mended run's DSM differs";
+}
+
 }  // namespace
 }  // namespace satstereo

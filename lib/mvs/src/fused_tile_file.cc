@@ -44,6 +44,16 @@ bool ReadImage(std::FILE* f, int width, int height, Image<T>* image) {
   return true;
 }
 
+template <typename T>
+constexpr std::uint64_t PixelBytes(Image<T> FusedRasters::*) {
+  return sizeof(T);
+}
+// The bytes of a cell in all seven rasters.
+constexpr std::uint64_t kCellBytes = PixelBytes(&FusedRasters::dsm) + PixelBytes(&FusedRasters::labels) +
+                                     PixelBytes(&FusedRasters::count) + PixelBytes(&FusedRasters::pairs) +
+                                     PixelBytes(&FusedRasters::mad) + PixelBytes(&FusedRasters::filled) +
+                                     PixelBytes(&FusedRasters::ortho);
+
 // Opens and checks the header; nullptr when it is not a fused tile.
 File OpenHeader(const std::string& path, Header* h, std::string* key) {
   File f(std::fopen(path.c_str(), "rb"));
@@ -55,6 +65,15 @@ File OpenHeader(const std::string& path, Header* h, std::string* key) {
     return nullptr;
   key->assign(h->key_bytes, '\0');
   if (h->key_bytes > 0 && std::fread(key->data(), 1, h->key_bytes, f.get()) != h->key_bytes) return nullptr;
+  // The whole tile must be there: a truncated file is no tile (fusion makes it again).
+  const long rasters = std::ftell(f.get());
+  if (std::fseek(f.get(), 0, SEEK_END) != 0) return nullptr;
+  const std::uint64_t bytes = static_cast<std::uint64_t>(std::ftell(f.get()) - rasters);
+  if (bytes != std::uint64_t{static_cast<std::uint32_t>(h->width)} * static_cast<std::uint32_t>(h->height) *
+                   kCellBytes ||
+      std::fseek(f.get(), rasters, SEEK_SET) != 0) {
+    return nullptr;
+  }
   return f;
 }
 

@@ -68,32 +68,60 @@ void WritePointCloudFile(const std::string& path, const PointCloud& cloud) {
   output.Commit();
 }
 
+namespace {
+
+struct FileHeader {
+  std::int32_t crs[2] = {0, 0};
+  std::uint64_t count = 0;
+};
+
+constexpr std::uint64_t kPointBytes = sizeof(PointCloud::easting_m[0]) + sizeof(PointCloud::northing_m[0]) +
+                                      sizeof(PointCloud::height_m[0]) + sizeof(PointCloud::label[0]) +
+                                      sizeof(PointCloud::intensity[0]) + sizeof(PointCloud::confidence[0]) +
+                                      sizeof(PointCloud::residual_m[0]) + sizeof(PointCloud::pair_id[0]);
+
+// Reads and checks the header of `f`, and that the file holds exactly its points (before anything is
+// allocated for them); leaves `f` at the first array.
+FileHeader ReadHeader(std::FILE* f, const std::string& path) {
+  char magic[8];
+  FileHeader h;
+  if (std::fread(magic, 1, sizeof(magic), f) != sizeof(magic) || std::memcmp(magic, kMagic, 8) != 0 ||
+      std::fread(h.crs, sizeof(h.crs), 1, f) != 1 || std::fread(&h.count, sizeof(h.count), 1, f) != 1 ||
+      h.crs[0] <= 0 || h.crs[1] != 0) {
+    throw Error(ErrorCategory::kIo, path + ": not a satstereo point cloud file");
+  }
+  const long header = std::ftell(f);
+  if (std::fseek(f, 0, SEEK_END) != 0) {
+    throw Error(ErrorCategory::kIo, path + ": cannot read the point cloud: " + std::strerror(errno));
+  }
+  const auto payload = static_cast<std::uint64_t>(std::ftell(f) - header);
+  std::fseek(f, header, SEEK_SET);
+  if (h.count > payload / kPointBytes || payload != h.count * kPointBytes) {
+    throw Error(ErrorCategory::kIo, path + ": the point cloud file is truncated or has trailing bytes (" +
+                                        std::to_string(h.count) + " points, " + std::to_string(payload) + " bytes)");
+  }
+  return h;
+}
+
+}  // namespace
+
+bool PointCloudFileHolds(const std::string& path, std::int64_t points) {
+  std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
+  if (!f) return false;
+  try {
+    return ReadHeader(f.get(), path).count == static_cast<std::uint64_t>(points);
+  } catch (const Error&) {
+    return false;
+  }
+}
+
 void ReadPointCloudFile(const std::string& path, PointCloud* out) {
   std::unique_ptr<std::FILE, FileCloser> f(std::fopen(path.c_str(), "rb"));
   if (!f) throw Error(ErrorCategory::kIo, path + ": cannot open the point cloud: " + std::strerror(errno));
-  char magic[8];
-  std::int32_t crs[2];
-  std::uint64_t count = 0;
-  if (std::fread(magic, 1, sizeof(magic), f.get()) != sizeof(magic) || std::memcmp(magic, kMagic, 8) != 0 ||
-      std::fread(crs, sizeof(crs), 1, f.get()) != 1 || std::fread(&count, sizeof(count), 1, f.get()) != 1 ||
-      crs[0] <= 0 || crs[1] != 0) {
-    throw Error(ErrorCategory::kIo, path + ": not a satstereo point cloud file");
-  }
-  // The count must match the file's size before anything is allocated for it.
+  const FileHeader header = ReadHeader(f.get(), path);
+  const std::int32_t* crs = header.crs;
+  const std::uint64_t count = header.count;
   PointCloud& cloud = *out;
-  const std::uint64_t point_bytes =
-      sizeof(cloud.easting_m[0]) + sizeof(cloud.northing_m[0]) + sizeof(cloud.height_m[0]) + sizeof(cloud.label[0]) +
-      sizeof(cloud.intensity[0]) + sizeof(cloud.confidence[0]) + sizeof(cloud.residual_m[0]) + sizeof(cloud.pair_id[0]);
-  const long header = std::ftell(f.get());
-  if (std::fseek(f.get(), 0, SEEK_END) != 0) {
-    throw Error(ErrorCategory::kIo, path + ": cannot read the point cloud: " + std::strerror(errno));
-  }
-  const auto payload = static_cast<std::uint64_t>(std::ftell(f.get()) - header);
-  std::fseek(f.get(), header, SEEK_SET);
-  if (count > payload / point_bytes || payload != count * point_bytes) {
-    throw Error(ErrorCategory::kIo, path + ": the point cloud file is truncated or has trailing bytes (" +
-                                        std::to_string(count) + " points, " + std::to_string(payload) + " bytes)");
-  }
   try {
     cloud.crs = ProjectedCrs::FromEpsg(crs[0]);
   } catch (const Error& e) {

@@ -406,12 +406,15 @@ std::optional<JobStatus> ReadJobStatus(const RunPlan& plan, const std::string& r
         (state != JobState::kDone && state != JobState::kFailed && state != JobState::kOutside)) {
       return std::nullopt;
     }
-    if (state == JobState::kDone && !fs::exists(folder / "points.bin", ec)) return std::nullopt;
     JobStatus s;
     s.state = state;
     s.reason = j.at("reason").get<std::string>();
     s.category = CategoryFromName(j.value("category", std::string()));
     s.points = j.at("points").get<std::int64_t>();
+    // A finished job's points must be whole (a truncated or damaged file is run again, not reused).
+    if (state == JobState::kDone && !PointCloudFileHolds((folder / "points.bin").string(), s.points)) {
+      return std::nullopt;
+    }
     s.seconds = j.value("seconds", 0.0);
     s.seconds_rectify = j.value("seconds_rectify", 0.0);
     s.seconds_match = j.value("seconds_match", 0.0);
