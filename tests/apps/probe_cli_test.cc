@@ -307,5 +307,40 @@ TEST_F(ProbeCli, DamagedWorkIsDoneAgainNotReused) {
   EXPECT_TRUE(test::FileBytes(run + "/dsm.tif") == dsm) << "the mended run's DSM differs";
 }
 
+TEST_F(ProbeCli, PlanRefusesWhatEveryJobOrTheFinishWouldRefuse) {
+  test::TempDir dir;
+  // A Float32 image and Float32 labels: every job failed.
+  ASSERT_EQ(test::RunProgram("/usr/bin/gdal_translate",
+                             {"-q", "-ot", "Float32", CityFile("view_00.ntf"), dir.File("float.tif")})
+                .exit_code,
+            0);
+  ASSERT_EQ(test::RunProgram("/usr/bin/gdal_translate",
+                             {"-q", "-ot", "Float32", CityFile("view_00_labels.tif"), dir.File("float_labels.tif")})
+                .exit_code,
+            0);
+  const std::string cfg = CityFile("cfg.json");
+  EXPECT_TRUE(Exits(test::RunCli({"plan", dir.File("float.tif"), CityFile("view_01.ntf"), CityFile("view_02.ntf"),
+                                  "--out", dir.File("a"), "--config", cfg, "-q"}),
+                    3, "band 1 is Float32"));
+  EXPECT_TRUE(Exits(test::RunCli(Images({"plan", "--out", dir.File("b"), "--config", cfg, "-q", "--labels",
+                                         dir.File("float_labels.tif"), CityFile("view_01_labels.tif"),
+                                         CityFile("view_02_labels.tif"), "--"})),
+                    3, "not UInt8"));
+  // A vertical datum that is no grid, or a truncated one: only finish failed, after the work (and a
+  // truncated grid gave 6).
+  std::ofstream(dir.File("notgrid.gtx")) << "not a grid\n";
+  EXPECT_TRUE(Exits(test::RunCli(Images({"plan", "--out", dir.File("c"), "--config", cfg, "-q", "--vertical-datum",
+                                         dir.File("notgrid.gtx")})),
+                    8, "notgrid.gtx"));
+  const std::string egm96 = "/usr/share/proj/egm96_15.gtx";
+  if (fs::exists(egm96)) {
+    test::CopyTruncated(egm96, dir.File("cut.gtx"), 0.25);
+    EXPECT_TRUE(Exits(test::RunCli(Images({"plan", "--out", dir.File("d"), "--config", cfg, "-q", "--vertical-datum",
+                                           dir.File("cut.gtx")})),
+                      8, "truncated or corrupt"));
+  }
+  for (const char* folder : {"a", "b", "c", "d"}) EXPECT_FALSE(fs::exists(dir.File(folder) + "/plan.json")) << folder;
+}
+
 }  // namespace
 }  // namespace satstereo

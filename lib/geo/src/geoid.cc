@@ -41,6 +41,10 @@ double GeoidGrid::UndulationM(double lon_deg, double lat_deg) const {
   PJ* shift = impl_->shift.get();
   proj_errno_reset(shift);
   const PJ_COORD out = proj_trans(shift, PJ_FWD, proj_coord(lon_deg, lat_deg, 0.0, HUGE_VAL));
+  if (proj_errno(shift) == PROJ_ERR_INVALID_OP_FILE_NOT_FOUND_OR_INVALID) {
+    // PROJ reads a grid's rows when first asked: a truncated or corrupt file fails here.
+    throw Error(ErrorCategory::kIo, path_ + ": PROJ cannot read the geoid grid (truncated or corrupt?)");
+  }
   if (proj_errno(shift) != 0 || !std::isfinite(out.xyz.z)) {
     throw Error(ErrorCategory::kNoOverlap, path_ + ": no geoid undulation at (lon " + std::to_string(lon_deg) +
                                                ", lat " + std::to_string(lat_deg) + ")");

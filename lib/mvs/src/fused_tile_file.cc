@@ -69,8 +69,8 @@ File OpenHeader(const std::string& path, Header* h, std::string* key) {
   const long rasters = std::ftell(f.get());
   if (std::fseek(f.get(), 0, SEEK_END) != 0) return nullptr;
   const std::uint64_t bytes = static_cast<std::uint64_t>(std::ftell(f.get()) - rasters);
-  if (bytes != std::uint64_t{static_cast<std::uint32_t>(h->width)} * static_cast<std::uint32_t>(h->height) *
-                   kCellBytes ||
+  if (bytes !=
+          std::uint64_t{static_cast<std::uint32_t>(h->width)} * static_cast<std::uint32_t>(h->height) * kCellBytes ||
       std::fseek(f.get(), rasters, SEEK_SET) != 0) {
     return nullptr;
   }

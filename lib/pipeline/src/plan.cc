@@ -540,8 +540,21 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   auto t = Clock::now();
   const RunInputs in = internal::LoadRunInputs(config);
   plan.input_fingerprints = internal::ViewFingerprints(config, in);
+  // What every job would refuse, refused once here: the jobs resample 8- and 16-bit images and UInt8
+  // labels.
+  for (const ImageSpec& spec : in.specs) {
+    const PixelType type = RasterDataset(spec.image).pixel_type(1);
+    if (type != PixelType::kUInt8 && type != PixelType::kUInt16) {
+      throw Error(ErrorCategory::kInvalidInput, spec.image + ": band 1 is " + EnumName(type) +
+                                                    "; the pipeline matches 8- or 16-bit images (UInt8, UInt16)");
+    }
+  }
   for (std::size_t i = 0; i < config.labels.size(); ++i) {
     const RasterDataset labels(config.labels[i]);
+    if (labels.pixel_type(1) != PixelType::kUInt8) {
+      throw Error(ErrorCategory::kInvalidInput, config.labels[i] + ": band 1 is " + EnumName(labels.pixel_type(1)) +
+                                                    ", not UInt8: label images hold US3D codes");
+    }
     if (labels.width() != in.views[i].width || labels.height() != in.views[i].height) {
       throw Error(ErrorCategory::kInvalidInput,
                   config.labels[i] + ": the label image is " + std::to_string(labels.width()) + " x " +
@@ -691,6 +704,8 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   const double resolution =
       config.resolution_m > 0 ? config.resolution_m : std::max(0.1, std::round(plan.gsd_m * 10) / 10);
   plan.grid = MakeFusionGrid(aoi.crs, aoi.utm, resolution);
+  // The heights' datum must cover the grid: said now, not by finish after all the work.
+  if (const VerticalDatum datum{config.vertical_datum}; !datum.ellipsoidal()) (void)GeoidOnGrid(datum, plan.grid);
   plan.tile_px = config.tile_size_px;
   const int in_flight = std::max(1, omp_get_max_threads());
   if (plan.tile_px == 0) {
