@@ -14,7 +14,7 @@ out="${SATSTEREO_DEMO_DIR:-$root/out/demo}"
 mkdir -p "$out"
 
 echo "== satstereo synth: a synthetic city (0.49 km2 at 0.5 m, 8 views over 2 years) with exact ground truth"
-"$satstereo" synth --out "$out/synth" --preset small
+"$satstereo" synth --out "$out/synth" --preset small --overwrite
 echo "== satstereo info on two of its NITF views"
 "$satstereo" info "$out/synth/view_00.ntf" "$out/synth/view_01.ntf"
 

@@ -21,7 +21,8 @@ class SynthCommand : public Command {
   CLI::App* Register(CLI::App* app) override {
     CLI::App* c = app->add_subcommand(
         "synth", "Generate a synthetic city with multi-date satellite views (NITF + RPC) and exact ground truth");
-    c->add_option("--out", out_, "Output folder (created if missing)")->required();
+    c->add_option("--out", out_, "Output folder (created if missing; new or empty unless --overwrite)")->required();
+    c->add_flag("--overwrite", options_.overwrite, "Write into a folder that holds files (an earlier city's)");
     c->add_option(
          "--preset", options_.preset,
          "tiny (seconds, for tests), small (the demo), us3d (2048 px tiles), city (2 km, 12 views: city-scale runs)")

@@ -328,5 +328,24 @@ TEST(SynthCli, BadPresetAndUnwritableOutputHaveTheirExitCodes) {
   EXPECT_NE(r.err.find("a_file"), std::string::npos) << r.err;
 }
 
+TEST(SynthCli, NoFolderOrAFolderThatHoldsFilesIsRefusedUnlessOverwrite) {
+  // --out "" wrote into the current folder; into an earlier city it replaced manifest.json silently.
+  const auto empty = test::RunCli({"synth", "--out", "", "--preset", "tiny", "-q"});
+  EXPECT_EQ(empty.exit_code, 3) << empty.err;
+  EXPECT_NE(empty.err.find("the output folder is empty"), std::string::npos) << empty.err;
+  test::TempDir dir;
+  ASSERT_EQ(test::RunCli({"synth", "--out", dir.path(), "--preset", "tiny", "--views", "2", "-q"}).exit_code, 0);
+  const std::string manifest = test::FileBytes(dir.File("manifest.json"));
+  const auto again =
+      test::RunCli({"synth", "--out", dir.path(), "--preset", "tiny", "--views", "2", "--seed", "4", "-q"});
+  EXPECT_EQ(again.exit_code, 3) << again.err;
+  EXPECT_NE(again.err.find("--overwrite"), std::string::npos) << again.err;
+  EXPECT_EQ(test::FileBytes(dir.File("manifest.json")), manifest);
+  const auto replaced = test::RunCli(
+      {"synth", "--out", dir.path(), "--preset", "tiny", "--views", "2", "--seed", "4", "--overwrite", "-q"});
+  EXPECT_EQ(replaced.exit_code, 0) << replaced.err;
+  EXPECT_NE(test::FileBytes(dir.File("manifest.json")), manifest);
+}
+
 }  // namespace
 }  // namespace satstereo

@@ -124,6 +124,11 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
     }
   }
   std::error_code ec;
+  if (out_dir.empty()) throw Error(ErrorCategory::kInvalidInput, "synth: the output folder is empty (\"\")");
+  if (std::filesystem::is_directory(out_dir, ec) && !std::filesystem::is_empty(out_dir, ec) && !options.overwrite) {
+    throw Error(ErrorCategory::kInvalidInput,
+                out_dir + ": the folder holds files: synth writes into a new or empty folder (--overwrite: replace)");
+  }
   std::filesystem::create_directories(std::filesystem::path(out_dir) / "gt", ec);
   if (ec) throw Error(ErrorCategory::kIo, out_dir + ": cannot create the output folder: " + ec.message());
   std::mt19937_64 rng(o.seed);

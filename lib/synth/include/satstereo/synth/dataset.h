@@ -25,6 +25,9 @@ struct SynthOptions {
   double aoi_m = 0, gsd_m = 0, max_building_m = 0;
   int years = 0;
   RenderOptions render;
+  // Write into a folder that holds files already (an earlier city's are replaced); without it the
+  // folder must be new or empty.
+  bool overwrite = false;
   bool Check(std::string* why) const;
   // The preset's values for every field left at 0; throws Error(kInvalidInput) for an unknown preset.
   SynthOptions Resolved() const;
