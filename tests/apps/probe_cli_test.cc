@@ -342,5 +342,29 @@ TEST_F(ProbeCli, PlanRefusesWhatEveryJobOrTheFinishWouldRefuse) {
   for (const char* folder : {"a", "b", "c", "d"}) EXPECT_FALSE(fs::exists(dir.File(folder) + "/plan.json")) << folder;
 }
 
+TEST_F(ProbeCli, RectifyRefusesLabelsOfAnotherSizeAndAWindowOutsideIsNoOverlap) {
+  test::TempDir dir;
+  // Labels of 100 x 100 for a 223 x 221 image: rectify exited 0 (dsm refuses them).
+  ASSERT_EQ(test::RunProgram("/usr/bin/gdal_translate",
+                             {"-q", "-outsize", "100", "100", CityFile("view_00_labels.tif"), dir.File("small.tif")})
+                .exit_code,
+            0);
+  const std::vector<std::string> rectify = {
+      "rectify", CityFile("view_00.ntf"), CityFile("view_01.ntf"), "--height-range", "-30", "30", "-q"};
+  const auto run = [&](std::vector<std::string> extra) {
+    std::vector<std::string> args = rectify;
+    args.insert(args.end(), extra.begin(), extra.end());
+    return test::RunCli(args);
+  };
+  EXPECT_TRUE(
+      Exits(run({"--window", "10", "10", "100", "100", "--labels", dir.File("small.tif"), "--out", dir.File("a")}), 3,
+            "the label image is 100 x 100, its image"));
+  // A window outside the image: 6 as dsm's --roi outside (it gave 3).
+  EXPECT_TRUE(Exits(run({"--window", "1000", "1000", "50", "50", "--out", dir.File("b")}), 6, "outside the image"));
+  EXPECT_TRUE(Exits(run({"--window", "200", "200", "50", "50", "--out", dir.File("c")}), 3, "not inside the image"));
+  std::vector<std::string> dsm = Images({"dsm", "--out", dir.File("d"), "--roi", "1000", "1000", "50", "50", "-q"});
+  EXPECT_TRUE(Exits(test::RunCli(dsm), 6, "outside the image"));
+}
+
 }  // namespace
 }  // namespace satstereo

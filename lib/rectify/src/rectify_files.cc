@@ -59,6 +59,14 @@ RectifyFilesResult RectifyFiles(const RectifyFilesRequest& q, const std::string&
   PixelWindow tile;
   if (q.window) {
     tile = *q.window;
+    // Outside the image altogether: no overlap (exit 6), as dsm's roi_px; partly outside: a bad window.
+    if (tile.width > 0 && tile.height > 0 &&
+        (tile.x >= left_image.width() || tile.y >= left_image.height() || tile.x + tile.width <= 0 ||
+         tile.y + tile.height <= 0)) {
+      throw Error(ErrorCategory::kNoOverlap, q.left_image + ": the window lies outside the image (" +
+                                                 std::to_string(left_image.width()) + " x " +
+                                                 std::to_string(left_image.height()) + ")");
+    }
     if (tile.x < 0 || tile.y < 0 || tile.x + tile.width > left_image.width() ||
         tile.y + tile.height > left_image.height()) {
       throw Error(ErrorCategory::kInvalidInput, q.left_image + ": the window is not inside the image (" +

@@ -118,6 +118,14 @@ MatchHeightOptions RpcHeightValidity(const RpcModel& left, const RpcModel& right
 
 RectifiedTile RectifyTile(const RasterDataset& left_image, const RasterDataset& right_image, const RpcModel& left,
                           const RpcModel& right, const TileRectifyRequest& q) {
+  // The labels are the left image's pixels' (a smaller image would label the wrong pixels).
+  if (q.left_labels &&
+      (q.left_labels->width() != left_image.width() || q.left_labels->height() != left_image.height())) {
+    throw Error(ErrorCategory::kInvalidInput,
+                q.left_labels->path() + ": the label image is " + std::to_string(q.left_labels->width()) + " x " +
+                    std::to_string(q.left_labels->height()) + ", its image " + std::to_string(left_image.width()) +
+                    " x " + std::to_string(left_image.height()));
+  }
   RectifiedTile out;
   out.height_range_source = "given";
   double min_h = q.min_h, max_h = q.max_h;
