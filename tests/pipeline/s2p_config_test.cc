@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <filesystem>
+#include <fstream>
 
 #include "satstereo/core/error.h"
 #include "test_support.h"
@@ -71,6 +72,28 @@ TEST(S2pConfig, RefusesWhatItCannotMeanNamingTheKey) {
   EXPECT_TRUE(refuses(R"({"images": [{"img": "a"}]})", {"at least two images"}));
   EXPECT_TRUE(
       refuses(R"({"images": [{"img": "a"}, {"img": "b"}], "roi": {"x": 0, "y": 0, "w": 0, "h": 5}})", {"roi_px"}));
+}
+
+TEST(S2pConfig, RefusesATileSizeOrCodeItWouldHaveBent) {
+  // "tile_size": 1e12 or -300 became 64 (an undefined conversion); "epsg:32740abc" was read as 32740; a
+  // key given twice took its last value.
+  const auto refuses = [](const char* text, std::vector<std::string> words) {
+    return test::ThrowsError([&] { S2pConfigFromJson(nlohmann::json::parse(text), "/d/config.json"); },
+                             ErrorCategory::kInvalidInput, words);
+  };
+  for (const char* size : {"1e12", "-300", "0", "300.5", "8193"}) {
+    const std::string text = std::string(R"({"images": [{"img": "a"}, {"img": "b"}], "tile_size": )") + size + "}";
+    EXPECT_TRUE(refuses(text.c_str(), {"tile_size", "[1, 8192]"})) << size;
+  }
+  for (const char* crs : {"epsg:32740abc", "epsg:", "epsg: 32740", "epsg:32740.0"}) {
+    const std::string text = std::string(R"({"images": [{"img": "a"}, {"img": "b"}], "out_crs": ")") + crs + "\"}";
+    EXPECT_TRUE(refuses(text.c_str(), {"out_crs", "not understood"})) << crs;
+  }
+  test::TempDir dir;
+  std::ofstream(dir.File("config.json"))
+      << R"({"images": [{"img": "a"}, {"img": "b"}], "tile_size": 300, "tile_size": 500})";
+  EXPECT_TRUE(test::ThrowsError([&] { ReadS2pConfigFile(dir.File("config.json")); }, ErrorCategory::kInvalidInput,
+                                {"config.json", "\"tile_size\" is given twice"}));
 }
 
 }  // namespace

@@ -2,8 +2,12 @@
 
 #include <algorithm>
 #include <cctype>
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
 #include <filesystem>
 
+#include "satstereo/core/abbreviated.h"
 #include "satstereo/core/error.h"
 #include "satstereo/io/json_file.h"
 
@@ -44,8 +48,12 @@ int EpsgOf(const nlohmann::json& j, const std::string& path, const std::string& 
       if (zone < 1 || zone > 60 || (band != "n" && band != "s")) throw std::invalid_argument(text);
       epsg = (band == "n" ? 32600 : 32700) + zone;
     } else {
+      // The whole rest is the code: "epsg:32740abc" is no code.
       if (text.rfind("epsg:", 0) != 0) throw std::invalid_argument(text);
-      epsg = std::stoi(text.substr(5));
+      const char* first = text.data() + 5;
+      const char* last = text.data() + text.size();
+      const auto [end, error] = std::from_chars(first, last, epsg);
+      if (error != std::errc() || end != last || first == last) throw std::invalid_argument(text);
     }
   } catch (const std::exception&) {
     Refuse(path, key, "is not understood: " + j.get<std::string>());
@@ -97,8 +105,13 @@ S2pConfig S2pConfigFromJson(const nlohmann::json& j, const std::string& path) {
     } else if (key == "dsm_resolution") {
       c.resolution_m = Number(v, path, key);
     } else if (key == "tile_size") {
-      // A hint: satstereo's tiles are at least 64 px.
-      c.tile_size_px = std::max(64, static_cast<int>(Number(v, path, key)));
+      // A hint: satstereo's tiles are at least 64 px. A number that is no tile side is refused (it
+      // does not fit an int: converting it would be undefined).
+      const double size = Number(v, path, key);
+      if (!(size >= 1 && size <= 8192) || size != std::floor(size)) {
+        Refuse(path, key, "must be a whole number of pixels in [1, 8192], got " + Abbreviated(v.dump(), 40));
+      }
+      c.tile_size_px = std::max(64, static_cast<int>(size));
     } else if (key == "out_dir") {
       if (!v.is_string()) Refuse(path, key, "must be a path");
       out.out_dir = NextTo(path, v.get<std::string>());
