@@ -38,6 +38,7 @@ satstereo_add_test(core schema)
 satstereo_add_test(core invocation)
 satstereo_add_test(core concurrent_tasks)
 satstereo_add_test(core loop_failure LIBS OpenMP::OpenMP_CXX)
+satstereo_add_test(core message_text)
 
 satstereo_add_test(geo local_enu_frame LIBS satstereo::geo)
 satstereo_add_test(geo local_map_projection LIBS satstereo::geo)

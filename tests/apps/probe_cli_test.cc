@@ -366,5 +366,45 @@ TEST_F(ProbeCli, RectifyRefusesLabelsOfAnotherSizeAndAWindowOutsideIsNoOverlap) 
   EXPECT_TRUE(Exits(test::RunCli(dsm), 6, "outside the image"));
 }
 
+TEST_F(ProbeCli, MessagesStayShortAndSayWhatHappened) {
+  test::TempDir dir;
+  // A resolution of 1e-300 printed a 300-digit cell count "at 0.000000 m".
+  const auto tiny = test::RunCli(Images({"dsm", "--out", dir.File("a"), "--resolution", "1e-300", "-q"}));
+  EXPECT_TRUE(Exits(tiny, 3, "at least 0.01 m, got 1e-300"));
+  EXPECT_LT(tiny.err.size(), 200u) << tiny.err;
+  // A 10 MB unknown key was echoed whole into stderr.
+  {
+    std::ofstream config(dir.File("long.json"));
+    config << "{\"" << std::string(10 << 20, 'k') << "\": 1}";
+  }
+  const auto long_key = test::RunCli(Images({"plan", "--out", dir.File("b"), "--config", dir.File("long.json"), "-q"}));
+  EXPECT_TRUE(Exits(long_key, 3, "unknown key"));
+  EXPECT_LT(long_key.err.size(), 400u);
+  EXPECT_NE(long_key.err.find("(10485760 bytes)"), std::string::npos) << long_key.err.substr(0, 400);
+  // A key given twice in a configuration: which one holds cannot be told.
+  std::ofstream(dir.File("twice.json")) << R"({"tile_size_px": 96, "tile_size_px": 128})";
+  EXPECT_TRUE(Exits(test::RunCli(Images({"plan", "--out", dir.File("c"), "--config", dir.File("twice.json"), "-q"})), 3,
+                    "\"tile_size_px\" is given twice"));
+  // -q: more threads than the cap, or than TBB's workers, is no warning (TBB printed one).
+  const auto quiet =
+      test::RunCli(Images({"dsm", "--out", dir.File("d"), "--config", CityFile("cfg.json"), "--threads", "200", "-q"}));
+  EXPECT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err, "");
+}
+
+TEST_F(ProbeCli, SigtermIsReportedAsSigterm) {
+  // It was "cancelled by the progress callback".
+  test::TempDir dir;
+  const std::string run = Plan(dir);
+  const std::string command =
+      "cd " + dir.path() + " && (" + test::CliPath() + " run " + run +
+      " --threads 1 2> err.txt & pid=$!; while [ -z \"$(ls " + run +
+      "/jobs | grep -v '^[.]')\" ]; do sleep 0.01; done; kill -TERM $pid; wait $pid; echo $? > rc.txt)";
+  ASSERT_EQ(std::system(command.c_str()), 0);
+  EXPECT_EQ(test::FileBytes(dir.File("rc.txt")), "10\n");
+  const std::string err = test::FileBytes(dir.File("err.txt"));
+  EXPECT_NE(err.find("satstereo: error (cancelled): interrupted by SIGTERM"), std::string::npos) << err;
+}
+
 }  // namespace
 }  // namespace satstereo

@@ -6,6 +6,7 @@
 #include <new>
 #include <string>
 
+#include "satstereo/core/byte_count.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/huge_pages.h"
 
@@ -37,8 +38,7 @@ void* AllocateImageBuffer(std::size_t bytes) {
   const std::size_t rounded = (bytes + kAlignment - 1) / kAlignment * kAlignment;
   void* pointer = std::aligned_alloc(kAlignment, rounded);
   if (pointer == nullptr) {
-    throw Error(ErrorCategory::kOutOfMemoryBudget,
-                "cannot allocate an image buffer of " + std::to_string(bytes >> 20) + " MiB");
+    throw Error(ErrorCategory::kOutOfMemoryBudget, "cannot allocate an image buffer of " + ByteCount(bytes));
   }
   AdviseHugePages(pointer, rounded);  // large rasters: first touch faults once per 2 MiB
   return pointer;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <mutex>
@@ -538,9 +539,10 @@ FusionGrid MakeFusionGrid(const ProjectedCrs& crs, const MapBounds& box, double 
   const double cols = std::max(1.0, std::round((max_e - g.min_e) / resolution_m));
   const double rows = std::max(1.0, std::round((g.max_n - min_n) / resolution_m));
   if (cols * rows > 2147483648.0 || cols > 1e6 || rows > 1e6) {
-    throw Error(ErrorCategory::kOutOfMemoryBudget, "fusion grid: " + std::to_string(cols) + " x " +
-                                                       std::to_string(rows) + " cells at " +
-                                                       std::to_string(resolution_m) + " m is too large");
+    char text[160];
+    std::snprintf(text, sizeof(text), "fusion grid: %.4g x %.4g cells at %.4g m is too large", cols, rows,
+                  resolution_m);
+    throw Error(ErrorCategory::kOutOfMemoryBudget, text);
   }
   g.width = static_cast<int>(cols);
   g.height = static_cast<int>(rows);

@@ -1,5 +1,6 @@
 #include "satstereo/pipeline/pipeline_config.h"
 
+#include <cstdio>
 #include <cstring>
 #include <string>
 
@@ -48,6 +49,12 @@ bool PipelineConfig::Check(std::string* why) const {
     } catch (const Error& e) {
       return CheckFailed(why, std::string("epsg: ") + e.what());
     }
+  }
+  if (resolution_m != 0 && !(resolution_m >= 0.01)) {
+    char text[96];
+    std::snprintf(text, sizeof(text), "resolution_m must be 0 (the first image's GSD) or at least 0.01 m, got %.4g",
+                  resolution_m);
+    return CheckFailed(why, text);
   }
   if (height_range && !((*height_range)[0] < (*height_range)[1]))
     return CheckFailed(why, "height_range must be HMIN < HMAX");

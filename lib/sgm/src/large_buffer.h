@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <new>
 
+#include "satstereo/core/byte_count.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/huge_pages.h"
 
@@ -30,8 +31,7 @@ class LargeBuffer {
     Release();
     void* p = mmap(nullptr, bytes, PROT_READ | PROT_WRITE, MAP_PRIVATE | MAP_ANONYMOUS, -1, 0);
     if (p == MAP_FAILED) {
-      throw Error(ErrorCategory::kOutOfMemoryBudget,
-                  "cannot map " + std::to_string(bytes >> 20) + " MiB for the matching volumes");
+      throw Error(ErrorCategory::kOutOfMemoryBudget, "cannot map " + ByteCount(bytes) + " for the matching volumes");
     }
     AdviseHugePages(p, bytes);
     data_ = static_cast<T*>(p);

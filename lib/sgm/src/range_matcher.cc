@@ -21,6 +21,7 @@
 #include "left_winner.h"
 #include "match_engines.h"
 #include "path_penalties.h"
+#include "satstereo/core/byte_count.h"
 #include "satstereo/core/error.h"
 #include "satstereo/sgm/range_kernels.h"
 #include "strip_costs.h"
@@ -418,11 +419,11 @@ void MatchOverRanges(const MatchInputs& in, const DisparitySearchRanges& ranges,
     const std::int64_t budget = static_cast<std::int64_t>(options.memory_budget_mb) << 20;
     const std::int64_t strip = largest_strip(tile_rows);
     if (strip > budget) {
-      throw Error(ErrorCategory::kOutOfMemoryBudget, "stereo matching: " + std::to_string(options.memory_budget_mb) +
-                                                         " MiB cannot hold one strip of " + std::to_string(width) +
-                                                         " x " + std::to_string(8 + 2 * options.tile_overlap_rows) +
-                                                         " pixels over their ranges (" + std::to_string(strip >> 20) +
-                                                         " MiB); tile the image or raise the budget");
+      throw Error(ErrorCategory::kOutOfMemoryBudget,
+                  "stereo matching: " + std::to_string(options.memory_budget_mb) + " MiB cannot hold one strip of " +
+                      std::to_string(width) + " x " + std::to_string(8 + 2 * options.tile_overlap_rows) +
+                      " pixels over their ranges (" + ByteCount(static_cast<std::uint64_t>(strip)) +
+                      "); tile the image or raise the budget");
     }
     concurrent = static_cast<int>(std::clamp<std::int64_t>(budget / std::max<std::int64_t>(strip, 1), 1, concurrent));
   }
