@@ -90,6 +90,9 @@ int main(int argc, char** argv) {
     }
     std::fflush(stdout);
     return fail(e.category(), message);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);  // a usage error only a command can tell (dsm without --out or an s2p out_dir)
+    return 2;
   } catch (const std::bad_alloc&) {
     return fail(ErrorCategory::kOutOfMemoryBudget, "out of memory");
   } catch (const cv::Exception& e) {

@@ -101,7 +101,9 @@ PipelineConfig RunConfigOptions::Config() {
     if (out_given_option_->count() == 0) out_ = s2p.out_dir;
   }
   if (out_given_option_->count() == 0 && out_.empty()) {
-    throw Error(ErrorCategory::kInvalidInput, "no output folder: give --out DIR");
+    // A usage error (exit 2), as a missing required option; it can only be told once the s2p
+    // configuration (whose out_dir stands for --out) is read.
+    throw CLI::RequiredError("--out (or an s2p configuration's out_dir)");
   }
   if (!images_.empty()) config.images = images_;
   if (!labels_.empty()) config.labels = labels_;

@@ -18,7 +18,7 @@ class RunConfigOptions {
   // Adds the images, --out and the configuration flags to `command`.
   void Register(CLI::App* command);
   // The configuration file (ours, or s2p's) merged with the flags, checked; it also settles out().
-  // Throws Error(kInvalidInput), and Error(kInvalidInput) when no output folder is given.
+  // Throws Error(kInvalidInput), and CLI::RequiredError (a usage error) when no output folder is given.
   PipelineConfig Config();
   // After Config(): --out, else an s2p configuration's out_dir.
   const std::string& out() const { return out_; }

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <signal.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
@@ -404,6 +405,33 @@ TEST_F(ProbeCli, SigtermIsReportedAsSigterm) {
   EXPECT_EQ(test::FileBytes(dir.File("rc.txt")), "10\n");
   const std::string err = test::FileBytes(dir.File("err.txt"));
   EXPECT_NE(err.find("satstereo: error (cancelled): interrupted by SIGTERM"), std::string::npos) << err;
+}
+
+TEST_F(ProbeCli, TheRemainingExitCodesAreTheReadmesTable) {
+  test::TempDir dir;
+  // dsm without --out: a usage error (it gave 3).
+  const auto no_out = test::RunCli({"dsm", CityFile("view_00.ntf"), CityFile("view_01.ntf"), "-q"});
+  EXPECT_TRUE(Exits(no_out, 2, "--out"));
+  // A UTM zone of the other hemisphere is outside its area of use (the README's rule; it was accepted).
+  EXPECT_TRUE(Exits(
+      test::RunCli(Images({"plan", "--out", dir.File("a"), "--config", CityFile("cfg.json"), "--epsg", "32717", "-q"})),
+      3, "southern hemisphere (use EPSG:32617)"));
+  EXPECT_EQ(
+      test::RunCli(Images({"plan", "--out", dir.File("b"), "--config", CityFile("cfg.json"), "--epsg", "32617", "-q"}))
+          .exit_code,
+      0);
+}
+
+TEST_F(ProbeCli, DeletingTheLockFileDoesNotLetAnotherRunRemoveTheWorkersFolder) {
+  test::TempDir dir;
+  const std::string run = Plan(dir);
+  const int worker = test::SpawnCli({"run", run, "--threads", "1", "-q"});
+  for (int i = 0; i < 6000 && fs::is_empty(fs::path(run) / "jobs"); ++i) ::usleep(10000);
+  fs::remove(fs::path(run) / ".satstereo.lock");
+  const auto dsm = test::RunCli(Images({"dsm", "--out", run, "--config", CityFile("cfg.json"), "--overwrite", "-q"}));
+  EXPECT_TRUE(Exits(dsm, 3, "the run folder is in use"));
+  EXPECT_TRUE(fs::exists(fs::path(run) / "plan.json")) << "dsm --overwrite removed the worker's run";
+  EXPECT_EQ(test::WaitCli(worker), 0);
 }
 
 }  // namespace

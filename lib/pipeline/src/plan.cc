@@ -114,6 +114,16 @@ GroundVolume RoiFootprint(const ViewInfo& v, const std::array<double, 4>& roi, d
 // A CRS other than UTM is used in its area of use only: far outside it a projection's scale and
 // its datum shift are what nobody chose (UTM refuses points too far from its zone by itself).
 void CheckAreaOfUse(const ProjectedCrs& crs, double lon, double lat) {
+  // A UTM zone's area of use is its hemisphere too (EPSG:327zz, lat -80 to 0): the longitudes are
+  // GeodeticToUtm's to refuse.
+  if (const std::optional<UtmZone>& zone = crs.utm(); zone && zone->zone != 0 && (zone->north ? lat < 0 : lat > 0)) {
+    char centre[80];
+    std::snprintf(centre, sizeof(centre), "(lon %.4f, lat %.4f)", lon, lat);
+    throw Error(ErrorCategory::kInvalidInput,
+                "the AOI's centre " + std::string(centre) + " is outside the area of use of " + crs.Name() + ": the " +
+                    (zone->north ? "northern" : "southern") +
+                    " hemisphere (use EPSG:" + std::to_string((zone->north ? 32700 : 32600) + zone->zone) + ")");
+  }
   const std::optional<AreaOfUse>& area = crs.area_of_use();
   if (!area || area->Contains(lon, lat)) return;
   char box[160];

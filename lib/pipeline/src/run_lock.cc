@@ -36,12 +36,18 @@ std::string HolderOf(int fd) {
 }  // namespace
 
 // One per folder and process: flock locks belong to an open file, so the process opens it once.
+// The folder itself is locked too: a lock file can be deleted under a worker (and the next process
+// would lock a new one), the folder cannot while it holds the run. Where the file system cannot
+// flock a folder (NFS emulates flock with byte-range locks, which a folder's read-only descriptor
+// cannot take exclusively), the file's lock stands alone.
 struct RunFolderLock::Hold {
   std::string path;
   int fd = -1;
+  int folder_fd = -1;
   Mode mode = Mode::kShared;
   ~Hold() {
-    if (fd >= 0) ::close(fd);  // releases the lock
+    if (fd >= 0) ::close(fd);  // releases the locks
+    if (folder_fd >= 0) ::close(folder_fd);
   }
 };
 
@@ -84,7 +90,15 @@ RunFolderLock::RunFolderLock(const std::string& run_dir, Mode mode, const std::s
   if (hold->fd < 0) {
     throw Error(ErrorCategory::kIo, path + ": cannot create the run folder's lock file: " + std::strerror(errno));
   }
-  if (::flock(hold->fd, (mode == Mode::kExclusive ? LOCK_EX : LOCK_SH) | LOCK_NB) != 0) {
+  const int operation = (mode == Mode::kExclusive ? LOCK_EX : LOCK_SH) | LOCK_NB;
+  hold->folder_fd = ::open(run_dir.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  bool folder_busy = false;
+  if (hold->folder_fd >= 0 && ::flock(hold->folder_fd, operation) != 0) {
+    folder_busy = errno == EWOULDBLOCK;
+    ::close(hold->folder_fd);  // busy, or no flock on folders here
+    hold->folder_fd = -1;
+  }
+  if (folder_busy || ::flock(hold->fd, operation) != 0) {
     const std::string holder = HolderOf(hold->fd);
     throw Error(ErrorCategory::kInvalidInput,
                 run_dir + ": the run folder is in use (" + holder + "); " + what +
