@@ -3,11 +3,13 @@
 
 #include <pybind11/stl.h>
 
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <string>
 
 #include "bindings.h"
+#include "satstereo/core/non_copyable.h"
 #include "satstereo/sgm/opencv_sgbm.h"
 #include "satstereo/sgm/sgm.h"
 #include "satstereo/sgm/wls_filter.h"
@@ -97,19 +99,45 @@ Image<float> CopyOf(ImageView<const float> v) {
   return out;
 }
 
+// The matcher's workspace as Python holds it: one call at a time may use it (threads that share one
+// got a SIGSEGV; now the second gets an InvalidInputError).
+struct SharedWorkspace {
+  MatchWorkspace workspace;
+  std::atomic<bool> busy{false};
+};
+
+// Holds a workspace for one call, or throws when another call holds it.
+class WorkspaceUse : NonCopyable {
+ public:
+  explicit WorkspaceUse(SharedWorkspace* shared) : shared_(shared) {
+    if (shared_ && shared_->busy.exchange(true)) {
+      shared_ = nullptr;
+      throw Error(ErrorCategory::kInvalidInput,
+                  "match: this MatchWorkspace is in use by another call (another thread): give each thread its own");
+    }
+  }
+  ~WorkspaceUse() {
+    if (shared_) shared_->busy = false;
+  }
+  MatchWorkspace* get() const { return shared_ ? &shared_->workspace : nullptr; }
+
+ private:
+  SharedWorkspace* shared_;
+};
+
 }  // namespace
 
 void BindMatch(py::module_& m) {
-  py::class_<MatchWorkspace, std::unique_ptr<MatchWorkspace>>(
+  py::class_<SharedWorkspace, std::unique_ptr<SharedWorkspace>>(
       m, "MatchWorkspace",
       "Scratch memory of the matcher, kept across calls (it saves the allocation and the zeroing of fresh pages). "
-      "One per thread: not thread-safe.")
+      "One per thread: a call while another thread's call uses it raises InvalidInputError.")
       .def(py::init<>());
 
   m.def(
       "match",
       [](const py::handle& left, const py::handle& right, const py::object& left_valid, const py::object& right_valid,
-         const py::object& labels, bool water_invalid, MatchWorkspace* workspace, const py::object& progress,
+         const py::object& labels, bool water_invalid, SharedWorkspace* workspace, const py::object& progress,
          const py::kwargs& options) {
         const SgmOptions o = OptionsFrom<SgmOptions>(options, "match");
         const auto lv = OptionalMask(left_valid, "left_valid"), rv = OptionalMask(right_valid, "right_valid");
@@ -123,8 +151,9 @@ void BindMatch(py::module_& m) {
         const ImageView<const std::uint8_t> lvv = lv ? lv->view : ImageView<const std::uint8_t>();
         const ImageView<const std::uint8_t> rvv = rv ? rv->view : ImageView<const std::uint8_t>();
         const SemanticPrior* prior_ptr = lab ? &prior : nullptr;
+        const WorkspaceUse use(workspace);
         return AtTheirDepth(left, right, [&](auto l, auto r) {
-          return WithoutGil(&p, [&] { return MatchStereo(l, r, o, lvv, rvv, p.progress(), workspace, prior_ptr); });
+          return WithoutGil(&p, [&] { return MatchStereo(l, r, o, lvv, rvv, p.progress(), use.get(), prior_ptr); });
         });
       },
       py::arg("left"), py::arg("right"), py::kw_only(), py::arg("left_valid") = py::none(),

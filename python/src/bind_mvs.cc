@@ -5,6 +5,7 @@
 
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "bindings.h"
@@ -47,6 +48,11 @@ py::dict CloudDict(const PointCloud& c) {
 template <typename T>
 std::vector<T> VectorOf(const py::dict& d, const char* key, std::size_t n, T fill) {
   if (!d.contains(key) || d[key].is_none()) return std::vector<T>(n, fill);
+  if constexpr (std::is_integral_v<T>) {
+    const py::array values = py::array::ensure(d[key]);
+    if (!values) throw py::error_already_set();
+    CheckValuesFit<T>(values, std::string("a cloud's ") + key);
+  }
   const auto a = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(d[key]);
   if (!a || static_cast<std::size_t>(a.size()) != n) {
     throw Error(ErrorCategory::kInvalidInput, std::string("a cloud's ") + key + " must have one value per point");
@@ -80,6 +86,11 @@ void BindMvs(py::module_& m) {
       [](const py::handle& disparity, const RpcModel& left_rpc, const RpcModel& right_rpc, const py::dict& rectified,
          int epsg, int pair_id, const py::object& labels, const py::object& intensity, const py::object& confidence,
          const py::kwargs& options) {
+        if (pair_id < 0 || pair_id > 65535) {
+          throw Error(
+              ErrorCategory::kInvalidInput,
+              "triangulate: pair_id must be in [0, 65535] (points keep it as uint16), got " + std::to_string(pair_id));
+        }
         const TriangulationOptions o = OptionsFrom<TriangulationOptions>(options, "triangulate");
         StereoGeometry g;
         g.left = &left_rpc;

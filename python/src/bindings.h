@@ -62,6 +62,11 @@ struct ArrayImage {
 template <typename T>
 ArrayImage<T> ImageOf(const py::handle& array, const std::string& what);
 
+// Throws Error(kInvalidInput) naming `what` when `a` holds a value an integral T cannot hold (NumPy's
+// cast would wrap it): a negative, a value past T's maximum, a fraction, NaN.
+template <typename T>
+void CheckValuesFit(const py::array& a, const std::string& what);
+
 // A 3 x 3 matrix (a rectification's map) to NumPy and back; Error(kInvalidInput) naming `what` for
 // anything but a 3 x 3 array of numbers.
 py::array_t<double> MatrixOf(const Eigen::Matrix3d& m);

@@ -1,6 +1,8 @@
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <string>
+#include <type_traits>
 
 #include "bindings.h"
 
@@ -57,6 +59,32 @@ py::object PyOf(const nlohmann::json& j) {
 }
 
 template <typename T>
+void CheckValuesFit(const py::array& a, const std::string& what) {
+  if constexpr (std::is_integral_v<T>) {
+    if (a.dtype().is(py::dtype::of<T>()) || a.size() == 0 || a.dtype().kind() == 'b') return;
+    // NumPy's cast would wrap 300 to 44 and cut 2.5 to 2: a value T cannot hold is named instead.
+    const py::module_ np = py::module_::import("numpy");
+    const double lo = np.attr("min")(a).cast<double>(), hi = np.attr("max")(a).cast<double>();
+    const bool whole = a.dtype().kind() != 'f' || np.attr("all")(np.attr("equal")(np.attr("floor")(a), a)).cast<bool>();
+    if (!(lo >= static_cast<double>(std::numeric_limits<T>::min())) ||
+        !(hi <= static_cast<double>(std::numeric_limits<T>::max())) || !whole) {
+      const double bad = !(lo >= static_cast<double>(std::numeric_limits<T>::min())) ? lo : hi;
+      throw Error(ErrorCategory::kInvalidInput,
+                  what + " holds " + (whole ? std::to_string(static_cast<long long>(bad)) : std::string("fractions")) +
+                      ", which a " +
+                      (sizeof(T) == 1   ? "uint8"
+                       : sizeof(T) == 2 ? "uint16"
+                                        : "integer") +
+                      " cannot hold (" + std::to_string(std::numeric_limits<T>::min()) + " - " +
+                      std::to_string(std::numeric_limits<T>::max()) + ")");
+    }
+  }
+}
+
+template void CheckValuesFit<std::uint8_t>(const py::array&, const std::string&);
+template void CheckValuesFit<std::uint16_t>(const py::array&, const std::string&);
+
+template <typename T>
 ArrayImage<T> ImageOf(const py::handle& handle, const std::string& what) {
   if (!py::isinstance<py::array>(handle)) {
     throw Error(ErrorCategory::kInvalidInput,
@@ -72,6 +100,7 @@ ArrayImage<T> ImageOf(const py::handle& handle, const std::string& what) {
   const bool rows_contiguous = a.strides(1) == static_cast<py::ssize_t>(sizeof(T)) && a.strides(0) > 0 &&
                                a.strides(0) % static_cast<py::ssize_t>(sizeof(T)) == 0;
   if (!same_type || !rows_contiguous) {
+    CheckValuesFit<T>(a, what);
     a = py::array_t<T, py::array::c_style | py::array::forcecast>::ensure(a);
     if (!a) throw py::error_already_set();
   }
