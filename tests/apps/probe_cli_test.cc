@@ -12,6 +12,8 @@
 #include <functional>
 #include <nlohmann/json.hpp>
 
+#include "satstereo/io/rpc_io.h"
+#include "satstereo/rpc/rpc_model.h"
 #include "test_support.h"
 
 namespace satstereo {
@@ -432,6 +434,62 @@ TEST_F(ProbeCli, DeletingTheLockFileDoesNotLetAnotherRunRemoveTheWorkersFolder) 
   EXPECT_TRUE(Exits(dsm, 3, "the run folder is in use"));
   EXPECT_TRUE(fs::exists(fs::path(run) / "plan.json")) << "dsm --overwrite removed the worker's run";
   EXPECT_EQ(test::WaitCli(worker), 0);
+}
+
+TEST_F(ProbeCli, AResumedRunOnAChangedRpcGivesTheBytesOfAFreshRun) {
+  // After an RPC changed, dsm --resume ran that view's jobs in the old plan (its AOI and heights) or
+  // refused "another plan". Now it plans again and reuses the jobs left as they were.
+  test::TempDir dir;
+  const std::string rpc_file = dir.File("view_01.rpc");
+  RpcModel rpc = ReadImageRpc(CityFile("view_01.ntf"));
+  WriteRpcText(rpc_file, rpc);
+  const std::vector<std::string> images = {CityFile("view_00.ntf"), CityFile("view_01.ntf") + ":" + rpc_file,
+                                           CityFile("view_02.ntf")};
+  const auto dsm = [&](const std::string& out, std::vector<std::string> extra) {
+    std::vector<std::string> args = {"dsm"};
+    args.insert(args.end(), images.begin(), images.end());
+    args.insert(args.end(), {"--out", out, "--config", CityFile("cfg.json"), "--json", "-q"});
+    args.insert(args.end(), extra.begin(), extra.end());
+    return test::RunCli(args);
+  };
+  const std::string resumed = dir.File("resumed");
+  ASSERT_EQ(dsm(resumed, {}).exit_code, 0);
+  // The RPC moves by 1e-6 degrees (about 10 cm on the ground).
+  rpc.lat_off += 1e-6;
+  WriteRpcText(rpc_file, rpc);
+  const auto again = dsm(resumed, {"--resume"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  const auto fresh = dsm(dir.File("fresh"), {});
+  ASSERT_EQ(fresh.exit_code, 0) << fresh.err;
+  const nlohmann::json report = nlohmann::json::parse(again.out);
+  int reused = 0, redone = 0;
+  for (const auto& t : report["tiles"]) {
+    reused += t["status"] == "skipped";
+    redone += t["status"] == "done";
+  }
+  EXPECT_GT(reused, 0) << "no job was reused";
+  EXPECT_GT(redone, 0) << "no job was run again";
+  for (const char* f :
+       {"dsm.tif", "count.tif", "spread.tif", "ortho.tif", "cloud.ply", "cloud.las", "preview.png", "plan.json"}) {
+    const std::string a = test::RunOutputBytes(resumed + "/" + f), b = test::RunOutputBytes(dir.File("fresh/") + f);
+    if (std::string(f) == "plan.json") {
+      // The plans agree but for their provenance, timings and the folder named in them.
+      nlohmann::json pa = nlohmann::json::parse(a), pb = nlohmann::json::parse(b);
+      for (nlohmann::json* p : {&pa, &pb}) {
+        for (const char* key : {"created", "seconds", "peak_rss_mb"}) p->erase(key);
+      }
+      EXPECT_EQ(pa, pb) << "the resumed run's plan is not the fresh one's";
+      continue;
+    }
+    EXPECT_FALSE(a.empty()) << f;
+    EXPECT_TRUE(a == b) << f << ": the resumed run's differs from the fresh run's";
+  }
+  // Only this plan's work is left in the folder.
+  const nlohmann::json plan = nlohmann::json::parse(std::ifstream(resumed + "/plan.json"));
+  std::size_t folders = 0;
+  for (const auto& e : fs::directory_iterator(resumed + "/jobs"))
+    folders += !e.path().filename().string().starts_with('.');
+  EXPECT_EQ(folders, plan["jobs"].size());
 }
 
 }  // namespace

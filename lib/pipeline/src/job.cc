@@ -296,11 +296,11 @@ ErrorCategory CategoryFromName(const std::string& name) {
 
 std::string LocksFolder(const std::string& run_dir) { return (fs::path(run_dir) / "jobs" / ".locks").string(); }
 
-// Whether the job's folder holds a result of this plan from views that have changed since.
+// Whether the job's folder holds a result of this job from views that have changed since.
 bool ViewsChangedSince(const RunPlan& plan, const std::string& run_dir, const PlannedJob& job) {
   try {
     const nlohmann::json j = nlohmann::json::parse(std::ifstream(fs::path(JobFolder(run_dir, job)) / "status.json"));
-    return j.value("plan", std::string()) == plan.JobsKey() &&
+    return j.value("name", std::string()) == job.name &&
            j.value("inputs", std::string()) != internal::JobInputsKey(plan.input_fingerprints, job.first, job.second);
   } catch (const std::exception&) {
     return false;
@@ -370,6 +370,7 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
   }
   s.peak_rss_mb = internal::PeakRssMb();
   nlohmann::json j = JobStatusToJson(s);
+  j["key"] = plan.JobKey(job);
   j["plan"] = plan.JobsKey();
   j["inputs"] = internal::JobInputsKey(plan.input_fingerprints, job.first, job.second);
   j["name"] = job.name;
@@ -397,8 +398,9 @@ std::optional<JobStatus> ReadJobStatus(const RunPlan& plan, const std::string& r
   try {
     std::ifstream in(path);
     const nlohmann::json j = nlohmann::json::parse(in);
-    if (j.value("plan", std::string()) != plan.JobsKey() || j.value("name", std::string()) != job.name ||
-        j.value("inputs", std::string()) != internal::JobInputsKey(plan.input_fingerprints, job.first, job.second)) {
+    // Its key, not the whole plan's: a plan made again on changed inputs reuses the jobs it left as
+    // they were.
+    if (j.value("key", std::string()) != plan.JobKey(job) || j.value("name", std::string()) != job.name) {
       return std::nullopt;
     }
     JobState state = JobState::kFailed;

@@ -4,9 +4,13 @@
 #include <chrono>
 #include <filesystem>
 #include <fstream>
+#include <set>
+#include <utility>
+#include <vector>
 
 #include "input_fingerprint.h"
 #include "satstereo/core/error.h"
+#include "satstereo/core/log.h"
 #include "satstereo/core/outputs_and_inputs.h"
 #include "satstereo/mvs/view_files.h"
 #include "satstereo/pipeline/schedule.h"
@@ -73,6 +77,27 @@ void CheckRunSparesInputs(const PipelineConfig& config, const std::string& out_d
   }
 }
 
+namespace {
+
+// Job folders and fused tiles of names the plan does not hold (an earlier plan's): removed, so that
+// the folder holds this plan's work only.
+void RemoveWorkNotInPlan(const std::string& out_dir, const RunPlan& plan) {
+  std::set<std::string> jobs, tiles;
+  for (const PlannedJob& j : plan.jobs) jobs.insert(j.name);
+  for (const FusionTilePlan& f : plan.fusion_tiles) tiles.insert(f.name + ".tile");
+  std::error_code ec;
+  for (const auto& [folder, names] : {std::pair{"jobs", &jobs}, std::pair{"fused", &tiles}}) {
+    std::vector<fs::path> stale;
+    for (fs::directory_iterator it(fs::path(out_dir) / folder, ec), end; !ec && it != end; it.increment(ec)) {
+      const std::string name = it->path().filename().string();
+      if (!name.starts_with('.') && !names->count(name)) stale.push_back(it->path());
+    }
+    for (const fs::path& p : stale) fs::remove_all(p, ec);
+  }
+}
+
+}  // namespace
+
 void CheckRunFolder(const std::string& out_dir, bool resume, bool overwrite) {
   if (out_dir.empty()) throw Error(ErrorCategory::kInvalidInput, "the output folder is empty (\"\")");
   std::error_code ec;
@@ -109,16 +134,19 @@ RunFolderLock PrepareRunFolder(const std::string& out_dir, const RunPlan& plan, 
     } catch (const Error& e) {
       throw Error(e.category(), std::string(e.what()) + ": use --overwrite");
     }
+    if (old.OptionsKey() != plan.OptionsKey()) {
+      throw Error(ErrorCategory::kInvalidInput, out_dir +
+                                                    ": the folder holds a run of another plan (other options): use "
+                                                    "--overwrite, or another folder");
+    }
     if (old.JobsKey() != plan.JobsKey()) {
-      // Say what changed when it is an input (its pixels move the heights, its RPC the geometry).
+      // The same options on changed inputs (an RPC moves the AOI, the heights, the geometry): the new
+      // plan replaces the old, and the jobs it leaves as they were are reused (their keys say which).
       const std::string changed =
-          old.config.images == plan.config.images
-              ? internal::ChangedViews(plan.config.images, old.input_fingerprints, plan.input_fingerprints)
-              : std::string();
-      throw Error(ErrorCategory::kInvalidInput,
-                  out_dir + ": the folder holds a run of another plan" +
-                      (changed.empty() ? std::string(" (other options)") : " (changed since: " + changed + ")") +
-                      ": use --overwrite, or another folder");
+          internal::ChangedViews(plan.config.images, old.input_fingerprints, plan.input_fingerprints);
+      LogInfo(out_dir + ": planned again" + (changed.empty() ? std::string() : " (changed since: " + changed + ")") +
+              "; the jobs whose inputs and plan entries are unchanged are reused");
+      RemoveWorkNotInPlan(out_dir, plan);
     }
   }
   fs::create_directories(fs::path(out_dir) / "jobs", ec);

@@ -793,6 +793,40 @@ std::string RunPlan::JobsKey() const {
   return internal::HashHex(j.dump());
 }
 
+std::string RunPlan::OptionsKey() const {
+  nlohmann::json c = PipelineConfigToJson(config);
+  for (const char* key : {"threads", "write_cloud", "fusion", "flat_regions", "vertical_datum"}) c.erase(key);
+  return internal::HashHex(c.dump());
+}
+
+std::string RunPlan::JobKey(const PlannedJob& job) const {
+  nlohmann::json j = {{"options", OptionsKey()},
+                      {"name", job.name},
+                      {"utm", job.core_utm},
+                      {"images", {job.first, job.second}},
+                      {"camera_fit_max_px", std::isfinite(job.camera_fit_max_px) ? nlohmann::json(job.camera_fit_max_px)
+                                                                                 : nlohmann::json(nullptr)},
+                      {"triangulate_on_rpc", job.triangulate_on_rpc},
+                      {"epsg", grid.crs.Epsg()},
+                      {"height_range", {min_h, max_h}},
+                      {"camera_fit_target_px", camera_fit_target_px},
+                      {"pairs", pairs.size()},
+                      {"inputs", internal::JobInputsKey(input_fingerprints, job.first, job.second)}};
+  if (jobs_use_run_heights) {
+    j["jobs_use_run_heights"] = true;
+    if (std::minmax(height_pair[0], height_pair[1]) == std::minmax(job.first, job.second)) {
+      // The job starts from the plan's own SIFT matches.
+      nlohmann::json matches = nlohmann::json::array();
+      for (const PointMatch& m : height_matches) matches.push_back({m.x1, m.y1, m.x2, m.y2, m.h});
+      j["height_pair"] = height_pair;
+      j["height_matches"] = matches;
+    }
+  }
+  // The label check reads every other view's labels and RPC.
+  if (!config.labels.empty() && !config.label_consistency.labels.empty()) j["all_inputs"] = input_fingerprints;
+  return internal::HashHex(j.dump());
+}
+
 std::string RunPlan::FusionKey() const {
   return internal::HashHex(JobsKey() + PipelineConfigToJson(config)["fusion"].dump());
 }

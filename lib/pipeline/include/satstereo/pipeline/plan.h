@@ -106,6 +106,14 @@ struct RunPlan {
   std::string FusionKey() const;
   // Computes both keys once (MakePlan and PlanFromJson do); later changes to the plan are not seen.
   void FreezeKeys();
+  // The options every job runs with (the configuration without the settings of fusion, finish and
+  // threads): plans that share it may share jobs.
+  std::string OptionsKey() const;
+  // What one job's result depends on: the options, its own entry (name, tile box, images, camera
+  // fit), the plan's heights and CRS, and the fingerprints of the views it reads (its two, and every
+  // view when the label check reads theirs). A finished job is reused by a plan, this one or one made
+  // again on changed inputs, only while its key is unchanged.
+  std::string JobKey(const PlannedJob& job) const;
 
  private:
   std::string jobs_key_, fusion_key_;
