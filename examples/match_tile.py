@@ -4,33 +4,36 @@
     python3 examples/match_tile.py LEFT RIGHT OUT.png [--tile X Y W H] [--range DMIN DMAX]
 
 The images are read with GDAL's Python bindings (any raster GDAL reads: band 1, 8 or 16 bits), the
-tile is matched by satstereo.match (census + MGM, the C++ defaults otherwise), and the disparity is
+tile is matched by satstereo.match with the pipeline's matcher (SgmOptions.satellite(): census 5 x 5,
+MGM, a median), and the disparity is
 written with GDAL's PNG driver, coloured from blue (near) to red (far), black where invalid. Nothing
 is plotted: the script runs on servers and in the tests.
 """
 
 import argparse
 import sys
+from typing import Any, Optional, Sequence
 
 import numpy as np
-from osgeo import gdal
+import numpy.typing as npt
+from osgeo import gdal  # type: ignore[import]  # GDAL's bindings ship no type stubs
 
 import satstereo
 
 gdal.UseExceptions()
 
 
-def read(path, tile):
+def read(path: str, tile: Optional[Sequence[int]]) -> npt.NDArray[Any]:
     dataset = gdal.Open(path)  # kept while its band is read: a band outlives no dataset
     band = dataset.GetRasterBand(1)
     x, y, w, h = tile if tile else (0, 0, band.XSize, band.YSize)
-    image = band.ReadAsArray(x, y, w, h)
+    image: npt.NDArray[Any] = band.ReadAsArray(x, y, w, h)
     if image.dtype not in (np.uint8, np.uint16):
         sys.exit(f"{path}: {image.dtype} pixels; satstereo matches 8- or 16-bit images")
     return image
 
 
-def colours(disparity):
+def colours(disparity: npt.NDArray[Any]) -> npt.NDArray[np.uint8]:
     valid = np.isfinite(disparity)
     rgb = np.zeros(disparity.shape + (3,), np.uint8)
     if valid.any():
@@ -42,8 +45,8 @@ def colours(disparity):
     return rgb
 
 
-def main():
-    parser = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+def main() -> None:
+    parser = argparse.ArgumentParser(description=(__doc__ or "").split("\n\n")[0])
     parser.add_argument("left")
     parser.add_argument("right")
     parser.add_argument("out")
@@ -51,7 +54,8 @@ def main():
     parser.add_argument("--range", type=int, nargs=2, default=(0, 63), metavar=("DMIN", "DMAX"))
     args = parser.parse_args()
     left, right = read(args.left, args.tile), read(args.right, args.tile)
-    result = satstereo.match(left, right, min_disparity=args.range[0], max_disparity=args.range[1], method="mgm")
+    result = satstereo.match(left, right, satstereo.SgmOptions.satellite(), min_disparity=args.range[0],
+                             max_disparity=args.range[1])
     rgb = colours(result["disparity"])
     memory = gdal.GetDriverByName("MEM").Create("", rgb.shape[1], rgb.shape[0], 3, gdal.GDT_Byte)
     for b in range(3):

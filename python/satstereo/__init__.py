@@ -67,7 +67,7 @@ def match(left, right, options=None, *, left_valid=None, right_valid=None, label
           workspace=None, progress=None, **kwargs):
     return _core.match(left, right, left_valid=left_valid, right_valid=right_valid, labels=labels,
                        water_invalid=water_invalid, workspace=workspace, progress=progress,
-                       **_options.merged(SgmOptions, options, kwargs))
+                       **_options.sgm_values(options, kwargs, left))
 
 
 @_with_doc(_core.wls)

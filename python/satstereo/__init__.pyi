@@ -174,6 +174,8 @@ class SgmOptions(Options):
     strip_memory_mb: int
     use_reference_kernels: bool
     def __init__(self, *, min_disparity: int = ..., max_disparity: int = ..., search: str = ..., coarse_to_fine_above: int = ..., pyramid_levels: int = ..., search_radius: int = ..., search_margin_px: int = ..., cost: str = ..., bit_depth: int = ..., method: str = ..., paths: int = ..., p1: int = ..., p2: int = ..., p2_gamma: float = ..., subpixel: str = ..., refine_radius: int = ..., lr_max_difference_px: float = ..., uniqueness_percent: int = ..., reject_range_ends: bool = ..., speckle_max_size: int = ..., speckle_max_difference_px: float = ..., median_radius: int = ..., fill: bool = ..., fill_background_is_smaller: bool = ..., tile_rows: int = ..., tile_overlap_rows: int = ..., memory_budget_mb: int = ..., strip_memory_mb: int = ..., use_reference_kernels: bool = ...) -> None: ...
+    @classmethod
+    def satellite(cls) -> SgmOptions: ...
 
 class StereoEvalOptions(Options):
     bad_thresholds_px: list[Any]
@@ -192,13 +194,13 @@ class TriangulationOptions(Options):
     def __init__(self, *, max_residual_m: float = ..., min_intersection_deg: float = ..., refine_on_rpc: bool = ..., rpc_above_fit_px: float = ..., projection_grid: int = ...) -> None: ...
 
 class WlsOptions(Options):
-    lambda: float
+    lambda_: float
     sigma_color: float
     lr_threshold_px: float
     discontinuity_radius: int
     fill: bool
     keep_input: bool
-    def __init__(self, *, lambda: float = ..., sigma_color: float = ..., lr_threshold_px: float = ..., discontinuity_radius: int = ..., fill: bool = ..., keep_input: bool = ...) -> None: ...
+    def __init__(self, *, lambda_: float = ..., sigma_color: float = ..., lr_threshold_px: float = ..., discontinuity_radius: int = ..., fill: bool = ..., keep_input: bool = ...) -> None: ...
 
 def set_threads(threads: int) -> None: ...
 def rectify_tile(left_image: Path, right_image: Path, tile: Sequence[int], height_range: Optional[Sequence[float]] = ...,

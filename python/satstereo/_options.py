@@ -8,8 +8,16 @@ that take options run it too.
 """
 
 import copy
+import keyword
 
 from . import _satstereo as _core
+
+
+def _field_name(name):
+    """The C++ field of a Python name: "lambda_" is "lambda" (a keyword, given as PEP 8 has it)."""
+    if name.endswith("_") and keyword.iskeyword(name[:-1]):
+        return name[:-1]
+    return name
 
 
 class Options:
@@ -27,13 +35,14 @@ class Options:
 
     def __getattr__(self, key):
         values = object.__getattribute__(self, "_values")
+        key = _field_name(key)
         if key in values:
             return values[key]
         raise AttributeError(f"{type(self).__name__} has no field {key!r}")
 
     def __setattr__(self, key, value):
         merged = dict(self._values)
-        merged[key] = value
+        merged[_field_name(key)] = value
         object.__setattr__(self, "_values", _core._options_check[self._name](merged, False))
 
     def __dir__(self):
@@ -77,6 +86,34 @@ def _make(name):
 
 NAMES = sorted(_core._options_schema)
 CLASSES = {name: _make(name) for name in NAMES}
+
+
+def _satellite(cls):
+    """The matcher the pipeline runs on satellite images (SgmOptions::Satellite(): MGM, census 5 x 5, a
+    median of radius 4, uniqueness 20 %, coarse to fine above 256 disparities), not the classic
+    SGM defaults of SgmOptions()."""
+    return cls(**_core._sgm_satellite())
+
+
+CLASSES["SgmOptions"].satellite = classmethod(_satellite)
+
+# The keys of PipelineConfig.matching that SgmOptions does not have: each job sets them.
+_PIPELINE_MATCHING_ONLY = {"p2_gamma", "uniqueness_percent_many_pairs", "many_pairs", "use_labels",
+                           "prior_water_invalid", "prior_relax_boundaries"}
+
+
+def sgm_values(options, kwargs, left):
+    """match()'s SgmOptions values: from an SgmOptions, a dict of its fields, or the pipeline's own
+    matching section (PipelineConfig().matching) as a job turns it into SgmOptions: its p2_gamma is
+    in steps of the left image's median horizontal intensity step (at least one grey level)."""
+    if isinstance(options, dict) and "many_pairs" in options:
+        section = dict(options)
+        values = {k: v for k, v in section.items() if k not in _PIPELINE_MATCHING_ONLY}
+        gamma = section.get("p2_gamma", 0.0)
+        values["p2_gamma"] = gamma * max(_core._median_horizontal_step(left), 1.0) if gamma > 0 else 0.0
+        values.update(kwargs)
+        return values
+    return merged(CLASSES["SgmOptions"], options, kwargs)
 
 
 def merged(cls, options, kwargs):

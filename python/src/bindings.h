@@ -43,9 +43,13 @@ py::object PyOf(const nlohmann::json& j);
 // An options struct: its C++ defaults, the Python keyword arguments over them (the C++ field names;
 // a section as a dict of its own fields), then Check(). Unknown names, wrong types and values out of
 // range throw Error(kInvalidInput) naming `what` and the key.
+// A field whose name is a Python keyword ("lambda") is given with a trailing underscore ("lambda_"), as
+// PEP 8 has it: `values` with such names as the C++ field lists spell them.
+py::dict CppNames(const py::dict& values);
+
 template <HasFields T>
 T OptionsFrom(const py::dict& values, const std::string& what, T options = {}) {
-  ReadOptionsJson(JsonOf(values, what), &options, "", what);
+  ReadOptionsJson(JsonOf(CppNames(values), what), &options, "", what);
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, what + ": " + why);
   return options;

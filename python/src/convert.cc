@@ -34,6 +34,17 @@ nlohmann::json JsonOf(py::handle value, const std::string& what) {
               what + ": a " + std::string(py::str(value.get_type().attr("__name__"))) + " is not an option value");
 }
 
+py::dict CppNames(const py::dict& values) {
+  const py::object is_keyword = py::module_::import("keyword").attr("iskeyword");
+  py::dict out;
+  for (const auto& [k, v] : values) {
+    std::string key = py::str(k);
+    if (key.size() > 1 && key.back() == '_' && is_keyword(key.substr(0, key.size() - 1)).cast<bool>()) key.pop_back();
+    out[py::str(key)] = v;
+  }
+  return out;
+}
+
 py::object PyOf(const nlohmann::json& j) {
   switch (j.type()) {
     case nlohmann::json::value_t::null:

@@ -14,6 +14,7 @@
 #include "satstereo/pipeline/pipeline_config.h"
 #include "satstereo/pipeline/pipeline_config_json.h"
 #include "satstereo/rectify/rectification.h"
+#include "satstereo/sgm/intensity_step.h"
 #include "satstereo/sgm/opencv_sgbm.h"
 #include "satstereo/sgm/sgm.h"
 #include "satstereo/sgm/wls_filter.h"
@@ -52,7 +53,7 @@ void AddType(py::dict* schema, py::dict* checks, const char* name, const char* d
   (*checks)[name] = py::cpp_function([what](const py::dict& values, bool check) {
     if (check) return PyOf(OptionsToJson(OptionsFrom<T>(values, what)));
     T options{};
-    ReadOptionsJson(JsonOf(values, what), &options, "", what);
+    ReadOptionsJson(JsonOf(CppNames(values), what), &options, "", what);
     return PyOf(OptionsToJson(options));
   });
 }
@@ -81,6 +82,15 @@ void BindOptions(py::module_& m) {
                           "Everything satstereo dsm can be told (the README's table of keys); pipeline_config.h.");
   m.attr("_options_schema") = schema;
   m.attr("_options_check") = checks;
+  // The presets of the option structs, for their Python classes.
+  m.def("_sgm_satellite", [] { return PyOf(OptionsToJson(SgmOptions::Satellite())); });
+  m.def(
+      "_median_horizontal_step",
+      [](const py::handle& image) {
+        const ArrayImage<std::uint16_t> a = ImageOf<std::uint16_t>(image, "image");
+        return MedianHorizontalStep(a.view);
+      },
+      py::arg("image"));
 }
 
 }  // namespace satstereo::python

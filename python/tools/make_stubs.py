@@ -6,6 +6,7 @@ by hand below, the option classes from the C++ field lists (their names, types a
     PYTHONPATH=build/python /usr/bin/python3 python/tools/make_stubs.py --check  # exit 1 when it is stale
 """
 
+import keyword
 import pathlib
 import sys
 
@@ -128,13 +129,21 @@ def type_of(value):
     return "Any"
 
 
+def python_name(name):
+    """A field named by a Python keyword ("lambda") is spelt with a trailing underscore."""
+    return name + "_" if keyword.iskeyword(name) else name
+
+
 def option_class(cls):
     fields = cls.fields()
     lines = [f"class {cls.__name__}(Options):"]
     for f in fields:
-        lines.append(f"    {f['name']}: {type_of(f['default'])}")
-    arguments = ", ".join(f"{f['name']}: {type_of(f['default'])} = ..." for f in fields)
+        lines.append(f"    {python_name(f['name'])}: {type_of(f['default'])}")
+    arguments = ", ".join(f"{python_name(f['name'])}: {type_of(f['default'])} = ..." for f in fields)
     lines.append(f"    def __init__(self, *, {arguments}) -> None: ...")
+    if cls.__name__ == "SgmOptions":
+        lines.append("    @classmethod")
+        lines.append("    def satellite(cls) -> SgmOptions: ...")
     return "\n".join(lines) + "\n"
 
 

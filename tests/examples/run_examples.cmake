@@ -38,6 +38,11 @@ if(NOT last_output MATCHES "^300 375 3")
   message(FATAL_ERROR "the PNG is not the tile's colour image: ${last_output}")
 endif()
 
+# The installed type stubs, as a user's type checker reads them: mypy --strict on the examples (the
+# stubs did not parse: a field named lambda).
+run(${PYTHON} -m mypy --strict --no-incremental --cache-dir=/dev/null "${SOURCE_DIR}/examples/match_tile.py")
+message("${last_output}")
+
 # C++, through find_package(SatStereo).
 set(build "${WORK_DIR}/cpp")
 run(${CMAKE_COMMAND} -S "${SOURCE_DIR}/examples/cpp" -B "${build}" -DCMAKE_PREFIX_PATH=${prefix}
