@@ -434,7 +434,9 @@ TEST_F(DsmCli, ResourceFailuresFailTheRunWithTheirExitCode) {
 TEST_F(DsmCli, AbsurdThreadCountsAreCappedAndRepeatedPairsRunOnce) {
   // 100000 threads crashed inside libgomp; 0 means all of them.
   test::TempDir out;
-  const auto many = test::RunCli(Args(out.File("many"), {"--threads", "100000"}));
+  std::vector<std::string> loud = Args(out.File("many"), {"--threads", "100000"});
+  std::erase(loud, std::string("-q"));  // the cap is a note, not a warning: -q silences it
+  const auto many = test::RunCli(loud);
   ASSERT_EQ(many.exit_code, 0) << many.err;
   EXPECT_NE(many.err.find("100000 threads asked: capped at"), std::string::npos) << many.err;
   EXPECT_EQ(test::RunCli(Args(out.File("all"), {"--threads", "0"})).exit_code, 0);

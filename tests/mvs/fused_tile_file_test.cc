@@ -102,7 +102,9 @@ TEST(FusedTileFile, RefusesTruncatedAndForeignFiles) {
   WriteFusedTileFile(path, Sample());
   std::filesystem::resize_file(path, std::filesystem::file_size(path) - 10);
   EXPECT_THROW(ReadFusedTileFile(path), Error);
-  EXPECT_EQ(ReadFusedTileKey(path), Sample().key);  // the header alone is intact
+  // The header is intact, but a tile without all its cells is no tile: fusion makes it again.
+  EXPECT_EQ(ReadFusedTileKey(path), "");
+  EXPECT_THROW(ReadFusedTileCounts(path), Error);
   std::ofstream(dir.File("other.tile")) << "not a tile";
   EXPECT_THROW(ReadFusedTileFile(dir.File("other.tile")), Error);
   EXPECT_EQ(ReadFusedTileKey(dir.File("other.tile")), "");

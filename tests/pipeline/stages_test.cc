@@ -122,7 +122,7 @@ TEST_F(Stages, JobsRunInAnySubsetOnceAndLeaveNoTemporaries) {
   const PlannedJob& j0 = plan_->jobs[0];
   fs::create_directories(fs::path(run) / "jobs" / (".tmp-" + j0.name + "-elsewhere-999"));
   nlohmann::json status = nlohmann::json::parse(std::ifstream(fs::path(JobFolder(run, j0)) / "status.json"));
-  status["plan"] = "0000000000000000";
+  status["key"] = "0000000000000000";  // its key: what a job of another plan has
   std::ofstream(fs::path(JobFolder(run, j0)) / "status.json") << status.dump();
   const RunJobsSummary again = RunJobs(*plan_, run, All(n));
   EXPECT_EQ(again.done, 1);  // job 0 only

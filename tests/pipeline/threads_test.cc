@@ -3,7 +3,9 @@
 #include "satstereo/pipeline/threads.h"
 
 #include <gtest/gtest.h>
+
 #include <omp.h>
+#include <algorithm>
 
 #include <mutex>
 #include <opencv2/core.hpp>
@@ -42,18 +44,20 @@ TEST(UseThreads, BindsOpenMpAndOpenCv) {
   }
   EXPECT_EQ(used, 1);
 
+  // OpenCV gets at most the hardware's threads (TBB warns past its workers and gains nothing).
+  const int hardware = UsableThreadCount(0);
   UseThreads(3);
   EXPECT_EQ(omp_get_max_threads(), 3);
-  EXPECT_EQ(cv::getNumThreads(), 3);
+  EXPECT_EQ(cv::getNumThreads(), std::min(3, hardware));
   EXPECT_LE(OpenCvThreadsUsed(64), 3);
 
   UseThreads(0);  // leaves both as they are
   EXPECT_EQ(omp_get_max_threads(), 3);
-  EXPECT_EQ(cv::getNumThreads(), 3);
+  EXPECT_EQ(cv::getNumThreads(), std::min(3, hardware));
 
-  UseThreads(1 << 20);  // capped, with a warning
+  UseThreads(1 << 20);  // capped, with a note
   EXPECT_EQ(omp_get_max_threads(), MaxThreadCount());
-  EXPECT_EQ(cv::getNumThreads(), MaxThreadCount());
+  EXPECT_EQ(cv::getNumThreads(), hardware);
 }
 
 }  // namespace
