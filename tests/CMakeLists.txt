@@ -60,6 +60,7 @@ satstereo_add_test(io rpc_io LIBS satstereo::io GDAL::GDAL)
 satstereo_add_test(io options_json LIBS satstereo::io nlohmann_json::nlohmann_json)
 
 satstereo_add_test(apps stages_cli LIBS nlohmann_json::nlohmann_json)
+satstereo_add_test(apps stages_engines_cli LIBS nlohmann_json::nlohmann_json)
 satstereo_add_test(apps probe_cli LIBS satstereo::io nlohmann_json::nlohmann_json)
 satstereo_add_test(apps info LIBS satstereo::io GDAL::GDAL nlohmann_json::nlohmann_json)
 satstereo_add_test(apps rpc_cli LIBS satstereo::rpc satstereo::io GDAL::GDAL nlohmann_json::nlohmann_json)
