@@ -65,7 +65,7 @@ satstereo_add_test(apps probe_cli LIBS satstereo::io nlohmann_json::nlohmann_jso
 satstereo_add_test(apps info LIBS satstereo::io GDAL::GDAL nlohmann_json::nlohmann_json)
 satstereo_add_test(apps rpc_cli LIBS satstereo::rpc satstereo::io GDAL::GDAL nlohmann_json::nlohmann_json)
 satstereo_add_test(apps match_cli LIBS satstereo::io nlohmann_json::nlohmann_json)
-satstereo_add_test(apps cli_help)
+satstereo_add_test(apps cli_help LIBS satstereo::pipeline)
 satstereo_add_test(apps s2p_config_cli LIBS nlohmann_json::nlohmann_json)
 satstereo_add_test(apps config_cli LIBS satstereo::pipeline nlohmann_json::nlohmann_json)
 target_compile_definitions(test_apps_config_cli PRIVATE SATSTEREO_README="${PROJECT_SOURCE_DIR}/README.md")

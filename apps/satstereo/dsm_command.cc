@@ -29,10 +29,7 @@ class DsmCommand : public Command {
     resume->excludes(overwrite);
     AddCommonOptions(c, &common_);
     c->footer(
-        "Writes dsm.tif, labels.tif (with --labels), count.tif, spread.tif, filled.tif (with --fill-holes),\n"
-        "cloud.ply, preview.png, report.json\n"
-        "(seconds per stage, pairs with their figures, every job's status, peak memory) and\n"
-        "config.effective.json, beside the run's plan.json, jobs/ and fused/. The same as\n"
+        std::string(kRunOutputsHelp) + " The same as\n" +
         "`satstereo plan`, `run`, `fuse` and `finish` one after the other.\n"
         "Ctrl-C or SIGTERM stops cleanly; --resume then reuses the finished jobs.");
     return c;

@@ -201,6 +201,7 @@ class FinishCommand : public Command {
     c->add_option("dir", dir_, "Run folder (holds plan.json and fused/)")->required();
     c->add_flag("--allow-missing", allow_missing_, "Leave the cells of missing fusion tiles empty");
     AddCommonOptions(c, &common_);
+    c->footer(kRunOutputsHelp);
     return c;
   }
   void Run() override {

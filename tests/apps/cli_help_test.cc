@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "satstereo/core/version.h"
+#include "satstereo/pipeline/finish.h"
 #include "test_support.h"
 
 namespace satstereo {
@@ -38,6 +39,17 @@ TEST(CliHelp, EveryCommandHelpsWithoutInternalDefaults) {
     // A negated flag showed its storage default ("--no-pointing-correction{false}").
     for (const char* internal : {"{false}", "{true}"}) {
       EXPECT_EQ(r.out.find(internal), std::string::npos) << name << " --help shows " << internal << ":\n" << r.out;
+    }
+  }
+}
+
+TEST(CliHelp, DsmAndFinishNameEveryOutput) {
+  // ortho.tif and cloud.las were missing from dsm --help.
+  for (const char* command : {"dsm", "finish"}) {
+    const auto r = test::RunCli({command, "--help"});
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    for (const std::string& name : RunOutputNames()) {
+      EXPECT_NE(r.out.find(name), std::string::npos) << "satstereo " << command << " --help does not name " << name;
     }
   }
 }

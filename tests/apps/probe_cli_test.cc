@@ -11,7 +11,10 @@
 #include <fstream>
 #include <functional>
 #include <nlohmann/json.hpp>
+#include <regex>
+#include <set>
 
+#include "satstereo/io/raster_dataset.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rpc/rpc_model.h"
 #include "test_support.h"
@@ -490,6 +493,38 @@ TEST_F(ProbeCli, AResumedRunOnAChangedRpcGivesTheBytesOfAFreshRun) {
   for (const auto& e : fs::directory_iterator(resumed + "/jobs"))
     folders += !e.path().filename().string().starts_with('.');
   EXPECT_EQ(folders, plan["jobs"].size());
+}
+
+TEST_F(ProbeCli, TheLabelLegendHoldsTheCodesTheMosaicHolds) {
+  // QGIS listed 256 legend entries for a labels.tif of 7 codes: labels.qml (its default style) lists
+  // the codes present, named; the aux.xml names only them.
+  test::TempDir dir;
+  std::vector<std::string> args = Images({"dsm", "--out", dir.File("run"), "--config", CityFile("cfg.json"), "-q"});
+  args.push_back("--labels");
+  for (int v = 0; v < 3; ++v) args.push_back(CityFile("view_0" + std::to_string(v) + "_labels.tif"));
+  const auto r = test::RunCli(args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const RasterDataset labels(dir.File("run/labels.tif"));
+  const Image<std::uint8_t> codes = labels.Read<std::uint8_t>(1, {0, 0, labels.width(), labels.height()});
+  std::set<int> present;
+  for (int y = 0; y < codes.height(); ++y) {
+    for (int x = 0; x < codes.width(); ++x) {
+      if (codes(x, y) != 0) present.insert(codes(x, y));
+    }
+  }
+  ASSERT_GE(present.size(), 3u);
+  const std::string qml = test::FileBytes(dir.File("run/labels.qml"));
+  std::set<int> listed;
+  const std::regex entry(R"re(<paletteEntry value="(\d+)" color="#[0-9a-f]{6}" alpha="255" label="([^"]+)"/>)re");
+  for (auto it = std::sregex_iterator(qml.begin(), qml.end(), entry); it != std::sregex_iterator(); ++it) {
+    listed.insert(std::stoi((*it)[1]));
+    if (std::stoi((*it)[1]) == 6) EXPECT_EQ((*it)[2], "building");
+  }
+  EXPECT_EQ(listed, present) << qml;
+  EXPECT_NE(qml.find("<rasterrenderer type=\"paletted\" band=\"1\""), std::string::npos);
+  const std::string aux = test::FileBytes(dir.File("run/labels.tif.aux.xml"));
+  EXPECT_NE(aux.find("<Category>building</Category>"), std::string::npos) << aux;
+  EXPECT_EQ(aux.find("<Category>unlabeled</Category>"), std::string::npos) << "a code the mosaic lacks is named";
 }
 
 }  // namespace

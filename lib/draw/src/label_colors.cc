@@ -29,4 +29,16 @@ std::vector<std::pair<int, std::array<unsigned char, 4>>> LabelColorTable() {
   return table;
 }
 
+std::vector<std::pair<int, std::array<unsigned char, 4>>> LabelColorTable(const std::array<bool, 256>& used) {
+  std::vector<std::pair<int, std::array<unsigned char, 4>>> table;
+  int last = -1;
+  for (int code = 0; code < 256; ++code) last = used[static_cast<std::size_t>(code)] ? code : last;
+  for (int code = 0; code <= last; ++code) {
+    const auto c = LabelColor(static_cast<std::uint8_t>(code));
+    table.push_back({code, used[static_cast<std::size_t>(code)] ? std::array<unsigned char, 4>{c[0], c[1], c[2], 255}
+                                                                 : std::array<unsigned char, 4>{0, 0, 0, 0}});
+  }
+  return table;
+}
+
 }  // namespace satstereo

@@ -291,6 +291,20 @@ void GeoTiffStream::WriteRaw(int band, int x0, int y0, const internal::BandBuffe
   if (m.intermediate) GDALFlushRasterCache(GDALGetRasterBand(m.dataset.get(), band));
 }
 
+void GeoTiffStream::SetColorTable(const std::vector<std::pair<int, std::array<unsigned char, 4>>>& table) {
+  Impl& m = *impl_;
+  m.options.color_table = table;
+  GDALColorTableH colors = GDALCreateColorTable(GPI_RGB);
+  for (const auto& [index, rgba] : table) {
+    const GDALColorEntry entry{rgba[0], rgba[1], rgba[2], rgba[3]};
+    GDALSetColorEntry(colors, index, &entry);
+  }
+  GDALSetRasterColorTable(GDALGetRasterBand(m.dataset.get(), 1), colors);
+  GDALDestroyColorTable(colors);
+}
+
+void GeoTiffStream::SetCategoryNames(const std::vector<std::string>& names) { impl_->options.category_names = names; }
+
 void GeoTiffStream::Commit() {
   Impl& m = *impl_;
   ScopedNoAuxFiles no_aux;

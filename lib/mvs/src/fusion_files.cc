@@ -1,11 +1,16 @@
 #include "satstereo/mvs/fusion_files.h"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <fstream>
 #include <limits>
 
+#include "satstereo/core/atomic_output.h"
+#include "satstereo/core/error.h"
 #include "satstereo/core/label_codes.h"
 #include "satstereo/core/version.h"
 #include "satstereo/draw/label_colors.h"
@@ -17,13 +22,49 @@
 namespace satstereo {
 
 namespace {
+
 constexpr std::uint8_t kFilledNoHeight = 255;  // filled.tif where the DSM has no height
+
+// QGIS's style of labels.tif (labels.qml beside it, which QGIS loads as the layer's default style): a
+// paletted renderer of the codes the mosaic holds, named. A GeoTIFF's colour table of a byte band
+// has 256 entries, and QGIS lists every one in the legend.
+void WriteQgisLabelStyle(const std::string& path, const std::array<bool, 256>& used) {
+  AtomicOutput output(path);
+  {
+    std::ofstream out(output.temp_path());
+    out << "<!DOCTYPE qgis PUBLIC 'http://mrcc.com/qgis.dtd' 'SYSTEM'>\n"
+        << "<qgis version=\"3.22.0\" styleCategories=\"Symbology\">\n"
+        << "  <pipe>\n"
+        << "    <rasterrenderer type=\"paletted\" band=\"1\" opacity=\"1\" alphaBand=\"-1\" nodataColor=\"\">\n"
+        << "      <rasterTransparency/>\n"
+        << "      <colorPalette>\n";
+    for (int code = 1; code < 256; ++code) {  // 0: no data, transparent
+      if (!used[static_cast<std::size_t>(code)]) continue;
+      const auto c = LabelColor(static_cast<std::uint8_t>(code));
+      const char* name = LabelName(static_cast<std::uint8_t>(code));
+      char colour[8];
+      std::snprintf(colour, sizeof(colour), "#%02x%02x%02x", c[0], c[1], c[2]);
+      out << "        <paletteEntry value=\"" << code << "\" color=\"" << colour << "\" alpha=\"255\" label=\""
+          << (name ? name : std::to_string(code).c_str()) << "\"/>\n";
+    }
+    out << "      </colorPalette>\n"
+        << "    </rasterrenderer>\n"
+        << "  </pipe>\n"
+        << "</qgis>\n";
+    out.flush();
+    if (!out) throw Error(ErrorCategory::kIo, path + ": cannot write (disk full?)");
+  }
+  output.Commit();
+}
+
 }  // namespace
 
 struct FusedRasterFiles::Impl {
+  std::string qgis_style;  // labels.qml
   std::optional<GeoTiffStream> dsm, spread, ortho, labels, count, filled;
-  Image<std::uint16_t> pairs;  // the pair counts as UInt16, kept from tile to tile
-  Image<std::uint8_t> flags;   // filled.tif's values
+  Image<std::uint16_t> pairs;          // the pair counts as UInt16, kept from tile to tile
+  Image<std::uint8_t> flags;           // filled.tif's values
+  std::array<bool, 256> codes_used{};  // by labels.tif's cells
 };
 
 FusedRasterFiles::FusedRasterFiles(const std::string& out_dir, const FusionGrid& grid, const FusionFileOptions& options)
@@ -53,6 +94,7 @@ FusedRasterFiles::FusedRasterFiles(const std::string& out_dir, const FusionGrid&
     labels.category_names = LabelCategoryNames();
     labels.bands = {{"label: US3D / ASPRS class code (vote of the points in the cell)", ""}};
     impl_->labels.emplace((dir / "labels.tif").string(), w, h, 1, PixelType::kUInt8, horizontal, labels);
+    impl_->qgis_style = (dir / "labels.qml").string();
   }
   GeoTiffOptions count;
   count.nodata = 0;  // no point in the cell
@@ -73,7 +115,13 @@ void FusedRasterFiles::Write(const FusedRasters& r) {
   m.dsm->Write<float>(1, r.col0, r.row0, r.dsm.view());
   m.spread->Write<float>(1, r.col0, r.row0, r.mad.view());
   m.ortho->Write<float>(1, r.col0, r.row0, r.ortho.view());
-  if (m.labels) m.labels->Write<std::uint8_t>(1, r.col0, r.row0, r.labels.view());
+  if (m.labels) {
+    m.labels->Write<std::uint8_t>(1, r.col0, r.row0, r.labels.view());
+    for (int y = 0; y < r.labels.height(); ++y) {
+      const std::uint8_t* row = r.labels.row(y);
+      for (int x = 0; x < r.labels.width(); ++x) m.codes_used[row[x]] = true;
+    }
+  }
   Image<std::uint16_t>& pairs = m.pairs;
   if (pairs.width() != r.pairs.width() || pairs.height() != r.pairs.height()) {
     pairs.Reset(r.pairs.width(), r.pairs.height());
@@ -102,6 +150,18 @@ void FusedRasterFiles::Commit() {
 std::vector<std::function<void()>> FusedRasterFiles::CommitTasks() {
   Impl& m = *impl_;
   std::vector<std::function<void()>> tasks;
+  if (m.labels) {
+    // The legend of the codes the mosaic holds (no data, 0, among them when there are empty cells).
+    m.labels->SetColorTable(LabelColorTable(m.codes_used));
+    std::vector<std::string> names = LabelCategoryNames();
+    names.resize(std::max(names.size(), std::size_t{256}));
+    for (std::size_t code = 0; code < names.size(); ++code) {
+      if (!m.codes_used[code]) names[code].clear();
+    }
+    while (!names.empty() && names.back().empty()) names.pop_back();
+    m.labels->SetCategoryNames(names);
+    tasks.push_back([&m] { WriteQgisLabelStyle(m.qgis_style, m.codes_used); });
+  }
   for (std::optional<GeoTiffStream>* s : {&m.dsm, &m.spread, &m.ortho, &m.count, &m.labels, &m.filled}) {
     if (*s) tasks.push_back([s] { (*s)->Commit(); });
   }

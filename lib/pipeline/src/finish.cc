@@ -59,7 +59,7 @@ void WriteCloud(const fs::path& path, const RunPlan& plan, const std::string& ru
 
 const std::vector<std::string>& RunOutputNames() {
   static const std::vector<std::string> names = {
-      "dsm.tif",    "labels.tif.aux.xml", "labels.tif", "count.tif",   "spread.tif",  "ortho.tif",
+      "dsm.tif",    "labels.tif.aux.xml", "labels.qml", "labels.tif", "count.tif",   "spread.tif",  "ortho.tif",
       "filled.tif", "cloud.ply",          "cloud.las",  "preview.png", "report.json", "config.effective.json"};
   return names;
 }

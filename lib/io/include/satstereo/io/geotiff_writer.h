@@ -106,6 +106,10 @@ class GeoTiffStream {
              {window.data, window.stride * static_cast<std::ptrdiff_t>(sizeof(T)), window.width, window.height},
              PixelTypeOf<T>());
   }
+  // Band 1's colour table and category names, replacing the options' (before Commit: a labels
+  // mosaic names only the codes it holds once they are all written).
+  void SetColorTable(const std::vector<std::pair<int, std::array<unsigned char, 4>>>& table);
+  void SetCategoryNames(const std::vector<std::string>& names);
   void Commit();
 
  private:
