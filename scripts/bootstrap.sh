@@ -23,8 +23,8 @@ packages=(
   # bindings (the examples read images with them) and Dask's distributed (the Dask engine)
   pybind11-dev python3-dev python3-numpy python3-pytest python3-gdal python3-distributed
   # what users check satstereo with: mypy (the type stubs), CloudCompare under Xvfb (cloud.ply's scalar
-  # fields), help2man (the man page), lintian (the .deb)
-  python3-mypy cloudcompare xvfb xauth help2man lintian
+  # fields), help2man (the man page), lintian (the .deb), jsonschema (config --schema)
+  python3-mypy cloudcompare xvfb xauth help2man lintian python3-jsonschema
   # the fuzz targets (scripts/fuzz.sh): clang with its libFuzzer, sanitizers and OpenMP runtime
   clang-14 libclang-rt-14-dev libomp-14-dev
 )

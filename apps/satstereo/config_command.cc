@@ -17,12 +17,17 @@ class ConfigCommand : public Command {
   CLI::App* Register(CLI::App* app) override {
     CLI::App* c = app->add_subcommand(
         "config", "The run configuration's keys: every key at its default (JSON), or their table (--markdown)");
-    c->add_flag("--markdown", markdown_, "The table of keys, units, ranges and meanings (the README's)");
+    auto* markdown = c->add_flag("--markdown", markdown_, "The table of keys, units, ranges and meanings (the README's)");
+    c->add_flag("--schema", schema_,
+                "The JSON Schema (draft 2020-12) of a configuration file: types, ranges, defaults, no other key")
+        ->excludes(markdown);
     return c;
   }
 
   void Run() override {
-    if (markdown_) {
+    if (schema_) {
+      std::cout << PipelineConfigJsonSchema().dump(2) << "\n";
+    } else if (markdown_) {
       std::cout << PipelineConfigKeysMarkdown();
     } else {
       std::cout << PipelineConfigToJson(PipelineConfig{}).dump(2) << "\n";
@@ -30,7 +35,7 @@ class ConfigCommand : public Command {
   }
 
  private:
-  bool markdown_ = false;
+  bool markdown_ = false, schema_ = false;
 };
 
 }  // namespace

@@ -69,3 +69,43 @@ TEST(ConfigCli, TheDefaultsReadBackAndEveryKeyIsDocumented) {
 
 }  // namespace
 }  // namespace satstereo
+
+namespace satstereo {
+namespace {
+
+TEST(ConfigCli, TheSchemaValidatesTheDefaultsAndRefusesAMisspeltKey) {
+  // Checked by an independent validator: Debian's python3-jsonschema, draft 2020-12.
+  test::TempDir dir;
+  const test::CommandResult schema = test::RunCli({"config", "--schema"});
+  ASSERT_EQ(schema.exit_code, 0) << schema.err;
+  std::ofstream(dir.File("schema.json")) << schema.out;
+  const test::CommandResult defaults = test::RunCli({"config"});
+  ASSERT_EQ(defaults.exit_code, 0);
+  std::ofstream(dir.File("config.json")) << defaults.out;
+  const char* script = R"py(
+import json, sys, jsonschema
+schema = json.load(open(sys.argv[1]))
+jsonschema.Draft202012Validator.check_schema(schema)
+check = jsonschema.Draft202012Validator(schema)
+config = json.load(open(sys.argv[2]))
+assert not list(check.iter_errors(config)), list(check.iter_errors(config))
+def refused(edit):
+    c = json.loads(json.dumps(config))
+    edit(c)
+    return any(True for _ in check.iter_errors(c))
+assert refused(lambda c: c.update(tile_sise_px=96)), "a misspelt key"
+assert refused(lambda c: c["matching"].update(p1=300)), "P1 past its range"
+assert refused(lambda c: c["matching"].update(method="sgbm")), "an enum's unknown name"
+assert refused(lambda c: c.update(height_range=[-1e308, 1e308])), "heights past 12 km"
+assert refused(lambda c: c["fusion"].update(extra=1)), "a misspelt key of a section"
+assert not refused(lambda c: c.update(height_range=[-30, 30], utm_epsg=32617, epsg=None) or c.pop("epsg")), "utm_epsg"
+print("ok")
+)py";
+  const test::CommandResult r =
+      test::RunProgram("/usr/bin/python3", {"-c", script, dir.File("schema.json"), dir.File("config.json")});
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_EQ(r.out, "ok\n");
+}
+
+}  // namespace
+}  // namespace satstereo

@@ -8,6 +8,7 @@
 #include "satstereo/core/error.h"
 #include "satstereo/geo/projected_crs.h"
 #include "satstereo/io/options_json.h"
+#include "satstereo/io/options_json_schema.h"
 #include "satstereo/pipeline/pipeline_config_json.h"
 
 namespace satstereo {
@@ -102,5 +103,17 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
 nlohmann::json PipelineConfigToJson(const PipelineConfig& config) { return OptionsToJson(config); }
 
 std::string PipelineConfigKeysMarkdown() { return FieldTable(PipelineConfig{}); }
+
+nlohmann::json PipelineConfigJsonSchema() {
+  nlohmann::json schema =
+      OptionsJsonSchema<PipelineConfig>("satstereo run configuration", PipelineConfigToJson(PipelineConfig{}));
+  // The old name of epsg, still read (never with epsg).
+  nlohmann::json old = schema["properties"]["epsg"];
+  old["description"] = "the old name of epsg (read, never with epsg)";
+  old["deprecated"] = true;
+  schema["properties"]["utm_epsg"] = old;
+  schema["not"] = {{"required", {"epsg", "utm_epsg"}}};
+  return schema;
+}
 
 }  // namespace satstereo

@@ -15,4 +15,9 @@ PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::str
 // Every key, defaults filled in.
 nlohmann::json PipelineConfigToJson(const PipelineConfig& config);
 
+// The JSON Schema (draft 2020-12) of the configuration files dsm, plan and Python read: every key of
+// the field lists with its type, range, default and meaning; no other key (utm_epsg, epsg's old name,
+// aside). `satstereo config --schema` prints it.
+nlohmann::json PipelineConfigJsonSchema();
+
 }  // namespace satstereo
