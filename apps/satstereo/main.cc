@@ -19,6 +19,7 @@
 
 #include "cli_support.h"
 #include "command.h"
+#include "completion.h"
 #include "run_options.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/invocation.h"
@@ -48,6 +49,11 @@ int main(int argc, char** argv) {
   std::vector<std::pair<CLI::App*, cli::Command*>> registered;
   for (auto& command : commands) registered.emplace_back(command->Register(&app), command.get());
 
+  // The completion script, made from the parser (cmake --install writes it out; not a subcommand).
+  if (argc == 2 && std::string(argv[1]) == "--bash-completion") {
+    std::cout << cli::BashCompletion(app);
+    return 0;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

@@ -20,11 +20,40 @@ endfunction()
 run(${CMAKE_COMMAND} --install "${SATSTEREO_BUILD_DIR}" --prefix "${prefix}")
 foreach(file include/satstereo/core/image.h include/satstereo/core/version.h bin/satstereo
              ${LIBDIR}/pkgconfig/satstereo.pc ${LIBDIR}/cmake/SatStereo/SatStereoConfig.cmake
-             ${LIBDIR}/satstereo/libsatstereo_wls.so share/doc/SatStereo/LICENSE)
+             ${LIBDIR}/satstereo/libsatstereo_wls.so share/doc/SatStereo/LICENSE share/man/man1/satstereo.1
+             share/bash-completion/completions/satstereo share/satstereo/config.schema.json)
   if(NOT EXISTS "${prefix}/${file}")
     message(FATAL_ERROR "${file} was not installed")
   endif()
 endforeach()
+
+# The man page renders without a warning and holds every command; the completion completes commands
+# and options in bash; the schema is the CLI's.
+execute_process(COMMAND man --warnings -l "${prefix}/share/man/man1/satstereo.1" OUTPUT_VARIABLE page
+                ERROR_VARIABLE warnings RESULT_VARIABLE rc)
+if(NOT rc EQUAL 0 OR NOT warnings STREQUAL "")
+  message(FATAL_ERROR "man -l satstereo.1 failed (${rc}) or warned: ${warnings}")
+endif()
+foreach(section "satstereo rpc fit" "satstereo eval dsm" "satstereo finish" "EXIT STATUS")
+  if(NOT page MATCHES "${section}")
+    message(FATAL_ERROR "the man page lacks ${section}")
+  endif()
+endforeach()
+foreach(case "satstereo rp|rpc" "satstereo rpc f|fit" "satstereo dsm --fill|--fill-holes" "satstereo run --ind|--index")
+  string(REPLACE "|" ";" parts "${case}")
+  list(GET parts 0 line)
+  list(GET parts 1 expected)
+  execute_process(COMMAND bash -c "source '${prefix}/share/bash-completion/completions/satstereo'; COMP_WORDS=(${line}); COMP_CWORD=$(( \${#COMP_WORDS[@]} - 1 )); _satstereo; echo \"\${COMPREPLY[*]}\""
+                  OUTPUT_VARIABLE completed RESULT_VARIABLE rc)
+  if(NOT rc EQUAL 0 OR NOT " ${completed} " MATCHES " ${expected}[ \n]")
+    message(FATAL_ERROR "bash completion of '${line}' gave '${completed}', not ${expected}")
+  endif()
+endforeach()
+run("${prefix}/bin/satstereo" config --schema)
+file(READ "${prefix}/share/satstereo/config.schema.json" installed_schema)
+if(NOT installed_schema STREQUAL last_output)
+  message(FATAL_ERROR "the installed config.schema.json is not satstereo config --schema")
+endif()
 
 # OpenCV under another prefix: its CMake files copied, its headers and libraries linked in.
 get_filename_component(opencv_prefix "${OPENCV_DIR}/../../../.." ABSOLUTE)
