@@ -32,6 +32,17 @@ set(BUILD_SHARED_LIBS ${SATSTEREO_BUILD_SHARED})
 option(SATSTEREO_FUZZ "Build the libFuzzer targets (clang only) instead of the CLI, tests and benchmarks" OFF)
 
 list(APPEND CMAKE_MODULE_PATH "${CMAKE_CURRENT_SOURCE_DIR}/cmake")
+# Who answers for the package (the .deb's Maintainer and its changelog's signature).
+set(SATSTEREO_MAINTAINER "satstereo developers <satstereo@users.noreply.github.com>")
+# Debian's layout whatever the prefix (GNUInstallDirs gives lib/<multiarch> for /usr only, and the .deb
+# is laid out with this build's folders): libraries in the multiarch folder, the documentation under
+# the package's name (share/doc/satstereo/copyright, as Debian wants it).
+if(CMAKE_LIBRARY_ARCHITECTURE AND NOT DEFINED CACHE{CMAKE_INSTALL_LIBDIR})
+  set(CMAKE_INSTALL_LIBDIR "lib/${CMAKE_LIBRARY_ARCHITECTURE}" CACHE PATH "Object code libraries (lib/<multiarch>)")
+endif()
+if(NOT DEFINED CACHE{CMAKE_INSTALL_DOCDIR})
+  set(CMAKE_INSTALL_DOCDIR "share/doc/satstereo" CACHE PATH "Documentation (share/doc/satstereo)")
+endif()
 include(GNUInstallDirs)
 if(SATSTEREO_BUILD_SHARED)
   set(CMAKE_INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
@@ -105,7 +116,30 @@ list(REVERSE SATSTEREO_MODULES)
 string(REGEX REPLACE "[^/]+" ".." SATSTEREO_PC_UP "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
 configure_file(cmake/satstereo.pc.in "${CMAKE_CURRENT_BINARY_DIR}/satstereo.pc" @ONLY)
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/satstereo.pc" DESTINATION "${CMAKE_INSTALL_LIBDIR}/pkgconfig")
-install(FILES LICENSE DESTINATION "${CMAKE_INSTALL_DOCDIR}")
+# Debian's machine-readable copyright file (the Apache-2.0 text is Debian's common-licenses one), and
+# the changelog a native package carries, gzipped as Debian installs it.
+file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/copyright"
+     "Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/\n"
+     "Upstream-Name: satstereo\n\n"
+     "Files: *\nCopyright: 2026 the satstereo developers\nLicense: Apache-2.0\n\n"
+     "License: Apache-2.0\n"
+     " Licensed under the Apache License, Version 2.0 (the \"License\"); you may not use this\n"
+     " software except in compliance with the License.\n"
+     " .\n"
+     " On Debian systems, the complete text of the Apache License, Version 2.0 is in\n"
+     " /usr/share/common-licenses/Apache-2.0; LICENSE in the sources holds it too.\n")
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/copyright" DESTINATION "${CMAKE_INSTALL_DOCDIR}")
+string(TIMESTAMP SATSTEREO_CHANGELOG_DATE "%a, %d %b %Y %H:%M:%S +0000" UTC)
+file(WRITE "${CMAKE_CURRENT_BINARY_DIR}/changelog/changelog"
+     "satstereo (${PROJECT_VERSION}) unstable; urgency=medium\n\n"
+     "  * Release ${PROJECT_VERSION}: see the README and git log of satstereo.\n\n"
+     " -- ${SATSTEREO_MAINTAINER}  ${SATSTEREO_CHANGELOG_DATE}\n")
+execute_process(COMMAND gzip -9nc "${CMAKE_CURRENT_BINARY_DIR}/changelog/changelog"
+                OUTPUT_FILE "${CMAKE_CURRENT_BINARY_DIR}/changelog.gz" RESULT_VARIABLE SATSTEREO_GZIP_RESULT)
+if(NOT SATSTEREO_GZIP_RESULT EQUAL 0)
+  message(FATAL_ERROR "gzip of the changelog failed")
+endif()
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/changelog.gz" DESTINATION "${CMAKE_INSTALL_DOCDIR}")
 
 install(FILES
   "${CMAKE_CURRENT_BINARY_DIR}/SatStereoConfig.cmake"

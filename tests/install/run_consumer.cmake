@@ -20,7 +20,7 @@ endfunction()
 run(${CMAKE_COMMAND} --install "${SATSTEREO_BUILD_DIR}" --prefix "${prefix}")
 foreach(file include/satstereo/core/image.h include/satstereo/core/version.h bin/satstereo
              ${LIBDIR}/pkgconfig/satstereo.pc ${LIBDIR}/cmake/SatStereo/SatStereoConfig.cmake
-             ${LIBDIR}/satstereo/libsatstereo_wls.so share/doc/SatStereo/LICENSE share/man/man1/satstereo.1
+             ${LIBDIR}/satstereo/libsatstereo_wls.so share/doc/satstereo/copyright share/man/man1/satstereo.1.gz
              share/bash-completion/completions/satstereo share/satstereo/config.schema.json)
   if(NOT EXISTS "${prefix}/${file}")
     message(FATAL_ERROR "${file} was not installed")
@@ -29,10 +29,10 @@ endforeach()
 
 # The man page renders without a warning and holds every command; the completion completes commands
 # and options in bash; the schema is the CLI's.
-execute_process(COMMAND man --warnings -l "${prefix}/share/man/man1/satstereo.1" OUTPUT_VARIABLE page
+execute_process(COMMAND man --warnings -l "${prefix}/share/man/man1/satstereo.1.gz" OUTPUT_VARIABLE page
                 ERROR_VARIABLE warnings RESULT_VARIABLE rc)
 if(NOT rc EQUAL 0 OR NOT warnings STREQUAL "")
-  message(FATAL_ERROR "man -l satstereo.1 failed (${rc}) or warned: ${warnings}")
+  message(FATAL_ERROR "man -l satstereo.1.gz failed (${rc}) or warned: ${warnings}")
 endif()
 foreach(section "satstereo rpc fit" "satstereo eval dsm" "satstereo finish" "EXIT STATUS")
   if(NOT page MATCHES "${section}")
