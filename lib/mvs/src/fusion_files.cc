@@ -186,15 +186,17 @@ CloudPlyFile::CloudPlyFile(const std::string& path, const std::optional<Projecte
   std::vector<std::string> comments;
   if (crs) comments.push_back("crs " + vertical.Crs(*crs));
   if (crs && !vertical.ellipsoidal()) comments.push_back("z " + vertical.HeightDescription());
+  // "scalar_<name>": CloudCompare's name for a scalar field (it writes its own so), which it loads
+  // as <name> without a dialog; a property of another name it drops. Intensity is one it knows.
   impl_->ply.emplace(path,
                      std::vector<PlyProperty>{{"x", PlyType::kFloat64},
                                               {"y", PlyType::kFloat64},
                                               {"z", PlyType::kFloat64},
-                                              {"label", PlyType::kUInt8},
-                                              {"confidence", PlyType::kFloat32},
+                                              {"scalar_label", PlyType::kUInt8},
+                                              {"scalar_confidence", PlyType::kFloat32},
                                               {"intensity", PlyType::kFloat32},
-                                              {"residual", PlyType::kFloat32},
-                                              {"pair", PlyType::kUInt16}},
+                                              {"scalar_residual", PlyType::kFloat32},
+                                              {"scalar_pair", PlyType::kUInt16}},
                      comments);
 }
 

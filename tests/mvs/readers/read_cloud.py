@@ -13,14 +13,14 @@ out = {}
 
 cloud = o3d.t.io.read_point_cloud(path)
 fields = {}
-for name in ["label", "confidence", "intensity", "residual", "pair"]:
+for name in ["scalar_label", "scalar_confidence", "intensity", "scalar_residual", "scalar_pair"]:
     if name in cloud.point:
-        fields[name] = cloud.point[name].numpy().reshape(-1).tolist()
+        fields[name.removeprefix("scalar_")] = cloud.point[name].numpy().reshape(-1).tolist()
 out["open3d"] = {"xyz": cloud.point["positions"].numpy().tolist(), "fields": fields}
 
 mesh = meshio.read(path)
 out["meshio"] = {
     "xyz": mesh.points.tolist(),
-    "fields": {name: values.reshape(-1).tolist() for name, values in mesh.point_data.items()},
+    "fields": {name.removeprefix("scalar_"): values.reshape(-1).tolist() for name, values in mesh.point_data.items()},
 }
 print(json.dumps(out))
