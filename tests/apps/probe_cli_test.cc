@@ -7,6 +7,7 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <functional>
@@ -14,6 +15,7 @@
 #include <regex>
 #include <set>
 
+#include "satstereo/core/calendar.h"
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rpc/rpc_model.h"
@@ -525,6 +527,36 @@ TEST_F(ProbeCli, TheLabelLegendHoldsTheCodesTheMosaicHolds) {
   const std::string aux = test::FileBytes(dir.File("run/labels.tif.aux.xml"));
   EXPECT_NE(aux.find("<Category>building</Category>"), std::string::npos) << aux;
   EXPECT_EQ(aux.find("<Category>unlabeled</Category>"), std::string::npos) << "a code the mosaic lacks is named";
+}
+
+TEST_F(ProbeCli, ARunsLasHoldsItsPointsTimesFieldsAndHeightDatum) {
+  test::TempDir dir;
+  const auto r = test::RunCli(Images({"dsm", "--out", dir.File("run"), "--config", CityFile("cfg.json"), "-q"}));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string las = test::FileBytes(dir.File("run/cloud.las"));
+  const nlohmann::json plan = nlohmann::json::parse(std::ifstream(dir.File("run/plan.json")));
+  const auto at = [&](std::size_t offset, auto value) {
+    std::memcpy(&value, las.data() + offset, sizeof(value));
+    return value;
+  };
+  EXPECT_EQ(at(6, std::uint16_t{}), 1 + 16);  // adjusted standard GPS time, WKT
+  const auto length = at(105, std::uint16_t{});
+  EXPECT_EQ(length, 38);  // confidence and residual as extra bytes
+  EXPECT_NE(las.find("WGS 84 ellipsoidal height"), std::string::npos) << "a 2-D CRS for ellipsoidal heights";
+  const auto offset = at(96, std::uint32_t{});
+  const auto count = at(247, std::uint64_t{});
+  ASSERT_GT(count, 100u);
+  std::set<int> pairs;
+  for (std::uint64_t i = 0; i < count; i += count / 50) {
+    const std::size_t p = offset + i * length;
+    const int pair = at(p + 20, std::uint16_t{});
+    const std::string date = plan["pairs"][pair]["dates"][0];
+    EXPECT_DOUBLE_EQ(at(p + 22, double{}), AdjustedStandardGpsTime(*DaysOfIsoDateTime(date))) << "point " << i;
+    const float confidence = at(p + 30, float{});
+    EXPECT_TRUE(confidence >= 0 && confidence <= 1) << confidence;
+    pairs.insert(pair);
+  }
+  EXPECT_GT(pairs.size(), 1u);
 }
 
 }  // namespace

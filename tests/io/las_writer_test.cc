@@ -11,6 +11,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "satstereo/core/calendar.h"
 #include "satstereo/core/error.h"
 #include "satstereo/geo/crs.h"
 #include "test_support.h"
@@ -169,6 +170,78 @@ TEST(LasWriter, AnIndependentReaderReadsTheHeaderPointsAndClasses) {
     EXPECT_EQ(a["intensity"][i].get<int>(), points[i].intensity);
     EXPECT_EQ(a["classification"][i].get<int>(), points[i].classification);
   }
+}
+
+TEST(LasWriter, ExtraBytesAndGpsTimesAsTheSpecificationLaysThemOut) {
+  // cloud.las carried GPS time 0 and dropped confidence and residual (LAS 1.4 R15: 2.5.2 extra bytes).
+  test::TempDir dir;
+  LasWriterOptions options;
+  options.adjusted_standard_gps_time = true;
+  options.extra_bytes = {{"confidence", "matching confidence, 0 - 1"}, {"residual", "rays' closest distance, m"}};
+  LasWriter las(dir.File("e.las"), options);
+  std::vector<LasPoint> points = Points();
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    points[i].gps_time = 108309166.0 + i;
+    points[i].extra[0] = 0.25f * static_cast<float>(i + 1);
+    points[i].extra[1] = -1.5f * static_cast<float>(i);
+    las.Add(points[i]);
+  }
+  las.Commit();
+  const std::string bytes = test::FileBytes(dir.File("e.las"));
+  EXPECT_EQ(At<std::uint16_t>(bytes, 6), 1);     // global encoding: adjusted standard GPS time, no WKT
+  EXPECT_EQ(At<std::uint32_t>(bytes, 100), 1u);  // one VLR: the extra bytes
+  EXPECT_EQ(At<std::uint16_t>(bytes, 105), 38);  // 30 + two floats
+  const std::size_t vlr = 375;
+  EXPECT_EQ(bytes.substr(vlr + 2, 9), "LASF_Spec");
+  EXPECT_EQ(At<std::uint16_t>(bytes, vlr + 18), 4);
+  EXPECT_EQ(At<std::uint16_t>(bytes, vlr + 20), 2 * 192);
+  const std::size_t first = vlr + 54, second = first + 192;
+  EXPECT_EQ(At<std::uint8_t>(bytes, first + 2), 9);  // float
+  EXPECT_EQ(At<std::uint8_t>(bytes, first + 3), 0);  // no options
+  EXPECT_EQ(bytes.substr(first + 4, 10), "confidence");
+  EXPECT_EQ(bytes.substr(first + 160, 26), "matching confidence, 0 - 1");
+  EXPECT_EQ(bytes.substr(second + 4, 8), "residual");
+  const auto point_offset = At<std::uint32_t>(bytes, 96);
+  EXPECT_EQ(point_offset, vlr + 54 + 2 * 192);
+  ASSERT_EQ(bytes.size(), point_offset + 3 * 38);
+  for (std::size_t i = 0; i < points.size(); ++i) {
+    const std::size_t p = point_offset + 38 * i;
+    EXPECT_EQ(At<double>(bytes, p + 22), points[i].gps_time);
+    EXPECT_EQ(At<float>(bytes, p + 30), points[i].extra[0]);
+    EXPECT_EQ(At<float>(bytes, p + 34), points[i].extra[1]);
+  }
+  LasWriterOptions too_long;
+  too_long.extra_bytes = {{std::string(33, 'n'), ""}};
+  EXPECT_TRUE(test::ThrowsError([&] { LasWriter bad(dir.File("f.las"), too_long); }, ErrorCategory::kInvalidInput,
+                                {"f.las", "32 characters"}));
+}
+
+TEST(LasWriter, EllipsoidalHeightsAreSaidInTheWkt) {
+  // An ellipsoidal cloud.las held a 2-D CRS: GDAL (Debian's python3-gdal, an independent reader) must
+  // read a 3-D CRS whose third axis is the ellipsoidal height.
+  const std::string wkt = CrsWkt1WithEllipsoidalHeights("EPSG:32617");
+  const char* script = R"py(
+import sys
+from osgeo import osr
+s = osr.SpatialReference()
+assert s.ImportFromWkt(sys.argv[1]) == 0
+assert not s.IsCompound() and s.GetAxesCount() == 3, (s.IsCompound(), s.GetAxesCount())
+wkt2 = s.ExportToWkt(["FORMAT=WKT2_2019"])
+assert 'ellipsoidal height' in wkt2 and 'UTM zone 17N' in wkt2, wkt2
+print("ok")
+)py";
+  const test::CommandResult r = test::RunProgram("/usr/bin/python3", {"-c", script, wkt});
+  EXPECT_EQ(r.out, "ok\n") << r.err;
+}
+
+TEST(LasWriter, AcquisitionTimesBecomeAdjustedStandardGpsTime) {
+  // Python's datetime as the independent reference: GPS seconds since 1980-01-06, 16 leap seconds
+  // before 2015-07-01 and 18 since 2017, minus 1e9.
+  EXPECT_DOUBLE_EQ(AdjustedStandardGpsTime(*DaysOfIsoDateTime("2015-02-18T15:39:10Z")), 108309166.0);
+  EXPECT_DOUBLE_EQ(AdjustedStandardGpsTime(*DaysOfIsoDateTime("2017-06-01T00:00:00Z")), 180310418.0);
+  EXPECT_FALSE(DaysOfIsoDateTime("2015-02-18").has_value());
+  EXPECT_FALSE(DaysOfIsoDateTime("2015-02-30T00:00:00Z").has_value());
+  EXPECT_FALSE(DaysOfIsoDateTime("2015-02-18T15:39:10Zjunk").has_value());
 }
 
 }  // namespace

@@ -42,4 +42,34 @@ std::string IsoDateTimeOfDays(double days) {
   return text;
 }
 
+std::optional<double> DaysOfIsoDateTime(std::string_view text) {
+  int year = 0, month = 0, day = 0, hour = 0, minute = 0, consumed = 0;
+  double second = 0;
+  const std::string copy(text);
+  if (std::sscanf(copy.c_str(), "%4d-%2d-%2dT%2d:%2d:%lfZ%n", &year, &month, &day, &hour, &minute, &second,
+                  &consumed) != 6 ||
+      consumed != static_cast<int>(copy.size())) {
+    return std::nullopt;
+  }
+  try {
+    return DaysSinceEpoch(year, month, day, hour, minute, second);
+  } catch (const Error&) {
+    return std::nullopt;
+  }
+}
+
+double AdjustedStandardGpsTime(double utc_days) {
+  // The UTC days (since 1970) from which GPS time is one more second ahead of UTC.
+  static const double kLeaps[] = {DaysSinceEpoch(1981, 7, 1), DaysSinceEpoch(1982, 7, 1), DaysSinceEpoch(1983, 7, 1),
+                                  DaysSinceEpoch(1985, 7, 1), DaysSinceEpoch(1988, 1, 1), DaysSinceEpoch(1990, 1, 1),
+                                  DaysSinceEpoch(1991, 1, 1), DaysSinceEpoch(1992, 7, 1), DaysSinceEpoch(1993, 7, 1),
+                                  DaysSinceEpoch(1994, 7, 1), DaysSinceEpoch(1996, 1, 1), DaysSinceEpoch(1997, 7, 1),
+                                  DaysSinceEpoch(1999, 1, 1), DaysSinceEpoch(2006, 1, 1), DaysSinceEpoch(2009, 1, 1),
+                                  DaysSinceEpoch(2012, 7, 1), DaysSinceEpoch(2015, 7, 1), DaysSinceEpoch(2017, 1, 1)};
+  int leaps = 0;
+  for (const double day : kLeaps) leaps += utc_days >= day;
+  const double gps_epoch = DaysSinceEpoch(1980, 1, 6);
+  return (utc_days - gps_epoch) * 86400.0 + leaps - 1e9;
+}
+
 }  // namespace satstereo

@@ -41,6 +41,18 @@ std::string CrsWkt(const std::string& text, WktVersion version) {
   return WktOf(context, crs.get(), version, text);
 }
 
+std::string CrsWkt1WithEllipsoidalHeights(const std::string& horizontal_crs) {
+  const std::string horizontal = CrsWkt(horizontal_crs, WktVersion::kWkt1);
+  std::string name = horizontal_crs;
+  if (const std::size_t open = horizontal.find("[\""); open != std::string::npos) {
+    const std::size_t close = horizontal.find('"', open + 2);
+    if (close != std::string::npos) name = horizontal.substr(open + 2, close - open - 2);
+  }
+  return "COMPD_CS[\"" + name + " + WGS 84 ellipsoidal height\"," + horizontal +
+         ",VERT_CS[\"WGS 84 ellipsoidal height\",VERT_DATUM[\"Ellipsoid\",2002],UNIT[\"metre\",1,"
+         "AUTHORITY[\"EPSG\",\"9001\"]],AXIS[\"Ellipsoidal height\",UP]]]";
+}
+
 struct CrsTransform::Impl {
   ProjContext context;
   std::unique_ptr<PJ, PjDeleter> operation;

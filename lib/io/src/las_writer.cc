@@ -18,9 +18,13 @@ namespace {
 constexpr std::uint16_t kHeaderSize = 375;  // LAS 1.4
 constexpr std::uint16_t kVlrHeaderSize = 54;
 constexpr std::uint8_t kPointFormat = 6;
-constexpr std::uint16_t kPointRecordLength = 30;
+constexpr std::uint16_t kPointRecordLength = 30;  // of format 6, without extra bytes
+constexpr std::uint16_t kGlobalEncodingAdjustedGpsTime = 1u << 0;
 constexpr std::uint16_t kGlobalEncodingWkt = 1u << 4;
 constexpr std::uint16_t kWktRecordId = 2112;
+constexpr std::uint16_t kExtraBytesRecordId = 4;
+constexpr std::size_t kExtraBytesDescriptorSize = 192;
+constexpr std::uint8_t kExtraBytesFloat = 9;  // the LAS 1.4 data type of a float32
 constexpr std::size_t kRecordBufferBytes = std::size_t{1} << 20;
 
 // Little-endian fields into a byte buffer (no struct padding, whatever the compiler).
@@ -65,11 +69,17 @@ struct LasWriter::Impl {
 
   explicit Impl(const std::string& p, const LasWriterOptions& o) : path(p), options(o), output(p) {}
 
+  std::uint16_t RecordLength() const {
+    return static_cast<std::uint16_t>(kPointRecordLength + 4 * options.extra_bytes.size());
+  }
+  std::uint32_t VlrCount() const { return (options.wkt.empty() ? 0 : 1) + (options.extra_bytes.empty() ? 0 : 1); }
+
   std::vector<unsigned char> Header() const {
     Bytes h;
     h.PutText("LASF", 4);
     h.Put<std::uint16_t>(0);  // file source ID
-    h.Put<std::uint16_t>(options.wkt.empty() ? 0 : kGlobalEncodingWkt);
+    h.Put<std::uint16_t>((options.wkt.empty() ? 0 : kGlobalEncodingWkt) |
+                         (options.adjusted_standard_gps_time ? kGlobalEncodingAdjustedGpsTime : 0));
     h.PutText("", 16);  // project ID (GUID)
     h.Put<std::uint8_t>(1);
     h.Put<std::uint8_t>(4);
@@ -87,9 +97,9 @@ struct LasWriter::Impl {
     h.Put<std::uint16_t>(static_cast<std::uint16_t>(year));
     h.Put<std::uint16_t>(kHeaderSize);
     h.Put<std::uint32_t>(point_offset);
-    h.Put<std::uint32_t>(options.wkt.empty() ? 0 : 1);  // VLRs
+    h.Put<std::uint32_t>(VlrCount());
     h.Put<std::uint8_t>(kPointFormat);
-    h.Put<std::uint16_t>(kPointRecordLength);
+    h.Put<std::uint16_t>(RecordLength());
     h.Put<std::uint32_t>(0);  // legacy point count: 0 for formats 6 - 10
     for (int i = 0; i < 5; ++i) h.Put<std::uint32_t>(0);
     for (int i = 0; i < 3; ++i) h.Put<double>(options.scale);
@@ -121,12 +131,28 @@ LasWriter::LasWriter(const std::string& path, const LasWriterOptions& options)
   if (!(std::isfinite(options.scale) && options.scale > 0)) {
     throw Error(ErrorCategory::kInvalidInput, path + ": the LAS scale must be finite and > 0");
   }
+  if (options.extra_bytes.size() > kMaxLasExtraFields) {
+    throw Error(ErrorCategory::kInvalidInput,
+                path + ": more than " + std::to_string(kMaxLasExtraFields) + " extra fields per point");
+  }
+  for (const LasExtraField& f : options.extra_bytes) {
+    if (f.name.empty() || f.name.size() > 32 || f.description.size() > 32) {
+      throw Error(ErrorCategory::kInvalidInput, path +
+                                                    ": an extra field's name or description does not fit LAS's 32 "
+                                                    "characters: " +
+                                                    f.name);
+    }
+  }
   Impl& m = *impl_;
   m.file.reset(std::fopen(m.output.temp_path().c_str(), "wb"));
   if (!m.file) throw Error(ErrorCategory::kIo, path + ": cannot create");
   m.point_offset = kHeaderSize;
   if (!options.wkt.empty()) {
     m.point_offset += kVlrHeaderSize + static_cast<std::uint32_t>(options.wkt.size() + 1);
+  }
+  if (!options.extra_bytes.empty()) {
+    m.point_offset +=
+        kVlrHeaderSize + static_cast<std::uint32_t>(kExtraBytesDescriptorSize * options.extra_bytes.size());
   }
   m.Write(m.Header());  // rewritten on Commit
   if (!options.wkt.empty()) {
@@ -140,6 +166,25 @@ LasWriter::LasWriter(const std::string& path, const LasWriterOptions& options)
     vlr.Put<std::uint16_t>(static_cast<std::uint16_t>(options.wkt.size() + 1));
     vlr.PutText("OGC coordinate system WKT", 32);
     vlr.PutText(options.wkt, options.wkt.size() + 1);  // null-terminated
+    m.Write(vlr.data());
+  }
+  if (!options.extra_bytes.empty()) {
+    // LAS 1.4 R15, 2.5.2: one 192-byte descriptor per field; no options (no no-data, range, scale).
+    Bytes vlr;
+    vlr.Put<std::uint16_t>(0);  // reserved
+    vlr.PutText("LASF_Spec", 16);
+    vlr.Put<std::uint16_t>(kExtraBytesRecordId);
+    vlr.Put<std::uint16_t>(static_cast<std::uint16_t>(kExtraBytesDescriptorSize * options.extra_bytes.size()));
+    vlr.PutText("extra bytes", 32);
+    for (const LasExtraField& f : options.extra_bytes) {
+      vlr.PutText("", 2);  // reserved
+      vlr.Put<std::uint8_t>(kExtraBytesFloat);
+      vlr.Put<std::uint8_t>(0);  // options
+      vlr.PutText(f.name, 32);
+      vlr.PutText("", 4);             // unused
+      vlr.PutText("", 5 * (8 + 16));  // no data, min, max, scale, offset, each with its deprecated 16 bytes
+      vlr.PutText(f.description, 32);
+    }
     m.Write(vlr.data());
   }
   if (!m.ok) throw Error(ErrorCategory::kIo, path + ": writing failed (disk full?)");
@@ -171,7 +216,7 @@ void LasWriter::Add(const LasPoint& p) {
     m.max[i] = m.count == 0 ? value : std::max(m.max[i], value);
   }
   // The record, packed field by field (no struct padding, whatever the compiler).
-  unsigned char record[kPointRecordLength];
+  unsigned char record[kPointRecordLength + 4 * kMaxLasExtraFields];
   unsigned char* out = record;
   const auto put = [&out](const auto value) {
     std::memcpy(out, &value, sizeof(value));
@@ -185,9 +230,10 @@ void LasWriter::Add(const LasPoint& p) {
   put(p.user_data);
   put(std::int16_t{0});  // scan angle
   put(p.point_source_id);
-  put(0.0);  // GPS time
+  put(p.gps_time);
+  for (std::size_t k = 0; k < m.options.extra_bytes.size(); ++k) put(p.extra[k]);
   Bytes& r = m.records;
-  r.PutRaw(record, sizeof(record));
+  r.PutRaw(record, m.RecordLength());
   ++m.count;
   if (r.data().size() >= kRecordBufferBytes) {
     m.WriteRecords();

@@ -10,6 +10,7 @@
 #include <limits>
 
 #include "satstereo/core/atomic_output.h"
+#include "satstereo/core/calendar.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/label_codes.h"
 #include "satstereo/core/version.h"
@@ -235,14 +236,23 @@ void CloudPlyFile::Commit() { impl_->ply->Commit(); }
 
 struct CloudLasFile::Impl {
   std::optional<LasWriter> las;
+  std::vector<double> pair_gps_times;  // by pair id
 };
 
 CloudLasFile::CloudLasFile(const std::string& path, const std::optional<ProjectedCrs>& crs,
-                           const VerticalDatum& vertical)
+                           const VerticalDatum& vertical, std::vector<double> pair_times_utc_days)
     : impl_(std::make_unique<Impl>()) {
   LasWriterOptions options;
   options.generating_software = std::string("satstereo ") + LibraryVersion();
-  if (crs) options.wkt = CrsWkt(vertical.Crs(*crs), WktVersion::kWkt1);
+  if (crs) {
+    options.wkt = vertical.ellipsoidal() ? CrsWkt1WithEllipsoidalHeights(vertical.Crs(*crs))
+                                         : CrsWkt(vertical.Crs(*crs), WktVersion::kWkt1);
+  }
+  options.adjusted_standard_gps_time = true;
+  options.extra_bytes = {{"confidence", "matching confidence, 0 - 1"}, {"residual", "rays' closest distance, m"}};
+  for (const double days : pair_times_utc_days) {
+    impl_->pair_gps_times.push_back(std::isfinite(days) ? AdjustedStandardGpsTime(days) : 0.0);
+  }
   impl_->las.emplace(path, options);
 }
 
@@ -259,6 +269,10 @@ void CloudLasFile::Add(const PointCloud& c) {
     p.classification = AsprsClassOfLabel(c.label[i]);
     p.user_data = c.label[i];
     p.point_source_id = c.pair_id[i];
+    const std::vector<double>& times = impl_->pair_gps_times;
+    p.gps_time = c.pair_id[i] < times.size() ? times[c.pair_id[i]] : 0.0;
+    p.extra[0] = c.confidence[i];
+    p.extra[1] = c.residual_m[i];
     impl_->las->Add(p);
   }
 }

@@ -5,10 +5,13 @@
 #include <cmath>
 #include <filesystem>
 #include <functional>
+#include <limits>
 #include <optional>
+#include <type_traits>
 
 #include "report.h"
 #include "run_inputs.h"
+#include "satstereo/core/calendar.h"
 #include "satstereo/core/concurrent_tasks.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/thread_count.h"
@@ -40,7 +43,18 @@ void WriteCloud(const fs::path& path, const RunPlan& plan, const std::string& ru
   bool points = false;
   for (const JobStatus& s : statuses) points = points || (s.finished() && s.points > 0);
   const std::optional<ProjectedCrs> crs = points ? std::optional<ProjectedCrs>(plan.grid.crs) : std::nullopt;
-  CloudFile file(path.string(), crs, vertical);
+  std::optional<CloudFile> opened;
+  if constexpr (std::is_same_v<CloudFile, CloudLasFile>) {
+    // The points' GPS times: when the pair's left view was taken (NaN when its metadata has no date).
+    std::vector<double> times;
+    for (const PlannedPair& pair : plan.pairs) {
+      times.push_back(DaysOfIsoDateTime(pair.dates[0]).value_or(std::numeric_limits<double>::quiet_NaN()));
+    }
+    opened.emplace(path.string(), crs, vertical, std::move(times));
+  } else {
+    opened.emplace(path.string(), crs, vertical);
+  }
+  CloudFile& file = *opened;
   PointCloud cloud;
   for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
     if (!statuses[k].finished()) continue;
@@ -59,8 +73,9 @@ void WriteCloud(const fs::path& path, const RunPlan& plan, const std::string& ru
 
 const std::vector<std::string>& RunOutputNames() {
   static const std::vector<std::string> names = {
-      "dsm.tif",    "labels.tif.aux.xml", "labels.qml", "labels.tif", "count.tif",   "spread.tif",  "ortho.tif",
-      "filled.tif", "cloud.ply",          "cloud.las",  "preview.png", "report.json", "config.effective.json"};
+      "dsm.tif",     "labels.tif.aux.xml", "labels.qml",           "labels.tif", "count.tif",
+      "spread.tif",  "ortho.tif",          "filled.tif",           "cloud.ply",  "cloud.las",
+      "preview.png", "report.json",        "config.effective.json"};
   return names;
 }
 

@@ -16,6 +16,11 @@ std::string CrsWktFromEpsg(int epsg, WktVersion version = WktVersion::kWkt2_2019
 // The same for any CRS PROJ accepts ("EPSG:32631+5773": compound). Throws Error(kInvalidInput).
 std::string CrsWkt(const std::string& crs, WktVersion version = WktVersion::kWkt2_2019);
 
+// A horizontal CRS (EPSG:326zz, any CRS PROJ knows) with WGS 84 ellipsoidal heights, as WKT1 can say it:
+// a COMPD_CS whose VERT_CS has the ellipsoidal datum type 2002 (GDAL and PROJ read it as the 3-D CRS;
+// WKT1 has no 3-D projected CRS). For LAS files, whose readers expect WKT1.
+std::string CrsWkt1WithEllipsoidalHeights(const std::string& horizontal_crs);
+
 // A coordinate operation between two CRSs (PROJ proj_create_crs_to_crs), with traditional GIS axis
 // order on both sides: (lon, lat) or (easting, northing). Each object owns its PROJ context: use one
 // per thread.

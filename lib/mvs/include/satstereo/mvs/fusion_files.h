@@ -68,11 +68,14 @@ class CloudPlyFile {
 
 // cloud.las (LAS 1.4, point format 6, 1 mm), cloud by cloud: the classification is the label's ASPRS
 // class (AsprsClassOfLabel), the user data the label itself, the point source the pair, the
-// intensity the left image's value (rounded, clamped to 16 bits); the CRS (EPSG:326zz / 327zz) as a
-// WKT record when `crs` is given.
+// intensity the left image's value (rounded, clamped to 16 bits), the GPS time (adjusted standard)
+// the acquisition of the pair's left view (`pair_times_utc_days[pair]`; NaN or none: 0), confidence
+// and residual as LAS 1.4 extra bytes; the CRS as a WKT1 record when `crs` is given, with its heights'
+// datum (ellipsoidal heights as a COMPD_CS of the ellipsoid, CrsWkt1WithEllipsoidalHeights).
 class CloudLasFile {
  public:
-  CloudLasFile(const std::string& path, const std::optional<ProjectedCrs>& crs, const VerticalDatum& vertical = {});
+  CloudLasFile(const std::string& path, const std::optional<ProjectedCrs>& crs, const VerticalDatum& vertical = {},
+               std::vector<double> pair_times_utc_days = {});
   ~CloudLasFile();
   void Add(const PointCloud& cloud);
   void Commit();
