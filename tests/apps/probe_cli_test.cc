@@ -520,7 +520,9 @@ TEST_F(ProbeCli, TheLabelLegendHoldsTheCodesTheMosaicHolds) {
   const std::regex entry(R"re(<paletteEntry value="(\d+)" color="#[0-9a-f]{6}" alpha="255" label="([^"]+)"/>)re");
   for (auto it = std::sregex_iterator(qml.begin(), qml.end(), entry); it != std::sregex_iterator(); ++it) {
     listed.insert(std::stoi((*it)[1]));
-    if (std::stoi((*it)[1]) == 6) EXPECT_EQ((*it)[2], "building");
+    if (std::stoi((*it)[1]) == 6) {
+      EXPECT_EQ((*it)[2], "building");
+    }
   }
   EXPECT_EQ(listed, present) << qml;
   EXPECT_NE(qml.find("<rasterrenderer type=\"paletted\" band=\"1\""), std::string::npos);
