@@ -127,10 +127,12 @@ TEST_F(DsmCli, WritesTheDsmLabelsAndReport) {
   double offset[3], scale[3];
   std::memcpy(scale, las.data() + 131, 24);
   std::memcpy(offset, las.data() + 155, 24);
-  ASSERT_EQ(las.size(), las_data + 30 * points);
+  // Point format 6 (30 bytes) and two extra float fields, confidence and residual.
+  constexpr std::size_t kLasRecord = 38;
+  ASSERT_EQ(las.size(), las_data + kLasRecord * points);
   for (std::size_t i = 0; i < points; ++i) {
     const char* a = ply.data() + ply_data + i * ply_record;
-    const char* b = las.data() + las_data + i * 30;
+    const char* b = las.data() + las_data + i * kLasRecord;
     for (int k = 0; k < 3; ++k) {
       double v = 0;
       std::int32_t stored = 0;
@@ -145,6 +147,13 @@ TEST_F(DsmCli, WritesTheDsmLabelsAndReport) {
     ASSERT_EQ(static_cast<std::uint8_t>(b[16]), AsprsClassOfLabel(label)) << i;
     ASSERT_EQ(static_cast<std::uint8_t>(b[17]), label) << i;
     ASSERT_EQ(las_source, ply_pair) << i;
+    float ply_confidence = 0, las_confidence = 0, ply_residual = 0, las_residual = 0;
+    std::memcpy(&ply_confidence, a + 25, 4);
+    std::memcpy(&ply_residual, a + 33, 4);
+    std::memcpy(&las_confidence, b + 30, 4);
+    std::memcpy(&las_residual, b + 34, 4);
+    ASSERT_EQ(las_confidence, ply_confidence) << i;
+    ASSERT_EQ(las_residual, ply_residual) << i;
   }
 }
 

@@ -707,7 +707,7 @@ TEST_F(SyntheticCity, WritesTheFusionFiles) {
   std::vector<const PointCloud*> clouds;
   for (const PairData& p : *pairs_) clouds.push_back(p.sgm.get());
   WriteCloudPly(out.File("cloud.ply"), clouds);
-  EXPECT_EQ(out.List(), (std::vector<std::string>{"cloud.ply", "count.tif", "dsm.tif", "labels.tif",
+  EXPECT_EQ(out.List(), (std::vector<std::string>{"cloud.ply", "count.tif", "dsm.tif", "labels.qml", "labels.tif",
                                                   "labels.tif.aux.xml", "ortho.tif", "spread.tif"}));
   const RasterDataset dsm(out.File("dsm.tif"));
   EXPECT_NE(dsm.crs_wkt().find(std::to_string(grid_->crs.Epsg())), std::string::npos);
@@ -728,8 +728,8 @@ TEST_F(SyntheticCity, WritesTheFusionFiles) {
       header.find("element vertex " + std::string(15 - std::to_string(points).size(), '0') + std::to_string(points)),
       std::string::npos)
       << header;
-  EXPECT_NE(header.find("property uint8 label"), std::string::npos);
-  EXPECT_NE(header.find("property float confidence"), std::string::npos);
+  EXPECT_NE(header.find("property uint8 scalar_label"), std::string::npos);
+  EXPECT_NE(header.find("property float scalar_confidence"), std::string::npos);
   EXPECT_NE(header.find("comment crs EPSG:" + std::to_string(grid_->crs.Epsg())), std::string::npos);
   // The points carry the rectified left image's values (11-bit) and the matcher's confidence.
   const PointCloud& c = *(*pairs_)[0].sgm;

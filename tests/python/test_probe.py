@@ -83,3 +83,21 @@ def test_a_ground_point_far_outside_the_rpc_raises_as_the_cli_refuses(tiny_city,
     transformer = gdal.Transformer(gdal.Open(str(crop)), None, ["METHOD=RPC", "RPC_HEIGHT=1300"])
     ok, (glon, glat, _) = transformer.TransformPoint(0, 500.5, 500.5, 0)
     assert ok and abs(lon - glon) < 1e-7 and abs(lat - glat) < 1e-7
+
+
+def test_a_folder_where_the_plan_belongs_is_an_io_error(tmp_path):
+    # "internal error: basic_filebuf::underflow" (a bare RuntimeError).
+    (tmp_path / "run" / "plan.json").mkdir(parents=True)
+    with pytest.raises(satstereo.IoError, match="is a folder, not a file"):
+        satstereo.run_jobs(tmp_path / "run")
+    with pytest.raises(satstereo.IoError, match="is a folder, not a file"):
+        satstereo.read_plan(tmp_path / "run")
+
+
+def test_keyword_fields_take_a_trailing_underscore():
+    # WlsOptions' "lambda" is a Python keyword: the stub did not parse, and no call could name it.
+    options = satstereo.WlsOptions(lambda_=5000.0)
+    assert options.lambda_ == 5000.0 and options.to_dict()["lambda"] == 5000.0
+    options.lambda_ = 7000.0
+    assert options.to_dict()["lambda"] == 7000.0
+    assert satstereo.SgmOptions.satellite().to_dict()["method"] == "mgm"

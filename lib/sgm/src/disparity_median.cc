@@ -5,9 +5,12 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <optional>
 #include <span>
 #include <utility>
 #include <vector>
+
+#include "satstereo/core/loop_failure.h"
 
 namespace satstereo {
 
@@ -114,12 +117,19 @@ std::int64_t MedianFilterDisparity(ImageView<float> disparity, int radius) {
   }
   const std::size_t bin_count = (static_cast<std::size_t>(std::floor(range * per_px)) + 1 + kBlock) / kBlock * kBlock;
   std::int64_t changed = 0;
+  LoopFailure failure;  // a thread's window that cannot be allocated: thrown after the region
 #pragma omp parallel reduction(+ : changed)
   {
-    SlidingMedian window(bin_count);
+    std::optional<SlidingMedian> histogram;
     std::vector<float> in_bin;
+    failure.Run([&] {
+      histogram.emplace(bin_count);
+      in_bin.reserve(static_cast<std::size_t>(2 * radius + 1) * static_cast<std::size_t>(2 * radius + 1));
+    });
 #pragma omp for schedule(static)
     for (int y = 0; y < h; ++y) {
+      if (!histogram) continue;
+      SlidingMedian& window = *histogram;
       const int y0 = std::max(0, y - radius), y1 = std::min(h - 1, y + radius);
       const auto column = [&](int x, bool add) {
         for (int yy = y0; yy <= y1; ++yy) {
@@ -164,6 +174,7 @@ std::int64_t MedianFilterDisparity(ImageView<float> disparity, int radius) {
       for (int x = std::max(0, w - 1 - radius); x < w; ++x) column(x, false);
     }
   }
+  failure.Rethrow();
   return changed;
 }
 
