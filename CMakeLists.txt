@@ -19,6 +19,9 @@ option(SATSTEREO_BUILD_BENCHMARKS "Build the Google Benchmark microbenchmarks" O
 # Shared libraries (libsatstereo_<module>.so) instead of static archives; the installed binary finds
 # them through its RPATH ($ORIGIN/../lib...).
 option(SATSTEREO_BUILD_SHARED "Build the modules as shared libraries" OFF)
+# Beside the static archives, their shared twins from the same objects (compiled once): the
+# libsatstereo0 package's libraries. Off with SATSTEREO_BUILD_SHARED (the modules are shared then),
+# and in sanitizer and fuzz builds (nothing there installs).
 # The Python module (python/, pybind11). Off in sanitizer builds: the interpreter is not instrumented,
 # so the module would need ASan preloaded into it.
 option(SATSTEREO_BUILD_PYTHON "Build the Python module satstereo (pybind11)" ON)
@@ -72,6 +75,18 @@ if(SATSTEREO_FUZZ)
   set(SATSTEREO_BUILD_TESTS OFF)
   set(SATSTEREO_BUILD_BENCHMARKS OFF)
 endif()
+
+if(NOT DEFINED SATSTEREO_SHARED_TWINS)
+  set(SATSTEREO_SHARED_TWINS ON)
+  if(SATSTEREO_BUILD_SHARED OR SATSTEREO_SANITIZE OR SATSTEREO_FUZZ)
+    set(SATSTEREO_SHARED_TWINS OFF)
+  endif()
+endif()
+option(SATSTEREO_SHARED_TWINS "Also build shared twins of the static modules (the libsatstereo package)"
+       ${SATSTEREO_SHARED_TWINS})
+# Every install() without a component belongs to the satstereo package (cmake/SatStereoPackage.cmake);
+# the shared twins and the WLS plug-in to libsatstereo<major>.
+set(CMAKE_INSTALL_DEFAULT_COMPONENT_NAME satstereo)
 
 # Modules in dependency order (docs/architecture.md): each only uses those before it.
 set(SATSTEREO_MODULES core geo rpc io draw sgm synth rectify mvs eval pipeline)
@@ -140,6 +155,10 @@ if(NOT SATSTEREO_GZIP_RESULT EQUAL 0)
   message(FATAL_ERROR "gzip of the changelog failed")
 endif()
 install(FILES "${CMAKE_CURRENT_BINARY_DIR}/changelog.gz" DESTINATION "${CMAKE_INSTALL_DOCDIR}")
+# Every Debian package carries both under its own name: the shared libraries' package too.
+install(FILES "${CMAKE_CURRENT_BINARY_DIR}/copyright" "${CMAKE_CURRENT_BINARY_DIR}/changelog.gz"
+        DESTINATION "${CMAKE_INSTALL_DATAROOTDIR}/doc/libsatstereo${PROJECT_VERSION_MAJOR}"
+        COMPONENT libsatstereo${PROJECT_VERSION_MAJOR})
 
 install(FILES
   "${CMAKE_CURRENT_BINARY_DIR}/SatStereoConfig.cmake"

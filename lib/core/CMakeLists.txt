@@ -23,4 +23,5 @@ satstereo_add_module(core
 set(generated "${CMAKE_CURRENT_BINARY_DIR}/generated/include")
 configure_file(version.h.in "${generated}/satstereo/core/version.h" @ONLY)
 target_include_directories(satstereo_core PUBLIC $<BUILD_INTERFACE:${generated}>)
+target_include_directories(${SATSTEREO_COMPILE_TARGET_core} PUBLIC $<BUILD_INTERFACE:${generated}>)
 install(FILES "${generated}/satstereo/core/version.h" DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/satstereo/core)

@@ -11,4 +11,4 @@ satstereo_add_module(rpc
   PRIVATE_DEPS Ceres::ceres OpenMP::OpenMP_CXX hwy::hwy)
 # The batch kernels and their scalar references must round identically: no contraction of a * b + c
 # into a fused multiply-add anywhere in the module (GCC contracts by default outside ISO C).
-target_compile_options(satstereo_rpc PRIVATE -ffp-contract=off)
+target_compile_options(${SATSTEREO_COMPILE_TARGET_rpc} PRIVATE -ffp-contract=off)

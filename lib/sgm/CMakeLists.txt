@@ -31,14 +31,15 @@ target_compile_features(satstereo_wls PRIVATE cxx_std_20)
 set_target_properties(satstereo_wls PROPERTIES OUTPUT_NAME satstereo_wls PREFIX lib
                                                LIBRARY_OUTPUT_DIRECTORY "${CMAKE_CURRENT_BINARY_DIR}/satstereo"
                                                CXX_VISIBILITY_PRESET hidden)
-install(TARGETS satstereo_wls LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/satstereo")
+install(TARGETS satstereo_wls LIBRARY DESTINATION "${CMAKE_INSTALL_LIBDIR}/satstereo"
+        COMPONENT libsatstereo${PROJECT_VERSION_MAJOR})
 set(wls_installed "${CMAKE_INSTALL_FULL_LIBDIR}/satstereo/libsatstereo_wls.so")
 file(RELATIVE_PATH wls_from_bindir "${CMAKE_INSTALL_FULL_BINDIR}" "${wls_installed}")
 file(RELATIVE_PATH wls_from_python "${CMAKE_INSTALL_PREFIX}/${SATSTEREO_PYTHON_INSTALL_DIR}/satstereo" "${wls_installed}")
-target_compile_definitions(satstereo_sgm PRIVATE
+target_compile_definitions(${SATSTEREO_COMPILE_TARGET_sgm} PRIVATE
   SATSTEREO_WLS_PLUGIN_FROM_BINDIR="${wls_from_bindir}"
   SATSTEREO_WLS_PLUGIN_FROM_LIBDIR="satstereo/libsatstereo_wls.so"
   SATSTEREO_WLS_PLUGIN_FROM_PYTHON="${wls_from_python}"
   SATSTEREO_WLS_PLUGIN_INSTALLED="${CMAKE_INSTALL_FULL_LIBDIR}/satstereo/libsatstereo_wls.so"
   SATSTEREO_WLS_PLUGIN_BUILT="$<TARGET_FILE:satstereo_wls>")
-add_dependencies(satstereo_sgm satstereo_wls)
+add_dependencies(${SATSTEREO_COMPILE_TARGET_sgm} satstereo_wls)

@@ -106,16 +106,23 @@ expect_consumer_output("${last_output}")
 
 # pkg-config and the compiler alone.
 set(ENV{PKG_CONFIG_PATH} "${prefix}/${LIBDIR}/pkgconfig")
-set(rpath)
-if(SHARED)
-  set(rpath "-Wl,-rpath,${prefix}/${LIBDIR}")
-endif()
+# The linker takes the shared libraries when they are there (a shared build, or the static build's
+# shared twins): the consumer finds them through its RPATH.
+set(rpath "-Wl,-rpath,${prefix}/${LIBDIR}")
 run(pkg-config --cflags --libs satstereo)
 string(STRIP "${last_output}" flags)
 separate_arguments(flags UNIX_COMMAND "${flags}")
 run(${CXX_COMPILER} -O1 ${sanitize_flags} "${CONSUMER_SOURCE_DIR}/main.cc" -o "${WORK_DIR}/consumer_pc" ${flags} ${rpath})
 run("${WORK_DIR}/consumer_pc")
 expect_consumer_output("${last_output}")
+# With shared libraries installed (a shared build, or the shared twins of the static one) the
+# pkg-config consumer runs on them (the prefix's), WLS included (its plug-in found from libsatstereo_sgm).
+if(SHARED OR TWINS)
+  run(ldd "${WORK_DIR}/consumer_pc")
+  if(NOT last_output MATCHES "libsatstereo_core\\.so[.0-9]* => ${prefix}/${LIBDIR}/")
+    message(FATAL_ERROR "the pkg-config consumer does not run on the prefix's shared libraries:\n${last_output}")
+  endif()
+endif()
 
 # The installed program finds the installed plug-in beside itself (before the build tree's): its
 # --json names the plug-in that filtered.
