@@ -1,6 +1,5 @@
 #include "completion.h"
 
-#include <functional>
 #include <vector>
 
 namespace satstereo::cli {
@@ -22,19 +21,22 @@ std::string WordsOf(const CLI::App& app) {
   return words;
 }
 
-// One `case` arm per command path ("satstereo rpc fit" is "rpc/fit"), depth first.
-void AddCases(const CLI::App& app, const std::string& path, std::string* out) {
-  *out += "    \"" + path + "\") words=\"" + WordsOf(app) + "\" ;;\n";
+// One `case` arm per command path ("satstereo rpc fit" is "rpc/fit"), depth first, and the paths of
+// the subcommands as a case pattern ("info|rpc|rpc/project|...").
+void AddCases(const CLI::App& app, const std::string& path, std::string* cases, std::string* paths) {
+  *cases += "    \"" + path + "\") words=\"" + WordsOf(app) + "\" ;;\n";
   for (const CLI::App* sub : app.get_subcommands([](const CLI::App*) { return true; })) {
-    AddCases(*sub, path.empty() ? sub->get_name() : path + "/" + sub->get_name(), out);
+    const std::string sub_path = path.empty() ? sub->get_name() : path + "/" + sub->get_name();
+    *paths += (paths->empty() ? "" : "|") + sub_path;
+    AddCases(*sub, sub_path, cases, paths);
   }
 }
 
 }  // namespace
 
 std::string BashCompletion(const CLI::App& app) {
-  std::string cases;
-  AddCases(app, "", &cases);
+  std::string cases, paths;
+  AddCases(app, "", &cases, &paths);
   return "# bash completion of satstereo (made by `satstereo --bash-completion` from its parser)\n"
          "_satstereo() {\n"
          "  local cur=${COMP_WORDS[COMP_CWORD]} path=\"\" words=\"\" i w\n"
@@ -42,22 +44,10 @@ std::string BashCompletion(const CLI::App& app) {
          "  for ((i = 1; i < COMP_CWORD; ++i)); do\n"
          "    w=${COMP_WORDS[i]}\n"
          "    [[ $w == -* ]] && continue\n"
-         "    case \"${path:+$path/}$w\" in\n" +
-         [&] {
-           std::string known;
-           std::vector<std::string> paths;
-           const std::function<void(const CLI::App&, const std::string&)> walk = [&](const CLI::App& a,
-                                                                                     const std::string& p) {
-             for (const CLI::App* sub : a.get_subcommands([](const CLI::App*) { return true; })) {
-               const std::string q = p.empty() ? sub->get_name() : p + "/" + sub->get_name();
-               paths.push_back(q);
-               walk(*sub, q);
-             }
-           };
-           walk(app, "");
-           for (const std::string& p : paths) known += known.empty() ? p : "|" + p;
-           return "      " + known + ") path=\"${path:+$path/}$w\" ;;\n";
-         }() +
+         "    case \"${path:+$path/}$w\" in\n"
+         "      " +
+         paths +
+         ") path=\"${path:+$path/}$w\" ;;\n"
          "    esac\n"
          "  done\n"
          "  case \"$path\" in\n" +

@@ -17,7 +17,8 @@ class ConfigCommand : public Command {
   CLI::App* Register(CLI::App* app) override {
     CLI::App* c = app->add_subcommand(
         "config", "The run configuration's keys: every key at its default (JSON), or their table (--markdown)");
-    auto* markdown = c->add_flag("--markdown", markdown_, "The table of keys, units, ranges and meanings (the README's)");
+    auto* markdown =
+        c->add_flag("--markdown", markdown_, "The table of keys, units, ranges and meanings (the README's)");
     c->add_flag("--schema", schema_,
                 "The JSON Schema (draft 2020-12) of a configuration file: types, ranges, defaults, no other key")
         ->excludes(markdown);

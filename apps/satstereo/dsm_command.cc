@@ -28,10 +28,9 @@ class DsmCommand : public Command {
     auto* overwrite = c->add_flag("--overwrite", overwrite_, "Start over in an existing --out");
     resume->excludes(overwrite);
     AddCommonOptions(c, &common_);
-    c->footer(
-        std::string(kRunOutputsHelp) + " The same as\n" +
-        "`satstereo plan`, `run`, `fuse` and `finish` one after the other.\n"
-        "Ctrl-C or SIGTERM stops cleanly; --resume then reuses the finished jobs.");
+    c->footer(std::string(kRunOutputsHelp) + " The same as\n" +
+              "`satstereo plan`, `run`, `fuse` and `finish` one after the other.\n"
+              "Ctrl-C or SIGTERM stops cleanly; --resume then reuses the finished jobs.");
     return c;
   }
 

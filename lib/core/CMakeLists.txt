@@ -3,7 +3,6 @@ satstereo_add_module(core
     src/atomic_output.cc
     src/calendar.cc
     src/concurrent_tasks.cc
-    src/outputs_and_inputs.cc
     src/error.cc
     src/free_memory.cc
     src/huge_pages.cc
@@ -12,6 +11,7 @@ satstereo_add_module(core
     src/label_codes.cc
     src/log.cc
     src/order_statistics.cc
+    src/outputs_and_inputs.cc
     src/streamed_median.cc
     src/thread_count.cc
     src/progress.cc

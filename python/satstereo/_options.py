@@ -97,20 +97,13 @@ def _satellite(cls):
 
 CLASSES["SgmOptions"].satellite = classmethod(_satellite)
 
-# The keys of PipelineConfig.matching that SgmOptions does not have: each job sets them.
-_PIPELINE_MATCHING_ONLY = {"p2_gamma", "uniqueness_percent_many_pairs", "many_pairs", "use_labels",
-                           "prior_water_invalid", "prior_relax_boundaries"}
-
-
 def sgm_values(options, kwargs, left):
     """match()'s SgmOptions values: from an SgmOptions, a dict of its fields, or the pipeline's own
-    matching section (PipelineConfig().matching) as a job turns it into SgmOptions: its p2_gamma is
-    in steps of the left image's median horizontal intensity step (at least one grey level)."""
+    matching section (PipelineConfig().matching) as a job turns it into SgmOptions (C++
+    MatchingConfig::ForTile: its p2_gamma is in steps of the left image's median horizontal
+    intensity step)."""
     if isinstance(options, dict) and "many_pairs" in options:
-        section = dict(options)
-        values = {k: v for k, v in section.items() if k not in _PIPELINE_MATCHING_ONLY}
-        gamma = section.get("p2_gamma", 0.0)
-        values["p2_gamma"] = gamma * max(_core._median_horizontal_step(left), 1.0) if gamma > 0 else 0.0
+        values = _core._sgm_for_tile(options, left)
         values.update(kwargs)
         return values
     return merged(CLASSES["SgmOptions"], options, kwargs)

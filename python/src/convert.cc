@@ -77,16 +77,13 @@ void CheckValuesFit(const py::array& a, const std::string& what) {
     const py::module_ np = py::module_::import("numpy");
     const double lo = np.attr("min")(a).cast<double>(), hi = np.attr("max")(a).cast<double>();
     const bool whole = a.dtype().kind() != 'f' || np.attr("all")(np.attr("equal")(np.attr("floor")(a), a)).cast<bool>();
-    if (!(lo >= static_cast<double>(std::numeric_limits<T>::min())) ||
-        !(hi <= static_cast<double>(std::numeric_limits<T>::max())) || !whole) {
-      const double bad = !(lo >= static_cast<double>(std::numeric_limits<T>::min())) ? lo : hi;
+    const bool low_fits = lo >= static_cast<double>(std::numeric_limits<T>::min());
+    if (!low_fits || !(hi <= static_cast<double>(std::numeric_limits<T>::max())) || !whole) {
       throw Error(ErrorCategory::kInvalidInput,
-                  what + " holds " + (whole ? std::to_string(static_cast<long long>(bad)) : std::string("fractions")) +
-                      ", which a " +
-                      (sizeof(T) == 1   ? "uint8"
-                       : sizeof(T) == 2 ? "uint16"
-                                        : "integer") +
-                      " cannot hold (" + std::to_string(std::numeric_limits<T>::min()) + " - " +
+                  what + " holds " +
+                      (whole ? std::to_string(static_cast<long long>(low_fits ? hi : lo)) : std::string("fractions")) +
+                      ", which a " + std::string(py::str(py::dtype::of<T>())) + " cannot hold (" +
+                      std::to_string(std::numeric_limits<T>::min()) + " - " +
                       std::to_string(std::numeric_limits<T>::max()) + ")");
     }
   }

@@ -84,13 +84,16 @@ void BindOptions(py::module_& m) {
   m.attr("_options_check") = checks;
   // The presets of the option structs, for their Python classes.
   m.def("_sgm_satellite", [] { return PyOf(OptionsToJson(SgmOptions::Satellite())); });
+  // PipelineConfig().matching as a job turns it into SgmOptions (MatchingConfig::ForTile), for one pair.
   m.def(
-      "_median_horizontal_step",
-      [](const py::handle& image) {
-        const ArrayImage<std::uint16_t> a = ImageOf<std::uint16_t>(image, "image");
-        return MedianHorizontalStep(a.view);
+      "_sgm_for_tile",
+      [](const py::dict& matching, const py::handle& left) {
+        MatchingConfig config;
+        ReadOptionsJson(JsonOf(CppNames(matching), "matching"), &config, "matching", "match");
+        const ArrayImage<std::uint16_t> a = ImageOf<std::uint16_t>(left, "left");
+        return PyOf(OptionsToJson(config.ForTile(MedianHorizontalStep(a.view), 1)));
       },
-      py::arg("image"));
+      py::arg("matching"), py::arg("left"));
 }
 
 }  // namespace satstereo::python

@@ -21,8 +21,9 @@ void CheckOutputsSpareInputs(const std::vector<std::string>& outputs, const std:
     const std::string& out = outputs[k];
     if (out.empty()) continue;
     std::error_code ec;
+    const bool exists = fs::exists(out, ec);  // an output not written yet is no input
     for (const std::string& in : inputs) {
-      if (!in.empty() && fs::exists(in, ec) && fs::exists(out, ec) && fs::equivalent(in, out, ec) && !ec) {
+      if (exists && !in.empty() && SameFile(in, out)) {
         throw Error(ErrorCategory::kInvalidInput,
                     out + ": is the input " + in + " (an output never replaces what the command reads)");
       }

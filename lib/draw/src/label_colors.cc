@@ -36,7 +36,7 @@ std::vector<std::pair<int, std::array<unsigned char, 4>>> LabelColorTable(const 
   for (int code = 0; code <= last; ++code) {
     const auto c = LabelColor(static_cast<std::uint8_t>(code));
     table.push_back({code, used[static_cast<std::size_t>(code)] ? std::array<unsigned char, 4>{c[0], c[1], c[2], 255}
-                                                                 : std::array<unsigned char, 4>{0, 0, 0, 0}});
+                                                                : std::array<unsigned char, 4>{0, 0, 0, 0}});
   }
   return table;
 }

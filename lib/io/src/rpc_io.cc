@@ -11,7 +11,6 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <sstream>
-#include <string_view>
 #include <vector>
 
 #include "satstereo/core/atomic_output.h"
@@ -464,20 +463,14 @@ RpcModel ReadImageRpc(const std::string& image_path) {
 
 namespace {
 
-// True when the file starts as a raster does (NITF / NSIF, TIFF, BigTIFF, JPEG 2000, PNG, JPEG) or
-// holds a NUL byte in its first 4 KiB (no RPC text format does).
+// True when the file starts as a NITF (its header is text) or holds a NUL byte in its first 4 KiB, as
+// every binary raster's header does (TIFF, BigTIFF, JPEG 2000, PNG, JPEG) and no RPC text format.
 bool LooksLikeRaster(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   std::string head(4096, '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   head.resize(static_cast<std::size_t>(in.gcount()));
-  for (const std::string_view magic :
-       {std::string_view("NITF"), std::string_view("NSIF"), std::string_view("II*\0", 4), std::string_view("MM\0*", 4),
-        std::string_view("II+\0", 4), std::string_view("MM\0+", 4), std::string_view("\x89PNG"),
-        std::string_view("\xFF\xD8\xFF"), std::string_view("\0\0\0\x0CjP", 6)}) {
-    if (head.starts_with(magic)) return true;
-  }
-  return head.find('\0') != std::string::npos;
+  return head.starts_with("NITF") || head.starts_with("NSIF") || head.find('\0') != std::string::npos;
 }
 
 }  // namespace

@@ -92,7 +92,7 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
         statuses[k] = *s;
       } else {
         statuses[k].state = JobState::kFailed;
-        statuses[k].reason = "not run";
+        statuses[k].reason = kJobNotRun;
       }
     }
   }

@@ -57,12 +57,9 @@ std::string Duration(double seconds) {
 
 // `left_step`: the left crop's median horizontal step (MatchingConfig::p2_gamma is in its units).
 SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int budget_mb, double left_step, int pairs) {
-  SgmOptions o = c.matching.sgm;
+  SgmOptions o = c.matching.ForTile(left_step, pairs);
   o.min_disparity = r.min_disparity;
   o.max_disparity = r.max_disparity;
-  // At least one grey level: a flat crop (step 0) must not make every P2 P1.
-  o.p2_gamma = c.matching.p2_gamma > 0.0 ? c.matching.p2_gamma * std::max(left_step, 1.0) : 0.0;
-  if (pairs >= c.matching.many_pairs) o.uniqueness_percent = c.matching.uniqueness_percent_many_pairs;
   o.memory_budget_mb = budget_mb;
   return o;
 }
@@ -435,8 +432,9 @@ void CheckSomeJobFinished(const std::vector<JobStatus>& statuses) {
   bool not_run = false;
   for (const JobStatus& s : statuses) {
     if (s.finished()) return;
-    not_run = not_run || s.state == JobState::kBusy || (s.state == JobState::kFailed && s.reason == "not run");
-    if (s.state == JobState::kFailed && s.reason != "not run" && !failed) failed = &s;
+    const bool never_ran = s.state == JobState::kFailed && s.reason == kJobNotRun;
+    not_run = not_run || s.state == JobState::kBusy || never_ran;
+    if (s.state == JobState::kFailed && !never_ran && !failed) failed = &s;
   }
   if (failed) throw Error(failed->category, "every tile failed; the first: " + failed->reason);
   if (not_run) throw Error(ErrorCategory::kInvalidInput, "no job has finished: run satstereo run first");

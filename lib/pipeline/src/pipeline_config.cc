@@ -1,5 +1,6 @@
 #include "satstereo/pipeline/pipeline_config.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <cstring>
 #include <string>
@@ -18,6 +19,14 @@ bool MatchingConfig::SetByEachJob(const char* key) {
     if (std::strcmp(key, set) == 0) return true;
   }
   return false;
+}
+
+SgmOptions MatchingConfig::ForTile(double left_step, int pairs) const {
+  SgmOptions o = sgm;
+  // At least one grey level: a flat crop (step 0) must not make every P2 P1.
+  o.p2_gamma = p2_gamma > 0.0 ? p2_gamma * std::max(left_step, 1.0) : 0.0;
+  if (pairs >= many_pairs) o.uniqueness_percent = uniqueness_percent_many_pairs;
+  return o;
 }
 
 bool PipelineConfig::Check(std::string* why) const {

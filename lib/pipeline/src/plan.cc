@@ -358,7 +358,7 @@ void CertifyEachJob(const RunInputs& in, RunPlan* plan) {
           }
         }
         rw = clip(x0, y0, x1, y1, right);
-        if (!lw || !rw) throw Error(ErrorCategory::kNoOverlap, "no right window");
+        if (!rw) throw Error(ErrorCategory::kNoOverlap, "no right window");
         const PairProjections fits =
             FitPairProjections(left.rpc, right.rpc, *lw, *rw, plan->min_h, plan->max_h, c.triangulation);
         job.camera_fit_max_px = std::max(fits.left.summary.max_px, fits.right.summary.max_px);
@@ -780,6 +780,17 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   return plan;
 }
 
+namespace {
+
+// The configuration without what no job reads (the settings of fusion and finish, the threads).
+nlohmann::json JobOptionsJson(const PipelineConfig& config) {
+  nlohmann::json c = PipelineConfigToJson(config);
+  for (const char* key : {"threads", "write_cloud", "fusion", "flat_regions", "vertical_datum"}) c.erase(key);
+  return c;
+}
+
+}  // namespace
+
 std::string RunPlan::JobsKey() const {
   if (!jobs_key_.empty()) return jobs_key_;
   nlohmann::json j = PlanToJson(*this);
@@ -788,15 +799,13 @@ std::string RunPlan::JobsKey() const {
   j.erase("peak_rss_mb");
   j.erase("inputs");  // each job's own (JobInputsKey) decides
   j.erase("fusion_tiles");
-  nlohmann::json& c = j["config"];
-  for (const char* key : {"threads", "write_cloud", "fusion", "flat_regions", "vertical_datum"}) c.erase(key);
+  j["config"] = JobOptionsJson(config);
   return internal::HashHex(j.dump());
 }
 
 std::string RunPlan::OptionsKey() const {
-  nlohmann::json c = PipelineConfigToJson(config);
-  for (const char* key : {"threads", "write_cloud", "fusion", "flat_regions", "vertical_datum"}) c.erase(key);
-  return internal::HashHex(c.dump());
+  if (!options_key_.empty()) return options_key_;
+  return internal::HashHex(JobOptionsJson(config).dump());
 }
 
 std::string RunPlan::JobKey(const PlannedJob& job) const {
@@ -828,12 +837,15 @@ std::string RunPlan::JobKey(const PlannedJob& job) const {
 }
 
 std::string RunPlan::FusionKey() const {
+  if (!fusion_key_.empty()) return fusion_key_;
   return internal::HashHex(JobsKey() + PipelineConfigToJson(config)["fusion"].dump());
 }
 
 void RunPlan::FreezeKeys() {
   jobs_key_.clear();
   fusion_key_.clear();
+  options_key_.clear();
+  options_key_ = OptionsKey();  // JobKey asks for it once per job
   const std::string jobs = JobsKey(), fusion = FusionKey();
   jobs_key_ = jobs;
   fusion_key_ = fusion;

@@ -4,8 +4,8 @@
 #include <cctype>
 #include <charconv>
 #include <cmath>
-#include <stdexcept>
 #include <filesystem>
+#include <stdexcept>
 
 #include "satstereo/core/abbreviated.h"
 #include "satstereo/core/error.h"

@@ -75,6 +75,9 @@ struct JobStatus {
   bool finished() const { return state == JobState::kDone || state == JobState::kReused; }
 };
 
+// The reason of a job that has no status in its folder yet (FinishRun's, CheckSomeJobFinished's).
+inline constexpr const char* kJobNotRun = "not run";
+
 // Throws when no job of `statuses` finished: a run with no point can only make an empty DSM. The
 // error is the first failed job's (its category and reason), kNoOverlap when every job is outside
 // its images, kInvalidInput when none has run.

@@ -34,6 +34,11 @@ struct MatchingConfig {
   // The SgmOptions fields a job sets from its rectification, its crop and the memory budget.
   static bool SetByEachJob(const char* key);
 
+  // The matcher of a tile: `sgm` with P2's adaptation in the grey levels of a left crop whose median
+  // horizontal step is `left_step` (at least one grey level), and the uniqueness of a run of `pairs`
+  // pairs. The disparity range and the memory budget stay the caller's to set.
+  SgmOptions ForTile(double left_step, int pairs) const;
+
   template <typename Self, typename Visit>
   static void Fields(Self& o, Visit&& visit) {
     SgmOptions::Fields(o.sgm, [&](const Field& f, auto& member) {

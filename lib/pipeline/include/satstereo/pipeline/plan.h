@@ -104,7 +104,7 @@ struct RunPlan {
   std::string JobsKey() const;
   // What the fused tiles depend on: the jobs' key and the fusion options.
   std::string FusionKey() const;
-  // Computes both keys once (MakePlan and PlanFromJson do); later changes to the plan are not seen.
+  // Computes the keys once (MakePlan and PlanFromJson do); later changes to the plan are not seen.
   void FreezeKeys();
   // The options every job runs with (the configuration without the settings of fusion, finish and
   // threads): plans that share it may share jobs.
@@ -116,7 +116,7 @@ struct RunPlan {
   std::string JobKey(const PlannedJob& job) const;
 
  private:
-  std::string jobs_key_, fusion_key_;
+  std::string jobs_key_, fusion_key_, options_key_;
 };
 
 struct PlanSummary {
