@@ -91,7 +91,7 @@ satstereo_add_test(sgm subpixel_shift LIBS satstereo::sgm satstereo::io)
 satstereo_add_test(sgm wls LIBS satstereo::sgm satstereo::io)
 
 satstereo_add_test(synth synth_geometry LIBS satstereo::synth)
-satstereo_add_test(synth synth_dataset LIBS satstereo::synth satstereo::io nlohmann_json::nlohmann_json)
+satstereo_add_test(synth synth_dataset LIBS satstereo::synth satstereo::io satstereo::eval nlohmann_json::nlohmann_json)
 satstereo_add_test(io nitf_writer LIBS satstereo::io satstereo::rpc)
 satstereo_add_test(rectify rectification LIBS satstereo::rectify satstereo::synth satstereo::io)
 satstereo_add_test(rectify match_heights LIBS satstereo::rectify)

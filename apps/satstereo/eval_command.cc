@@ -1,5 +1,6 @@
 // satstereo eval stereo --disparity D --gt GT [--labels L --gt-labels GL] [--mask M] [--strict] [--json]
-// satstereo eval dsm --dsm D --gt GT [--labels L --gt-labels GL] [--no-register] [--max-shift M] [--json]
+// satstereo eval dsm --dsm D --gt GT [--labels L --gt-labels GL] [--visibility MANIFEST [--pairs-of REPORT]]
+//                    [--no-register] [--max-shift M] [--json]
 
 #include <cmath>
 #include <cstdio>
@@ -14,9 +15,11 @@
 #include "command_group.h"
 #include "option_flags.h"
 #include "satstereo/core/error.h"
+#include "satstereo/core/label_codes.h"
 #include "satstereo/eval/dsm_metrics.h"
 #include "satstereo/eval/report_json.h"
 #include "satstereo/eval/stereo_metrics.h"
+#include "satstereo/eval/visibility_maps.h"
 #include "satstereo/io/raster_dataset.h"
 
 namespace satstereo::cli {
@@ -130,9 +133,21 @@ class EvalDsmCommand : public Command {
         "dsm", "Score a DSM against a ground-truth DSM after a 3-D translation registration (IARPA MVS3DM, DFC2019)");
     files_.Add(c, "--dsm", "DSM to score (any CRS and resolution: reprojected onto the ground truth's grid)",
                "Ground-truth DSM (its grid is the evaluation grid)", "DSM", "m");
+    c->add_option("--visibility", visibility_,
+                  "A synthetic scene's manifest.json (satstereo synth): also score against its visibility bound, the "
+                  "truth cells both views of a pair see and those two views see")
+        ->check(kInputFile);
+    c->add_option("--pairs-of", run_report,
+                  "The run's report.json: the bound counts its selected pairs (default: every pair of views)")
+        ->check(kInputFile);
     AddOptionFlags(c, &options_, [](const char* key) { return std::strcmp(key, "classes") != 0; });
     AddCommonOptions(c, &common_);
-    c->callback([this] { files_.Check(); });
+    c->callback([this] {
+      files_.Check();
+      if (!run_report.empty() && visibility_.empty()) {
+        throw CLI::ValidationError("--pairs-of", "needs --visibility (the scene whose views the pairs are)");
+      }
+    });
     return c;
   }
 
@@ -140,8 +155,15 @@ class EvalDsmCommand : public Command {
     InstallStderrLog(common_.quiet);
     Image<float> abs_error;
     ReportMaps maps;
+    VisibilityMaps visibility;
+    DsmVisibility seen;
+    if (!visibility_.empty()) {
+      visibility = ReadVisibilityMaps(visibility_, run_report);
+      seen = visibility.view();
+    }
     const DsmMetrics m = EvaluateDsmFiles(files_.estimate, files_.truth, options_, files_.labels, files_.truth_labels,
-                                          files_.report.empty() ? nullptr : &abs_error, &maps.geotransform, &maps.crs);
+                                          files_.report.empty() ? nullptr : &abs_error, &maps.geotransform, &maps.crs,
+                                          visibility_.empty() ? nullptr : &seen);
     const DsmRegistration& r = m.registration;
     const nlohmann::json j = DsmMetricsToJson(m);
     if (!files_.report.empty()) {
@@ -168,10 +190,38 @@ class EvalDsmCommand : public Command {
     std::printf("  completeness %.2f%%, correctness %.2f%% (< %.2f m)\n", 100 * m.completeness, 100 * m.correctness,
                 options_.threshold_m);
     if (m.has_labels) std::printf("  mIoU %.4f, combined mIoU %.4f\n", m.miou, m.combined_miou);
+    if (m.has_visibility) {
+      std::printf("  visibility bound (%zu pairs of %zu views)\n", visibility.pairs.size(), visibility.views.size());
+    }
+    if (m.has_labels || m.has_visibility) PrintClassTable(m);
   }
 
  private:
+  // Per class (and all): completeness, median |dZ|, and with the visibility the bound's shares and the
+  // completeness within them.
+  void PrintClassTable(const DsmMetrics& m) const {
+    std::printf("  %-15s %9s %8s %8s", "class", "cells", "complete", "med|dZ|");
+    if (m.has_visibility) std::printf(" %8s %8s %8s %8s", "by_pair", "in_pair", "by_two", "in_two");
+    std::printf("\n");
+    const auto row = [&m](const char* name, std::int64_t cells, double completeness, double median,
+                          const VisibleShare& by_pair, const VisibleShare& by_two) {
+      std::printf("  %-15s %9lld %7.2f%% %7.3fm", name, static_cast<long long>(cells), 100 * completeness, median);
+      if (m.has_visibility) {
+        std::printf(" %7.2f%% %7.2f%% %7.2f%% %7.2f%%", 100 * by_pair.share, 100 * by_pair.completeness,
+                    100 * by_two.share, 100 * by_two.completeness);
+      }
+      std::printf("\n");
+    };
+    row("all", m.truth_cells, m.completeness, m.median_abs_dz_m, m.seen_by_pair, m.seen_by_two);
+    for (const auto& [code, s] : m.per_class) {
+      const char* name = LabelName(code);
+      const std::string text = name != nullptr ? name : std::to_string(code);
+      row(text.c_str(), s.truth_cells, s.completeness, s.median_abs_dz_m, s.seen_by_pair, s.seen_by_two);
+    }
+  }
+
   EvaluationFiles files_;
+  std::string visibility_, run_report;
   DsmEvalOptions options_;
   CommonOptions common_;
 };

@@ -80,6 +80,28 @@ TEST_F(DsmCli, WritesTheDsmLabelsAndReport) {
               m["median_abs_dz_m"].get<double>(), m["correctness"].get<double>(), m["miou"].get<double>());
   EXPECT_LT(m["median_abs_dz_m"].get<double>(), 1.0);
   EXPECT_GT(m["correctness"].get<double>(), 0.6);
+  // Against the scene's visibility bound for the run's pairs: what both views of a pair see is what two
+  // views see at most, and completeness is higher among the cells a pair sees.
+  const auto v = test::RunCli({"eval", "dsm", "--dsm", o + "/dsm.tif", "--gt", F("gt/dsm.tif"), "--labels",
+                               o + "/labels.tif", "--gt-labels", F("gt/labels.tif"), "--visibility", F("manifest.json"),
+                               "--pairs-of", o + "/report.json", "--json", "-q"});
+  ASSERT_EQ(v.exit_code, 0) << v.err;
+  const nlohmann::json b = nlohmann::json::parse(v.out);
+  EXPECT_DOUBLE_EQ(b["completeness"].get<double>(), m["completeness"].get<double>());
+  const double by_pair = b["seen_by_pair"]["share"], by_two = b["seen_by_two_views"]["share"];
+  EXPECT_GT(by_pair, 0.25);  // of the whole truth grid, margins beyond the AOI included
+  EXPECT_LE(by_pair, by_two);
+  EXPECT_GT(b["seen_by_pair"]["completeness"].get<double>(), b["completeness"].get<double>());
+  EXPECT_TRUE(b["per_class"]["6"].contains("seen_by_pair")) << b["per_class"].dump();
+  const auto text = test::RunCli({"eval", "dsm", "--dsm", o + "/dsm.tif", "--gt", F("gt/dsm.tif"), "--visibility",
+                                  F("manifest.json"), "--pairs-of", o + "/report.json"});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("visibility bound ("), std::string::npos) << text.out;
+  // The pairs need the scene they are pairs of.
+  EXPECT_EQ(
+      test::RunCli({"eval", "dsm", "--dsm", o + "/dsm.tif", "--gt", F("gt/dsm.tif"), "--pairs-of", o + "/report.json"})
+          .exit_code,
+      2);
   const nlohmann::json config = nlohmann::json::parse(std::ifstream(fs::path(o) / "config.effective.json"));
   for (const char* key : {"images", "labels", "resolution_m", "matching", "fusion", "selection", "triangulation"}) {
     EXPECT_TRUE(config.contains(key)) << key;

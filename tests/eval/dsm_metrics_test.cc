@@ -57,6 +57,48 @@ TEST(DsmMetrics, RegistrationRecoversAKnownShiftAndOffset) {
   EXPECT_GT(raw.rmse_m, 0.7);
 }
 
+// The visibility bound's shares and the completeness within them, counted by hand: 20 x 10 cells,
+// the left half ground and the right half buildings; a pair sees the top 6 rows, two views the top 8;
+// the DSM misses rows 4 - 9.
+TEST(DsmMetrics, VisibilityBoundSharesAndTheCompletenessWithinThem) {
+  Image<float> truth(20, 10, 5.0f), dsm(20, 10, 5.0f);
+  Image<std::uint8_t> truth_labels(20, 10, 2), labels(20, 10, 2), by_pair(20, 10, 0), by_two(20, 10, 0);
+  for (int y = 0; y < 10; ++y) {
+    for (int x = 10; x < 20; ++x) truth_labels(x, y) = labels(x, y) = 6;
+    for (int x = 0; x < 20; ++x) {
+      by_pair(x, y) = y < 6;
+      by_two(x, y) = y < 8;
+      if (y >= 4) dsm(x, y) = kNan;
+    }
+  }
+  DsmEvalOptions o;
+  o.register_dsm = false;
+  const DsmVisibility seen{by_pair.view(), by_two.view()};
+  const DsmMetrics m =
+      EvaluateDsmOnGrid(dsm.view(), truth.view(), {0.5, 0.5}, o, labels.view(), truth_labels.view(), nullptr, &seen);
+  ASSERT_TRUE(m.has_visibility);
+  EXPECT_DOUBLE_EQ(m.completeness, 0.4);
+  EXPECT_EQ(m.seen_by_pair.cells, 120);
+  EXPECT_DOUBLE_EQ(m.seen_by_pair.share, 0.6);
+  EXPECT_DOUBLE_EQ(m.seen_by_pair.completeness, 80.0 / 120);
+  EXPECT_EQ(m.seen_by_two.cells, 160);
+  EXPECT_DOUBLE_EQ(m.seen_by_two.completeness, 80.0 / 160);
+  for (const std::uint8_t c : {2, 6}) {
+    const DsmClassScore& s = m.per_class.at(c);
+    EXPECT_EQ(s.truth_cells, 100);
+    EXPECT_EQ(s.cells, 40);
+    EXPECT_DOUBLE_EQ(s.seen_by_pair.share, 0.6);
+    EXPECT_DOUBLE_EQ(s.seen_by_pair.completeness, 40.0 / 60);
+    EXPECT_DOUBLE_EQ(s.seen_by_two.share, 0.8);
+  }
+  // Without labels the overall figures stay; a map off the grid is refused.
+  const DsmMetrics plain = EvaluateDsmOnGrid(dsm.view(), truth.view(), {0.5, 0.5}, o, {}, {}, nullptr, &seen);
+  EXPECT_DOUBLE_EQ(plain.seen_by_two.completeness, 0.5);
+  Image<std::uint8_t> small(19, 10, 1);
+  const DsmVisibility off{small.view(), by_two.view()};
+  EXPECT_THROW(EvaluateDsmOnGrid(dsm.view(), truth.view(), {0.5, 0.5}, o, {}, {}, nullptr, &off), Error);
+}
+
 TEST(DsmMetrics, HandComputedScoresAndClasses) {
   // 20 x 20 flat truth at 50 m; the DSM equal except: 10 cells +2 m, 10 cells -0.5 m, 20 cells missing.
   Image<float> truth(20, 20, 50.0f), dsm(20, 20, 50.0f);

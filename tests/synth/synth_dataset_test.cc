@@ -15,6 +15,7 @@
 #include <sstream>
 
 #include "satstereo/core/error.h"
+#include "satstereo/eval/visibility_maps.h"
 #include "satstereo/geo/utm.h"
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/io/rpc_io.h"
@@ -69,7 +70,9 @@ TEST_F(TinyDataset, ManifestListsEveryFile) {
     EXPECT_TRUE(fs::exists(dir_->File(manifest_["ground_truth"][key].get<std::string>()))) << key;
   }
   for (const auto& v : manifest_["views"]) {
-    for (const std::string key : {"image", "labels", "points"}) EXPECT_TRUE(fs::exists(dir_->File(v[key]))) << v[key];
+    for (const std::string key : {"image", "labels", "points", "visible"}) {
+      EXPECT_TRUE(fs::exists(dir_->File(v[key]))) << v[key];
+    }
     EXPECT_GE(v["incidence_deg"].get<double>(), 5.0);
     EXPECT_LE(v["incidence_deg"].get<double>(), 40.0);
     EXPECT_LT(v["rpc_fit_max_px"].get<double>(), 0.01);
@@ -85,6 +88,55 @@ TEST_F(TinyDataset, ManifestListsEveryFile) {
   EXPECT_GT(count[2], 0);
   EXPECT_GT(count[5], 0);
   EXPECT_GT(count[6], 0);
+}
+
+// The visibility oracle on the truth's grid against the rendered pixels: the cells the pixels' centre
+// rays hit are the cells the maps call seen, and every pair of views bounds what two views see.
+TEST_F(TinyDataset, TheVisibilityMapsHoldTheCellsThePixelsSee) {
+  const RasterDataset truth(dir_->File("gt/dsm.tif"));
+  const auto gt = *truth.geotransform();
+  for (const auto& v : manifest_["views"]) {
+    const RasterDataset file(dir_->File(v["visible"]));
+    ASSERT_EQ(file.width(), truth.width());
+    ASSERT_EQ(file.height(), truth.height());
+    EXPECT_EQ(*file.geotransform(), gt);
+    const Image<std::uint8_t> seen = file.Read<std::uint8_t>();
+    std::int64_t count = 0;
+    for (int y = 0; y < seen.height(); ++y)
+      for (int x = 0; x < seen.width(); ++x) count += seen(x, y);
+    EXPECT_EQ(count, v["visible_cells"].get<std::int64_t>());
+    const RasterDataset points(dir_->File(v["points"]));
+    const Image<double> east = points.Read<double>(1), north = points.Read<double>(2), up = points.Read<double>(3);
+    const Image<float> surface = truth.Read<float>();
+    std::int64_t hit = 0, hit_seen = 0;
+    for (int y = 0; y < east.height(); ++y) {
+      for (int x = 0; x < east.width(); ++x) {
+        const int i = static_cast<int>(std::floor((east(x, y) - gt[0]) / gt[1]));
+        const int j = static_cast<int>(std::floor((north(x, y) - gt[3]) / gt[5]));
+        // The pixels that see a cell's own surface; those on walls (a quarter of them at 39 degrees)
+        // see no cell's height.
+        if (!(std::abs(up(x, y) - surface(i, j)) < 0.5)) continue;
+        ++hit;
+        hit_seen += seen(i, j);
+      }
+    }
+    ASSERT_GT(hit, east.width() * east.height() / 2);
+    // The rest hit a hidden cell's edge beside the wall that hides its centre: a few per thousand.
+    EXPECT_GT(static_cast<double>(hit_seen) / static_cast<double>(hit), 0.99) << v["name"];
+    // A view sees more cells than its pixels hit (oblique pixels are longer than a cell on the ground).
+    EXPECT_GT(count, hit / 2) << v["name"];
+  }
+  const VisibilityMaps every = ReadVisibilityMaps(dir_->File("manifest.json"), "");
+  EXPECT_EQ(every.pairs.size(), 3u);
+  std::int64_t differ = 0, two = 0;
+  for (int y = 0; y < every.seen_by_two.height(); ++y) {
+    for (int x = 0; x < every.seen_by_two.width(); ++x) {
+      differ += every.seen_by_pair(x, y) != every.seen_by_two(x, y);
+      two += every.seen_by_two(x, y);
+    }
+  }
+  EXPECT_EQ(differ, 0);  // with every pair of views, "a pair sees it" is "two views see it"
+  EXPECT_GT(two, truth.width() * truth.height() / 4);
 }
 
 TEST_F(TinyDataset, TheNitfRpcSendsEveryGroundTruthPointToItsPixel) {

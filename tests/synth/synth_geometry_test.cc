@@ -13,6 +13,7 @@
 #include "satstereo/synth/render.h"
 #include "satstereo/synth/scene.h"
 #include "satstereo/synth/solar_position.h"
+#include "satstereo/synth/visibility.h"
 
 namespace satstereo {
 namespace {
@@ -141,6 +142,62 @@ TEST(SceneRayCaster, TheRoofOccludesTheGroundBehindIt) {
   const double gi = s.scene.grid.ColumnOf(s.scene.center_e + 10 - 30);  // 30 m west of the box centre, on the ground
   EXPECT_TRUE(caster.Occluded(gi, rj, -10.0 + 0.05, Eigen::Vector3d(1, 0, 0.3).normalized()));    // low sun in the east
   EXPECT_FALSE(caster.Occluded(gi, rj, -10.0 + 0.05, Eigen::Vector3d(-1, 0, 0.3).normalized()));  // sun in the west
+}
+
+TEST(EnuToGridMap, InverseReturnsThePointTheCubicMapsThere) {
+  const BoxScene s;
+  for (const Eigen::Vector3d& enu :
+       {Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(-80, 75, 35), Eigen::Vector3d(60, -85, -15)}) {
+    EXPECT_LT((s.map.Inverse(s.map(enu)) - enu).norm(), 1e-8);
+  }
+}
+
+// A 20 x 20 m box 15 m tall, seen from 30 degrees off nadir with the satellite due east: the ground
+// west of it is hidden for 15 tan 30 = 8.66 m, everything else is seen.
+TEST(VisibleCells, ABoxHidesTheGroundBehindItForItsHeightTimesTheTangentOfTheIncidence) {
+  Scene scene = MakeFlatScene(-81.6557, 30.3322, 120, 120, 0.5, -10.0);
+  Building b;
+  b.footprint = Footprint{0, 0, 10, 10, 0};
+  b.height_m = 15;
+  AddBuilding(&scene, b);
+  const LocalEnuFrame frame{{scene.center_lon_deg, scene.center_lat_deg, -10.0}};
+  const EnuToGridMap map{frame, scene.grid.zone, Eigen::Vector3d(-90, -90, -20), Eigen::Vector3d(90, 90, 40)};
+  PushbroomCamera camera = SatelliteCamera(30, 90, 188, 0.5);
+  int width = 0, height = 0;
+  FrameSquare(100, &camera, &width, &height);
+  const Image<std::uint8_t> visible = VisibleCells(scene, camera, map, width, height);
+  const auto at = [&](double x, double y) {
+    const int i = static_cast<int>(std::lround(scene.grid.ColumnOf(scene.center_e + x)));
+    const int j = static_cast<int>(std::lround(scene.grid.RowOf(scene.center_n + y)));
+    return static_cast<int>(visible(i, j));
+  };
+  const double shadow = 15 * std::tan(30 * std::numbers::pi / 180);
+  for (const double y : {-8.0, 0.0, 8.0}) {
+    EXPECT_EQ(at(0, y), 1) << "roof";
+    EXPECT_EQ(at(12, y), 1) << "east of the box, facing the satellite";
+    EXPECT_EQ(at(-10.8, y), 0) << "just west of the box";
+    EXPECT_EQ(at(-10 - shadow + 0.8, y), 0) << "inside the hidden strip";
+    EXPECT_EQ(at(-10 - shadow - 0.8, y), 1) << "past the hidden strip";
+  }
+  // Outside the image: the 100 m square framed, the scene's 120 m grid beyond it.
+  EXPECT_EQ(at(-58, -58), 0);
+  // Every cell a pixel's centre ray hits is one the view sees (the renderer's rays against the oracle).
+  RenderOptions plain;
+  plain.supersampling = 1;
+  const RenderedView view = RenderView(scene, camera, map, width, height, ViewConditions{}, plain);
+  std::int64_t hit = 0, hit_visible = 0;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      if (!std::isfinite(view.east(x, y))) continue;
+      ++hit;
+      const int i = static_cast<int>(std::lround(scene.grid.ColumnOf(view.east(x, y))));
+      const int j = static_cast<int>(std::lround(scene.grid.RowOf(view.north(x, y))));
+      hit_visible += visible(i, j);
+    }
+  }
+  ASSERT_GT(hit, 30000);
+  // The misses are wall pixels: a ray that meets a wall rounds to the hidden cell at its foot.
+  EXPECT_GT(static_cast<double>(hit_visible) / static_cast<double>(hit), 0.995);
 }
 
 TEST(Scene, RoofShapesHaveTheirProfiles) {

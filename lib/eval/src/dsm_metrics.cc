@@ -31,7 +31,8 @@ double PercentileOf(std::vector<double>* v, double fraction) {
 
 DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> truth, std::array<double, 2> cell_m,
                              const DsmEvalOptions& options, ImageView<const std::uint8_t> labels,
-                             ImageView<const std::uint8_t> truth_labels, Image<float>* abs_error) {
+                             ImageView<const std::uint8_t> truth_labels, Image<float>* abs_error,
+                             const DsmVisibility* visibility) {
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "DSM evaluation: " + why);
   if (dsm.width != truth.width || dsm.height != truth.height) {
@@ -40,8 +41,19 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
   if (labels.empty() != truth_labels.empty()) {
     throw Error(ErrorCategory::kInvalidInput, "DSM evaluation: give both label maps or neither");
   }
+  if (visibility != nullptr) {
+    for (const ImageView<const std::uint8_t>& mask : {visibility->seen_by_pair, visibility->seen_by_two}) {
+      if (mask.width != truth.width || mask.height != truth.height) {
+        throw Error(ErrorCategory::kInvalidInput, "DSM evaluation: a visibility map is not on the truth's grid");
+      }
+    }
+  }
   DsmMetrics m;
   m.has_labels = !labels.empty();
+  m.has_visibility = visibility != nullptr;
+  // Per class (kNoClass: all): cells and cells within the threshold, of the two visible sets.
+  constexpr int kNoClass = 256;
+  std::map<int, std::array<std::int64_t, 4>> seen;  // by pair, by pair and close, by two, by two and close
   Image<float> moved;
   if (options.register_dsm) {
     m.registration = RegisterDsm(dsm, truth, cell_m, options.max_shift_m);
@@ -93,6 +105,17 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
         sum2 += e * e;
       }
       complete += close;
+      if (visibility != nullptr && truth_valid) {
+        const bool by_pair = visibility->seen_by_pair(x, y) != 0, by_two = visibility->seen_by_two(x, y) != 0;
+        for (const int c : {kNoClass, m.has_labels ? static_cast<int>(truth_labels(x, y)) : kNoClass}) {
+          std::array<std::int64_t, 4>& n = seen[c];
+          n[0] += by_pair;
+          n[1] += by_pair && close;
+          n[2] += by_two;
+          n[3] += by_two && close;
+          if (!m.has_labels) break;
+        }
+      }
       if (!m.has_labels) continue;
       const std::uint8_t truth_label = truth_labels(x, y), label = labels(x, y);
       if (!tally.Scored(truth_label)) continue;
@@ -134,8 +157,19 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
     for (double e : values) a.push_back(std::abs(e));
     s.median_abs_dz_m = UpperMedianInPlace(&a);
     const std::int64_t truth_cells = class_truth_cells[label];
+    s.truth_cells = truth_cells;
     s.completeness = truth_cells ? static_cast<double>(class_complete[label]) / static_cast<double>(truth_cells) : 0.0;
     m.per_class[label] = s;
+  }
+  if (visibility != nullptr) {
+    const auto shares = [&](int c, std::int64_t truth_cells, VisibleShare* by_pair, VisibleShare* by_two) {
+      const std::array<std::int64_t, 4> n = seen[c];
+      const auto ratio = [](std::int64_t a, std::int64_t b) { return b ? static_cast<double>(a) / b : 0.0; };
+      *by_pair = {n[0], ratio(n[0], truth_cells), ratio(n[1], n[0])};
+      *by_two = {n[2], ratio(n[2], truth_cells), ratio(n[3], n[2])};
+    };
+    shares(kNoClass, m.truth_cells, &m.seen_by_pair, &m.seen_by_two);
+    for (auto& [label, s] : m.per_class) shares(label, class_truth_cells[label], &s.seen_by_pair, &s.seen_by_two);
   }
   if (m.has_labels) {
     std::map<std::uint8_t, ClassScore> plain, combined;
@@ -149,7 +183,7 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
 
 DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, const DsmEvalOptions& options,
                             const std::string& labels, const std::string& truth_labels, Image<float>* abs_error,
-                            std::array<double, 6>* geotransform, std::string* crs) {
+                            std::array<double, 6>* geotransform, std::string* crs, const DsmVisibility* visibility) {
   const RasterDataset truth_file(truth);
   const auto gt = truth_file.geotransform();
   if (!gt || truth_file.crs_wkt().empty()) {
@@ -244,7 +278,7 @@ DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, co
       }
     }
   }
-  return EvaluateDsmOnGrid(d.view(), t.view(), cell, options, l.view(), tl.view(), abs_error);
+  return EvaluateDsmOnGrid(d.view(), t.view(), cell, options, l.view(), tl.view(), abs_error, visibility);
 }
 
 }  // namespace satstereo

@@ -99,13 +99,24 @@ nlohmann::json DsmMetricsToJson(const DsmMetrics& m) {
                       {"both_cells", m.both_cells},
                       {"outlier_cells", m.outlier_cells}};
   PutMeanIous(m.has_labels, m.miou, m.combined_miou, &j);
+  const auto put_visibility = [&m](const VisibleShare& by_pair, const VisibleShare& by_two, nlohmann::json* out) {
+    if (!m.has_visibility) return;
+    for (const auto& [key, v] :
+         {std::pair<const char*, const VisibleShare*>{"seen_by_pair", &by_pair}, {"seen_by_two_views", &by_two}}) {
+      (*out)[key] = {{"cells", v->cells}, {"share", v->share}, {"completeness", v->completeness}};
+    }
+  };
+  put_visibility(m.seen_by_pair, m.seen_by_two, &j);
   if (m.has_labels) {
     nlohmann::json per_class, iou, combined;
     for (const auto& [c, s] : m.per_class) {
-      per_class[std::to_string(c)] = {{"cells", s.cells},
-                                      {"median_abs_dz_m", Number(s.median_abs_dz_m)},
-                                      {"rmse_m", Number(s.rmse_m)},
-                                      {"completeness", s.completeness}};
+      nlohmann::json& entry = per_class[std::to_string(c)];
+      entry = {{"cells", s.cells},
+               {"truth_cells", s.truth_cells},
+               {"median_abs_dz_m", Number(s.median_abs_dz_m)},
+               {"rmse_m", Number(s.rmse_m)},
+               {"completeness", s.completeness}};
+      put_visibility(s.seen_by_pair, s.seen_by_two, &entry);
     }
     for (const auto& [c, v] : m.iou) iou[std::to_string(c)] = Number(v);
     for (const auto& [c, v] : m.combined_iou) combined[std::to_string(c)] = Number(v);

@@ -19,6 +19,7 @@
 #include "satstereo/rpc/rpc_from_camera.h"
 #include "satstereo/synth/ground_map.h"
 #include "satstereo/synth/pushbroom_camera.h"
+#include "satstereo/synth/visibility.h"
 
 namespace satstereo {
 
@@ -253,6 +254,11 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
     auto rendered =
         std::make_shared<RenderedView>(RenderView(scene, camera, map, sv.width, sv.height, conditions, o.render));
     sv.missed_pixels = rendered->missed_pixels;
+    // The oracle's visibility: the truth cells this view sees, by the renderer's own ray casting.
+    auto visible = std::make_shared<Image<std::uint8_t>>(VisibleCells(scene, camera, map, sv.width, sv.height));
+    for (int j = 0; j < visible->height(); ++j) {
+      for (int i = 0; i < visible->width(); ++i) sv.visible_cells += (*visible)(i, j);
+    }
     view_progress.Report(0.85, "write");
 
     // Angle to north: from the image's up direction to north, clockwise.
@@ -271,9 +277,10 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
     sv.image = sv.name + ".ntf";
     sv.labels = sv.name + "_labels.tif";
     sv.points = sv.name + "_points.tif";
+    sv.visible = sv.name + "_visible.tif";
     // The files are written while the next view renders (the writers compress on one core).
     if (writing.valid()) writing.get();
-    writing = std::async(std::launch::async, [rendered, nitf, sv, dir, crs] {
+    writing = std::async(std::launch::async, [rendered, visible, nitf, sv, dir, crs, geo] {
       WriteNitf((dir / sv.image).string(), rendered->image.view(), nitf);
       GeoReference image_geometry;  // pixel grid of the image, no CRS
       GeoTiffOptions plain;         // read whole, never streamed: no overviews
@@ -285,12 +292,15 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
       WriteGeoTiff<double>((dir / sv.points).string(),
                            {rendered->east.view(), rendered->north.view(), rendered->height.view()}, image_geometry,
                            points);
+      WriteGeoTiff<std::uint8_t>((dir / sv.visible).string(), visible->view(), geo);
     });
 
     views.push_back({{"name", sv.name},
                      {"image", sv.image},
                      {"labels", sv.labels},
                      {"points", sv.points},
+                     {"visible", sv.visible},
+                     {"visible_cells", sv.visible_cells},
                      {"datetime", sv.time.ToIso8601()},
                      {"size", {sv.width, sv.height}},
                      {"incidence_deg", sv.incidence_deg},

@@ -39,6 +39,9 @@ EnuToGridMap::EnuToGridMap(const LocalEnuFrame& frame, const UtmZone& zone, cons
   for (int d = 0; d < 3; ++d) {
     for (int k = 0; k < 20; ++k) coefficients_[d][k] = solution(k, d);
   }
+  Eigen::Matrix3d linear;
+  for (int k = 0; k < 3; ++k) linear.col(k) = MapDirection(Eigen::Vector3d::Unit(k));
+  linear_inverse_ = linear.inverse();
   std::vector<Eigen::Vector3d> check;
   sample(8, 5, 0.5, &check);
   for (const Eigen::Vector3d& p : check) max_error_m_ = std::max(max_error_m_, ((*this)(p)-Exact(p)).norm());
@@ -75,6 +78,18 @@ Eigen::Vector3d EnuToGridMap::MapDirection(const Eigen::Vector3d& v) const {
              coefficients_[d][3] * v.z() / half_.z();
   }
   return out;
+}
+
+Eigen::Vector3d EnuToGridMap::Inverse(const Eigen::Vector3d& grid) const {
+  // The map is a rotation and a scale to a few parts per thousand plus curvature: each step gains
+  // about three digits.
+  Eigen::Vector3d enu = centre_ + linear_inverse_ * (grid - (*this)(centre_));
+  for (int k = 0; k < 8; ++k) {
+    const Eigen::Vector3d step = linear_inverse_ * (grid - (*this)(enu));
+    enu += step;
+    if (step.norm() < 1e-9) break;
+  }
+  return enu;
 }
 
 }  // namespace satstereo

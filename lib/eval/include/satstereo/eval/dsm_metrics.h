@@ -51,9 +51,25 @@ struct DsmEvalOptions {
   }
 };
 
+// The truth cells a run could have measured (synth's view_NN_visible.tif): the share of the truth
+// cells in a set, and the completeness within it.
+struct VisibleShare {
+  std::int64_t cells = 0;   // truth cells in the set
+  double share = 0;         // of all truth cells (of the class)
+  double completeness = 0;  // of the set's cells within the threshold
+};
+
 struct DsmClassScore {
-  std::int64_t cells = 0;
+  std::int64_t cells = 0;        // the class's truth cells with a DSM height
+  std::int64_t truth_cells = 0;  // the class's truth cells
   double median_abs_dz_m = 0, rmse_m = 0, completeness = 0;
+  VisibleShare seen_by_pair, seen_by_two;  // with DsmVisibility
+};
+
+// Which truth cells the views see, on the truth's grid (non-zero: seen): by both views of at least
+// one of the run's pairs, and by at least two views (ReadVisibilityMaps).
+struct DsmVisibility {
+  ImageView<const std::uint8_t> seen_by_pair, seen_by_two;
 };
 
 struct DsmMetrics {
@@ -64,17 +80,21 @@ struct DsmMetrics {
   double completeness = 0, correctness = 0;
   std::map<std::uint8_t, DsmClassScore> per_class;  // by ground-truth label, when labels are given
   bool has_labels = false;
+  bool has_visibility = false;
+  VisibleShare seen_by_pair, seen_by_two;  // with DsmVisibility
   double miou = 0, combined_miou = 0;
   std::map<std::uint8_t, double> iou, combined_iou;
   std::vector<std::vector<std::int64_t>> confusion;  // as StereoMetrics::confusion
 };
 
 // Scores a DSM on the truth's grid (after RegisterDsm when asked). Label images on the same grid are
-// optional (both or neither). Throws Error(kInvalidInput) for size mismatches or bad options; no
-// overlap gives zero counts and NaN figures.
+// optional (both or neither), and so is the visibility (the bound's figures, overall and per class).
+// Throws Error(kInvalidInput) for size mismatches or bad options; no overlap gives zero counts and NaN
+// figures.
 DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> truth, std::array<double, 2> cell_m,
                              const DsmEvalOptions& options = {}, ImageView<const std::uint8_t> labels = {},
-                             ImageView<const std::uint8_t> truth_labels = {}, Image<float>* abs_error = nullptr);
+                             ImageView<const std::uint8_t> truth_labels = {}, Image<float>* abs_error = nullptr,
+                             const DsmVisibility* visibility = nullptr);
 
 // The same from files in any CRS and resolution: the DSM (and its labels, nearest) reprojected onto
 // the truth's grid with GDAL; a geographic truth grid is handled in metres on the ground.
@@ -83,6 +103,6 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
 DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, const DsmEvalOptions& options = {},
                             const std::string& labels = "", const std::string& truth_labels = "",
                             Image<float>* abs_error = nullptr, std::array<double, 6>* geotransform = nullptr,
-                            std::string* crs = nullptr);
+                            std::string* crs = nullptr, const DsmVisibility* visibility = nullptr);
 
 }  // namespace satstereo

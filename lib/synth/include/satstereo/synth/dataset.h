@@ -42,8 +42,9 @@ struct SynthView {
   double rpc_rms_px = 0, rpc_max_px = 0;  // the RPC as stored in the NITF against the physical camera
   double bias_col_px = 0, bias_row_px = 0;
   bool construction_done = true;
-  std::string image, labels, points;  // file names relative to the output folder
+  std::string image, labels, points, visible;  // file names relative to the output folder
   std::int64_t missed_pixels = 0;
+  std::int64_t visible_cells = 0;  // ground-truth cells the view sees (VisibleCells)
 };
 
 struct SynthSummary {
@@ -56,7 +57,8 @@ struct SynthSummary {
 // Generates the scene and its views into `out_dir` (created if missing): gt/{dsm,dtm,ndsm,labels}.tif
 // (COG, UTM), per view <name>.ntf (UInt16 11-bit NITF with RPC00B, IDATIM, USE00A),
 // <name>_labels.tif (the label each pixel sees) and <name>_points.tif (3 x Float64: UTM easting,
-// northing and ellipsoidal height of the point each pixel's centre sees), and manifest.json last.
+// northing and ellipsoidal height of the point each pixel's centre sees), <name>_visible.tif (UInt8
+// on the ground truth's grid: 1 where the view sees the cell, VisibleCells), and manifest.json last.
 // Deterministic for the options, independent of the thread count.
 SynthSummary GenerateDataset(const SynthOptions& options, const std::string& out_dir, const Progress& progress = {});
 

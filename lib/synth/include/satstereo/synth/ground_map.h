@@ -24,6 +24,8 @@ class EnuToGridMap {
   double max_error_m() const { return max_error_m_; }
   // Maps a direction at the volume centre (the linear part of the map).
   Eigen::Vector3d MapDirection(const Eigen::Vector3d& enu_direction) const;
+  // The ENU point the cubic maps to `grid` (E, N, h): Newton steps with the linear part, to 1e-9 m.
+  Eigen::Vector3d Inverse(const Eigen::Vector3d& grid) const;
 
  private:
   const LocalEnuFrame* frame_;
@@ -31,6 +33,7 @@ class EnuToGridMap {
   Eigen::Vector3d centre_, half_;
   std::array<std::array<double, 20>, 3> coefficients_{};
   double max_error_m_ = 0;
+  Eigen::Matrix3d linear_inverse_ = Eigen::Matrix3d::Identity();
 };
 
 }  // namespace satstereo

@@ -1,0 +1,29 @@
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "satstereo/core/image.h"
+#include "satstereo/eval/dsm_metrics.h"
+
+namespace satstereo {
+
+// The visibility bound of a synthetic scene for one run: which ground-truth cells both views of at
+// least one of the run's pairs see, and which at least two views see.
+struct VisibilityMaps {
+  Image<std::uint8_t> seen_by_pair, seen_by_two;  // on the ground truth's grid, 1 where seen
+  std::vector<std::string> views;                 // the manifest's view names
+  std::vector<std::array<int, 2>> pairs;          // the run's pairs, as indices into `views`
+  DsmVisibility view() const { return {seen_by_pair.view(), seen_by_two.view()}; }
+};
+
+// Reads `manifest` (satstereo synth's manifest.json: each view's "visible" map) and the pairs of
+// `run_report` (a run's report.json: its selected pairs, their images matched to the manifest's views
+// by file name). An empty `run_report` counts every pair of views. Throws Error(kInvalidInput) when a
+// manifest has no visibility maps (made before they were written), a pair's image is not one of its
+// views or the maps differ in size; Error(kIo) for unreadable files.
+VisibilityMaps ReadVisibilityMaps(const std::string& manifest, const std::string& run_report);
+
+}  // namespace satstereo
