@@ -1,6 +1,7 @@
 // satstereo eval stereo --disparity D --gt GT [--labels L --gt-labels GL] [--mask M] [--strict] [--json]
 // satstereo eval dsm --dsm D --gt GT [--labels L --gt-labels GL] [--visibility MANIFEST [--pairs-of REPORT]]
 //                    [--no-register] [--max-shift M] [--json]
+// satstereo eval losses --run RUN --scene MANIFEST [--threshold T] [--json]
 
 #include <cmath>
 #include <cstdio>
@@ -17,6 +18,7 @@
 #include "satstereo/core/error.h"
 #include "satstereo/core/label_codes.h"
 #include "satstereo/eval/dsm_metrics.h"
+#include "satstereo/eval/loss_budget.h"
 #include "satstereo/eval/report_json.h"
 #include "satstereo/eval/stereo_metrics.h"
 #include "satstereo/eval/visibility_maps.h"
@@ -226,14 +228,101 @@ class EvalDsmCommand : public Command {
   CommonOptions common_;
 };
 
+// The loss budget of a run on a synthetic scene: where each truth cell the DSM misses was lost.
+class EvalLossesCommand : public Command {
+ public:
+  CLI::App* Register(CLI::App* app) override {
+    CLI::App* c = app->add_subcommand(
+        "losses",
+        "The loss budget of a run on a synthetic scene: for each truth cell the DSM misses or gets wrong, the step "
+        "that lost it (no pair saw it, which filter rejected it, matched wrong, dropped, fused wrong), per class");
+    c->add_option("--run", run_, "The run's folder, run with --diagnostics")->required()->check(CLI::ExistingDirectory);
+    c->add_option("--scene", scene_, "The scene's manifest.json (satstereo synth)")->required()->check(kInputFile);
+    c->add_option("--threshold", threshold_m_, "A cell is measured within this height error (m)")
+        ->check(CLI::PositiveNumber);
+    AddCommonOptions(c, &common_);
+    return c;
+  }
+
+  void Run() override {
+    InstallStderrLog(common_.quiet);
+    LossBudgetOptions options;
+    options.eval.crop_to_dsm = true;  // the run's AOI
+    options.eval.threshold_m = threshold_m_;
+    const LossBudget b = ComputeLossBudget(run_, scene_, options);
+    if (common_.json) {
+      std::cout << LossBudgetToJson(b).dump(2) << "\n";
+      return;
+    }
+    std::vector<std::uint8_t> classes;
+    for (const std::uint8_t c : options.eval.classes) {
+      if (b.class_cells.count(c) != 0) classes.push_back(c);
+    }
+    std::printf("%s against %s: %lld truth cells, completeness %.2f%% (< %.2f m), %d jobs\n", run_.c_str(),
+                scene_.c_str(), static_cast<long long>(b.cells), 100 * b.metrics.completeness, options.eval.threshold_m,
+                b.jobs);
+    if (b.jobs_without_diagnostics > 0) {
+      std::printf("  %d jobs without diagnostics: their cells count as \"no job covers it\"\n",
+                  b.jobs_without_diagnostics);
+    }
+    std::printf("  %-29s %8s", "% of the class's cells", "all");
+    for (const std::uint8_t c : classes) {
+      const char* name = LabelName(c);
+      std::printf(" %9.9s", name != nullptr ? name : std::to_string(c).c_str());
+    }
+    std::printf("\n");
+    for (int k = 0; k < kLossSteps; ++k) {
+      if (b.steps[static_cast<std::size_t>(k)] == 0) continue;
+      std::printf(
+          "  %-29s %7.2f%%", LossStepName(static_cast<LossStep>(k)),
+          100.0 * static_cast<double>(b.steps[static_cast<std::size_t>(k)]) / std::max<std::int64_t>(b.cells, 1));
+      for (const std::uint8_t c : classes) {
+        std::printf(" %8.2f%%", 100.0 * static_cast<double>(b.class_steps.at(c)[static_cast<std::size_t>(k)]) /
+                                    std::max<std::int64_t>(b.class_cells.at(c), 1));
+      }
+      std::printf("\n");
+    }
+    std::printf("  %-29s %7.2f%%", "visibility bound (a pair)", 100 * b.metrics.seen_by_pair.share);
+    for (const std::uint8_t c : classes) {
+      const auto it = b.metrics.per_class.find(c);
+      std::printf(" %8.2f%%", it != b.metrics.per_class.end() ? 100 * it->second.seen_by_pair.share : 0.0);
+    }
+    std::printf("\n");
+    std::printf("  per pair, right / wrong of the cells it sees\n");
+    for (const PairLosses& p : b.pairs) {
+      char name[32];
+      std::snprintf(name, sizeof(name), "images %d - %d", p.images[0], p.images[1]);
+      const auto cell = [](const PairTally& t) {
+        const double n = static_cast<double>(std::max<std::int64_t>(t.seen, 1));
+        std::printf(" %4.0f/%3.0f%%", 100 * t.right / n, 100 * t.wrong / n);
+      };
+      std::printf("  %-29s", name);
+      cell(p.all);
+      for (const std::uint8_t c : classes) {
+        const auto it = p.per_class.find(c);
+        cell(it != p.per_class.end() ? it->second : PairTally{});
+      }
+      std::printf("\n");
+    }
+  }
+
+ private:
+  std::string run_, scene_;
+  double threshold_m_ = 1.0;
+  CommonOptions common_;
+};
+
 }  // namespace
 
 std::unique_ptr<Command> MakeEvalCommand() {
   std::vector<std::unique_ptr<Command>> children;
   children.push_back(std::make_unique<EvalStereoCommand>());
   children.push_back(std::make_unique<EvalDsmCommand>());
-  return MakeCommandGroup("eval", "Evaluation as the benchmarks define it: stereo (disparity) and dsm",
-                          std::move(children));
+  children.push_back(std::make_unique<EvalLossesCommand>());
+  return MakeCommandGroup(
+      "eval",
+      "Evaluation as the benchmarks define it: stereo (disparity) and dsm; and a run's losses on a synthetic scene",
+      std::move(children));
 }
 
 }  // namespace satstereo::cli

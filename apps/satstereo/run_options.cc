@@ -75,6 +75,9 @@ void RunConfigOptions::Register(CLI::App* c) {
               "by default the labels act in fusion only)");
   c->add_flag("--fill-holes", fill_holes_,
               "Fill enclosed holes with their lowest surroundings (fusion.fill_holes; flagged in filled.tif)");
+  c->add_flag("--diagnostics", diagnostics_,
+              "Each job also writes what became of each pixel it matched (fate.tif), its disparity and its "
+              "rectification, for `satstereo eval losses` (the config's diagnostics)");
 }
 
 PipelineConfig RunConfigOptions::Config() {
@@ -126,6 +129,7 @@ PipelineConfig RunConfigOptions::Config() {
   if (threads_ > 0) config.threads = threads_;
   if (prior_) config.matching.use_labels = true;
   if (fill_holes_) config.fusion.fill_holes = true;
+  if (diagnostics_) config.diagnostics = true;
   std::string why;
   if (!config.Check(&why)) throw Error(ErrorCategory::kInvalidInput, why);
   return config;

@@ -30,7 +30,7 @@ class RunConfigOptions {
   CLI::Option* out_given_option_ = nullptr;
   int epsg_ = 0, max_pairs_ = -1, threads_ = 0;
   double resolution_ = 0;
-  bool prior_ = false, fill_holes_ = false;
+  bool prior_ = false, fill_holes_ = false, diagnostics_ = false;
 };
 
 // What a run writes (dsm and finish --help): every name of RunOutputNames().

@@ -12,6 +12,7 @@ satstereo_add_module(core
     src/log.cc
     src/order_statistics.cc
     src/outputs_and_inputs.cc
+    src/pixel_fate.cc
     src/streamed_median.cc
     src/thread_count.cc
     src/progress.cc

@@ -134,7 +134,8 @@ class PipelineConfig(Options):
     flat_regions: dict[str, Any]
     write_cloud: bool
     vertical_datum: str
-    def __init__(self, *, images: list[Any] = ..., labels: list[Any] = ..., aoi_lonlat: Any = ..., aoi_utm: Any = ..., roi_px: Any = ..., epsg: int = ..., resolution_m: float = ..., height_range: Any = ..., dem: str = ..., geoid: str = ..., height_margin_m: float = ..., pairs: list[Any] = ..., selection: dict[str, Any] = ..., tile_size_px: int = ..., tile_overlap_px: int = ..., memory_budget_mb: int = ..., threads: int = ..., pointing_correction: bool = ..., matching: dict[str, Any] = ..., triangulation: dict[str, Any] = ..., label_consistency: dict[str, Any] = ..., fusion: dict[str, Any] = ..., flat_regions: dict[str, Any] = ..., write_cloud: bool = ..., vertical_datum: str = ...) -> None: ...
+    diagnostics: bool
+    def __init__(self, *, images: list[Any] = ..., labels: list[Any] = ..., aoi_lonlat: Any = ..., aoi_utm: Any = ..., roi_px: Any = ..., epsg: int = ..., resolution_m: float = ..., height_range: Any = ..., dem: str = ..., geoid: str = ..., height_margin_m: float = ..., pairs: list[Any] = ..., selection: dict[str, Any] = ..., tile_size_px: int = ..., tile_overlap_px: int = ..., memory_budget_mb: int = ..., threads: int = ..., pointing_correction: bool = ..., matching: dict[str, Any] = ..., triangulation: dict[str, Any] = ..., label_consistency: dict[str, Any] = ..., fusion: dict[str, Any] = ..., flat_regions: dict[str, Any] = ..., write_cloud: bool = ..., vertical_datum: str = ..., diagnostics: bool = ...) -> None: ...
 
 class RectifyOptions(Options):
     grid: int

@@ -16,6 +16,7 @@
 #include <regex>
 
 #include "satstereo/core/label_codes.h"
+#include "satstereo/core/pixel_fate.h"
 #include "satstereo/core/version.h"
 #include "satstereo/geo/geoid.h"
 #include "satstereo/geo/utm.h"
@@ -184,6 +185,89 @@ TEST_F(DsmCli, WritesTheDsmLabelsAndReport) {
 // The run's files say which satstereo made them, run how and when; its pairs name their images by
 // index and absolute path; and config.effective.json, from a run given relative paths, runs again
 // from the run's own folder.
+// With diagnostics each job records what became of every pixel it matched: as many points as its
+// cloud holds, as many label-check drops as its status counts. The loss budget charges every truth
+// cell to one step, its "measured" share is the DSM's completeness, and a matcher made to refuse
+// almost everything is seen refusing.
+TEST_F(DsmCli, DiagnosticsRecordEachPixelsFateAndTheLossBudgetFindsTheStepThatLostACell) {
+  test::TempDir out;
+  const std::vector<std::string> labels = {"--labels", F("view_00_labels.tif"), F("view_01_labels.tif"),
+                                           F("view_02_labels.tif"), "--diagnostics"};
+  const std::string o = out.File("run");
+  const auto r = test::RunCli(Args(o, labels));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  int jobs = 0;
+  for (const auto& entry : fs::directory_iterator(fs::path(o) / "jobs")) {
+    if (!fs::exists(entry.path() / "status.json")) continue;  // .locks
+    const nlohmann::json status = nlohmann::json::parse(std::ifstream(entry.path() / "status.json"));
+    if (status["status"] != "done") continue;
+    ++jobs;
+    const Image<std::uint8_t> fate = RasterDataset(entry.path() / "fate.tif").Read<std::uint8_t>();
+    const Image<float> disparity = RasterDataset(entry.path() / "disparity.tif").Read<float>();
+    ASSERT_EQ(fate.width(), disparity.width());
+    std::int64_t count[kPixelFates] = {};
+    for (int y = 0; y < fate.height(); ++y) {
+      for (int x = 0; x < fate.width(); ++x) {
+        const int f = fate(x, y);
+        ASSERT_LT(f, kPixelFates);
+        ++count[f];
+        // A disparity exactly where the fate says the matcher gave one.
+        ASSERT_EQ(std::isfinite(disparity(x, y)), f >= static_cast<int>(PixelFate::kMatched)) << x << " " << y;
+      }
+    }
+    EXPECT_EQ(count[static_cast<int>(PixelFate::kPoint)], status["points"].get<std::int64_t>()) << entry.path();
+    EXPECT_EQ(count[static_cast<int>(PixelFate::kLabelCheck)],
+              status["details"]["label_consistency"]["dropped"].get<std::int64_t>());
+    EXPECT_GT(count[static_cast<int>(PixelFate::kPoint)], fate.width() * fate.height() / 10);
+    const nlohmann::json rect = nlohmann::json::parse(std::ifstream(entry.path() / "rectification.json"));
+    EXPECT_EQ(rect["job"], entry.path().filename().string());
+  }
+  ASSERT_GT(jobs, 0);
+
+  const auto budget_of = [&](const std::string& run) {
+    const auto b = test::RunCli({"eval", "losses", "--run", run, "--scene", F("manifest.json"), "--json", "-q"});
+    EXPECT_EQ(b.exit_code, 0) << b.err;
+    return nlohmann::json::parse(b.out);
+  };
+  const nlohmann::json b = budget_of(o);
+  std::int64_t sum = 0;
+  for (const auto& [step, cells] : b["steps"].items()) sum += cells.get<std::int64_t>();
+  EXPECT_EQ(sum, b["cells"].get<std::int64_t>());
+  const double measured = b["steps"]["measured"].get<double>() / b["cells"].get<double>();
+  EXPECT_NEAR(measured, b["metrics"]["completeness"].get<double>(), 1e-9);
+  EXPECT_GT(measured, 0.4);  // three views of a 100 m city: about half
+  // The cells no pair saw are at most those outside the visibility bound.
+  EXPECT_LE(b["steps"]["no pair saw it"].get<double>() / b["cells"].get<double>(),
+            1 - b["metrics"]["seen_by_pair"]["share"].get<double>() + 1e-9);
+  const auto text = test::RunCli({"eval", "losses", "--run", o, "--scene", F("manifest.json")});
+  ASSERT_EQ(text.exit_code, 0) << text.err;
+  EXPECT_NE(text.out.find("matched wrong"), std::string::npos) << text.out;
+
+  // A uniqueness test that almost nothing passes: the budget charges the losses to it.
+  test::TempDir strict_out;
+  const std::string config = strict_out.File("strict.json");
+  std::ofstream(config) << R"({"matching": {"uniqueness_percent": 95, "uniqueness_percent_many_pairs": 95}})";
+  std::vector<std::string> strict = labels;
+  strict.insert(strict.end(), {"--config", config});
+  const std::string s = strict_out.File("run");
+  ASSERT_EQ(test::RunCli(Args(s, strict)).exit_code, 0);
+  const nlohmann::json sb = budget_of(s);
+  std::int64_t largest = 0;
+  std::string largest_step;
+  for (const auto& [step, cells] : sb["steps"].items()) {
+    if (cells.get<std::int64_t>() > largest) largest = cells.get<std::int64_t>(), largest_step = step;
+  }
+  EXPECT_EQ(largest_step, "rejected: uniqueness") << sb["steps"].dump();
+
+  // A run without diagnostics has no budget: said so, exit 3.
+  test::TempDir plain_out;
+  const std::string p = plain_out.File("run");
+  ASSERT_EQ(test::RunCli(Args(p)).exit_code, 0);
+  const auto none = test::RunCli({"eval", "losses", "--run", p, "--scene", F("manifest.json"), "-q"});
+  EXPECT_EQ(none.exit_code, 3);
+  EXPECT_NE(none.err.find("--diagnostics"), std::string::npos) << none.err;
+}
+
 TEST_F(DsmCli, DescribesItselfAndItsConfigurationRerunsFromItsOwnFolder) {
   test::TempDir out;
   const std::string o = out.File("run");

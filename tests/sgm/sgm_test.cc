@@ -12,6 +12,7 @@
 #include <random>
 
 #include "satstereo/core/error.h"
+#include "satstereo/core/pixel_fate.h"
 #include "stereo_scene.h"
 #include "test_support.h"
 
@@ -302,6 +303,53 @@ TEST(Sgm, NoMatchWhereTheRightCandidatesAreMasked) {
 }
 
 // A scene beyond the range: the winners pile up at its end and are invalid, unless asked for.
+// Each pixel's fate says what the summary counts: as many left-right, uniqueness and range-end
+// rejections, speckles and matches, a match exactly where a disparity is, nothing matched under the
+// mask; full volume and coarse to fine alike.
+TEST(Sgm, EveryPixelsFateIsWhatTheSummaryCounts) {
+  const Scene s = MakeScene(
+      200, 120, [](int x, int y) { return (x > 60 && x < 130 && y > 20 && y < 90) ? 22 : 4; }, 7);
+  Image<std::uint8_t> mask(200, 120, 1);
+  for (int y = 100; y < 120; ++y)
+    for (int x = 0; x < 50; ++x) mask(x, y) = 0;
+  for (const SearchMode mode : {SearchMode::kFull, SearchMode::kCoarseToFine}) {
+    SgmOptions o;
+    o.min_disparity = -96;  // wide enough for coarser levels
+    o.max_disparity = 15;   // the block (22) is past the end: range ends and left-right failures
+    o.search = mode;
+    o.speckle_max_size = 40;
+    o.median_radius = 1;
+    o.uniqueness_percent = 10;
+    const DisparityMaps m = MatchStereo(s.left.view(), s.right.view(), o, mask.view());
+    ASSERT_EQ(m.fate.width(), 200);
+    std::int64_t count[kPixelFates] = {};
+    for (int y = 0; y < 120; ++y) {
+      for (int x = 0; x < 200; ++x) {
+        const int f = m.fate(x, y);
+        ASSERT_LT(f, static_cast<int>(PixelFate::kTriangulation));
+        ++count[f];
+        ASSERT_EQ(f == static_cast<int>(PixelFate::kMatched), std::isfinite(m.left(x, y))) << x << " " << y;
+        if (mask(x, y) == 0) {
+          ASSERT_EQ(f, static_cast<int>(PixelFate::kNotMatched));
+        }
+      }
+    }
+    const MatchSummary& r = m.summary;
+    std::printf("[ figures  ] %s\n", r.BriefReport().c_str());
+    EXPECT_EQ(count[static_cast<int>(PixelFate::kMatched)], r.valid_pixels);
+    EXPECT_EQ(count[static_cast<int>(PixelFate::kLeftRight)], r.lr_rejected);
+    EXPECT_EQ(count[static_cast<int>(PixelFate::kNotUnique)], r.uniqueness_rejected);
+    EXPECT_EQ(count[static_cast<int>(PixelFate::kRangeEnd)], r.range_end_rejected);
+    EXPECT_EQ(count[static_cast<int>(PixelFate::kSpeckle)], r.speckle_rejected);
+    EXPECT_GE(count[static_cast<int>(PixelFate::kNotMatched)], r.masked_pixels);
+    EXPECT_GT(r.range_end_rejected + r.lr_rejected, 0);
+    EXPECT_GT(r.speckle_rejected, 0);
+    if (mode == SearchMode::kCoarseToFine) {
+      EXPECT_GT(r.pyramid_levels, 0);
+    }
+  }
+}
+
 TEST(Sgm, WinnersAtTheEndsOfTheRangeAreInvalid) {
   const Scene s = MakeScene(
       90, 40, [](int x, int) { return x < 45 ? 6 : 14; }, 10);

@@ -5,6 +5,7 @@
 #include <limits>
 #include <numbers>
 
+#include "dsm_grid.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/order_statistics.h"
 #include "satstereo/geo/crs.h"
@@ -181,6 +182,37 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
   return m;
 }
 
+namespace internal {
+
+std::vector<bool> CellsOutsideRaster(const std::string& raster, const TargetGrid& grid) {
+  const RasterDataset file(raster);
+  const auto dg = file.geotransform();
+  if (!dg || file.crs_wkt().empty()) {
+    throw Error(ErrorCategory::kInvalidInput, raster + ": cropping to the DSM needs its geotransform and CRS");
+  }
+  const CrsTransform to_raster(grid.crs, file.crs_wkt());
+  const auto& g = *dg;
+  const auto& gt = grid.geotransform;
+  const double det = g[1] * g[5] - g[2] * g[4];
+  std::vector<bool> outside(static_cast<std::size_t>(grid.width) * grid.height, false);
+  for (int y = 0; y < grid.height; ++y) {
+    for (int x = 0; x < grid.width; ++x) {
+      double px = gt[0] + (x + 0.5) * gt[1] + (y + 0.5) * gt[2];
+      double py = gt[3] + (x + 0.5) * gt[4] + (y + 0.5) * gt[5];
+      double pz = 0;
+      to_raster.Forward(&px, &py, &pz);
+      const double dx = px - g[0], dy = py - g[3];
+      const double c = (g[5] * dx - g[2] * dy) / det, r = (-g[4] * dx + g[1] * dy) / det;
+      if (!(c >= 0 && r >= 0 && c < file.width() && r < file.height())) {
+        outside[static_cast<std::size_t>(y) * grid.width + x] = true;
+      }
+    }
+  }
+  return outside;
+}
+
+}  // namespace internal
+
 DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, const DsmEvalOptions& options,
                             const std::string& labels, const std::string& truth_labels, Image<float>* abs_error,
                             std::array<double, 6>* geotransform, std::string* crs, const DsmVisibility* visibility) {
@@ -201,27 +233,10 @@ DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, co
   const Image<float> d = WarpOntoGrid(dsm, grid);
   std::vector<bool> outside;
   if (options.crop_to_dsm) {
-    const RasterDataset dsm_file(dsm);
-    const auto dg = dsm_file.geotransform();
-    if (!dg || dsm_file.crs_wkt().empty()) {
-      throw Error(ErrorCategory::kInvalidInput, dsm + ": cropping to the DSM needs its geotransform and CRS");
-    }
-    const CrsTransform to_dsm(grid.crs, dsm_file.crs_wkt());
-    const auto& g = *dg;
-    const double det = g[1] * g[5] - g[2] * g[4];
-    outside.assign(static_cast<std::size_t>(grid.width) * grid.height, false);
+    outside = internal::CellsOutsideRaster(dsm, grid);
     for (int y = 0; y < grid.height; ++y) {
       for (int x = 0; x < grid.width; ++x) {
-        double px = (*gt)[0] + (x + 0.5) * (*gt)[1] + (y + 0.5) * (*gt)[2];
-        double py = (*gt)[3] + (x + 0.5) * (*gt)[4] + (y + 0.5) * (*gt)[5];
-        double pz = 0;
-        to_dsm.Forward(&px, &py, &pz);
-        const double dx = px - g[0], dy = py - g[3];
-        const double c = (g[5] * dx - g[2] * dy) / det, r = (-g[4] * dx + g[1] * dy) / det;
-        if (!(c >= 0 && r >= 0 && c < dsm_file.width() && r < dsm_file.height())) {
-          outside[static_cast<std::size_t>(y) * grid.width + x] = true;
-          t(x, y) = kNan;
-        }
+        if (outside[static_cast<std::size_t>(y) * grid.width + x]) t(x, y) = kNan;
       }
     }
   }

@@ -127,6 +127,37 @@ nlohmann::json DsmMetricsToJson(const DsmMetrics& m) {
   return j;
 }
 
+nlohmann::json LossBudgetToJson(const LossBudget& b) {
+  const auto steps = [](const std::vector<std::int64_t>& counts) {
+    nlohmann::json out = nlohmann::json::object();
+    for (int k = 0; k < kLossSteps && k < static_cast<int>(counts.size()); ++k) {
+      out[LossStepName(static_cast<LossStep>(k))] = counts[static_cast<std::size_t>(k)];
+    }
+    return out;
+  };
+  nlohmann::json per_class = nlohmann::json::object();
+  for (const auto& [c, counts] : b.class_steps) {
+    per_class[std::to_string(c)] = {{"cells", b.class_cells.at(c)}, {"steps", steps(counts)}};
+  }
+  const auto tally = [](const PairTally& t) {
+    return nlohmann::json{{"seen", t.seen}, {"right", t.right}, {"wrong", t.wrong}, {"rejected", t.rejected}};
+  };
+  nlohmann::json pairs = nlohmann::json::array();
+  for (const PairLosses& p : b.pairs) {
+    nlohmann::json classes = nlohmann::json::object();
+    for (const auto& [c, t] : p.per_class) classes[std::to_string(c)] = tally(t);
+    pairs.push_back({{"images", p.images}, {"all", tally(p.all)}, {"per_class", classes}});
+  }
+  return {{"cells", b.cells},
+          {"steps", steps(b.steps)},
+          {"per_class", per_class},
+          {"pairs", pairs},
+          {"metrics", DsmMetricsToJson(b.metrics)},
+          {"jobs", b.jobs},
+          {"jobs_without_diagnostics", b.jobs_without_diagnostics},
+          {"seconds", b.seconds}};
+}
+
 std::string MetricsCsv(const nlohmann::json& metrics) {
   std::string out = "metric,value\n";
   Flatten(metrics, "", &out);

@@ -31,13 +31,15 @@ LabelConsistencyOptions LabelConsistencyOptions::Buildings() {
 }
 
 LabelConsistencySummary FilterByLabelConsistency(const std::vector<LabelledView>& views,
-                                                 const LabelConsistencyOptions& options, PointCloud* cloud) {
+                                                 const LabelConsistencyOptions& options, PointCloud* cloud,
+                                                 std::vector<std::uint8_t>* kept) {
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "label consistency: " + why);
   for (const LabelledView& v : views) {
     if (v.rpc == nullptr) throw Error(ErrorCategory::kInvalidInput, "label consistency: a view without an RPC");
   }
   LabelConsistencySummary summary;
+  if (kept != nullptr) kept->assign(cloud->size(), 1);
   if (options.labels.empty() || views.empty()) return summary;
   const LabelSet checked_labels(options.labels);
 
@@ -106,6 +108,7 @@ LabelConsistencySummary FilterByLabelConsistency(const std::vector<LabelledView>
     }
   }
   if (summary.dropped > 0) cloud->KeepIf(keep);
+  if (kept != nullptr) *kept = std::move(keep);
   return summary;
 }
 

@@ -185,7 +185,8 @@ PairProjections FitPairProjections(const RpcModel& left, const RpcModel& right, 
 
 PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const float> disparity,
                                 const ProjectedCrs& crs, std::uint16_t pair_id, const TriangulationLayers& layers,
-                                const TriangulationOptions& options, TriangulationSummary* summary) {
+                                const TriangulationOptions& options, TriangulationSummary* summary,
+                                std::vector<std::int32_t>* pixels) {
   const auto start = std::chrono::steady_clock::now();
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "triangulation options: " + why);
@@ -218,6 +219,7 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
   if (left_box.isEmpty()) {
     local.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     if (summary) *summary = local;
+    if (pixels != nullptr) pixels->clear();
     return cloud;
   }
   const auto window_of = [](const Eigen::AlignedBox2d& box) {
@@ -256,6 +258,7 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
   cloud.Resize(offsets.back());
   std::vector<float> angles(offsets.back());
   std::vector<std::uint8_t> kept(offsets.back(), 0);
+  std::vector<std::int32_t> sources(pixels != nullptr ? offsets.back() : 0);
   std::string failure;
   LoopFailure other_failure;  // anything else thrown in the region (memory), rethrown after it
 #pragma omp parallel
@@ -276,6 +279,7 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
           cloud.Set(i, e.easting_m, e.northing_m, h_m, label, intensity, confidence, static_cast<float>(distance),
                     pair_id);
           angles[i] = static_cast<float>(angle);
+          if (pixels != nullptr) sources[i] = v * disparity.width + u;
           kept[i] = 1;
           ++out.kept;
         };
@@ -359,10 +363,15 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
     cloud.KeepIf(kept);
     std::size_t out = 0;
     for (std::size_t i = 0; i < kept.size(); ++i) {
-      if (kept[i]) angles[out++] = angles[i];
+      if (!kept[i]) continue;
+      angles[out] = angles[i];
+      if (pixels != nullptr) sources[out] = sources[i];
+      ++out;
     }
     angles.resize(out);
+    if (pixels != nullptr) sources.resize(out);
   }
+  if (pixels != nullptr) *pixels = std::move(sources);
   local.triangulated = static_cast<std::int64_t>(cloud.size());
   local.median_residual_m = Median(cloud.residual_m);
   local.median_intersection_deg = Median(std::move(angles));

@@ -17,12 +17,15 @@
 #include "run_inputs.h"
 #include "satstereo/core/log.h"
 #include "satstereo/core/loop_failure.h"
+#include "satstereo/core/pixel_fate.h"
+#include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/json_file.h"
 #include "satstereo/mvs/label_consistency.h"
 #include "satstereo/mvs/point_cloud_file.h"
 #include "satstereo/mvs/triangulation.h"
 #include "satstereo/pipeline/run_lock.h"
 #include "satstereo/pipeline/threads.h"
+#include "satstereo/rectify/rectification_json.h"
 #include "satstereo/sgm/intensity_step.h"
 #include "stage_clock.h"
 #include "work_item.h"
@@ -67,8 +70,9 @@ SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int bud
 // PipelineConfig::label_consistency: the job's points against the label windows of the other views
 // around its tile (at its rectification's heights).
 LabelConsistencySummary CheckLabels(const RunPlan& plan, const RunInputs& in, const PlannedJob& job,
-                                    const Rectification& r, PointCloud* points) {
+                                    const Rectification& r, PointCloud* points, std::vector<std::uint8_t>* kept) {
   const PipelineConfig& c = plan.config;
+  if (kept != nullptr) kept->assign(points->size(), 1);
   if (c.labels.empty() || c.label_consistency.labels.empty()) return {};
   std::vector<Image<std::uint8_t>> windows;
   windows.reserve(in.views.size());
@@ -82,7 +86,44 @@ LabelConsistencySummary CheckLabels(const RunPlan& plan, const RunInputs& in, co
     windows.push_back(RasterDataset(c.labels[v]).Read<std::uint8_t>(1, w));
     views.push_back({&view.rpc, windows.back().view(), w.x, w.y});
   }
-  return FilterByLabelConsistency(views, c.label_consistency, points);
+  return FilterByLabelConsistency(views, c.label_consistency, points, kept);
+}
+
+// PipelineConfig::diagnostics: fate.tif (PixelFate of each pixel of the rectified left crop),
+// disparity.tif (the matcher's, NaN where none) and rectification.json (the maps from the full images,
+// the crop, the job's core box and views), beside points.bin. `pixels`: each triangulated point's
+// pixel; `in_core`: which of them the core box kept; `label_kept`: which of those the label check kept.
+void WriteDiagnostics(const std::string& folder, const PlannedJob& job, const Rectification& r,
+                      const DisparityMaps& maps, const std::vector<std::int32_t>& pixels,
+                      const std::vector<std::uint8_t>& in_core, const std::vector<std::uint8_t>& label_kept) {
+  const int width = maps.left.width(), height = maps.left.height();
+  Image<std::uint8_t> fate(width, height, static_cast<std::uint8_t>(PixelFate::kNotMatched));
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      // A matcher without fates (OpenCV, a hook) says only where it has a disparity.
+      if (!maps.fate.empty()) fate(x, y) = maps.fate(x, y);
+      if (std::isfinite(maps.left(x, y))) fate(x, y) = static_cast<std::uint8_t>(PixelFate::kTriangulation);
+    }
+  }
+  std::size_t core = 0;  // the index among the core box's points
+  for (std::size_t i = 0; i < pixels.size(); ++i) {
+    PixelFate f = PixelFate::kOtherTile;
+    if (in_core[i]) f = label_kept[core++] ? PixelFate::kPoint : PixelFate::kLabelCheck;
+    fate(pixels[i] % width, pixels[i] / width) = static_cast<std::uint8_t>(f);
+  }
+  const fs::path dir(folder);
+  GeoTiffOptions plain;  // the crop's pixel grid, no CRS
+  plain.cloud_optimized = false;
+  WriteGeoTiff<std::uint8_t>((dir / "fate.tif").string(), fate.view(), GeoReference{}, plain);
+  GeoTiffOptions disparity = plain;
+  disparity.nodata = std::numeric_limits<double>::quiet_NaN();
+  WriteGeoTiff<float>((dir / "disparity.tif").string(), maps.left.view(), GeoReference{}, disparity);
+  nlohmann::json j = RectificationToJson(r);
+  j["job"] = job.name;
+  j["images"] = {job.first, job.second};
+  j["pair"] = job.pair;
+  j["core_utm"] = job.core_utm;
+  WriteJsonFile((dir / "rectification.json").string(), j);
 }
 
 // One job into `folder` (which exists): points.bin and the status it returns.
@@ -236,8 +277,10 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   triangulation.refine_on_rpc = triangulation.refine_on_rpc || job.triangulate_on_rpc;
   triangulation.rpc_above_fit_px = plan.camera_fit_target_px;
   TriangulationSummary ts;
-  PointCloud kept = TriangulateDisparity(geometry, maps.left.view(), plan.grid.crs,
-                                         static_cast<std::uint16_t>(job.pair), layers, triangulation, &ts);
+  std::vector<std::int32_t> pixels;  // with diagnostics: each point's pixel
+  PointCloud kept =
+      TriangulateDisparity(geometry, maps.left.view(), plan.grid.crs, static_cast<std::uint16_t>(job.pair), layers,
+                           triangulation, &ts, c.diagnostics ? &pixels : nullptr);
   // Keep the points of the core box only (in place): each point belongs to one tile.
   const auto& b = job.core_utm;
   std::vector<std::uint8_t> in_core(kept.size());
@@ -248,8 +291,11 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   kept.KeepIf(in_core);
   status.seconds_triangulate = SecondsSince(t);
   t = Clock::now();
-  const LabelConsistencySummary consistency = CheckLabels(plan, in, job, r, &kept);
+  std::vector<std::uint8_t> label_kept;
+  const LabelConsistencySummary consistency =
+      CheckLabels(plan, in, job, r, &kept, c.diagnostics ? &label_kept : nullptr);
   status.seconds_label_check = SecondsSince(t);
+  if (c.diagnostics) WriteDiagnostics(folder, job, r, maps, pixels, in_core, label_kept);
   try {
     WritePointCloudFile((fs::path(folder) / "points.bin").string(), kept);
   } catch (const Error& e) {

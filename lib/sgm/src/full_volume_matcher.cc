@@ -175,16 +175,19 @@ class RowWinners {
           kk >= 0 && kk < width + Dp && right_lane_[kk] != 0xFFFF && (right_valid.empty() || right_valid(xr, y) != 0);
       out_right[xr] = has ? static_cast<float>(o.min_disparity + right_lane_[kk]) : nan;
     }
+    std::uint8_t* out_fate = maps->fate.empty() ? nullptr : maps->fate.view().row(y);
     for (int x = 0; x < width; ++x) {
       const k::WinnerResult& w = winners_[x];
       out_left[x] = nan;
       out_confidence[x] = 0.0f;
+      if (out_fate != nullptr) out_fate[x] = static_cast<std::uint8_t>(PixelFate::kNotMatched);
       if (!left_valid.empty() && left_valid(x, y) == 0) continue;
       const int xr = x - (o.min_disparity + w.best);
       const bool right_pixel = xr >= 0 && xr < width && (right_valid.empty() || right_valid(xr, y) != 0);
       const WinnerCheck check =
           CheckLeftWinner(o, w, o.min_disparity, D, total + static_cast<std::size_t>(x) * Dp, right_pixel,
                           right_pixel ? out_right[xr] : nan, &out_left[x], &out_confidence[x]);
+      if (out_fate != nullptr) out_fate[x] = FateOf(check);
       result->lr_rejected += check == WinnerCheck::kNoRightPixel || check == WinnerCheck::kLeftRight;
       result->range_end_rejected += check == WinnerCheck::kRangeEnd;
       result->uniqueness_rejected += check == WinnerCheck::kNotUnique;

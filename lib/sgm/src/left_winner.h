@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <cstdlib>
 
+#include "satstereo/core/pixel_fate.h"
 #include "satstereo/sgm/sgm.h"
 #include "satstereo/sgm/sgm_kernels.h"
 
@@ -25,6 +26,18 @@ inline double SubpixelOffset(SubpixelMethod method, double before, double at, do
 }
 
 enum class WinnerCheck { kAccepted, kNoRightPixel, kRangeEnd, kNotUnique, kLeftRight };
+
+// The pixel's fate for a check's outcome.
+inline std::uint8_t FateOf(WinnerCheck check) {
+  switch (check) {
+    case WinnerCheck::kAccepted: return static_cast<std::uint8_t>(PixelFate::kMatched);
+    case WinnerCheck::kRangeEnd: return static_cast<std::uint8_t>(PixelFate::kRangeEnd);
+    case WinnerCheck::kNotUnique: return static_cast<std::uint8_t>(PixelFate::kNotUnique);
+    case WinnerCheck::kNoRightPixel:
+    case WinnerCheck::kLeftRight: break;
+  }
+  return static_cast<std::uint8_t>(PixelFate::kLeftRight);
+}
 
 // The winner `w` of left pixel x over the `count` lanes of its range starting at disparity `lo`
 // (`totals`: its aggregated costs). `right_disparity` is the right image's winner at x - d (NaN for

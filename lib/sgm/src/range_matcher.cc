@@ -291,15 +291,21 @@ void DecideRow(RangeBuffers& buffers, const std::uint16_t* total, int y, const D
                      (right_valid.empty() || right_valid(xr, y) != 0);
     out_right[xr] = has ? static_cast<float>(dmin + buffers.right_lane[kk]) : nan;
   }
+  std::uint8_t* out_fate = maps->fate.empty() ? nullptr : maps->fate.view().row(y);
   for (int x = 0; x < width; ++x) {
     out_left[x] = nan;
     out_confidence[x] = 0.0f;
-    if (count[x] == 0 || (!left_valid.empty() && left_valid(x, y) == 0)) continue;
+    const bool masked = !left_valid.empty() && left_valid(x, y) == 0;
+    if (out_fate != nullptr) {
+      out_fate[x] = static_cast<std::uint8_t>(masked || count[x] != 0 ? PixelFate::kNotMatched : PixelFate::kNoRange);
+    }
+    if (count[x] == 0 || masked) continue;
     const k::WinnerResult& w = buffers.winners[x];
     const int xr = x - (lo[x] + w.best);
     const bool right_pixel = xr >= 0 && xr < width && (right_valid.empty() || right_valid(xr, y) != 0);
     const WinnerCheck check = CheckLeftWinner(o, w, lo[x], count[x], total + row_offset[x], right_pixel,
                                               right_pixel ? out_right[xr] : nan, &out_left[x], &out_confidence[x]);
+    if (out_fate != nullptr) out_fate[x] = FateOf(check);
     result->lr_rejected += check == WinnerCheck::kNoRightPixel || check == WinnerCheck::kLeftRight;
     result->range_end_rejected += check == WinnerCheck::kRangeEnd;
     result->uniqueness_rejected += check == WinnerCheck::kNotUnique;

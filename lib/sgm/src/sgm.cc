@@ -15,6 +15,7 @@
 #include "padded_image.h"
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
+#include "satstereo/core/pixel_fate.h"
 #include "satstereo/sgm/disparity_median.h"
 #include "satstereo/sgm/sgm_kernels.h"
 #include "strip_costs.h"
@@ -169,6 +170,7 @@ DisparityMaps Match(ImageView<const std::uint16_t> left, ImageView<const std::ui
   maps.left.Reset(width, height);
   maps.right.Reset(width, height);
   maps.confidence.Reset(width, height);
+  maps.fate.Reset(width, height);
   internal::MatchInputs in;
   in.left = left;
   in.right = right;
@@ -198,17 +200,35 @@ DisparityMaps Match(ImageView<const std::uint16_t> left, ImageView<const std::ui
     refine.radius = options.refine_radius;
     summary.refined_pixels = RefineSubpixel(left, right, refine, maps.left.view());
   }
-  if (options.speckle_max_size > 0)
+  // The disparities a step removed: their fate is that step's.
+  const auto mark_removed = [&maps](PixelFate step) {
+    for (int y = 0; y < maps.left.height(); ++y) {
+      const float* d = maps.left.view().row(y);
+      std::uint8_t* f = maps.fate.view().row(y);
+      for (int x = 0; x < maps.left.width(); ++x) {
+        if (f[x] == static_cast<std::uint8_t>(PixelFate::kMatched) && !std::isfinite(d[x])) {
+          f[x] = static_cast<std::uint8_t>(step);
+        }
+      }
+    }
+  };
+  if (options.speckle_max_size > 0) {
     summary.speckle_rejected = internal::RemoveSpeckles(options.speckle_max_size, options.speckle_max_difference_px,
                                                         &maps.left, &maps.confidence);
-  if (options.median_radius > 0)
+    mark_removed(PixelFate::kSpeckle);
+  }
+  if (options.median_radius > 0) {
     summary.median_changed = MedianFilterDisparity(maps.left.view(), options.median_radius);
+    mark_removed(PixelFate::kMedian);
+  }
   if (options.fill)
     summary.filled_pixels =
         internal::FillHoles(left_valid, options.fill_background_is_smaller, &maps.left, &maps.confidence);
   for (int y = 0; y < height; ++y) {
     const float* d = maps.left.view().row(y);
+    std::uint8_t* f = maps.fate.view().row(y);
     for (int x = 0; x < width; ++x) {
+      if (std::isfinite(d[x])) f[x] = static_cast<std::uint8_t>(PixelFate::kMatched);  // filled ones too
       summary.valid_pixels += std::isfinite(d[x]) ? 1 : 0;
       if (!left_valid.empty() && left_valid(x, y) == 0) ++summary.masked_pixels;
     }

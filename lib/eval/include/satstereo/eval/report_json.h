@@ -16,6 +16,7 @@
 
 #include "satstereo/core/image.h"
 #include "satstereo/eval/dsm_metrics.h"
+#include "satstereo/eval/loss_budget.h"
 #include "satstereo/eval/stereo_metrics.h"
 
 namespace satstereo {
@@ -23,6 +24,8 @@ namespace satstereo {
 // The JSON of the CLI (the keys the README documents; NaN as null).
 nlohmann::json StereoMetricsToJson(const StereoMetrics& m, const StereoEvalOptions& options);
 nlohmann::json DsmMetricsToJson(const DsmMetrics& m);
+// {"cells", "steps": {name: cells}, "per_class": {code: {"cells", "steps"}}, "metrics", "jobs", ...}.
+nlohmann::json LossBudgetToJson(const LossBudget& b);
 
 struct ReportMaps {
   ImageView<const float> abs_error;

@@ -63,9 +63,11 @@ struct LabelConsistencySummary {
 };
 
 // Drops the inconsistent points from `cloud` (the others keep their order). The views are the other
-// views (never the one the labels came from). Throws Error(kInvalidInput) for bad options or a view
-// without an RPC.
+// views (never the one the labels came from). `kept` (optional): 1 for each point of the cloud as it
+// came that stays, 0 for each dropped. Throws Error(kInvalidInput) for bad options or a view without
+// an RPC.
 LabelConsistencySummary FilterByLabelConsistency(const std::vector<LabelledView>& views,
-                                                 const LabelConsistencyOptions& options, PointCloud* cloud);
+                                                 const LabelConsistencyOptions& options, PointCloud* cloud,
+                                                 std::vector<std::uint8_t>* kept = nullptr);
 
 }  // namespace satstereo

@@ -96,8 +96,10 @@ PairProjections FitPairProjections(const RpcModel& left, const RpcModel& right, 
 // Deterministic and independent of the thread count. Throws Error(kInvalidInput) for missing cameras,
 // bad options, a height range that is empty or layers of another size than the disparity,
 // Error(kNumericalFailure) when a projection fit fails.
+// `pixels` (optional): for each point, the index v * width + u of the disparity pixel it came from.
 PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const float> disparity,
                                 const ProjectedCrs& crs, std::uint16_t pair_id, const TriangulationLayers& layers = {},
-                                const TriangulationOptions& options = {}, TriangulationSummary* summary = nullptr);
+                                const TriangulationOptions& options = {}, TriangulationSummary* summary = nullptr,
+                                std::vector<std::int32_t>* pixels = nullptr);
 
 }  // namespace satstereo

@@ -84,6 +84,7 @@ struct PipelineConfig {
   FlatRegionOptions flat_regions = FlatRegionOptions::Water();
   bool write_cloud = true;
   std::string vertical_datum = "ellipsoid";  // mvs/vertical_datum.h
+  bool diagnostics = false;
 
   bool Check(std::string* why) const;
 
@@ -143,6 +144,10 @@ struct PipelineConfig {
                 "the heights written: ellipsoid (WGS 84), egm96 (orthometric above PROJ's egm96_15.gtx; CRS "
                 "EPSG:<epsg>+5773) or the path of a geoid grid PROJ reads"},
           o.vertical_datum);
+    visit(Field{"diagnostics", "", 0, 0,
+                "each job also writes fate.tif (what became of each pixel of its rectified left crop, "
+                "core/pixel_fate.h), disparity.tif and rectification.json: what `satstereo eval losses` reads"},
+          o.diagnostics);
   }
 };
 

@@ -240,6 +240,9 @@ struct DisparityMaps {
   // (second best - best) / second best of the aggregated costs in [0, 1]; 0 where invalid, -1 where
   // the disparity was filled.
   Image<float> confidence;
+  // PixelFate of each left pixel: kMatched where `left` holds a disparity, else which step left it
+  // without one (the matcher's fates, kNotMatched to kMedian).
+  Image<std::uint8_t> fate;
   MatchSummary summary;
 };
 

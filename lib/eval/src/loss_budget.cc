@@ -1,0 +1,324 @@
+#include "satstereo/eval/loss_budget.h"
+
+#include <omp.h>
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+#include <nlohmann/json.hpp>
+
+#include "dsm_grid.h"
+#include "satstereo/core/error.h"
+#include "satstereo/core/pixel_fate.h"
+#include "satstereo/eval/visibility_maps.h"
+#include "satstereo/geo/projected_crs.h"
+#include "satstereo/io/json_file.h"
+#include "satstereo/io/raster_dataset.h"
+#include "satstereo/io/rpc_io.h"
+#include "satstereo/rectify/rectification_json.h"
+
+namespace satstereo {
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// What one pair did with one truth cell.
+enum PairOutcome : std::uint8_t {
+  kUnseen = 0,      // one of its views does not see the cell
+  kSeenNoJob = 1,   // seen; no job's diagnostics cover it
+  kWrong = 2,       // a disparity, wrong
+  kRightPoint = 3,  // a right disparity that became a point (of this tile or another's)
+  kRightTriangulation = 4,
+  kRightLabelCheck = 5,
+  kRejected = 16,  // + the PixelFate of a pixel without a disparity (kNotMatched ... kMedian)
+};
+
+// The file name of a run's image (IMAGE or IMAGE:RPCFILE), to find it among the scene's views.
+std::string ImageName(const std::string& spec) { return fs::path(spec.substr(0, spec.find(':'))).filename().string(); }
+
+Image<float> ReadFloat(const std::string& path) {
+  const RasterDataset file(path);
+  return file.ReadAs<float>(1, PixelWindow{0, 0, file.width(), file.height()});
+}
+
+LossStep RejectionStep(int fate) {
+  switch (static_cast<PixelFate>(fate)) {
+    case PixelFate::kLeftRight: return LossStep::kRejectedLeftRight;
+    case PixelFate::kNotUnique: return LossStep::kRejectedUnique;
+    case PixelFate::kRangeEnd: return LossStep::kRejectedRangeEnd;
+    case PixelFate::kNoRange: return LossStep::kRejectedNoRange;
+    case PixelFate::kSpeckle: return LossStep::kRejectedSpeckle;
+    case PixelFate::kMedian: return LossStep::kRejectedMedian;
+    default: break;
+  }
+  return LossStep::kNotMatched;
+}
+
+}  // namespace
+
+const char* LossStepName(LossStep step) {
+  static const char* const kNames[kLossSteps] = {"measured",
+                                                 "no pair saw it",
+                                                 "no job covers it",
+                                                 "fused: hole filling",
+                                                 "fused: flat-region levelling",
+                                                 "fused: outvoted",
+                                                 "dropped: triangulation",
+                                                 "dropped: label check",
+                                                 "matched wrong",
+                                                 "rejected: left-right",
+                                                 "rejected: uniqueness",
+                                                 "rejected: range end",
+                                                 "rejected: no range",
+                                                 "rejected: speckle",
+                                                 "rejected: median",
+                                                 "not matched (masked)"};
+  const int i = static_cast<int>(step);
+  return i < kLossSteps ? kNames[i] : nullptr;
+}
+
+LossBudget ComputeLossBudget(const std::string& run, const std::string& manifest, const LossBudgetOptions& options) {
+  const auto start = std::chrono::steady_clock::now();
+  const fs::path run_dir(run), scene_dir = fs::path(manifest).parent_path();
+  const nlohmann::json scene = ReadJsonFile(manifest);
+  const nlohmann::json plan = ReadJsonFile((run_dir / "plan.json").string());
+  if (!scene.contains("views") || !scene.contains("ground_truth") || !scene.contains("scene")) {
+    throw Error(ErrorCategory::kInvalidInput, manifest + ": not a synth manifest");
+  }
+  if (!plan.contains("jobs") || !plan.contains("config")) {
+    throw Error(ErrorCategory::kInvalidInput, (run_dir / "plan.json").string() + ": not a run's plan");
+  }
+
+  // The run's images as the scene's views, and their RPCs.
+  const nlohmann::json& views = scene["views"];
+  std::vector<std::string> run_images = plan["config"].value("images", std::vector<std::string>{});
+  std::vector<RpcModel> rpcs;
+  std::vector<int> view_of_image;
+  for (const std::string& spec : run_images) {
+    const std::string name = ImageName(spec);
+    int found = -1;
+    for (std::size_t v = 0; v < views.size(); ++v) {
+      if (fs::path(views[v].value("image", std::string())).filename().string() == name) found = static_cast<int>(v);
+    }
+    if (found < 0)
+      throw Error(ErrorCategory::kInvalidInput, run + ": its image " + name + " is not a view of " + manifest);
+    view_of_image.push_back(found);
+    rpcs.push_back(
+        ReadImageRpc((scene_dir / views[static_cast<std::size_t>(found)]["image"].get<std::string>()).string()));
+  }
+
+  // The DSM against the truth, with the bound; the truth and the run's rasters on the truth's grid.
+  LossBudget budget;
+  const std::string truth_path = (scene_dir / scene["ground_truth"]["dsm"].get<std::string>()).string();
+  const std::string truth_labels_path = (scene_dir / scene["ground_truth"]["labels"].get<std::string>()).string();
+  const std::string dsm_path = (run_dir / "dsm.tif").string(), labels_path = (run_dir / "labels.tif").string();
+  const bool run_labels = fs::exists(labels_path);
+  const VisibilityMaps visibility = ReadVisibilityMaps(manifest, (run_dir / "report.json").string());
+  const DsmVisibility seen = visibility.view();
+  Image<float> abs_error;
+  std::array<double, 6> gt{};
+  std::string crs;
+  budget.metrics = EvaluateDsmFiles(dsm_path, truth_path, options.eval, run_labels ? labels_path : "",
+                                    run_labels ? truth_labels_path : "", &abs_error, &gt, &crs, &seen);
+  const Image<float> truth = ReadFloat(truth_path);
+  const RasterDataset truth_labels_file(truth_labels_path);
+  const Image<std::uint8_t> truth_labels = truth_labels_file.Read<std::uint8_t>();
+  const int width = truth.width(), height = truth.height();
+  const TargetGrid grid{width, height, gt, crs};
+  const std::vector<bool> outside =
+      options.eval.crop_to_dsm ? internal::CellsOutsideRaster(dsm_path, grid) : std::vector<bool>();
+  const std::string filled_path = (run_dir / "filled.tif").string();
+  const Image<float> filled = fs::exists(filled_path) ? WarpOntoGrid(filled_path, grid, "near") : Image<float>();
+  const Image<float> fused_labels = run_labels ? WarpOntoGrid(labels_path, grid, "near") : Image<float>();
+  const ProjectedCrs projection = ProjectedCrs::FromEpsg(std::stoi(scene["scene"]["crs"].get<std::string>().substr(5)));
+  const DsmRegistration& shift = budget.metrics.registration;
+  // The truth cell's point in the run's frame: the registration moved the DSM onto the truth.
+  const double dx = shift.applied ? shift.dx_m : 0, dy = shift.applied ? shift.dy_m : 0;
+  const double dz = shift.applied ? shift.dz_m : 0;
+
+  // Each pair's outcome at each cell: unseen unless both its views see the cell.
+  const nlohmann::json& jobs = plan["jobs"];
+  int pairs = 0;
+  for (const nlohmann::json& j : jobs) pairs = std::max(pairs, j.at("pair").get<int>() + 1);
+  std::vector<std::array<int, 2>> pair_images(static_cast<std::size_t>(pairs), {-1, -1});
+  for (const nlohmann::json& j : jobs) {
+    pair_images[j.at("pair").get<std::size_t>()] = {j.at("images").at(0).get<int>(), j.at("images").at(1).get<int>()};
+  }
+  std::vector<Image<std::uint8_t>> view_seen;
+  for (const nlohmann::json& v : views) {
+    const RasterDataset file((scene_dir / v["visible"].get<std::string>()).string());
+    view_seen.push_back(file.Read<std::uint8_t>());
+  }
+  const std::size_t cells = static_cast<std::size_t>(width) * height;
+  std::vector<std::uint8_t> outcome(cells * static_cast<std::size_t>(std::max(pairs, 1)), kUnseen);
+  for (std::size_t i = 0; i < cells; ++i) {
+    const int x = static_cast<int>(i % width), y = static_cast<int>(i / width);
+    for (int p = 0; p < pairs; ++p) {
+      const auto [a, b] = pair_images[static_cast<std::size_t>(p)];
+      if (a < 0) continue;
+      const auto& sa = view_seen[static_cast<std::size_t>(view_of_image[static_cast<std::size_t>(a)])];
+      const auto& sb = view_seen[static_cast<std::size_t>(view_of_image[static_cast<std::size_t>(b)])];
+      if (sa(x, y) != 0 && sb(x, y) != 0) outcome[i * pairs + p] = kSeenNoJob;
+    }
+  }
+
+  // Each job: the truth cells of its core box through its rectification.
+  for (const nlohmann::json& j : jobs) {
+    ++budget.jobs;
+    const fs::path folder = run_dir / "jobs" / j.at("name").get<std::string>();
+    if (!fs::exists(folder / "rectification.json") || !fs::exists(folder / "fate.tif")) {
+      ++budget.jobs_without_diagnostics;
+      continue;
+    }
+    const std::string rect_path = (folder / "rectification.json").string();
+    const Rectification rect = RectificationFromJson(ReadJsonFile(rect_path), rect_path);
+    const RasterDataset fate_file((folder / "fate.tif").string());
+    const Image<std::uint8_t> fate = fate_file.Read<std::uint8_t>();
+    const Image<float> disparity = ReadFloat((folder / "disparity.tif").string());
+    const int p = j.at("pair").get<int>();
+    const RpcModel& left = rpcs[j.at("images").at(0).get<std::size_t>()];
+    const RpcModel& right = rpcs[j.at("images").at(1).get<std::size_t>()];
+    const std::array<double, 4> core = j.at("utm").get<std::array<double, 4>>();
+    const double threshold = options.eval.threshold_m;
+#pragma omp parallel for schedule(dynamic, 16)
+    for (int y = 0; y < height; ++y) {
+      const double n_run = gt[3] + (y + 0.5) * gt[5] - dy;
+      if (!(n_run >= core[1] && n_run < core[3])) continue;
+      for (int x = 0; x < width; ++x) {
+        const double e_run = gt[0] + (x + 0.5) * gt[1] - dx;
+        if (!(e_run >= core[0] && e_run < core[2])) continue;
+        const std::size_t i = static_cast<std::size_t>(y) * width + x;
+        std::uint8_t& o = outcome[i * pairs + p];
+        if (o == kUnseen || !std::isfinite(truth(x, y))) continue;
+        double lon = 0, lat = 0;
+        projection.Inverse({e_run, n_run}, &lon, &lat);
+        // The true disparity, and its change for the threshold's height.
+        const auto rectified = [&](double h, double* u, double* v, double* d) {
+          const ImagePoint l = left.Project(lon, lat, h), r = right.Project(lon, lat, h);
+          const Eigen::Vector3d lu = rect.left_map * Eigen::Vector3d(l.col, l.row, 1);
+          const Eigen::Vector3d ru = rect.right_map * Eigen::Vector3d(r.col, r.row, 1);
+          *u = lu.x();
+          *v = lu.y();
+          *d = lu.x() - ru.x();
+        };
+        const double h = truth(x, y) + dz;
+        double u, v, d, u1, v1, d1;
+        rectified(h, &u, &v, &d);
+        rectified(h + threshold, &u1, &v1, &d1);
+        const int iu = static_cast<int>(std::lround(u)), iv = static_cast<int>(std::lround(v));
+        if (iu < 0 || iv < 0 || iu >= fate.width() || iv >= fate.height()) {
+          o = kRejected + static_cast<int>(PixelFate::kNotMatched);
+          continue;
+        }
+        const int f = fate(iu, iv);
+        if (f < static_cast<int>(PixelFate::kMatched)) {
+          o = static_cast<std::uint8_t>(kRejected + f);
+          continue;
+        }
+        const bool right_match = std::abs(disparity(iu, iv) - d) <= std::abs(d1 - d);
+        if (!right_match) {
+          o = kWrong;
+        } else if (f == static_cast<int>(PixelFate::kLabelCheck)) {
+          o = kRightLabelCheck;
+        } else if (f == static_cast<int>(PixelFate::kTriangulation) || f == static_cast<int>(PixelFate::kMatched)) {
+          o = kRightTriangulation;
+        } else {
+          o = kRightPoint;  // kPoint, kOtherTile
+        }
+      }
+    }
+  }
+  if (budget.jobs_without_diagnostics == budget.jobs) {
+    throw Error(ErrorCategory::kInvalidInput,
+                run + ": no job has diagnostics (run it with --diagnostics, or the config's \"diagnostics\": true)");
+  }
+
+  // The labels the run levels (PipelineConfig::flat_regions).
+  std::vector<int> flat_labels;
+  if (plan["config"].contains("flat_regions"))
+    flat_labels = plan["config"]["flat_regions"].value("labels", flat_labels);
+  // Each pair's tally over the scored cells.
+  budget.pairs.resize(static_cast<std::size_t>(pairs));
+  for (int p = 0; p < pairs; ++p)
+    budget.pairs[static_cast<std::size_t>(p)].images = pair_images[static_cast<std::size_t>(p)];
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * width + x;
+      if (!std::isfinite(truth(x, y)) || (!outside.empty() && outside[i])) continue;
+      for (int p = 0; p < pairs; ++p) {
+        const std::uint8_t o = outcome[i * pairs + p];
+        if (o == kUnseen) continue;
+        PairLosses& pl = budget.pairs[static_cast<std::size_t>(p)];
+        for (PairTally* t : {&pl.all, &pl.per_class[truth_labels(x, y)]}) {
+          ++t->seen;
+          t->right += o == kRightPoint || o == kRightTriangulation || o == kRightLabelCheck;
+          t->wrong += o == kWrong;
+          t->rejected += o >= kRejected;
+        }
+      }
+    }
+  }
+
+  // Each cell charged to the first step that lost it.
+  budget.steps.assign(kLossSteps, 0);
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const std::size_t i = static_cast<std::size_t>(y) * width + x;
+      if (!std::isfinite(truth(x, y)) || (!outside.empty() && outside[i])) continue;
+      LossStep step = LossStep::kMeasured;
+      const float error = abs_error(x, y);
+      if (!(error < options.eval.threshold_m)) {
+        int count[8] = {};  // outcomes kSeenNoJob ... kRightLabelCheck
+        int rejected[kPixelFates] = {};
+        bool any_seen = false;
+        for (int p = 0; p < pairs; ++p) {
+          const std::uint8_t o = outcome[i * pairs + p];
+          if (o == kUnseen) continue;
+          any_seen = true;
+          if (o >= kRejected) {
+            ++rejected[o - kRejected];
+          } else {
+            ++count[o];
+          }
+        }
+        const int most_rejected =
+            static_cast<int>(std::max_element(rejected, rejected + kPixelFates) - rejected);  // first of a tie
+        const bool flat = !fused_labels.empty() && std::isfinite(fused_labels(x, y)) &&
+                          std::find(flat_labels.begin(), flat_labels.end(),
+                                    static_cast<std::uint8_t>(fused_labels(x, y))) != flat_labels.end();
+        if (!any_seen) {
+          step = LossStep::kNoPairSaw;
+        } else if (count[kRightPoint] > 0) {
+          step = !filled.empty() && filled(x, y) == 1 ? LossStep::kFusionFilled
+                 : flat                               ? LossStep::kFusionLevelled
+                                                      : LossStep::kFusionOutvoted;
+        } else if (count[kRightTriangulation] > 0) {
+          step = LossStep::kDroppedTriangulation;
+        } else if (count[kRightLabelCheck] > 0) {
+          step = LossStep::kDroppedLabelCheck;
+        } else if (count[kWrong] > 0) {
+          step = LossStep::kMatchedWrong;
+        } else if (rejected[most_rejected] > 0) {
+          step = RejectionStep(most_rejected);
+        } else {
+          step = LossStep::kNoJob;
+        }
+      }
+      const std::uint8_t label = truth_labels(x, y);
+      ++budget.cells;
+      ++budget.steps[static_cast<std::size_t>(step)];
+      ++budget.class_cells[label];
+      std::vector<std::int64_t>& c = budget.class_steps[label];
+      if (c.empty()) c.assign(kLossSteps, 0);
+      ++c[static_cast<std::size_t>(step)];
+    }
+  }
+  budget.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  return budget;
+}
+
+}  // namespace satstereo
