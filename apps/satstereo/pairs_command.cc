@@ -67,8 +67,8 @@ class PairsCommand : public Command {
     std::printf("AOI lon %.6f..%.6f lat %.6f..%.6f, heights %.1f..%.1f m; %zu pairs, %zu selected\n", aoi.min_lon_deg,
                 aoi.max_lon_deg, aoi.min_lat_deg, aoi.max_lat_deg, hmin, hmax, selection.pairs.size(),
                 selection.selected.size());
-    std::printf("%4s  %-24s %-24s %6s %11s %7s %6s %5s %6s %7s  %s\n", "rank", "first", "second", "angle", "incidence",
-                "overlap", "days", "month", "sun", "cost", "status");
+    std::printf("%4s  %-24s %-24s %6s %11s %7s %6s %5s %4s %6s %7s  %s\n", "rank", "first", "second", "angle",
+                "incidence", "overlap", "days", "month", "leaf", "sun", "cost", "status");
     for (const PairFigures& f : selection.pairs) {
       const auto number = [](double v, const char* format) {
         char text[32];
@@ -78,10 +78,11 @@ class PairsCommand : public Command {
       };
       char incidence[32];
       std::snprintf(incidence, sizeof(incidence), "%.1f/%.1f", f.incidence_first_deg, f.incidence_second_deg);
-      std::printf("%4s  %-24s %-24s %6.1f %11s %6.0f%% %6s %5s %6s %7.2f  %s\n",
+      const char* leaf = f.leaf_change < 0 ? "-" : (f.leaf_change == 1 ? "diff" : "same");
+      std::printf("%4s  %-24s %-24s %6.1f %11s %6.0f%% %6s %5s %4s %6s %7.2f  %s\n",
                   f.rank > 0 ? std::to_string(f.rank).c_str() : "-", views[f.first].name.c_str(),
                   views[f.second].name.c_str(), f.intersection_deg, incidence, 100 * f.overlap,
-                  number(f.gap_days, "%.0f").c_str(), number(f.month_difference, "%.0f").c_str(),
+                  number(f.gap_days, "%.0f").c_str(), number(f.month_difference, "%.0f").c_str(), leaf,
                   number(f.sun_angle_deg, "%.1f").c_str(), f.cost, f.reason.c_str());
     }
   }

@@ -106,7 +106,8 @@ class PairSelectionOptions(Options):
     weight_season: float
     weight_sun: float
     weight_incidence: float
-    def __init__(self, *, min_intersection_deg: float = ..., max_intersection_deg: float = ..., max_incidence_deg: float = ..., min_overlap: float = ..., max_pairs: int = ..., ideal_min_intersection_deg: float = ..., ideal_max_intersection_deg: float = ..., weight_angle: float = ..., max_gap_days: float = ..., weight_gap: float = ..., weight_season: float = ..., weight_sun: float = ..., weight_incidence: float = ...) -> None: ...
+    weight_leaf: float
+    def __init__(self, *, min_intersection_deg: float = ..., max_intersection_deg: float = ..., max_incidence_deg: float = ..., min_overlap: float = ..., max_pairs: int = ..., ideal_min_intersection_deg: float = ..., ideal_max_intersection_deg: float = ..., weight_angle: float = ..., max_gap_days: float = ..., weight_gap: float = ..., weight_season: float = ..., weight_sun: float = ..., weight_incidence: float = ..., weight_leaf: float = ...) -> None: ...
 
 class PipelineConfig(Options):
     images: list[Any]

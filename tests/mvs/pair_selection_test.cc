@@ -108,9 +108,39 @@ TEST(PairSelection, MeasuresThePairFigures) {
   EXPECT_NEAR(f.cost_season, 5.0, 1e-12);
   EXPECT_NEAR(f.cost_sun, f.sun_angle_deg / 10.0, 1e-12);
   EXPECT_NEAR(f.cost_incidence, 0.5 * 20.0 / 10.0, 1e-6);
-  EXPECT_NEAR(f.cost, f.cost_angle + f.cost_gap + f.cost_season + f.cost_sun + f.cost_incidence, 1e-12);
+  EXPECT_EQ(f.leaf_change, 1);  // June in leaf, January not
+  EXPECT_EQ(f.cost_leaf, 0.0);  // off by default
+  EXPECT_NEAR(f.cost, f.cost_angle + f.cost_gap + f.cost_season + f.cost_sun + f.cost_incidence + f.cost_leaf, 1e-12);
   EXPECT_TRUE(f.selected);
   EXPECT_EQ(f.reason, "kept");
+}
+
+// The leaf term: April and May are a month apart but on either side of leaf-out; August and
+// September are alike. With the term (weight 10) the alike pair ranks first though its dates are
+// further apart; with its weight at 0, the default, the closer dates win.
+TEST(PairSelection, ADateOnEachSideOfLeafOutCostsTheLeafWeight) {
+  const std::vector<ViewInfo> views = {
+      View("april", 10, 90, 2020, 4, 20, 130, 55), View("may", 20, 270, 2020, 5, 20, 130, 60),
+      View("august", 10, 80, 2021, 8, 1, 130, 62), View("september", 20, 260, 2021, 9, 15, 130, 52)};
+  const auto find = [](const PairSelection& s, int a, int b) {
+    for (const PairFigures& f : s.pairs) {
+      if (f.first == a && f.second == b) return f;
+    }
+    ADD_FAILURE() << a << " " << b;
+    return PairFigures{};
+  };
+  PairSelectionOptions leaf;
+  leaf.weight_leaf = 10;
+  const PairSelection s = SelectPairs(views, Aoi(), leaf);
+  const PairFigures spring = find(s, 0, 1), summer = find(s, 2, 3);
+  EXPECT_EQ(spring.leaf_change, 1);
+  EXPECT_NEAR(spring.cost_leaf, 10.0, 1e-12);
+  EXPECT_EQ(summer.leaf_change, 0);
+  EXPECT_EQ(summer.cost_leaf, 0.0);
+  EXPECT_LT(summer.rank, spring.rank);
+  const PairSelection without = SelectPairs(views, Aoi());
+  EXPECT_EQ(find(without, 0, 1).cost_leaf, 0.0);
+  EXPECT_LT(find(without, 0, 1).rank, find(without, 2, 3).rank);
 }
 
 // Known good and bad pairs: the good ones rank first, the bad ones are rejected or ranked last, each
@@ -203,6 +233,8 @@ TEST(PairSelection, RejectsBadInput) {
   EXPECT_NEAR(f.cost_gap, 6.0, 1e-12);
   EXPECT_NEAR(f.cost_season, 3.0, 1e-12);
   EXPECT_EQ(f.cost_sun, 0.0);
+  EXPECT_EQ(f.leaf_change, -1);
+  EXPECT_EQ(f.cost_leaf, 0.0);
 }
 
 }  // namespace

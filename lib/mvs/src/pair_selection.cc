@@ -90,6 +90,13 @@ PairSelection SelectPairs(const std::vector<ViewInfo>& views, const GroundVolume
         f.gap_days = std::abs(*a.time_days - *b.time_days);
         f.month_difference =
             static_cast<int>(CyclicDifference(MonthOfDays(*a.time_days), MonthOfDays(*b.time_days), 12));
+        // Deciduous crowns are in leaf May - October in the north, November - April in the south.
+        const auto leaf_on = [north = result.centre.lat_deg >= 0](double days) {
+          const int month = MonthOfDays(days);
+          const bool summer = month >= 5 && month <= 10;
+          return north ? summer : !summer;
+        };
+        f.leaf_change = leaf_on(*a.time_days) != leaf_on(*b.time_days) ? 1 : 0;
       }
       if (std::isfinite(a.sun_azimuth_deg) && std::isfinite(a.sun_elevation_deg) && std::isfinite(b.sun_azimuth_deg) &&
           std::isfinite(b.sun_elevation_deg)) {
@@ -110,7 +117,8 @@ PairSelection SelectPairs(const std::vector<ViewInfo>& views, const GroundVolume
       f.cost_season = options.weight_season * (f.month_difference >= 0 ? f.month_difference : 3);
       f.cost_sun = f.sun_angle_deg >= 0 ? options.weight_sun * f.sun_angle_deg / 10.0 : 0.0;
       f.cost_incidence = options.weight_incidence * std::max(f.incidence_first_deg, f.incidence_second_deg) / 10.0;
-      f.cost = f.cost_angle + f.cost_gap + f.cost_season + f.cost_sun + f.cost_incidence;
+      f.cost_leaf = f.leaf_change == 1 ? options.weight_leaf : 0.0;
+      f.cost = f.cost_angle + f.cost_gap + f.cost_season + f.cost_sun + f.cost_incidence + f.cost_leaf;
 
       const double max_incidence = std::max(f.incidence_first_deg, f.incidence_second_deg);
       if (f.overlap < options.min_overlap) {

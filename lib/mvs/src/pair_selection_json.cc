@@ -40,6 +40,7 @@ nlohmann::json PairFiguresToJson(const PairFigures& f, const std::array<std::str
           {"overlap", f.overlap},
           {"gap_days", Known(f.gap_days)},
           {"month_difference", f.month_difference < 0 ? nlohmann::json(nullptr) : nlohmann::json(f.month_difference)},
+          {"leaf_change", f.leaf_change < 0 ? nlohmann::json(nullptr) : nlohmann::json(f.leaf_change == 1)},
           {"sun_angle_deg", Known(f.sun_angle_deg)},
           {"sun_azimuth_difference_deg", Known(f.sun_azimuth_difference_deg)},
           {"sun_elevation_difference_deg", Known(f.sun_elevation_difference_deg)},
@@ -49,7 +50,8 @@ nlohmann::json PairFiguresToJson(const PairFigures& f, const std::array<std::str
             {"gap", f.cost_gap},
             {"season", f.cost_season},
             {"sun", f.cost_sun},
-            {"incidence", f.cost_incidence}}},
+            {"incidence", f.cost_incidence},
+            {"leaf", f.cost_leaf}}},
           {"accepted", f.accepted},
           {"selected", f.selected},
           {"rank", f.rank},
@@ -73,6 +75,9 @@ PairFigures PairFiguresFromJson(const nlohmann::json& j, std::array<std::string,
   f.overlap = j.at("overlap");
   f.gap_days = KnownOrMinusOne(j.at("gap_days"));
   f.month_difference = j.at("month_difference").is_null() ? -1 : j.at("month_difference").get<int>();
+  // Plans from before the leaf term have neither key.
+  const nlohmann::json leaf = j.value("leaf_change", nlohmann::json());
+  f.leaf_change = leaf.is_null() ? -1 : (leaf.get<bool>() ? 1 : 0);
   f.sun_angle_deg = KnownOrMinusOne(j.at("sun_angle_deg"));
   f.sun_azimuth_difference_deg = KnownOrMinusOne(j.at("sun_azimuth_difference_deg"));
   f.sun_elevation_difference_deg = KnownOrMinusOne(j.at("sun_elevation_difference_deg"));
@@ -83,6 +88,7 @@ PairFigures PairFiguresFromJson(const nlohmann::json& j, std::array<std::string,
   f.cost_season = terms.at("season");
   f.cost_sun = terms.at("sun");
   f.cost_incidence = terms.at("incidence");
+  f.cost_leaf = terms.value("leaf", 0.0);
   f.accepted = j.at("accepted");
   f.selected = j.at("selected");
   f.rank = j.at("rank");

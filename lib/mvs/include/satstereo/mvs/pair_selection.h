@@ -29,6 +29,7 @@ struct PairSelectionOptions {
   double weight_angle = 1;
   double max_gap_days = 180;
   double weight_gap = 1, weight_season = 1, weight_sun = 1, weight_incidence = 0.5;
+  double weight_leaf = 0;  // off: docs/tuning.md
 
   bool Check(std::string* why) const;
 
@@ -67,6 +68,11 @@ struct PairSelectionOptions {
     visit(Field{"weight_incidence", "", 0, kUnbounded,
                 "weight of the larger incidence of the two views, in units of 10 degrees (occlusions, resolution)"},
           o.weight_incidence);
+    visit(Field{"weight_leaf", "", 0, kUnbounded,
+                "cost of a pair whose dates differ in leaf state: one in the deciduous growing season (May - October "
+                "north of the equator, November - April south of it) and one outside it; the crowns' texture changes "
+                "and they no longer match (0 when a date is unknown)"},
+          o.weight_leaf);
   }
 };
 
@@ -82,6 +88,7 @@ struct PairFigures {
   double overlap = 0;         // share of the AOI both images see
   double gap_days = -1;       // -1 when a date is unknown
   int month_difference = -1;  // cyclic, 0..6; -1 when unknown
+  int leaf_change = -1;       // 1: one date in the growing season and the other not, 0: alike, -1: unknown
   double sun_angle_deg = -1;  // between the sun directions; -1 when unknown
   double sun_azimuth_difference_deg = -1, sun_elevation_difference_deg = -1;
 
@@ -89,7 +96,7 @@ struct PairFigures {
   bool accepted = false;
   std::string reason;  // why it was rejected, or "kept" / "beyond max_pairs"
   double cost = 0;     // the sum of the terms below
-  double cost_angle = 0, cost_gap = 0, cost_season = 0, cost_sun = 0, cost_incidence = 0;
+  double cost_angle = 0, cost_gap = 0, cost_season = 0, cost_sun = 0, cost_incidence = 0, cost_leaf = 0;
   int rank = 0;  // 1-based among the accepted pairs; 0 when rejected
   bool selected = false;
 };
