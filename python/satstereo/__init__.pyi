@@ -75,8 +75,9 @@ class FusionOptions(Options):
     height_from_label: bool
     canopy_labels: list[Any]
     canopy_quantile: float
+    pair_agreement_m: float
     tile_cells: int
-    def __init__(self, *, label_fusion: str = ..., min_points: int = ..., min_neighbours: int = ..., support_below: int = ..., co_register: bool = ..., max_shift_m: float = ..., registration_window_cells: int = ..., fill_holes: bool = ..., max_hole_cells: int = ..., ground_labels: list[Any] = ..., ground_max_above_m: float = ..., ground_window_m: float = ..., height_from_label: bool = ..., canopy_labels: list[Any] = ..., canopy_quantile: float = ..., tile_cells: int = ...) -> None: ...
+    def __init__(self, *, label_fusion: str = ..., min_points: int = ..., min_neighbours: int = ..., support_below: int = ..., co_register: bool = ..., max_shift_m: float = ..., registration_window_cells: int = ..., fill_holes: bool = ..., max_hole_cells: int = ..., ground_labels: list[Any] = ..., ground_max_above_m: float = ..., ground_window_m: float = ..., height_from_label: bool = ..., canopy_labels: list[Any] = ..., canopy_quantile: float = ..., pair_agreement_m: float = ..., tile_cells: int = ...) -> None: ...
 
 class OpenCvSgbmOptions(Options):
     min_disparity: int

@@ -282,6 +282,41 @@ TEST(Canopy, CrownsTakeAnUpperQuantileOfTheirPoints) {
   EXPECT_TRUE(test::CheckRefuses(o, "canopy_quantile"));
 }
 
+// Pair agreement: a cell with two pairs at 10 m (one point each) and a third at 20 m (five points)
+// takes 10 m; with it off, the median of all seven points is 20 m. Two pairs that disagree, or all
+// pairs agreeing, change nothing.
+TEST(PairAgreement, APairThatNoOtherPairConfirmsIsLeftOut) {
+  const UtmZone zone = UtmZoneFromEpsg(32631);
+  const FusionGrid grid = MakeFusionGrid(zone, {500000, 4000000, 500003, 4000001}, 1.0);
+  ASSERT_EQ(grid.width, 3);
+  auto cloud = std::make_shared<PointCloud>();
+  cloud->crs = zone;
+  const auto add = [&](int cell, double h, std::uint16_t pair) {
+    cloud->Add(grid.min_e + cell + 0.5, grid.max_n - 0.5, h, 2, 100, 1.0f, 0.0f, pair);
+  };
+  add(0, 10.0, 0);
+  add(0, 10.4, 1);
+  for (int k = 0; k < 5; ++k) add(0, 20.0 + 0.1 * k, 2);
+  add(1, 10.0, 0);  // two pairs 10 m apart: no agreement, both kept
+  add(1, 20.0, 1);
+  add(1, 20.5, 1);
+  for (int k = 0; k < 3; ++k) add(2, 30.0 + 0.2 * k, static_cast<std::uint16_t>(k));  // all agree
+  FusionOptions o;
+  const FusedRasters plain = FuseInMemory(grid, {InMemoryChunk(cloud)}, o);
+  EXPECT_FLOAT_EQ(plain.dsm(0, 0), 20.1f);
+  o.pair_agreement_m = 1.0;
+  const FusedRasters agreed = FuseInMemory(grid, {InMemoryChunk(cloud)}, o);
+  EXPECT_FLOAT_EQ(agreed.dsm(0, 0), 10.2f);  // the median of 10 and 10.4
+  EXPECT_EQ(agreed.count(0, 0), 7);          // the cell's points and pairs stay its own
+  EXPECT_EQ(agreed.pairs(0, 0), 3);
+  EXPECT_FLOAT_EQ(agreed.dsm(1, 0), plain.dsm(1, 0));
+  EXPECT_FLOAT_EQ(agreed.dsm(2, 0), plain.dsm(2, 0));
+  o.pair_agreement_m = 0.3;  // 10 and 10.4 no longer agree
+  EXPECT_FLOAT_EQ(FuseInMemory(grid, {InMemoryChunk(cloud)}, o).dsm(0, 0), 20.1f);
+  o.pair_agreement_m = -1;
+  EXPECT_TRUE(test::CheckRefuses(o, "pair_agreement_m"));
+}
+
 // A 12 x 12 block of data in a 20 x 20 grid, heights rising east, with a 4 x 4 hole (a building's
 // occlusion shadow) and the rest empty: the hole takes the lowest cell that encloses it (the one west
 // of its row, or the lowest diagonal end) and that cell's label; nothing beyond the block's edges or

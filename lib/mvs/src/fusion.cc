@@ -175,6 +175,45 @@ void ForEachNeighbourCell(const CellWindow& w, int col, int row, bool with_centr
   }
 }
 
+// FusionOptions::pair_agreement_m: keeps the heights of the pairs whose median lies within `tolerance`
+// of another pair's median, when there are such pairs; the others stay as they are. `heights` and
+// `pairs` run in parallel; their order is kept.
+void KeepAgreeingPairs(double tolerance, std::vector<float>* heights, std::vector<std::uint16_t>* pairs,
+                       std::vector<std::pair<std::uint16_t, float>>* scratch) {
+  const std::size_t n = heights->size();
+  scratch->clear();
+  for (std::size_t i = 0; i < n; ++i) scratch->push_back({(*pairs)[i], (*heights)[i]});
+  std::sort(scratch->begin(), scratch->end());
+  // Each pair's median (the upper one), in pair order.
+  std::vector<std::pair<std::uint16_t, float>> medians;
+  for (std::size_t a = 0; a < scratch->size();) {
+    std::size_t b = a;
+    while (b < scratch->size() && (*scratch)[b].first == (*scratch)[a].first) ++b;
+    medians.push_back({(*scratch)[a].first, (*scratch)[a + (b - a) / 2].second});
+    a = b;
+  }
+  if (medians.size() < 2) return;
+  std::vector<std::uint16_t> agreeing;
+  for (std::size_t p = 0; p < medians.size(); ++p) {
+    for (std::size_t q = 0; q < medians.size(); ++q) {
+      if (p != q && std::abs(medians[p].second - medians[q].second) <= tolerance) {
+        agreeing.push_back(medians[p].first);
+        break;
+      }
+    }
+  }
+  if (agreeing.empty() || agreeing.size() == medians.size()) return;
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!std::binary_search(agreeing.begin(), agreeing.end(), (*pairs)[i])) continue;
+    (*heights)[out] = (*heights)[i];
+    (*pairs)[out] = (*pairs)[i];
+    ++out;
+  }
+  heights->resize(out);
+  pairs->resize(out);
+}
+
 // Per-cell statistics of the binned samples; with `only_pair`, of that pair's samples alone (heights only).
 FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
                     std::optional<std::uint16_t> only_pair = std::nullopt) {
@@ -183,7 +222,9 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
   const LabelSet canopy_labels(options.canopy_labels);
   std::vector<Sample> subset, gathered;
   std::vector<float> heights, deviation, intensities;
-  std::vector<std::uint16_t> pair_ids;
+  std::vector<std::uint16_t> pair_ids, height_pairs;
+  std::vector<std::pair<std::uint16_t, float>> agreement_scratch;
+  const bool agreement = options.pair_agreement_m > 0 && !only_pair;
   for (int row = 0; row < w.height; ++row) {
     for (int col = 0; col < w.width; ++col) {
       const std::size_t k = static_cast<std::size_t>(row) * w.width + col;
@@ -225,17 +266,25 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
       // FusionOptions::height_from_label: only the samples of the cell's label (it has at least one).
       const bool by_label = options.height_from_label && !only_pair && label != kNoLabel;
       heights.clear();
+      height_pairs.clear();
       if (supported) {
         ForEachNeighbourCell(w, col, row, true, [&](std::size_t kk) {
           for (std::size_t i = binned.offset[kk]; i < binned.offset[kk + 1]; ++i) {
-            if (!by_label || binned.samples[i].label == label) heights.push_back(binned.samples[i].h);
+            if (!by_label || binned.samples[i].label == label) {
+              heights.push_back(binned.samples[i].h);
+              if (agreement) height_pairs.push_back(binned.samples[i].pair);
+            }
           }
         });
       } else {
         for (std::size_t i = 0; i < n; ++i) {
-          if (!by_label || s[i].label == label) heights.push_back(s[i].h);
+          if (!by_label || s[i].label == label) {
+            heights.push_back(s[i].h);
+            if (agreement) height_pairs.push_back(s[i].pair);
+          }
         }
       }
+      if (agreement) KeepAgreeingPairs(options.pair_agreement_m, &heights, &height_pairs, &agreement_scratch);
       const bool canopy = by_label && canopy_labels.Contains(label);
       // A cell's own samples (or its neighbours', gathered) come sorted by height (SampleLess), and so
       // do those of its label: their median and deviation need no selection.

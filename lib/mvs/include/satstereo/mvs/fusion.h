@@ -67,6 +67,7 @@ struct FusionOptions {
   bool height_from_label = false;
   std::vector<std::uint8_t> canopy_labels;
   double canopy_quantile = 0.8;
+  double pair_agreement_m = 0;
   int tile_cells = 512;
   bool Check(std::string* why) const;
 
@@ -123,6 +124,11 @@ struct FusionOptions {
                 "not the median: a crown's points spread down its flanks; []: off"},
           o.canopy_labels);
     visit(Field{"canopy_quantile", "", 0, 1, "the quantile of a crown's heights"}, o.canopy_quantile);
+    visit(Field{"pair_agreement_m", "m", 0, 1e4,
+                "a cell seen by several pairs takes its height from the pairs whose median height lies within this "
+                "of another pair's, when some do (a third view confirms a pair; lone pairs are outvoted "
+                "no more); 0: off"},
+          o.pair_agreement_m);
     visit(Field{"tile_cells", "cells", 16, kUnbounded, "side of an output tile of fusion"}, o.tile_cells);
   }
 };
