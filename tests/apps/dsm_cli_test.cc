@@ -259,6 +259,25 @@ TEST_F(DsmCli, DiagnosticsRecordEachPixelsFateAndTheLossBudgetFindsTheStepThatLo
   }
   EXPECT_EQ(largest_step, "rejected: uniqueness") << sb["steps"].dump();
 
+  // Heights capped at -5 m, below the roofs: the roofs are lost at the range's end or matched too low,
+  // never too high.
+  test::TempDir capped_out;
+  std::vector<std::string> capped = labels;
+  capped.insert(capped.end(), {"--height-range", "-30", "-5"});
+  const std::string c = capped_out.File("run");
+  ASSERT_EQ(test::RunCli(Args(c, capped)).exit_code, 0);
+  const nlohmann::json roofs = budget_of(c)["per_class"]["6"];
+  const double roof_cells = roofs["cells"].get<double>();
+  const nlohmann::json free_roofs = b["per_class"]["6"];
+  const double low = roofs["steps"]["matched wrong: too low"].get<double>() / roof_cells;
+  const double high = roofs["steps"]["matched wrong: too high"].get<double>() / roof_cells;
+  const double free_low =
+      free_roofs["steps"]["matched wrong: too low"].get<double>() / free_roofs["cells"].get<double>();
+  std::printf("roofs matched too low: %.2f %% with the heights free, %.2f %% capped (too high %.2f %%)\n",
+              100 * free_low, 100 * low, 100 * high);
+  EXPECT_GT(low, 5 * high) << roofs.dump();
+  EXPECT_GT(low, 2 * free_low) << roofs.dump();
+
   // A run without diagnostics has no budget: said so, exit 3.
   test::TempDir plain_out;
   const std::string p = plain_out.File("run");

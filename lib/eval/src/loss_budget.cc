@@ -30,10 +30,11 @@ namespace {
 enum PairOutcome : std::uint8_t {
   kUnseen = 0,      // one of its views does not see the cell
   kSeenNoJob = 1,   // seen; no job's diagnostics cover it
-  kWrong = 2,       // a disparity, wrong
+  kWrongHigh = 2,   // a disparity, wrong: the height it gives is too high
   kRightPoint = 3,  // a right disparity that became a point (of this tile or another's)
   kRightTriangulation = 4,
   kRightLabelCheck = 5,
+  kWrongLow = 6,   // a disparity, wrong: too low
   kRejected = 16,  // + the PixelFate of a pixel without a disparity (kNotMatched ... kMedian)
 };
 
@@ -69,7 +70,8 @@ const char* LossStepName(LossStep step) {
                                                  "fused: outvoted",
                                                  "dropped: triangulation",
                                                  "dropped: label check",
-                                                 "matched wrong",
+                                                 "matched wrong: too low",
+                                                 "matched wrong: too high",
                                                  "rejected: left-right",
                                                  "rejected: uniqueness",
                                                  "rejected: range end",
@@ -221,7 +223,8 @@ LossBudget ComputeLossBudget(const std::string& run, const std::string& manifest
         }
         const bool right_match = std::abs(disparity(iu, iv) - d) <= std::abs(d1 - d);
         if (!right_match) {
-          o = kWrong;
+          // The height error has the sign of the disparity error over the disparity's change per metre.
+          o = (disparity(iu, iv) - d) * (d1 - d) > 0 ? kWrongHigh : kWrongLow;
         } else if (f == static_cast<int>(PixelFate::kLabelCheck)) {
           o = kRightLabelCheck;
         } else if (f == static_cast<int>(PixelFate::kTriangulation) || f == static_cast<int>(PixelFate::kMatched)) {
@@ -256,7 +259,7 @@ LossBudget ComputeLossBudget(const std::string& run, const std::string& manifest
         for (PairTally* t : {&pl.all, &pl.per_class[truth_labels(x, y)]}) {
           ++t->seen;
           t->right += o == kRightPoint || o == kRightTriangulation || o == kRightLabelCheck;
-          t->wrong += o == kWrong;
+          t->wrong += o == kWrongHigh || o == kWrongLow;
           t->rejected += o >= kRejected;
         }
       }
@@ -272,7 +275,7 @@ LossBudget ComputeLossBudget(const std::string& run, const std::string& manifest
       LossStep step = LossStep::kMeasured;
       const float error = abs_error(x, y);
       if (!(error < options.eval.threshold_m)) {
-        int count[8] = {};  // outcomes kSeenNoJob ... kRightLabelCheck
+        int count[8] = {};  // outcomes kSeenNoJob ... kWrongLow
         int rejected[kPixelFates] = {};
         bool any_seen = false;
         for (int p = 0; p < pairs; ++p) {
@@ -300,8 +303,8 @@ LossBudget ComputeLossBudget(const std::string& run, const std::string& manifest
           step = LossStep::kDroppedTriangulation;
         } else if (count[kRightLabelCheck] > 0) {
           step = LossStep::kDroppedLabelCheck;
-        } else if (count[kWrong] > 0) {
-          step = LossStep::kMatchedWrong;
+        } else if (count[kWrongHigh] + count[kWrongLow] > 0) {
+          step = count[kWrongLow] >= count[kWrongHigh] ? LossStep::kMatchedTooLow : LossStep::kMatchedTooHigh;
         } else if (rejected[most_rejected] > 0) {
           step = RejectionStep(most_rejected);
         } else {

@@ -29,7 +29,8 @@ enum class LossStep : std::uint8_t {
   kFusionOutvoted,        // a pair's point was right; the fused height is not (the median, its label rules)
   kDroppedTriangulation,  // matched right, dropped by triangulation (residual, angle)
   kDroppedLabelCheck,     // matched right, dropped by the label consistency check
-  kMatchedWrong,          // a pair matched it, wrongly (|disparity error| above the threshold's)
+  kMatchedTooLow,         // pairs matched it, wrongly (|disparity error| above the threshold's), most too low
+  kMatchedTooHigh,        // ... most too high
   kRejectedLeftRight,     // every pair that saw it rejected it; most by the left-right check
   kRejectedUnique,        // ... by the uniqueness test
   kRejectedRangeEnd,      // ... at the range's ends
@@ -38,7 +39,7 @@ enum class LossStep : std::uint8_t {
   kRejectedMedian,        // ... by the median filter
   kNotMatched,            // ... masked, outside the crops
 };
-inline constexpr int kLossSteps = 16;
+inline constexpr int kLossSteps = 17;
 const char* LossStepName(LossStep step);
 
 struct LossBudgetOptions {
