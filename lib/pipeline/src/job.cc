@@ -295,11 +295,11 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   const LabelConsistencySummary consistency =
       CheckLabels(plan, in, job, r, &kept, c.diagnostics ? &label_kept : nullptr);
   status.seconds_label_check = SecondsSince(t);
-  if (c.diagnostics) WriteDiagnostics(folder, job, r, maps, pixels, in_core, label_kept);
   try {
+    if (c.diagnostics) WriteDiagnostics(folder, job, r, maps, pixels, in_core, label_kept);
     WritePointCloudFile((fs::path(folder) / "points.bin").string(), kept);
   } catch (const Error& e) {
-    throw ResourceFailure(e);  // the job's own output: the disk, not the job, failed
+    throw ResourceFailure(e);  // the job's own outputs: the disk, not the job, failed
   }
   status.state = JobState::kDone;
   status.points = static_cast<std::int64_t>(kept.size());
