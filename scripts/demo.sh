@@ -1,9 +1,10 @@
 #!/usr/bin/env bash
 # Installs what is missing, builds, and runs satstereo on data it makes itself: the `small` synthetic
 # city with 8 NITF views (UInt16, 11-bit, RPC00B, date and sun angles) and its ground truth, then
-# `satstereo dsm` on its NITF views and labels over its AOI, `satstereo eval dsm` against the ground
-# truth, and where the preview is; the RPC and matching commands on the real data in ../shared/data
-# when that is present.
+# `satstereo dsm` on its NITF views and labels over its AOI (with the jobs' diagnostics), `satstereo
+# eval dsm` against the ground truth and its visibility bound, `satstereo eval losses` (where the
+# missing cells were lost), and where the preview is; the RPC and matching commands on the real data
+# in ../shared/data when that is present.
 set -euo pipefail
 
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -26,10 +27,14 @@ fi
 images=("$out"/synth/view_??.ntf)
 labels=("$out"/synth/view_??_labels.tif)
 # shellcheck disable=SC2086
-"$satstereo" dsm "${images[@]}" --labels "${labels[@]}" --aoi $aoi --max-pairs 6 --fill-holes --out "$out/dsm" --overwrite
-echo "== satstereo eval dsm against the scene's ground truth (registered, then scored)"
+"$satstereo" dsm "${images[@]}" --labels "${labels[@]}" --aoi $aoi --max-pairs 6 --fill-holes --diagnostics \
+  --out "$out/dsm" --overwrite
+echo "== satstereo eval dsm against the scene's ground truth (registered, then scored) and its visibility bound"
 "$satstereo" eval dsm --dsm "$out/dsm/dsm.tif" --gt "$out/synth/gt/dsm.tif" --crop-to-dsm \
-  --labels "$out/dsm/labels.tif" --gt-labels "$out/synth/gt/labels.tif"
+  --labels "$out/dsm/labels.tif" --gt-labels "$out/synth/gt/labels.tif" \
+  --visibility "$out/synth/manifest.json" --pairs-of "$out/dsm/report.json"
+echo "== satstereo eval losses: the step that lost each truth cell the DSM misses, per class and per pair"
+"$satstereo" eval losses --run "$out/dsm" --scene "$out/synth/manifest.json"
 echo "== preview (hillshade | labels): $out/dsm/preview.png; report: $out/dsm/report.json"
 
 wv3="$root/../shared/data/shareloc_pleiades_wv3/wv3_nitf/wv3_20.NTF"
