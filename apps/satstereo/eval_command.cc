@@ -139,14 +139,14 @@ class EvalDsmCommand : public Command {
                   "A synthetic scene's manifest.json (satstereo synth): also score against its visibility bound, the "
                   "truth cells both views of a pair see and those two views see")
         ->check(kInputFile);
-    c->add_option("--pairs-of", run_report,
+    c->add_option("--pairs-of", run_report_,
                   "The run's report.json: the bound counts its selected pairs (default: every pair of views)")
         ->check(kInputFile);
     AddOptionFlags(c, &options_, [](const char* key) { return std::strcmp(key, "classes") != 0; });
     AddCommonOptions(c, &common_);
     c->callback([this] {
       files_.Check();
-      if (!run_report.empty() && visibility_.empty()) {
+      if (!run_report_.empty() && visibility_.empty()) {
         throw CLI::ValidationError("--pairs-of", "needs --visibility (the scene whose views the pairs are)");
       }
     });
@@ -160,7 +160,7 @@ class EvalDsmCommand : public Command {
     VisibilityMaps visibility;
     DsmVisibility seen;
     if (!visibility_.empty()) {
-      visibility = ReadVisibilityMaps(visibility_, run_report);
+      visibility = ReadVisibilityMaps(visibility_, run_report_);
       seen = visibility.view();
     }
     const DsmMetrics m = EvaluateDsmFiles(files_.estimate, files_.truth, options_, files_.labels, files_.truth_labels,
@@ -223,7 +223,7 @@ class EvalDsmCommand : public Command {
   }
 
   EvaluationFiles files_;
-  std::string visibility_, run_report;
+  std::string visibility_, run_report_;
   DsmEvalOptions options_;
   CommonOptions common_;
 };

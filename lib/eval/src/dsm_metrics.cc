@@ -5,7 +5,6 @@
 #include <limits>
 #include <numbers>
 
-#include "dsm_grid.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/order_statistics.h"
 #include "satstereo/geo/crs.h"
@@ -26,6 +25,34 @@ double PercentileOf(std::vector<double>* v, double fraction) {
   const auto k = std::min(v->size() - 1, static_cast<std::size_t>(fraction * static_cast<double>(v->size())));
   std::nth_element(v->begin(), v->begin() + static_cast<std::ptrdiff_t>(k), v->end());
   return (*v)[k];
+}
+
+// Per cell of `grid` (row-major), whether its centre lies outside the raster's extent (any CRS).
+std::vector<bool> CellsOutsideRaster(const std::string& raster, const TargetGrid& grid) {
+  const RasterDataset file(raster);
+  const auto dg = file.geotransform();
+  if (!dg || file.crs_wkt().empty()) {
+    throw Error(ErrorCategory::kInvalidInput, raster + ": cropping to the DSM needs its geotransform and CRS");
+  }
+  const CrsTransform to_raster(grid.crs, file.crs_wkt());
+  const auto& g = *dg;
+  const auto& gt = grid.geotransform;
+  const double det = g[1] * g[5] - g[2] * g[4];
+  std::vector<bool> outside(static_cast<std::size_t>(grid.width) * grid.height, false);
+  for (int y = 0; y < grid.height; ++y) {
+    for (int x = 0; x < grid.width; ++x) {
+      double px = gt[0] + (x + 0.5) * gt[1] + (y + 0.5) * gt[2];
+      double py = gt[3] + (x + 0.5) * gt[4] + (y + 0.5) * gt[5];
+      double pz = 0;
+      to_raster.Forward(&px, &py, &pz);
+      const double dx = px - g[0], dy = py - g[3];
+      const double c = (g[5] * dx - g[2] * dy) / det, r = (-g[4] * dx + g[1] * dy) / det;
+      if (!(c >= 0 && r >= 0 && c < file.width() && r < file.height())) {
+        outside[static_cast<std::size_t>(y) * grid.width + x] = true;
+      }
+    }
+  }
+  return outside;
 }
 
 }  // namespace
@@ -182,40 +209,8 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
   return m;
 }
 
-namespace internal {
-
-std::vector<bool> CellsOutsideRaster(const std::string& raster, const TargetGrid& grid) {
-  const RasterDataset file(raster);
-  const auto dg = file.geotransform();
-  if (!dg || file.crs_wkt().empty()) {
-    throw Error(ErrorCategory::kInvalidInput, raster + ": cropping to the DSM needs its geotransform and CRS");
-  }
-  const CrsTransform to_raster(grid.crs, file.crs_wkt());
-  const auto& g = *dg;
-  const auto& gt = grid.geotransform;
-  const double det = g[1] * g[5] - g[2] * g[4];
-  std::vector<bool> outside(static_cast<std::size_t>(grid.width) * grid.height, false);
-  for (int y = 0; y < grid.height; ++y) {
-    for (int x = 0; x < grid.width; ++x) {
-      double px = gt[0] + (x + 0.5) * gt[1] + (y + 0.5) * gt[2];
-      double py = gt[3] + (x + 0.5) * gt[4] + (y + 0.5) * gt[5];
-      double pz = 0;
-      to_raster.Forward(&px, &py, &pz);
-      const double dx = px - g[0], dy = py - g[3];
-      const double c = (g[5] * dx - g[2] * dy) / det, r = (-g[4] * dx + g[1] * dy) / det;
-      if (!(c >= 0 && r >= 0 && c < file.width() && r < file.height())) {
-        outside[static_cast<std::size_t>(y) * grid.width + x] = true;
-      }
-    }
-  }
-  return outside;
-}
-
-}  // namespace internal
-
-DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, const DsmEvalOptions& options,
-                            const std::string& labels, const std::string& truth_labels, Image<float>* abs_error,
-                            std::array<double, 6>* geotransform, std::string* crs, const DsmVisibility* visibility) {
+DsmOnTruthGrid ReadDsmOnTruthGrid(const std::string& dsm, const std::string& truth, const DsmEvalOptions& options,
+                                  const std::string& labels, const std::string& truth_labels) {
   const RasterDataset truth_file(truth);
   const auto gt = truth_file.geotransform();
   if (!gt || truth_file.crs_wkt().empty()) {
@@ -228,12 +223,10 @@ DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, co
         if (t(x, y) == static_cast<float>(*nodata)) t(x, y) = kNan;
   }
   TargetGrid grid{truth_file.width(), truth_file.height(), *gt, truth_file.crs_wkt()};
-  if (geotransform != nullptr) *geotransform = *gt;
-  if (crs != nullptr) *crs = grid.crs;
-  const Image<float> d = WarpOntoGrid(dsm, grid);
+  Image<float> d = WarpOntoGrid(dsm, grid);
   std::vector<bool> outside;
   if (options.crop_to_dsm) {
-    outside = internal::CellsOutsideRaster(dsm, grid);
+    outside = CellsOutsideRaster(dsm, grid);
     for (int y = 0; y < grid.height; ++y) {
       for (int x = 0; x < grid.width; ++x) {
         if (outside[static_cast<std::size_t>(y) * grid.width + x]) t(x, y) = kNan;
@@ -293,7 +286,17 @@ DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, co
       }
     }
   }
-  return EvaluateDsmOnGrid(d.view(), t.view(), cell, options, l.view(), tl.view(), abs_error, visibility);
+  return {std::move(d), std::move(t), std::move(l), std::move(tl), *gt, grid.crs, cell};
+}
+
+DsmMetrics EvaluateDsmFiles(const std::string& dsm, const std::string& truth, const DsmEvalOptions& options,
+                            const std::string& labels, const std::string& truth_labels, Image<float>* abs_error,
+                            std::array<double, 6>* geotransform, std::string* crs, const DsmVisibility* visibility) {
+  const DsmOnTruthGrid g = ReadDsmOnTruthGrid(dsm, truth, options, labels, truth_labels);
+  if (geotransform != nullptr) *geotransform = g.geotransform;
+  if (crs != nullptr) *crs = g.crs;
+  return EvaluateDsmOnGrid(g.dsm.view(), g.truth.view(), g.cell_m, options, g.labels.view(), g.truth_labels.view(),
+                           abs_error, visibility);
 }
 
 }  // namespace satstereo

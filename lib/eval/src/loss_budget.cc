@@ -1,7 +1,5 @@
 #include "satstereo/eval/loss_budget.h"
 
-#include <omp.h>
-
 #include <Eigen/Core>
 #include <algorithm>
 #include <chrono>
@@ -10,13 +8,13 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 
-#include "dsm_grid.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/pixel_fate.h"
 #include "satstereo/eval/visibility_maps.h"
 #include "satstereo/geo/projected_crs.h"
 #include "satstereo/io/json_file.h"
 #include "satstereo/io/raster_dataset.h"
+#include "satstereo/io/raster_warp.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rectify/rectification_json.h"
 
@@ -38,13 +36,15 @@ enum PairOutcome : std::uint8_t {
   kRejected = 16,  // + the PixelFate of a pixel without a disparity (kNotMatched ... kMedian)
 };
 
-// The file name of a run's image (IMAGE or IMAGE:RPCFILE), to find it among the scene's views.
-std::string ImageName(const std::string& spec) { return fs::path(spec.substr(0, spec.find(':'))).filename().string(); }
-
 Image<float> ReadFloat(const std::string& path) {
   const RasterDataset file(path);
   return file.ReadAs<float>(1, PixelWindow{0, 0, file.width(), file.height()});
 }
+
+// A pair's rectified left pixel (u, v) of a ground point and the disparity u - u_right there.
+struct RectifiedPoint {
+  double u = 0, v = 0, d = 0;
+};
 
 LossStep RejectionStep(int fate) {
   switch (static_cast<PixelFate>(fate)) {
@@ -95,47 +95,42 @@ LossBudget ComputeLossBudget(const std::string& run, const std::string& manifest
     throw Error(ErrorCategory::kInvalidInput, (run_dir / "plan.json").string() + ": not a run's plan");
   }
 
-  // The run's images as the scene's views, and their RPCs.
+  // The scene's visibility for the run's pairs; the run's images as the scene's views, and their RPCs.
   const nlohmann::json& views = scene["views"];
-  std::vector<std::string> run_images = plan["config"].value("images", std::vector<std::string>{});
+  const VisibilityMaps visibility = ReadVisibilityMaps(manifest, (run_dir / "report.json").string());
   std::vector<RpcModel> rpcs;
   std::vector<int> view_of_image;
-  for (const std::string& spec : run_images) {
-    const std::string name = ImageName(spec);
-    int found = -1;
-    for (std::size_t v = 0; v < views.size(); ++v) {
-      if (fs::path(views[v].value("image", std::string())).filename().string() == name) found = static_cast<int>(v);
-    }
-    if (found < 0)
-      throw Error(ErrorCategory::kInvalidInput, run + ": its image " + name + " is not a view of " + manifest);
-    view_of_image.push_back(found);
-    rpcs.push_back(
-        ReadImageRpc((scene_dir / views[static_cast<std::size_t>(found)]["image"].get<std::string>()).string()));
+  for (const std::string& spec : plan["config"].value("images", std::vector<std::string>{})) {
+    const int v = visibility.ViewOfImage(spec);
+    if (v < 0) throw Error(ErrorCategory::kInvalidInput, run + ": its image " + spec + " is not a view of " + manifest);
+    view_of_image.push_back(v);
+    rpcs.push_back(ReadImageRpc((scene_dir / views[static_cast<std::size_t>(v)]["image"].get<std::string>()).string()));
   }
 
-  // The DSM against the truth, with the bound; the truth and the run's rasters on the truth's grid.
+  // The DSM against the truth, with the bound; the truth (NaN outside the run's DSM with crop_to_dsm)
+  // and the run's rasters on the truth's grid.
   LossBudget budget;
   const std::string truth_path = (scene_dir / scene["ground_truth"]["dsm"].get<std::string>()).string();
   const std::string truth_labels_path = (scene_dir / scene["ground_truth"]["labels"].get<std::string>()).string();
   const std::string dsm_path = (run_dir / "dsm.tif").string(), labels_path = (run_dir / "labels.tif").string();
   const bool run_labels = fs::exists(labels_path);
-  const VisibilityMaps visibility = ReadVisibilityMaps(manifest, (run_dir / "report.json").string());
+  const DsmOnTruthGrid on_grid = ReadDsmOnTruthGrid(dsm_path, truth_path, options.eval, run_labels ? labels_path : "",
+                                                    run_labels ? truth_labels_path : "");
   const DsmVisibility seen = visibility.view();
   Image<float> abs_error;
-  std::array<double, 6> gt{};
-  std::string crs;
-  budget.metrics = EvaluateDsmFiles(dsm_path, truth_path, options.eval, run_labels ? labels_path : "",
-                                    run_labels ? truth_labels_path : "", &abs_error, &gt, &crs, &seen);
-  const Image<float> truth = ReadFloat(truth_path);
-  const RasterDataset truth_labels_file(truth_labels_path);
-  const Image<std::uint8_t> truth_labels = truth_labels_file.Read<std::uint8_t>();
+  budget.metrics = EvaluateDsmOnGrid(on_grid.dsm.view(), on_grid.truth.view(), on_grid.cell_m, options.eval,
+                                     on_grid.labels.view(), on_grid.truth_labels.view(), &abs_error, &seen);
+  const Image<float>& truth = on_grid.truth;
+  // The truth's classes (the synthetic truth's labels lie on its grid).
+  Image<std::uint8_t> read_labels;
+  if (!run_labels) read_labels = RasterDataset(truth_labels_path).Read<std::uint8_t>();
+  const ImageView<const std::uint8_t> truth_labels = run_labels ? on_grid.truth_labels.view() : read_labels.view();
+  const std::array<double, 6>& gt = on_grid.geotransform;
   const int width = truth.width(), height = truth.height();
-  const TargetGrid grid{width, height, gt, crs};
-  const std::vector<bool> outside =
-      options.eval.crop_to_dsm ? internal::CellsOutsideRaster(dsm_path, grid) : std::vector<bool>();
+  const TargetGrid grid{width, height, gt, on_grid.crs};
   const std::string filled_path = (run_dir / "filled.tif").string();
   const Image<float> filled = fs::exists(filled_path) ? WarpOntoGrid(filled_path, grid, "near") : Image<float>();
-  const Image<float> fused_labels = run_labels ? WarpOntoGrid(labels_path, grid, "near") : Image<float>();
+  const ImageView<const std::uint8_t> fused_labels = on_grid.labels.view();
   const ProjectedCrs projection = ProjectedCrs::FromEpsg(std::stoi(scene["scene"]["crs"].get<std::string>().substr(5)));
   const DsmRegistration& shift = budget.metrics.registration;
   // The truth cell's point in the run's frame: the registration moved the DSM onto the truth.
@@ -150,11 +145,7 @@ LossBudget ComputeLossBudget(const std::string& run, const std::string& manifest
   for (const nlohmann::json& j : jobs) {
     pair_images[j.at("pair").get<std::size_t>()] = {j.at("images").at(0).get<int>(), j.at("images").at(1).get<int>()};
   }
-  std::vector<Image<std::uint8_t>> view_seen;
-  for (const nlohmann::json& v : views) {
-    const RasterDataset file((scene_dir / v["visible"].get<std::string>()).string());
-    view_seen.push_back(file.Read<std::uint8_t>());
-  }
+  const std::vector<Image<std::uint8_t>>& view_seen = visibility.seen_by_view;
   const std::size_t cells = static_cast<std::size_t>(width) * height;
   std::vector<std::uint8_t> outcome(cells * static_cast<std::size_t>(std::max(pairs, 1)), kUnseen);
   for (std::size_t i = 0; i < cells; ++i) {
@@ -199,19 +190,16 @@ LossBudget ComputeLossBudget(const std::string& run, const std::string& manifest
         double lon = 0, lat = 0;
         projection.Inverse({e_run, n_run}, &lon, &lat);
         // The true disparity, and its change for the threshold's height.
-        const auto rectified = [&](double h, double* u, double* v, double* d) {
+        const auto rectified = [&](double h) {
           const ImagePoint l = left.Project(lon, lat, h), r = right.Project(lon, lat, h);
           const Eigen::Vector3d lu = rect.left_map * Eigen::Vector3d(l.col, l.row, 1);
           const Eigen::Vector3d ru = rect.right_map * Eigen::Vector3d(r.col, r.row, 1);
-          *u = lu.x();
-          *v = lu.y();
-          *d = lu.x() - ru.x();
+          return RectifiedPoint{lu.x(), lu.y(), lu.x() - ru.x()};
         };
         const double h = truth(x, y) + dz;
-        double u, v, d, u1, v1, d1;
-        rectified(h, &u, &v, &d);
-        rectified(h + threshold, &u1, &v1, &d1);
-        const int iu = static_cast<int>(std::lround(u)), iv = static_cast<int>(std::lround(v));
+        const RectifiedPoint p0 = rectified(h);
+        const double d = p0.d, d1 = rectified(h + threshold).d;
+        const int iu = static_cast<int>(std::lround(p0.u)), iv = static_cast<int>(std::lround(p0.v));
         if (iu < 0 || iv < 0 || iu >= fate.width() || iv >= fate.height()) {
           o = kRejected + static_cast<int>(PixelFate::kNotMatched);
           continue;
@@ -244,55 +232,43 @@ LossBudget ComputeLossBudget(const std::string& run, const std::string& manifest
   std::vector<int> flat_labels;
   if (plan["config"].contains("flat_regions"))
     flat_labels = plan["config"]["flat_regions"].value("labels", flat_labels);
-  // Each pair's tally over the scored cells.
+  // Each pair's tally over the scored cells, and each cell charged to the first step that lost it.
   budget.pairs.resize(static_cast<std::size_t>(pairs));
-  for (int p = 0; p < pairs; ++p)
+  for (int p = 0; p < pairs; ++p) {
     budget.pairs[static_cast<std::size_t>(p)].images = pair_images[static_cast<std::size_t>(p)];
+  }
+  budget.steps.assign(kLossSteps, 0);
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
+      if (!std::isfinite(truth(x, y))) continue;  // no truth, or outside the run's DSM
       const std::size_t i = static_cast<std::size_t>(y) * width + x;
-      if (!std::isfinite(truth(x, y)) || (!outside.empty() && outside[i])) continue;
+      const std::uint8_t label = truth_labels(x, y);
+      int count[8] = {};  // outcomes kSeenNoJob ... kWrongLow
+      int rejected[kPixelFates] = {};
+      bool any_seen = false;
       for (int p = 0; p < pairs; ++p) {
         const std::uint8_t o = outcome[i * pairs + p];
         if (o == kUnseen) continue;
+        any_seen = true;
+        if (o >= kRejected) {
+          ++rejected[o - kRejected];
+        } else {
+          ++count[o];
+        }
         PairLosses& pl = budget.pairs[static_cast<std::size_t>(p)];
-        for (PairTally* t : {&pl.all, &pl.per_class[truth_labels(x, y)]}) {
+        for (PairTally* t : {&pl.all, &pl.per_class[label]}) {
           ++t->seen;
           t->right += o == kRightPoint || o == kRightTriangulation || o == kRightLabelCheck;
           t->wrong += o == kWrongHigh || o == kWrongLow;
           t->rejected += o >= kRejected;
         }
       }
-    }
-  }
-
-  // Each cell charged to the first step that lost it.
-  budget.steps.assign(kLossSteps, 0);
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      const std::size_t i = static_cast<std::size_t>(y) * width + x;
-      if (!std::isfinite(truth(x, y)) || (!outside.empty() && outside[i])) continue;
       LossStep step = LossStep::kMeasured;
-      const float error = abs_error(x, y);
-      if (!(error < options.eval.threshold_m)) {
-        int count[8] = {};  // outcomes kSeenNoJob ... kWrongLow
-        int rejected[kPixelFates] = {};
-        bool any_seen = false;
-        for (int p = 0; p < pairs; ++p) {
-          const std::uint8_t o = outcome[i * pairs + p];
-          if (o == kUnseen) continue;
-          any_seen = true;
-          if (o >= kRejected) {
-            ++rejected[o - kRejected];
-          } else {
-            ++count[o];
-          }
-        }
+      if (!(abs_error(x, y) < options.eval.threshold_m)) {
         const int most_rejected =
             static_cast<int>(std::max_element(rejected, rejected + kPixelFates) - rejected);  // first of a tie
-        const bool flat = !fused_labels.empty() && std::isfinite(fused_labels(x, y)) &&
-                          std::find(flat_labels.begin(), flat_labels.end(),
-                                    static_cast<std::uint8_t>(fused_labels(x, y))) != flat_labels.end();
+        const bool flat = !fused_labels.empty() &&
+                          std::find(flat_labels.begin(), flat_labels.end(), fused_labels(x, y)) != flat_labels.end();
         if (!any_seen) {
           step = LossStep::kNoPairSaw;
         } else if (count[kRightPoint] > 0) {
@@ -311,7 +287,6 @@ LossBudget ComputeLossBudget(const std::string& run, const std::string& manifest
           step = LossStep::kNoJob;
         }
       }
-      const std::uint8_t label = truth_labels(x, y);
       ++budget.cells;
       ++budget.steps[static_cast<std::size_t>(step)];
       ++budget.class_cells[label];

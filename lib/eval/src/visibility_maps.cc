@@ -11,6 +11,14 @@ namespace satstereo {
 
 namespace fs = std::filesystem;
 
+int VisibilityMaps::ViewOfImage(const std::string& image) const {
+  const std::string name = fs::path(image.substr(0, image.find(':'))).filename().string();
+  for (std::size_t v = 0; v < images.size(); ++v) {
+    if (images[v] == name) return static_cast<int>(v);
+  }
+  return -1;
+}
+
 VisibilityMaps ReadVisibilityMaps(const std::string& manifest, const std::string& run_report) {
   const nlohmann::json m = ReadJsonFile(manifest);
   if (!m.contains("views") || !m["views"].is_array() || m["views"].size() < 2) {
@@ -18,8 +26,7 @@ VisibilityMaps ReadVisibilityMaps(const std::string& manifest, const std::string
   }
   const fs::path folder = fs::path(manifest).parent_path();
   VisibilityMaps out;
-  std::vector<std::string> images;
-  std::vector<Image<std::uint8_t>> seen;
+  std::vector<Image<std::uint8_t>>& seen = out.seen_by_view;
   for (const nlohmann::json& v : m["views"]) {
     if (!v.contains("visible") || !v["visible"].is_string()) {
       throw Error(ErrorCategory::kInvalidInput,
@@ -27,7 +34,7 @@ VisibilityMaps ReadVisibilityMaps(const std::string& manifest, const std::string
                       " has no \"visible\" map (a manifest from before satstereo synth wrote them: make it again)");
     }
     out.views.push_back(v.value("name", std::string()));
-    images.push_back(fs::path(v.value("image", std::string())).filename().string());
+    out.images.push_back(fs::path(v.value("image", std::string())).filename().string());
     const RasterDataset file((folder / v["visible"].get<std::string>()).string());
     seen.push_back(file.Read<std::uint8_t>(1, PixelWindow{0, 0, file.width(), file.height()}));
     if (seen.back().width() != seen.front().width() || seen.back().height() != seen.front().height()) {
@@ -48,13 +55,11 @@ VisibilityMaps ReadVisibilityMaps(const std::string& manifest, const std::string
       if (!p.value("selected", false)) continue;
       std::array<int, 2> pair{-1, -1};
       for (int k = 0; k < 2; ++k) {
-        const std::string name = fs::path(p.at("images").at(k).get<std::string>()).filename().string();
-        for (int v = 0; v < n; ++v) {
-          if (images[static_cast<std::size_t>(v)] == name) pair[k] = v;
-        }
+        const std::string image = p.at("images").at(k).get<std::string>();
+        pair[k] = out.ViewOfImage(image);
         if (pair[k] < 0) {
           throw Error(ErrorCategory::kInvalidInput,
-                      run_report + ": the pair's image " + name + " is not a view of " + manifest);
+                      run_report + ": the pair's image " + image + " is not a view of " + manifest);
         }
       }
       out.pairs.push_back(pair);

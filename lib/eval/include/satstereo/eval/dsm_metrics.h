@@ -96,6 +96,21 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
                              ImageView<const std::uint8_t> truth_labels = {}, Image<float>* abs_error = nullptr,
                              const DsmVisibility* visibility = nullptr);
 
+// The rasters EvaluateDsmFiles scores, on the truth's grid: the DSM reprojected (bilinear), the truth
+// (NaN where it has no value, and with crop_to_dsm outside the DSM's extent), the label maps (nearest,
+// 65 where none; the truth's 65 outside the crop too; both empty unless given), the grid's
+// geotransform and CRS, and its cell size in metres (on the ground for a geographic grid).
+struct DsmOnTruthGrid {
+  Image<float> dsm, truth;
+  Image<std::uint8_t> labels, truth_labels;
+  std::array<double, 6> geotransform{};
+  std::string crs;
+  std::array<double, 2> cell_m{};
+};
+// Throws as EvaluateDsmFiles.
+DsmOnTruthGrid ReadDsmOnTruthGrid(const std::string& dsm, const std::string& truth, const DsmEvalOptions& options,
+                                  const std::string& labels = "", const std::string& truth_labels = "");
+
 // The same from files in any CRS and resolution: the DSM (and its labels, nearest) reprojected onto
 // the truth's grid with GDAL; a geographic truth grid is handled in metres on the ground.
 // `abs_error` (optional): |dZ| after registration on the truth's grid; `geotransform` and `crs`

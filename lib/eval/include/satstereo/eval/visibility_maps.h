@@ -15,8 +15,12 @@ namespace satstereo {
 struct VisibilityMaps {
   Image<std::uint8_t> seen_by_pair, seen_by_two;  // on the ground truth's grid, 1 where seen
   std::vector<std::string> views;                 // the manifest's view names
+  std::vector<std::string> images;                // their images' file names
+  std::vector<Image<std::uint8_t>> seen_by_view;  // each view's map, non-zero where it sees the cell
   std::vector<std::array<int, 2>> pairs;          // the run's pairs, as indices into `views`
   DsmVisibility view() const { return {seen_by_pair.view(), seen_by_two.view()}; }
+  // The view whose image has the file name of `image` (a path, or a run's IMAGE:RPCFILE); -1 for none.
+  int ViewOfImage(const std::string& image) const;
 };
 
 // Reads `manifest` (satstereo synth's manifest.json: each view's "visible" map) and the pairs of
