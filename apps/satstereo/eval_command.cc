@@ -204,21 +204,24 @@ class EvalDsmCommand : public Command {
   void PrintClassTable(const DsmMetrics& m) const {
     std::printf("  %-15s %9s %8s %8s", "class", "cells", "complete", "med|dZ|");
     if (m.has_visibility) std::printf(" %8s %8s %8s %8s", "by_pair", "in_pair", "by_two", "in_two");
+    if (m.has_sunlit) std::printf(" %8s %8s", "lit_pair", "in_lit");
     std::printf("\n");
     const auto row = [&m](const char* name, std::int64_t cells, double completeness, double median,
-                          const VisibleShare& by_pair, const VisibleShare& by_two) {
+                          const VisibleShare& by_pair, const VisibleShare& by_two, const VisibleShare& lit) {
       std::printf("  %-15s %9lld %7.2f%% %7.3fm", name, static_cast<long long>(cells), 100 * completeness, median);
       if (m.has_visibility) {
         std::printf(" %7.2f%% %7.2f%% %7.2f%% %7.2f%%", 100 * by_pair.share, 100 * by_pair.completeness,
                     100 * by_two.share, 100 * by_two.completeness);
       }
+      if (m.has_sunlit) std::printf(" %7.2f%% %7.2f%%", 100 * lit.share, 100 * lit.completeness);
       std::printf("\n");
     };
-    row("all", m.truth_cells, m.completeness, m.median_abs_dz_m, m.seen_by_pair, m.seen_by_two);
+    row("all", m.truth_cells, m.completeness, m.median_abs_dz_m, m.seen_by_pair, m.seen_by_two, m.sunlit_by_pair);
     for (const auto& [code, s] : m.per_class) {
       const char* name = LabelName(code);
       const std::string text = name != nullptr ? name : std::to_string(code);
-      row(text.c_str(), s.truth_cells, s.completeness, s.median_abs_dz_m, s.seen_by_pair, s.seen_by_two);
+      row(text.c_str(), s.truth_cells, s.completeness, s.median_abs_dz_m, s.seen_by_pair, s.seen_by_two,
+          s.sunlit_by_pair);
     }
   }
 
@@ -282,12 +285,26 @@ class EvalLossesCommand : public Command {
       }
       std::printf("\n");
     }
-    std::printf("  %-29s %7.2f%%", "visibility bound (a pair)", 100 * b.metrics.seen_by_pair.share);
+    const auto share = [](std::int64_t part, std::int64_t whole) {
+      return 100.0 * static_cast<double>(part) / static_cast<double>(std::max<std::int64_t>(whole, 1));
+    };
+    std::printf("  %-29s %7.2f%%", "a pair matched it right", share(CellsSomePairGotRight(b.steps), b.cells));
     for (const std::uint8_t c : classes) {
-      const auto it = b.metrics.per_class.find(c);
-      std::printf(" %8.2f%%", it != b.metrics.per_class.end() ? 100 * it->second.seen_by_pair.share : 0.0);
+      std::printf(" %8.2f%%", share(CellsSomePairGotRight(b.class_steps.at(c)), b.class_cells.at(c)));
     }
     std::printf("\n");
+    const auto bound = [&](const char* name, VisibleShare DsmClassScore::*member, const VisibleShare& all) {
+      std::printf("  %-29s %7.2f%%", name, 100 * all.share);
+      for (const std::uint8_t c : classes) {
+        const auto it = b.metrics.per_class.find(c);
+        std::printf(" %8.2f%%", it != b.metrics.per_class.end() ? 100 * (it->second.*member).share : 0.0);
+      }
+      std::printf("\n");
+    };
+    bound("visibility bound (a pair)", &DsmClassScore::seen_by_pair, b.metrics.seen_by_pair);
+    if (b.metrics.has_sunlit) {
+      bound("  of it sunlit in both views", &DsmClassScore::sunlit_by_pair, b.metrics.sunlit_by_pair);
+    }
     std::printf("  per pair, right / wrong of the cells it sees\n");
     for (const PairLosses& p : b.pairs) {
       char name[32];

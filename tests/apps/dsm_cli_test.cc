@@ -94,6 +94,11 @@ TEST_F(DsmCli, WritesTheDsmLabelsAndReport) {
   EXPECT_LE(by_pair, by_two);
   EXPECT_GT(b["seen_by_pair"]["completeness"].get<double>(), b["completeness"].get<double>());
   EXPECT_TRUE(b["per_class"]["6"].contains("seen_by_pair")) << b["per_class"].dump();
+  // Sunlit in both views of a pair: within what a pair sees; the buildings' shadows take some of it.
+  const double lit = b["sunlit_by_pair"]["share"];
+  EXPECT_LT(lit, by_pair);
+  EXPECT_GT(lit, 0.5 * by_pair);
+  EXPECT_TRUE(b["per_class"]["2"].contains("sunlit_by_pair")) << b["per_class"].dump();
   const auto text = test::RunCli({"eval", "dsm", "--dsm", o + "/dsm.tif", "--gt", F("gt/dsm.tif"), "--visibility",
                                   F("manifest.json"), "--pairs-of", o + "/report.json"});
   ASSERT_EQ(text.exit_code, 0) << text.err;
@@ -239,9 +244,19 @@ TEST_F(DsmCli, DiagnosticsRecordEachPixelsFateAndTheLossBudgetFindsTheStepThatLo
   // The cells no pair saw are at most those outside the visibility bound.
   EXPECT_LE(b["steps"]["no pair saw it"].get<double>() / b["cells"].get<double>(),
             1 - b["metrics"]["seen_by_pair"]["share"].get<double>() + 1e-9);
+  // What some pair matched right: the measured cells and those lost after a right match.
+  const std::int64_t right = b["some_pair_right"];
+  EXPECT_EQ(right, b["steps"]["measured"].get<std::int64_t>() + b["steps"]["fused: hole filling"].get<std::int64_t>() +
+                       b["steps"]["fused: flat-region levelling"].get<std::int64_t>() +
+                       b["steps"]["fused: outvoted"].get<std::int64_t>() +
+                       b["steps"]["dropped: triangulation"].get<std::int64_t>() +
+                       b["steps"]["dropped: label check"].get<std::int64_t>());
+  EXPECT_GE(right, b["steps"]["measured"].get<std::int64_t>());
   const auto text = test::RunCli({"eval", "losses", "--run", o, "--scene", F("manifest.json")});
   ASSERT_EQ(text.exit_code, 0) << text.err;
   EXPECT_NE(text.out.find("matched wrong"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("a pair matched it right"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("of it sunlit in both views"), std::string::npos) << text.out;
 
   // A uniqueness test that almost nothing passes: the budget charges the losses to it.
   test::TempDir strict_out;

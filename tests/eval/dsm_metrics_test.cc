@@ -73,7 +73,7 @@ TEST(DsmMetrics, VisibilityBoundSharesAndTheCompletenessWithinThem) {
   }
   DsmEvalOptions o;
   o.register_dsm = false;
-  const DsmVisibility seen{by_pair.view(), by_two.view()};
+  const DsmVisibility seen{by_pair.view(), by_two.view(), {}};
   const DsmMetrics m =
       EvaluateDsmOnGrid(dsm.view(), truth.view(), {0.5, 0.5}, o, labels.view(), truth_labels.view(), nullptr, &seen);
   ASSERT_TRUE(m.has_visibility);
@@ -95,8 +95,27 @@ TEST(DsmMetrics, VisibilityBoundSharesAndTheCompletenessWithinThem) {
   const DsmMetrics plain = EvaluateDsmOnGrid(dsm.view(), truth.view(), {0.5, 0.5}, o, {}, {}, nullptr, &seen);
   EXPECT_DOUBLE_EQ(plain.seen_by_two.completeness, 0.5);
   Image<std::uint8_t> small(19, 10, 1);
-  const DsmVisibility off{small.view(), by_two.view()};
+  const DsmVisibility off{small.view(), by_two.view(), {}};
   EXPECT_THROW(EvaluateDsmOnGrid(dsm.view(), truth.view(), {0.5, 0.5}, o, {}, {}, nullptr, &off), Error);
+  EXPECT_FALSE(m.has_sunlit);
+  // In sunlight for a pair: rows 2 - 5 of the seen six (rows 0 - 1 shaded), of which rows 2 - 3 are
+  // measured; the ground's columns 0 - 4 are also shaded.
+  Image<std::uint8_t> lit(20, 10, 0);
+  for (int y = 2; y < 6; ++y)
+    for (int x = 0; x < 20; ++x) lit(x, y) = x >= 5;
+  const DsmVisibility sunlit{by_pair.view(), by_two.view(), lit.view()};
+  const DsmMetrics l =
+      EvaluateDsmOnGrid(dsm.view(), truth.view(), {0.5, 0.5}, o, labels.view(), truth_labels.view(), nullptr, &sunlit);
+  ASSERT_TRUE(l.has_sunlit);
+  EXPECT_EQ(l.sunlit_by_pair.cells, 60);
+  EXPECT_DOUBLE_EQ(l.sunlit_by_pair.share, 0.3);
+  EXPECT_DOUBLE_EQ(l.sunlit_by_pair.completeness, 30.0 / 60);
+  EXPECT_EQ(l.per_class.at(2).sunlit_by_pair.cells, 20);
+  EXPECT_DOUBLE_EQ(l.per_class.at(2).sunlit_by_pair.completeness, 0.5);
+  EXPECT_DOUBLE_EQ(l.per_class.at(6).sunlit_by_pair.share, 0.4);
+  EXPECT_DOUBLE_EQ(l.seen_by_pair.completeness, m.seen_by_pair.completeness);  // the other sets as before
+  const DsmVisibility lit_off{by_pair.view(), by_two.view(), small.view()};
+  EXPECT_THROW(EvaluateDsmOnGrid(dsm.view(), truth.view(), {0.5, 0.5}, o, {}, {}, nullptr, &lit_off), Error);
 }
 
 TEST(DsmMetrics, HandComputedScoresAndClasses) {

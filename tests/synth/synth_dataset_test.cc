@@ -70,7 +70,7 @@ TEST_F(TinyDataset, ManifestListsEveryFile) {
     EXPECT_TRUE(fs::exists(dir_->File(manifest_["ground_truth"][key].get<std::string>()))) << key;
   }
   for (const auto& v : manifest_["views"]) {
-    for (const std::string key : {"image", "labels", "points", "visible"}) {
+    for (const std::string key : {"image", "labels", "points", "visible", "sunlit"}) {
       EXPECT_TRUE(fs::exists(dir_->File(v[key]))) << v[key];
     }
     EXPECT_GE(v["incidence_deg"].get<double>(), 5.0);
@@ -137,6 +137,63 @@ TEST_F(TinyDataset, TheVisibilityMapsHoldTheCellsThePixelsSee) {
   }
   EXPECT_EQ(differ, 0);  // with every pair of views, "a pair sees it" is "two views see it"
   EXPECT_GT(two, truth.width() * truth.height() / 4);
+  // Sunlit by a pair: seen by that pair, with the sun on the cell at both its views' dates.
+  ASSERT_EQ(every.sunlit_by_view.size(), 3u);
+  std::int64_t lit = 0, lit_unseen = 0, lit_wrong = 0;
+  for (int y = 0; y < every.seen_by_pair.height(); ++y) {
+    for (int x = 0; x < every.seen_by_pair.width(); ++x) {
+      bool want = false;
+      for (const auto& [a, b] : every.pairs) {
+        want = want || (every.seen_by_view[a](x, y) && every.seen_by_view[b](x, y) && every.sunlit_by_view[a](x, y) &&
+                        every.sunlit_by_view[b](x, y));
+      }
+      lit += every.sunlit_by_pair(x, y);
+      lit_unseen += every.sunlit_by_pair(x, y) && !every.seen_by_pair(x, y);
+      lit_wrong += (every.sunlit_by_pair(x, y) != 0) != want;
+    }
+  }
+  EXPECT_EQ(lit_unseen, 0);
+  EXPECT_EQ(lit_wrong, 0);
+  EXPECT_GT(lit, two / 2);
+  EXPECT_LT(lit, two);  // the buildings cast shadows
+}
+
+// Each view's sunlit map lies on the truth's grid, counts what the manifest says, and is where the
+// image is bright: the ground the rendered pixels see in shadow is darker than the sunlit ground.
+TEST_F(TinyDataset, TheSunlitMapsHoldTheImagesShadows) {
+  const RasterDataset truth(dir_->File("gt/dsm.tif"));
+  const auto gt = *truth.geotransform();
+  const RasterDataset truth_labels(dir_->File("gt/labels.tif"));
+  const Image<std::uint8_t> labels = truth_labels.Read<std::uint8_t>();
+  for (const auto& v : manifest_["views"]) {
+    const RasterDataset file(dir_->File(v["sunlit"]));
+    ASSERT_EQ(file.width(), truth.width());
+    ASSERT_EQ(file.height(), truth.height());
+    EXPECT_EQ(*file.geotransform(), gt);
+    const Image<std::uint8_t> lit = file.Read<std::uint8_t>();
+    std::int64_t count = 0;
+    for (int y = 0; y < lit.height(); ++y)
+      for (int x = 0; x < lit.width(); ++x) count += lit(x, y);
+    EXPECT_EQ(count, v["sunlit_cells"].get<std::int64_t>());
+    EXPECT_LT(count, static_cast<std::int64_t>(lit.width()) * lit.height());
+    const RasterDataset points(dir_->File(v["points"]));
+    const Image<double> east = points.Read<double>(1), north = points.Read<double>(2);
+    const Image<std::uint16_t> image = RasterDataset(dir_->File(v["image"])).Read<std::uint16_t>();
+    double sum[2] = {0, 0};
+    std::int64_t n[2] = {0, 0};
+    for (int y = 0; y < east.height(); ++y) {
+      for (int x = 0; x < east.width(); ++x) {
+        const int i = static_cast<int>(std::floor((east(x, y) - gt[0]) / gt[1]));
+        const int j = static_cast<int>(std::floor((north(x, y) - gt[3]) / gt[5]));
+        if (i < 0 || j < 0 || i >= lit.width() || j >= lit.height() || labels(i, j) != 2) continue;  // ground
+        sum[lit(i, j)] += image(x, y);
+        ++n[lit(i, j)];
+      }
+    }
+    ASSERT_GT(n[0], 100) << v["name"];
+    ASSERT_GT(n[1], 1000) << v["name"];
+    EXPECT_LT(sum[0] / n[0], 0.7 * sum[1] / n[1]) << v["name"];
+  }
 }
 
 TEST_F(TinyDataset, TheNitfRpcSendsEveryGroundTruthPointToItsPixel) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -154,6 +155,65 @@ TEST(EnuToGridMap, InverseReturnsThePointTheCubicMapsThere) {
 
 // A 20 x 20 m box 15 m tall, seen from 30 degrees off nadir with the satellite due east: the ground
 // west of it is hidden for 15 tan 30 = 8.66 m, everything else is seen.
+// The sun's cast shadows: a 15 m box lit from the east at 40 degrees shades a strip west of it
+// 15 / tan 40 = 17.9 m wide; the renderer shades with the same map, so the image is dark there.
+TEST(SunlitCells, ABoxShadesTheGroundBehindItForItsHeightOverTheTangentOfTheSunsElevation) {
+  Scene scene = MakeFlatScene(-81.6557, 30.3322, 120, 120, 0.5, -10.0);
+  Building b;
+  b.footprint = Footprint{0, 0, 10, 10, 0};
+  b.height_m = 15;
+  AddBuilding(&scene, b);
+  const LocalEnuFrame frame{{scene.center_lon_deg, scene.center_lat_deg, -10.0}};
+  const EnuToGridMap map{frame, scene.grid.zone, Eigen::Vector3d(-90, -90, -20), Eigen::Vector3d(90, 90, 40)};
+  const SunAngles sun{90, 40};
+  const Image<std::uint8_t> lit = SunlitCells(scene, map, sun);
+  const auto cell = [&](double x, double y) {
+    return std::array<int, 2>{static_cast<int>(std::lround(scene.grid.ColumnOf(scene.center_e + x))),
+                              static_cast<int>(std::lround(scene.grid.RowOf(scene.center_n + y)))};
+  };
+  const auto at = [&](double x, double y) { return static_cast<int>(lit(cell(x, y)[0], cell(x, y)[1])); };
+  const double shadow = 15 / std::tan(40 * std::numbers::pi / 180);
+  for (const double y : {-8.0, 0.0, 8.0}) {
+    EXPECT_EQ(at(0, y), 1) << "roof";
+    EXPECT_EQ(at(12, y), 1) << "east of the box, facing the sun";
+    EXPECT_EQ(at(-10.8, y), 0) << "just west of the box";
+    EXPECT_EQ(at(-10 - shadow + 0.8, y), 0) << "inside the shadow";
+    EXPECT_EQ(at(-10 - shadow - 0.8, y), 1) << "past the shadow";
+  }
+  EXPECT_EQ(at(-20, 14), 1) << "north of the shadow";
+  // The renderer's shadow map is this one, and the image is darker where it says shadow.
+  PushbroomCamera camera = SatelliteCamera(0.5, 90, 188, 0.5);
+  int width = 0, height = 0;
+  FrameSquare(100, &camera, &width, &height);
+  RenderOptions plain;
+  plain.supersampling = 1;
+  ViewConditions conditions;
+  conditions.sun = sun;
+  const RenderedView view = RenderView(scene, camera, map, width, height, conditions, plain);
+  ASSERT_EQ(view.sunlit.width(), lit.width());
+  std::int64_t differ = 0;
+  for (int j = 0; j < lit.height(); ++j)
+    for (int i = 0; i < lit.width(); ++i) differ += view.sunlit(i, j) != lit(i, j);
+  EXPECT_EQ(differ, 0);
+  double sum[2] = {0, 0};
+  int count[2] = {0, 0};
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      if (!std::isfinite(view.east(x, y)) || view.height(x, y) > -9.5) continue;  // the ground only
+      const int i = static_cast<int>(std::lround(scene.grid.ColumnOf(view.east(x, y))));
+      const int j = static_cast<int>(std::lround(scene.grid.RowOf(view.north(x, y))));
+      sum[lit(i, j)] += view.image(x, y);
+      ++count[lit(i, j)];
+    }
+  }
+  ASSERT_GT(count[0], 1000);
+  ASSERT_GT(count[1], 10000);
+  // Shaded ground gets the ambient fifth of the light: with the haze and the sensor's offset of 50 DN
+  // about 137 against 263 DN on grass lit at 40 degrees (0.52; measured 141 against 270).
+  EXPECT_LT(sum[0] / count[0], 0.6 * sum[1] / count[1]);
+  EXPECT_GT(sum[0] / count[0], 0.45 * sum[1] / count[1]);
+}
+
 TEST(VisibleCells, ABoxHidesTheGroundBehindItForItsHeightTimesTheTangentOfTheIncidence) {
   Scene scene = MakeFlatScene(-81.6557, 30.3322, 120, 120, 0.5, -10.0);
   Building b;

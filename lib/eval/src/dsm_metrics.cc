@@ -70,7 +70,9 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
     throw Error(ErrorCategory::kInvalidInput, "DSM evaluation: give both label maps or neither");
   }
   if (visibility != nullptr) {
-    for (const ImageView<const std::uint8_t>& mask : {visibility->seen_by_pair, visibility->seen_by_two}) {
+    const bool sunlit = !visibility->sunlit_by_pair.empty();  // optional
+    for (const ImageView<const std::uint8_t>& mask : {visibility->seen_by_pair, visibility->seen_by_two,
+                                                      sunlit ? visibility->sunlit_by_pair : visibility->seen_by_pair}) {
       if (mask.width != truth.width || mask.height != truth.height) {
         throw Error(ErrorCategory::kInvalidInput, "DSM evaluation: a visibility map is not on the truth's grid");
       }
@@ -79,9 +81,11 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
   DsmMetrics m;
   m.has_labels = !labels.empty();
   m.has_visibility = visibility != nullptr;
+  m.has_sunlit = m.has_visibility && !visibility->sunlit_by_pair.empty();
   // Per class (kNoClass: all): cells and cells within the threshold, of the two visible sets.
   constexpr int kNoClass = 256;
-  std::map<int, std::array<std::int64_t, 4>> seen;  // by pair, by pair and close, by two, by two and close
+  // by pair, by pair and close, by two, by two and close, sunlit by a pair, sunlit and close
+  std::map<int, std::array<std::int64_t, 6>> seen;
   Image<float> moved;
   if (options.register_dsm) {
     m.registration = RegisterDsm(dsm, truth, cell_m, options.max_shift_m);
@@ -135,12 +139,15 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
       complete += close;
       if (visibility != nullptr && truth_valid) {
         const bool by_pair = visibility->seen_by_pair(x, y) != 0, by_two = visibility->seen_by_two(x, y) != 0;
+        const bool lit = m.has_sunlit && visibility->sunlit_by_pair(x, y) != 0;
         for (const int c : {kNoClass, m.has_labels ? static_cast<int>(truth_labels(x, y)) : kNoClass}) {
-          std::array<std::int64_t, 4>& n = seen[c];
+          std::array<std::int64_t, 6>& n = seen[c];
           n[0] += by_pair;
           n[1] += by_pair && close;
           n[2] += by_two;
           n[3] += by_two && close;
+          n[4] += lit;
+          n[5] += lit && close;
           if (!m.has_labels) break;
         }
       }
@@ -190,14 +197,18 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
     m.per_class[label] = s;
   }
   if (visibility != nullptr) {
-    const auto shares = [&](int c, std::int64_t truth_cells, VisibleShare* by_pair, VisibleShare* by_two) {
-      const std::array<std::int64_t, 4> n = seen[c];
+    const auto shares = [&](int c, std::int64_t truth_cells, VisibleShare* by_pair, VisibleShare* by_two,
+                            VisibleShare* lit) {
+      const std::array<std::int64_t, 6> n = seen[c];
       const auto ratio = [](std::int64_t a, std::int64_t b) { return b ? static_cast<double>(a) / b : 0.0; };
       *by_pair = {n[0], ratio(n[0], truth_cells), ratio(n[1], n[0])};
       *by_two = {n[2], ratio(n[2], truth_cells), ratio(n[3], n[2])};
+      *lit = {n[4], ratio(n[4], truth_cells), ratio(n[5], n[4])};
     };
-    shares(kNoClass, m.truth_cells, &m.seen_by_pair, &m.seen_by_two);
-    for (auto& [label, s] : m.per_class) shares(label, class_truth_cells[label], &s.seen_by_pair, &s.seen_by_two);
+    shares(kNoClass, m.truth_cells, &m.seen_by_pair, &m.seen_by_two, &m.sunlit_by_pair);
+    for (auto& [label, s] : m.per_class) {
+      shares(label, class_truth_cells[label], &s.seen_by_pair, &s.seen_by_two, &s.sunlit_by_pair);
+    }
   }
   if (m.has_labels) {
     std::map<std::uint8_t, ClassScore> plain, combined;

@@ -83,6 +83,17 @@ const char* LossStepName(LossStep step) {
   return i < kLossSteps ? kNames[i] : nullptr;
 }
 
+std::int64_t CellsSomePairGotRight(const std::vector<std::int64_t>& steps) {
+  std::int64_t cells = 0;
+  for (const LossStep step :
+       {LossStep::kMeasured, LossStep::kFusionFilled, LossStep::kFusionLevelled, LossStep::kFusionOutvoted,
+        LossStep::kDroppedTriangulation, LossStep::kDroppedLabelCheck}) {
+    const auto k = static_cast<std::size_t>(step);
+    if (k < steps.size()) cells += steps[k];
+  }
+  return cells;
+}
+
 LossBudget ComputeLossBudget(const std::string& run, const std::string& manifest, const LossBudgetOptions& options) {
   const auto start = std::chrono::steady_clock::now();
   const fs::path run_dir(run), scene_dir = fs::path(manifest).parent_path();

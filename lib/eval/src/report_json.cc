@@ -99,14 +99,17 @@ nlohmann::json DsmMetricsToJson(const DsmMetrics& m) {
                       {"both_cells", m.both_cells},
                       {"outlier_cells", m.outlier_cells}};
   PutMeanIous(m.has_labels, m.miou, m.combined_miou, &j);
-  const auto put_visibility = [&m](const VisibleShare& by_pair, const VisibleShare& by_two, nlohmann::json* out) {
+  const auto put_visibility = [&m](const VisibleShare& by_pair, const VisibleShare& by_two, const VisibleShare& lit,
+                                   nlohmann::json* out) {
     if (!m.has_visibility) return;
-    for (const auto& [key, v] :
-         {std::pair<const char*, const VisibleShare*>{"seen_by_pair", &by_pair}, {"seen_by_two_views", &by_two}}) {
-      (*out)[key] = {{"cells", v->cells}, {"share", v->share}, {"completeness", v->completeness}};
-    }
+    const auto put = [out](const char* key, const VisibleShare& v) {
+      (*out)[key] = {{"cells", v.cells}, {"share", v.share}, {"completeness", v.completeness}};
+    };
+    put("seen_by_pair", by_pair);
+    put("seen_by_two_views", by_two);
+    if (m.has_sunlit) put("sunlit_by_pair", lit);
   };
-  put_visibility(m.seen_by_pair, m.seen_by_two, &j);
+  put_visibility(m.seen_by_pair, m.seen_by_two, m.sunlit_by_pair, &j);
   if (m.has_labels) {
     nlohmann::json per_class, iou, combined;
     for (const auto& [c, s] : m.per_class) {
@@ -116,7 +119,7 @@ nlohmann::json DsmMetricsToJson(const DsmMetrics& m) {
                {"median_abs_dz_m", Number(s.median_abs_dz_m)},
                {"rmse_m", Number(s.rmse_m)},
                {"completeness", s.completeness}};
-      put_visibility(s.seen_by_pair, s.seen_by_two, &entry);
+      put_visibility(s.seen_by_pair, s.seen_by_two, s.sunlit_by_pair, &entry);
     }
     for (const auto& [c, v] : m.iou) iou[std::to_string(c)] = Number(v);
     for (const auto& [c, v] : m.combined_iou) combined[std::to_string(c)] = Number(v);
@@ -137,7 +140,8 @@ nlohmann::json LossBudgetToJson(const LossBudget& b) {
   };
   nlohmann::json per_class = nlohmann::json::object();
   for (const auto& [c, counts] : b.class_steps) {
-    per_class[std::to_string(c)] = {{"cells", b.class_cells.at(c)}, {"steps", steps(counts)}};
+    per_class[std::to_string(c)] = {
+        {"cells", b.class_cells.at(c)}, {"steps", steps(counts)}, {"some_pair_right", CellsSomePairGotRight(counts)}};
   }
   const auto tally = [](const PairTally& t) {
     return nlohmann::json{{"seen", t.seen}, {"right", t.right}, {"wrong", t.wrong}, {"rejected", t.rejected}};
@@ -150,6 +154,7 @@ nlohmann::json LossBudgetToJson(const LossBudget& b) {
   }
   return {{"cells", b.cells},
           {"steps", steps(b.steps)},
+          {"some_pair_right", CellsSomePairGotRight(b.steps)},
           {"per_class", per_class},
           {"pairs", pairs},
           {"metrics", DsmMetricsToJson(b.metrics)},

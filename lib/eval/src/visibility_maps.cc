@@ -33,6 +33,10 @@ VisibilityMaps ReadVisibilityMaps(const std::string& manifest, const std::string
                   manifest + ": view " + v.value("name", std::string("?")) +
                       " has no \"visible\" map (a manifest from before satstereo synth wrote them: make it again)");
     }
+    if (v.contains("sunlit") && v["sunlit"].is_string()) {
+      const RasterDataset lit((folder / v["sunlit"].get<std::string>()).string());
+      out.sunlit_by_view.push_back(lit.Read<std::uint8_t>(1, PixelWindow{0, 0, lit.width(), lit.height()}));
+    }
     out.views.push_back(v.value("name", std::string()));
     out.images.push_back(fs::path(v.value("image", std::string())).filename().string());
     const RasterDataset file((folder / v["visible"].get<std::string>()).string());
@@ -42,6 +46,13 @@ VisibilityMaps ReadVisibilityMaps(const std::string& manifest, const std::string
     }
   }
   const int n = static_cast<int>(seen.size());
+  if (static_cast<int>(out.sunlit_by_view.size()) != n) out.sunlit_by_view.clear();
+  for (const Image<std::uint8_t>& lit : out.sunlit_by_view) {
+    if (lit.width() != seen.front().width() || lit.height() != seen.front().height()) {
+      throw Error(ErrorCategory::kInvalidInput,
+                  manifest + ": a view's sunlit map differs in size from the visibility maps");
+    }
+  }
   if (run_report.empty()) {
     for (int a = 0; a < n; ++a) {
       for (int b = a + 1; b < n; ++b) out.pairs.push_back({a, b});
@@ -68,14 +79,22 @@ VisibilityMaps ReadVisibilityMaps(const std::string& manifest, const std::string
   const int width = seen.front().width(), height = seen.front().height();
   out.seen_by_pair = Image<std::uint8_t>(width, height, 0);
   out.seen_by_two = Image<std::uint8_t>(width, height, 0);
+  const bool sunlit = !out.sunlit_by_view.empty();
+  if (sunlit) out.sunlit_by_pair = Image<std::uint8_t>(width, height, 0);
+  const auto both = [](const std::vector<Image<std::uint8_t>>& maps, int a, int b, int x, int y) {
+    return maps[static_cast<std::size_t>(a)](x, y) != 0 && maps[static_cast<std::size_t>(b)](x, y) != 0;
+  };
   for (int y = 0; y < height; ++y) {
     for (int x = 0; x < width; ++x) {
       int views = 0;
       for (const Image<std::uint8_t>& s : seen) views += s(x, y) != 0;
       out.seen_by_two(x, y) = views >= 2;
       for (const auto& [a, b] : out.pairs) {
-        if (seen[static_cast<std::size_t>(a)](x, y) != 0 && seen[static_cast<std::size_t>(b)](x, y) != 0) {
-          out.seen_by_pair(x, y) = 1;
+        if (!both(seen, a, b, x, y)) continue;
+        out.seen_by_pair(x, y) = 1;
+        if (!sunlit) break;
+        if (both(out.sunlit_by_view, a, b, x, y)) {
+          out.sunlit_by_pair(x, y) = 1;
           break;
         }
       }

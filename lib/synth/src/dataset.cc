@@ -259,6 +259,9 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
     for (int j = 0; j < visible->height(); ++j) {
       for (int i = 0; i < visible->width(); ++i) sv.visible_cells += (*visible)(i, j);
     }
+    for (int j = 0; j < rendered->sunlit.height(); ++j) {
+      for (int i = 0; i < rendered->sunlit.width(); ++i) sv.sunlit_cells += rendered->sunlit(i, j);
+    }
     view_progress.Report(0.85, "write");
 
     // Angle to north: from the image's up direction to north, clockwise.
@@ -278,6 +281,7 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
     sv.labels = sv.name + "_labels.tif";
     sv.points = sv.name + "_points.tif";
     sv.visible = sv.name + "_visible.tif";
+    sv.sunlit = sv.name + "_sunlit.tif";
     // The files are written while the next view renders (the writers compress on one core).
     if (writing.valid()) writing.get();
     writing = std::async(std::launch::async, [rendered, visible, nitf, sv, dir, crs, geo] {
@@ -293,6 +297,7 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
                            {rendered->east.view(), rendered->north.view(), rendered->height.view()}, image_geometry,
                            points);
       WriteGeoTiff<std::uint8_t>((dir / sv.visible).string(), visible->view(), geo);
+      WriteGeoTiff<std::uint8_t>((dir / sv.sunlit).string(), rendered->sunlit.view(), geo);
     });
 
     views.push_back({{"name", sv.name},
@@ -301,6 +306,8 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
                      {"points", sv.points},
                      {"visible", sv.visible},
                      {"visible_cells", sv.visible_cells},
+                     {"sunlit", sv.sunlit},
+                     {"sunlit_cells", sv.sunlit_cells},
                      {"datetime", sv.time.ToIso8601()},
                      {"size", {sv.width, sv.height}},
                      {"incidence_deg", sv.incidence_deg},

@@ -10,6 +10,7 @@
 #include <random>
 
 #include "satstereo/core/error.h"
+#include "satstereo/synth/visibility.h"
 
 namespace satstereo {
 
@@ -287,10 +288,7 @@ RenderedView RenderView(const Scene& scene, const PushbroomCamera& camera, const
   Shader shader;
   shader.scene = &scene;
   shader.view = &conditions;
-  constexpr double kDeg = std::numbers::pi / 180.0;
-  const double az = conditions.sun.azimuth_deg * kDeg, el = conditions.sun.elevation_deg * kDeg;
-  shader.sun = map.MapDirection(Eigen::Vector3d(std::sin(az) * std::cos(el), std::cos(az) * std::cos(el), std::sin(el)))
-                   .normalized();
+  shader.sun = SunDirectionOnGrid(map, conditions.sun);
   const bool north = scene.center_lat_deg >= 0;
   const int month = north ? conditions.month : (conditions.month + 5) % 12 + 1;
   shader.leaf_on = month >= 5 && month <= 10;
@@ -298,12 +296,11 @@ RenderedView RenderView(const Scene& scene, const PushbroomCamera& camera, const
 
   // Cast shadows at every cell centre.
   const int gw = scene.grid.width, gh = scene.grid.height;
+  RenderedView out;
+  out.sunlit = SunlitCells(scene, map, conditions.sun);
   shader.lit = Image<float>(gw, gh, 1.0f);
-#pragma omp parallel for schedule(dynamic, 8)
   for (int j = 0; j < gh; ++j) {
-    for (int i = 0; i < gw; ++i) {
-      shader.lit(i, j) = caster.Occluded(i, j, scene.dsm(i, j) + 0.05, shader.sun) ? 0.0f : 1.0f;
-    }
+    for (int i = 0; i < gw; ++i) shader.lit(i, j) = out.sunlit(i, j);
   }
   // Cars on the roads, drawn for this view.
   shader.cars = Image<std::uint8_t>(gw, gh, 0);
@@ -338,7 +335,6 @@ RenderedView RenderView(const Scene& scene, const PushbroomCamera& camera, const
     }
   }
 
-  RenderedView out;
   out.labels = Image<std::uint8_t>(width, height, us3d::kUnlabeled);
   const double nan = std::numeric_limits<double>::quiet_NaN();
   out.east = Image<double>(width, height, nan);
@@ -400,6 +396,7 @@ RenderedView RenderView(const Scene& scene, const PushbroomCamera& camera, const
       }
     }
   }
+  const double el = conditions.sun.elevation_deg * std::numbers::pi / 180.0;
   const double irradiance = 0.4 + 0.6 * std::sin(std::max(el, 0.05));
   const double max_dn = (1 << options.bits) - 1;
   out.image = Image<std::uint16_t>(width, height);

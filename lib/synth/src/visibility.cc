@@ -1,5 +1,8 @@
 #include "satstereo/synth/visibility.h"
 
+#include <cmath>
+#include <numbers>
+
 #include "satstereo/synth/render.h"
 
 namespace satstereo {
@@ -24,6 +27,26 @@ Image<std::uint8_t> VisibleCells(const Scene& scene, const PushbroomCamera& came
     }
   }
   return visible;
+}
+
+Eigen::Vector3d SunDirectionOnGrid(const EnuToGridMap& map, const SunAngles& sun) {
+  constexpr double kDeg = std::numbers::pi / 180.0;
+  const double az = sun.azimuth_deg * kDeg, el = sun.elevation_deg * kDeg;
+  return map.MapDirection(Eigen::Vector3d(std::sin(az) * std::cos(el), std::cos(az) * std::cos(el), std::sin(el)))
+      .normalized();
+}
+
+Image<std::uint8_t> SunlitCells(const Scene& scene, const EnuToGridMap& map, const SunAngles& sun) {
+  const SceneRayCaster caster(scene, map);
+  const Eigen::Vector3d towards = SunDirectionOnGrid(map, sun);
+  Image<std::uint8_t> lit(scene.grid.width, scene.grid.height, 1);
+#pragma omp parallel for schedule(dynamic, 8)
+  for (int j = 0; j < scene.grid.height; ++j) {
+    for (int i = 0; i < scene.grid.width; ++i) {
+      lit(i, j) = caster.Occluded(i, j, scene.dsm(i, j) + 0.05, towards) ? 0 : 1;
+    }
+  }
+  return lit;
 }
 
 }  // namespace satstereo

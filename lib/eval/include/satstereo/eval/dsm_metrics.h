@@ -63,13 +63,14 @@ struct DsmClassScore {
   std::int64_t cells = 0;        // the class's truth cells with a DSM height
   std::int64_t truth_cells = 0;  // the class's truth cells
   double median_abs_dz_m = 0, rmse_m = 0, completeness = 0;
-  VisibleShare seen_by_pair, seen_by_two;  // with DsmVisibility
+  VisibleShare seen_by_pair, seen_by_two, sunlit_by_pair;  // with DsmVisibility
 };
 
 // Which truth cells the views see, on the truth's grid (non-zero: seen): by both views of at least
-// one of the run's pairs, and by at least two views (ReadVisibilityMaps).
+// one of the run's pairs, by at least two views, and by both views of a pair with the sun on the cell
+// in both (ReadVisibilityMaps; optional: empty, not scored).
 struct DsmVisibility {
-  ImageView<const std::uint8_t> seen_by_pair, seen_by_two;
+  ImageView<const std::uint8_t> seen_by_pair, seen_by_two, sunlit_by_pair;
 };
 
 struct DsmMetrics {
@@ -80,8 +81,8 @@ struct DsmMetrics {
   double completeness = 0, correctness = 0;
   std::map<std::uint8_t, DsmClassScore> per_class;  // by ground-truth label, when labels are given
   bool has_labels = false;
-  bool has_visibility = false;
-  VisibleShare seen_by_pair, seen_by_two;  // with DsmVisibility
+  bool has_visibility = false, has_sunlit = false;
+  VisibleShare seen_by_pair, seen_by_two, sunlit_by_pair;  // with DsmVisibility (sunlit: has_sunlit)
   double miou = 0, combined_miou = 0;
   std::map<std::uint8_t, double> iou, combined_iou;
   std::vector<std::vector<std::int64_t>> confusion;  // as StereoMetrics::confusion

@@ -42,6 +42,11 @@ enum class LossStep : std::uint8_t {
 inline constexpr int kLossSteps = 17;
 const char* LossStepName(LossStep step);
 
+// Of a budget's cells per step (LossBudget::steps, or one class's), those the DSM has right or that
+// some pair matched right (measured, lost by fusion or dropped after the match): the most that any
+// fusion of the run's matches could reach.
+std::int64_t CellsSomePairGotRight(const std::vector<std::int64_t>& steps);
+
 struct LossBudgetOptions {
   DsmEvalOptions eval;  // crop_to_dsm and the threshold as `satstereo eval dsm` takes them
 };

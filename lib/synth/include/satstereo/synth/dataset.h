@@ -42,9 +42,10 @@ struct SynthView {
   double rpc_rms_px = 0, rpc_max_px = 0;  // the RPC as stored in the NITF against the physical camera
   double bias_col_px = 0, bias_row_px = 0;
   bool construction_done = true;
-  std::string image, labels, points, visible;  // file names relative to the output folder
+  std::string image, labels, points, visible, sunlit;  // file names relative to the output folder
   std::int64_t missed_pixels = 0;
   std::int64_t visible_cells = 0;  // ground-truth cells the view sees (VisibleCells)
+  std::int64_t sunlit_cells = 0;   // ground-truth cells the sun reaches at the view's date (SunlitCells)
 };
 
 struct SynthSummary {
@@ -58,7 +59,8 @@ struct SynthSummary {
 // (COG, UTM), per view <name>.ntf (UInt16 11-bit NITF with RPC00B, IDATIM, USE00A),
 // <name>_labels.tif (the label each pixel sees) and <name>_points.tif (3 x Float64: UTM easting,
 // northing and ellipsoidal height of the point each pixel's centre sees), <name>_visible.tif (UInt8
-// on the ground truth's grid: 1 where the view sees the cell, VisibleCells), and manifest.json last.
+// on the ground truth's grid: 1 where the view sees the cell, VisibleCells), <name>_sunlit.tif (UInt8
+// on that grid: 1 where the sun reaches the cell in that view, SunlitCells), and manifest.json last.
 // Deterministic for the options, independent of the thread count.
 SynthSummary GenerateDataset(const SynthOptions& options, const std::string& out_dir, const Progress& progress = {});
 

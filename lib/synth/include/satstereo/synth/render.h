@@ -35,6 +35,7 @@ struct RenderedView {
   Image<std::uint16_t> image;
   Image<std::uint8_t> labels;         // US3D code of the surface each pixel's centre sees (65 where none)
   Image<double> east, north, height;  // that surface point: UTM and ellipsoidal height (NaN where none)
+  Image<std::uint8_t> sunlit;         // on the scene's grid: 1 where the sun reaches the cell (SunlitCells)
   std::int64_t missed_pixels = 0;     // pixels whose centre ray leaves the scene grid
 };
 
