@@ -153,18 +153,26 @@ TEST(EnuToGridMap, InverseReturnsThePointTheCubicMapsThere) {
   }
 }
 
-// A 20 x 20 m box 15 m tall, seen from 30 degrees off nadir with the satellite due east: the ground
-// west of it is hidden for 15 tan 30 = 8.66 m, everything else is seen.
-// The sun's cast shadows: a 15 m box lit from the east at 40 degrees shades a strip west of it
-// 15 / tan 40 = 17.9 m wide; the renderer shades with the same map, so the image is dark there.
-TEST(SunlitCells, ABoxShadesTheGroundBehindItForItsHeightOverTheTangentOfTheSunsElevation) {
+// A 20 x 20 m box 15 m tall at the centre of a flat 120 m scene.
+Scene BoxOnFlatGround() {
   Scene scene = MakeFlatScene(-81.6557, 30.3322, 120, 120, 0.5, -10.0);
   Building b;
   b.footprint = Footprint{0, 0, 10, 10, 0};
   b.height_m = 15;
   AddBuilding(&scene, b);
+  return scene;
+}
+
+EnuToGridMap MapOf(const Scene& scene) {
   const LocalEnuFrame frame{{scene.center_lon_deg, scene.center_lat_deg, -10.0}};
-  const EnuToGridMap map{frame, scene.grid.zone, Eigen::Vector3d(-90, -90, -20), Eigen::Vector3d(90, 90, 40)};
+  return EnuToGridMap{frame, scene.grid.zone, Eigen::Vector3d(-90, -90, -20), Eigen::Vector3d(90, 90, 40)};
+}
+
+// The sun's cast shadows: a 15 m box lit from the east at 40 degrees shades a strip west of it
+// 15 / tan 40 = 17.9 m wide; the renderer shades with the same map, so the image is dark there.
+TEST(SunlitCells, ABoxShadesTheGroundBehindItForItsHeightOverTheTangentOfTheSunsElevation) {
+  const Scene scene = BoxOnFlatGround();
+  const EnuToGridMap map = MapOf(scene);
   const SunAngles sun{90, 40};
   const Image<std::uint8_t> lit = SunlitCells(scene, map, sun);
   const auto cell = [&](double x, double y) {
@@ -214,14 +222,11 @@ TEST(SunlitCells, ABoxShadesTheGroundBehindItForItsHeightOverTheTangentOfTheSuns
   EXPECT_GT(sum[0] / count[0], 0.45 * sum[1] / count[1]);
 }
 
+// A 20 x 20 m box 15 m tall, seen from 30 degrees off nadir with the satellite due east: the ground
+// west of it is hidden for 15 tan 30 = 8.66 m, everything else is seen.
 TEST(VisibleCells, ABoxHidesTheGroundBehindItForItsHeightTimesTheTangentOfTheIncidence) {
-  Scene scene = MakeFlatScene(-81.6557, 30.3322, 120, 120, 0.5, -10.0);
-  Building b;
-  b.footprint = Footprint{0, 0, 10, 10, 0};
-  b.height_m = 15;
-  AddBuilding(&scene, b);
-  const LocalEnuFrame frame{{scene.center_lon_deg, scene.center_lat_deg, -10.0}};
-  const EnuToGridMap map{frame, scene.grid.zone, Eigen::Vector3d(-90, -90, -20), Eigen::Vector3d(90, 90, 40)};
+  const Scene scene = BoxOnFlatGround();
+  const EnuToGridMap map = MapOf(scene);
   PushbroomCamera camera = SatelliteCamera(30, 90, 188, 0.5);
   int width = 0, height = 0;
   FrameSquare(100, &camera, &width, &height);
