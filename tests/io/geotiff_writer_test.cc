@@ -244,6 +244,34 @@ TEST_P(GeoTiffStreamTest, WindowByWindowIsWriteGeoTiffToTheByte) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 4);
 }
 
+// The colour table is known once every window is written (the labels a run found): set then, it
+// reaches the output, and GDAL prints nothing (a GeoTIFF intermediate once printed libtiff's
+// "Cannot modify tag PhotometricInterpretation while writing").
+TEST_P(GeoTiffStreamTest, AColourTableSetAfterTheWindowsReachesTheOutputSilently) {
+  test::TempDir dir;
+  const Image<std::uint8_t> labels = RandomImage<std::uint8_t>(600, 500, 3);
+  testing::internal::CaptureStderr();
+  {
+    GeoTiffStream s(dir.File("labels.tif"), 600, 500, 1, PixelType::kUInt8, kUtm31, {}, GetParam());
+    s.Write<std::uint8_t>(1, 0, 0, Crop(labels, 0, 0, 600, 250).view());
+    s.Write<std::uint8_t>(1, 0, 250, Crop(labels, 0, 250, 600, 250).view());
+    s.SetColorTable({{6, {210, 50, 40, 255}}, {9, {0, 0, 255, 255}}});
+    s.Commit();
+  }
+  EXPECT_EQ(testing::internal::GetCapturedStderr(), "");
+  EXPECT_TRUE(test::BitIdentical(RasterDataset(dir.File("labels.tif")).Read<std::uint8_t>(), labels));
+  GDALDatasetH h = GDALOpen(dir.File("labels.tif").c_str(), GA_ReadOnly);
+  ASSERT_NE(h, nullptr);
+  GDALColorTableH table = GDALGetRasterColorTable(GDALGetRasterBand(h, 1));
+  ASSERT_NE(table, nullptr);
+  const GDALColorEntry* six = GDALGetColorEntry(table, 6);
+  ASSERT_NE(six, nullptr);
+  EXPECT_EQ(six->c1, 210);
+  EXPECT_EQ(six->c3, 40);
+  EXPECT_EQ(GDALGetColorEntry(table, 9)->c3, 255);
+  GDALClose(h);
+}
+
 TEST_P(GeoTiffStreamTest, WithoutCommitLeavesNothingAndRefusesWindowsOutside) {
   test::TempDir dir;
   {

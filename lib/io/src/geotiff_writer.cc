@@ -299,8 +299,18 @@ void GeoTiffStream::SetColorTable(const std::vector<std::pair<int, std::array<un
     const GDALColorEntry entry{rgba[0], rgba[1], rgba[2], rgba[3]};
     GDALSetColorEntry(colors, index, &entry);
   }
-  GDALSetRasterColorTable(GDALGetRasterBand(m.dataset.get(), 1), colors);
+  GDALRasterBandH band = GDALGetRasterBand(m.dataset.get(), 1);
+  {
+    // A GeoTIFF intermediate whose windows are written cannot change its photometric tag, and
+    // libtiff says so ("Cannot modify tag PhotometricInterpretation while writing"); GDAL keeps the
+    // palette on the open band all the same, and the copy in Commit reads it from there.
+    GdalErrorCapture quiet;
+    GDALSetRasterColorTable(band, colors);
+  }
   GDALDestroyColorTable(colors);
+  if (GDALGetRasterColorTable(band) == nullptr) {
+    throw Error(ErrorCategory::kIo, m.path + ": the intermediate refused the colour table");
+  }
 }
 
 void GeoTiffStream::SetCategoryNames(const std::vector<std::string>& names) { impl_->options.category_names = names; }
