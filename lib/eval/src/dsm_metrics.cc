@@ -82,7 +82,7 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
   m.has_labels = !labels.empty();
   m.has_visibility = visibility != nullptr;
   m.has_sunlit = m.has_visibility && !visibility->sunlit_by_pair.empty();
-  // Per class (kNoClass: all): cells and cells within the threshold, of the two visible sets.
+  // Per class (kNoClass: all): cells and cells within the threshold, of each visible set.
   constexpr int kNoClass = 256;
   // by pair, by pair and close, by two, by two and close, sunlit by a pair, sunlit and close
   std::map<int, std::array<std::int64_t, 6>> seen;

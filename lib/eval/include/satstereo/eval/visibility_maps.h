@@ -19,7 +19,7 @@ struct VisibilityMaps {
   std::vector<std::string> views;                   // the manifest's view names
   std::vector<std::string> images;                  // their images' file names
   std::vector<Image<std::uint8_t>> seen_by_view;    // each view's map, non-zero where it sees the cell
-  std::vector<Image<std::uint8_t>> sunlit_by_view;  // each view's sunlit map; empty when a view has none
+  std::vector<Image<std::uint8_t>> sunlit_by_view;  // each view's sunlit map; none when a view has none
   std::vector<std::array<int, 2>> pairs;            // the run's pairs, as indices into `views`
   DsmVisibility view() const { return {seen_by_pair.view(), seen_by_two.view(), sunlit_by_pair.view()}; }
   // The view whose image has the file name of `image` (a path, or a run's IMAGE:RPCFILE); -1 for none.
