@@ -105,9 +105,11 @@ class RunJobsCommand : public Command {
     AddThreadsOption(c, &threads_);
     AddCommonOptions(c, &common_);
     c->footer(
-        "A finished job is skipped, a failed one run again; a job another worker runs now is left to it.\n"
-        "Exit 0 when every selected job ended (failures are in jobs/NAME/status.json); a worker killed\n"
-        "at any moment leaves nothing a rerun cannot mend.");
+        "Workers given the same jobs share them: each takes the next job nobody holds (its lock file)\n"
+        "until none is left, so start any number on one folder. A finished job is skipped; a failed one\n"
+        "is run again, unless it failed since this worker started (another worker's failure in this\n"
+        "pass). Exit 0 when every selected job ended (failures are in jobs/NAME/status.json); a worker\n"
+        "killed at any moment leaves nothing a rerun cannot mend.");
     return c;
   }
   void Run() override {
@@ -125,15 +127,25 @@ class RunJobsCommand : public Command {
         if (s.statuses[k].state == JobState::kFailed)
           failed.push_back({{"id", ids[k]}, {"name", plan.jobs[ids[k]].name}, {"reason", s.statuses[k].reason}});
       }
-      std::cout << nlohmann::json{{"selected", s.selected}, {"done", s.done},       {"reused", s.reused},
-                                  {"failed", failed},       {"outside", s.outside}, {"busy", s.busy},
-                                  {"points", s.points},     {"seconds", s.seconds}}
+      std::cout << nlohmann::json{{"selected", s.selected},
+                                  {"done", s.done},
+                                  {"reused", s.reused},
+                                  {"failed", failed},
+                                  {"failed_elsewhere", s.failed_elsewhere},
+                                  {"outside", s.outside},
+                                  {"busy", s.busy},
+                                  {"points", s.points},
+                                  {"seconds", s.seconds}}
                        .dump(2)
                 << "\n";
       return;
     }
     std::printf("%s: %d jobs: %d done, %d reused, %d failed, %d outside, %d run by another worker (%.1f s)\n",
                 dir_.c_str(), s.selected, s.done, s.reused, s.failed, s.outside, s.busy, s.seconds);
+    if (s.failed_elsewhere > 0) {
+      std::printf("  %d of the failures by another worker since this one started: not run again here\n",
+                  s.failed_elsewhere);
+    }
     for (std::size_t k = 0; k < ids.size(); ++k) {
       if (s.statuses[k].state == JobState::kFailed)
         std::printf("  job %d (%s) failed: %s\n", ids[k], plan.jobs[ids[k]].name.c_str(), s.statuses[k].reason.c_str());

@@ -107,17 +107,43 @@ TEST_F(StagesCli, APlanOfAnotherVersionIsRefusedAndFusionNamesTheMissingJobs) {
 TEST_F(StagesCli, GnuParallelWithTwoWorkersGivesTheBytesOfDsm) {
   RequireOrSkip("parallel");
   const std::string cli = test::CliPath();
-  // Locally with -j 2, and through --sshlogin (":" is this machine, the form for a list of hosts).
+  // Locally with -j 2, and through --sshlogin (":" is this machine, the form for a list of hosts);
+  // fixed shares (--index / --count), and workers that take the next free job (no selection: -N0
+  // runs the command without an argument, once per input).
   for (const std::string engine : {"parallel -j 2", "parallel --sshlogin 2/: --workdir ."}) {
-    test::TempDir dir;
-    const std::string run = Plan(dir);
-    for (const char* verb : {"run", "fuse"}) {
-      const std::string command = engine + " " + cli + " " + verb + " " + run +
-                                  " --index {} --count 2 --threads 1 -q ::: 0 1 </dev/null >/dev/null 2>&1";
-      ASSERT_EQ(std::system(command.c_str()), 0) << command;
+    for (const bool claim : {false, true}) {
+      test::TempDir dir;
+      const std::string run = Plan(dir);
+      for (const char* verb : {"run", "fuse"}) {
+        const std::string command =
+            engine + (claim ? " -N0 " : " ") + cli + " " + verb + " " + run +
+            (claim ? " --threads 1 --json -q '>' " + dir.File(std::string(verb) + "_{#}.json") + " ::: 1 2"
+                   : " --index {} --count 2 --threads 1 -q ::: 0 1") +
+            " </dev/null >/dev/null 2>&1";
+        ASSERT_EQ(std::system(command.c_str()), 0) << command;
+      }
+      if (claim) {
+        // Each job was run by one worker, and both took some.
+        const int jobs =
+            static_cast<int>(nlohmann::json::parse(std::ifstream(fs::path(run) / "plan.json"))["jobs"].size());
+        int done = 0, outside = 0, workers_that_ran = 0;
+        for (const char* worker : {"run_1.json", "run_2.json"}) {
+          const nlohmann::json w = nlohmann::json::parse(std::ifstream(dir.File(worker)));
+          EXPECT_EQ(w["selected"], jobs);
+          EXPECT_EQ(w["failed"].size(), 0u);
+          done += w["done"].get<int>();
+          workers_that_ran += w["done"].get<int>() > 0;
+        }
+        for (const auto& entry : fs::directory_iterator(fs::path(run) / "jobs")) {
+          if (!fs::exists(entry.path() / "status.json")) continue;
+          outside += nlohmann::json::parse(std::ifstream(entry.path() / "status.json"))["status"] == "outside";
+        }
+        EXPECT_EQ(done + outside, jobs) << "a job run twice, or by nobody";
+        EXPECT_EQ(workers_that_ran, 2);
+      }
+      ASSERT_EQ(test::RunCli({"finish", run, "-q"}).exit_code, 0);
+      ExpectReferenceBytes(run);
     }
-    ASSERT_EQ(test::RunCli({"finish", run, "-q"}).exit_code, 0);
-    ExpectReferenceBytes(run);
   }
 }
 

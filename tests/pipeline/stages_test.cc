@@ -9,6 +9,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -187,6 +188,40 @@ TEST_F(Stages, FailedJobsAreNamedAndFusionRefusesOrFusesWhatExists) {
   EXPECT_GT(refused.reused, 0);  // the tiles job 0 does not reach
   const PipelineSummary complete = FinishRun(*plan_, run);
   EXPECT_GT(complete.completeness, without.completeness);
+}
+
+// Workers sharing one list of jobs: a job another worker failed since this one started is that
+// worker's failure in this pass, left failed (every worker would retry it in turn); one that failed
+// before this worker started is run again.
+TEST_F(Stages, AJobFailedSinceTheWorkerStartedIsLeftFailedAndOneFailedBeforeIsRunAgain) {
+  test::TempDir dir;
+  const std::string run = NewRun(dir, *plan_);
+  int calls = 0;
+  PipelineHooks failing;
+  failing.match = [&calls](const RectifiedTile&, const SgmOptions&, const SemanticPrior*) -> DisparityMaps {
+    ++calls;
+    throw Error(ErrorCategory::kNumericalFailure, "the test's matcher gives up");
+  };
+  const double before = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  const RunJobsSummary first = RunJobs(*plan_, run, {0}, {}, failing);
+  ASSERT_EQ(first.failed, 1);
+  ASSERT_EQ(first.failed_elsewhere, 0);
+  ASSERT_EQ(calls, 1);
+  const double ended = ReadJobStatus(*plan_, run, plan_->jobs[0])->ended_unix_s;
+  EXPECT_GE(ended, before);
+  // A worker that started before the failure: it leaves the job failed, and does not run it.
+  RunJobsOptions earlier_worker;
+  earlier_worker.started_unix_s = before;
+  const RunJobsSummary second = RunJobs(*plan_, run, {0}, earlier_worker, failing);
+  EXPECT_EQ(second.failed, 1);
+  EXPECT_EQ(second.failed_elsewhere, 1);
+  EXPECT_EQ(calls, 1);
+  EXPECT_NE(second.statuses[0].reason.find("the test's matcher gives up"), std::string::npos);
+  // A worker started after it (a rerun): the job is run again.
+  const RunJobsSummary third = RunJobs(*plan_, run, {0}, {}, failing);
+  EXPECT_EQ(third.failed_elsewhere, 0);
+  EXPECT_EQ(calls, 2);
+  EXPECT_EQ(RunJobs(*plan_, run, {0}).done, 1);
 }
 
 TEST_F(Stages, TheStagesOneByOneGiveTheBytesOfTheComposition) {

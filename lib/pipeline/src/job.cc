@@ -350,9 +350,16 @@ bool ViewsChangedSince(const RunPlan& plan, const std::string& run_dir, const Pl
   }
 }
 
-// One job under the protocol of work_item.h.
+double UnixSecondsNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+}
+
+// One job under the protocol of work_item.h. `ran`: whether this call ran it (false when it was
+// busy, finished, or failed by another worker since `started_unix_s`).
 JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string& run_dir, const PlannedJob& job,
-                    const RunJobsOptions& options, const PipelineHooks& hooks, int budget_mb) {
+                    const RunJobsOptions& options, const PipelineHooks& hooks, int budget_mb, double started_unix_s,
+                    bool* ran) {
+  *ran = false;
   const fs::path jobs = fs::path(run_dir) / "jobs";
   internal::WorkItemLock lock((fs::path(LocksFolder(run_dir)) / (job.name + ".lock")).string());
   if (!lock.held()) {
@@ -374,6 +381,8 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
     }
     return *earlier;
   }
+  if (earlier && options.reuse && earlier->ended_unix_s >= started_unix_s) return *earlier;  // failed since
+  *ran = true;
   std::error_code ec;
   internal::RemoveTemporaries(jobs.string(), job.name);
   const fs::path temp = jobs / internal::TemporaryName(job.name);
@@ -412,6 +421,7 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
     s.reason = std::string("internal: ") + e.what();
   }
   s.peak_rss_mb = internal::PeakRssMb();
+  s.ended_unix_s = UnixSecondsNow();
   nlohmann::json j = JobStatusToJson(s);
   j["key"] = plan.JobKey(job);
   j["plan"] = plan.JobsKey();
@@ -466,6 +476,7 @@ std::optional<JobStatus> ReadJobStatus(const RunPlan& plan, const std::string& r
     s.seconds_triangulate = j.value("seconds_triangulate", 0.0);
     s.seconds_label_check = j.value("seconds_label_check", 0.0);
     s.peak_rss_mb = j.value("peak_rss_mb", 0.0);
+    s.ended_unix_s = j.value("ended_unix_s", 0.0);
     if (!j.at("details").is_null()) s.details = JobDetailsFromJson(j.at("details"));
     return s;
   } catch (const std::exception&) {
@@ -490,6 +501,7 @@ void CheckSomeJobFinished(const std::vector<JobStatus>& statuses) {
 RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const std::vector<int>& ids,
                        const RunJobsOptions& options, const PipelineHooks& hooks) {
   const auto start = Clock::now();
+  const double started_unix_s = options.started_unix_s > 0 ? options.started_unix_s : UnixSecondsNow();
   for (const int id : ids) {
     if (id < 0 || id >= static_cast<int>(plan.jobs.size())) {
       throw Error(ErrorCategory::kInvalidInput,
@@ -523,10 +535,12 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
   int finished = 0;
   const auto run = [&](int k) {
     const PlannedJob& job = plan.jobs[static_cast<std::size_t>(ids[static_cast<std::size_t>(k)])];
-    const JobStatus s = RunLocked(plan, in, run_dir, job, options, hooks, budget_mb);
+    bool ran = false;
+    const JobStatus s = RunLocked(plan, in, run_dir, job, options, hooks, budget_mb, started_unix_s, &ran);
     std::lock_guard<std::mutex> lock(mutex);
     summary.statuses[static_cast<std::size_t>(k)] = s;
-    if (s.state == JobState::kFailed) LogWarning("job " + job.name + " failed: " + s.reason);
+    if (s.state == JobState::kFailed && ran) LogWarning("job " + job.name + " failed: " + s.reason);
+    summary.failed_elsewhere += s.state == JobState::kFailed && !ran;
     if (options.on_job) options.on_job(job, s);
     ++finished;
     const double elapsed = SecondsSince(start);

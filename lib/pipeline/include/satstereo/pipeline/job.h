@@ -71,6 +71,7 @@ struct JobStatus {
   std::int64_t points = 0;
   double seconds = 0, seconds_rectify = 0, seconds_match = 0, seconds_triangulate = 0, seconds_label_check = 0;
   double peak_rss_mb = 0;             // of the process that ran it, when it finished
+  double ended_unix_s = 0;            // when it ended (system clock, seconds since 1970); 0: unknown
   std::optional<JobDetails> details;  // of a finished job
   bool finished() const { return state == JobState::kDone || state == JobState::kReused; }
 };
@@ -91,14 +92,20 @@ struct PipelineHooks {
   std::function<RectifiedTile(const PlannedJob& job, const TileRectifyRequest& request)> rectify;
 };
 
+// Workers given the same jobs share them: each takes the next one nobody holds (its lock file) and
+// leaves those finished, so that a fast worker does more of them. A job that failed before the
+// worker started is run again; one that failed since is another worker's failure in this pass and
+// stays failed, or every worker would retry it in turn.
 struct RunJobsOptions {
   bool reuse = true;  // false: run every selected job again (dsm --overwrite starts from an empty folder anyway)
   Progress progress;  // jobs i/n, elapsed and remaining time in the message
   std::function<void(const PlannedJob&, const JobStatus&)> on_job;  // each job as it ends (failures included)
+  double started_unix_s = 0;  // when this worker started (system clock); 0: when RunJobs is called
 };
 
 struct RunJobsSummary {
   int selected = 0, done = 0, failed = 0, outside = 0, reused = 0, busy = 0;
+  int failed_elsewhere = 0;  // of `failed`, failed by another worker since this one started (not run here)
   std::int64_t points = 0;
   std::vector<JobStatus> statuses;  // one per selected job, in the order given
   double seconds = 0;
