@@ -1,6 +1,6 @@
 // The stages of a run, each a verb with files as its contract (README, "City scale"):
 //   satstereo plan IMAGE... --out DIR [the options of dsm] [--overwrite] [--json]
-//   satstereo run DIR [--jobs LIST | --index I --count N] [--threads N] [--json]
+//   satstereo run DIR [--jobs LIST | --index I --count N] [--retries N] [--threads N] [--json]
 //   satstereo fuse DIR [--tiles LIST | --index I --count N] [--allow-missing] [--threads N] [--json]
 //   satstereo finish DIR [--allow-missing] [--json]
 
@@ -102,6 +102,10 @@ class RunJobsCommand : public Command {
     CLI::App* c = app->add_subcommand("run", "Stage 2: run any subset of a plan's jobs (idempotent)");
     c->add_option("dir", dir_, "Run folder (holds plan.json)")->required();
     selection_.Register(c, "--jobs", "jobs");
+    c->add_option("--retries", retries_,
+                  "Run a job that fails for the machine (I/O, memory) again up to N times, 1, 2, ... 5 s later; "
+                  "the data's failures are not retried")
+        ->check(CLI::Range(0, 100));
     AddThreadsOption(c, &threads_);
     AddCommonOptions(c, &common_);
     c->footer(
@@ -120,6 +124,7 @@ class RunJobsCommand : public Command {
     InterruptibleProgress interrupt(common_.quiet);
     RunJobsOptions options;
     options.progress = interrupt.progress();
+    options.retries = retries_;
     const RunJobsSummary s = RunJobs(plan, dir_, ids, options);
     if (common_.json) {
       nlohmann::json failed = nlohmann::json::array();
@@ -132,6 +137,7 @@ class RunJobsCommand : public Command {
                                   {"reused", s.reused},
                                   {"failed", failed},
                                   {"failed_elsewhere", s.failed_elsewhere},
+                                  {"retried", s.retried},
                                   {"outside", s.outside},
                                   {"busy", s.busy},
                                   {"points", s.points},
@@ -142,6 +148,7 @@ class RunJobsCommand : public Command {
     }
     std::printf("%s: %d jobs: %d done, %d reused, %d failed, %d outside, %d run by another worker (%.1f s)\n",
                 dir_.c_str(), s.selected, s.done, s.reused, s.failed, s.outside, s.busy, s.seconds);
+    if (s.retried > 0) std::printf("  %d attempts run again (--retries)\n", s.retried);
     if (s.failed_elsewhere > 0) {
       std::printf("  %d of the failures by another worker since this one started: not run again here\n",
                   s.failed_elsewhere);
@@ -155,7 +162,7 @@ class RunJobsCommand : public Command {
  private:
   std::string dir_;
   Selection selection_;
-  int threads_ = 0;
+  int threads_ = 0, retries_ = 0;
   CommonOptions common_;
 };
 

@@ -75,7 +75,8 @@ void BindPipeline(py::module_& m) {
       py::arg("run_dir"), "A run folder's plan.json as a dict (jobs, fusion_tiles with the jobs each one needs, ...).");
   m.def(
       "run_jobs",
-      [](const Path& run_path, const std::optional<std::vector<int>>& ids, int threads, const py::object& progress) {
+      [](const Path& run_path, const std::optional<std::vector<int>>& ids, int threads, int retries,
+         const py::object& progress) {
         const std::string run_dir = run_path.string();
         RunPlan plan = ReadPlanFile(PlanPath(run_dir));
         if (threads > 0) plan.config.threads = threads;
@@ -83,6 +84,7 @@ void BindPipeline(py::module_& m) {
         PyProgress p(progress);
         RunJobsOptions o;
         o.progress = p.progress();
+        o.retries = retries;
         const RunJobsSummary s = WithoutGil(&p, [&] { return RunJobs(plan, run_dir, selected, o); });
         py::list failed;
         for (std::size_t k = 0; k < selected.size(); ++k) {
@@ -99,17 +101,21 @@ void BindPipeline(py::module_& m) {
         d["done"] = s.done;
         d["reused"] = s.reused;
         d["failed"] = failed;
+        d["failed_elsewhere"] = s.failed_elsewhere;
+        d["retried"] = s.retried;
         d["outside"] = s.outside;
         d["busy"] = s.busy;
         d["points"] = s.points;
         d["seconds"] = s.seconds;
         return d;
       },
-      py::arg("run_dir"), py::arg("ids") = py::none(), py::kw_only(), py::arg("threads") = 0,
+      py::arg("run_dir"), py::arg("ids") = py::none(), py::kw_only(), py::arg("threads") = 0, py::arg("retries") = 0,
       py::arg("progress") = py::none(),
-      "Stage 2: runs the plan's jobs `ids` (default: all). Idempotent: a finished job is reused, a failed one run "
-      "again, one another worker runs now left to it; a failure is recorded in its status, not raised. threads: "
-      "the kernels' threads (0: the plan's). Returns the counts and the failed jobs with their reasons.");
+      "Stage 2: runs the plan's jobs `ids` (default: all). Idempotent: a finished job is reused, one another "
+      "worker runs now left to it (so workers given the same jobs share them), a failed one run again unless it "
+      "failed since this call began (failed_elsewhere); a failure is recorded in its status, not raised. threads: "
+      "the kernels' threads (0: the plan's). retries: a job that fails for the machine (I/O, memory) is run again up "
+      "to this many times (retried counts them). Returns the counts and the failed jobs with their reasons.");
   m.def(
       "fuse_tiles",
       [](const Path& run_path, const std::optional<std::vector<int>>& ids, bool allow_missing, int threads,

@@ -49,4 +49,40 @@ for f in dsm.tif labels.tif count.tif spread.tif cloud.ply preview.png; do
 done
 jobs=$(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["jobs"]))' "$work/run/plan.json")
 echo "slurm: $jobs jobs in 2 array tasks, fusion in 2, finish: the bytes of satstereo dsm, ${wall} s from submission"
-echo "1 passed, 0 failed"
+ls "$work/run/slurm/logs" | grep -q '^finish-[0-9]*\.log$' || fail "finish's log is not finish-JOBID.log: $(ls "$work/run/slurm/logs")"
+
+# A failed task: job task 1 dies at once, and task 0 leaves job 0 out (as a job that failed). Fusion
+# and finish still run (afterany), nothing stays pending, finish names job 0; submitted again with
+# the real binary, the run finishes with the bytes of satstereo dsm.
+wait_for() {  # JOB_ID...: until none is in the queue, at most 300 s
+  local list
+  list=$(IFS=,; echo "$*")
+  for _ in $(seq 600); do
+    [ -z "$(squeue -h -j "$list" 2>/dev/null)" ] && return 0
+    sleep 0.5
+  done
+  fail "Slurm jobs $list still queued after 300 s: $(squeue -h -j "$list" -o '%i %T %r' 2>/dev/null)"
+}
+"$cli" plan "${images[@]}" --out "$work/failing" -q >/dev/null || fail "satstereo plan"
+first_job=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["jobs"][0]["name"])' "$work/failing/plan.json")
+cat > "$work/flaky" <<FLAKY
+#!/usr/bin/env bash
+if [ "\$1" = run ] && [ "\${SLURM_ARRAY_TASK_ID:-}" = 1 ]; then echo "the test's task dies" >&2; exit 1; fi
+if [ "\$1" = run ]; then dir="\$2"; shift 2; exec "$cli" run "\$dir" --jobs 1- "\$@"; fi
+exec "$cli" "\$@"
+FLAKY
+chmod +x "$work/flaky"
+mapfile -t ids < <("$root/scripts/slurm_submit.sh" "$work/failing" --workers 2 --satstereo "$work/flaky")
+[ ${#ids[@]} -eq 3 ] || fail "slurm_submit.sh printed ${#ids[@]} job ids"
+wait_for "${ids[@]}"
+finish_log=$(ls "$work/failing/slurm/logs"/finish-*.log)
+grep -q "$first_job" "$finish_log" || fail "finish's log does not name $first_job: $(cat "$finish_log")"
+grep -q "not run" "$finish_log" || fail "finish's log does not say why: $(cat "$finish_log")"
+[ ! -e "$work/failing/dsm.tif" ] || fail "finish wrote a DSM without job 0"
+mapfile -t ids < <("$root/scripts/slurm_submit.sh" "$work/failing" --workers 2 --satstereo "$cli")
+wait_for "${ids[@]}"
+for f in dsm.tif labels.tif count.tif spread.tif cloud.ply preview.png; do
+  cmp -s "$work/reference/$f" "$work/failing/$f" || fail "$f after the resubmission differs from satstereo dsm's"
+done
+echo "slurm: a failed task leaves nothing pending, finish names $first_job, and a resubmission finishes the run"
+echo "2 passed, 0 failed"

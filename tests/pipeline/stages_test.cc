@@ -20,6 +20,7 @@
 #include "satstereo/pipeline/pipeline.h"
 #include "satstereo/pipeline/plan_json.h"
 #include "satstereo/pipeline/schedule.h"
+#include "satstereo/sgm/sgm.h"
 #include "test_support.h"
 
 namespace satstereo {
@@ -222,6 +223,51 @@ TEST_F(Stages, AJobFailedSinceTheWorkerStartedIsLeftFailedAndOneFailedBeforeIsRu
   EXPECT_EQ(third.failed_elsewhere, 0);
   EXPECT_EQ(calls, 2);
   EXPECT_EQ(RunJobs(*plan_, run, {0}).done, 1);
+}
+
+// --retries: a failure of the machine (here the matcher's I/O error, once) is run again and the job
+// then finishes, with the failure it got past in its status; the data's failures are not retried.
+TEST_F(Stages, RetriesRunAgainTheMachinesFailuresAndNotTheDatas) {
+  test::TempDir dir;
+  const std::string run = NewRun(dir, *plan_);
+  int calls = 0;
+  ErrorCategory first_failure = ErrorCategory::kIo;
+  PipelineHooks flaky;
+  flaky.match = [&](const RectifiedTile& tile, const SgmOptions& sgm, const SemanticPrior* prior) -> DisparityMaps {
+    if (calls++ == 0) throw Error(first_failure, "the test's disk hiccups");
+    return MatchStereo(tile.left.view(), tile.right.view(), sgm, tile.left_mask.view(), tile.right_mask.view(), {},
+                       nullptr, prior);
+  };
+  RunJobsOptions retrying;
+  retrying.retries = 2;
+  const RunJobsSummary s = RunJobs(*plan_, run, {0}, retrying, flaky);
+  EXPECT_EQ(s.done, 1);
+  EXPECT_EQ(s.retried, 1);
+  EXPECT_EQ(calls, 2);
+  const std::optional<JobStatus> status = ReadJobStatus(*plan_, run, plan_->jobs[0]);
+  ASSERT_TRUE(status);
+  ASSERT_EQ(status->retried.size(), 1u);
+  EXPECT_NE(status->retried[0].find("the test's disk hiccups"), std::string::npos) << status->retried[0];
+  // The same bytes as a job that never failed.
+  test::TempDir other;
+  const std::string clean = NewRun(other, *plan_);
+  ASSERT_EQ(RunJobs(*plan_, clean, {0}).done, 1);
+  EXPECT_EQ(Bytes(fs::path(JobFolder(run, plan_->jobs[0])) / "points.bin"),
+            Bytes(fs::path(JobFolder(clean, plan_->jobs[0])) / "points.bin"));
+  // Without retries the I/O failure is the job's; a numerical failure is not retried at all.
+  test::TempDir third, fourth;
+  calls = 0;
+  EXPECT_EQ(RunJobs(*plan_, NewRun(third, *plan_), {0}, {}, flaky).failed, 1);
+  EXPECT_EQ(calls, 1);
+  first_failure = ErrorCategory::kNumericalFailure;
+  calls = 0;
+  const RunJobsSummary data = RunJobs(*plan_, NewRun(fourth, *plan_), {0}, retrying, flaky);
+  EXPECT_EQ(data.failed, 1);
+  EXPECT_EQ(data.retried, 0);
+  EXPECT_EQ(calls, 1);
+  RunJobsOptions absurd;
+  absurd.retries = -1;
+  EXPECT_THROW(RunJobs(*plan_, run, {0}, absurd), Error);
 }
 
 TEST_F(Stages, TheStagesOneByOneGiveTheBytesOfTheComposition) {

@@ -76,7 +76,7 @@ def test_the_four_stages_give_the_same_bytes(tiny_city, cli_run, tmp_path):
     first = satstereo.run_jobs(run, jobs[:1])
     assert first["selected"] == 1
     rest = satstereo.run_jobs(run)
-    assert rest["reused"] >= 1 and rest["failed"] == []
+    assert rest["reused"] >= 1 and rest["failed"] == [] and rest["failed_elsewhere"] == 0
     fused = satstereo.fuse_tiles(run)
     assert fused["selected"] == len(plan["fusion_tiles"])
     report = satstereo.finish(run)

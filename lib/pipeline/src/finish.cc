@@ -122,8 +122,19 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
       names += missing[i];
     }
     if (missing.size() > 20) names += ", ... (" + std::to_string(missing.size()) + " in all)";
+    // Why: the jobs those tiles lack, by name and reason (a failed batch task's log may be gone).
+    std::string jobs;
+    for (std::size_t i = 0; i < missing_jobs.size() && i < 10; ++i) {
+      const std::size_t k = static_cast<std::size_t>(missing_jobs[i]);
+      jobs += (i > 0 ? "; " : "") + std::to_string(plan.jobs[k].id) + " (" + plan.jobs[k].name +
+              "): " + (statuses[k].state == JobState::kBusy ? "running" : statuses[k].reason);
+    }
+    if (missing_jobs.size() > 10) jobs += "; ... (" + std::to_string(missing_jobs.size()) + " in all)";
+    if (!jobs.empty()) jobs = "; they need jobs that have not finished: " + jobs;
     throw Error(ErrorCategory::kInvalidInput, run_dir + ": fusion tiles missing or older than their jobs: " + names +
-                                                  "; run satstereo fuse, or finish without them (--allow-missing)");
+                                                  jobs +
+                                                  "; run satstereo run and fuse, or finish without them "
+                                                  "(--allow-missing)");
   }
   const fs::path staging = fs::path(run_dir) / ".staging";
   std::error_code ec;

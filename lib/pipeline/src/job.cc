@@ -11,6 +11,7 @@
 #include <fstream>
 #include <memory>
 #include <mutex>
+#include <thread>
 
 #include "ground_windows.h"
 #include "input_fingerprint.h"
@@ -354,40 +355,11 @@ double UnixSecondsNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
-// One job under the protocol of work_item.h. `ran`: whether this call ran it (false when it was
-// busy, finished, or failed by another worker since `started_unix_s`).
-JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string& run_dir, const PlannedJob& job,
-                    const RunJobsOptions& options, const PipelineHooks& hooks, int budget_mb, double started_unix_s,
-                    bool* ran) {
-  *ran = false;
-  const fs::path jobs = fs::path(run_dir) / "jobs";
-  internal::WorkItemLock lock((fs::path(LocksFolder(run_dir)) / (job.name + ".lock")).string());
-  if (!lock.held()) {
-    JobStatus busy;
-    busy.state = JobState::kBusy;
-    busy.reason = "another process runs it";
-    return busy;
-  }
-  const std::string folder = JobFolder(run_dir, job);
-  std::optional<JobStatus> earlier = ReadJobStatus(plan, run_dir, job);
-  if (!earlier && options.reuse && ViewsChangedSince(plan, run_dir, job)) {
-    LogInfo("job " + job.name + ": " + plan.config.images[static_cast<std::size_t>(job.first)] + " or " +
-            plan.config.images[static_cast<std::size_t>(job.second)] + " changed since it ran: run again");
-  }
-  if (earlier && options.reuse && earlier->state != JobState::kFailed) {
-    if (earlier->state == JobState::kDone) {
-      earlier->state = JobState::kReused;
-      earlier->reason = "finished by an earlier run";
-    }
-    return *earlier;
-  }
-  if (earlier && options.reuse && earlier->ended_unix_s >= started_unix_s) return *earlier;  // failed since
-  *ran = true;
+// One attempt at a job into `temp`: its status, or an Error that ends the worker (cancelled, out of
+// memory, the machine's I/O), after removing `temp`.
+JobStatus AttemptJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job, const PipelineHooks& hooks,
+                     int budget_mb, const fs::path& temp) {
   std::error_code ec;
-  internal::RemoveTemporaries(jobs.string(), job.name);
-  const fs::path temp = jobs / internal::TemporaryName(job.name);
-  fs::create_directories(temp, ec);
-  if (ec) throw Error(ErrorCategory::kIo, temp.string() + ": cannot create the job folder: " + ec.message());
   JobStatus s;
   try {
     s = RunJob(plan, in, job, hooks, budget_mb, temp.string());
@@ -420,6 +392,63 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
     s.state = JobState::kFailed;
     s.reason = std::string("internal: ") + e.what();
   }
+  return s;
+}
+
+// One job under the protocol of work_item.h. `ran`: whether this call ran it (false when it was
+// busy, finished, or failed by another worker since `started_unix_s`).
+JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string& run_dir, const PlannedJob& job,
+                    const RunJobsOptions& options, const PipelineHooks& hooks, int budget_mb, double started_unix_s,
+                    bool* ran) {
+  *ran = false;
+  const fs::path jobs = fs::path(run_dir) / "jobs";
+  internal::WorkItemLock lock((fs::path(LocksFolder(run_dir)) / (job.name + ".lock")).string());
+  if (!lock.held()) {
+    JobStatus busy;
+    busy.state = JobState::kBusy;
+    busy.reason = "another process runs it";
+    return busy;
+  }
+  const std::string folder = JobFolder(run_dir, job);
+  std::optional<JobStatus> earlier = ReadJobStatus(plan, run_dir, job);
+  if (!earlier && options.reuse && ViewsChangedSince(plan, run_dir, job)) {
+    LogInfo("job " + job.name + ": " + plan.config.images[static_cast<std::size_t>(job.first)] + " or " +
+            plan.config.images[static_cast<std::size_t>(job.second)] + " changed since it ran: run again");
+  }
+  if (earlier && options.reuse && earlier->state != JobState::kFailed) {
+    if (earlier->state == JobState::kDone) {
+      earlier->state = JobState::kReused;
+      earlier->reason = "finished by an earlier run";
+    }
+    return *earlier;
+  }
+  if (earlier && options.reuse && earlier->ended_unix_s >= started_unix_s) return *earlier;  // failed since
+  *ran = true;
+  std::error_code ec;
+  const fs::path temp = jobs / internal::TemporaryName(job.name);
+  JobStatus s;
+  std::vector<std::string> retried;
+  for (int attempt = 0;; ++attempt) {
+    internal::RemoveTemporaries(jobs.string(), job.name);
+    fs::create_directories(temp, ec);
+    if (ec) throw Error(ErrorCategory::kIo, temp.string() + ": cannot create the job folder: " + ec.message());
+    // The machine's failures (I/O, memory) may pass; the data's would fail again.
+    std::string machine_failure;
+    try {
+      s = AttemptJob(plan, in, job, hooks, budget_mb, temp);
+      if (s.state == JobState::kFailed && s.category == ErrorCategory::kIo) machine_failure = s.reason;
+    } catch (const Error& e) {
+      if (e.category() == ErrorCategory::kCancelled || attempt >= options.retries) throw;
+      machine_failure = std::string(EnumName(e.category())) + ": " + e.what();
+    }
+    if (machine_failure.empty() || attempt >= options.retries) break;
+    fs::remove_all(temp, ec);
+    retried.push_back(machine_failure);
+    LogWarning("job " + job.name + ": " + machine_failure + "; running it again (retry " + std::to_string(attempt + 1) +
+               " of " + std::to_string(options.retries) + ")");
+    std::this_thread::sleep_for(std::chrono::seconds(std::min(attempt + 1, 5)));
+  }
+  s.retried = retried;
   s.peak_rss_mb = internal::PeakRssMb();
   s.ended_unix_s = UnixSecondsNow();
   nlohmann::json j = JobStatusToJson(s);
@@ -477,6 +506,7 @@ std::optional<JobStatus> ReadJobStatus(const RunPlan& plan, const std::string& r
     s.seconds_label_check = j.value("seconds_label_check", 0.0);
     s.peak_rss_mb = j.value("peak_rss_mb", 0.0);
     s.ended_unix_s = j.value("ended_unix_s", 0.0);
+    if (j.contains("retried")) s.retried = j.at("retried").get<std::vector<std::string>>();
     if (!j.at("details").is_null()) s.details = JobDetailsFromJson(j.at("details"));
     return s;
   } catch (const std::exception&) {
@@ -502,6 +532,9 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
                        const RunJobsOptions& options, const PipelineHooks& hooks) {
   const auto start = Clock::now();
   const double started_unix_s = options.started_unix_s > 0 ? options.started_unix_s : UnixSecondsNow();
+  if (options.retries < 0 || options.retries > 100) {
+    throw Error(ErrorCategory::kInvalidInput, "retries must be 0 - 100, not " + std::to_string(options.retries));
+  }
   for (const int id : ids) {
     if (id < 0 || id >= static_cast<int>(plan.jobs.size())) {
       throw Error(ErrorCategory::kInvalidInput,
@@ -541,6 +574,7 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
     summary.statuses[static_cast<std::size_t>(k)] = s;
     if (s.state == JobState::kFailed && ran) LogWarning("job " + job.name + " failed: " + s.reason);
     summary.failed_elsewhere += s.state == JobState::kFailed && !ran;
+    if (ran) summary.retried += static_cast<int>(s.retried.size());
     if (options.on_job) options.on_job(job, s);
     ++finished;
     const double elapsed = SecondsSince(start);

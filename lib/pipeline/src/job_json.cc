@@ -97,6 +97,7 @@ nlohmann::json JobStatusToJson(const JobStatus& s) {
           {"seconds_label_check", s.seconds_label_check},
           {"peak_rss_mb", s.peak_rss_mb},
           {"ended_unix_s", s.ended_unix_s},
+          {"retried", s.retried},
           {"details", s.details ? JobDetailsToJson(*s.details) : nlohmann::json()}};
 }
 

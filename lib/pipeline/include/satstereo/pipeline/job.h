@@ -72,6 +72,7 @@ struct JobStatus {
   double seconds = 0, seconds_rectify = 0, seconds_match = 0, seconds_triangulate = 0, seconds_label_check = 0;
   double peak_rss_mb = 0;             // of the process that ran it, when it finished
   double ended_unix_s = 0;            // when it ended (system clock, seconds since 1970); 0: unknown
+  std::vector<std::string> retried;   // the machine's failures of the attempts run again, oldest first
   std::optional<JobDetails> details;  // of a finished job
   bool finished() const { return state == JobState::kDone || state == JobState::kReused; }
 };
@@ -101,11 +102,16 @@ struct RunJobsOptions {
   Progress progress;  // jobs i/n, elapsed and remaining time in the message
   std::function<void(const PlannedJob&, const JobStatus&)> on_job;  // each job as it ends (failures included)
   double started_unix_s = 0;  // when this worker started (system clock); 0: when RunJobs is called
+  // A job that fails for the machine (I/O, memory) is run again up to this many times, 1, 2, ... 5 s
+  // later; the data's failures are not (they would fail again). An I/O error of a corrupt input file
+  // counts as the machine's: it costs the retries, then fails as before.
+  int retries = 0;
 };
 
 struct RunJobsSummary {
   int selected = 0, done = 0, failed = 0, outside = 0, reused = 0, busy = 0;
   int failed_elsewhere = 0;  // of `failed`, failed by another worker since this one started (not run here)
+  int retried = 0;           // attempts run again (RunJobsOptions::retries)
   std::int64_t points = 0;
   std::vector<JobStatus> statuses;  // one per selected job, in the order given
   double seconds = 0;
