@@ -126,7 +126,12 @@ satstereo_add_test(e2e zy3 LIBS satstereo::pipeline satstereo::io nlohmann_json:
 # The engines, for real: a single-node Slurm started by the test (skipped when it cannot start, unless CI=true).
 add_test(NAME engines/slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engines/slurm_test.sh $<TARGET_FILE:satstereo>
                                     ${PROJECT_SOURCE_DIR})
-set_tests_properties(engines/slurm PROPERTIES TIMEOUT 600 LABELS engines SKIP_RETURN_CODE 77)
+set_tests_properties(engines/slurm PROPERTIES TIMEOUT 600 LABELS engines SKIP_RETURN_CODE 77 RESOURCE_LOCK slurm)
+# The README's GNU Parallel and Slurm recipes as written, from an install prefix.
+add_test(NAME engines/readme_recipes COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engines/readme_recipes_test.sh
+                                             ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(engines/readme_recipes PROPERTIES TIMEOUT 600 LABELS engines SKIP_RETURN_CODE 77
+                                                       RESOURCE_LOCK slurm)
 
 # The fuzz targets replayed on their regression inputs (fuzz/regressions/NAME/: the hostile cases
 # they were seeded with and every crash or hang a fuzzing run found), with an ordinary driver.
