@@ -20,19 +20,22 @@ import uuid
 import satstereo
 
 
-def _run_job(run_dir, job_id, threads):
-    summary = satstereo.run_jobs(run_dir, [job_id], threads=threads)
-    return {"id": job_id, "failed": [f["reason"] for f in summary["failed"]], "outside": summary["outside"]}
+def _run_job(run_dir, job_id, threads, retries):
+    summary = satstereo.run_jobs(run_dir, [job_id], threads=threads, retries=retries)
+    return {"id": job_id, "failed": [f["reason"] for f in summary["failed"]], "outside": summary["outside"],
+            "retried": summary["retried"]}
 
 
 def _fuse_tile(run_dir, tile_id, threads, allow_missing, *jobs):
     return satstereo.fuse_tiles(run_dir, [tile_id], allow_missing=allow_missing, threads=threads)
 
 
-def run(run_dir, client, *, threads_per_task=1, allow_missing=None, progress=None):
+def run(run_dir, client, *, threads_per_task=1, allow_missing=None, progress=None, retries=0):
     """Runs a planned run folder's jobs and fusion tiles on `client`, then finishes it here.
 
     threads_per_task: the kernels' threads of each task (match the workers' threads).
+    retries: a job that fails for the machine (I/O, memory) is run again up to this many times in its
+    task, as `satstereo run --retries` (a lost worker's tasks Dask itself runs again elsewhere).
     allow_missing: fuse and finish without the jobs that failed. None (default) does as `satstereo dsm`:
     the run goes on without failed jobs, and fails (satstereo.Error) when every job failed.
     progress: progress(fraction, message) as tasks end; False cancels the tasks left (CancelledError).
@@ -45,8 +48,8 @@ def run(run_dir, client, *, threads_per_task=1, allow_missing=None, progress=Non
     # Task keys name the job and this call, so no two calls share a result on one cluster.
     tag = uuid.uuid4().hex[:8]
     jobs = {
-        job["id"]: client.submit(_run_job, run_dir, job["id"], threads_per_task, key=f"satstereo-{tag}-{job['name']}",
-                                 pure=False)
+        job["id"]: client.submit(_run_job, run_dir, job["id"], threads_per_task, retries,
+                                 key=f"satstereo-{tag}-{job['name']}", pure=False)
         for job in plan["jobs"]
     }
     total = len(jobs) + len(plan["fusion_tiles"])
@@ -82,7 +85,7 @@ def run(run_dir, client, *, threads_per_task=1, allow_missing=None, progress=Non
 
 
 def dsm(client, images=None, out=None, config=None, *, overwrite=False, threads_per_task=1, progress=None,
-        **kwargs):
+        retries=0, **kwargs):
     """Plans here (satstereo.plan with the same arguments), then runs the plan on `client` (run)."""
     satstereo.plan(images, out, config, overwrite=overwrite, **kwargs)
-    return run(out, client, threads_per_task=threads_per_task, progress=progress)
+    return run(out, client, threads_per_task=threads_per_task, progress=progress, retries=retries)

@@ -94,7 +94,7 @@ def test_the_dask_engine_gives_the_same_bytes(tiny_city, cli_run, tmp_path):
             workers = {w["id"] for w in client.scheduler_info()["workers"].values()}
             assert len(workers) == 2
             # Idempotent: a second run reuses every job and tile.
-            again = satstereo.dask.run(run, client)
+            again = satstereo.dask.run(run, client, retries=1)
     same_outputs(cli_run, run)
     assert report["grid"] == again["grid"]
 
