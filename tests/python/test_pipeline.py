@@ -90,7 +90,8 @@ def test_the_dask_engine_gives_the_same_bytes(tiny_city, cli_run, tmp_path):
     run = tmp_path / "run"
     with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
         with distributed.Client(cluster) as client:
-            report = satstereo.dask.dsm(client, images, run, labels=labels)
+            with pytest.warns(DeprecationWarning, match="the order of satstereo.dsm"):
+                report = satstereo.dask.dsm(client, images, run, labels=labels)  # the order of before
             workers = {w["id"] for w in client.scheduler_info()["workers"].values()}
             assert len(workers) == 2
             # Idempotent: a second run reuses every job and tile.
@@ -114,3 +115,41 @@ def test_bad_input_raises_its_class(tiny_city, tmp_path):
         satstereo.plan(images[:1], tmp_path / "d")
     with pytest.raises(satstereo.CancelledError):
         satstereo.dsm(images, tmp_path / "e", progress=lambda f, m: f < 0.2)
+
+
+def test_dask_fuses_each_tile_when_its_own_jobs_are_done(tiny_city, cli, tmp_path):
+    """Many processing and fusion tiles: a fusion task starts before the last job ends (Dask's task
+    stream), the progress reaches 1.0, and the bytes are the CLI's for the same configuration."""
+    distributed = pytest.importorskip("distributed")
+    images, labels = inputs(tiny_city)
+    config = {"tile_size_px": 128, "fusion": {"tile_cells": 64}}
+    config_file = tmp_path / "config.json"
+    config_file.write_text(json.dumps(config))
+    cli("dsm", *images, "--labels", *labels, "--config", config_file, "--out", tmp_path / "cli", "-q")
+    fractions = []
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        with distributed.Client(cluster) as client:
+            with distributed.get_task_stream(client) as stream:
+                satstereo.dask.dsm(images, tmp_path / "run", config, client=client, labels=labels,
+                                   progress=lambda f, m: fractions.append(f))
+    plan = satstereo.read_plan(tmp_path / "run")
+    job_names = {j["name"] for j in plan["jobs"]}
+    tile_names = {t["name"] for t in plan["fusion_tiles"]}
+    assert len(job_names) > 4 and len(tile_names) > 4
+
+    def computed(task):
+        return [s for s in task["startstops"] if s["action"] == "compute"]
+
+    job_ends, tile_starts = [], []
+    for task in stream.data:
+        name = str(task["key"]).rsplit("-", 1)[-1]
+        for span in computed(task):
+            if name in job_names:
+                job_ends.append(span["stop"])
+            elif name in tile_names:
+                tile_starts.append(span["start"])
+    assert len(job_ends) == len(job_names) and len(tile_starts) == len(tile_names)
+    assert min(tile_starts) < max(job_ends), "every fusion task waited for the last job"
+    assert fractions[-1] == pytest.approx(1.0)
+    assert fractions == sorted(fractions)
+    same_outputs(tmp_path / "cli", tmp_path / "run")
