@@ -97,6 +97,35 @@ TEST_F(StagesCli, SigtermStopsCleanlyAndTheRerunFinishes) {
   ExpectReferenceBytes(run);
 }
 
+// SIGTERM (what scancel sends) stops a job in flight, not after it: one slow job (a pair over a wide
+// height range, matched over its full volume: about 2 s, most of it in the matcher), signalled once
+// it has started, leaves no finished job and no temporary, and the rerun finishes it.
+TEST_F(StagesCli, SigtermStopsTheJobInFlightNotAfterIt) {
+  test::TempDir dir;
+  std::ofstream(dir.File("slow.json")) << R"({"pairs": [[0, 1]], "matching": {"search": "full"}})";
+  std::vector<std::string> plan = {"plan",           "--out", dir.File("run"), "--config", dir.File("slow.json"),
+                                   "--height-range", "-150",  "450",           "-q"};
+  for (int v = 0; v < 3; ++v) plan.push_back(dir_->File("data/view_0" + std::to_string(v) + ".ntf"));
+  ASSERT_EQ(test::RunCli(plan).exit_code, 0);
+  const fs::path run = dir.File("run");
+  const std::string job = FirstJob(run.string());
+  const int worker = test::SpawnCli({"run", run.string(), "-q", "--threads", "1"});
+  bool started = false;
+  for (int i = 0; i < 6000 && !started; ++i) {
+    started = !Temporaries(run / "jobs").empty();
+    if (!started) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_TRUE(started) << "the job did not start within 30 s";
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));  // into its matching
+  ::kill(worker, SIGTERM);
+  EXPECT_EQ(test::WaitCli(worker), 10);
+  EXPECT_FALSE(fs::exists(run / "jobs" / job / "status.json")) << "the job in flight ran to its end";
+  for (const std::string& t : Temporaries(run)) ADD_FAILURE() << "left by SIGTERM: " << t;
+  const auto again = test::RunCli({"run", run.string(), "--json", "-q"});
+  ASSERT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_EQ(nlohmann::json::parse(again.out)["done"], 1);
+}
+
 TEST_F(StagesCli, TwoWorkersOnOneJobDoNotCorruptIt) {
   test::TempDir dir;
   const std::string run = Plan(dir);

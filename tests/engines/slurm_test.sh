@@ -85,4 +85,34 @@ for f in dsm.tif labels.tif count.tif spread.tif cloud.ply preview.png; do
   cmp -s "$work/reference/$f" "$work/failing/$f" || fail "$f after the resubmission differs from satstereo dsm's"
 done
 echo "slurm: a failed task leaves nothing pending, finish names $first_job, and a resubmission finishes the run"
-echo "2 passed, 0 failed"
+
+# scancel while a job runs: one slow job (a wide height range over the full volume, about 2 s of
+# matching), cancelled once it has started: the task stops in it (SIGTERM, exit 10), leaves no
+# temporary, and a resubmission gives the bytes of satstereo dsm.
+echo '{"pairs": [[0, 1]], "matching": {"search": "full"}}' > "$work/slow.json"
+slow=("$work"/data/view_0{0,1,2}.ntf --config "$work/slow.json" --height-range -150 450)
+"$cli" dsm "${slow[@]}" --out "$work/slow_reference" -q >/dev/null || fail "satstereo dsm (slow)"
+"$cli" plan "${slow[@]}" --out "$work/cancelled" -q >/dev/null || fail "satstereo plan (slow)"
+mapfile -t ids < <("$root/scripts/slurm_submit.sh" "$work/cancelled" --workers 1 --satstereo "$cli")
+for _ in $(seq 3000); do
+  ls -a "$work/cancelled/jobs" 2>/dev/null | grep -q '^\.tmp-' && break
+  sleep 0.01
+done
+ls -a "$work/cancelled/jobs" 2>/dev/null | grep -q '^\.tmp-' || fail "the slow job did not start"
+sleep 0.3
+cancelled_at=$(date +%s.%N)
+scancel "${ids[0]}" "${ids[1]}" "${ids[2]}"
+wait_for "${ids[@]}"
+stopped=$(python3 -c "import sys; print('%.1f' % (float(sys.argv[2]) - float(sys.argv[1])))" "$cancelled_at" "$(date +%s.%N)")
+grep -q "interrupted by SIGTERM" "$work/cancelled/slurm/logs"/jobs-*.log ||
+  fail "the task did not stop on SIGTERM: $(cat "$work/cancelled/slurm/logs"/jobs-*.log)"
+[ -z "$(find "$work/cancelled" -name '*.tmp-*')" ] || fail "scancel left temporaries: $(find "$work/cancelled" -name '*.tmp-*')"
+[ ! -e "$work/cancelled/jobs/$(ls "$work/cancelled/jobs" | head -1)/status.json" ] || fail "the job ran to its end"
+mapfile -t ids < <("$root/scripts/slurm_submit.sh" "$work/cancelled" --workers 1 --satstereo "$cli")
+wait_for "${ids[@]}"
+for f in dsm.tif labels.tif count.tif spread.tif cloud.ply preview.png; do
+  [ "$f" = labels.tif ] && continue  # no labels in this run
+  cmp -s "$work/slow_reference/$f" "$work/cancelled/$f" || fail "$f after scancel and resubmission differs from satstereo dsm's"
+done
+echo "slurm: scancel stops the job in flight (the queue empty ${stopped} s later), no temporary, and a resubmission gives dsm's bytes"
+echo "3 passed, 0 failed"

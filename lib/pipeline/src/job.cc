@@ -127,10 +127,14 @@ void WriteDiagnostics(const std::string& folder, const PlannedJob& job, const Re
   WriteJsonFile((dir / "rectification.json").string(), j);
 }
 
-// One job into `folder` (which exists): points.bin and the status it returns.
+// One job into `folder` (which exists): points.bin and the status it returns. `stop` is asked between
+// the steps and inside the matcher whether to stop (Error kCancelled), so that a SIGTERM ends a job in
+// flight within about a second, not at its end.
 JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job, const PipelineHooks& hooks,
-                 int budget_mb, const std::string& folder) {
+                 int budget_mb, const std::string& folder, const Progress& stop) {
   const auto start = Clock::now();
+  const std::string stopped = "job " + job.name;
+  const auto check = [&] { stop.Report(0, stopped.c_str()); };
   const PipelineConfig& c = plan.config;
   JobStatus status;
   const ViewInfo& left = in.views[static_cast<std::size_t>(job.first)];
@@ -177,6 +181,7 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   }
   auto t = Clock::now();
   const auto rectify = [&](const TileRectifyRequest& request) {
+    check();
     return hooks.rectify ? hooks.rectify(job, request)
                          : RectifyTile(left_image, right_image, left.rpc, right.rpc, request);
   };
@@ -241,6 +246,7 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   status.seconds_rectify = SecondsSince(t);
   const Rectification& r = tile.rect;
 
+  check();
   t = Clock::now();
   // The crop's pixels right of the tile's box see ground beyond the tile, whose points the job drops:
   // they are not matched (the coarse-to-fine matcher then does no work there at all).
@@ -257,9 +263,10 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   prior.relax_across_boundaries = c.matching.prior_relax_boundaries;
   DisparityMaps maps = hooks.match ? hooks.match(tile, sgm, use_labels ? &prior : nullptr)
                                    : MatchStereo(tile.left.view(), tile.right.view(), sgm, tile.left_mask.view(),
-                                                 tile.right_mask.view(), {}, nullptr, use_labels ? &prior : nullptr);
+                                                 tile.right_mask.view(), stop, nullptr, use_labels ? &prior : nullptr);
   status.seconds_match = SecondsSince(t);
 
+  check();
   t = Clock::now();
   Image<float> intensity(tile.left.width(), tile.left.height());
   for (int y = 0; y < intensity.height(); ++y) {
@@ -291,6 +298,7 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   }
   kept.KeepIf(in_core);
   status.seconds_triangulate = SecondsSince(t);
+  check();
   t = Clock::now();
   std::vector<std::uint8_t> label_kept;
   const LabelConsistencySummary consistency =
@@ -351,6 +359,27 @@ bool ViewsChangedSince(const RunPlan& plan, const std::string& run_dir, const Pl
   }
 }
 
+// Asks the run's progress, from inside the jobs, whether to stop: its callback sees the last fraction
+// and message RunJobs reported again (so nothing new is printed), under the lock of those reports.
+struct StopProbe {
+  const Progress* run = nullptr;
+  std::mutex* mutex = nullptr;
+  double fraction = 0;
+  std::string message;
+};
+
+int AskToStop(double, const char*, void* user) {
+  auto* probe = static_cast<StopProbe*>(user);
+  std::lock_guard<std::mutex> lock(*probe->mutex);
+  try {
+    probe->run->Report(probe->fraction, probe->message.c_str());
+  } catch (const Error& e) {
+    if (e.category() == ErrorCategory::kCancelled) return 0;
+    throw;
+  }
+  return 1;
+}
+
 double UnixSecondsNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
@@ -358,11 +387,11 @@ double UnixSecondsNow() {
 // One attempt at a job into `temp`: its status, or an Error that ends the worker (cancelled, out of
 // memory, the machine's I/O), after removing `temp`.
 JobStatus AttemptJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job, const PipelineHooks& hooks,
-                     int budget_mb, const fs::path& temp) {
+                     int budget_mb, const fs::path& temp, const Progress& stop) {
   std::error_code ec;
   JobStatus s;
   try {
-    s = RunJob(plan, in, job, hooks, budget_mb, temp.string());
+    s = RunJob(plan, in, job, hooks, budget_mb, temp.string(), stop);
   } catch (const ResourceFailure& e) {
     fs::remove_all(temp, ec);
     throw Error(e.category(), "job " + job.name + ": " + e.what());
@@ -399,7 +428,7 @@ JobStatus AttemptJob(const RunPlan& plan, const RunInputs& in, const PlannedJob&
 // busy, finished, or failed by another worker since `started_unix_s`).
 JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string& run_dir, const PlannedJob& job,
                     const RunJobsOptions& options, const PipelineHooks& hooks, int budget_mb, double started_unix_s,
-                    bool* ran) {
+                    const Progress& stop, bool* ran) {
   *ran = false;
   const fs::path jobs = fs::path(run_dir) / "jobs";
   internal::WorkItemLock lock((fs::path(LocksFolder(run_dir)) / (job.name + ".lock")).string());
@@ -435,7 +464,7 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
     // The machine's failures (I/O, memory) may pass; the data's would fail again.
     std::string machine_failure;
     try {
-      s = AttemptJob(plan, in, job, hooks, budget_mb, temp);
+      s = AttemptJob(plan, in, job, hooks, budget_mb, temp, stop);
       if (s.state == JobState::kFailed && s.category == ErrorCategory::kIo) machine_failure = s.reason;
     } catch (const Error& e) {
       if (e.category() == ErrorCategory::kCancelled || attempt >= options.retries) throw;
@@ -566,10 +595,12 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
   summary.statuses.resize(static_cast<std::size_t>(n));
   std::mutex mutex;
   int finished = 0;
+  StopProbe probe{&options.progress, &mutex, 0.0, "jobs 0/" + std::to_string(n)};
+  const Progress stop = options.progress.has_callback() ? Progress(&AskToStop, &probe) : Progress();
   const auto run = [&](int k) {
     const PlannedJob& job = plan.jobs[static_cast<std::size_t>(ids[static_cast<std::size_t>(k)])];
     bool ran = false;
-    const JobStatus s = RunLocked(plan, in, run_dir, job, options, hooks, budget_mb, started_unix_s, &ran);
+    const JobStatus s = RunLocked(plan, in, run_dir, job, options, hooks, budget_mb, started_unix_s, stop, &ran);
     std::lock_guard<std::mutex> lock(mutex);
     summary.statuses[static_cast<std::size_t>(k)] = s;
     if (s.state == JobState::kFailed && ran) LogWarning("job " + job.name + " failed: " + s.reason);
@@ -581,7 +612,9 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
     const double left = finished < n ? elapsed / finished * (n - finished) : 0.0;
     const std::string message = "jobs " + std::to_string(finished) + "/" + std::to_string(n) + ", " +
                                 Duration(elapsed) + " elapsed, " + Duration(left) + " left";
-    options.progress.Report(static_cast<double>(finished) / n, message.c_str());
+    probe.fraction = static_cast<double>(finished) / n;
+    probe.message = message;
+    options.progress.Report(probe.fraction, message.c_str());
   };
   if (outer) {
     LoopFailure failure;
