@@ -15,6 +15,7 @@ add_executable(satstereo
   dsm_command.cc
   run_options.cc
   stage_commands.cc
+  status_command.cc
   pairs_command.cc
   rectify_command.cc
   synth_command.cc)

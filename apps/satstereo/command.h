@@ -15,6 +15,12 @@ class Command {
   virtual void Run() = 0;
 };
 
+// Thrown by a command whose outcome is an exit code of its own (status: 11 incomplete, 12 failed)
+// once it has printed everything; main() returns the code.
+struct ExitStatus {
+  int code = 0;
+};
+
 std::unique_ptr<Command> MakeInfoCommand();
 std::unique_ptr<Command> MakeMatchCommand();
 std::unique_ptr<Command> MakeSynthCommand();
@@ -26,6 +32,7 @@ std::unique_ptr<Command> MakePlanCommand();    // the stages of a run
 std::unique_ptr<Command> MakeRunJobsCommand();
 std::unique_ptr<Command> MakeFuseCommand();
 std::unique_ptr<Command> MakeFinishCommand();
+std::unique_ptr<Command> MakeStatusCommand();
 std::unique_ptr<Command> MakeEvalCommand();
 std::unique_ptr<Command> MakeRpcCommand();  // with the children below
 std::unique_ptr<Command> MakeRpcProjectCommand();

@@ -40,10 +40,10 @@ int main(int argc, char** argv) {
 
   // In the order of `satstereo --help`.
   std::vector<std::unique_ptr<cli::Command>> commands;
-  for (const auto make :
-       {cli::MakeInfoCommand, cli::MakeRpcCommand, cli::MakeRectifyCommand, cli::MakePairsCommand, cli::MakeDsmCommand,
-        cli::MakeConfigCommand, cli::MakePlanCommand, cli::MakeRunJobsCommand, cli::MakeFuseCommand,
-        cli::MakeFinishCommand, cli::MakeMatchCommand, cli::MakeEvalCommand, cli::MakeSynthCommand}) {
+  for (const auto make : {cli::MakeInfoCommand, cli::MakeRpcCommand, cli::MakeRectifyCommand, cli::MakePairsCommand,
+                          cli::MakeDsmCommand, cli::MakeConfigCommand, cli::MakePlanCommand, cli::MakeRunJobsCommand,
+                          cli::MakeFuseCommand, cli::MakeFinishCommand, cli::MakeStatusCommand, cli::MakeMatchCommand,
+                          cli::MakeEvalCommand, cli::MakeSynthCommand}) {
     commands.push_back(make());
   }
   std::vector<std::pair<CLI::App*, cli::Command*>> registered;
@@ -96,6 +96,12 @@ int main(int argc, char** argv) {
     }
     std::fflush(stdout);
     return fail(e.category(), message);
+  } catch (const cli::ExitStatus& status) {
+    std::cout.flush();
+    if (std::fflush(stdout) != 0 || std::ferror(stdout) || !std::cout) {
+      return fail(ErrorCategory::kIo, "cannot write to the standard output (disk full?)");
+    }
+    return status.code;
   } catch (const CLI::ParseError& e) {
     app.exit(e);  // a usage error only a command can tell (dsm without --out or an s2p out_dir)
     return 2;

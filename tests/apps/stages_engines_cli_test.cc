@@ -104,6 +104,52 @@ TEST_F(StagesCli, APlanOfAnotherVersionIsRefusedAndFusionNamesTheMissingJobs) {
   EXPECT_EQ(test::RunCli({"run", run, "--jobs", "0-99999", "-q"}).exit_code, 3);
 }
 
+// satstereo status: its exit code says where the run stands (11 incomplete, 12 failed jobs, 0
+// finished), its JSON the counts and the failed jobs' reasons.
+TEST_F(StagesCli, StatusSaysWhereARunStandsByItsExitCode) {
+  test::TempDir dir;
+  const std::string run = Plan(dir);
+  const auto status = [&] {
+    const auto r = test::RunCli({"status", run, "--json", "-q"});
+    return std::make_pair(r.exit_code, nlohmann::json::parse(r.out));
+  };
+  auto [code, j] = status();
+  EXPECT_EQ(code, 11);
+  EXPECT_EQ(j["state"], "incomplete");
+  const int jobs = j["jobs"]["total"];
+  EXPECT_EQ(j["jobs"]["waiting"], jobs);
+  ASSERT_EQ(test::RunCli({"run", run, "--jobs", "0", "-q"}).exit_code, 0);
+  std::tie(code, j) = status();
+  EXPECT_EQ(code, 11);
+  EXPECT_EQ(j["jobs"]["done"].get<int>() + j["jobs"]["outside"].get<int>(), 1);
+  // A failed job (its status edited as a failure would leave it): exit 12, its reason listed.
+  const fs::path file = fs::path(run) / "jobs" / FirstJob(run) / "status.json";
+  nlohmann::json failed = nlohmann::json::parse(std::ifstream(file));
+  failed["status"] = "failed";
+  failed["reason"] = "numerical failure: the test's failure";
+  std::ofstream(file) << failed.dump();
+  std::tie(code, j) = status();
+  EXPECT_EQ(code, 12);
+  EXPECT_EQ(j["state"], "failed");
+  ASSERT_EQ(j["jobs"]["running_or_failed"].size(), 1u);
+  EXPECT_EQ(j["jobs"]["running_or_failed"][0]["reason"], "numerical failure: the test's failure");
+  const auto text = test::RunCli({"status", run});
+  EXPECT_EQ(text.exit_code, 12);
+  EXPECT_NE(text.out.find("the test's failure"), std::string::npos) << text.out;
+  // Run again, fuse, finish: finished; --watch returns at once.
+  ASSERT_EQ(test::RunCli({"run", run, "-q"}).exit_code, 0);
+  ASSERT_EQ(test::RunCli({"fuse", run, "-q"}).exit_code, 0);
+  ASSERT_EQ(test::RunCli({"finish", run, "-q"}).exit_code, 0);
+  std::tie(code, j) = status();
+  EXPECT_EQ(code, 0);
+  EXPECT_EQ(j["state"], "finished");
+  EXPECT_EQ(j["fusion_tiles"]["fused"], j["fusion_tiles"]["total"]);
+  const auto watched = test::RunCli({"status", run, "--watch", "0.1"});
+  EXPECT_EQ(watched.exit_code, 0);
+  EXPECT_NE(watched.out.find("outputs      dsm.tif"), std::string::npos) << watched.out;
+  EXPECT_EQ(test::RunCli({"status", dir.File("nowhere"), "-q"}).exit_code, 8);
+}
+
 TEST_F(StagesCli, GnuParallelWithTwoWorkersGivesTheBytesOfDsm) {
   RequireOrSkip("parallel");
   const std::string cli = test::CliPath();

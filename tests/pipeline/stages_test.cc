@@ -9,6 +9,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -19,6 +20,7 @@
 #include "satstereo/core/error.h"
 #include "satstereo/pipeline/pipeline.h"
 #include "satstereo/pipeline/plan_json.h"
+#include "satstereo/pipeline/run_status.h"
 #include "satstereo/pipeline/schedule.h"
 #include "satstereo/sgm/sgm.h"
 #include "test_support.h"
@@ -268,6 +270,63 @@ TEST_F(Stages, RetriesRunAgainTheMachinesFailuresAndNotTheDatas) {
   RunJobsOptions absurd;
   absurd.retries = -1;
   EXPECT_THROW(RunJobs(*plan_, run, {0}, absurd), Error);
+}
+
+// What satstereo status reads: every job waiting at first; a failed job with its reason; a job
+// running while a live process of this host builds its temporary (host and pid from its name), waiting
+// again when that process is gone; then everything done, fused and finished.
+TEST_F(Stages, TheRunStatusSaysWhatEachJobAndTileIsDoing) {
+  test::TempDir dir;
+  const std::string run = NewRun(dir, *plan_);
+  const int n = static_cast<int>(plan_->jobs.size()), tiles = static_cast<int>(plan_->fusion_tiles.size());
+  RunStatus s = ReadRunStatus(run);
+  EXPECT_EQ(s.jobs_waiting, n);
+  EXPECT_EQ(s.tiles_waiting, tiles);
+  EXPECT_FALSE(s.finished);
+  EXPECT_FALSE(s.failed());
+  EXPECT_EQ(s.seconds_left, -1);  // nothing to estimate from
+
+  PipelineHooks failing;
+  failing.match = [](const RectifiedTile&, const SgmOptions&, const SemanticPrior*) -> DisparityMaps {
+    throw Error(ErrorCategory::kNumericalFailure, "the test's matcher gives up");
+  };
+  ASSERT_EQ(RunJobs(*plan_, run, {0}, {}, failing).failed, 1);
+  ASSERT_EQ(RunJobs(*plan_, run, {1}).done, 1);
+  char host[256] = {};
+  ASSERT_EQ(::gethostname(host, sizeof(host) - 1), 0);
+  const fs::path jobs = fs::path(run) / "jobs";
+  fs::create_directories(jobs / (".tmp-" + plan_->jobs[2].name + "-" + host + "-" + std::to_string(::getpid())));
+  fs::create_directories(jobs / (".tmp-" + plan_->jobs[3].name + "-" + host + "-4194305"));  // above pid_max
+  s = ReadRunStatus(run);
+  EXPECT_TRUE(s.failed());
+  EXPECT_EQ(s.jobs_failed, 1);
+  EXPECT_NE(s.jobs[0].reason.find("the test's matcher gives up"), std::string::npos) << s.jobs[0].reason;
+  EXPECT_EQ(s.jobs[1].state, WorkState::kDone);
+  EXPECT_GT(s.jobs[1].seconds, 0);
+  EXPECT_EQ(s.jobs[2].state, WorkState::kRunning);
+  EXPECT_EQ(s.jobs[2].host, host);
+  EXPECT_EQ(s.jobs[2].pid, ::getpid());
+  EXPECT_EQ(s.workers, 1);
+  EXPECT_EQ(s.jobs[3].state, WorkState::kWaiting);
+  EXPECT_TRUE(s.jobs[3].holder_gone);
+  EXPECT_EQ(s.jobs_running, 1);
+  EXPECT_EQ(s.jobs_waiting, n - 3);
+  // The mean done job over the jobs left (the running one counts half), one worker.
+  EXPECT_DOUBLE_EQ(s.seconds_left, s.job_seconds / s.jobs_done * (s.jobs_waiting + 0.5));
+
+  fs::remove_all(jobs / (".tmp-" + plan_->jobs[2].name + "-" + host + "-" + std::to_string(::getpid())));
+  RunJobs(*plan_, run, All(n));
+  FuseTiles(*plan_, run, All(tiles));
+  s = ReadRunStatus(run);
+  EXPECT_EQ(s.jobs_done + s.jobs_outside, n);
+  EXPECT_EQ(s.tiles_fused, tiles);
+  EXPECT_FALSE(s.finished);  // not before finish's outputs
+  FinishRun(*plan_, run);
+  s = ReadRunStatus(run);
+  EXPECT_TRUE(s.finished);
+  EXPECT_EQ(s.seconds_left, 0);
+  EXPECT_GE(s.last_ended_unix_s, s.first_ended_unix_s);
+  EXPECT_NE(std::find(s.outputs.begin(), s.outputs.end(), "dsm.tif"), s.outputs.end());
 }
 
 TEST_F(Stages, TheStagesOneByOneGiveTheBytesOfTheComposition) {
