@@ -5,8 +5,10 @@
 //   satstereo finish DIR [--allow-missing] [--json]
 
 #include <gdal.h>
+#include <omp.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +22,7 @@
 #include "run_options.h"
 #include "satstereo/core/error.h"
 #include "satstereo/pipeline/pipeline.h"
+#include "satstereo/pipeline/run_estimate.h"
 #include "satstereo/pipeline/schedule.h"
 #include "satstereo/pipeline/threads.h"
 
@@ -60,6 +63,8 @@ class PlanCommand : public Command {
         "plan", "Stage 1: decide everything once (AOI, heights, pairs, tiles, jobs, fusion tiles) into DIR/plan.json");
     run_.Register(c);
     c->add_flag("--overwrite", overwrite_, "Start over in an existing --out");
+    c->add_flag("--dry-run", dry_run_,
+                "Plan, print the counts and the estimates of memory per worker and of time, and write nothing");
     AddCommonOptions(c, &common_);
     c->footer("Then: satstereo run DIR, satstereo fuse DIR, satstereo finish DIR (any engine, any number of workers).");
     return c;
@@ -68,6 +73,10 @@ class PlanCommand : public Command {
     InstallStderrLog(common_.quiet);
     const PipelineConfig config = run_.Config();
     InterruptibleProgress interrupt(common_.quiet);
+    if (dry_run_) {
+      DryRun(config, interrupt.progress());
+      return;
+    }
     PlanSummary s;
     PlanRunFolder(config, run_.out(), overwrite_, interrupt.progress(), &s);
     if (common_.json) {
@@ -91,8 +100,39 @@ class PlanCommand : public Command {
   }
 
  private:
+  // The plan in memory only: its counts and what it will cost (run_estimate.h).
+  void DryRun(const PipelineConfig& config, const Progress& progress) const {
+    PlanSummary s;
+    const RunPlan plan = MakePlan(config, progress, &s);
+    const RunEstimate e = EstimateRun(plan);
+    const int cores = std::max(1, omp_get_num_procs());
+    if (common_.json) {
+      std::cout << nlohmann::json{{"dry_run", true},
+                                  {"jobs", s.jobs},
+                                  {"tiles", s.tiles},
+                                  {"pairs", s.pairs},
+                                  {"fusion_tiles", s.fusion_tiles},
+                                  {"jobs_outside", e.jobs_outside},
+                                  {"jobs_on_rpc", s.jobs_on_rpc},
+                                  {"worker_mb", e.worker_mb},
+                                  {"core_seconds", e.core_seconds},
+                                  {"wall_seconds_here", e.WallSeconds(cores)},
+                                  {"cores_here", cores},
+                                  {"seconds", s.seconds}}
+                       .dump(2)
+                << "\n";
+      return;
+    }
+    std::printf("%s: a dry run, nothing written\n", PlanPath(run_.out()).c_str());
+    std::printf("  jobs         %d (%d tiles x %d pairs), %d fusion tiles; %d outside their left view\n", s.jobs,
+                s.tiles, s.pairs, s.fusion_tiles, e.jobs_outside);
+    std::printf("  memory       about %.0f MB per worker with one job in flight\n", e.worker_mb);
+    std::printf("  time         about %.0f core-seconds, %.0f s on this machine's %d cores\n", e.core_seconds,
+                e.WallSeconds(cores), cores);
+  }
+
   RunConfigOptions run_;
-  bool overwrite_ = false;
+  bool overwrite_ = false, dry_run_ = false;
   CommonOptions common_;
 };
 

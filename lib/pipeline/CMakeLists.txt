@@ -15,6 +15,7 @@ satstereo_add_module(pipeline
     src/preview.cc
     src/report.cc
     src/run_lock.cc
+    src/run_estimate.cc
     src/run_status.cc
     src/run_inputs.cc
     src/s2p_config.cc

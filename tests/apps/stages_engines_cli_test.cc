@@ -104,6 +104,30 @@ TEST_F(StagesCli, APlanOfAnotherVersionIsRefusedAndFusionNamesTheMissingJobs) {
   EXPECT_EQ(test::RunCli({"run", run, "--jobs", "0-99999", "-q"}).exit_code, 3);
 }
 
+// plan --dry-run: the real plan's counts and the estimates, and nothing written.
+TEST_F(StagesCli, ADryRunPlansWritesNothingAndEstimatesTheRun) {
+  test::TempDir dir;
+  const auto dry = test::RunCli(Images({"plan", "--out", dir.File("dry"), "--dry-run", "--json", "-q"}));
+  ASSERT_EQ(dry.exit_code, 0) << dry.err;
+  EXPECT_FALSE(fs::exists(dir.File("dry")));
+  const nlohmann::json d = nlohmann::json::parse(dry.out);
+  const std::string run = Plan(dir);
+  const nlohmann::json plan = nlohmann::json::parse(std::ifstream(fs::path(run) / "plan.json"));
+  EXPECT_EQ(d["jobs"], plan["jobs"].size());
+  EXPECT_EQ(d["fusion_tiles"], plan["fusion_tiles"].size());
+  EXPECT_TRUE(d["dry_run"].get<bool>());
+  // A job's peak holds at least the libraries and the matcher's strips (256 MiB), at most what a
+  // 128 px tile could add to them.
+  EXPECT_GT(d["worker_mb"].get<double>(), 316);
+  EXPECT_LT(d["worker_mb"].get<double>(), 400);
+  EXPECT_GT(d["core_seconds"].get<double>(), 0);
+  EXPECT_NEAR(d["wall_seconds_here"].get<double>() * d["cores_here"].get<double>(), d["core_seconds"].get<double>(),
+              1e-6);
+  const auto text = test::RunCli(Images({"plan", "--out", dir.File("dry"), "--dry-run"}));
+  EXPECT_NE(text.out.find("a dry run, nothing written"), std::string::npos) << text.out;
+  EXPECT_FALSE(fs::exists(dir.File("dry")));
+}
+
 // satstereo status: its exit code says where the run stands (11 incomplete, 12 failed jobs, 0
 // finished), its JSON the counts and the failed jobs' reasons.
 TEST_F(StagesCli, StatusSaysWhereARunStandsByItsExitCode) {
