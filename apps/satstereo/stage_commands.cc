@@ -178,6 +178,7 @@ class RunJobsCommand : public Command {
                                   {"failed", failed},
                                   {"failed_elsewhere", s.failed_elsewhere},
                                   {"retried", s.retried},
+                                  {"interrupted", s.interrupted},
                                   {"outside", s.outside},
                                   {"busy", s.busy},
                                   {"points", s.points},
@@ -189,6 +190,8 @@ class RunJobsCommand : public Command {
     std::printf("%s: %d jobs: %d done, %d reused, %d failed, %d outside, %d run by another worker (%.1f s)\n",
                 dir_.c_str(), s.selected, s.done, s.reused, s.failed, s.outside, s.busy, s.seconds);
     if (s.retried > 0) std::printf("  %d attempts run again (--retries)\n", s.retried);
+    if (s.interrupted > 0)
+      std::printf("  %d earlier attempts had died mid-job (their temporaries removed)\n", s.interrupted);
     if (s.failed_elsewhere > 0) {
       std::printf("  %d of the failures by another worker since this one started: not run again here\n",
                   s.failed_elsewhere);

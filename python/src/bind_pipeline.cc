@@ -103,6 +103,7 @@ void BindPipeline(py::module_& m) {
         d["failed"] = failed;
         d["failed_elsewhere"] = s.failed_elsewhere;
         d["retried"] = s.retried;
+        d["interrupted"] = s.interrupted;
         d["outside"] = s.outside;
         d["busy"] = s.busy;
         d["points"] = s.points;

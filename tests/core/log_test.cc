@@ -45,5 +45,26 @@ TEST(Log, CallsFromManyThreadsAreSerialized) {
   EXPECT_EQ(sink.lines.size(), 2000u);
 }
 
+// A job's own log: what its thread logs at the capture's level, with no sink installed (-q), nested
+// captures stacked, and another thread's messages not taken.
+TEST(Log, ACaptureTakesThisThreadsMessagesWhateverTheSink) {
+  SetLogCallback(nullptr, nullptr);
+  std::vector<std::string> outer, inner;
+  {
+    const ScopedLogCapture capture(&outer);
+    LogInfo("one");
+    LogDebug("below the capture's level");
+    {
+      const ScopedLogCapture nested(&inner, LogLevel::kDebug);
+      LogDebug("two");
+    }
+    std::thread([] { LogWarning("another thread's"); }).join();
+    LogWarning("three");
+  }
+  LogInfo("after");
+  EXPECT_EQ(outer, (std::vector<std::string>{"info: one", "warning: three"}));
+  EXPECT_EQ(inner, std::vector<std::string>{"debug: two"});
+}
+
 }  // namespace
 }  // namespace satstereo

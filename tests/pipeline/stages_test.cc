@@ -329,6 +329,35 @@ TEST_F(Stages, TheRunStatusSaysWhatEachJobAndTileIsDoing) {
   EXPECT_NE(std::find(s.outputs.begin(), s.outputs.end(), "dsm.tif"), s.outputs.end());
 }
 
+// A job's own record: log.txt (who, when, each step, the outcome) and, when an earlier attempt died
+// mid-job (its temporary left behind), that attempt's holder in status.json, summed in report.json.
+TEST_F(Stages, AJobRecordsItsLogAndTheAttemptsThatDied) {
+  test::TempDir dir;
+  const std::string run = NewRun(dir, *plan_);
+  const fs::path jobs = fs::path(run) / "jobs";
+  fs::create_directories(jobs / (".tmp-" + plan_->jobs[0].name + "-otherhost-99"));
+  const RunJobsSummary s = RunJobs(*plan_, run, {0});
+  ASSERT_EQ(s.done, 1);
+  EXPECT_EQ(s.interrupted, 1);
+  const std::optional<JobStatus> status = ReadJobStatus(*plan_, run, plan_->jobs[0]);
+  ASSERT_TRUE(status);
+  EXPECT_EQ(status->interrupted, std::vector<std::string>{"otherhost-99"});
+  std::ifstream in(jobs / plan_->jobs[0].name / "log.txt");
+  const std::string log((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  EXPECT_EQ(log.rfind("job " + plan_->jobs[0].name + " (", 0), 0u) << log;
+  for (const char* expected :
+       {"run by ", "the attempt of otherhost-99 died", "rectify ", "match ", "triangulate ", "done: "}) {
+    EXPECT_NE(log.find(expected), std::string::npos) << expected << " not in\n" << log;
+  }
+  // The others, fused and finished: the report sums the interrupted attempts.
+  const int n = static_cast<int>(plan_->jobs.size());
+  RunJobs(*plan_, run, All(n));
+  FuseTiles(*plan_, run, All(static_cast<int>(plan_->fusion_tiles.size())));
+  const nlohmann::json report = nlohmann::json::parse(std::ifstream(FinishRun(*plan_, run).report));
+  EXPECT_EQ(report["jobs"]["interrupted"], 1);
+  EXPECT_EQ(report["jobs"]["retried"], 0);
+}
+
 TEST_F(Stages, TheStagesOneByOneGiveTheBytesOfTheComposition) {
   test::TempDir dir;
   const std::string whole = dir.File("whole");

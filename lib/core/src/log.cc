@@ -16,7 +16,20 @@ LogSink& Sink() {
   static LogSink sink;
   return sink;
 }
+thread_local std::vector<std::string>* captured_lines = nullptr;
+thread_local LogLevel captured_level = LogLevel::kInfo;
 }  // namespace
+
+ScopedLogCapture::ScopedLogCapture(std::vector<std::string>* lines, LogLevel min_level)
+    : previous_lines_(captured_lines), previous_level_(captured_level) {
+  captured_lines = lines;
+  captured_level = min_level;
+}
+
+ScopedLogCapture::~ScopedLogCapture() {
+  captured_lines = previous_lines_;
+  captured_level = previous_level_;
+}
 
 void SetLogCallback(LogFunc func, void* user, LogLevel min_level) {
   LogSink& sink = Sink();
@@ -27,6 +40,9 @@ void SetLogCallback(LogFunc func, void* user, LogLevel min_level) {
 }
 
 void Log(LogLevel level, std::string_view message) {
+  if (captured_lines != nullptr && level >= captured_level) {
+    captured_lines->push_back(std::string(EnumName(level)) + ": " + std::string(message));
+  }
   LogSink& sink = Sink();
   std::lock_guard<std::mutex> lock(sink.mutex);
   if (sink.func == nullptr || level < sink.min_level) return;

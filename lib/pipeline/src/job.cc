@@ -2,11 +2,13 @@
 #include "satstereo/pipeline/job_json.h"
 
 #include <omp.h>
+#include <unistd.h>
 
 #include <opencv2/core.hpp>
 
 #include <algorithm>
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -16,9 +18,11 @@
 #include "ground_windows.h"
 #include "input_fingerprint.h"
 #include "run_inputs.h"
+#include "satstereo/core/invocation.h"
 #include "satstereo/core/log.h"
 #include "satstereo/core/loop_failure.h"
 #include "satstereo/core/pixel_fate.h"
+#include "satstereo/core/version.h"
 #include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/json_file.h"
 #include "satstereo/mvs/label_consistency.h"
@@ -384,6 +388,50 @@ double UnixSecondsNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
+// jobs/<job>/log.txt: who ran the job and when, what it logged (at the info level, whatever the
+// console's), each step with its figures and seconds, and how it ended: an operator's account of one
+// job, beside the machine's (status.json).
+void WriteJobLog(const std::string& path, const PlannedJob& job, const JobStatus& s, const std::string& started,
+                 const std::vector<std::string>& lines) {
+  char host[256] = {};
+  if (::gethostname(host, sizeof(host) - 1) != 0) std::strcpy(host, "host");
+  std::string text = "job " + job.name + " (tile " + std::to_string(job.tile) + ", pair " + std::to_string(job.pair) +
+                     ", images " + std::to_string(job.first) + " - " + std::to_string(job.second) + ")\n";
+  text += "run by " + std::string(host) + " pid " + std::to_string(::getpid()) + ", satstereo " + LibraryVersion() +
+          ", started " + started + ", ended " + UtcTimeNow() + "\n";
+  for (const std::string& line : lines) text += line + "\n";
+  char buffer[512];
+  if (s.details) {
+    const JobDetails& d = *s.details;
+    std::snprintf(buffer, sizeof(buffer),
+                  "rectify      %6.2f s: crop %d x %d, heights %.1f - %.1f m (%s), disparities %d - %d, "
+                  "pointing %s %.2f px from %d matches\n",
+                  s.seconds_rectify, d.crop_width, d.crop_height, d.min_h_m, d.max_h_m, d.height_range_source.c_str(),
+                  d.min_disparity, d.max_disparity, d.pointing.applied ? "corrected by" : "not corrected,",
+                  d.pointing.shift_px, d.pointing.matches);
+    text += buffer;
+    std::snprintf(buffer, sizeof(buffer), "match        %6.2f s: %s, %.0f disparities searched per pixel\n",
+                  s.seconds_match, d.matching.c_str(), d.searched_per_pixel);
+    text += buffer;
+    std::snprintf(buffer, sizeof(buffer), "triangulate  %6.2f s: %lld of %lld disparities, median residual %.3f m%s\n",
+                  s.seconds_triangulate, static_cast<long long>(d.triangulation.triangulated),
+                  static_cast<long long>(d.triangulation.valid_disparities), d.triangulation.median_residual_m,
+                  d.triangulation.refined_on_rpc ? ", on the RPCs" : "");
+    text += buffer;
+    std::snprintf(buffer, sizeof(buffer), "label check  %6.2f s: %lld of %lld points dropped\n", s.seconds_label_check,
+                  static_cast<long long>(d.label_consistency.dropped),
+                  static_cast<long long>(d.label_consistency.checked));
+    text += buffer;
+  }
+  std::snprintf(buffer, sizeof(buffer), "%s: %lld points in %.2f s, peak %.0f MB", EnumName(s.state),
+                static_cast<long long>(s.points), s.seconds, s.peak_rss_mb);
+  text += buffer;
+  text += s.reason.empty() ? "\n" : " (" + s.reason + ")\n";
+  std::ofstream out(path);
+  out << text;
+  if (!out) throw Error(ErrorCategory::kIo, path + ": cannot write the job's log");
+}
+
 // One attempt at a job into `temp`: its status, or an Error that ends the worker (cancelled, out of
 // memory, the machine's I/O), after removing `temp`.
 JobStatus AttemptJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job, const PipelineHooks& hooks,
@@ -439,6 +487,9 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
     return busy;
   }
   const std::string folder = JobFolder(run_dir, job);
+  std::vector<std::string> log_lines;  // what this job logs, for its log.txt
+  const ScopedLogCapture capture(&log_lines);
+  const std::string started = UtcTimeNow();
   std::optional<JobStatus> earlier = ReadJobStatus(plan, run_dir, job);
   if (!earlier && options.reuse && ViewsChangedSince(plan, run_dir, job)) {
     LogInfo("job " + job.name + ": " + plan.config.images[static_cast<std::size_t>(job.first)] + " or " +
@@ -456,9 +507,12 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
   std::error_code ec;
   const fs::path temp = jobs / internal::TemporaryName(job.name);
   JobStatus s;
-  std::vector<std::string> retried;
+  std::vector<std::string> retried, interrupted;
   for (int attempt = 0;; ++attempt) {
-    internal::RemoveTemporaries(jobs.string(), job.name);
+    for (const std::string& holder : internal::RemoveTemporaries(jobs.string(), job.name)) {
+      interrupted.push_back(holder);
+      LogInfo("job " + job.name + ": the attempt of " + holder + " died before it ended; its temporary removed");
+    }
     fs::create_directories(temp, ec);
     if (ec) throw Error(ErrorCategory::kIo, temp.string() + ": cannot create the job folder: " + ec.message());
     // The machine's failures (I/O, memory) may pass; the data's would fail again.
@@ -478,6 +532,7 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
     std::this_thread::sleep_for(std::chrono::seconds(std::min(attempt + 1, 5)));
   }
   s.retried = retried;
+  s.interrupted = interrupted;
   s.peak_rss_mb = internal::PeakRssMb();
   s.ended_unix_s = UnixSecondsNow();
   nlohmann::json j = JobStatusToJson(s);
@@ -485,6 +540,7 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
   j["plan"] = plan.JobsKey();
   j["inputs"] = internal::JobInputsKey(plan.input_fingerprints, job.first, job.second);
   j["name"] = job.name;
+  WriteJobLog((temp / "log.txt").string(), job, s, started, log_lines);
   WriteJsonFile((temp / "status.json").string(), j);
   fs::remove_all(folder, ec);  // an earlier failure, or a result of another plan
   fs::rename(temp, folder, ec);
@@ -536,6 +592,7 @@ std::optional<JobStatus> ReadJobStatus(const RunPlan& plan, const std::string& r
     s.peak_rss_mb = j.value("peak_rss_mb", 0.0);
     s.ended_unix_s = j.value("ended_unix_s", 0.0);
     if (j.contains("retried")) s.retried = j.at("retried").get<std::vector<std::string>>();
+    if (j.contains("interrupted")) s.interrupted = j.at("interrupted").get<std::vector<std::string>>();
     if (!j.at("details").is_null()) s.details = JobDetailsFromJson(j.at("details"));
     return s;
   } catch (const std::exception&) {
@@ -606,6 +663,7 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
     if (s.state == JobState::kFailed && ran) LogWarning("job " + job.name + " failed: " + s.reason);
     summary.failed_elsewhere += s.state == JobState::kFailed && !ran;
     if (ran) summary.retried += static_cast<int>(s.retried.size());
+    if (ran) summary.interrupted += static_cast<int>(s.interrupted.size());
     if (options.on_job) options.on_job(job, s);
     ++finished;
     const double elapsed = SecondsSince(start);

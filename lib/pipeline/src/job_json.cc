@@ -98,6 +98,7 @@ nlohmann::json JobStatusToJson(const JobStatus& s) {
           {"peak_rss_mb", s.peak_rss_mb},
           {"ended_unix_s", s.ended_unix_s},
           {"retried", s.retried},
+          {"interrupted", s.interrupted},
           {"details", s.details ? JobDetailsToJson(*s.details) : nlohmann::json()}};
 }
 

@@ -70,6 +70,7 @@ nlohmann::json ReportToJson(const RunReport& r) {
   double rectify = 0, match = 0, triangulate = 0, label_check = 0, jobs_peak = 0;
   std::int64_t labels_checked = 0, labels_dropped = 0;  // PipelineConfig::label_consistency
   std::int64_t retried = 0;                             // attempts run again (run --retries)
+  std::int64_t interrupted = 0;                         // attempts that died mid-job (their temporaries found)
   nlohmann::json tiles = nlohmann::json::array();
   for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
     const JobStatus& s = (*r.statuses)[k];
@@ -79,6 +80,7 @@ nlohmann::json ReportToJson(const RunReport& r) {
     label_check += s.seconds_label_check;
     jobs_peak = std::max(jobs_peak, s.peak_rss_mb);
     retried += static_cast<std::int64_t>(s.retried.size());
+    interrupted += static_cast<std::int64_t>(s.interrupted.size());
     if (s.details) {
       labels_checked += s.details->label_consistency.checked;
       labels_dropped += s.details->label_consistency.dropped;
@@ -131,6 +133,7 @@ nlohmann::json ReportToJson(const RunReport& r) {
             {"failed", r.summary->failed},
             {"outside", r.summary->outside},
             {"retried", retried},
+            {"interrupted", interrupted},
             {"missing_from_fusion", r.missing_jobs},
             {"failures", FailureCost(plan, *r.statuses)}}},
           {"fusion_tiles", {{"total", plan.fusion_tiles.size()}, {"missing", r.missing_tiles}}},

@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -32,12 +33,19 @@ std::string TemporaryName(const std::string& name) {
   return ".tmp-" + name + "-" + host + "-" + std::to_string(::getpid());
 }
 
-void RemoveTemporaries(const std::string& folder, const std::string& name) {
+std::vector<std::string> RemoveTemporaries(const std::string& folder, const std::string& name) {
   const std::string prefix = ".tmp-" + name + "-";
+  std::vector<std::string> holders;
   std::error_code ec;
   for (fs::directory_iterator it(folder, ec), end; !ec && it != end; it.increment(ec)) {
-    if (it->path().filename().string().rfind(prefix, 0) == 0) fs::remove_all(it->path(), ec);
+    const std::string file = it->path().filename().string();
+    if (file.rfind(prefix, 0) != 0) continue;
+    holders.push_back(file.substr(prefix.size()));
+    std::error_code remove_ec;
+    fs::remove_all(it->path(), remove_ec);
   }
+  std::sort(holders.begin(), holders.end());
+  return holders;
 }
 
 void RemoveAtomicTemporaries(const std::string& folder, const std::string& stem) {

@@ -6,6 +6,7 @@
 // earlier holders that died are stale and removed.
 
 #include <string>
+#include <vector>
 
 #include "satstereo/core/non_copyable.h"
 
@@ -26,8 +27,9 @@ class WorkItemLock : NonCopyable {
 
 // ".tmp-NAME-HOST-PID": the temporary name of `name` in this process.
 std::string TemporaryName(const std::string& name);
-// Removes every temporary of `name` (any host, any process) in `folder`.
-void RemoveTemporaries(const std::string& folder, const std::string& name);
+// Removes every temporary of `name` (any host, any process) in `folder`; returns their holders
+// ("HOST-PID"), the attempts that died before they ended.
+std::vector<std::string> RemoveTemporaries(const std::string& folder, const std::string& name);
 
 // Removes the temporaries AtomicOutput left for files named `stem`.EXT in `folder` (".STEM.tmp-...").
 void RemoveAtomicTemporaries(const std::string& folder, const std::string& stem);

@@ -1,6 +1,8 @@
 #pragma once
 
+#include <string>
 #include <string_view>
+#include <vector>
 
 #include "satstereo/core/schema.h"
 
@@ -28,5 +30,20 @@ void Log(LogLevel level, std::string_view message);
 inline void LogDebug(std::string_view m) { Log(LogLevel::kDebug, m); }
 inline void LogInfo(std::string_view m) { Log(LogLevel::kInfo, m); }
 inline void LogWarning(std::string_view m) { Log(LogLevel::kWarning, m); }
+
+// Collects what this thread logs at or above `min_level` while it lives, whether or not a sink takes
+// it (a job's own log, whatever the console's level): "level: message" lines appended to `lines`.
+// Nested captures stack; each thread has its own.
+class ScopedLogCapture {
+ public:
+  explicit ScopedLogCapture(std::vector<std::string>* lines, LogLevel min_level = LogLevel::kInfo);
+  ~ScopedLogCapture();
+  ScopedLogCapture(const ScopedLogCapture&) = delete;
+  ScopedLogCapture& operator=(const ScopedLogCapture&) = delete;
+
+ private:
+  std::vector<std::string>* previous_lines_;
+  LogLevel previous_level_;
+};
 
 }  // namespace satstereo

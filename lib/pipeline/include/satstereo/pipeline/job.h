@@ -70,10 +70,11 @@ struct JobStatus {
   ErrorCategory category = ErrorCategory::kNumericalFailure;  // of a failure
   std::int64_t points = 0;
   double seconds = 0, seconds_rectify = 0, seconds_match = 0, seconds_triangulate = 0, seconds_label_check = 0;
-  double peak_rss_mb = 0;             // of the process that ran it, when it finished
-  double ended_unix_s = 0;            // when it ended (system clock, seconds since 1970); 0: unknown
-  std::vector<std::string> retried;   // the machine's failures of the attempts run again, oldest first
-  std::optional<JobDetails> details;  // of a finished job
+  double peak_rss_mb = 0;                // of the process that ran it, when it finished
+  double ended_unix_s = 0;               // when it ended (system clock, seconds since 1970); 0: unknown
+  std::vector<std::string> retried;      // the machine's failures of the attempts run again, oldest first
+  std::vector<std::string> interrupted;  // earlier attempts that died mid-job: their holders, "HOST-PID"
+  std::optional<JobDetails> details;     // of a finished job
   bool finished() const { return state == JobState::kDone || state == JobState::kReused; }
 };
 
@@ -112,6 +113,7 @@ struct RunJobsSummary {
   int selected = 0, done = 0, failed = 0, outside = 0, reused = 0, busy = 0;
   int failed_elsewhere = 0;  // of `failed`, failed by another worker since this one started (not run here)
   int retried = 0;           // attempts run again (RunJobsOptions::retries)
+  int interrupted = 0;       // earlier attempts found dead (their temporaries), of the jobs run here
   std::int64_t points = 0;
   std::vector<JobStatus> statuses;  // one per selected job, in the order given
   double seconds = 0;
