@@ -179,6 +179,7 @@ class RunJobsCommand : public Command {
                                   {"failed_elsewhere", s.failed_elsewhere},
                                   {"retried", s.retried},
                                   {"interrupted", s.interrupted},
+                                  {"finished_elsewhere", s.finished_elsewhere},
                                   {"outside", s.outside},
                                   {"busy", s.busy},
                                   {"points", s.points},
@@ -187,8 +188,9 @@ class RunJobsCommand : public Command {
                 << "\n";
       return;
     }
-    std::printf("%s: %d jobs: %d done, %d reused, %d failed, %d outside, %d run by another worker (%.1f s)\n",
-                dir_.c_str(), s.selected, s.done, s.reused, s.failed, s.outside, s.busy, s.seconds);
+    std::printf(
+        "%s: %d jobs: %d done, %d reused, %d failed, %d outside, %d done by other workers, %d running there (%.1f s)\n",
+        dir_.c_str(), s.selected, s.done, s.reused, s.failed, s.outside, s.finished_elsewhere, s.busy, s.seconds);
     if (s.retried > 0) std::printf("  %d attempts run again (--retries)\n", s.retried);
     if (s.interrupted > 0)
       std::printf("  %d earlier attempts had died mid-job (their temporaries removed)\n", s.interrupted);

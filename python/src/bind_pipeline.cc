@@ -104,6 +104,7 @@ void BindPipeline(py::module_& m) {
         d["failed_elsewhere"] = s.failed_elsewhere;
         d["retried"] = s.retried;
         d["interrupted"] = s.interrupted;
+        d["finished_elsewhere"] = s.finished_elsewhere;
         d["outside"] = s.outside;
         d["busy"] = s.busy;
         d["points"] = s.points;

@@ -358,6 +358,32 @@ TEST_F(Stages, AJobRecordsItsLogAndTheAttemptsThatDied) {
   EXPECT_EQ(report["jobs"]["retried"], 0);
 }
 
+// Reuse, as a report counts it: a job a later run keeps is recorded in its status.json, once; one that
+// another worker of this run finished is that worker's, not a reuse.
+TEST_F(Stages, AKeptJobIsRecordedAsReusedByALaterRunNotByAnotherWorkerOfThisOne) {
+  test::TempDir dir;
+  const std::string run = NewRun(dir, *plan_);
+  const double before = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
+  ASSERT_EQ(RunJobs(*plan_, run, {0}).done, 1);
+  RunJobsOptions same_run;
+  same_run.started_unix_s = before;
+  const RunJobsSummary other_worker = RunJobs(*plan_, run, {0}, same_run);
+  EXPECT_EQ(other_worker.finished_elsewhere, 1);
+  EXPECT_EQ(other_worker.reused, 0);
+  EXPECT_EQ(ReadJobStatus(*plan_, run, plan_->jobs[0])->reused_after_unix_s, 0);
+  const RunJobsSummary later = RunJobs(*plan_, run, {0});
+  EXPECT_EQ(later.reused, 1);
+  EXPECT_EQ(later.finished_elsewhere, 0);
+  const double marked = ReadJobStatus(*plan_, run, plan_->jobs[0])->reused_after_unix_s;
+  EXPECT_GT(marked, before);
+  RunJobs(*plan_, run, {0});
+  EXPECT_EQ(ReadJobStatus(*plan_, run, plan_->jobs[0])->reused_after_unix_s, marked);  // the first time only
+  RunJobs(*plan_, run, All(static_cast<int>(plan_->jobs.size())));
+  FuseTiles(*plan_, run, All(static_cast<int>(plan_->fusion_tiles.size())));
+  const nlohmann::json report = nlohmann::json::parse(std::ifstream(FinishRun(*plan_, run).report));
+  EXPECT_EQ(report["jobs"]["reused"], 1);  // job 0 only: the others ran once, in the last run
+}
+
 TEST_F(Stages, TheStagesOneByOneGiveTheBytesOfTheComposition) {
   test::TempDir dir;
   const std::string whole = dir.File("whole");

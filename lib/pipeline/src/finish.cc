@@ -209,7 +209,7 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
     summary.jobs = static_cast<int>(plan.jobs.size());
     for (const JobStatus& s : statuses) {
       summary.done += s.finished();
-      summary.reused += s.state == JobState::kReused;
+      summary.reused += s.state == JobState::kReused || (s.state == JobState::kDone && s.reused_after_unix_s > 0);
       summary.failed += s.state == JobState::kFailed;
       summary.outside += s.state == JobState::kOutside;
       if (s.finished()) summary.points += s.points;

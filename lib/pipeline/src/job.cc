@@ -388,6 +388,19 @@ double UnixSecondsNow() {
   return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
+// Records in a finished job's status.json (under its lock) that a later run kept it: the first such
+// run's time, once. A folder the reader cannot update is left as it is: the record is a report's.
+void MarkReused(const std::string& folder) {
+  const fs::path path = fs::path(folder) / "status.json";
+  try {
+    nlohmann::json j = nlohmann::json::parse(std::ifstream(path));
+    j["reused_after_unix_s"] = UnixSecondsNow();
+    WriteJsonFile(path.string(), j);
+  } catch (const std::exception& e) {
+    LogWarning(path.string() + ": cannot record that this run kept the job: " + e.what());
+  }
+}
+
 // jobs/<job>/log.txt: who ran the job and when, what it logged (at the info level, whatever the
 // console's), each step with its figures and seconds, and how it ended: an operator's account of one
 // job, beside the machine's (status.json).
@@ -498,7 +511,12 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
   if (earlier && options.reuse && earlier->state != JobState::kFailed) {
     if (earlier->state == JobState::kDone) {
       earlier->state = JobState::kReused;
-      earlier->reason = "finished by an earlier run";
+      if (earlier->ended_unix_s >= started_unix_s) {
+        earlier->reason = "finished by another worker of this run";
+      } else {
+        earlier->reason = "finished by an earlier run";
+        if (earlier->reused_after_unix_s == 0) MarkReused(folder);  // recorded once
+      }
     }
     return *earlier;
   }
@@ -591,6 +609,7 @@ std::optional<JobStatus> ReadJobStatus(const RunPlan& plan, const std::string& r
     s.seconds_label_check = j.value("seconds_label_check", 0.0);
     s.peak_rss_mb = j.value("peak_rss_mb", 0.0);
     s.ended_unix_s = j.value("ended_unix_s", 0.0);
+    s.reused_after_unix_s = j.value("reused_after_unix_s", 0.0);
     if (j.contains("retried")) s.retried = j.at("retried").get<std::vector<std::string>>();
     if (j.contains("interrupted")) s.interrupted = j.at("interrupted").get<std::vector<std::string>>();
     if (!j.at("details").is_null()) s.details = JobDetailsFromJson(j.at("details"));
@@ -684,7 +703,9 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
   }
   for (const JobStatus& s : summary.statuses) {
     summary.done += s.state == JobState::kDone;
-    summary.reused += s.state == JobState::kReused;
+    const bool reused = s.state == JobState::kReused;
+    summary.reused += reused && s.ended_unix_s < started_unix_s;
+    summary.finished_elsewhere += reused && s.ended_unix_s >= started_unix_s;
     summary.failed += s.state == JobState::kFailed;
     summary.outside += s.state == JobState::kOutside;
     summary.busy += s.state == JobState::kBusy;

@@ -99,6 +99,7 @@ nlohmann::json JobStatusToJson(const JobStatus& s) {
           {"ended_unix_s", s.ended_unix_s},
           {"retried", s.retried},
           {"interrupted", s.interrupted},
+          {"reused_after_unix_s", s.reused_after_unix_s},
           {"details", s.details ? JobDetailsToJson(*s.details) : nlohmann::json()}};
 }
 

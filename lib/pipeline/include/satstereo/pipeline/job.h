@@ -74,6 +74,7 @@ struct JobStatus {
   double ended_unix_s = 0;               // when it ended (system clock, seconds since 1970); 0: unknown
   std::vector<std::string> retried;      // the machine's failures of the attempts run again, oldest first
   std::vector<std::string> interrupted;  // earlier attempts that died mid-job: their holders, "HOST-PID"
+  double reused_after_unix_s = 0;        // when a later run first kept it instead of running it again; 0: never
   std::optional<JobDetails> details;     // of a finished job
   bool finished() const { return state == JobState::kDone || state == JobState::kReused; }
 };
@@ -110,10 +111,12 @@ struct RunJobsOptions {
 };
 
 struct RunJobsSummary {
-  int selected = 0, done = 0, failed = 0, outside = 0, reused = 0, busy = 0;
-  int failed_elsewhere = 0;  // of `failed`, failed by another worker since this one started (not run here)
-  int retried = 0;           // attempts run again (RunJobsOptions::retries)
-  int interrupted = 0;       // earlier attempts found dead (their temporaries), of the jobs run here
+  int selected = 0, done = 0, failed = 0, outside = 0, busy = 0;
+  int reused = 0;              // finished by an earlier run (before this worker started), kept
+  int failed_elsewhere = 0;    // of `failed`, failed by another worker since this one started (not run here)
+  int retried = 0;             // attempts run again (RunJobsOptions::retries)
+  int interrupted = 0;         // earlier attempts found dead (their temporaries), of the jobs run here
+  int finished_elsewhere = 0;  // finished by another worker since this one started (of neither done nor reused)
   std::int64_t points = 0;
   std::vector<JobStatus> statuses;  // one per selected job, in the order given
   double seconds = 0;
