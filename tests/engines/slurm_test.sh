@@ -25,6 +25,19 @@ status=$?
 [ $status -eq 0 ] || skip "the single-node Slurm cannot start: $(cat "$work/slurm_start.err")"
 eval "$started"
 
+# Without satstereo on PATH, slurm_submit.sh takes the build tree's (SATSTEREO_BUILD_DIR, as the other
+# scripts), here with an sbatch that only prints an id.
+mkdir -p "$work/fakebin"
+printf '#!/bin/sh\necho 42\n' > "$work/fakebin/sbatch"
+chmod +x "$work/fakebin/sbatch"
+mkdir -p "$work/lookup"
+python3 -c 'import json; json.dump({"jobs": [{}], "fusion_tiles": [{}]}, open("'"$work"'/lookup/plan.json", "w"))'
+build_dir="$(cd "$(dirname "$cli")/../.." && pwd)"
+PATH="$work/fakebin:/usr/bin:/bin" SATSTEREO_BUILD_DIR="$build_dir" "$root/scripts/slurm_submit.sh" "$work/lookup" >/dev/null ||
+  fail "slurm_submit.sh without satstereo on PATH"
+grep -q "\"$build_dir/apps/satstereo/satstereo\" run" "$work/lookup/slurm/jobs.sbatch" ||
+  fail "slurm_submit.sh did not take the build tree's binary: $(tail -1 "$work/lookup/slurm/jobs.sbatch")"
+
 # The scene, the one-process reference, and the plan.
 "$cli" synth --out "$work/data" --preset tiny --views 3 --seed 7 -q || fail "synth"
 echo '{"tile_size_px": 128, "fusion": {"tile_cells": 64}}' > "$work/config.json"
