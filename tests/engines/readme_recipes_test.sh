@@ -10,20 +10,10 @@
 set -uo pipefail
 build="$1"
 root="$2"
-skip() {
-  if [ "${CI:-}" = true ]; then echo "FAIL: $1 (and CI=true)"; exit 1; fi
-  echo "SKIP: $1"; exit 77
-}
-fail() { echo "FAIL: $1"; exit 1; }
+source "$root/tests/engines/engine_support.sh"
 command -v parallel >/dev/null || skip "GNU Parallel is not installed (scripts/bootstrap.sh installs it)"
 command -v sbatch >/dev/null || skip "sbatch is not installed (scripts/bootstrap.sh installs slurm-wlm and munge)"
-
-work="$(mktemp -d /tmp/satstereo-recipes-XXXXXX)"
-cleanup() {
-  "$root/scripts/local_slurm.sh" stop "$work/slurm" >/dev/null 2>&1
-  rm -rf "$work"
-}
-trap cleanup EXIT
+make_work recipes
 
 # The install, and nothing else of satstereo on PATH.
 cmake --install "$build" --prefix "$work/prefix" >"$work/install.log" 2>&1 || fail "cmake --install: $(tail -3 "$work/install.log")"
@@ -71,9 +61,7 @@ same_bytes "$work/retries/run" "GNU Parallel with retries"
 echo "GNU Parallel recipe with --joblog, --retries and --halt: the bytes of satstereo dsm"
 
 # Slurm, from a folder with the clone's scripts beside it.
-started="$("$root/scripts/local_slurm.sh" start "$work/slurm" 2>"$work/slurm_start.err")" ||
-  skip "the single-node Slurm cannot start: $(cat "$work/slurm_start.err")"
-eval "$started"
+start_slurm
 mkdir -p "$work/clone"
 ln -s "$root/scripts" "$work/clone/scripts"
 recipe slurm > "$work/slurm.sh"
@@ -82,11 +70,7 @@ grep -q "slurm_submit.sh" "$work/slurm.sh" || fail "no Slurm recipe in the READM
   fail "the Slurm recipe: $(tail -5 "$work/slurm.err")"
 mapfile -t ids < <(grep -E '^[0-9]+$' "$work/slurm.out")
 [ ${#ids[@]} -eq 3 ] || fail "the Slurm recipe printed ${#ids[@]} job ids: $(cat "$work/slurm.out")"
-for _ in $(seq 600); do
-  [ -z "$(squeue -h -j "${ids[0]},${ids[1]},${ids[2]}" 2>/dev/null)" ] && break
-  sleep 0.5
-done
-[ -z "$(squeue -h -j "${ids[2]}" 2>/dev/null)" ] || fail "the Slurm jobs did not end within 300 s"
+wait_for "${ids[@]}"
 grep -q "$work/prefix/bin/satstereo" "$work/clone/run/slurm/jobs.sbatch" || fail "the batch scripts do not run the installed satstereo"
 same_bytes "$work/clone/run" "Slurm"
 echo "Slurm recipe: the bytes of satstereo dsm, the installed binary in the batch scripts"

@@ -1,29 +1,21 @@
 #!/usr/bin/env bash
-# A planned run on a real Slurm: a single-node cluster (scripts/local_slurm.sh: munged, slurmctld,
-# slurmd) started by this test and stopped after it; scripts/slurm_submit.sh submits the jobs as an array of 2 tasks, fusion
-# as a dependent array of 2, finish after it. The outputs must be the bytes of `satstereo dsm`.
+# Planned runs on a real Slurm: a single-node cluster (scripts/local_slurm.sh: munged, slurmctld,
+# slurmd) started by this test and stopped after it. scripts/slurm_submit.sh submits the jobs as an
+# array whose tasks take the next free job, fusion as an array that waits for it to end, finish after.
+# - The run gives the bytes of `satstereo dsm`; without satstereo on PATH the script takes the build
+#   tree's binary.
+# - A task that dies and a job left out: nothing stays pending, finish names the job, a resubmission
+#   finishes the run.
+# - scancel of a running array stops the job in flight, leaves no temporary; a resubmission gives
+#   the bytes of `satstereo dsm`.
 # Usage: slurm_test.sh SATSTEREO_BINARY REPOSITORY_ROOT. Exit 77 (skipped) when Slurm cannot be
 # started, unless CI=true.
 set -uo pipefail
 cli="$1"
 root="$2"
-skip() {
-  if [ "${CI:-}" = true ]; then echo "FAIL: $1 (and CI=true)"; exit 1; fi
-  echo "SKIP: $1"; exit 77
-}
-fail() { echo "FAIL: $1"; exit 1; }
-command -v sbatch >/dev/null || skip "sbatch is not installed (scripts/bootstrap.sh installs slurm-wlm and munge)"
-
-work="$(mktemp -d /tmp/satstereo-slurm-XXXXXX)"
-cleanup() {
-  "$root/scripts/local_slurm.sh" stop "$work/slurm" >/dev/null 2>&1
-  rm -rf "$work"
-}
-trap cleanup EXIT
-started="$("$root/scripts/local_slurm.sh" start "$work/slurm" 2>"$work/slurm_start.err")"
-status=$?
-[ $status -eq 0 ] || skip "the single-node Slurm cannot start: $(cat "$work/slurm_start.err")"
-eval "$started"
+source "$root/tests/engines/engine_support.sh"
+make_work slurm
+start_slurm
 
 # Without satstereo on PATH, slurm_submit.sh takes the build tree's (SATSTEREO_BUILD_DIR, as the other
 # scripts), here with an sbatch that only prints an id.
@@ -48,11 +40,7 @@ images=("$work"/data/view_0{0,1,2}.ntf --labels "$work"/data/view_0{0,1,2}_label
 start=$(date +%s.%N)
 mapfile -t ids < <("$root/scripts/slurm_submit.sh" "$work/run" --workers 2 --satstereo "$cli")
 [ ${#ids[@]} -eq 3 ] || fail "slurm_submit.sh printed ${#ids[@]} job ids"
-for _ in $(seq 600); do
-  [ -z "$(squeue -h -j "${ids[0]},${ids[1]},${ids[2]}" 2>/dev/null)" ] && break
-  sleep 0.5
-done
-[ -z "$(squeue -h -j "${ids[2]}" 2>/dev/null)" ] || fail "the Slurm jobs did not end within 300 s"
+wait_for "${ids[@]}"
 wall=$(python3 -c "import sys; print('%.1f' % (float(sys.argv[2]) - float(sys.argv[1])))" "$start" "$(date +%s.%N)")
 
 tasks=$(ls "$work/run/slurm/logs" | wc -l)
@@ -67,15 +55,6 @@ ls "$work/run/slurm/logs" | grep -q '^finish-[0-9]*\.log$' || fail "finish's log
 # A failed task: job task 1 dies at once, and task 0 leaves job 0 out (as a job that failed). Fusion
 # and finish still run (afterany), nothing stays pending, finish names job 0; submitted again with
 # the real binary, the run finishes with the bytes of satstereo dsm.
-wait_for() {  # JOB_ID...: until none is in the queue, at most 300 s
-  local list
-  list=$(IFS=,; echo "$*")
-  for _ in $(seq 600); do
-    [ -z "$(squeue -h -j "$list" 2>/dev/null)" ] && return 0
-    sleep 0.5
-  done
-  fail "Slurm jobs $list still queued after 300 s: $(squeue -h -j "$list" -o '%i %T %r' 2>/dev/null)"
-}
 "$cli" plan "${images[@]}" --out "$work/failing" -q >/dev/null || fail "satstereo plan"
 first_job=$(python3 -c 'import json,sys; print(json.load(open(sys.argv[1]))["jobs"][0]["name"])' "$work/failing/plan.json")
 cat > "$work/flaky" <<FLAKY
