@@ -132,8 +132,9 @@ void WriteDiagnostics(const std::string& folder, const PlannedJob& job, const Re
 }
 
 // One job into `folder` (which exists): points.bin and the status it returns. `stop` is asked between
-// the steps and inside the matcher whether to stop (Error kCancelled), so that a SIGTERM ends a job in
-// flight within about a second, not at its end.
+// the steps whether to stop (Error kCancelled), so that a SIGTERM ends a job in flight within a step,
+// not at its end. The matcher is not given it: on the demo's run that cost about 7 % of matching
+// (benchmarks/README.md, "Operating a run").
 JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job, const PipelineHooks& hooks,
                  int budget_mb, const std::string& folder, const Progress& stop) {
   const auto start = Clock::now();
@@ -267,7 +268,7 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   prior.relax_across_boundaries = c.matching.prior_relax_boundaries;
   DisparityMaps maps = hooks.match ? hooks.match(tile, sgm, use_labels ? &prior : nullptr)
                                    : MatchStereo(tile.left.view(), tile.right.view(), sgm, tile.left_mask.view(),
-                                                 tile.right_mask.view(), stop, nullptr, use_labels ? &prior : nullptr);
+                                                 tile.right_mask.view(), {}, nullptr, use_labels ? &prior : nullptr);
   status.seconds_match = SecondsSince(t);
 
   check();
