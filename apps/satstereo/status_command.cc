@@ -12,16 +12,13 @@
 
 #include "cli_support.h"
 #include "command.h"
+#include "satstereo/core/invocation.h"
 #include "satstereo/pipeline/run_status.h"
 
 namespace satstereo::cli {
 namespace {
 
 constexpr int kIncomplete = 11, kFailed = 12;
-
-double NowUnixSeconds() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
 
 int ExitCodeOf(const RunStatus& s) { return s.finished ? 0 : s.failed() ? kFailed : kIncomplete; }
 
@@ -70,7 +67,7 @@ void PrintStatus(const std::string& dir, const RunStatus& s) {
   std::printf("%s: %s\n", dir.c_str(), s.finished ? "finished" : s.failed() ? "failed jobs" : "incomplete");
   std::printf("  jobs         %zu: %d done, %d outside, %d failed, %d running, %d waiting\n", s.jobs.size(),
               s.jobs_done, s.jobs_outside, s.jobs_failed, s.jobs_running, s.jobs_waiting);
-  const double now = NowUnixSeconds();
+  const double now = UnixSecondsNow();
   int shown = 0;
   for (const WorkItemStatus& w : s.jobs) {
     if (w.state != WorkState::kRunning || ++shown > 10) continue;

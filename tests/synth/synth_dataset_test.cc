@@ -59,6 +59,14 @@ std::unique_ptr<test::TempDir> TinyDataset::dir_;
 SynthSummary TinyDataset::summary_;
 nlohmann::json TinyDataset::manifest_;
 
+// The cells a UInt8 map on the truth's grid marks (visible, sunlit): the sum of its 0 / 1 values.
+std::int64_t CellsSet(const Image<std::uint8_t>& map) {
+  std::int64_t count = 0;
+  for (int y = 0; y < map.height(); ++y)
+    for (int x = 0; x < map.width(); ++x) count += map(x, y);
+  return count;
+}
+
 UtmZone ZoneOf(const nlohmann::json& manifest) {
   const std::string crs = manifest["scene"]["crs"];
   return UtmZoneFromEpsg(std::stoi(crs.substr(5)));
@@ -101,9 +109,7 @@ TEST_F(TinyDataset, TheVisibilityMapsHoldTheCellsThePixelsSee) {
     ASSERT_EQ(file.height(), truth.height());
     EXPECT_EQ(*file.geotransform(), gt);
     const Image<std::uint8_t> seen = file.Read<std::uint8_t>();
-    std::int64_t count = 0;
-    for (int y = 0; y < seen.height(); ++y)
-      for (int x = 0; x < seen.width(); ++x) count += seen(x, y);
+    const std::int64_t count = CellsSet(seen);
     EXPECT_EQ(count, v["visible_cells"].get<std::int64_t>());
     const RasterDataset points(dir_->File(v["points"]));
     const Image<double> east = points.Read<double>(1), north = points.Read<double>(2), up = points.Read<double>(3);
@@ -171,9 +177,7 @@ TEST_F(TinyDataset, TheSunlitMapsHoldTheImagesShadows) {
     ASSERT_EQ(file.height(), truth.height());
     EXPECT_EQ(*file.geotransform(), gt);
     const Image<std::uint8_t> lit = file.Read<std::uint8_t>();
-    std::int64_t count = 0;
-    for (int y = 0; y < lit.height(); ++y)
-      for (int x = 0; x < lit.width(); ++x) count += lit(x, y);
+    const std::int64_t count = CellsSet(lit);
     EXPECT_EQ(count, v["sunlit_cells"].get<std::int64_t>());
     EXPECT_LT(count, static_cast<std::int64_t>(lit.width()) * lit.height());
     const RasterDataset points(dir_->File(v["points"]));

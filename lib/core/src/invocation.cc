@@ -42,9 +42,10 @@ void SetInvocation(int argc, const char* const* argv) {
 
 const std::string& Invocation() { return StoredInvocation(); }
 
-std::string UtcTimeNow() {
-  const double seconds = std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-  return IsoDateTimeOfDays(seconds / 86400.0);
+std::string UtcTimeNow() { return IsoDateTimeOfDays(UnixSecondsNow() / 86400.0); }
+
+double UnixSecondsNow() {
+  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
 }
 
 }  // namespace satstereo

@@ -70,12 +70,12 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
     throw Error(ErrorCategory::kInvalidInput, "DSM evaluation: give both label maps or neither");
   }
   if (visibility != nullptr) {
-    const bool sunlit = !visibility->sunlit_by_pair.empty();  // optional
-    for (const ImageView<const std::uint8_t>& mask : {visibility->seen_by_pair, visibility->seen_by_two,
-                                                      sunlit ? visibility->sunlit_by_pair : visibility->seen_by_pair}) {
-      if (mask.width != truth.width || mask.height != truth.height) {
-        throw Error(ErrorCategory::kInvalidInput, "DSM evaluation: a visibility map is not on the truth's grid");
-      }
+    const auto on_grid = [&](ImageView<const std::uint8_t> mask) {
+      return mask.width == truth.width && mask.height == truth.height;
+    };
+    const ImageView<const std::uint8_t> lit = visibility->sunlit_by_pair;  // optional
+    if (!on_grid(visibility->seen_by_pair) || !on_grid(visibility->seen_by_two) || (!lit.empty() && !on_grid(lit))) {
+      throw Error(ErrorCategory::kInvalidInput, "DSM evaluation: a visibility map is not on the truth's grid");
     }
   }
   DsmMetrics m;

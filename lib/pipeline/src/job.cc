@@ -385,10 +385,6 @@ int AskToStop(double, const char*, void* user) {
   return 1;
 }
 
-double UnixSecondsNow() {
-  return std::chrono::duration<double>(std::chrono::system_clock::now().time_since_epoch()).count();
-}
-
 // Records in a finished job's status.json (under its lock) that a later run kept it: the first such
 // run's time, once. A folder the reader cannot update is left as it is: the record is a report's.
 void MarkReused(const std::string& folder) {
@@ -407,11 +403,9 @@ void MarkReused(const std::string& folder) {
 // job, beside the machine's (status.json).
 void WriteJobLog(const std::string& path, const PlannedJob& job, const JobStatus& s, const std::string& started,
                  const std::vector<std::string>& lines) {
-  char host[256] = {};
-  if (::gethostname(host, sizeof(host) - 1) != 0) std::strcpy(host, "host");
   std::string text = "job " + job.name + " (tile " + std::to_string(job.tile) + ", pair " + std::to_string(job.pair) +
                      ", images " + std::to_string(job.first) + " - " + std::to_string(job.second) + ")\n";
-  text += "run by " + std::string(host) + " pid " + std::to_string(::getpid()) + ", satstereo " + LibraryVersion() +
+  text += "run by " + internal::HostName() + " pid " + std::to_string(::getpid()) + ", satstereo " + LibraryVersion() +
           ", started " + started + ", ended " + UtcTimeNow() + "\n";
   for (const std::string& line : lines) text += line + "\n";
   char buffer[512];

@@ -11,18 +11,13 @@
 #include <mutex>
 
 #include "satstereo/core/error.h"
+#include "work_item.h"
 
 namespace satstereo {
 
 namespace {
 
 namespace fs = std::filesystem;
-
-std::string HostName() {
-  char host[256] = {};
-  if (::gethostname(host, sizeof(host) - 1) != 0) std::strcpy(host, "unknown host");
-  return host;
-}
 
 // What the lock file says of its holder(s): the last line each holder wrote.
 std::string HolderOf(int fd) {
@@ -106,7 +101,8 @@ RunFolderLock::RunFolderLock(const std::string& run_dir, Mode mode, const std::s
                     "finish needs it alone");
   }
   // Who holds it, for the next one who cannot take it.
-  const std::string line = "satstereo " + what + ", pid " + std::to_string(::getpid()) + " on " + HostName() + "\n";
+  const std::string line =
+      "satstereo " + what + ", pid " + std::to_string(::getpid()) + " on " + internal::HostName() + "\n";
   if (::ftruncate(hold->fd, 0) == 0) (void)!::pwrite(hold->fd, line.data(), line.size(), 0);
   Registry()[key] = hold;
   hold_ = std::move(hold);

@@ -1,7 +1,5 @@
 #include "satstereo/pipeline/run_status.h"
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cerrno>
 #include <chrono>
@@ -16,6 +14,7 @@
 #include "satstereo/pipeline/fusion_run.h"
 #include "satstereo/pipeline/job.h"
 #include "satstereo/pipeline/plan.h"
+#include "work_item.h"
 
 namespace satstereo {
 
@@ -23,21 +22,14 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string ThisHost() {
-  char host[256] = {};
-  if (::gethostname(host, sizeof(host) - 1) != 0) return "host";
-  return host;
-}
-
 double UnixSeconds(fs::file_time_type t) {
   const auto system = std::chrono::file_clock::to_sys(t);
   return std::chrono::duration<double>(system.time_since_epoch()).count();
 }
 
-// The jobs' temporaries in `folder` by job name: ".tmp-NAME-HOST-PID" (work_item.h's TemporaryName).
+// The jobs' temporaries in `folder` by job name (work_item.h's TemporaryName), with their times.
 struct Temporary {
-  std::string host;
-  int pid = 0;
+  internal::TemporaryHolder holder;
   double since_unix_s = 0;
 };
 
@@ -48,16 +40,10 @@ std::map<std::string, Temporary> JobTemporaries(const fs::path& folder, const st
     const std::string file = it->path().filename().string();
     if (file.rfind(".tmp-", 0) != 0) continue;
     for (const std::string& name : names) {
-      const std::string prefix = ".tmp-" + name + "-";
-      if (file.rfind(prefix, 0) != 0) continue;
-      const std::string rest = file.substr(prefix.size());  // HOST-PID; a host may hold '-'
-      const std::size_t dash = rest.rfind('-');
-      Temporary t;
-      t.host = dash == std::string::npos ? rest : rest.substr(0, dash);
-      if (dash != std::string::npos) t.pid = std::atoi(rest.c_str() + dash + 1);
+      const std::optional<internal::TemporaryHolder> holder = internal::HolderOfTemporary(file, name);
+      if (!holder) continue;
       std::error_code time_ec;
-      t.since_unix_s = UnixSeconds(fs::last_write_time(it->path(), time_ec));
-      found[name] = t;
+      found[name] = {*holder, UnixSeconds(fs::last_write_time(it->path(), time_ec))};
     }
   }
   return found;
@@ -71,7 +57,7 @@ bool Runs(int pid) { return pid > 0 && (::kill(pid, 0) == 0 || errno == EPERM); 
 RunStatus ReadRunStatus(const std::string& run_dir) {
   const RunPlan plan = ReadPlanFile(PlanPath(run_dir));
   RunStatus out;
-  const std::string host = ThisHost();
+  const std::string host = internal::HostName();
   std::vector<std::string> job_names;
   for (const PlannedJob& job : plan.jobs) job_names.push_back(job.name);
   const std::map<std::string, Temporary> temporaries = JobTemporaries(fs::path(run_dir) / "jobs", job_names);
@@ -84,12 +70,13 @@ RunStatus ReadRunStatus(const std::string& run_dir) {
     item.name = job.name;
     const std::optional<JobStatus> status = ReadJobStatus(plan, run_dir, job);
     const auto temporary = temporaries.find(job.name);
-    const bool held = temporary != temporaries.end() && (temporary->second.host != host || Runs(temporary->second.pid));
+    const bool held =
+        temporary != temporaries.end() && (temporary->second.holder.host != host || Runs(temporary->second.holder.pid));
     if (held) {
       // Running now (a failed or stale result beside it is being replaced).
       item.state = WorkState::kRunning;
-      item.host = temporary->second.host;
-      item.pid = temporary->second.pid;
+      item.host = temporary->second.holder.host;
+      item.pid = temporary->second.holder.pid;
       item.since_unix_s = temporary->second.since_unix_s;
       holders.insert({item.host, item.pid});
     } else if (status) {

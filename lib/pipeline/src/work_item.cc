@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 
@@ -27,10 +28,25 @@ WorkItemLock::~WorkItemLock() {
   if (fd_ >= 0) ::close(fd_);  // releases the lock
 }
 
-std::string TemporaryName(const std::string& name) {
+std::string HostName() {
   char host[256] = {};
   if (::gethostname(host, sizeof(host) - 1) != 0) std::strcpy(host, "host");
-  return ".tmp-" + name + "-" + host + "-" + std::to_string(::getpid());
+  return host;
+}
+
+std::string TemporaryName(const std::string& name) {
+  return ".tmp-" + name + "-" + HostName() + "-" + std::to_string(::getpid());
+}
+
+std::optional<TemporaryHolder> HolderOfTemporary(const std::string& file, const std::string& name) {
+  const std::string prefix = ".tmp-" + name + "-";
+  if (file.rfind(prefix, 0) != 0) return std::nullopt;
+  const std::string rest = file.substr(prefix.size());  // HOST-PID; a host may hold '-'
+  const std::size_t dash = rest.rfind('-');
+  TemporaryHolder holder;
+  holder.host = dash == std::string::npos ? rest : rest.substr(0, dash);
+  if (dash != std::string::npos) holder.pid = std::atoi(rest.c_str() + dash + 1);
+  return holder;
 }
 
 std::vector<std::string> RemoveTemporaries(const std::string& folder, const std::string& name) {

@@ -5,6 +5,7 @@
 // under a temporary name and renamed into place when complete. Under the lock, the temporaries of
 // earlier holders that died are stale and removed.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -25,8 +26,17 @@ class WorkItemLock : NonCopyable {
   bool held_ = false;
 };
 
+// This machine's name ("host" when the system gives none).
+std::string HostName();
+
 // ".tmp-NAME-HOST-PID": the temporary name of `name` in this process.
 std::string TemporaryName(const std::string& name);
+// The holder of the temporary file `file` of `name` (TemporaryName's): nullopt when it is not one.
+struct TemporaryHolder {
+  std::string host;
+  int pid = 0;  // 0 when the name holds none
+};
+std::optional<TemporaryHolder> HolderOfTemporary(const std::string& file, const std::string& name);
 // Removes every temporary of `name` (any host, any process) in `folder`; returns their holders
 // ("HOST-PID"), the attempts that died before they ended.
 std::vector<std::string> RemoveTemporaries(const std::string& folder, const std::string& name);

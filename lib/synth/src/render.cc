@@ -218,9 +218,9 @@ namespace {
 struct Shader {
   const Scene* scene;
   const ViewConditions* view;
-  Eigen::Vector3d sun;       // grid frame, unit
-  Image<float> lit;          // 1 where the sun reaches the cell centre, 0 in cast shadow
-  Image<std::uint8_t> cars;  // car albedo * 255 on the cells a car covers, else 0
+  Eigen::Vector3d sun;                // grid frame, unit
+  ImageView<const std::uint8_t> lit;  // 1 where the sun reaches the cell centre, 0 in cast shadow
+  Image<std::uint8_t> cars;           // car albedo * 255 on the cells a car covers, else 0
   bool leaf_on = true;
   double summer = 1;  // 1 in July, 0 in January (northern hemisphere)
 
@@ -298,10 +298,8 @@ RenderedView RenderView(const Scene& scene, const PushbroomCamera& camera, const
   const int gw = scene.grid.width, gh = scene.grid.height;
   RenderedView out;
   out.sunlit = SunlitCells(scene, map, conditions.sun);
-  shader.lit = Image<float>(gw, gh, 1.0f);
-  for (int j = 0; j < gh; ++j) {
-    for (int i = 0; i < gw; ++i) shader.lit(i, j) = out.sunlit(i, j);
-  }
+  shader.lit = out.sunlit.view();
+
   // Cars on the roads, drawn for this view.
   shader.cars = Image<std::uint8_t>(gw, gh, 0);
   {

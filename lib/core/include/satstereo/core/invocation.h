@@ -16,5 +16,7 @@ const std::string& Invocation();
 std::string ShellQuoted(const std::string& text);
 // The current UTC time as "YYYY-MM-DDThh:mm:ssZ".
 std::string UtcTimeNow();
+// The current time in seconds since 1970-01-01 UTC (the system clock): what a run's files record.
+double UnixSecondsNow();
 
 }  // namespace satstereo
