@@ -33,13 +33,13 @@ void RunConfigOptions::Register(CLI::App* c) {
   auto* aoi =
       c->add_option("--aoi", aoi_, "LON_MIN LAT_MIN LON_MAX LAT_MAX (default: the ground two images or more see)")
           ->expected(4);
-  auto* aoi_utm = c->add_option("--aoi-utm", aoi_utm_, "E_MIN N_MIN E_MAX N_MAX in --epsg's CRS")->expected(4);
+  auto* aoi_map = c->add_option("--aoi-utm", aoi_map_, "E_MIN N_MIN E_MAX N_MAX in --epsg's CRS")->expected(4);
   auto* roi = c->add_option("--roi", roi_,
                             "X Y W H in pixels of the first image (as s2p's roi): the ground it sees between the "
                             "scene's heights")
                   ->expected(4);
-  aoi->excludes(aoi_utm);
-  roi->excludes(aoi)->excludes(aoi_utm);
+  aoi->excludes(aoi_map);
+  roi->excludes(aoi)->excludes(aoi_map);
   out_given_option_ = out;
   c->add_option("--epsg", epsg_,
                 "Output CRS: any projected EPSG CRS in metres (UTM 326zz / 327zz, Lambert-93 2154, ...; default: the "
@@ -111,13 +111,13 @@ PipelineConfig RunConfigOptions::Config() {
   if (!images_.empty()) config.images = images_;
   if (!labels_.empty()) config.labels = labels_;
   // A region given as a flag replaces the file's, whatever its form.
-  if (aoi_.size() == 4 || aoi_utm_.size() == 4 || roi_.size() == 4) {
+  if (aoi_.size() == 4 || aoi_map_.size() == 4 || roi_.size() == 4) {
     config.aoi_lonlat.reset();
-    config.aoi_utm.reset();
+    config.aoi_map.reset();
     config.roi_px.reset();
   }
   if (aoi_.size() == 4) config.aoi_lonlat = std::array<double, 4>{aoi_[0], aoi_[1], aoi_[2], aoi_[3]};
-  if (aoi_utm_.size() == 4) config.aoi_utm = std::array<double, 4>{aoi_utm_[0], aoi_utm_[1], aoi_utm_[2], aoi_utm_[3]};
+  if (aoi_map_.size() == 4) config.aoi_map = std::array<double, 4>{aoi_map_[0], aoi_map_[1], aoi_map_[2], aoi_map_[3]};
   if (roi_.size() == 4) config.roi_px = std::array<double, 4>{roi_[0], roi_[1], roi_[2], roi_[3]};
   if (epsg_) config.epsg = epsg_;
   if (resolution_ > 0) config.resolution_m = resolution_;

@@ -25,7 +25,7 @@ class RunConfigOptions {
 
  private:
   std::vector<std::string> images_, labels_;
-  std::vector<double> aoi_, aoi_utm_, roi_, heights_;
+  std::vector<double> aoi_, aoi_map_, roi_, heights_;
   std::string out_, dem_, geoid_, config_file_, s2p_config_file_, vertical_datum_;
   CLI::Option* out_given_option_ = nullptr;
   int epsg_ = 0, max_pairs_ = -1, threads_ = 0;

@@ -12,6 +12,7 @@ satstereo_add_module(pipeline
     src/pipeline.cc
     src/pipeline_config.cc
     src/plan.cc
+    src/plan_json.cc
     src/preview.cc
     src/report.cc
     src/run_lock.cc

@@ -114,7 +114,7 @@ class PipelineConfig(Options):
     images: list[Any]
     labels: list[Any]
     aoi_lonlat: Any
-    aoi_utm: Any
+    aoi_map: Any
     roi_px: Any
     epsg: int
     resolution_m: float
@@ -137,7 +137,7 @@ class PipelineConfig(Options):
     write_cloud: bool
     vertical_datum: str
     diagnostics: bool
-    def __init__(self, *, images: list[Any] = ..., labels: list[Any] = ..., aoi_lonlat: Any = ..., aoi_utm: Any = ..., roi_px: Any = ..., epsg: int = ..., resolution_m: float = ..., height_range: Any = ..., dem: str = ..., geoid: str = ..., height_margin_m: float = ..., pairs: list[Any] = ..., selection: dict[str, Any] = ..., tile_size_px: int = ..., tile_overlap_px: int = ..., memory_budget_mb: int = ..., threads: int = ..., pointing_correction: bool = ..., matching: dict[str, Any] = ..., triangulation: dict[str, Any] = ..., label_consistency: dict[str, Any] = ..., fusion: dict[str, Any] = ..., flat_regions: dict[str, Any] = ..., write_cloud: bool = ..., vertical_datum: str = ..., diagnostics: bool = ...) -> None: ...
+    def __init__(self, *, images: list[Any] = ..., labels: list[Any] = ..., aoi_lonlat: Any = ..., aoi_map: Any = ..., roi_px: Any = ..., epsg: int = ..., resolution_m: float = ..., height_range: Any = ..., dem: str = ..., geoid: str = ..., height_margin_m: float = ..., pairs: list[Any] = ..., selection: dict[str, Any] = ..., tile_size_px: int = ..., tile_overlap_px: int = ..., memory_budget_mb: int = ..., threads: int = ..., pointing_correction: bool = ..., matching: dict[str, Any] = ..., triangulation: dict[str, Any] = ..., label_consistency: dict[str, Any] = ..., fusion: dict[str, Any] = ..., flat_regions: dict[str, Any] = ..., write_cloud: bool = ..., vertical_datum: str = ..., diagnostics: bool = ...) -> None: ...
 
 class RectifyOptions(Options):
     grid: int

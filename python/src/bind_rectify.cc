@@ -7,6 +7,7 @@
 #include <string>
 
 #include "bindings.h"
+#include "satstereo/io/options_json.h"
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rectify/rectification.h"
@@ -60,15 +61,7 @@ void BindRectify(py::module_& m) {
         d["residual_rms_px"] = t.rect.residual_rms_px;
         d["residual_max_px"] = t.rect.residual_max_px;
         d["height_range_source"] = t.height_range_source;
-        py::dict p;
-        p["applied"] = t.pointing.applied;
-        p["matches"] = t.pointing.matches;
-        p["inliers"] = t.pointing.inliers;
-        p["shift_px"] = t.pointing.shift_px;
-        p["before_median_abs_px"] = t.pointing.before_median_abs_px;
-        p["after_median_abs_px"] = t.pointing.after_median_abs_px;
-        p["note"] = t.pointing.note;
-        d["pointing"] = p;
+        d["pointing"] = PyOf(RecordToJson(t.pointing));
         return d;
       },
       py::arg("left_image"), py::arg("right_image"), py::arg("tile"), py::arg("height_range") = py::none(),

@@ -353,7 +353,7 @@ TEST_F(DsmCli, WritesOrthometricHeightsAboveEgm96) {
   const Image<float> a = ellipsoidal.Read<float>(), b = orthometric.Read<float>();
   const auto gt = *orthometric.geotransform();
   const nlohmann::json plan = nlohmann::json::parse(std::ifstream(fs::path(out.File("egm96")) / "plan.json"));
-  const UtmZone zone = UtmZoneFromEpsg(plan["epsg"].get<int>());
+  const UtmZone zone = UtmZoneFromEpsg(plan["grid"]["epsg"].get<int>());
   const GeoidGrid geoid(VerticalDatum{"egm96"}.GridPath());
   std::int64_t cells = 0;
   double worst = 0;
@@ -396,7 +396,7 @@ TEST_F(DsmCli, LaysItsGridInAnyProjectedCrs) {
   EXPECT_NE(dsm.crs_wkt().find("Florida GDL Albers"), std::string::npos) << dsm.crs_wkt();
   EXPECT_EQ((*dsm.geotransform())[1], 0.5);
   const nlohmann::json plan = nlohmann::json::parse(std::ifstream(out.File("albers/plan.json")));
-  EXPECT_EQ(plan["epsg"], 3086);
+  EXPECT_EQ(plan["grid"]["epsg"], 3086);
   EXPECT_EQ(nlohmann::json::parse(std::ifstream(out.File("albers/report.json")))["crs"], "EPSG:3086");
   EXPECT_NE(test::FileBytes(out.File("albers/cloud.las")).find("PROJCS[\"NAD83 / Florida GDL Albers\""),
             std::string::npos);

@@ -82,7 +82,7 @@ TEST(PipelineConfig, NumbersThatDoNotFitTheirKeyAreRefused) {
   refused(R"({"write_cloud": 1})", "write_cloud must be true or false, got 1");
   refused(R"({"resolution_m": "0.5"})", "resolution_m must be a finite number");
   refused(R"({"pairs": [[0, 1.5]]})", "pairs [0] [1] must be a whole number");
-  refused(R"({"aoi_utm": [1, 2, 3]})", "aoi_utm must be a list of 4");
+  refused(R"({"aoi_map": [1, 2, 3]})", "aoi_map must be a list of 4");
   // What fits is read: an integer for a real number, a real number written with an exponent.
   const PipelineConfig c =
       PipelineConfigFromJson(nlohmann::json::parse(R"({"resolution_m": 1, "height_margin_m": 2.5e1})"), "t.json");

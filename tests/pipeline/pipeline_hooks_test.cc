@@ -48,7 +48,6 @@ RectifiedTile CopyOf(const RectifiedTile& t) {
   c.left_labels = t.left_labels.Clone();
   c.height_range_source = t.height_range_source;
   c.pointing = t.pointing;
-  c.pointing_matches = t.pointing_matches;
   c.image_matches = t.image_matches;
   return c;
 }
@@ -147,7 +146,7 @@ TEST_F(PipelineHooksTest, TheReportSaysHowMuchOfTheAoiFailedJobsCost) {
   const nlohmann::json plan = nlohmann::json::parse(std::ifstream(fs::path(out.File("run")) / "plan.json"));
   double area = 0, first = 0;
   for (const auto& tile : plan["tiles"]) {
-    const auto& t = tile["utm"];
+    const auto& t = tile;  // e_min n_min e_max n_max
     const double a = (t[2].get<double>() - t[0].get<double>()) * (t[3].get<double>() - t[1].get<double>());
     if (area == 0) first = a;
     area += a;

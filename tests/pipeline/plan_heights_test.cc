@@ -101,7 +101,7 @@ TEST_F(PlanHeights, AJobWithoutSiftHeightsTakesTheWindowsAroundItsTile) {
   const RunPlan plan = ReadPlanFile(PlanPath(out.File("run")));
   ASSERT_EQ(static_cast<int>(asked.size()), s.done);
   std::set<std::array<double, 2>> expected;
-  for (const PlannedJob& job : plan.jobs) expected.insert(NeighbourHeights(plan, job.core_utm));
+  for (const PlannedJob& job : plan.jobs) expected.insert(NeighbourHeights(plan, job.core_map));
   for (const auto& range : asked) EXPECT_TRUE(expected.count(range)) << range[0] << " - " << range[1];
   const nlohmann::json report = nlohmann::json::parse(std::ifstream(s.report));
   for (const auto& t : report["tiles"]) {

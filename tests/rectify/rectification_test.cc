@@ -270,8 +270,8 @@ TEST(Rectification, PointingCorrectionCancelsAThreePixelBias) {
   std::ifstream json_file(dir.File("fixed/rectification.json"));
   const nlohmann::json j = nlohmann::json::parse(json_file);
   EXPECT_TRUE(j["pointing_correction"]["applied"].get<bool>());
-  EXPECT_NEAR(j["pointing_correction"]["vertical_shift_px"].get<double>(), fixed.pointing.shift_px, 1e-12);
-  EXPECT_EQ(fixed.pointing_matches, "SIFT on the rectified crops");
+  EXPECT_NEAR(j["pointing_correction"]["shift_px"].get<double>(), fixed.pointing.shift_px, 1e-12);
+  EXPECT_EQ(fixed.pointing.matches_from, "SIFT on the rectified crops");
 
   // SIFT in blocks (here 128 px, about 4 x 4 of them on each crop) corrects as well as on the whole
   // crops (the 520 px crops are one block by default).
@@ -292,7 +292,7 @@ TEST(Rectification, PointingCorrectionCancelsAThreePixelBias) {
   q.has_height_range = false;
   const RectifyFilesResult reused = RectifyFiles(q, dir.File("reused"));
   ASSERT_TRUE(reused.pointing.applied) << reused.pointing.note;
-  EXPECT_EQ(reused.pointing_matches, "SIFT on the rectified crops");
+  EXPECT_EQ(reused.pointing.matches_from, "SIFT on the rectified crops");
   const auto [reused_median, reused_p95] = parallax(reused.rect);
   std::printf("without a height range: after median %.3f px (95%% %.3f); %d matches, shift %.3f px\n", reused_median,
               reused_p95, reused.pointing.matches, reused.pointing.shift_px);
@@ -352,12 +352,12 @@ TEST(Rectification, HeightRangeFromSiftMatches) {
   EXPECT_TRUE(result.pointing.applied);
   // The pointing correction measured on the heights' own matches (they agree here) gives the shift
   // that SIFT on the rectified crops gives.
-  EXPECT_EQ(result.pointing_matches, "the heights' SIFT matches");
+  EXPECT_EQ(result.pointing.matches_from, "the heights' SIFT matches");
   q.has_height_range = true;
   q.min_h = result.rect.min_h_m;
   q.max_h = result.rect.max_h_m;
   const RectifyFilesResult crops = RectifyFiles(q, dir.File("crops"));
-  EXPECT_EQ(crops.pointing_matches, "SIFT on the rectified crops");
+  EXPECT_EQ(crops.pointing.matches_from, "SIFT on the rectified crops");
   std::printf("pointing shift from the heights' matches %.3f px (%d), from the crops %.3f px (%d)\n",
               result.pointing.shift_px, result.pointing.matches, crops.pointing.shift_px, crops.pointing.matches);
   EXPECT_NEAR(result.pointing.shift_px, crops.pointing.shift_px, 0.05);

@@ -186,7 +186,7 @@ LossBudget ComputeLossBudget(const std::string& run, const std::string& manifest
     const int p = j.at("pair").get<int>();
     const RpcModel& left = rpcs[j.at("images").at(0).get<std::size_t>()];
     const RpcModel& right = rpcs[j.at("images").at(1).get<std::size_t>()];
-    const std::array<double, 4> core = j.at("utm").get<std::array<double, 4>>();
+    const std::array<double, 4> core = j.at("map").get<std::array<double, 4>>();
     const double threshold = options.eval.threshold_m;
 #pragma omp parallel for schedule(dynamic, 16)
     for (int y = 0; y < height; ++y) {

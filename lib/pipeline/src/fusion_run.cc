@@ -40,7 +40,7 @@ std::string IdList(const std::vector<int>& ids) {
 CloudChunk JobChunk(const std::string& run_dir, const PlannedJob& job) {
   const std::string file = (fs::path(JobFolder(run_dir, job)) / "points.bin").string();
   CloudChunk chunk;
-  chunk.bounds = {job.core_utm[0], job.core_utm[1], job.core_utm[2], job.core_utm[3]};
+  chunk.bounds = {job.core_map[0], job.core_map[1], job.core_map[2], job.core_map[3]};
   chunk.load = [file] { return std::make_shared<const PointCloud>(ReadPointCloudFile(file)); };
   return chunk;
 }

@@ -1,4 +1,5 @@
 #include "satstereo/pipeline/job.h"
+#include "satstereo/io/options_json.h"
 #include "satstereo/pipeline/job_json.h"
 
 #include <omp.h>
@@ -86,7 +87,7 @@ LabelConsistencySummary CheckLabels(const RunPlan& plan, const RunInputs& in, co
     if (static_cast<int>(v) == job.first) continue;  // the labels' own view
     const ViewInfo& view = in.views[v];
     const PixelWindow w =
-        WindowOf(view.rpc, view.width, view.height, job.core_utm, plan.grid.crs, r.min_h_m, r.max_h_m);
+        WindowOf(view.rpc, view.width, view.height, job.core_map, plan.grid.crs, r.min_h_m, r.max_h_m);
     if (w.width == 0) continue;
     windows.push_back(RasterDataset(c.labels[v]).Read<std::uint8_t>(1, w));
     views.push_back({&view.rpc, windows.back().view(), w.x, w.y});
@@ -127,7 +128,7 @@ void WriteDiagnostics(const std::string& folder, const PlannedJob& job, const Re
   j["job"] = job.name;
   j["images"] = {job.first, job.second};
   j["pair"] = job.pair;
-  j["core_utm"] = job.core_utm;
+  j["core_map"] = job.core_map;
   WriteJsonFile((dir / "rectification.json").string(), j);
 }
 
@@ -145,10 +146,10 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   const ViewInfo& left = in.views[static_cast<std::size_t>(job.first)];
   const ViewInfo& right = in.views[static_cast<std::size_t>(job.second)];
   TileRectifyRequest q;
-  q.tile = WindowOf(left.rpc, left.width, left.height, job.core_utm, plan.grid.crs, plan.min_h, plan.max_h);
+  q.tile = WindowOf(left.rpc, left.width, left.height, job.core_map, plan.grid.crs, plan.min_h, plan.max_h);
   // A view that does not see the tile makes the job "outside", not failed: it is the same in every run.
   const PixelWindow seen_right =
-      WindowOf(right.rpc, right.width, right.height, job.core_utm, plan.grid.crs, plan.min_h, plan.max_h);
+      WindowOf(right.rpc, right.width, right.height, job.core_map, plan.grid.crs, plan.min_h, plan.max_h);
   if (q.tile.width == 0 || seen_right.width == 0) {
     status.state = JobState::kOutside;
     status.reason = (q.tile.width == 0 ? left.name : right.name) + " does not see the tile";
@@ -222,7 +223,7 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
       // Too few SIFT matches for the heights (little texture, very different views), or outliers that
       // widen the range past the matcher's limit: the heights of the plan's windows around the tile.
       if (e.category() != ErrorCategory::kNoOverlap && e.category() != ErrorCategory::kOutOfMemoryBudget) throw;
-      range = NeighbourHeights(plan, job.core_utm);
+      range = NeighbourHeights(plan, job.core_map);
       char text[112];
       std::snprintf(text, sizeof(text), "the heights of the plan's windows around the tile, %.1f - %.1f m", range[0],
                     range[1]);
@@ -232,7 +233,7 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
     // matches found around the tile as well, at little cost, and the finer levels search per pixel what
     // it found: the scene decides the range, not SIFT's few matches.
     if (c.matching.sgm.search == SearchMode::kCoarseToFine) {
-      const std::array<double, 2> around = NeighbourHeights(plan, job.core_utm);
+      const std::array<double, 2> around = NeighbourHeights(plan, job.core_map);
       if (around[0] < range[0] || around[1] > range[1]) {
         range = {std::min(range[0], around[0]), std::max(range[1], around[1])};
         char text[112];
@@ -295,7 +296,7 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
       TriangulateDisparity(geometry, maps.left.view(), plan.grid.crs, static_cast<std::uint16_t>(job.pair), layers,
                            triangulation, &ts, c.diagnostics ? &pixels : nullptr);
   // Keep the points of the core box only (in place): each point belongs to one tile.
-  const auto& b = job.core_utm;
+  const auto& b = job.core_map;
   std::vector<std::uint8_t> in_core(kept.size());
   for (std::size_t i = 0; i < kept.size(); ++i) {
     const double e = kept.easting_m[i], n = kept.northing_m[i];
@@ -329,7 +330,6 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   d.height_range_source = tile.height_range_source;
   d.residual_max_px = r.residual_max_px;
   d.pointing = tile.pointing;
-  d.pointing_matches = tile.pointing_matches;
   d.matching = maps.summary.BriefReport();
   const std::int64_t matched =
       static_cast<std::int64_t>(maps.summary.width) * maps.summary.height - maps.summary.masked_pixels;
@@ -343,12 +343,6 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   d.triangulation = ts;
   d.plan_camera_fit_max_px = job.camera_fit_max_px;
   return status;
-}
-
-ErrorCategory CategoryFromName(const std::string& name) {
-  ErrorCategory c = ErrorCategory::kNumericalFailure;
-  EnumFromName(name, &c);
-  return c;
 }
 
 std::string LocksFolder(const std::string& run_dir) { return (fs::path(run_dir) / "jobs" / ".locks").string(); }
@@ -548,13 +542,10 @@ JobStatus RunLocked(const RunPlan& plan, const RunInputs& in, const std::string&
   s.interrupted = interrupted;
   s.peak_rss_mb = internal::PeakRssMb();
   s.ended_unix_s = UnixSecondsNow();
-  nlohmann::json j = JobStatusToJson(s);
-  j["key"] = plan.JobKey(job);
-  j["plan"] = plan.JobsKey();
-  j["inputs"] = internal::JobInputsKey(plan.input_fingerprints, job.first, job.second);
-  j["name"] = job.name;
+  const JobStatusFile file{s, plan.JobKey(job), plan.JobsKey(),
+                           internal::JobInputsKey(plan.input_fingerprints, job.first, job.second), job.name};
   WriteJobLog((temp / "log.txt").string(), job, s, started, log_lines);
-  WriteJsonFile((temp / "status.json").string(), j);
+  WriteJsonFile((temp / "status.json").string(), RecordToJson(file));
   fs::remove_all(folder, ec);  // an earlier failure, or a result of another plan
   fs::rename(temp, folder, ec);
   if (ec) {
@@ -577,37 +568,18 @@ std::optional<JobStatus> ReadJobStatus(const RunPlan& plan, const std::string& r
   if (!fs::exists(path, ec)) return std::nullopt;
   try {
     std::ifstream in(path);
-    const nlohmann::json j = nlohmann::json::parse(in);
+    const JobStatusFile file = JobStatusFileFromJson(nlohmann::json::parse(in), path.string());
     // Its key, not the whole plan's: a plan made again on changed inputs reuses the jobs it left as
     // they were.
-    if (j.value("key", std::string()) != plan.JobKey(job) || j.value("name", std::string()) != job.name) {
+    if (file.key != plan.JobKey(job) || file.name != job.name) return std::nullopt;
+    const JobStatus& s = file.status;
+    if (s.state != JobState::kDone && s.state != JobState::kFailed && s.state != JobState::kOutside) {
       return std::nullopt;
     }
-    JobState state = JobState::kFailed;
-    if (!EnumFromName(j.at("status").get<std::string>(), &state) ||
-        (state != JobState::kDone && state != JobState::kFailed && state != JobState::kOutside)) {
-      return std::nullopt;
-    }
-    JobStatus s;
-    s.state = state;
-    s.reason = j.at("reason").get<std::string>();
-    s.category = CategoryFromName(j.value("category", std::string()));
-    s.points = j.at("points").get<std::int64_t>();
     // A finished job's points must be whole (a truncated or damaged file is run again, not reused).
-    if (state == JobState::kDone && !PointCloudFileHolds((folder / "points.bin").string(), s.points)) {
+    if (s.state == JobState::kDone && !PointCloudFileHolds((folder / "points.bin").string(), s.points)) {
       return std::nullopt;
     }
-    s.seconds = j.value("seconds", 0.0);
-    s.seconds_rectify = j.value("seconds_rectify", 0.0);
-    s.seconds_match = j.value("seconds_match", 0.0);
-    s.seconds_triangulate = j.value("seconds_triangulate", 0.0);
-    s.seconds_label_check = j.value("seconds_label_check", 0.0);
-    s.peak_rss_mb = j.value("peak_rss_mb", 0.0);
-    s.ended_unix_s = j.value("ended_unix_s", 0.0);
-    s.reused_after_unix_s = j.value("reused_after_unix_s", 0.0);
-    if (j.contains("retried")) s.retried = j.at("retried").get<std::vector<std::string>>();
-    if (j.contains("interrupted")) s.interrupted = j.at("interrupted").get<std::vector<std::string>>();
-    if (!j.at("details").is_null()) s.details = JobDetailsFromJson(j.at("details"));
     return s;
   } catch (const std::exception&) {
     return std::nullopt;  // unreadable: run it again
@@ -623,7 +595,10 @@ void CheckSomeJobFinished(const std::vector<JobStatus>& statuses) {
     not_run = not_run || s.state == JobState::kBusy || never_ran;
     if (s.state == JobState::kFailed && !never_ran && !failed) failed = &s;
   }
-  if (failed) throw Error(failed->category, "every tile failed; the first: " + failed->reason);
+  if (failed) {
+    throw Error(failed->category.value_or(ErrorCategory::kNumericalFailure),
+                "every tile failed; the first: " + failed->reason);
+  }
   if (not_run) throw Error(ErrorCategory::kInvalidInput, "no job has finished: run satstereo run first");
   throw Error(ErrorCategory::kNoOverlap, "no pair sees any tile of the AOI");
 }

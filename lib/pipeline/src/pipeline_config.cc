@@ -1,12 +1,14 @@
 #include "satstereo/pipeline/pipeline_config.h"
 
 #include <algorithm>
+#include <array>
 #include <cstdio>
 #include <cstring>
 #include <string>
 
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
+#include "satstereo/core/log.h"
 #include "satstereo/geo/projected_crs.h"
 #include "satstereo/io/options_json.h"
 #include "satstereo/io/options_json_schema.h"
@@ -36,8 +38,8 @@ bool PipelineConfig::Check(std::string* why) const {
     return CheckFailed(why, "give one label image per image (" + std::to_string(images.size()) + "), got " +
                                 std::to_string(labels.size()));
   }
-  if ((aoi_lonlat ? 1 : 0) + (aoi_utm ? 1 : 0) + (roi_px ? 1 : 0) > 1) {
-    return CheckFailed(why, "give one of aoi_lonlat, aoi_utm and roi_px");
+  if ((aoi_lonlat ? 1 : 0) + (aoi_map ? 1 : 0) + (roi_px ? 1 : 0) > 1) {
+    return CheckFailed(why, "give one of aoi_lonlat, aoi_map and roi_px");
   }
   if (roi_px && !((*roi_px)[2] > 0 && (*roi_px)[3] > 0 && (*roi_px)[0] >= 0 && (*roi_px)[1] >= 0)) {
     return CheckFailed(why, "roi_px must be X Y W H with X, Y >= 0 and W, H > 0");
@@ -48,10 +50,10 @@ bool PipelineConfig::Check(std::string* why) const {
       return CheckFailed(why, "aoi_lonlat must be LON_MIN LAT_MIN LON_MAX LAT_MAX with min < max");
     }
   }
-  if (aoi_utm && !((*aoi_utm)[0] < (*aoi_utm)[2] && (*aoi_utm)[1] < (*aoi_utm)[3])) {
-    return CheckFailed(why, "aoi_utm must be E_MIN N_MIN E_MAX N_MAX with min < max");
+  if (aoi_map && !((*aoi_map)[0] < (*aoi_map)[2] && (*aoi_map)[1] < (*aoi_map)[3])) {
+    return CheckFailed(why, "aoi_map must be E_MIN N_MIN E_MAX N_MAX with min < max");
   }
-  if (aoi_utm && epsg == 0) return CheckFailed(why, "aoi_utm needs epsg (the CRS of its coordinates)");
+  if (aoi_map && epsg == 0) return CheckFailed(why, "aoi_map needs epsg (the CRS of its coordinates)");
   if (epsg < 0) return CheckFailed(why, "epsg must be an EPSG code or 0, got " + std::to_string(epsg));
   if (epsg != 0) {
     try {
@@ -92,20 +94,28 @@ bool PipelineConfig::Check(std::string* why) const {
   return true;
 }
 
+namespace {
+
+// Keys renamed since they were first read, old name first: still read, with a warning, never beside
+// the new name. "utm_epsg" and "aoi_utm" date from when the grid could only be UTM.
+constexpr std::array<std::array<const char*, 2>, 2> kOldKeys = {{{"utm_epsg", "epsg"}, {"aoi_utm", "aoi_map"}}};
+
+}  // namespace
+
 PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::string& source) {
   PipelineConfig c;
-  // "utm_epsg", the key's name while the grid could only be UTM, is still read.
-  if (json.is_object() && json.contains("utm_epsg")) {
-    if (json.contains("epsg")) {
-      throw Error(ErrorCategory::kInvalidInput, source + ": give epsg or its old name utm_epsg, not both");
+  nlohmann::json renamed = json;
+  for (const auto& [old_key, key] : kOldKeys) {
+    if (!json.is_object() || !json.contains(old_key)) continue;
+    if (json.contains(key)) {
+      throw Error(ErrorCategory::kInvalidInput,
+                  source + ": give " + key + " or its old name " + old_key + ", not both");
     }
-    nlohmann::json renamed = json;
-    renamed["epsg"] = renamed["utm_epsg"];
-    renamed.erase("utm_epsg");
-    ReadOptionsJson(renamed, &c, "", source);
-    return c;
+    LogWarning(source + ": " + old_key + " is now called " + key);
+    renamed[key] = renamed[old_key];
+    renamed.erase(old_key);
   }
-  ReadOptionsJson(json, &c, "", source);
+  ReadOptionsJson(renamed, &c, "", source);
   return c;
 }
 
@@ -116,12 +126,14 @@ std::string PipelineConfigKeysMarkdown() { return FieldTable(PipelineConfig{}); 
 nlohmann::json PipelineConfigJsonSchema() {
   nlohmann::json schema =
       OptionsJsonSchema<PipelineConfig>("satstereo run configuration", PipelineConfigToJson(PipelineConfig{}));
-  // The old name of epsg, still read (never with epsg).
-  nlohmann::json old = schema["properties"]["epsg"];
-  old["description"] = "the old name of epsg (read, never with epsg)";
-  old["deprecated"] = true;
-  schema["properties"]["utm_epsg"] = old;
-  schema["not"] = {{"required", {"epsg", "utm_epsg"}}};
+  // The old names, still read (never with the new).
+  for (const auto& [old_key, key] : kOldKeys) {
+    nlohmann::json old = schema["properties"][key];
+    old["description"] = std::string("the old name of ") + key + " (read, never with " + key + ")";
+    old["deprecated"] = true;
+    schema["properties"][old_key] = old;
+    schema["allOf"].push_back({{"not", {{"required", {key, old_key}}}}});
+  }
   return schema;
 }
 

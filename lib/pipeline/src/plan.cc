@@ -78,7 +78,7 @@ GroundVolume LonLatOf(const MapBounds& b, const ProjectedCrs& crs, double min_h,
 // The AOI in the output CRS (bounds of the lon/lat box's edges) and that CRS.
 struct Aoi {
   ProjectedCrs crs;
-  MapBounds utm;
+  MapBounds map;
   GroundVolume lonlat;
 };
 
@@ -139,11 +139,11 @@ void CheckAreaOfUse(const ProjectedCrs& crs, double lon, double lat) {
 
 Aoi ResolveAoi(const PipelineConfig& c, const std::vector<ViewInfo>& views, double min_h, double max_h) {
   Aoi aoi;
-  if (c.aoi_utm) {
+  if (c.aoi_map) {
     aoi.crs = ProjectedCrs::FromEpsg(c.epsg);
-    const auto& a = *c.aoi_utm;
-    aoi.utm = {a[0], a[1], a[2], a[3]};
-    aoi.lonlat = LonLatOf(aoi.utm, aoi.crs, min_h, max_h);
+    const auto& a = *c.aoi_map;
+    aoi.map = {a[0], a[1], a[2], a[3]};
+    aoi.lonlat = LonLatOf(aoi.map, aoi.crs, min_h, max_h);
     CheckAreaOfUse(aoi.crs, 0.5 * (aoi.lonlat.min_lon_deg + aoi.lonlat.max_lon_deg),
                    0.5 * (aoi.lonlat.min_lat_deg + aoi.lonlat.max_lat_deg));
     return aoi;
@@ -160,7 +160,7 @@ Aoi ResolveAoi(const PipelineConfig& c, const std::vector<ViewInfo>& views, doub
   const double lat = 0.5 * (aoi.lonlat.min_lat_deg + aoi.lonlat.max_lat_deg);
   aoi.crs = c.epsg ? ProjectedCrs::FromEpsg(c.epsg) : ProjectedCrs(UtmZoneOf(lon, lat));
   CheckAreaOfUse(aoi.crs, lon, lat);
-  aoi.utm = MapBoundsOf(aoi.lonlat, aoi.crs);
+  aoi.map = MapBoundsOf(aoi.lonlat, aoi.crs);
   return aoi;
 }
 
@@ -330,7 +330,7 @@ void CertifyEachJob(const RunInputs& in, RunPlan* plan) {
       const ViewInfo& left = in.views[static_cast<std::size_t>(job.first)];
       const ViewInfo& right = in.views[static_cast<std::size_t>(job.second)];
       const PixelWindow core =
-          WindowOf(left.rpc, left.width, left.height, job.core_utm, plan->grid.crs, plan->min_h, plan->max_h);
+          WindowOf(left.rpc, left.width, left.height, job.core_map, plan->grid.crs, plan->min_h, plan->max_h);
       if (core.width == 0) {
         job.camera_fit_max_px = std::numeric_limits<double>::quiet_NaN();  // the job will be "outside"
         return;
@@ -482,7 +482,7 @@ void PlanFusionTiles(RunPlan* plan) {
     f.height = windows[t].height;
     const MapBounds reach = FusionTileReach(plan->grid, windows[t], plan->config.fusion);
     for (const PlannedJob& j : plan->jobs) {
-      const MapBounds core{j.core_utm[0], j.core_utm[1], j.core_utm[2], j.core_utm[3]};
+      const MapBounds core{j.core_map[0], j.core_map[1], j.core_map[2], j.core_map[3]};
       if (core.Intersects(reach)) f.jobs.push_back(j.id);
     }
     plan->fusion_tiles.push_back(std::move(f));
@@ -606,7 +606,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
     if (const std::optional<std::array<int, 2>> pair = HeightPair(config, in.views, aoi.lonlat)) {
       const ViewInfo& l = in.views[static_cast<std::size_t>((*pair)[0])];
       const ViewInfo& r = in.views[static_cast<std::size_t>((*pair)[1])];
-      const std::array<double, 4> box{aoi.utm.min_e, aoi.utm.min_n, aoi.utm.max_e, aoi.utm.max_n};
+      const std::array<double, 4> box{aoi.map.min_e, aoi.map.min_n, aoi.map.max_e, aoi.map.max_n};
       TileRectifyRequest q;
       q.tile = WindowOf(l.rpc, l.width, l.height, box, aoi.crs, l.rpc.height_off - l.rpc.height_scale,
                         l.rpc.height_off + l.rpc.height_scale);
@@ -686,7 +686,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   }
   plan.min_h = min_h;
   plan.max_h = max_h;
-  plan.aoi_utm = {aoi.utm.min_e, aoi.utm.min_n, aoi.utm.max_e, aoi.utm.max_n};
+  plan.aoi_map = {aoi.map.min_e, aoi.map.min_n, aoi.map.max_e, aoi.map.max_n};
   plan.aoi_lonlat = {aoi.lonlat.min_lon_deg, aoi.lonlat.min_lat_deg, aoi.lonlat.max_lon_deg, aoi.lonlat.max_lat_deg};
   progress.Report(0.02, "plan: heights");
 
@@ -713,7 +713,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   plan.gsd_m = GroundSampleDistance(in.views[0], aoi.lonlat);
   const double resolution =
       config.resolution_m > 0 ? config.resolution_m : std::max(0.1, std::round(plan.gsd_m * 10) / 10);
-  plan.grid = MakeFusionGrid(aoi.crs, aoi.utm, resolution);
+  plan.grid = MakeFusionGrid(aoi.crs, aoi.map, resolution);
   // The heights' datum must cover the grid: said now, not by finish after all the work.
   if (const VerticalDatum datum{config.vertical_datum}; !datum.ellipsoidal()) (void)GeoidOnGrid(datum, plan.grid);
   plan.tile_px = config.tile_size_px;
@@ -753,7 +753,7 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
       job.pair = static_cast<int>(pi);
       job.first = pairs[pi].first;
       job.second = pairs[pi].second;
-      job.core_utm = plan.tiles[ti];
+      job.core_map = plan.tiles[ti];
       plan.jobs.push_back(job);
     }
   }
@@ -797,7 +797,7 @@ std::string RunPlan::JobsKey() const {
   j.erase("created");
   j.erase("seconds");
   j.erase("peak_rss_mb");
-  j.erase("inputs");  // each job's own (JobInputsKey) decides
+  j.erase("input_fingerprints");  // each job's own (JobInputsKey) decides
   j.erase("fusion_tiles");
   j["config"] = JobOptionsJson(config);
   return internal::HashHex(j.dump());
@@ -811,7 +811,7 @@ std::string RunPlan::OptionsKey() const {
 std::string RunPlan::JobKey(const PlannedJob& job) const {
   nlohmann::json j = {{"options", OptionsKey()},
                       {"name", job.name},
-                      {"utm", job.core_utm},
+                      {"map", job.core_map},
                       {"images", {job.first, job.second}},
                       {"camera_fit_max_px", std::isfinite(job.camera_fit_max_px) ? nlohmann::json(job.camera_fit_max_px)
                                                                                  : nlohmann::json(nullptr)},
@@ -849,258 +849,6 @@ void RunPlan::FreezeKeys() {
   const std::string jobs = JobsKey(), fusion = FusionKey();
   jobs_key_ = jobs;
   fusion_key_ = fusion;
-}
-
-nlohmann::json RunProvenanceToJson(const RunProvenance& p) {
-  return {{"satstereo_version", p.version}, {"command_line", p.command_line}, {"time", p.time}};
-}
-
-RunProvenance RunProvenanceFromJson(const nlohmann::json& j) {
-  return {j.at("satstereo_version").get<std::string>(), j.at("command_line").get<std::string>(),
-          j.at("time").get<std::string>()};
-}
-
-nlohmann::json PlannedPairsToJson(const std::vector<PlannedPair>& pairs) {
-  nlohmann::json rows = nlohmann::json::array();
-  for (const PlannedPair& p : pairs) rows.push_back(PairFiguresToJson(p.figures, p.images, p.dates));
-  return rows;
-}
-
-namespace {
-
-std::vector<PlannedPair> PlannedPairsFromJson(const nlohmann::json& rows) {
-  std::vector<PlannedPair> pairs;
-  for (const nlohmann::json& row : rows) {
-    PlannedPair p;
-    p.figures = PairFiguresFromJson(row, &p.images, &p.dates);
-    pairs.push_back(std::move(p));
-  }
-  return pairs;
-}
-
-}  // namespace
-
-nlohmann::json PlanToJson(const RunPlan& p) {
-  nlohmann::json matches = nlohmann::json::array();
-  for (const PointMatch& m : p.height_matches) matches.push_back({m.x1, m.y1, m.x2, m.y2, m.h});
-  nlohmann::json height_windows = nlohmann::json::array();
-  for (const HeightWindow& w : p.height_windows) {
-    height_windows.push_back({{"box", w.box}, {"height_range", {w.min_h, w.max_h}}, {"matches", w.matches}});
-  }
-  nlohmann::json jobs = nlohmann::json::array(), tiles = nlohmann::json::array(), fusion = nlohmann::json::array();
-  for (std::size_t i = 0; i < p.tiles.size(); ++i) tiles.push_back({{"id", i}, {"utm", p.tiles[i]}});
-  nlohmann::json inputs = nlohmann::json::array();
-  for (std::size_t v = 0; v < p.input_fingerprints.size() && v < p.config.images.size(); ++v) {
-    inputs.push_back({{"image", p.config.images[v]}, {"fingerprint", p.input_fingerprints[v]}});
-  }
-  for (const PlannedJob& j : p.jobs) {
-    jobs.push_back({{"id", j.id},
-                    {"name", j.name},
-                    {"tile", j.tile},
-                    {"pair", j.pair},
-                    {"images", {j.first, j.second}},
-                    {"utm", j.core_utm},
-                    {"camera_fit_max_px", std::isfinite(j.camera_fit_max_px) ? nlohmann::json(j.camera_fit_max_px)
-                                                                             : nlohmann::json(nullptr)},
-                    {"triangulate_on_rpc", j.triangulate_on_rpc}});
-  }
-  for (const FusionTilePlan& f : p.fusion_tiles) {
-    fusion.push_back(
-        {{"id", f.id}, {"name", f.name}, {"cells", {f.col0, f.row0, f.width, f.height}}, {"jobs", f.jobs}});
-  }
-  return {{"format_version", p.format_version},
-          {"created", RunProvenanceToJson(p.created)},
-          {"config", PipelineConfigToJson(p.config)},
-          {"crs", p.grid.Crs()},
-          {"epsg", p.grid.crs.Epsg()},
-          {"aoi_utm", p.aoi_utm},
-          {"aoi_lonlat", p.aoi_lonlat},
-          {"height_range", {p.min_h, p.max_h}},
-          {"height_range_source", p.height_source},
-          {"jobs_use_run_heights", p.jobs_use_run_heights},
-          {"height_pair", p.height_pair},
-          {"height_matches", matches},
-          {"height_windows", height_windows},
-          {"pairs", PlannedPairsToJson(p.pairs)},
-          {"pairs_considered", PlannedPairsToJson(p.pairs_considered)},
-          {"grid",
-           {{"resolution_m", p.grid.resolution_m},
-            {"min_e", p.grid.min_e},
-            {"max_n", p.grid.max_n},
-            {"width", p.grid.width},
-            {"height", p.grid.height}}},
-          {"gsd_m", p.gsd_m},
-          {"tile_m", p.tile_m},
-          {"tile_px", p.tile_px},
-          {"camera_fit_target_px", p.camera_fit_target_px},
-          {"camera_certification", p.camera_certification},
-          {"inputs", inputs},
-          {"tiles", tiles},
-          {"jobs", jobs},
-          {"fusion_tiles", fusion},
-          {"seconds", p.seconds},
-          {"peak_rss_mb", p.peak_rss_mb}};
-}
-
-namespace {
-
-// The fusion tiles of a plan cover its grid once: no cell in two tiles (each tile writes its own cells
-// of the mosaic), none in no tile. Tile names are unique (each has a file).
-void CheckFusionTilesPartitionTheGrid(const RunPlan& p, const std::string& source) {
-  std::int64_t covered = 0;
-  std::set<std::string> names;
-  for (const FusionTilePlan& f : p.fusion_tiles) {
-    covered += std::int64_t{f.width} * f.height;
-    if (!names.insert(f.name).second) {
-      throw Error(ErrorCategory::kInvalidInput, source + ": two fusion tiles are named " + f.name);
-    }
-  }
-  // Tiles inside the grid whose areas sum to the grid's cover it once exactly when none overlap.
-  std::vector<const FusionTilePlan*> by_row;
-  for (const FusionTilePlan& f : p.fusion_tiles) by_row.push_back(&f);
-  std::sort(by_row.begin(), by_row.end(), [](const FusionTilePlan* a, const FusionTilePlan* b) {
-    return std::tie(a->row0, a->col0) < std::tie(b->row0, b->col0);
-  });
-  for (std::size_t a = 0; a < by_row.size(); ++a) {
-    for (std::size_t b = a + 1; b < by_row.size() && by_row[b]->row0 < by_row[a]->row0 + by_row[a]->height; ++b) {
-      const FusionTilePlan& x = *by_row[a];
-      const FusionTilePlan& y = *by_row[b];
-      if (x.col0 < y.col0 + y.width && y.col0 < x.col0 + x.width) {
-        throw Error(ErrorCategory::kInvalidInput, source + ": fusion tiles " + x.name + " and " + y.name + " overlap");
-      }
-    }
-  }
-  if (covered != std::int64_t{p.grid.width} * p.grid.height) {
-    throw Error(ErrorCategory::kInvalidInput, source + ": the fusion tiles do not cover the grid");
-  }
-}
-
-}  // namespace
-
-RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
-  if (!j.is_object() || !j.contains("format_version") || !j["format_version"].is_number_integer()) {
-    throw Error(ErrorCategory::kInvalidInput, source + ": not a satstereo plan (no format_version)");
-  }
-  const int version = j["format_version"].get<int>();
-  if (version != kPlanFormatVersion) {
-    throw Error(ErrorCategory::kInvalidInput, source + ": plan format version " + std::to_string(version) +
-                                                  ", this satstereo reads version " +
-                                                  std::to_string(kPlanFormatVersion) + ": plan the run again");
-  }
-  RunPlan p;
-  try {
-    p.format_version = version;
-    if (j.contains("created")) p.created = RunProvenanceFromJson(j["created"]);  // absent from older plans
-    p.config = PipelineConfigFromJson(j.at("config"), source + ": config");
-    // A plan is validated as fully as a configuration: a value no job can run with fails here, once.
-    if (std::string why; !p.config.Check(&why)) {
-      throw Error(ErrorCategory::kInvalidInput, source + ": config: " + why);
-    }
-    p.grid.crs = ProjectedCrs::FromEpsg(j.at("epsg").get<int>());
-    p.aoi_utm = j.at("aoi_utm").get<std::array<double, 4>>();
-    p.aoi_lonlat = j.at("aoi_lonlat").get<std::array<double, 4>>();
-    const auto h = j.at("height_range").get<std::array<double, 2>>();
-    p.min_h = h[0];
-    p.max_h = h[1];
-    p.height_source = j.at("height_range_source").get<std::string>();
-    p.jobs_use_run_heights = j.at("jobs_use_run_heights").get<bool>();
-    p.height_pair = j.at("height_pair").get<std::array<int, 2>>();
-    for (const auto& m : j.at("height_matches")) {
-      const auto v = m.get<std::array<double, 5>>();
-      p.height_matches.push_back({v[0], v[1], v[2], v[3], v[4]});
-    }
-    for (const auto& w : j.at("height_windows")) {
-      HeightWindow hw;
-      hw.box = w.at("box").get<std::array<double, 4>>();
-      const auto range = w.at("height_range").get<std::array<double, 2>>();
-      hw.min_h = range[0];
-      hw.max_h = range[1];
-      hw.matches = w.at("matches").get<int>();
-      p.height_windows.push_back(hw);
-    }
-    p.pairs = PlannedPairsFromJson(j.at("pairs"));
-    p.pairs_considered = PlannedPairsFromJson(j.at("pairs_considered"));
-    const auto& g = j.at("grid");
-    p.grid.resolution_m = g.at("resolution_m").get<double>();
-    p.grid.min_e = g.at("min_e").get<double>();
-    p.grid.max_n = g.at("max_n").get<double>();
-    p.grid.width = g.at("width").get<int>();
-    p.grid.height = g.at("height").get<int>();
-    p.gsd_m = j.at("gsd_m").get<double>();
-    p.tile_m = j.at("tile_m").get<double>();
-    p.tile_px = j.at("tile_px").get<int>();
-    p.camera_fit_target_px = j.at("camera_fit_target_px").get<double>();
-    p.camera_certification = j.at("camera_certification").get<std::string>();
-    for (const auto& input : j.at("inputs")) p.input_fingerprints.push_back(input.at("fingerprint").get<std::string>());
-    for (const auto& t : j.at("tiles")) p.tiles.push_back(t.at("utm").get<std::array<double, 4>>());
-    const int images = static_cast<int>(p.config.images.size());
-    for (const PlannedPair& pair : p.pairs) {
-      const PairFigures& f = pair.figures;
-      if (f.first < 0 || f.first >= images || f.second < 0 || f.second >= images || f.first == f.second) {
-        throw Error(ErrorCategory::kInvalidInput, source + ": a pair names images " + std::to_string(f.first) +
-                                                      " and " + std::to_string(f.second) + " of " +
-                                                      std::to_string(images));
-      }
-    }
-    std::set<std::string> names;
-    for (const auto& jj : j.at("jobs")) {
-      PlannedJob job;
-      job.id = jj.at("id").get<int>();
-      job.name = jj.at("name").get<std::string>();
-      job.tile = jj.at("tile").get<int>();
-      job.pair = jj.at("pair").get<int>();
-      const auto images_of = jj.at("images").get<std::array<int, 2>>();
-      job.first = images_of[0];
-      job.second = images_of[1];
-      job.core_utm = jj.at("utm").get<std::array<double, 4>>();
-      const auto& fit = jj.at("camera_fit_max_px");
-      job.camera_fit_max_px = fit.is_null() ? std::numeric_limits<double>::quiet_NaN() : fit.get<double>();
-      job.triangulate_on_rpc = jj.at("triangulate_on_rpc").get<bool>();
-      // A job's images are its pair's (in either order: the rectification chooses the left view).
-      const bool pair_known = job.pair >= 0 && job.pair < static_cast<int>(p.pairs.size());
-      const PairFigures* pair = pair_known ? &p.pairs[static_cast<std::size_t>(job.pair)].figures : nullptr;
-      const bool images_of_pair = pair && std::minmax(job.first, job.second) == std::minmax(pair->first, pair->second);
-      if (job.id != static_cast<int>(p.jobs.size()) || !images_of_pair || job.tile < 0 ||
-          job.tile >= static_cast<int>(p.tiles.size()) || job.name.empty() || job.name.find('/') != std::string::npos ||
-          job.name[0] == '.') {
-        throw Error(ErrorCategory::kInvalidInput, source + ": job " + std::to_string(p.jobs.size()) + " is malformed");
-      }
-      if (!names.insert(job.name).second) {
-        throw Error(ErrorCategory::kInvalidInput, source + ": two jobs are named " + job.name);
-      }
-      p.jobs.push_back(job);
-    }
-    for (const auto& ff : j.at("fusion_tiles")) {
-      FusionTilePlan f;
-      f.id = ff.at("id").get<int>();
-      f.name = ff.at("name").get<std::string>();
-      const auto cells = ff.at("cells").get<std::array<int, 4>>();
-      f.col0 = cells[0];
-      f.row0 = cells[1];
-      f.width = cells[2];
-      f.height = cells[3];
-      f.jobs = ff.at("jobs").get<std::vector<int>>();
-      // In 64 bits: col0 + width must not wrap.
-      const bool inside = f.col0 >= 0 && f.row0 >= 0 && f.width > 0 && f.height > 0 &&
-                          std::int64_t{f.col0} + f.width <= p.grid.width &&
-                          std::int64_t{f.row0} + f.height <= p.grid.height;
-      bool jobs_known = std::set<int>(f.jobs.begin(), f.jobs.end()).size() == f.jobs.size();
-      for (const int id : f.jobs) jobs_known = jobs_known && id >= 0 && id < static_cast<int>(p.jobs.size());
-      if (f.id != static_cast<int>(p.fusion_tiles.size()) || !inside || !jobs_known || f.name.empty() ||
-          f.name.find('/') != std::string::npos || f.name[0] == '.') {
-        throw Error(ErrorCategory::kInvalidInput,
-                    source + ": fusion tile " + std::to_string(p.fusion_tiles.size()) + " is malformed");
-      }
-      p.fusion_tiles.push_back(f);
-    }
-    CheckFusionTilesPartitionTheGrid(p, source);
-    p.seconds = j.value("seconds", std::map<std::string, double>());
-    p.peak_rss_mb = j.value("peak_rss_mb", 0.0);
-    p.FreezeKeys();
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(ErrorCategory::kInvalidInput, source + ": malformed plan: " + e.what());
-  }
-  return p;
 }
 
 std::string PlanPath(const std::string& run_dir) { return (fs::path(run_dir) / "plan.json").string(); }

@@ -90,7 +90,7 @@ nlohmann::json ReportToJson(const RunReport& r) {
     j["name"] = plan.jobs[k].name;
     j["tile"] = plan.jobs[k].tile;
     j["pair"] = plan.jobs[k].pair;
-    j["utm"] = plan.jobs[k].core_utm;
+    j["map"] = plan.jobs[k].core_map;
     j["camera_fit_max_px"] = plan.jobs[k].camera_fit_max_px;
     j["triangulate_on_rpc"] = plan.jobs[k].triangulate_on_rpc;
     tiles.push_back(j);
@@ -120,7 +120,7 @@ nlohmann::json ReportToJson(const RunReport& r) {
           {"aoi_lonlat", plan.aoi_lonlat},
           {"height_range", {plan.min_h, plan.max_h}},
           {"height_range_source", plan.height_source},
-          {"aoi_utm", plan.aoi_utm},
+          {"aoi_map", plan.aoi_map},
           {"images", plan.config.images},
           {"pairs", PlannedPairsToJson(plan.pairs)},
           {"pairs_considered", PlannedPairsToJson(plan.pairs_considered)},

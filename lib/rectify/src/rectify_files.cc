@@ -12,6 +12,7 @@
 #include "satstereo/geo/geoid.h"
 #include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/image_metadata.h"
+#include "satstereo/io/options_json.h"
 #include "satstereo/io/raster_dataset.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rectify/ground_truth_disparity.h"
@@ -119,7 +120,6 @@ RectifyFilesResult RectifyFiles(const RectifyFilesRequest& q, const std::string&
   result.rect = crops.rect;
   result.height_range_source = crops.height_range_source;
   result.pointing = crops.pointing;
-  result.pointing_matches = crops.pointing_matches;
   const Rectification& r = result.rect;
   std::error_code ec;
   std::filesystem::create_directories(out_dir, ec);
@@ -152,24 +152,15 @@ RectifyFilesResult RectifyFiles(const RectifyFilesRequest& q, const std::string&
     WriteGeoTiff<float>((dir / "gt_disparity.tif").string(), {gt.disparity.view(), gt.vertical.view()}, none, f32);
     files["gt_disparity"] = "gt_disparity.tif";
   }
-  nlohmann::json extra = {
-      {"left_image", q.left_image},
-      {"right_image", q.right_image},
-      {"left_rpc", left.source},
-      {"right_rpc", right.source},
-      {"left_date", DateOf(q.left_image)},
-      {"right_date", DateOf(q.right_image)},
-      {"files", files},
-      {"height_range_source", result.height_range_source},
-      {"pointing_correction",
-       {{"applied", result.pointing.applied},
-        {"sift_matches", result.pointing.matches},
-        {"matches_from", result.pointing_matches},
-        {"inliers", result.pointing.inliers},
-        {"vertical_shift_px", result.pointing.shift_px},
-        {"before_px", {{"median_abs", result.pointing.before_median_abs_px}, {"rms", result.pointing.before_rms_px}}},
-        {"after_px", {{"median_abs", result.pointing.after_median_abs_px}, {"rms", result.pointing.after_rms_px}}},
-        {"note", result.pointing.note}}}};
+  nlohmann::json extra = {{"left_image", q.left_image},
+                          {"right_image", q.right_image},
+                          {"left_rpc", left.source},
+                          {"right_rpc", right.source},
+                          {"left_date", DateOf(q.left_image)},
+                          {"right_date", DateOf(q.right_image)},
+                          {"files", files},
+                          {"height_range_source", result.height_range_source},
+                          {"pointing_correction", RecordToJson(result.pointing)}};
   result.json = (dir / "rectification.json").string();
   WriteRectificationJson(result.json, r, extra);
   result.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();

@@ -186,13 +186,13 @@ RectifiedTile RectifyTile(const RasterDataset& left_image, const RasterDataset& 
     const std::vector<PointMatch>* known = from_sift ? &out.image_matches : q.image_matches;
     std::vector<PointMatch> matches;
     if (known) matches = RectifiedMatches(*known, r, q.sift.epipolar_threshold_px);
-    if (MatchesAgreeOnOneShift(matches, q.sift.min_matches)) {
-      out.pointing_matches = "the heights' SIFT matches";
-    } else {
+    const char* matches_from = "the heights' SIFT matches";
+    if (!MatchesAgreeOnOneShift(matches, q.sift.min_matches)) {
       matches = SiftMatches(out.left.view(), out.left_mask.view(), out.right.view(), out.right_mask.view(), q.sift);
-      out.pointing_matches = "SIFT on the rectified crops";
+      matches_from = "SIFT on the rectified crops";
     }
     out.pointing = CorrectPointing(&r, &matches, q.sift);
+    out.pointing.matches_from = matches_from;
     if (out.pointing.applied) {
       out.right = ResampleBicubic(right_image, r.right_map, r.right_width, r.right_height, &out.right_mask);
     }

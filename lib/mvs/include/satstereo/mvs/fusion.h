@@ -37,6 +37,17 @@ struct FusionGrid {
   std::array<double, 6> Geotransform() const;
   std::string Crs() const;
   MapBounds Bounds() const;
+
+  // The CRS is written as its EPSG code by whoever writes a grid (plan_json.h).
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"epsg", "", 0, 0, "the grid's projected CRS"}, o.crs);
+    visit(Field{"resolution_m", "m", 0, 0, "cell side"}, o.resolution_m);
+    visit(Field{"min_e", "m", 0, 0, "easting of the grid's west edge"}, o.min_e);
+    visit(Field{"max_n", "m", 0, 0, "northing of its north edge"}, o.max_n);
+    visit(Field{"width", "cells", 0, 0, "columns"}, o.width);
+    visit(Field{"height", "cells", 0, 0, "rows"}, o.height);
+  }
 };
 
 // The grid of resolution r whose corners are multiples of r and which covers `box`. Throws

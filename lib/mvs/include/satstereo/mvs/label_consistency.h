@@ -60,6 +60,12 @@ struct LabelConsistencyOptions {
 struct LabelConsistencySummary {
   std::int64_t checked = 0;  // points with a checked label and enough views
   std::int64_t dropped = 0;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"checked", "", 0, 0, "points with a checked label and enough views"}, o.checked);
+    visit(Field{"dropped", "", 0, 0, "of those, the ones the other views' labels contradict"}, o.dropped);
+  }
 };
 
 // Drops the inconsistent points from `cloud` (the others keep their order). The views are the other

@@ -76,6 +76,21 @@ struct TriangulationSummary {
   double median_residual_m = 0;                      // over the kept points
   double median_intersection_deg = 0;
   double seconds = 0;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"valid_disparities", "", 0, 0, "finite disparities"}, o.valid_disparities);
+    visit(Field{"triangulated", "", 0, 0, "points kept"}, o.triangulated);
+    visit(Field{"dropped_residual", "", 0, 0, "rays farther apart than max_residual_m"}, o.dropped_residual);
+    visit(Field{"dropped_angle", "", 0, 0, "rays closer than min_angle_deg"}, o.dropped_angle);
+    visit(Field{"dropped_numerical", "", 0, 0, "a ray or a refinement that did not resolve"}, o.dropped_numerical);
+    visit(Field{"left_fit_max_px", "px", 0, 0, "the left 3x4 projection against its RPC"}, o.left_fit_max_px);
+    visit(Field{"right_fit_max_px", "px", 0, 0, "the right one"}, o.right_fit_max_px);
+    visit(Field{"on_rpc", "", 0, 0, "the points were refined on the RPCs"}, o.refined_on_rpc);
+    visit(Field{"median_residual_m", "m", 0, 0, "over the kept points"}, o.median_residual_m);
+    visit(Field{"median_intersection_deg", "deg", 0, 0, "over the kept points"}, o.median_intersection_deg);
+    visit(Field{"seconds", "s", 0, 0, "triangulation's time"}, o.seconds);
+  }
 };
 
 // The two 3x4 projections triangulation intersects: fitted over the full-image windows, in one local

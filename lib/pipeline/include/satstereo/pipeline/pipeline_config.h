@@ -65,7 +65,7 @@ struct MatchingConfig {
 
 struct PipelineConfig {
   std::vector<std::string> images, labels;
-  std::optional<std::array<double, 4>> aoi_lonlat, aoi_utm;
+  std::optional<std::array<double, 4>> aoi_lonlat, aoi_map;
   std::optional<std::array<double, 4>> roi_px;  // x y w h in the first image's pixels
   int epsg = 0;                                 // geo/projected_crs.h; 0: the UTM zone of the AOI's centre
   double resolution_m = 0;
@@ -93,11 +93,12 @@ struct PipelineConfig {
     visit(Field{"images", "", 0, 0, "IMAGE or IMAGE:RPCFILE, at least two"}, o.images);
     visit(Field{"labels", "", 0, 0, "one UInt8 label image per image (US3D codes), or none"}, o.labels);
     visit(Field{"aoi_lonlat", "deg", -180, 180,
-                "the AOI as [lon_min, lat_min, lon_max, lat_max]; null (and no aoi_utm): the ground two images or "
+                "the AOI as [lon_min, lat_min, lon_max, lat_max]; null (and no aoi_map): the ground two images or "
                 "more see"},
           o.aoi_lonlat);
-    visit(Field{"aoi_utm", "m", -kUnbounded, kUnbounded, "the AOI as [e_min, n_min, e_max, n_max] in epsg's CRS"},
-          o.aoi_utm);
+    visit(Field{"aoi_map", "m", -kUnbounded, kUnbounded,
+                "the AOI as [e_min, n_min, e_max, n_max] in epsg's CRS. Read as aoi_utm too, its old name"},
+          o.aoi_map);
     visit(Field{"roi_px", "px", 0, kUnbounded,
                 "the AOI as [x, y, w, h] in the first image's pixels (s2p's roi): the box of the ground it sees "
                 "between the scene's heights"},

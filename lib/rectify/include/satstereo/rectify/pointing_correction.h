@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "satstereo/core/image.h"
+#include "satstereo/core/schema.h"
 #include "satstereo/rectify/rectification.h"
 
 namespace satstereo {
@@ -49,7 +50,23 @@ struct PointingCorrection {
   double shift_px = 0;                                 // vertical shift subtracted from the right rectified coordinates
   double before_median_abs_px = 0, before_rms_px = 0;  // |v_right - v_left| of the inliers
   double after_median_abs_px = 0, after_rms_px = 0;
-  std::string note;  // why it was not applied, when it was not
+  std::string note;          // why it was not applied, when it was not
+  std::string matches_from;  // where the matches came from (set by whoever found them)
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"applied", "", 0, 0, "the right image was shifted"}, o.applied);
+    visit(Field{"matches", "", 0, 0, "SIFT matches after the epipolar filter"}, o.matches);
+    visit(Field{"inliers", "", 0, 0, "within 1 px of the shift found"}, o.inliers);
+    visit(Field{"shift_px", "px", 0, 0, "vertical shift subtracted from the right rectified coordinates"}, o.shift_px);
+    visit(Field{"before_median_abs_px", "px", 0, 0, "median |v_right - v_left| of the inliers before"},
+          o.before_median_abs_px);
+    visit(Field{"before_rms_px", "px", 0, 0, "their RMS before"}, o.before_rms_px);
+    visit(Field{"after_median_abs_px", "px", 0, 0, "median after"}, o.after_median_abs_px);
+    visit(Field{"after_rms_px", "px", 0, 0, "RMS after"}, o.after_rms_px);
+    visit(Field{"note", "", 0, 0, "why it was not applied, when it was not"}, o.note);
+    visit(Field{"matches_from", "", 0, 0, "where the matches came from"}, o.matches_from);
+  }
 };
 
 // Whether the matches (rectified coordinates) support one vertical shift: at least `min_matches` of

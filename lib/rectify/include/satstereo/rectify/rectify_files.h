@@ -38,8 +38,7 @@ struct RectifyFilesResult {
   Rectification rect;
   std::string height_range_source;  // "given" or "DEM <file> (+ geoid <file>)"
   PointingCorrection pointing;
-  std::string pointing_matches;  // where the correction's SIFT matches came from
-  std::string json;              // path of rectification.json
+  std::string json;  // path of rectification.json
   double seconds = 0;
 };
 

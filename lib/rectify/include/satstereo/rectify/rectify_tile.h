@@ -51,7 +51,6 @@ struct RectifiedTile {
   Image<std::uint8_t> left_labels;            // with a label image
   std::string height_range_source;            // "given", "DEM ...", "SIFT: ..."
   PointingCorrection pointing;
-  std::string pointing_matches;  // where the pointing correction's matches came from
   // The SIFT matches of the heights, in full-image pixels (x1, y1 left image, x2, y2 right image),
   // and the heights of those that agree on the vertical parallax (sorted).
   std::vector<PointMatch> image_matches;
