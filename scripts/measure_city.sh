@@ -33,12 +33,12 @@ timed "dsm" "$satstereo" dsm "${args[@]}" --out "$out/dsm" -q
 read -r epsg e0 n0 e1 n1 < <(python3 - "$out/dsm/report.json" <<'PY'
 import json, sys
 r = json.load(open(sys.argv[1]))
-e0, n0, e1, n1 = r["aoi_utm"]
+e0, n0, e1, n1 = r["aoi_map"]
 ce, cn, q = (e0 + e1) / 2, (n0 + n1) / 2, (e1 - e0) / 8
 print(r["crs"].split(":")[1], ce - q, cn - q, ce + q, cn + q)
 PY
 )
-sixteenth=("${images[@]}" --labels "${labels[@]}" --max-pairs 10 --aoi-utm "$e0" "$n0" "$e1" "$n1" --epsg "$epsg")
+sixteenth=("${images[@]}" --labels "${labels[@]}" --max-pairs 10 --aoi-map "$e0" "$n0" "$e1" "$n1" --epsg "$epsg")
 # Its stages run as the Slurm tasks below run them (two workers of one thread each), so that each
 # stage's peak compares with the whole AOI's for the same command.
 timed "plan (1/16)" "$satstereo" plan "${sixteenth[@]}" --out "$out/sixteenth" -q

@@ -18,6 +18,7 @@ add_executable(satstereo
   status_command.cc
   pairs_command.cc
   rectify_command.cc
+  renamed_flags.cc
   synth_command.cc)
 target_link_libraries(satstereo PRIVATE GDAL::GDAL opencv_core satstereo::core satstereo::rpc satstereo::io satstereo::sgm satstereo::synth satstereo::rectify satstereo::eval satstereo::mvs satstereo::pipeline OpenMP::OpenMP_CXX CLI11::CLI11 nlohmann_json::nlohmann_json)
 install(TARGETS satstereo EXPORT SatStereoTargets RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

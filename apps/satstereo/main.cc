@@ -20,6 +20,7 @@
 #include "cli_support.h"
 #include "command.h"
 #include "completion.h"
+#include "renamed_flags.h"
 #include "run_options.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/invocation.h"
@@ -54,8 +55,11 @@ int main(int argc, char** argv) {
     std::cout << cli::BashCompletion(app);
     return 0;
   }
+  const std::vector<std::string> args = cli::WithRenamedFlags(argc, argv);
+  std::vector<const char*> arg_pointers;
+  for (const std::string& a : args) arg_pointers.push_back(a.c_str());
   try {
-    app.parse(argc, argv);
+    app.parse(static_cast<int>(arg_pointers.size()), arg_pointers.data());
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {

@@ -1,5 +1,5 @@
-// satstereo pairs IMAGE... [--aoi LON_MIN LAT_MIN LON_MAX LAT_MAX] [--height-range HMIN HMAX] [--max N]
-//                          [--min-angle D] [--max-angle D] [--max-incidence D] [--min-overlap F] [--json]
+// satstereo pairs IMAGE... [--aoi LON_MIN LAT_MIN LON_MAX LAT_MAX] [--height-range HMIN HMAX]
+//                          [a flag for every PairSelectionOptions field: --max-pairs N, --min-angle D, ...] [--json]
 
 #include <cstdio>
 #include <iostream>
@@ -8,6 +8,7 @@
 
 #include "cli_support.h"
 #include "command.h"
+#include "option_flags.h"
 #include "satstereo/mvs/pair_selection.h"
 #include "satstereo/mvs/pair_selection_json.h"
 #include "satstereo/mvs/view_files.h"
@@ -27,11 +28,7 @@ class PairsCommand : public Command {
     c->add_option("--height-range", heights_,
                   "HMIN HMAX of the AOI, ellipsoidal metres (default: the RPCs' mean height offset +- 50 m)")
         ->expected(2);
-    c->add_option("--max", options_.max_pairs, "Keep the best N accepted pairs (0: all)")->check(WholeNumberAtLeast(0));
-    c->add_option("--min-angle", options_.min_intersection_deg, "Smallest intersection angle, degrees");
-    c->add_option("--max-angle", options_.max_intersection_deg, "Largest intersection angle, degrees");
-    c->add_option("--max-incidence", options_.max_incidence_deg, "Largest incidence (off-nadir) angle, degrees");
-    c->add_option("--min-overlap", options_.min_overlap, "Smallest share of the AOI both images see");
+    AddOptionFlags(c, &options_, "");
     AddCommonOptions(c, &common_);
     c->footer(
         "Cost (lower is better): intersection angle outside 10-30 deg (per 5 deg) + date gap (per 30 days, capped\n"

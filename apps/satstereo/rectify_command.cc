@@ -1,5 +1,6 @@
 // satstereo rectify LEFT RIGHT --window X Y W H | --aoi LON_MIN LAT_MIN LON_MAX LAT_MAX --out DIR
-//                  --height-range HMIN HMAX [--labels L] [--gt-dsm DSM] [--json]
+//                  --height-range HMIN HMAX [--labels L] [--gt-dsm DSM] [a flag for every RectifyOptions field]
+//                  [--json]
 
 #include <cstdio>
 #include <fstream>
@@ -10,6 +11,7 @@
 
 #include "cli_support.h"
 #include "command.h"
+#include "option_flags.h"
 #include "satstereo/core/error.h"
 #include "satstereo/rectify/rectify_files.h"
 
@@ -48,9 +50,7 @@ class RectifyCommand : public Command {
     c->add_flag_callback(
         "--no-pointing-correction", [this] { request_.correct_pointing = false; },
         "Keep the RPCs' relative pointing (default: corrected from SIFT matches)");
-    c->add_option("--margin", request_.options.disparity_margin_px, "Disparity margin on both sides, in px");
-    c->add_option("--max-disparities", request_.options.max_disparities,
-                  "Refuse wider disparity ranges (the matcher's memory)");
+    AddOptionFlags(c, &request_.options, "");
     AddCommonOptions(c, &common_);
     c->footer(
         "Writes left.tif, right.tif, left_mask.tif, right_mask.tif, [left_labels.tif], [gt_disparity.tif]\n"

@@ -9,6 +9,7 @@
 #include "cli_support.h"
 #include "command.h"
 #include "satstereo/core/error.h"
+#include "satstereo/io/options_json.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rpc/rpc_validation.h"
 
@@ -33,22 +34,11 @@ class RpcCheckCommand : public Command {
     const RpcModel rpc = ReadRpc(image_, rpc_file_);
     const RpcValidationReport report = ValidateRpc(rpc);
     if (common_.json) {
-      nlohmann::json issues = nlohmann::json::array();
-      for (const RpcIssue& issue : report.issues) {
-        issues.push_back({{"severity", issue.severity == RpcIssue::Severity::kError ? "error" : "warning"},
-                          {"check", issue.check},
-                          {"message", issue.message}});
-      }
-      std::cout << nlohmann::json{{"image", image_},
-                                  {"rpc_source", rpc.source},
-                                  {"ok", report.ok()},
-                                  {"issues", issues},
-                                  {"localization_points", report.localization_points},
-                                  {"localization_failures", report.localization_failures},
-                                  {"max_round_trip_px", report.max_round_trip_px},
-                                  {"min_abs_denominator", report.min_abs_denominator}}
-                       .dump(2)
-                << "\n";
+      nlohmann::json j = RecordToJson(report);
+      j["image"] = image_;
+      j["rpc_source"] = rpc.source;
+      j["ok"] = report.ok();
+      std::cout << j.dump(2) << "\n";
     } else {
       const std::string from = rpc.source == image_ ? "" : " (RPC from " + rpc.source + ")";
       std::printf("%s%s\n%s", image_.c_str(), from.c_str(), report.BriefReport().c_str());

@@ -10,6 +10,7 @@
 #include "command.h"
 #include "satstereo/core/error.h"
 #include "satstereo/io/image_metadata.h"
+#include "satstereo/io/options_json.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rpc/projection_fit.h"
 
@@ -93,17 +94,12 @@ class RpcFitCommand : public Command {
     nlohmann::json j;
     j["image"] = image_;
     j["projection"] = Rows<3>(fit.P);
-    j["rms_px"] = fit.summary.rms_px;
-    j["max_px"] = fit.summary.max_px;
+    j.update(RecordToJson(fit.summary));
     j["window"] = {fit.window.x, fit.window.y, fit.window.width, fit.window.height};
     j["height_range"] = {fit.min_height_m, fit.max_height_m};
     j["enu_origin"] = {{"lon_deg", o.lon_deg}, {"lat_deg", o.lat_deg}, {"h_m", o.h_m}};
-    j["termination"] = fit.summary.termination;
-    j["iterations"] = fit.summary.iterations;
-    j["num_fit_points"] = fit.summary.num_fit_points;
-    j["num_check_points"] = fit.summary.num_check_points;
-    j["seconds"] = fit.summary.seconds;
-    j["affine"] = {{"matrix", Rows<2>(affine.A)}, {"rms_px", affine.summary.rms_px}, {"max_px", affine.summary.max_px}};
+    j["affine"] = RecordToJson(affine.summary);
+    j["affine"]["matrix"] = Rows<2>(affine.A);
     if (decompose_) {
       const ProjectionDecomposition d = DecomposeProjection(fit.P);
       j["decomposition"] = {{"K", Rows3(d.K)},

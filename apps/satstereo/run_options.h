@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "cli_support.h"
+#include "option_flags.h"
 #include "satstereo/core/progress.h"
 #include "satstereo/pipeline/pipeline_config.h"
 
@@ -24,13 +25,11 @@ class RunConfigOptions {
   const std::string& out() const { return out_; }
 
  private:
-  std::vector<std::string> images_, labels_;
-  std::vector<double> aoi_, aoi_map_, roi_, heights_;
-  std::string out_, dem_, geoid_, config_file_, s2p_config_file_, vertical_datum_;
+  PipelineConfig flags_;          // what the flags wrote
+  std::vector<FieldFlag> given_;  // which fields they are
+  std::string out_, config_file_, s2p_config_file_;
   CLI::Option* out_given_option_ = nullptr;
-  int epsg_ = 0, max_pairs_ = -1, threads_ = 0;
-  double resolution_ = 0;
-  bool prior_ = false, fill_holes_ = false, diagnostics_ = false;
+  CLI::Option* flag_images_ = nullptr;
 };
 
 // What a run writes (dsm and finish --help): every name of RunOutputNames().

@@ -21,6 +21,7 @@
 #include "command.h"
 #include "run_options.h"
 #include "satstereo/core/error.h"
+#include "satstereo/io/options_json.h"
 #include "satstereo/pipeline/pipeline.h"
 #include "satstereo/pipeline/run_estimate.h"
 #include "satstereo/pipeline/schedule.h"
@@ -80,16 +81,9 @@ class PlanCommand : public Command {
     PlanSummary s;
     PlanRunFolder(config, run_.out(), overwrite_, interrupt.progress(), &s);
     if (common_.json) {
-      std::cout << nlohmann::json{{"plan", PlanPath(run_.out())},
-                                  {"jobs", s.jobs},
-                                  {"tiles", s.tiles},
-                                  {"pairs", s.pairs},
-                                  {"fusion_tiles", s.fusion_tiles},
-                                  {"jobs_on_rpc", s.jobs_on_rpc},
-                                  {"camera_fit_max_px", s.camera_fit_max_px},
-                                  {"seconds", s.seconds}}
-                       .dump(2)
-                << "\n";
+      nlohmann::json j = RecordToJson(s);
+      j["plan"] = PlanPath(run_.out());
+      std::cout << j.dump(2) << "\n";
       return;
     }
     std::printf("%s\n", PlanPath(run_.out()).c_str());
@@ -107,20 +101,12 @@ class PlanCommand : public Command {
     const RunEstimate e = EstimateRun(plan);
     const int cores = std::max(1, omp_get_num_procs());
     if (common_.json) {
-      std::cout << nlohmann::json{{"dry_run", true},
-                                  {"jobs", s.jobs},
-                                  {"tiles", s.tiles},
-                                  {"pairs", s.pairs},
-                                  {"fusion_tiles", s.fusion_tiles},
-                                  {"jobs_outside", e.jobs_outside},
-                                  {"jobs_on_rpc", s.jobs_on_rpc},
-                                  {"worker_mb", e.worker_mb},
-                                  {"core_seconds", e.core_seconds},
-                                  {"wall_seconds_here", e.WallSeconds(cores)},
-                                  {"cores_here", cores},
-                                  {"seconds", s.seconds}}
-                       .dump(2)
-                << "\n";
+      nlohmann::json j = RecordToJson(s);
+      j.update(RecordToJson(e));
+      j["dry_run"] = true;
+      j["wall_seconds_here"] = e.WallSeconds(cores);
+      j["cores_here"] = cores;
+      std::cout << j.dump(2) << "\n";
       return;
     }
     std::printf("%s: a dry run, nothing written\n", PlanPath(run_.out()).c_str());
@@ -167,25 +153,7 @@ class RunJobsCommand : public Command {
     options.retries = retries_;
     const RunJobsSummary s = RunJobs(plan, dir_, ids, options);
     if (common_.json) {
-      nlohmann::json failed = nlohmann::json::array();
-      for (std::size_t k = 0; k < ids.size(); ++k) {
-        if (s.statuses[k].state == JobState::kFailed)
-          failed.push_back({{"id", ids[k]}, {"name", plan.jobs[ids[k]].name}, {"reason", s.statuses[k].reason}});
-      }
-      std::cout << nlohmann::json{{"selected", s.selected},
-                                  {"done", s.done},
-                                  {"reused", s.reused},
-                                  {"failed", failed},
-                                  {"failed_elsewhere", s.failed_elsewhere},
-                                  {"retried", s.retried},
-                                  {"interrupted", s.interrupted},
-                                  {"finished_elsewhere", s.finished_elsewhere},
-                                  {"outside", s.outside},
-                                  {"busy", s.busy},
-                                  {"points", s.points},
-                                  {"seconds", s.seconds}}
-                       .dump(2)
-                << "\n";
+      std::cout << RecordToJson(s).dump(2) << "\n";
       return;
     }
     std::printf(
@@ -198,10 +166,8 @@ class RunJobsCommand : public Command {
       std::printf("  %d of the failures by another worker since this one started: not run again here\n",
                   s.failed_elsewhere);
     }
-    for (std::size_t k = 0; k < ids.size(); ++k) {
-      if (s.statuses[k].state == JobState::kFailed)
-        std::printf("  job %d (%s) failed: %s\n", ids[k], plan.jobs[ids[k]].name.c_str(), s.statuses[k].reason.c_str());
-    }
+    for (const JobFailure& f : s.failures)
+      std::printf("  job %d (%s) failed: %s\n", f.id, f.name.c_str(), f.reason.c_str());
   }
 
  private:
@@ -234,14 +200,7 @@ class FuseCommand : public Command {
     options.progress = interrupt.progress();
     const FuseTilesSummary s = FuseTiles(plan, dir_, ids, options);
     if (common_.json) {
-      std::cout << nlohmann::json{{"selected", s.selected},
-                                  {"fused", s.fused},
-                                  {"reused", s.reused},
-                                  {"busy", s.busy},
-                                  {"missing_jobs", s.missing_jobs},
-                                  {"seconds", s.seconds}}
-                       .dump(2)
-                << "\n";
+      std::cout << RecordToJson(s).dump(2) << "\n";
       return;
     }
     std::printf("%s: %d fusion tiles: %d fused, %d reused, %d fused by another worker (%.1f s)\n", dir_.c_str(),

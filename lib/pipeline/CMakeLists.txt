@@ -9,6 +9,7 @@ satstereo_add_module(pipeline
     src/input_fingerprint.cc
     src/job.cc
     src/job_json.cc
+    src/match_files.cc
     src/pipeline.cc
     src/pipeline_config.cc
     src/plan.cc

@@ -10,6 +10,7 @@
 
 #include "bindings.h"
 #include "satstereo/core/non_copyable.h"
+#include "satstereo/io/options_json.h"
 #include "satstereo/sgm/opencv_sgbm.h"
 #include "satstereo/sgm/sgm.h"
 #include "satstereo/sgm/wls_filter.h"
@@ -22,26 +23,7 @@ constexpr const char* kConventions =
     "Disparities follow x_right = x_left - d (Middlebury, KITTI, OpenCV), in pixels, float32, NaN = invalid.";
 
 py::dict SummaryOf(const MatchSummary& s) {
-  py::dict d;
-  d["width"] = s.width;
-  d["height"] = s.height;
-  d["disparities"] = s.disparities;
-  d["valid_pixels"] = s.valid_pixels;
-  d["masked_pixels"] = s.masked_pixels;
-  d["lr_rejected"] = s.lr_rejected;
-  d["uniqueness_rejected"] = s.uniqueness_rejected;
-  d["range_end_rejected"] = s.range_end_rejected;
-  d["speckle_rejected"] = s.speckle_rejected;
-  d["filled_pixels"] = s.filled_pixels;
-  d["refined_pixels"] = s.refined_pixels;
-  d["median_changed"] = s.median_changed;
-  d["water_pixels"] = s.water_pixels;
-  d["seconds"] = s.seconds;
-  d["thread_seconds_costs"] = s.thread_seconds_costs;
-  d["thread_seconds_forward"] = s.thread_seconds_forward;
-  d["thread_seconds_backward"] = s.thread_seconds_backward;
-  d["seconds_post"] = s.seconds_post;
-  d["simd_target"] = s.simd_target;
+  py::dict d = PyOf(RecordToJson(s)).cast<py::dict>();
   d["brief"] = s.BriefReport();
   return d;
 }
@@ -196,12 +178,7 @@ void BindMatch(py::module_& m) {
         d["disparity"] = ArrayOf(std::move(maps.left));
         d["confidence"] =
             maps.confidence.empty() ? py::object(py::none()) : py::object(ArrayOf(std::move(maps.confidence)));
-        py::dict summary;
-        summary["filtered_pixels"] = s.filtered_pixels;
-        summary["filled_pixels"] = s.filled_pixels;
-        summary["seconds"] = s.seconds;
-        summary["plugin"] = s.plugin;
-        d["summary"] = summary;
+        d["summary"] = PyOf(RecordToJson(s));
         return d;
       },
       py::arg("left_image"), py::arg("result"), py::arg("min_disparity"), py::arg("max_disparity"), py::kw_only(),

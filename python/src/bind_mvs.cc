@@ -10,6 +10,7 @@
 
 #include "bindings.h"
 #include "satstereo/geo/projected_crs.h"
+#include "satstereo/io/options_json.h"
 #include "satstereo/mvs/fusion.h"
 #include "satstereo/mvs/pair_selection.h"
 #include "satstereo/mvs/pair_selection_json.h"
@@ -112,17 +113,7 @@ void BindMvs(py::module_& m) {
           return TriangulateDisparity(g, d.view, crs, static_cast<std::uint16_t>(pair_id), layers, o, &s);
         });
         py::dict out = CloudDict(cloud);
-        py::dict summary;
-        summary["valid_disparities"] = s.valid_disparities;
-        summary["triangulated"] = s.triangulated;
-        summary["dropped_residual"] = s.dropped_residual;
-        summary["dropped_angle"] = s.dropped_angle;
-        summary["dropped_numerical"] = s.dropped_numerical;
-        summary["left_fit_max_px"] = s.left_fit_max_px;
-        summary["right_fit_max_px"] = s.right_fit_max_px;
-        summary["refined_on_rpc"] = s.refined_on_rpc;
-        summary["median_residual_m"] = s.median_residual_m;
-        out["summary"] = summary;
+        out["summary"] = PyOf(RecordToJson(s));
         return out;
       },
       py::arg("disparity"), py::arg("left_rpc"), py::arg("right_rpc"), py::arg("rectified"), py::kw_only(),
@@ -166,15 +157,7 @@ void BindMvs(py::module_& m) {
         d["filled"] = ArrayOf(std::move(r.filled));
         d["geotransform"] = grid.Geotransform();
         d["crs"] = grid.Crs();
-        py::dict summary;
-        summary["points_in"] = s.points_in;
-        summary["cells_valid"] = s.cells_valid;
-        summary["cells_filled"] = s.cells_filled;
-        summary["cells_total"] = s.cells_total;
-        summary["ground_points_dropped"] = s.ground_points_dropped;
-        summary["tiles"] = s.tiles;
-        summary["seconds"] = s.seconds;
-        d["summary"] = summary;
+        d["summary"] = PyOf(RecordToJson(s));
         return d;
       },
       py::arg("clouds"), py::arg("resolution") = 0.5, py::kw_only(), py::arg("epsg") = 0,

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "bindings.h"
+#include "satstereo/io/options_json.h"
 #include "satstereo/pipeline/finish.h"
 #include "satstereo/pipeline/fusion_run.h"
 #include "satstereo/pipeline/job.h"
@@ -86,30 +87,7 @@ void BindPipeline(py::module_& m) {
         o.progress = p.progress();
         o.retries = retries;
         const RunJobsSummary s = WithoutGil(&p, [&] { return RunJobs(plan, run_dir, selected, o); });
-        py::list failed;
-        for (std::size_t k = 0; k < selected.size(); ++k) {
-          if (s.statuses[k].state == JobState::kFailed) {
-            py::dict f;
-            f["id"] = selected[k];
-            f["name"] = plan.jobs[static_cast<std::size_t>(selected[k])].name;
-            f["reason"] = s.statuses[k].reason;
-            failed.append(f);
-          }
-        }
-        py::dict d;
-        d["selected"] = s.selected;
-        d["done"] = s.done;
-        d["reused"] = s.reused;
-        d["failed"] = failed;
-        d["failed_elsewhere"] = s.failed_elsewhere;
-        d["retried"] = s.retried;
-        d["interrupted"] = s.interrupted;
-        d["finished_elsewhere"] = s.finished_elsewhere;
-        d["outside"] = s.outside;
-        d["busy"] = s.busy;
-        d["points"] = s.points;
-        d["seconds"] = s.seconds;
-        return d;
+        return PyOf(RecordToJson(s));
       },
       py::arg("run_dir"), py::arg("ids") = py::none(), py::kw_only(), py::arg("threads") = 0, py::arg("retries") = 0,
       py::arg("progress") = py::none(),
@@ -131,14 +109,7 @@ void BindPipeline(py::module_& m) {
         o.allow_missing = allow_missing;
         o.progress = p.progress();
         const FuseTilesSummary s = WithoutGil(&p, [&] { return FuseTiles(plan, run_dir, selected, o); });
-        py::dict d;
-        d["selected"] = s.selected;
-        d["fused"] = s.fused;
-        d["reused"] = s.reused;
-        d["busy"] = s.busy;
-        d["missing_jobs"] = s.missing_jobs;
-        d["seconds"] = s.seconds;
-        return d;
+        return PyOf(RecordToJson(s));
       },
       py::arg("run_dir"), py::arg("ids") = py::none(), py::kw_only(), py::arg("allow_missing") = false,
       py::arg("threads") = 0, py::arg("progress") = py::none(),

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "bindings.h"
+#include "satstereo/io/options_json.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rpc/projection_fit.h"
 #include "satstereo/rpc/rpc_model.h"
@@ -84,21 +85,8 @@ std::map<std::string, std::string> GdalMetadataOf(const py::dict& coefficients) 
 }
 
 py::dict ReportOf(const RpcValidationReport& r) {
-  py::list issues;
-  for (const RpcIssue& i : r.issues) {
-    py::dict d;
-    d["severity"] = i.severity == RpcIssue::Severity::kError ? "error" : "warning";
-    d["check"] = i.check;
-    d["message"] = i.message;
-    issues.append(d);
-  }
-  py::dict d;
+  py::dict d = PyOf(RecordToJson(r)).cast<py::dict>();
   d["ok"] = r.ok();
-  d["issues"] = issues;
-  d["localization_points"] = r.localization_points;
-  d["localization_failures"] = r.localization_failures;
-  d["max_round_trip_px"] = r.max_round_trip_px;
-  d["min_abs_denominator"] = r.min_abs_denominator;
   d["brief"] = r.BriefReport();
   return d;
 }
@@ -185,17 +173,10 @@ void BindRpc(py::module_& m) {
             for (int r = 0; r < 3; ++r) {
               for (int c = 0; c < 4; ++c) P.mutable_at(r, c) = fit.P(r, c);
             }
-            py::dict d;
+            py::dict d = PyOf(RecordToJson(fit.summary)).cast<py::dict>();
             d["P"] = P;
             d["frame_origin"] =
                 py::make_tuple(fit.frame.origin().lon_deg, fit.frame.origin().lat_deg, fit.frame.origin().h_m);
-            d["rms_px"] = fit.summary.rms_px;
-            d["max_px"] = fit.summary.max_px;
-            d["fit_points"] = fit.summary.num_fit_points;
-            d["check_points"] = fit.summary.num_check_points;
-            d["iterations"] = fit.summary.iterations;
-            d["termination"] = fit.summary.termination;
-            d["seconds"] = fit.summary.seconds;
             return d;
           },
           py::arg("window"), py::arg("min_h"), py::arg("max_h"),

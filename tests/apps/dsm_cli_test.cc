@@ -619,11 +619,11 @@ TEST_F(DsmCli, BadInputsGiveTheirExitCodesAndNoOutput) {
   expect({"dsm", a, F("gt/dsm.tif"), "--out", out.File("2"), "-q"}, 4, "dsm.tif");
   expect({"dsm", a, "--out", out.File("3"), "-q"}, 3, "two images");
   expect({"dsm", a, a, "--out", out.File("4"), "-q"}, 5, "too little parallax");
-  // Values that fell back to the default, or were taken as they came (usage errors now: exit 2).
-  expect({"dsm", a, b, "--resolution", "-1", "--out", out.File("r1"), "-q"}, 2, "must be a finite number > 0");
-  expect({"dsm", a, b, "--resolution", "nan", "--out", out.File("r2"), "-q"}, 2, "must be a finite number > 0");
-  expect({"dsm", a, b, "--max-pairs", "-1", "--out", out.File("r3"), "-q"}, 2, "must be a whole number >= 1");
-  expect({"dsm", a, b, "--threads", "2e9", "--out", out.File("r4"), "-q"}, 2, "whole number of threads");
+  // Values out of their field's range are usage errors (exit 2), named with the range.
+  expect({"dsm", a, b, "--resolution", "-1", "--out", out.File("r1"), "-q"}, 2, "must be in [0, 1000], got -1");
+  expect({"dsm", a, b, "--resolution", "nan", "--out", out.File("r2"), "-q"}, 2, "must be a finite number");
+  expect({"dsm", a, b, "--max-pairs", "-1", "--out", out.File("r3"), "-q"}, 2, "must be a whole number >= 0");
+  expect({"dsm", a, b, "--threads", "2e9", "--out", out.File("r4"), "-q"}, 2, "must be a whole number >= 0, got 2e9");
   // An RPC of another place (the Pléiades pair's) and an AOI outside every image.
   SATSTEREO_DATA_OR_SKIP(pleiades, "s2p_pleiades/input_pair/img_01.tif");
   WriteRpcText(out.File("elsewhere_rpc.txt"), ReadImageRpc(pleiades));

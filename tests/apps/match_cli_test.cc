@@ -43,7 +43,7 @@ TEST(MatchCli, ConesDisparityAndConfidence) {
                          "--fill", "--json", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["width"], 450);
+  EXPECT_EQ(j["matching"]["width"], 450);
   EXPECT_EQ(j["disparity_range"], nlohmann::json({0, 63}));
   EXPECT_EQ(j["valid_pixels"], 450 * 375);    // --fill leaves no hole in an image without no-data
   EXPECT_LT(BadPixelPercent(out, dir), 3.6);  // the library test measures 3.36 %
@@ -92,8 +92,8 @@ TEST(MatchCli, MgmWithWlsFillingTheHoles) {
                          "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
-  EXPECT_EQ(j["wls"], true);
-  EXPECT_GT(j["wls_filled_pixels"].get<int>(), 5000);
+  ASSERT_TRUE(j["wls"].is_object()) << j.dump();
+  EXPECT_GT(j["wls"]["filled_pixels"].get<int>(), 5000);
   EXPECT_LT(BadPixelPercent(out, dir), 3.4);  // the library test measures 3.20 %
 }
 
@@ -110,7 +110,7 @@ TEST(MatchCli, LabelsMakeWaterInvalid) {
   const auto r = RunCli({"match", dir + "/Cones_LEFT.tif", dir + "/Cones_RIGHT.tif", "--out", out, "--disparity-range",
                          "0", "63", "--labels", label_path, "--fill", "--memory-budget", "64", "--json", "-q"});
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  EXPECT_EQ(nlohmann::json::parse(r.out)["water_pixels"], 4000);
+  EXPECT_EQ(nlohmann::json::parse(r.out)["matching"]["water_pixels"], 4000);
   const Image<float> d = RasterDataset(out).Read<float>(1);
   EXPECT_TRUE(std::isnan(d.view()(50, 20)));
   EXPECT_TRUE(std::isfinite(d.view()(300, 200)));

@@ -130,7 +130,7 @@ run("${prefix}/bin/satstereo" synth --out "${WORK_DIR}/scene" --preset tiny -q)
 set(view "${WORK_DIR}/scene/view_00.ntf")
 run(${CMAKE_COMMAND} -E env --unset=SATSTEREO_WLS_PLUGIN "${prefix}/bin/satstereo" match "${view}" "${view}"
     --out "${WORK_DIR}/d.tif" --disparity-range 0 7 --wls --json -q)
-string(JSON plugin GET "${last_output}" wls_plugin)
+string(JSON plugin GET "${last_output}" wls plugin)
 file(REAL_PATH "${prefix}/${LIBDIR}/satstereo/libsatstereo_wls.so" expected_plugin)
 file(REAL_PATH "${plugin}" found_plugin)
 if(NOT found_plugin STREQUAL expected_plugin)

@@ -70,7 +70,7 @@ def test_crop_and_scale_move_the_pixels(image):
 def test_the_projection_fit_is_certified_on_its_check_grid(image):
     fit = satstereo.Rpc.read(image).fit_projection((0, 0, 1000, 1000), 0.0, 300.0)
     assert fit["P"].shape == (3, 4)
-    assert fit["check_points"] > fit["fit_points"] > 0
+    assert fit["num_check_points"] > fit["num_fit_points"] > 0
     assert fit["max_px"] < 0.5 and fit["rms_px"] <= fit["max_px"]
 
 

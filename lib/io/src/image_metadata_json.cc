@@ -11,6 +11,14 @@ nlohmann::json OptionalNumber(const std::optional<double>& value) {
 }
 }  // namespace
 
+void to_json(nlohmann::json& j, const AcquisitionTime& time) { j = time.ToIso8601(); }
+
+void from_json(const nlohmann::json& j, AcquisitionTime& time) {
+  const std::optional<AcquisitionTime> parsed = ParseAcquisitionTime(j.get<std::string>());
+  if (!parsed) throw nlohmann::json::other_error::create(501, "not an ISO 8601 date and time: " + j.dump(), &j);
+  time = *parsed;
+}
+
 nlohmann::json ToJson(const ImageMetadata& m) {
   nlohmann::json j;
   j["path"] = m.path;

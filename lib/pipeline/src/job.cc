@@ -1,6 +1,4 @@
 #include "satstereo/pipeline/job.h"
-#include "satstereo/io/options_json.h"
-#include "satstereo/pipeline/job_json.h"
 
 #include <omp.h>
 #include <unistd.h>
@@ -12,6 +10,7 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <memory>
 #include <mutex>
 #include <thread>
@@ -26,9 +25,11 @@
 #include "satstereo/core/version.h"
 #include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/json_file.h"
+#include "satstereo/io/options_json.h"
 #include "satstereo/mvs/label_consistency.h"
 #include "satstereo/mvs/point_cloud_file.h"
 #include "satstereo/mvs/triangulation.h"
+#include "satstereo/pipeline/job_json.h"
 #include "satstereo/pipeline/run_lock.h"
 #include "satstereo/pipeline/threads.h"
 #include "satstereo/rectify/rectification_json.h"
@@ -132,31 +133,15 @@ void WriteDiagnostics(const std::string& folder, const PlannedJob& job, const Re
   WriteJsonFile((dir / "rectification.json").string(), j);
 }
 
-// One job into `folder` (which exists): points.bin and the status it returns. `stop` is asked between
-// the steps whether to stop (Error kCancelled), so that a SIGTERM ends a job in flight within a step,
-// not at its end. The matcher is not given it: on the demo's run that cost about 7 % of matching
-// (benchmarks/README.md, "Operating a run").
-JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job, const PipelineHooks& hooks,
-                 int budget_mb, const std::string& folder, const Progress& stop) {
-  const auto start = Clock::now();
-  const std::string stopped = "job " + job.name;
-  const auto check = [&] { stop.Report(0, stopped.c_str()); };
+// The rectification a job asks for: its tile widened by the overlap, the heights it knows (given,
+// or the plan's when it shares them), and the plan's SIFT matches when they are its pair's (in
+// *known, turned round when the pair is).
+TileRectifyRequest JobRequest(const RunPlan& plan, const RunInputs& in, const PlannedJob& job, const PixelWindow& tile,
+                              std::vector<PointMatch>* known) {
   const PipelineConfig& c = plan.config;
-  JobStatus status;
   const ViewInfo& left = in.views[static_cast<std::size_t>(job.first)];
-  const ViewInfo& right = in.views[static_cast<std::size_t>(job.second)];
   TileRectifyRequest q;
-  q.tile = WindowOf(left.rpc, left.width, left.height, job.core_map, plan.grid.crs, plan.min_h, plan.max_h);
-  // A view that does not see the tile makes the job "outside", not failed: it is the same in every run.
-  const PixelWindow seen_right =
-      WindowOf(right.rpc, right.width, right.height, job.core_map, plan.grid.crs, plan.min_h, plan.max_h);
-  if (q.tile.width == 0 || seen_right.width == 0) {
-    status.state = JobState::kOutside;
-    status.reason = (q.tile.width == 0 ? left.name : right.name) + " does not see the tile";
-    return status;
-  }
-  // The window of the core box widened by the overlap, in pixels.
-  q.tile = internal::Widened(q.tile, c.tile_overlap_px, left.width, left.height);
+  q.tile = internal::Widened(tile, c.tile_overlap_px, left.width, left.height);
   q.has_height_range = c.height_range.has_value() || plan.jobs_use_run_heights;
   if (c.height_range) {
     q.min_h = (*c.height_range)[0];
@@ -171,13 +156,74 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   q.geoid_name = c.geoid;
   q.dem_margin_m = c.height_margin_m;
   q.correct_pointing = c.pointing_correction;
-  std::vector<PointMatch> known_matches;
   if (plan.jobs_use_run_heights && plan.height_pair[0] == job.first && plan.height_pair[1] == job.second) {
     q.image_matches = &plan.height_matches;
   } else if (plan.jobs_use_run_heights && plan.height_pair[0] == job.second && plan.height_pair[1] == job.first) {
-    for (const PointMatch& m : plan.height_matches) known_matches.push_back({m.x2, m.y2, m.x1, m.y1, m.h});
-    q.image_matches = &known_matches;
+    for (const PointMatch& m : plan.height_matches) known->push_back({m.x2, m.y2, m.x1, m.y1, m.h});
+    q.image_matches = known;
   }
+  return q;
+}
+
+// A job's heights from SIFT on its tile (no crops), held to the scene's, and where they came from;
+// the matches (for the pointing correction) in *matches.
+std::pair<std::array<double, 2>, std::string> TileHeights(
+    const RunPlan& plan, const PlannedJob& job, const std::function<RectifiedTile(const TileRectifyRequest&)>& rectify,
+    const TileRectifyRequest& q, std::vector<PointMatch>* matches) {
+  const PipelineConfig& c = plan.config;
+  TileRectifyRequest heights = q;
+  heights.crops = false;
+  std::string source;
+  std::array<double, 2> range{};
+  try {
+    const RectifiedTile measured = rectify(heights);
+    *matches = measured.image_matches;
+    range = {measured.rect.min_h_m, measured.rect.max_h_m};
+    source = measured.height_range_source;
+    // A tile's SIFT heights from a few matches (an edge tile that sees little of the scene) can span
+    // hundreds of metres the scene does not hold. The plan's heights are the scene's, measured over
+    // the whole AOI with the margin; a tile's range past them by more than the margin again is cut
+    // there, which bounds the job's disparity range, and with it the matcher's memory and time.
+    const double lowest = plan.min_h - c.height_margin_m, highest = plan.max_h + c.height_margin_m;
+    if (range[0] < lowest || range[1] > highest) {
+      char text[128];
+      std::snprintf(text, sizeof(text), ": %.1f - %.1f m, cut to the scene's heights widened by the margin", range[0],
+                    range[1]);
+      source += text;
+      range = {std::max(range[0], lowest), std::min(range[1], highest)};
+    }
+  } catch (const Error& e) {
+    // Too few SIFT matches for the heights (little texture, very different views), or outliers that
+    // widen the range past the matcher's limit: the heights of the plan's windows around the tile.
+    if (e.category() != ErrorCategory::kNoOverlap && e.category() != ErrorCategory::kOutOfMemoryBudget) throw;
+    range = NeighbourHeights(plan, job.core_map);
+    char text[112];
+    std::snprintf(text, sizeof(text), "the heights of the plan's windows around the tile, %.1f - %.1f m", range[0],
+                  range[1]);
+    source = std::string(text) + " (" + e.what() + ")";
+  }
+  // Coarse to fine: SIFT's heights are a hint. The coarsest level searches the heights the plan's dense
+  // matches found around the tile as well, at little cost, and the finer levels search per pixel what
+  // it found: the scene decides the range, not SIFT's few matches.
+  if (c.matching.sgm.search == SearchMode::kCoarseToFine) {
+    const std::array<double, 2> around = NeighbourHeights(plan, job.core_map);
+    if (around[0] < range[0] || around[1] > range[1]) {
+      range = {std::min(range[0], around[0]), std::max(range[1], around[1])};
+      char text[112];
+      std::snprintf(text, sizeof(text), "; with the plan's heights around the tile: %.1f - %.1f m", range[0], range[1]);
+      source += text;
+    }
+  }
+  return {range, source};
+}
+
+// The job's rectified crops: at the heights it knows, or (none given) at SIFT's heights of its tile,
+// measured first.
+RectifiedTile RectifyJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job, const PipelineHooks& hooks,
+                         TileRectifyRequest q, const std::function<void()>& check) {
+  const PipelineConfig& c = plan.config;
+  const ViewInfo& left = in.views[static_cast<std::size_t>(job.first)];
+  const ViewInfo& right = in.views[static_cast<std::size_t>(job.second)];
   const RasterDataset left_image(in.specs[static_cast<std::size_t>(job.first)].image);
   const RasterDataset right_image(in.specs[static_cast<std::size_t>(job.second)].image);
   std::unique_ptr<RasterDataset> labels;
@@ -185,70 +231,117 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
     labels = std::make_unique<RasterDataset>(c.labels[static_cast<std::size_t>(job.first)]);
     q.left_labels = labels.get();
   }
-  auto t = Clock::now();
-  const auto rectify = [&](const TileRectifyRequest& request) {
+  const std::function<RectifiedTile(const TileRectifyRequest&)> rectify = [&](const TileRectifyRequest& request) {
     check();
     return hooks.rectify ? hooks.rectify(job, request)
                          : RectifyTile(left_image, right_image, left.rpc, right.rpc, request);
   };
-  RectifiedTile tile;
-  const bool from_sift = !q.has_height_range && !q.dem;
-  if (!from_sift) {
-    tile = rectify(q);
-  } else {
-    // The heights first (SIFT on the tile, no crops), then the crops once, for the range decided here.
-    TileRectifyRequest heights = q;
-    heights.crops = false;
-    std::string source;
-    std::vector<PointMatch> matches;  // the pointing correction measures on the heights' matches
-    std::array<double, 2> range{};
-    try {
-      const RectifiedTile measured = rectify(heights);
-      matches = measured.image_matches;
-      range = {measured.rect.min_h_m, measured.rect.max_h_m};
-      source = measured.height_range_source;
-      // A tile's SIFT heights from a few matches (an edge tile that sees little of the scene) can span
-      // hundreds of metres the scene does not hold. The plan's heights are the scene's, measured over
-      // the whole AOI with the margin; a tile's range past them by more than the margin again is cut
-      // there, which bounds the job's disparity range, and with it the matcher's memory and time.
-      const double lowest = plan.min_h - c.height_margin_m, highest = plan.max_h + c.height_margin_m;
-      if (range[0] < lowest || range[1] > highest) {
-        char text[128];
-        std::snprintf(text, sizeof(text), ": %.1f - %.1f m, cut to the scene's heights widened by the margin", range[0],
-                      range[1]);
-        source += text;
-        range = {std::max(range[0], lowest), std::min(range[1], highest)};
-      }
-    } catch (const Error& e) {
-      // Too few SIFT matches for the heights (little texture, very different views), or outliers that
-      // widen the range past the matcher's limit: the heights of the plan's windows around the tile.
-      if (e.category() != ErrorCategory::kNoOverlap && e.category() != ErrorCategory::kOutOfMemoryBudget) throw;
-      range = NeighbourHeights(plan, job.core_map);
-      char text[112];
-      std::snprintf(text, sizeof(text), "the heights of the plan's windows around the tile, %.1f - %.1f m", range[0],
-                    range[1]);
-      source = std::string(text) + " (" + e.what() + ")";
-    }
-    // Coarse to fine: SIFT's heights are a hint. The coarsest level searches the heights the plan's dense
-    // matches found around the tile as well, at little cost, and the finer levels search per pixel what
-    // it found: the scene decides the range, not SIFT's few matches.
-    if (c.matching.sgm.search == SearchMode::kCoarseToFine) {
-      const std::array<double, 2> around = NeighbourHeights(plan, job.core_map);
-      if (around[0] < range[0] || around[1] > range[1]) {
-        range = {std::min(range[0], around[0]), std::max(range[1], around[1])};
-        char text[112];
-        std::snprintf(text, sizeof(text), "; with the plan's heights around the tile: %.1f - %.1f m", range[0],
-                      range[1]);
-        source += text;
-      }
-    }
-    q.has_height_range = true;
-    q.min_h = range[0];
-    q.max_h = range[1];
-    q.image_matches = matches.empty() ? nullptr : &matches;
-    tile = rectify(q);
-    tile.height_range_source = source;
+  if (q.has_height_range || q.dem) return rectify(q);
+  // The heights first, then the crops once, for the range decided here.
+  std::vector<PointMatch> matches;  // the pointing correction measures on the heights' matches
+  const auto [range, source] = TileHeights(plan, job, rectify, q, &matches);
+  q.has_height_range = true;
+  q.min_h = range[0];
+  q.max_h = range[1];
+  q.image_matches = matches.empty() ? nullptr : &matches;
+  RectifiedTile tile = rectify(q);
+  tile.height_range_source = source;
+  return tile;
+}
+
+// The job's points in the grid's CRS, those of its core box only (in place: each point belongs to
+// one tile); with diagnostics, each point's pixel in *pixels and which were in the core in *in_core.
+PointCloud TriangulateJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job, const RectifiedTile& tile,
+                          DisparityMaps* maps, TriangulationSummary* summary, std::vector<std::int32_t>* pixels,
+                          std::vector<std::uint8_t>* in_core) {
+  const PipelineConfig& c = plan.config;
+  const Rectification& r = tile.rect;
+  Image<float> intensity(tile.left.width(), tile.left.height());
+  for (int y = 0; y < intensity.height(); ++y) {
+    for (int x = 0; x < intensity.width(); ++x) intensity(x, y) = tile.left(x, y);
   }
+  for (int y = 0; y < maps->confidence.height(); ++y) {
+    for (int x = 0; x < maps->confidence.width(); ++x) maps->confidence(x, y) = std::max(0.0f, maps->confidence(x, y));
+  }
+  TriangulationLayers layers;
+  if (!tile.left_labels.empty()) layers.labels = tile.left_labels.view();
+  layers.intensity = intensity.view();
+  if (!maps->confidence.empty()) layers.confidence = maps->confidence.view();
+  const StereoGeometry geometry{&in.views[static_cast<std::size_t>(job.first)].rpc,
+                                &in.views[static_cast<std::size_t>(job.second)].rpc,
+                                r.left_map,
+                                r.right_map,
+                                r.min_h_m,
+                                r.max_h_m};
+  TriangulationOptions triangulation = c.triangulation;
+  // The plan's certificate, and the target enforced on the job's own fit.
+  triangulation.refine_on_rpc = triangulation.refine_on_rpc || job.triangulate_on_rpc;
+  triangulation.rpc_above_fit_px = plan.camera_fit_target_px;
+  PointCloud kept =
+      TriangulateDisparity(geometry, maps->left.view(), plan.grid.crs, static_cast<std::uint16_t>(job.pair), layers,
+                           triangulation, summary, c.diagnostics ? pixels : nullptr);
+  const auto& b = job.core_map;
+  in_core->assign(kept.size(), 0);
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    const double e = kept.easting_m[i], n = kept.northing_m[i];
+    (*in_core)[i] = e >= b[0] && e < b[2] && n >= b[1] && n < b[3];
+  }
+  kept.KeepIf(*in_core);
+  return kept;
+}
+
+JobDetails DetailsOf(const PlannedJob& job, const RectifiedTile& tile, const MatchSummary& matched,
+                     const SgmOptions& sgm, bool use_labels) {
+  const Rectification& r = tile.rect;
+  JobDetails d;
+  d.window = r.tile;
+  d.crop_width = r.width;
+  d.crop_height = r.height;
+  d.min_disparity = r.min_disparity;
+  d.max_disparity = r.max_disparity;
+  d.min_h_m = r.min_h_m;
+  d.max_h_m = r.max_h_m;
+  d.height_range_source = tile.height_range_source;
+  d.residual_max_px = r.residual_max_px;
+  d.pointing = tile.pointing;
+  d.matching = matched.BriefReport();
+  const std::int64_t pixels = static_cast<std::int64_t>(matched.width) * matched.height - matched.masked_pixels;
+  d.searched_per_pixel =
+      static_cast<double>(matched.searched_cells) / static_cast<double>(std::max<std::int64_t>(pixels, 1));
+  d.pyramid_levels = matched.pyramid_levels;
+  d.p2_gamma = sgm.p2_gamma;
+  d.uniqueness_percent = sgm.uniqueness_percent;
+  d.semantic_prior = use_labels;
+  d.plan_camera_fit_max_px = job.camera_fit_max_px;
+  return d;
+}
+
+// One job into `folder` (which exists): points.bin and the status it returns. `stop` is asked between
+// the steps whether to stop (Error kCancelled), so that a SIGTERM ends a job in flight within a step,
+// not at its end. The matcher is not given it: on the demo's run that cost about 7 % of matching
+// (benchmarks/README.md, "Operating a run").
+JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job, const PipelineHooks& hooks,
+                 int budget_mb, const std::string& folder, const Progress& stop) {
+  const auto start = Clock::now();
+  const std::string stopped = "job " + job.name;
+  const std::function<void()> check = [&] { stop.Report(0, stopped.c_str()); };
+  const PipelineConfig& c = plan.config;
+  JobStatus status;
+  const ViewInfo& left = in.views[static_cast<std::size_t>(job.first)];
+  const ViewInfo& right = in.views[static_cast<std::size_t>(job.second)];
+  const PixelWindow seen_left =
+      WindowOf(left.rpc, left.width, left.height, job.core_map, plan.grid.crs, plan.min_h, plan.max_h);
+  // A view that does not see the tile makes the job "outside", not failed: it is the same in every run.
+  const PixelWindow seen_right =
+      WindowOf(right.rpc, right.width, right.height, job.core_map, plan.grid.crs, plan.min_h, plan.max_h);
+  if (seen_left.width == 0 || seen_right.width == 0) {
+    status.state = JobState::kOutside;
+    status.reason = (seen_left.width == 0 ? left.name : right.name) + " does not see the tile";
+    return status;
+  }
+  auto t = Clock::now();
+  std::vector<PointMatch> known_matches;
+  RectifiedTile tile = RectifyJob(plan, in, job, hooks, JobRequest(plan, in, job, seen_left, &known_matches), check);
   status.seconds_rectify = SecondsSince(t);
   const Rectification& r = tile.rect;
 
@@ -274,35 +367,10 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
 
   check();
   t = Clock::now();
-  Image<float> intensity(tile.left.width(), tile.left.height());
-  for (int y = 0; y < intensity.height(); ++y) {
-    for (int x = 0; x < intensity.width(); ++x) intensity(x, y) = tile.left(x, y);
-  }
-  for (int y = 0; y < maps.confidence.height(); ++y) {
-    for (int x = 0; x < maps.confidence.width(); ++x) maps.confidence(x, y) = std::max(0.0f, maps.confidence(x, y));
-  }
-  TriangulationLayers layers;
-  if (!tile.left_labels.empty()) layers.labels = tile.left_labels.view();
-  layers.intensity = intensity.view();
-  if (!maps.confidence.empty()) layers.confidence = maps.confidence.view();
-  const StereoGeometry geometry{&left.rpc, &right.rpc, r.left_map, r.right_map, r.min_h_m, r.max_h_m};
-  TriangulationOptions triangulation = c.triangulation;
-  // The plan's certificate, and the target enforced on the job's own fit.
-  triangulation.refine_on_rpc = triangulation.refine_on_rpc || job.triangulate_on_rpc;
-  triangulation.rpc_above_fit_px = plan.camera_fit_target_px;
   TriangulationSummary ts;
   std::vector<std::int32_t> pixels;  // with diagnostics: each point's pixel
-  PointCloud kept =
-      TriangulateDisparity(geometry, maps.left.view(), plan.grid.crs, static_cast<std::uint16_t>(job.pair), layers,
-                           triangulation, &ts, c.diagnostics ? &pixels : nullptr);
-  // Keep the points of the core box only (in place): each point belongs to one tile.
-  const auto& b = job.core_map;
-  std::vector<std::uint8_t> in_core(kept.size());
-  for (std::size_t i = 0; i < kept.size(); ++i) {
-    const double e = kept.easting_m[i], n = kept.northing_m[i];
-    in_core[i] = e >= b[0] && e < b[2] && n >= b[1] && n < b[3];
-  }
-  kept.KeepIf(in_core);
+  std::vector<std::uint8_t> in_core;
+  PointCloud kept = TriangulateJob(plan, in, job, tile, &maps, &ts, &pixels, &in_core);
   status.seconds_triangulate = SecondsSince(t);
   check();
   t = Clock::now();
@@ -319,29 +387,9 @@ JobStatus RunJob(const RunPlan& plan, const RunInputs& in, const PlannedJob& job
   status.state = JobState::kDone;
   status.points = static_cast<std::int64_t>(kept.size());
   status.seconds = SecondsSince(start);
-  JobDetails& d = status.details.emplace();
-  d.window = r.tile;
-  d.crop_width = r.width;
-  d.crop_height = r.height;
-  d.min_disparity = r.min_disparity;
-  d.max_disparity = r.max_disparity;
-  d.min_h_m = r.min_h_m;
-  d.max_h_m = r.max_h_m;
-  d.height_range_source = tile.height_range_source;
-  d.residual_max_px = r.residual_max_px;
-  d.pointing = tile.pointing;
-  d.matching = maps.summary.BriefReport();
-  const std::int64_t matched =
-      static_cast<std::int64_t>(maps.summary.width) * maps.summary.height - maps.summary.masked_pixels;
-  d.searched_per_pixel =
-      static_cast<double>(maps.summary.searched_cells) / static_cast<double>(std::max<std::int64_t>(matched, 1));
-  d.pyramid_levels = maps.summary.pyramid_levels;
-  d.p2_gamma = sgm.p2_gamma;
-  d.uniqueness_percent = sgm.uniqueness_percent;
-  d.semantic_prior = use_labels;
+  JobDetails& d = status.details.emplace(DetailsOf(job, tile, maps.summary, sgm, use_labels));
   d.label_consistency = consistency;
   d.triangulation = ts;
-  d.plan_camera_fit_max_px = job.camera_fit_max_px;
   return status;
 }
 
@@ -671,7 +719,11 @@ RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const st
   } else {
     for (int k = 0; k < n; ++k) run(k);
   }
-  for (const JobStatus& s : summary.statuses) {
+  for (std::size_t k = 0; k < summary.statuses.size(); ++k) {
+    const JobStatus& s = summary.statuses[k];
+    if (s.state == JobState::kFailed) {
+      summary.failures.push_back({ids[k], plan.jobs[static_cast<std::size_t>(ids[k])].name, s.reason});
+    }
     summary.done += s.state == JobState::kDone;
     const bool reused = s.state == JobState::kReused;
     summary.reused += reused && s.ended_unix_s < started_unix_s;

@@ -105,7 +105,8 @@ nlohmann::json ReportToJson(const RunReport& r) {
   const FusionGrid& grid = plan.grid;
   const FlatRegionSummary& flat = *r.flat;
   const VerticalDatum vertical{plan.config.vertical_datum};
-  return {{"satstereo_version", LibraryVersion()},
+  return {{"format_version", kReportFormatVersion},
+          {"satstereo_version", LibraryVersion()},
           {"command_line", Invocation()},
           {"started", plan.created.time},
           {"finished", UtcTimeNow()},

@@ -13,6 +13,11 @@
 
 namespace satstereo::internal {
 
+// report.json's format. Version 2: "aoi_map" (was "aoi_utm"), each tile's status whole (its
+// pointing correction and triangulation as their field lists give them, a category of null unless
+// it failed). Version 1 had no "format_version".
+inline constexpr int kReportFormatVersion = 2;
+
 struct RunReport {
   const RunPlan* plan = nullptr;
   std::string run_dir;

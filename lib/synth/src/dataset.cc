@@ -13,8 +13,10 @@
 
 #include "satstereo/core/error.h"
 #include "satstereo/io/geotiff_writer.h"
+#include "satstereo/io/image_metadata_json.h"
 #include "satstereo/io/json_file.h"
 #include "satstereo/io/nitf_writer.h"
+#include "satstereo/io/options_json.h"
 #include "satstereo/io/rpc_io.h"
 #include "satstereo/rpc/rpc_from_camera.h"
 #include "satstereo/synth/ground_map.h"
@@ -107,31 +109,148 @@ SynthSummary GenerateDataset(const SynthOptions& options, const std::string& out
   return GenerateDataset(GenerateSceneFor(options), options, out_dir, progress);
 }
 
-SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, const std::string& out_dir,
-                             const Progress& progress) {
-  const auto start = std::chrono::steady_clock::now();
-  const SynthOptions o = options.Resolved();
-  // Every ray of the AOI's pixels must land in the grid: the AOI plus the parallax of the tallest
-  // point at the largest incidence.
-  {
-    const double relief = scene.max_height_m - scene.min_height_m;
-    const double needed = o.aoi_m + 2 * (relief * std::tan(kMaxIncidenceDeg * kDeg) + 5.0);
-    const double have = std::min(scene.grid.width, scene.grid.height) * scene.grid.resolution_m;
-    if (have < needed) {
-      throw Error(ErrorCategory::kInvalidInput, "synth: the scene (" + std::to_string(have) +
-                                                    " m) is too small for a " + std::to_string(o.aoi_m) +
-                                                    " m AOI with " + std::to_string(relief) + " m of relief (needs " +
-                                                    std::to_string(needed) + " m)");
-    }
+namespace {
+
+// Every ray of the AOI's pixels must land in the grid: the AOI plus the parallax of the tallest
+// point at the largest incidence.
+void CheckSceneHoldsAoi(const Scene& scene, const SynthOptions& o) {
+  const double relief = scene.max_height_m - scene.min_height_m;
+  const double needed = o.aoi_m + 2 * (relief * std::tan(kMaxIncidenceDeg * kDeg) + 5.0);
+  const double have = std::min(scene.grid.width, scene.grid.height) * scene.grid.resolution_m;
+  if (have < needed) {
+    throw Error(ErrorCategory::kInvalidInput, "synth: the scene (" + std::to_string(have) + " m) is too small for a " +
+                                                  std::to_string(o.aoi_m) + " m AOI with " + std::to_string(relief) +
+                                                  " m of relief (needs " + std::to_string(needed) + " m)");
   }
+}
+
+void MakeOutputFolder(const std::string& out_dir, bool overwrite) {
   std::error_code ec;
   if (out_dir.empty()) throw Error(ErrorCategory::kInvalidInput, "synth: the output folder is empty (\"\")");
-  if (std::filesystem::is_directory(out_dir, ec) && !std::filesystem::is_empty(out_dir, ec) && !options.overwrite) {
+  if (std::filesystem::is_directory(out_dir, ec) && !std::filesystem::is_empty(out_dir, ec) && !overwrite) {
     throw Error(ErrorCategory::kInvalidInput,
                 out_dir + ": the folder holds files: synth writes into a new or empty folder (--overwrite: replace)");
   }
   std::filesystem::create_directories(std::filesystem::path(out_dir) / "gt", ec);
   if (ec) throw Error(ErrorCategory::kIo, out_dir + ": cannot create the output folder: " + ec.message());
+}
+
+// gt/{dsm,dtm,ndsm,labels}.tif.
+void WriteGroundTruth(const Scene& scene, const GeoReference& geo, const std::string& out_dir) {
+  GeoTiffOptions f32;
+  f32.nodata = std::numeric_limits<double>::quiet_NaN();
+  Image<float> ndsm(scene.grid.width, scene.grid.height);
+  for (int j = 0; j < scene.grid.height; ++j) {
+    for (int i = 0; i < scene.grid.width; ++i) ndsm(i, j) = scene.dsm(i, j) - scene.dtm(i, j);
+  }
+  const std::filesystem::path gt = std::filesystem::path(out_dir) / "gt";
+  WriteGeoTiff<float>((gt / "dsm.tif").string(), scene.dsm.view(), geo, f32);
+  WriteGeoTiff<float>((gt / "dtm.tif").string(), scene.dtm.view(), geo, f32);
+  WriteGeoTiff<float>((gt / "ndsm.tif").string(), ndsm.view(), geo, f32);
+  WriteGeoTiff<std::uint8_t>((gt / "labels.tif").string(), scene.labels.view(), geo);
+}
+
+// The AOI's ground volume (lon / lat box of the AOI, heights of the scene) for the RPC fits.
+GroundVolume AoiVolume(const Scene& scene, const SynthOptions& o) {
+  GroundVolume volume;
+  double lon[4], lat[4];
+  const double a = 0.5 * o.aoi_m + 10;
+  const double corners[4][2] = {{-a, -a}, {a, -a}, {a, a}, {-a, a}};
+  for (int k = 0; k < 4; ++k) {
+    UtmToGeodetic({scene.center_e + corners[k][0], scene.center_n + corners[k][1]}, scene.grid.zone, &lon[k], &lat[k]);
+  }
+  volume.min_lon_deg = *std::min_element(lon, lon + 4);
+  volume.max_lon_deg = *std::max_element(lon, lon + 4);
+  volume.min_lat_deg = *std::min_element(lat, lat + 4);
+  volume.max_lat_deg = *std::max_element(lat, lat + 4);
+  volume.min_h_m = std::floor(scene.min_height_m - 5);
+  volume.max_h_m = std::ceil(scene.max_height_m + 5);
+  return volume;
+}
+
+// The stored RPC against the physical (biased) camera over the volume: its RMS and worst residual;
+// Error(kNumericalFailure) from 0.01 px.
+void MeasureRpcFit(const GeodeticPushbroom& camera, const RpcModel& rpc, const GroundVolume& volume, SynthView* sv) {
+  double sum2 = 0, worst = 0;
+  int count = 0;
+  for (int a = 0; a < 17; ++a) {
+    for (int b = 0; b < 17; ++b) {
+      for (int c = 0; c < 7; ++c) {
+        const GeodeticPoint g{volume.min_lon_deg + (a + 0.5) / 17 * (volume.max_lon_deg - volume.min_lon_deg),
+                              volume.min_lat_deg + (b + 0.5) / 17 * (volume.max_lat_deg - volume.min_lat_deg),
+                              volume.min_h_m + (c + 0.5) / 7 * (volume.max_h_m - volume.min_h_m)};
+        const ImagePoint want = camera(g), got = rpc.Project(g.lon_deg, g.lat_deg, g.h_m);
+        const double e = std::hypot(got.col - want.col, got.row - want.row);
+        sum2 += e * e;
+        worst = std::max(worst, e);
+        ++count;
+      }
+    }
+  }
+  sv->rpc_rms_px = std::sqrt(sum2 / count);
+  sv->rpc_max_px = worst;
+  if (!(worst < 0.01)) {
+    throw Error(ErrorCategory::kNumericalFailure,
+                sv->name + ": the RPC misses the physical camera by " + std::to_string(worst) + " px (>= 0.01)");
+  }
+}
+
+// A view's files (the NITF, labels, points, visible and sunlit cells) in `dir`.
+void WriteViewFiles(const std::filesystem::path& dir, const SynthView& sv, const RenderedView& rendered,
+                    const Image<std::uint8_t>& visible, const NitfOptions& nitf, const std::string& crs,
+                    const GeoReference& geo) {
+  WriteNitf((dir / sv.image).string(), rendered.image.view(), nitf);
+  GeoReference image_geometry;  // pixel grid of the image, no CRS
+  GeoTiffOptions plain;         // read whole, never streamed: no overviews
+  plain.cloud_optimized = false;
+  WriteGeoTiff<std::uint8_t>((dir / sv.labels).string(), rendered.labels.view(), image_geometry, plain);
+  GeoTiffOptions points = plain;
+  points.nodata = std::numeric_limits<double>::quiet_NaN();
+  points.metadata = {{"POINT_CRS", crs}, {"BANDS", "easting northing ellipsoidal_height"}};
+  WriteGeoTiff<double>((dir / sv.points).string(),
+                       {rendered.east.view(), rendered.north.view(), rendered.height.view()}, image_geometry, points);
+  WriteGeoTiff<std::uint8_t>((dir / sv.visible).string(), visible.view(), geo);
+  WriteGeoTiff<std::uint8_t>((dir / sv.sunlit).string(), rendered.sunlit.view(), geo);
+}
+
+nlohmann::json Manifest(const Scene& scene, const SynthOptions& o, const GroundVolume& volume, const std::string& crs,
+                        double map_error_m, const nlohmann::json& views) {
+  nlohmann::json manifest;
+  manifest["generator"] = "satstereo synth";
+  manifest["preset"] = o.preset;
+  manifest["seed"] = o.seed;
+  manifest["pointing_error_px"] = o.pointing_error_px;
+  manifest["pixel_convention"] = "RPC00B: centre of the first pixel at (0, 0)";
+  manifest["scene"] = {{"crs", crs},
+                       {"utm_zone", scene.grid.zone.Name()},
+                       {"resolution_m", scene.grid.resolution_m},
+                       {"origin", {scene.grid.origin_e, scene.grid.origin_n}},
+                       {"size", {scene.grid.width, scene.grid.height}},
+                       {"center_lon_lat", {scene.center_lon_deg, scene.center_lat_deg}},
+                       {"aoi_utm",
+                        {scene.center_e - 0.5 * o.aoi_m, scene.center_n - 0.5 * o.aoi_m, scene.center_e + 0.5 * o.aoi_m,
+                         scene.center_n + 0.5 * o.aoi_m}},
+                       {"aoi_lonlat", {volume.min_lon_deg, volume.min_lat_deg, volume.max_lon_deg, volume.max_lat_deg}},
+                       {"height_range_m", {scene.min_height_m, scene.max_height_m}},
+                       {"buildings", scene.buildings.size()},
+                       {"trees", scene.trees.size()},
+                       {"enu_to_utm_map_error_m", map_error_m}};
+  manifest["ground_truth"] = {
+      {"dsm", "gt/dsm.tif"}, {"dtm", "gt/dtm.tif"}, {"ndsm", "gt/ndsm.tif"}, {"labels", "gt/labels.tif"}};
+  manifest["labels"] = {{"2", "ground"}, {"5", "high vegetation"}, {"6", "building"},
+                        {"9", "water"},  {"17", "bridge"},         {"65", "unlabeled"}};
+  manifest["views"] = views;
+  return manifest;
+}
+
+}  // namespace
+
+SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, const std::string& out_dir,
+                             const Progress& progress) {
+  const auto start = std::chrono::steady_clock::now();
+  const SynthOptions o = options.Resolved();
+  CheckSceneHoldsAoi(scene, o);
+  MakeOutputFolder(out_dir, options.overwrite);
   std::mt19937_64 rng(o.seed);
   auto uniform = [&rng](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
   // The ENU frame's origin: the scene centre on its ground.
@@ -145,41 +264,13 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
   geo.geotransform = {scene.grid.origin_e,     scene.grid.resolution_m, 0, scene.grid.origin_n, 0,
                       -scene.grid.resolution_m};
   geo.crs = crs;
-  {
-    GeoTiffOptions f32;
-    f32.nodata = std::numeric_limits<double>::quiet_NaN();
-    Image<float> ndsm(scene.grid.width, scene.grid.height);
-    for (int j = 0; j < scene.grid.height; ++j) {
-      for (int i = 0; i < scene.grid.width; ++i) ndsm(i, j) = scene.dsm(i, j) - scene.dtm(i, j);
-    }
-    const std::filesystem::path gt = std::filesystem::path(out_dir) / "gt";
-    WriteGeoTiff<float>((gt / "dsm.tif").string(), scene.dsm.view(), geo, f32);
-    WriteGeoTiff<float>((gt / "dtm.tif").string(), scene.dtm.view(), geo, f32);
-    WriteGeoTiff<float>((gt / "ndsm.tif").string(), ndsm.view(), geo, f32);
-    WriteGeoTiff<std::uint8_t>((gt / "labels.tif").string(), scene.labels.view(), geo);
-  }
+  WriteGroundTruth(scene, geo, out_dir);
 
   const LocalEnuFrame frame({scene.center_lon_deg, scene.center_lat_deg, frame_h});
   const double half = 0.5 * std::max(scene.grid.width, scene.grid.height) * scene.grid.resolution_m + 30;
   const EnuToGridMap map(frame, scene.grid.zone, Eigen::Vector3d(-half, -half, scene.min_height_m - 10 - frame_h),
                          Eigen::Vector3d(half, half, scene.max_height_m + 10 - frame_h));
-  // The AOI's ground volume (lon / lat box of the AOI, heights of the scene) for the RPC fits.
-  GroundVolume volume;
-  {
-    double lon[4], lat[4];
-    const double a = 0.5 * o.aoi_m + 10;
-    const double corners[4][2] = {{-a, -a}, {a, -a}, {a, a}, {-a, a}};
-    for (int k = 0; k < 4; ++k) {
-      UtmToGeodetic({scene.center_e + corners[k][0], scene.center_n + corners[k][1]}, scene.grid.zone, &lon[k],
-                    &lat[k]);
-    }
-    volume.min_lon_deg = *std::min_element(lon, lon + 4);
-    volume.max_lon_deg = *std::max_element(lon, lon + 4);
-    volume.min_lat_deg = *std::min_element(lat, lat + 4);
-    volume.max_lat_deg = *std::max_element(lat, lat + 4);
-    volume.min_h_m = std::floor(scene.min_height_m - 5);
-    volume.max_h_m = std::ceil(scene.max_height_m + 5);
-  }
+  const GroundVolume volume = AoiVolume(scene, o);
 
   nlohmann::json views = nlohmann::json::array();
   const long first_day = 16436;  // 2015-01-01
@@ -218,30 +309,7 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
     RpcFitOptions fit;
     fit.rpc00b_normalization = true;
     const RpcModel rpc = RoundedForRpc00b(FitRpcToCamera(geodetic, volume, fit));
-    {
-      double sum2 = 0, worst = 0;
-      int count = 0;
-      for (int a = 0; a < 17; ++a) {
-        for (int b = 0; b < 17; ++b) {
-          for (int c = 0; c < 7; ++c) {
-            const GeodeticPoint g{volume.min_lon_deg + (a + 0.5) / 17 * (volume.max_lon_deg - volume.min_lon_deg),
-                                  volume.min_lat_deg + (b + 0.5) / 17 * (volume.max_lat_deg - volume.min_lat_deg),
-                                  volume.min_h_m + (c + 0.5) / 7 * (volume.max_h_m - volume.min_h_m)};
-            const ImagePoint want = geodetic(g), got = rpc.Project(g.lon_deg, g.lat_deg, g.h_m);
-            const double e = std::hypot(got.col - want.col, got.row - want.row);
-            sum2 += e * e;
-            worst = std::max(worst, e);
-            ++count;
-          }
-        }
-      }
-      sv.rpc_rms_px = std::sqrt(sum2 / count);
-      sv.rpc_max_px = worst;
-      if (!(worst < 0.01)) {
-        throw Error(ErrorCategory::kNumericalFailure,
-                    sv.name + ": the RPC misses the physical camera by " + std::to_string(worst) + " px (>= 0.01)");
-      }
-    }
+    MeasureRpcFit(geodetic, rpc, volume, &sv);
     view_progress.Report(0.1, "render");
 
     ViewConditions conditions;
@@ -267,16 +335,16 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
     // Angle to north: from the image's up direction to north, clockwise.
     const ImagePoint c0 = camera.Project(Eigen::Vector3d::Zero());
     const ImagePoint c1 = camera.Project(Eigen::Vector3d(0, 10, 0));  // ENU north is true north;
-    const double to_north = std::atan2(c1.col - c0.col, -(c1.row - c0.row)) / kDeg;
+    sv.angle_to_north_deg = std::atan2(c1.col - c0.col, -(c1.row - c0.row)) / kDeg;
+    sv.gsd_m = o.gsd_m;
     NitfOptions nitf;
     nitf.bits_per_pixel = o.render.bits;
     nitf.idatim = Idatim(sv.time);
     nitf.file_datetime = nitf.idatim;  // same seed, same bytes
     nitf.has_rpc = true;
     nitf.rpc = rpc;
-    nitf.tres.push_back({"USE00A", Use00aTre(to_north, o.gsd_m, sv.incidence_deg, sv.sun.elevation_deg,
+    nitf.tres.push_back({"USE00A", Use00aTre(sv.angle_to_north_deg, o.gsd_m, sv.incidence_deg, sv.sun.elevation_deg,
                                              std::fmod(sv.sun.azimuth_deg, 360.0))});
-    const std::filesystem::path dir(out_dir);
     sv.image = sv.name + ".ntf";
     sv.labels = sv.name + "_labels.tif";
     sv.points = sv.name + "_points.tif";
@@ -284,75 +352,16 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
     sv.sunlit = sv.name + "_sunlit.tif";
     // The files are written while the next view renders (the writers compress on one core).
     if (writing.valid()) writing.get();
-    writing = std::async(std::launch::async, [rendered, visible, nitf, sv, dir, crs, geo] {
-      WriteNitf((dir / sv.image).string(), rendered->image.view(), nitf);
-      GeoReference image_geometry;  // pixel grid of the image, no CRS
-      GeoTiffOptions plain;         // read whole, never streamed: no overviews
-      plain.cloud_optimized = false;
-      WriteGeoTiff<std::uint8_t>((dir / sv.labels).string(), rendered->labels.view(), image_geometry, plain);
-      GeoTiffOptions points = plain;
-      points.nodata = std::numeric_limits<double>::quiet_NaN();
-      points.metadata = {{"POINT_CRS", crs}, {"BANDS", "easting northing ellipsoidal_height"}};
-      WriteGeoTiff<double>((dir / sv.points).string(),
-                           {rendered->east.view(), rendered->north.view(), rendered->height.view()}, image_geometry,
-                           points);
-      WriteGeoTiff<std::uint8_t>((dir / sv.visible).string(), visible->view(), geo);
-      WriteGeoTiff<std::uint8_t>((dir / sv.sunlit).string(), rendered->sunlit.view(), geo);
-    });
-
-    views.push_back({{"name", sv.name},
-                     {"image", sv.image},
-                     {"labels", sv.labels},
-                     {"points", sv.points},
-                     {"visible", sv.visible},
-                     {"visible_cells", sv.visible_cells},
-                     {"sunlit", sv.sunlit},
-                     {"sunlit_cells", sv.sunlit_cells},
-                     {"datetime", sv.time.ToIso8601()},
-                     {"size", {sv.width, sv.height}},
-                     {"incidence_deg", sv.incidence_deg},
-                     {"satellite_azimuth_deg", sv.satellite_azimuth_deg},
-                     {"sun_azimuth_deg", sv.sun.azimuth_deg},
-                     {"sun_elevation_deg", sv.sun.elevation_deg},
-                     {"angle_to_north_deg", to_north},
-                     {"gsd_m", o.gsd_m},
-                     {"rpc_fit_rms_px", sv.rpc_rms_px},
-                     {"rpc_fit_max_px", sv.rpc_max_px},
-                     {"pointing_bias_px", {sv.bias_col_px, sv.bias_row_px}},
-                     {"construction_done", sv.construction_done},
-                     {"pixels_without_ground_truth", sv.missed_pixels}});
+    writing = std::async(std::launch::async, [rendered, visible, nitf, sv, dir = std::filesystem::path(out_dir), crs,
+                                              geo] { WriteViewFiles(dir, sv, *rendered, *visible, nitf, crs, geo); });
+    views.push_back(RecordToJson(sv));
     summary.views.push_back(sv);
   }
 
   if (writing.valid()) writing.get();
-  nlohmann::json manifest;
-  manifest["generator"] = "satstereo synth";
-  manifest["preset"] = o.preset;
-  manifest["seed"] = o.seed;
-  manifest["pointing_error_px"] = o.pointing_error_px;
-  manifest["pixel_convention"] = "RPC00B: centre of the first pixel at (0, 0)";
-  manifest["scene"] = {{"crs", crs},
-                       {"utm_zone", scene.grid.zone.Name()},
-                       {"resolution_m", scene.grid.resolution_m},
-                       {"origin", {scene.grid.origin_e, scene.grid.origin_n}},
-                       {"size", {scene.grid.width, scene.grid.height}},
-                       {"center_lon_lat", {scene.center_lon_deg, scene.center_lat_deg}},
-                       {"aoi_utm",
-                        {scene.center_e - 0.5 * o.aoi_m, scene.center_n - 0.5 * o.aoi_m, scene.center_e + 0.5 * o.aoi_m,
-                         scene.center_n + 0.5 * o.aoi_m}},
-                       {"aoi_lonlat", {volume.min_lon_deg, volume.min_lat_deg, volume.max_lon_deg, volume.max_lat_deg}},
-                       {"height_range_m", {scene.min_height_m, scene.max_height_m}},
-                       {"buildings", scene.buildings.size()},
-                       {"trees", scene.trees.size()},
-                       {"enu_to_utm_map_error_m", map.max_error_m()}};
-  manifest["ground_truth"] = {
-      {"dsm", "gt/dsm.tif"}, {"dtm", "gt/dtm.tif"}, {"ndsm", "gt/ndsm.tif"}, {"labels", "gt/labels.tif"}};
-  manifest["labels"] = {{"2", "ground"}, {"5", "high vegetation"}, {"6", "building"},
-                        {"9", "water"},  {"17", "bridge"},         {"65", "unlabeled"}};
-  manifest["views"] = views;
   summary.manifest = (std::filesystem::path(out_dir) / "manifest.json").string();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  WriteJsonFile(summary.manifest, manifest);
+  WriteJsonFile(summary.manifest, Manifest(scene, o, volume, crs, map.max_error_m(), views));
   progress.Report(1.0, "done");
   return summary;
 }

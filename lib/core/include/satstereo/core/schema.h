@@ -42,7 +42,8 @@ struct Field {
   const char* help;  // what the field does
   // A second name on the command line of a command that exposes the field, besides the key with dashes
   // (both after "--" and the command's prefix): a shorter one, or for a boolean "!name", a flag that
-  // sets it false.
+  // sets it false. One that starts with "--" is the flag as written, without the prefix (a short
+  // name for a field of a section: "--max-pairs" for selection.max_pairs).
   const char* flag = nullptr;
 };
 

@@ -2,6 +2,7 @@
 
 #include <array>
 #include <map>
+#include <nlohmann/json_fwd.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -21,6 +22,11 @@ struct AcquisitionTime {
   // "2013-06-29T06:37:14.4Z" (fractional seconds only when present).
   std::string ToIso8601() const;
 };
+
+// An acquisition time in a record (image_metadata_json.cc): ISO 8601; from_json throws
+// nlohmann::json::exception for text ParseAcquisitionTime does not take.
+void to_json(nlohmann::json& j, const AcquisitionTime& time);
+void from_json(const nlohmann::json& j, AcquisitionTime& time);
 
 // What satstereo needs to know about an image before using it, read through GDAL.
 struct ImageMetadata {

@@ -42,6 +42,13 @@ struct FlatRegionSummary {
   int regions = 0;             // regions flattened
   std::int64_t cells = 0;      // cells they hold
   std::vector<float> heights;  // each region's height, in the order of their first cell (row major)
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"regions", "", 0, 0, "regions flattened"}, o.regions);
+    visit(Field{"cells", "", 0, 0, "cells they hold"}, o.cells);
+    visit(Field{"heights", "m", 0, 0, "each region's height, in the order of their first cell"}, o.heights);
+  }
 };
 
 // Sets the height of every cell of each connected region (8-neighbours) of the listed labels with at

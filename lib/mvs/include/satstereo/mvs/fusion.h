@@ -113,7 +113,8 @@ struct FusionOptions {
           o.registration_window_cells);
     visit(Field{"fill_holes", "", 0, 0,
                 "an empty cell enclosed by valid cells (within max_hole_cells on both sides along 2 of its 4 grid "
-                "lines) takes the lowest valid cell of the 8 directions and its label; flagged in filled.tif"},
+                "lines) takes the lowest valid cell of the 8 directions and its label; flagged in filled.tif",
+                "--fill-holes"},
           o.fill_holes);
     visit(Field{"max_hole_cells", "cells", 1, kUnbounded, "fill_holes looks this far along each line"},
           o.max_hole_cells);
@@ -160,6 +161,16 @@ struct PairShift {
   double dx_m = 0, dy_m = 0, dz_m = 0;  // added to easting and northing, subtracted from heights
   std::int64_t cells = 0;               // cells the estimate used
   bool applied = false;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"pair", "", 0, 0, "the pair's id"}, o.pair_id);
+    visit(Field{"dx_m", "m", 0, 0, "added to eastings"}, o.dx_m);
+    visit(Field{"dy_m", "m", 0, 0, "added to northings"}, o.dy_m);
+    visit(Field{"dz_m", "m", 0, 0, "subtracted from heights"}, o.dz_m);
+    visit(Field{"cells", "", 0, 0, "cells the estimate used"}, o.cells);
+    visit(Field{"applied", "", 0, 0, "the pair was moved"}, o.applied);
+  }
 };
 
 // The fused rasters of one window of the grid (the whole grid for FuseInMemory).
@@ -184,6 +195,21 @@ struct FusionSummary {
   int tiles = 0;
   std::vector<PairShift> shifts;  // with co_register
   double seconds = 0;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"points_in", "", 0, 0, "points that fell on the grid"}, o.points_in);
+    visit(Field{"cells_valid", "", 0, 0, "cells with a height (filled ones included)"}, o.cells_valid);
+    visit(Field{"cells_filled", "", 0, 0, "cells fill_holes filled"}, o.cells_filled);
+    visit(Field{"cells_from_neighbours", "", 0, 0, "cells from their neighbours' points (min_neighbours)"},
+          o.cells_from_neighbours);
+    visit(Field{"ground_points_dropped", "", 0, 0, "ground points above the terrain (ground_labels)"},
+          o.ground_points_dropped);
+    visit(Field{"cells_total", "", 0, 0, "the grid's"}, o.cells_total);
+    visit(Field{"tiles", "", 0, 0, "output tiles"}, o.tiles);
+    visit(Field{"shifts", "", 0, 0, "each pair's shift (co_register)"}, o.shifts);
+    visit(Field{"seconds", "s", 0, 0, "fusion's time"}, o.seconds);
+  }
 };
 
 // A window of cells of the grid.
@@ -209,6 +235,15 @@ std::vector<PairShift> RegisterPairShifts(const FusionGrid& grid, const std::vec
 struct FusedTileCounts {
   std::int64_t points_in = 0, cells_valid = 0, cells_filled = 0, cells_from_neighbours = 0;
   std::int64_t ground_points_dropped = 0;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"points_in", "", 0, 0, "points that fell on the tiles"}, o.points_in);
+    visit(Field{"cells_valid", "", 0, 0, "cells with a height"}, o.cells_valid);
+    visit(Field{"cells_filled", "", 0, 0, "cells fill_holes filled"}, o.cells_filled);
+    visit(Field{"cells_from_neighbours", "", 0, 0, "cells from their neighbours' points"}, o.cells_from_neighbours);
+    visit(Field{"ground_points_dropped", "", 0, 0, "ground points above the terrain"}, o.ground_points_dropped);
+  }
 };
 
 // One output tile of FuseClouds, the same to the bit (the pairs moved by `shifts`, those of

@@ -35,19 +35,21 @@ struct PairSelectionOptions {
 
   template <typename Self, typename Visit>
   static void Fields(Self& o, Visit&& visit) {
-    visit(Field{"min_intersection_deg", "deg", 0, 180, "pairs whose rays meet at a smaller angle are rejected"},
+    visit(Field{"min_intersection_deg", "deg", 0, 180, "pairs whose rays meet at a smaller angle are rejected",
+                "min-angle"},
           o.min_intersection_deg);
     visit(Field{"max_intersection_deg", "deg", 0, 180,
                 "pairs at a wider angle are rejected (along-track triplets have a fore-aft pair near 50 degrees, "
-                "taken seconds apart: the most precise of the three)"},
+                "taken seconds apart: the most precise of the three)",
+                "max-angle"},
           o.max_intersection_deg);
     visit(Field{"max_incidence_deg", "deg", kAboveZero, 90,
-                "pairs with a view farther from nadir are rejected (below 90)"},
+                "pairs with a view farther from nadir are rejected (below 90)", "max-incidence"},
           o.max_incidence_deg);
     visit(Field{"min_overlap", "", 0, 1,
                 "share of the AOI both images must see (a pair is used only on the tiles it sees)"},
           o.min_overlap);
-    visit(Field{"max_pairs", "", 0, kUnbounded, "keep the best N accepted pairs; 0: all"}, o.max_pairs);
+    visit(Field{"max_pairs", "", 0, kUnbounded, "keep the best N accepted pairs; 0: all", "--max-pairs"}, o.max_pairs);
     visit(Field{"ideal_min_intersection_deg", "deg", -kUnbounded, kUnbounded,
                 "the angle term is the distance, in units of 5 degrees, outside [ideal_min, ideal_max]: wide enough "
                 "for height precision, narrow enough for images that look alike"},

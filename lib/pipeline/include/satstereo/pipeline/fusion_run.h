@@ -10,6 +10,7 @@
 #include <optional>
 
 #include "satstereo/core/progress.h"
+#include "satstereo/core/schema.h"
 #include "satstereo/pipeline/job.h"
 #include "satstereo/pipeline/plan.h"
 
@@ -28,6 +29,18 @@ struct FuseTilesSummary {
   FusedTileCounts counts;         // of the tiles fused or reused
   double seconds = 0;
   double peak_rss_mb = 0;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"selected", "", 0, 0, "fusion tiles asked for"}, o.selected);
+    visit(Field{"fused", "", 0, 0, "fused here"}, o.fused);
+    visit(Field{"reused", "", 0, 0, "fused before, kept"}, o.reused);
+    visit(Field{"busy", "", 0, 0, "fused by another worker now"}, o.busy);
+    visit(Field{"missing_jobs", "", 0, 0, "jobs the fused tiles had to do without (allow_missing)"}, o.missing_jobs);
+    visit(Field{"counts", "", 0, 0, "of the tiles fused or reused"}, o.counts);
+    visit(Field{"seconds", "s", 0, 0, "the stage's time"}, o.seconds);
+    visit(Field{"peak_rss_mb", "MiB", 0, 0, "of the process"}, o.peak_rss_mb);
+  }
 };
 
 // Errors: kInvalidInput (an id not in the plan; missing jobs without allow_missing, named), kIo,

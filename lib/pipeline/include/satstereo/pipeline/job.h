@@ -156,6 +156,19 @@ struct RunJobsOptions {
   int retries = 0;
 };
 
+// A job that failed, as RunJobs' summary names it.
+struct JobFailure {
+  int id = 0;
+  std::string name, reason;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"id", "", 0, 0, "the job's"}, o.id);
+    visit(Field{"name", "", 0, 0, "its folder under jobs/"}, o.name);
+    visit(Field{"reason", "", 0, 0, "why it failed"}, o.reason);
+  }
+};
+
 struct RunJobsSummary {
   int selected = 0, done = 0, failed = 0, outside = 0, busy = 0;
   int reused = 0;              // finished by an earlier run (before this worker started), kept
@@ -164,8 +177,28 @@ struct RunJobsSummary {
   int interrupted = 0;         // earlier attempts found dead (their temporaries), of the jobs run here
   int finished_elsewhere = 0;  // finished by another worker since this one started (of neither done nor reused)
   std::int64_t points = 0;
-  std::vector<JobStatus> statuses;  // one per selected job, in the order given
+  std::vector<JobStatus> statuses;   // one per selected job, in the order given (not in the record)
+  std::vector<JobFailure> failures;  // the failed ones, in that order
   double seconds = 0;
+
+  // The record (--json, Python): the counts, "failed" listing the failures.
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"selected", "", 0, 0, "jobs asked for"}, o.selected);
+    visit(Field{"done", "", 0, 0, "run here, with points"}, o.done);
+    visit(Field{"reused", "", 0, 0, "finished by an earlier run, kept"}, o.reused);
+    visit(Field{"failed", "", 0, 0, "the jobs that failed, with their reasons"}, o.failures);
+    visit(Field{"failed_elsewhere", "", 0, 0, "of those, failed by another worker since this one started"},
+          o.failed_elsewhere);
+    visit(Field{"retried", "", 0, 0, "attempts run again (retries)"}, o.retried);
+    visit(Field{"interrupted", "", 0, 0, "earlier attempts found dead"}, o.interrupted);
+    visit(Field{"finished_elsewhere", "", 0, 0, "finished by another worker since this one started"},
+          o.finished_elsewhere);
+    visit(Field{"outside", "", 0, 0, "the pair does not see the tile"}, o.outside);
+    visit(Field{"busy", "", 0, 0, "another worker runs it now"}, o.busy);
+    visit(Field{"points", "", 0, 0, "points written"}, o.points);
+    visit(Field{"seconds", "s", 0, 0, "the stage's time"}, o.seconds);
+  }
 };
 
 // Runs the jobs `ids` of the plan in `run_dir` (which holds the plan). A job that fails is recorded

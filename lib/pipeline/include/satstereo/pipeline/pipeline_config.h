@@ -55,7 +55,8 @@ struct MatchingConfig {
     visit(Field{"many_pairs", "pairs", 1, kUnbounded, "see uniqueness_percent_many_pairs"}, o.many_pairs);
     visit(Field{"use_labels", "", 0, 0,
                 "the labels as a matching prior (sgm.h SemanticPrior: each pixel's census counts only neighbours "
-                "of its own label); the labels ride along with the points either way"},
+                "of its own label); the labels ride along with the points either way",
+                "--label-prior"},
           o.use_labels);
     visit(Field{"prior_water_invalid", "", 0, 0, "with the prior: water left unmatched"}, o.prior_water_invalid);
     visit(Field{"prior_relax_boundaries", "", 0, 0, "with the prior: P1 + 1 for jumps across label boundaries"},
@@ -94,21 +95,24 @@ struct PipelineConfig {
     visit(Field{"labels", "", 0, 0, "one UInt8 label image per image (US3D codes), or none"}, o.labels);
     visit(Field{"aoi_lonlat", "deg", -180, 180,
                 "the AOI as [lon_min, lat_min, lon_max, lat_max]; null (and no aoi_map): the ground two images or "
-                "more see"},
+                "more see",
+                "aoi"},
           o.aoi_lonlat);
     visit(Field{"aoi_map", "m", -kUnbounded, kUnbounded,
                 "the AOI as [e_min, n_min, e_max, n_max] in epsg's CRS. Read as aoi_utm too, its old name"},
           o.aoi_map);
     visit(Field{"roi_px", "px", 0, kUnbounded,
                 "the AOI as [x, y, w, h] in the first image's pixels (s2p's roi): the box of the ground it sees "
-                "between the scene's heights"},
+                "between the scene's heights",
+                "roi"},
           o.roi_px);
     visit(Field{"epsg", "", 0, kUnbounded,
                 "output CRS: any projected EPSG CRS in metres with east and north axes (UTM 326zz / 327zz, "
                 "Lambert-93 2154, a state plane in metres); 0: the UTM zone of the AOI's centre. Read as utm_epsg "
                 "too, its old name"},
           o.epsg);
-    visit(Field{"resolution_m", "m", 0, 1000, "grid cell; 0: the first image's GSD at the AOI centre, to 0.1 m"},
+    visit(Field{"resolution_m", "m", 0, 1000, "grid cell; 0: the first image's GSD at the AOI centre, to 0.1 m",
+                "resolution"},
           o.resolution_m);
     // Within 12 km of the ellipsoid: the Earth's surface lies between about -500 m and 8,900 m.
     visit(Field{"height_range", "m", -12000, 12000,

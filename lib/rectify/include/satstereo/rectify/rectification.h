@@ -61,7 +61,7 @@ struct RectifyOptions {
   static void Fields(Self& o, Visit&& visit) {
     visit(Field{"grid", "", 2, 100, "virtual correspondences per tile side"}, o.grid);
     visit(Field{"heights", "", 2, 100, "heights of the virtual correspondences, from min to max"}, o.heights);
-    visit(Field{"disparity_margin_px", "px", 0, 1000, "added on both sides of the range the heights give"},
+    visit(Field{"disparity_margin_px", "px", 0, 1000, "added on both sides of the range the heights give", "margin"},
           o.disparity_margin_px);
     visit(Field{"max_disparities", "", 1, kUnbounded,
                 "ranges wider than this are refused (the matcher's memory): an error, never a silent crop"},

@@ -4,6 +4,7 @@
 #include <string>
 #include <vector>
 
+#include "satstereo/core/schema.h"
 #include "satstereo/geo/local_enu_frame.h"
 #include "satstereo/rpc/rpc_model.h"
 
@@ -32,6 +33,17 @@ struct FitSummary {
   int iterations = 0;
   double seconds = 0.0;
   std::string BriefReport() const;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"termination", "", 0, 0, "Ceres' termination type, or linear for the affine fit"}, o.termination);
+    visit(Field{"rms_px", "px", 0, 0, "over the check grid"}, o.rms_px);
+    visit(Field{"max_px", "px", 0, 0, "over the check grid"}, o.max_px);
+    visit(Field{"num_fit_points", "", 0, 0, "ground points fitted"}, o.num_fit_points);
+    visit(Field{"num_check_points", "", 0, 0, "ground points checked"}, o.num_check_points);
+    visit(Field{"iterations", "", 0, 0, "of the solver"}, o.iterations);
+    visit(Field{"seconds", "s", 0, 0, "the fit's time"}, o.seconds);
+  }
 };
 
 // A 3x4 projection x ~ P [E N U 1]^T of the RPC over one window, in the local ENU frame at the

@@ -3,6 +3,7 @@
 #include <functional>
 #include <string>
 
+#include "satstereo/core/schema.h"
 #include "satstereo/geo/local_enu_frame.h"
 #include "satstereo/rpc/rpc_model.h"
 
@@ -36,6 +37,14 @@ struct RpcFitSummary {
   int num_fit_points = 0;
   int num_check_points = 0;
   std::string BriefReport() const;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"rms_px", "px", 0, 0, "|RPC(p) - camera(p)| over the check grid"}, o.rms_px);
+    visit(Field{"max_px", "px", 0, 0, "its largest"}, o.max_px);
+    visit(Field{"num_fit_points", "", 0, 0, "ground points fitted"}, o.num_fit_points);
+    visit(Field{"num_check_points", "", 0, 0, "ground points checked"}, o.num_check_points);
+  }
 };
 
 // Fits the RPC00B model of any ground-to-image camera over a volume ("terrain-independent" RPC

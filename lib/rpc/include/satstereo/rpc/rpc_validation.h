@@ -3,6 +3,7 @@
 #include <string>
 #include <vector>
 
+#include "satstereo/core/schema.h"
 #include "satstereo/rpc/rpc_model.h"
 
 namespace satstereo {
@@ -12,6 +13,18 @@ struct RpcIssue {
   Severity severity = Severity::kError;
   std::string check;    // "scales", "coefficients", "denominator", "height_monotonic", "localization"
   std::string message;  // what is wrong, with the values
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"severity", "", 0, 0, "error or warning"}, o.severity);
+    visit(Field{"check", "", 0, 0, "scales, coefficients, denominator, height_monotonic or localization"}, o.check);
+    visit(Field{"message", "", 0, 0, "what is wrong, with the values"}, o.message);
+  }
+};
+template <>
+struct EnumNames<RpcIssue::Severity> {
+  static constexpr EnumEntry<RpcIssue::Severity> kValues[] = {{RpcIssue::Severity::kWarning, "warning"},
+                                                              {RpcIssue::Severity::kError, "error"}};
 };
 
 struct RpcValidationReport {
@@ -22,6 +35,18 @@ struct RpcValidationReport {
   double min_abs_denominator = 0.0;  // smallest |den| seen inside the validity volume
   bool ok() const;                   // no error-severity issue
   std::string BriefReport() const;   // one line per issue, or "RPC OK ..."
+
+  // The record; its readers add ok().
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"issues", "", 0, 0, "every problem found"}, o.issues);
+    visit(Field{"localization_points", "", 0, 0, "pixels localized over the image and height range"},
+          o.localization_points);
+    visit(Field{"localization_failures", "", 0, 0, "of those, the ones that did not converge"},
+          o.localization_failures);
+    visit(Field{"max_round_trip_px", "px", 0, 0, "worst |Project(Localize(p)) - p|"}, o.max_round_trip_px);
+    visit(Field{"min_abs_denominator", "", 0, 0, "smallest |den| inside the validity volume"}, o.min_abs_denominator);
+  }
 };
 
 // Checks an RPC over its validity volume (offset +- scale in every normalized axis, sampled on a

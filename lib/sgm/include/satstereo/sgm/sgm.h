@@ -232,6 +232,32 @@ struct MatchSummary {
   double seconds_post = 0.0;
   std::string simd_target;  // Highway target used ("AVX3", ...; "reference")
   std::string BriefReport() const;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"width", "px", 0, 0, "the left image's"}, o.width);
+    visit(Field{"height", "px", 0, 0, "the left image's"}, o.height);
+    visit(Field{"disparities", "", 0, 0, "the range's size"}, o.disparities);
+    visit(Field{"valid_pixels", "px", 0, 0, "finite left disparities the matcher gave"}, o.valid_pixels);
+    visit(Field{"masked_pixels", "px", 0, 0, "invalid in the left mask"}, o.masked_pixels);
+    visit(Field{"lr_rejected", "px", 0, 0, "failed the left-right check"}, o.lr_rejected);
+    visit(Field{"uniqueness_rejected", "px", 0, 0, "failed the uniqueness test"}, o.uniqueness_rejected);
+    visit(Field{"range_end_rejected", "px", 0, 0, "won at the first or last disparity"}, o.range_end_rejected);
+    visit(Field{"speckle_rejected", "px", 0, 0, "removed as speckles"}, o.speckle_rejected);
+    visit(Field{"filled_pixels", "px", 0, 0, "given a disparity by hole filling"}, o.filled_pixels);
+    visit(Field{"refined_pixels", "px", 0, 0, "moved by the intensity refinement"}, o.refined_pixels);
+    visit(Field{"median_changed", "px", 0, 0, "changed by the median filter"}, o.median_changed);
+    visit(Field{"water_pixels", "px", 0, 0, "made invalid by the semantic prior"}, o.water_pixels);
+    visit(Field{"searched_cells", "", 0, 0, "disparities evaluated at every level"}, o.searched_cells);
+    visit(Field{"pyramid_levels", "", 0, 0, "coarser levels matched first"}, o.pyramid_levels);
+    visit(Field{"seconds", "s", 0, 0, "wall time of the whole match"}, o.seconds);
+    visit(Field{"thread_seconds_costs", "s", 0, 0, "census and costs, summed over the strips"}, o.thread_seconds_costs);
+    visit(Field{"thread_seconds_forward", "s", 0, 0, "the forward sweep"}, o.thread_seconds_forward);
+    visit(Field{"thread_seconds_backward", "s", 0, 0, "the backward sweep with the winners"},
+          o.thread_seconds_backward);
+    visit(Field{"seconds_post", "s", 0, 0, "after the strips: refinement, speckles, filling"}, o.seconds_post);
+    visit(Field{"simd_target", "", 0, 0, "the Highway target used"}, o.simd_target);
+  }
 };
 
 struct DisparityMaps {

@@ -48,6 +48,14 @@ struct WlsSummary {
   std::int64_t filled_pixels = 0;    // invalid on input, given a value (fill only)
   double seconds = 0.0;
   std::string plugin;  // the path of the OpenCV ximgproc plug-in that filtered (libsatstereo_wls.so)
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"filtered_pixels", "px", 0, 0, "valid on input, replaced by their filtered value"}, o.filtered_pixels);
+    visit(Field{"filled_pixels", "px", 0, 0, "invalid on input, given a value"}, o.filled_pixels);
+    visit(Field{"seconds", "s", 0, 0, "the filter's time"}, o.seconds);
+    visit(Field{"plugin", "", 0, 0, "the OpenCV ximgproc plug-in that filtered"}, o.plugin);
+  }
 };
 
 // Filters maps->left in place, guided by the left image (8 or 16 bits; 16-bit guides are scaled to

@@ -2,6 +2,7 @@
 
 #include <cstdint>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "satstereo/core/progress.h"
@@ -31,6 +32,25 @@ struct SynthOptions {
   bool Check(std::string* why) const;
   // The preset's values for every field left at 0; throws Error(kInvalidInput) for an unknown preset.
   SynthOptions Resolved() const;
+
+  // The renderer's settings are left out: they are the tests' to set.
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"preset", "", 0, 0,
+                "tiny (seconds, for tests), small (the demo), us3d (2048 px tiles), city (2 km, 12 views: city-scale "
+                "runs)"},
+          o.preset);
+    visit(Field{"views", "", 0, 64, "number of views, at least 2; 0: the preset's"}, o.views);
+    visit(Field{"seed", "", 0, kUnbounded, "random seed: the same seed gives the same bytes"}, o.seed);
+    visit(Field{"pointing_error_px", "px", 0, 50,
+                "bias of each view's RPC in a random direction (exercises pointing correction)", "pointing-error"},
+          o.pointing_error_px);
+    visit(Field{"aoi_m", "m", 0, kUnbounded, "side of the scene's AOI; 0: the preset's"}, o.aoi_m);
+    visit(Field{"gsd_m", "m", 0, kUnbounded, "the views' ground sample distance; 0: the preset's"}, o.gsd_m);
+    visit(Field{"max_building_m", "m", 0, kUnbounded, "the tallest building; 0: the preset's"}, o.max_building_m);
+    visit(Field{"years", "", 0, kUnbounded, "the views' dates span this many years; 0: the preset's"}, o.years);
+    visit(Field{"overwrite", "", 0, 0, "write into a folder that holds files (an earlier city's)"}, o.overwrite);
+  }
 };
 
 struct SynthView {
@@ -46,6 +66,36 @@ struct SynthView {
   std::int64_t missed_pixels = 0;
   std::int64_t visible_cells = 0;  // ground-truth cells the view sees (VisibleCells)
   std::int64_t sunlit_cells = 0;   // ground-truth cells the sun reaches at the view's date (SunlitCells)
+  double angle_to_north_deg = 0;   // of the image's columns (USE00A's)
+  double gsd_m = 0;
+
+  // manifest.json's view (its time as ISO 8601, the sun as two angles).
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"name", "", 0, 0, "view_NN"}, o.name);
+    visit(Field{"image", "", 0, 0, "the NITF, relative to the folder"}, o.image);
+    visit(Field{"labels", "", 0, 0, "the label each pixel sees"}, o.labels);
+    visit(Field{"points", "", 0, 0, "the point each pixel's centre sees"}, o.points);
+    visit(Field{"visible", "", 0, 0, "the cells of the truth the view sees"}, o.visible);
+    visit(Field{"visible_cells", "", 0, 0, "how many"}, o.visible_cells);
+    visit(Field{"sunlit", "", 0, 0, "the cells the sun reaches at the view's date"}, o.sunlit);
+    visit(Field{"sunlit_cells", "", 0, 0, "how many"}, o.sunlit_cells);
+    visit(Field{"datetime", "", 0, 0, "UTC, ISO 8601"}, o.time);
+    auto size = std::tie(o.width, o.height);
+    visit(Field{"size", "px", 0, 0, "[width, height]"}, size);
+    visit(Field{"incidence_deg", "deg", 0, 0, "off nadir"}, o.incidence_deg);
+    visit(Field{"satellite_azimuth_deg", "deg", 0, 0, "clockwise from north"}, o.satellite_azimuth_deg);
+    visit(Field{"sun_azimuth_deg", "deg", 0, 0, "clockwise from north"}, o.sun.azimuth_deg);
+    visit(Field{"sun_elevation_deg", "deg", 0, 0, "above the horizon"}, o.sun.elevation_deg);
+    visit(Field{"angle_to_north_deg", "deg", 0, 0, "of the image's columns"}, o.angle_to_north_deg);
+    visit(Field{"gsd_m", "m", 0, 0, "ground sample distance"}, o.gsd_m);
+    visit(Field{"rpc_fit_rms_px", "px", 0, 0, "the stored RPC against the physical camera"}, o.rpc_rms_px);
+    visit(Field{"rpc_fit_max_px", "px", 0, 0, "its worst"}, o.rpc_max_px);
+    auto bias = std::tie(o.bias_col_px, o.bias_row_px);
+    visit(Field{"pointing_bias_px", "px", 0, 0, "[column, row] error of the RPC's pointing"}, bias);
+    visit(Field{"construction_done", "", 0, 0, "the construction site is built"}, o.construction_done);
+    visit(Field{"pixels_without_ground_truth", "px", 0, 0, "pixels that see no cell"}, o.missed_pixels);
+  }
 };
 
 struct SynthSummary {
@@ -53,6 +103,15 @@ struct SynthSummary {
   int grid_width = 0, grid_height = 0;
   double seconds = 0;
   std::string manifest;  // path of manifest.json
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"manifest", "", 0, 0, "path of manifest.json"}, o.manifest);
+    visit(Field{"seconds", "s", 0, 0, "the generation's time"}, o.seconds);
+    auto grid = std::tie(o.grid_width, o.grid_height);
+    visit(Field{"grid", "cells", 0, 0, "the truth's [width, height]"}, grid);
+    visit(Field{"views", "", 0, 0, "as manifest.json lists them"}, o.views);
+  }
 };
 
 // Generates the scene and its views into `out_dir` (created if missing): gt/{dsm,dtm,ndsm,labels}.tif
