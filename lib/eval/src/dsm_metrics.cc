@@ -57,10 +57,11 @@ std::vector<bool> CellsOutsideRaster(const std::string& raster, const TargetGrid
 
 }  // namespace
 
-DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> truth, std::array<double, 2> cell_m,
-                             const DsmEvalOptions& options, ImageView<const std::uint8_t> labels,
-                             ImageView<const std::uint8_t> truth_labels, Image<float>* abs_error,
-                             const DsmVisibility* visibility) {
+namespace {
+
+void CheckDsmInputs(ImageView<const float> dsm, ImageView<const float> truth, const DsmEvalOptions& options,
+                    ImageView<const std::uint8_t> labels, ImageView<const std::uint8_t> truth_labels,
+                    const DsmVisibility* visibility) {
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "DSM evaluation: " + why);
   if (dsm.width != truth.width || dsm.height != truth.height) {
@@ -78,44 +79,115 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
       throw Error(ErrorCategory::kInvalidInput, "DSM evaluation: a visibility map is not on the truth's grid");
     }
   }
+}
+
+// demcompare-style outlier bounds: mean -+ k sigma of dz (none without outlier_sigma).
+std::array<double, 2> OutlierBounds(ImageView<const float> d, ImageView<const float> truth,
+                                    const DsmEvalOptions& options) {
+  std::array<double, 2> keep{-std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity()};
+  if (!(options.outlier_sigma > 0)) return keep;
+  double s1 = 0, s2 = 0;
+  std::int64_t count = 0;
+  for (int y = 0; y < truth.height; ++y)
+    for (int x = 0; x < truth.width; ++x)
+      if (std::isfinite(truth(x, y)) && std::isfinite(d(x, y))) {
+        const double e = static_cast<double>(d(x, y)) - truth(x, y);
+        s1 += e;
+        s2 += e * e;
+        ++count;
+      }
+  if (count > 1) {
+    const double mean = s1 / count, sigma = std::sqrt(std::max(0.0, s2 / count - mean * mean));
+    keep = {mean - options.outlier_sigma * sigma, mean + options.outlier_sigma * sigma};
+  }
+  return keep;
+}
+
+// What the pass over the cells gathers besides DsmMetrics' counts.
+struct CellErrors {
+  std::vector<double> dz, abs_dz;
+  double sum = 0, sum2 = 0;
+  std::int64_t complete = 0;
+  std::map<std::uint8_t, std::vector<double>> class_dz;
+  std::map<std::uint8_t, std::int64_t> class_complete, class_truth_cells;
+  // Per class (kNoClass: all): by pair, by pair and close, by two, by two and close, sunlit by a
+  // pair, sunlit and close.
+  std::map<int, std::array<std::int64_t, 6>> seen;
+};
+constexpr int kNoClass = 256;
+
+// The errors' statistics (mean, RMSE, NMAD, median, Z68, Z90, completeness, correctness).
+void ErrorStatistics(const CellErrors& c, DsmMetrics* m) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double n = static_cast<double>(m->both_cells);
+  m->mean_dz_m = m->both_cells ? c.sum / n : nan;
+  m->rmse_m = m->both_cells ? std::sqrt(c.sum2 / n) : nan;
+  std::vector<double> copy = c.dz;
+  const double median = UpperMedianInPlace(&copy);
+  std::vector<double> deviation;
+  for (double e : c.dz) deviation.push_back(std::abs(e - median));
+  m->nmad_m = 1.4826 * UpperMedianInPlace(&deviation);
+  std::vector<double> a = c.abs_dz;
+  m->median_abs_dz_m = UpperMedianInPlace(&a);
+  m->z68_m = PercentileOf(&a, 0.68);
+  m->z90_m = PercentileOf(&a, 0.90);
+  m->completeness = m->truth_cells ? static_cast<double>(c.complete) / static_cast<double>(m->truth_cells) : 0.0;
+  m->correctness = m->both_cells ? static_cast<double>(c.complete) / n : 0.0;
+}
+
+void ClassStatistics(CellErrors& c, DsmMetrics* m) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (auto& [label, values] : c.class_dz) {
+    DsmClassScore s;
+    s.cells = static_cast<std::int64_t>(values.size());
+    double q = 0;
+    for (double e : values) q += e * e;
+    s.rmse_m = values.empty() ? nan : std::sqrt(q / static_cast<double>(values.size()));
+    std::vector<double> a;
+    for (double e : values) a.push_back(std::abs(e));
+    s.median_abs_dz_m = UpperMedianInPlace(&a);
+    const std::int64_t truth_cells = c.class_truth_cells[label];
+    s.truth_cells = truth_cells;
+    s.completeness =
+        truth_cells ? static_cast<double>(c.class_complete[label]) / static_cast<double>(truth_cells) : 0.0;
+    m->per_class[label] = s;
+  }
+}
+
+void VisibleShares(CellErrors& c, DsmMetrics* m) {
+  const auto shares = [&](int label, std::int64_t truth_cells, VisibleShare* by_pair, VisibleShare* by_two,
+                          VisibleShare* lit) {
+    const std::array<std::int64_t, 6> n = c.seen[label];
+    const auto ratio = [](std::int64_t a, std::int64_t b) { return b ? static_cast<double>(a) / b : 0.0; };
+    *by_pair = {n[0], ratio(n[0], truth_cells), ratio(n[1], n[0])};
+    *by_two = {n[2], ratio(n[2], truth_cells), ratio(n[3], n[2])};
+    *lit = {n[4], ratio(n[4], truth_cells), ratio(n[5], n[4])};
+  };
+  shares(kNoClass, m->truth_cells, &m->seen_by_pair, &m->seen_by_two, &m->sunlit_by_pair);
+  for (auto& [label, s] : m->per_class) {
+    shares(label, c.class_truth_cells[label], &s.seen_by_pair, &s.seen_by_two, &s.sunlit_by_pair);
+  }
+}
+
+}  // namespace
+
+DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> truth, std::array<double, 2> cell_m,
+                             const DsmEvalOptions& options, ImageView<const std::uint8_t> labels,
+                             ImageView<const std::uint8_t> truth_labels, Image<float>* abs_error,
+                             const DsmVisibility* visibility) {
+  CheckDsmInputs(dsm, truth, options, labels, truth_labels, visibility);
   DsmMetrics m;
   m.has_labels = !labels.empty();
   m.has_visibility = visibility != nullptr;
   m.has_sunlit = m.has_visibility && !visibility->sunlit_by_pair.empty();
-  // Per class (kNoClass: all): cells and cells within the threshold, of each visible set.
-  constexpr int kNoClass = 256;
-  // by pair, by pair and close, by two, by two and close, sunlit by a pair, sunlit and close
-  std::map<int, std::array<std::int64_t, 6>> seen;
   Image<float> moved;
   if (options.register_dsm) {
     m.registration = RegisterDsm(dsm, truth, cell_m, options.max_shift_m);
     if (m.registration.applied) moved = ApplyRegistration(dsm, m.registration);
   }
   const ImageView<const float> d = moved.empty() ? dsm : moved.view();
-  // demcompare-style outlier bounds: mean -+ k sigma of dz.
-  double keep_lo = -std::numeric_limits<double>::infinity(), keep_hi = std::numeric_limits<double>::infinity();
-  if (options.outlier_sigma > 0) {
-    double s1 = 0, s2 = 0;
-    std::int64_t count = 0;
-    for (int y = 0; y < truth.height; ++y)
-      for (int x = 0; x < truth.width; ++x)
-        if (std::isfinite(truth(x, y)) && std::isfinite(d(x, y))) {
-          const double e = static_cast<double>(d(x, y)) - truth(x, y);
-          s1 += e;
-          s2 += e * e;
-          ++count;
-        }
-    if (count > 1) {
-      const double mean = s1 / count, sigma = std::sqrt(std::max(0.0, s2 / count - mean * mean));
-      keep_lo = mean - options.outlier_sigma * sigma;
-      keep_hi = mean + options.outlier_sigma * sigma;
-    }
-  }
-  std::vector<double> dz, abs_dz;
-  double sum = 0, sum2 = 0;
-  std::int64_t complete = 0;
-  std::map<std::uint8_t, std::vector<double>> class_dz;
-  std::map<std::uint8_t, std::int64_t> class_complete, class_truth_cells;
+  const auto [keep_lo, keep_hi] = OutlierBounds(d, truth, options);
+  CellErrors c;
   internal::SemanticTally tally(options.classes, options.strict);
   if (abs_error != nullptr) *abs_error = Image<float>(truth.width, truth.height, kNan);
   for (int y = 0; y < truth.height; ++y) {
@@ -131,17 +203,17 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
       } else if (truth_valid && dsm_valid) {
         if (abs_error != nullptr) (*abs_error)(x, y) = static_cast<float>(std::abs(e));
         ++m.both_cells;
-        dz.push_back(e);
-        abs_dz.push_back(std::abs(e));
-        sum += e;
-        sum2 += e * e;
+        c.dz.push_back(e);
+        c.abs_dz.push_back(std::abs(e));
+        c.sum += e;
+        c.sum2 += e * e;
       }
-      complete += close;
+      c.complete += close;
       if (visibility != nullptr && truth_valid) {
         const bool by_pair = visibility->seen_by_pair(x, y) != 0, by_two = visibility->seen_by_two(x, y) != 0;
         const bool lit = m.has_sunlit && visibility->sunlit_by_pair(x, y) != 0;
-        for (const int c : {kNoClass, m.has_labels ? static_cast<int>(truth_labels(x, y)) : kNoClass}) {
-          std::array<std::int64_t, 6>& n = seen[c];
+        for (const int k : {kNoClass, m.has_labels ? static_cast<int>(truth_labels(x, y)) : kNoClass}) {
+          std::array<std::int64_t, 6>& n = c.seen[k];
           n[0] += by_pair;
           n[1] += by_pair && close;
           n[2] += by_two;
@@ -155,66 +227,22 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
       const std::uint8_t truth_label = truth_labels(x, y), label = labels(x, y);
       if (!tally.Scored(truth_label)) continue;
       if (truth_valid) {
-        if (dsm_valid) class_dz[truth_label].push_back(e);
-        class_complete[truth_label] += close;
-        ++class_truth_cells[truth_label];
-        class_dz[truth_label];  // present even without DSM cells
+        if (dsm_valid) c.class_dz[truth_label].push_back(e);
+        c.class_complete[truth_label] += close;
+        ++c.class_truth_cells[truth_label];
+        c.class_dz[truth_label];  // present even without DSM cells
       }
       tally.Add(truth_label, label, truth_valid, close);
     }
   }
-  const double nan = std::numeric_limits<double>::quiet_NaN();
-  const double n = static_cast<double>(m.both_cells);
-  m.mean_dz_m = m.both_cells ? sum / n : nan;
-  m.rmse_m = m.both_cells ? std::sqrt(sum2 / n) : nan;
-  {
-    std::vector<double> copy = dz;
-    const double median = UpperMedianInPlace(&copy);
-    std::vector<double> deviation;
-    for (double e : dz) deviation.push_back(std::abs(e - median));
-    m.nmad_m = 1.4826 * UpperMedianInPlace(&deviation);
-  }
-  {
-    std::vector<double> a = abs_dz;
-    m.median_abs_dz_m = UpperMedianInPlace(&a);
-    m.z68_m = PercentileOf(&a, 0.68);
-    m.z90_m = PercentileOf(&a, 0.90);
-  }
-  m.completeness = m.truth_cells ? static_cast<double>(complete) / static_cast<double>(m.truth_cells) : 0.0;
-  m.correctness = m.both_cells ? static_cast<double>(complete) / n : 0.0;
-  for (auto& [label, values] : class_dz) {
-    DsmClassScore s;
-    s.cells = static_cast<std::int64_t>(values.size());
-    double q = 0;
-    for (double e : values) q += e * e;
-    s.rmse_m = values.empty() ? nan : std::sqrt(q / static_cast<double>(values.size()));
-    std::vector<double> a;
-    for (double e : values) a.push_back(std::abs(e));
-    s.median_abs_dz_m = UpperMedianInPlace(&a);
-    const std::int64_t truth_cells = class_truth_cells[label];
-    s.truth_cells = truth_cells;
-    s.completeness = truth_cells ? static_cast<double>(class_complete[label]) / static_cast<double>(truth_cells) : 0.0;
-    m.per_class[label] = s;
-  }
-  if (visibility != nullptr) {
-    const auto shares = [&](int c, std::int64_t truth_cells, VisibleShare* by_pair, VisibleShare* by_two,
-                            VisibleShare* lit) {
-      const std::array<std::int64_t, 6> n = seen[c];
-      const auto ratio = [](std::int64_t a, std::int64_t b) { return b ? static_cast<double>(a) / b : 0.0; };
-      *by_pair = {n[0], ratio(n[0], truth_cells), ratio(n[1], n[0])};
-      *by_two = {n[2], ratio(n[2], truth_cells), ratio(n[3], n[2])};
-      *lit = {n[4], ratio(n[4], truth_cells), ratio(n[5], n[4])};
-    };
-    shares(kNoClass, m.truth_cells, &m.seen_by_pair, &m.seen_by_two, &m.sunlit_by_pair);
-    for (auto& [label, s] : m.per_class) {
-      shares(label, class_truth_cells[label], &s.seen_by_pair, &s.seen_by_two, &s.sunlit_by_pair);
-    }
-  }
+  ErrorStatistics(c, &m);
+  ClassStatistics(c, &m);
+  if (visibility != nullptr) VisibleShares(c, &m);
   if (m.has_labels) {
     std::map<std::uint8_t, ClassScore> plain, combined;
     tally.Finish(&plain, &combined, &m.miou, &m.combined_miou);
-    for (const auto& [c, score] : plain) m.iou[c] = score.iou;
-    for (const auto& [c, score] : combined) m.combined_iou[c] = score.iou;
+    for (const auto& [k, score] : plain) m.iou[k] = score.iou;
+    for (const auto& [k, score] : combined) m.combined_iou[k] = score.iou;
     m.confusion = tally.confusion();
   }
   return m;

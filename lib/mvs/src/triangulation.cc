@@ -183,11 +183,10 @@ PairProjections FitPairProjections(const RpcModel& left, const RpcModel& right, 
           FitProjection(right, right_window, hmin, hmax, frame, fit_options)};
 }
 
-PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const float> disparity,
-                                const ProjectedCrs& crs, std::uint16_t pair_id, const TriangulationLayers& layers,
-                                const TriangulationOptions& options, TriangulationSummary* summary,
-                                std::vector<std::int32_t>* pixels) {
-  const auto start = std::chrono::steady_clock::now();
+namespace {
+
+void CheckTriangulationInputs(const StereoGeometry& geometry, ImageView<const float> disparity,
+                              const TriangulationLayers& layers, const TriangulationOptions& options) {
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "triangulation options: " + why);
   if (!geometry.left || !geometry.right) throw Error(ErrorCategory::kInvalidInput, "triangulation: no cameras");
@@ -197,9 +196,146 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
   CheckLayer(layers.labels.width, layers.labels.height, disparity.width, disparity.height, "label");
   CheckLayer(layers.intensity.width, layers.intensity.height, disparity.width, disparity.height, "intensity");
   CheckLayer(layers.confidence.width, layers.confidence.height, disparity.width, disparity.height, "confidence");
-  const Eigen::Matrix3d left_inverse = geometry.left_map.inverse();
-  const Eigen::Matrix3d right_inverse = geometry.right_map.inverse();
-  if (!left_inverse.allFinite() || !right_inverse.allFinite()) {
+}
+
+// The full-image window of a box of pixels, one pixel wider on each side, at least 2 x 2.
+ImageWindow WindowOfBox(const Eigen::AlignedBox2d& box) {
+  const Eigen::Vector2d lo = box.min().array().floor() - 1.0;
+  const Eigen::Vector2d hi = box.max().array().ceil() + 1.0;
+  return ImageWindow{lo.x(), lo.y(), std::max(2.0, hi.x() - lo.x() + 1), std::max(2.0, hi.y() - lo.y() + 1)};
+}
+
+// What every row of a triangulation reads, and where it writes its points: each row's points go
+// straight into the cloud, at most one a valid disparity from the row's offset.
+struct RowTriangulation {
+  ImageView<const float> disparity;
+  const TriangulationLayers* layers = nullptr;
+  const TriangulationOptions* options = nullptr;
+  const StereoGeometry* geometry = nullptr;
+  Eigen::Matrix3d left_inverse, right_inverse;
+  const ProjectionFit* left_fit = nullptr;
+  const ProjectionFit* right_fit = nullptr;
+  const LocalEnuFrame* frame = nullptr;
+  const LocalMapProjection* map_projection = nullptr;  // may be null
+  bool geodetic_fit = false;                           // its geodetic cubic starts the RPC refinement
+  bool on_rpc = false;
+  const ProjectedCrs* crs = nullptr;
+  std::uint16_t pair_id = 0;
+  const std::vector<std::size_t>* offsets = nullptr;
+  PointCloud* cloud = nullptr;
+  std::vector<float>* angles = nullptr;
+  std::vector<std::uint8_t>* kept = nullptr;
+  std::vector<std::int32_t>* sources = nullptr;  // null without pixels
+
+  // The slot of the row's k-th valid disparity.
+  void Add(int v, std::int64_t k, int u, const MapPoint& e, double h_m, double distance, double angle,
+           RowPoints* out) const {
+    const std::uint8_t label = layers->labels.empty() ? kNoLabel : layers->labels(u, v);
+    const float intensity = layers->intensity.empty() ? 0.0f : layers->intensity(u, v);
+    const float confidence = layers->confidence.empty() ? 1.0f : layers->confidence(u, v);
+    const std::size_t i = (*offsets)[static_cast<std::size_t>(v)] + static_cast<std::size_t>(k);
+    cloud->Set(i, e.easting_m, e.northing_m, h_m, label, intensity, confidence, static_cast<float>(distance), pair_id);
+    (*angles)[i] = static_cast<float>(angle);
+    if (sources != nullptr) (*sources)[i] = v * disparity.width + u;
+    (*kept)[i] = 1;
+    ++out->kept;
+  }
+
+  // Row v's points: intersected on the 3x4 projections, mapped through the map's cubic (else the
+  // CRS), or on the RPCs refined together in *refine.
+  void Row(int v, RowIntersections* refine, RowPoints* out) const {
+    const float* d = disparity.row(v);
+    refine->Clear();
+    for (int u = 0; u < disparity.width; ++u) {
+      if (!std::isfinite(d[u])) continue;
+      const std::int64_t slot = out->valid++;
+      const Eigen::Vector2d p = Apply(left_inverse, u, v);
+      const Eigen::Vector2d q = Apply(right_inverse, u - d[u], v);
+      Ray a, b;
+      Eigen::Vector3d X;
+      double distance = 0, angle = 0;
+      if (!RayOf(left_fit->P, p, &a) || !RayOf(right_fit->P, q, &b) || !Intersect(a, b, &X, &distance, &angle)) {
+        ++out->dropped_numerical;
+        continue;
+      }
+      if (angle < options->min_intersection_deg) {
+        ++out->dropped_angle;
+        continue;
+      }
+      if (distance > options->max_residual_m) {
+        ++out->dropped_residual;
+        continue;
+      }
+      const EnuPoint enu{X.x(), X.y(), X.z()};
+      MapPoint e;
+      GeodeticPoint g;
+      const bool mapped = map_projection && map_projection->Contains(enu);
+      if (on_rpc) {
+        const bool from_fit = mapped && geodetic_fit;
+        refine->Push(slot, u, p, q, from_fit ? map_projection->Geodetic(enu) : frame->ToGeodetic(enu), distance, angle);
+        continue;
+      }
+      if (mapped) {
+        map_projection->Map(enu, &e.easting_m, &e.northing_m, &g.h_m);
+      } else {
+        g = frame->ToGeodetic(enu);
+        e = crs->Forward(g.lon_deg, g.lat_deg);
+      }
+      Add(v, slot, u, e, g.h_m, distance, angle, out);
+    }
+    if (on_rpc) Refined(v, refine, out);
+  }
+
+  // The row's points refined on the RPCs, back into the frame (a closed form) and through the map's
+  // cubic, else the CRS itself.
+  void Refined(int v, RowIntersections* refine, RowPoints* out) const {
+    RefineOnRpcs(*geometry->left, *geometry->right, refine->Points());
+    for (std::size_t i = 0; i < refine->u.size(); ++i) {
+      if (!refine->ok[i]) {
+        ++out->dropped_numerical;
+        continue;
+      }
+      const GeodeticPoint g{refine->lon[i], refine->lat[i], refine->h[i]};
+      const EnuPoint enu = frame->FromGeodetic(g);
+      MapPoint e;
+      if (map_projection && map_projection->Contains(enu)) {
+        double h_m = 0;
+        map_projection->Map(enu, &e.easting_m, &e.northing_m, &h_m);
+      } else {
+        e = crs->Forward(g.lon_deg, g.lat_deg);
+      }
+      Add(v, refine->slot[i], refine->u[i], e, g.h_m, refine->distance[i], refine->angle[i], out);
+    }
+  }
+};
+
+// Removes the slots of dropped points from the cloud and its side lists.
+void CompactKept(const std::vector<std::uint8_t>& kept, PointCloud* cloud, std::vector<float>* angles,
+                 std::vector<std::int32_t>* sources) {
+  cloud->KeepIf(kept);
+  std::size_t out = 0;
+  for (std::size_t i = 0; i < kept.size(); ++i) {
+    if (!kept[i]) continue;
+    (*angles)[out] = (*angles)[i];
+    if (sources != nullptr) (*sources)[out] = (*sources)[i];
+    ++out;
+  }
+  angles->resize(out);
+  if (sources != nullptr) sources->resize(out);
+}
+
+}  // namespace
+
+PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const float> disparity,
+                                const ProjectedCrs& crs, std::uint16_t pair_id, const TriangulationLayers& layers,
+                                const TriangulationOptions& options, TriangulationSummary* summary,
+                                std::vector<std::int32_t>* pixels) {
+  const auto start = std::chrono::steady_clock::now();
+  CheckTriangulationInputs(geometry, disparity, layers, options);
+  RowTriangulation t;
+  t.left_inverse = geometry.left_map.inverse();
+  t.right_inverse = geometry.right_map.inverse();
+  if (!t.left_inverse.allFinite() || !t.right_inverse.allFinite()) {
     throw Error(ErrorCategory::kInvalidInput, "triangulation: a rectifying map is singular");
   }
 
@@ -209,8 +345,8 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
     const float* d = disparity.row(v);
     for (int u = 0; u < disparity.width; ++u) {
       if (!std::isfinite(d[u])) continue;
-      left_box.extend(Apply(left_inverse, u, v));
-      right_box.extend(Apply(right_inverse, u - d[u], v));
+      left_box.extend(Apply(t.left_inverse, u, v));
+      right_box.extend(Apply(t.right_inverse, u - d[u], v));
     }
   }
   TriangulationSummary local;
@@ -222,31 +358,20 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
     if (pixels != nullptr) pixels->clear();
     return cloud;
   }
-  const auto window_of = [](const Eigen::AlignedBox2d& box) {
-    const Eigen::Vector2d lo = box.min().array().floor() - 1.0;
-    const Eigen::Vector2d hi = box.max().array().ceil() + 1.0;
-    return ImageWindow{lo.x(), lo.y(), std::max(2.0, hi.x() - lo.x() + 1), std::max(2.0, hi.y() - lo.y() + 1)};
-  };
-  const PairProjections fits = FitPairProjections(*geometry.left, *geometry.right, window_of(left_box),
-                                                  window_of(right_box), geometry.min_h_m, geometry.max_h_m, options);
-  const ProjectionFit& left_fit = fits.left;
-  const ProjectionFit& right_fit = fits.right;
-  const LocalEnuFrame& frame = fits.left.frame;
-  local.left_fit_max_px = left_fit.summary.max_px;
-  local.right_fit_max_px = right_fit.summary.max_px;
+  const PairProjections fits = FitPairProjections(*geometry.left, *geometry.right, WindowOfBox(left_box),
+                                                  WindowOfBox(right_box), geometry.min_h_m, geometry.max_h_m, options);
+  local.left_fit_max_px = fits.left.summary.max_px;
+  local.right_fit_max_px = fits.right.summary.max_px;
   // TriangulationOptions::rpc_above_fit_px: a camera approximation worse than asked for is not used alone.
-  const bool on_rpc =
+  local.refined_on_rpc =
       options.refine_on_rpc || (options.rpc_above_fit_px > 0 &&
                                 std::max(local.left_fit_max_px, local.right_fit_max_px) > options.rpc_above_fit_px);
-  local.refined_on_rpc = on_rpc;
   // The exact chain's cubics over the job's box: the map coordinates of the points, and on the RPCs
   // the geodetic start of each point's refinement.
   const std::unique_ptr<LocalMapProjection> map_projection =
-      JobMapProjection(*geometry.left, window_of(left_box), geometry.min_h_m, geometry.max_h_m, frame, crs);
+      JobMapProjection(*geometry.left, WindowOfBox(left_box), geometry.min_h_m, geometry.max_h_m, fits.left.frame, crs);
 
-  const bool geodetic_fit = map_projection && map_projection->max_geodetic_error_m() < kLocalMapBoundM;
-  // Each row's points go straight into the cloud, at most one a valid disparity from the row's
-  // offset; the slots of dropped points are removed after.
+  // The slots of dropped points are removed after.
   std::vector<RowPoints> rows(static_cast<std::size_t>(disparity.height));
   std::vector<std::size_t> offsets(static_cast<std::size_t>(disparity.height) + 1, 0);
   for (int v = 0; v < disparity.height; ++v) {
@@ -259,6 +384,23 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
   std::vector<float> angles(offsets.back());
   std::vector<std::uint8_t> kept(offsets.back(), 0);
   std::vector<std::int32_t> sources(pixels != nullptr ? offsets.back() : 0);
+  t.disparity = disparity;
+  t.layers = &layers;
+  t.options = &options;
+  t.geometry = &geometry;
+  t.left_fit = &fits.left;
+  t.right_fit = &fits.right;
+  t.frame = &fits.left.frame;
+  t.map_projection = map_projection.get();
+  t.geodetic_fit = map_projection && map_projection->max_geodetic_error_m() < kLocalMapBoundM;
+  t.on_rpc = local.refined_on_rpc;
+  t.crs = &crs;
+  t.pair_id = pair_id;
+  t.offsets = &offsets;
+  t.cloud = &cloud;
+  t.angles = &angles;
+  t.kept = &kept;
+  t.sources = pixels != nullptr ? &sources : nullptr;
   std::string failure;
   LoopFailure other_failure;  // anything else thrown in the region (memory), rethrown after it
 #pragma omp parallel
@@ -267,81 +409,8 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
 #pragma omp for schedule(dynamic, 8)
     for (int v = 0; v < disparity.height; ++v)
       other_failure.Run([&] {
-        RowPoints& out = rows[static_cast<std::size_t>(v)];
-        const float* d = disparity.row(v);
-        refine.Clear();
-        // The slot of the row's k-th valid disparity.
-        const auto add = [&](std::int64_t k, int u, const MapPoint& e, double h_m, double distance, double angle) {
-          const std::uint8_t label = layers.labels.empty() ? kNoLabel : layers.labels(u, v);
-          const float intensity = layers.intensity.empty() ? 0.0f : layers.intensity(u, v);
-          const float confidence = layers.confidence.empty() ? 1.0f : layers.confidence(u, v);
-          const std::size_t i = offsets[static_cast<std::size_t>(v)] + static_cast<std::size_t>(k);
-          cloud.Set(i, e.easting_m, e.northing_m, h_m, label, intensity, confidence, static_cast<float>(distance),
-                    pair_id);
-          angles[i] = static_cast<float>(angle);
-          if (pixels != nullptr) sources[i] = v * disparity.width + u;
-          kept[i] = 1;
-          ++out.kept;
-        };
         try {
-          for (int u = 0; u < disparity.width; ++u) {
-            if (!std::isfinite(d[u])) continue;
-            const std::int64_t slot = out.valid++;
-            const Eigen::Vector2d p = Apply(left_inverse, u, v);
-            const Eigen::Vector2d q = Apply(right_inverse, u - d[u], v);
-            Ray a, b;
-            Eigen::Vector3d X;
-            double distance = 0, angle = 0;
-            if (!RayOf(left_fit.P, p, &a) || !RayOf(right_fit.P, q, &b) || !Intersect(a, b, &X, &distance, &angle)) {
-              ++out.dropped_numerical;
-              continue;
-            }
-            if (angle < options.min_intersection_deg) {
-              ++out.dropped_angle;
-              continue;
-            }
-            if (distance > options.max_residual_m) {
-              ++out.dropped_residual;
-              continue;
-            }
-            const EnuPoint enu{X.x(), X.y(), X.z()};
-            MapPoint e;
-            GeodeticPoint g;
-            const bool mapped = map_projection && map_projection->Contains(enu);
-            if (on_rpc) {
-              const bool from_fit = mapped && geodetic_fit;
-              refine.Push(slot, u, p, q, from_fit ? map_projection->Geodetic(enu) : frame.ToGeodetic(enu), distance,
-                          angle);
-              continue;
-            }
-            if (mapped) {
-              map_projection->Map(enu, &e.easting_m, &e.northing_m, &g.h_m);
-            } else {
-              g = frame.ToGeodetic(enu);
-              e = crs.Forward(g.lon_deg, g.lat_deg);
-            }
-            add(slot, u, e, g.h_m, distance, angle);
-          }
-          if (on_rpc) {
-            RefineOnRpcs(*geometry.left, *geometry.right, refine.Points());
-            for (std::size_t i = 0; i < refine.u.size(); ++i) {
-              if (!refine.ok[i]) {
-                ++out.dropped_numerical;
-                continue;
-              }
-              // Back into the frame (a closed form) and through the map's cubic, else the CRS itself.
-              const GeodeticPoint g{refine.lon[i], refine.lat[i], refine.h[i]};
-              const EnuPoint enu = frame.FromGeodetic(g);
-              MapPoint e;
-              if (map_projection && map_projection->Contains(enu)) {
-                double h_m = 0;
-                map_projection->Map(enu, &e.easting_m, &e.northing_m, &h_m);
-              } else {
-                e = crs.Forward(g.lon_deg, g.lat_deg);
-              }
-              add(refine.slot[i], refine.u[i], e, g.h_m, refine.distance[i], refine.angle[i]);
-            }
-          }
+          t.Row(v, &refine, &rows[static_cast<std::size_t>(v)]);
         } catch (const Error& error) {
 #pragma omp critical(satstereo_triangulation_failure)
           if (failure.empty()) failure = error.what();
@@ -359,18 +428,7 @@ PointCloud TriangulateDisparity(const StereoGeometry& geometry, ImageView<const 
     local.dropped_angle += r.dropped_angle;
     local.dropped_numerical += r.dropped_numerical;
   }
-  if (total < static_cast<std::int64_t>(cloud.size())) {
-    cloud.KeepIf(kept);
-    std::size_t out = 0;
-    for (std::size_t i = 0; i < kept.size(); ++i) {
-      if (!kept[i]) continue;
-      angles[out] = angles[i];
-      if (pixels != nullptr) sources[out] = sources[i];
-      ++out;
-    }
-    angles.resize(out);
-    if (pixels != nullptr) sources.resize(out);
-  }
+  if (total < static_cast<std::int64_t>(cloud.size())) CompactKept(kept, &cloud, &angles, t.sources);
   if (pixels != nullptr) *pixels = std::move(sources);
   local.triangulated = static_cast<std::int64_t>(cloud.size());
   local.median_residual_m = Median(cloud.residual_m);

@@ -79,63 +79,187 @@ const std::vector<std::string>& RunOutputNames() {
   return names;
 }
 
-PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const FinishOptions& options) {
-  const auto start = Clock::now();
-  const RunFolderLock folder(run_dir, RunFolderLock::Mode::kExclusive, "finish");
-  const PipelineConfig& config = plan.config;
-  // The jobs as this process ran them, else as their folders hold them.
+namespace {
+
+// The jobs as this process ran them, else as their folders hold them.
+std::vector<JobStatus> JobStatuses(const RunPlan& plan, const std::string& run_dir, const FinishOptions& options) {
   std::vector<JobStatus> statuses = options.job_statuses;
-  if (statuses.size() != plan.jobs.size()) {
-    statuses.assign(plan.jobs.size(), JobStatus{});
-    for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
-      if (std::optional<JobStatus> s = ReadJobStatus(plan, run_dir, plan.jobs[k])) {
-        statuses[k] = *s;
-      } else {
-        statuses[k].state = JobState::kFailed;
-        statuses[k].reason = kJobNotRun;
-      }
+  if (statuses.size() == plan.jobs.size()) return statuses;
+  statuses.assign(plan.jobs.size(), JobStatus{});
+  for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
+    if (std::optional<JobStatus> s = ReadJobStatus(plan, run_dir, plan.jobs[k])) {
+      statuses[k] = *s;
+    } else {
+      statuses[k].state = JobState::kFailed;
+      statuses[k].reason = kJobNotRun;
     }
   }
-  CheckSomeJobFinished(statuses);  // as dsm refuses a run without a point
-  // The fused tiles, each fused from the jobs finished now.
+  return statuses;
+}
+
+// Which fused tiles are there, each fused from the jobs finished now; the others' names, and the jobs
+// the tiles lack.
+struct FusedTiles {
+  std::vector<bool> present;
+  std::vector<std::string> missing;
+  std::vector<int> missing_jobs;  // sorted, once each
+};
+
+FusedTiles FindFusedTiles(const RunPlan& plan, const std::string& run_dir, const std::vector<JobStatus>& statuses) {
   std::vector<std::optional<JobState>> states(plan.jobs.size());
   for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
     if (statuses[k].state != JobState::kBusy) states[k] = statuses[k].state;  // busy: no result yet
   }
-  std::vector<bool> present(plan.fusion_tiles.size(), false);
-  std::vector<std::string> missing;
-  std::vector<int> missing_jobs;
+  FusedTiles out;
+  out.present.assign(plan.fusion_tiles.size(), false);
   for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
     const FusionTilePlan& tile = plan.fusion_tiles[t];
     std::vector<int> finished, lacking;
     SplitTileJobs(tile, states, &finished, &lacking);
-    missing_jobs.insert(missing_jobs.end(), lacking.begin(), lacking.end());
-    present[t] = ReadFusedTileKey(FusedTilePath(run_dir, tile)) == FusedTileKey(plan, finished);
-    if (!present[t]) missing.push_back(tile.name);
+    out.missing_jobs.insert(out.missing_jobs.end(), lacking.begin(), lacking.end());
+    out.present[t] = ReadFusedTileKey(FusedTilePath(run_dir, tile)) == FusedTileKey(plan, finished);
+    if (!out.present[t]) out.missing.push_back(tile.name);
   }
-  std::sort(missing_jobs.begin(), missing_jobs.end());
-  missing_jobs.erase(std::unique(missing_jobs.begin(), missing_jobs.end()), missing_jobs.end());
-  if (!missing.empty() && !options.allow_missing) {
-    std::string names;
-    for (std::size_t i = 0; i < missing.size() && i < 20; ++i) {
-      if (i > 0) names += ", ";
-      names += missing[i];
-    }
-    if (missing.size() > 20) names += ", ... (" + std::to_string(missing.size()) + " in all)";
-    // Why: the jobs those tiles lack, by name and reason (a failed batch task's log may be gone).
-    std::string jobs;
-    for (std::size_t i = 0; i < missing_jobs.size() && i < 10; ++i) {
-      const std::size_t k = static_cast<std::size_t>(missing_jobs[i]);
-      jobs += (i > 0 ? "; " : "") + std::to_string(plan.jobs[k].id) + " (" + plan.jobs[k].name +
-              "): " + (statuses[k].state == JobState::kBusy ? "running" : statuses[k].reason);
-    }
-    if (missing_jobs.size() > 10) jobs += "; ... (" + std::to_string(missing_jobs.size()) + " in all)";
-    if (!jobs.empty()) jobs = "; they need jobs that have not finished: " + jobs;
-    throw Error(ErrorCategory::kInvalidInput, run_dir + ": fusion tiles missing or older than their jobs: " + names +
-                                                  jobs +
-                                                  "; run satstereo run and fuse, or finish without them "
-                                                  "(--allow-missing)");
+  std::sort(out.missing_jobs.begin(), out.missing_jobs.end());
+  out.missing_jobs.erase(std::unique(out.missing_jobs.begin(), out.missing_jobs.end()), out.missing_jobs.end());
+  return out;
+}
+
+// Error(kInvalidInput) naming the missing tiles and why: the jobs they lack, by name and reason (a
+// failed batch task's log may be gone).
+[[noreturn]] void RefuseMissingTiles(const RunPlan& plan, const std::string& run_dir,
+                                     const std::vector<JobStatus>& statuses, const FusedTiles& tiles) {
+  std::string names;
+  for (std::size_t i = 0; i < tiles.missing.size() && i < 20; ++i) {
+    if (i > 0) names += ", ";
+    names += tiles.missing[i];
   }
+  if (tiles.missing.size() > 20) names += ", ... (" + std::to_string(tiles.missing.size()) + " in all)";
+  std::string jobs;
+  for (std::size_t i = 0; i < tiles.missing_jobs.size() && i < 10; ++i) {
+    const std::size_t k = static_cast<std::size_t>(tiles.missing_jobs[i]);
+    jobs += (i > 0 ? "; " : "") + std::to_string(plan.jobs[k].id) + " (" + plan.jobs[k].name +
+            "): " + (statuses[k].state == JobState::kBusy ? "running" : statuses[k].reason);
+  }
+  if (tiles.missing_jobs.size() > 10) jobs += "; ... (" + std::to_string(tiles.missing_jobs.size()) + " in all)";
+  if (!jobs.empty()) jobs = "; they need jobs that have not finished: " + jobs;
+  throw Error(ErrorCategory::kInvalidInput, run_dir + ": fusion tiles missing or older than their jobs: " + names +
+                                                jobs +
+                                                "; run satstereo run and fuse, or finish without them "
+                                                "(--allow-missing)");
+}
+
+// The run's counts of jobs and points.
+PipelineSummary CountJobs(const std::vector<JobStatus>& statuses) {
+  PipelineSummary summary;
+  summary.jobs = static_cast<int>(statuses.size());
+  for (const JobStatus& s : statuses) {
+    summary.done += s.finished();
+    summary.reused += s.state == JobState::kReused || (s.state == JobState::kDone && s.reused_after_unix_s > 0);
+    summary.failed += s.state == JobState::kFailed;
+    summary.outside += s.state == JobState::kOutside;
+    if (s.finished()) summary.points += s.points;
+  }
+  return summary;
+}
+
+void AddCounts(const FusedTileCounts& tile, FusedTileCounts* sum) {
+  sum->points_in += tile.points_in;
+  sum->cells_valid += tile.cells_valid;
+  sum->cells_filled += tile.cells_filled;
+  sum->cells_from_neighbours += tile.cells_from_neighbours;
+  sum->ground_points_dropped += tile.ground_points_dropped;
+}
+
+// Writes every output of the run into `staging`, report.json last, and returns the summary.
+PipelineSummary WriteOutputs(const RunPlan& plan, const std::string& run_dir, const FinishOptions& options,
+                             const std::vector<JobStatus>& statuses, const FusedTiles& tiles, const fs::path& staging,
+                             Clock::time_point start) {
+  const PipelineConfig& config = plan.config;
+  const bool labels = !config.labels.empty();
+  FusedTileFile tile;  // one buffer for every read
+  const auto read = [&](std::size_t t) -> FusedTileFile& {
+    ReadFusedTileFile(FusedTilePath(run_dir, plan.fusion_tiles[t]), &tile);
+    return tile;
+  };
+  // Flat regions across tiles (labels only): a first pass finds them, a second (over the tiles
+  // they touch) their median heights.
+  TiledFlatRegions flat(labels ? config.flat_regions : FlatRegionOptions{}, plan.grid.width);
+  FlatRegionSummary flat_summary;
+  if (labels && !config.flat_regions.labels.empty()) {
+    for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
+      if (tiles.present[t]) flat.Scan(read(t).rasters);
+    }
+    flat.Join();
+    for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
+      const FusionTilePlan& f = plan.fusion_tiles[t];
+      if (tiles.present[t] && flat.NeedsRefine(f.col0, f.row0)) flat.Refine(read(t).rasters);
+    }
+    flat_summary = flat.Resolve();
+  }
+  options.progress.Report(0.2, "finish: flat regions");
+  FusionFileOptions files;
+  files.labels = labels;
+  files.filled = config.fusion.fill_holes;
+  files.vertical.name = config.vertical_datum;
+  std::optional<GeoidOnGrid> geoid;
+  if (!files.vertical.ellipsoidal()) geoid.emplace(files.vertical, plan.grid);
+  FusedRasterFiles mosaic(staging.string(), plan.grid, files);
+  PreviewSamples preview(plan.grid);
+  FusedTileCounts counts;
+  for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
+    if (!tiles.present[t]) continue;
+    read(t);
+    if (labels) flat.Apply(&tile.rasters);
+    if (geoid) geoid->ToOrthometric(&tile.rasters);
+    mosaic.Write(tile.rasters);
+    preview.Take(tile.rasters);
+    AddCounts(tile.counts, &counts);
+    options.progress.Report(0.2 + 0.5 * (t + 1) / plan.fusion_tiles.size(), "finish: mosaics");
+  }
+  // The files are independent: the two clouds (the longest), the preview and each raster's COG copy
+  // run side by side on the run's threads.
+  std::vector<std::function<void()>> writes;
+  const GeoidOnGrid* undulations = geoid ? &*geoid : nullptr;
+  if (config.write_cloud) {
+    writes.push_back(
+        [&] { WriteCloud<CloudPlyFile>(staging / "cloud.ply", plan, run_dir, statuses, files.vertical, undulations); });
+    writes.push_back(
+        [&] { WriteCloud<CloudLasFile>(staging / "cloud.las", plan, run_dir, statuses, files.vertical, undulations); });
+  }
+  writes.push_back([&] { WritePreview((staging / "preview.png").string(), plan.grid, preview, labels); });
+  for (std::function<void()>& commit : mosaic.CommitTasks()) writes.push_back(std::move(commit));
+  RunConcurrently(writes, UsableThreadCount(config.threads));
+  WriteJsonFile((staging / "config.effective.json").string(), PipelineConfigToJson(config));
+
+  PipelineSummary summary = CountJobs(statuses);
+  const std::int64_t cells = std::int64_t{plan.grid.width} * plan.grid.height;
+  summary.completeness = static_cast<double>(counts.cells_valid) / std::max<std::int64_t>(1, cells);
+  internal::RunReport report;
+  report.plan = &plan;
+  report.run_dir = run_dir;
+  report.statuses = &statuses;
+  report.counts = counts;
+  report.flat = &flat_summary;
+  report.missing_tiles = tiles.missing;
+  report.missing_jobs = tiles.missing_jobs;
+  report.seconds = options.seconds;
+  report.seconds["write"] = SecondsSince(start);
+  report.seconds["total"] = options.seconds_before + SecondsSince(start);
+  report.summary = &summary;
+  WriteJsonFile((staging / "report.json").string(), internal::ReportToJson(report));
+  return summary;
+}
+
+}  // namespace
+
+PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const FinishOptions& options) {
+  const auto start = Clock::now();
+  const RunFolderLock folder(run_dir, RunFolderLock::Mode::kExclusive, "finish");
+  const std::vector<JobStatus> statuses = JobStatuses(plan, run_dir, options);
+  CheckSomeJobFinished(statuses);  // as dsm refuses a run without a point
+  const FusedTiles tiles = FindFusedTiles(plan, run_dir, statuses);
+  if (!tiles.missing.empty() && !options.allow_missing) RefuseMissingTiles(plan, run_dir, statuses, tiles);
   const fs::path staging = fs::path(run_dir) / ".staging";
   std::error_code ec;
   fs::remove_all(staging, ec);
@@ -143,91 +267,7 @@ PipelineSummary FinishRun(const RunPlan& plan, const std::string& run_dir, const
   if (ec) throw Error(ErrorCategory::kIo, staging.string() + ": cannot create: " + ec.message());
   PipelineSummary summary;
   try {
-    const bool labels = !config.labels.empty();
-    FusedTileFile tile;  // one buffer for every read
-    const auto read = [&](std::size_t t) -> FusedTileFile& {
-      ReadFusedTileFile(FusedTilePath(run_dir, plan.fusion_tiles[t]), &tile);
-      return tile;
-    };
-    // Flat regions across tiles (labels only): a first pass finds them, a second (over the tiles
-    // they touch) their median heights.
-    TiledFlatRegions flat(labels ? config.flat_regions : FlatRegionOptions{}, plan.grid.width);
-    FlatRegionSummary flat_summary;
-    if (labels && !config.flat_regions.labels.empty()) {
-      for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
-        if (present[t]) flat.Scan(read(t).rasters);
-      }
-      flat.Join();
-      for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
-        const FusionTilePlan& tile = plan.fusion_tiles[t];
-        if (present[t] && flat.NeedsRefine(tile.col0, tile.row0)) flat.Refine(read(t).rasters);
-      }
-      flat_summary = flat.Resolve();
-    }
-    options.progress.Report(0.2, "finish: flat regions");
-    FusionFileOptions files;
-    files.labels = labels;
-    files.filled = config.fusion.fill_holes;
-    files.vertical.name = config.vertical_datum;
-    std::optional<GeoidOnGrid> geoid;
-    if (!files.vertical.ellipsoidal()) geoid.emplace(files.vertical, plan.grid);
-    FusedRasterFiles mosaic(staging.string(), plan.grid, files);
-    PreviewSamples preview(plan.grid);
-    FusedTileCounts counts;
-    for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
-      if (!present[t]) continue;
-      read(t);
-      if (labels) flat.Apply(&tile.rasters);
-      if (geoid) geoid->ToOrthometric(&tile.rasters);
-      mosaic.Write(tile.rasters);
-      preview.Take(tile.rasters);
-      counts.points_in += tile.counts.points_in;
-      counts.cells_valid += tile.counts.cells_valid;
-      counts.cells_filled += tile.counts.cells_filled;
-      counts.cells_from_neighbours += tile.counts.cells_from_neighbours;
-      counts.ground_points_dropped += tile.counts.ground_points_dropped;
-      options.progress.Report(0.2 + 0.5 * (t + 1) / plan.fusion_tiles.size(), "finish: mosaics");
-    }
-    // The files are independent: the two clouds (the longest), the preview and each raster's COG copy
-    // run side by side on the run's threads.
-    std::vector<std::function<void()>> writes;
-    const GeoidOnGrid* undulations = geoid ? &*geoid : nullptr;
-    if (config.write_cloud) {
-      writes.push_back([&] {
-        WriteCloud<CloudPlyFile>(staging / "cloud.ply", plan, run_dir, statuses, files.vertical, undulations);
-      });
-      writes.push_back([&] {
-        WriteCloud<CloudLasFile>(staging / "cloud.las", plan, run_dir, statuses, files.vertical, undulations);
-      });
-    }
-    writes.push_back([&] { WritePreview((staging / "preview.png").string(), plan.grid, preview, labels); });
-    for (std::function<void()>& commit : mosaic.CommitTasks()) writes.push_back(std::move(commit));
-    RunConcurrently(writes, UsableThreadCount(config.threads));
-    WriteJsonFile((staging / "config.effective.json").string(), PipelineConfigToJson(config));
-
-    const std::int64_t cells = std::int64_t{plan.grid.width} * plan.grid.height;
-    summary.jobs = static_cast<int>(plan.jobs.size());
-    for (const JobStatus& s : statuses) {
-      summary.done += s.finished();
-      summary.reused += s.state == JobState::kReused || (s.state == JobState::kDone && s.reused_after_unix_s > 0);
-      summary.failed += s.state == JobState::kFailed;
-      summary.outside += s.state == JobState::kOutside;
-      if (s.finished()) summary.points += s.points;
-    }
-    summary.completeness = static_cast<double>(counts.cells_valid) / std::max<std::int64_t>(1, cells);
-    internal::RunReport report;
-    report.plan = &plan;
-    report.run_dir = run_dir;
-    report.statuses = &statuses;
-    report.counts = counts;
-    report.flat = &flat_summary;
-    report.missing_tiles = missing;
-    report.missing_jobs = missing_jobs;
-    report.seconds = options.seconds;
-    report.seconds["write"] = SecondsSince(start);
-    report.seconds["total"] = options.seconds_before + SecondsSince(start);
-    report.summary = &summary;
-    WriteJsonFile((staging / "report.json").string(), internal::ReportToJson(report));
+    summary = WriteOutputs(plan, run_dir, options, statuses, tiles, staging, start);
     for (const std::string& name : RunOutputNames()) {
       const fs::path from = staging / name;
       if (!fs::exists(from, ec)) continue;

@@ -514,44 +514,38 @@ std::array<double, 2> NeighbourHeights(const RunPlan& plan, const std::array<dou
   return {std::max(lo, plan.min_h), std::min(hi, plan.max_h)};
 }
 
-RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, PlanSummary* summary_out) {
-  const auto start = Clock::now();
-  std::string why;
-  if (!config_in.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "configuration: " + why);
-  UseThreads(config_in.threads);
-  RunPlan plan;
-  plan.created = {LibraryVersion(), Invocation(), UtcTimeNow()};
-  plan.config = config_in;
-  PipelineConfig& config = plan.config;
-  for (std::string& image : config.images) image = AbsoluteImageSpec(image);
+namespace {
+
+// The configuration as the plan holds it: paths absolute, each pair once. Errors: kIo (a geoid grid
+// that is not there).
+void Normalize(PipelineConfig* config) {
+  for (std::string& image : config->images) image = AbsoluteImageSpec(image);
   // A pair given again, in either order, would match the same views twice: each runs once.
   std::set<std::pair<int, int>> given;
   std::vector<std::array<int, 2>> unique;
-  for (const auto& p : config.pairs) {
+  for (const auto& p : config->pairs) {
     if (given.insert({std::min(p[0], p[1]), std::max(p[0], p[1])}).second) unique.push_back(p);
   }
-  if (unique.size() < config.pairs.size()) {
-    LogWarning("pairs: " + std::to_string(config.pairs.size() - unique.size()) +
+  if (unique.size() < config->pairs.size()) {
+    LogWarning("pairs: " + std::to_string(config->pairs.size() - unique.size()) +
                " given again (in either order), each runs once");
-    config.pairs = std::move(unique);
+    config->pairs = std::move(unique);
   }
-  for (std::string& labels : config.labels) labels = Absolute(labels);
-  config.dem = Absolute(config.dem);
-  config.geoid = Absolute(config.geoid);
-  if (config.vertical_datum != "ellipsoid" && config.vertical_datum != "egm96") {
-    config.vertical_datum = Absolute(config.vertical_datum);
-    if (!fs::is_regular_file(config.vertical_datum)) {
-      throw Error(ErrorCategory::kIo, config.vertical_datum + ": vertical_datum: no such geoid grid");
+  for (std::string& labels : config->labels) labels = Absolute(labels);
+  config->dem = Absolute(config->dem);
+  config->geoid = Absolute(config->geoid);
+  if (config->vertical_datum != "ellipsoid" && config->vertical_datum != "egm96") {
+    config->vertical_datum = Absolute(config->vertical_datum);
+    if (!fs::is_regular_file(config->vertical_datum)) {
+      throw Error(ErrorCategory::kIo, config->vertical_datum + ": vertical_datum: no such geoid grid");
     }
   }
-  (void)VerticalDatum{config.vertical_datum}.GridPath();  // egm96's grid must be installed: said now, not at the end
+  (void)VerticalDatum{config->vertical_datum}.GridPath();  // egm96's grid must be installed: said now, not at the end
+}
 
-  // Views.
-  auto t = Clock::now();
-  const RunInputs in = internal::LoadRunInputs(config);
-  plan.input_fingerprints = internal::ViewFingerprints(config, in);
-  // What every job would refuse, refused once here: the jobs resample 8- and 16-bit images and UInt8
-  // labels.
+// What every job would refuse, refused once here: the jobs resample 8- and 16-bit images and UInt8
+// labels of their images' size.
+void CheckPixelTypes(const PipelineConfig& config, const RunInputs& in) {
   for (const ImageSpec& spec : in.specs) {
     const PixelType type = RasterDataset(spec.image).pixel_type(1);
     if (type != PixelType::kUInt8 && type != PixelType::kUInt16) {
@@ -572,126 +566,131 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
                       std::to_string(in.views[i].height));
     }
   }
-  // Heights for the AOI and the windows: the given range, the DEM's range, or the RPCs' height
-  // offsets +- 100 m (SIFT gives each tile its own range later).
-  double min_h = 0, max_h = 0;
-  if (config.height_range) {
-    min_h = (*config.height_range)[0];
-    max_h = (*config.height_range)[1];
-  } else if (in.dem) {
-    min_h = in.dem->min_h() - config.height_margin_m;
-    max_h = in.dem->max_h() + config.height_margin_m;
-    if (in.geoid) {
-      min_h -= 120;  // the geoid's range of undulation, until the tiles measure it
-      max_h += 120;
-    }
-  } else {
-    double mean = 0;
-    for (const ViewInfo& v : in.views) mean += v.rpc.height_off / static_cast<double>(in.views.size());
-    min_h = mean - 100;
-    max_h = mean + 100;
-  }
-  Aoi aoi = ResolveAoi(config, in.views, min_h, max_h);
-  plan.seconds["views"] = SecondsSince(t);
-  progress.Report(0.01, "plan: views");
+}
 
-  // Heights when none are given: SIFT matches of one pair over the AOI (HeightWindows). The RPCs' height offsets
-  // can be far from the scene (cropped or refitted RPCs), which moves every footprint: the AOI and the
-  // pairs' overlaps are measured again with the heights found.
-  plan.height_source = config.height_range ? "given"
-                       : in.dem            ? "DEM " + config.dem
-                                           : "the RPCs' height offsets +- 100 m";
-  if (!config.height_range && !in.dem) {
-    t = Clock::now();
-    if (const std::optional<std::array<int, 2>> pair = HeightPair(config, in.views, aoi.lonlat)) {
-      const ViewInfo& l = in.views[static_cast<std::size_t>((*pair)[0])];
-      const ViewInfo& r = in.views[static_cast<std::size_t>((*pair)[1])];
-      const std::array<double, 4> box{aoi.map.min_e, aoi.map.min_n, aoi.map.max_e, aoi.map.max_n};
-      TileRectifyRequest q;
-      q.tile = WindowOf(l.rpc, l.width, l.height, box, aoi.crs, l.rpc.height_off - l.rpc.height_scale,
-                        l.rpc.height_off + l.rpc.height_scale);
-      q.has_height_range = false;
-      q.dem_margin_m = config.height_margin_m;
-      q.correct_pointing = false;
-      q.crops = false;
-      const std::vector<PixelWindow> windows = HeightWindows(q.tile);
-      const RasterDataset li(in.specs[static_cast<std::size_t>((*pair)[0])].image);
-      const RasterDataset ri(in.specs[static_cast<std::size_t>((*pair)[1])].image);
-      // SIFT's heights with support (RobustHeightRange: a false match stands alone where true ones
-      // gather), pooled over the windows so that one window's false matches are a small share; every
-      // window's dense heights pooled likewise.
-      const MatchHeightOptions robust = RpcHeightValidity(l.rpc, r.rpc);
-      std::vector<double> pooled;
-      std::vector<std::pair<PixelWindow, std::array<double, 2>>> found;
-      std::vector<int> found_matches;
-      std::string failure;
-      // SIFT's heights of every window, pooled, are the hint (the RPCs' height offsets +- 100 m when
-      // SIFT finds too few); each window's dense match at a quarter of the resolution confirms or widens
-      // it (dense_heights.h) and gives the window's heights.
-      std::vector<double> sift;
-      for (const PixelWindow& w : windows) {
-        q.tile = w;
-        try {
-          const RectifiedTile estimate = RectifyTile(li, ri, l.rpc, r.rpc, q);
-          if (windows.size() == 1) plan.height_matches = estimate.image_matches;
-          sift.insert(sift.end(), estimate.sift_heights.begin(), estimate.sift_heights.end());
-        } catch (const Error& e) {
-          if (e.category() != ErrorCategory::kNoOverlap) throw;
-          failure = e.what();
-        }
-      }
-      const std::array<double, 2> hint = RobustHeightRange(sift, robust).value_or(std::array<double, 2>{min_h, max_h});
-      for (const PixelWindow& w : windows) {
-        try {
-          const internal::DenseHeights dense = internal::MeasureHeightsDensely(
-              li, ri, l.rpc, r.rpc, w, hint[0], hint[1], robust.valid_min_h_m, robust.valid_max_h_m);
-          pooled.insert(pooled.end(), dense.heights.begin(), dense.heights.end());
-          int counted = 0;
-          if (const auto own =
-                  RobustHeightRange(dense.heights, DenseHeightOptions(robust, dense.heights.size()), &counted)) {
-            found.push_back({w, *own});
-            found_matches.push_back(counted);
-          }
-        } catch (const Error& e) {
-          failure = e.what();
-        }
-      }
-      std::sort(pooled.begin(), pooled.end());
+// Heights for the AOI and the windows: the given range, the DEM's range, or the RPCs' height
+// offsets +- 100 m (SIFT gives the scene and each tile its own range later).
+std::array<double, 2> FirstHeights(const PipelineConfig& config, const RunInputs& in) {
+  if (config.height_range) return *config.height_range;
+  if (in.dem) {
+    // With a geoid, its range of undulation, until the tiles measure it.
+    const double geoid = in.geoid ? 120 : 0;
+    return {in.dem->min_h() - config.height_margin_m - geoid, in.dem->max_h() + config.height_margin_m + geoid};
+  }
+  double mean = 0;
+  for (const ViewInfo& v : in.views) mean += v.rpc.height_off / static_cast<double>(in.views.size());
+  return {mean - 100, mean + 100};
+}
+
+// What SIFT and dense matching found over the AOI's windows (HeightsFromSift).
+struct WindowHeights {
+  std::vector<PointMatch> matches;                                   // of the one window, when there is one
+  std::vector<double> pooled;                                        // every window's dense heights, sorted
+  std::vector<std::pair<PixelWindow, std::array<double, 2>>> found;  // each window's own range
+  std::vector<int> found_matches;                                    // and its heights with support
+  std::string failure;                                               // the last window's error
+};
+
+// SIFT's heights of every window of the pair, pooled, are the hint (the heights given when SIFT
+// finds too few); each window's dense match at a quarter of the resolution confirms or widens it
+// (dense_heights.h) and gives the window's heights.
+WindowHeights MeasureWindows(const RunInputs& in, const std::array<int, 2>& pair, TileRectifyRequest q,
+                             const std::vector<PixelWindow>& windows, const std::array<double, 2>& heights) {
+  const ViewInfo& l = in.views[static_cast<std::size_t>(pair[0])];
+  const ViewInfo& r = in.views[static_cast<std::size_t>(pair[1])];
+  const RasterDataset li(in.specs[static_cast<std::size_t>(pair[0])].image);
+  const RasterDataset ri(in.specs[static_cast<std::size_t>(pair[1])].image);
+  // SIFT's heights with support (RobustHeightRange: a false match stands alone where true ones
+  // gather), pooled over the windows so that one window's false matches are a small share; every
+  // window's dense heights pooled likewise.
+  const MatchHeightOptions robust = RpcHeightValidity(l.rpc, r.rpc);
+  WindowHeights out;
+  std::vector<double> sift;
+  for (const PixelWindow& w : windows) {
+    q.tile = w;
+    try {
+      const RectifiedTile estimate = RectifyTile(li, ri, l.rpc, r.rpc, q);
+      if (windows.size() == 1) out.matches = estimate.image_matches;
+      sift.insert(sift.end(), estimate.sift_heights.begin(), estimate.sift_heights.end());
+    } catch (const Error& e) {
+      if (e.category() != ErrorCategory::kNoOverlap) throw;
+      out.failure = e.what();
+    }
+  }
+  const std::array<double, 2> hint = RobustHeightRange(sift, robust).value_or(heights);
+  for (const PixelWindow& w : windows) {
+    try {
+      const internal::DenseHeights dense = internal::MeasureHeightsDensely(li, ri, l.rpc, r.rpc, w, hint[0], hint[1],
+                                                                           robust.valid_min_h_m, robust.valid_max_h_m);
+      out.pooled.insert(out.pooled.end(), dense.heights.begin(), dense.heights.end());
       int counted = 0;
-      if (const auto range = RobustHeightRange(pooled, DenseHeightOptions(robust, pooled.size()), &counted)) {
-        min_h = (*range)[0] - config.height_margin_m;
-        max_h = (*range)[1] + config.height_margin_m;
-        char text[200];
-        std::snprintf(text, sizeof(text),
-                      "run: SIFT's heights on %zu window%s of the AOI confirmed by dense matching at 1/4 "
-                      "resolution, %zu heights pooled, %d with support, with a margin of %.1f m",
-                      windows.size(), windows.size() == 1 ? "" : "s", pooled.size(), counted, config.height_margin_m);
-        plan.height_source = std::string(text) + " (" + l.name + " + " + r.name + ")";
-        plan.jobs_use_run_heights = windows.size() == 1;  // refined per tile below when there are several
-        plan.height_pair = *pair;
-        aoi = ResolveAoi(config, in.views, min_h, max_h);
-        for (std::size_t k = 0; k < found.size(); ++k) {
-          HeightWindow hw;
-          hw.box = GroundBoxOf(l.rpc, found[k].first, aoi.crs, min_h, max_h);
-          hw.min_h = std::max(found[k].second[0] - config.height_margin_m, min_h);
-          hw.max_h = std::min(found[k].second[1] + config.height_margin_m, max_h);
-          hw.matches = found_matches[k];
-          plan.height_windows.push_back(hw);
-        }
-      } else if (!windows.empty()) {
-        LogWarning("scene heights from SIFT failed, using the RPCs' height offsets: " + failure);
+      if (const auto own =
+              RobustHeightRange(dense.heights, DenseHeightOptions(robust, dense.heights.size()), &counted)) {
+        out.found.push_back({w, *own});
+        out.found_matches.push_back(counted);
       }
+    } catch (const Error& e) {
+      out.failure = e.what();
     }
-    plan.seconds["heights"] = SecondsSince(t);
   }
-  plan.min_h = min_h;
-  plan.max_h = max_h;
-  plan.aoi_map = {aoi.map.min_e, aoi.map.min_n, aoi.map.max_e, aoi.map.max_n};
-  plan.aoi_lonlat = {aoi.lonlat.min_lon_deg, aoi.lonlat.min_lat_deg, aoi.lonlat.max_lon_deg, aoi.lonlat.max_lat_deg};
-  progress.Report(0.02, "plan: heights");
+  std::sort(out.pooled.begin(), out.pooled.end());
+  return out;
+}
 
-  // Pairs.
-  t = Clock::now();
+// Heights when none are given: SIFT matches of one pair over the AOI (HeightWindows), into *heights,
+// the plan's height source, pair, matches and windows. The RPCs' height offsets can be far from the
+// scene (cropped or refitted RPCs), which moves every footprint: the AOI is measured again with the
+// heights found.
+void HeightsFromSift(const PipelineConfig& config, const RunInputs& in, Aoi* aoi, std::array<double, 2>* heights,
+                     RunPlan* plan) {
+  const std::optional<std::array<int, 2>> pair = HeightPair(config, in.views, aoi->lonlat);
+  if (!pair) return;
+  const ViewInfo& l = in.views[static_cast<std::size_t>((*pair)[0])];
+  const ViewInfo& r = in.views[static_cast<std::size_t>((*pair)[1])];
+  const std::array<double, 4> box{aoi->map.min_e, aoi->map.min_n, aoi->map.max_e, aoi->map.max_n};
+  TileRectifyRequest q;
+  q.tile = WindowOf(l.rpc, l.width, l.height, box, aoi->crs, l.rpc.height_off - l.rpc.height_scale,
+                    l.rpc.height_off + l.rpc.height_scale);
+  q.has_height_range = false;
+  q.dem_margin_m = config.height_margin_m;
+  q.correct_pointing = false;
+  q.crops = false;
+  const std::vector<PixelWindow> windows = HeightWindows(q.tile);
+  WindowHeights measured = MeasureWindows(in, *pair, q, windows, *heights);
+  if (windows.size() == 1) plan->height_matches = std::move(measured.matches);
+  const MatchHeightOptions robust = RpcHeightValidity(l.rpc, r.rpc);
+  int counted = 0;
+  const auto range = RobustHeightRange(measured.pooled, DenseHeightOptions(robust, measured.pooled.size()), &counted);
+  if (!range) {
+    if (!windows.empty())
+      LogWarning("scene heights from SIFT failed, using the RPCs' height offsets: " + measured.failure);
+    return;
+  }
+  const double margin = config.height_margin_m;
+  *heights = {(*range)[0] - margin, (*range)[1] + margin};
+  char text[200];
+  std::snprintf(text, sizeof(text),
+                "run: SIFT's heights on %zu window%s of the AOI confirmed by dense matching at 1/4 "
+                "resolution, %zu heights pooled, %d with support, with a margin of %.1f m",
+                windows.size(), windows.size() == 1 ? "" : "s", measured.pooled.size(), counted, margin);
+  plan->height_source = std::string(text) + " (" + l.name + " + " + r.name + ")";
+  plan->jobs_use_run_heights = windows.size() == 1;  // refined per tile when there are several
+  plan->height_pair = *pair;
+  *aoi = ResolveAoi(config, in.views, (*heights)[0], (*heights)[1]);
+  for (std::size_t k = 0; k < measured.found.size(); ++k) {
+    HeightWindow hw;
+    hw.box = GroundBoxOf(l.rpc, measured.found[k].first, aoi->crs, (*heights)[0], (*heights)[1]);
+    hw.min_h = std::max(measured.found[k].second[0] - margin, (*heights)[0]);
+    hw.max_h = std::min(measured.found[k].second[1] + margin, (*heights)[1]);
+    hw.matches = measured.found_matches[k];
+    plan->height_windows.push_back(hw);
+  }
+}
+
+// The pairs to match over the AOI (plan->pairs) and every pair with its reason (pairs_considered).
+// Errors: kNoOverlap (no image sees the AOI), kDegenerateGeometry (no usable pair).
+std::vector<PairFigures> PlanPairs(const RunInputs& in, const Aoi& aoi, RunPlan* plan) {
+  const PipelineConfig& config = plan->config;
   bool seen = false;
   for (const ViewInfo& v : in.views) {
     const std::vector<bool> mask = FootprintMask(v.rpc, v.width, v.height, aoi.lonlat);
@@ -704,48 +703,55 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
     const auto path = [&](int view) { return ParseImageSpec(config.images[static_cast<std::size_t>(view)]).image; };
     return PlannedPair{f, {path(f.first), path(f.second)}, PairImageDates(f, in.views)};
   };
-  for (const PairFigures& f : pairs) plan.pairs.push_back(planned(f));
-  for (const PairFigures& f : ranked.pairs) plan.pairs_considered.push_back(planned(f));
-  plan.seconds["pairs"] = SecondsSince(t);
+  for (const PairFigures& f : pairs) plan->pairs.push_back(planned(f));
+  for (const PairFigures& f : ranked.pairs) plan->pairs_considered.push_back(planned(f));
+  return pairs;
+}
 
-  // Tiles: squares of tile_px pixels of the first image's GSD, aligned to the grid.
-  t = Clock::now();
-  plan.gsd_m = GroundSampleDistance(in.views[0], aoi.lonlat);
-  const double resolution =
-      config.resolution_m > 0 ? config.resolution_m : std::max(0.1, std::round(plan.gsd_m * 10) / 10);
-  plan.grid = MakeFusionGrid(aoi.crs, aoi.map, resolution);
-  // The heights' datum must cover the grid: said now, not by finish after all the work.
-  if (const VerticalDatum datum{config.vertical_datum}; !datum.ellipsoidal()) (void)GeoidOnGrid(datum, plan.grid);
-  plan.tile_px = config.tile_size_px;
-  const int in_flight = std::max(1, omp_get_max_threads());
-  if (plan.tile_px == 0) {
-    // The matcher needs about 3 bytes per padded disparity (128 assumed) per pixel of the crop, per job in
-    // flight: the budget decides, up to 768 px (affine rectification stays within 0.02 px there), and
-    // smaller while the jobs' other memory does not fit.
-    const double pixels = config.memory_budget_mb * 1048576.0 / in_flight / (3.0 * 128.0);
-    plan.tile_px = std::clamp(static_cast<int>(std::sqrt(pixels)) - 2 * config.tile_overlap_px, 128, 768);
-    while (plan.tile_px > 128 && in_flight * JobMemoryMb(config, plan.tile_px) > config.memory_budget_mb) {
-      plan.tile_px = std::max(128, plan.tile_px - 32);
-    }
+// The tiles' side in pixels of the GSD: the configuration's, else what the memory budget allows.
+int TilePixels(const PipelineConfig& config, int in_flight) {
+  if (config.tile_size_px != 0) return config.tile_size_px;
+  // The matcher needs about 3 bytes per padded disparity (128 assumed) per pixel of the crop, per job in
+  // flight: the budget decides, up to 768 px (affine rectification stays within 0.02 px there), and
+  // smaller while the jobs' other memory does not fit.
+  const double pixels = config.memory_budget_mb * 1048576.0 / in_flight / (3.0 * 128.0);
+  int tile_px = std::clamp(static_cast<int>(std::sqrt(pixels)) - 2 * config.tile_overlap_px, 128, 768);
+  while (tile_px > 128 && in_flight * JobMemoryMb(config, tile_px) > config.memory_budget_mb) {
+    tile_px = std::max(128, tile_px - 32);
   }
-  CheckJobMemory(config, plan.tile_px, in_flight);
-  plan.tile_m = std::max(plan.grid.resolution_m,
-                         std::round(plan.tile_px * plan.gsd_m / plan.grid.resolution_m) * plan.grid.resolution_m);
-  const MapBounds b = plan.grid.Bounds();
-  const int nx = std::max(1, static_cast<int>(std::ceil((b.max_e - b.min_e) / plan.tile_m - 1e-9)));
-  const int ny = std::max(1, static_cast<int>(std::ceil((b.max_n - b.min_n) / plan.tile_m - 1e-9)));
+  return tile_px;
+}
+
+// The grid, and its tiles: squares of tile_px pixels of the first image's GSD, aligned to the grid,
+// each matched by every pair (a job).
+void PlanTiles(const RunInputs& in, const Aoi& aoi, const std::vector<PairFigures>& pairs, RunPlan* plan) {
+  const PipelineConfig& config = plan->config;
+  plan->gsd_m = GroundSampleDistance(in.views[0], aoi.lonlat);
+  const double resolution =
+      config.resolution_m > 0 ? config.resolution_m : std::max(0.1, std::round(plan->gsd_m * 10) / 10);
+  plan->grid = MakeFusionGrid(aoi.crs, aoi.map, resolution);
+  // The heights' datum must cover the grid: said now, not by finish after all the work.
+  if (const VerticalDatum datum{config.vertical_datum}; !datum.ellipsoidal()) (void)GeoidOnGrid(datum, plan->grid);
+  const int in_flight = std::max(1, omp_get_max_threads());
+  plan->tile_px = TilePixels(config, in_flight);
+  CheckJobMemory(config, plan->tile_px, in_flight);
+  const double cell = plan->grid.resolution_m;
+  plan->tile_m = std::max(cell, std::round(plan->tile_px * plan->gsd_m / cell) * cell);
+  const MapBounds b = plan->grid.Bounds();
+  const int nx = std::max(1, static_cast<int>(std::ceil((b.max_e - b.min_e) / plan->tile_m - 1e-9)));
+  const int ny = std::max(1, static_cast<int>(std::ceil((b.max_n - b.min_n) / plan->tile_m - 1e-9)));
   for (int j = 0; j < ny; ++j) {
     for (int i = 0; i < nx; ++i) {
-      plan.tiles.push_back({b.min_e + i * plan.tile_m, std::max(b.min_n, b.max_n - (j + 1) * plan.tile_m),
-                            std::min(b.max_e, b.min_e + (i + 1) * plan.tile_m), b.max_n - j * plan.tile_m});
+      plan->tiles.push_back({b.min_e + i * plan->tile_m, std::max(b.min_n, b.max_n - (j + 1) * plan->tile_m),
+                             std::min(b.max_e, b.min_e + (i + 1) * plan->tile_m), b.max_n - j * plan->tile_m});
     }
   }
   // Several tiles: each measures its own heights with SIFT (tighter disparity ranges), within the run's.
-  if (plan.tiles.size() > 1) plan.jobs_use_run_heights = false;
-  for (std::size_t ti = 0; ti < plan.tiles.size(); ++ti) {
+  if (plan->tiles.size() > 1) plan->jobs_use_run_heights = false;
+  for (std::size_t ti = 0; ti < plan->tiles.size(); ++ti) {
     for (std::size_t pi = 0; pi < pairs.size(); ++pi) {
       PlannedJob job;
-      job.id = static_cast<int>(plan.jobs.size());
+      job.id = static_cast<int>(plan->jobs.size());
       char name[64];
       std::snprintf(name, sizeof(name), "t%03zu_p%02zu", ti, pi);
       job.name = name;
@@ -753,27 +759,75 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
       job.pair = static_cast<int>(pi);
       job.first = pairs[pi].first;
       job.second = pairs[pi].second;
-      job.core_map = plan.tiles[ti];
-      plan.jobs.push_back(job);
+      job.core_map = plan->tiles[ti];
+      plan->jobs.push_back(job);
     }
   }
+}
+
+PlanSummary SummaryOf(const RunPlan& plan) {
+  PlanSummary s;
+  s.jobs = static_cast<int>(plan.jobs.size());
+  s.tiles = static_cast<int>(plan.tiles.size());
+  s.pairs = static_cast<int>(plan.pairs.size());
+  s.fusion_tiles = static_cast<int>(plan.fusion_tiles.size());
+  for (const PlannedJob& j : plan.jobs) {
+    s.jobs_on_rpc += j.triangulate_on_rpc;
+    if (std::isfinite(j.camera_fit_max_px)) s.camera_fit_max_px = std::max(s.camera_fit_max_px, j.camera_fit_max_px);
+  }
+  return s;
+}
+
+}  // namespace
+
+RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, PlanSummary* summary_out) {
+  const auto start = Clock::now();
+  std::string why;
+  if (!config_in.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "configuration: " + why);
+  UseThreads(config_in.threads);
+  RunPlan plan;
+  plan.created = {LibraryVersion(), Invocation(), UtcTimeNow()};
+  plan.config = config_in;
+  Normalize(&plan.config);
+  const PipelineConfig& config = plan.config;
+
+  auto t = Clock::now();
+  const RunInputs in = internal::LoadRunInputs(config);
+  plan.input_fingerprints = internal::ViewFingerprints(config, in);
+  CheckPixelTypes(config, in);
+  std::array<double, 2> heights = FirstHeights(config, in);
+  Aoi aoi = ResolveAoi(config, in.views, heights[0], heights[1]);
+  plan.seconds["views"] = SecondsSince(t);
+  progress.Report(0.01, "plan: views");
+
+  plan.height_source = config.height_range ? "given"
+                       : in.dem            ? "DEM " + config.dem
+                                           : "the RPCs' height offsets +- 100 m";
+  if (!config.height_range && !in.dem) {
+    t = Clock::now();
+    HeightsFromSift(config, in, &aoi, &heights, &plan);
+    plan.seconds["heights"] = SecondsSince(t);
+  }
+  plan.min_h = heights[0];
+  plan.max_h = heights[1];
+  plan.aoi_map = {aoi.map.min_e, aoi.map.min_n, aoi.map.max_e, aoi.map.max_n};
+  plan.aoi_lonlat = {aoi.lonlat.min_lon_deg, aoi.lonlat.min_lat_deg, aoi.lonlat.max_lon_deg, aoi.lonlat.max_lat_deg};
+  progress.Report(0.02, "plan: heights");
+
+  t = Clock::now();
+  const std::vector<PairFigures> pairs = PlanPairs(in, aoi, &plan);
+  plan.seconds["pairs"] = SecondsSince(t);
+
+  t = Clock::now();
+  PlanTiles(in, aoi, pairs, &plan);
   CertifyJobs(in, &plan);
   PlanFusionTiles(&plan);
   plan.seconds["tiling"] = SecondsSince(t);
   plan.seconds["plan"] = SecondsSince(start);
   plan.peak_rss_mb = internal::PeakRssMb();
   if (summary_out) {
-    PlanSummary& s = *summary_out;
-    s = {};
-    s.jobs = static_cast<int>(plan.jobs.size());
-    s.tiles = static_cast<int>(plan.tiles.size());
-    s.pairs = static_cast<int>(pairs.size());
-    s.fusion_tiles = static_cast<int>(plan.fusion_tiles.size());
-    for (const PlannedJob& j : plan.jobs) {
-      s.jobs_on_rpc += j.triangulate_on_rpc;
-      if (std::isfinite(j.camera_fit_max_px)) s.camera_fit_max_px = std::max(s.camera_fit_max_px, j.camera_fit_max_px);
-    }
-    s.seconds = SecondsSince(start);
+    *summary_out = SummaryOf(plan);
+    summary_out->seconds = SecondsSince(start);
   }
   plan.FreezeKeys();
   progress.Report(0.03, "plan: done");

@@ -45,59 +45,72 @@ std::string RpcValidationReport::BriefReport() const {
   return out;
 }
 
-RpcValidationReport ValidateRpc(const RpcModel& rpc) {
-  RpcValidationReport report;
-  auto add = [&report](RpcIssue::Severity severity, const char* check, const std::string& message) {
-    report.issues.push_back(RpcIssue{severity, check, message});
-  };
-  constexpr auto kError = RpcIssue::Severity::kError;
-  constexpr auto kWarning = RpcIssue::Severity::kWarning;
+namespace {
 
+constexpr auto kError = RpcIssue::Severity::kError;
+constexpr auto kWarning = RpcIssue::Severity::kWarning;
+constexpr int kGrid = 11;  // samples per axis of the validity volume
+
+void Add(RpcValidationReport* report, RpcIssue::Severity severity, const char* check, const std::string& message) {
+  report->issues.push_back(RpcIssue{severity, check, message});
+}
+
+// Offsets and scales: finite, scales non-zero, a volume of less than a hemisphere with heights within
+// 10 km of the ellipsoid.
+void CheckScales(const RpcModel& rpc, RpcValidationReport* report) {
   for (const RpcNormalizationTerm& term : kRpcNormalization) {
     if (!term.is_scale) continue;
     const std::string name = term.name;
     const double value = rpc.*term.member;
     if (!std::isfinite(value) || value == 0.0) {
-      add(kError, "scales", name + " is " + std::to_string(value) + " (must be finite and non-zero)");
+      Add(report, kError, "scales", name + " is " + std::to_string(value) + " (must be finite and non-zero)");
     } else if (value < 0.0) {
-      add(kWarning, "scales", name + " is negative (" + std::to_string(value) + ")");
+      Add(report, kWarning, "scales", name + " is negative (" + std::to_string(value) + ")");
     }
   }
   for (const RpcNormalizationTerm& term : kRpcNormalization) {
     if (!term.is_scale && !std::isfinite(rpc.*term.member)) {
-      add(kError, "scales", std::string(term.name) + " is not finite");
+      Add(report, kError, "scales", std::string(term.name) + " is not finite");
     }
   }
-  if (std::abs(rpc.lat_off) > 90.0) add(kError, "scales", "LAT_OFF " + std::to_string(rpc.lat_off) + " is beyond 90");
-  if (std::abs(rpc.lon_off) > 180.0)
-    add(kError, "scales", "LONG_OFF " + std::to_string(rpc.lon_off) + " is beyond 180");
-  // A scene's volume: less than a hemisphere, heights within 10 km of the ellipsoid.
-  if (std::abs(rpc.lat_scale) > 90.0)
-    add(kError, "scales", "LAT_SCALE " + std::to_string(rpc.lat_scale) + " is beyond 90");
-  if (std::abs(rpc.lon_scale) > 180.0)
-    add(kError, "scales", "LONG_SCALE " + std::to_string(rpc.lon_scale) + " is beyond 180");
+  const auto beyond = [&](double value, double limit, const char* name) {
+    if (std::abs(value) > limit) {
+      Add(report, kError, "scales",
+          std::string(name) + " " + std::to_string(value) + " is beyond " + std::to_string(static_cast<int>(limit)));
+    }
+  };
+  beyond(rpc.lat_off, 90.0, "LAT_OFF");
+  beyond(rpc.lon_off, 180.0, "LONG_OFF");
+  beyond(rpc.lat_scale, 90.0, "LAT_SCALE");
+  beyond(rpc.lon_scale, 180.0, "LONG_SCALE");
   if (std::abs(rpc.height_off) > 1e4 || std::abs(rpc.height_scale) > 1e4) {
-    add(kError, "scales",
+    Add(report, kError, "scales",
         "HEIGHT_OFF " + std::to_string(rpc.height_off) + " / HEIGHT_SCALE " + std::to_string(rpc.height_scale) +
             ": heights beyond 10 km");
   }
+}
+
+// False when a coefficient is not finite (each named).
+bool CheckCoefficients(const RpcModel& rpc, RpcValidationReport* report) {
   const std::pair<const char*, const std::array<double, 20>*> polys[] = {{"LINE_NUM_COEFF", &rpc.line.num},
                                                                          {"LINE_DEN_COEFF", &rpc.line.den},
                                                                          {"SAMP_NUM_COEFF", &rpc.samp.num},
                                                                          {"SAMP_DEN_COEFF", &rpc.samp.den}};
-  bool coefficients_ok = true;
+  bool ok = true;
   for (const auto& [name, coefficients] : polys) {
     for (int i = 0; i < 20; ++i) {
       if (!std::isfinite((*coefficients)[i])) {
-        add(kError, "coefficients", std::string(name) + "_" + std::to_string(i + 1) + " is not finite");
-        coefficients_ok = false;
+        Add(report, kError, "coefficients", std::string(name) + "_" + std::to_string(i + 1) + " is not finite");
+        ok = false;
       }
     }
   }
-  if (!report.ok() || !coefficients_ok) return report;  // the sampled checks need a usable model
+  return ok;
+}
 
-  // Denominators over the validity cube [-1, 1]^3 (normalized): no zero, no sign change.
-  constexpr int kGrid = 11;
+// Denominators over the validity cube [-1, 1]^3 (normalized): no zero, no sign change. False when
+// one vanishes.
+bool CheckDenominators(const RpcModel& rpc, RpcValidationReport* report) {
   double min_abs = std::numeric_limits<double>::infinity();
   bool sign_change = false;
   for (const RationalPolynomial* p : {&rpc.line, &rpc.samp}) {
@@ -112,14 +125,18 @@ RpcValidationReport ValidateRpc(const RpcModel& rpc) {
           if (d * reference <= 0.0) sign_change = true;
         }
   }
-  report.min_abs_denominator = min_abs;
+  report->min_abs_denominator = min_abs;
   if (sign_change || min_abs < 1e-6) {
-    add(kError, "denominator", Format("a denominator vanishes inside the validity volume (min |den| %.3g)", min_abs));
-    return report;
+    Add(report, kError, "denominator",
+        Format("a denominator vanishes inside the validity volume (min |den| %.3g)", min_abs));
+    return false;
   }
+  return true;
+}
 
-  // Height response: along every vertical line of the ground grid, the image displacement between
-  // successive heights keeps its direction (positive dot product).
+// Height response: along every vertical line of the ground grid, the image displacement between
+// successive heights keeps its direction (positive dot product).
+void CheckHeightResponse(const RpcModel& rpc, RpcValidationReport* report) {
   int non_monotonic = 0;
   for (int i = 0; i < kGrid; ++i) {
     for (int j = 0; j < kGrid; ++j) {
@@ -139,37 +156,51 @@ RpcValidationReport ValidateRpc(const RpcModel& rpc) {
     }
   }
   if (non_monotonic > 0) {
-    add(kError, "height_monotonic",
+    Add(report, kError, "height_monotonic",
         Format("the image position is not monotonic in height at %.0f of %.0f sampled ground positions", non_monotonic,
                kGrid * kGrid));
   }
+}
 
-  // Localization over the image (offset +- scale) at the extreme and middle heights.
+// Localization over the image (offset +- scale) at the extreme and middle heights, and back.
+void CheckLocalization(const RpcModel& rpc, RpcValidationReport* report) {
   for (int i = 0; i < kGrid; ++i) {
     for (int j = 0; j < kGrid; ++j) {
       for (int k = 0; k < 3; ++k) {
         const double col = rpc.samp_off + rpc.samp_scale * (-1.0 + 2.0 * i / (kGrid - 1));
         const double row = rpc.line_off + rpc.line_scale * (-1.0 + 2.0 * j / (kGrid - 1));
         const double h = rpc.height_off + rpc.height_scale * (k - 1.0);
-        ++report.localization_points;
+        ++report->localization_points;
         try {
           double lon = 0, lat = 0;
           rpc.Localize(col, row, h, &lon, &lat);
           const ImagePoint back = rpc.Project(lon, lat, h);
-          report.max_round_trip_px = std::max(report.max_round_trip_px, std::hypot(back.col - col, back.row - row));
+          report->max_round_trip_px = std::max(report->max_round_trip_px, std::hypot(back.col - col, back.row - row));
         } catch (const Error&) {
-          ++report.localization_failures;
+          ++report->localization_failures;
         }
       }
     }
   }
-  if (report.localization_failures > 0) {
-    add(kError, "localization",
+  if (report->localization_failures > 0) {
+    Add(report, kError, "localization",
         Format("localization did not converge for %.0f of %.0f pixels over the image and height range",
-               report.localization_failures, report.localization_points));
-  } else if (report.max_round_trip_px > 1e-6) {
-    add(kWarning, "localization", Format("localization round trip up to %.3g px", report.max_round_trip_px));
+               report->localization_failures, report->localization_points));
+  } else if (report->max_round_trip_px > 1e-6) {
+    Add(report, kWarning, "localization", Format("localization round trip up to %.3g px", report->max_round_trip_px));
   }
+}
+
+}  // namespace
+
+RpcValidationReport ValidateRpc(const RpcModel& rpc) {
+  RpcValidationReport report;
+  CheckScales(rpc, &report);
+  const bool coefficients_ok = CheckCoefficients(rpc, &report);
+  if (!report.ok() || !coefficients_ok) return report;  // the sampled checks need a usable model
+  if (!CheckDenominators(rpc, &report)) return report;
+  CheckHeightResponse(rpc, &report);
+  CheckLocalization(rpc, &report);
   return report;
 }
 

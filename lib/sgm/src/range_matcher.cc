@@ -117,6 +117,112 @@ struct RangeSweepContext {
   const rk::RangeKernelSet* kernels = nullptr;
 };
 
+// The shape of a sweep's lines: outer index u walks the lines, inner index v along a line;
+// (x, y) = columns ? (u, v) : (v, u).
+struct SweepLines {
+  bool columns = false;
+  int v_lo = 0, length = 0, vd = 0;  // along a line: its first index, its length, its direction
+  bool adaptive = false;             // P2 adapts to the intensities (and labels)
+};
+
+// The kernel's arguments for line u, the k-th of its pair, in slot `current` of the four lines
+// (prev and prev2 its earlier ones): its layout of the pixels' ranges, its cells, its paths and
+// their sources with each step's P2.
+template <class OutCell>
+void PrepareLine(const RangeSweepContext& c, RangeBuffers& buffers, const SweepPlan& plan, const SweepLines& g, int u,
+                 int k, int lines_done, int current, int prev, int prev2, const std::uint16_t* sum_in,
+                 std::uint16_t* sum_out, OutCell& out_cell, rk::RangeLineArgs* line) {
+  const int count = static_cast<int>(plan.paths.size());
+  const int width = c.width, length = g.length, v_lo = g.v_lo, vd = g.vd;
+  const bool columns = g.columns, adaptive = g.adaptive;
+  const std::int32_t* range_lo = c.ranges->lo.data();
+  const std::uint16_t* range_count = c.ranges->count.data();
+  LineLayout& layout = buffers.layouts[current];
+  const auto pixel = [&](int i) {
+    const int v = v_lo + i;
+    return columns ? static_cast<std::size_t>(v) * width + u : static_cast<std::size_t>(u) * width + v;
+  };
+  layout.Make(length, [&](int i, std::int32_t* first, int* n) {
+    *first = range_lo[pixel(i)];
+    *n = range_count[pixel(i)];
+  });
+  if (adaptive) {
+    layout.intensity.resize(length);
+    layout.label.assign(length, 0);
+    const PaddedImage& image = *c.penalties->image();
+    const ImageView<const std::uint8_t> labels = c.penalties->labels();
+    for (int i = 0; i < length; ++i) {
+      const int v = v_lo + i;
+      const int x = columns ? u : v, y = columns ? v : u;
+      layout.intensity[i] = image.Row(y)[x];
+      if (!labels.empty()) layout.label[i] = labels(x, y);
+    }
+  }
+  std::size_t* cell = buffers.cell[k].data();
+  std::size_t* to = buffers.out_cell[k].data();
+  for (int i = 0; i < length; ++i) {
+    const int v = v_lo + i;
+    const int x = columns ? u : v, y = columns ? v : u;
+    cell[i] = static_cast<std::size_t>(c.row_start[y - c.a]) + c.offset[static_cast<std::size_t>(y - c.a) * width + x];
+    to[i] = out_cell(y, cell[i], k);
+  }
+  rk::RangeLineArgs& a = *line;
+  a.length = length;
+  a.reverse = vd < 0;
+  a.layout = layout.View();
+  a.cost = c.cost;
+  a.sum_in = sum_in;
+  a.sum_out = sum_out;
+  a.cell = cell;
+  a.out_cell = to;
+  a.p1 = c.penalties->p1();
+  a.p2 = c.penalties->p2();
+  a.paths = count;
+  for (int i = 0; i < count; ++i) {
+    PathLine& values = buffers.lines[current][i];
+    values.Fit(layout);
+    rk::RangeLinePath& path = a.path[i];
+    path.bytes = values.bytes.data();
+    path.minimum = values.minimum.data();
+    std::uint8_t* p2 = adaptive ? buffers.step_p2[k][i].data() : nullptr;
+    if (adaptive) std::fill_n(p2, length, c.penalties->p2());
+    for (int side = 0; side < 2; ++side) {
+      const PathSource& s = side == 0 ? plan.paths[i].first : plan.paths[i].second;
+      rk::RangeLineSource& source = path.source[side];
+      int from_line = -1;
+      if (s.kind == PathSource::kAlong) {
+        from_line = current;
+        source.dv = -vd;
+      } else if (s.kind == PathSource::kRow && lines_done >= 1) {
+        from_line = prev;
+        source.dv = s.dx;
+      } else if (s.kind == PathSource::kRowBeforeLast && lines_done >= 2) {
+        from_line = prev2;
+        source.dv = s.dx;
+      }
+      if (from_line < 0) continue;
+      source.present = true;
+      source.layout = buffers.layouts[from_line].View();
+      source.bytes = buffers.lines[from_line][i].bytes.data();
+      source.minimum = buffers.lines[from_line][i].minimum.data();
+      if (!adaptive) continue;
+      // The step's P2 at each pixel that has this source: MGM takes the smaller of its two steps'.
+      const LineLayout& from = buffers.layouts[from_line];
+      const int first = std::max(0, -source.dv), end = std::min(length, length - source.dv);
+      for (int iv = first; iv < end; ++iv) {
+        const int j = iv + source.dv;
+        if (layout.span[iv] == 0 || from.span[j] == 0) continue;
+        p2[iv] = std::min(p2[iv],
+                          c.penalties->P2Of(layout.intensity[iv], from.intensity[j], layout.label[iv], from.label[j]));
+      }
+    }
+    path.p2 = p2;
+  }
+  buffers.scratch[k].resize(static_cast<std::size_t>(2 * kMaxSweepPaths) * (layout.widest + 2));
+  a.scratch = buffers.scratch[k].data();
+  a.scratch_stride = layout.widest + 2;
+}
+
 // One sweep over the strip in the plan's directions, two lines at a time (range_kernels.h): each
 // pixel's path sum (plus sum_in's lanes when given) goes to sum_out + out_cell(y, its cell, k), k the
 // line's place in its pair; line_done(u, k) runs after each pair, for each of its lines.
@@ -124,18 +230,15 @@ template <class OutCell, class LineDone>
 void SweepRanges(const RangeSweepContext& c, RangeBuffers& buffers, const SweepPlan& plan, const std::uint16_t* sum_in,
                  std::uint16_t* sum_out, OutCell out_cell, LineDone line_done) {
   const int count = static_cast<int>(plan.paths.size());
-  const bool columns = plan.column_order;
-  const int width = c.width;
-  const std::int32_t* range_lo = c.ranges->lo.data();
-  const std::uint16_t* range_count = c.ranges->count.data();
-  // Outer index u walks the lines, inner index v along a line; (x, y) = columns ? (u, v) : (v, u).
-  const int ud = columns ? plan.x_direction : plan.y_direction;
-  const int vd = columns ? plan.y_direction : plan.x_direction;
-  const int u_lo = columns ? 0 : c.a, u_hi = columns ? c.width : c.b;
-  const int v_lo = columns ? c.a : 0, v_hi = columns ? c.b : c.width;
-  const int length = v_hi - v_lo;
+  SweepLines g;
+  g.columns = plan.column_order;
+  const int ud = g.columns ? plan.x_direction : plan.y_direction;
+  g.vd = g.columns ? plan.y_direction : plan.x_direction;
+  const int u_lo = g.columns ? 0 : c.a, u_hi = g.columns ? c.width : c.b;
+  g.v_lo = g.columns ? c.a : 0;
+  g.length = (g.columns ? c.b : c.width) - g.v_lo;
   const int u_first = ud > 0 ? u_lo : u_hi - 1, u_end = ud > 0 ? u_hi : u_lo - 1;
-  const bool adaptive = !c.penalties->constant();
+  g.adaptive = !c.penalties->constant();
   // The second line of a pair runs behind the first by more than its sources reach into it.
   int lag = 1;
   for (const PathSpec& p : plan.paths) {
@@ -144,9 +247,9 @@ void SweepRanges(const RangeSweepContext& c, RangeBuffers& buffers, const SweepP
     }
   }
   for (int k = 0; k < 2; ++k) {
-    buffers.cell[k].resize(length);
-    buffers.out_cell[k].resize(length);
-    for (int i = 0; i < count; ++i) buffers.step_p2[k][i].resize(adaptive ? length : 0);
+    buffers.cell[k].resize(g.length);
+    buffers.out_cell[k].resize(g.length);
+    for (int i = 0; i < count; ++i) buffers.step_p2[k][i].resize(g.adaptive ? g.length : 0);
   }
   int before_last = 0, previous = 1, spare[2] = {2, 3};  // which of the four lines is which
   for (int u0 = u_first; u0 != u_end;) {
@@ -155,97 +258,10 @@ void SweepRanges(const RangeSweepContext& c, RangeBuffers& buffers, const SweepP
     int slot_of[2];
     for (int k = 0; k < pair; ++k) {
       const int u = u0 + k * ud;
-      const int lines_done = (u - u_first) * ud;
-      const int current = spare[k];
-      slot_of[k] = current;
+      slot_of[k] = spare[k];
       // This line's earlier lines: for the second of a pair, the first is the previous one.
-      const int prev = k == 0 ? previous : spare[0];
-      const int prev2 = k == 0 ? before_last : previous;
-      LineLayout& layout = buffers.layouts[current];
-      const auto pixel = [&](int i) {
-        const int v = v_lo + i;
-        return columns ? static_cast<std::size_t>(v) * width + u : static_cast<std::size_t>(u) * width + v;
-      };
-      layout.Make(length, [&](int i, std::int32_t* first, int* n) {
-        *first = range_lo[pixel(i)];
-        *n = range_count[pixel(i)];
-      });
-      if (adaptive) {
-        layout.intensity.resize(length);
-        layout.label.assign(length, 0);
-        const PaddedImage& image = *c.penalties->image();
-        const ImageView<const std::uint8_t> labels = c.penalties->labels();
-        for (int i = 0; i < length; ++i) {
-          const int v = v_lo + i;
-          const int x = columns ? u : v, y = columns ? v : u;
-          layout.intensity[i] = image.Row(y)[x];
-          if (!labels.empty()) layout.label[i] = labels(x, y);
-        }
-      }
-      std::size_t* cell = buffers.cell[k].data();
-      std::size_t* to = buffers.out_cell[k].data();
-      for (int i = 0; i < length; ++i) {
-        const int v = v_lo + i;
-        const int x = columns ? u : v, y = columns ? v : u;
-        cell[i] =
-            static_cast<std::size_t>(c.row_start[y - c.a]) + c.offset[static_cast<std::size_t>(y - c.a) * width + x];
-        to[i] = out_cell(y, cell[i], k);
-      }
-      rk::RangeLineArgs& a = args[k];
-      a.length = length;
-      a.reverse = vd < 0;
-      a.layout = layout.View();
-      a.cost = c.cost;
-      a.sum_in = sum_in;
-      a.sum_out = sum_out;
-      a.cell = cell;
-      a.out_cell = to;
-      a.p1 = c.penalties->p1();
-      a.p2 = c.penalties->p2();
-      a.paths = count;
-      for (int i = 0; i < count; ++i) {
-        PathLine& values = buffers.lines[current][i];
-        values.Fit(layout);
-        rk::RangeLinePath& path = a.path[i];
-        path.bytes = values.bytes.data();
-        path.minimum = values.minimum.data();
-        std::uint8_t* p2 = adaptive ? buffers.step_p2[k][i].data() : nullptr;
-        if (adaptive) std::fill_n(p2, length, c.penalties->p2());
-        for (int side = 0; side < 2; ++side) {
-          const PathSource& s = side == 0 ? plan.paths[i].first : plan.paths[i].second;
-          rk::RangeLineSource& source = path.source[side];
-          int line = -1;
-          if (s.kind == PathSource::kAlong) {
-            line = current;
-            source.dv = -vd;
-          } else if (s.kind == PathSource::kRow && lines_done >= 1) {
-            line = prev;
-            source.dv = s.dx;
-          } else if (s.kind == PathSource::kRowBeforeLast && lines_done >= 2) {
-            line = prev2;
-            source.dv = s.dx;
-          }
-          if (line < 0) continue;
-          source.present = true;
-          source.layout = buffers.layouts[line].View();
-          source.bytes = buffers.lines[line][i].bytes.data();
-          source.minimum = buffers.lines[line][i].minimum.data();
-          if (!adaptive) continue;
-          // The step's P2 at each pixel that has this source: MGM takes the smaller of its two steps'.
-          const LineLayout& from = buffers.layouts[line];
-          const int first = std::max(0, -source.dv), end = std::min(length, length - source.dv);
-          for (int iv = first; iv < end; ++iv) {
-            const int j = iv + source.dv;
-            if (layout.span[iv] == 0 || from.span[j] == 0) continue;
-            p2[iv] = std::min(
-                p2[iv], c.penalties->P2Of(layout.intensity[iv], from.intensity[j], layout.label[iv], from.label[j]));
-          }
-        }
-        path.p2 = p2;
-      }
-      buffers.scratch[k].resize(static_cast<std::size_t>(2 * kMaxSweepPaths) * (layout.widest + 2));
-      a.scratch = buffers.scratch[k].data();
-      a.scratch_stride = layout.widest + 2;
+      PrepareLine(c, buffers, plan, g, u, k, (u - u_first) * ud, spare[k], k == 0 ? previous : spare[0],
+                  k == 0 ? before_last : previous, sum_in, sum_out, out_cell, &args[k]);
     }
     c.kernels->aggregate_lines(args, pair, lag);
     // The pair's lines become the previous ones; the two they replace are free.

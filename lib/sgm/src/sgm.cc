@@ -98,17 +98,9 @@ std::string MatchSummary::BriefReport() const {
 
 namespace {
 
-// MatchStereo, over `ranges` when given.
-DisparityMaps Match(ImageView<const std::uint16_t> left, ImageView<const std::uint16_t> right,
-                    const SgmOptions& options, ImageView<const std::uint8_t> left_valid,
-                    ImageView<const std::uint8_t> right_valid, const Progress& progress, MatchWorkspace* workspace,
-                    const SemanticPrior* prior, const DisparitySearchRanges* ranges) {
-  const auto start = std::chrono::steady_clock::now();
-  MatchWorkspace local;
-  MatchWorkspace::Impl& ws = (workspace != nullptr ? workspace : &local)->impl();
-  while (static_cast<int>(ws.threads.size()) < omp_get_max_threads()) {
-    ws.threads.push_back(std::make_unique<internal::ThreadBuffers>());
-  }
+void CheckMatchInputs(ImageView<const std::uint16_t> left, ImageView<const std::uint16_t> right,
+                      const SgmOptions& options, ImageView<const std::uint8_t> left_valid,
+                      ImageView<const std::uint8_t> right_valid, const SemanticPrior* prior) {
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "stereo matching: " + why);
   if (left.empty() || right.empty()) throw Error(ErrorCategory::kInvalidInput, "stereo matching: empty image");
@@ -133,35 +125,105 @@ DisparityMaps Match(ImageView<const std::uint16_t> left, ImageView<const std::ui
       throw Error(ErrorCategory::kInvalidInput, "stereo matching: boundary_p2 above P2 would stiffen boundaries");
     }
   }
-  // Water is unmeasurable: it joins the left mask, so it is neither matched nor filled.
+}
+
+// Water is unmeasurable: it joins the left mask (into *with_water), so it is neither matched nor
+// filled. Returns its pixels.
+std::int64_t MaskWater(const SemanticPrior& prior, ImageView<const std::uint8_t> left_valid, int width, int height,
+                       Image<std::uint8_t>* with_water) {
+  *with_water = Image<std::uint8_t>(width, height, 1);
+  std::int64_t water_pixels = 0;
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      const std::uint8_t label = prior.labels(x, y);
+      const bool water =
+          std::find(prior.water_labels.begin(), prior.water_labels.end(), label) != prior.water_labels.end();
+      water_pixels += water;
+      with_water->view()(x, y) = (left_valid.empty() || left_valid(x, y) != 0) && !water;
+    }
+  }
+  return water_pixels;
+}
+
+// The highest bit set in either image.
+int BitDepthOf(ImageView<const std::uint16_t> left, ImageView<const std::uint16_t> right) {
+  std::uint16_t all = 0;
+  for (auto view : {left, right}) {
+    for (int y = 0; y < view.height; ++y) {
+      for (int x = 0; x < view.width; ++x) all |= view(x, y);
+    }
+  }
+  return std::max(1, static_cast<int>(std::bit_width(all)));
+}
+
+// After the matcher: the intensity refinement, speckles, the median, hole filling, each pixel's
+// fate and the counts.
+void PostProcess(ImageView<const std::uint16_t> left, ImageView<const std::uint16_t> right,
+                 ImageView<const std::uint8_t> left_valid, const SgmOptions& options, DisparityMaps* out) {
+  DisparityMaps& maps = *out;
+  MatchSummary& summary = maps.summary;
+  if (options.refine_radius > 0) {
+    SubpixelRefinementOptions refine;
+    refine.radius = options.refine_radius;
+    summary.refined_pixels = RefineSubpixel(left, right, refine, maps.left.view());
+  }
+  // The disparities a step removed: their fate is that step's.
+  const auto mark_removed = [&maps](PixelFate step) {
+    for (int y = 0; y < maps.left.height(); ++y) {
+      const float* d = maps.left.view().row(y);
+      std::uint8_t* f = maps.fate.view().row(y);
+      for (int x = 0; x < maps.left.width(); ++x) {
+        if (f[x] == static_cast<std::uint8_t>(PixelFate::kMatched) && !std::isfinite(d[x])) {
+          f[x] = static_cast<std::uint8_t>(step);
+        }
+      }
+    }
+  };
+  if (options.speckle_max_size > 0) {
+    summary.speckle_rejected = internal::RemoveSpeckles(options.speckle_max_size, options.speckle_max_difference_px,
+                                                        &maps.left, &maps.confidence);
+    mark_removed(PixelFate::kSpeckle);
+  }
+  if (options.median_radius > 0) {
+    summary.median_changed = MedianFilterDisparity(maps.left.view(), options.median_radius);
+    mark_removed(PixelFate::kMedian);
+  }
+  if (options.fill)
+    summary.filled_pixels =
+        internal::FillHoles(left_valid, options.fill_background_is_smaller, &maps.left, &maps.confidence);
+  for (int y = 0; y < maps.left.height(); ++y) {
+    const float* d = maps.left.view().row(y);
+    std::uint8_t* f = maps.fate.view().row(y);
+    for (int x = 0; x < maps.left.width(); ++x) {
+      if (std::isfinite(d[x])) f[x] = static_cast<std::uint8_t>(PixelFate::kMatched);  // filled ones too
+      summary.valid_pixels += std::isfinite(d[x]) ? 1 : 0;
+      if (!left_valid.empty() && left_valid(x, y) == 0) ++summary.masked_pixels;
+    }
+  }
+}
+
+// MatchStereo, over `ranges` when given.
+DisparityMaps Match(ImageView<const std::uint16_t> left, ImageView<const std::uint16_t> right,
+                    const SgmOptions& options, ImageView<const std::uint8_t> left_valid,
+                    ImageView<const std::uint8_t> right_valid, const Progress& progress, MatchWorkspace* workspace,
+                    const SemanticPrior* prior, const DisparitySearchRanges* ranges) {
+  const auto start = std::chrono::steady_clock::now();
+  MatchWorkspace local;
+  MatchWorkspace::Impl& ws = (workspace != nullptr ? workspace : &local)->impl();
+  while (static_cast<int>(ws.threads.size()) < omp_get_max_threads()) {
+    ws.threads.push_back(std::make_unique<internal::ThreadBuffers>());
+  }
+  CheckMatchInputs(left, right, options, left_valid, right_valid, prior);
   Image<std::uint8_t> valid_with_water;
   std::int64_t water_pixels = 0;
   if (prior != nullptr && prior->water_invalid && !prior->water_labels.empty()) {
-    valid_with_water = Image<std::uint8_t>(left.width, left.height, 1);
-    for (int y = 0; y < left.height; ++y) {
-      for (int x = 0; x < left.width; ++x) {
-        const std::uint8_t label = prior->labels(x, y);
-        const bool water =
-            std::find(prior->water_labels.begin(), prior->water_labels.end(), label) != prior->water_labels.end();
-        water_pixels += water;
-        valid_with_water.view()(x, y) = (left_valid.empty() || left_valid(x, y) != 0) && !water;
-      }
-    }
+    water_pixels = MaskWater(*prior, left_valid, left.width, left.height, &valid_with_water);
     left_valid = valid_with_water.view();
   }
 
   const int width = left.width, height = left.height;
   const k::CensusShape shape = internal::ShapeOf(options.cost);
-  int bit_depth = options.bit_depth;
-  if (bit_depth == 0) {  // the highest bit set in either image
-    std::uint16_t all = 0;
-    for (auto view : {left, right}) {
-      for (int y = 0; y < height; ++y) {
-        for (int x = 0; x < width; ++x) all |= view(x, y);
-      }
-    }
-    bit_depth = std::max(1, static_cast<int>(std::bit_width(all)));
-  }
+  const int bit_depth = options.bit_depth != 0 ? options.bit_depth : BitDepthOf(left, right);
   const internal::PaddedImage left_padded = internal::Pad(left, shape.width / 2 + 1, shape.height / 2);
   const internal::PaddedImage right_padded = internal::Pad(right, shape.width / 2 + 1, shape.height / 2);
   const k::KernelSet kernels = options.use_reference_kernels ? k::ReferenceKernels() : k::SimdKernels();
@@ -195,44 +257,7 @@ DisparityMaps Match(ImageView<const std::uint16_t> left, ImageView<const std::ui
   summary.disparities = options.disparities();
   summary.water_pixels = water_pixels;
   const auto post_start = std::chrono::steady_clock::now();
-  if (options.refine_radius > 0) {
-    SubpixelRefinementOptions refine;
-    refine.radius = options.refine_radius;
-    summary.refined_pixels = RefineSubpixel(left, right, refine, maps.left.view());
-  }
-  // The disparities a step removed: their fate is that step's.
-  const auto mark_removed = [&maps](PixelFate step) {
-    for (int y = 0; y < maps.left.height(); ++y) {
-      const float* d = maps.left.view().row(y);
-      std::uint8_t* f = maps.fate.view().row(y);
-      for (int x = 0; x < maps.left.width(); ++x) {
-        if (f[x] == static_cast<std::uint8_t>(PixelFate::kMatched) && !std::isfinite(d[x])) {
-          f[x] = static_cast<std::uint8_t>(step);
-        }
-      }
-    }
-  };
-  if (options.speckle_max_size > 0) {
-    summary.speckle_rejected = internal::RemoveSpeckles(options.speckle_max_size, options.speckle_max_difference_px,
-                                                        &maps.left, &maps.confidence);
-    mark_removed(PixelFate::kSpeckle);
-  }
-  if (options.median_radius > 0) {
-    summary.median_changed = MedianFilterDisparity(maps.left.view(), options.median_radius);
-    mark_removed(PixelFate::kMedian);
-  }
-  if (options.fill)
-    summary.filled_pixels =
-        internal::FillHoles(left_valid, options.fill_background_is_smaller, &maps.left, &maps.confidence);
-  for (int y = 0; y < height; ++y) {
-    const float* d = maps.left.view().row(y);
-    std::uint8_t* f = maps.fate.view().row(y);
-    for (int x = 0; x < width; ++x) {
-      if (std::isfinite(d[x])) f[x] = static_cast<std::uint8_t>(PixelFate::kMatched);  // filled ones too
-      summary.valid_pixels += std::isfinite(d[x]) ? 1 : 0;
-      if (!left_valid.empty() && left_valid(x, y) == 0) ++summary.masked_pixels;
-    }
-  }
+  PostProcess(left, right, left_valid, options, &maps);
   summary.seconds_post = std::chrono::duration<double>(std::chrono::steady_clock::now() - post_start).count();
   summary.simd_target =
       options.use_reference_kernels ? "reference" : hwy::TargetName(hwy::SupportedAndGeneratedTargets().front());

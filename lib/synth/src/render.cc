@@ -274,6 +274,87 @@ struct Shader {
   }
 };
 
+// Cars on the roads, drawn for this view (their seed), as a grid of colours (0: none).
+Image<std::uint8_t> DrawCars(const Scene& scene, const ViewConditions& conditions, const RenderOptions& options) {
+  const int gw = scene.grid.width, gh = scene.grid.height;
+  Image<std::uint8_t> cars(gw, gh, 0);
+  std::mt19937_64 rng(Mix(conditions.seed ^ 0xCA55));
+  std::uniform_real_distribution<double> u(0, 1);
+  double road_area = 0;
+  for (const Footprint& r : scene.roads) road_area += 4 * r.half_length * r.half_width;
+  const double visible = std::min(
+      1.0, static_cast<double>(gw) * gh * scene.grid.resolution_m * scene.grid.resolution_m / std::max(road_area, 1.0));
+  const int count = scene.roads.empty() ? 0 : static_cast<int>(options.cars_per_hectare * road_area * visible / 1e4);
+  static const double kColours[] = {0.04, 0.08, 0.15, 0.3, 0.45, 0.6};
+  for (int k = 0; k < count; ++k) {
+    const Footprint& road = scene.roads[static_cast<std::size_t>(u(rng) * scene.roads.size())];
+    const bool along = road.half_length >= road.half_width;
+    const double lu = (2 * u(rng) - 1) * road.half_length, lv = (2 * u(rng) - 1) * road.half_width * 0.8;
+    const double cs = std::cos(road.angle_rad), sn = std::sin(road.angle_rad);
+    Footprint car{road.cx + cs * lu - sn * lv, road.cy + sn * lu + cs * lv, along ? 2.2 : 0.9, along ? 0.9 : 2.2,
+                  road.angle_rad};
+    const auto colour = static_cast<std::uint8_t>(255 * kColours[static_cast<int>(u(rng) * 6) % 6]);
+    const int ci = static_cast<int>(std::lround(scene.grid.ColumnOf(scene.center_e + car.cx)));
+    const int cj = static_cast<int>(std::lround(scene.grid.RowOf(scene.center_n + car.cy)));
+    for (int j = cj - 6; j <= cj + 6; ++j) {
+      for (int i = ci - 6; i <= ci + 6; ++i) {
+        if (i < 0 || j < 0 || i >= gw || j >= gh) continue;
+        if (car.Contains(scene.XOf(i), scene.YOf(j)) &&
+            scene.material(i, j) == static_cast<std::uint8_t>(Material::kAsphalt)) {
+          cars(i, j) = std::max<std::uint8_t>(colour, 1);
+        }
+      }
+    }
+  }
+  return cars;
+}
+
+// Optics: a separable Gaussian of the radiance, in place.
+void Blur(double sigma_px, Image<float>* radiance) {
+  const int width = radiance->width(), height = radiance->height();
+  const int r = static_cast<int>(std::ceil(3 * sigma_px));
+  std::vector<double> kernel(2 * r + 1);
+  double total = 0;
+  for (int i = -r; i <= r; ++i) total += kernel[i + r] = std::exp(-0.5 * i * i / (sigma_px * sigma_px));
+  for (double& v : kernel) v /= total;
+  Image<float> tmp(width, height);
+#pragma omp parallel for
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      double v = 0;
+      for (int i = -r; i <= r; ++i) v += kernel[i + r] * (*radiance)(std::clamp(x + i, 0, width - 1), y);
+      tmp(x, y) = static_cast<float>(v);
+    }
+  }
+#pragma omp parallel for
+  for (int y = 0; y < height; ++y) {
+    for (int x = 0; x < width; ++x) {
+      double v = 0;
+      for (int i = -r; i <= r; ++i) v += kernel[i + r] * tmp(x, std::clamp(y + i, 0, height - 1));
+      (*radiance)(x, y) = static_cast<float>(v);
+    }
+  }
+}
+
+// The sensor: gain with the sun's irradiance, noise, `bits` bits.
+Image<std::uint16_t> Sense(const Image<float>& radiance, const ViewConditions& conditions,
+                           const RenderOptions& options) {
+  const double el = conditions.sun.elevation_deg * std::numbers::pi / 180.0;
+  const double irradiance = 0.4 + 0.6 * std::sin(std::max(el, 0.05));
+  const double max_dn = (1 << options.bits) - 1;
+  Image<std::uint16_t> image(radiance.width(), radiance.height());
+#pragma omp parallel for
+  for (int y = 0; y < radiance.height(); ++y) {
+    for (int x = 0; x < radiance.width(); ++x) {
+      const double dn = 50 + 2400 * irradiance * radiance(x, y);
+      const double sigma = std::sqrt(options.noise_scale * (0.3 * dn + 4));
+      const double noisy = dn + sigma * Gaussian(Hash(conditions.seed ^ 0x5E5, x, y));
+      image(x, y) = static_cast<std::uint16_t>(std::clamp(std::lround(noisy), 0L, static_cast<long>(max_dn)));
+    }
+  }
+  return image;
+}
+
 }  // namespace
 
 RenderedView RenderView(const Scene& scene, const PushbroomCamera& camera, const EnuToGridMap& map, int width,
@@ -299,39 +380,7 @@ RenderedView RenderView(const Scene& scene, const PushbroomCamera& camera, const
   RenderedView out;
   out.sunlit = SunlitCells(scene, map, conditions.sun);
   shader.lit = out.sunlit.view();
-
-  // Cars on the roads, drawn for this view.
-  shader.cars = Image<std::uint8_t>(gw, gh, 0);
-  {
-    std::mt19937_64 rng(Mix(conditions.seed ^ 0xCA55));
-    std::uniform_real_distribution<double> u(0, 1);
-    double road_area = 0;
-    for (const Footprint& r : scene.roads) road_area += 4 * r.half_length * r.half_width;
-    const double visible = std::min(1.0, static_cast<double>(gw) * gh * scene.grid.resolution_m *
-                                             scene.grid.resolution_m / std::max(road_area, 1.0));
-    const int count = scene.roads.empty() ? 0 : static_cast<int>(options.cars_per_hectare * road_area * visible / 1e4);
-    static const double kColours[] = {0.04, 0.08, 0.15, 0.3, 0.45, 0.6};
-    for (int k = 0; k < count; ++k) {
-      const Footprint& road = scene.roads[static_cast<std::size_t>(u(rng) * scene.roads.size())];
-      const bool along = road.half_length >= road.half_width;
-      const double lu = (2 * u(rng) - 1) * road.half_length, lv = (2 * u(rng) - 1) * road.half_width * 0.8;
-      const double cs = std::cos(road.angle_rad), sn = std::sin(road.angle_rad);
-      Footprint car{road.cx + cs * lu - sn * lv, road.cy + sn * lu + cs * lv, along ? 2.2 : 0.9, along ? 0.9 : 2.2,
-                    road.angle_rad};
-      const auto colour = static_cast<std::uint8_t>(255 * kColours[static_cast<int>(u(rng) * 6) % 6]);
-      const int ci = static_cast<int>(std::lround(scene.grid.ColumnOf(scene.center_e + car.cx)));
-      const int cj = static_cast<int>(std::lround(scene.grid.RowOf(scene.center_n + car.cy)));
-      for (int j = cj - 6; j <= cj + 6; ++j) {
-        for (int i = ci - 6; i <= ci + 6; ++i) {
-          if (i < 0 || j < 0 || i >= gw || j >= gh) continue;
-          if (car.Contains(scene.XOf(i), scene.YOf(j)) &&
-              scene.material(i, j) == static_cast<std::uint8_t>(Material::kAsphalt)) {
-            shader.cars(i, j) = std::max<std::uint8_t>(colour, 1);
-          }
-        }
-      }
-    }
-  }
+  shader.cars = DrawCars(scene, conditions, options);
 
   out.labels = Image<std::uint8_t>(width, height, us3d::kUnlabeled);
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -367,46 +416,8 @@ RenderedView RenderView(const Scene& scene, const PushbroomCamera& camera, const
     }
   }
   out.missed_pixels = missed;
-
-  // Optics: a separable Gaussian, then the sensor: gain with the sun's irradiance, noise, 11 bits.
-  if (options.blur_sigma_px > 0) {
-    const int r = static_cast<int>(std::ceil(3 * options.blur_sigma_px));
-    std::vector<double> kernel(2 * r + 1);
-    double total = 0;
-    for (int i = -r; i <= r; ++i)
-      total += kernel[i + r] = std::exp(-0.5 * i * i / (options.blur_sigma_px * options.blur_sigma_px));
-    for (double& v : kernel) v /= total;
-    Image<float> tmp(width, height);
-#pragma omp parallel for
-    for (int y = 0; y < height; ++y) {
-      for (int x = 0; x < width; ++x) {
-        double v = 0;
-        for (int i = -r; i <= r; ++i) v += kernel[i + r] * radiance(std::clamp(x + i, 0, width - 1), y);
-        tmp(x, y) = static_cast<float>(v);
-      }
-    }
-#pragma omp parallel for
-    for (int y = 0; y < height; ++y) {
-      for (int x = 0; x < width; ++x) {
-        double v = 0;
-        for (int i = -r; i <= r; ++i) v += kernel[i + r] * tmp(x, std::clamp(y + i, 0, height - 1));
-        radiance(x, y) = static_cast<float>(v);
-      }
-    }
-  }
-  const double el = conditions.sun.elevation_deg * std::numbers::pi / 180.0;
-  const double irradiance = 0.4 + 0.6 * std::sin(std::max(el, 0.05));
-  const double max_dn = (1 << options.bits) - 1;
-  out.image = Image<std::uint16_t>(width, height);
-#pragma omp parallel for
-  for (int y = 0; y < height; ++y) {
-    for (int x = 0; x < width; ++x) {
-      const double dn = 50 + 2400 * irradiance * radiance(x, y);
-      const double sigma = std::sqrt(options.noise_scale * (0.3 * dn + 4));
-      const double noisy = dn + sigma * Gaussian(Hash(conditions.seed ^ 0x5E5, x, y));
-      out.image(x, y) = static_cast<std::uint16_t>(std::clamp(std::lround(noisy), 0L, static_cast<long>(max_dn)));
-    }
-  }
+  if (options.blur_sigma_px > 0) Blur(options.blur_sigma_px, &radiance);
+  out.image = Sense(radiance, conditions, options);
   return out;
 }
 

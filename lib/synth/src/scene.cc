@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 #include <numbers>
 #include <random>
 
@@ -224,85 +225,128 @@ bool CityOptions::Check(std::string* why) const {
   return true;
 }
 
-Scene GenerateCity(const CityOptions& o, std::uint64_t seed) {
-  std::string why;
-  if (!o.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "city options: " + why);
-  std::mt19937_64 rng(seed);
-  auto uniform = [&rng](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
-  Scene s = MakeFlatScene(o.center_lon_deg, o.center_lat_deg, o.size_x_m, o.size_y_m, o.resolution_m, o.ground_h_m);
+namespace {
 
-  // Terrain: a gentle tilt and two long undulations (a few metres over hundreds of metres).
+// The city's random draws, in the order GenerateCity makes them (the same seed, the same bytes).
+using Draw = std::function<double(double, double)>;
+
+// Terrain: a gentle tilt and two long undulations (a few metres over hundreds of metres).
+void AddTerrain(Scene* s, const Draw& uniform) {
   const double tilt_x = uniform(-0.01, 0.01), tilt_y = uniform(-0.01, 0.01);
   const double a1 = uniform(1.0, 3.0), l1 = uniform(250, 500), p1 = uniform(0, 6.283);
   const double a2 = uniform(0.5, 1.5), l2 = uniform(120, 260), p2 = uniform(0, 6.283);
-  for (int j = 0; j < s.grid.height; ++j) {
-    for (int i = 0; i < s.grid.width; ++i) {
-      const double x = s.XOf(i), y = s.YOf(j);
+  for (int j = 0; j < s->grid.height; ++j) {
+    for (int i = 0; i < s->grid.width; ++i) {
+      const double x = s->XOf(i), y = s->YOf(j);
       const double h = tilt_x * x + tilt_y * y + a1 * std::sin(2 * std::numbers::pi * x / l1 + p1) +
                        a2 * std::sin(2 * std::numbers::pi * (0.6 * x + 0.8 * y) / l2 + p2);
-      s.dtm(i, j) += static_cast<float>(h);
-      s.dsm(i, j) = s.dtm(i, j);
+      s->dtm(i, j) += static_cast<float>(h);
+      s->dsm(i, j) = s->dtm(i, j);
     }
   }
+}
 
-  // A rotated street grid.
-  const double angle = uniform(0.0, 0.5);
-  const double spacing_u = uniform(70, 110), spacing_v = uniform(70, 110);
-  const double road_half = uniform(5, 7);
-  const double half_diag = 0.5 * std::hypot(o.size_x_m, o.size_y_m);
-  const double c = std::cos(angle), sn = std::sin(angle);
-  auto to_xy = [&](double u, double v, double* x, double* y) {
+// A rotated street grid: street u = k spacing_u + offset_u runs along v, and likewise.
+struct StreetGrid {
+  double angle = 0, spacing_u = 0, spacing_v = 0, road_half = 0, half_diag = 0, offset_u = 0, offset_v = 0;
+  int nu = 0, nv = 0;
+  void ToXy(double u, double v, double* x, double* y) const {
+    const double c = std::cos(angle), sn = std::sin(angle);
     *x = c * u - sn * v;
     *y = sn * u + c * v;
-  };
-  const double offset_u = uniform(0, spacing_u), offset_v = uniform(0, spacing_v);
-  const int nu = static_cast<int>(half_diag / spacing_u) + 2, nv = static_cast<int>(half_diag / spacing_v) + 2;
-  for (int k = -nu; k <= nu; ++k) {  // streets along v, at u = k * spacing_u
-    double x, y;
-    to_xy(k * spacing_u + offset_u, 0, &x, &y);
-    AddRoad(&s, Footprint{x, y, road_half, half_diag, angle});
   }
-  for (int k = -nv; k <= nv; ++k) {  // streets along u
-    double x, y;
-    to_xy(0, k * spacing_v + offset_v, &x, &y);
-    AddRoad(&s, Footprint{x, y, half_diag, road_half, angle});
-  }
+};
 
-  // The river, off centre, across the street grid; a street crossing it becomes a bridge.
+StreetGrid AddStreets(Scene* s, const CityOptions& o, const Draw& uniform) {
+  StreetGrid g;
+  g.angle = uniform(0.0, 0.5);
+  g.spacing_u = uniform(70, 110);
+  g.spacing_v = uniform(70, 110);
+  g.road_half = uniform(5, 7);
+  g.half_diag = 0.5 * std::hypot(o.size_x_m, o.size_y_m);
+  g.offset_u = uniform(0, g.spacing_u);
+  g.offset_v = uniform(0, g.spacing_v);
+  g.nu = static_cast<int>(g.half_diag / g.spacing_u) + 2;
+  g.nv = static_cast<int>(g.half_diag / g.spacing_v) + 2;
+  for (int k = -g.nu; k <= g.nu; ++k) {  // streets along v, at u = k * spacing_u
+    double x, y;
+    g.ToXy(k * g.spacing_u + g.offset_u, 0, &x, &y);
+    AddRoad(s, Footprint{x, y, g.road_half, g.half_diag, g.angle});
+  }
+  for (int k = -g.nv; k <= g.nv; ++k) {  // streets along u
+    double x, y;
+    g.ToXy(0, k * g.spacing_v + g.offset_v, &x, &y);
+    AddRoad(s, Footprint{x, y, g.half_diag, g.road_half, g.angle});
+  }
+  return g;
+}
+
+// The river, off centre, across the street grid; a street crossing it becomes a bridge.
+void AddRiverAndBridge(Scene* s, const CityOptions& o, const StreetGrid& g, const Draw& uniform) {
   const double river_y = uniform(0.2, 0.35) * o.size_y_m * (uniform(0, 1) < 0.5 ? -1 : 1);
   const double river_half = uniform(12, 20);
-  const double river_angle = angle + uniform(-0.3, 0.3);
-  if (o.river) {
-    const double amplitude = uniform(5, 15);
-    AddRiver(&s, river_y, river_angle, river_half, amplitude, uniform(200, 400));
-    // The street u = offset_u crosses the river's mean centre line v_river = river_y at street
-    // coordinate v; the deck runs along the street and spans the meander.
-    const double cross = std::cos(angle - river_angle);
-    const double v = (river_y - offset_u * std::sin(angle - river_angle)) / cross;
-    double x, y;
-    to_xy(offset_u, v, &x, &y);
-    const double half_span = (river_half + amplitude) / std::abs(cross) + 15;
-    AddBridge(&s, Footprint{x, y, half_span, road_half - 1, angle + std::numbers::pi / 2}, uniform(5, 8));
-  }
+  const double river_angle = g.angle + uniform(-0.3, 0.3);
+  if (!o.river) return;
+  const double amplitude = uniform(5, 15);
+  AddRiver(s, river_y, river_angle, river_half, amplitude, uniform(200, 400));
+  // The street u = offset_u crosses the river's mean centre line v_river = river_y at street
+  // coordinate v; the deck runs along the street and spans the meander.
+  const double cross = std::cos(g.angle - river_angle);
+  const double v = (river_y - g.offset_u * std::sin(g.angle - river_angle)) / cross;
+  double x, y;
+  g.ToXy(g.offset_u, v, &x, &y);
+  const double half_span = (river_half + amplitude) / std::abs(cross) + 15;
+  AddBridge(s, Footprint{x, y, half_span, g.road_half - 1, g.angle + std::numbers::pi / 2}, uniform(5, 8));
+}
 
-  // Blocks: lots with buildings, yards with trees; one block is an unlabeled yard.
+// A building on the lot [uu0, uu1] x [vv0, vv1] of street coordinates: its height and roof drawn.
+Building DrawBuilding(const CityOptions& o, const StreetGrid& g, double uu0, double uu1, double vv0, double vv1,
+                      const Draw& uniform) {
+  Building building;
+  double x, y;
+  g.ToXy(0.5 * (uu0 + uu1), 0.5 * (vv0 + vv1), &x, &y);
+  const double hu = 0.5 * (uu1 - uu0), hv = 0.5 * (vv1 - vv0);
+  building.footprint =
+      hu >= hv ? Footprint{x, y, hu, hv, g.angle} : Footprint{x, y, hv, hu, g.angle + std::numbers::pi / 2};
+  const double top = o.max_building_m;
+  const double tall = uniform(0, 1);
+  building.height_m = tall < 0.7    ? uniform(3, std::min(15.0, top))
+                      : tall < 0.95 ? uniform(std::min(15.0, top), std::min(40.0, top))
+                                    : uniform(std::min(40.0, top), top);
+  const double r = uniform(0, 1);
+  const double small_side = building.footprint.half_width;
+  if (building.height_m < 15 && r < 0.35) {
+    building.roof = RoofShape::kGabled;
+    building.roof_rise_m = std::min(uniform(2, 5), small_side);
+    building.material = Material::kRoofTile;
+  } else if (building.height_m < 15 && r < 0.6) {
+    building.roof = RoofShape::kHipped;
+    building.roof_rise_m = std::min(uniform(2, 4), small_side);
+    building.material = uniform(0, 1) < 0.5 ? Material::kRoofTile : Material::kRoofMetal;
+  } else if (small_side > 12 && r < 0.8) {
+    building.roof = RoofShape::kCourtyard;
+    building.courtyard_ring_m = uniform(5, std::min(9.0, small_side - 3));
+    building.material = Material::kRoofGravel;
+  } else {
+    building.material = uniform(0, 1) < 0.8 ? Material::kRoofGravel : Material::kRoofMetal;
+  }
+  return building;
+}
+
+// Blocks: lots with buildings, yards with trees; one block is an unlabeled yard.
+void AddBlocks(Scene* s, const CityOptions& o, const StreetGrid& g, const Draw& uniform) {
   const int yard_u = static_cast<int>(uniform(-1.5, 1.5)), yard_v = static_cast<int>(uniform(-1.5, 1.5));
-  auto height_draw = [&]() {
-    const double r = uniform(0, 1);
-    const double top = o.max_building_m;
-    if (r < 0.7) return uniform(3, std::min(15.0, top));
-    if (r < 0.95) return uniform(std::min(15.0, top), std::min(40.0, top));
-    return uniform(std::min(40.0, top), top);
-  };
-  for (int bu = -nu; bu < nu; ++bu) {
-    for (int bv = -nv; bv < nv; ++bv) {
-      const double u0 = bu * spacing_u + offset_u + road_half + 3, u1 = (bu + 1) * spacing_u + offset_u - road_half - 3;
-      const double v0 = bv * spacing_v + offset_v + road_half + 3, v1 = (bv + 1) * spacing_v + offset_v - road_half - 3;
+  for (int bu = -g.nu; bu < g.nu; ++bu) {
+    for (int bv = -g.nv; bv < g.nv; ++bv) {
+      const double u0 = bu * g.spacing_u + g.offset_u + g.road_half + 3;
+      const double u1 = (bu + 1) * g.spacing_u + g.offset_u - g.road_half - 3;
+      const double v0 = bv * g.spacing_v + g.offset_v + g.road_half + 3;
+      const double v1 = (bv + 1) * g.spacing_v + g.offset_v - g.road_half - 3;
       double bx, by;
-      to_xy(0.5 * (u0 + u1), 0.5 * (v0 + v1), &bx, &by);
-      if (std::abs(bx) > 0.5 * o.size_x_m + spacing_u || std::abs(by) > 0.5 * o.size_y_m + spacing_v) continue;
+      g.ToXy(0.5 * (u0 + u1), 0.5 * (v0 + v1), &bx, &by);
+      if (std::abs(bx) > 0.5 * o.size_x_m + g.spacing_u || std::abs(by) > 0.5 * o.size_y_m + g.spacing_v) continue;
       if (bu == yard_u && bv == yard_v) {
-        AddUnlabeledArea(&s, Footprint{bx, by, 0.5 * (u1 - u0), 0.5 * (v1 - v0), angle});
+        AddUnlabeledArea(s, Footprint{bx, by, 0.5 * (u1 - u0), 0.5 * (v1 - v0), g.angle});
         continue;
       }
       const int lots_u = 1 + static_cast<int>(uniform(0, 3)), lots_v = 1 + static_cast<int>(uniform(0, 2.5));
@@ -316,49 +360,44 @@ Scene GenerateCity(const CityOptions& o, std::uint64_t seed) {
           const double uu0 = u0 + a * lu + su0, uu1 = u0 + (a + 1) * lu - su1;
           const double vv0 = v0 + b * lv + sv0, vv1 = v0 + (b + 1) * lv - sv1;
           if (uu1 - uu0 < 6 || vv1 - vv0 < 6) continue;
-          Building building;
-          double x, y;
-          to_xy(0.5 * (uu0 + uu1), 0.5 * (vv0 + vv1), &x, &y);
-          const double hu = 0.5 * (uu1 - uu0), hv = 0.5 * (vv1 - vv0);
-          building.footprint =
-              hu >= hv ? Footprint{x, y, hu, hv, angle} : Footprint{x, y, hv, hu, angle + std::numbers::pi / 2};
-          building.height_m = height_draw();
-          const double r = uniform(0, 1);
-          const double small_side = building.footprint.half_width;
-          if (building.height_m < 15 && r < 0.35) {
-            building.roof = RoofShape::kGabled;
-            building.roof_rise_m = std::min(uniform(2, 5), small_side);
-            building.material = Material::kRoofTile;
-          } else if (building.height_m < 15 && r < 0.6) {
-            building.roof = RoofShape::kHipped;
-            building.roof_rise_m = std::min(uniform(2, 4), small_side);
-            building.material = uniform(0, 1) < 0.5 ? Material::kRoofTile : Material::kRoofMetal;
-          } else if (small_side > 12 && r < 0.8) {
-            building.roof = RoofShape::kCourtyard;
-            building.courtyard_ring_m = uniform(5, std::min(9.0, small_side - 3));
-            building.material = Material::kRoofGravel;
-          } else {
-            building.material = uniform(0, 1) < 0.8 ? Material::kRoofGravel : Material::kRoofMetal;
-          }
-          AddBuilding(&s, building);
+          AddBuilding(s, DrawBuilding(o, g, uu0, uu1, vv0, vv1, uniform));
         }
       }
     }
   }
-  // Trees on open ground: crowns 3 - 25 m high.
+}
+
+// Trees on open ground: crowns 3 - 25 m high.
+void AddTrees(Scene* s, const CityOptions& o, const Draw& uniform) {
   const double area = o.size_x_m * o.size_y_m;
   const int tree_count = static_cast<int>(o.tree_density * area / 400.0);
   for (int k = 0; k < tree_count; ++k) {
     Tree t;
     t.x = uniform(-0.5, 0.5) * o.size_x_m;
     t.y = uniform(-0.5, 0.5) * o.size_y_m;
-    const int i = std::clamp(static_cast<int>(s.grid.ColumnOf(s.center_e + t.x)), 0, s.grid.width - 1);
-    const int j = std::clamp(static_cast<int>(s.grid.RowOf(s.center_n + t.y)), 0, s.grid.height - 1);
-    if (s.labels(i, j) != us3d::kGround || s.material(i, j) == static_cast<std::uint8_t>(Material::kAsphalt)) continue;
+    const int i = std::clamp(static_cast<int>(s->grid.ColumnOf(s->center_e + t.x)), 0, s->grid.width - 1);
+    const int j = std::clamp(static_cast<int>(s->grid.RowOf(s->center_n + t.y)), 0, s->grid.height - 1);
+    if (s->labels(i, j) != us3d::kGround || s->material(i, j) == static_cast<std::uint8_t>(Material::kAsphalt))
+      continue;
     t.height_m = uniform(3, 25);
     t.radius_m = std::clamp(t.height_m * uniform(0.2, 0.4), 1.5, 8.0);
-    AddTree(&s, t);
+    AddTree(s, t);
   }
+}
+
+}  // namespace
+
+Scene GenerateCity(const CityOptions& o, std::uint64_t seed) {
+  std::string why;
+  if (!o.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "city options: " + why);
+  std::mt19937_64 rng(seed);
+  const Draw uniform = [&rng](double lo, double hi) { return std::uniform_real_distribution<double>(lo, hi)(rng); };
+  Scene s = MakeFlatScene(o.center_lon_deg, o.center_lat_deg, o.size_x_m, o.size_y_m, o.resolution_m, o.ground_h_m);
+  AddTerrain(&s, uniform);
+  const StreetGrid streets = AddStreets(&s, o, uniform);
+  AddRiverAndBridge(&s, o, streets, uniform);
+  AddBlocks(&s, o, streets, uniform);
+  AddTrees(&s, o, uniform);
   // The construction site: a mid-rise building, chosen among those not adjacent to the grid edge.
   for (int k = 0; k < static_cast<int>(s.buildings.size()); ++k) {
     const Building& b = s.buildings[k];
