@@ -18,6 +18,11 @@ The stages of a run (plan, run_jobs, fuse_tiles, finish) have files as their con
 engine runs them: satstereo.dask runs them on a Dask cluster.
 """
 
+import os
+from typing import Any, Callable, Mapping, Optional, Sequence, Union
+
+import numpy.typing as npt
+
 from . import _options
 from ._satstereo import (
     CancelledError,
@@ -32,14 +37,13 @@ from ._satstereo import (
     OutOfMemoryBudgetError,
     Rpc,
     __version__,
-    finish,
-    fuse_tiles,
-    read_plan,
-    resample,
-    run_jobs,
-    set_threads,
 )
 from . import _satstereo as _core
+
+# The types of the signatures below (python/tools/make_stubs.py writes the stubs from them).
+Path = Union[str, os.PathLike]
+Progress = Optional[Callable[[float, str], Optional[bool]]]
+Array = npt.NDArray[Any]
 
 Options = _options.Options
 SgmOptions = _options.CLASSES["SgmOptions"]
@@ -62,62 +66,92 @@ def _with_doc(core):
     return wrap
 
 
+# Each public function once, with its types: the stubs are made from these definitions.
+
+
+@_with_doc(_core.set_threads)
+def set_threads(threads: int) -> None:
+    _core.set_threads(threads)
+
+
+@_with_doc(_core.rectify_tile)
+def rectify_tile(left_image: Path, right_image: Path, tile: Sequence[int],
+                 height_range: Optional[Sequence[float]] = None, *, left_rpc: Optional[Rpc] = None,
+                 right_rpc: Optional[Rpc] = None, correct_pointing: bool = True, left_labels: Path = "",
+                 options: Union[RectifyOptions, Mapping[str, Any], None] = None, **kwargs: Any) -> dict[str, Any]:
+    return _core.rectify_tile(left_image, right_image, tile, height_range, left_rpc, right_rpc, correct_pointing,
+                              left_labels, **_options.merged(RectifyOptions, options, kwargs))
+
+
+@_with_doc(_core.resample)
+def resample(image: Path, map: npt.ArrayLike, width: int, height: int,
+             nearest: bool = False) -> tuple[Array, Optional[Array]]:
+    return _core.resample(image, map, width, height, nearest)
+
+
 @_with_doc(_core.match)
-def match(left, right, options=None, *, left_valid=None, right_valid=None, labels=None, water_invalid=True,
-          workspace=None, progress=None, **kwargs):
+def match(left: Array, right: Array, options: Union[SgmOptions, Mapping[str, Any], None] = None, *,
+          left_valid: Optional[Array] = None, right_valid: Optional[Array] = None, labels: Optional[Array] = None,
+          water_invalid: bool = True, workspace: Optional[MatchWorkspace] = None, progress: Progress = None,
+          **kwargs: Any) -> dict[str, Any]:
     return _core.match(left, right, left_valid=left_valid, right_valid=right_valid, labels=labels,
                        water_invalid=water_invalid, workspace=workspace, progress=progress,
                        **_options.sgm_values(options, kwargs, left))
 
 
 @_with_doc(_core.wls)
-def wls(left_image, result, min_disparity, max_disparity, options=None, *, left_valid=None, **kwargs):
+def wls(left_image: Array, result: Mapping[str, Any], min_disparity: int, max_disparity: int,
+        options: Union[WlsOptions, Mapping[str, Any], None] = None, *, left_valid: Optional[Array] = None,
+        **kwargs: Any) -> dict[str, Any]:
     return _core.wls(left_image, result, min_disparity, max_disparity, left_valid=left_valid,
                      **_options.merged(WlsOptions, options, kwargs))
 
 
 @_with_doc(_core.match_opencv)
-def match_opencv(left, right, options=None, **kwargs):
+def match_opencv(left: Array, right: Array, options: Union[OpenCvSgbmOptions, Mapping[str, Any], None] = None,
+                 **kwargs: Any) -> dict[str, Any]:
     return _core.match_opencv(left, right, **_options.merged(OpenCvSgbmOptions, options, kwargs))
 
 
-@_with_doc(_core.rectify_tile)
-def rectify_tile(left_image, right_image, tile, height_range=None, *, left_rpc=None, right_rpc=None,
-                 correct_pointing=True, left_labels="", options=None, **kwargs):
-    return _core.rectify_tile(left_image, right_image, tile, height_range, left_rpc, right_rpc, correct_pointing,
-                              left_labels, **_options.merged(RectifyOptions, options, kwargs))
-
-
 @_with_doc(_core.triangulate)
-def triangulate(disparity, left_rpc, right_rpc, rectified, options=None, *, epsg=0, pair_id=0, labels=None,
-                intensity=None, confidence=None, **kwargs):
+def triangulate(disparity: Array, left_rpc: Rpc, right_rpc: Rpc, rectified: Mapping[str, Any],
+                options: Union[TriangulationOptions, Mapping[str, Any], None] = None, *, epsg: int = 0,
+                pair_id: int = 0, labels: Optional[Array] = None, intensity: Optional[Array] = None,
+                confidence: Optional[Array] = None, **kwargs: Any) -> dict[str, Any]:
     return _core.triangulate(disparity, left_rpc, right_rpc, rectified, epsg=epsg, pair_id=pair_id, labels=labels,
                              intensity=intensity, confidence=confidence,
                              **_options.merged(TriangulationOptions, options, kwargs))
 
 
 @_with_doc(_core.fuse)
-def fuse(clouds, resolution=0.5, options=None, *, epsg=0, bounds=None, progress=None, **kwargs):
+def fuse(clouds: Sequence[Mapping[str, Any]], resolution: float = 0.5,
+         options: Union[FusionOptions, Mapping[str, Any], None] = None, *, epsg: int = 0,
+         bounds: Optional[Sequence[float]] = None, progress: Progress = None, **kwargs: Any) -> dict[str, Any]:
     return _core.fuse(list(clouds), resolution, epsg=epsg, bounds=bounds, progress=progress,
                       **_options.merged(FusionOptions, options, kwargs))
 
 
 @_with_doc(_core.select_pairs)
-def select_pairs(images, options=None, *, aoi=None, height_range=None, **kwargs):
+def select_pairs(images: Sequence[Path], options: Union[PairSelectionOptions, Mapping[str, Any], None] = None, *,
+                 aoi: Optional[Sequence[float]] = None, height_range: Optional[Sequence[float]] = None,
+                 **kwargs: Any) -> dict[str, Any]:
     return _core.select_pairs([str(i) for i in images], aoi=aoi, height_range=height_range,
                               **_options.merged(PairSelectionOptions, options, kwargs))
 
 
 @_with_doc(_core.eval_stereo)
-def eval_stereo(disparity, ground_truth, options=None, *, mask=None, labels=None, ground_truth_labels=None,
-                **kwargs):
+def eval_stereo(disparity: Array, ground_truth: Array,
+                options: Union[StereoEvalOptions, Mapping[str, Any], None] = None, *, mask: Optional[Array] = None,
+                labels: Optional[Array] = None, ground_truth_labels: Optional[Array] = None,
+                **kwargs: Any) -> dict[str, Any]:
     return _core.eval_stereo(disparity, ground_truth, mask=mask, labels=labels,
                              ground_truth_labels=ground_truth_labels,
                              **_options.merged(StereoEvalOptions, options, kwargs))
 
 
 @_with_doc(_core.eval_dsm)
-def eval_dsm(dsm, ground_truth, options=None, *, labels="", ground_truth_labels="", **kwargs):
+def eval_dsm(dsm: Path, ground_truth: Path, options: Union[DsmEvalOptions, Mapping[str, Any], None] = None, *,
+             labels: Path = "", ground_truth_labels: Path = "", **kwargs: Any) -> dict[str, Any]:
     return _core.eval_dsm(str(dsm), str(ground_truth), labels=str(labels),
                           ground_truth_labels=str(ground_truth_labels),
                           **_options.merged(DsmEvalOptions, options, kwargs))
@@ -131,14 +165,40 @@ def _config(images, config, kwargs):
 
 
 @_with_doc(_core.plan)
-def plan(images=None, out=None, config=None, *, overwrite=False, progress=None, **kwargs):
+def plan(images: Optional[Sequence[Path]] = None, out: Optional[Path] = None,
+         config: Union[PipelineConfig, Mapping[str, Any], None] = None, *, overwrite: bool = False,
+         progress: Progress = None, **kwargs: Any) -> str:
     if out is None:
         raise InvalidInputError("plan: out (the run folder) is needed")
     return _core.plan(_config(images, config, kwargs), str(out), overwrite=overwrite, progress=progress)
 
 
+@_with_doc(_core.read_plan)
+def read_plan(run_dir: Path) -> dict[str, Any]:
+    return _core.read_plan(run_dir)
+
+
+@_with_doc(_core.run_jobs)
+def run_jobs(run_dir: Path, ids: Optional[Sequence[int]] = None, *, threads: int = 0, retries: int = 0,
+             progress: Progress = None) -> dict[str, Any]:
+    return _core.run_jobs(run_dir, ids, threads=threads, retries=retries, progress=progress)
+
+
+@_with_doc(_core.fuse_tiles)
+def fuse_tiles(run_dir: Path, ids: Optional[Sequence[int]] = None, *, allow_missing: bool = False, threads: int = 0,
+               progress: Progress = None) -> dict[str, Any]:
+    return _core.fuse_tiles(run_dir, ids, allow_missing=allow_missing, threads=threads, progress=progress)
+
+
+@_with_doc(_core.finish)
+def finish(run_dir: Path, *, allow_missing: bool = False, progress: Progress = None) -> dict[str, Any]:
+    return _core.finish(run_dir, allow_missing=allow_missing, progress=progress)
+
+
 @_with_doc(_core.dsm)
-def dsm(images=None, out=None, config=None, *, resume=False, overwrite=False, progress=None, **kwargs):
+def dsm(images: Optional[Sequence[Path]] = None, out: Optional[Path] = None,
+        config: Union[PipelineConfig, Mapping[str, Any], None] = None, *, resume: bool = False,
+        overwrite: bool = False, progress: Progress = None, **kwargs: Any) -> dict[str, Any]:
     if out is None:
         raise InvalidInputError("dsm: out (the run folder) is needed")
     return _core.dsm(_config(images, config, kwargs), str(out), resume=resume, overwrite=overwrite,

@@ -1,11 +1,14 @@
 #!/usr/bin/env python3
-"""Writes python/satstereo/__init__.pyi, the type stubs editors complete names from: the functions
-by hand below, the option classes from the C++ field lists (their names, types and defaults).
+"""Writes python/satstereo/__init__.pyi, the type stubs editors and mypy read: the functions from
+their one definition (python/satstereo/__init__.py, its signatures and types as written there), the
+option classes from the C++ field lists (their names, types and defaults), the classes bound in C++
+(Rpc, the errors) by hand below.
 
     PYTHONPATH=build/python /usr/bin/python3 python/tools/make_stubs.py          # rewrite the file
     PYTHONPATH=build/python /usr/bin/python3 python/tools/make_stubs.py --check  # exit 1 when it is stale
 """
 
+import ast
 import keyword
 import pathlib
 import sys
@@ -66,50 +69,20 @@ class Options:
     def check(self) -> Options: ...
 '''
 
-FUNCTIONS = '''
-def set_threads(threads: int) -> None: ...
-def rectify_tile(left_image: Path, right_image: Path, tile: Sequence[int], height_range: Optional[Sequence[float]] = ...,
-                 *, left_rpc: Optional[Rpc] = ..., right_rpc: Optional[Rpc] = ..., correct_pointing: bool = ...,
-                 left_labels: Path = ..., options: Union[RectifyOptions, Mapping[str, Any], None] = ...,
-                 **kwargs: Any) -> dict[str, Any]: ...
-def resample(image: Path, map: npt.ArrayLike, width: int, height: int, nearest: bool = ...) -> tuple[Array, Optional[Array]]: ...
-def match(left: Array, right: Array, options: Union[SgmOptions, Mapping[str, Any], None] = ..., *,
-          left_valid: Optional[Array] = ..., right_valid: Optional[Array] = ..., labels: Optional[Array] = ...,
-          water_invalid: bool = ..., workspace: Optional[MatchWorkspace] = ..., progress: Progress = ...,
-          **kwargs: Any) -> dict[str, Any]: ...
-def wls(left_image: Array, result: Mapping[str, Any], min_disparity: int, max_disparity: int,
-        options: Union[WlsOptions, Mapping[str, Any], None] = ..., *, left_valid: Optional[Array] = ...,
-        **kwargs: Any) -> dict[str, Any]: ...
-def match_opencv(left: Array, right: Array, options: Union[OpenCvSgbmOptions, Mapping[str, Any], None] = ...,
-                 **kwargs: Any) -> dict[str, Any]: ...
-def triangulate(disparity: Array, left_rpc: Rpc, right_rpc: Rpc, rectified: Mapping[str, Any],
-                options: Union[TriangulationOptions, Mapping[str, Any], None] = ..., *, epsg: int = ...,
-                pair_id: int = ..., labels: Optional[Array] = ..., intensity: Optional[Array] = ...,
-                confidence: Optional[Array] = ..., **kwargs: Any) -> dict[str, Any]: ...
-def fuse(clouds: Sequence[Mapping[str, Any]], resolution: float = ...,
-         options: Union[FusionOptions, Mapping[str, Any], None] = ..., *, epsg: int = ...,
-         bounds: Optional[Sequence[float]] = ..., progress: Progress = ..., **kwargs: Any) -> dict[str, Any]: ...
-def select_pairs(images: Sequence[Path], options: Union[PairSelectionOptions, Mapping[str, Any], None] = ..., *,
-                 aoi: Optional[Sequence[float]] = ..., height_range: Optional[Sequence[float]] = ...,
-                 **kwargs: Any) -> dict[str, Any]: ...
-def eval_stereo(disparity: Array, ground_truth: Array, options: Union[StereoEvalOptions, Mapping[str, Any], None] = ...,
-                *, mask: Optional[Array] = ..., labels: Optional[Array] = ...,
-                ground_truth_labels: Optional[Array] = ..., **kwargs: Any) -> dict[str, Any]: ...
-def eval_dsm(dsm: Path, ground_truth: Path, options: Union[DsmEvalOptions, Mapping[str, Any], None] = ..., *,
-             labels: Path = ..., ground_truth_labels: Path = ..., **kwargs: Any) -> dict[str, Any]: ...
-def plan(images: Optional[Sequence[Path]] = ..., out: Optional[Path] = ...,
-         config: Union[PipelineConfig, Mapping[str, Any], None] = ..., *, overwrite: bool = ...,
-         progress: Progress = ..., **kwargs: Any) -> str: ...
-def read_plan(run_dir: Path) -> dict[str, Any]: ...
-def run_jobs(run_dir: Path, ids: Optional[Sequence[int]] = ..., *, threads: int = ..., retries: int = ...,
-             progress: Progress = ...) -> dict[str, Any]: ...
-def fuse_tiles(run_dir: Path, ids: Optional[Sequence[int]] = ..., *, allow_missing: bool = ..., threads: int = ...,
-               progress: Progress = ...) -> dict[str, Any]: ...
-def finish(run_dir: Path, *, allow_missing: bool = ..., progress: Progress = ...) -> dict[str, Any]: ...
-def dsm(images: Optional[Sequence[Path]] = ..., out: Optional[Path] = ...,
-        config: Union[PipelineConfig, Mapping[str, Any], None] = ..., *, resume: bool = ..., overwrite: bool = ...,
-        progress: Progress = ..., **kwargs: Any) -> dict[str, Any]: ...
-'''
+INIT = pathlib.Path(__file__).resolve().parents[1] / "satstereo" / "__init__.py"
+
+
+def functions():
+    """Each public function of __init__.py as a stub: its signature as written, its body `...`."""
+    module = ast.parse(INIT.read_text())
+    public = set(satstereo.__all__)
+    out = []
+    for node in module.body:
+        if isinstance(node, ast.FunctionDef) and node.name in public:
+            node.decorator_list = []
+            node.body = [ast.Expr(ast.Constant(...))]
+            out.append(ast.unparse(node).replace(":\n    ...", ": ..."))
+    return "\n" + "\n".join(out) + "\n"
 
 
 def type_of(value):
@@ -149,7 +122,7 @@ def option_class(cls):
 
 def stubs():
     classes = [getattr(satstereo, name) for name in satstereo._options.NAMES]
-    return HEADER + "\n" + "\n".join(option_class(c) for c in classes) + FUNCTIONS
+    return HEADER + "\n" + "\n".join(option_class(c) for c in classes) + functions()
 
 
 def main():

@@ -38,9 +38,10 @@ if(NOT last_output MATCHES "^300 375 3")
   message(FATAL_ERROR "the PNG is not the tile's colour image: ${last_output}")
 endif()
 
-# The installed type stubs, as a user's type checker reads them: mypy --strict on the examples (the
-# stubs did not parse: a field named lambda).
-run(${PYTHON} -m mypy --strict --no-incremental --cache-dir=/dev/null "${SOURCE_DIR}/examples/match_tile.py")
+# The installed type stubs, as a user's type checker reads them: mypy --strict on the examples and on
+# a script that uses every public name (tests/python/typing_check.py).
+run(${PYTHON} -m mypy --strict --no-incremental --cache-dir=/dev/null "${SOURCE_DIR}/examples/match_tile.py"
+    "${SOURCE_DIR}/tests/python/typing_check.py")
 message("${last_output}")
 
 # C++, through find_package(SatStereo).
