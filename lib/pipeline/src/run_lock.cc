@@ -5,10 +5,12 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
 #include <cstring>
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <thread>
 
 #include "satstereo/core/error.h"
 #include "work_item.h"
@@ -21,11 +23,17 @@ namespace fs = std::filesystem;
 
 // What the lock file says of its holder(s): the last line each holder wrote.
 std::string HolderOf(int fd) {
-  char text[512] = {};
-  const ssize_t n = ::pread(fd, text, sizeof(text) - 1, 0);
-  std::string s = n > 0 ? std::string(text, static_cast<std::size_t>(n)) : std::string();
-  while (!s.empty() && (s.back() == '\n' || s.back() == '\0')) s.pop_back();
-  return s.empty() ? "another process" : s;
+  // The holder writes its line just after it takes the lock: a file still empty is read again for a
+  // moment, so that the message names the holder rather than "another process".
+  for (int attempt = 0;; ++attempt) {
+    char text[512] = {};
+    const ssize_t n = ::pread(fd, text, sizeof(text) - 1, 0);
+    std::string s = n > 0 ? std::string(text, static_cast<std::size_t>(n)) : std::string();
+    while (!s.empty() && (s.back() == '\n' || s.back() == '\0')) s.pop_back();
+    if (!s.empty()) return s;
+    if (attempt == 40) return "another process";
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
 }
 
 }  // namespace
@@ -103,7 +111,10 @@ RunFolderLock::RunFolderLock(const std::string& run_dir, Mode mode, const std::s
   // Who holds it, for the next one who cannot take it.
   const std::string line =
       "satstereo " + what + ", pid " + std::to_string(::getpid()) + " on " + internal::HostName() + "\n";
-  if (::ftruncate(hold->fd, 0) == 0) (void)!::pwrite(hold->fd, line.data(), line.size(), 0);
+  // Written over the last holder's line, then cut to its length: the file is never empty between.
+  if (::pwrite(hold->fd, line.data(), line.size(), 0) == static_cast<ssize_t>(line.size())) {
+    (void)!::ftruncate(hold->fd, static_cast<off_t>(line.size()));
+  }
   Registry()[key] = hold;
   hold_ = std::move(hold);
 }
