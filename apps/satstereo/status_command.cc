@@ -13,6 +13,7 @@
 #include "cli_support.h"
 #include "command.h"
 #include "satstereo/core/invocation.h"
+#include "satstereo/io/options_json.h"
 #include "satstereo/pipeline/run_status.h"
 
 namespace satstereo::cli {
@@ -21,47 +22,6 @@ namespace {
 constexpr int kIncomplete = 11, kFailed = 12;
 
 int ExitCodeOf(const RunStatus& s) { return s.finished ? 0 : s.failed() ? kFailed : kIncomplete; }
-
-nlohmann::json StatusToJson(const RunStatus& s) {
-  const auto items = [](const std::vector<WorkItemStatus>& list, bool all) {
-    nlohmann::json out = nlohmann::json::array();
-    for (const WorkItemStatus& w : list) {
-      if (!all && w.state != WorkState::kRunning && w.state != WorkState::kFailed) continue;
-      nlohmann::json j = {{"id", w.id}, {"name", w.name}, {"state", EnumName(w.state)}};
-      if (w.state == WorkState::kFailed) j["reason"] = w.reason;
-      if (w.state == WorkState::kRunning && !w.host.empty()) {
-        j["host"] = w.host;
-        j["pid"] = w.pid;
-        j["since_unix_s"] = w.since_unix_s;
-      }
-      if (w.holder_gone) j["holder_gone"] = true;
-      out.push_back(j);
-    }
-    return out;
-  };
-  return {{"state", s.finished   ? "finished"
-                    : s.failed() ? "failed"
-                                 : "incomplete"},
-          {"jobs",
-           {{"total", s.jobs.size()},
-            {"done", s.jobs_done},
-            {"outside", s.jobs_outside},
-            {"failed", s.jobs_failed},
-            {"running", s.jobs_running},
-            {"waiting", s.jobs_waiting},
-            {"workers", s.workers},
-            {"seconds", s.job_seconds},
-            {"first_ended_unix_s", s.first_ended_unix_s},
-            {"last_ended_unix_s", s.last_ended_unix_s},
-            {"seconds_left", s.seconds_left},
-            {"running_or_failed", items(s.jobs, false)}}},
-          {"fusion_tiles",
-           {{"total", s.tiles.size()},
-            {"fused", s.tiles_fused},
-            {"running", s.tiles_running},
-            {"waiting", s.tiles_waiting}}},
-          {"outputs", s.outputs}};
-}
 
 void PrintStatus(const std::string& dir, const RunStatus& s) {
   std::printf("%s: %s\n", dir.c_str(), s.finished ? "finished" : s.failed() ? "failed jobs" : "incomplete");
@@ -119,7 +79,7 @@ class StatusCommand : public Command {
     for (;;) {
       const RunStatus s = ReadRunStatus(dir_);
       if (common_.json) {
-        std::cout << StatusToJson(s).dump(watch_s_ > 0 ? -1 : 2) << std::endl;
+        std::cout << RecordToJson(StatusRecord(s)).dump(watch_s_ > 0 ? -1 : 2) << std::endl;
       } else {
         PrintStatus(dir_, s);
         std::fflush(stdout);

@@ -167,7 +167,7 @@ TEST_F(StagesCli, StatusSaysWhereARunStandsByItsExitCode) {
   std::tie(code, j) = status();
   EXPECT_EQ(code, 0);
   EXPECT_EQ(j["state"], "finished");
-  EXPECT_EQ(j["fusion_tiles"]["fused"], j["fusion_tiles"]["total"]);
+  EXPECT_EQ(j["fusion_tiles"]["done"], j["fusion_tiles"]["total"]);
   const auto watched = test::RunCli({"status", run, "--watch", "0.1"});
   EXPECT_EQ(watched.exit_code, 0);
   EXPECT_NE(watched.out.find("outputs      dsm.tif"), std::string::npos) << watched.out;

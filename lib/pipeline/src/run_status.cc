@@ -151,4 +151,32 @@ RunStatus ReadRunStatus(const std::string& run_dir) {
   return out;
 }
 
+RunStatusRecord StatusRecord(const RunStatus& s) {
+  RunStatusRecord r;
+  r.state = s.finished ? "finished" : s.failed() ? "failed" : "incomplete";
+  const auto some = [](const std::vector<WorkItemStatus>& items) {
+    std::vector<WorkItemStatus> out;
+    for (const WorkItemStatus& w : items) {
+      if (w.state == WorkState::kRunning || w.state == WorkState::kFailed) out.push_back(w);
+    }
+    return out;
+  };
+  r.jobs = {static_cast<int>(s.jobs.size()),
+            s.jobs_done,
+            s.jobs_outside,
+            s.jobs_failed,
+            s.jobs_running,
+            s.jobs_waiting,
+            some(s.jobs)};
+  r.fusion_tiles = {
+      static_cast<int>(s.tiles.size()), s.tiles_fused, 0, 0, s.tiles_running, s.tiles_waiting, some(s.tiles)};
+  r.workers = s.workers;
+  r.job_seconds = s.job_seconds;
+  r.first_ended_unix_s = s.first_ended_unix_s;
+  r.last_ended_unix_s = s.last_ended_unix_s;
+  r.seconds_left = s.seconds_left;
+  r.outputs = s.outputs;
+  return r;
+}
+
 }  // namespace satstereo

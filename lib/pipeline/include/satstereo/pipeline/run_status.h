@@ -33,6 +33,20 @@ struct WorkItemStatus {
   double since_unix_s = 0;   //   since when (the temporary's time)
   bool holder_gone = false;  // waiting: a temporary of a holder on this host that no longer runs
   double seconds = 0;        // a done job's
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"id", "", 0, 0, "the job's or tile's id"}, o.id);
+    visit(Field{"name", "", 0, 0, "its name"}, o.name);
+    visit(Field{"state", "", 0, 0, "done, outside, failed, running or waiting"}, o.state);
+    visit(Field{"reason", "", 0, 0, "a failed job's"}, o.reason);
+    visit(Field{"host", "", 0, 0, "running: its holder's host"}, o.host);
+    visit(Field{"pid", "", 0, 0, "running: its holder's process id (0: unknown)"}, o.pid);
+    visit(Field{"since_unix_s", "s", 0, 0, "running: since when"}, o.since_unix_s);
+    visit(Field{"holder_gone", "", 0, 0, "waiting: a temporary of a holder on this host that no longer runs"},
+          o.holder_gone);
+    visit(Field{"seconds", "s", 0, 0, "a done job's"}, o.seconds);
+  }
 };
 
 struct RunStatus {
@@ -51,5 +65,46 @@ struct RunStatus {
 
 // Reads `run_dir` (holding plan.json). Throws Error(kIo) / Error(kInvalidInput) as ReadPlanFile.
 RunStatus ReadRunStatus(const std::string& run_dir);
+
+// A run's status as `satstereo status --json` prints it: the counts, and of the items only those
+// running or failed (a city has thousands).
+struct WorkCounts {
+  int total = 0, done = 0, outside = 0, failed = 0, running = 0, waiting = 0;
+  std::vector<WorkItemStatus> running_or_failed;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"total", "", 0, 0, "in the plan"}, o.total);
+    visit(Field{"done", "", 0, 0, "finished (jobs) or fused (tiles)"}, o.done);
+    visit(Field{"outside", "", 0, 0, "jobs whose pair does not see their tile"}, o.outside);
+    visit(Field{"failed", "", 0, 0, "failed jobs"}, o.failed);
+    visit(Field{"running", "", 0, 0, "held by a worker now"}, o.running);
+    visit(Field{"waiting", "", 0, 0, "not started"}, o.waiting);
+    visit(Field{"running_or_failed", "", 0, 0, "those running or failed"}, o.running_or_failed);
+  }
+};
+
+struct RunStatusRecord {
+  std::string state;  // finished, failed or incomplete
+  WorkCounts jobs, fusion_tiles;
+  int workers = 0;
+  double job_seconds = 0, first_ended_unix_s = 0, last_ended_unix_s = 0, seconds_left = -1;
+  std::vector<std::string> outputs;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"state", "", 0, 0, "finished, failed or incomplete"}, o.state);
+    visit(Field{"jobs", "", 0, 0, "the jobs"}, o.jobs);
+    visit(Field{"fusion_tiles", "", 0, 0, "the fusion tiles"}, o.fusion_tiles);
+    visit(Field{"workers", "", 0, 0, "distinct holders of the jobs running now"}, o.workers);
+    visit(Field{"job_seconds", "s", 0, 0, "the done jobs' seconds, summed"}, o.job_seconds);
+    visit(Field{"first_ended_unix_s", "s", 0, 0, "when the first done job ended; 0: none"}, o.first_ended_unix_s);
+    visit(Field{"last_ended_unix_s", "s", 0, 0, "when the last one did"}, o.last_ended_unix_s);
+    visit(Field{"seconds_left", "s", 0, 0, "estimate per worker; -1: none"}, o.seconds_left);
+    visit(Field{"outputs", "", 0, 0, "finish's outputs present"}, o.outputs);
+  }
+};
+
+RunStatusRecord StatusRecord(const RunStatus& status);
 
 }  // namespace satstereo
