@@ -1,12 +1,14 @@
 #pragma once
 
-// One description per option struct. Each struct lists its fields once, in a static
+// One description per struct that crosses the process's boundary: options, and the records a run
+// writes and reads back (plans, statuses, summaries). Each struct lists its fields once, in a static
 //   template <typename Self, typename Visitor> static void Fields(Self& o, Visitor&& visit)
 // that calls visit(Field{key, unit, min, max, help}, o.member) for every member, in order. That one
 // list drives the JSON reader and writer (io/options_json.h), the range checks of Check()
-// (CheckFieldRanges below), the command-line flags of the commands that expose a struct, and the
-// README's tables of keys (FieldTable below), so a field cannot be known to one and missing from
-// another. A member that is itself such a struct is a section: its fields are visited under its key.
+// (CheckFieldRanges below), the command-line flags of the commands that expose a struct, Python's
+// option classes and the README's tables of keys (FieldTable below), so a field cannot be known to
+// one and missing from another. A member that is itself such a struct is a section: its fields are
+// visited under its key.
 //
 // Enums name their values once, in a specialization of EnumNames next to the enum; EnumName and
 // EnumFromName are the one pair of conversions for every enum.
