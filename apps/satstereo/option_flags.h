@@ -199,8 +199,9 @@ void AddFieldFlags(CLI::App* command, T* options, const std::function<bool(const
   });
 }
 
-// The fields whose flags were given, with their values in *flags_from: a JSON object of their dotted
-// keys (as ReadOptionsJson reads them), which overrides a configuration read from a file.
+// The fields whose flags were given, their values taken from `values` (the JSON of the struct the
+// flags wrote): an object of those keys, nested as ReadOptionsJson reads them, that overrides a
+// configuration read from a file.
 inline nlohmann::json GivenFields(const nlohmann::json& values, const std::vector<FieldFlag>& flags) {
   nlohmann::json patch = nlohmann::json::object();
   for (const FieldFlag& flag : flags) {

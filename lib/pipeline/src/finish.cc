@@ -163,14 +163,6 @@ PipelineSummary CountJobs(const std::vector<JobStatus>& statuses) {
   return summary;
 }
 
-void AddCounts(const FusedTileCounts& tile, FusedTileCounts* sum) {
-  sum->points_in += tile.points_in;
-  sum->cells_valid += tile.cells_valid;
-  sum->cells_filled += tile.cells_filled;
-  sum->cells_from_neighbours += tile.cells_from_neighbours;
-  sum->ground_points_dropped += tile.ground_points_dropped;
-}
-
 // Writes every output of the run into `staging`, report.json last, and returns the summary.
 PipelineSummary WriteOutputs(const RunPlan& plan, const std::string& run_dir, const FinishOptions& options,
                              const std::vector<JobStatus>& statuses, const FusedTiles& tiles, const fs::path& staging,
@@ -214,7 +206,7 @@ PipelineSummary WriteOutputs(const RunPlan& plan, const std::string& run_dir, co
     if (geoid) geoid->ToOrthometric(&tile.rasters);
     mosaic.Write(tile.rasters);
     preview.Take(tile.rasters);
-    AddCounts(tile.counts, &counts);
+    counts += tile.counts;
     options.progress.Report(0.2 + 0.5 * (t + 1) / plan.fusion_tiles.size(), "finish: mosaics");
   }
   // The files are independent: the two clouds (the longest), the preview and each raster's COG copy

@@ -181,13 +181,6 @@ FuseTilesSummary FuseTiles(const RunPlan& plan, const std::string& run_dir, cons
   FuseTilesSummary summary;
   summary.selected = static_cast<int>(ids.size());
   summary.missing_jobs = all_missing;
-  const auto add = [&](const FusedTileCounts& c) {
-    summary.counts.points_in += c.points_in;
-    summary.counts.cells_valid += c.cells_valid;
-    summary.counts.cells_filled += c.cells_filled;
-    summary.counts.cells_from_neighbours += c.cells_from_neighbours;
-    summary.counts.ground_points_dropped += c.ground_points_dropped;
-  };
   const int n = static_cast<int>(ids.size());
   std::mutex mutex;
   LoopFailure failure;
@@ -222,7 +215,7 @@ FuseTilesSummary FuseTiles(const RunPlan& plan, const std::string& run_dir, cons
         if (busy) {
           ++summary.busy;
         } else {
-          add(counts);
+          summary.counts += counts;
           ++(reused ? summary.reused : summary.fused);
         }
         ++done;

@@ -23,12 +23,9 @@
 #include "satstereo/core/log.h"
 #include "satstereo/core/loop_failure.h"
 #include "satstereo/core/version.h"
-#include "satstereo/io/json_file.h"
 #include "satstereo/mvs/pair_selection_json.h"
 #include "satstereo/mvs/triangulation.h"
 #include "satstereo/mvs/vertical_datum.h"
-#include "satstereo/pipeline/pipeline_config_json.h"
-#include "satstereo/pipeline/plan_json.h"
 #include "satstereo/pipeline/threads.h"
 #include "satstereo/rectify/pointing_correction.h"
 #include "satstereo/rectify/rectify_tile.h"
@@ -594,8 +591,10 @@ struct WindowHeights {
 // SIFT's heights of every window of the pair, pooled, are the hint (the heights given when SIFT
 // finds too few); each window's dense match at a quarter of the resolution confirms or widens it
 // (dense_heights.h) and gives the window's heights.
-WindowHeights MeasureWindows(const RunInputs& in, const std::array<int, 2>& pair, TileRectifyRequest q,
-                             const std::vector<PixelWindow>& windows, const std::array<double, 2>& heights) {
+// `robust`: the pair's RpcHeightValidity.
+WindowHeights MeasureWindows(const RunInputs& in, const std::array<int, 2>& pair, const MatchHeightOptions& robust,
+                             TileRectifyRequest q, const std::vector<PixelWindow>& windows,
+                             const std::array<double, 2>& heights) {
   const ViewInfo& l = in.views[static_cast<std::size_t>(pair[0])];
   const ViewInfo& r = in.views[static_cast<std::size_t>(pair[1])];
   const RasterDataset li(in.specs[static_cast<std::size_t>(pair[0])].image);
@@ -603,7 +602,6 @@ WindowHeights MeasureWindows(const RunInputs& in, const std::array<int, 2>& pair
   // SIFT's heights with support (RobustHeightRange: a false match stands alone where true ones
   // gather), pooled over the windows so that one window's false matches are a small share; every
   // window's dense heights pooled likewise.
-  const MatchHeightOptions robust = RpcHeightValidity(l.rpc, r.rpc);
   WindowHeights out;
   std::vector<double> sift;
   for (const PixelWindow& w : windows) {
@@ -656,9 +654,9 @@ void HeightsFromSift(const PipelineConfig& config, const RunInputs& in, Aoi* aoi
   q.correct_pointing = false;
   q.crops = false;
   const std::vector<PixelWindow> windows = HeightWindows(q.tile);
-  WindowHeights measured = MeasureWindows(in, *pair, q, windows, *heights);
-  if (windows.size() == 1) plan->height_matches = std::move(measured.matches);
   const MatchHeightOptions robust = RpcHeightValidity(l.rpc, r.rpc);
+  WindowHeights measured = MeasureWindows(in, *pair, robust, q, windows, *heights);
+  if (windows.size() == 1) plan->height_matches = std::move(measured.matches);
   int counted = 0;
   const auto range = RobustHeightRange(measured.pooled, DenseHeightOptions(robust, measured.pooled.size()), &counted);
   if (!range) {
@@ -832,85 +830,6 @@ RunPlan MakePlan(const PipelineConfig& config_in, const Progress& progress, Plan
   plan.FreezeKeys();
   progress.Report(0.03, "plan: done");
   return plan;
-}
-
-namespace {
-
-// The configuration without what no job reads (the settings of fusion and finish, the threads).
-nlohmann::json JobOptionsJson(const PipelineConfig& config) {
-  nlohmann::json c = PipelineConfigToJson(config);
-  for (const char* key : {"threads", "write_cloud", "fusion", "flat_regions", "vertical_datum"}) c.erase(key);
-  return c;
-}
-
-}  // namespace
-
-std::string RunPlan::JobsKey() const {
-  if (!jobs_key_.empty()) return jobs_key_;
-  nlohmann::json j = PlanToJson(*this);
-  j.erase("created");
-  j.erase("seconds");
-  j.erase("peak_rss_mb");
-  j.erase("input_fingerprints");  // each job's own (JobInputsKey) decides
-  j.erase("fusion_tiles");
-  j["config"] = JobOptionsJson(config);
-  return internal::HashHex(j.dump());
-}
-
-std::string RunPlan::OptionsKey() const {
-  if (!options_key_.empty()) return options_key_;
-  return internal::HashHex(JobOptionsJson(config).dump());
-}
-
-std::string RunPlan::JobKey(const PlannedJob& job) const {
-  nlohmann::json j = {{"options", OptionsKey()},
-                      {"name", job.name},
-                      {"map", job.core_map},
-                      {"images", {job.first, job.second}},
-                      {"camera_fit_max_px", std::isfinite(job.camera_fit_max_px) ? nlohmann::json(job.camera_fit_max_px)
-                                                                                 : nlohmann::json(nullptr)},
-                      {"triangulate_on_rpc", job.triangulate_on_rpc},
-                      {"epsg", grid.crs.Epsg()},
-                      {"height_range", {min_h, max_h}},
-                      {"camera_fit_target_px", camera_fit_target_px},
-                      {"pairs", pairs.size()},
-                      {"inputs", internal::JobInputsKey(input_fingerprints, job.first, job.second)}};
-  if (jobs_use_run_heights) {
-    j["jobs_use_run_heights"] = true;
-    if (std::minmax(height_pair[0], height_pair[1]) == std::minmax(job.first, job.second)) {
-      // The job starts from the plan's own SIFT matches.
-      nlohmann::json matches = nlohmann::json::array();
-      for (const PointMatch& m : height_matches) matches.push_back({m.x1, m.y1, m.x2, m.y2, m.h});
-      j["height_pair"] = height_pair;
-      j["height_matches"] = matches;
-    }
-  }
-  // The label check reads every other view's labels and RPC.
-  if (!config.labels.empty() && !config.label_consistency.labels.empty()) j["all_inputs"] = input_fingerprints;
-  return internal::HashHex(j.dump());
-}
-
-std::string RunPlan::FusionKey() const {
-  if (!fusion_key_.empty()) return fusion_key_;
-  return internal::HashHex(JobsKey() + PipelineConfigToJson(config)["fusion"].dump());
-}
-
-void RunPlan::FreezeKeys() {
-  jobs_key_.clear();
-  fusion_key_.clear();
-  options_key_.clear();
-  options_key_ = OptionsKey();  // JobKey asks for it once per job
-  const std::string jobs = JobsKey(), fusion = FusionKey();
-  jobs_key_ = jobs;
-  fusion_key_ = fusion;
-}
-
-std::string PlanPath(const std::string& run_dir) { return (fs::path(run_dir) / "plan.json").string(); }
-
-void WritePlanFile(const RunPlan& plan, const std::string& path) { WriteJsonFile(path, PlanToJson(plan)); }
-
-RunPlan ReadPlanFile(const std::string& path) {
-  return PlanFromJson(ReadJsonFile(path, "cannot read the plan (run `satstereo plan` first)"), path);
 }
 
 }  // namespace satstereo

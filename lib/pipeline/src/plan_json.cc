@@ -1,16 +1,22 @@
 #include "satstereo/pipeline/plan_json.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
+#include <filesystem>
 #include <set>
 #include <tuple>
 
+#include "input_fingerprint.h"
 #include "satstereo/core/error.h"
+#include "satstereo/io/json_file.h"
 #include "satstereo/io/options_json.h"
 #include "satstereo/mvs/pair_selection_json.h"
 #include "satstereo/pipeline/pipeline_config_json.h"
 
 namespace satstereo {
+
+namespace fs = std::filesystem;
 
 void to_json(nlohmann::json& j, const PlannedPair& pair) {
   j = PairFiguresToJson(pair.figures, pair.images, pair.dates);
@@ -134,6 +140,87 @@ RunPlan PlanFromJson(const nlohmann::json& j, const std::string& source) {
   CheckFusionTiles(p, source);
   p.FreezeKeys();
   return p;
+}
+
+// The keys of what the jobs and fused tiles depend on: hashes of the plan's JSON.
+
+namespace {
+
+// The configuration without what no job reads (the settings of fusion and finish, the threads).
+nlohmann::json JobOptionsJson(const PipelineConfig& config) {
+  nlohmann::json c = PipelineConfigToJson(config);
+  for (const char* key : {"threads", "write_cloud", "fusion", "flat_regions", "vertical_datum"}) c.erase(key);
+  return c;
+}
+
+}  // namespace
+
+std::string RunPlan::JobsKey() const {
+  if (!jobs_key_.empty()) return jobs_key_;
+  nlohmann::json j = PlanToJson(*this);
+  j.erase("created");
+  j.erase("seconds");
+  j.erase("peak_rss_mb");
+  j.erase("input_fingerprints");  // each job's own (JobInputsKey) decides
+  j.erase("fusion_tiles");
+  j["config"] = JobOptionsJson(config);
+  return internal::HashHex(j.dump());
+}
+
+std::string RunPlan::OptionsKey() const {
+  if (!options_key_.empty()) return options_key_;
+  return internal::HashHex(JobOptionsJson(config).dump());
+}
+
+std::string RunPlan::JobKey(const PlannedJob& job) const {
+  nlohmann::json j = {{"options", OptionsKey()},
+                      {"name", job.name},
+                      {"map", job.core_map},
+                      {"images", {job.first, job.second}},
+                      {"camera_fit_max_px", std::isfinite(job.camera_fit_max_px) ? nlohmann::json(job.camera_fit_max_px)
+                                                                                 : nlohmann::json(nullptr)},
+                      {"triangulate_on_rpc", job.triangulate_on_rpc},
+                      {"epsg", grid.crs.Epsg()},
+                      {"height_range", {min_h, max_h}},
+                      {"camera_fit_target_px", camera_fit_target_px},
+                      {"pairs", pairs.size()},
+                      {"inputs", internal::JobInputsKey(input_fingerprints, job.first, job.second)}};
+  if (jobs_use_run_heights) {
+    j["jobs_use_run_heights"] = true;
+    if (std::minmax(height_pair[0], height_pair[1]) == std::minmax(job.first, job.second)) {
+      // The job starts from the plan's own SIFT matches (as plan.json writes them).
+      j["height_pair"] = height_pair;
+      j["height_matches"] = height_matches;
+    }
+  }
+  // The label check reads every other view's labels and RPC.
+  if (!config.labels.empty() && !config.label_consistency.labels.empty()) j["all_inputs"] = input_fingerprints;
+  return internal::HashHex(j.dump());
+}
+
+std::string RunPlan::FusionKey() const {
+  if (!fusion_key_.empty()) return fusion_key_;
+  return internal::HashHex(JobsKey() + PipelineConfigToJson(config)["fusion"].dump());
+}
+
+void RunPlan::FreezeKeys() {
+  jobs_key_.clear();
+  fusion_key_.clear();
+  options_key_.clear();
+  options_key_ = OptionsKey();  // JobKey asks for it once per job
+  const std::string jobs = JobsKey(), fusion = FusionKey();
+  jobs_key_ = jobs;
+  fusion_key_ = fusion;
+}
+
+// plan.json.
+
+std::string PlanPath(const std::string& run_dir) { return (fs::path(run_dir) / "plan.json").string(); }
+
+void WritePlanFile(const RunPlan& plan, const std::string& path) { WriteJsonFile(path, PlanToJson(plan)); }
+
+RunPlan ReadPlanFile(const std::string& path) {
+  return PlanFromJson(ReadJsonFile(path, "cannot read the plan (run `satstereo plan` first)"), path);
 }
 
 }  // namespace satstereo

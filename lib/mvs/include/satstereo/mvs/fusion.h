@@ -236,6 +236,16 @@ struct FusedTileCounts {
   std::int64_t points_in = 0, cells_valid = 0, cells_filled = 0, cells_from_neighbours = 0;
   std::int64_t ground_points_dropped = 0;
 
+  // The counts of several tiles, summed.
+  FusedTileCounts& operator+=(const FusedTileCounts& tile) {
+    points_in += tile.points_in;
+    cells_valid += tile.cells_valid;
+    cells_filled += tile.cells_filled;
+    cells_from_neighbours += tile.cells_from_neighbours;
+    ground_points_dropped += tile.ground_points_dropped;
+    return *this;
+  }
+
   template <typename Self, typename Visit>
   static void Fields(Self& o, Visit&& visit) {
     visit(Field{"points_in", "", 0, 0, "points that fell on the tiles"}, o.points_in);
