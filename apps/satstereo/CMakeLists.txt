@@ -2,6 +2,7 @@ add_executable(satstereo
   main.cc
   cli_support.cc
   completion.cc
+  command.cc
   command_group.cc
   config_command.cc
   info_command.cc

@@ -2,7 +2,10 @@
 
 #include <CLI/CLI.hpp>
 #include <memory>
+#include <string>
 #include <vector>
+
+#include "cli_support.h"
 
 namespace satstereo::cli {
 
@@ -13,6 +16,25 @@ class Command {
   virtual ~Command() = default;
   virtual CLI::App* Register(CLI::App* app) = 0;
   virtual void Run() = 0;
+};
+
+// A command that does one thing (every command but a group): its name and one-line description given
+// once, its own options, then the common ones (-q, --json) that every such command has. Run() routes the
+// library's log for -q, then calls Execute().
+class LeafCommand : public Command {
+ public:
+  CLI::App* Register(CLI::App* app) final;
+  void Run() final;
+
+ protected:
+  LeafCommand(std::string name, std::string description);
+  virtual void AddOptions(CLI::App* command) = 0;
+  virtual void Execute() = 0;
+
+  CommonOptions common_;
+
+ private:
+  std::string name_, description_;
 };
 
 // Thrown by a command whose outcome is an exit code of its own (status: 11 incomplete, 12 failed)

@@ -18,24 +18,22 @@ namespace satstereo::cli {
 
 namespace {
 
-class DsmCommand : public Command {
+class DsmCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* c =
-        app->add_subcommand("dsm", "End to end: images with RPCs -> DSM and label map on a map grid (UTM or --epsg)");
+  DsmCommand()
+      : LeafCommand("dsm", "End to end: images with RPCs -> DSM and label map on a map grid (UTM or --epsg)") {}
+
+  void AddOptions(CLI::App* c) override {
     run_.Register(c);
     auto* resume = c->add_flag("--resume", resume_, "Reuse the finished jobs of an earlier run in --out");
     auto* overwrite = c->add_flag("--overwrite", overwrite_, "Start over in an existing --out");
     resume->excludes(overwrite);
-    AddCommonOptions(c, &common_);
     c->footer(std::string(kRunOutputsHelp) + " The same as\n" +
               "`satstereo plan`, `run`, `fuse` and `finish` one after the other.\n"
               "Ctrl-C or SIGTERM stops cleanly; --resume then reuses the finished jobs.");
-    return c;
   }
 
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     const PipelineConfig config = run_.Config();
     InterruptibleProgress interrupt(common_.quiet);
     PipelineRunOptions options;
@@ -59,7 +57,6 @@ class DsmCommand : public Command {
  private:
   RunConfigOptions run_;
   bool resume_ = false, overwrite_ = false;
-  CommonOptions common_;
 };
 
 }  // namespace

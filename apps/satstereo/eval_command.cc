@@ -50,11 +50,13 @@ struct EvaluationFiles {
   }
 };
 
-class EvalStereoCommand : public Command {
+class EvalStereoCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* c = app->add_subcommand(
-        "stereo", "Score a disparity map: EPE, D1, bad-pixel rates, IoU and the combined IoU of DFC2019 Track 2");
+  EvalStereoCommand()
+      : LeafCommand("stereo",
+                    "Score a disparity map: EPE, D1, bad-pixel rates, IoU and the combined IoU of DFC2019 Track 2") {}
+
+  void AddOptions(CLI::App* c) override {
     files_.Add(c, "--disparity", "Disparity to score (Float32, NaN = no estimate)",
                "Ground-truth disparity (NaN, <= -999 or the raster's nodata = none)", "disparity's left image", "px");
     c->add_option("--mask", mask_, "Pixels to score: non-zero (e.g. non-occluded)")->check(kInputFile);
@@ -63,18 +65,15 @@ class EvalStereoCommand : public Command {
     AddOptionFlags(c, &options_, [](const char* key) {
       return std::strcmp(key, "classes") != 0 && std::strcmp(key, "ground_truth_nodata") != 0;  // the raster's
     });
-    AddCommonOptions(c, &common_);
     c->callback([this] {
       files_.Check();
       if (class_ >= 0 && files_.truth_labels.empty()) {
         throw CLI::ValidationError("--class", "--class needs --gt-labels");
       }
     });
-    return c;
   }
 
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     const RasterDataset gt_file(files_.truth);
     const Image<float> gt = gt_file.ReadAs<float>(1, PixelWindow{0, 0, gt_file.width(), gt_file.height()});
     if (gt_file.nodata() && std::isfinite(*gt_file.nodata()))
@@ -125,14 +124,16 @@ class EvalStereoCommand : public Command {
   EvaluationFiles files_;
   int class_ = -1;
   StereoEvalOptions options_;
-  CommonOptions common_;
 };
 
-class EvalDsmCommand : public Command {
+class EvalDsmCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* c = app->add_subcommand(
-        "dsm", "Score a DSM against a ground-truth DSM after a 3-D translation registration (IARPA MVS3DM, DFC2019)");
+  EvalDsmCommand()
+      : LeafCommand(
+            "dsm",
+            "Score a DSM against a ground-truth DSM after a 3-D translation registration (IARPA MVS3DM, DFC2019)") {}
+
+  void AddOptions(CLI::App* c) override {
     files_.Add(c, "--dsm", "DSM to score (any CRS and resolution: reprojected onto the ground truth's grid)",
                "Ground-truth DSM (its grid is the evaluation grid)", "DSM", "m");
     c->add_option("--visibility", visibility_,
@@ -143,18 +144,15 @@ class EvalDsmCommand : public Command {
                   "The run's report.json: the bound counts its selected pairs (default: every pair of views)")
         ->check(kInputFile);
     AddOptionFlags(c, &options_, [](const char* key) { return std::strcmp(key, "classes") != 0; });
-    AddCommonOptions(c, &common_);
     c->callback([this] {
       files_.Check();
       if (!run_report_.empty() && visibility_.empty()) {
         throw CLI::ValidationError("--pairs-of", "needs --visibility (the scene whose views the pairs are)");
       }
     });
-    return c;
   }
 
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     Image<float> abs_error;
     ReportMaps maps;
     VisibilityMaps visibility;
@@ -228,27 +226,26 @@ class EvalDsmCommand : public Command {
   EvaluationFiles files_;
   std::string visibility_, run_report_;
   DsmEvalOptions options_;
-  CommonOptions common_;
 };
 
 // The loss budget of a run on a synthetic scene: where each truth cell the DSM misses was lost.
-class EvalLossesCommand : public Command {
+class EvalLossesCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* c = app->add_subcommand(
-        "losses",
-        "The loss budget of a run on a synthetic scene: for each truth cell the DSM misses or gets wrong, the step "
-        "that lost it (no pair saw it, which filter rejected it, matched wrong, dropped, fused wrong), per class");
+  EvalLossesCommand()
+      : LeafCommand(
+            "losses",
+            "The loss budget of a run on a synthetic scene: for each truth cell the DSM misses or gets wrong, the step "
+            "that lost it (no pair saw it, which filter rejected it, matched wrong, dropped, fused wrong), per class") {
+  }
+
+  void AddOptions(CLI::App* c) override {
     c->add_option("--run", run_, "The run's folder, run with --diagnostics")->required()->check(CLI::ExistingDirectory);
     c->add_option("--scene", scene_, "The scene's manifest.json (satstereo synth)")->required()->check(kInputFile);
     c->add_option("--threshold", threshold_m_, "A cell is measured within this height error (m)")
         ->check(CLI::PositiveNumber);
-    AddCommonOptions(c, &common_);
-    return c;
   }
 
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     LossBudgetOptions options;
     options.eval.crop_to_dsm = true;  // the run's AOI
     options.eval.threshold_m = threshold_m_;
@@ -326,7 +323,6 @@ class EvalLossesCommand : public Command {
  private:
   std::string run_, scene_;
   double threshold_m_ = 1.0;
-  CommonOptions common_;
 };
 
 }  // namespace

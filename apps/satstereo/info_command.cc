@@ -53,11 +53,14 @@ void PrintText(const ImageMetadata& m) {
   }
 }
 
-class InfoCommand : public Command {
+class InfoCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* command = app->add_subcommand(
-        "info", "Print size, bands, bit depth, RPC presence, acquisition date and sun/satellite angles of images");
+  InfoCommand()
+      : LeafCommand("info",
+                    "Print size, bands, bit depth, RPC presence, acquisition date and sun/satellite angles of images") {
+  }
+
+  void AddOptions(CLI::App* command) override {
     command->add_option("images", images_, "Images (NITF, GeoTIFF, PNG, any GDAL raster)")->required();
     command
         ->add_option("--rpc", rpc_files_,
@@ -69,12 +72,9 @@ class InfoCommand : public Command {
                                                 " image(s), " + std::to_string(rpc_files_.size()) + " --rpc)");
       }
     });
-    AddCommonOptions(command, &common_);
-    return command;
   }
 
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     // All images are read before anything is printed: a bad one fails the command without half a report.
     std::vector<ImageMetadata> all;
     for (std::size_t i = 0; i < images_.size(); ++i) {
@@ -98,7 +98,6 @@ class InfoCommand : public Command {
  private:
   std::vector<std::string> images_;
   std::vector<std::string> rpc_files_;
-  CommonOptions common_;
 };
 
 }  // namespace

@@ -22,11 +22,14 @@ namespace satstereo::cli {
 
 namespace {
 
-class MatchCommand : public Command {
+class MatchCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* c = app->add_subcommand(
-        "match", "Dense disparity of a rectified pair (SGM or MGM on census and/or AD costs, WLS, semantic prior)");
+  MatchCommand()
+      : LeafCommand("match",
+                    "Dense disparity of a rectified pair (SGM or MGM on census and/or AD costs, WLS, semantic prior)") {
+  }
+
+  void AddOptions(CLI::App* c) override {
     c->add_option("left", q_.left_image, "Rectified left image (8- or 16-bit)")->required()->check(kInputFile);
     c->add_option("right", q_.right_image, "Rectified right image, same size")->required()->check(kInputFile);
     c->add_option("--out", q_.disparity, "Left disparity, Float32 GeoTIFF (NaN = invalid); x_right = x_left - d")
@@ -51,15 +54,12 @@ class MatchCommand : public Command {
         ->check(kInputFile);
     c->add_flag("--match-water", q_.match_water, "With --labels: match water like any surface");
     c->add_option("--threads", threads_, "Threads (OpenMP and OpenCV; default and 0: all)")->check(kThreadCount);
-    AddCommonOptions(c, &common_);
     c->footer(
         "Images with a nodata value get a validity mask: no-data pixels are never matched and come out NaN.\n"
         "The output rasters keep the left image's georeferencing, if any.");
-    return c;
   }
 
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     UseThreads(threads_);
     if (range_.empty()) {
       range_ = {-64, 63};
@@ -86,7 +86,6 @@ class MatchCommand : public Command {
   std::string method_ = "sgm";
   std::vector<int> range_;
   int threads_ = 0;
-  CommonOptions common_;
 };
 
 }  // namespace

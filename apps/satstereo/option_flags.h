@@ -55,6 +55,12 @@ struct FieldFlag {
 namespace option_flags_internal {
 
 template <typename T>
+struct IsOptionalNumber : std::false_type {};
+template <typename E>
+requires(std::is_arithmetic_v<E> && !std::is_same_v<E, bool>) struct IsOptionalNumber<std::optional<E>>
+    : std::true_type {
+};
+template <typename T>
 struct IsOptionalArray : std::false_type {};
 template <typename E, std::size_t N>
 struct IsOptionalArray<std::optional<std::array<E, N>>> : std::true_type {};
@@ -149,6 +155,14 @@ bool AddFieldFlag(CLI::App* command, const Field& f, M& member, const std::strin
                              help)
                          ->check(CLI::Range(0, 255))
                          ->default_str(shown));
+  } else if constexpr (IsOptionalNumber<M>::value) {
+    // Unset unless given ("default: the plan's"); given, within the field's range.
+    using V = typename M::value_type;
+    M* target = &member;
+    added->push_back(command
+                         ->add_option_function<V>(
+                             FlagNames(f, prefix), [target](const V& v) { *target = v; }, help)
+                         ->check(RangeCheck<V>(f)));
   } else if constexpr (IsOptionalArray<M>::value) {
     using A = typename M::value_type;
     constexpr std::size_t n = std::tuple_size_v<A>;

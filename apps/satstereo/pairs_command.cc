@@ -17,11 +17,12 @@ namespace satstereo::cli {
 
 namespace {
 
-class PairsCommand : public Command {
+class PairsCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* c =
-        app->add_subcommand("pairs", "Rank every pair of images for stereo, with the reasons (Facciolo et al. 2017)");
+  PairsCommand()
+      : LeafCommand("pairs", "Rank every pair of images for stereo, with the reasons (Facciolo et al. 2017)") {}
+
+  void AddOptions(CLI::App* c) override {
     c->add_option("images", images_, "Images (IMAGE or IMAGE:RPCFILE), at least two")->required()->expected(2, -1);
     c->add_option("--aoi", aoi_, "LON_MIN LAT_MIN LON_MAX LAT_MAX (default: the images' common footprint)")
         ->expected(4);
@@ -29,16 +30,13 @@ class PairsCommand : public Command {
                   "HMIN HMAX of the AOI, ellipsoidal metres (default: the RPCs' mean height offset +- 50 m)")
         ->expected(2);
     AddOptionFlags(c, &options_, "");
-    AddCommonOptions(c, &common_);
     c->footer(
         "Cost (lower is better): intersection angle outside 10-30 deg (per 5 deg) + date gap (per 30 days, capped\n"
         "at 180) + month difference (0-6) + sun direction difference (per 10 deg) + 0.5 x larger incidence\n"
         "(per 10 deg). Rejected: overlap < min, incidence > max, angle outside [min, max].");
-    return c;
   }
 
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     std::vector<ViewInfo> views;
     for (const std::string& text : images_) views.push_back(ReadViewInfo(ParseImageSpec(text)));
     double hmin = 0, hmax = 0;
@@ -88,7 +86,6 @@ class PairsCommand : public Command {
   std::vector<std::string> images_;
   std::vector<double> aoi_, heights_;
   PairSelectionOptions options_;
-  CommonOptions common_;
 };
 
 }  // namespace

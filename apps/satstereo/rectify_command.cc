@@ -19,11 +19,12 @@ namespace satstereo::cli {
 
 namespace {
 
-class RectifyCommand : public Command {
+class RectifyCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* c = app->add_subcommand(
-        "rectify", "Epipolar rectification of a tile of an RPC pair (affine, de Franchis et al. 2014)");
+  RectifyCommand()
+      : LeafCommand("rectify", "Epipolar rectification of a tile of an RPC pair (affine, de Franchis et al. 2014)") {}
+
+  void AddOptions(CLI::App* c) override {
     c->add_option("left", request_.left_image, "Left image (its RPC, or --left-rpc)")->required()->check(kInputFile);
     c->add_option("right", request_.right_image, "Right image")->required()->check(kInputFile);
     auto* window = c->add_option("--window", window_, "Tile of the left image: X Y W H (pixels)")->expected(4);
@@ -51,18 +52,15 @@ class RectifyCommand : public Command {
         "--no-pointing-correction", [this] { request_.correct_pointing = false; },
         "Keep the RPCs' relative pointing (default: corrected from SIFT matches)");
     AddOptionFlags(c, &request_.options, "");
-    AddCommonOptions(c, &common_);
     c->footer(
         "Writes left.tif, right.tif, left_mask.tif, right_mask.tif, [left_labels.tif], [gt_disparity.tif]\n"
         "and rectification.json (maps full image -> rectified, disparity range, residual parallax).");
     c->callback([this] {
       if (window_.empty() && aoi_.empty()) throw CLI::ValidationError("--window", "give --window or --aoi");
     });
-    return c;
   }
 
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     if (!window_.empty()) request_.window = PixelWindow{window_[0], window_[1], window_[2], window_[3]};
     if (!aoi_.empty()) request_.aoi = LonLatBox{aoi_[0], aoi_[1], aoi_[2], aoi_[3]};
     request_.has_height_range = !heights_.empty();
@@ -99,7 +97,6 @@ class RectifyCommand : public Command {
   std::vector<int> window_;
   std::vector<double> aoi_, heights_;
   std::string out_;
-  CommonOptions common_;
 };
 
 }  // namespace

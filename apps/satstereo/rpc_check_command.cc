@@ -17,20 +17,19 @@ namespace satstereo::cli {
 
 namespace {
 
-class RpcCheckCommand : public Command {
+class RpcCheckCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* command = app->add_subcommand(
-        "check",
-        "Validate an RPC: scales, coefficients, vanishing denominators, monotonic height response, localization");
+  RpcCheckCommand()
+      : LeafCommand(
+            "check",
+            "Validate an RPC: scales, coefficients, vanishing denominators, monotonic height response, localization") {}
+
+  void AddOptions(CLI::App* command) override {
     command->add_option("image", image_, "Image whose RPC is checked")->required();
     AddRpcOption(command, &rpc_file_);
-    AddCommonOptions(command, &common_);
-    return command;
   }
 
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     const RpcModel rpc = ReadRpc(image_, rpc_file_);
     const RpcValidationReport report = ValidateRpc(rpc);
     if (common_.json) {
@@ -52,7 +51,6 @@ class RpcCheckCommand : public Command {
  private:
   std::string image_;
   std::string rpc_file_;
-  CommonOptions common_;
 };
 
 }  // namespace

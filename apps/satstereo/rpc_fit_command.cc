@@ -41,11 +41,13 @@ std::vector<int> TableSizes(int width, int height) {
   return sizes;
 }
 
-class RpcFitCommand : public Command {
+class RpcFitCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* command = app->add_subcommand(
-        "fit", "Fit a 3x4 projection (and an affine camera) to the RPC over a window, in a local ENU frame");
+  RpcFitCommand()
+      : LeafCommand("fit",
+                    "Fit a 3x4 projection (and an affine camera) to the RPC over a window, in a local ENU frame") {}
+
+  void AddOptions(CLI::App* command) override {
     command->add_option("image", image_, "Image whose RPC is fitted")->required();
     command->add_option("--window", window_, "Window X Y W H in full-image pixels (default: the whole image)")
         ->expected(4);
@@ -57,16 +59,13 @@ class RpcFitCommand : public Command {
         ->check(kPositiveFinite);
     command->add_flag("--decompose", decompose_, "Also print P = K [R | t] and the camera centre");
     AddRpcOption(command, &rpc_file_);
-    AddCommonOptions(command, &common_);
     command->footer(
         "The ENU frame is centred on the window's centre pixel localized at the middle height. P maps\n"
         "(E, N, U, 1) in metres to homogeneous pixels, first pixel centre at (0, 0). Residuals are\n"
         "measured on a check grid denser than (and offset from) the fit grid.");
-    return command;
   }
 
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     const ImageMetadata metadata = ReadImageMetadata(image_);
     const RpcModel rpc = ReadRpc(image_, rpc_file_);
     ImageWindow window{0, 0, static_cast<double>(metadata.width), static_cast<double>(metadata.height)};
@@ -159,7 +158,6 @@ class RpcFitCommand : public Command {
   double target_px_ = 0.05;
   bool decompose_ = false;
   std::string rpc_file_;
-  CommonOptions common_;
 };
 
 }  // namespace

@@ -46,16 +46,18 @@ void RefuseImpossible(const std::vector<double>& a, const std::vector<double>& b
 }
 
 // Both commands: IMAGE, three numbers or "-", --rpc, --json, -q.
-class RpcPointsCommand : public Command {
+class RpcPointsCommand : public LeafCommand {
  public:
   enum class Direction { kProject, kLocalize };
-  explicit RpcPointsCommand(Direction direction) : direction_(direction) {}
+  explicit RpcPointsCommand(Direction direction)
+      : LeafCommand(direction == Direction::kProject ? "project" : "localize",
+                    direction == Direction::kProject
+                        ? "Pixel (col row) of ground points (lon lat in degrees, h in metres)"
+                        : "Ground point (lon lat) of pixels (col row) at height h"),
+        direction_(direction) {}
 
-  CLI::App* Register(CLI::App* app) override {
+  void AddOptions(CLI::App* command) override {
     const bool project = direction_ == Direction::kProject;
-    CLI::App* command =
-        project ? app->add_subcommand("project", "Pixel (col row) of ground points (lon lat in degrees, h in metres)")
-                : app->add_subcommand("localize", "Ground point (lon lat) of pixels (col row) at height h");
     command->add_option("image", image_, "Image whose RPC is used")->required();
     command
         ->add_option("point", point_args_,
@@ -64,15 +66,12 @@ class RpcPointsCommand : public Command {
         ->required()
         ->expected(1, 3);
     AddRpcOption(command, &rpc_file_);
-    AddCommonOptions(command, &common_);
     command->footer(
         "Pixels: first pixel centre at (0, 0) (RPC00B convention; GDAL's RPC transformer reports +0.5).\n"
         "Heights: metres above the WGS 84 ellipsoid.");
-    return command;
   }
 
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     const bool project = direction_ == Direction::kProject;
     const auto points = ReadPoints(point_args_, project ? "LON LAT H" : "COL ROW H", std::cin);
     const RpcModel rpc = ReadRpc(image_, rpc_file_);
@@ -139,7 +138,6 @@ class RpcPointsCommand : public Command {
   std::string image_;
   std::vector<std::string> point_args_;
   std::string rpc_file_;
-  CommonOptions common_;
 };
 
 }  // namespace

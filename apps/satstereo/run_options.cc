@@ -112,9 +112,4 @@ int InterruptingSignal() { return interrupted.load(); }
 
 satstereo::Progress InterruptibleProgress::progress() { return satstereo::Progress(&ReportUnlessInterrupted, &line_); }
 
-void AddThreadsOption(CLI::App* command, int* threads) {
-  command->add_option("--threads", *threads, "Threads (OpenMP and OpenCV; default: the plan's; 0: all)")
-      ->check(kThreadCount);
-}
-
 }  // namespace satstereo::cli

@@ -55,7 +55,4 @@ class InterruptibleProgress {
 // The signal (SIGINT, SIGTERM) that stopped the stage, 0 when none did.
 int InterruptingSignal();
 
-// "--threads N" for the stage commands (0: all).
-void AddThreadsOption(CLI::App* command, int* threads);
-
 }  // namespace satstereo::cli

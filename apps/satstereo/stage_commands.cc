@@ -19,6 +19,7 @@
 
 #include "cli_support.h"
 #include "command.h"
+#include "option_flags.h"
 #include "run_options.h"
 #include "satstereo/core/error.h"
 #include "satstereo/io/options_json.h"
@@ -57,21 +58,21 @@ struct Selection {
   }
 };
 
-class PlanCommand : public Command {
+class PlanCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* c = app->add_subcommand(
-        "plan", "Stage 1: decide everything once (AOI, heights, pairs, tiles, jobs, fusion tiles) into DIR/plan.json");
+  PlanCommand()
+      : LeafCommand(
+            "plan",
+            "Stage 1: decide everything once (AOI, heights, pairs, tiles, jobs, fusion tiles) into DIR/plan.json") {}
+
+  void AddOptions(CLI::App* c) override {
     run_.Register(c);
     c->add_flag("--overwrite", overwrite_, "Start over in an existing --out");
     c->add_flag("--dry-run", dry_run_,
                 "Plan, print the counts and the estimates of memory per worker and of time, and write nothing");
-    AddCommonOptions(c, &common_);
     c->footer("Then: satstereo run DIR, satstereo fuse DIR, satstereo finish DIR (any engine, any number of workers).");
-    return c;
   }
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     const PipelineConfig config = run_.Config();
     InterruptibleProgress interrupt(common_.quiet);
     if (dry_run_) {
@@ -119,39 +120,29 @@ class PlanCommand : public Command {
 
   RunConfigOptions run_;
   bool overwrite_ = false, dry_run_ = false;
-  CommonOptions common_;
 };
 
-class RunJobsCommand : public Command {
+class RunJobsCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* c = app->add_subcommand("run", "Stage 2: run any subset of a plan's jobs (idempotent)");
+  RunJobsCommand() : LeafCommand("run", "Stage 2: run any subset of a plan's jobs (idempotent)") {}
+
+  void AddOptions(CLI::App* c) override {
     c->add_option("dir", dir_, "Run folder (holds plan.json)")->required();
     selection_.Register(c, "--jobs", "jobs");
-    c->add_option("--retries", retries_,
-                  "Run a job that fails for the machine (I/O, memory) again up to N times, 1, 2, ... 5 s later; "
-                  "the data's failures are not retried")
-        ->check(CLI::Range(0, 100));
-    AddThreadsOption(c, &threads_);
-    AddCommonOptions(c, &common_);
+    AddOptionFlags(c, &options_, "");
     c->footer(
         "Workers given the same jobs share them: each takes the next job nobody holds (its lock file)\n"
         "until none is left, so start any number on one folder. A finished job is skipped; a failed one\n"
         "is run again, unless it failed since this worker started (another worker's failure in this\n"
         "pass). Exit 0 when every selected job ended (failures are in jobs/NAME/status.json); a worker\n"
         "killed at any moment leaves nothing a rerun cannot mend.");
-    return c;
   }
-  void Run() override {
-    InstallStderrLog(common_.quiet);
-    RunPlan plan = ReadPlanFile(PlanPath(dir_));
-    if (threads_ > 0) plan.config.threads = threads_;
+  void Execute() override {
+    const RunPlan plan = ReadPlanFile(PlanPath(dir_));
     const std::vector<int> ids = selection_.Ids(static_cast<int>(plan.jobs.size()), "job");
     InterruptibleProgress interrupt(common_.quiet);
-    RunJobsOptions options;
-    options.progress = interrupt.progress();
-    options.retries = retries_;
-    const RunJobsSummary s = RunJobs(plan, dir_, ids, options);
+    options_.progress = interrupt.progress();
+    const RunJobsSummary s = RunJobs(plan, dir_, ids, options_);
     if (common_.json) {
       std::cout << RecordToJson(s).dump(2) << "\n";
       return;
@@ -173,32 +164,24 @@ class RunJobsCommand : public Command {
  private:
   std::string dir_;
   Selection selection_;
-  int threads_ = 0, retries_ = 0;
-  CommonOptions common_;
+  RunJobsOptions options_;
 };
 
-class FuseCommand : public Command {
+class FuseCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* c = app->add_subcommand("fuse", "Stage 3: fuse any subset of a plan's output tiles (idempotent)");
+  FuseCommand() : LeafCommand("fuse", "Stage 3: fuse any subset of a plan's output tiles (idempotent)") {}
+
+  void AddOptions(CLI::App* c) override {
     c->add_option("dir", dir_, "Run folder (holds plan.json)")->required();
     selection_.Register(c, "--tiles", "fusion tiles");
-    c->add_flag("--allow-missing", allow_missing_,
-                "Fuse the jobs that finished when some have not (the report lists the missing ones)");
-    AddThreadsOption(c, &threads_);
-    AddCommonOptions(c, &common_);
-    return c;
+    AddOptionFlags(c, &options_, "");
   }
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     const RunPlan plan = ReadPlanFile(PlanPath(dir_));
-    UseThreads(threads_ > 0 ? threads_ : plan.config.threads);
     const std::vector<int> ids = selection_.Ids(static_cast<int>(plan.fusion_tiles.size()), "fusion tile");
     InterruptibleProgress interrupt(common_.quiet);
-    FuseTilesOptions options;
-    options.allow_missing = allow_missing_;
-    options.progress = interrupt.progress();
-    const FuseTilesSummary s = FuseTiles(plan, dir_, ids, options);
+    options_.progress = interrupt.progress();
+    const FuseTilesSummary s = FuseTiles(plan, dir_, ids, options_);
     if (common_.json) {
       std::cout << RecordToJson(s).dump(2) << "\n";
       return;
@@ -211,34 +194,27 @@ class FuseCommand : public Command {
  private:
   std::string dir_;
   Selection selection_;
-  bool allow_missing_ = false;
-  int threads_ = 0;
-  CommonOptions common_;
+  FuseTilesOptions options_;
 };
 
-class FinishCommand : public Command {
+class FinishCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* c =
-        app->add_subcommand("finish", "Stage 4: mosaics (COG), cloud.ply, preview.png and report.json of a run");
+  FinishCommand() : LeafCommand("finish", "Stage 4: mosaics (COG), cloud.ply, preview.png and report.json of a run") {}
+
+  void AddOptions(CLI::App* c) override {
     c->add_option("dir", dir_, "Run folder (holds plan.json and fused/)")->required();
-    c->add_flag("--allow-missing", allow_missing_, "Leave the cells of missing fusion tiles empty");
-    AddCommonOptions(c, &common_);
+    AddOptionFlags(c, &options_, "");
     c->footer(kRunOutputsHelp);
-    return c;
   }
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     // finish reads GDAL blocks once each (the mosaics window by window, then their COG copies in
     // order): 4 MB of block cache run as fast as 32 and keep the stage's peak that of its buffers
     // (benchmarks/README.md, "City scale"), unless the user chose (GDAL_CACHEMAX).
     if (std::getenv("GDAL_CACHEMAX") == nullptr) GDALSetCacheMax64(std::int64_t{4} << 20);
     const RunPlan plan = ReadPlanFile(PlanPath(dir_));
     InterruptibleProgress interrupt(common_.quiet);
-    FinishOptions options;
-    options.allow_missing = allow_missing_;
-    options.progress = interrupt.progress();
-    const PipelineSummary s = FinishRun(plan, dir_, options);
+    options_.progress = interrupt.progress();
+    const PipelineSummary s = FinishRun(plan, dir_, options_);
     if (common_.json) {
       std::ifstream in(s.report);
       std::cout << nlohmann::json::parse(in).dump(2) << "\n";
@@ -253,8 +229,7 @@ class FinishCommand : public Command {
 
  private:
   std::string dir_;
-  bool allow_missing_ = false;
-  CommonOptions common_;
+  FinishOptions options_;
 };
 
 }  // namespace

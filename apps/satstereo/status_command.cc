@@ -59,23 +59,23 @@ void PrintStatus(const std::string& dir, const RunStatus& s) {
   }
 }
 
-class StatusCommand : public Command {
+class StatusCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* c = app->add_subcommand(
-        "status", "Where a run stands: jobs and fusion tiles done, running, failed or waiting; time spent and left");
+  StatusCommand()
+      : LeafCommand("status",
+                    "Where a run stands: jobs and fusion tiles done, running, failed or waiting; time spent and left") {
+  }
+
+  void AddOptions(CLI::App* c) override {
     c->add_option("dir", dir_, "Run folder (holds plan.json)")->required();
     c->add_option("--watch", watch_s_, "Print again every S seconds until the run is finished or has failed jobs")
         ->check(CLI::PositiveNumber);
-    AddCommonOptions(c, &common_);
     c->footer(
         "Exit 0 when the run is finished (every job done or outside, every tile fused, finish's outputs\n"
         "written), 11 when it is incomplete, 12 when jobs failed. It only reads the folder (no lock): a\n"
         "job is running while its holder builds its temporary, named with the host and pid.");
-    return c;
   }
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     for (;;) {
       const RunStatus s = ReadRunStatus(dir_);
       if (common_.json) {
@@ -96,7 +96,6 @@ class StatusCommand : public Command {
  private:
   std::string dir_;
   double watch_s_ = 0;
-  CommonOptions common_;
 };
 
 }  // namespace

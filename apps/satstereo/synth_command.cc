@@ -18,22 +18,21 @@ namespace satstereo::cli {
 
 namespace {
 
-class SynthCommand : public Command {
+class SynthCommand : public LeafCommand {
  public:
-  CLI::App* Register(CLI::App* app) override {
-    CLI::App* c = app->add_subcommand(
-        "synth", "Generate a synthetic city with multi-date satellite views (NITF + RPC) and exact ground truth");
+  SynthCommand()
+      : LeafCommand("synth",
+                    "Generate a synthetic city with multi-date satellite views (NITF + RPC) and exact ground truth") {}
+
+  void AddOptions(CLI::App* c) override {
     c->add_option("--out", out_, "Output folder (created if missing; new or empty unless --overwrite)")->required();
     AddOptionFlags(c, &options_, "");
     c->get_option("--preset")->check(CLI::IsMember({"tiny", "small", "us3d", "city"}));
     c->add_option("--threads", threads_, "Threads (default and 0: all; the output does not depend on it)")
         ->check(kThreadCount);
-    AddCommonOptions(c, &common_);
-    return c;
   }
 
-  void Run() override {
-    InstallStderrLog(common_.quiet);
+  void Execute() override {
     UseThreads(threads_);
     ProgressLine line;
     line.quiet = common_.quiet || common_.json;
@@ -55,7 +54,6 @@ class SynthCommand : public Command {
   SynthOptions options_;
   std::string out_;
   int threads_ = 0;
-  CommonOptions common_;
 };
 
 }  // namespace

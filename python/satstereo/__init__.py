@@ -179,14 +179,14 @@ def read_plan(run_dir: Path) -> dict[str, Any]:
 
 
 @_with_doc(_core.run_jobs)
-def run_jobs(run_dir: Path, ids: Optional[Sequence[int]] = None, *, threads: int = 0, retries: int = 0,
+def run_jobs(run_dir: Path, ids: Optional[Sequence[int]] = None, *, threads: Optional[int] = None, retries: int = 0,
              progress: Progress = None) -> dict[str, Any]:
     return _core.run_jobs(run_dir, ids, threads=threads, retries=retries, progress=progress)
 
 
 @_with_doc(_core.fuse_tiles)
-def fuse_tiles(run_dir: Path, ids: Optional[Sequence[int]] = None, *, allow_missing: bool = False, threads: int = 0,
-               progress: Progress = None) -> dict[str, Any]:
+def fuse_tiles(run_dir: Path, ids: Optional[Sequence[int]] = None, *, allow_missing: bool = False,
+               threads: Optional[int] = None, progress: Progress = None) -> dict[str, Any]:
     return _core.fuse_tiles(run_dir, ids, allow_missing=allow_missing, threads=threads, progress=progress)
 
 

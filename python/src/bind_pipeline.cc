@@ -76,46 +76,47 @@ void BindPipeline(py::module_& m) {
       py::arg("run_dir"), "A run folder's plan.json as a dict (jobs, fusion_tiles with the jobs each one needs, ...).");
   m.def(
       "run_jobs",
-      [](const Path& run_path, const std::optional<std::vector<int>>& ids, int threads, int retries,
+      [](const Path& run_path, const std::optional<std::vector<int>>& ids, std::optional<int> threads, int retries,
          const py::object& progress) {
         const std::string run_dir = run_path.string();
-        RunPlan plan = ReadPlanFile(PlanPath(run_dir));
-        if (threads > 0) plan.config.threads = threads;
+        const RunPlan plan = ReadPlanFile(PlanPath(run_dir));
         const std::vector<int> selected = IdsOf(ids, static_cast<int>(plan.jobs.size()), "job");
         PyProgress p(progress);
         RunJobsOptions o;
         o.progress = p.progress();
         o.retries = retries;
+        o.threads = threads;
         const RunJobsSummary s = WithoutGil(&p, [&] { return RunJobs(plan, run_dir, selected, o); });
         return PyOf(RecordToJson(s));
       },
-      py::arg("run_dir"), py::arg("ids") = py::none(), py::kw_only(), py::arg("threads") = 0, py::arg("retries") = 0,
-      py::arg("progress") = py::none(),
+      py::arg("run_dir"), py::arg("ids") = py::none(), py::kw_only(), py::arg("threads") = py::none(),
+      py::arg("retries") = 0, py::arg("progress") = py::none(),
       "Stage 2: runs the plan's jobs `ids` (default: all). Idempotent: a finished job is reused, one another "
       "worker runs now left to it (so workers given the same jobs share them), a failed one run again unless it "
       "failed since this call began (failed_elsewhere); a failure is recorded in its status, not raised. threads: "
-      "the kernels' threads (0: the plan's). retries: a job that fails for the machine (I/O, memory) is run again up "
+      "the kernels' threads (None: the plan's; 0: all). retries: a job that fails for the machine (I/O, memory) is run "
+      "again up "
       "to this many times (retried counts them). Returns the counts and the failed jobs with their reasons.");
   m.def(
       "fuse_tiles",
-      [](const Path& run_path, const std::optional<std::vector<int>>& ids, bool allow_missing, int threads,
-         const py::object& progress) {
+      [](const Path& run_path, const std::optional<std::vector<int>>& ids, bool allow_missing,
+         std::optional<int> threads, const py::object& progress) {
         const std::string run_dir = run_path.string();
         const RunPlan plan = ReadPlanFile(PlanPath(run_dir));
-        UseThreads(threads > 0 ? threads : plan.config.threads);
         const std::vector<int> selected = IdsOf(ids, static_cast<int>(plan.fusion_tiles.size()), "fusion tile");
         PyProgress p(progress);
         FuseTilesOptions o;
         o.allow_missing = allow_missing;
+        o.threads = threads;
         o.progress = p.progress();
         const FuseTilesSummary s = WithoutGil(&p, [&] { return FuseTiles(plan, run_dir, selected, o); });
         return PyOf(RecordToJson(s));
       },
       py::arg("run_dir"), py::arg("ids") = py::none(), py::kw_only(), py::arg("allow_missing") = false,
-      py::arg("threads") = 0, py::arg("progress") = py::none(),
+      py::arg("threads") = py::none(), py::arg("progress") = py::none(),
       "Stage 3: fuses the plan's fusion tiles `ids` (default: all), each from the jobs it needs (plan's "
       "fusion_tiles[i]['jobs']); idempotent. Raises InvalidInputError naming the unfinished jobs unless "
-      "allow_missing.");
+      "allow_missing. threads: None: the plan's; 0: all.");
   m.def(
       "finish",
       [](const Path& run_path, bool allow_missing, const py::object& progress) {

@@ -270,6 +270,18 @@ TEST_F(Stages, RetriesRunAgainTheMachinesFailuresAndNotTheDatas) {
   RunJobsOptions absurd;
   absurd.retries = -1;
   EXPECT_THROW(RunJobs(*plan_, run, {0}, absurd), Error);
+  // The options' field list checks them, the threads as well (unset: the plan's).
+  RunJobsOptions no_threads;
+  no_threads.threads = -1;
+  try {
+    RunJobs(*plan_, run, {0}, no_threads);
+    ADD_FAILURE() << "threads -1 was taken";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("threads must be >= 0, got -1"), std::string::npos) << e.what();
+  }
+  FuseTilesOptions no_fuse_threads;
+  no_fuse_threads.threads = -2;
+  EXPECT_THROW(FuseTiles(*plan_, run, {0}, no_fuse_threads), Error);
 }
 
 // What satstereo status reads: every job waiting at first; a failed job with its reason; a job

@@ -17,6 +17,7 @@
 #include "satstereo/mvs/point_cloud_file.h"
 #include "satstereo/pipeline/job.h"
 #include "satstereo/pipeline/run_lock.h"
+#include "satstereo/pipeline/threads.h"
 #include "stage_clock.h"
 #include "work_item.h"
 
@@ -132,12 +133,15 @@ void SplitTileJobs(const FusionTilePlan& tile, const std::vector<std::optional<J
 FuseTilesSummary FuseTiles(const RunPlan& plan, const std::string& run_dir, const std::vector<int>& ids,
                            const FuseTilesOptions& options) {
   const auto start = Clock::now();
+  std::string why;
+  if (!CheckFieldRanges(options, &why)) throw Error(ErrorCategory::kInvalidInput, "fuse: " + why);
   for (const int id : ids) {
     if (id < 0 || id >= static_cast<int>(plan.fusion_tiles.size())) {
       throw Error(ErrorCategory::kInvalidInput, "fusion tile " + std::to_string(id) + " is not in the plan (" +
                                                     std::to_string(plan.fusion_tiles.size()) + " tiles)");
     }
   }
+  UseThreads(options.threads.value_or(plan.config.threads));
   const RunFolderLock folder(run_dir, RunFolderLock::Mode::kShared, "fuse");
   // Refuse before any work when jobs are missing.
   std::vector<std::vector<int>> finished(ids.size()), missing(ids.size());

@@ -651,20 +651,21 @@ void CheckSomeJobFinished(const std::vector<JobStatus>& statuses) {
   throw Error(ErrorCategory::kNoOverlap, "no pair sees any tile of the AOI");
 }
 
+bool RunJobsOptions::Check(std::string* why) const { return CheckFieldRanges(*this, why); }
+
 RunJobsSummary RunJobs(const RunPlan& plan, const std::string& run_dir, const std::vector<int>& ids,
                        const RunJobsOptions& options, const PipelineHooks& hooks) {
   const auto start = Clock::now();
   const double started_unix_s = options.started_unix_s > 0 ? options.started_unix_s : UnixSecondsNow();
-  if (options.retries < 0 || options.retries > 100) {
-    throw Error(ErrorCategory::kInvalidInput, "retries must be 0 - 100, not " + std::to_string(options.retries));
-  }
+  std::string why;
+  if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "run: " + why);
   for (const int id : ids) {
     if (id < 0 || id >= static_cast<int>(plan.jobs.size())) {
       throw Error(ErrorCategory::kInvalidInput,
                   "job " + std::to_string(id) + " is not in the plan (" + std::to_string(plan.jobs.size()) + " jobs)");
     }
   }
-  UseThreads(plan.config.threads);
+  UseThreads(options.threads.value_or(plan.config.threads));
   const RunFolderLock folder(run_dir, RunFolderLock::Mode::kShared, "run");
   std::error_code ec;
   fs::create_directories(LocksFolder(run_dir), ec);

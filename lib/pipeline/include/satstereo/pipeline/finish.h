@@ -28,6 +28,14 @@ struct FinishOptions {
   // since the run began; without them the report gives the jobs' summed seconds.
   std::map<std::string, double> seconds;
   double seconds_before = 0;
+
+  // The keys a user sets (`satstereo finish`'s flags); what one process hands from its earlier stages
+  // is not one.
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"allow_missing", "", 0, 0, "leave the cells of missing fusion tiles empty (the report lists them)"},
+          o.allow_missing);
+  }
 };
 
 struct PipelineSummary {

@@ -4,10 +4,9 @@
 // tile reads only the jobs whose points can reach it (FusionTilePlan::jobs) and writes
 // fused/NAME.tile under a lock, atomically; a tile already fused from the same jobs is not fused again.
 
+#include <optional>
 #include <string>
 #include <vector>
-
-#include <optional>
 
 #include "satstereo/core/progress.h"
 #include "satstereo/core/schema.h"
@@ -20,7 +19,18 @@ struct FuseTilesOptions {
   // A tile whose jobs are not all finished (failed, or not run yet) is refused with the list of the
   // missing jobs; true fuses what exists, and the tile records the jobs it missed.
   bool allow_missing = false;
+  std::optional<int> threads;  // unset: the plan's (config.threads); 0: all
   Progress progress;
+
+  // The keys a user sets (`satstereo fuse`'s flags); the callback is not one.
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"allow_missing", "", 0, 0,
+                "fuse the jobs that finished when some have not (the tile records the missing ones)"},
+          o.allow_missing);
+    visit(Field{"threads", "", 0, kUnbounded, "threads of the fusion (OpenMP); default: the plan's; 0: all"},
+          o.threads);
+  }
 };
 
 struct FuseTilesSummary {

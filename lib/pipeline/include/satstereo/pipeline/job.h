@@ -154,6 +154,21 @@ struct RunJobsOptions {
   // later; the data's failures are not (they would fail again). An I/O error of a corrupt input file
   // counts as the machine's: it costs the retries, then fails as before.
   int retries = 0;
+  std::optional<int> threads;  // the kernels' threads; unset: the plan's (config.threads); 0: all
+
+  bool Check(std::string* why) const;
+
+  // The keys a user sets (`satstereo run`'s flags); the callbacks and the worker's clock are not keys.
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"retries", "", 0, 100,
+                "run a job that fails for the machine (I/O, memory) again up to N times, 1, 2, ... 5 s later; the "
+                "data's failures are not retried"},
+          o.retries);
+    visit(
+        Field{"threads", "", 0, kUnbounded, "threads of the kernels (OpenMP and OpenCV); default: the plan's; 0: all"},
+        o.threads);
+  }
 };
 
 // A job that failed, as RunJobs' summary names it.
