@@ -22,6 +22,7 @@
 #include "satstereo/eval/report_json.h"
 #include "satstereo/eval/stereo_metrics.h"
 #include "satstereo/eval/visibility_maps.h"
+#include "satstereo/io/options_json.h"
 #include "satstereo/io/raster_dataset.h"
 
 namespace satstereo::cli {
@@ -97,7 +98,7 @@ class EvalStereoCommand : public LeafCommand {
     Image<float> abs_error;
     const StereoMetrics m = EvaluateStereo(d.view(), gt.view(), mask.view(), labels.view(), gt_labels.view(), options_,
                                            files_.report.empty() ? nullptr : &abs_error);
-    const nlohmann::json j = StereoMetricsToJson(m, options_);
+    const nlohmann::json j = RecordToJson(m);
     if (!files_.report.empty()) {
       ReportMaps maps;
       maps.abs_error = abs_error.view();
@@ -165,7 +166,7 @@ class EvalDsmCommand : public LeafCommand {
                                           files_.report.empty() ? nullptr : &abs_error, &maps.geotransform, &maps.crs,
                                           visibility_.empty() ? nullptr : &seen);
     const DsmRegistration& r = m.registration;
-    const nlohmann::json j = DsmMetricsToJson(m);
+    const nlohmann::json j = RecordToJson(m);
     if (!files_.report.empty()) {
       maps.abs_error = abs_error.view();
       maps.scale = 5;
@@ -190,10 +191,10 @@ class EvalDsmCommand : public LeafCommand {
     std::printf("  completeness %.2f%%, correctness %.2f%% (< %.2f m)\n", 100 * m.completeness, 100 * m.correctness,
                 options_.threshold_m);
     if (m.has_labels) std::printf("  mIoU %.4f, combined mIoU %.4f\n", m.miou, m.combined_miou);
-    if (m.has_visibility) {
+    if (m.seen_by_pair) {
       std::printf("  visibility bound (%zu pairs of %zu views)\n", visibility.pairs.size(), visibility.views.size());
     }
-    if (m.has_labels || m.has_visibility) PrintClassTable(m);
+    if (m.has_labels || m.seen_by_pair) PrintClassTable(m);
   }
 
  private:
@@ -201,17 +202,22 @@ class EvalDsmCommand : public LeafCommand {
   // completeness within them.
   void PrintClassTable(const DsmMetrics& m) const {
     std::printf("  %-15s %9s %8s %8s", "class", "cells", "complete", "med|dZ|");
-    if (m.has_visibility) std::printf(" %8s %8s %8s %8s", "by_pair", "in_pair", "by_two", "in_two");
-    if (m.has_sunlit) std::printf(" %8s %8s", "lit_pair", "in_lit");
+    if (m.seen_by_pair) std::printf(" %8s %8s %8s %8s", "by_pair", "in_pair", "by_two", "in_two");
+    if (m.sunlit_by_pair) std::printf(" %8s %8s", "lit_pair", "in_lit");
     std::printf("\n");
     const auto row = [&m](const char* name, std::int64_t cells, double completeness, double median,
-                          const VisibleShare& by_pair, const VisibleShare& by_two, const VisibleShare& lit) {
+                          const std::optional<VisibleShare>& by_pair, const std::optional<VisibleShare>& by_two,
+                          const std::optional<VisibleShare>& lit) {
       std::printf("  %-15s %9lld %7.2f%% %7.3fm", name, static_cast<long long>(cells), 100 * completeness, median);
-      if (m.has_visibility) {
-        std::printf(" %7.2f%% %7.2f%% %7.2f%% %7.2f%%", 100 * by_pair.share, 100 * by_pair.completeness,
-                    100 * by_two.share, 100 * by_two.completeness);
+      if (m.seen_by_pair) {
+        const VisibleShare p = by_pair.value_or(VisibleShare{}), t = by_two.value_or(VisibleShare{});
+        std::printf(" %7.2f%% %7.2f%% %7.2f%% %7.2f%%", 100 * p.share, 100 * p.completeness, 100 * t.share,
+                    100 * t.completeness);
       }
-      if (m.has_sunlit) std::printf(" %7.2f%% %7.2f%%", 100 * lit.share, 100 * lit.completeness);
+      if (m.sunlit_by_pair) {
+        const VisibleShare l = lit.value_or(VisibleShare{});
+        std::printf(" %7.2f%% %7.2f%%", 100 * l.share, 100 * l.completeness);
+      }
       std::printf("\n");
     };
     row("all", m.truth_cells, m.completeness, m.median_abs_dz_m, m.seen_by_pair, m.seen_by_two, m.sunlit_by_pair);
@@ -290,16 +296,19 @@ class EvalLossesCommand : public LeafCommand {
       std::printf(" %8.2f%%", share(CellsSomePairGotRight(b.class_steps.at(c)), b.class_cells.at(c)));
     }
     std::printf("\n");
-    const auto bound = [&](const char* name, VisibleShare DsmClassScore::*member, const VisibleShare& all) {
-      std::printf("  %-29s %7.2f%%", name, 100 * all.share);
+    using Share = std::optional<VisibleShare>;
+    const auto bound = [&](const char* name, Share DsmClassScore::*member, const Share& all) {
+      std::printf("  %-29s %7.2f%%", name, 100 * all.value_or(VisibleShare{}).share);
       for (const std::uint8_t c : classes) {
         const auto it = b.metrics.per_class.find(c);
-        std::printf(" %8.2f%%", it != b.metrics.per_class.end() ? 100 * (it->second.*member).share : 0.0);
+        const Share none;
+        std::printf(" %8.2f%%",
+                    100 * (it != b.metrics.per_class.end() ? it->second.*member : none).value_or(VisibleShare{}).share);
       }
       std::printf("\n");
     };
     bound("visibility bound (a pair)", &DsmClassScore::seen_by_pair, b.metrics.seen_by_pair);
-    if (b.metrics.has_sunlit) {
+    if (b.metrics.sunlit_by_pair) {
       bound("  of it sunlit in both views", &DsmClassScore::sunlit_by_pair, b.metrics.sunlit_by_pair);
     }
     std::printf("  per pair, right / wrong of the cells it sees\n");

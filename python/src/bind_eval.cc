@@ -9,6 +9,7 @@
 #include "satstereo/eval/dsm_metrics.h"
 #include "satstereo/eval/report_json.h"
 #include "satstereo/eval/stereo_metrics.h"
+#include "satstereo/io/options_json.h"
 
 namespace satstereo::python {
 
@@ -28,7 +29,7 @@ void BindEval(py::module_& m) {
         };
         const StereoMetrics s =
             WithoutGil(nullptr, [&] { return EvaluateStereo(d.view, t.view, view(mk), view(lab), view(tl), o); });
-        return PyOf(StereoMetricsToJson(s, o));
+        return PyOf(RecordToJson(s));
       },
       py::arg("disparity"), py::arg("ground_truth"), py::kw_only(), py::arg("mask") = py::none(),
       py::arg("labels") = py::none(), py::arg("ground_truth_labels") = py::none(),
@@ -45,7 +46,7 @@ void BindEval(py::module_& m) {
           return EvaluateDsmFiles(dsm.string(), ground_truth.string(), o, labels.string(),
                                   ground_truth_labels.string());
         });
-        return PyOf(DsmMetricsToJson(s));
+        return PyOf(RecordToJson(s));
       },
       py::arg("dsm"), py::arg("ground_truth"), py::kw_only(), py::arg("labels") = "",
       py::arg("ground_truth_labels") = "",

@@ -76,28 +76,28 @@ TEST(DsmMetrics, VisibilityBoundSharesAndTheCompletenessWithinThem) {
   const DsmVisibility seen{by_pair.view(), by_two.view(), {}};
   const DsmMetrics m =
       EvaluateDsmOnGrid(dsm.view(), truth.view(), {0.5, 0.5}, o, labels.view(), truth_labels.view(), nullptr, &seen);
-  ASSERT_TRUE(m.has_visibility);
+  ASSERT_TRUE(m.seen_by_pair && m.seen_by_two);
   EXPECT_DOUBLE_EQ(m.completeness, 0.4);
-  EXPECT_EQ(m.seen_by_pair.cells, 120);
-  EXPECT_DOUBLE_EQ(m.seen_by_pair.share, 0.6);
-  EXPECT_DOUBLE_EQ(m.seen_by_pair.completeness, 80.0 / 120);
-  EXPECT_EQ(m.seen_by_two.cells, 160);
-  EXPECT_DOUBLE_EQ(m.seen_by_two.completeness, 80.0 / 160);
+  EXPECT_EQ(m.seen_by_pair->cells, 120);
+  EXPECT_DOUBLE_EQ(m.seen_by_pair->share, 0.6);
+  EXPECT_DOUBLE_EQ(m.seen_by_pair->completeness, 80.0 / 120);
+  EXPECT_EQ(m.seen_by_two->cells, 160);
+  EXPECT_DOUBLE_EQ(m.seen_by_two->completeness, 80.0 / 160);
   for (const std::uint8_t c : {2, 6}) {
     const DsmClassScore& s = m.per_class.at(c);
     EXPECT_EQ(s.truth_cells, 100);
     EXPECT_EQ(s.cells, 40);
-    EXPECT_DOUBLE_EQ(s.seen_by_pair.share, 0.6);
-    EXPECT_DOUBLE_EQ(s.seen_by_pair.completeness, 40.0 / 60);
-    EXPECT_DOUBLE_EQ(s.seen_by_two.share, 0.8);
+    EXPECT_DOUBLE_EQ(s.seen_by_pair->share, 0.6);
+    EXPECT_DOUBLE_EQ(s.seen_by_pair->completeness, 40.0 / 60);
+    EXPECT_DOUBLE_EQ(s.seen_by_two->share, 0.8);
   }
   // Without labels the overall figures stay; a map off the grid is refused.
   const DsmMetrics plain = EvaluateDsmOnGrid(dsm.view(), truth.view(), {0.5, 0.5}, o, {}, {}, nullptr, &seen);
-  EXPECT_DOUBLE_EQ(plain.seen_by_two.completeness, 0.5);
+  EXPECT_DOUBLE_EQ(plain.seen_by_two->completeness, 0.5);
   Image<std::uint8_t> small(19, 10, 1);
   const DsmVisibility off{small.view(), by_two.view(), {}};
   EXPECT_THROW(EvaluateDsmOnGrid(dsm.view(), truth.view(), {0.5, 0.5}, o, {}, {}, nullptr, &off), Error);
-  EXPECT_FALSE(m.has_sunlit);
+  EXPECT_FALSE(m.sunlit_by_pair);
   // In sunlight for a pair: rows 2 - 5 of the seen six (rows 0 - 1 shaded), of which rows 2 - 3 are
   // measured; the ground's columns 0 - 4 are also shaded.
   Image<std::uint8_t> lit(20, 10, 0);
@@ -106,14 +106,14 @@ TEST(DsmMetrics, VisibilityBoundSharesAndTheCompletenessWithinThem) {
   const DsmVisibility sunlit{by_pair.view(), by_two.view(), lit.view()};
   const DsmMetrics l =
       EvaluateDsmOnGrid(dsm.view(), truth.view(), {0.5, 0.5}, o, labels.view(), truth_labels.view(), nullptr, &sunlit);
-  ASSERT_TRUE(l.has_sunlit);
-  EXPECT_EQ(l.sunlit_by_pair.cells, 60);
-  EXPECT_DOUBLE_EQ(l.sunlit_by_pair.share, 0.3);
-  EXPECT_DOUBLE_EQ(l.sunlit_by_pair.completeness, 30.0 / 60);
-  EXPECT_EQ(l.per_class.at(2).sunlit_by_pair.cells, 20);
-  EXPECT_DOUBLE_EQ(l.per_class.at(2).sunlit_by_pair.completeness, 0.5);
-  EXPECT_DOUBLE_EQ(l.per_class.at(6).sunlit_by_pair.share, 0.4);
-  EXPECT_DOUBLE_EQ(l.seen_by_pair.completeness, m.seen_by_pair.completeness);  // the other sets as before
+  ASSERT_TRUE(l.sunlit_by_pair);
+  EXPECT_EQ(l.sunlit_by_pair->cells, 60);
+  EXPECT_DOUBLE_EQ(l.sunlit_by_pair->share, 0.3);
+  EXPECT_DOUBLE_EQ(l.sunlit_by_pair->completeness, 30.0 / 60);
+  EXPECT_EQ(l.per_class.at(2).sunlit_by_pair->cells, 20);
+  EXPECT_DOUBLE_EQ(l.per_class.at(2).sunlit_by_pair->completeness, 0.5);
+  EXPECT_DOUBLE_EQ(l.per_class.at(6).sunlit_by_pair->share, 0.4);
+  EXPECT_DOUBLE_EQ(l.seen_by_pair->completeness, m.seen_by_pair->completeness);  // the other sets as before
   const DsmVisibility lit_off{by_pair.view(), by_two.view(), small.view()};
   EXPECT_THROW(EvaluateDsmOnGrid(dsm.view(), truth.view(), {0.5, 0.5}, o, {}, {}, nullptr, &lit_off), Error);
 }

@@ -8,6 +8,8 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -99,6 +101,34 @@ TEST(OptionsJson, RefusalsNameTheSourceAndTheDottedKey) {
   EXPECT_EQ(Refusal(R"({"range": [1]})"), "w.json: range must be a list of 2, got [1]");
   EXPECT_EQ(Refusal(R"({"gain": true})"), "w.json: gain must be a finite number, got true");
   EXPECT_EQ(Refusal(R"([1])"), "w.json: the configuration must be a JSON object");
+}
+
+// A report's record: maps by number written with their keys as text; WhenSet() keys left out while
+// unset or empty, written once measured; NaN as null.
+struct Scores {
+  double mean = 0;
+  std::map<double, double> by_threshold;
+  std::map<std::uint8_t, double> by_class;
+  std::optional<Part> extra;
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"mean", "", 0, 0, ""}, o.mean);
+    visit(Field{"by_threshold", "", 0, 0, ""}, o.by_threshold);
+    visit(WhenSet(Field{"by_class", "", 0, 0, ""}), o.by_class);
+    visit(WhenSet(Field{"extra", "", 0, 0, ""}), o.extra);
+  }
+};
+
+TEST(OptionsJson, ARecordsNumberKeysAreTextAndItsWhenSetKeysAppearOnceMeasured) {
+  Scores s;
+  s.mean = std::numeric_limits<double>::quiet_NaN();
+  s.by_threshold = {{0.5, 0.25}, {3, 0.125}};
+  EXPECT_EQ(RecordToJson(s), nlohmann::json::parse(R"({"mean": null, "by_threshold": {"0.5": 0.25, "3": 0.125}})"));
+  s.by_class = {{6, 0.75}, {17, 0.5}};
+  s.extra = Part{};
+  EXPECT_EQ(RecordToJson(s), nlohmann::json::parse(R"({"mean": null, "by_threshold": {"0.5": 0.25, "3": 0.125},
+                                                      "by_class": {"6": 0.75, "17": 0.5},
+                                                      "extra": {"size": 4, "labels": [6]}})"));
 }
 
 }  // namespace

@@ -154,14 +154,14 @@ void ClassStatistics(CellErrors& c, DsmMetrics* m) {
   }
 }
 
-void VisibleShares(CellErrors& c, DsmMetrics* m) {
-  const auto shares = [&](int label, std::int64_t truth_cells, VisibleShare* by_pair, VisibleShare* by_two,
-                          VisibleShare* lit) {
+void VisibleShares(CellErrors& c, bool sunlit, DsmMetrics* m) {
+  const auto shares = [&](int label, std::int64_t truth_cells, std::optional<VisibleShare>* by_pair,
+                          std::optional<VisibleShare>* by_two, std::optional<VisibleShare>* lit) {
     const std::array<std::int64_t, 6> n = c.seen[label];
     const auto ratio = [](std::int64_t a, std::int64_t b) { return b ? static_cast<double>(a) / b : 0.0; };
-    *by_pair = {n[0], ratio(n[0], truth_cells), ratio(n[1], n[0])};
-    *by_two = {n[2], ratio(n[2], truth_cells), ratio(n[3], n[2])};
-    *lit = {n[4], ratio(n[4], truth_cells), ratio(n[5], n[4])};
+    *by_pair = VisibleShare{n[0], ratio(n[0], truth_cells), ratio(n[1], n[0])};
+    *by_two = VisibleShare{n[2], ratio(n[2], truth_cells), ratio(n[3], n[2])};
+    if (sunlit) *lit = VisibleShare{n[4], ratio(n[4], truth_cells), ratio(n[5], n[4])};
   };
   shares(kNoClass, m->truth_cells, &m->seen_by_pair, &m->seen_by_two, &m->sunlit_by_pair);
   for (auto& [label, s] : m->per_class) {
@@ -178,8 +178,7 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
   CheckDsmInputs(dsm, truth, options, labels, truth_labels, visibility);
   DsmMetrics m;
   m.has_labels = !labels.empty();
-  m.has_visibility = visibility != nullptr;
-  m.has_sunlit = m.has_visibility && !visibility->sunlit_by_pair.empty();
+  const bool sunlit = visibility != nullptr && !visibility->sunlit_by_pair.empty();
   Image<float> moved;
   if (options.register_dsm) {
     m.registration = RegisterDsm(dsm, truth, cell_m, options.max_shift_m);
@@ -211,7 +210,7 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
       c.complete += close;
       if (visibility != nullptr && truth_valid) {
         const bool by_pair = visibility->seen_by_pair(x, y) != 0, by_two = visibility->seen_by_two(x, y) != 0;
-        const bool lit = m.has_sunlit && visibility->sunlit_by_pair(x, y) != 0;
+        const bool lit = sunlit && visibility->sunlit_by_pair(x, y) != 0;
         for (const int k : {kNoClass, m.has_labels ? static_cast<int>(truth_labels(x, y)) : kNoClass}) {
           std::array<std::int64_t, 6>& n = c.seen[k];
           n[0] += by_pair;
@@ -237,13 +236,15 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
   }
   ErrorStatistics(c, &m);
   ClassStatistics(c, &m);
-  if (visibility != nullptr) VisibleShares(c, &m);
+  if (visibility != nullptr) VisibleShares(c, sunlit, &m);
   if (m.has_labels) {
     std::map<std::uint8_t, ClassScore> plain, combined;
     tally.Finish(&plain, &combined, &m.miou, &m.combined_miou);
     for (const auto& [k, score] : plain) m.iou[k] = score.iou;
     for (const auto& [k, score] : combined) m.combined_iou[k] = score.iou;
     m.confusion = tally.confusion();
+  } else {
+    m.miou = m.combined_miou = std::numeric_limits<double>::quiet_NaN();
   }
   return m;
 }

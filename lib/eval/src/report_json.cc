@@ -11,12 +11,11 @@
 #include "satstereo/draw/rgb_canvas.h"
 #include "satstereo/io/geotiff_writer.h"
 #include "satstereo/io/json_file.h"
+#include "satstereo/io/options_json.h"
 
 namespace satstereo {
 
 namespace {
-
-nlohmann::json Number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(); }
 
 // 0 -> dark blue, then blue, cyan, yellow, red at 1.
 std::array<unsigned char, 3> Ramp(double t) {
@@ -46,89 +45,7 @@ void Flatten(const nlohmann::json& j, const std::string& prefix, std::string* ou
   }
 }
 
-// miou and combined_miou: numbers with labels, null without.
-void PutMeanIous(bool has_labels, double miou, double combined_miou, nlohmann::json* j) {
-  (*j)["miou"] = has_labels ? Number(miou) : nlohmann::json();
-  (*j)["combined_miou"] = has_labels ? Number(combined_miou) : nlohmann::json();
-}
-
 }  // namespace
-
-nlohmann::json StereoMetricsToJson(const StereoMetrics& m, const StereoEvalOptions& options) {
-  nlohmann::json bad;
-  for (const auto& [t, rate] : m.bad) bad[Compact(t)] = Number(rate);
-  nlohmann::json j = {{"epe", Number(m.epe_px)},
-                      {"d1", Number(m.d1)},
-                      {"d1_at_least", Number(m.d1_at_least)},
-                      {"coverage", m.coverage},
-                      {"bad_px", bad},
-                      {"evaluated_pixels", m.evaluated_pixels},
-                      {"estimated_pixels", m.estimated_pixels},
-                      {"strict", options.strict}};
-  PutMeanIous(m.has_labels, m.miou, m.combined_miou, &j);
-  if (m.has_labels) {
-    nlohmann::json classes, combined;
-    for (const auto& [c, s] : m.classes) classes[std::to_string(c)] = Number(s.iou);
-    for (const auto& [c, s] : m.combined) combined[std::to_string(c)] = Number(s.iou);
-    j["iou"] = classes;
-    j["combined_iou"] = combined;
-    j["labelled_pixels"] = m.labelled_pixels;
-  }
-  return j;
-}
-
-nlohmann::json DsmMetricsToJson(const DsmMetrics& m) {
-  const DsmRegistration& r = m.registration;
-  nlohmann::json j = {{"registration",
-                       {{"applied", r.applied},
-                        {"dx_m", r.dx_m},
-                        {"dy_m", r.dy_m},
-                        {"dz_m", r.dz_m},
-                        {"dx_px", r.dx_px},
-                        {"dy_px", r.dy_px}}},
-                      {"median_abs_dz_m", Number(m.median_abs_dz_m)},
-                      {"mean_dz_m", Number(m.mean_dz_m)},
-                      {"rmse_m", Number(m.rmse_m)},
-                      {"nmad_m", Number(m.nmad_m)},
-                      {"z68_m", Number(m.z68_m)},
-                      {"z90_m", Number(m.z90_m)},
-                      {"completeness", m.completeness},
-                      {"correctness", m.correctness},
-                      {"truth_cells", m.truth_cells},
-                      {"dsm_cells", m.dsm_cells},
-                      {"both_cells", m.both_cells},
-                      {"outlier_cells", m.outlier_cells}};
-  PutMeanIous(m.has_labels, m.miou, m.combined_miou, &j);
-  const auto put_visibility = [&m](const VisibleShare& by_pair, const VisibleShare& by_two, const VisibleShare& lit,
-                                   nlohmann::json* out) {
-    if (!m.has_visibility) return;
-    const auto put = [out](const char* key, const VisibleShare& v) {
-      (*out)[key] = {{"cells", v.cells}, {"share", v.share}, {"completeness", v.completeness}};
-    };
-    put("seen_by_pair", by_pair);
-    put("seen_by_two_views", by_two);
-    if (m.has_sunlit) put("sunlit_by_pair", lit);
-  };
-  put_visibility(m.seen_by_pair, m.seen_by_two, m.sunlit_by_pair, &j);
-  if (m.has_labels) {
-    nlohmann::json per_class, iou, combined;
-    for (const auto& [c, s] : m.per_class) {
-      nlohmann::json& entry = per_class[std::to_string(c)];
-      entry = {{"cells", s.cells},
-               {"truth_cells", s.truth_cells},
-               {"median_abs_dz_m", Number(s.median_abs_dz_m)},
-               {"rmse_m", Number(s.rmse_m)},
-               {"completeness", s.completeness}};
-      put_visibility(s.seen_by_pair, s.seen_by_two, s.sunlit_by_pair, &entry);
-    }
-    for (const auto& [c, v] : m.iou) iou[std::to_string(c)] = Number(v);
-    for (const auto& [c, v] : m.combined_iou) combined[std::to_string(c)] = Number(v);
-    j["per_class"] = per_class;
-    j["iou"] = iou;
-    j["combined_iou"] = combined;
-  }
-  return j;
-}
 
 nlohmann::json LossBudgetToJson(const LossBudget& b) {
   const auto steps = [](const std::vector<std::int64_t>& counts) {
@@ -143,21 +60,14 @@ nlohmann::json LossBudgetToJson(const LossBudget& b) {
     per_class[std::to_string(c)] = {
         {"cells", b.class_cells.at(c)}, {"steps", steps(counts)}, {"some_pair_right", CellsSomePairGotRight(counts)}};
   }
-  const auto tally = [](const PairTally& t) {
-    return nlohmann::json{{"seen", t.seen}, {"right", t.right}, {"wrong", t.wrong}, {"rejected", t.rejected}};
-  };
   nlohmann::json pairs = nlohmann::json::array();
-  for (const PairLosses& p : b.pairs) {
-    nlohmann::json classes = nlohmann::json::object();
-    for (const auto& [c, t] : p.per_class) classes[std::to_string(c)] = tally(t);
-    pairs.push_back({{"images", p.images}, {"all", tally(p.all)}, {"per_class", classes}});
-  }
+  for (const PairLosses& p : b.pairs) pairs.push_back(RecordToJson(p));
   return {{"cells", b.cells},
           {"steps", steps(b.steps)},
           {"some_pair_right", CellsSomePairGotRight(b.steps)},
           {"per_class", per_class},
           {"pairs", pairs},
-          {"metrics", DsmMetricsToJson(b.metrics)},
+          {"metrics", RecordToJson(b.metrics)},
           {"jobs", b.jobs},
           {"jobs_without_diagnostics", b.jobs_without_diagnostics},
           {"seconds", b.seconds}};

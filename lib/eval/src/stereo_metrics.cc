@@ -47,6 +47,7 @@ StereoMetrics EvaluateStereo(ImageView<const float> disparity, ImageView<const f
   std::map<double, std::int64_t> bad;
   std::int64_t d1 = 0, d1_at_least = 0;
   double error_sum = 0;
+  std::int64_t labelled = 0;
   internal::SemanticTally tally(options.classes, options.strict);
   const double t = options.d1_threshold_px;
   if (abs_error != nullptr) *abs_error = Image<float>(ground_truth.width, ground_truth.height, kNanF);
@@ -71,7 +72,7 @@ StereoMetrics EvaluateStereo(ImageView<const float> disparity, ImageView<const f
       if (!m.has_labels) continue;
       const std::uint8_t truth = ground_truth_labels(x, y), predicted = labels(x, y);
       if (!tally.Scored(truth)) continue;  // unlabeled ground truth: out of every semantic count
-      ++m.labelled_pixels;
+      ++labelled;
       tally.Add(truth, predicted, gt_valid, estimated && error < t);
     }
   }
@@ -82,9 +83,15 @@ StereoMetrics EvaluateStereo(ImageView<const float> disparity, ImageView<const f
   m.d1 = m.evaluated_pixels == 0 ? nan : d1 / n;
   m.d1_at_least = m.evaluated_pixels == 0 ? nan : d1_at_least / n;
   for (double b : options.bad_thresholds_px) m.bad[b] = m.evaluated_pixels == 0 ? nan : bad[b] / n;
+  m.strict = options.strict;
   if (m.has_labels) {
     tally.Finish(&m.classes, &m.combined, &m.miou, &m.combined_miou);
+    for (const auto& [c, score] : m.classes) m.iou[c] = score.iou;
+    for (const auto& [c, score] : m.combined) m.combined_iou[c] = score.iou;
+    m.labelled_pixels = labelled;
     m.confusion = tally.confusion();
+  } else {
+    m.miou = m.combined_miou = nan;
   }
   return m;
 }

@@ -47,7 +47,16 @@ struct Field {
   // sets it false. One that starts with "--" is the flag as written, without the prefix (a short
   // name for a field of a section: "--max-pairs" for selection.max_pairs).
   const char* flag = nullptr;
+  // A record's key written only when it was measured: left out when its optional is unset or its map
+  // or list is empty (eval's keys that need labels or visibility maps). See WhenSet().
+  bool omit_unset = false;
 };
+
+// `f`, left out of a record's JSON when unset or empty.
+constexpr Field WhenSet(Field f) {
+  f.omit_unset = true;
+  return f;
+}
 
 template <typename E>
 struct EnumEntry {

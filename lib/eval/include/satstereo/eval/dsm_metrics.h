@@ -57,13 +57,42 @@ struct VisibleShare {
   std::int64_t cells = 0;   // truth cells in the set
   double share = 0;         // of all truth cells (of the class)
   double completeness = 0;  // of the set's cells within the threshold
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"cells", "", 0, 0, "truth cells in the set"}, o.cells);
+    visit(Field{"share", "", 0, 0, "of all truth cells (of the class)"}, o.share);
+    visit(Field{"completeness", "", 0, 0, "of the set's cells, the share within the threshold"}, o.completeness);
+  }
 };
+
+// The visibility bound's sets (with DsmVisibility; unset without it, sunlit_by_pair without the sunlit
+// maps): the truth cells both views of one of the run's pairs see, those two views see, and those both
+// views of a pair see in sunlight.
+// The fields of a score's three sets (its members seen_by_pair, seen_by_two, sunlit_by_pair), keys at
+// the score's level.
+template <typename Self, typename Visit>
+void VisibleShareFields(Self& o, Visit&& visit) {
+  visit(WhenSet(Field{"seen_by_pair", "", 0, 0, "cells both views of one of the run's pairs see"}), o.seen_by_pair);
+  visit(WhenSet(Field{"seen_by_two_views", "", 0, 0, "cells two views see"}), o.seen_by_two);
+  visit(WhenSet(Field{"sunlit_by_pair", "", 0, 0, "cells both views of a pair see in sunlight"}), o.sunlit_by_pair);
+}
 
 struct DsmClassScore {
   std::int64_t cells = 0;        // the class's truth cells with a DSM height
   std::int64_t truth_cells = 0;  // the class's truth cells
   double median_abs_dz_m = 0, rmse_m = 0, completeness = 0;
-  VisibleShare seen_by_pair, seen_by_two, sunlit_by_pair;  // with DsmVisibility
+  std::optional<VisibleShare> seen_by_pair, seen_by_two, sunlit_by_pair;  // with DsmVisibility
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"cells", "", 0, 0, "the class's truth cells with a DSM height"}, o.cells);
+    visit(Field{"truth_cells", "", 0, 0, "the class's truth cells"}, o.truth_cells);
+    visit(Field{"median_abs_dz_m", "m", 0, 0, "median |dZ| of its cells"}, o.median_abs_dz_m);
+    visit(Field{"rmse_m", "m", 0, 0, "root mean square dZ of its cells"}, o.rmse_m);
+    visit(Field{"completeness", "", 0, 0, "share of its truth cells within the threshold"}, o.completeness);
+    VisibleShareFields(o, visit);
+  }
 };
 
 // Which truth cells the views see, on the truth's grid (non-zero: seen): by both views of at least
@@ -81,11 +110,36 @@ struct DsmMetrics {
   double completeness = 0, correctness = 0;
   std::map<std::uint8_t, DsmClassScore> per_class;  // by ground-truth label, when labels are given
   bool has_labels = false;
-  bool has_visibility = false, has_sunlit = false;
-  VisibleShare seen_by_pair, seen_by_two, sunlit_by_pair;  // with DsmVisibility (sunlit: has_sunlit)
-  double miou = 0, combined_miou = 0;
+  std::optional<VisibleShare> seen_by_pair, seen_by_two, sunlit_by_pair;  // with DsmVisibility
+  double miou = 0, combined_miou = 0;                                     // NaN without labels
   std::map<std::uint8_t, double> iou, combined_iou;
   std::vector<std::vector<std::int64_t>> confusion;  // as StereoMetrics::confusion
+
+  // `satstereo eval dsm --json` (README). Without labels the per-class keys are left out and the mIoUs
+  // are null; has_labels and the confusion matrix (confusion.png) are not keys.
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"registration", "", 0, 0, "the 3D shift the DSM was registered by"}, o.registration);
+    visit(Field{"truth_cells", "", 0, 0, "truth cells with a height"}, o.truth_cells);
+    visit(Field{"dsm_cells", "", 0, 0, "DSM cells with a height, on the truth's grid"}, o.dsm_cells);
+    visit(Field{"both_cells", "", 0, 0, "cells with both"}, o.both_cells);
+    visit(Field{"outlier_cells", "", 0, 0, "left out of the error statistics by outlier_sigma"}, o.outlier_cells);
+    visit(Field{"mean_dz_m", "m", 0, 0, "mean DSM - truth"}, o.mean_dz_m);
+    visit(Field{"median_abs_dz_m", "m", 0, 0, "median |dZ|"}, o.median_abs_dz_m);
+    visit(Field{"rmse_m", "m", 0, 0, "root mean square dZ"}, o.rmse_m);
+    visit(Field{"nmad_m", "m", 0, 0, "1.4826 x the median absolute deviation of dZ"}, o.nmad_m);
+    visit(Field{"z68_m", "m", 0, 0, "68th percentile of |dZ|"}, o.z68_m);
+    visit(Field{"z90_m", "m", 0, 0, "90th percentile of |dZ|"}, o.z90_m);
+    visit(Field{"completeness", "", 0, 0, "share of the truth cells within the threshold"}, o.completeness);
+    visit(Field{"correctness", "", 0, 0, "share of the DSM's cells within the threshold"}, o.correctness);
+    visit(Field{"miou", "", 0, 0, "mean IoU over the classes present (null without labels)"}, o.miou);
+    visit(Field{"combined_miou", "", 0, 0, "the same with |dZ| below the threshold (null without labels)"},
+          o.combined_miou);
+    VisibleShareFields(o, visit);
+    visit(WhenSet(Field{"per_class", "", 0, 0, "by ground-truth label code"}), o.per_class);
+    visit(WhenSet(Field{"iou", "", 0, 0, "IoU by label code"}), o.iou);
+    visit(WhenSet(Field{"combined_iou", "", 0, 0, "combined IoU by label code"}), o.combined_iou);
+  }
 };
 
 // Scores a DSM on the truth's grid (after RegisterDsm when asked). Label images on the same grid are

@@ -55,12 +55,27 @@ struct LossBudgetOptions {
 struct PairTally {
   std::int64_t seen = 0, right = 0, wrong = 0,
                rejected = 0;  // right / wrong: a disparity within / past the threshold's
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"seen", "", 0, 0, "truth cells both views of the pair see"}, o.seen);
+    visit(Field{"right", "", 0, 0, "of those, matched within the threshold's disparity"}, o.right);
+    visit(Field{"wrong", "", 0, 0, "matched past it"}, o.wrong);
+    visit(Field{"rejected", "", 0, 0, "matched, then rejected by a filter"}, o.rejected);
+  }
 };
 
 struct PairLosses {
   std::array<int, 2> images{};  // the run's image indices
   PairTally all;
   std::map<std::uint8_t, PairTally> per_class;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"images", "", 0, 0, "the run's image indices"}, o.images);
+    visit(Field{"all", "", 0, 0, "every class"}, o.all);
+    visit(Field{"per_class", "", 0, 0, "by the truth's label code"}, o.per_class);
+  }
 };
 
 struct LossBudget {

@@ -21,10 +21,10 @@
 
 namespace satstereo {
 
-// The JSON of the CLI (the keys the README documents; NaN as null).
-nlohmann::json StereoMetricsToJson(const StereoMetrics& m, const StereoEvalOptions& options);
-nlohmann::json DsmMetricsToJson(const DsmMetrics& m);
-// {"cells", "steps": {name: cells}, "per_class": {code: {"cells", "steps"}}, "metrics", "jobs", ...}.
+// The metrics' JSON is their records' (RecordToJson: StereoMetrics, DsmMetrics). The loss budget's:
+// {"cells", "steps": {name: cells}, "per_class": {code: {"cells", "steps"}}, "metrics", "jobs", ...},
+// its steps by name (a count per LossStep) and its cells that some pair got right beside them.
+// NaN as null.
 nlohmann::json LossBudgetToJson(const LossBudget& b);
 
 struct ReportMaps {

@@ -62,11 +62,34 @@ struct StereoMetrics {
   std::map<double, double> bad;       // threshold -> share with error > t or no estimate
   bool has_labels = false;
   std::map<std::uint8_t, ClassScore> classes, combined;
-  double miou = 0;                   // mean over the classes present (NaN IoUs skipped)
-  double combined_miou = 0;          // the same for the combined IoU
-  std::int64_t labelled_pixels = 0;  // ground-truth pixels of a scored class
+  double miou = 0;           // mean over the classes present (NaN IoUs skipped); NaN without labels
+  double combined_miou = 0;  // the same for the combined IoU
+  std::map<std::uint8_t, double> iou, combined_iou;  // classes' and combined's IoUs by code
+  std::optional<std::int64_t> labelled_pixels;       // ground-truth pixels of a scored class (with labels)
   // Rows: the ground-truth classes (options.classes order); columns: the same, then "other".
   std::vector<std::vector<std::int64_t>> confusion;
+  bool strict = false;  // the rules it was scored by (StereoEvalOptions::strict)
+
+  // `satstereo eval stereo --json` (README). Without labels the per-class keys are left out and the
+  // mIoUs are null; the classes' counts, has_labels and the confusion matrix are not keys.
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"epe", "px", 0, 0, "mean |error| over the estimated pixels"}, o.epe_px);
+    visit(Field{"d1", "", 0, 0, "share with error > 3 px or no estimate"}, o.d1);
+    visit(Field{"d1_at_least", "", 0, 0, "share with error >= 3 px or no estimate (US3D baseline code)"},
+          o.d1_at_least);
+    visit(Field{"coverage", "", 0, 0, "estimated / evaluated pixels"}, o.coverage);
+    visit(Field{"bad_px", "", 0, 0, "by threshold t: share with error > t or no estimate"}, o.bad);
+    visit(Field{"evaluated_pixels", "", 0, 0, "pixels with a valid ground truth (inside the mask)"},
+          o.evaluated_pixels);
+    visit(Field{"estimated_pixels", "", 0, 0, "of those, with an estimate"}, o.estimated_pixels);
+    visit(Field{"strict", "", 0, 0, "the rules it was scored by"}, o.strict);
+    visit(Field{"miou", "", 0, 0, "mean IoU over the classes present (null without labels)"}, o.miou);
+    visit(Field{"combined_miou", "", 0, 0, "the same for the combined IoU (null without labels)"}, o.combined_miou);
+    visit(WhenSet(Field{"iou", "", 0, 0, "IoU by label code"}), o.iou);
+    visit(WhenSet(Field{"combined_iou", "", 0, 0, "combined IoU by label code"}), o.combined_iou);
+    visit(WhenSet(Field{"labelled_pixels", "", 0, 0, "ground-truth pixels of a scored class"}), o.labelled_pixels);
+  }
 };
 
 // Scores `disparity` against `ground_truth` (same size) over `mask` (non-zero = scored; empty = all),

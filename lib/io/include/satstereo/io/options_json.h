@@ -12,11 +12,13 @@
 //
 // Besides numbers, booleans, strings, enums and sections, a field may be a list (std::vector,
 // std::array) of any of them, a std::map from names, or a std::tie of members written as one list
-// ("height_range": [min_h, max_h]).
+// ("height_range": [min_h, max_h]). A map by number (label code, threshold) and a WhenSet() field are
+// written only (eval's reports), not read.
 
 #include <algorithm>
 #include <cmath>
 #include <cstdint>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <nlohmann/json.hpp>
@@ -45,6 +47,36 @@ template <typename T>
 struct IsMap : std::false_type {};
 template <typename V>
 struct IsMap<std::map<std::string, V>> : std::true_type {};
+// A map by number (a label code, a threshold): its keys written as text ("6", "0.5").
+template <typename T>
+struct IsNumberKeyedMap : std::false_type {};
+template <typename K, typename V>
+requires std::is_arithmetic_v<K>
+struct IsNumberKeyedMap<std::map<K, V>> : std::true_type {
+};
+
+template <typename K>
+std::string KeyText(K key) {
+  if constexpr (std::is_floating_point_v<K>) {
+    char text[32];
+    std::snprintf(text, sizeof(text), "%g", static_cast<double>(key));
+    return text;
+  } else {
+    return std::to_string(static_cast<long long>(key));
+  }
+}
+
+// An unset optional, an empty map or list (what Field::omit_unset leaves out).
+template <typename T>
+bool IsUnset(const T& v) {
+  if constexpr (IsOptional<T>::value) {
+    return !v.has_value();
+  } else if constexpr (IsMap<T>::value || IsNumberKeyedMap<T>::value || IsVector<T>::value) {
+    return v.empty();
+  } else {
+    return false;
+  }
+}
 
 struct ReadMode {
   bool every_key;    // an absent key is an error (records), else it keeps the member's value (options)
@@ -181,7 +213,9 @@ nlohmann::json ToJson(const T& v) {
     return v ? ToJson(*v) : nlohmann::json(nullptr);
   } else if constexpr (HasFields<T>) {
     nlohmann::json j = nlohmann::json::object();
-    T::Fields(v, [&](const Field& f, const auto& member) { j[f.key] = ToJson(member); });
+    T::Fields(v, [&](const Field& f, const auto& member) {
+      if (!f.omit_unset || !IsUnset(member)) j[f.key] = ToJson(member);
+    });
     return j;
   } else if constexpr (IsTuple<T>::value) {
     nlohmann::json j = nlohmann::json::array();
@@ -190,6 +224,10 @@ nlohmann::json ToJson(const T& v) {
   } else if constexpr (IsMap<T>::value) {
     nlohmann::json j = nlohmann::json::object();
     for (const auto& [key, value] : v) j[key] = ToJson(value);
+    return j;
+  } else if constexpr (IsNumberKeyedMap<T>::value) {
+    nlohmann::json j = nlohmann::json::object();
+    for (const auto& [key, value] : v) j[KeyText(key)] = ToJson(value);
     return j;
   } else if constexpr (IsVector<T>::value || IsArray<T>::value) {
     nlohmann::json j = nlohmann::json::array();

@@ -9,6 +9,7 @@
 #include <array>
 
 #include "satstereo/core/image.h"
+#include "satstereo/core/schema.h"
 
 namespace satstereo {
 
@@ -18,6 +19,17 @@ struct DsmRegistration {
   double dx_m = 0, dy_m = 0;    // the same on the ground (east, north positive)
   double dz_m = 0;              // the DSM's heights minus this match the truth
   double score_m = 0;           // mean |dz - median dz| at the shift found
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"applied", "", 0, 0, "false: no shift was searched or none was found"}, o.applied);
+    visit(Field{"dx_px", "px", 0, 0, "the DSM moved by +dx cells (east) matches the truth"}, o.dx_px);
+    visit(Field{"dy_px", "px", 0, 0, "the DSM moved by +dy cells (south) matches the truth"}, o.dy_px);
+    visit(Field{"dx_m", "m", 0, 0, "the same shift on the ground, east positive"}, o.dx_m);
+    visit(Field{"dy_m", "m", 0, 0, "the same shift on the ground, north positive"}, o.dy_m);
+    visit(Field{"dz_m", "m", 0, 0, "the DSM's heights minus this match the truth"}, o.dz_m);
+    visit(Field{"score_m", "m", 0, 0, "mean |dz - median dz| at the shift found"}, o.score_m);
+  }
 };
 
 // Finds the registration of `dsm` to `truth` (the same grid). `cell_m` is the grid's cell size on
