@@ -65,15 +65,15 @@ class PairsCommand : public LeafCommand {
     std::printf("%4s  %-24s %-24s %6s %11s %7s %6s %5s %4s %6s %7s  %s\n", "rank", "first", "second", "angle",
                 "incidence", "overlap", "days", "month", "leaf", "sun", "cost", "status");
     for (const PairFigures& f : selection.pairs) {
-      const auto number = [](double v, const char* format) {
+      const auto number = [](const auto& v, const char* format) {  // an optional figure, "-" when unknown
         char text[32];
-        if (v < 0) return std::string("-");
-        std::snprintf(text, sizeof(text), format, v);
+        if (!v) return std::string("-");
+        std::snprintf(text, sizeof(text), format, static_cast<double>(*v));
         return std::string(text);
       };
       char incidence[32];
       std::snprintf(incidence, sizeof(incidence), "%.1f/%.1f", f.incidence_first_deg, f.incidence_second_deg);
-      const char* leaf = f.leaf_change < 0 ? "-" : (f.leaf_change == 1 ? "diff" : "same");
+      const char* leaf = !f.leaf_change ? "-" : (*f.leaf_change ? "diff" : "same");
       std::printf("%4s  %-24s %-24s %6.1f %11s %6.0f%% %6s %5s %4s %6s %7.2f  %s\n",
                   f.rank > 0 ? std::to_string(f.rank).c_str() : "-", views[f.first].name.c_str(),
                   views[f.second].name.c_str(), f.intersection_deg, incidence, 100 * f.overlap,

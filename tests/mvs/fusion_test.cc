@@ -429,8 +429,8 @@ class SyntheticCity : public ::testing::Test {
     const PairSelection selection = SelectPairs(views, {lon0, lon1, lat0, lat1, hmin, hmax});
     for (const PairFigures& f : selection.pairs) {
       std::printf("pair %d-%d: angle %.1f, incidences %.1f %.1f, overlap %.2f, gap %.0f d, cost %.2f: %s\n", f.first,
-                  f.second, f.intersection_deg, f.incidence_first_deg, f.incidence_second_deg, f.overlap, f.gap_days,
-                  f.cost, f.reason.c_str());
+                  f.second, f.intersection_deg, f.incidence_first_deg, f.incidence_second_deg, f.overlap,
+                  f.gap_days.value_or(-1), f.cost, f.reason.c_str());
     }
     const DsmSurface dsm(dir_->File("gt/dsm.tif"));
     pairs_ = new std::vector<PairData>;

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "satstereo/core/error.h"
+#include "satstereo/mvs/pair_selection_json.h"
 #include "satstereo/geo/local_enu_frame.h"
 #include "satstereo/rpc/rpc_from_camera.h"
 
@@ -93,24 +94,27 @@ TEST(PairSelection, MeasuresThePairFigures) {
   EXPECT_NEAR(f.incidence_second_deg, 20, 0.01);
   EXPECT_NEAR(f.baseline_to_along_track_deg, 90, 0.01);  // east-west parallax, north-south track
   EXPECT_DOUBLE_EQ(f.overlap, 1.0);
-  EXPECT_DOUBLE_EQ(f.gap_days, DaysSinceEpoch(2021, 1, 15) - DaysSinceEpoch(2020, 6, 1));
+  EXPECT_DOUBLE_EQ(f.gap_days.value(), DaysSinceEpoch(2021, 1, 15) - DaysSinceEpoch(2020, 6, 1));
   EXPECT_EQ(f.month_difference, 5);  // June and January
-  EXPECT_NEAR(f.sun_azimuth_difference_deg, 40, 1e-9);
-  EXPECT_NEAR(f.sun_elevation_difference_deg, 35, 1e-9);
+  EXPECT_NEAR(f.sun_azimuth_difference_deg.value(), 40, 1e-9);
+  EXPECT_NEAR(f.sun_elevation_difference_deg.value(), 35, 1e-9);
   const auto sun = [](double az, double el) {
     return Eigen::Vector3d(std::sin(az * kDeg) * std::cos(el * kDeg), std::cos(az * kDeg) * std::cos(el * kDeg),
                            std::sin(el * kDeg));
   };
-  EXPECT_NEAR(f.sun_angle_deg, std::acos(sun(120, 60).dot(sun(160, 25))) / kDeg, 1e-9);
+  EXPECT_NEAR(f.sun_angle_deg.value(), std::acos(sun(120, 60).dot(sun(160, 25))) / kDeg, 1e-9);
   // The cost, term by term with the default weights.
-  EXPECT_NEAR(f.cost_angle, 0.0, 1e-9);  // 30 degrees: inside the ideal range
-  EXPECT_NEAR(f.cost_gap, 180.0 / 30.0, 1e-12);
-  EXPECT_NEAR(f.cost_season, 5.0, 1e-12);
-  EXPECT_NEAR(f.cost_sun, f.sun_angle_deg / 10.0, 1e-12);
-  EXPECT_NEAR(f.cost_incidence, 0.5 * 20.0 / 10.0, 1e-6);
-  EXPECT_EQ(f.leaf_change, 1);  // June in leaf, January not
-  EXPECT_EQ(f.cost_leaf, 0.0);  // off by default
-  EXPECT_NEAR(f.cost, f.cost_angle + f.cost_gap + f.cost_season + f.cost_sun + f.cost_incidence + f.cost_leaf, 1e-12);
+  EXPECT_NEAR(f.cost_terms.angle, 0.0, 1e-9);  // 30 degrees: inside the ideal range
+  EXPECT_NEAR(f.cost_terms.gap, 180.0 / 30.0, 1e-12);
+  EXPECT_NEAR(f.cost_terms.season, 5.0, 1e-12);
+  EXPECT_NEAR(f.cost_terms.sun, *f.sun_angle_deg / 10.0, 1e-12);
+  EXPECT_NEAR(f.cost_terms.incidence, 0.5 * 20.0 / 10.0, 1e-6);
+  EXPECT_EQ(f.leaf_change, true);     // June in leaf, January not
+  EXPECT_EQ(f.cost_terms.leaf, 0.0);  // off by default
+  EXPECT_NEAR(f.cost,
+              f.cost_terms.angle + f.cost_terms.gap + f.cost_terms.season + f.cost_terms.sun + f.cost_terms.incidence +
+                  f.cost_terms.leaf,
+              1e-12);
   EXPECT_TRUE(f.selected);
   EXPECT_EQ(f.reason, "kept");
 }
@@ -133,13 +137,13 @@ TEST(PairSelection, ADateOnEachSideOfLeafOutCostsTheLeafWeight) {
   leaf.weight_leaf = 10;
   const PairSelection s = SelectPairs(views, Aoi(), leaf);
   const PairFigures spring = find(s, 0, 1), summer = find(s, 2, 3);
-  EXPECT_EQ(spring.leaf_change, 1);
-  EXPECT_NEAR(spring.cost_leaf, 10.0, 1e-12);
-  EXPECT_EQ(summer.leaf_change, 0);
-  EXPECT_EQ(summer.cost_leaf, 0.0);
+  EXPECT_EQ(spring.leaf_change, true);
+  EXPECT_NEAR(spring.cost_terms.leaf, 10.0, 1e-12);
+  EXPECT_EQ(summer.leaf_change, false);
+  EXPECT_EQ(summer.cost_terms.leaf, 0.0);
   EXPECT_LT(summer.rank, spring.rank);
   const PairSelection without = SelectPairs(views, Aoi());
-  EXPECT_EQ(find(without, 0, 1).cost_leaf, 0.0);
+  EXPECT_EQ(find(without, 0, 1).cost_terms.leaf, 0.0);
   EXPECT_LT(find(without, 0, 1).rank, find(without, 2, 3).rank);
 }
 
@@ -170,7 +174,7 @@ TEST(PairSelection, RanksGoodPairsFirst) {
   for (const PairFigures& f : s.pairs) {
     std::printf("%-15s %-15s angle %5.1f inc %4.1f %4.1f overlap %.2f gap %5.0f d cost %6.2f rank %2d %s\n",
                 views[f.first].name.c_str(), views[f.second].name.c_str(), f.intersection_deg, f.incidence_first_deg,
-                f.incidence_second_deg, f.overlap, f.gap_days, f.cost, f.rank, f.reason.c_str());
+                f.incidence_second_deg, f.overlap, f.gap_days.value_or(-1), f.cost, f.rank, f.reason.c_str());
   }
   // The two short-gap, same-season pairs with a good angle and low incidences come first.
   ASSERT_EQ(s.selected.size(), 3u);
@@ -227,14 +231,26 @@ TEST(PairSelection, RejectsBadInput) {
   two[1].time_days.reset();
   two[1].sun_azimuth_deg = NAN;
   const PairFigures f = SelectPairs(two, Aoi()).pairs[0];
-  EXPECT_EQ(f.gap_days, -1);
-  EXPECT_EQ(f.month_difference, -1);
-  EXPECT_EQ(f.sun_angle_deg, -1);
-  EXPECT_NEAR(f.cost_gap, 6.0, 1e-12);
-  EXPECT_NEAR(f.cost_season, 3.0, 1e-12);
-  EXPECT_EQ(f.cost_sun, 0.0);
-  EXPECT_EQ(f.leaf_change, -1);
-  EXPECT_EQ(f.cost_leaf, 0.0);
+  EXPECT_FALSE(f.gap_days);
+  EXPECT_FALSE(f.month_difference);
+  EXPECT_FALSE(f.sun_angle_deg);
+  EXPECT_NEAR(f.cost_terms.gap, 6.0, 1e-12);
+  EXPECT_NEAR(f.cost_terms.season, 3.0, 1e-12);
+  EXPECT_EQ(f.cost_terms.sun, 0.0);
+  EXPECT_FALSE(f.leaf_change);
+  EXPECT_EQ(f.cost_terms.leaf, 0.0);
+  // Its row of the pair table says so with nulls, and keeps what is known.
+  const nlohmann::json row = PairFiguresToJson(f, two);
+  for (const char* key : {"gap_days", "month_difference", "leaf_change", "sun_angle_deg", "sun_azimuth_difference_deg",
+                          "sun_elevation_difference_deg"}) {
+    EXPECT_TRUE(row.at(key).is_null()) << key;
+  }
+  EXPECT_EQ(row.at("images"), nlohmann::json::parse(R"(["a", "b"])"));
+  EXPECT_EQ(row.at("dates")[0], "2020-06-01T10:30:00Z");  // the view's acquisition time
+  EXPECT_TRUE(row.at("dates")[1].is_null());
+  EXPECT_EQ(row.at("indices"), nlohmann::json::parse("[0, 1]"));
+  EXPECT_DOUBLE_EQ(row.at("cost_terms").at("gap").get<double>(), 6.0);
+  EXPECT_DOUBLE_EQ(row.at("cost").get<double>(), f.cost);
 }
 
 }  // namespace

@@ -96,7 +96,7 @@ PairSelection SelectPairs(const std::vector<ViewInfo>& views, const GroundVolume
           const bool summer = month >= 5 && month <= 10;
           return north ? summer : !summer;
         };
-        f.leaf_change = leaf_on(*a.time_days) != leaf_on(*b.time_days) ? 1 : 0;
+        f.leaf_change = leaf_on(*a.time_days) != leaf_on(*b.time_days);
       }
       if (std::isfinite(a.sun_azimuth_deg) && std::isfinite(a.sun_elevation_deg) && std::isfinite(b.sun_azimuth_deg) &&
           std::isfinite(b.sun_elevation_deg)) {
@@ -111,14 +111,15 @@ PairSelection SelectPairs(const std::vector<ViewInfo>& views, const GroundVolume
       // months of season: never better than a known short gap.
       const double below = std::max(0.0, options.ideal_min_intersection_deg - f.intersection_deg);
       const double above = std::max(0.0, f.intersection_deg - options.ideal_max_intersection_deg);
-      f.cost_angle = options.weight_angle * (below + above) / 5.0;
-      const double gap = f.gap_days >= 0 ? std::min(f.gap_days, options.max_gap_days) : options.max_gap_days;
-      f.cost_gap = options.weight_gap * gap / 30.0;
-      f.cost_season = options.weight_season * (f.month_difference >= 0 ? f.month_difference : 3);
-      f.cost_sun = f.sun_angle_deg >= 0 ? options.weight_sun * f.sun_angle_deg / 10.0 : 0.0;
-      f.cost_incidence = options.weight_incidence * std::max(f.incidence_first_deg, f.incidence_second_deg) / 10.0;
-      f.cost_leaf = f.leaf_change == 1 ? options.weight_leaf : 0.0;
-      f.cost = f.cost_angle + f.cost_gap + f.cost_season + f.cost_sun + f.cost_incidence + f.cost_leaf;
+      PairCostTerms& t = f.cost_terms;
+      t.angle = options.weight_angle * (below + above) / 5.0;
+      const double gap = f.gap_days ? std::min(*f.gap_days, options.max_gap_days) : options.max_gap_days;
+      t.gap = options.weight_gap * gap / 30.0;
+      t.season = options.weight_season * f.month_difference.value_or(3);
+      t.sun = f.sun_angle_deg ? options.weight_sun * *f.sun_angle_deg / 10.0 : 0.0;
+      t.incidence = options.weight_incidence * std::max(f.incidence_first_deg, f.incidence_second_deg) / 10.0;
+      t.leaf = f.leaf_change.value_or(false) ? options.weight_leaf : 0.0;
+      f.cost = t.angle + t.gap + t.season + t.sun + t.incidence + t.leaf;
 
       const double max_incidence = std::max(f.incidence_first_deg, f.incidence_second_deg);
       if (f.overlap < options.min_overlap) {

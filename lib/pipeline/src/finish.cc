@@ -48,7 +48,8 @@ void WriteCloud(const fs::path& path, const RunPlan& plan, const std::string& ru
     // The points' GPS times: when the pair's left view was taken (NaN when its metadata has no date).
     std::vector<double> times;
     for (const PlannedPair& pair : plan.pairs) {
-      times.push_back(DaysOfIsoDateTime(pair.dates[0]).value_or(std::numeric_limits<double>::quiet_NaN()));
+      times.push_back((pair.dates[0] ? DaysOfIsoDateTime(*pair.dates[0]) : std::nullopt)
+                          .value_or(std::numeric_limits<double>::quiet_NaN()));
     }
     opened.emplace(path.string(), crs, vertical, std::move(times));
   } else {

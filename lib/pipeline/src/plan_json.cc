@@ -18,14 +18,6 @@ namespace satstereo {
 
 namespace fs = std::filesystem;
 
-void to_json(nlohmann::json& j, const PlannedPair& pair) {
-  j = PairFiguresToJson(pair.figures, pair.images, pair.dates);
-}
-
-void from_json(const nlohmann::json& j, PlannedPair& pair) {
-  pair.figures = PairFiguresFromJson(j, &pair.images, &pair.dates);
-}
-
 void to_json(nlohmann::json& j, const PointMatch& m) { j = {m.x1, m.y1, m.x2, m.y2, m.h}; }
 
 void from_json(const nlohmann::json& j, PointMatch& m) {
@@ -39,7 +31,11 @@ void from_json(const nlohmann::json& j, ProjectedCrs& crs) { crs = ProjectedCrs:
 
 nlohmann::json RunProvenanceToJson(const RunProvenance& p) { return RecordToJson(p); }
 
-nlohmann::json PlannedPairsToJson(const std::vector<PlannedPair>& pairs) { return nlohmann::json(pairs); }
+nlohmann::json PlannedPairsToJson(const std::vector<PlannedPair>& pairs) {
+  nlohmann::json rows = nlohmann::json::array();
+  for (const PlannedPair& pair : pairs) rows.push_back(RecordToJson(pair));
+  return rows;
+}
 
 nlohmann::json PlanToJson(const RunPlan& p) { return RecordToJson(p); }
 

@@ -104,6 +104,14 @@ template <typename T>
 bool Convert(const nlohmann::json& j, T* out, std::string* why, const Place& at) {
   if constexpr (HasFields<T>) {
     ReadFields(j, out, at.name, at.source, at.mode);
+  } else if constexpr (IsOptional<T>::value) {  // inside a list: null is unset
+    if (j.is_null()) {
+      out->reset();
+      return true;
+    }
+    typename T::value_type v{};
+    if (!Convert(j, &v, why, at)) return false;
+    *out = std::move(v);
   } else if constexpr (IsTuple<T>::value) {
     constexpr std::size_t n = std::tuple_size_v<T>;
     if (!j.is_array() || j.size() != n) {

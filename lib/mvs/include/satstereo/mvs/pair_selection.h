@@ -9,7 +9,10 @@
 // The ranking is a cost, lower is better, documented term by term in PairSelectionOptions; every
 // figure and every term is reported so that a user can see why a pair came where it did.
 
+#include <array>
+#include <optional>
 #include <string>
+#include <tuple>
 #include <vector>
 
 #include "satstereo/core/schema.h"
@@ -78,7 +81,23 @@ struct PairSelectionOptions {
   }
 };
 
-// Every figure of one pair (i < j) at the AOI centre.
+// The terms of a pair's cost (see PairSelectionOptions).
+struct PairCostTerms {
+  double angle = 0, gap = 0, season = 0, sun = 0, incidence = 0, leaf = 0;
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"angle", "", 0, 0, "the intersection angle outside the ideal range"}, o.angle);
+    visit(Field{"gap", "", 0, 0, "the date gap"}, o.gap);
+    visit(Field{"season", "", 0, 0, "the cyclic month difference"}, o.season);
+    visit(Field{"sun", "", 0, 0, "the angle between the sun directions"}, o.sun);
+    visit(Field{"incidence", "", 0, 0, "the larger incidence"}, o.incidence);
+    visit(Field{"leaf", "", 0, 0, "a change of leaf state"}, o.leaf);
+  }
+};
+
+// Every figure of one pair (i < j) at the AOI centre. A figure of the dates or the sun is unset when a
+// view has none.
 struct PairFigures {
   int first = 0, second = 0;  // indices into the views
   double intersection_deg = 0;
@@ -87,20 +106,61 @@ struct PairFigures {
   // from one view to the other) and the first view's along-track direction. Reported only: the
   // rectification handles any direction.
   double baseline_to_along_track_deg = 0;
-  double overlap = 0;         // share of the AOI both images see
-  double gap_days = -1;       // -1 when a date is unknown
-  int month_difference = -1;  // cyclic, 0..6; -1 when unknown
-  int leaf_change = -1;       // 1: one date in the growing season and the other not, 0: alike, -1: unknown
-  double sun_angle_deg = -1;  // between the sun directions; -1 when unknown
-  double sun_azimuth_difference_deg = -1, sun_elevation_difference_deg = -1;
+  double overlap = 0;  // share of the AOI both images see
+  std::optional<double> gap_days;
+  std::optional<int> month_difference;  // cyclic, 0..6
+  std::optional<bool> leaf_change;      // one date in the growing season and the other not
+  std::optional<double> sun_angle_deg;  // between the sun directions
+  std::optional<double> sun_azimuth_difference_deg, sun_elevation_difference_deg;
 
   // The ranking.
   bool accepted = false;
   std::string reason;  // why it was rejected, or "kept" / "beyond max_pairs"
-  double cost = 0;     // the sum of the terms below
-  double cost_angle = 0, cost_gap = 0, cost_season = 0, cost_sun = 0, cost_incidence = 0, cost_leaf = 0;
+  double cost = 0;     // the sum of the terms
+  PairCostTerms cost_terms;
   int rank = 0;  // 1-based among the accepted pairs; 0 when rejected
   bool selected = false;
+
+  // A row of the pair table (`satstereo pairs --json`, plan.json's pairs), its keys beside the views'
+  // (PairTableRow); unknown figures null.
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    auto indices = std::tie(o.first, o.second);
+    visit(Field{"indices", "", 0, 0, "the two views' indices"}, indices);
+    visit(Field{"intersection_deg", "deg", 0, 0, "the angle between the two lines of sight"}, o.intersection_deg);
+    auto incidences = std::tie(o.incidence_first_deg, o.incidence_second_deg);
+    visit(Field{"incidence_deg", "deg", 0, 0, "each view's incidence"}, incidences);
+    visit(Field{"baseline_to_along_track_deg", "deg", 0, 0,
+                "between the parallax direction on the ground and the first view's along-track direction"},
+          o.baseline_to_along_track_deg);
+    visit(Field{"overlap", "", 0, 0, "share of the AOI both images see"}, o.overlap);
+    visit(Field{"gap_days", "days", 0, 0, "between the two dates"}, o.gap_days);
+    visit(Field{"month_difference", "", 0, 0, "cyclic, 0 - 6"}, o.month_difference);
+    visit(Field{"leaf_change", "", 0, 0, "one date in the growing season and the other not"}, o.leaf_change);
+    visit(Field{"sun_angle_deg", "deg", 0, 0, "between the sun directions"}, o.sun_angle_deg);
+    visit(Field{"sun_azimuth_difference_deg", "deg", 0, 0, "cyclic"}, o.sun_azimuth_difference_deg);
+    visit(Field{"sun_elevation_difference_deg", "deg", 0, 0, ""}, o.sun_elevation_difference_deg);
+    visit(Field{"cost", "", 0, 0, "the sum of the terms"}, o.cost);
+    visit(Field{"cost_terms", "", 0, 0, "the cost term by term"}, o.cost_terms);
+    visit(Field{"accepted", "", 0, 0, "passed every test"}, o.accepted);
+    visit(Field{"selected", "", 0, 0, "among the pairs matched"}, o.selected);
+    visit(Field{"rank", "", 0, 0, "1-based among the accepted pairs; 0 when rejected"}, o.rank);
+    visit(Field{"reason", "", 0, 0, "why it was rejected, or kept / beyond max_pairs"}, o.reason);
+  }
+};
+
+// A row of the pair table: a pair's figures and its views' names (or image paths) and ISO 8601 dates.
+struct PairTableRow {
+  PairFigures figures;
+  std::array<std::string, 2> images;
+  std::array<std::optional<std::string>, 2> dates;  // unset when unknown
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"images", "", 0, 0, "the two views"}, o.images);
+    visit(Field{"dates", "", 0, 0, "their dates, ISO 8601 (null: unknown)"}, o.dates);
+    PairFigures::Fields(o.figures, visit);  // the figures' keys in the row itself
+  }
 };
 
 struct PairSelection {

@@ -4,6 +4,7 @@
 
 #include <array>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -11,17 +12,11 @@
 
 namespace satstereo {
 
+// A row of the pair table (PairTableRow's record): the pair's figures, its views' names and dates.
 nlohmann::json PairFiguresToJson(const PairFigures& pair, const std::vector<ViewInfo>& views);
-// The same row from the two views' names and ISO 8601 dates ("": unknown, written as null).
-nlohmann::json PairFiguresToJson(const PairFigures& pair, const std::array<std::string, 2>& images,
-                                 const std::array<std::string, 2>& dates);
-// A row read back, its views' names and dates into `images` and `dates`. Throws
-// nlohmann::json::exception for a missing or mistyped key.
-PairFigures PairFiguresFromJson(const nlohmann::json& row, std::array<std::string, 2>* images,
-                                std::array<std::string, 2>* dates);
-// The names and dates of a pair's views, as the rows give them.
+// The names and ISO 8601 dates (unset: unknown) of a pair's views, as the rows give them.
 std::array<std::string, 2> PairImageNames(const PairFigures& pair, const std::vector<ViewInfo>& views);
-std::array<std::string, 2> PairImageDates(const PairFigures& pair, const std::vector<ViewInfo>& views);
+std::array<std::optional<std::string>, 2> PairImageDates(const PairFigures& pair, const std::vector<ViewInfo>& views);
 // {"centre": [lon, lat, h], "pairs": [...], "selected": [[i, j], ...]}
 nlohmann::json PairSelectionToJson(const PairSelection& selection, const std::vector<ViewInfo>& views);
 

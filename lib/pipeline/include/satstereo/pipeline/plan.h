@@ -58,11 +58,9 @@ struct PlannedJob {
 
 // A pair as the plan holds it: its figures and reason (with the views' indices), and its views'
 // images and dates.
-struct PlannedPair {
-  PairFigures figures;
-  std::array<std::string, 2> images;  // the views' image paths, absolute (config.images without ":RPCFILE")
-  std::array<std::string, 2> dates;   // ISO 8601; "" when unknown
-};
+// A pair of the plan: its row of the pair table, the images the views' paths, absolute
+// (config.images without ":RPCFILE").
+using PlannedPair = PairTableRow;
 
 // Who made a plan, and when: the files of a run say which satstereo, run how.
 struct RunProvenance {

@@ -19,10 +19,8 @@ nlohmann::json RunProvenanceToJson(const RunProvenance& provenance);
 // The pair table (pair_selection_json.h's rows), as plan.json and report.json hold it.
 nlohmann::json PlannedPairsToJson(const std::vector<PlannedPair>& pairs);
 
-// How the members without a field list of their own are written in plan.json: a pair as its row of
-// the pair table, a match as [x1, y1, x2, y2, h], a CRS as its EPSG code.
-void to_json(nlohmann::json& j, const PlannedPair& pair);
-void from_json(const nlohmann::json& j, PlannedPair& pair);
+// How the members without a field list of their own are written in plan.json: a match as
+// [x1, y1, x2, y2, h], a CRS as its EPSG code.
 void to_json(nlohmann::json& j, const PointMatch& match);
 void from_json(const nlohmann::json& j, PointMatch& match);
 void to_json(nlohmann::json& j, const ProjectedCrs& crs);
