@@ -12,6 +12,7 @@ satstereo_add_module(pipeline
     src/match_files.cc
     src/pipeline.cc
     src/pipeline_config.cc
+    src/pipeline_config_json.cc
     src/plan.cc
     src/plan_json.cc
     src/preview.cc

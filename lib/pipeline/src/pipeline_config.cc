@@ -1,18 +1,13 @@
 #include "satstereo/pipeline/pipeline_config.h"
 
 #include <algorithm>
-#include <array>
 #include <cstdio>
 #include <cstring>
 #include <string>
 
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
-#include "satstereo/core/log.h"
 #include "satstereo/geo/projected_crs.h"
-#include "satstereo/io/options_json.h"
-#include "satstereo/io/options_json_schema.h"
-#include "satstereo/pipeline/pipeline_config_json.h"
 
 namespace satstereo {
 
@@ -94,47 +89,6 @@ bool PipelineConfig::Check(std::string* why) const {
   return true;
 }
 
-namespace {
-
-// Keys renamed since they were first read, old name first: still read, with a warning, never beside
-// the new name. "utm_epsg" and "aoi_utm" date from when the grid could only be UTM.
-constexpr std::array<std::array<const char*, 2>, 2> kOldKeys = {{{"utm_epsg", "epsg"}, {"aoi_utm", "aoi_map"}}};
-
-}  // namespace
-
-PipelineConfig PipelineConfigFromJson(const nlohmann::json& json, const std::string& source) {
-  PipelineConfig c;
-  nlohmann::json renamed = json;
-  for (const auto& [old_key, key] : kOldKeys) {
-    if (!json.is_object() || !json.contains(old_key)) continue;
-    if (json.contains(key)) {
-      throw Error(ErrorCategory::kInvalidInput,
-                  source + ": give " + key + " or its old name " + old_key + ", not both");
-    }
-    LogWarning(source + ": " + old_key + " is now called " + key);
-    renamed[key] = renamed[old_key];
-    renamed.erase(old_key);
-  }
-  ReadOptionsJson(renamed, &c, "", source);
-  return c;
-}
-
-nlohmann::json PipelineConfigToJson(const PipelineConfig& config) { return OptionsToJson(config); }
-
 std::string PipelineConfigKeysMarkdown() { return FieldTable(PipelineConfig{}); }
-
-nlohmann::json PipelineConfigJsonSchema() {
-  nlohmann::json schema =
-      OptionsJsonSchema<PipelineConfig>("satstereo run configuration", PipelineConfigToJson(PipelineConfig{}));
-  // The old names, still read (never with the new).
-  for (const auto& [old_key, key] : kOldKeys) {
-    nlohmann::json old = schema["properties"][key];
-    old["description"] = std::string("the old name of ") + key + " (read, never with " + key + ")";
-    old["deprecated"] = true;
-    schema["properties"][old_key] = old;
-    schema["allOf"].push_back({{"not", {{"required", {key, old_key}}}}});
-  }
-  return schema;
-}
 
 }  // namespace satstereo

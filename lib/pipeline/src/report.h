@@ -7,8 +7,9 @@
 #include <vector>
 
 #include "satstereo/mvs/flat_regions.h"
-#include "satstereo/pipeline/finish.h"
-#include "satstereo/pipeline/job.h"
+#include "satstereo/mvs/fusion.h"
+#include "satstereo/pipeline/job_status.h"
+#include "satstereo/pipeline/pipeline_summary.h"
 #include "satstereo/pipeline/plan.h"
 
 namespace satstereo::internal {

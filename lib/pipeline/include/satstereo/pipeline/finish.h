@@ -11,7 +11,8 @@
 
 #include "satstereo/core/progress.h"
 #include "satstereo/core/schema.h"
-#include "satstereo/pipeline/job.h"
+#include "satstereo/pipeline/job_status.h"
+#include "satstereo/pipeline/pipeline_summary.h"
 #include "satstereo/pipeline/plan.h"
 
 namespace satstereo {
@@ -35,27 +36,6 @@ struct FinishOptions {
   static void Fields(Self& o, Visit&& visit) {
     visit(Field{"allow_missing", "", 0, 0, "leave the cells of missing fusion tiles empty (the report lists them)"},
           o.allow_missing);
-  }
-};
-
-struct PipelineSummary {
-  int jobs = 0, done = 0, failed = 0, outside = 0, reused = 0;
-  std::int64_t points = 0;
-  double completeness = 0;  // share of the grid's cells with a height
-  std::string report;       // path of report.json
-  double seconds = 0;
-
-  template <typename Self, typename Visit>
-  static void Fields(Self& o, Visit&& visit) {
-    visit(Field{"jobs", "", 0, 0, "the plan's"}, o.jobs);
-    visit(Field{"done", "", 0, 0, "jobs with points"}, o.done);
-    visit(Field{"failed", "", 0, 0, "jobs that failed"}, o.failed);
-    visit(Field{"outside", "", 0, 0, "jobs whose pair does not see the tile"}, o.outside);
-    visit(Field{"reused", "", 0, 0, "jobs finished by an earlier run"}, o.reused);
-    visit(Field{"points", "", 0, 0, "points fused"}, o.points);
-    visit(Field{"completeness", "", 0, 0, "share of the grid's cells with a height"}, o.completeness);
-    visit(Field{"report", "", 0, 0, "path of report.json"}, o.report);
-    visit(Field{"seconds", "s", 0, 0, "the stage's time"}, o.seconds);
   }
 };
 

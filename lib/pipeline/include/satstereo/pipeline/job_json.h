@@ -5,7 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 
-#include "satstereo/pipeline/job.h"
+#include "satstereo/pipeline/job_status.h"
 
 namespace satstereo {
 
