@@ -18,9 +18,9 @@ class Command {
   virtual void Run() = 0;
 };
 
-// A command that does one thing (every command but a group): its name and one-line description given
-// once, its own options, then the common ones (-q, --json) that every such command has. Run() routes the
-// library's log for -q, then calls Execute().
+// A command that does one thing (every command but the groups and `config`, which prints JSON and
+// nothing else): its name and one-line description given once, its own options, then the common ones
+// (-q, --json). Run() routes the library's log for -q, then calls Execute().
 class LeafCommand : public Command {
  public:
   CLI::App* Register(CLI::App* app) final;
