@@ -46,11 +46,13 @@ void PrintStatus(const std::string& dir, const RunStatus& s) {
               s.tiles_waiting);
   if (s.jobs_done > 0) {
     std::printf("  time         %.0f s in %d jobs (%.1f s each), %.0f s from the first job's end to the last's\n",
-                s.job_seconds, s.jobs_done, s.job_seconds / s.jobs_done, s.last_ended_unix_s - s.first_ended_unix_s);
+                s.pace.job_seconds, s.jobs_done, s.pace.job_seconds / s.jobs_done,
+                s.pace.last_ended_unix_s - s.pace.first_ended_unix_s);
   }
-  if (s.seconds_left > 0) {
-    std::printf("  left         about %.0f s (the mean job over the %d left, %d worker%s running)\n", s.seconds_left,
-                s.jobs_waiting + s.jobs_running, std::max(1, s.workers), s.workers == 1 ? "" : "s");
+  if (s.pace.seconds_left > 0) {
+    std::printf("  left         about %.0f s (the mean job over the %d left, %d worker%s running)\n",
+                s.pace.seconds_left, s.jobs_waiting + s.jobs_running, std::max(1, s.pace.workers),
+                s.pace.workers == 1 ? "" : "s");
   }
   if (s.finished) {
     std::string names;

@@ -296,7 +296,7 @@ TEST_F(Stages, TheRunStatusSaysWhatEachJobAndTileIsDoing) {
   EXPECT_EQ(s.tiles_waiting, tiles);
   EXPECT_FALSE(s.finished);
   EXPECT_FALSE(s.failed());
-  EXPECT_EQ(s.seconds_left, -1);  // nothing to estimate from
+  EXPECT_EQ(s.pace.seconds_left, -1);  // nothing to estimate from
 
   PipelineHooks failing;
   failing.match = [](const RectifiedTile&, const SgmOptions&, const SemanticPrior*) -> DisparityMaps {
@@ -318,13 +318,13 @@ TEST_F(Stages, TheRunStatusSaysWhatEachJobAndTileIsDoing) {
   EXPECT_EQ(s.jobs[2].state, WorkState::kRunning);
   EXPECT_EQ(s.jobs[2].host, host);
   EXPECT_EQ(s.jobs[2].pid, ::getpid());
-  EXPECT_EQ(s.workers, 1);
+  EXPECT_EQ(s.pace.workers, 1);
   EXPECT_EQ(s.jobs[3].state, WorkState::kWaiting);
   EXPECT_TRUE(s.jobs[3].holder_gone);
   EXPECT_EQ(s.jobs_running, 1);
   EXPECT_EQ(s.jobs_waiting, n - 3);
   // The mean done job over the jobs left (the running one counts half), one worker.
-  EXPECT_DOUBLE_EQ(s.seconds_left, s.job_seconds / s.jobs_done * (s.jobs_waiting + 0.5));
+  EXPECT_DOUBLE_EQ(s.pace.seconds_left, s.pace.job_seconds / s.jobs_done * (s.jobs_waiting + 0.5));
 
   fs::remove_all(jobs / (".tmp-" + plan_->jobs[2].name + "-" + host + "-" + std::to_string(::getpid())));
   RunJobs(*plan_, run, All(n));
@@ -336,8 +336,8 @@ TEST_F(Stages, TheRunStatusSaysWhatEachJobAndTileIsDoing) {
   FinishRun(*plan_, run);
   s = ReadRunStatus(run);
   EXPECT_TRUE(s.finished);
-  EXPECT_EQ(s.seconds_left, 0);
-  EXPECT_GE(s.last_ended_unix_s, s.first_ended_unix_s);
+  EXPECT_EQ(s.pace.seconds_left, 0);
+  EXPECT_GE(s.pace.last_ended_unix_s, s.pace.first_ended_unix_s);
   EXPECT_NE(std::find(s.outputs.begin(), s.outputs.end(), "dsm.tif"), s.outputs.end());
 }
 

@@ -87,11 +87,12 @@ RunStatus ReadRunStatus(const std::string& run_dir) {
       item.reason = status->state == JobState::kFailed ? status->reason : "";
       item.seconds = status->seconds;
       if (status->state == JobState::kDone) {
-        out.job_seconds += status->seconds;
+        out.pace.job_seconds += status->seconds;
         if (status->ended_unix_s > 0) {
-          out.first_ended_unix_s = out.first_ended_unix_s > 0 ? std::min(out.first_ended_unix_s, status->ended_unix_s)
-                                                              : status->ended_unix_s;
-          out.last_ended_unix_s = std::max(out.last_ended_unix_s, status->ended_unix_s);
+          out.pace.first_ended_unix_s = out.pace.first_ended_unix_s > 0
+                                            ? std::min(out.pace.first_ended_unix_s, status->ended_unix_s)
+                                            : status->ended_unix_s;
+          out.pace.last_ended_unix_s = std::max(out.pace.last_ended_unix_s, status->ended_unix_s);
         }
       }
     } else {
@@ -105,12 +106,12 @@ RunStatus ReadRunStatus(const std::string& run_dir) {
     out.jobs_waiting += item.state == WorkState::kWaiting;
     out.jobs.push_back(item);
   }
-  out.workers = static_cast<int>(holders.size());
+  out.pace.workers = static_cast<int>(holders.size());
   if (out.jobs_done > 0 && out.jobs_running + out.jobs_waiting > 0) {
-    const double mean = out.job_seconds / out.jobs_done;
-    out.seconds_left = mean * (out.jobs_waiting + 0.5 * out.jobs_running) / std::max(1, out.workers);
+    const double mean = out.pace.job_seconds / out.jobs_done;
+    out.pace.seconds_left = mean * (out.jobs_waiting + 0.5 * out.jobs_running) / std::max(1, out.pace.workers);
   } else if (out.jobs_running + out.jobs_waiting == 0) {
-    out.seconds_left = 0;
+    out.pace.seconds_left = 0;
   }
 
   // The fusion tiles: fused when their file holds the key of the jobs finished now.
@@ -170,11 +171,7 @@ RunStatusRecord StatusRecord(const RunStatus& s) {
             some(s.jobs)};
   r.fusion_tiles = {
       static_cast<int>(s.tiles.size()), s.tiles_fused, 0, 0, s.tiles_running, s.tiles_waiting, some(s.tiles)};
-  r.workers = s.workers;
-  r.job_seconds = s.job_seconds;
-  r.first_ended_unix_s = s.first_ended_unix_s;
-  r.last_ended_unix_s = s.last_ended_unix_s;
-  r.seconds_left = s.seconds_left;
+  r.pace = s.pace;
   r.outputs = s.outputs;
   return r;
 }

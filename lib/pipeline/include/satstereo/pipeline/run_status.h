@@ -49,15 +49,29 @@ struct WorkItemStatus {
   }
 };
 
-struct RunStatus {
-  std::vector<WorkItemStatus> jobs, tiles;  // by id
-  int jobs_done = 0, jobs_outside = 0, jobs_failed = 0, jobs_running = 0, jobs_waiting = 0;
-  int tiles_fused = 0, tiles_running = 0, tiles_waiting = 0;
+// How fast a run goes: its workers, the done jobs' time, and what is left.
+struct RunPace {
   int workers = 0;                // distinct holders of the jobs running now
   double job_seconds = 0;         // the done jobs' seconds, summed
   double first_ended_unix_s = 0;  // of the done jobs (0: none)
   double last_ended_unix_s = 0;
-  double seconds_left = -1;          // estimate: the mean done job over the jobs left, per worker; -1: none
+  double seconds_left = -1;  // estimate: the mean done job over the jobs left, per worker; -1: none
+
+  template <typename Self, typename Visit>
+  static void Fields(Self& o, Visit&& visit) {
+    visit(Field{"workers", "", 0, 0, "distinct holders of the jobs running now"}, o.workers);
+    visit(Field{"job_seconds", "s", 0, 0, "the done jobs' seconds, summed"}, o.job_seconds);
+    visit(Field{"first_ended_unix_s", "s", 0, 0, "when the first done job ended; 0: none"}, o.first_ended_unix_s);
+    visit(Field{"last_ended_unix_s", "s", 0, 0, "when the last one did"}, o.last_ended_unix_s);
+    visit(Field{"seconds_left", "s", 0, 0, "estimate per worker; -1: none"}, o.seconds_left);
+  }
+};
+
+struct RunStatus {
+  std::vector<WorkItemStatus> jobs, tiles;  // by id
+  int jobs_done = 0, jobs_outside = 0, jobs_failed = 0, jobs_running = 0, jobs_waiting = 0;
+  int tiles_fused = 0, tiles_running = 0, tiles_waiting = 0;
+  RunPace pace;
   bool finished = false;             // every job done or outside, every tile fused, and finish's outputs written
   std::vector<std::string> outputs;  // finish's outputs present (RunOutputNames)
   bool failed() const { return jobs_failed > 0; }
@@ -87,8 +101,7 @@ struct WorkCounts {
 struct RunStatusRecord {
   std::string state;  // finished, failed or incomplete
   WorkCounts jobs, fusion_tiles;
-  int workers = 0;
-  double job_seconds = 0, first_ended_unix_s = 0, last_ended_unix_s = 0, seconds_left = -1;
+  RunPace pace;
   std::vector<std::string> outputs;
 
   template <typename Self, typename Visit>
@@ -96,11 +109,7 @@ struct RunStatusRecord {
     visit(Field{"state", "", 0, 0, "finished, failed or incomplete"}, o.state);
     visit(Field{"jobs", "", 0, 0, "the jobs"}, o.jobs);
     visit(Field{"fusion_tiles", "", 0, 0, "the fusion tiles"}, o.fusion_tiles);
-    visit(Field{"workers", "", 0, 0, "distinct holders of the jobs running now"}, o.workers);
-    visit(Field{"job_seconds", "s", 0, 0, "the done jobs' seconds, summed"}, o.job_seconds);
-    visit(Field{"first_ended_unix_s", "s", 0, 0, "when the first done job ended; 0: none"}, o.first_ended_unix_s);
-    visit(Field{"last_ended_unix_s", "s", 0, 0, "when the last one did"}, o.last_ended_unix_s);
-    visit(Field{"seconds_left", "s", 0, 0, "estimate per worker; -1: none"}, o.seconds_left);
+    RunPace::Fields(o.pace, visit);  // its keys beside the counts
     visit(Field{"outputs", "", 0, 0, "finish's outputs present"}, o.outputs);
   }
 };
