@@ -29,6 +29,9 @@ namespace satstereo::cli {
 
 namespace {
 
+// A visibility set's share of the truth cells; 0 where it was not measured.
+double ShareOf(const std::optional<VisibleShare>& v) { return v ? v->share : 0.0; }
+
 // What both evaluations take: the estimate and its ground truth, the two label maps (both or
 // neither) and the report folder.
 struct EvaluationFiles {
@@ -205,27 +208,25 @@ class EvalDsmCommand : public LeafCommand {
     if (m.seen_by_pair) std::printf(" %8s %8s %8s %8s", "by_pair", "in_pair", "by_two", "in_two");
     if (m.sunlit_by_pair) std::printf(" %8s %8s", "lit_pair", "in_lit");
     std::printf("\n");
-    const auto row = [&m](const char* name, std::int64_t cells, double completeness, double median,
-                          const std::optional<VisibleShare>& by_pair, const std::optional<VisibleShare>& by_two,
-                          const std::optional<VisibleShare>& lit) {
-      std::printf("  %-15s %9lld %7.2f%% %7.3fm", name, static_cast<long long>(cells), 100 * completeness, median);
+    // `s`: the metrics or one class's score (the same members).
+    const auto row = [&m](const char* name, const auto& s) {
+      std::printf("  %-15s %9lld %7.2f%% %7.3fm", name, static_cast<long long>(s.truth_cells), 100 * s.completeness,
+                  s.median_abs_dz_m);
+      const auto shares = [](const std::optional<VisibleShare>& v) {
+        std::printf(" %7.2f%% %7.2f%%", 100 * ShareOf(v), 100 * (v ? v->completeness : 0.0));
+      };
       if (m.seen_by_pair) {
-        const VisibleShare p = by_pair.value_or(VisibleShare{}), t = by_two.value_or(VisibleShare{});
-        std::printf(" %7.2f%% %7.2f%% %7.2f%% %7.2f%%", 100 * p.share, 100 * p.completeness, 100 * t.share,
-                    100 * t.completeness);
+        shares(s.seen_by_pair);
+        shares(s.seen_by_two);
       }
-      if (m.sunlit_by_pair) {
-        const VisibleShare l = lit.value_or(VisibleShare{});
-        std::printf(" %7.2f%% %7.2f%%", 100 * l.share, 100 * l.completeness);
-      }
+      if (m.sunlit_by_pair) shares(s.sunlit_by_pair);
       std::printf("\n");
     };
-    row("all", m.truth_cells, m.completeness, m.median_abs_dz_m, m.seen_by_pair, m.seen_by_two, m.sunlit_by_pair);
+    row("all", m);
     for (const auto& [code, s] : m.per_class) {
       const char* name = LabelName(code);
       const std::string text = name != nullptr ? name : std::to_string(code);
-      row(text.c_str(), s.truth_cells, s.completeness, s.median_abs_dz_m, s.seen_by_pair, s.seen_by_two,
-          s.sunlit_by_pair);
+      row(text.c_str(), s);
     }
   }
 
@@ -296,14 +297,12 @@ class EvalLossesCommand : public LeafCommand {
       std::printf(" %8.2f%%", share(CellsSomePairGotRight(b.class_steps.at(c)), b.class_cells.at(c)));
     }
     std::printf("\n");
-    using Share = std::optional<VisibleShare>;
-    const auto bound = [&](const char* name, Share DsmClassScore::*member, const Share& all) {
-      std::printf("  %-29s %7.2f%%", name, 100 * all.value_or(VisibleShare{}).share);
+    const auto bound = [&](const char* name, std::optional<VisibleShare> DsmClassScore::*member,
+                           const std::optional<VisibleShare>& all) {
+      std::printf("  %-29s %7.2f%%", name, 100 * ShareOf(all));
       for (const std::uint8_t c : classes) {
         const auto it = b.metrics.per_class.find(c);
-        const Share none;
-        std::printf(" %8.2f%%",
-                    100 * (it != b.metrics.per_class.end() ? it->second.*member : none).value_or(VisibleShare{}).share);
+        std::printf(" %8.2f%%", it != b.metrics.per_class.end() ? 100 * ShareOf(it->second.*member) : 0.0);
       }
       std::printf("\n");
     };

@@ -6,8 +6,8 @@
 #include <numbers>
 
 #include "satstereo/core/error.h"
-#include "satstereo/mvs/pair_selection_json.h"
 #include "satstereo/geo/local_enu_frame.h"
+#include "satstereo/mvs/pair_selection_json.h"
 #include "satstereo/rpc/rpc_from_camera.h"
 
 namespace satstereo {

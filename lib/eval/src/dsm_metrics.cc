@@ -240,8 +240,8 @@ DsmMetrics EvaluateDsmOnGrid(ImageView<const float> dsm, ImageView<const float> 
   if (m.has_labels) {
     std::map<std::uint8_t, ClassScore> plain, combined;
     tally.Finish(&plain, &combined, &m.miou, &m.combined_miou);
-    for (const auto& [k, score] : plain) m.iou[k] = score.iou;
-    for (const auto& [k, score] : combined) m.combined_iou[k] = score.iou;
+    m.iou = internal::IouByClass(plain);
+    m.combined_iou = internal::IouByClass(combined);
     m.confusion = tally.confusion();
   } else {
     m.miou = m.combined_miou = std::numeric_limits<double>::quiet_NaN();

@@ -6,6 +6,12 @@
 
 namespace satstereo::internal {
 
+std::map<std::uint8_t, double> IouByClass(const std::map<std::uint8_t, ClassScore>& scores) {
+  std::map<std::uint8_t, double> iou;
+  for (const auto& [code, score] : scores) iou[code] = score.iou;
+  return iou;
+}
+
 namespace {
 
 double Iou(const ClassScore& s) {

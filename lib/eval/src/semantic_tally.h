@@ -20,6 +20,9 @@ bool CheckEvalOptions(const Options& options, std::string* why) {
   return CheckFieldRanges(options, why);
 }
 
+// Each class's IoU, by code (the JSON's "iou" and "combined_iou").
+std::map<std::uint8_t, double> IouByClass(const std::map<std::uint8_t, ClassScore>& scores);
+
 class SemanticTally {
  public:
   SemanticTally(const std::vector<std::uint8_t>& classes, bool strict);

@@ -86,8 +86,8 @@ StereoMetrics EvaluateStereo(ImageView<const float> disparity, ImageView<const f
   m.strict = options.strict;
   if (m.has_labels) {
     tally.Finish(&m.classes, &m.combined, &m.miou, &m.combined_miou);
-    for (const auto& [c, score] : m.classes) m.iou[c] = score.iou;
-    for (const auto& [c, score] : m.combined) m.combined_iou[c] = score.iou;
+    m.iou = internal::IouByClass(m.classes);
+    m.combined_iou = internal::IouByClass(m.combined);
     m.labelled_pixels = labelled;
     m.confusion = tally.confusion();
   } else {

@@ -130,11 +130,13 @@ void SplitTileJobs(const FusionTilePlan& tile, const std::vector<std::optional<J
   }
 }
 
+bool FuseTilesOptions::Check(std::string* why) const { return CheckFieldRanges(*this, why); }
+
 FuseTilesSummary FuseTiles(const RunPlan& plan, const std::string& run_dir, const std::vector<int>& ids,
                            const FuseTilesOptions& options) {
   const auto start = Clock::now();
   std::string why;
-  if (!CheckFieldRanges(options, &why)) throw Error(ErrorCategory::kInvalidInput, "fuse: " + why);
+  if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "fuse: " + why);
   for (const int id : ids) {
     if (id < 0 || id >= static_cast<int>(plan.fusion_tiles.size())) {
       throw Error(ErrorCategory::kInvalidInput, "fusion tile " + std::to_string(id) + " is not in the plan (" +

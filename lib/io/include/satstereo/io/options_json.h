@@ -47,7 +47,7 @@ template <typename T>
 struct IsMap : std::false_type {};
 template <typename V>
 struct IsMap<std::map<std::string, V>> : std::true_type {};
-// A map by number (a label code, a threshold): its keys written as text ("6", "0.5").
+// A map by number (a label code, a threshold): its keys written as text ("6", "0.5"; KeyText).
 template <typename T>
 struct IsNumberKeyedMap : std::false_type {};
 template <typename K, typename V>
@@ -56,8 +56,10 @@ struct IsNumberKeyedMap<std::map<K, V>> : std::true_type {
 };
 
 template <typename K>
-std::string KeyText(K key) {
-  if constexpr (std::is_floating_point_v<K>) {
+std::string KeyText(const K& key) {
+  if constexpr (std::is_same_v<K, std::string>) {
+    return key;
+  } else if constexpr (std::is_floating_point_v<K>) {
     char text[32];
     std::snprintf(text, sizeof(text), "%g", static_cast<double>(key));
     return text;
@@ -229,11 +231,7 @@ nlohmann::json ToJson(const T& v) {
     nlohmann::json j = nlohmann::json::array();
     std::apply([&](const auto&... e) { (j.push_back(ToJson(e)), ...); }, v);
     return j;
-  } else if constexpr (IsMap<T>::value) {
-    nlohmann::json j = nlohmann::json::object();
-    for (const auto& [key, value] : v) j[key] = ToJson(value);
-    return j;
-  } else if constexpr (IsNumberKeyedMap<T>::value) {
+  } else if constexpr (IsMap<T>::value || IsNumberKeyedMap<T>::value) {
     nlohmann::json j = nlohmann::json::object();
     for (const auto& [key, value] : v) j[KeyText(key)] = ToJson(value);
     return j;

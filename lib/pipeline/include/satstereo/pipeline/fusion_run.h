@@ -22,6 +22,8 @@ struct FuseTilesOptions {
   std::optional<int> threads;  // unset: the plan's (config.threads); 0: all
   Progress progress;
 
+  bool Check(std::string* why) const;
+
   // The keys a user sets (`satstereo fuse`'s flags); the callback is not one.
   template <typename Self, typename Visit>
   static void Fields(Self& o, Visit&& visit) {
