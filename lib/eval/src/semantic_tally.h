@@ -9,7 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "satstereo/eval/stereo_metrics.h"
+#include "satstereo/core/check.h"
+#include "satstereo/core/schema.h"
+#include "satstereo/eval/class_score.h"
 
 namespace satstereo::internal {
 

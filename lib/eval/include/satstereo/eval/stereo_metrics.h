@@ -18,6 +18,7 @@
 
 #include "satstereo/core/image.h"
 #include "satstereo/core/schema.h"
+#include "satstereo/eval/class_score.h"
 
 namespace satstereo {
 
@@ -45,11 +46,6 @@ struct StereoEvalOptions {
                 "another no-data value of the ground truth (0 in Middlebury files, or the raster's nodata)"},
           o.ground_truth_nodata);
   }
-};
-
-struct ClassScore {
-  std::int64_t true_positives = 0, false_positives = 0, false_negatives = 0;
-  double iou = 0;  // NaN when the class is in neither map
 };
 
 struct StereoMetrics {
