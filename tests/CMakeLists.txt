@@ -101,6 +101,7 @@ satstereo_add_test(apps dsm_cli LIBS satstereo::io nlohmann_json::nlohmann_json 
 satstereo_add_test(eval stereo_metrics LIBS satstereo::eval satstereo::io)
 satstereo_add_test(apps eval_cli LIBS satstereo::io nlohmann_json::nlohmann_json)
 satstereo_add_test(eval dsm_metrics LIBS satstereo::eval)
+satstereo_add_test(eval uncertainty_calibration LIBS satstereo::eval)
 
 satstereo_add_test(mvs pair_selection LIBS satstereo::mvs)
 satstereo_add_test(mvs triangulation LIBS satstereo::mvs satstereo::io)
@@ -109,6 +110,8 @@ satstereo_add_test(mvs vertical_datum LIBS satstereo::mvs satstereo::geo)
 target_compile_definitions(test_mvs_cloud_readers PRIVATE SATSTEREO_TEST_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}")
 satstereo_add_test(mvs fusion LIBS satstereo::mvs satstereo::eval satstereo::rectify satstereo::sgm satstereo::synth satstereo::io)
 satstereo_add_test(mvs label_consistency LIBS satstereo::mvs)
+satstereo_add_test(mvs change_fusion LIBS satstereo::mvs)
+satstereo_add_test(mvs height_uncertainty LIBS satstereo::mvs)
 satstereo_add_test(mvs flat_regions LIBS satstereo::mvs)
 satstereo_add_test(mvs fused_tile_file LIBS satstereo::mvs)
 satstereo_add_test(mvs point_cloud_file LIBS satstereo::mvs)
@@ -122,6 +125,8 @@ satstereo_add_test(pipeline s2p_config LIBS satstereo::pipeline nlohmann_json::n
 satstereo_add_test(pipeline threads LIBS satstereo::pipeline opencv_core OpenMP::OpenMP_CXX)
 
 satstereo_add_test(e2e zy3 LIBS satstereo::pipeline satstereo::io nlohmann_json::nlohmann_json)
+satstereo_add_test(e2e uncertainty_fit LIBS satstereo::pipeline satstereo::eval satstereo::io nlohmann_json::nlohmann_json
+                   TIMEOUT 900)
 
 # The engines, for real: a single-node Slurm started by the test (skipped when it cannot start, unless CI=true).
 add_test(NAME engines/slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engines/slurm_test.sh $<TARGET_FILE:satstereo>

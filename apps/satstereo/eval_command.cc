@@ -1,7 +1,9 @@
 // satstereo eval stereo --disparity D --gt GT [--labels L --gt-labels GL] [--mask M] [--strict] [--json]
 // satstereo eval dsm --dsm D --gt GT [--labels L --gt-labels GL] [--visibility MANIFEST [--pairs-of REPORT]]
 //                    [--no-register] [--max-shift M] [--json]
+//                    [--site MANIFEST]
 // satstereo eval losses --run RUN --scene MANIFEST [--threshold T] [--json]
+// satstereo eval uncertainty --run RUN --gt GT [--no-register] [--crop-to-dsm] [--json]
 
 #include <cmath>
 #include <cstdio>
@@ -17,10 +19,12 @@
 #include "option_flags.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/label_codes.h"
+#include "satstereo/eval/construction_site.h"
 #include "satstereo/eval/dsm_metrics.h"
 #include "satstereo/eval/loss_budget.h"
 #include "satstereo/eval/report_json.h"
 #include "satstereo/eval/stereo_metrics.h"
+#include "satstereo/eval/uncertainty_calibration.h"
 #include "satstereo/eval/visibility_maps.h"
 #include "satstereo/io/options_json.h"
 #include "satstereo/io/raster_dataset.h"
@@ -147,6 +151,10 @@ class EvalDsmCommand : public LeafCommand {
     c->add_option("--pairs-of", run_report_,
                   "The run's report.json: the bound counts its selected pairs (default: every pair of views)")
         ->check(kInputFile);
+    c->add_option("--site", site_,
+                  "A synthetic scene's manifest.json: also score its construction site alone (the truth is the "
+                  "finished building; the views before its date saw the bare ground)")
+        ->check(kInputFile);
     AddOptionFlags(c, &options_, [](const char* key) { return std::strcmp(key, "classes") != 0; });
     c->callback([this] {
       files_.Check();
@@ -169,7 +177,12 @@ class EvalDsmCommand : public LeafCommand {
                                           files_.report.empty() ? nullptr : &abs_error, &maps.geotransform, &maps.crs,
                                           visibility_.empty() ? nullptr : &seen);
     const DsmRegistration& r = m.registration;
-    const nlohmann::json j = RecordToJson(m);
+    nlohmann::json j = RecordToJson(m);
+    std::optional<RegionScore> site;
+    if (!site_.empty()) {
+      site = ScoreConstructionSite(files_.estimate, files_.truth, options_, ReadConstructionSite(site_));
+      j["construction_site"] = RecordToJson(*site);
+    }
     if (!files_.report.empty()) {
       maps.abs_error = abs_error.view();
       maps.scale = 5;
@@ -198,6 +211,11 @@ class EvalDsmCommand : public LeafCommand {
       std::printf("  visibility bound (%zu pairs of %zu views)\n", visibility.pairs.size(), visibility.views.size());
     }
     if (m.has_labels || m.seen_by_pair) PrintClassTable(m);
+    if (site) {
+      std::printf("  construction site: %lld truth cells, median |dZ| %.3f m, RMSE %.3f m, completeness %.2f%%\n",
+                  static_cast<long long>(site->truth_cells), site->median_abs_dz_m, site->rmse_m,
+                  100 * site->completeness);
+    }
   }
 
  private:
@@ -231,8 +249,51 @@ class EvalDsmCommand : public LeafCommand {
   }
 
   EvaluationFiles files_;
-  std::string visibility_, run_report_;
+  std::string visibility_, run_report_, site_;
   DsmEvalOptions options_;
+};
+
+// How well a run's uncertainty.tif predicts its errors against a truth DSM.
+class EvalUncertaintyCommand : public LeafCommand {
+ public:
+  EvalUncertaintyCommand()
+      : LeafCommand("uncertainty",
+                    "Calibration of a run's uncertainty.tif against a ground-truth DSM (eval dsm's registration): the "
+                    "share of cells within their 68 % and 90 % bounds, and the reliability diagram per decile") {}
+
+  void AddOptions(CLI::App* c) override {
+    c->add_option("--run", run_, "The run's folder (dsm.tif, uncertainty.tif, count.tif, spread.tif, ...)")
+        ->required()
+        ->check(CLI::ExistingDirectory);
+    c->add_option("--gt", truth_, "Ground-truth DSM (its grid is the evaluation grid)")->required()->check(kInputFile);
+    c->add_flag("!--no-register", register_, "Score without the registration");
+    c->add_flag("--crop-to-dsm", crop_to_dsm_, "Score only the truth cells inside the run's DSM extent");
+  }
+
+  void Execute() override {
+    DsmEvalOptions options;
+    options.register_dsm = register_;
+    options.crop_to_dsm = crop_to_dsm_;
+    const UncertaintyCalibration cal = CalibrateUncertainty(SamplesAgainstTruthDsm(run_, truth_, options));
+    if (common_.json) {
+      std::cout << RecordToJson(cal).dump(2) << "\n";
+      return;
+    }
+    std::printf("%s against %s: %lld cells, median |dZ| %.3f m\n", run_.c_str(), truth_.c_str(),
+                static_cast<long long>(cal.cells), cal.median_abs_error_m);
+    std::printf("  within the 68 %% bound %.2f%%, within the 90 %% bound %.2f%%\n", 100 * cal.within68,
+                100 * cal.within90);
+    std::printf("  %-7s %12s %12s %12s %12s\n", "decile", "bound68 (m)", "observed68", "bound90 (m)", "observed90");
+    for (std::size_t d = 0; d < cal.deciles.size(); ++d) {
+      const ReliabilityBin& b = cal.deciles[d];
+      std::printf("  %-7zu %12.3f %12.3f %12.3f %12.3f\n", d + 1, b.predicted68_m, b.observed68_m, b.predicted90_m,
+                  b.observed90_m);
+    }
+  }
+
+ private:
+  std::string run_, truth_;
+  bool register_ = true, crop_to_dsm_ = false;
 };
 
 // The loss budget of a run on a synthetic scene: where each truth cell the DSM misses was lost.
@@ -340,9 +401,11 @@ std::unique_ptr<Command> MakeEvalCommand() {
   children.push_back(std::make_unique<EvalStereoCommand>());
   children.push_back(std::make_unique<EvalDsmCommand>());
   children.push_back(std::make_unique<EvalLossesCommand>());
+  children.push_back(std::make_unique<EvalUncertaintyCommand>());
   return MakeCommandGroup(
       "eval",
-      "Evaluation as the benchmarks define it: stereo (disparity) and dsm; and a run's losses on a synthetic scene",
+      "Evaluation as the benchmarks define it: stereo (disparity) and dsm; a run's losses on a synthetic scene, and "
+      "the calibration of its uncertainty",
       std::move(children));
 }
 

@@ -126,8 +126,9 @@ def triangulate(disparity: Array, left_rpc: Rpc, right_rpc: Rpc, rectified: Mapp
 @_with_doc(_core.fuse)
 def fuse(clouds: Sequence[Mapping[str, Any]], resolution: float = 0.5,
          options: Union[FusionOptions, Mapping[str, Any], None] = None, *, epsg: int = 0,
-         bounds: Optional[Sequence[float]] = None, progress: Progress = None, **kwargs: Any) -> dict[str, Any]:
-    return _core.fuse(list(clouds), resolution, epsg=epsg, bounds=bounds, progress=progress,
+         bounds: Optional[Sequence[float]] = None, pair_days: Sequence[float] = (), progress: Progress = None,
+         **kwargs: Any) -> dict[str, Any]:
+    return _core.fuse(list(clouds), resolution, epsg=epsg, bounds=bounds, pair_days=list(pair_days), progress=progress,
                       **_options.merged(FusionOptions, options, kwargs))
 
 
@@ -155,6 +156,17 @@ def eval_dsm(dsm: Path, ground_truth: Path, options: Union[DsmEvalOptions, Mappi
     return _core.eval_dsm(str(dsm), str(ground_truth), labels=str(labels),
                           ground_truth_labels=str(ground_truth_labels),
                           **_options.merged(DsmEvalOptions, options, kwargs))
+
+
+@_with_doc(_core.eval_uncertainty)
+def eval_uncertainty(run_dir: Path, ground_truth: Path,
+                     options: Union[DsmEvalOptions, Mapping[str, Any], None] = None, **kwargs: Any) -> dict[str, Any]:
+    return _core.eval_uncertainty(str(run_dir), str(ground_truth), **_options.merged(DsmEvalOptions, options, kwargs))
+
+
+@_with_doc(_core.read_run_rasters)
+def read_run_rasters(run_dir: Path) -> dict[str, Any]:
+    return _core.read_run_rasters(str(run_dir))
 
 
 def _config(images, config, kwargs):
@@ -210,6 +222,7 @@ __all__ = [
     "IoError", "MatchWorkspace", "MissingRpcError", "NoOverlapError", "NumericalFailureError", "OpenCvSgbmOptions",
     "Options", "OutOfMemoryBudgetError", "PairSelectionOptions", "PipelineConfig", "RectifyOptions", "Rpc",
     "SgmOptions", "StereoEvalOptions", "TriangulationOptions", "WlsOptions", "dsm", "eval_dsm", "eval_stereo",
-    "finish", "fuse", "fuse_tiles", "match", "match_opencv", "plan", "read_plan", "rectify_tile", "resample",
+    "eval_uncertainty", "finish", "fuse", "fuse_tiles", "match", "match_opencv", "plan", "read_plan",
+    "read_run_rasters", "rectify_tile", "resample",
     "run_jobs", "select_pairs", "set_threads", "triangulate", "wls", "__version__",
 ]

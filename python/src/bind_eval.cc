@@ -3,13 +3,16 @@
 
 #include <pybind11/stl.h>
 
+#include <filesystem>
 #include <string>
 
 #include "bindings.h"
 #include "satstereo/eval/dsm_metrics.h"
 #include "satstereo/eval/report_json.h"
 #include "satstereo/eval/stereo_metrics.h"
+#include "satstereo/eval/uncertainty_calibration.h"
 #include "satstereo/io/options_json.h"
+#include "satstereo/io/raster_dataset.h"
 
 namespace satstereo::python {
 
@@ -54,6 +57,51 @@ void BindEval(py::module_& m) {
       "3-D translation registration: median |dZ|, RMSE, NMAD, completeness and correctness (< 1 m), per class and "
       "the combined mIoU with labels. Keyword arguments: DsmEvalOptions' fields. Returns the dict `satstereo eval "
       "dsm --json` prints.");
+  m.def(
+      "eval_uncertainty",
+      [](const Path& run_dir, const Path& ground_truth, const py::kwargs& options) {
+        const DsmEvalOptions o = OptionsFrom<DsmEvalOptions>(options, "eval_uncertainty");
+        const UncertaintyCalibration c = WithoutGil(nullptr, [&] {
+          return CalibrateUncertainty(SamplesAgainstTruthDsm(run_dir.string(), ground_truth.string(), o));
+        });
+        return PyOf(RecordToJson(c));
+      },
+      py::arg("run_dir"), py::arg("ground_truth"),
+      "How well a finished run's uncertainty.tif predicts its errors against a truth DSM (eval_dsm's registration): "
+      "the shares of cells within their 68 % and 90 % bounds and the reliability diagram per decile. Keyword "
+      "arguments: DsmEvalOptions' fields. Returns the dict `satstereo eval uncertainty --json` prints.");
+  m.def(
+      "read_run_rasters",
+      [](const Path& run_path) {
+        const std::filesystem::path dir(run_path.string());
+        py::dict d;
+        // Each file's bands under their names; a file the run did not write is left out.
+        const auto band = [&](const char* file, int b, const char* name, auto sample) {
+          const std::filesystem::path path = dir / file;
+          if (!std::filesystem::exists(path)) return;
+          const RasterDataset raster(path.string());
+          using T = decltype(sample);
+          d[name] = ArrayOf(raster.Read<T>(b, {0, 0, raster.width(), raster.height()}));
+          if (!d.contains("geotransform") && raster.geotransform()) d["geotransform"] = *raster.geotransform();
+        };
+        band("dsm.tif", 1, "dsm", float{});
+        band("labels.tif", 1, "labels", std::uint8_t{});
+        band("count.tif", 1, "count", std::uint16_t{});
+        band("count.tif", 2, "pairs", std::uint16_t{});
+        band("spread.tif", 1, "spread", float{});
+        band("uncertainty.tif", 1, "bound68", float{});
+        band("uncertainty.tif", 2, "bound90", float{});
+        band("ortho.tif", 1, "ortho", float{});
+        band("filled.tif", 1, "filled", std::uint8_t{});
+        band("change.tif", 1, "change", std::uint32_t{});
+        if (!d.contains("dsm")) throw Error(ErrorCategory::kIo, (dir / "dsm.tif").string() + ": no such file");
+        return d;
+      },
+      py::arg("run_dir"),
+      "A finished run's rasters as arrays: dsm (float32, NaN empty), labels (uint8), count and pairs (uint16), "
+      "spread, bound68 and bound90 (float32: uncertainty.tif's 68 % and 90 % bounds of |height error|, metres), "
+      "ortho, filled (uint8, with hole filling), change (uint32 YYYYMMDD, with a change policy), and the grid's "
+      "geotransform; a file the run did not write is left out.");
 }
 
 }  // namespace satstereo::python

@@ -76,6 +76,7 @@ PointCloud CloudOf(const py::dict& d, int epsg) {
   c.confidence = VectorOf<float>(d, "confidence", n, 1.0f);
   c.residual_m = VectorOf<float>(d, "residual", n, 0.0f);
   c.pair_id = VectorOf<std::uint16_t>(d, "pair", n, 0);
+  c.change_only.assign(n, 0);
   return c;
 }
 
@@ -129,7 +130,7 @@ void BindMvs(py::module_& m) {
   m.def(
       "fuse",
       [](const py::list& clouds, double resolution, int epsg, const std::optional<std::array<double, 4>>& bounds,
-         const py::object& progress, const py::kwargs& options) {
+         const std::vector<double>& pair_days, const py::object& progress, const py::kwargs& options) {
         const FusionOptions o = OptionsFrom<FusionOptions>(options, "fuse");
         if (clouds.empty()) throw Error(ErrorCategory::kInvalidInput, "fuse: no point cloud");
         std::vector<CloudChunk> chunks;
@@ -146,7 +147,7 @@ void BindMvs(py::module_& m) {
         const FusionGrid grid = MakeFusionGrid(chunks.front().cloud->crs, box, resolution);
         PyProgress p(progress);
         FusionSummary s;
-        FusedRasters r = WithoutGil(&p, [&] { return FuseInMemory(grid, chunks, o, &s, p.progress()); });
+        FusedRasters r = WithoutGil(&p, [&] { return FuseInMemory(grid, chunks, o, &s, p.progress(), pair_days); });
         py::dict d;
         d["dsm"] = ArrayOf(std::move(r.dsm));
         d["labels"] = ArrayOf(std::move(r.labels));
@@ -155,17 +156,23 @@ void BindMvs(py::module_& m) {
         d["spread"] = ArrayOf(std::move(r.mad));
         d["ortho"] = ArrayOf(std::move(r.ortho));
         d["filled"] = ArrayOf(std::move(r.filled));
+        d["bound68"] = ArrayOf(std::move(r.bound68));
+        d["bound90"] = ArrayOf(std::move(r.bound90));
+        d["change"] = ArrayOf(std::move(r.change));
         d["geotransform"] = grid.Geotransform();
         d["crs"] = grid.Crs();
         d["summary"] = PyOf(RecordToJson(s));
         return d;
       },
       py::arg("clouds"), py::arg("resolution") = 0.5, py::kw_only(), py::arg("epsg") = 0,
-      py::arg("bounds") = py::none(), py::arg("progress") = py::none(),
+      py::arg("bounds") = py::none(), py::arg("pair_days") = std::vector<double>{}, py::arg("progress") = py::none(),
       "Median fusion of point clouds (triangulate's dicts, one CRS) onto a north-up grid of `resolution` metres "
       "whose corners are multiples of it, over bounds (e_min, n_min, e_max, n_max; default: the clouds'). "
-      "Keyword arguments: FusionOptions' fields. Returns {dsm (float32, NaN empty), labels (uint8, 0 empty), "
-      "count, pairs, spread, ortho, filled, geotransform (GDAL's), crs, summary}.");
+      "pair_days: each pair's date by pair id (UTC days since 1970, NaN unknown), for change_policy. Keyword "
+      "arguments: FusionOptions' fields. Returns {dsm (float32, NaN empty), labels (uint8, 0 empty), count, pairs, "
+      "spread, ortho, filled, bound68 and bound90 (float32: the 68 % and 90 % bounds of |height error|, metres, NaN "
+      "empty), change (uint32: YYYYMMDD of a change between the dates, 0 none), geotransform (GDAL's), crs, "
+      "summary}.");
 
   m.def(
       "select_pairs",

@@ -129,7 +129,8 @@ void BindPipeline(py::module_& m) {
         return ReportOf(WithoutGil(&p, [&] { return FinishRun(plan, run_dir, o); }));
       },
       py::arg("run_dir"), py::kw_only(), py::arg("allow_missing") = false, py::arg("progress") = py::none(),
-      "Stage 4: dsm.tif, labels.tif, count.tif, spread.tif, ortho.tif, cloud.ply, cloud.las, preview.png and "
+      "Stage 4: dsm.tif, labels.tif, count.tif, spread.tif, uncertainty.tif, ortho.tif, change.tif (with a change "
+      "policy), filled.tif (with hole filling), cloud.ply, cloud.las, preview.png and "
       "report.json of a run whose tiles are fused; returns report.json as a dict.");
   m.def(
       "dsm",

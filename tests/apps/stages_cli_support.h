@@ -93,8 +93,8 @@ class StagesCli : public ::testing::Test {
     return run;
   }
   static void ExpectReferenceBytes(const std::string& run) {
-    for (const char* f : {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "ortho.tif", "labels.tif.aux.xml",
-                          "cloud.ply", "cloud.las", "preview.png"}) {
+    for (const char* f : {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "uncertainty.tif", "ortho.tif",
+                          "labels.tif.aux.xml", "cloud.ply", "cloud.las", "preview.png"}) {
       const std::string a = Bytes(fs::path(dir_->File("reference")) / f);
       EXPECT_FALSE(a.empty()) << f;
       EXPECT_TRUE(a == Bytes(fs::path(run) / f)) << run << ": " << f << " differs from satstereo dsm's";

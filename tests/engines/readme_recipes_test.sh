@@ -36,7 +36,7 @@ recipe() {  # NAME: the README's block after its marker, IMAGES... replaced
     sed "s|IMAGES\.\.\.|$images|g"
 }
 same_bytes() {  # RUN_DIR WHAT
-  for f in dsm.tif labels.tif count.tif spread.tif cloud.ply preview.png; do
+  for f in dsm.tif labels.tif count.tif spread.tif uncertainty.tif cloud.ply preview.png; do
     cmp -s "$work/reference/$f" "$1/$f" || fail "$2: $f differs from satstereo dsm's"
   done
 }

@@ -45,7 +45,7 @@ wall=$(python3 -c "import sys; print('%.1f' % (float(sys.argv[2]) - float(sys.ar
 
 tasks=$(ls "$work/run/slurm/logs" | wc -l)
 [ "$tasks" -eq 5 ] || fail "expected 5 task logs (2 jobs, 2 fusion, 1 finish), found $tasks: $(ls "$work/run/slurm/logs")"
-for f in dsm.tif labels.tif count.tif spread.tif cloud.ply preview.png; do
+for f in dsm.tif labels.tif count.tif spread.tif uncertainty.tif cloud.ply preview.png; do
   cmp -s "$work/reference/$f" "$work/run/$f" || fail "$f from Slurm differs from satstereo dsm's ($(cat "$work/run/slurm/logs/"*.log | tail -5))"
 done
 jobs=$(python3 -c 'import json,sys; print(len(json.load(open(sys.argv[1]))["jobs"]))' "$work/run/plan.json")
@@ -73,7 +73,7 @@ grep -q "not run" "$finish_log" || fail "finish's log does not say why: $(cat "$
 [ ! -e "$work/failing/dsm.tif" ] || fail "finish wrote a DSM without job 0"
 mapfile -t ids < <("$root/scripts/slurm_submit.sh" "$work/failing" --workers 2 --satstereo "$cli")
 wait_for "${ids[@]}"
-for f in dsm.tif labels.tif count.tif spread.tif cloud.ply preview.png; do
+for f in dsm.tif labels.tif count.tif spread.tif uncertainty.tif cloud.ply preview.png; do
   cmp -s "$work/reference/$f" "$work/failing/$f" || fail "$f after the resubmission differs from satstereo dsm's"
 done
 echo "slurm: a failed task leaves nothing pending, finish names $first_job, and a resubmission finishes the run"
@@ -102,7 +102,7 @@ grep -q "interrupted by SIGTERM" "$work/cancelled/slurm/logs"/jobs-*.log ||
 [ ! -e "$work/cancelled/jobs/$(ls "$work/cancelled/jobs" | head -1)/status.json" ] || fail "the job ran to its end"
 mapfile -t ids < <("$root/scripts/slurm_submit.sh" "$work/cancelled" --workers 1 --satstereo "$cli")
 wait_for "${ids[@]}"
-for f in dsm.tif labels.tif count.tif spread.tif cloud.ply preview.png; do
+for f in dsm.tif labels.tif count.tif spread.tif uncertainty.tif cloud.ply preview.png; do
   [ "$f" = labels.tif ] && continue  # no labels in this run
   cmp -s "$work/slow_reference/$f" "$work/cancelled/$f" || fail "$f after scancel and resubmission differs from satstereo dsm's"
 done

@@ -27,6 +27,9 @@ FusedTileFile Sample() {
   r.mad = Image<float>(w, h);
   r.filled = Image<std::uint8_t>(w, h);
   r.ortho = Image<float>(w, h);
+  r.bound68 = Image<float>(w, h);
+  r.bound90 = Image<float>(w, h);
+  r.change = Image<std::uint32_t>(w, h);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       r.dsm(x, y) = (x + y) % 7 == 0 ? std::numeric_limits<float>::quiet_NaN() : 100.0f + 0.37f * x - 0.11f * y;
@@ -36,9 +39,12 @@ FusedTileFile Sample() {
       r.mad(x, y) = 0.01f * x;
       r.filled(x, y) = (x + y) % 2;
       r.ortho(x, y) = (x * y) % 5 == 0 ? std::numeric_limits<float>::quiet_NaN() : 300.0f + 1.5f * x;
+      r.bound68(x, y) = std::isnan(r.dsm(x, y)) ? std::numeric_limits<float>::quiet_NaN() : 0.1f * y;
+      r.bound90(x, y) = std::isnan(r.dsm(x, y)) ? std::numeric_limits<float>::quiet_NaN() : 0.3f * y;
+      r.change(x, y) = x == 5 ? 20160101u + static_cast<std::uint32_t>(y) : 0u;
     }
   }
-  f.counts = {123456789012LL, 5, 6, 7, 8};
+  f.counts = {123456789012LL, 5, 6, 7, 8, 9, 10};
   f.key = "plan 0123456789abcdef jobs 3:0,4,9";
   return f;
 }
@@ -55,6 +61,8 @@ TEST(FusedTileFile, RoundTripsToTheBit) {
   EXPECT_EQ(b.rasters.row0, 1024);
   EXPECT_EQ(b.counts.points_in, 123456789012LL);
   EXPECT_EQ(b.counts.ground_points_dropped, 8);
+  EXPECT_EQ(b.counts.cells_changed, 9);
+  EXPECT_EQ(b.counts.cells_over_uncertainty, 10);
   EXPECT_TRUE(test::BitIdentical(a.rasters.dsm, b.rasters.dsm));
   EXPECT_TRUE(test::BitIdentical(a.rasters.labels, b.rasters.labels));
   EXPECT_TRUE(test::BitIdentical(a.rasters.count, b.rasters.count));
@@ -62,6 +70,9 @@ TEST(FusedTileFile, RoundTripsToTheBit) {
   EXPECT_TRUE(test::BitIdentical(a.rasters.mad, b.rasters.mad));
   EXPECT_TRUE(test::BitIdentical(a.rasters.filled, b.rasters.filled));
   EXPECT_TRUE(test::BitIdentical(a.rasters.ortho, b.rasters.ortho));
+  EXPECT_TRUE(test::BitIdentical(a.rasters.bound68, b.rasters.bound68));
+  EXPECT_TRUE(test::BitIdentical(a.rasters.bound90, b.rasters.bound90));
+  EXPECT_TRUE(test::BitIdentical(a.rasters.change, b.rasters.change));
   // Nothing but the file is left in the folder.
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1);
 }

@@ -144,3 +144,36 @@ TEST_F(LabelConsistency, RefusesBadOptionsByName) {
 
 }  // namespace
 }  // namespace satstereo
+
+namespace satstereo {
+namespace {
+
+// Views 1 and 2 taken before the building stood (their labels all ground), views 0 and 3 after: with
+// the dates, the roof point of a pair of later views is kept, and flagged change_only; without them,
+// or when a view that disagrees is dated among those that agree, it is dropped.
+TEST_F(LabelConsistency, KeepsAPointThatTheViewsBeforeAChangeContradict) {
+  for (const std::size_t v : {std::size_t{1}, std::size_t{2}}) {
+    std::fill(labels_[v].begin(), labels_[v].end(), std::uint8_t{2});
+  }
+  LabelConsistencyOptions o;
+  o.labels = {6};
+  const std::array<double, 2> pair_days = {420, 430};
+  const auto check = [&](const std::array<double, 4>& days, const std::array<double, 2>* pair) {
+    for (std::size_t v = 0; v < views_.size(); ++v) views_[v].day = days[v];
+    cloud_ = PointCloud();
+    cloud_.crs = zone_;
+    Add(100, 100, kRoofM, 6);
+    return FilterByLabelConsistency(views_, o, &cloud_, nullptr, pair);
+  };
+  const LabelConsistencySummary kept = check({400, 100, 110, 410}, &pair_days);
+  EXPECT_EQ(kept.dropped, 0);
+  EXPECT_EQ(kept.kept_for_change, 1);
+  ASSERT_EQ(cloud_.size(), 1u);
+  EXPECT_EQ(cloud_.change_only[0], 1);
+  EXPECT_EQ(check({400, 100, 110, 410}, nullptr).dropped, 1);              // no dates: today's check
+  EXPECT_EQ(check({400, 100, 405, 410}, &pair_days).dropped, 1);           // a disagreeing view among the agreeing
+  EXPECT_EQ(check({400, 100, 110, std::nan("")}, &pair_days).dropped, 1);  // a view without a date
+}
+
+}  // namespace
+}  // namespace satstereo

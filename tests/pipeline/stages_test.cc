@@ -407,8 +407,8 @@ TEST_F(Stages, TheStagesOneByOneGiveTheBytesOfTheComposition) {
   FuseTiles(plan, run, ParseIdList("3-", tiles));
   FuseTiles(plan, run, ParseIdList("0-2", tiles));
   FinishRun(plan, run);
-  for (const char* f : {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "ortho.tif", "labels.tif.aux.xml",
-                        "cloud.ply", "cloud.las", "preview.png", "config.effective.json"}) {
+  for (const char* f : {"dsm.tif", "labels.tif", "count.tif", "spread.tif", "uncertainty.tif", "ortho.tif",
+                        "labels.tif.aux.xml", "cloud.ply", "cloud.las", "preview.png", "config.effective.json"}) {
     const std::string a = Bytes(fs::path(whole) / f), b = Bytes(fs::path(run) / f);
     EXPECT_FALSE(a.empty()) << f;
     EXPECT_TRUE(a == b) << f << " differs";

@@ -10,7 +10,7 @@ import pytest
 import satstereo
 import satstereo.dask
 
-OUTPUTS = ("dsm.tif", "labels.tif", "count.tif", "spread.tif", "ortho.tif")
+OUTPUTS = ("dsm.tif", "labels.tif", "count.tif", "spread.tif", "uncertainty.tif", "ortho.tif")
 
 
 def inputs(city):
@@ -61,7 +61,7 @@ def test_dsm_on_the_zy3_triple_gives_the_cli_bytes(data, cli, tmp_path):
     images = [f"{folder}/image/{v}/base0126block0066.png:{folder}/rpc/{v}/base0126block0066.rpc" for v in range(3)]
     cli("dsm", *images, "--out", tmp_path / "cli", "-q")
     report = satstereo.dsm(images, tmp_path / "python")
-    for name in ("dsm.tif", "count.tif", "spread.tif", "ortho.tif"):
+    for name in ("dsm.tif", "count.tif", "spread.tif", "uncertainty.tif", "ortho.tif"):
         assert (tmp_path / "cli" / name).read_bytes() == (tmp_path / "python" / name).read_bytes(), name
     assert report["jobs"]["done"] > 0 and len(report["pairs"]) == 3
 

@@ -12,7 +12,7 @@ namespace satstereo {
 
 namespace {
 
-constexpr char kMagic[8] = {'S', 'S', 'F', 'U', 'S', 'E', 'D', '2'};
+constexpr char kMagic[8] = {'S', 'S', 'F', 'U', 'S', 'E', 'D', '3'};
 constexpr std::uint32_t kMaxKey = 4096;
 
 struct FileCloser {
@@ -22,7 +22,8 @@ using File = std::unique_ptr<std::FILE, FileCloser>;
 
 struct Header {
   std::int32_t col0, row0, width, height;
-  std::int64_t points_in, cells_valid, cells_filled, cells_from_neighbours, ground_points_dropped;
+  std::int64_t points_in, cells_valid, cells_filled, cells_from_neighbours, ground_points_dropped, cells_changed,
+      cells_over_uncertainty;
   std::uint32_t key_bytes;
 };
 
@@ -48,11 +49,12 @@ template <typename T>
 constexpr std::uint64_t PixelBytes(Image<T> FusedRasters::*) {
   return sizeof(T);
 }
-// The bytes of a cell in all seven rasters.
+// The bytes of a cell in all ten rasters.
 constexpr std::uint64_t kCellBytes = PixelBytes(&FusedRasters::dsm) + PixelBytes(&FusedRasters::labels) +
                                      PixelBytes(&FusedRasters::count) + PixelBytes(&FusedRasters::pairs) +
                                      PixelBytes(&FusedRasters::mad) + PixelBytes(&FusedRasters::filled) +
-                                     PixelBytes(&FusedRasters::ortho);
+                                     PixelBytes(&FusedRasters::ortho) + PixelBytes(&FusedRasters::bound68) +
+                                     PixelBytes(&FusedRasters::bound90) + PixelBytes(&FusedRasters::change);
 
 // Opens and checks the header; nullptr when it is not a fused tile.
 File OpenHeader(const std::string& path, Header* h, std::string* key) {
@@ -94,6 +96,9 @@ void WriteFusedTileFile(const std::string& path, const FusedTileFile& tile) {
   check(r.mad, "spread");
   check(r.filled, "filled");
   check(r.ortho, "ortho");
+  check(r.bound68, "68 % bound");
+  check(r.bound90, "90 % bound");
+  check(r.change, "change");
   AtomicOutput output(path);
   {
     File f(std::fopen(output.temp_path().c_str(), "wb"));
@@ -107,6 +112,8 @@ void WriteFusedTileFile(const std::string& path, const FusedTileFile& tile) {
                    tile.counts.cells_filled,
                    tile.counts.cells_from_neighbours,
                    tile.counts.ground_points_dropped,
+                   tile.counts.cells_changed,
+                   tile.counts.cells_over_uncertainty,
                    static_cast<std::uint32_t>(tile.key.size())};
     bool ok = std::fwrite(kMagic, 1, 8, f.get()) == 8 && std::fwrite(&h, sizeof(h), 1, f.get()) == 1 &&
               std::fwrite(tile.key.data(), 1, tile.key.size(), f.get()) == tile.key.size();
@@ -117,6 +124,9 @@ void WriteFusedTileFile(const std::string& path, const FusedTileFile& tile) {
     WriteImage(f.get(), r.mad, &ok);
     WriteImage(f.get(), r.filled, &ok);
     WriteImage(f.get(), r.ortho, &ok);
+    WriteImage(f.get(), r.bound68, &ok);
+    WriteImage(f.get(), r.bound90, &ok);
+    WriteImage(f.get(), r.change, &ok);
     ok = ok && std::fflush(f.get()) == 0;
     if (std::fclose(f.release()) != 0) ok = false;
     if (!ok) throw Error(ErrorCategory::kIo, path + ": writing failed (disk full?)");
@@ -131,11 +141,15 @@ void ReadFusedTileFile(const std::string& path, FusedTileFile* tile) {
   FusedRasters& r = tile->rasters;
   r.col0 = h.col0;
   r.row0 = h.row0;
-  tile->counts = {h.points_in, h.cells_valid, h.cells_filled, h.cells_from_neighbours, h.ground_points_dropped};
+  tile->counts = {
+      h.points_in,     h.cells_valid,           h.cells_filled, h.cells_from_neighbours, h.ground_points_dropped,
+      h.cells_changed, h.cells_over_uncertainty};
   const bool ok = ReadImage(f.get(), h.width, h.height, &r.dsm) && ReadImage(f.get(), h.width, h.height, &r.labels) &&
                   ReadImage(f.get(), h.width, h.height, &r.count) && ReadImage(f.get(), h.width, h.height, &r.pairs) &&
                   ReadImage(f.get(), h.width, h.height, &r.mad) && ReadImage(f.get(), h.width, h.height, &r.filled) &&
-                  ReadImage(f.get(), h.width, h.height, &r.ortho);
+                  ReadImage(f.get(), h.width, h.height, &r.ortho) &&
+                  ReadImage(f.get(), h.width, h.height, &r.bound68) &&
+                  ReadImage(f.get(), h.width, h.height, &r.bound90) && ReadImage(f.get(), h.width, h.height, &r.change);
   if (!ok) throw Error(ErrorCategory::kIo, path + ": truncated fused tile");
 }
 
@@ -151,7 +165,8 @@ FusedTileCounts ReadFusedTileCounts(const std::string& path) {
   if (!OpenHeader(path, &h, &key)) {
     throw Error(ErrorCategory::kIo, path + ": missing, or not a fused tile of this satstereo");
   }
-  return {h.points_in, h.cells_valid, h.cells_filled, h.cells_from_neighbours, h.ground_points_dropped};
+  return {h.points_in,     h.cells_valid,           h.cells_filled, h.cells_from_neighbours, h.ground_points_dropped,
+          h.cells_changed, h.cells_over_uncertainty};
 }
 
 std::string ReadFusedTileKey(const std::string& path) {

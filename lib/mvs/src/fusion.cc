@@ -9,11 +9,13 @@
 #include <mutex>
 #include <optional>
 
+#include "satstereo/core/calendar.h"
 #include "satstereo/core/check.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/loop_failure.h"
 #include "satstereo/core/order_statistics.h"
 #include "satstereo/mvs/dsm_registration.h"
+#include "satstereo/mvs/height_uncertainty.h"
 #include "satstereo/mvs/label_set.h"
 
 namespace satstereo {
@@ -26,6 +28,7 @@ struct Sample {
   float h;
   std::uint16_t pair;
   std::uint8_t label;
+  std::uint8_t change_only;  // PointCloud::change_only
   float confidence;
   float intensity;  // the left image's, for ortho
 };
@@ -36,7 +39,8 @@ bool SampleLess(const Sample& a, const Sample& b) {
   if (a.pair != b.pair) return a.pair < b.pair;
   if (a.label != b.label) return a.label < b.label;
   if (a.confidence != b.confidence) return a.confidence < b.confidence;
-  return a.intensity < b.intensity;
+  if (a.intensity != b.intensity) return a.intensity < b.intensity;
+  return a.change_only < b.change_only;
 }
 
 // Every sample of a window, grouped by cell (compressed rows: cell k's samples are
@@ -90,8 +94,9 @@ BinnedWindow Bin(const FusionGrid& grid, const CellWindow& window, const std::ve
       const double fr = std::floor((grid.max_n - n) / r) - window.row0;
       if (!(fc >= 0 && fc < window.width && fr >= 0 && fr < window.height) || !std::isfinite(h)) continue;
       const auto cell = static_cast<std::uint32_t>(fr * window.width + fc);
-      mine.push_back(
-          {cell, Sample{static_cast<float>(h), pair, cloud->label[i], cloud->confidence[i], cloud->intensity[i]}});
+      mine.push_back({cell, Sample{static_cast<float>(h), pair, cloud->label[i],
+                                   cloud->change_only.empty() ? std::uint8_t{0} : cloud->change_only[i],
+                                   cloud->confidence[i], cloud->intensity[i]}});
     }
     if (mine.empty()) continue;
     mine.shrink_to_fit();
@@ -154,6 +159,9 @@ FusedRasters Allocate(const CellWindow& w) {
   out.mad = Image<float>(w.width, w.height, kNaN);
   out.ortho = Image<float>(w.width, w.height, kNaN);
   out.filled = Image<std::uint8_t>(w.width, w.height, 0);
+  out.bound68 = Image<float>(w.width, w.height, kNaN);
+  out.bound90 = Image<float>(w.width, w.height, kNaN);
+  out.change = Image<std::uint32_t>(w.width, w.height, 0);
   return out;
 }
 
@@ -214,8 +222,170 @@ void KeepAgreeingPairs(double tolerance, std::vector<float>* heights, std::vecto
   pairs->resize(out);
 }
 
+// FusionOptions::change_policy: what a cell's samples say of a change between the dates.
+struct CellChange {
+  bool changed = false;
+  std::vector<std::uint16_t> pairs;  // the chosen group's pairs, sorted
+  double day = 0;                    // the first day of the latest group
+};
+
+// Each pair's median height in the cell (the upper one), the pairs in `medians` sorted by height,
+// split at the widest gap that leaves change_min_pairs on both sides; a change when that gap is at
+// least change_min_m and wider than either group, and every pair of one group is dated before every
+// pair of the other.
+void FindChange(const Sample* s, std::size_t n, const PairDays& pair_days, const FusionOptions& options,
+                std::vector<std::pair<std::uint16_t, float>>* scratch,
+                std::vector<std::pair<float, std::uint16_t>>* medians, CellChange* change) {
+  change->changed = false;
+  const std::size_t min_pairs = static_cast<std::size_t>(options.change_min_pairs);
+  scratch->clear();
+  for (std::size_t i = 0; i < n; ++i) {
+    if (s[i].pair < pair_days.size() && std::isfinite(pair_days[s[i].pair])) scratch->push_back({s[i].pair, s[i].h});
+  }
+  if (scratch->size() < 2 * min_pairs) return;
+  std::sort(scratch->begin(), scratch->end());
+  medians->clear();
+  for (std::size_t a = 0; a < scratch->size();) {
+    std::size_t b = a;
+    while (b < scratch->size() && (*scratch)[b].first == (*scratch)[a].first) ++b;
+    medians->push_back({(*scratch)[a + (b - a) / 2].second, (*scratch)[a].first});
+    a = b;
+  }
+  const std::size_t p = medians->size();
+  if (p < 2 * min_pairs) return;
+  std::sort(medians->begin(), medians->end());
+  std::size_t split = 0;
+  float gap = -1;
+  for (std::size_t k = min_pairs; k + min_pairs <= p; ++k) {
+    const float g = (*medians)[k].first - (*medians)[k - 1].first;
+    if (g > gap) gap = g, split = k;
+  }
+  const float low_width = (*medians)[split - 1].first - (*medians)[0].first;
+  const float high_width = (*medians)[p - 1].first - (*medians)[split].first;
+  if (!(gap >= options.change_min_m && gap > low_width && gap > high_width)) return;
+  double low_first = kUnbounded, low_last = -kUnbounded, high_first = kUnbounded, high_last = -kUnbounded;
+  for (std::size_t k = 0; k < p; ++k) {
+    const double day = pair_days[(*medians)[k].second];
+    double& first = k < split ? low_first : high_first;
+    double& last = k < split ? low_last : high_last;
+    first = std::min(first, day);
+    last = std::max(last, day);
+  }
+  const bool low_earlier = low_last < high_first, high_earlier = high_last < low_first;
+  if (!low_earlier && !high_earlier) return;
+  // The latest group, or with kMode the larger one (ties: the latest).
+  bool take_high = low_earlier;
+  if (options.change_policy == ChangePolicy::kMode && split != p - split) take_high = p - split > split;
+  change->changed = true;
+  change->day = low_earlier ? high_first : low_first;
+  change->pairs.clear();
+  for (std::size_t k = take_high ? split : 0; k < (take_high ? p : split); ++k) {
+    change->pairs.push_back((*medians)[k].second);
+  }
+  std::sort(change->pairs.begin(), change->pairs.end());
+}
+
+// The changes of a window: change k of cell i is changes[index[i]] (index -1: none).
+struct WindowChanges {
+  std::vector<std::int32_t> index;
+  std::vector<CellChange> changes;
+};
+
+// Keeps the changes a square of change_min_side_cells changed cells covers (a morphological opening):
+// a construction is a region; the lone cells and thin lines where a pair's heights split by date by
+// chance are building edges and occlusions.
+void OpenChanges(const CellWindow& w, int side, std::vector<std::int32_t>* index) {
+  const int r = side / 2;
+  if (r == 0) return;
+  const auto changed = [&](int x, int y) {
+    return x >= 0 && y >= 0 && x < w.width && y < w.height && (*index)[static_cast<std::size_t>(y) * w.width + x] >= 0;
+  };
+  // Erosion: the centres of full squares.
+  std::vector<std::uint8_t> core(index->size(), 0);
+  for (int y = 0; y < w.height; ++y) {
+    for (int x = 0; x < w.width; ++x) {
+      bool full = changed(x, y);
+      for (int dy = -r; dy <= r && full; ++dy) {
+        for (int dx = -r; dx <= r && full; ++dx) full = changed(x + dx, y + dy);
+      }
+      core[static_cast<std::size_t>(y) * w.width + x] = full;
+    }
+  }
+  // Dilation of the centres, within the changed cells.
+  for (int y = 0; y < w.height; ++y) {
+    for (int x = 0; x < w.width; ++x) {
+      std::int32_t& i = (*index)[static_cast<std::size_t>(y) * w.width + x];
+      if (i < 0) continue;
+      bool covered = false;
+      for (int dy = -r; dy <= r && !covered; ++dy) {
+        for (int dx = -r; dx <= r && !covered; ++dx) {
+          const int xx = x + dx, yy = y + dy;
+          covered = xx >= 0 && yy >= 0 && xx < w.width && yy < w.height &&
+                    core[static_cast<std::size_t>(yy) * w.width + xx] != 0;
+        }
+      }
+      if (!covered) i = -1;
+    }
+  }
+}
+
+// FusionOptions::change_policy over a window: each cell's own samples (FindChange), then OpenChanges.
+WindowChanges FindWindowChanges(const BinnedWindow& binned, const FusionOptions& options, const PairDays& pair_days) {
+  const CellWindow& w = binned.window;
+  WindowChanges out;
+  out.index.assign(static_cast<std::size_t>(w.width) * w.height, -1);
+  std::vector<std::pair<std::uint16_t, float>> scratch;
+  std::vector<std::pair<float, std::uint16_t>> medians;
+  CellChange change;
+  const std::size_t min_points = static_cast<std::size_t>(std::max(1, options.min_points));
+  for (std::size_t k = 0; k < out.index.size(); ++k) {
+    const std::size_t n = binned.offset[k + 1] - binned.offset[k];
+    if (n < min_points) continue;
+    FindChange(binned.samples.data() + binned.offset[k], n, pair_days, options, &scratch, &medians, &change);
+    if (!change.changed) continue;
+    out.index[k] = static_cast<std::int32_t>(out.changes.size());
+    out.changes.push_back(change);
+  }
+  OpenChanges(w, options.change_min_side_cells, &out.index);
+  return out;
+}
+
+// A window without a change.
+WindowChanges NoChanges(const BinnedWindow& binned) {
+  WindowChanges none;
+  none.index.assign(binned.offset.size() - 1, -1);
+  return none;
+}
+
+// Drops the change_only samples of the cells without a change: those cells see what a median fusion
+// sees.
+void DropChangeOnlySamples(const WindowChanges& changes, BinnedWindow* binned) {
+  const bool flagged =
+      std::any_of(binned->samples.begin(), binned->samples.end(), [](const Sample& s) { return s.change_only != 0; });
+  if (!flagged) return;
+  std::uint32_t write = 0;
+  for (std::size_t k = 0; k + 1 < binned->offset.size(); ++k) {
+    const std::uint32_t begin = binned->offset[k], end = binned->offset[k + 1];
+    binned->offset[k] = write;
+    for (std::uint32_t i = begin; i < end; ++i) {
+      if (binned->samples[i].change_only && changes.index[k] < 0) continue;
+      binned->samples[write++] = binned->samples[i];
+    }
+  }
+  binned->offset.back() = write;
+  binned->samples.resize(write);
+}
+
+// YYYYMMDD of a UTC DaysSinceEpoch value.
+std::uint32_t YearMonthDay(double days) {
+  const std::string iso = IsoDateTimeOfDays(days);  // "YYYY-MM-DDThh:mm:ssZ"
+  return static_cast<std::uint32_t>(std::stoul(iso.substr(0, 4)) * 10000 + std::stoul(iso.substr(5, 2)) * 100 +
+                                    std::stoul(iso.substr(8, 2)));
+}
+
 // Per-cell statistics of the binned samples; with `only_pair`, of that pair's samples alone (heights only).
-FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
+// With `changes` (FindWindowChanges), the changed cells from their chosen group's samples.
+FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options, const WindowChanges* changes = nullptr,
                     std::optional<std::uint16_t> only_pair = std::nullopt) {
   const CellWindow& w = binned.window;
   FusedRasters out = Allocate(w);
@@ -256,9 +426,24 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options,
         own = false;
       }
       if (n == 0 || n < static_cast<std::size_t>(options.min_points)) continue;
+      // A change between the dates: the cell is fused from the chosen group's samples alone.
+      bool changed = false;
+      if (changes != nullptr && own && changes->index[k] >= 0) {
+        const CellChange& change = changes->changes[static_cast<std::size_t>(changes->index[k])];
+        {
+          changed = true;
+          subset.clear();
+          for (std::size_t i = 0; i < n; ++i) {
+            if (std::binary_search(change.pairs.begin(), change.pairs.end(), s[i].pair)) subset.push_back(s[i]);
+          }
+          s = subset.data();
+          n = subset.size();
+          out.change(col, row) = YearMonthDay(change.day);
+        }
+      }
       // The height's samples: the cell's own, or with fewer than support_below of them, those of its
       // 3 x 3 neighbourhood (FusionOptions::support_below). Labels and pairs stay the cell's own.
-      const bool supported = own && !only_pair && static_cast<std::int64_t>(n) < options.support_below;
+      const bool supported = own && !only_pair && !changed && static_cast<std::int64_t>(n) < options.support_below;
       std::uint8_t label = kNoLabel;
       if (!only_pair) {
         label = options.label_fusion == LabelFusion::kMedianSample ? s[(n - 1) / 2].label : VoteLabel(s, n);
@@ -475,7 +660,10 @@ std::int64_t FilterGround(const FusionGrid& grid, const FusionOptions& options, 
 // then cropped to it.
 // The halo of cells a tile is computed with.
 int TileHalo(const FusionGrid& grid, const FusionOptions& options) {
-  const int used_halo = (options.fill_holes ? options.max_hole_cells : 0) + (UsesNeighbourCells(options) ? 1 : 0);
+  // The opening of the changes reads up to twice its radius away.
+  const int change_halo = options.change_policy != ChangePolicy::kMedian ? 2 * (options.change_min_side_cells / 2) : 0;
+  const int used_halo =
+      (options.fill_holes ? options.max_hole_cells : 0) + (UsesNeighbourCells(options) ? 1 : 0) + change_halo;
   return used_halo + GroundFilterHalo(grid, options);
 }
 
@@ -493,13 +681,21 @@ double ShiftMargin(const FusionGrid& grid, const FusionOptions& options) {
 }
 
 FusedRasters FuseWindow(const FusionGrid& grid, const CellWindow& tile, const std::vector<CloudChunk>& chunks,
-                        const std::map<std::uint16_t, PairShift>& shifts, const FusionOptions& options,
-                        std::int64_t* points, std::int64_t* ground_dropped) {
+                        const std::map<std::uint16_t, PairShift>& shifts, const PairDays& pair_days,
+                        const FusionOptions& options, std::int64_t* points, std::int64_t* ground_dropped,
+                        std::int64_t* over_uncertainty) {
   const int halo = TileHalo(grid, options);
   const CellWindow wide = WidenedTile(grid, tile, halo);
   BinnedWindow binned = Bin(grid, wide, chunks, shifts, ShiftMargin(grid, options));
   *ground_dropped += FilterGround(grid, options, tile, &binned);
-  FusedRasters r = Reduce(binned, options);
+  std::optional<WindowChanges> changes;
+  if (options.change_policy != ChangePolicy::kMedian && !pair_days.empty()) {
+    changes = FindWindowChanges(binned, options, pair_days);
+    DropChangeOnlySamples(*changes, &binned);
+  } else {
+    DropChangeOnlySamples(NoChanges(binned), &binned);
+  }
+  FusedRasters r = Reduce(binned, options, changes ? &*changes : nullptr);
   FusedRasters out;
   if (halo == 0) {
     out = std::move(r);
@@ -515,9 +711,22 @@ FusedRasters FuseWindow(const FusionGrid& grid, const CellWindow& tile, const st
     CopyInto(r.mad, dx, dy, tile.width, tile.height, &out.mad);
     CopyInto(r.ortho, dx, dy, tile.width, tile.height, &out.ortho);
     CopyInto(r.filled, dx, dy, tile.width, tile.height, &out.filled);
+    CopyInto(r.change, dx, dy, tile.width, tile.height, &out.change);
   }
   for (int y = 0; y < tile.height; ++y) {
     for (int x = 0; x < tile.width; ++x) *points += out.count(x, y);
+  }
+  AddHeightBounds(HeightUncertaintyModel::Fitted(), grid.resolution_m, &out);
+  if (options.max_uncertainty_m > 0) {
+    // The bounds stay: they say why the cell was emptied.
+    for (int y = 0; y < tile.height; ++y) {
+      for (int x = 0; x < tile.width; ++x) {
+        if (std::isnan(out.dsm(x, y)) || out.bound68(x, y) < options.max_uncertainty_m) continue;
+        out.dsm(x, y) = kNaN;
+        out.filled(x, y) = 0;
+        ++*over_uncertainty;
+      }
+    }
   }
   return out;
 }
@@ -530,7 +739,8 @@ std::vector<PairShift> RegisterPairs(const FusionGrid& grid, const std::vector<C
   w.height = std::min(grid.height, options.registration_window_cells);
   w.col0 = (grid.width - w.width) / 2;
   w.row0 = (grid.height - w.height) / 2;
-  const BinnedWindow binned = Bin(grid, w, chunks, {}, 0.0);
+  BinnedWindow binned = Bin(grid, w, chunks, {}, 0.0);
+  DropChangeOnlySamples(NoChanges(binned), &binned);  // the registration sees what a median fusion sees
   FusionOptions all = options;
   all.min_points = 1;
   const FusedRasters reference = Reduce(binned, all);
@@ -540,7 +750,7 @@ std::vector<PairShift> RegisterPairs(const FusionGrid& grid, const std::vector<C
   pair_ids.erase(std::unique(pair_ids.begin(), pair_ids.end()), pair_ids.end());
   std::vector<PairShift> shifts;
   for (const std::uint16_t id : pair_ids) {
-    const FusedRasters own = Reduce(binned, all, id);
+    const FusedRasters own = Reduce(binned, all, nullptr, id);
     PairShift s;
     s.pair_id = id;
     for (int y = 0; y < w.height; ++y) {
@@ -657,7 +867,8 @@ std::vector<PairShift> RegisterPairShifts(const FusionGrid& grid, const std::vec
 }
 
 FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std::vector<CloudChunk>& chunks,
-                      const std::vector<PairShift>& shifts, const FusionOptions& options, FusedTileCounts* counts) {
+                      const std::vector<PairShift>& shifts, const PairDays& pair_days, const FusionOptions& options,
+                      FusedTileCounts* counts) {
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "fusion options: " + why);
   for (const CloudChunk& c : chunks) {
@@ -666,10 +877,12 @@ FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std:
   std::map<std::uint16_t, PairShift> by_pair;
   for (const PairShift& s : shifts) by_pair[s.pair_id] = s;
   FusedTileCounts c;
-  FusedRasters fused = FuseWindow(grid, tile, chunks, by_pair, options, &c.points_in, &c.ground_points_dropped);
+  FusedRasters fused = FuseWindow(grid, tile, chunks, by_pair, pair_days, options, &c.points_in,
+                                  &c.ground_points_dropped, &c.cells_over_uncertainty);
   for (int y = 0; y < tile.height; ++y) {
     for (int x = 0; x < tile.width; ++x) {
       const bool v = std::isfinite(fused.dsm(x, y));
+      c.cells_changed += fused.change(x, y) != 0;
       c.cells_valid += v;
       c.cells_filled += fused.filled(x, y);
       c.cells_from_neighbours += v && fused.count(x, y) == 0 && !fused.filled(x, y);
@@ -680,7 +893,7 @@ FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std:
 }
 
 FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& chunks, const FusionOptions& options,
-                         const FusedTileSink& sink, const Progress& progress) {
+                         const FusedTileSink& sink, const Progress& progress, const PairDays& pair_days) {
   const auto start = std::chrono::steady_clock::now();
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "fusion options: " + why);
@@ -703,7 +916,7 @@ FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& 
     failure.Run([&] {
       FusedTileCounts counts;
       const FusedRasters fused =
-          FuseTile(grid, tiles[static_cast<std::size_t>(t)], chunks, summary.shifts, options, &counts);
+          FuseTile(grid, tiles[static_cast<std::size_t>(t)], chunks, summary.shifts, pair_days, options, &counts);
       std::lock_guard<std::mutex> lock(sink_mutex);
       if (failure.failed()) return;
       summary.points_in += counts.points_in;
@@ -711,6 +924,8 @@ FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& 
       summary.cells_filled += counts.cells_filled;
       summary.cells_from_neighbours += counts.cells_from_neighbours;
       summary.ground_points_dropped += counts.ground_points_dropped;
+      summary.cells_changed += counts.cells_changed;
+      summary.cells_over_uncertainty += counts.cells_over_uncertainty;
       if (sink) sink(fused);
       ++done;
       progress.Report(static_cast<double>(done) / n, "fusion");
@@ -722,7 +937,7 @@ FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& 
 }
 
 FusedRasters FuseInMemory(const FusionGrid& grid, const std::vector<CloudChunk>& chunks, const FusionOptions& options,
-                          FusionSummary* summary, const Progress& progress) {
+                          FusionSummary* summary, const Progress& progress, const PairDays& pair_days) {
   FusedRasters all = Allocate({0, 0, grid.width, grid.height});
   const auto paste = [&](const FusedRasters& tile) {
     const auto copy = [&](const auto& from, auto& to) {
@@ -737,8 +952,11 @@ FusedRasters FuseInMemory(const FusionGrid& grid, const std::vector<CloudChunk>&
     copy(tile.mad, all.mad);
     copy(tile.ortho, all.ortho);
     copy(tile.filled, all.filled);
+    copy(tile.bound68, all.bound68);
+    copy(tile.bound90, all.bound90);
+    copy(tile.change, all.change);
   };
-  const FusionSummary s = FuseClouds(grid, chunks, options, paste, progress);
+  const FusionSummary s = FuseClouds(grid, chunks, options, paste, progress, pair_days);
   if (summary) *summary = s;
   return all;
 }

@@ -62,7 +62,7 @@ void WriteQgisLabelStyle(const std::string& path, const std::array<bool, 256>& u
 
 struct FusedRasterFiles::Impl {
   std::string qgis_style;  // labels.qml
-  std::optional<GeoTiffStream> dsm, spread, ortho, labels, count, filled;
+  std::optional<GeoTiffStream> dsm, spread, ortho, labels, count, filled, uncertainty, change;
   Image<std::uint16_t> pairs;          // the pair counts as UInt16, kept from tile to tile
   Image<std::uint8_t> flags;           // filled.tif's values
   std::array<bool, 256> codes_used{};  // by labels.tif's cells
@@ -101,6 +101,16 @@ FusedRasterFiles::FusedRasterFiles(const std::string& out_dir, const FusionGrid&
   count.nodata = 0;  // no point in the cell
   count.bands = {{"points in the cell", "points"}, {"distinct pairs among the points in the cell", "pairs"}};
   impl_->count.emplace((dir / "count.tif").string(), w, h, 2, PixelType::kUInt16, horizontal, count);
+  GeoTiffOptions uncertainty = heights;
+  uncertainty.bands = {{"68 % bound of |height error|: the error of 68 % of such cells is below it", "m"},
+                       {"90 % bound of |height error|: the error of 90 % of such cells is below it", "m"}};
+  impl_->uncertainty.emplace((dir / "uncertainty.tif").string(), w, h, 2, PixelType::kFloat32, horizontal, uncertainty);
+  if (options.change) {
+    GeoTiffOptions change;
+    change.nodata = 0;  // no change
+    change.bands = {{"date of a change of height (YYYYMMDD, UTC): the first pair that sees the latest state", ""}};
+    impl_->change.emplace((dir / "change.tif").string(), w, h, 1, PixelType::kUInt32, horizontal, change);
+  }
   if (options.filled) {
     GeoTiffOptions filled;
     filled.nodata = kFilledNoHeight;
@@ -116,6 +126,9 @@ void FusedRasterFiles::Write(const FusedRasters& r) {
   m.dsm->Write<float>(1, r.col0, r.row0, r.dsm.view());
   m.spread->Write<float>(1, r.col0, r.row0, r.mad.view());
   m.ortho->Write<float>(1, r.col0, r.row0, r.ortho.view());
+  m.uncertainty->Write<float>(1, r.col0, r.row0, r.bound68.view());
+  m.uncertainty->Write<float>(2, r.col0, r.row0, r.bound90.view());
+  if (m.change) m.change->Write<std::uint32_t>(1, r.col0, r.row0, r.change.view());
   if (m.labels) {
     m.labels->Write<std::uint8_t>(1, r.col0, r.row0, r.labels.view());
     for (int y = 0; y < r.labels.height(); ++y) {
@@ -163,7 +176,8 @@ std::vector<std::function<void()>> FusedRasterFiles::CommitTasks() {
     m.labels->SetCategoryNames(names);
     tasks.push_back([&m] { WriteQgisLabelStyle(m.qgis_style, m.codes_used); });
   }
-  for (std::optional<GeoTiffStream>* s : {&m.dsm, &m.spread, &m.ortho, &m.count, &m.labels, &m.filled}) {
+  for (std::optional<GeoTiffStream>* s :
+       {&m.dsm, &m.uncertainty, &m.spread, &m.ortho, &m.count, &m.labels, &m.change, &m.filled}) {
     if (*s) tasks.push_back([s] { (*s)->Commit(); });
   }
   return tasks;

@@ -32,7 +32,8 @@ LabelConsistencyOptions LabelConsistencyOptions::Buildings() {
 
 LabelConsistencySummary FilterByLabelConsistency(const std::vector<LabelledView>& views,
                                                  const LabelConsistencyOptions& options, PointCloud* cloud,
-                                                 std::vector<std::uint8_t>* kept) {
+                                                 std::vector<std::uint8_t>* kept,
+                                                 const std::array<double, 2>* pair_days) {
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "label consistency: " + why);
   for (const LabelledView& v : views) {
@@ -65,6 +66,10 @@ LabelConsistencySummary FilterByLabelConsistency(const std::vector<LabelledView>
   // RPC's SIMD kernel), then each point's vote.
   std::array<double, kChunk> lon, lat, h, col, row;
   std::array<int, kChunk> seen, agree;
+  // With pair_days: the first and last days of the views that agree and of those that disagree.
+  std::array<double, kChunk> agree_first, agree_last, disagree_first, disagree_last;
+  bool dated = pair_days != nullptr && std::isfinite((*pair_days)[0]) && std::isfinite((*pair_days)[1]);
+  for (const LabelledView& v : views) dated = dated && std::isfinite(v.day);
   for (std::size_t begin = 0; begin < checked.size(); begin += kChunk) {
     const std::size_t n = std::min(kChunk, checked.size() - begin);
     for (std::size_t k = 0; k < n; ++k) {
@@ -77,6 +82,12 @@ LabelConsistencySummary FilterByLabelConsistency(const std::vector<LabelledView>
       }
       h[k] = c.height_m[i];
       seen[k] = agree[k] = 0;
+      if (dated) {
+        agree_first[k] = std::min((*pair_days)[0], (*pair_days)[1]);
+        agree_last[k] = std::max((*pair_days)[0], (*pair_days)[1]);
+        disagree_first[k] = kInfinity;
+        disagree_last[k] = -kInfinity;
+      }
     }
     for (const LabelledView& v : views) {
       rpc_kernels::Project(*v.rpc, lon.data(), lat.data(), h.data(), col.data(), row.data(), n);
@@ -96,12 +107,26 @@ LabelConsistencySummary FilterByLabelConsistency(const std::vector<LabelledView>
           }
         }
         agree[k] += found;
+        if (dated) {
+          double& first = found ? agree_first[k] : disagree_first[k];
+          double& last = found ? agree_last[k] : disagree_last[k];
+          first = std::min(first, v.day);
+          last = std::max(last, v.day);
+        }
       }
     }
     for (std::size_t k = 0; k < n; ++k) {
       if (seen[k] < options.min_views) continue;
       ++summary.checked;
       if (agree[k] < options.min_agreement * seen[k]) {
+        // Its own two views agree besides the `agree` others.
+        const bool changed = dated && seen[k] - agree[k] >= 2 &&
+                             (disagree_last[k] < agree_first[k] || disagree_first[k] > agree_last[k]);
+        if (changed) {
+          ++summary.kept_for_change;
+          cloud->change_only[checked[begin + k]] = 1;
+          continue;
+        }
         keep[checked[begin + k]] = 0;
         ++summary.dropped;
       }

@@ -16,6 +16,7 @@ void PointCloud::Reserve(std::size_t n) {
   confidence.reserve(n);
   residual_m.reserve(n);
   pair_id.reserve(n);
+  change_only.reserve(n);
 }
 
 void PointCloud::Resize(std::size_t n) {
@@ -27,10 +28,12 @@ void PointCloud::Resize(std::size_t n) {
   ResizeOnHugePages(confidence, n);
   ResizeOnHugePages(residual_m, n);
   ResizeOnHugePages(pair_id, n);
+  ResizeOnHugePages(change_only, n);
 }
 
 void PointCloud::Set(std::size_t i, double easting, double northing, double height, std::uint8_t point_label,
-                     float point_intensity, float point_confidence, float point_residual, std::uint16_t point_pair) {
+                     float point_intensity, float point_confidence, float point_residual, std::uint16_t point_pair,
+                     std::uint8_t point_change_only) {
   easting_m[i] = easting;
   northing_m[i] = northing;
   height_m[i] = height;
@@ -39,10 +42,12 @@ void PointCloud::Set(std::size_t i, double easting, double northing, double heig
   confidence[i] = point_confidence;
   residual_m[i] = point_residual;
   pair_id[i] = point_pair;
+  change_only[i] = point_change_only;
 }
 
 void PointCloud::Add(double easting, double northing, double height, std::uint8_t point_label, float point_intensity,
-                     float point_confidence, float point_residual, std::uint16_t point_pair) {
+                     float point_confidence, float point_residual, std::uint16_t point_pair,
+                     std::uint8_t point_change_only) {
   easting_m.push_back(easting);
   northing_m.push_back(northing);
   height_m.push_back(height);
@@ -51,6 +56,7 @@ void PointCloud::Add(double easting, double northing, double height, std::uint8_
   confidence.push_back(point_confidence);
   residual_m.push_back(point_residual);
   pair_id.push_back(point_pair);
+  change_only.push_back(point_change_only);
 }
 
 void PointCloud::Append(const PointCloud& other) {
@@ -65,6 +71,7 @@ void PointCloud::Append(const PointCloud& other) {
   append(confidence, other.confidence);
   append(residual_m, other.residual_m);
   append(pair_id, other.pair_id);
+  append(change_only, other.change_only);
 }
 
 void PointCloud::KeepIf(const std::vector<std::uint8_t>& keep) {
@@ -84,6 +91,7 @@ void PointCloud::KeepIf(const std::vector<std::uint8_t>& keep) {
   compact(confidence);
   compact(residual_m);
   compact(pair_id);
+  compact(change_only);
 }
 
 MapBounds BoundsOf(const PointCloud& cloud) {

@@ -18,8 +18,10 @@ static_assert(std::endian::native == std::endian::little, "point cloud files are
 
 namespace {
 
-// Version 2: the header holds the CRS's EPSG code (version 1 held a UTM zone).
-constexpr char kMagic[8] = {'S', 'S', 'P', 'C', 'L', 'D', '0', '2'};
+// Version 3: each point's change_only flag after its pair. Version 2 (read: the flags 0) had none;
+// its header held the CRS's EPSG code (version 1's a UTM zone).
+constexpr char kMagic[8] = {'S', 'S', 'P', 'C', 'L', 'D', '0', '3'};
+constexpr char kMagicVersion2[8] = {'S', 'S', 'P', 'C', 'L', 'D', '0', '2'};
 
 struct FileCloser {
   void operator()(std::FILE* f) const {
@@ -62,6 +64,7 @@ void WritePointCloudFile(const std::string& path, const PointCloud& cloud) {
   WriteArray(f.get(), cloud.confidence, path);
   WriteArray(f.get(), cloud.residual_m, path);
   WriteArray(f.get(), cloud.pair_id, path);
+  WriteArray(f.get(), cloud.change_only, path);
   if (std::fclose(f.release()) != 0) {
     throw Error(ErrorCategory::kIo, path + ": cannot write the point cloud: " + std::strerror(errno));
   }
@@ -73,21 +76,24 @@ namespace {
 struct FileHeader {
   std::int32_t crs[2] = {0, 0};
   std::uint64_t count = 0;
+  bool version2 = false;  // no change_only flags
 };
 
-constexpr std::uint64_t kPointBytes = sizeof(PointCloud::easting_m[0]) + sizeof(PointCloud::northing_m[0]) +
-                                      sizeof(PointCloud::height_m[0]) + sizeof(PointCloud::label[0]) +
-                                      sizeof(PointCloud::intensity[0]) + sizeof(PointCloud::confidence[0]) +
-                                      sizeof(PointCloud::residual_m[0]) + sizeof(PointCloud::pair_id[0]);
+constexpr std::uint64_t kVersion2PointBytes = sizeof(PointCloud::easting_m[0]) + sizeof(PointCloud::northing_m[0]) +
+                                              sizeof(PointCloud::height_m[0]) + sizeof(PointCloud::label[0]) +
+                                              sizeof(PointCloud::intensity[0]) + sizeof(PointCloud::confidence[0]) +
+                                              sizeof(PointCloud::residual_m[0]) + sizeof(PointCloud::pair_id[0]);
+constexpr std::uint64_t kPointBytes = kVersion2PointBytes + sizeof(PointCloud::change_only[0]);
 
 // Reads and checks the header of `f`, and that the file holds exactly its points (before anything is
 // allocated for them); leaves `f` at the first array.
 FileHeader ReadHeader(std::FILE* f, const std::string& path) {
   char magic[8];
   FileHeader h;
-  if (std::fread(magic, 1, sizeof(magic), f) != sizeof(magic) || std::memcmp(magic, kMagic, 8) != 0 ||
-      std::fread(h.crs, sizeof(h.crs), 1, f) != 1 || std::fread(&h.count, sizeof(h.count), 1, f) != 1 ||
-      h.crs[0] <= 0 || h.crs[1] != 0) {
+  const bool read = std::fread(magic, 1, sizeof(magic), f) == sizeof(magic);
+  h.version2 = read && std::memcmp(magic, kMagicVersion2, 8) == 0;
+  if (!read || (std::memcmp(magic, kMagic, 8) != 0 && !h.version2) || std::fread(h.crs, sizeof(h.crs), 1, f) != 1 ||
+      std::fread(&h.count, sizeof(h.count), 1, f) != 1 || h.crs[0] <= 0 || h.crs[1] != 0) {
     throw Error(ErrorCategory::kIo, path + ": not a satstereo point cloud file");
   }
   const long header = std::ftell(f);
@@ -96,7 +102,8 @@ FileHeader ReadHeader(std::FILE* f, const std::string& path) {
   }
   const auto payload = static_cast<std::uint64_t>(std::ftell(f) - header);
   std::fseek(f, header, SEEK_SET);
-  if (h.count > payload / kPointBytes || payload != h.count * kPointBytes) {
+  const std::uint64_t point_bytes = h.version2 ? kVersion2PointBytes : kPointBytes;
+  if (h.count > payload / point_bytes || payload != h.count * point_bytes) {
     throw Error(ErrorCategory::kIo, path + ": the point cloud file is truncated or has trailing bytes (" +
                                         std::to_string(h.count) + " points, " + std::to_string(payload) + " bytes)");
   }
@@ -136,6 +143,11 @@ void ReadPointCloudFile(const std::string& path, PointCloud* out) {
   ReadArray(f.get(), &cloud.confidence, n, path);
   ReadArray(f.get(), &cloud.residual_m, n, path);
   ReadArray(f.get(), &cloud.pair_id, n, path);
+  if (header.version2) {
+    cloud.change_only.assign(n, 0);
+  } else {
+    ReadArray(f.get(), &cloud.change_only, n, path);
+  }
 }
 
 PointCloud ReadPointCloudFile(const std::string& path) {

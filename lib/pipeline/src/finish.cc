@@ -74,9 +74,9 @@ void WriteCloud(const fs::path& path, const RunPlan& plan, const std::string& ru
 
 const std::vector<std::string>& RunOutputNames() {
   static const std::vector<std::string> names = {
-      "dsm.tif",     "labels.tif.aux.xml", "labels.qml",           "labels.tif", "count.tif",
-      "spread.tif",  "ortho.tif",          "filled.tif",           "cloud.ply",  "cloud.las",
-      "preview.png", "report.json",        "config.effective.json"};
+      "dsm.tif",    "labels.tif.aux.xml", "labels.qml",  "labels.tif",  "count.tif",
+      "spread.tif", "uncertainty.tif",    "change.tif",  "ortho.tif",   "filled.tif",
+      "cloud.ply",  "cloud.las",          "preview.png", "report.json", "config.effective.json"};
   return names;
 }
 
@@ -194,15 +194,25 @@ PipelineSummary WriteOutputs(const RunPlan& plan, const std::string& run_dir, co
   FusionFileOptions files;
   files.labels = labels;
   files.filled = config.fusion.fill_holes;
+  files.change = config.fusion.change_policy != ChangePolicy::kMedian;
   files.vertical.name = config.vertical_datum;
   std::optional<GeoidOnGrid> geoid;
   if (!files.vertical.ellipsoidal()) geoid.emplace(files.vertical, plan.grid);
   FusedRasterFiles mosaic(staging.string(), plan.grid, files);
   PreviewSamples preview(plan.grid);
   FusedTileCounts counts;
+  std::array<std::int64_t, internal::kReportedBoundsM.size()> below_bound{};
   for (std::size_t t = 0; t < plan.fusion_tiles.size(); ++t) {
     if (!tiles.present[t]) continue;
     read(t);
+    const FusedRasters& r = tile.rasters;
+    for (int y = 0; y < r.dsm.height(); ++y) {
+      for (int x = 0; x < r.dsm.width(); ++x) {
+        if (std::isnan(r.dsm(x, y))) continue;
+        for (std::size_t b = 0; b < below_bound.size(); ++b)
+          below_bound[b] += r.bound68(x, y) < internal::kReportedBoundsM[b];
+      }
+    }
     if (labels) flat.Apply(&tile.rasters);
     if (geoid) geoid->ToOrthometric(&tile.rasters);
     mosaic.Write(tile.rasters);
@@ -233,6 +243,7 @@ PipelineSummary WriteOutputs(const RunPlan& plan, const std::string& run_dir, co
   report.run_dir = run_dir;
   report.statuses = &statuses;
   report.counts = counts;
+  report.cells_below_bound = below_bound;
   report.flat = &flat_summary;
   report.missing_tiles = tiles.missing;
   report.missing_jobs = tiles.missing_jobs;

@@ -74,6 +74,8 @@ SgmOptions MatchOptions(const PipelineConfig& c, const Rectification& r, int bud
   return o;
 }
 
+constexpr double kNoDay = std::numeric_limits<double>::quiet_NaN();
+
 // PipelineConfig::label_consistency: the job's points against the label windows of the other views
 // around its tile (at its rectification's heights).
 LabelConsistencySummary CheckLabels(const RunPlan& plan, const RunInputs& in, const PlannedJob& job,
@@ -91,9 +93,15 @@ LabelConsistencySummary CheckLabels(const RunPlan& plan, const RunInputs& in, co
         WindowOf(view.rpc, view.width, view.height, job.core_map, plan.grid.crs, r.min_h_m, r.max_h_m);
     if (w.width == 0) continue;
     windows.push_back(RasterDataset(c.labels[v]).Read<std::uint8_t>(1, w));
-    views.push_back({&view.rpc, windows.back().view(), w.x, w.y});
+    views.push_back({&view.rpc, windows.back().view(), w.x, w.y, view.time_days.value_or(kNoDay)});
   }
-  return FilterByLabelConsistency(views, c.label_consistency, points, kept);
+  // A fusion that picks a changed cell's state needs the points of both states.
+  if (c.fusion.change_policy == ChangePolicy::kMedian) {
+    return FilterByLabelConsistency(views, c.label_consistency, points, kept);
+  }
+  const std::array<double, 2> days = {in.views[static_cast<std::size_t>(job.first)].time_days.value_or(kNoDay),
+                                      in.views[static_cast<std::size_t>(job.second)].time_days.value_or(kNoDay)};
+  return FilterByLabelConsistency(views, c.label_consistency, points, kept, &days);
 }
 
 // PipelineConfig::diagnostics: fate.tif (PixelFate of each pixel of the rectified left crop),

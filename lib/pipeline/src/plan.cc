@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -18,6 +19,7 @@
 #include "ground_windows.h"
 #include "input_fingerprint.h"
 #include "run_inputs.h"
+#include "satstereo/core/calendar.h"
 #include "satstereo/core/error.h"
 #include "satstereo/core/invocation.h"
 #include "satstereo/core/log.h"
@@ -487,6 +489,16 @@ void PlanFusionTiles(RunPlan* plan) {
 }
 
 }  // namespace
+
+PairDays PlannedPairDays(const RunPlan& plan) {
+  PairDays days;
+  for (const PlannedPair& pair : plan.pairs) {
+    const auto first = pair.dates[0] ? DaysOfIsoDateTime(*pair.dates[0]) : std::nullopt;
+    const auto second = pair.dates[1] ? DaysOfIsoDateTime(*pair.dates[1]) : std::nullopt;
+    days.push_back(first && second ? 0.5 * (*first + *second) : std::numeric_limits<double>::quiet_NaN());
+  }
+  return days;
+}
 
 std::array<double, 2> NeighbourHeights(const RunPlan& plan, const std::array<double, 4>& box) {
   double lo = 1e300, hi = -1e300, nearest = 1e300;

@@ -16,6 +16,8 @@ namespace satstereo {
 
 namespace {
 
+constexpr Rgb8 kChangeColour = {230, 0, 200};  // changed cells on the hillshade
+
 // A round length of at most `max_m` metres: 1, 2 or 5 times a power of ten.
 double RoundLength(double max_m) {
   const double p = std::pow(10.0, std::floor(std::log10(max_m)));
@@ -70,6 +72,7 @@ PreviewSamples::PreviewSamples(const FusionGrid& grid)
   const int pw = (grid_width + step - 1) / step, ph = (grid_height + step - 1) / step;
   dsm = Image<float>(pw + 1, ph + 1, std::numeric_limits<float>::quiet_NaN());
   labels = Image<std::uint8_t>(pw + 1, ph + 1, kNoLabel);
+  changed = Image<std::uint8_t>(pw + 1, ph + 1, 0);
 }
 
 void PreviewSamples::Take(const FusedRasters& tile) {
@@ -82,6 +85,15 @@ void PreviewSamples::Take(const FusedRasters& tile) {
       if (x < 0 || x >= tw) continue;
       dsm(i, j) = tile.dsm(x, y);
       labels(i, j) = tile.labels(x, y);
+    }
+  }
+  if (tile.change.empty()) return;
+  // A change shows however small the preview: any changed cell marks its pixel.
+  for (int y = 0; y < th; ++y) {
+    for (int x = 0; x < tw; ++x) {
+      if (tile.change(x, y) == 0) continue;
+      const int i = (tile.col0 + x) / step, j = (tile.row0 + y) / step;
+      if (i < changed.width() && j < changed.height()) changed(i, j) = 1;
     }
   }
 }
@@ -164,6 +176,15 @@ void WritePreview(const std::string& path, const FusionGrid& grid, const Preview
       for (int x = 0; x < pw; ++x) canvas.Set(panel_x(2) + x, gap + y, LabelColor(r.labels(x, y)));
     }
   }
+  // The cells that changed between the dates, in magenta on the hillshade.
+  bool any_change = false;
+  for (int y = 0; y < ph; ++y) {
+    for (int x = 0; x < pw; ++x) {
+      if (r.changed(x, y) == 0) continue;
+      canvas.Set(panel_x(0) + x, gap + y, kChangeColour);
+      any_change = true;
+    }
+  }
   const int y0 = ph + 2 * gap;
   // Under the hillshade, the scale bar: a round length of at most a third of the panel.
   const double bar_m = RoundLength(pw * cell / 3);
@@ -172,6 +193,10 @@ void WritePreview(const std::string& path, const FusionGrid& grid, const Preview
   char text[64];
   std::snprintf(text, sizeof(text), "%g M", bar_m);
   canvas.Text(panel_x(0), y0 + 16, text, 2, {0, 0, 0});
+  if (any_change) {
+    canvas.FillRect(panel_x(0), y0 + 36, 12, 12, kChangeColour);
+    canvas.Text(panel_x(0) + 16, y0 + 37, "CHANGED", 2, {0, 0, 0});
+  }
   // Under the relief, its height legend: the ramp, and the heights at its ends.
   if (relief) {
     const int ramp_px = std::max(2, std::min(pw, 240));

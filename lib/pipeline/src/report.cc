@@ -68,9 +68,9 @@ nlohmann::json ReportToJson(const RunReport& r) {
   const RunPlan& plan = *r.plan;
   nlohmann::json seconds = plan.seconds;
   double rectify = 0, match = 0, triangulate = 0, label_check = 0, jobs_peak = 0;
-  std::int64_t labels_checked = 0, labels_dropped = 0;  // PipelineConfig::label_consistency
-  std::int64_t retried = 0;                             // attempts run again (run --retries)
-  std::int64_t interrupted = 0;                         // attempts that died mid-job (their temporaries found)
+  std::int64_t labels_checked = 0, labels_dropped = 0, labels_kept_for_change = 0;  // PipelineConfig::label_consistency
+  std::int64_t retried = 0;      // attempts run again (run --retries)
+  std::int64_t interrupted = 0;  // attempts that died mid-job (their temporaries found)
   nlohmann::json tiles = nlohmann::json::array();
   for (std::size_t k = 0; k < plan.jobs.size(); ++k) {
     const JobStatus& s = (*r.statuses)[k];
@@ -84,6 +84,7 @@ nlohmann::json ReportToJson(const RunReport& r) {
     if (s.details) {
       labels_checked += s.details->label_consistency.checked;
       labels_dropped += s.details->label_consistency.dropped;
+      labels_kept_for_change += s.details->label_consistency.kept_for_change;
     }
     nlohmann::json j = JobStatusToJson(s);
     j["id"] = plan.jobs[k].id;
@@ -105,6 +106,13 @@ nlohmann::json ReportToJson(const RunReport& r) {
   const FusionGrid& grid = plan.grid;
   const FlatRegionSummary& flat = *r.flat;
   const VerticalDatum vertical{plan.config.vertical_datum};
+  // The trade-off of FusionOptions::max_uncertainty_m: the share of the grid a threshold would keep.
+  nlohmann::json by_bound = nlohmann::json::array();
+  for (std::size_t b = 0; b < kReportedBoundsM.size(); ++b) {
+    by_bound.push_back({{"bound68_below_m", kReportedBoundsM[b]},
+                        {"completeness", static_cast<double>(r.cells_below_bound[b]) /
+                                             std::max<std::int64_t>(1, std::int64_t{grid.width} * grid.height)}});
+  }
   return {{"format_version", kReportFormatVersion},
           {"satstereo_version", LibraryVersion()},
           {"command_line", Invocation()},
@@ -138,14 +146,18 @@ nlohmann::json ReportToJson(const RunReport& r) {
             {"missing_from_fusion", r.missing_jobs},
             {"failures", FailureCost(plan, *r.statuses)}}},
           {"fusion_tiles", {{"total", plan.fusion_tiles.size()}, {"missing", r.missing_tiles}}},
-          {"label_consistency", {{"checked", labels_checked}, {"dropped", labels_dropped}}},
+          {"label_consistency",
+           {{"checked", labels_checked}, {"dropped", labels_dropped}, {"kept_for_change", labels_kept_for_change}}},
           {"fusion",
            {{"cells", std::int64_t{grid.width} * grid.height},
             {"cells_valid", r.counts.cells_valid},
             {"cells_filled", r.counts.cells_filled},
             {"cells_from_neighbours", r.counts.cells_from_neighbours},
             {"ground_points_dropped", r.counts.ground_points_dropped},
+            {"cells_changed", r.counts.cells_changed},
+            {"cells_over_uncertainty", r.counts.cells_over_uncertainty},
             {"completeness", r.summary->completeness},
+            {"completeness_by_bound", by_bound},
             {"points", r.summary->points},
             {"shifts", Shifts(r.run_dir)},
             {"flat_regions", {{"regions", flat.regions}, {"cells", flat.cells}, {"heights", flat.heights}}}}}};

@@ -2,6 +2,7 @@
 
 // report.json of a finished run: every stage's figures, the pairs and why, each job's status.
 
+#include <array>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -19,11 +20,15 @@ namespace satstereo::internal {
 // it failed). Version 1 had no "format_version".
 inline constexpr int kReportFormatVersion = 2;
 
+// The 68 % bounds report.json's fusion gives the completeness below (fusion.completeness_by_bound).
+inline constexpr std::array<double, 6> kReportedBoundsM = {0.1, 0.25, 0.5, 1.0, 2.0, 4.0};
+
 struct RunReport {
   const RunPlan* plan = nullptr;
   std::string run_dir;
   const std::vector<JobStatus>* statuses = nullptr;  // by job id
   FusedTileCounts counts;
+  std::array<std::int64_t, kReportedBoundsM.size()> cells_below_bound{};  // cells with a height and a 68 % bound below
   const FlatRegionSummary* flat = nullptr;
   std::vector<std::string> missing_tiles;
   std::vector<int> missing_jobs;

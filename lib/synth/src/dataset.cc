@@ -214,7 +214,7 @@ void WriteViewFiles(const std::filesystem::path& dir, const SynthView& sv, const
 }
 
 nlohmann::json Manifest(const Scene& scene, const SynthOptions& o, const GroundVolume& volume, const std::string& crs,
-                        double map_error_m, const nlohmann::json& views) {
+                        double map_error_m, double construction_day, const nlohmann::json& views) {
   nlohmann::json manifest;
   manifest["generator"] = "satstereo synth";
   manifest["preset"] = o.preset;
@@ -240,6 +240,26 @@ nlohmann::json Manifest(const Scene& scene, const SynthOptions& o, const GroundV
   manifest["labels"] = {{"2", "ground"}, {"5", "high vegetation"}, {"6", "building"},
                         {"9", "water"},  {"17", "bridge"},         {"65", "unlabeled"}};
   manifest["views"] = views;
+  if (scene.construction_building >= 0) {
+    // Where the site is, so that an evaluation can score it alone: the building's footprint (its four
+    // corners in the CRS) and the first day it stands.
+    const Footprint& f = scene.buildings[static_cast<std::size_t>(scene.construction_building)].footprint;
+    const double c = std::cos(f.angle_rad), s = std::sin(f.angle_rad);
+    nlohmann::json corners = nlohmann::json::array();
+    for (const auto& [u, v] : {std::pair{1, 1}, std::pair{-1, 1}, std::pair{-1, -1}, std::pair{1, -1}}) {
+      const double x = f.cx + u * f.half_length * c - v * f.half_width * s;
+      const double y = f.cy + u * f.half_length * s + v * f.half_width * c;
+      corners.push_back({scene.center_e + x, scene.center_n + y});
+    }
+    int year = 0, month = 0, day = 0;
+    CivilFromDays(static_cast<long>(std::ceil(construction_day)), &year, &month, &day);
+    char built[16];
+    std::snprintf(built, sizeof(built), "%04d-%02d-%02d", year, month, day);
+    manifest["construction_site"] = {
+        {"footprint", corners},
+        {"built_from", built},
+        {"note", "views before built_from see the site's ground (labelled ground), those from it the building"}};
+  }
   return manifest;
 }
 
@@ -275,7 +295,8 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
   nlohmann::json views = nlohmann::json::array();
   const long first_day = 16436;  // 2015-01-01
   const double construction_day = first_day + 365.0 * o.years * 0.5;
-  std::future<void> writing;  // the previous view's files
+  std::future<void> writing;       // the previous view's files
+  std::unique_ptr<Scene> unbuilt;  // UnbuiltScene, made for the first view before the site's day
   for (int v = 0; v < o.views; ++v) {
     Progress view_progress = progress.Sub(0.05 + 0.95 * v / o.views, 0.05 + 0.95 * (v + 1) / o.views);
     view_progress.Report(0.0, "view");
@@ -319,11 +340,14 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
     conditions.seed = o.seed * 1000003 + static_cast<std::uint64_t>(v);
     conditions.haze = uniform(0.01, 0.04);
     conditions.water_glint = uniform(0.0, 0.03);
+    // A view before the site was built sees its ground (the truth is the finished building).
+    if (!sv.construction_done && !unbuilt) unbuilt = std::make_unique<Scene>(UnbuiltScene(scene));
+    const Scene& seen = sv.construction_done ? scene : *unbuilt;
     auto rendered =
-        std::make_shared<RenderedView>(RenderView(scene, camera, map, sv.width, sv.height, conditions, o.render));
+        std::make_shared<RenderedView>(RenderView(seen, camera, map, sv.width, sv.height, conditions, o.render));
     sv.missed_pixels = rendered->missed_pixels;
     // The oracle's visibility: the truth cells this view sees, by the renderer's own ray casting.
-    auto visible = std::make_shared<Image<std::uint8_t>>(VisibleCells(scene, camera, map, sv.width, sv.height));
+    auto visible = std::make_shared<Image<std::uint8_t>>(VisibleCells(seen, camera, map, sv.width, sv.height));
     for (int j = 0; j < visible->height(); ++j) {
       for (int i = 0; i < visible->width(); ++i) sv.visible_cells += (*visible)(i, j);
     }
@@ -361,7 +385,7 @@ SynthSummary GenerateDataset(const Scene& scene, const SynthOptions& options, co
   if (writing.valid()) writing.get();
   summary.manifest = (std::filesystem::path(out_dir) / "manifest.json").string();
   summary.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-  WriteJsonFile(summary.manifest, Manifest(scene, o, volume, crs, map.max_error_m(), views));
+  WriteJsonFile(summary.manifest, Manifest(scene, o, volume, crs, map.max_error_m(), construction_day, views));
   progress.Report(1.0, "done");
   return summary;
 }

@@ -23,6 +23,37 @@ bool Footprint::Contains(double x, double y) const {
   return std::abs(u) <= half_length && std::abs(v) <= half_width;
 }
 
+Scene UnbuiltScene(const Scene& scene) {
+  Scene unbuilt;
+  unbuilt.grid = scene.grid;
+  unbuilt.center_lon_deg = scene.center_lon_deg;
+  unbuilt.center_lat_deg = scene.center_lat_deg;
+  unbuilt.center_e = scene.center_e;
+  unbuilt.center_n = scene.center_n;
+  unbuilt.dsm = scene.dsm.Clone();
+  unbuilt.dtm = scene.dtm.Clone();
+  unbuilt.labels = scene.labels.Clone();
+  unbuilt.material = scene.material.Clone();
+  unbuilt.object = scene.object.Clone();
+  unbuilt.buildings = scene.buildings;
+  unbuilt.trees = scene.trees;
+  unbuilt.roads = scene.roads;
+  unbuilt.construction_building = scene.construction_building;
+  unbuilt.min_height_m = scene.min_height_m;
+  unbuilt.max_height_m = scene.max_height_m;
+  if (scene.construction_building < 0) return unbuilt;
+  const auto site = static_cast<std::uint16_t>(scene.construction_building + 1);
+  for (int j = 0; j < scene.grid.height; ++j) {
+    for (int i = 0; i < scene.grid.width; ++i) {
+      if (scene.object(i, j) != site) continue;
+      unbuilt.dsm(i, j) = scene.dtm(i, j);
+      unbuilt.labels(i, j) = us3d::kGround;
+      unbuilt.material(i, j) = static_cast<std::uint8_t>(Material::kSoil);
+    }
+  }
+  return unbuilt;
+}
+
 void Scene::UpdateHeightRange() {
   min_height_m = dsm(0, 0);
   max_height_m = dsm(0, 0);

@@ -2,7 +2,7 @@
 
 // One output tile of fusion on disk (binary, little-endian, this library's own), between the fuse
 // stage and the mosaics: its window of the grid, what it adds to the fusion summary, the key of what
-// it was fused from, and its six rasters. Written once, read back by the finish stage only.
+// it was fused from, and its rasters. Written once, read back by the finish stage only.
 
 #include <string>
 

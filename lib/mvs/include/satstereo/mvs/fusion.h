@@ -1,11 +1,13 @@
 #pragma once
 
 // Median fusion of every pair's points onto one map grid (Facciolo et al. 2017: the per-cell median of
-// all pairs' heights is what makes multi-date stereo robust to the pairs that failed somewhere), with
+// all pairs' heights is what makes multi-date stereo robust to the pairs that failed somewhere), where
+// the scene changed between the dates optionally the latest state's (change_policy), with
 // the labels fused by the same median: each cell's label is the label of its median-height point, or
 // optionally a vote weighted by the matching confidence. With labels, three semantic rules: ground
 // points far above the local terrain are dropped, a cell's height can come from the points of its
-// own label, and a crown's from an upper quantile of them.
+// own label, and a crown's from an upper quantile of them. Every cell gets bounds of its height's
+// error from HeightUncertaintyModel.
 //
 // Memory is bounded by the output tile, not the AOI: points arrive as chunks (one per pair and
 // processing tile) with their bounds, each loaded only while an output tile it touches is fused, and
@@ -65,6 +67,18 @@ struct EnumNames<LabelFusion> {
                                                        {LabelFusion::kWeightedVote, "vote"}};
 };
 
+// What a cell whose heights changed between the dates takes (FusionOptions::change_policy).
+enum class ChangePolicy {
+  kMedian,  // the median of all its heights, as if nothing changed
+  kLatest,  // the median of the latest group's
+  kMode,    // the median of the group seen by most pairs (ties: the latest)
+};
+template <>
+struct EnumNames<ChangePolicy> {
+  static constexpr EnumEntry<ChangePolicy> kValues[] = {
+      {ChangePolicy::kMedian, "median"}, {ChangePolicy::kLatest, "latest"}, {ChangePolicy::kMode, "mode"}};
+};
+
 struct FusionOptions {
   LabelFusion label_fusion = LabelFusion::kMedianSample;
   int min_points = 1, min_neighbours = 5, support_below = 0;
@@ -79,6 +93,11 @@ struct FusionOptions {
   std::vector<std::uint8_t> canopy_labels;
   double canopy_quantile = 0.8;
   double pair_agreement_m = 0;
+  ChangePolicy change_policy = ChangePolicy::kMedian;
+  double change_min_m = 3.0;
+  int change_min_pairs = 1;
+  int change_min_side_cells = 5;
+  double max_uncertainty_m = 0;
   int tile_cells = 512;
   bool Check(std::string* why) const;
 
@@ -141,6 +160,26 @@ struct FusionOptions {
                 "of another pair's, when some do (a third view confirms a pair; lone pairs are outvoted "
                 "no more); 0: off"},
           o.pair_agreement_m);
+    visit(Field{"change_policy", "", 0, 0,
+                "where a cell's pairs see two groups of heights that split by date (the earlier pairs all in one, "
+                "the later all in the other; change.tif): median keeps the median of all, latest takes the latest "
+                "group's, mode the group of most pairs"},
+          o.change_policy);
+    visit(Field{"change_min_m", "m", kAboveZero, 1e4,
+                "two groups of a cell's pair medians are a change when the gap between them is at least this, and "
+                "wider than each group"},
+          o.change_min_m);
+    visit(Field{"change_min_pairs", "pairs", 1, 255, "each group of a change needs at least this many pairs"},
+          o.change_min_pairs);
+    visit(Field{"change_min_side_cells", "cells", 1, 255,
+                "a change stays only where a square of this side of changed cells covers it (an opening): lone "
+                "cells and thin lines that split by date by chance are edges and occlusions, not constructions"},
+          o.change_min_side_cells);
+    visit(Field{"max_uncertainty_m", "m", 0, 1e4,
+                "dsm.tif keeps only the cells whose 68 % bound of |height error| (uncertainty.tif's band 1) is below "
+                "this; 0: all",
+                "--max-uncertainty"},
+          o.max_uncertainty_m);
     visit(Field{"tile_cells", "cells", 16, kUnbounded, "side of an output tile of fusion"}, o.tile_cells);
   }
 };
@@ -183,14 +222,21 @@ struct FusedRasters {
   Image<float> mad;            // median absolute deviation of the heights from the height, NaN where empty
   Image<float> ortho;          // median intensity of the cell's points (their left image's), NaN where empty
   Image<std::uint8_t> filled;  // 1 where hole filling set the cell
+  // The 68 % and 90 % bounds of the cell's |height error| (HeightUncertaintyModel), NaN where empty.
+  Image<float> bound68, bound90;
+  // YYYYMMDD of the first pair that sees the latest group of a changed cell, 0 where none (only with a
+  // change_policy other than median).
+  Image<std::uint32_t> change;
 };
 
 struct FusionSummary {
   std::int64_t points_in = 0;    // points that fell on the grid
   std::int64_t cells_valid = 0;  // cells with a height (filled ones included)
   std::int64_t cells_filled = 0;
-  std::int64_t cells_from_neighbours = 0;  // see FusionOptions::min_neighbours
-  std::int64_t ground_points_dropped = 0;  // see FusionOptions::ground_labels (in the tiles' cores)
+  std::int64_t cells_from_neighbours = 0;   // see FusionOptions::min_neighbours
+  std::int64_t ground_points_dropped = 0;   // see FusionOptions::ground_labels (in the tiles' cores)
+  std::int64_t cells_changed = 0;           // see FusionOptions::change_policy
+  std::int64_t cells_over_uncertainty = 0;  // emptied by FusionOptions::max_uncertainty_m
   std::int64_t cells_total = 0;
   int tiles = 0;
   std::vector<PairShift> shifts;  // with co_register
@@ -205,6 +251,9 @@ struct FusionSummary {
           o.cells_from_neighbours);
     visit(Field{"ground_points_dropped", "", 0, 0, "ground points above the terrain (ground_labels)"},
           o.ground_points_dropped);
+    visit(Field{"cells_changed", "", 0, 0, "cells whose heights changed between the dates (change_policy)"},
+          o.cells_changed);
+    visit(Field{"cells_over_uncertainty", "", 0, 0, "cells emptied by max_uncertainty_m"}, o.cells_over_uncertainty);
     visit(Field{"cells_total", "", 0, 0, "the grid's"}, o.cells_total);
     visit(Field{"tiles", "", 0, 0, "output tiles"}, o.tiles);
     visit(Field{"shifts", "", 0, 0, "each pair's shift (co_register)"}, o.shifts);
@@ -234,7 +283,7 @@ std::vector<PairShift> RegisterPairShifts(const FusionGrid& grid, const std::vec
 // What one output tile adds to a FusionSummary.
 struct FusedTileCounts {
   std::int64_t points_in = 0, cells_valid = 0, cells_filled = 0, cells_from_neighbours = 0;
-  std::int64_t ground_points_dropped = 0;
+  std::int64_t ground_points_dropped = 0, cells_changed = 0, cells_over_uncertainty = 0;
 
   // The counts of several tiles, summed.
   FusedTileCounts& operator+=(const FusedTileCounts& tile) {
@@ -243,6 +292,8 @@ struct FusedTileCounts {
     cells_filled += tile.cells_filled;
     cells_from_neighbours += tile.cells_from_neighbours;
     ground_points_dropped += tile.ground_points_dropped;
+    cells_changed += tile.cells_changed;
+    cells_over_uncertainty += tile.cells_over_uncertainty;
     return *this;
   }
 
@@ -253,13 +304,19 @@ struct FusedTileCounts {
     visit(Field{"cells_filled", "", 0, 0, "cells fill_holes filled"}, o.cells_filled);
     visit(Field{"cells_from_neighbours", "", 0, 0, "cells from their neighbours' points"}, o.cells_from_neighbours);
     visit(Field{"ground_points_dropped", "", 0, 0, "ground points above the terrain"}, o.ground_points_dropped);
+    visit(Field{"cells_changed", "", 0, 0, "cells whose heights changed between the dates"}, o.cells_changed);
+    visit(Field{"cells_over_uncertainty", "", 0, 0, "cells emptied by max_uncertainty_m"}, o.cells_over_uncertainty);
   }
 };
+
+// The acquisition of each pair, by pair id: UTC days since 1970 (NaN: unknown), the mean of its two
+// views'. A change needs the dates of its pairs (FusionOptions::change_policy).
+using PairDays = std::vector<double>;
 
 // One output tile of FuseClouds, the same to the bit (the pairs moved by `shifts`, those of
 // RegisterPairShifts). Throws as FuseClouds.
 FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std::vector<CloudChunk>& chunks,
-                      const std::vector<PairShift>& shifts, const FusionOptions& options,
+                      const std::vector<PairShift>& shifts, const PairDays& pair_days, const FusionOptions& options,
                       FusedTileCounts* counts = nullptr);
 
 // Called once per finished output tile, one call at a time.
@@ -269,11 +326,11 @@ using FusedTileSink = std::function<void(const FusedRasters& tile)>;
 // depend on the order of the chunks nor on the thread count. Throws Error(kInvalidInput) for bad
 // options or a chunk of another CRS, Error(kCancelled) when the progress callback asks.
 FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& chunks, const FusionOptions& options,
-                         const FusedTileSink& sink, const Progress& progress = {});
+                         const FusedTileSink& sink, const Progress& progress = {}, const PairDays& pair_days = {});
 
 // The same into whole-grid rasters.
 FusedRasters FuseInMemory(const FusionGrid& grid, const std::vector<CloudChunk>& chunks,
                           const FusionOptions& options = {}, FusionSummary* summary = nullptr,
-                          const Progress& progress = {});
+                          const Progress& progress = {}, const PairDays& pair_days = {});
 
 }  // namespace satstereo

@@ -4,8 +4,10 @@
 // unit, each file with a nodata value: dsm.tif (COG Float32, NaN nodata, the run's projected CRS), labels.tif (COG
 // UInt8 with the label colour table and category names, 0 = no data), count.tif (COG UInt16: band 1
 // the points per cell, band 2 the distinct pairs per cell, 0 = no point), spread.tif (COG Float32:
-// the median absolute deviation of the heights per cell), ortho.tif (COG Float32: the median
-// intensity of the cell's points), filled.tif (COG UInt8, 1 where hole filling set the cell, 0 where
+// the median absolute deviation of the heights per cell), uncertainty.tif (COG Float32: the 68 % and
+// 90 % bounds of |height error|, HeightUncertaintyModel), ortho.tif (COG Float32: the median
+// intensity of the cell's points), change.tif (COG UInt32: YYYYMMDD of a change between the dates,
+// 0 = none; only with a change policy), filled.tif (COG UInt8, 1 where hole filling set the cell, 0 where
 // measured, 255 = no height; only when it ran), cloud.ply (binary PLY: x y z as Float64 in that CRS, label,
 // confidence, intensity, residual and pair per point) and cloud.las (LAS 1.4 of the same points).
 // Every file appears only when complete.
@@ -25,6 +27,7 @@ namespace satstereo {
 struct FusionFileOptions {
   bool labels = true;   // write labels.tif
   bool filled = false;  // write filled.tif
+  bool change = false;  // write change.tif
   // The heights' datum: dsm.tif's CRS (compound for egm96) and its band's description. The heights
   // themselves are converted by the caller (GeoidOnGrid).
   VerticalDatum vertical;

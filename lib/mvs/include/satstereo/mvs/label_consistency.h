@@ -13,7 +13,9 @@
 // half pixel a label edge is uncertain by), so the views' RPCs must agree to about a pixel: each
 // pair's pointing correction aligns only its own two views.
 
+#include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -30,6 +32,7 @@ struct LabelledView {
   const RpcModel* rpc = nullptr;
   ImageView<const std::uint8_t> labels;
   int x0 = 0, y0 = 0;
+  double day = std::numeric_limits<double>::quiet_NaN();  // acquisition, UTC days since 1970 (NaN: unknown)
 };
 
 struct LabelConsistencyOptions {
@@ -60,20 +63,30 @@ struct LabelConsistencyOptions {
 struct LabelConsistencySummary {
   std::int64_t checked = 0;  // points with a checked label and enough views
   std::int64_t dropped = 0;
+  std::int64_t kept_for_change = 0;  // disagreements a change between the dates explains (pair_days)
 
   template <typename Self, typename Visit>
   static void Fields(Self& o, Visit&& visit) {
     visit(Field{"checked", "", 0, 0, "points with a checked label and enough views"}, o.checked);
     visit(Field{"dropped", "", 0, 0, "of those, the ones the other views' labels contradict"}, o.dropped);
+    visit(Field{"kept_for_change", "", 0, 0,
+                "of those, the ones kept because the views that contradict them are all earlier (or all later) "
+                "than those that agree: the scene changed (with a fusion change policy)"},
+          o.kept_for_change);
   }
 };
 
 // Drops the inconsistent points from `cloud` (the others keep their order). The views are the other
 // views (never the one the labels came from). `kept` (optional): 1 for each point of the cloud as it
-// came that stays, 0 for each dropped. Throws Error(kInvalidInput) for bad options or a view without
+// came that stays, 0 for each dropped. With `pair_days` (the days of the cloud's own two views), a
+// point is also kept when the scene changed between the dates: at least two views disagree, at least
+// two agree (its own two among them), and every view that disagrees was taken before every view that
+// agrees, or after (a building seen as bare ground by the views before it was built; fusion's
+// change_policy then picks the state). Throws Error(kInvalidInput) for bad options or a view without
 // an RPC.
 LabelConsistencySummary FilterByLabelConsistency(const std::vector<LabelledView>& views,
                                                  const LabelConsistencyOptions& options, PointCloud* cloud,
-                                                 std::vector<std::uint8_t>* kept = nullptr);
+                                                 std::vector<std::uint8_t>* kept = nullptr,
+                                                 const std::array<double, 2>* pair_days = nullptr);
 
 }  // namespace satstereo

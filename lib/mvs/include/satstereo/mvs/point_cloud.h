@@ -22,6 +22,9 @@ struct PointCloud {
   std::vector<float> confidence;                        // the matcher's, in [0, 1] (1 when none)
   std::vector<float> residual_m;                        // distance between the two rays
   std::vector<std::uint16_t> pair_id;
+  // 1 for a point the label check kept only because the scene changed between the dates
+  // (FilterByLabelConsistency's pair_days): fusion uses it only in a cell it finds changed.
+  std::vector<std::uint8_t> change_only;
 
   std::size_t size() const { return height_m.size(); }
   bool empty() const { return height_m.empty(); }
@@ -29,9 +32,10 @@ struct PointCloud {
   // n points (new ones zero), and point i set in place: for writers that know where each point goes.
   void Resize(std::size_t n);
   void Set(std::size_t i, double easting, double northing, double height, std::uint8_t point_label,
-           float point_intensity, float point_confidence, float point_residual, std::uint16_t point_pair);
+           float point_intensity, float point_confidence, float point_residual, std::uint16_t point_pair,
+           std::uint8_t point_change_only = 0);
   void Add(double easting, double northing, double height, std::uint8_t point_label, float point_intensity,
-           float point_confidence, float point_residual, std::uint16_t point_pair);
+           float point_confidence, float point_residual, std::uint16_t point_pair, std::uint8_t point_change_only = 0);
   // Appends all of another cloud of the same CRS.
   void Append(const PointCloud& other);
   // Keeps the points i with keep[i] != 0, in their order; keep has size() entries.

@@ -220,6 +220,10 @@ struct PlanSummary {
 // heights; the plan's heights when it has no windows.
 std::array<double, 2> NeighbourHeights(const RunPlan& plan, const std::array<double, 4>& box);
 
+// Each planned pair's date for fusion's change detection (PairDays): the mean of its views' dates,
+// NaN when either is unknown.
+PairDays PlannedPairDays(const RunPlan& plan);
+
 // Plans the configuration. Errors: kInvalidInput (configuration), kIo, kMissingRpc, kNoOverlap (no
 // AOI or no pair sees it), kDegenerateGeometry (no usable pair), kCancelled.
 RunPlan MakePlan(const PipelineConfig& config, const Progress& progress = {}, PlanSummary* summary = nullptr);

@@ -19,6 +19,8 @@ struct PreviewSamples {
   // Sample (i, j) is cell (min(i step, width - 1), min(j step, height - 1)).
   Image<float> dsm;
   Image<std::uint8_t> labels;
+  // 1 where a cell of the pixel's step x step block changed between the dates (FusedRasters::change).
+  Image<std::uint8_t> changed;
 };
 
 // Throws Error(kIo) naming the file.

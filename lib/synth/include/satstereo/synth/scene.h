@@ -110,6 +110,11 @@ struct Scene {
   void UpdateHeightRange();
 };
 
+// The scene before its construction site was built: the site's cells at the ground's height, soil,
+// labelled ground (they keep the building's object, which the renderer textures as a site). The
+// scene itself when it has no site.
+Scene UnbuiltScene(const Scene& scene);
+
 // An empty scene: `size_x_m` x `size_y_m` around (lon, lat), cells of `resolution_m` with the origin
 // on a multiple of it, ground at `ground_h_m` (ellipsoidal) labelled ground and grass.
 Scene MakeFlatScene(double center_lon_deg, double center_lat_deg, double size_x_m, double size_y_m, double resolution_m,
