@@ -1,7 +1,7 @@
 // The height uncertainty model refitted from the scenes docs/uncertainty.md names, and compared with
 // the coefficients this build compiled in (docs/uncertainty_model.json): the file is what this fit
-// gives. The scenes: the synthetic `small` city with seed 1 run as scripts/demo.sh runs it, the `tiny`
-// one with seed 1 with all its pairs, and the ZY-3 dev blocks with default settings against their
+// gives. The scenes: the synthetic `small` city with seeds 1 and 2 run as scripts/demo.sh runs it, the
+// `tiny` one with seed 1 with all its pairs, and the ZY-3 dev blocks with default settings against their
 // lidar points. With SATSTEREO_UNCERTAINTY_MODEL_OUT set, the refit is written there
 // (scripts/fit_uncertainty.sh: the fit's command). Each ZY-3 block is also scored by a model fitted
 // without it: the calibration on a block the fit did not see.
@@ -33,7 +33,8 @@ std::string Env(const char* name) {
 // protocol: registered, cropped to the run's AOI).
 UncertaintyScene SynthScene(const test::TempDir& out, const std::string& preset, int seed,
                             const std::vector<std::string>& dsm_flags) {
-  const std::string data = out.File(preset + "_data"), run = out.File(preset + "_run");
+  const std::string name = preset + std::to_string(seed);
+  const std::string data = out.File(name + "_data"), run = out.File(name + "_run");
   const auto s = test::RunCli({"synth", "--out", data, "--preset", preset, "--seed", std::to_string(seed), "-q"});
   EXPECT_EQ(s.exit_code, 0) << s.err;
   std::ifstream manifest_file(data + "/manifest.json");
@@ -90,7 +91,7 @@ TEST(UncertaintyFit, RefitGivesTheCompiledModel) {
   SATSTEREO_DATA_OR_SKIP(root, "whu_tlc_dev");
   test::TempDir out;
   std::vector<UncertaintyScene> scenes;
-  scenes.push_back(SynthScene(out, "small", 1, {"--max-pairs", "6", "--fill-holes"}));
+  for (const int seed : {1, 2}) scenes.push_back(SynthScene(out, "small", seed, {"--max-pairs", "6", "--fill-holes"}));
   scenes.push_back(SynthScene(out, "tiny", 1, {"--fill-holes"}));
   for (const char* block : kZy3Blocks) scenes.push_back(Zy3Scene(out, root, block));
   for (const UncertaintyScene& s : scenes) ASSERT_GT(s.samples.size(), 10000u) << s.name;
@@ -122,7 +123,7 @@ TEST(UncertaintyFit, RefitGivesTheCompiledModel) {
   EXPECT_EQ(compiled.fitted_on, names);
 
   // Each ZY-3 block by a model fitted without it.
-  for (std::size_t left_out = 2; left_out < scenes.size(); ++left_out) {
+  for (std::size_t left_out = scenes.size() - kZy3Blocks.size(); left_out < scenes.size(); ++left_out) {
     std::vector<UncertaintyScene> others;
     for (std::size_t k = 0; k < scenes.size(); ++k) {
       if (k != left_out) others.push_back(scenes[k]);

@@ -23,6 +23,7 @@ TEST(HeightUncertainty, FeaturesOfACell) {
   EXPECT_EQ(x[4] + x[5] + x[6] + x[8], 0);
   EXPECT_EQ(x[7], 1);  // building
   EXPECT_NEAR(x[9], std::log(2.0), 1e-12);
+  EXPECT_NEAR(x[10], std::log(kUncertaintyOffsetM), 1e-12);  // no relief given
   // Filled: no spread, no points; from the neighbours: no points of its own.
   const UncertaintyFeatures filled = CellUncertaintyFeatures({0, 0, std::nanf(""), 2, true}, 0.5);
   EXPECT_NEAR(filled[1], std::log(kUncertaintyOffsetM), 1e-12);
@@ -47,8 +48,8 @@ TEST(HeightUncertainty, TheCompiledModelHasItsProvenance) {
 
 TEST(HeightUncertainty, RefusesAModelOfOtherFeatures) {
   const std::string good = R"({"offset_m": 0.05, "features": ["intercept", "log_spread", "inverse_pairs",
-    "log_points", "filled", "neighbours", "vegetation", "building", "water", "log_resolution"],
-    "bound68": [0,0,0,0,0,0,0,0,0,0], "bound90": [1,0,0,0,0,0,0,0,0,0],
+    "log_points", "filled", "neighbours", "vegetation", "building", "water", "log_resolution", "log_relief"],
+    "bound68": [0,0,0,0,0,0,0,0,0,0,0], "bound90": [1,0,0,0,0,0,0,0,0,0,0],
     "provenance": {"scenes": ["a"], "commit": "c", "command": "x"}})";
   const HeightUncertaintyModel m = HeightUncertaintyModel::FromJsonText(good);
   EXPECT_FLOAT_EQ(HeightUncertaintyModel::Bound(m.bound68, CellUncertaintyFeatures({1, 1, 0, 0, false}, 0.5)),
@@ -94,8 +95,10 @@ TEST(HeightUncertainty, EveryCellWithAHeightGetsItsBounds) {
         EXPECT_TRUE(std::isnan(r.bound68(col, row)) && std::isnan(r.bound90(col, row)));
         continue;
       }
-      const UncertaintyFeatures x = CellUncertaintyFeatures(
-          {r.count(col, row), r.pairs(col, row), r.mad(col, row), r.labels(col, row), false}, 1.0);
+      const UncertaintyFeatures x =
+          CellUncertaintyFeatures({r.count(col, row), r.pairs(col, row), r.mad(col, row), r.labels(col, row), false,
+                                   CellRelief(r.dsm.view(), col, row)},
+                                  1.0);
       EXPECT_EQ(r.bound68(col, row), HeightUncertaintyModel::Bound(m.bound68, x));
       EXPECT_GE(r.bound90(col, row), r.bound68(col, row));
     }

@@ -55,7 +55,8 @@ float RunCells::At(double easting_m, double northing_m, UncertaintySample* sampl
   const int x = static_cast<int>(c), y = static_cast<int>(r);
   const float height = dsm_(x, y);
   if (std::isnan(height)) return kNaN;
-  const FusedCell cell{points_(x, y), pairs_(x, y), spread_(x, y), labels_(x, y), filled_(x, y) == 1};
+  const FusedCell cell{points_(x, y), pairs_(x, y),       spread_(x, y),
+                       labels_(x, y), filled_(x, y) == 1, CellRelief(dsm_.view(), x, y)};
   sample->features = CellUncertaintyFeatures(cell, resolution_m());
   sample->bound68_m = bound68_(x, y);
   sample->bound90_m = bound90_(x, y);

@@ -662,8 +662,10 @@ std::int64_t FilterGround(const FusionGrid& grid, const FusionOptions& options, 
 int TileHalo(const FusionGrid& grid, const FusionOptions& options) {
   // The opening of the changes reads up to twice its radius away.
   const int change_halo = options.change_policy != ChangePolicy::kMedian ? 2 * (options.change_min_side_cells / 2) : 0;
-  const int used_halo =
-      (options.fill_holes ? options.max_hole_cells : 0) + (UsesNeighbourCells(options) ? 1 : 0) + change_halo;
+  // The bounds read each cell's 8 neighbours (CellRelief), as the neighbour tile makes them: one cell more.
+  const int bounds_halo = 1;
+  const int used_halo = (options.fill_holes ? options.max_hole_cells : 0) + (UsesNeighbourCells(options) ? 1 : 0) +
+                        change_halo + bounds_halo;
   return used_halo + GroundFilterHalo(grid, options);
 }
 
@@ -696,27 +698,26 @@ FusedRasters FuseWindow(const FusionGrid& grid, const CellWindow& tile, const st
     DropChangeOnlySamples(NoChanges(binned), &binned);
   }
   FusedRasters r = Reduce(binned, options, changes ? &*changes : nullptr);
+  if (options.fill_holes) FillHoles(&r, options.max_hole_cells);
+  // Over the window: a cell's relief reads its neighbours, the halo's too.
+  AddHeightBounds(HeightUncertaintyModel::Fitted(), grid.resolution_m, &r);
   FusedRasters out;
-  if (halo == 0) {
-    out = std::move(r);
-  } else {
-    if (options.fill_holes) FillHoles(&r, options.max_hole_cells);
-    const int dx = tile.col0 - wide.col0, dy = tile.row0 - wide.row0;
-    out.col0 = tile.col0;
-    out.row0 = tile.row0;
-    CopyInto(r.dsm, dx, dy, tile.width, tile.height, &out.dsm);
-    CopyInto(r.labels, dx, dy, tile.width, tile.height, &out.labels);
-    CopyInto(r.count, dx, dy, tile.width, tile.height, &out.count);
-    CopyInto(r.pairs, dx, dy, tile.width, tile.height, &out.pairs);
-    CopyInto(r.mad, dx, dy, tile.width, tile.height, &out.mad);
-    CopyInto(r.ortho, dx, dy, tile.width, tile.height, &out.ortho);
-    CopyInto(r.filled, dx, dy, tile.width, tile.height, &out.filled);
-    CopyInto(r.change, dx, dy, tile.width, tile.height, &out.change);
-  }
+  const int dx = tile.col0 - wide.col0, dy = tile.row0 - wide.row0;
+  out.col0 = tile.col0;
+  out.row0 = tile.row0;
+  CopyInto(r.dsm, dx, dy, tile.width, tile.height, &out.dsm);
+  CopyInto(r.labels, dx, dy, tile.width, tile.height, &out.labels);
+  CopyInto(r.count, dx, dy, tile.width, tile.height, &out.count);
+  CopyInto(r.pairs, dx, dy, tile.width, tile.height, &out.pairs);
+  CopyInto(r.mad, dx, dy, tile.width, tile.height, &out.mad);
+  CopyInto(r.ortho, dx, dy, tile.width, tile.height, &out.ortho);
+  CopyInto(r.filled, dx, dy, tile.width, tile.height, &out.filled);
+  CopyInto(r.change, dx, dy, tile.width, tile.height, &out.change);
+  CopyInto(r.bound68, dx, dy, tile.width, tile.height, &out.bound68);
+  CopyInto(r.bound90, dx, dy, tile.width, tile.height, &out.bound90);
   for (int y = 0; y < tile.height; ++y) {
     for (int x = 0; x < tile.width; ++x) *points += out.count(x, y);
   }
-  AddHeightBounds(HeightUncertaintyModel::Fitted(), grid.resolution_m, &out);
   if (options.max_uncertainty_m > 0) {
     // The bounds stay: they say why the cell was emptied.
     for (int y = 0; y < tile.height; ++y) {

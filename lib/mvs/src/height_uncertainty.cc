@@ -13,8 +13,8 @@ namespace satstereo {
 extern const char* const kUncertaintyModelJson;
 
 const std::array<const char*, kUncertaintyFeatures> kUncertaintyFeatureNames = {
-    "intercept",  "log_spread", "inverse_pairs", "log_points", "filled",
-    "neighbours", "vegetation", "building",      "water",      "log_resolution"};
+    "intercept",  "log_spread", "inverse_pairs", "log_points",     "filled",    "neighbours",
+    "vegetation", "building",   "water",         "log_resolution", "log_relief"};
 
 UncertaintyFeatures CellUncertaintyFeatures(const FusedCell& cell, double resolution_m) {
   const double spread = std::isfinite(cell.spread_m) ? cell.spread_m : 0.0;
@@ -29,7 +29,22 @@ UncertaintyFeatures CellUncertaintyFeatures(const FusedCell& cell, double resolu
   x[7] = cell.label == 6 ? 1 : 0;  // building
   x[8] = cell.label == 9 ? 1 : 0;  // water
   x[9] = std::log(resolution_m / 0.5);
+  x[10] = std::log((std::isfinite(cell.relief_m) ? cell.relief_m : 0.0) + kUncertaintyOffsetM);
   return x;
+}
+
+float CellRelief(ImageView<const float> dsm, int x, int y) {
+  const float h = dsm(x, y);
+  float relief = 0;
+  for (int dy = -1; dy <= 1; ++dy) {
+    for (int dx = -1; dx <= 1; ++dx) {
+      const int xx = x + dx, yy = y + dy;
+      if ((dx == 0 && dy == 0) || xx < 0 || yy < 0 || xx >= dsm.width || yy >= dsm.height) continue;
+      const float n = dsm(xx, yy);
+      if (std::isfinite(n)) relief = std::max(relief, std::abs(n - h));
+    }
+  }
+  return relief;
 }
 
 float HeightUncertaintyModel::Bound(const UncertaintyFeatures& b, const UncertaintyFeatures& x) {
@@ -88,7 +103,8 @@ void AddHeightBounds(const HeightUncertaintyModel& model, double resolution_m, F
         r->bound90(x, y) = kNaN;
         continue;
       }
-      const FusedCell cell{r->count(x, y), r->pairs(x, y), r->mad(x, y), r->labels(x, y), r->filled(x, y) != 0};
+      const FusedCell cell{r->count(x, y),  r->pairs(x, y),       r->mad(x, y),
+                           r->labels(x, y), r->filled(x, y) != 0, CellRelief(r->dsm.view(), x, y)};
       const UncertaintyFeatures f = CellUncertaintyFeatures(cell, resolution_m);
       r->bound68(x, y) = HeightUncertaintyModel::Bound(model.bound68, f);
       // Two quantiles fitted apart may cross where the data are thin: the 90 % bound is never the lower.

@@ -2,7 +2,8 @@
 
 // Bounds of a fused cell's height error: the 68 % and 90 % quantiles of |height error| predicted from
 // what the run knows of the cell (how far its points agree, how many pairs and points it has, whether
-// its height was filled or taken from its neighbours, its label) and the grid's resolution. Each
+// its height was filled or taken from its neighbours, its label, how far its height stands from its
+// neighbours': an edge) and the grid's resolution. Each
 // bound is a linear quantile regression in log space, log(bound + kUncertaintyOffsetM) = features .
 // coefficients, fitted once on scenes with truth (docs/uncertainty.md says which, and how to refit);
 // the coefficients are data, docs/uncertainty_model.json, compiled in. The features come from the
@@ -17,7 +18,7 @@
 
 namespace satstereo {
 
-inline constexpr int kUncertaintyFeatures = 10;
+inline constexpr int kUncertaintyFeatures = 11;
 using UncertaintyFeatures = std::array<double, kUncertaintyFeatures>;
 // The features' names, as docs/uncertainty_model.json lists the coefficients.
 extern const std::array<const char*, kUncertaintyFeatures> kUncertaintyFeatureNames;
@@ -31,10 +32,15 @@ struct FusedCell {
   float spread_m = 0;      // spread.tif, NaN when filled
   std::uint8_t label = 0;  // labels.tif, kNoLabel without labels
   bool filled = false;     // filled.tif
+  float relief_m = 0;      // the largest |height - a neighbour's height| of its 8 neighbours with one (0: none)
 };
 
+// FusedCell::relief_m of cell (x, y) of a DSM window (NaN: no height).
+float CellRelief(ImageView<const float> dsm, int x, int y);
+
 // The features of a cell on a grid of `resolution_m`: 1, log(spread + offset), 1 / pairs,
-// log(points), filled, from its neighbours, vegetation, building, water, log(resolution / 0.5 m).
+// log(points), filled, from its neighbours, vegetation, building, water, log(resolution / 0.5 m),
+// log(relief + offset).
 UncertaintyFeatures CellUncertaintyFeatures(const FusedCell& cell, double resolution_m);
 
 struct HeightUncertaintyModel {
@@ -52,7 +58,8 @@ struct HeightUncertaintyModel {
 };
 
 // Sets bound68 and bound90 of every cell of `rasters` with a height (NaN elsewhere); bound90 is at
-// least bound68 (two quantiles fitted apart may cross where the data are thin).
+// least bound68 (two quantiles fitted apart may cross where the data are thin). The relief of a cell on
+// the window's edge sees only the neighbours inside it: fusion gives the window a halo.
 void AddHeightBounds(const HeightUncertaintyModel& model, double resolution_m, FusedRasters* rasters);
 
 }  // namespace satstereo
