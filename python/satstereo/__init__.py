@@ -126,10 +126,10 @@ def triangulate(disparity: Array, left_rpc: Rpc, right_rpc: Rpc, rectified: Mapp
 @_with_doc(_core.fuse)
 def fuse(clouds: Sequence[Mapping[str, Any]], resolution: float = 0.5,
          options: Union[FusionOptions, Mapping[str, Any], None] = None, *, epsg: int = 0,
-         bounds: Optional[Sequence[float]] = None, pair_days: Sequence[float] = (), progress: Progress = None,
-         **kwargs: Any) -> dict[str, Any]:
-    return _core.fuse(list(clouds), resolution, epsg=epsg, bounds=bounds, pair_days=list(pair_days), progress=progress,
-                      **_options.merged(FusionOptions, options, kwargs))
+         bounds: Optional[Sequence[float]] = None, pair_days: Sequence[float] = (),
+         pair_angles: Sequence[float] = (), progress: Progress = None, **kwargs: Any) -> dict[str, Any]:
+    return _core.fuse(list(clouds), resolution, epsg=epsg, bounds=bounds, pair_days=list(pair_days),
+                      pair_angles=list(pair_angles), progress=progress, **_options.merged(FusionOptions, options, kwargs))
 
 
 @_with_doc(_core.select_pairs)

@@ -130,7 +130,8 @@ void BindMvs(py::module_& m) {
   m.def(
       "fuse",
       [](const py::list& clouds, double resolution, int epsg, const std::optional<std::array<double, 4>>& bounds,
-         const std::vector<double>& pair_days, const py::object& progress, const py::kwargs& options) {
+         const std::vector<double>& pair_days, const std::vector<double>& pair_angles, const py::object& progress,
+         const py::kwargs& options) {
         const FusionOptions o = OptionsFrom<FusionOptions>(options, "fuse");
         if (clouds.empty()) throw Error(ErrorCategory::kInvalidInput, "fuse: no point cloud");
         std::vector<CloudChunk> chunks;
@@ -147,7 +148,8 @@ void BindMvs(py::module_& m) {
         const FusionGrid grid = MakeFusionGrid(chunks.front().cloud->crs, box, resolution);
         PyProgress p(progress);
         FusionSummary s;
-        FusedRasters r = WithoutGil(&p, [&] { return FuseInMemory(grid, chunks, o, &s, p.progress(), pair_days); });
+        const FusionPairs pairs{pair_days, pair_angles};
+        FusedRasters r = WithoutGil(&p, [&] { return FuseInMemory(grid, chunks, o, &s, p.progress(), pairs); });
         py::dict d;
         d["dsm"] = ArrayOf(std::move(r.dsm));
         d["labels"] = ArrayOf(std::move(r.labels));
@@ -165,11 +167,13 @@ void BindMvs(py::module_& m) {
         return d;
       },
       py::arg("clouds"), py::arg("resolution") = 0.5, py::kw_only(), py::arg("epsg") = 0,
-      py::arg("bounds") = py::none(), py::arg("pair_days") = std::vector<double>{}, py::arg("progress") = py::none(),
+      py::arg("bounds") = py::none(), py::arg("pair_days") = std::vector<double>{},
+      py::arg("pair_angles") = std::vector<double>{}, py::arg("progress") = py::none(),
       "Median fusion of point clouds (triangulate's dicts, one CRS) onto a north-up grid of `resolution` metres "
       "whose corners are multiples of it, over bounds (e_min, n_min, e_max, n_max; default: the clouds'). "
-      "pair_days: each pair's date by pair id (UTC days since 1970, NaN unknown), for change_policy. Keyword "
-      "arguments: FusionOptions' fields. Returns {dsm (float32, NaN empty), labels (uint8, 0 empty), count, pairs, "
+      "pair_days: each pair's date by pair id (UTC days since 1970, NaN unknown), for change_policy; pair_angles: "
+      "each pair's intersection angle (degrees), for the height bounds. Keyword arguments: FusionOptions' fields. "
+      "Returns {dsm (float32, NaN empty), labels (uint8, 0 empty), count, pairs, "
       "spread, ortho, filled, bound68 and bound90 (float32: the 68 % and 90 % bounds of |height error|, metres, NaN "
       "empty), change (uint32: YYYYMMDD of a change between the dates, 0 none), geotransform (GDAL's), crs, "
       "summary}.");

@@ -49,8 +49,9 @@ Scene MakeScene(int b0, int b1, const std::vector<int>& high, int block_cols = -
 }
 
 // Pairs 0 and 1 in 2015, pairs 2 and 3 in 2016.
-const PairDays kDays = {DaysSinceEpoch(2015, 3, 1), DaysSinceEpoch(2015, 6, 1), DaysSinceEpoch(2016, 4, 1),
-                        DaysSinceEpoch(2016, 9, 1)};
+const FusionPairs kDays = {
+    {DaysSinceEpoch(2015, 3, 1), DaysSinceEpoch(2015, 6, 1), DaysSinceEpoch(2016, 4, 1), DaysSinceEpoch(2016, 9, 1)},
+    {}};
 
 FusionOptions Plain(ChangePolicy policy) {
   FusionOptions o;
@@ -115,8 +116,8 @@ TEST(ChangeFusion, NoChangeWhereTheGroupsDoNotSplitByDateOrWithoutDates) {
   const Scene dated = MakeScene(10, 30, {2, 3});
   FuseInMemory(dated.grid, {InMemoryChunk(dated.cloud)}, Plain(ChangePolicy::kLatest), &summary);
   EXPECT_EQ(summary.cells_changed, 0);  // no pair dates
-  PairDays unknown = kDays;
-  unknown[3] = std::numeric_limits<double>::quiet_NaN();  // pair 3 undated: one pair left on its side
+  FusionPairs unknown = kDays;
+  unknown.days[3] = std::numeric_limits<double>::quiet_NaN();  // pair 3 undated: one pair left on its side
   FusionOptions two = Plain(ChangePolicy::kLatest);
   two.change_min_pairs = 2;
   FuseInMemory(dated.grid, {InMemoryChunk(dated.cloud)}, two, &summary, {}, unknown);

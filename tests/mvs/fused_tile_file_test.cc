@@ -30,6 +30,7 @@ FusedTileFile Sample() {
   r.bound68 = Image<float>(w, h);
   r.bound90 = Image<float>(w, h);
   r.change = Image<std::uint32_t>(w, h);
+  r.base_to_height = Image<float>(w, h);
   for (int y = 0; y < h; ++y) {
     for (int x = 0; x < w; ++x) {
       r.dsm(x, y) = (x + y) % 7 == 0 ? std::numeric_limits<float>::quiet_NaN() : 100.0f + 0.37f * x - 0.11f * y;
@@ -42,6 +43,7 @@ FusedTileFile Sample() {
       r.bound68(x, y) = std::isnan(r.dsm(x, y)) ? std::numeric_limits<float>::quiet_NaN() : 0.1f * y;
       r.bound90(x, y) = std::isnan(r.dsm(x, y)) ? std::numeric_limits<float>::quiet_NaN() : 0.3f * y;
       r.change(x, y) = x == 5 ? 20160101u + static_cast<std::uint32_t>(y) : 0u;
+      r.base_to_height(x, y) = 0.2f + 0.01f * x;
     }
   }
   f.counts = {123456789012LL, 5, 6, 7, 8, 9, 10};
@@ -73,6 +75,7 @@ TEST(FusedTileFile, RoundTripsToTheBit) {
   EXPECT_TRUE(test::BitIdentical(a.rasters.bound68, b.rasters.bound68));
   EXPECT_TRUE(test::BitIdentical(a.rasters.bound90, b.rasters.bound90));
   EXPECT_TRUE(test::BitIdentical(a.rasters.change, b.rasters.change));
+  EXPECT_TRUE(test::BitIdentical(a.rasters.base_to_height, b.rasters.base_to_height));
   // Nothing but the file is left in the folder.
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir.path()), {}), 1);
 }

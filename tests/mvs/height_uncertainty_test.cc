@@ -48,8 +48,8 @@ TEST(HeightUncertainty, TheCompiledModelHasItsProvenance) {
 
 TEST(HeightUncertainty, RefusesAModelOfOtherFeatures) {
   const std::string good = R"({"offset_m": 0.05, "features": ["intercept", "log_spread", "inverse_pairs",
-    "log_points", "filled", "neighbours", "vegetation", "building", "water", "log_resolution", "log_relief"],
-    "bound68": [0,0,0,0,0,0,0,0,0,0,0], "bound90": [1,0,0,0,0,0,0,0,0,0,0],
+    "log_points", "filled", "neighbours", "vegetation", "building", "water", "log_resolution", "log_relief", "log_inverse_base_to_height"],
+    "bound68": [0,0,0,0,0,0,0,0,0,0,0,0], "bound90": [1,0,0,0,0,0,0,0,0,0,0,0],
     "provenance": {"scenes": ["a"], "commit": "c", "command": "x"}})";
   const HeightUncertaintyModel m = HeightUncertaintyModel::FromJsonText(good);
   EXPECT_FLOAT_EQ(HeightUncertaintyModel::Bound(m.bound68, CellUncertaintyFeatures({1, 1, 0, 0, false}, 0.5)),

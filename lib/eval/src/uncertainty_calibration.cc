@@ -10,6 +10,7 @@
 #include "satstereo/core/order_statistics.h"
 #include "satstereo/geo/crs.h"
 #include "satstereo/io/raster_dataset.h"
+#include "satstereo/mvs/fused_tile_file.h"
 
 namespace satstereo {
 
@@ -17,13 +18,16 @@ namespace {
 
 constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
 
+// `tile` pasted into `grid` at its place; false when it does not fit.
 template <typename T>
-Image<T> ReadBand(const std::string& path, int band, int width, int height) {
-  const RasterDataset file(path);
-  if (file.width() != width || file.height() != height) {
-    throw Error(ErrorCategory::kInvalidInput, path + ": not the size of the run's dsm.tif");
+bool Paste(const Image<T>& tile, int col0, int row0, Image<T>* grid) {
+  if (col0 < 0 || row0 < 0 || col0 + tile.width() > grid->width() || row0 + tile.height() > grid->height()) {
+    return false;
   }
-  return file.Read<T>(band, {0, 0, width, height});
+  for (int y = 0; y < tile.height(); ++y) {
+    for (int x = 0; x < tile.width(); ++x) (*grid)(col0 + x, row0 + y) = tile(x, y);
+  }
+  return true;
 }
 
 }  // namespace
@@ -36,16 +40,35 @@ RunCells::RunCells(const std::string& run_dir) {
   geotransform_ = *g;
   const int w = dsm.width(), h = dsm.height();
   dsm_ = dsm.Read<float>(1, {0, 0, w, h});
-  spread_ = ReadBand<float>((dir / "spread.tif").string(), 1, w, h);
-  bound68_ = ReadBand<float>((dir / "uncertainty.tif").string(), 1, w, h);
-  bound90_ = ReadBand<float>((dir / "uncertainty.tif").string(), 2, w, h);
-  points_ = ReadBand<std::uint16_t>((dir / "count.tif").string(), 1, w, h);
-  pairs_ = ReadBand<std::uint16_t>((dir / "count.tif").string(), 2, w, h);
-  labels_ = std::filesystem::exists(dir / "labels.tif") ? ReadBand<std::uint8_t>((dir / "labels.tif").string(), 1, w, h)
-                                                        : Image<std::uint8_t>(w, h, kNoLabel);
-  // filled.tif: 1 filled, 0 measured, 255 no height; without it nothing was filled.
-  filled_ = std::filesystem::exists(dir / "filled.tif") ? ReadBand<std::uint8_t>((dir / "filled.tif").string(), 1, w, h)
-                                                        : Image<std::uint8_t>(w, h, 0);
+  FusedRasters& f = fused_;
+  f.dsm = Image<float>(w, h, kNaN);
+  f.labels = Image<std::uint8_t>(w, h, kNoLabel);
+  f.count = Image<std::uint16_t>(w, h, 0);
+  f.pairs = Image<std::uint8_t>(w, h, 0);
+  f.mad = Image<float>(w, h, kNaN);
+  f.filled = Image<std::uint8_t>(w, h, 0);
+  f.bound68 = Image<float>(w, h, kNaN);
+  f.bound90 = Image<float>(w, h, kNaN);
+  f.base_to_height = Image<float>(w, h, kNaN);
+  std::error_code ec;
+  int tiles = 0;
+  FusedTileFile tile;
+  for (const auto& entry : std::filesystem::directory_iterator(dir / "fused", ec)) {
+    if (entry.path().extension() != ".tile") continue;
+    ReadFusedTileFile(entry.path().string(), &tile);
+    const FusedRasters& t = tile.rasters;
+    const bool fits = Paste(t.dsm, t.col0, t.row0, &f.dsm) && Paste(t.labels, t.col0, t.row0, &f.labels) &&
+                      Paste(t.count, t.col0, t.row0, &f.count) && Paste(t.pairs, t.col0, t.row0, &f.pairs) &&
+                      Paste(t.mad, t.col0, t.row0, &f.mad) && Paste(t.filled, t.col0, t.row0, &f.filled) &&
+                      Paste(t.bound68, t.col0, t.row0, &f.bound68) && Paste(t.bound90, t.col0, t.row0, &f.bound90) &&
+                      Paste(t.base_to_height, t.col0, t.row0, &f.base_to_height);
+    if (!fits) throw Error(ErrorCategory::kInvalidInput, entry.path().string() + ": outside the grid of " + dsm.path());
+    ++tiles;
+  }
+  if (tiles == 0) {
+    throw Error(ErrorCategory::kIo,
+                (dir / "fused").string() + ": no fused tile (the features are fusion's own rasters)");
+  }
 }
 
 float RunCells::At(double easting_m, double northing_m, UncertaintySample* sample) const {
@@ -54,12 +77,14 @@ float RunCells::At(double easting_m, double northing_m, UncertaintySample* sampl
   if (!(c >= 0 && r >= 0 && c < dsm_.width() && r < dsm_.height())) return kNaN;
   const int x = static_cast<int>(c), y = static_cast<int>(r);
   const float height = dsm_(x, y);
-  if (std::isnan(height)) return kNaN;
-  const FusedCell cell{points_(x, y), pairs_(x, y),       spread_(x, y),
-                       labels_(x, y), filled_(x, y) == 1, CellRelief(dsm_.view(), x, y)};
+  if (std::isnan(height) || std::isnan(fused_.dsm(x, y))) return kNaN;
+  const FusedRasters& f = fused_;
+  const FusedCell cell{f.count(x, y),         f.pairs(x, y),       f.mad(x, y),
+                       f.labels(x, y),        f.filled(x, y) != 0, CellRelief(f.dsm.view(), x, y),
+                       f.base_to_height(x, y)};
   sample->features = CellUncertaintyFeatures(cell, resolution_m());
-  sample->bound68_m = bound68_(x, y);
-  sample->bound90_m = bound90_(x, y);
+  sample->bound68_m = f.bound68(x, y);
+  sample->bound90_m = f.bound90(x, y);
   return height;
 }
 

@@ -49,12 +49,12 @@ template <typename T>
 constexpr std::uint64_t PixelBytes(Image<T> FusedRasters::*) {
   return sizeof(T);
 }
-// The bytes of a cell in all ten rasters.
-constexpr std::uint64_t kCellBytes = PixelBytes(&FusedRasters::dsm) + PixelBytes(&FusedRasters::labels) +
-                                     PixelBytes(&FusedRasters::count) + PixelBytes(&FusedRasters::pairs) +
-                                     PixelBytes(&FusedRasters::mad) + PixelBytes(&FusedRasters::filled) +
-                                     PixelBytes(&FusedRasters::ortho) + PixelBytes(&FusedRasters::bound68) +
-                                     PixelBytes(&FusedRasters::bound90) + PixelBytes(&FusedRasters::change);
+// The bytes of a cell in all eleven rasters.
+constexpr std::uint64_t kCellBytes =
+    PixelBytes(&FusedRasters::dsm) + PixelBytes(&FusedRasters::labels) + PixelBytes(&FusedRasters::count) +
+    PixelBytes(&FusedRasters::pairs) + PixelBytes(&FusedRasters::mad) + PixelBytes(&FusedRasters::filled) +
+    PixelBytes(&FusedRasters::ortho) + PixelBytes(&FusedRasters::bound68) + PixelBytes(&FusedRasters::bound90) +
+    PixelBytes(&FusedRasters::change) + PixelBytes(&FusedRasters::base_to_height);
 
 // Opens and checks the header; nullptr when it is not a fused tile.
 File OpenHeader(const std::string& path, Header* h, std::string* key) {
@@ -99,6 +99,7 @@ void WriteFusedTileFile(const std::string& path, const FusedTileFile& tile) {
   check(r.bound68, "68 % bound");
   check(r.bound90, "90 % bound");
   check(r.change, "change");
+  check(r.base_to_height, "base-to-height");
   AtomicOutput output(path);
   {
     File f(std::fopen(output.temp_path().c_str(), "wb"));
@@ -127,6 +128,7 @@ void WriteFusedTileFile(const std::string& path, const FusedTileFile& tile) {
     WriteImage(f.get(), r.bound68, &ok);
     WriteImage(f.get(), r.bound90, &ok);
     WriteImage(f.get(), r.change, &ok);
+    WriteImage(f.get(), r.base_to_height, &ok);
     ok = ok && std::fflush(f.get()) == 0;
     if (std::fclose(f.release()) != 0) ok = false;
     if (!ok) throw Error(ErrorCategory::kIo, path + ": writing failed (disk full?)");
@@ -144,12 +146,13 @@ void ReadFusedTileFile(const std::string& path, FusedTileFile* tile) {
   tile->counts = {
       h.points_in,     h.cells_valid,           h.cells_filled, h.cells_from_neighbours, h.ground_points_dropped,
       h.cells_changed, h.cells_over_uncertainty};
-  const bool ok = ReadImage(f.get(), h.width, h.height, &r.dsm) && ReadImage(f.get(), h.width, h.height, &r.labels) &&
-                  ReadImage(f.get(), h.width, h.height, &r.count) && ReadImage(f.get(), h.width, h.height, &r.pairs) &&
-                  ReadImage(f.get(), h.width, h.height, &r.mad) && ReadImage(f.get(), h.width, h.height, &r.filled) &&
-                  ReadImage(f.get(), h.width, h.height, &r.ortho) &&
-                  ReadImage(f.get(), h.width, h.height, &r.bound68) &&
-                  ReadImage(f.get(), h.width, h.height, &r.bound90) && ReadImage(f.get(), h.width, h.height, &r.change);
+  const bool ok =
+      ReadImage(f.get(), h.width, h.height, &r.dsm) && ReadImage(f.get(), h.width, h.height, &r.labels) &&
+      ReadImage(f.get(), h.width, h.height, &r.count) && ReadImage(f.get(), h.width, h.height, &r.pairs) &&
+      ReadImage(f.get(), h.width, h.height, &r.mad) && ReadImage(f.get(), h.width, h.height, &r.filled) &&
+      ReadImage(f.get(), h.width, h.height, &r.ortho) && ReadImage(f.get(), h.width, h.height, &r.bound68) &&
+      ReadImage(f.get(), h.width, h.height, &r.bound90) && ReadImage(f.get(), h.width, h.height, &r.change) &&
+      ReadImage(f.get(), h.width, h.height, &r.base_to_height);
   if (!ok) throw Error(ErrorCategory::kIo, path + ": truncated fused tile");
 }
 

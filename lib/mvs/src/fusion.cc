@@ -7,6 +7,7 @@
 #include <limits>
 #include <map>
 #include <mutex>
+#include <numbers>
 #include <optional>
 
 #include "satstereo/core/calendar.h"
@@ -162,6 +163,7 @@ FusedRasters Allocate(const CellWindow& w) {
   out.bound68 = Image<float>(w.width, w.height, kNaN);
   out.bound90 = Image<float>(w.width, w.height, kNaN);
   out.change = Image<std::uint32_t>(w.width, w.height, 0);
+  out.base_to_height = Image<float>(w.width, w.height, kNaN);
   return out;
 }
 
@@ -233,14 +235,14 @@ struct CellChange {
 // split at the widest gap that leaves change_min_pairs on both sides; a change when that gap is at
 // least change_min_m and wider than either group, and every pair of one group is dated before every
 // pair of the other.
-void FindChange(const Sample* s, std::size_t n, const PairDays& pair_days, const FusionOptions& options,
+void FindChange(const Sample* s, std::size_t n, const FusionPairs& pairs, const FusionOptions& options,
                 std::vector<std::pair<std::uint16_t, float>>* scratch,
                 std::vector<std::pair<float, std::uint16_t>>* medians, CellChange* change) {
   change->changed = false;
   const std::size_t min_pairs = static_cast<std::size_t>(options.change_min_pairs);
   scratch->clear();
   for (std::size_t i = 0; i < n; ++i) {
-    if (s[i].pair < pair_days.size() && std::isfinite(pair_days[s[i].pair])) scratch->push_back({s[i].pair, s[i].h});
+    if (std::isfinite(pairs.Day(s[i].pair))) scratch->push_back({s[i].pair, s[i].h});
   }
   if (scratch->size() < 2 * min_pairs) return;
   std::sort(scratch->begin(), scratch->end());
@@ -265,7 +267,7 @@ void FindChange(const Sample* s, std::size_t n, const PairDays& pair_days, const
   if (!(gap >= options.change_min_m && gap > low_width && gap > high_width)) return;
   double low_first = kUnbounded, low_last = -kUnbounded, high_first = kUnbounded, high_last = -kUnbounded;
   for (std::size_t k = 0; k < p; ++k) {
-    const double day = pair_days[(*medians)[k].second];
+    const double day = pairs.Day((*medians)[k].second);
     double& first = k < split ? low_first : high_first;
     double& last = k < split ? low_last : high_last;
     first = std::min(first, day);
@@ -330,7 +332,7 @@ void OpenChanges(const CellWindow& w, int side, std::vector<std::int32_t>* index
 }
 
 // FusionOptions::change_policy over a window: each cell's own samples (FindChange), then OpenChanges.
-WindowChanges FindWindowChanges(const BinnedWindow& binned, const FusionOptions& options, const PairDays& pair_days) {
+WindowChanges FindWindowChanges(const BinnedWindow& binned, const FusionOptions& options, const FusionPairs& pairs) {
   const CellWindow& w = binned.window;
   WindowChanges out;
   out.index.assign(static_cast<std::size_t>(w.width) * w.height, -1);
@@ -341,7 +343,7 @@ WindowChanges FindWindowChanges(const BinnedWindow& binned, const FusionOptions&
   for (std::size_t k = 0; k < out.index.size(); ++k) {
     const std::size_t n = binned.offset[k + 1] - binned.offset[k];
     if (n < min_points) continue;
-    FindChange(binned.samples.data() + binned.offset[k], n, pair_days, options, &scratch, &medians, &change);
+    FindChange(binned.samples.data() + binned.offset[k], n, pairs, options, &scratch, &medians, &change);
     if (!change.changed) continue;
     out.index[k] = static_cast<std::int32_t>(out.changes.size());
     out.changes.push_back(change);
@@ -385,13 +387,13 @@ std::uint32_t YearMonthDay(double days) {
 
 // Per-cell statistics of the binned samples; with `only_pair`, of that pair's samples alone (heights only).
 // With `changes` (FindWindowChanges), the changed cells from their chosen group's samples.
-FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options, const WindowChanges* changes = nullptr,
-                    std::optional<std::uint16_t> only_pair = std::nullopt) {
+FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options, const FusionPairs& pairs = {},
+                    const WindowChanges* changes = nullptr, std::optional<std::uint16_t> only_pair = std::nullopt) {
   const CellWindow& w = binned.window;
   FusedRasters out = Allocate(w);
   const LabelSet canopy_labels(options.canopy_labels);
   std::vector<Sample> subset, gathered;
-  std::vector<float> heights, deviation, intensities;
+  std::vector<float> heights, deviation, intensities, geometry;
   std::vector<std::uint16_t> pair_ids, height_pairs;
   std::vector<std::pair<std::uint16_t, float>> agreement_scratch;
   const bool agreement = options.pair_agreement_m > 0 && !only_pair;
@@ -493,6 +495,12 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options, co
       intensities.clear();
       for (std::size_t i = 0; i < n; ++i) intensities.push_back(s[i].intensity);
       out.ortho(col, row) = static_cast<float>(MedianInPlace(&intensities));
+      geometry.clear();
+      for (std::size_t i = 0; i < n; ++i) {
+        const double bh = pairs.BaseToHeight(s[i].pair);
+        if (std::isfinite(bh)) geometry.push_back(static_cast<float>(bh));
+      }
+      if (!geometry.empty()) out.base_to_height(col, row) = static_cast<float>(MedianInPlace(&geometry));
       std::sort(pair_ids.begin(), pair_ids.end());
       const auto distinct = std::unique(pair_ids.begin(), pair_ids.end()) - pair_ids.begin();
       out.pairs(col, row) = static_cast<std::uint8_t>(std::min<std::ptrdiff_t>(distinct, 255));
@@ -683,7 +691,7 @@ double ShiftMargin(const FusionGrid& grid, const FusionOptions& options) {
 }
 
 FusedRasters FuseWindow(const FusionGrid& grid, const CellWindow& tile, const std::vector<CloudChunk>& chunks,
-                        const std::map<std::uint16_t, PairShift>& shifts, const PairDays& pair_days,
+                        const std::map<std::uint16_t, PairShift>& shifts, const FusionPairs& pairs,
                         const FusionOptions& options, std::int64_t* points, std::int64_t* ground_dropped,
                         std::int64_t* over_uncertainty) {
   const int halo = TileHalo(grid, options);
@@ -691,13 +699,13 @@ FusedRasters FuseWindow(const FusionGrid& grid, const CellWindow& tile, const st
   BinnedWindow binned = Bin(grid, wide, chunks, shifts, ShiftMargin(grid, options));
   *ground_dropped += FilterGround(grid, options, tile, &binned);
   std::optional<WindowChanges> changes;
-  if (options.change_policy != ChangePolicy::kMedian && !pair_days.empty()) {
-    changes = FindWindowChanges(binned, options, pair_days);
+  if (options.change_policy != ChangePolicy::kMedian && !pairs.days.empty()) {
+    changes = FindWindowChanges(binned, options, pairs);
     DropChangeOnlySamples(*changes, &binned);
   } else {
     DropChangeOnlySamples(NoChanges(binned), &binned);
   }
-  FusedRasters r = Reduce(binned, options, changes ? &*changes : nullptr);
+  FusedRasters r = Reduce(binned, options, pairs, changes ? &*changes : nullptr);
   if (options.fill_holes) FillHoles(&r, options.max_hole_cells);
   // Over the window: a cell's relief reads its neighbours, the halo's too.
   AddHeightBounds(HeightUncertaintyModel::Fitted(), grid.resolution_m, &r);
@@ -715,6 +723,7 @@ FusedRasters FuseWindow(const FusionGrid& grid, const CellWindow& tile, const st
   CopyInto(r.change, dx, dy, tile.width, tile.height, &out.change);
   CopyInto(r.bound68, dx, dy, tile.width, tile.height, &out.bound68);
   CopyInto(r.bound90, dx, dy, tile.width, tile.height, &out.bound90);
+  CopyInto(r.base_to_height, dx, dy, tile.width, tile.height, &out.base_to_height);
   for (int y = 0; y < tile.height; ++y) {
     for (int x = 0; x < tile.width; ++x) *points += out.count(x, y);
   }
@@ -751,7 +760,7 @@ std::vector<PairShift> RegisterPairs(const FusionGrid& grid, const std::vector<C
   pair_ids.erase(std::unique(pair_ids.begin(), pair_ids.end()), pair_ids.end());
   std::vector<PairShift> shifts;
   for (const std::uint16_t id : pair_ids) {
-    const FusedRasters own = Reduce(binned, all, nullptr, id);
+    const FusedRasters own = Reduce(binned, all, {}, nullptr, id);
     PairShift s;
     s.pair_id = id;
     for (int y = 0; y < w.height; ++y) {
@@ -825,6 +834,15 @@ FusionOptions FusionOptions::Semantic() {
   return f;
 }
 
+double FusionPairs::Day(std::uint16_t pair) const {
+  return pair < days.size() ? days[pair] : std::numeric_limits<double>::quiet_NaN();
+}
+
+double FusionPairs::BaseToHeight(std::uint16_t pair) const {
+  if (pair >= intersection_deg.size()) return std::numeric_limits<double>::quiet_NaN();
+  return 2 * std::tan(intersection_deg[pair] * std::numbers::pi / 360);
+}
+
 CloudChunk InMemoryChunk(std::shared_ptr<const PointCloud> cloud) {
   CloudChunk chunk;
   chunk.bounds = BoundsOf(*cloud);
@@ -868,7 +886,7 @@ std::vector<PairShift> RegisterPairShifts(const FusionGrid& grid, const std::vec
 }
 
 FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std::vector<CloudChunk>& chunks,
-                      const std::vector<PairShift>& shifts, const PairDays& pair_days, const FusionOptions& options,
+                      const std::vector<PairShift>& shifts, const FusionPairs& pairs, const FusionOptions& options,
                       FusedTileCounts* counts) {
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "fusion options: " + why);
@@ -878,8 +896,8 @@ FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std:
   std::map<std::uint16_t, PairShift> by_pair;
   for (const PairShift& s : shifts) by_pair[s.pair_id] = s;
   FusedTileCounts c;
-  FusedRasters fused = FuseWindow(grid, tile, chunks, by_pair, pair_days, options, &c.points_in,
-                                  &c.ground_points_dropped, &c.cells_over_uncertainty);
+  FusedRasters fused = FuseWindow(grid, tile, chunks, by_pair, pairs, options, &c.points_in, &c.ground_points_dropped,
+                                  &c.cells_over_uncertainty);
   for (int y = 0; y < tile.height; ++y) {
     for (int x = 0; x < tile.width; ++x) {
       const bool v = std::isfinite(fused.dsm(x, y));
@@ -894,7 +912,7 @@ FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std:
 }
 
 FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& chunks, const FusionOptions& options,
-                         const FusedTileSink& sink, const Progress& progress, const PairDays& pair_days) {
+                         const FusedTileSink& sink, const Progress& progress, const FusionPairs& pairs) {
   const auto start = std::chrono::steady_clock::now();
   std::string why;
   if (!options.Check(&why)) throw Error(ErrorCategory::kInvalidInput, "fusion options: " + why);
@@ -917,7 +935,7 @@ FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& 
     failure.Run([&] {
       FusedTileCounts counts;
       const FusedRasters fused =
-          FuseTile(grid, tiles[static_cast<std::size_t>(t)], chunks, summary.shifts, pair_days, options, &counts);
+          FuseTile(grid, tiles[static_cast<std::size_t>(t)], chunks, summary.shifts, pairs, options, &counts);
       std::lock_guard<std::mutex> lock(sink_mutex);
       if (failure.failed()) return;
       summary.points_in += counts.points_in;
@@ -938,7 +956,7 @@ FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& 
 }
 
 FusedRasters FuseInMemory(const FusionGrid& grid, const std::vector<CloudChunk>& chunks, const FusionOptions& options,
-                          FusionSummary* summary, const Progress& progress, const PairDays& pair_days) {
+                          FusionSummary* summary, const Progress& progress, const FusionPairs& pairs) {
   FusedRasters all = Allocate({0, 0, grid.width, grid.height});
   const auto paste = [&](const FusedRasters& tile) {
     const auto copy = [&](const auto& from, auto& to) {
@@ -956,8 +974,9 @@ FusedRasters FuseInMemory(const FusionGrid& grid, const std::vector<CloudChunk>&
     copy(tile.bound68, all.bound68);
     copy(tile.bound90, all.bound90);
     copy(tile.change, all.change);
+    copy(tile.base_to_height, all.base_to_height);
   };
-  const FusionSummary s = FuseClouds(grid, chunks, options, paste, progress, pair_days);
+  const FusionSummary s = FuseClouds(grid, chunks, options, paste, progress, pairs);
   if (summary) *summary = s;
   return all;
 }

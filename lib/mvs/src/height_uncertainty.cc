@@ -13,8 +13,8 @@ namespace satstereo {
 extern const char* const kUncertaintyModelJson;
 
 const std::array<const char*, kUncertaintyFeatures> kUncertaintyFeatureNames = {
-    "intercept",  "log_spread", "inverse_pairs", "log_points",     "filled",    "neighbours",
-    "vegetation", "building",   "water",         "log_resolution", "log_relief"};
+    "intercept",  "log_spread", "inverse_pairs", "log_points",     "filled",     "neighbours",
+    "vegetation", "building",   "water",         "log_resolution", "log_relief", "log_inverse_base_to_height"};
 
 UncertaintyFeatures CellUncertaintyFeatures(const FusedCell& cell, double resolution_m) {
   const double spread = std::isfinite(cell.spread_m) ? cell.spread_m : 0.0;
@@ -30,6 +30,7 @@ UncertaintyFeatures CellUncertaintyFeatures(const FusedCell& cell, double resolu
   x[8] = cell.label == 9 ? 1 : 0;  // water
   x[9] = std::log(resolution_m / 0.5);
   x[10] = std::log((std::isfinite(cell.relief_m) ? cell.relief_m : 0.0) + kUncertaintyOffsetM);
+  x[11] = std::isfinite(cell.base_to_height) && cell.base_to_height > 0 ? std::log(0.5 / cell.base_to_height) : 0.0;
   return x;
 }
 
@@ -103,8 +104,14 @@ void AddHeightBounds(const HeightUncertaintyModel& model, double resolution_m, F
         r->bound90(x, y) = kNaN;
         continue;
       }
-      const FusedCell cell{r->count(x, y),  r->pairs(x, y),       r->mad(x, y),
-                           r->labels(x, y), r->filled(x, y) != 0, CellRelief(r->dsm.view(), x, y)};
+      const float bh = r->base_to_height.empty() ? kNaN : r->base_to_height(x, y);
+      const FusedCell cell{r->count(x, y),
+                           r->pairs(x, y),
+                           r->mad(x, y),
+                           r->labels(x, y),
+                           r->filled(x, y) != 0,
+                           CellRelief(r->dsm.view(), x, y),
+                           bh};
       const UncertaintyFeatures f = CellUncertaintyFeatures(cell, resolution_m);
       r->bound68(x, y) = HeightUncertaintyModel::Bound(model.bound68, f);
       // Two quantiles fitted apart may cross where the data are thin: the 90 % bound is never the lower.

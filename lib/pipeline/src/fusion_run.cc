@@ -183,7 +183,7 @@ FuseTilesSummary FuseTiles(const RunPlan& plan, const std::string& run_dir, cons
   fs::create_directories(fused / ".locks", ec);
   if (ec) throw Error(ErrorCategory::kIo, fused.string() + ": cannot create: " + ec.message());
   const std::vector<PairShift> shifts = Shifts(plan, run_dir);
-  const PairDays pair_days = PlannedPairDays(plan);
+  const FusionPairs pairs = PlannedFusionPairs(plan);
 
   FuseTilesSummary summary;
   summary.selected = static_cast<int>(ids.size());
@@ -213,7 +213,7 @@ FuseTilesSummary FuseTiles(const RunPlan& plan, const std::string& run_dir, cons
         FusedTileFile file;
         file.key = key;
         file.rasters = FuseTile(plan.grid, CellWindow{tile.col0, tile.row0, tile.width, tile.height}, chunks, shifts,
-                                pair_days, plan.config.fusion, &file.counts);
+                                pairs, plan.config.fusion, &file.counts);
         WriteFusedTileFile(path, file);
         counts = file.counts;
       }

@@ -490,14 +490,15 @@ void PlanFusionTiles(RunPlan* plan) {
 
 }  // namespace
 
-PairDays PlannedPairDays(const RunPlan& plan) {
-  PairDays days;
+FusionPairs PlannedFusionPairs(const RunPlan& plan) {
+  FusionPairs pairs;
   for (const PlannedPair& pair : plan.pairs) {
     const auto first = pair.dates[0] ? DaysOfIsoDateTime(*pair.dates[0]) : std::nullopt;
     const auto second = pair.dates[1] ? DaysOfIsoDateTime(*pair.dates[1]) : std::nullopt;
-    days.push_back(first && second ? 0.5 * (*first + *second) : std::numeric_limits<double>::quiet_NaN());
+    pairs.days.push_back(first && second ? 0.5 * (*first + *second) : std::numeric_limits<double>::quiet_NaN());
+    pairs.intersection_deg.push_back(pair.figures.intersection_deg);
   }
-  return days;
+  return pairs;
 }
 
 std::array<double, 2> NeighbourHeights(const RunPlan& plan, const std::array<double, 4>& box) {

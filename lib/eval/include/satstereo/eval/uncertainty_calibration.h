@@ -25,11 +25,12 @@ struct UncertaintySample {
   float bound68_m = 0, bound90_m = 0;  // the run's uncertainty.tif
 };
 
-// A finished run's fused rasters (dsm, count, spread, labels, filled, uncertainty), read whole, looked
-// up at ground points of the run's CRS (nearest cell).
+// A finished run's cells, looked up at ground points of the run's CRS (nearest cell): the heights of
+// its dsm.tif, the features and bounds of its fused tiles (fused/*.tile: fusion's own rasters, before
+// the finish levels flat regions or converts heights), read whole.
 class RunCells {
  public:
-  // Throws Error(kIo) naming a missing or unreadable file of the run.
+  // Throws Error(kIo) naming a missing or unreadable file of the run, or a run without fused tiles.
   explicit RunCells(const std::string& run_dir);
   double resolution_m() const { return geotransform_[1]; }
   // The run's height at (easting, northing), NaN outside the grid or where it has none; with a
@@ -38,9 +39,8 @@ class RunCells {
 
  private:
   std::array<double, 6> geotransform_{};
-  Image<float> dsm_, spread_, bound68_, bound90_;
-  Image<std::uint16_t> points_, pairs_;
-  Image<std::uint8_t> labels_, filled_;
+  Image<float> dsm_;    // dsm.tif
+  FusedRasters fused_;  // the fused tiles, on the whole grid
 };
 
 // The samples of a run against a truth DSM by `eval dsm`'s protocol (EvaluateDsmFiles: reprojected

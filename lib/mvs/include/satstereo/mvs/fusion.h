@@ -227,6 +227,9 @@ struct FusedRasters {
   // YYYYMMDD of the first pair that sees the latest group of a changed cell, 0 where none (only with a
   // change_policy other than median).
   Image<std::uint32_t> change;
+  // The median base-to-height ratio (FusionPairs::BaseToHeight) of the pairs of the cell's points, NaN
+  // where unknown or empty: the bounds' geometry.
+  Image<float> base_to_height;
 };
 
 struct FusionSummary {
@@ -309,14 +312,22 @@ struct FusedTileCounts {
   }
 };
 
-// The acquisition of each pair, by pair id: UTC days since 1970 (NaN: unknown), the mean of its two
-// views'. A change needs the dates of its pairs (FusionOptions::change_policy).
-using PairDays = std::vector<double>;
+// What fusion knows of each pair, by pair id (a shorter list: the others unknown).
+struct FusionPairs {
+  // Acquisition, UTC days since 1970, the mean of its two views' (NaN: unknown). A change needs the
+  // dates of its pairs (FusionOptions::change_policy).
+  std::vector<double> days;
+  // The angle between its two rays at the AOI's centre (NaN: unknown): the height bounds' geometry.
+  std::vector<double> intersection_deg;
+  double Day(std::uint16_t pair) const;
+  // 2 tan(angle / 2), NaN when unknown.
+  double BaseToHeight(std::uint16_t pair) const;
+};
 
 // One output tile of FuseClouds, the same to the bit (the pairs moved by `shifts`, those of
 // RegisterPairShifts). Throws as FuseClouds.
 FusedRasters FuseTile(const FusionGrid& grid, const CellWindow& tile, const std::vector<CloudChunk>& chunks,
-                      const std::vector<PairShift>& shifts, const PairDays& pair_days, const FusionOptions& options,
+                      const std::vector<PairShift>& shifts, const FusionPairs& pairs, const FusionOptions& options,
                       FusedTileCounts* counts = nullptr);
 
 // Called once per finished output tile, one call at a time.
@@ -326,11 +337,11 @@ using FusedTileSink = std::function<void(const FusedRasters& tile)>;
 // depend on the order of the chunks nor on the thread count. Throws Error(kInvalidInput) for bad
 // options or a chunk of another CRS, Error(kCancelled) when the progress callback asks.
 FusionSummary FuseClouds(const FusionGrid& grid, const std::vector<CloudChunk>& chunks, const FusionOptions& options,
-                         const FusedTileSink& sink, const Progress& progress = {}, const PairDays& pair_days = {});
+                         const FusedTileSink& sink, const Progress& progress = {}, const FusionPairs& pairs = {});
 
 // The same into whole-grid rasters.
 FusedRasters FuseInMemory(const FusionGrid& grid, const std::vector<CloudChunk>& chunks,
                           const FusionOptions& options = {}, FusionSummary* summary = nullptr,
-                          const Progress& progress = {}, const PairDays& pair_days = {});
+                          const Progress& progress = {}, const FusionPairs& pairs = {});
 
 }  // namespace satstereo

@@ -3,7 +3,7 @@
 // Bounds of a fused cell's height error: the 68 % and 90 % quantiles of |height error| predicted from
 // what the run knows of the cell (how far its points agree, how many pairs and points it has, whether
 // its height was filled or taken from its neighbours, its label, how far its height stands from its
-// neighbours': an edge) and the grid's resolution. Each
+// neighbours': an edge, the base-to-height ratio of its pairs) and the grid's resolution. Each
 // bound is a linear quantile regression in log space, log(bound + kUncertaintyOffsetM) = features .
 // coefficients, fitted once on scenes with truth (docs/uncertainty.md says which, and how to refit);
 // the coefficients are data, docs/uncertainty_model.json, compiled in. The features come from the
@@ -11,6 +11,7 @@
 
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -18,7 +19,7 @@
 
 namespace satstereo {
 
-inline constexpr int kUncertaintyFeatures = 11;
+inline constexpr int kUncertaintyFeatures = 12;
 using UncertaintyFeatures = std::array<double, kUncertaintyFeatures>;
 // The features' names, as docs/uncertainty_model.json lists the coefficients.
 extern const std::array<const char*, kUncertaintyFeatures> kUncertaintyFeatureNames;
@@ -33,6 +34,7 @@ struct FusedCell {
   std::uint8_t label = 0;  // labels.tif, kNoLabel without labels
   bool filled = false;     // filled.tif
   float relief_m = 0;      // the largest |height - a neighbour's height| of its 8 neighbours with one (0: none)
+  float base_to_height = std::numeric_limits<float>::quiet_NaN();  // FusedRasters::base_to_height
 };
 
 // FusedCell::relief_m of cell (x, y) of a DSM window (NaN: no height).
@@ -40,7 +42,8 @@ float CellRelief(ImageView<const float> dsm, int x, int y);
 
 // The features of a cell on a grid of `resolution_m`: 1, log(spread + offset), 1 / pairs,
 // log(points), filled, from its neighbours, vegetation, building, water, log(resolution / 0.5 m),
-// log(relief + offset).
+// log(relief + offset), log(0.5 / base-to-height ratio) (0 when unknown): a pair's height error is its
+// disparity error over its base-to-height ratio.
 UncertaintyFeatures CellUncertaintyFeatures(const FusedCell& cell, double resolution_m);
 
 struct HeightUncertaintyModel {

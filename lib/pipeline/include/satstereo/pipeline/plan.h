@@ -220,9 +220,9 @@ struct PlanSummary {
 // heights; the plan's heights when it has no windows.
 std::array<double, 2> NeighbourHeights(const RunPlan& plan, const std::array<double, 4>& box);
 
-// Each planned pair's date for fusion's change detection (PairDays): the mean of its views' dates,
-// NaN when either is unknown.
-PairDays PlannedPairDays(const RunPlan& plan);
+// What fusion knows of the planned pairs (FusionPairs): each one's date, the mean of its views' (NaN
+// when either is unknown), and its intersection angle.
+FusionPairs PlannedFusionPairs(const RunPlan& plan);
 
 // Plans the configuration. Errors: kInvalidInput (configuration), kIo, kMissingRpc, kNoOverlap (no
 // AOI or no pair sees it), kDegenerateGeometry (no usable pair), kCancelled.
