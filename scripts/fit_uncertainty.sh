@@ -1,9 +1,9 @@
 #!/usr/bin/env bash
 # Refits the height uncertainty model (docs/uncertainty.md) on its scenes and writes
-# docs/uncertainty_model.json, which the library compiles in: the synthetic `small` city with seeds 1
-# and 2 as scripts/demo.sh runs it, the `tiny` one with seed 1, and the ZY-3 dev blocks of ../shared/data.
+# docs/uncertainty_model.json, which the library compiles in: the synthetic `small` city with seeds 1,
+# 2 and 3 as scripts/demo.sh runs it, the `tiny` one with seed 1, and the ZY-3 dev blocks of ../shared/data.
 # The fit is the e2e/uncertainty_fit test with SATSTEREO_UNCERTAINTY_MODEL_OUT set; run it on a
-# committed tree (the file records the commit), then rebuild. About 3 min here.
+# committed tree (the file records the commit), then rebuild. About 4 min here.
 # Usage: scripts/fit_uncertainty.sh [BUILD_DIR] (default build)
 set -euo pipefail
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"

@@ -1,6 +1,6 @@
 // The height uncertainty model refitted from the scenes docs/uncertainty.md names, and compared with
 // the coefficients this build compiled in (docs/uncertainty_model.json): the file is what this fit
-// gives. The scenes: the synthetic `small` city with seeds 1 and 2 run as scripts/demo.sh runs it, the
+// gives. The scenes: the synthetic `small` city with seeds 1, 2 and 3 run as scripts/demo.sh runs it, the
 // `tiny` one with seed 1 with all its pairs, and the ZY-3 dev blocks with default settings against their
 // lidar points. With SATSTEREO_UNCERTAINTY_MODEL_OUT set, the refit is written there
 // (scripts/fit_uncertainty.sh: the fit's command). Each ZY-3 block is also scored by a model fitted
@@ -91,7 +91,9 @@ TEST(UncertaintyFit, RefitGivesTheCompiledModel) {
   SATSTEREO_DATA_OR_SKIP(root, "whu_tlc_dev");
   test::TempDir out;
   std::vector<UncertaintyScene> scenes;
-  for (const int seed : {1, 2}) scenes.push_back(SynthScene(out, "small", seed, {"--max-pairs", "6", "--fill-holes"}));
+  for (const int seed : {1, 2, 3}) {
+    scenes.push_back(SynthScene(out, "small", seed, {"--max-pairs", "6", "--fill-holes"}));
+  }
   scenes.push_back(SynthScene(out, "tiny", 1, {"--fill-holes"}));
   for (const char* block : kZy3Blocks) scenes.push_back(Zy3Scene(out, root, block));
   for (const UncertaintyScene& s : scenes) ASSERT_GT(s.samples.size(), 10000u) << s.name;
