@@ -126,7 +126,7 @@ TEST(HeightUncertainty, MaxUncertaintyKeepsTheCellsBelowIt) {
       EXPECT_EQ(kept.bound68(col, row), all.bound68(col, row));  // the bounds say why
     }
   }
-  EXPECT_EQ(over, 200);  // the right half
+  EXPECT_EQ(over, 220);  // the right half, and the left half's column beside it (its relief: the step to it)
   EXPECT_EQ(summary.cells_over_uncertainty, over);
   EXPECT_EQ(summary.cells_valid, 399 - over);
 }
