@@ -35,7 +35,8 @@ class RunConfigOptions {
 // What a run writes (dsm and finish --help): every name of RunOutputNames().
 inline constexpr const char* kRunOutputsHelp =
     "Writes dsm.tif (heights), count.tif (points and pairs per cell), spread.tif (their median absolute\n"
-    "deviation), ortho.tif (the left images' intensities), filled.tif (with --fill-holes), labels.tif with\n"
+    "deviation), uncertainty.tif (the 68 % and 90 % bounds of each cell's height error), ortho.tif (the left\n"
+    "images' intensities), change.tif (with a fusion change policy), filled.tif (with --fill-holes), labels.tif with\n"
     "labels.tif.aux.xml (class names) and labels.qml (QGIS's legend of the codes present) (with --labels),\n"
     "cloud.ply and cloud.las (every point), preview.png (hillshade | labels), report.json (seconds per\n"
     "stage, pairs with their figures, every job's status, peak memory) and config.effective.json,\n"

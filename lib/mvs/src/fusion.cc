@@ -44,12 +44,33 @@ bool SampleLess(const Sample& a, const Sample& b) {
   return a.change_only < b.change_only;
 }
 
+// An allocator whose resize leaves new trivial elements uninitialized: every sample of a window is
+// written once where its cell's run starts, and zeroing them first cost 3 % of fusion.
+template <typename T>
+struct UninitializedAllocator : std::allocator<T> {
+  template <typename U>
+  struct rebind {
+    using other = UninitializedAllocator<U>;
+  };
+  UninitializedAllocator() = default;
+  template <typename U>
+  UninitializedAllocator(const UninitializedAllocator<U>&) noexcept {}
+  template <typename U>
+  void construct(U* p) noexcept {
+    ::new (static_cast<void*>(p)) U;
+  }
+  template <typename U, typename... Args>
+  void construct(U* p, Args&&... args) {
+    ::new (static_cast<void*>(p)) U(std::forward<Args>(args)...);
+  }
+};
+
 // Every sample of a window, grouped by cell (compressed rows: cell k's samples are
 // samples[offset[k], offset[k + 1])), each cell's sorted by SampleLess.
 struct BinnedWindow {
   CellWindow window;
   std::vector<std::uint32_t> offset;
-  std::vector<Sample> samples;
+  std::vector<Sample, UninitializedAllocator<Sample>> samples;
 };
 
 MapBounds WindowBounds(const FusionGrid& grid, const CellWindow& w) {
@@ -239,6 +260,8 @@ void FindChange(const Sample* s, std::size_t n, const FusionPairs& pairs, const 
                 std::vector<std::pair<std::uint16_t, float>>* scratch,
                 std::vector<std::pair<float, std::uint16_t>>* medians, CellChange* change) {
   change->changed = false;
+  // The samples come sorted by height: two groups change_min_m apart need that range.
+  if (n < 2 || s[n - 1].h - s[0].h < options.change_min_m) return;
   const std::size_t min_pairs = static_cast<std::size_t>(options.change_min_pairs);
   scratch->clear();
   for (std::size_t i = 0; i < n; ++i) {
@@ -378,6 +401,27 @@ void DropChangeOnlySamples(const WindowChanges& changes, BinnedWindow* binned) {
   binned->samples.resize(write);
 }
 
+// The median of a multiset given as (value, multiplicity), as MedianInPlace gives it (the mean of the two
+// middle values of an even count).
+float WeightedMedian(std::vector<std::pair<float, std::uint32_t>>* values) {
+  // A cell has a few pairs: an insertion sort.
+  std::vector<std::pair<float, std::uint32_t>>& sorted = *values;
+  for (std::size_t i = 1; i < sorted.size(); ++i) {
+    for (std::size_t j = i; j > 0 && sorted[j] < sorted[j - 1]; --j) std::swap(sorted[j], sorted[j - 1]);
+  }
+  std::uint64_t n = 0;
+  for (const auto& [v, count] : *values) n += count;
+  const auto at = [&](std::uint64_t k) {  // the k-th smallest, from 0
+    for (const auto& [v, count] : *values) {
+      if (k < count) return v;
+      k -= count;
+    }
+    return values->back().first;
+  };
+  if (n % 2) return at(n / 2);
+  return static_cast<float>(0.5 * (static_cast<double>(at(n / 2 - 1)) + at(n / 2)));
+}
+
 // YYYYMMDD of a UTC DaysSinceEpoch value.
 std::uint32_t YearMonthDay(double days) {
   const std::string iso = IsoDateTimeOfDays(days);  // "YYYY-MM-DDThh:mm:ssZ"
@@ -393,7 +437,12 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options, co
   FusedRasters out = Allocate(w);
   const LabelSet canopy_labels(options.canopy_labels);
   std::vector<Sample> subset, gathered;
-  std::vector<float> heights, deviation, intensities, geometry;
+  std::vector<float> heights, deviation, intensities;
+  std::vector<std::pair<float, std::uint32_t>> geometry;  // (base-to-height ratio, points)
+  std::vector<float> base_to_height;                      // by pair id
+  for (std::size_t p = 0; p < pairs.intersection_deg.size(); ++p) {
+    base_to_height.push_back(static_cast<float>(pairs.BaseToHeight(static_cast<std::uint16_t>(p))));
+  }
   std::vector<std::uint16_t> pair_ids, height_pairs;
   std::vector<std::pair<std::uint16_t, float>> agreement_scratch;
   const bool agreement = options.pair_agreement_m > 0 && !only_pair;
@@ -495,13 +544,17 @@ FusedRasters Reduce(const BinnedWindow& binned, const FusionOptions& options, co
       intensities.clear();
       for (std::size_t i = 0; i < n; ++i) intensities.push_back(s[i].intensity);
       out.ortho(col, row) = static_cast<float>(MedianInPlace(&intensities));
-      geometry.clear();
-      for (std::size_t i = 0; i < n; ++i) {
-        const double bh = pairs.BaseToHeight(s[i].pair);
-        if (std::isfinite(bh)) geometry.push_back(static_cast<float>(bh));
-      }
-      if (!geometry.empty()) out.base_to_height(col, row) = static_cast<float>(MedianInPlace(&geometry));
       std::sort(pair_ids.begin(), pair_ids.end());
+      // The median base-to-height ratio of the points: a few pairs' values, each as often as its points.
+      geometry.clear();
+      for (std::size_t a = 0; a < pair_ids.size();) {
+        std::size_t b = a;
+        while (b < pair_ids.size() && pair_ids[b] == pair_ids[a]) ++b;
+        const float bh = pair_ids[a] < base_to_height.size() ? base_to_height[pair_ids[a]] : kNaN;
+        if (std::isfinite(bh)) geometry.push_back({bh, static_cast<std::uint32_t>(b - a)});
+        a = b;
+      }
+      if (!geometry.empty()) out.base_to_height(col, row) = WeightedMedian(&geometry);
       const auto distinct = std::unique(pair_ids.begin(), pair_ids.end()) - pair_ids.begin();
       out.pairs(col, row) = static_cast<std::uint8_t>(std::min<std::ptrdiff_t>(distinct, 255));
     }
@@ -707,10 +760,10 @@ FusedRasters FuseWindow(const FusionGrid& grid, const CellWindow& tile, const st
   }
   FusedRasters r = Reduce(binned, options, pairs, changes ? &*changes : nullptr);
   if (options.fill_holes) FillHoles(&r, options.max_hole_cells);
-  // Over the window: a cell's relief reads its neighbours, the halo's too.
-  AddHeightBounds(HeightUncertaintyModel::Fitted(), grid.resolution_m, &r);
-  FusedRasters out;
+  // The tile's cells, whose relief reads their neighbours in the halo.
   const int dx = tile.col0 - wide.col0, dy = tile.row0 - wide.row0;
+  AddHeightBounds(HeightUncertaintyModel::Fitted(), grid.resolution_m, &r, {dx, dy, tile.width, tile.height});
+  FusedRasters out;
   out.col0 = tile.col0;
   out.row0 = tile.row0;
   CopyInto(r.dsm, dx, dy, tile.width, tile.height, &out.dsm);

@@ -92,13 +92,14 @@ const HeightUncertaintyModel& HeightUncertaintyModel::Fitted() {
   return model;
 }
 
-void AddHeightBounds(const HeightUncertaintyModel& model, double resolution_m, FusedRasters* r) {
+void AddHeightBounds(const HeightUncertaintyModel& model, double resolution_m, FusedRasters* r, CellWindow cells) {
   constexpr float kNaN = std::numeric_limits<float>::quiet_NaN();
   const int w = r->dsm.width(), h = r->dsm.height();
   if (r->bound68.width() != w || r->bound68.height() != h) r->bound68 = Image<float>(w, h, kNaN);
   if (r->bound90.width() != w || r->bound90.height() != h) r->bound90 = Image<float>(w, h, kNaN);
-  for (int y = 0; y < h; ++y) {
-    for (int x = 0; x < w; ++x) {
+  if (cells.width == 0) cells = {0, 0, w, h};
+  for (int y = cells.row0; y < cells.row0 + cells.height; ++y) {
+    for (int x = cells.col0; x < cells.col0 + cells.width; ++x) {
       if (std::isnan(r->dsm(x, y))) {
         r->bound68(x, y) = kNaN;
         r->bound90(x, y) = kNaN;

@@ -60,9 +60,11 @@ struct HeightUncertaintyModel {
   static HeightUncertaintyModel FromJsonText(const std::string& text);
 };
 
-// Sets bound68 and bound90 of every cell of `rasters` with a height (NaN elsewhere); bound90 is at
-// least bound68 (two quantiles fitted apart may cross where the data are thin). The relief of a cell on
-// the window's edge sees only the neighbours inside it: fusion gives the window a halo.
-void AddHeightBounds(const HeightUncertaintyModel& model, double resolution_m, FusedRasters* rasters);
+// Sets bound68 and bound90 of every cell of `rasters` with a height inside `cells` (a window of the
+// rasters' own pixels; width 0: all), NaN elsewhere; bound90 is at least bound68 (two quantiles fitted
+// apart may cross where the data are thin). The relief of a cell on the rasters' edge sees only the
+// neighbours inside them: fusion bounds a tile's cells in a window with a halo.
+void AddHeightBounds(const HeightUncertaintyModel& model, double resolution_m, FusedRasters* rasters,
+                     CellWindow cells = {});
 
 }  // namespace satstereo
