@@ -5,6 +5,7 @@ gives the same again, and bad input raises its class with the CLI's exit code.""
 import json
 import os
 
+import numpy
 import pytest
 
 import satstereo
@@ -54,6 +55,22 @@ def test_dsm_metrics_equal_the_cli(tiny_city, cli_run, cli):
     assert metrics["median_abs_dz_m"] < 1.0 and 0 < metrics["miou"] <= 1
     with pytest.raises(satstereo.InvalidInputError, match="threshold_m"):
         satstereo.eval_dsm(cli_run / "dsm.tif", truth, threshold_m=0)
+
+
+def test_the_run_rasters_and_the_uncertainty_calibration_equal_the_cli(tiny_city, cli_run, cli):
+    rasters = satstereo.read_run_rasters(cli_run)
+    dsm, b68, b90 = rasters["dsm"], rasters["bound68"], rasters["bound90"]
+    assert b68.shape == dsm.shape and b68.dtype == numpy.float32
+    # Bounds exactly where there are heights, and the 90 % one never below the 68 % one.
+    assert (numpy.isfinite(b68) == numpy.isfinite(dsm)).all()
+    assert (b90[numpy.isfinite(dsm)] >= b68[numpy.isfinite(dsm)]).all()
+    assert "change" not in rasters  # the median policy writes no change.tif
+    truth = tiny_city / "gt" / "dsm.tif"
+    calibration = satstereo.eval_uncertainty(cli_run, truth, crop_to_dsm=True)
+    printed = json.loads(cli("eval", "uncertainty", "--run", cli_run, "--gt", truth, "--crop-to-dsm", "--json",
+                             "-q").stdout)
+    assert calibration == printed
+    assert len(calibration["deciles"]) == 10 and 0.3 < calibration["within68"] < calibration["within90"] <= 1
 
 
 def test_dsm_on_the_zy3_triple_gives_the_cli_bytes(data, cli, tmp_path):
