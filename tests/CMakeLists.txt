@@ -127,6 +127,8 @@ satstereo_add_test(pipeline threads LIBS satstereo::pipeline opencv_core OpenMP:
 satstereo_add_test(e2e zy3 LIBS satstereo::pipeline satstereo::io nlohmann_json::nlohmann_json)
 satstereo_add_test(e2e uncertainty_fit LIBS satstereo::pipeline satstereo::eval satstereo::io nlohmann_json::nlohmann_json
                    TIMEOUT 900)
+# The longest test (about 6 min beside the others): started first, so that the others run beside it.
+set_tests_properties(e2e/uncertainty_fit PROPERTIES COST 10000)
 
 # The engines, for real: a single-node Slurm started by the test (skipped when it cannot start, unless CI=true).
 add_test(NAME engines/slurm COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/engines/slurm_test.sh $<TARGET_FILE:satstereo>

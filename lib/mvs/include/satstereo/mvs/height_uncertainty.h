@@ -7,7 +7,7 @@
 // bound is a linear quantile regression in log space, log(bound + kUncertaintyOffsetM) = features .
 // coefficients, fitted once on scenes with truth (docs/uncertainty.md says which, and how to refit);
 // the coefficients are data, docs/uncertainty_model.json, compiled in. The features come from the
-// fused rasters alone, so that a finished run's files give the same features as fusion did.
+// fused rasters alone, so that a finished run's fused tiles give the same features as fusion did.
 
 #include <array>
 #include <cstdint>
